@@ -56,6 +56,16 @@ int frontendOneInput(const uint8_t* data, std::size_t size) {
       pos = next + 1;
     }
   }
+  // max_over_q / min_over_q params: a stand-in answer exercises the compile loop without the
+  // optimiser's cost (runtime/extremum.h has its own tests).
+  options.extremum = [](const lang::ExtremumRequest& r) {
+    lang::ExtremumAnswer a;
+    a.ok = r.tape.outputs.size() == 1;
+    a.error = "no output";
+    a.value = a.bound = 1.0;
+    a.at = r.lo;
+    return a;
+  };
   const std::string text = all.substr(0, nul);
   const lang::CompileResult result =
       lang::compileSpecText(std::string(LC_SOURCE_DIR) + "/specs/fuzz.lc", text, options);

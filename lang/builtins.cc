@@ -7,7 +7,7 @@ namespace {
 
 // Units vocabulary (lang/value.h): an angle (q, 30deg, 0.5rad), a length (mm, from the robot
 // model), a number written without a unit (degrees when it meets an angle), a plain number.
-constexpr std::array<Builtin, 21> kBuiltins = {{
+constexpr std::array<Builtin, 23> kBuiltins = {{
     {BuiltinId::kSin, "sin", 1, 1, "sin(x)", "scalar -> scalar", "all reals",
      "x an angle (a number without unit is degrees); result a plain number", "sine"},
     {BuiltinId::kCos, "cos", 1, 1, "cos(x)", "scalar -> scalar", "all reals",
@@ -57,6 +57,14 @@ constexpr std::array<Builtin, 21> kBuiltins = {{
      "keeps the unit", "second element of a vector, or the y translation of a frame"},
     {BuiltinId::kZOf, "z_of", 1, 1, "z_of(p)", "vector or 4x4 frame -> scalar", "all reals",
      "keeps the unit", "third element of a vector, or the z translation of a frame"},
+    {BuiltinId::kMaxOverQ, "max_over_q", 1, 1, "max_over_q(e)",
+     "scalar expression of q -> scalar", "the whole value of a param",
+     "keeps the unit of e",
+     "maximum of e over the task joints' limits, computed before the run (optimisation with "
+     "an interval certificate)"},
+    {BuiltinId::kMinOverQ, "min_over_q", 1, 1, "min_over_q(e)",
+     "scalar expression of q -> scalar", "the whole value of a param",
+     "keeps the unit of e", "minimum of e over the task joints' limits, as max_over_q"},
 }};
 
 }  // namespace

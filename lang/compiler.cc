@@ -8,17 +8,53 @@
 namespace lc::lang {
 namespace {
 
-CompileResult compileLoaded(CompileResult result, const CompileOptions& options) {
+/// One compile of the loaded spec (files.front()) with the extremum answers known so far.
+void compileRound(CompileResult& result, const CompileOptions& options) {
   const SourceFile& file = *result.files.front();
   const std::filesystem::path path(file.path());
   result.spec.source_path = file.path();
   result.spec.name = path.stem().string();
   const SpecAst ast = parseSpec(file, result.diags);
   // A tree with syntax errors holds kError nodes: resolving it would only add noise.
-  if (result.diags.hasErrors()) return result;
+  if (result.diags.hasErrors()) return;
   SpecBuilder builder(result, file, ast, options, path.parent_path().string());
   builder.run();
-  return result;
+}
+
+/// Compiles; while params defined by max_over_q / min_over_q are pending (and nothing else is
+/// wrong), has them answered by options.extremum and compiles again with the answers. Each
+/// round answers at least one request, so the loop ends (a request can wait only for another
+/// computed param it uses).
+CompileResult compileLoaded(CompileResult first, const CompileOptions& options) {
+  CompileResult result = std::move(first);
+  while (true) {
+    compileRound(result, options);
+    if (result.diags.hasErrors() || result.pending.empty()) return result;
+    const SourceFile* file = result.files.front().get();
+    std::map<std::string, ExtremumAnswer> computed = result.computed;
+    for (const ExtremumRequest& r : result.pending) {
+      if (!options.extremum) {
+        result.diags.error(file, r.range, r.text.substr(0, r.text.find('(')) +
+                                              " needs the optimiser, which this tool does not "
+                                              "provide; set the param with --set");
+        continue;
+      }
+      ExtremumAnswer a = options.extremum(r);
+      if (!a.ok) {
+        result.diags.error(file, r.range, "cannot compute '" + r.param + "': " + a.error);
+        continue;
+      }
+      computed[r.param] = std::move(a);
+    }
+    if (result.diags.hasErrors()) {
+      result.pending.clear();
+      return result;
+    }
+    CompileResult next;
+    next.files.push_back(std::make_unique<SourceFile>(file->path(), file->text()));
+    next.computed = std::move(computed);
+    result = std::move(next);
+  }
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // parse (lang/parser.h) -> resolve, check shapes and lower to the DAG (lang/lower*.h) ->
 // time-free reduction (util, phi) -> emit the tape.
 
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,8 +20,35 @@ struct ParamOverride {
   std::string text;
 };
 
+/// A param defined as an extremum over the joint limits, `param d = max_over_q(e)` (or
+/// min_over_q): the front end compiles e to a tape and asks CompileOptions::extremum for the
+/// value; it never solves anything itself.
+struct ExtremumRequest {
+  std::string param;
+  bool maximise = true;
+  runtime::Tape tape;           ///< one output, e; variables: the task joints (radians)
+  std::vector<double> lo, hi;   ///< the box: the task joints' limits (radians)
+  std::string where;            ///< "file:line:col" of the call
+  std::string text;             ///< "max_over_q(norm(position(q) - goal))"
+  SourceRange range;            ///< the call, in the spec file (for diagnostics)
+};
+
+/// The solver's answer (SEMANTICS.md 8; runtime/extremum.h computes it in lcrun).
+struct ExtremumAnswer {
+  bool ok = false;
+  std::string error;        ///< !ok: why, shown at the call
+  double value = 0;         ///< attained at `at` (the param's value; radians for angles)
+  std::vector<double> at;   ///< radians, one per task joint
+  double bound = 0;         ///< certified: the true extremum is no further than this
+  bool certified = false;   ///< bound within the solver's tolerance of value
+};
+
+using ExtremumSolver = std::function<ExtremumAnswer(const ExtremumRequest&)>;
+
 struct CompileOptions {
   std::vector<ParamOverride> overrides;
+  /// Computes max_over_q / min_over_q params; without one such a param is an error.
+  ExtremumSolver extremum;
 };
 
 /// Everything a compile produced: the spec (valid only if !diags.hasErrors()) and the source
@@ -28,6 +57,11 @@ struct CompileResult {
   runtime::CompiledSpec spec;
   std::vector<std::unique_ptr<SourceFile>> files;
   DiagnosticEngine diags;
+  /// Extremum params the spec still needs (filled by one compile round; the compile loop in
+  /// lang/compiler.cc answers them and compiles again, so callers always see it empty).
+  std::vector<ExtremumRequest> pending;
+  /// The answers used, by param name (for reports: spec.params carries them too).
+  std::map<std::string, ExtremumAnswer> computed;
   bool ok() const { return !diags.hasErrors(); }
 };
 

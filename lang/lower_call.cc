@@ -20,7 +20,18 @@ bool isAngleFunction(BuiltinId id) {
 
 }  // namespace
 
+bool isExtremumCall(const Expr& e) {
+  if (e.kind != ExprKind::kCall) return false;
+  const Builtin* b = findBuiltin(e.text);
+  return b && (b->id == BuiltinId::kMaxOverQ || b->id == BuiltinId::kMinOverQ);
+}
+
 Value Lowerer::lowerCall(const Expr& e, const Bindings* b, const LowerContext& ctx) {
+  if (isExtremumCall(e)) {  // a param's whole value is handled by computeParam
+    error(e.range, e.text + "(...) can only be the whole value of a param, as in `param d_max = " +
+                       e.text + "(norm(position(q) - goal))`");
+    return Value::error();
+  }
   std::vector<Value> args;
   bool ok = true;
   for (const ExprPtr& a : e.args) {

@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "lang/builtins.h"
 #include "lang/lowerer.h"
 
 namespace lc::lang {
@@ -19,6 +20,9 @@ Value Lowerer::paramValue(const Symbol& sym) {
 }
 
 std::optional<ConstValue> Lowerer::computeParam(const Symbol& sym) {
+  if (isExtremumCall(*sym.param->value)) {
+    return computeExtremumParam(sym, env_.overrides.count(sym.name) > 0);
+  }
   LowerContext ctx;
   ctx.allow_q = false;
   ctx.allow_t = false;
@@ -34,6 +38,54 @@ std::optional<ConstValue> Lowerer::computeParam(const Symbol& sym) {
   }
   if (env_.overrides.count(sym.name)) return overrideValue(sym, declared ? &*declared : nullptr);
   return declared;
+}
+
+// The front end does not solve: it compiles e to a tape over the task joints and records a
+// request; lang/compiler.cc has the request answered (runtime/extremum.h in lcrun) and compiles
+// again with the answer. A --set of the param skips the computation.
+std::optional<ConstValue> Lowerer::computeExtremumParam(const Symbol& sym, bool overridden) {
+  const Expr& call = *sym.param->value;
+  if (call.args.size() != 1) return std::nullopt;  // arity: reported by the resolver
+  const bool maximise = findBuiltin(call.text)->id == BuiltinId::kMaxOverQ;
+  const std::string what = call.text + "(...)";
+  LowerContext ctx;
+  ctx.allow_t = false;
+  ctx.construct = maximise ? "max_over_q(...)" : "min_over_q(...)";
+  // Lowered into this Dag when it admits q (lets then lower once and report once), else in a
+  // lowerer without the restriction (a param first used from a perf block).
+  Lowerer unrestricted(env_, dag_);
+  Lowerer& lowerer = base_.allow_q ? *this : unrestricted;
+  const Value v = lowerer.lower(*call.args[0], nullptr, ctx);
+  if (!v.ok()) return std::nullopt;  // reported, or waits for another computed param
+  if (v.kind != Value::Kind::kScalar) {
+    error(call.args[0]->range, what + " needs a scalar expression; got " + v.shapePhrase());
+    return std::nullopt;
+  }
+  ConstValue value{Value::Kind::kScalar, 1, 1, {0.0}, {v.elems[0].dim}};
+  if (overridden) return overrideValue(sym, &value);
+  if (env_.joints.taskCount() == 0) return std::nullopt;  // no joints: reported by `joints`
+  if (env_.computed) {
+    const auto it = env_.computed->find(sym.name);
+    if (it != env_.computed->end()) {
+      value.values[0] = it->second.value;
+      return value;
+    }
+  }
+  ExtremumRequest request;
+  request.param = sym.name;
+  request.maximise = maximise;
+  std::vector<std::string> var_names;
+  for (int r : env_.joints.robot_of_task) var_names.push_back("q[" + std::to_string(r + 1) + "]");
+  const NodeId out = v.elems[0].node;
+  const std::string out_name = sym.name;
+  request.tape = dag_.emit(std::span<const NodeId>(&out, 1),
+                           std::span<const std::string>(&out_name, 1),
+                           static_cast<uint32_t>(var_names.size()), var_names);
+  request.where = env_.file->where(call.range.begin);
+  request.text = std::string(env_.file->slice(call.range));
+  request.range = call.range;
+  env_.requests.push_back(std::move(request));
+  return std::nullopt;
 }
 
 std::optional<ConstValue> Lowerer::overrideValue(const Symbol& sym, const ConstValue* declared) {

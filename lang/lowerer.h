@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lang/ast.h"
+#include "lang/compiler.h"
 #include "lang/param_override.h"
 #include "lang/resolver.h"
 #include "lang/robot_model.h"
@@ -48,8 +49,12 @@ struct SpecEnv {
   JointLayout joints;
   std::map<std::string, ParsedOverride> overrides;  ///< by param name
   std::map<std::string, const SourceFile*> override_files;
-  std::map<std::string, std::optional<ConstValue>> params;  ///< nullopt: failed
+  std::map<std::string, std::optional<ConstValue>> params;  ///< nullopt: failed or pending
   std::map<std::string, bool> params_in_progress;
+  /// Extremum params: the answers known from earlier compile rounds (by name), and the
+  /// requests this round adds (lang/compiler.cc answers them and compiles again).
+  const std::map<std::string, ExtremumAnswer>* computed = nullptr;
+  std::vector<ExtremumRequest> requests;
 };
 
 /// Values bound to local names (def parameters, loop variables, perf variables).
@@ -125,6 +130,8 @@ class Lowerer {
   Value lowerKinematics(const Expr& e, const std::vector<Value>& args);        // lower_call.cc
   Value lowerDef(const Expr& e, const DefItem& def, std::vector<Value> args);  // lower_call.cc
   std::optional<ConstValue> computeParam(const Symbol& sym);
+  /// `param p = max_over_q(e)`: the answer of an earlier round, or a new request (nullopt).
+  std::optional<ConstValue> computeExtremumParam(const Symbol& sym, bool overridden);
   std::optional<ConstValue> overrideValue(const Symbol& sym, const ConstValue* declared);
   std::optional<uint32_t> lowerCompare(const Expr& e, const Bindings* b, const LowerContext& ctx,
                                        bool negate, CondTree* tree);
@@ -139,6 +146,8 @@ class Lowerer {
   int def_depth_ = 0;
 };
 
+/// True if e is a call of max_over_q or min_over_q (the built-ins of param values only).
+bool isExtremumCall(const Expr& e);
 /// True if every element of v is a constant node.
 bool isConstantValue(const Dag& dag, const Value& v);
 /// A constant Value as a ConstValue (v must be constant).

@@ -1,6 +1,9 @@
 #include "lang/source_file.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -21,28 +24,32 @@ bool SourceFile::load(const std::string& path, SourceFile* out, std::string* err
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    *error = "cannot read '" + path + "': " +
-             (std::filesystem::is_directory(st) ? "it is a directory" : "not a regular file");
+    *error = std::filesystem::is_directory(st) ? "it is a directory" : "it is not a regular file";
     return false;
   }
   constexpr std::uintmax_t kMaxBytes = 64u << 20;
   if (!ec && std::filesystem::exists(st)) {
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (!ec && size > kMaxBytes) {
-      *error = "cannot read '" + path + "': " + std::to_string(size) +
-               " bytes is more than the 64 MiB a source file may have";
+      *error = std::to_string(size) + " bytes is more than the 64 MiB a source file may have";
       return false;
     }
   }
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    *error = "cannot open '" + path + "'";
+    if (ec || !std::filesystem::exists(st)) {
+      *error = "no such file";
+    } else {
+      *error = errno != 0 ? std::string(std::strerror(errno)) : std::string("it cannot be opened");
+      error->front() = static_cast<char>(std::tolower(static_cast<unsigned char>(error->front())));
+    }
     return false;
   }
   std::ostringstream buf;
   buf << in.rdbuf();
   if (in.bad()) {
-    *error = "cannot read '" + path + "'";
+    *error = "a read error";
     return false;
   }
   *out = SourceFile(path, buf.str());

@@ -23,7 +23,8 @@ struct LineCol {
 class SourceFile {
  public:
   SourceFile(std::string path, std::string text);
-  /// Reads a file; returns false (and leaves *error set) if it cannot be read.
+  /// Reads a file; returns false if it cannot be read, with *error saying why without naming
+  /// the file ("no such file", "it is a directory"): the caller says which file it was.
   static bool load(const std::string& path, SourceFile* out, std::string* error);
 
   const std::string& path() const { return path_; }

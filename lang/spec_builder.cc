@@ -43,6 +43,7 @@ void SpecBuilder::run() {
   env_.file = &file_;
   env_.diags = &diags_;
   env_.symbols = &symbols_;
+  env_.computed = &result_.computed;
   lowerer_ = std::make_unique<Lowerer>(env_, dag_);
   checkOverrideNames();
   lowerSettings();
@@ -54,7 +55,15 @@ void SpecBuilder::run() {
   lowerPaths();
   lowerBaseline();
   lowerOutput();
-  if (!diags_.hasErrors()) emitTape();
+  // Extremum params still to compute: the box is the task joints' lattice limits.
+  for (ExtremumRequest& r : env_.requests) {
+    for (const runtime::JointSpec& j : spec_.joints) {
+      r.lo.push_back(j.lo);
+      r.hi.push_back(j.hi);
+    }
+    result_.pending.push_back(std::move(r));
+  }
+  if (!diags_.hasErrors() && result_.pending.empty()) emitTape();
   computeHash();
 }
 
@@ -108,11 +117,22 @@ void SpecBuilder::lowerGlobals() {
       if (!sym || sym->param != p || symbols_.isCyclic(sym->name)) continue;
       const Value v = lowerer_->paramValue(*sym);
       if (!v.ok()) continue;
-      runtime::ParamValue pv{p->name.text, {}, env_.overrides.count(p->name.text) > 0};
+      runtime::ParamValue pv;
+      pv.name = p->name.text;
+      pv.overridden = env_.overrides.count(p->name.text) > 0;
       for (const Elem& e : v.elems) {
         double x = 0;
         dag_.isConstant(e.node, &x);
         pv.value.push_back(e.dim == Dim::kAngle ? x * 180.0 / std::numbers::pi : x);
+      }
+      const auto computed = result_.computed.find(p->name.text);
+      if (!pv.overridden && computed != result_.computed.end() && v.elems.size() == 1) {
+        const ExtremumAnswer& a = computed->second;
+        const double unit = v.elems[0].dim == Dim::kAngle ? 180.0 / std::numbers::pi : 1.0;
+        pv.computed = p->value->text;
+        pv.bound = a.bound * unit;
+        pv.certified = a.certified;
+        for (double x : a.at) pv.at_deg.push_back(x * 180.0 / std::numbers::pi);
       }
       spec_.params.push_back(std::move(pv));
     } else if (const auto* l = std::get_if<LetItem>(&item.node)) {

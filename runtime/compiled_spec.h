@@ -87,6 +87,13 @@ struct ParamValue {
   std::string name;
   std::vector<double> value;  ///< scalar: one entry; vector: its entries (as written, not radians)
   bool overridden = false;
+  /// `max_over_q(e)` / `min_over_q(e)` params (not overridden): "max_over_q" or "min_over_q",
+  /// the certified bound on the true extremum (same unit as value), whether it is within the
+  /// solver's tolerance, and the point attaining value (degrees, one per task joint).
+  std::string computed;
+  double bound = 0;
+  bool certified = false;
+  std::vector<double> at_deg;
 };
 
 struct CompiledSpec {

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "runtime/extremum.h"
 #include "src/atomic_file.h"
 
 namespace lc::cli {
@@ -20,10 +21,27 @@ int stageExitCode(const runtime::StageResult& r) {
   return r.status == runtime::StageStatus::kCancelled ? 130 : kExitSpecError;
 }
 
+lang::ExtremumAnswer solveExtremum(const lang::ExtremumRequest& request) {
+  std::vector<runtime::Interval> box;
+  for (std::size_t i = 0; i < request.lo.size(); ++i) box.emplace_back(request.lo[i], request.hi[i]);
+  const runtime::ExtremumResult r = runtime::findExtremum(
+      request.tape, 0, request.maximise ? runtime::Sense::kMaximise : runtime::Sense::kMinimise,
+      box);
+  lang::ExtremumAnswer a;
+  a.ok = r.ok;
+  a.error = r.error;
+  a.value = r.value;
+  a.at = r.at;
+  a.bound = r.bound;
+  a.certified = r.certified;
+  return a;
+}
+
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets) {
   lang::CompileOptions options;
   for (const std::string& s : sets) options.overrides.push_back({s});
+  options.extremum = solveExtremum;
   lang::CompileResult result = lang::compileSpecFile(spec_path, options);
   if (!result.diags.all().empty()) {
     std::cerr << lang::renderAll(result.diags, ::isatty(2) != 0);

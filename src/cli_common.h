@@ -20,8 +20,12 @@ inline constexpr int kExitUsageError = 2;  ///< bad command line
 /// Exit status for a failed stage: 130 when cancelled (Ctrl-C), else kExitSpecError.
 int stageExitCode(const runtime::StageResult& r);
 
-/// Compiles the spec with the given --set texts; prints diagnostics (clang style, colour on a
-/// terminal) to stderr. Returns the result; check result.ok().
+/// Answers a max_over_q / min_over_q param with runtime::findExtremum over the joint limits.
+lang::ExtremumAnswer solveExtremum(const lang::ExtremumRequest& request);
+
+/// Compiles the spec with the given --set texts (extremum params answered by solveExtremum);
+/// prints diagnostics (clang style, colour on a terminal) to stderr. Returns the result; check
+/// result.ok().
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets);
 

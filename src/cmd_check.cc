@@ -44,6 +44,13 @@ std::string summary(const runtime::CompiledSpec& spec) {
   for (const runtime::PathSpec& p : spec.paths) out << "  path     " << p.name << "\n";
   if (spec.baseline.joint_interpolated) out << "  baseline joint_interpolated\n";
   for (const runtime::ParamValue& p : spec.params) {
+    if (!p.computed.empty()) {
+      out << "  computed " << p.name << " = " << p.computed << "(...) = " << p.value[0] << " ("
+          << (p.computed == "max_over_q" ? "true maximum <= " : "true minimum >= ") << p.bound
+          << (p.certified ? "" : ", not within tolerance") << "; attained at q =";
+      for (double x : p.at_deg) out << " " << x;
+      out << " deg)\n";
+    }
     if (!p.overridden) continue;
     out << "  --set    " << p.name << " =";
     for (double v : p.value) out << " " << v;

@@ -203,11 +203,18 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
     return std::string(b);
   };
   auto st = [](int step) { return step > 0 ? std::to_string(step) : std::string("never"); };
-  auto row = [&](const char* what, const std::string& paper, const std::string& ours) {
-    std::snprintf(line, sizeof line, "  %-34s %-16s %s\n", what, paper.c_str(), ours.c_str());
+  // The paper's column only for its robot: other robots' figures have nothing to compare with.
+  const bool paper = spec.robot_name == "puma560";
+  auto row = [&](const char* what, const std::string& theirs, const std::string& ours) {
+    if (paper) {
+      std::snprintf(line, sizeof line, "  %-34s %-16s %s\n", what, theirs.c_str(), ours.c_str());
+    } else {
+      std::snprintf(line, sizeof line, "  %-34s %s\n", what, ours.c_str());
+    }
     o << line;
   };
-  o << "FT path vs joint-interpolated (JI) motion, beside the paper's section 5:\n";
+  o << (paper ? "FT path vs joint-interpolated (JI) motion, beside the paper's section 5:\n"
+              : "FT path vs joint-interpolated (JI) motion:\n");
   row("", "paper", "this run");
   row("path length (steps) FT / JI", "20 / 20",
       std::to_string(r.ft.size()) + " / " + std::to_string(r.ji.size()));
@@ -227,9 +234,11 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
   };
   row("FT Lw = 1 from step", "14 (to the end)", from(s.ft_first_Lw1_step, s.ft_Lw1_to_end_step));
   row("JI Lw = 1 from step", "19", from(s.ji_first_Lw1_step, s.ji_Lw1_to_end_step));
-  row("util at step 14 FT / JI", "0.365 / 0.653",
-      f3(utilAt(r.ft, 14)) + " / " + f3(utilAt(r.ji, 14)));
-  row("FT mean util over steps 1-11", "~0.725", f3(meanUtil(r.ft, 1, 11)));
+  if (paper) {
+    row("util at step 14 FT / JI", "0.365 / 0.653",
+        f3(utilAt(r.ft, 14)) + " / " + f3(utilAt(r.ji, 14)));
+    row("FT mean util over steps 1-11", "~0.725", f3(meanUtil(r.ft, 1, 11)));
+  }
   if (r.ji_target.ok && !r.ji_target.goal_reached) {
     std::snprintf(line, sizeof line,
                   "  note: the goal is out of reach (best utility %.4f), so Lw = 1 cannot occur\n",

@@ -25,8 +25,23 @@ double originDegrees(double origin_rad) {
 nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(spec.hash));
+  nlohmann::json params = nlohmann::json::array();
+  for (const runtime::ParamValue& p : spec.params) {
+    nlohmann::json j = {{"name", p.name},
+                        {"value", p.value.size() == 1 ? nlohmann::json(p.value[0])
+                                                      : nlohmann::json(p.value)},
+                        {"overridden", p.overridden}};
+    if (!p.computed.empty()) {
+      j["computed"] = {{"by", p.computed},
+                       {"bound", p.bound},
+                       {"certified", p.certified},
+                       {"at_deg", p.at_deg}};
+    }
+    params.push_back(std::move(j));
+  }
   return {{"spec", {{"name", spec.name}, {"path", spec.source_path}, {"hash", hash}}},
-          {"n_d", spec.grid.n_d}};
+          {"n_d", spec.grid.n_d},
+          {"params", std::move(params)}};
 }
 
 const char* containmentModeName(runtime::ContainmentMode mode) {

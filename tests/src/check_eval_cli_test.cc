@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <sys/wait.h>
@@ -78,6 +79,43 @@ TEST(EvalCli, UsageErrors) {
   EXPECT_EQ(lcrun("eval specs/puma560.lc --at=1,2,3").status, 2);
   EXPECT_EQ(lcrun("eval specs/puma560.lc --at=1,x,3,4,5").status, 2);
   EXPECT_EQ(lcrun("eval specs/puma560.lc").status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// max_over_q end to end: the planar 2R arm's farthest distance from a goal 500 mm from the
+// base is 500 + 1800 = 2300 mm (specs/planar2r_dmax.lc), found with its certificate, shown by
+// `check`, used by the run and recorded in results.json; --set skips the computation.
+TEST(CheckCli, ComputedParamIsShownAndExported) {
+  const CliRun r = lcrun("check specs/planar2r_dmax.lc");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("computed d_max = max_over_q(...) = 2300 (true maximum <= 2300."),
+            std::string::npos) << r.out;
+  const CliRun set = lcrun("check specs/planar2r_dmax.lc --set d_max=1826");
+  EXPECT_EQ(set.status, 0);
+  EXPECT_EQ(set.out.find("computed"), std::string::npos) << set.out;
+  EXPECT_NE(set.out.find("--set    d_max = 1826"), std::string::npos) << set.out;
+
+  const std::string dir = std::string(LC_BINARY_DIR) + "/e2e/planar2r_dmax";
+  const CliRun run = lcrun("decompose specs/planar2r_dmax.lc --quiet --out '" + dir + "'");
+  ASSERT_EQ(run.status, 0);
+  std::ifstream in(dir + "/results.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json* d_max = nullptr;
+  for (const auto& p : j.at("params")) {
+    if (p.at("name") == "d_max") d_max = &p;
+  }
+  ASSERT_NE(d_max, nullptr) << j.dump();
+  EXPECT_NEAR(d_max->at("value").get<double>(), 2300.0, 1e-6);
+  const auto& c = d_max->at("computed");
+  EXPECT_EQ(c.at("by"), "max_over_q");
+  EXPECT_TRUE(c.at("certified").get<bool>());
+  EXPECT_GE(c.at("bound").get<double>(), 2300.0 - 1e-6);
+  EXPECT_LE(c.at("bound").get<double>(), 2300.0 * (1 + 1e-4) + 1e-6);
+  EXPECT_NEAR(c.at("at_deg")[0].get<double>(), std::atan2(-400.0, -300.0) * 180 / M_PI, 1e-3);
+  EXPECT_NEAR(c.at("at_deg")[1].get<double>(), 0.0, 1e-3);
 }
 
 }  // namespace

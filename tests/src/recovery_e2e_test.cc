@@ -4,6 +4,7 @@
 // with the in-memory result; damaged or foreign files and bad queries are refused clearly.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -45,10 +46,24 @@ struct CmdResult {
   std::string out, err;
 };
 
+/// A scratch path of this test process: ctest runs each test as its own process, in parallel,
+/// so shared names would race (one process's remove_all under another's run).
+fs::path scratch(const std::string& name) {
+  return fs::path(LC_BINARY_DIR) / "e2e" / ("recovery_" + std::to_string(::getpid())) / name;
+}
+
+/// Removes this process's scratch folder when the test binary exits.
+struct ScratchCleanup {
+  ~ScratchCleanup() {
+    std::error_code ec;
+    fs::remove_all(scratch("x").parent_path(), ec);
+  }
+} scratch_cleanup;
+
 /// Runs lcrun with the arguments (shell-quoted by the caller) and captures both streams.
 CmdResult lcrun(const std::string& args) {
   static int counter = 0;
-  const fs::path base = fs::path(LC_BINARY_DIR) / "e2e" / ("recovery_cmd" + std::to_string(counter++));
+  const fs::path base = scratch("cmd" + std::to_string(counter++));
   fs::create_directories(base.parent_path());
   const std::string cmd = std::string(LCRUN_PATH) + " " + args + " > " + base.string() +
                           ".out 2> " + base.string() + ".err";
@@ -81,7 +96,7 @@ bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)
 class RecoveryE2E : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(LC_BINARY_DIR) / "e2e" / "recovery_puma8");
+    dir_ = new fs::path(scratch("puma8"));
     fs::remove_all(*dir_);
     const CmdResult r = lcrun("recover " + std::string(LC_SOURCE_DIR) + "/" + kSpec +
                         " --set n_d=8 --containment fast --threads 2 --quiet --out " +
@@ -234,7 +249,7 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
   EXPECT_EQ(r.rc, 2);
   // A cell that is not inside: no fault is applicable there. With a smaller d_max the far
   // cells have prox < 0 and fall outside FCT (same lattice).
-  const fs::path small = fs::path(LC_BINARY_DIR) / "e2e" / "recovery_puma8_dmax900";
+  const fs::path small = scratch("puma8_dmax900");
   r = lcrun("recover " + std::string(LC_SOURCE_DIR) + "/" + kSpec +
             " --set n_d=8 --set d_max=900 --containment fast --threads 2 --quiet --out " +
             small.string());
@@ -261,7 +276,7 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
 
 TEST_F(RecoveryE2E, QueryRefusesDamagedAndForeignFiles) {
   const std::string bytes = readFile(store());
-  const fs::path dir = fs::path(LC_BINARY_DIR) / "e2e" / "recovery_damaged";
+  const fs::path dir = scratch("damaged");
   fs::create_directories(dir);
   const std::string file = (dir / "recovery.lcrec").string();
   auto query = [&] { return lcrun("query " + dir.string() + " --at 0,-90,90,0,0 --fault 'frozen(2)'"); };
@@ -323,7 +338,7 @@ double handL(int joint, int x) {
 }
 
 TEST(RecoveryE2EPlanar3R, FrozenJointLongevitiesByHand) {
-  const fs::path out = fs::path(LC_BINARY_DIR) / "e2e" / "recovery_planar3r";
+  const fs::path out = scratch("planar3r");
   const CmdResult r = lcrun(std::string("recover ") + LC_SOURCE_DIR +
                             "/specs/planar3r_reach.lc --containment fast --threads 2 --quiet --out " +
                             out.string());

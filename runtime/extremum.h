@@ -1,0 +1,52 @@
+#pragma once
+// The global maximum (or minimum) of one tape output over a box: what `param d_max =
+// max_over_q(e)` asks for, the box being the task joints' limits (SEMANTICS.md 8: the paper's
+// d_max = 1826 mm is "the maximum distance from the goal over the workspace"). A fixed sample
+// set (centre, corners, Halton points) and bound-constrained local runs from its best points
+// give the attained extremum, a real point's value; an interval branch and bound
+// (IntervalEvaluator::enclose) certifies how far beyond it the true extremum can lie.
+// Deterministic and single-threaded: the result depends only on the tape and the box.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/box_optimizer.h"
+#include "runtime/interval.h"
+#include "runtime/tape.h"
+
+namespace lc::runtime {
+
+struct ExtremumOptions {
+  int corners = 64;        ///< corners sampled (all 2^n when fewer)
+  int interior = 512;      ///< Halton points sampled
+  int local_runs = 12;     ///< local runs, from the best distinct samples
+  int local_evals = 400;   ///< evaluations per local run
+  /// The branch and bound stops once the certified bound is within rel_tol * max(1, |value|)
+  /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound).
+  /// About 10 us per box on the Puma's distance (5 joints): the default budget is ~3 s, and
+  /// brings the bound of max_over_q(norm(position(q) - goal)) within ~0.5% of the value.
+  double rel_tol = 1e-4;
+  std::size_t max_boxes = 300000;
+};
+
+struct ExtremumResult {
+  bool ok = false;
+  std::string error;       ///< !ok: why no value could be given
+  double value = 0;        ///< the extremum found, attained at `at`
+  std::vector<double> at;  ///< the point (radians)
+  /// Sound bound: for a maximum the true maximum is <= bound, for a minimum >= bound (+-inf
+  /// where the interval evaluation could not bound it, e.g. after a domain error).
+  double bound = 0;
+  bool certified = false;  ///< |bound - value| within the tolerance
+  std::size_t boxes = 0;   ///< boxes the branch and bound examined
+  int evals = 0;           ///< point evaluations (samples and local runs)
+};
+
+/// Extremum of tape output `output` over `box` (tape.n_vars intervals, bounded and nonempty).
+ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
+                            std::span<const Interval> box, const ExtremumOptions& options = {});
+
+}  // namespace lc::runtime
