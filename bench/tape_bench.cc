@@ -12,17 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "lang/dag.h"
+#include "lang/compiler.h"
 #include "lang/diagnostics.h"
-#include "lang/kinematics.h"
-#include "lang/robot_model.h"
-#include "lang/source_file.h"
 #include "runtime/tape_eval.h"
 
 namespace {
 
-using lc::lang::Dag;
-using lc::lang::NodeId;
 using lc::runtime::Op;
 
 // specs/robots/puma560.yaml (standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha)), mm and degrees.
@@ -37,6 +32,8 @@ constexpr std::array<DhRow, 6> kPuma = {{{660.4, 0, 90},
                                          {56.5, 0, 0}}};
 constexpr std::array<double, 5> kLoDeg = {-160, -225, -45, -110, -100};
 constexpr std::array<double, 5> kHiDeg = {160, 45, 225, 170, 100};
+// The spec's goal and d_max (specs/puma560.lc), for the hand-written reference; the bench
+// checks both agree on 4096 points before timing.
 constexpr std::array<double, 3> kGoal = {55, -430, 1472};
 constexpr double kDMax = 1826;
 constexpr int kJoints = 5;  // joint 6 does not move the position (fixed at 0)
@@ -53,37 +50,23 @@ void twist(double alpha_deg, double* ca, double* sa) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The tape: util = prox = (d_max - |p(q) - goal|) / d_max, with p lowered into the DAG by the
-// front end's forward kinematics (lang/kinematics.h) from the robot YAML.
-// TODO(tape): take the tape from compileSpecFile("specs/puma560.lc") once the compiler is on
-// main; until then the same expression is assembled here from the same pieces.
+// The tape: the `util` output of specs/puma560.lc as lcrun compiles it (compileSpecFile; util
+// is the time-free reduction of `prox >= t`, i.e. prox = (d_max - |p(q) - goal|) / d_max, with
+// p lowered by the front end's forward kinematics from the robot YAML), extracted alone.
 
 bool buildUtilTape(lc::runtime::Tape* tape) {
-  lc::lang::DiagnosticEngine diags;
-  lc::lang::SourceFile source("", "");
-  lc::lang::RobotModel robot;
-  const std::string path = std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml";
-  if (!lc::lang::loadRobotModel(path, &source, diags, &robot) || robot.joints.size() != 6) {
-    std::fprintf(stderr, "error: cannot load %s\n", path.c_str());
+  const std::string path = std::string(LC_SOURCE_DIR) + "/specs/puma560.lc";
+  const lc::lang::CompileResult r = lc::lang::compileSpecFile(path, {});
+  if (!r.ok()) {
+    std::fprintf(stderr, "%s", lc::lang::renderAll(r.diags, false).c_str());
     return false;
   }
-  Dag d;
-  std::vector<NodeId> joints;
-  for (int j = 0; j < 6; ++j) joints.push_back(j < kJoints ? d.variable(j) : d.constant(0));
-  const auto p = lc::lang::lowerPosition(d, robot, joints);
-  NodeId sum = d.constant(0);
-  for (int r = 0; r < 3; ++r) {
-    const NodeId e = d.binary(Op::kSub, p[r], d.constant(kGoal[r]));
-    sum = d.binary(Op::kAdd, sum, d.unary(Op::kSqr, e));
+  if (r.spec.joints.size() != kJoints) {
+    std::fprintf(stderr, "error: %s has %zu task joints, the bench expects %d\n", path.c_str(),
+                 r.spec.joints.size(), kJoints);
+    return false;
   }
-  const NodeId dist = d.unary(Op::kSqrt, sum);
-  const NodeId prox =
-      d.binary(Op::kDiv, d.binary(Op::kSub, d.constant(kDMax), dist), d.constant(kDMax));
-  const std::vector<NodeId> outs = {prox};
-  const std::vector<std::string> names = {"util"};
-  std::vector<std::string> vars;
-  for (int j = 0; j < kJoints; ++j) vars.push_back("q[" + std::to_string(j + 1) + "]");
-  *tape = d.emit(outs, names, kJoints, vars);
+  *tape = r.spec.tape.extract({r.spec.util_output});
   return true;
 }
 

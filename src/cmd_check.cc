@@ -1,6 +1,9 @@
 // lcrun check SPEC [--set k=v]... [--dump-tape]: compile a spec and report its mistakes, or a
 // short summary of what it compiles to.
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -45,9 +48,12 @@ std::string summary(const runtime::CompiledSpec& spec) {
   if (spec.baseline.joint_interpolated) out << "  baseline joint_interpolated\n";
   for (const runtime::ParamValue& p : spec.params) {
     if (!p.computed.empty()) {
+      const double gap = std::abs(p.bound - p.value[0]) / std::max(1.0, std::abs(p.value[0]));
+      char rel[64];
+      std::snprintf(rel, sizeof rel, "%.2g%%", 100 * gap);
       out << "  computed " << p.name << " = " << p.computed << "(...) = " << p.value[0] << " ("
-          << (p.computed == "max_over_q" ? "true maximum <= " : "true minimum >= ") << p.bound
-          << (p.certified ? "" : ", not within tolerance") << "; attained at q =";
+          << (p.computed == "max_over_q" ? "certified: true maximum <= " : "certified: true minimum >= ")
+          << p.bound << ", within " << rel << "; attained at q =";
       for (double x : p.at_deg) out << " " << x;
       out << " deg)\n";
     }

@@ -91,7 +91,7 @@ namespace {
 TEST(CheckCli, ComputedParamIsShownAndExported) {
   const CliRun r = lcrun("check specs/planar2r_dmax.lc");
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.out.find("computed d_max = max_over_q(...) = 2300 (true maximum <= 2300."),
+  EXPECT_NE(r.out.find("computed d_max = max_over_q(...) = 2300 (certified: true maximum <= 2300."),
             std::string::npos) << r.out;
   const CliRun set = lcrun("check specs/planar2r_dmax.lc --set d_max=1826");
   EXPECT_EQ(set.status, 0);
