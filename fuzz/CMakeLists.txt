@@ -15,11 +15,10 @@ target_compile_definitions(lc_fuzz_entries PRIVATE LC_SOURCE_DIR="${PROJECT_SOUR
 add_executable(fuzz_replay fuzz_replay.cc)
 target_link_libraries(fuzz_replay PRIVATE lc_fuzz_entries lc_warnings)
 
-set(lc_fuzz_seeds_parser ${PROJECT_SOURCE_DIR}/specs ${PROJECT_SOURCE_DIR}/tests/diag
-    ${PROJECT_SOURCE_DIR}/tests/diag_pending)
+set(lc_fuzz_seeds_parser ${PROJECT_SOURCE_DIR}/specs ${PROJECT_SOURCE_DIR}/tests/diag)
 set(lc_fuzz_seeds_frontend ${lc_fuzz_seeds_parser})
 set(lc_fuzz_seeds_robot_yaml ${PROJECT_SOURCE_DIR}/specs/robots
-    ${PROJECT_SOURCE_DIR}/tests/diag/robots ${PROJECT_SOURCE_DIR}/tests/diag_pending/robots
+    ${PROJECT_SOURCE_DIR}/tests/diag/robots
     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/robot_yaml)
 
 if(LC_BUILD_TESTS)

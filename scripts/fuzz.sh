@@ -20,8 +20,8 @@ cmake --build build/fuzz -j "$(nproc)" --target "${targets[@]/%/_fuzzer}"
 
 seeds() {
   case "$1" in
-    parser|frontend) echo specs tests/diag tests/diag_pending fuzz/corpus/regression/$1 ;;
-    robot_yaml) echo specs/robots tests/diag/robots tests/diag_pending/robots fuzz/corpus/robot_yaml \
+    parser|frontend) echo specs tests/diag fuzz/corpus/regression/$1 ;;
+    robot_yaml) echo specs/robots tests/diag/robots fuzz/corpus/robot_yaml \
                      fuzz/corpus/regression/robot_yaml ;;
     *) echo "fuzz.sh: unknown target '$1'" >&2; exit 2 ;;
   esac
