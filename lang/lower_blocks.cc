@@ -100,6 +100,7 @@ void SpecBuilder::lowerRobot() {
   std::filesystem::path path(r.path);
   if (path.is_relative() && !spec_dir_.empty()) path = std::filesystem::path(spec_dir_) / path;
   const std::string resolved = path.lexically_normal().string();
+  env_.joints.robot_failed = true;  // until the model has loaded
   if (!std::ifstream(resolved).good()) {
     error(r.path_range, "cannot open robot model '" + r.path + "' (looked for " + resolved +
                             "; a robot path is relative to the spec's folder)");
@@ -113,6 +114,7 @@ void SpecBuilder::lowerRobot() {
     note(r.path_range, "robot model named here");
     return;
   }
+  env_.joints.robot_failed = false;
   spec_.robot_name = robot_.name.empty() ? r.name.text : robot_.name;
 }
 

@@ -218,6 +218,7 @@ Value Lowerer::lowerKinematics(const Expr& e, const std::vector<Value>& args) {
   const RobotModel* robot = env_.joints.robot;
   const std::string name = e.text;
   if (!robot) {
+    if (env_.joints.robot_failed) return Value::error();  // the model's errors say why
     error(e.op_range, name + "(...) needs a robot model; add `robot NAME = \"file.yaml\"` "
                              "to the spec");
     return Value::error();

@@ -31,7 +31,8 @@ struct ConstValue {
 
 /// What the spec declares about its joints (from `robot` and `joints`).
 struct JointLayout {
-  const RobotModel* robot = nullptr;  ///< nullptr: the spec has no robot
+  const RobotModel* robot = nullptr;  ///< nullptr: the spec has no robot (or it failed)
+  bool robot_failed = false;          ///< a `robot` line whose model did not load (reported)
   int robot_joints = 0;               ///< length of q (robot joints, or the largest listed)
   std::vector<int> task_of_robot;     ///< per robot joint: task index, or -1 (fixed at 0)
   std::vector<int> robot_of_task;     ///< per task joint: 0-based robot joint

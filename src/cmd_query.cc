@@ -125,8 +125,10 @@ int runQuery(const QueryArgs& args) {
     }
   }
   if (static_cast<int>(at_deg.size()) != store.lattice.dims()) {
-    printError("--at has " + std::to_string(at_deg.size()) + " values; the spec has " +
-               std::to_string(store.lattice.dims()) + " task joints");
+    const std::size_t n = at_deg.size();
+    printError("--at gives " + std::to_string(n) + (n == 1 ? " value" : " values") +
+               "; the spec has " + std::to_string(store.lattice.dims()) +
+               " task joints (one angle per joint, in degrees: --at A,B,...)");
     return kExitUsageError;
   }
   const int w = store.faultIndex(args.fault);

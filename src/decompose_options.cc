@@ -1,5 +1,6 @@
 #include "src/decompose_options.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -14,10 +15,25 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
       ->check(CLI::IsMember({"fast", "certified"}));
   sub->add_option("--split-depth", opts->split_depth,
                   "certified mode: bisection depth for undecided cells (default: the spec's, 4)")
-      ->check(CLI::Range(0, 30));
+      ->check(wholeNumberValidator(0, 30, "a bisection depth"));
   sub->add_option("--max-memory", opts->max_memory,
                   "refuse to start when the decomposition would need more memory than this "
                   "(e.g. 512M, 8G; default min(RAM/2, 8G))");
+}
+
+CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning) {
+  return CLI::Validator(
+      [lo, hi, meaning](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
+          return "'" + text + "' is not " + meaning + ": give a whole number from " +
+                 std::to_string(lo) + " to " + std::to_string(hi);
+        }
+        return "";
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 CLI::Validator secondsValidator() {

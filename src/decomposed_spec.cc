@@ -11,7 +11,7 @@ void addStageArgs(CLI::App* sub, StageArgs* args, const char* out_help, bool out
   sub->add_option("spec", args->spec, "the .lc spec file")->required();
   sub->add_option("--set", args->sets, "override a param: --set n_d=14 (repeatable)");
   sub->add_option("--threads", args->threads, "worker threads (default: all cores)")
-      ->check(CLI::Range(0, 1024));
+      ->check(wholeNumberValidator(0, 1024, "a thread count (0 = all cores)"));
   sub->add_option("--time-limit", args->time_limit, "stop (writing nothing) after S seconds")
       ->check(secondsValidator());
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary");

@@ -48,9 +48,9 @@ inline std::vector<BadInputCase> setCases() {
 inline std::vector<BadInputCase> optionCases() {
   return {
       {.name = "cli_threads_negative", .spec = kBaseSpec, .args = decomposeWith({"--threads", "-1"}),
-       .exit_code = 2, .expect = {"--threads: Value -1 not in range 0 to 1024"}},
+       .exit_code = 2, .expect = {"--threads: '-1' is not a thread count (0 = all cores): give a whole number from 0 to 1024"}},
       {.name = "cli_threads_not_a_number", .spec = kBaseSpec,
-       .args = decomposeWith({"--threads", "abc"}), .exit_code = 2, .expect = {"--threads: Value abc not in range 0 to 1024"}},
+       .args = decomposeWith({"--threads", "abc"}), .exit_code = 2, .expect = {"--threads: 'abc' is not a thread count (0 = all cores): give a whole number from 0 to 1024"}},
       {.name = "cli_max_memory_unit", .spec = kBaseSpec,
        .args = decomposeWith({"--max-memory", "12Q"}), .exit_code = 2,
        .expect = {"lcrun: error: --max-memory: unknown unit in memory size '12Q' (use K, M, G or T)"}},
@@ -67,7 +67,7 @@ inline std::vector<BadInputCase> optionCases() {
        .expect = {"--containment: sloppy not in {fast,certified}"}},
       {.name = "cli_split_depth_huge", .spec = kBaseSpec,
        .args = decomposeWith({"--split-depth", "99"}), .exit_code = 2,
-       .expect = {"--split-depth: Value 99 not in range 0 to 30"}},
+       .expect = {"--split-depth: '99' is not a bisection depth: give a whole number from 0 to 30"}},
       {.name = "cli_unknown_option", .spec = kBaseSpec, .args = decomposeWith({"--frobnicate"}),
        .exit_code = 2, .expect = {"The following argument was not expected: --frobnicate"}},
       {.name = "cli_missing_out", .spec = kBaseSpec, .args = {"decompose", "{dir}/s.lc"},
@@ -92,13 +92,13 @@ inline std::vector<BadInputCase> optionCases() {
        .args = {"eval", "{dir}/s.lc", "--at", "nan,1"}, .exit_code = 2, .expect = {"lcrun: error: --at: 'nan' is not a finite number"}},
       {.name = "cli_run_threads_abc", .spec = kBaseSpec,
        .args = {"{dir}/s.lc", "--threads", "abc", "--out", "{dir}/out"}, .exit_code = 2,
-       .expect = {"--threads: Value abc not in range 0 to 1024"}},
+       .expect = {"--threads: 'abc' is not a thread count (0 = all cores): give a whole number from 0 to 1024"}},
       {.name = "cli_run_max_memory_unit", .spec = kBaseSpec,
        .args = {"{dir}/s.lc", "--max-memory", "1X", "--out", "{dir}/out"}, .exit_code = 2,
        .expect = {"lcrun: error: --max-memory: unknown unit in memory size '1X' (use K, M, G or T)"}},
       {.name = "cli_recover_threads_negative", .spec = kBaseSpec,
        .args = {"recover", "{dir}/s.lc", "--threads", "-3", "--out", "{dir}/out"},
-       .exit_code = 2, .expect = {"--threads: Value -3 not in range 0 to 1024"}},
+       .exit_code = 2, .expect = {"--threads: '-3' is not a thread count (0 = all cores): give a whole number from 0 to 1024"}},
   };
 }
 

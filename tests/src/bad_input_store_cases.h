@@ -51,7 +51,7 @@ inline std::vector<BadInputCase> storeCases() {
        .expect = {"lcrun: error: unknown fault 'frozen(3)'; did you mean 'frozen(1)'? (faults in this file: frozen(1) frozen(2))"}},
       {.name = "query_at_wrong_length", .spec = kBaseSpec, .setup = recover,
        .args = {"query", "{dir}/out", "--at", "10", "--fault", "frozen(1)"}, .exit_code = 2,
-       .expect = {"lcrun: error: --at has 1 values; the spec has 2 task joints"}},
+       .expect = {"lcrun: error: --at gives 1 value; the spec has 2 task joints (one angle per joint, in degrees: --at A,B,...)"}},
       {.name = "query_at_outside_lattice", .spec = kBaseSpec, .setup = recover,
        .args = {"query", "{dir}/out", "--at", "10,179", "--fault", "frozen(1)"},
        .expect = {"lcrun: error: the point (10, 179) deg lies in no cell of the lattice: joint 2 at 179 deg is outside the cells' range [-135, 135] deg"}},

@@ -214,7 +214,7 @@ TEST_F(RecoveryE2E, QueryMatchesInMemoryPathsForRandomCells) {
   }
   ASSERT_FALSE(inside.empty());
   std::vector<double> centre(5);
-  for (int k = 0; k < 12; ++k) {
+  for (int k = 0; k < 40; ++k) {
     const runtime::CellId c = inside[rng() % inside.size()];
     const int w = static_cast<int>(rng() % 5);
     table_->lattice.centre(c, centre);
