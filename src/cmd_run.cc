@@ -71,13 +71,14 @@ int writeOutputs(const RunArgs& args, Pipeline* p) {
   const auto t = Clock::now();
   std::string error;
   uint64_t store_bytes = 0;
-  const std::string title = spec.name + ": utility and worst-case longevity along the FT and "
-                                        "JI paths (cf. paper Fig. 4)";
+  const std::string title = spec.name;
+  const std::string subtitle =
+      "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
   bool ok = writeRecoveryFile(dir + "/recovery.lcrec", spec, p->d.table.lattice, p->recovery,
                               &store_bytes, &error) &&
             writeFileAtomic(dir + "/ft_path.csv", pathCsv(spec, p->paths.ft), &error) &&
             writeFileAtomic(dir + "/ji_path.csv", pathCsv(spec, p->paths.ji), &error) &&
-            writeFileAtomic(dir + "/fig4.svg", fig4Svg(p->paths.ft, p->paths.ji, title), &error);
+            writeFileAtomic(dir + "/fig4.svg", fig4Svg(p->paths.ft, p->paths.ji, title, subtitle), &error);
   if (ok && args.export_cells) {
     ok = writeCellsCsv(dir + "/cells.csv", spec, p->d.table, &p->recovery, &p->d.control, &error);
   }

@@ -108,7 +108,8 @@ void legend(std::ostringstream& o) {
 }  // namespace
 
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
-                    const std::vector<runtime::PathStep>& ji, const std::string& title) {
+                    const std::vector<runtime::PathStep>& ji, const std::string& title,
+                    const std::string& subtitle) {
   Frame fr;
   fr.steps = static_cast<int>(std::max<std::size_t>({ft.size(), ji.size(), 2}));
   double top = 1;
@@ -135,9 +136,9 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
        ".util polyline { stroke-dasharray: 6 4; }\n"
        "</style>\n"
     << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << fmt("<text x=\"%.1f\" y=\"28\" text-anchor=\"middle\" class=\"title\">",
-           (kLeft + kWidth - kRight) / 2)
-    << escapeXml(title) << "</text>\n";
+    << fmt("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
+    << "</text>\n"
+    << fmt("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
   axes(o, fr);
   auto lw = [](const runtime::PathStep& s) { return s.Lw; };
   auto util = [](const runtime::PathStep& s) { return s.util_lo; };

@@ -10,8 +10,10 @@
 
 namespace lc::cli {
 
-/// The figure for two paths (either may be empty). `title` is escaped for XML.
+/// The figure for two paths (either may be empty). `title` (bold) and `subtitle` (the line
+/// below it) are escaped for XML.
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
-                    const std::vector<runtime::PathStep>& ji, const std::string& title);
+                    const std::vector<runtime::PathStep>& ji, const std::string& title,
+                    const std::string& subtitle);
 
 }  // namespace lc::cli
