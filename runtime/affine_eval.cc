@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "runtime/interval_step.h"
+
 namespace lc::runtime {
 
 namespace {
@@ -23,76 +25,12 @@ Interval intersect(Interval a, Interval b) {
 
 bool finiteInterval(Interval v) { return std::isfinite(v.lo) && std::isfinite(v.hi); }
 
-int arity(Op op) {
-  switch (op) {
-    case Op::kConst:
-    case Op::kVar: return 0;
-    case Op::kAdd: case Op::kSub: case Op::kMul: case Op::kDiv: case Op::kPow:
-    case Op::kAtan2: case Op::kMin: case Op::kMax: case Op::kGate: return 2;
-    case Op::kSelect: return 3;
-    default: return 1;
-  }
-}
-
-/// Natural interval step (the same rules and domain checks as IntervalEvaluator).
+/// Natural interval step: the same rules and domain checks as IntervalEvaluator.
 Interval naturalStep(const Instr& in, const Tape& tape, const Interval* s,
                      std::span<const Interval> box, bool* ok) {
-  const Interval a = arity(in.op) > 0 ? s[in.a] : Interval();
-  const Interval b = arity(in.op) > 1 ? s[in.b] : Interval();
-  switch (in.op) {
-    case Op::kConst: return Interval(tape.constants[in.a]);
-    case Op::kVar: return box[in.a];
-    case Op::kAdd: return a + b;
-    case Op::kSub: return a - b;
-    case Op::kMul: return a * b;
-    case Op::kDiv:
-      if (b.lo <= 0 && b.hi >= 0) *ok = false;
-      return a / b;
-    case Op::kNeg: return -a;
-    case Op::kSqr: return sqr(a);
-    case Op::kPowInt: {
-      const auto n = static_cast<int32_t>(in.b);
-      if (n < 0 && a.lo <= 0 && a.hi >= 0) *ok = false;
-      return powInt(a, n);
-    }
-    case Op::kPow:
-      if (a.lo < 0 || (a.lo == 0 && b.lo <= 0)) *ok = false;
-      return pow(a, b);
-    case Op::kSqrt:
-      if (a.lo < 0) *ok = false;
-      return sqrt(a);
-    case Op::kExp: return exp(a);
-    case Op::kLog:
-      if (a.lo <= 0) *ok = false;
-      return log(a);
-    case Op::kSin: return sin(a);
-    case Op::kCos: return cos(a);
-    case Op::kTan: {
-      const Interval v = tan(a);
-      if (v.lo == -kInf && v.hi == kInf) *ok = false;
-      return v;
-    }
-    case Op::kAsin:
-      if (a.lo < -1 || a.hi > 1) *ok = false;
-      return asin(a);
-    case Op::kAcos:
-      if (a.lo < -1 || a.hi > 1) *ok = false;
-      return acos(a);
-    case Op::kAtan: return atan(a);
-    case Op::kAtan2: return atan2(a, b);
-    case Op::kAbs: return abs(a);
-    case Op::kMin: return min(a, b);
-    case Op::kMax: return max(a, b);
-    case Op::kSelect:
-      if (a.hi <= 0) return b;
-      if (a.lo > 0) return s[in.c];
-      return hull(b, s[in.c]);
-    case Op::kGate:
-      if (a.hi <= 0) return b;
-      if (a.lo > 0) return {-kInf, -kInf};
-      return {-kInf, b.hi};
-  }
-  return Interval::entire();
+  if (in.op == Op::kConst) return Interval(tape.constants[in.a]);
+  if (in.op == Op::kVar) return box[in.a];
+  return intervalOpStep(in, s, ok);
 }
 
 }  // namespace
@@ -212,8 +150,8 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
   bool ok = true;
   const uint32_t o = in.out;
   iv_[o] = naturalStep(in, tape_, iv_.data(), box, &ok);
-  const bool fa = arity(in.op) > 0 && affine_[in.a];
-  const bool fb = arity(in.op) > 1 && affine_[in.b];
+  const bool fa = slotArity(in.op) > 0 && affine_[in.a];
+  const bool fb = slotArity(in.op) > 1 && affine_[in.b];
   switch (in.op) {
     case Op::kConst: setInterval(o, iv_[o]); return ok;
     case Op::kVar: {
