@@ -6,6 +6,7 @@
 // cells.csv. Each file is written atomically; nothing is written unless every stage finished.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "runtime/ft_paths.h"
@@ -75,10 +76,20 @@ int writeOutputs(const RunArgs& args, Pipeline* p) {
   const std::string subtitle =
       "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
   bool ok = writeRecoveryFile(dir + "/recovery.lcrec", spec, p->d.table.lattice, p->recovery,
-                              &store_bytes, &error) &&
-            writeFileAtomic(dir + "/ft_path.csv", pathCsv(spec, p->paths.ft), &error) &&
-            writeFileAtomic(dir + "/ji_path.csv", pathCsv(spec, p->paths.ji), &error) &&
-            writeFileAtomic(dir + "/fig4.svg", fig4Svg(p->paths.ft, p->paths.ji, title, subtitle), &error);
+                              &store_bytes, &error);
+  if (spec.paths.empty()) {
+    // No path block: no path files. Remove those of an earlier run into this folder, which
+    // would otherwise sit next to results that do not describe them.
+    for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) {
+      std::error_code ec;
+      std::filesystem::remove(dir + "/" + f, ec);
+    }
+  } else {
+    ok = ok && writeFileAtomic(dir + "/ft_path.csv", pathCsv(spec, p->paths.ft), &error) &&
+         writeFileAtomic(dir + "/ji_path.csv", pathCsv(spec, p->paths.ji), &error) &&
+         writeFileAtomic(dir + "/fig4.svg", fig4Svg(p->paths.ft, p->paths.ji, title, subtitle),
+                         &error);
+  }
   if (ok && args.export_cells) {
     ok = writeCellsCsv(dir + "/cells.csv", spec, p->d.table, &p->recovery, &p->d.control, &error);
   }
@@ -111,6 +122,11 @@ void printSummary(const Pipeline& p, bool export_cells) {
   }
   std::printf("\n");
   if (!p.paths.has_ft) std::printf("%s\n", p.paths.ft_message.c_str());
+  if (spec.paths.empty()) {
+    std::printf("wrote %s/{results.json, recovery.lcrec%s}\n", p.d.out_dir.c_str(),
+                export_cells ? ", cells.csv" : "");
+    return;
+  }
   std::printf("%s", comparisonTable(spec, p.paths).c_str());
   std::printf("wrote %s/{results.json, ft_path.csv, ji_path.csv, fig4.svg, recovery.lcrec%s}\n",
               p.d.out_dir.c_str(), export_cells ? ", cells.csv" : "");

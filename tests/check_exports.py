@@ -1,0 +1,350 @@
+#!/usr/bin/env python3
+"""Recomputes, independently of lcrun's C++ code, every number an lcrun run exports, from the
+exported files alone, and fails on any disagreement.
+
+    check_exports.py OUTDIR        (OUTDIR from `lcrun SPEC --export-cells --out OUTDIR`)
+    check_exports.py --lcrun PATH SPEC [--set NAME=VALUE ...]
+                                   (runs lcrun into a temporary folder first: the ctests)
+
+Reads cells.csv, results.json, recovery.lcrec (docs/recovery_format.md), ft_path.csv and
+ji_path.csv, and checks against SEMANTICS.md:
+  - cell counts and the Lw histogram of results.json against cells.csv;
+  - per fault: components of the face graph (slices rod(v, J) for frozen sets, the applicable
+    cells for static faults), targets = cells of maximal util_hi (within 1e-12), L = that
+    maximum, L_lo = the target's util_lo, every cell's stored next hop: a face neighbour in its
+    component, one breadth-first step nearer a target, the first such in (joint ascending, -1
+    before +1) order (SEMANTICS.md 5, decision in docs/recovery_format.md);
+  - Lw = min over applicable faults of L, worst fault = the first fault attaining it (eq. 8);
+  - perf (eq. 15), V0, and the FT path: face-connected, ends in V0, each step's numbers equal
+    cells.csv's, and its sorted perf list equals the optimum of the sorted-minimum order over
+    all paths from the start cell to V0, found here by a separate Dijkstra over explicit
+    lists (SEMANTICS.md 6);
+  - the JI path's steps carry their cells' numbers; summary means equal the paths' means.
+Only the standard library: runs wherever the tests run.
+"""
+
+import bisect
+import csv
+import heapq
+import json
+import math
+import struct
+import subprocess
+import sys
+import tempfile
+from collections import deque
+
+
+class Failure(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise Failure(what)
+
+
+def num(text):
+    return float(text) if text != "" else math.nan
+
+
+def read_cells(outdir):
+    with open(f"{outdir}/cells.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    col = {name: i for i, name in enumerate(header)}
+    dims = sum(1 for h in header if h.startswith("x") and h[1:].isdigit())
+    cells = []
+    for r in body:
+        cells.append({
+            "id": int(r[col["id"]]),
+            "x": tuple(int(r[col[f"x{j + 1}"]]) for j in range(dims)),
+            "status": r[col["status"]],
+            "util_lo": num(r[col["util_lo"]]),
+            "util_hi": num(r[col["util_hi"]]),
+            "Lw": num(r[col["Lw"]]) if "Lw" in col else math.nan,
+            "worst": r[col["worst_fault"]] if "worst_fault" in col else "",
+            "L": {h[2:]: num(r[i]) for h, i in col.items() if h.startswith("L_")},
+        })
+    return header, dims, cells
+
+
+def read_store(path):
+    data = open(path, "rb").read()
+    check(data[:8] == b"LCREC\r\n\x1a", "recovery.lcrec: bad magic")
+    version, _, size, spec_hash = struct.unpack_from("<IIQQ", data, 8)
+    check(version == 1, f"recovery.lcrec: version {version}")
+    check(size == len(data), "recovery.lcrec: size field")
+    # FNV-1a 64 checksum over everything before the last 8 bytes.
+    h = 0xcbf29ce484222325
+    for b in data[:-8]:
+        h ^= b
+        h = (h * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
+    check(struct.unpack_from("<Q", data, len(data) - 8)[0] == h, "recovery.lcrec: checksum")
+    n_d, dims = struct.unpack_from("<II", data, 32)
+    (origin,) = struct.unpack_from("<d", data, 40)
+    off = 48
+    axes = []
+    for _ in range(dims):
+        k0, count, _, width, lo = struct.unpack_from("<qiidd", data, off)
+        axes.append((k0, count, width, lo))
+        off += 32
+    n_cells, n_faults = struct.unpack_from("<QI", data, off)
+    off += 12
+    faults = []
+    for _ in range(n_faults):
+        kind = data[off]
+        off += 4
+        (n,) = struct.unpack_from("<I", data, off)
+        name = data[off + 4:off + 4 + n].decode()
+        off += 4 + n
+        (k,) = struct.unpack_from("<I", data, off)
+        frozen = list(struct.unpack_from(f"<{k}I", data, off + 4))
+        off += 4 + 4 * k
+        components, applicable, targets = struct.unpack_from("<IQQ", data, off)
+        off += 20
+        faults.append({"kind": kind, "name": name, "frozen": frozen, "components": components,
+                       "applicable": applicable, "n_targets": targets})
+    for f in faults:
+        f["codes"] = data[off:off + n_cells]
+        off += n_cells
+        f["target_L"] = [struct.unpack_from("<dd", data, off + 16 * i) for i in range(f["n_targets"])]
+        off += 16 * f["n_targets"]
+    check(off == len(data) - 8, "recovery.lcrec: layout does not add up")
+    return {"n_d": n_d, "dims": dims, "axes": axes, "n_cells": n_cells, "faults": faults,
+            "hash": spec_hash}
+
+
+def neighbours(x, counts, joints=None):
+    """Face neighbours in (joint ascending, -1 before +1) order, with the move's code."""
+    for j in range(len(counts)):
+        if joints is not None and j not in joints:
+            continue
+        for d, code in ((-1, 2 * j), (1, 2 * j + 1)):
+            y = list(x)
+            y[j] += d
+            if 0 <= y[j] < counts[j]:
+                yield tuple(y), code
+
+
+def check_recovery(cells, by_x, counts, store, results):
+    dims = len(counts)
+    for w, f in enumerate(store["faults"]):
+        name = f["name"]
+        meta = results["faults"][w]
+        check(meta["name"] == name, f"fault {w}: results.json names {meta['name']}, file {name}")
+        free = None if f["kind"] == 1 else set(range(dims)) - set(f["frozen"])
+        applicable = {c["x"] for c in cells if c["status"] == "inside" and not math.isnan(c["L"][name])}
+        check(len(applicable) == f["applicable"] == meta["applicable"],
+              f"{name}: applicable cells {len(applicable)} (cells.csv), {f['applicable']} (file), "
+              f"{meta['applicable']} (results.json)")
+        comp = {}
+        n_comp = 0
+        for start in sorted(applicable):
+            if start in comp:
+                continue
+            members = [start]
+            comp[start] = n_comp
+            dq = deque([start])
+            while dq:
+                x = dq.popleft()
+                for y, _ in neighbours(x, counts, free):
+                    if y in applicable and y not in comp:
+                        comp[y] = n_comp
+                        members.append(y)
+                        dq.append(y)
+            best = max(by_x[m]["util_hi"] for m in members)
+            targets = {m for m in members if by_x[m]["util_hi"] >= best - 1e-12}
+            dist = {t: 0 for t in targets}
+            dq = deque(sorted(targets))
+            while dq:
+                x = dq.popleft()
+                for y, _ in neighbours(x, counts, free):
+                    if y in comp and comp[y] == n_comp and y not in dist:
+                        dist[y] = dist[x] + 1
+                        dq.append(y)
+            for m in members:
+                c = by_x[m]
+                check(c["L"][name] == best,
+                      f"{name}: cell {c['id']} L = {c['L'][name]}, component maximum util_hi {best}")
+                code = f["codes"][c["id"]]
+                if m in targets:
+                    check(code == 0xFE, f"{name}: target cell {c['id']} has code {code}")
+                    continue
+                want = next(code for y, code in neighbours(m, counts, free)
+                            if y in dist and comp.get(y) == n_comp and dist[y] == dist[m] - 1)
+                check(code == want, f"{name}: cell {c['id']} next-hop code {code}, expected {want}")
+            n_comp += 1
+        check(n_comp == f["components"] == meta["components"],
+              f"{name}: {n_comp} components, file {f['components']}, results.json {meta['components']}")
+        for c in cells:
+            if c["x"] not in applicable:
+                check(f["codes"][c["id"]] == 0xFF, f"{name}: inapplicable cell {c['id']} has a code")
+        # Stored target L / L_lo: targets in increasing cell id.
+        target_ids = sorted(c["id"] for c in cells if f["codes"][c["id"]] == 0xFE)
+        check(len(target_ids) == f["n_targets"], f"{name}: target count")
+        for cid, (L, L_lo) in zip(target_ids, f["target_L"]):
+            c = cells[cid]
+            check(L == c["L"][name], f"{name}: stored L of target {cid}")
+            check(L_lo == c["util_lo"], f"{name}: stored L_lo of target {cid} is not its util_lo")
+    names = [f["name"] for f in store["faults"]]
+    for c in cells:
+        if c["status"] != "inside":
+            continue
+        values = [(c["L"][n], i) for i, n in enumerate(names) if not math.isnan(c["L"][n])]
+        if not values:
+            check(math.isnan(c["Lw"]) and c["worst"] == "", f"cell {c['id']}: Lw without a fault")
+            continue
+        lw, i = min(values)
+        check(c["Lw"] == lw and c["worst"] == names[i],
+              f"cell {c['id']}: Lw {c['Lw']} / {c['worst']}, expected {lw} / {names[i]}")
+
+
+def better(a, b):
+    """Sorted-minimum order on ascending lists: True if a ranks strictly above b."""
+    for x, y in zip(a, b):
+        if x != y:
+            return x > y
+    return len(a) < len(b)
+
+
+class Label:
+    __slots__ = ("values",)
+
+    def __init__(self, values):
+        self.values = values
+
+    def __lt__(self, other):  # heapq pops the smallest: make "better" smallest
+        return better(self.values, other.values)
+
+
+def optimal_labels(inside, counts, perf):
+    """Best sorted perf list of any face path from each cell to V0 (multi-source Dijkstra)."""
+    top = max(perf.values())
+    v0 = {x for x, p in perf.items() if p >= top - 1e-12}
+    label = {x: [perf[x]] for x in v0}
+    heap = [(Label(label[x]), x) for x in sorted(v0)]
+    heapq.heapify(heap)
+    done = set()
+    while heap:
+        lab, x = heapq.heappop(heap)
+        if x in done or lab.values != label[x]:
+            continue
+        done.add(x)
+        for y, _ in neighbours(x, counts):
+            if y not in inside or y in done:
+                continue
+            cand = list(lab.values)
+            bisect.insort(cand, perf[y])
+            if y not in label or better(cand, label[y]):
+                label[y] = cand
+                heapq.heappush(heap, (Label(cand), y))
+    return v0, label
+
+
+def check_paths(cells, by_x, counts, results, outdir):
+    horizon, goal_tol = 1.0, 1e-6  # the specs checked use the defaults
+    inside = {c["x"] for c in cells if c["status"] == "inside"}
+    perf = {}
+    for x in inside:
+        c = by_x[x]
+        lw = c["Lw"]
+        perf[x] = lw if (not math.isnan(lw) and lw < horizon - goal_tol) else horizon + c["util_lo"]
+    v0, label = optimal_labels(inside, counts, perf)
+    check(len(v0) == results["paths"]["v0"]["cells"], "V0 size")
+    check(max(perf.values()) == results["paths"]["v0"]["max_perf"], "V0 perf")
+    by_id = {c["id"]: c for c in cells}
+
+    def read_path(name):
+        with open(f"{outdir}/{name}", newline="") as f:
+            return list(csv.DictReader(f))
+
+    if not results["paths"].get("has_ft_path") and results["summary"]["ft_steps"] == 0:
+        check(results["paths"].get("ft_message"), "no FT path and no message saying why")
+        return
+    for name in ("ft_path.csv", "ji_path.csv"):
+        for s in read_path(name):
+            c = by_id[int(s["cell"])]
+            check(c["status"] == "inside", f"{name} step {s['step']}: cell not inside")
+            for key, csv_key in (("util_lo", "util"), ("util_hi", "util_hi"), ("Lw", "Lw")):
+                got = num(s[csv_key])
+                check(got == c[key] or (math.isnan(got) and math.isnan(c[key])),
+                      f"{name} step {s['step']}: {csv_key} {got}, cells.csv {c[key]}")
+            check(num(s["perf"]) == perf[c["x"]], f"{name} step {s['step']}: perf")
+            check(s["worst_fault"] == c["worst"], f"{name} step {s['step']}: worst fault")
+    ft = read_path("ft_path.csv")
+    xs = [by_id[int(s["cell"])]["x"] for s in ft]
+    for a, b in zip(xs, xs[1:]):
+        check(sum(abs(p - q) for p, q in zip(a, b)) == 1, f"FT path: {a} -> {b} is not a face step")
+    check(xs[-1] in v0, "FT path does not end in V0")
+    got = sorted(perf[x] for x in xs)
+    check(got == label[xs[0]],
+          f"FT path is not optimal in the sorted-minimum order: its sorted perf {got[:6]}..., "
+          f"the optimum {label[xs[0]][:6]}...")
+    summary = results["summary"]
+    ji = read_path("ji_path.csv")
+    check(len(ft) == summary["ft_steps"] and len(ji) == summary["ji_steps"], "summary step counts")
+    mean = lambda p: sum(num(s["Lw"]) for s in p) / len(p)
+    check(abs(mean(ft) - summary["ft_mean_Lw"]) <= 1e-12, "summary ft_mean_Lw")
+    check(abs(mean(ji) - summary["ji_mean_Lw"]) <= 1e-12, "summary ji_mean_Lw")
+
+
+def run_lcrun(argv):
+    """--lcrun PATH SPEC [lcrun options]: run the pipeline into a temporary folder, check it."""
+    lcrun, spec, options = argv[0], argv[1], argv[2:]
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [lcrun, spec, "--export-cells", "--quiet", "--threads", "2", "--out", tmp] + options
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            print(f"check_exports: {' '.join(cmd)} exited {r.returncode}:\n{r.stderr}",
+                  file=sys.stderr)
+            return 1
+        return check_dir(tmp)
+
+
+def check_dir(outdir):
+    try:
+        main(outdir)
+    except Failure as e:
+        print(f"check_exports: {outdir}: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(outdir):
+    results = json.load(open(f"{outdir}/results.json"))
+    header, dims, cells = read_cells(outdir)
+    counts = [a["count"] for a in results["lattice"]]
+    check(len(counts) == dims, "lattice dims")
+    check(len(cells) == math.prod(counts), "cells.csv rows")
+    check([c["id"] for c in cells] == list(range(len(cells))), "cell ids")
+    by_x = {c["x"]: c for c in cells}
+    for status in ("inside", "outside", "unknown"):
+        n = sum(1 for c in cells if c["status"] == status)
+        check(n == results["cells"][status], f"{status} count {n}, results.json {results['cells'][status]}")
+    # Mixed-radix ids, joint 1 most significant.
+    for c in cells[:: max(1, len(cells) // 97)]:
+        cid = 0
+        for j in range(dims):
+            cid = cid * counts[j] + c["x"][j]
+        check(cid == c["id"], f"cell {c['id']}: id does not follow its indices {c['x']}")
+    hist = results["Lw_histogram"]
+    lws = [c["Lw"] for c in cells if c["status"] == "inside" and not math.isnan(c["Lw"])]
+    check(hist["cells"] == len(lws), "Lw histogram cell count")
+    check(sum(hist["counts"]) == len(lws), "Lw histogram counts")
+    store = read_store(f"{outdir}/recovery.lcrec")
+    check(store["n_cells"] == len(cells), "recovery.lcrec cell count")
+    check(store["hash"] == int(results["spec"]["hash"], 16), "recovery.lcrec spec hash")
+    check_recovery(cells, by_x, counts, store, results)
+    check_paths(cells, by_x, counts, results, outdir)
+    print(f"check_exports: {outdir}: {len(cells)} cells, {len(store['faults'])} faults, "
+          f"FT {results['summary']['ft_steps']} steps: all numbers agree")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) >= 4 and sys.argv[1] == "--lcrun":
+        sys.exit(run_lcrun(sys.argv[2:]))
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
+    sys.exit(check_dir(sys.argv[1]))

@@ -1,0 +1,21 @@
+# Exported files recomputed by brute force (tests/check_exports.py): one ctest per spec, label
+# `exports`. Each runs `lcrun SPEC --export-cells` into a temporary folder and recomputes every
+# number in cells.csv, results.json, recovery.lcrec and the path files from the files alone.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(LC_EXPORT_CASES
+    "planar3r_faults|specs/planar3r_faults.lc"
+    "planar2r_dmax|specs/planar2r_dmax.lc"
+    "planar3r_reach|specs/planar3r_reach.lc"
+    "puma560_n8|specs/puma560.lc|--set|n_d=8"
+    "puma560_reachable_n8|specs/puma560_reachable.lc|--set|n_d=8"
+    "puma560_faults_n8|specs/puma560_faults.lc|--set|n_d=8"
+    "puma560_obstacle_n8_fast|specs/puma560_obstacle.lc|--set|n_d=8|--containment|fast")
+foreach(lc_case ${LC_EXPORT_CASES})
+  string(REPLACE "|" ";" lc_parts "${lc_case}")
+  list(POP_FRONT lc_parts lc_name lc_spec)
+  add_test(NAME exports.${lc_name}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.py
+                   --lcrun $<TARGET_FILE:lcrun> ${PROJECT_SOURCE_DIR}/${lc_spec} ${lc_parts}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(exports.${lc_name} PROPERTIES LABELS exports TIMEOUT 300)
+endforeach()
