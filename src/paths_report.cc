@@ -203,8 +203,13 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
     return std::string(b);
   };
   auto st = [](int step) { return step > 0 ? std::to_string(step) : std::string("never"); };
-  // The paper's column only for its robot: other robots' figures have nothing to compare with.
-  const bool paper = spec.robot_name == "puma560";
+  // The paper's column only for its experiment (the Puma with frozen(1) .. frozen(5)): other
+  // robots' or faults' figures have nothing to compare with.
+  bool paper = spec.robot_name == "puma560" && spec.faults.size() == 5;
+  for (std::size_t w = 0; paper && w < spec.faults.size(); ++w) {
+    paper = spec.faults[w].kind == runtime::FaultSpec::Kind::kFrozen &&
+            spec.faults[w].frozen == std::vector<int>{static_cast<int>(w)};
+  }
   auto row = [&](const char* what, const std::string& theirs, const std::string& ours) {
     if (paper) {
       std::snprintf(line, sizeof line, "  %-34s %-16s %s\n", what, theirs.c_str(), ours.c_str());
