@@ -281,6 +281,7 @@ def check_paths(cells, by_x, counts, results, outdir):
     check(got == label[xs[0]],
           f"FT path is not optimal in the sorted-minimum order: its sorted perf {got[:6]}..., "
           f"the optimum {label[xs[0]][:6]}...")
+    check_samples(cells, by_x, inside, results)
     summary = results["summary"]
     ji = read_path("ji_path.csv")
     check(len(ft) == summary["ft_steps"] and len(ji) == summary["ji_steps"], "summary step counts")
@@ -309,6 +310,46 @@ def check_dir(outdir):
         print(f"check_exports: {outdir}: {e}", file=sys.stderr)
         return 1
     return 0
+
+
+def check_samples(cells, by_x, inside, results):
+    """The start and every JI sample are evaluated in the inside cell whose box holds them, or
+    else in the nearest inside cell by joint-space distance of centres (SEMANTICS.md 6-7); the
+    JI samples lie evenly on the segment start -> target, both ends included."""
+    lattice = results["lattice"]
+    lo = [a["lo_deg"] for a in lattice]
+    w = [a["width_deg"] for a in lattice]
+    centres = {x: [lo[j] + (x[j] + 0.5) * w[j] for j in range(len(x))] for x in inside}
+
+    def holds(x, q):
+        return all(lo[j] + x[j] * w[j] - 1e-9 <= q[j] <= lo[j] + (x[j] + 1) * w[j] + 1e-9
+                   for j in range(len(q)))
+
+    def expect_cell(q, cell_id, in_cell, what):
+        x = cells[cell_id]["x"]
+        if in_cell:
+            check(x in inside and holds(x, q), f"{what}: cell {cell_id} does not hold {q}")
+            return
+        check(not any(holds(y, q) for y in inside), f"{what}: {q} lies in an inside cell")
+        d = lambda y: math.dist(q, centres[y])
+        best = min(d(y) for y in inside)
+        check(abs(d(x) - best) <= 1e-9, f"{what}: cell {cell_id} is {d(x)} deg away, nearest {best}")
+
+    start = results["paths"].get("start")
+    ft = results.get("ft_path") or []
+    if start and ft:
+        expect_cell(start["q_deg"], ft[0]["cell"], not start["snapped"], "FT start")
+    ji = results.get("ji_path") or []
+    target = (results["paths"].get("ji_target") or {}).get("q_deg")
+    if ji and target and start:
+        n = len(ji)
+        for i, step in enumerate(ji):
+            f = i / (n - 1) if n > 1 else 0.0
+            want = [a + (b - a) * f for a, b in zip(start["q_deg"], target)]
+            got = step["sample_q_deg"]
+            check(all(abs(p - q) <= 1e-9 for p, q in zip(got, want)),
+                  f"JI step {i + 1}: sample {got}, expected {want} on the segment")
+            expect_cell(got, step["cell"], step["in_cell"], f"JI step {i + 1}")
 
 
 def main(outdir):
