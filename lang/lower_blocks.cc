@@ -138,7 +138,8 @@ void SpecBuilder::lowerJoints() {
   for (const RobotJoint& j : robot_.joints) names.push_back(j.name);
   auto add = [&](long long j, SourceRange range) {
     if (j < 1 || (has_robot_ && j > n_robot) || j > 64) {
-      error(range, "joint " + std::to_string(j) + " does not exist" +
+      const std::string shown = j >= 1000000000 ? std::string(file_.slice(range)) : std::to_string(j);
+      error(range, "joint " + shown + " does not exist" +
                        (has_robot_ ? ": the robot has joints 1.." + std::to_string(n_robot)
                                    : std::string(" (joints are numbered from 1, at most 64)")));
       return;
@@ -150,7 +151,11 @@ void SpecBuilder::lowerJoints() {
     listed.push_back(static_cast<int>(j));
   };
   auto number = [&](const Expr& e) -> std::optional<long long> {
-    if (e.kind == ExprKind::kNumber && e.is_integer) return static_cast<long long>(e.number);
+    if (e.kind == ExprKind::kNumber && e.is_integer) {
+      // Clamped before the conversion (a 34-digit joint number is not a long long); add()
+      // then says the joint does not exist. Found by the frontend fuzzer.
+      return static_cast<long long>(std::min(e.number, 1e9));
+    }
     if (e.kind == ExprKind::kName && has_robot_) {
       const auto it = std::find(names.begin(), names.end(), e.text);
       if (it != names.end()) return (it - names.begin()) + 1;

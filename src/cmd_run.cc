@@ -18,6 +18,7 @@
 #include "src/decomposed_spec.h"
 #include "src/fig4_svg.h"
 #include "src/paths_report.h"
+#include "src/slice_svg.h"
 #include "src/recovery_stage.h"
 #include "src/report_decomposition.h"
 #include "src/report_recovery.h"
@@ -66,6 +67,11 @@ nlohmann::json buildResults(const Pipeline& p, uint64_t store_bytes) {
   return results;
 }
 
+/// slice.svg needs an FT path and at least two task joints.
+bool hasSlicePlot(const Pipeline& p) {
+  return !p.paths.ft.empty() && p.d.table.lattice.dims() >= 2;
+}
+
 int writeOutputs(const RunArgs& args, Pipeline* p) {
   const runtime::CompiledSpec& spec = p->d.spec();
   const std::string& dir = p->d.out_dir;
@@ -89,6 +95,13 @@ int writeOutputs(const RunArgs& args, Pipeline* p) {
          writeFileAtomic(dir + "/ji_path.csv", pathCsv(spec, p->paths.ji), &error) &&
          writeFileAtomic(dir + "/fig4.svg", fig4Svg(p->paths.ft, p->paths.ji, title, subtitle),
                          &error);
+  }
+  if (hasSlicePlot(*p)) {
+    ok = ok && writeFileAtomic(dir + "/slice.svg",
+                               sliceSvg(spec, p->d.table, p->recovery.Lw, p->paths.ft), &error);
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(dir + "/slice.svg", ec);
   }
   if (ok && args.export_cells) {
     ok = writeCellsCsv(dir + "/cells.csv", spec, p->d.table, &p->recovery, &p->d.control, &error);
@@ -128,8 +141,9 @@ void printSummary(const Pipeline& p, bool export_cells) {
     return;
   }
   std::printf("%s", comparisonTable(spec, p.paths).c_str());
-  std::printf("wrote %s/{results.json, ft_path.csv, ji_path.csv, fig4.svg, recovery.lcrec%s}\n",
-              p.d.out_dir.c_str(), export_cells ? ", cells.csv" : "");
+  std::printf("wrote %s/{results.json, ft_path.csv, ji_path.csv, fig4.svg%s, recovery.lcrec%s}\n",
+              p.d.out_dir.c_str(), hasSlicePlot(p) ? ", slice.svg" : "",
+              export_cells ? ", cells.csv" : "");
 }
 
 int runPipeline(const RunArgs& args) {

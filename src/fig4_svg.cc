@@ -12,20 +12,6 @@ namespace {
 constexpr double kWidth = 760, kHeight = 460;
 constexpr double kLeft = 70, kRight = 190, kTop = 50, kBottom = 60;  // margins
 
-std::string escapeXml(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 struct Frame {
   int steps = 1;
   double y_max = 1;
@@ -106,6 +92,20 @@ void legend(std::ostringstream& o) {
 }
 
 }  // namespace
+
+std::string escapeXml(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
 
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
                     const std::vector<runtime::PathStep>& ji, const std::string& title,

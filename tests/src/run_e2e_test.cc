@@ -2,6 +2,7 @@
 // (issue 5) and that the FT path's mean Lw is at least the JI path's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -117,7 +118,7 @@ void checkAgainstCells(const json& path, const Csv& cells) {
 
 void checkRun(const fs::path& out) {
   for (const char* f : {"results.json", "ft_path.csv", "ji_path.csv", "cells.csv", "fig4.svg",
-                        "recovery.lcrec"}) {
+                        "slice.svg", "recovery.lcrec"}) {
     ASSERT_TRUE(fs::exists(out / f)) << f;
   }
   const json r = json::parse(readFile(out / "results.json"));
@@ -169,6 +170,14 @@ void checkRun(const fs::path& out) {
   EXPECT_EQ(countOf(svg, "<g"), countOf(svg, "</g>"));
   EXPECT_GE(countOf(svg, "<polyline"), 4u + 4u);  // four series and four legend swatches
   EXPECT_EQ(countOf(svg, "<text"), countOf(svg, "</text>"));
+  // slice.svg: one rect per cell of the slice (14 x 14 or so at n_d = 10), the path polyline.
+  const std::string slice = readFile(out / "slice.svg");
+  EXPECT_EQ(slice.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(countOf(slice, "<polyline"), 1u);
+  EXPECT_EQ(countOf(slice, "<text"), countOf(slice, "</text>"));
+  std::size_t slice_cells = 1;
+  for (const json& ax : r["lattice"]) slice_cells = std::max<std::size_t>(slice_cells, ax["count"]);
+  EXPECT_GT(countOf(slice, "<rect"), slice_cells);
 }
 
 TEST(RunEndToEnd, LiteralPumaSpec) { checkRun(runPipeline("specs/puma560.lc", "puma560")); }

@@ -1,0 +1,187 @@
+#include "src/slice_svg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "src/fig4_svg.h"
+
+namespace lc::cli {
+
+namespace {
+
+constexpr double kPlot = 480;  // the longer side of the cell grid, px
+constexpr double kLeft = 80, kTop = 60, kRight = 230, kBottom = 60;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+/// Red (0) -> yellow (0.5) -> green (1), as "#rrggbb".
+std::string lwColour(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  const double r0[3] = {192, 57, 43}, r1[3] = {241, 196, 15}, r2[3] = {39, 174, 96};
+  const double* a = v < 0.5 ? r0 : r1;
+  const double* b = v < 0.5 ? r1 : r2;
+  const double t = v < 0.5 ? v / 0.5 : (v - 0.5) / 0.5;
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(a[0] + t * (b[0] - a[0]))),
+                static_cast<int>(std::lround(a[1] + t * (b[1] - a[1]))),
+                static_cast<int>(std::lround(a[2] + t * (b[2] - a[2]))));
+  return buf;
+}
+
+}  // namespace
+
+std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const double> Lw,
+                              const std::vector<runtime::PathStep>& ft) {
+  const runtime::Lattice& lat = table.lattice;
+  const int n = lat.dims();
+  // Score per joint: how much L_w changes along the lattice line through the start cell
+  // (sum of |steps|, outside cells counted as 0), then how far the path moves along it.
+  std::vector<int32_t> x(static_cast<std::size_t>(n));
+  lat.coords(ft.front().cell, x);
+  std::vector<std::pair<double, int>> score(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    std::vector<int32_t> y = x;
+    double variation = 0, prev = NAN;
+    for (int k = 0; k < lat.axis(j).count; ++k) {
+      y[static_cast<std::size_t>(j)] = k;
+      const runtime::CellId c = lat.id(y);
+      const double v = table.inside(c) && !std::isnan(Lw[c]) ? Lw[c] : 0.0;
+      if (!std::isnan(prev)) variation += std::abs(v - prev);
+      prev = v;
+    }
+    int lo = 1 << 30, hi = -1;
+    for (const runtime::PathStep& st : ft) {
+      lo = std::min(lo, lat.coord(st.cell, j));
+      hi = std::max(hi, lat.coord(st.cell, j));
+    }
+    score[static_cast<std::size_t>(j)] = {variation, hi - lo};
+  }
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return score[static_cast<std::size_t>(a)] > score[static_cast<std::size_t>(b)];
+  });
+  return {std::min(order[0], order[1]), std::max(order[0], order[1])};
+}
+
+std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft) {
+  const runtime::Lattice& lat = table.lattice;
+  const auto [a, b] = sliceAxes(table, Lw, ft);
+  const int na = lat.axis(a).count, nb = lat.axis(b).count;
+  const double cell = kPlot / std::max(na, nb);
+  const double w = na * cell, h = nb * cell;
+  const double width = kLeft + w + kRight, height = kTop + h + kBottom;
+  // Joint a runs left to right, joint b bottom to top.
+  auto px = [&](double xa) { return kLeft + xa * cell; };
+  auto py = [&](double xb) { return kTop + h - xb * cell; };
+
+  std::vector<int32_t> x(static_cast<std::size_t>(lat.dims()));
+  lat.coords(ft.front().cell, x);
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
+           "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n", width, height, width, height)
+    << "<style>\n"
+       "text { font-family: sans-serif; font-size: 12px; fill: #222; }\n"
+       ".title { font-size: 15px; font-weight: bold; }\n"
+       ".cells rect { stroke: white; stroke-width: 0.5; }\n"
+       ".path { fill: none; stroke: #1f5fbf; stroke-width: 2.5; }\n"
+       "</style>\n"
+    << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  std::string fixed;
+  for (int j = 0; j < lat.dims(); ++j) {
+    if (j == a || j == b) continue;
+    char buf[96];
+    const double centre = lat.axis(j).lo + (x[static_cast<std::size_t>(j)] + 0.5) * lat.axis(j).width;
+    std::snprintf(buf, sizeof buf, "%s%s = %.4g deg", fixed.empty() ? "" : ", ",
+                  spec.joints[static_cast<std::size_t>(j)].name.c_str(), centre * kRadToDeg);
+    fixed += buf;
+  }
+  o << "<text x=\"12\" y=\"20\" class=\"title\">" << escapeXml(spec.name + ": worst-case longevity L_w on a slice") << "</text>\n"
+    << "<text x=\"12\" y=\"38\">"
+    << escapeXml(fixed.empty() ? "all cells; FT path in blue (start: circle, end: square)"
+                               : "other joints at the start cell's: " + fixed +
+                                     "; FT path projected, in blue")
+    << "</text>\n";
+  o << "<g class=\"cells\">\n";
+  for (int ib = 0; ib < nb; ++ib) {
+    for (int ia = 0; ia < na; ++ia) {
+      x[static_cast<std::size_t>(a)] = ia;
+      x[static_cast<std::size_t>(b)] = ib;
+      const runtime::CellId c = lat.id(x);
+      std::string fill = "#dddddd";  // outside
+      if (table.status[c] == runtime::CellStatus::kUnknown) fill = "#9e9e9e";
+      if (table.status[c] == runtime::CellStatus::kInside) {
+        fill = std::isnan(Lw[c]) ? "#8fb8de" : lwColour(Lw[c]);
+      }
+      o << fmt("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" ", px(ia), py(ib + 1), cell,
+               cell)
+        << "fill=\"" << fill << "\"/>\n";
+    }
+  }
+  o << "</g>\n";
+  // Axes: joint edges in degrees, about 6 ticks per axis.
+  auto ticks = [&](int j, int n, bool horizontal) {
+    const runtime::LatticeAxis& ax = lat.axis(j);
+    const int every = std::max(1, n / 6);
+    for (int k = 0; k <= n; k += every) {
+      const double deg = (ax.lo + k * ax.width) * kRadToDeg;
+      if (horizontal) {
+        o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
+                 kTop + h + 16, deg);
+      } else {
+        o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
+                 py(k) + 4, deg);
+      }
+    }
+  };
+  ticks(a, na, true);
+  ticks(b, nb, false);
+  o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, kTop + h + 40)
+    << escapeXml(spec.joints[static_cast<std::size_t>(a)].name + " (deg)") << "</text>\n"
+    << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
+           kLeft - 50, kTop + h / 2, kLeft - 50, kTop + h / 2)
+    << escapeXml(spec.joints[static_cast<std::size_t>(b)].name + " (deg)") << "</text>\n";
+  // The FT path, projected.
+  o << "<polyline class=\"path\" points=\"";
+  for (const runtime::PathStep& s : ft) {
+    o << fmt("%.2f,%.2f ", px(lat.coord(s.cell, a) + 0.5), py(lat.coord(s.cell, b) + 0.5));
+  }
+  o << "\"/>\n";
+  const runtime::PathStep& first = ft.front();
+  const runtime::PathStep& last = ft.back();
+  o << fmt("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"#1f5fbf\"/>\n",
+           px(lat.coord(first.cell, a) + 0.5), py(lat.coord(first.cell, b) + 0.5))
+    << fmt("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
+           px(lat.coord(last.cell, a) + 0.5) - 5, py(lat.coord(last.cell, b) + 0.5) - 5);
+  // Legend: the colour ramp and the grey swatches.
+  const double lx = kLeft + w + 30;
+  for (int k = 0; k <= 10; ++k) {
+    o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, kTop + (10 - k) * 16)
+      << "fill=\"" << lwColour(k / 10.0) << "\"/>\n";
+  }
+  o << fmt("<text x=\"%.1f\" y=\"%.1f\">L_w = 1</text>\n", lx + 24, kTop + 12)
+    << fmt("<text x=\"%.1f\" y=\"%.1f\">0.5</text>\n", lx + 24, kTop + 5 * 16 + 12)
+    << fmt("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", lx + 24, kTop + 10 * 16 + 12);
+  const char* swatches[3][2] = {{"#8fb8de", "inside, no fault applies"},
+                                {"#9e9e9e", "unknown"},
+                                {"#dddddd", "outside"}};
+  for (int k = 0; k < 3; ++k) {
+    const double y = kTop + 11 * 16 + 20 + k * 22;
+    o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, y) << "fill=\""
+      << swatches[k][0] << "\"/>\n"
+      << fmt("<text x=\"%.1f\" y=\"%.1f\">", lx + 24, y + 12) << swatches[k][1] << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+}  // namespace lc::cli

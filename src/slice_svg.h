@@ -1,0 +1,28 @@
+#pragma once
+// slice.svg: the decomposition and the worst-case longevity on one 2-D slice of the lattice,
+// with the FT path drawn over it. The slice goes through the FT path's start cell and spans the
+// two joints along which L_w changes the most there (then: along which the path moves the
+// most); the other joints are fixed at the start cell's coordinates. Inside cells are coloured by L_w (red 0 -> yellow -> green 1), outside and
+// unknown cells grey; the path is projected onto the slice (steps that leave it along the fixed
+// joints are drawn where they project). Plain SVG 1.1, like fig4.svg.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/cell_table.h"
+#include "runtime/compiled_spec.h"
+#include "runtime/ft_paths.h"
+
+namespace lc::cli {
+
+/// The two joints the slice spans (0-based task joints, a < b); needs >= 2 joints and a path.
+std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const double> Lw,
+                              const std::vector<runtime::PathStep>& ft);
+
+/// The figure; `Lw` per cell (NaN where no fault applies or not inside). Needs >= 2 task joints
+/// and a non-empty path.
+std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft);
+
+}  // namespace lc::cli
