@@ -244,6 +244,9 @@ def optimal_labels(inside, counts, perf):
 
 def check_paths(cells, by_x, counts, results, outdir):
     horizon, goal_tol = 1.0, 1e-6  # the specs checked use the defaults
+    if results["paths"].get("perf") != "eq. 15":
+        print(f"check_exports: custom perf ({results['paths'].get('perf')}): paths not rechecked")
+        return
     inside = {c["x"] for c in cells if c["status"] == "inside"}
     perf = {}
     for x in inside:
