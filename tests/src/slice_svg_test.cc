@@ -1,0 +1,89 @@
+// slice.svg: the slice spans the two joints along which L_w changes the most through the start
+// cell (then the path's extent), and draws one rectangle per slice cell in the right colour.
+
+#include "src/slice_svg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace lc::cli {
+namespace {
+
+using runtime::CellId;
+using runtime::CellStatus;
+using runtime::CellTable;
+using runtime::JointSpec;
+using runtime::Lattice;
+using runtime::PathStep;
+
+std::size_t countOf(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+struct Fixture {
+  runtime::CompiledSpec spec;
+  CellTable table;
+  std::vector<double> Lw;
+  std::vector<PathStep> ft;
+  /// 3 joints, 6 cells each (n_d = 6 over +-180); L_w = f(x) over the coordinates.
+  template <typename F>
+  explicit Fixture(F lw) {
+    for (int j = 0; j < 3; ++j) spec.joints.push_back(JointSpec{"j" + std::to_string(j + 1), j, -M_PI, M_PI});
+    spec.name = "synthetic";
+    table.lattice = Lattice(spec.joints, 6, -M_PI);
+    const CellId n = table.lattice.cellCount();
+    table.status.assign(n, CellStatus::kInside);
+    table.util_lo.assign(n, 0.5);
+    table.util_hi.assign(n, 0.6);
+    Lw.resize(n);
+    std::vector<int32_t> x(3);
+    for (CellId c = 0; c < n; ++c) {
+      table.lattice.coords(c, x);
+      Lw[c] = lw(x);
+    }
+    PathStep s;
+    s.cell = table.lattice.id(std::vector<int32_t>{1, 1, 1});
+    ft.push_back(s);
+  }
+};
+
+TEST(SliceSvg, AxesFollowTheVariationOfLw) {
+  // L_w varies along joints 1 and 3 only.
+  Fixture f([](const std::vector<int32_t>& x) { return 0.1 * x[0] + 0.05 * x[2]; });
+  EXPECT_EQ(sliceAxes(f.table, f.Lw, f.ft), (std::pair<int, int>{0, 2}));
+  // Along joint 2 only, much: joint 2 first, then the lower of the flat ones by the path's
+  // extent (none: ties keep joint order).
+  Fixture g([](const std::vector<int32_t>& x) { return 0.15 * x[1]; });
+  EXPECT_EQ(sliceAxes(g.table, g.Lw, g.ft), (std::pair<int, int>{0, 1}));
+  // Flat L_w: the joints the path moves along decide.
+  Fixture h([](const std::vector<int32_t>&) { return 0.7; });
+  PathStep s;
+  s.cell = h.table.lattice.id(std::vector<int32_t>{1, 1, 4});
+  h.ft.push_back(s);
+  s.cell = h.table.lattice.id(std::vector<int32_t>{1, 3, 4});
+  h.ft.push_back(s);
+  EXPECT_EQ(sliceAxes(h.table, h.Lw, h.ft), (std::pair<int, int>{1, 2}));
+}
+
+TEST(SliceSvg, OneRectanglePerSliceCellAndThePath) {
+  // Varies along joints 1 and 3 through the start (1, 1, 1): the slice is joints 1 x 3 at
+  // joint 2's coordinate 1 (centre -90 deg).
+  Fixture f([](const std::vector<int32_t>& x) { return x[0] == 0 ? 1.0 : 0.02 * x[2]; });
+  f.table.status[f.table.lattice.id(std::vector<int32_t>{5, 1, 5})] = CellStatus::kOutside;
+  f.Lw[f.table.lattice.id(std::vector<int32_t>{4, 1, 5})] = NAN;  // no fault applies there
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  // 36 slice cells + 11 ramp + 3 swatches + background + end marker.
+  EXPECT_EQ(countOf(svg, "<rect"), 36u + 11u + 3u + 1u + 1u);
+  EXPECT_EQ(countOf(svg, "fill=\"#27ae60\""), 6u + 1u);  // L_w = 1 column + ramp top
+  EXPECT_EQ(countOf(svg, "fill=\"#dddddd\""), 1u + 1u);  // the outside cell + its swatch
+  EXPECT_EQ(countOf(svg, "fill=\"#8fb8de\""), 1u + 1u);
+  EXPECT_EQ(countOf(svg, "<polyline"), 1u);
+  EXPECT_NE(svg.find("other joints at the start cell's: j2 = -90 deg"), std::string::npos) << svg;
+}
+
+}  // namespace
+}  // namespace lc::cli
