@@ -1,6 +1,7 @@
 // lcrun query OUTDIR --at A,B,... --fault NAME [--spec SPEC]: the stored recovery motion from a
 // configuration under a fault (SEMANTICS.md 5), read from OUTDIR/recovery.lcrec without
 // recomputing anything. Prints JSON on stdout.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,34 @@
 namespace lc::cli {
 
 namespace {
+
+/// "frozen( 3, 2 )" -> "frozen(2,3)", the spelling the spec's fault list uses (joint numbers
+/// ascending, no spaces); any other text is returned as it is.
+std::string canonicalFaultName(const std::string& text) {
+  std::string t;
+  for (char c : text) {
+    if (c != ' ' && c != '\t') t += c;
+  }
+  if (t.rfind("frozen(", 0) != 0 || t.back() != ')') return text;
+  std::vector<long> joints;
+  std::size_t pos = 7;
+  while (pos < t.size() - 1) {
+    std::size_t end = t.find(',', pos);
+    if (end == std::string::npos || end > t.size() - 1) end = t.size() - 1;
+    const std::string item = t.substr(pos, end - pos);
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos ||
+        item.size() > 6) {
+      return text;
+    }
+    joints.push_back(std::stol(item));
+    pos = end + 1;
+  }
+  if (joints.empty()) return text;
+  std::sort(joints.begin(), joints.end());
+  std::string out = "frozen(";
+  for (std::size_t k = 0; k < joints.size(); ++k) out += (k ? "," : "") + std::to_string(joints[k]);
+  return out + ")";
+}
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
@@ -131,7 +160,7 @@ int runQuery(const QueryArgs& args) {
                " task joints (one angle per joint, in degrees: --at A,B,...)");
     return kExitUsageError;
   }
-  const int w = store.faultIndex(args.fault);
+  const int w = store.faultIndex(canonicalFaultName(args.fault));
   if (w < 0) {
     printError(unknownFaultMessage(store, args.fault));
     return kExitSpecError;

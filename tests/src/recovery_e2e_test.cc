@@ -237,6 +237,16 @@ TEST_F(RecoveryE2E, QueryMatchesInMemoryPathsForRandomCells) {
   }
 }
 
+TEST_F(RecoveryE2E, QueryAcceptsTheFaultNameSpacedAsWritten) {
+  const std::string at = " --at 0,0,0,0,0";
+  const CmdResult a = lcrun("query " + dir_->string() + at + " --fault 'frozen(2)'");
+  const CmdResult b = lcrun("query " + dir_->string() + at + " --fault 'frozen( 2 )'");
+  ASSERT_EQ(a.rc, 0) << a.err;
+  ASSERT_EQ(b.rc, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(b.out.find("\"fault\": \"frozen(2)\""), std::string::npos) << b.out;
+}
+
 TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
   CmdResult r = lcrun("query " + dir_->string() + " --at 0,0,0,0,0 --fault 'frozen(7)'");
   EXPECT_EQ(r.rc, 1);
