@@ -22,6 +22,11 @@ int stageExitCode(const runtime::StageResult& r) {
 }
 
 lang::ExtremumAnswer solveExtremum(const lang::ExtremumRequest& request) {
+  // A few seconds of work before anything else shows: say what it is, on a terminal only.
+  if (::isatty(2) != 0) {
+    std::cerr << "lcrun: computing " << request.param << " = " << request.text
+              << " over the joint limits (" << request.where << ") ...\n";
+  }
   std::vector<runtime::Interval> box;
   for (std::size_t i = 0; i < request.lo.size(); ++i) box.emplace_back(request.lo[i], request.hi[i]);
   const runtime::ExtremumResult r = runtime::findExtremum(
