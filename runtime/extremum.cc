@@ -5,6 +5,7 @@
 #include <limits>
 #include <queue>
 
+#include "runtime/affine_eval.h"
 #include "runtime/sample_pattern.h"
 #include "runtime/tape_eval.h"
 
@@ -58,6 +59,7 @@ class Search {
         options_(o),
         fn_(tape, sign),
         interval_(tape),
+        affine_(tape),
         optimizer_(static_cast<int>(box.size()), BoxOptimizerOptions{o.local_evals, 1e-10, 0}) {}
 
   ExtremumResult run() {
@@ -118,9 +120,16 @@ class Search {
     }
   }
 
-  /// Upper bound of s * output over b (+inf when the enclosure is not finite).
+  /// Upper bound of s * output over b (+inf when the enclosure is not finite): the tighter of
+  /// the interval evaluator's best enclosure and the affine one (both sound).
   double upperBound(std::span<const Interval> b) {
-    const Interval e = interval_.enclose(b, 0);
+    Interval e = interval_.enclose(b, 0);
+    Interval a;
+    affine_.eval(b, std::span<Interval>(&a, 1));
+    if (std::isfinite(a.lo) && std::isfinite(a.hi)) {
+      e.lo = std::isnan(e.lo) ? a.lo : std::max(e.lo, a.lo);
+      e.hi = std::isnan(e.hi) ? a.hi : std::min(e.hi, a.hi);
+    }
     const double ub = sign_ > 0 ? e.hi : -e.lo;
     return std::isnan(ub) ? kInf : ub;
   }
@@ -199,6 +208,7 @@ class Search {
   ExtremumOptions options_;
   SignedOutput fn_;
   IntervalEvaluator interval_;
+  AffineEvaluator affine_;
   BoxOptimizer optimizer_;
   double best_ = -kInf;
   std::vector<double> best_x_;

@@ -3,8 +3,9 @@
 // max_over_q(e)` asks for, the box being the task joints' limits (SEMANTICS.md 8: the paper's
 // d_max = 1826 mm is "the maximum distance from the goal over the workspace"). A fixed sample
 // set (centre, corners, Halton points) and bound-constrained local runs from its best points
-// give the attained extremum, a real point's value; an interval branch and bound
-// (IntervalEvaluator::enclose) certifies how far beyond it the true extremum can lie.
+// give the attained extremum, a real point's value; an interval branch and bound (the tighter
+// of IntervalEvaluator::enclose and the affine enclosure per box, split along the largest
+// |gradient enclosure| x width) certifies how far beyond it the true extremum can lie.
 // Deterministic and single-threaded: the result depends only on the tape and the box.
 
 #include <cstddef>
@@ -26,10 +27,10 @@ struct ExtremumOptions {
   int local_evals = 400;   ///< evaluations per local run
   /// The branch and bound stops once the certified bound is within rel_tol * max(1, |value|)
   /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound).
-  /// About 10 us per box on the Puma's distance (5 joints): the default budget is ~3 s, and
-  /// brings the bound of max_over_q(norm(position(q) - goal)) within ~0.5% of the value.
+  /// About 13 us per box on the Puma's distance (5 joints): max_over_q(norm(position(q) -
+  /// goal)) with the paper's goal is certified within 1e-4 after 357,000 boxes (4.7 s).
   double rel_tol = 1e-4;
-  std::size_t max_boxes = 300000;
+  std::size_t max_boxes = 400000;
 };
 
 struct ExtremumResult {
