@@ -125,8 +125,9 @@ class Search {
   double upperBound(std::span<const Interval> b) {
     Interval e = interval_.enclose(b, 0);
     Interval a;
-    affine_.eval(b, std::span<Interval>(&a, 1));
-    if (std::isfinite(a.lo) && std::isfinite(a.hi)) {
+    // Used only when no domain may be violated in b (then it encloses every point's value).
+    if (affine_.eval(b, std::span<Interval>(&a, 1)) && std::isfinite(a.lo) &&
+        std::isfinite(a.hi)) {
       e.lo = std::isnan(e.lo) ? a.lo : std::max(e.lo, a.lo);
       e.hi = std::isnan(e.hi) ? a.hi : std::min(e.hi, a.hi);
     }
