@@ -232,7 +232,10 @@ ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
     }
   }
   const Tape single = tape.extract({output});
-  Search search(single, sense == Sense::kMaximise ? 1.0 : -1.0, box, options);
+  ExtremumOptions o = options;
+  const double by_work = o.max_work / std::max<double>(1.0, static_cast<double>(single.code.size()));
+  o.max_boxes = std::min(o.max_boxes, static_cast<std::size_t>(std::max(1000.0, by_work)));
+  Search search(single, sense == Sense::kMaximise ? 1.0 : -1.0, box, o);
   return search.run();
 }
 

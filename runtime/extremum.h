@@ -31,6 +31,11 @@ struct ExtremumOptions {
   /// goal)) with the paper's goal is certified within 1e-4 after 357,000 boxes (4.7 s).
   double rel_tol = 1e-4;
   std::size_t max_boxes = 400000;
+  /// Budget in boxes x tape instructions, so a large expression cannot keep `lcrun check`
+  /// busy for minutes: the box budget is min(max_boxes, max_work / instructions), at least
+  /// 1000 (deterministic, unlike a time limit). The Puma's distance (63 instructions) keeps
+  /// all 400,000 boxes.
+  double max_work = 3e7;
 };
 
 struct ExtremumResult {

@@ -155,6 +155,29 @@ TEST(Extremum, BudgetExhaustedStillGivesASoundBound) {
   }
 }
 
+TEST(Extremum, LargeExpressionsGetFewerBoxes) {
+  // f = sum_k sin(k x0 + x1) / k, k = 1..150: about 600 instructions.
+  TapeBuilder t(2);
+  const uint32_t x0 = t.add(Op::kVar, 0), x1 = t.add(Op::kVar, 1);
+  uint32_t sum = t.constant(0);
+  for (int k = 1; k <= 150; ++k) {
+    const uint32_t arg = t.add(Op::kAdd, t.add(Op::kMul, t.constant(k), x0), x1);
+    sum = t.add(Op::kAdd, sum, t.add(Op::kDiv, t.add(Op::kSin, arg), t.constant(k)));
+  }
+  const Tape tape = t.finish(sum);
+  ExtremumOptions o;
+  o.rel_tol = 1e-15;  // never certified: the budget decides
+  o.max_work = 2e6;   // a tenth of the default's scale, to keep the test fast
+  const ExtremumResult r =
+      findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{-3, 3}, {-3, 3}}, o);
+  ASSERT_TRUE(r.ok);
+  const std::size_t budget = static_cast<std::size_t>(o.max_work / static_cast<double>(tape.code.size()));
+  EXPECT_LT(budget, o.max_boxes);
+  EXPECT_LE(r.boxes, budget + 1);
+  EXPECT_GE(r.boxes, budget - 1);
+  EXPECT_GE(r.bound, r.value);
+}
+
 TEST(Extremum, BadBoxIsRefused) {
   const Tape tape = wavy(1, 1, 1, 0, 0);
   EXPECT_FALSE(findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, 1}}).ok);
