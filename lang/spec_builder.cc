@@ -1,6 +1,7 @@
 #include "lang/spec_builder.h"
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "lang/param_override.h"
@@ -202,6 +203,13 @@ void SpecBuilder::computeHash() {
   mix(file_.text());
   mix(robot_text_);
   for (const ParamOverride& o : options_.overrides) mix(o.text);
+  // Computed params: their values as bits (a different solver version may answer differently;
+  // a recovery file must then not pass for this spec's).
+  for (const auto& [name, answer] : result_.computed) {
+    uint64_t bits = 0;
+    std::memcpy(&bits, &answer.value, sizeof bits);
+    mix(name + "=" + std::to_string(bits));
+  }
   spec_.hash = h;
 }
 

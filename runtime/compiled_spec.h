@@ -99,7 +99,7 @@ struct ParamValue {
 struct CompiledSpec {
   std::string name;         ///< spec file stem, "puma560"
   std::string source_path;
-  uint64_t hash = 0;        ///< hash of the spec text, robot YAML and --set values (FNV-1a 64)
+  uint64_t hash = 0;        ///< FNV-1a 64 of the spec text, robot YAML, --set values, computed params
   std::string robot_name;   ///< "" when the spec has no robot
   std::vector<JointSpec> joints;
 
