@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "src/svg_text.h"
+
 namespace lc::cli {
 
 namespace {
@@ -22,36 +24,30 @@ struct Frame {
   double y(double v) const { return kTop + (1 - v / y_max) * (kHeight - kTop - kBottom); }
 };
 
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
-
 void axes(std::ostringstream& o, const Frame& fr) {
   const double x0 = kLeft, x1 = kWidth - kRight, y0 = kHeight - kBottom, y1 = kTop;
   const double y_step = fr.y_max > 1.5 ? 0.25 : 0.1;
   for (double v = 0; v <= fr.y_max + 1e-9; v += y_step) {
-    o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"grid\"/>\n", x0,
+    o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"grid\"/>\n", x0,
              fr.y(v), x1, fr.y(v));
-    o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n", x0 - 6,
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n", x0 - 6,
              fr.y(v) + 4, v);
   }
   const int every = fr.steps > 30 ? 5 : (fr.steps > 15 ? 2 : 1);
   for (int s = 1; s <= fr.steps; ++s) {
     if (s != 1 && s % every != 0 && s != fr.steps) continue;
-    o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n",
+    o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n",
              fr.x(s), y0, fr.x(s), y0 + 5);
-    o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.0f</text>\n", fr.x(s),
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.0f</text>\n", fr.x(s),
              y0 + 20, s);
   }
-  o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
+  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
            x1, y0);
-  o << fmt("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
+  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
            x0, y1);
-  o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">path step</text>\n",
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">path step</text>\n",
            (x0 + x1) / 2, kHeight - 18);
-  o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
            "%.1f)\">utility, worst-case longevity L_w</text>\n",
            18, (y0 + y1) / 2, 18, (y0 + y1) / 2);
 }
@@ -65,11 +61,11 @@ void series(std::ostringstream& o, const Frame& fr, const std::vector<runtime::P
     const double v = get(p[i]);
     if (std::isnan(v)) continue;
     const double x = fr.x(static_cast<double>(i + 1)), y = fr.y(v);
-    points += fmt("%.1f,%.1f ", x, y);
+    points += svgf("%.1f,%.1f ", x, y);
     if (std::string(marker) == "circle") {
-      marks << fmt("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\"/>\n", x, y);
+      marks << svgf("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\"/>\n", x, y);
     } else {
-      marks << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"6\" height=\"6\"/>\n", x - 3, y - 3);
+      marks << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"6\" height=\"6\"/>\n", x - 3, y - 3);
     }
   }
   if (points.empty()) return;
@@ -86,26 +82,12 @@ void legend(std::ostringstream& o) {
   for (int i = 0; i < 4; ++i) {
     const double y = kTop + 20 + 24.0 * i;
     o << "<g class=\"" << rows[i][0] << "\">"
-      << fmt("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
-    o << fmt("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << rows[i][1] << "</text>\n";
+      << svgf("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << rows[i][1] << "</text>\n";
   }
 }
 
 }  // namespace
-
-std::string escapeXml(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
                     const std::vector<runtime::PathStep>& ji, const std::string& title,
@@ -122,7 +104,7 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
   fr.y_max = std::ceil(top * 10 - 1e-9) / 10;
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
+    << svgf("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
            "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n",
            kWidth, kHeight, kWidth, kHeight)
     << "<style>\n"
@@ -136,9 +118,9 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
        ".util polyline { stroke-dasharray: 6 4; }\n"
        "</style>\n"
     << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << fmt("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
+    << svgf("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
     << "</text>\n"
-    << fmt("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
+    << svgf("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
   axes(o, fr);
   auto lw = [](const runtime::PathStep& s) { return s.Lw; };
   auto util = [](const runtime::PathStep& s) { return s.util_lo; };

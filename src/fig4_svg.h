@@ -10,9 +10,6 @@
 
 namespace lc::cli {
 
-/// s with & < > " escaped for XML text and attributes.
-std::string escapeXml(const std::string& s);
-
 /// The figure for two paths (either may be empty). `title` (bold) and `subtitle` (the line
 /// below it) are escaped for XML.
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,

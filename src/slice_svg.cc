@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "src/fig4_svg.h"
+#include "src/svg_text.h"
 
 namespace lc::cli {
 
@@ -14,12 +14,6 @@ namespace {
 constexpr double kPlot = 480;  // the longer side of the cell grid, px
 constexpr double kLeft = 80, kTop = 60, kRight = 230, kBottom = 60;
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
-  return buf;
-}
 
 /// Red (0) -> yellow (0.5) -> green (1), as "#rrggbb".
 std::string lwColour(double v) {
@@ -87,7 +81,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
   lat.coords(ft.front().cell, x);
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
+    << svgf("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
            "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n", width, height, width, height)
     << "<style>\n"
        "text { font-family: sans-serif; font-size: 12px; fill: #222; }\n"
@@ -122,7 +116,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
       if (table.status[c] == runtime::CellStatus::kInside) {
         fill = std::isnan(Lw[c]) ? "#8fb8de" : lwColour(Lw[c]);
       }
-      o << fmt("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" ", px(ia), py(ib + 1), cell,
+      o << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" ", px(ia), py(ib + 1), cell,
                cell)
         << "fill=\"" << fill << "\"/>\n";
     }
@@ -135,50 +129,50 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
     for (int k = 0; k <= n; k += every) {
       const double deg = (ax.lo + k * ax.width) * kRadToDeg;
       if (horizontal) {
-        o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
+        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
                  kTop + h + 16, deg);
       } else {
-        o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
+        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
                  py(k) + 4, deg);
       }
     }
   };
   ticks(a, na, true);
   ticks(b, nb, false);
-  o << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, kTop + h + 40)
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, kTop + h + 40)
     << escapeXml(spec.joints[static_cast<std::size_t>(a)].name + " (deg)") << "</text>\n"
-    << fmt("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
+    << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
            kLeft - 50, kTop + h / 2, kLeft - 50, kTop + h / 2)
     << escapeXml(spec.joints[static_cast<std::size_t>(b)].name + " (deg)") << "</text>\n";
   // The FT path, projected.
   o << "<polyline class=\"path\" points=\"";
   for (const runtime::PathStep& s : ft) {
-    o << fmt("%.2f,%.2f ", px(lat.coord(s.cell, a) + 0.5), py(lat.coord(s.cell, b) + 0.5));
+    o << svgf("%.2f,%.2f ", px(lat.coord(s.cell, a) + 0.5), py(lat.coord(s.cell, b) + 0.5));
   }
   o << "\"/>\n";
   const runtime::PathStep& first = ft.front();
   const runtime::PathStep& last = ft.back();
-  o << fmt("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"#1f5fbf\"/>\n",
+  o << svgf("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"#1f5fbf\"/>\n",
            px(lat.coord(first.cell, a) + 0.5), py(lat.coord(first.cell, b) + 0.5))
-    << fmt("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
+    << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
            px(lat.coord(last.cell, a) + 0.5) - 5, py(lat.coord(last.cell, b) + 0.5) - 5);
   // Legend: the colour ramp and the grey swatches.
   const double lx = kLeft + w + 30;
   for (int k = 0; k <= 10; ++k) {
-    o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, kTop + (10 - k) * 16)
+    o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, kTop + (10 - k) * 16)
       << "fill=\"" << lwColour(k / 10.0) << "\"/>\n";
   }
-  o << fmt("<text x=\"%.1f\" y=\"%.1f\">L_w = 1</text>\n", lx + 24, kTop + 12)
-    << fmt("<text x=\"%.1f\" y=\"%.1f\">0.5</text>\n", lx + 24, kTop + 5 * 16 + 12)
-    << fmt("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", lx + 24, kTop + 10 * 16 + 12);
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = 1</text>\n", lx + 24, kTop + 12)
+    << svgf("<text x=\"%.1f\" y=\"%.1f\">0.5</text>\n", lx + 24, kTop + 5 * 16 + 12)
+    << svgf("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", lx + 24, kTop + 10 * 16 + 12);
   const char* swatches[3][2] = {{"#8fb8de", "inside, no fault applies"},
                                 {"#9e9e9e", "unknown"},
                                 {"#dddddd", "outside"}};
   for (int k = 0; k < 3; ++k) {
     const double y = kTop + 11 * 16 + 20 + k * 22;
-    o << fmt("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, y) << "fill=\""
+    o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, y) << "fill=\""
       << swatches[k][0] << "\"/>\n"
-      << fmt("<text x=\"%.1f\" y=\"%.1f\">", lx + 24, y + 12) << swatches[k][1] << "</text>\n";
+      << svgf("<text x=\"%.1f\" y=\"%.1f\">", lx + 24, y + 12) << swatches[k][1] << "</text>\n";
   }
   o << "</svg>\n";
   return o.str();
