@@ -74,8 +74,7 @@ std::optional<ConstValue> Lowerer::computeExtremumParam(const Symbol& sym, bool 
   ExtremumRequest request;
   request.param = sym.name;
   request.maximise = maximise;
-  std::vector<std::string> var_names;
-  for (int r : env_.joints.robot_of_task) var_names.push_back("q[" + std::to_string(r + 1) + "]");
+  const std::vector<std::string> var_names = env_.joints.varNames();
   const NodeId out = v.elems[0].node;
   const std::string out_name = sym.name;
   request.tape = dag_.emit(std::span<const NodeId>(&out, 1),

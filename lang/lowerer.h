@@ -39,6 +39,12 @@ struct JointLayout {
   int taskCount() const { return static_cast<int>(robot_of_task.size()); }
   /// The Dag variable of time (after the task joints).
   uint32_t timeVar() const { return static_cast<uint32_t>(robot_of_task.size()); }
+  /// Tape variable names of the task joints: "q[k]" with the robot joint number k.
+  std::vector<std::string> varNames() const {
+    std::vector<std::string> names;
+    for (int r : robot_of_task) names.push_back("q[" + std::to_string(r + 1) + "]");
+    return names;
+  }
 };
 
 /// State shared by every Lowerer of one compile: the spec, its names, its joints and the

@@ -183,8 +183,7 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
 }
 
 void SpecBuilder::emitTape() {
-  std::vector<std::string> var_names;
-  for (int r : env_.joints.robot_of_task) var_names.push_back("q[" + std::to_string(r + 1) + "]");
+  const std::vector<std::string> var_names = env_.joints.varNames();
   spec_.tape = dag_.emit(outputs_, output_names_, static_cast<uint32_t>(var_names.size()),
                          var_names);
 }
