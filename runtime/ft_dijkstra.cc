@@ -135,4 +135,17 @@ std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {
   return path;
 }
 
+NeighbourFn latticeNeighbours(const Lattice& lat) {
+  return [&lat](uint32_t v, uint32_t* out) {
+    int k = 0;
+    for (int j = 0; j < lat.dims(); ++j) {
+      for (int dir : {-1, 1}) {
+        const CellId w = lat.neighbour(v, j, dir);
+        if (w != kNoCell) out[k++] = w;
+      }
+    }
+    return k;
+  };
+}
+
 }  // namespace lc::runtime

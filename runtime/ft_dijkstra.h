@@ -25,6 +25,7 @@
 #include <span>
 #include <vector>
 
+#include "runtime/lattice.h"
 #include "runtime/run_control.h"
 
 namespace lc::runtime {
@@ -36,6 +37,10 @@ inline constexpr double kV0Tolerance = 1e-12;
 /// Writes the neighbours of v into out (capacity max_degree) and returns how many. May list
 /// non-vertices (NaN perf); they are skipped.
 using NeighbourFn = std::function<int(uint32_t v, uint32_t* out)>;
+
+/// The face neighbours of a lattice's cells (at most 2 per joint), in (joint ascending, -1
+/// before +1) order. The lattice must outlive the function.
+NeighbourFn latticeNeighbours(const Lattice& lattice);
 
 struct SortedMinTree {
   std::vector<uint32_t> parent;  ///< next vertex toward V0; kNoVertex at V0 and if unreached

@@ -13,19 +13,6 @@ namespace lc::runtime {
 
 namespace {
 
-NeighbourFn latticeNeighbours(const Lattice& lat) {
-  return [&lat](uint32_t v, uint32_t* out) {
-    int k = 0;
-    for (int j = 0; j < lat.dims(); ++j) {
-      for (int dir : {-1, 1}) {
-        const CellId w = lat.neighbour(v, j, dir);
-        if (w != kNoCell) out[k++] = w;
-      }
-    }
-    return k;
-  };
-}
-
 /// Max perf over the face-connected component of `start` (inside cells).
 double bestPerfInComponent(const Lattice& lat, const std::vector<double>& perf, CellId start) {
   std::vector<uint8_t> seen(perf.size(), 0);

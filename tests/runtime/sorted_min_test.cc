@@ -242,16 +242,7 @@ TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
   std::bernoulli_distribution hole(0.15);
   std::vector<double> perf(lat.cellCount());
   for (double& p : perf) p = hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.25 * val(rng);
-  NeighbourFn nb = [&lat](uint32_t v, uint32_t* out) {
-    int k = 0;
-    for (int j = 0; j < lat.dims(); ++j) {
-      for (int dir : {-1, 1}) {
-        const CellId w = lat.neighbour(v, j, dir);
-        if (w != kNoCell) out[k++] = w;
-      }
-    }
-    return k;
-  };
+  const NeighbourFn nb = latticeNeighbours(lat);
   const SortedMinTree tree = sortedMinDijkstra(perf, nb, 6);
   auto listOf = [&](uint32_t v) {
     List l;
