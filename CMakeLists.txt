@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.25)
 project(lcrun VERSION 0.1.0 LANGUAGES CXX)
 
 # lcrun: interpreter for least-constraint (LC) task specs (Ralph & Pai, ICRA 1999).
-# Pipeline: lang/ (parse -> compile to tape) -> runtime/ (decompose -> faults/recovery ->
-# perf/paths) -> src/ (the lcrun program: report).
+# Pipeline: lang/ (parse -> compile to tape) -> ir/ (the compiled spec: tape + metadata) ->
+# runtime/ (cells: decompose -> recovery: faults -> paths: perf/FT/JI) -> src/ (the lcrun
+# program: pipeline, report). lang and runtime meet only at ir/.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,7 +18,6 @@ option(LC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(LC_BUILD_TESTS "Build the unit tests" ON)
 option(LC_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -38,6 +38,24 @@ if(LC_BUILD_FUZZERS)
   target_link_options(lc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The layering rule (docs/architecture.md): lc_check_includes(<lib> <dir> ALLOW <prefixes>)
+# refuses, at configure time, an include outside what a library may see, and records the rule
+# for the ctest `layering`, which checks again after later edits.
+include(cmake/check_includes.cmake)
+set(LC_LAYERING_RULES ${PROJECT_BINARY_DIR}/layering_rules.txt)
+file(WRITE ${LC_LAYERING_RULES} "")
+function(lc_check_includes name dir)
+  cmake_parse_arguments(C "" "" "ALLOW" ${ARGN})
+  lc_layering_violations(${dir} "${C_ALLOW}" bad)
+  if(bad)
+    list(JOIN bad "\n  " msg)
+    message(FATAL_ERROR "layering: ${name} may include only ${C_ALLOW}:\n  ${msg}")
+  endif()
+  list(JOIN C_ALLOW "," allow)
+  file(APPEND ${LC_LAYERING_RULES} "${name}|${dir}|${allow}\n")
+endfunction()
+
+add_subdirectory(ir)
 add_subdirectory(runtime)
 add_subdirectory(lang)
 add_subdirectory(src)

@@ -14,7 +14,7 @@
 
 #include "lang/compiler.h"
 #include "lang/diagnostics.h"
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 
 namespace {
 

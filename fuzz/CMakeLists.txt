@@ -9,7 +9,7 @@ list(TRANSFORM lc_fuzz_targets PREPEND entry_ OUTPUT_VARIABLE lc_fuzz_entry_file
 list(TRANSFORM lc_fuzz_entry_files APPEND .cc)
 add_library(lc_fuzz_entries STATIC ${lc_fuzz_entry_files})
 target_include_directories(lc_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_fuzz_entries PUBLIC lc_lang lc_runtime PRIVATE lc_warnings)
+target_link_libraries(lc_fuzz_entries PUBLIC lc_lang lc_eval PRIVATE lc_warnings)
 target_compile_definitions(lc_fuzz_entries PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(fuzz_replay fuzz_replay.cc)

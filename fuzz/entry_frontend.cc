@@ -6,7 +6,7 @@
 
 #include "fuzz/fuzz_bytes.h"
 #include "lang/compiler.h"
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 
 #ifndef LC_SOURCE_DIR
 #error "LC_SOURCE_DIR must name the repository (robot YAMLs for the front-end target)"
@@ -57,7 +57,7 @@ int frontendOneInput(const uint8_t* data, std::size_t size) {
     }
   }
   // max_over_q / min_over_q params: a stand-in answer exercises the compile loop without the
-  // optimiser's cost (runtime/extremum.h has its own tests).
+  // optimiser's cost (runtime/optim/extremum.h has its own tests).
   options.extremum = [](const lang::ExtremumRequest& r) {
     lang::ExtremumAnswer a;
     a.ok = r.tape.outputs.size() == 1;

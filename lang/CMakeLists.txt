@@ -1,6 +1,8 @@
 # lc_lang: the .lc front end (source, diagnostics, lexer, parser, resolver, compiler to tape,
-# robot YAML). Never solves: its output is runtime::CompiledSpec.
+# robot YAML). Never solves: its output is the compiled spec of ir/ (lc_ir), the only
+# project library it links.
 file(GLOB LC_LANG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(lc_lang STATIC ${LC_LANG_SOURCES})
 target_include_directories(lc_lang PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_lang PUBLIC lc_runtime yaml-cpp PRIVATE lc_warnings)
+target_link_libraries(lc_lang PUBLIC lc_ir yaml-cpp PRIVATE lc_warnings)
+lc_check_includes(lc_lang ${CMAKE_CURRENT_SOURCE_DIR} ALLOW lang/ ir/)

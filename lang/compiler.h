@@ -11,7 +11,7 @@
 
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
-#include "runtime/compiled_spec.h"
+#include "ir/compiled_spec.h"
 
 namespace lc::lang {
 
@@ -33,7 +33,7 @@ struct ExtremumRequest {
   SourceRange range;            ///< the call, in the spec file (for diagnostics)
 };
 
-/// The solver's answer (SEMANTICS.md 8; runtime/extremum.h computes it in lcrun).
+/// The solver's answer (SEMANTICS.md 8; runtime/optim/extremum.h computes it in lcrun).
 struct ExtremumAnswer {
   bool ok = false;
   std::string error;        ///< !ok: why, shown at the call

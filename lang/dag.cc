@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "runtime/scalar_ops.h"
+#include "ir/scalar_ops.h"
 
 namespace lc::lang {
 

@@ -12,7 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "runtime/tape.h"
+#include "ir/tape.h"
 
 namespace lc::lang {
 

@@ -41,7 +41,7 @@ std::optional<ConstValue> Lowerer::computeParam(const Symbol& sym) {
 }
 
 // The front end does not solve: it compiles e to a tape over the task joints and records a
-// request; lang/compiler.cc has the request answered (runtime/extremum.h in lcrun) and compiles
+// request; lang/compiler.cc has the request answered (runtime/optim/extremum.h in lcrun) and compiles
 // again with the answer. A --set of the param skips the computation.
 std::optional<ConstValue> Lowerer::computeExtremumParam(const Symbol& sym, bool overridden) {
   const Expr& call = *sym.param->value;

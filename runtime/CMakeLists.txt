@@ -1,7 +1,46 @@
-# lc_runtime: evaluation of compiled tapes and the solvers (decomposition, recovery, paths).
-# Never parses text: its input is runtime::CompiledSpec.
-file(GLOB LC_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(lc_runtime STATIC ${LC_RUNTIME_SOURCES})
-target_include_directories(lc_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_runtime PUBLIC Eigen3::Eigen NLopt::nlopt nlohmann_json::nlohmann_json
-                                        Threads::Threads PRIVATE lc_warnings)
+# The runtime: one library per stage, in pipeline order. Never parses text: its input is the
+# compiled spec (ir/). Service libraries first (exec, eval, optim: usable by every stage above
+# them), then the pipeline stages (cells -> recovery -> paths). A stage may include only the
+# entry/result headers of the stages below it (the ALLOW lists, checked at configure time by
+# lc_check_includes), and links only the libraries below it.
+#
+#   exec      run control (stop, deadlines, memory), the work pool, the chunk loop
+#   eval      tape evaluators: value, gradient, interval, affine, formulas (no NLopt)
+#   optim     NLopt wrapper (box optimiser), sample patterns, extremum, the JI target solve
+#   cells     lattice, cell table, containment, utility bounds, the decomposition
+#   recovery  faults, recovery motions, longevity, the stored recovery file
+#   paths     perf (eq. 15), sorted-minimum Dijkstra, snapping, FT and JI paths
+function(lc_runtime_stage name)
+  cmake_parse_arguments(S "" "" "LINK;ALLOW" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
+  if(srcs)
+    add_library(lc_${name} STATIC ${srcs})
+    target_link_libraries(lc_${name} PUBLIC ${S_LINK} PRIVATE lc_warnings)
+    target_include_directories(lc_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  else()  # header-only stage
+    add_library(lc_${name} INTERFACE)
+    target_link_libraries(lc_${name} INTERFACE ${S_LINK})
+    target_include_directories(lc_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+  endif()
+  lc_check_includes(lc_${name} ${CMAKE_CURRENT_SOURCE_DIR}/${name}
+                    ALLOW runtime/${name}/ ${S_ALLOW})
+endfunction()
+
+set(lc_below_exec ir/ runtime/exec/)
+set(lc_below_eval ${lc_below_exec} runtime/eval/)
+set(lc_below_optim ${lc_below_eval} runtime/optim/)
+
+lc_runtime_stage(exec LINK lc_ir Threads::Threads ALLOW ir/)
+lc_runtime_stage(eval LINK lc_ir lc_exec ALLOW ${lc_below_exec})
+lc_runtime_stage(optim LINK lc_eval NLopt::nlopt ALLOW ${lc_below_eval})
+lc_runtime_stage(cells LINK lc_optim ALLOW ${lc_below_optim})
+lc_runtime_stage(recovery LINK lc_cells
+                 ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
+                       runtime/cells/containment.h)
+lc_runtime_stage(paths LINK lc_recovery
+                 ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
+                       runtime/recovery/recovery_result.h)
+
+# lc_runtime: every stage, for the program and the tests that run the whole pipeline.
+add_library(lc_runtime INTERFACE)
+target_link_libraries(lc_runtime INTERFACE lc_paths)

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "runtime/extremum.h"
+#include "runtime/optim/extremum.h"
 #include "src/atomic_file.h"
 
 namespace lc::cli {

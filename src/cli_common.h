@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "lang/compiler.h"
-#include "runtime/run_control.h"
+#include "runtime/exec/run_control.h"
 
 namespace lc::cli {
 

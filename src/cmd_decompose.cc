@@ -8,7 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "runtime/decompose.h"
+#include "runtime/cells/decompose.h"
 #include "src/atomic_file.h"
 #include "src/cells_csv.h"
 #include "src/cli_common.h"

@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "lang/value_ops.h"
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 #include "src/cli_common.h"
 #include "src/commands.h"
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lang/diagnostics.h"
-#include "runtime/recovery_store.h"
+#include "runtime/recovery/recovery_store.h"
 #include "src/cli_common.h"
 #include "src/commands.h"
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "runtime/decompose.h"
-#include "runtime/recovery.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/recovery/recovery.h"
 #include "src/atomic_file.h"
 #include "src/cells_csv.h"
 #include "src/cli_common.h"

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "runtime/ft_paths.h"
-#include "runtime/recovery.h"
+#include "runtime/paths/ft_paths.h"
+#include "runtime/recovery/recovery.h"
 #include "src/atomic_file.h"
 #include "src/cells_csv.h"
 #include "src/cli_common.h"

@@ -7,8 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "runtime/compiled_spec.h"
-#include "runtime/decompose.h"
+#include "ir/compiled_spec.h"
+#include "runtime/cells/decompose.h"
 
 namespace lc::cli {
 

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "lang/compiler.h"
-#include "runtime/cell_table.h"
-#include "runtime/decompose.h"
-#include "runtime/run_control.h"
+#include "runtime/cells/cell_table.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/exec/run_control.h"
 #include "src/decompose_options.h"
 
 namespace lc::cli {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/ft_paths.h"
+#include "runtime/paths/ft_paths.h"
 
 namespace lc::cli {
 

@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/compiled_spec.h"
-#include "runtime/ft_paths.h"
+#include "ir/compiled_spec.h"
+#include "runtime/paths/ft_paths.h"
 
 namespace lc::cli {
 

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "runtime/recovery.h"
-#include "runtime/recovery_store.h"
+#include "runtime/recovery/recovery.h"
+#include "runtime/recovery/recovery_store.h"
 #include "src/atomic_file.h"
 
 namespace lc::cli {

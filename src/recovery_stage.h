@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <string>
 
-#include "runtime/cell_table.h"
-#include "runtime/compiled_spec.h"
-#include "runtime/decompose.h"
-#include "runtime/recovery_result.h"
-#include "runtime/run_control.h"
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/recovery/recovery_result.h"
+#include "runtime/exec/run_control.h"
 
 namespace lc::cli {
 

@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/cell_table.h"
-#include "runtime/compiled_spec.h"
-#include "runtime/decompose.h"
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/cells/decompose.h"
 
 namespace lc::cli {
 

@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/cell_table.h"
-#include "runtime/compiled_spec.h"
-#include "runtime/recovery_result.h"
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/recovery/recovery_result.h"
 
 namespace lc::cli {
 

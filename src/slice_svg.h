@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/cell_table.h"
-#include "runtime/compiled_spec.h"
-#include "runtime/ft_paths.h"
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/paths/ft_paths.h"
 
 namespace lc::cli {
 

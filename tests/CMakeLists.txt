@@ -1,26 +1,41 @@
-# Unit tests mirror the source tree: tests/lang/*_test.cc, tests/runtime/*_test.cc,
-# tests/src/*_test.cc, one gtest binary per folder, each linking only what it tests.
+# Unit tests mirror the source tree, one gtest binary per folder, each linking only what it
+# tests: tests/ir, tests/lang, tests/runtime/<stage> (exec, eval, optim, cells, recovery, paths;
+# shared fixtures in tests/runtime/*.h), tests/src.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-set(lc_test_libs_runtime lc_runtime)
-set(lc_test_libs_lang lc_lang lc_runtime)
-set(lc_test_libs_src lcrun_cli lc_lang lc_runtime)
-foreach(dir runtime lang src)
-  file(GLOB tests_${dir} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
-  if(tests_${dir})
-    add_executable(${dir}_tests ${tests_${dir}})
-    target_link_libraries(${dir}_tests PRIVATE ${lc_test_libs_${dir}} GTest::gtest_main
+set(lc_test_libs_ir lc_ir)
+set(lc_test_libs_lang lc_lang lc_eval)
+set(lc_test_libs_runtime_exec lc_exec)
+set(lc_test_libs_runtime_eval lc_eval)
+set(lc_test_libs_runtime_optim lc_optim)
+set(lc_test_libs_runtime_cells lc_cells)
+set(lc_test_libs_runtime_recovery lc_recovery)
+set(lc_test_libs_runtime_paths lc_paths)
+set(lc_test_libs_src lcrun_cli)
+foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
+        runtime/paths src)
+  string(REPLACE "/" "_" name ${dir})
+  file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  if(tests_${name})
+    add_executable(${name}_tests ${tests_${name}})
+    target_link_libraries(${name}_tests PRIVATE ${lc_test_libs_${name}} GTest::gtest_main
                           lc_warnings)
-    target_compile_definitions(${dir}_tests PRIVATE
+    target_compile_definitions(${name}_tests PRIVATE
         LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LC_BINARY_DIR="${PROJECT_BINARY_DIR}"
         LCRUN_PATH="$<TARGET_FILE:lcrun>")
     if(dir STREQUAL "src")
-      add_dependencies(${dir}_tests lcrun)
+      add_dependencies(${name}_tests lcrun)
     endif()
-    gtest_discover_tests(${dir}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    gtest_discover_tests(${name}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   endif()
 endforeach()
+
+# The layering rule again, after any edit since configuring (CMakeLists.txt, lc_check_includes).
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DLC_LAYERING_RULES=${LC_LAYERING_RULES}
+         -P ${PROJECT_SOURCE_DIR}/cmake/check_includes.cmake)
+set_tests_properties(layering PROPERTIES LABELS unit)
+
 # Script-driven tests (golden diagnostics, end-to-end lcrun runs): tests/*.cmake.
 file(GLOB LC_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${LC_TEST_CMAKE})

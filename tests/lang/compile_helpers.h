@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lang/compiler.h"
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 
 namespace lc::lang::testing {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/scalar_ops.h"
-#include "runtime/tape_eval.h"
+#include "ir/scalar_ops.h"
+#include "runtime/eval/tape_eval.h"
 
 namespace lc::lang {
 namespace {

@@ -2,7 +2,7 @@
 // solver (a tape of e over the task joints, the joint-limit box, the call's text and place),
 // the second compile round that uses the answer, --set skipping the solver, chained computed
 // params, and the mistakes (anywhere but a param's whole value, vector, time, no solver, a
-// failed solve). The solver here is a stand-in; runtime/extremum.h has its own tests.
+// failed solve). The solver here is a stand-in; runtime/optim/extremum.h has its own tests.
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "lang/compiler.h"
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 #include "tests/lang/compile_helpers.h"
 
 namespace lc::lang {

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "runtime/tape_eval.h"
+#include "runtime/eval/tape_eval.h"
 
 namespace lc::lang {
 namespace {

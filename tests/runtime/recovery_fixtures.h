@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "runtime/cell_table.h"
+#include "runtime/cells/cell_table.h"
 
 namespace lc::runtime::testing {
 

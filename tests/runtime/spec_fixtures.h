@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/compiled_spec.h"
+#include "ir/compiled_spec.h"
 #include "tests/runtime/tape_builder.h"
 
 namespace lc::runtime::testing {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "runtime/tape.h"
+#include "ir/tape.h"
 
 namespace lc::runtime::testing {
 

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "lang/compiler.h"
-#include "runtime/decompose.h"
-#include "runtime/tape_eval.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/eval/tape_eval.h"
 #include "src/cells_csv.h"
 
 namespace {

@@ -20,9 +20,9 @@
 #include <nlohmann/json.hpp>
 
 #include "lang/compiler.h"
-#include "runtime/decompose.h"
-#include "runtime/recovery.h"
-#include "runtime/recovery_store.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/recovery/recovery.h"
+#include "runtime/recovery/recovery_store.h"
 #include "src/decompose_options.h"
 
 namespace lc {

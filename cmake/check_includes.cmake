@@ -1,0 +1,51 @@
+# The layering rule, as a check: every `#include "..."` of the .h/.cc files directly in DIR must
+# name a header under one of the ALLOW prefixes (a folder ending in '/', or one header).
+# Used two ways:
+#   - at configure time by lc_check_includes() (CMakeLists.txt): a violation stops cmake;
+#   - as the ctest `layering` (cmake -DLC_LAYERING_RULES=<file> -P check_includes.cmake), so an
+#     include added after configuring fails the tests too.
+function(lc_layering_violations dir allow out_var)
+  file(GLOB files ${dir}/*.h ${dir}/*.cc)
+  set(bad "")
+  foreach(f ${files})
+    file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+    foreach(line ${lines})
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" inc "${line}")
+      set(ok FALSE)
+      foreach(a ${allow})
+        string(LENGTH "${a}" n)
+        string(SUBSTRING "${inc}" 0 ${n} head)
+        if(head STREQUAL a)
+          set(ok TRUE)
+        endif()
+      endforeach()
+      if(NOT ok)
+        list(APPEND bad "${f}: includes \"${inc}\"")
+      endif()
+    endforeach()
+  endforeach()
+  set(${out_var} "${bad}" PARENT_SCOPE)
+endfunction()
+
+if(CMAKE_SCRIPT_MODE_FILE AND LC_LAYERING_RULES)
+  # Rules file: one line per library: <name>|<dir>|<allow;list>
+  file(STRINGS ${LC_LAYERING_RULES} rules)
+  set(all_bad "")
+  foreach(rule ${rules})
+    string(REPLACE "|" ";" parts "${rule}")
+    list(GET parts 0 name)
+    list(GET parts 1 dir)
+    list(SUBLIST parts 2 -1 allow_parts)
+    string(REPLACE "," ";" allow "${allow_parts}")
+    lc_layering_violations(${dir} "${allow}" bad)
+    foreach(b ${bad})
+      list(APPEND all_bad "${name}: ${b}")
+    endforeach()
+  endforeach()
+  if(all_bad)
+    list(JOIN all_bad "\n  " msg)
+    message(FATAL_ERROR "layering: an include crosses the stage boundaries "
+                        "(docs/architecture.md):\n  ${msg}")
+  endif()
+  message(STATUS "layering: every include respects the stage boundaries")
+endif()

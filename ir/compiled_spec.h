@@ -1,0 +1,128 @@
+#pragma once
+// The compiled spec: where the front end (lang/) and the runtime meet. Everything the runtime
+// needs is here as numbers and tapes; no source text, no AST. See SEMANTICS.md for the meaning
+// of every field. Angles are radians throughout.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ir/tape.h"
+
+namespace lc::runtime {
+
+/// One task joint (a joint that moves; `joints 1..5` in the spec).
+struct JointSpec {
+  std::string name;     ///< from the robot YAML, or "q[k]"
+  int robot_index = 0;  ///< 0-based index of the joint in the robot model
+  double lo = 0;        ///< joint limit, radians (JL(q) of SEMANTICS.md 1)
+  double hi = 0;        ///< joint limit, radians
+};
+
+/// A boolean formula over literals h(q) <= 0 (time already eliminated, t = 0), kept as a tree
+/// (and/or nesting as written; `not` pushed to literals by the compiler). Robustness
+/// phi (SEMANTICS.md 3): phi(lit) = h, phi(and) = max, phi(or) = min.
+struct Formula {
+  enum class Kind : uint8_t { kLiteral, kAnd, kOr, kTrue, kFalse };
+  struct Node {
+    Kind kind = Kind::kTrue;
+    uint32_t output = 0;             ///< kLiteral: index into CompiledSpec::tape outputs of h
+    std::vector<uint32_t> children;  ///< kAnd / kOr: node indices
+    std::string where;               ///< "file:line:col" of the constraint, for messages
+    std::string text;                ///< the constraint as written ("prox >= t"), for reports
+  };
+  std::vector<Node> nodes;
+  uint32_t root = 0;
+};
+
+/// A fault (SEMANTICS.md 4): anchored (frozen joints) or static (extra constraints on q).
+struct FaultSpec {
+  enum class Kind : uint8_t { kFrozen, kStatic };
+  std::string name;               ///< "frozen(1)", "frozen(2,3)", "box_in_the_way"
+  Kind kind = Kind::kFrozen;
+  std::vector<int> frozen;        ///< kFrozen: 0-based task joint indices, ascending
+  Formula constraint;             ///< kStatic: alpha(q) <= 0 literals over CompiledSpec::tape
+  std::string where;
+};
+
+enum class ContainmentMode : uint8_t { kFast, kCertified };
+
+struct GridSpec {
+  int n_d = 20;                 ///< cells per 360 deg (SEMANTICS.md 3)
+  double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
+  ContainmentMode containment = ContainmentMode::kCertified;
+  int split_depth = 4;          ///< certified mode: max bisection depth of undecided cells
+};
+
+/// perf(c) (SEMANTICS.md 6). Default: eq. 15. Custom: a tape over vars [Lw, util_lo, util_hi]
+/// with one output.
+struct PerfSpec {
+  bool is_default = true;
+  Tape tape;
+  std::string where;
+};
+
+struct PathSpec {
+  std::string name;               ///< "ft"
+  std::vector<double> start;      ///< radians, one per task joint
+  double snap_max_cells = 2.0;    ///< snap distance in cell widths (SEMANTICS.md 6)
+  std::string where;
+};
+
+struct BaselineSpec {
+  bool joint_interpolated = false;
+  std::string where;
+};
+
+/// The spec's `output { ... }` block (defaults when absent); command-line options win over it.
+struct OutputSpec {
+  std::string directory;      ///< "" = the default, out/<spec name>/
+  bool export_cells = false;  ///< also write cells.csv
+  std::string where;
+};
+
+/// A parameter's final value (after --set), for reports.
+struct ParamValue {
+  std::string name;
+  std::vector<double> value;  ///< scalar: one entry; vector: its entries (as written, not radians)
+  bool overridden = false;
+  /// `max_over_q(e)` / `min_over_q(e)` params (not overridden): "max_over_q" or "min_over_q",
+  /// the certified bound on the true extremum (same unit as value), whether it is within the
+  /// solver's tolerance, and the point attaining value (degrees, one per task joint).
+  std::string computed;
+  double bound = 0;
+  bool certified = false;
+  std::vector<double> at_deg;
+};
+
+struct CompiledSpec {
+  std::string name;         ///< spec file stem, "puma560"
+  std::string source_path;
+  uint64_t hash = 0;        ///< FNV-1a 64 of the spec text, robot YAML, --set values, computed params
+  std::string robot_name;   ///< "" when the spec has no robot
+  std::vector<JointSpec> joints;
+
+  double horizon = 1.0;     ///< T (SEMANTICS.md 2)
+  double goal_tol = 1e-6;   ///< L = 1 / util = T decided within this tolerance
+
+  /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
+  /// "util" (time-free reduction, SEMANTICS.md 2), "phi" (robustness at t = 0), one output per
+  /// task and fault literal (referenced by Formula nodes), "position.x/y/z" (mm) when the spec
+  /// has a robot.
+  Tape tape;
+  uint32_t util_output = 0;
+  uint32_t phi_output = 0;
+  std::optional<uint32_t> position_output;  ///< index of position.x; y, z follow
+  Formula task;             ///< G at t = 0, joint limits NOT included (the lattice keeps them)
+
+  std::vector<FaultSpec> faults;
+  GridSpec grid;
+  PerfSpec perf;
+  std::vector<PathSpec> paths;
+  BaselineSpec baseline;
+  std::vector<ParamValue> params;
+  OutputSpec output;
+};
+
+}  // namespace lc::runtime

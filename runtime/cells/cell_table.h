@@ -1,0 +1,24 @@
+#pragma once
+// The decomposition's result (SEMANTICS.md 3): a verdict and utility bounds for every cell of
+// the lattice. Struct-of-arrays so the hot loops of recovery and paths stay in cache.
+
+#include <cstdint>
+#include <vector>
+
+#include "runtime/cells/lattice.h"
+
+namespace lc::runtime {
+
+enum class CellStatus : uint8_t { kOutside = 0, kInside = 1, kUnknown = 2 };
+const char* statusName(CellStatus s);  ///< "outside", "inside", "unknown"
+
+struct CellTable {
+  Lattice lattice;
+  std::vector<CellStatus> status;  ///< per cell
+  std::vector<double> util_lo;     ///< per cell; NaN unless inside (min of util over the cell)
+  std::vector<double> util_hi;     ///< per cell; NaN unless inside (max of util over the cell)
+
+  bool inside(CellId c) const { return status[c] == CellStatus::kInside; }
+};
+
+}  // namespace lc::runtime

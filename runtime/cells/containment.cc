@@ -1,0 +1,289 @@
+#include "runtime/cells/containment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "runtime/optim/box_optimizer.h"
+#include "runtime/eval/formula_eval.h"
+#include "runtime/optim/sample_pattern.h"
+
+namespace lc::runtime {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Sample sets (SEMANTICS.md 3: centre, corners, best sampled point as starts). Certified mode
+// searches harder because its searches decide which cells are worth bisecting.
+constexpr int kFastCorners = 8, kFastInterior = 4;
+constexpr int kCertifiedCorners = 16, kCertifiedInterior = 8;
+
+/// The max of one conjunct's phi as a function for the optimiser.
+class ConjunctFunction : public BoxFunction {
+ public:
+  ConjunctFunction(FormulaEvaluator* fe, uint32_t node) : fe_(fe), node_(node) {}
+  double eval(std::span<const double> x, std::span<double> grad) override {
+    if (grad.empty()) {
+      fe_->phi(x);
+      return fe_->nodeValue(node_);
+    }
+    return fe_->nodePhiGrad(node_, x, grad);
+  }
+
+ private:
+  FormulaEvaluator* fe_;
+  uint32_t node_;
+};
+
+bool sameFormula(const Formula& a, const Formula& b) {
+  if (a.root != b.root || a.nodes.size() != b.nodes.size()) return false;
+  for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+    const Formula::Node& x = a.nodes[i];
+    const Formula::Node& y = b.nodes[i];
+    if (x.kind != y.kind || x.children != y.children) return false;
+    if (x.kind == Formula::Kind::kLiteral && x.output != y.output) return false;
+  }
+  return true;
+}
+
+/// A formula prepared for one engine: its own copy (stable address) and evaluator.
+struct Prepared {
+  Prepared(const Tape& tape, const Formula& f) : formula(f), fe(tape, formula) {}
+  Formula formula;
+  FormulaEvaluator fe;
+};
+
+/// What one classification has learned so far.
+struct Evidence {
+  double found = -kInf;  ///< largest phi found at a real point of the box
+  double upper = -kInf;  ///< largest proved upper bound over the decided/left-over boxes
+  int boxes = 0;
+  int failed_runs = 0;
+};
+
+}  // namespace
+
+struct ContainmentEngine::Impl {
+  Impl(const CompiledSpec& s, ContainmentOptions o)
+      : spec(s),
+        options(o),
+        n(static_cast<int>(s.tape.n_vars)),
+        optimizer(n, BoxOptimizerOptions{o.max_evals, 1e-7, 1e-12}) {
+    const bool fast = o.mode == ContainmentMode::kFast;
+    starts = o.nlopt_starts > 0 ? o.nlopt_starts : (fast ? 2 : 3);
+    pattern = SamplePattern(n, fast ? kFastCorners : kCertifiedCorners,
+                            fast ? kFastInterior : kCertifiedInterior);
+    x.resize(n);
+    centre.resize(n);
+    grad.resize(n);
+    children.assign(static_cast<std::size_t>(std::max(o.split_depth, 0) + 1) * 2,
+                    std::vector<Interval>(n));
+  }
+
+  Prepared& prepare(const Formula& f);
+  bool sample(Prepared& p, std::span<const Interval> box, bool full, Evidence* ev);
+  bool localSearch(Prepared& p, std::span<const Interval> box,
+                   const std::vector<uint32_t>& conjuncts, Evidence* ev, bool* evidence_inside);
+  ContainmentVerdict classifyFast(Prepared& p, std::span<const Interval> box);
+  CellStatus prove(Prepared& p, std::span<const Interval> box, int depth, Evidence* ev);
+  int splitDimension(std::span<const Interval> box, std::span<const double> smear) const;
+
+  const CompiledSpec& spec;
+  ContainmentOptions options;
+  int n;
+  int starts = 2;
+  BoxOptimizer optimizer;
+  SamplePattern pattern;
+  std::vector<std::unique_ptr<Prepared>> cache;
+  std::vector<double> x, centre, grad;
+  // Per-conjunct best sample from the last sample() call (start for the local runs).
+  std::vector<std::vector<double>> best_sample;
+  std::vector<double> best_sample_value;
+  std::vector<std::vector<Interval>> children;  ///< [2*depth], [2*depth+1]: the two halves
+};
+
+Prepared& ContainmentEngine::Impl::prepare(const Formula& f) {
+  for (auto& p : cache) {
+    if (sameFormula(p->formula, f)) return *p;
+  }
+  cache.push_back(std::make_unique<Prepared>(spec.tape, f));
+  return *cache.back();
+}
+
+// Evaluates phi at the centre and (full) the fixed corners and interior points. True as soon
+// as a point with phi > 0 is found: a proof that the box is not inside.
+bool ContainmentEngine::Impl::sample(Prepared& p, std::span<const Interval> box, bool full,
+                                     Evidence* ev) {
+  FormulaEvaluator& fe = p.fe;
+  const std::vector<uint32_t>& conj = fe.conjuncts();
+  best_sample.resize(conj.size(), std::vector<double>(n));
+  best_sample_value.assign(conj.size(), -kInf);
+  const int count = full ? pattern.size() : 1;
+  for (int s = 0; s < count; ++s) {
+    pattern.point(s, box, x);  // point 0 is the centre
+    const double v = fe.phi(x);
+    ev->found = std::max(ev->found, v);
+    if (v > 0) return true;
+    for (std::size_t k = 0; k < conj.size(); ++k) {
+      const double vk = fe.nodeValue(conj[k]);
+      if (vk > best_sample_value[k]) {
+        best_sample_value[k] = vk;
+        best_sample[k] = x;
+      }
+    }
+  }
+  return false;
+}
+
+// Local maximisation of each listed conjunct from distinct starts (best sample, gradient
+// corner, centre). Every run's best point is re-evaluated with the value evaluator; a run
+// that failed is never evidence, only its points are. True if a point with phi > 0 was found.
+bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval> box,
+                                          const std::vector<uint32_t>& conjuncts, Evidence* ev,
+                                          bool* evidence_inside) {
+  FormulaEvaluator& fe = p.fe;
+  *evidence_inside = true;
+  const std::vector<uint32_t>& all = fe.conjuncts();
+  for (uint32_t node : conjuncts) {
+    const auto k = static_cast<std::size_t>(std::find(all.begin(), all.end(), node) - all.begin());
+    for (int j = 0; j < n; ++j) centre[j] = box[j].mid();
+    const double vc = fe.nodePhiGrad(node, centre, grad);
+    if (!(vc <= 0)) {  // NaN (undefined) or a violation at the centre
+      ev->found = std::max(ev->found, std::isnan(vc) ? kInf : vc);
+      return true;
+    }
+    std::vector<double> corner(n);
+    for (int j = 0; j < n; ++j) corner[j] = grad[j] > 0 ? box[j].hi : box[j].lo;
+    std::vector<std::vector<double>> start_list;
+    auto add = [&](const std::vector<double>& s) {
+      if (static_cast<int>(start_list.size()) < starts &&
+          std::find(start_list.begin(), start_list.end(), s) == start_list.end()) {
+        start_list.push_back(s);
+      }
+    };
+    if (k < best_sample.size() && best_sample_value[k] > -kInf) add(best_sample[k]);
+    add(corner);
+    add(centre);
+    ConjunctFunction f(&fe, node);
+    bool converged = false;
+    for (const auto& s : start_list) {
+      const BoxRunResult r = optimizer.run(f, Sense::kMaximise, box, s, 0.0);
+      if (r.outcome == RunOutcome::kFailed) ++ev->failed_runs;
+      if (r.outcome == RunOutcome::kConverged) converged = true;
+      const double v = fe.phi(r.best_x);  // re-evaluated: the only value we use
+      ev->found = std::max(ev->found, v);
+      if (v > 0) return true;
+    }
+    if (!converged) *evidence_inside = false;
+  }
+  return false;
+}
+
+ContainmentVerdict ContainmentEngine::Impl::classifyFast(Prepared& p,
+                                                         std::span<const Interval> box) {
+  Evidence ev;
+  ev.boxes = 1;
+  ContainmentVerdict v;
+  v.phi_upper = kInf;  // fast mode proves nothing
+  bool evidence_inside = false;
+  std::vector<uint32_t> conj;
+  for (uint32_t c : p.fe.conjuncts()) {
+    if (p.fe.kind(c) != Formula::Kind::kTrue) conj.push_back(c);
+  }
+  if (sample(p, box, true, &ev) || localSearch(p, box, conj, &ev, &evidence_inside)) {
+    v.status = CellStatus::kOutside;
+  } else {
+    // Local maxima <= 0 from converged runs: evidence, not proof (SEMANTICS.md 3).
+    v.status = evidence_inside ? CellStatus::kInside : CellStatus::kUnknown;
+  }
+  v.phi_found = ev.found;
+  v.boxes = ev.boxes;
+  v.failed_runs = ev.failed_runs;
+  return v;
+}
+
+int ContainmentEngine::Impl::splitDimension(std::span<const Interval> box,
+                                            std::span<const double> smear) const {
+  // Widest side first; among sides of (relatively) equal width the one along which phi
+  // varies most (largest smear), then the lowest index.
+  int best = 0;
+  for (int j = 1; j < n; ++j) {
+    const double wb = box[best].width(), wj = box[j].width();
+    if (wj > wb * (1 + 1e-9)) {
+      best = j;
+    } else if (wj >= wb * (1 - 1e-9) && smear[j] > smear[best]) {
+      best = j;
+    }
+  }
+  return best;
+}
+
+// Certified containment of a box: inside only when proved by intervals on the box or on
+// every piece of its bisection; outside when a point with phi > 0 is found or intervals prove
+// phi > 0 everywhere; otherwise unknown (SEMANTICS.md 3).
+CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval> box, int depth,
+                                          Evidence* ev) {
+  FormulaEvaluator& fe = p.fe;
+  ++ev->boxes;
+  const PhiBound b = fe.bound(box, true);
+  if (b.lo > 0) {
+    for (int j = 0; j < n; ++j) centre[j] = box[j].mid();
+    ev->found = std::max(ev->found, fe.phi(centre));
+    return CellStatus::kOutside;
+  }
+  if (b.domain_ok && b.hi <= 0) {
+    ev->upper = std::max(ev->upper, b.hi);
+    return CellStatus::kInside;
+  }
+  // Conjuncts not yet proved <= 0, and the split side, before sampling changes fe's state.
+  std::vector<uint32_t> undecided;
+  for (uint32_t c : fe.conjuncts()) {
+    if (!b.domain_ok || fe.nodeBound(c).hi > 0) undecided.push_back(c);
+  }
+  const int dim = splitDimension(box, fe.smear());
+  if (sample(p, box, depth == 0, ev)) return CellStatus::kOutside;
+  if (depth == 0) {
+    bool evidence_inside = false;
+    if (localSearch(p, box, undecided, ev, &evidence_inside)) return CellStatus::kOutside;
+  }
+  if (depth >= options.split_depth) {
+    ev->upper = std::max(ev->upper, b.domain_ok ? b.hi : kInf);
+    return CellStatus::kUnknown;
+  }
+  std::vector<Interval>& left = children[2 * depth];
+  std::vector<Interval>& right = children[2 * depth + 1];
+  std::copy(box.begin(), box.end(), left.begin());
+  std::copy(box.begin(), box.end(), right.begin());
+  const double mid = box[dim].mid();
+  left[dim].hi = mid;
+  right[dim].lo = mid;
+  const CellStatus a = prove(p, left, depth + 1, ev);
+  if (a == CellStatus::kOutside) return a;
+  const CellStatus c = prove(p, right, depth + 1, ev);
+  if (c == CellStatus::kOutside) return c;
+  return a == CellStatus::kInside && c == CellStatus::kInside ? CellStatus::kInside
+                                                              : CellStatus::kUnknown;
+}
+
+ContainmentEngine::ContainmentEngine(const CompiledSpec& spec, ContainmentOptions options)
+    : impl_(std::make_unique<Impl>(spec, options)) {}
+
+ContainmentEngine::~ContainmentEngine() = default;
+
+ContainmentVerdict ContainmentEngine::classify(const Formula& formula,
+                                               std::span<const Interval> box) {
+  Prepared& p = impl_->prepare(formula);
+  if (impl_->options.mode == ContainmentMode::kFast) return impl_->classifyFast(p, box);
+  Evidence ev;
+  ContainmentVerdict v;
+  v.status = impl_->prove(p, box, 0, &ev);
+  v.phi_upper = v.status == CellStatus::kOutside ? kInf : ev.upper;
+  v.phi_found = ev.found;
+  v.boxes = ev.boxes;
+  v.failed_runs = ev.failed_runs;
+  return v;
+}
+
+}  // namespace lc::runtime

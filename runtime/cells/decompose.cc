@@ -1,0 +1,220 @@
+#include "runtime/cells/decompose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "runtime/cells/containment.h"
+#include "runtime/exec/parallel_chunks.h"
+#include "runtime/cells/util_bounds.h"
+
+namespace lc::runtime {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr uint64_t kMaxCells = 0xfffffffeull;  // CellId kNoCell = 2^32 - 1 is reserved
+constexpr uint64_t kChunkCells = 512;
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Per-thread tallies, merged in thread order after the pass (sums and maxima: the merged
+/// values do not depend on which thread did which chunk).
+struct alignas(64) ThreadStats {
+  uint64_t inside = 0, outside = 0, unknown = 0, boxes = 0, failed_runs = 0;
+  double containment_gap = 0;
+  double util_lo_gap = 0, util_hi_gap = 0;
+};
+
+StageResult stopped(const RunControl& control, const char* what) {
+  const bool cancelled = control.cancel && control.cancel->load();
+  return {cancelled ? StageStatus::kCancelled : StageStatus::kTimeLimit,
+          std::string(what) + (cancelled ? " interrupted" : " stopped by the time limit") +
+              "; nothing was written"};
+}
+
+std::string axisCounts(const Lattice& lattice) {
+  std::string s;
+  for (int j = 0; j < lattice.dims(); ++j) {
+    if (j) s += " x ";
+    s += std::to_string(lattice.axis(j).count);
+  }
+  return s;
+}
+
+// Pass 1: a containment verdict for every cell.
+bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
+                   const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
+  const Lattice& lattice = table->lattice;
+  ContainmentOptions copt;
+  copt.mode = options.mode;
+  copt.split_depth = options.split_depth;
+  return runChunks(lattice.cellCount64(), kChunkCells, control, "decompose", [&](int t) {
+    return [&, t, engine = std::make_shared<ContainmentEngine>(spec, copt),
+            box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
+      ThreadStats& s = (*ts)[t];
+      for (uint64_t c = begin; c < end; ++c) {
+        lattice.box(static_cast<CellId>(c), box);
+        const ContainmentVerdict v = engine->classify(spec.task, box);
+        table->status[c] = v.status;
+        s.boxes += static_cast<uint64_t>(v.boxes);
+        s.failed_runs += static_cast<uint64_t>(v.failed_runs);
+        switch (v.status) {
+          case CellStatus::kInside: ++s.inside; break;
+          case CellStatus::kOutside: ++s.outside; break;
+          case CellStatus::kUnknown:
+            ++s.unknown;
+            s.containment_gap = std::max(s.containment_gap, v.phi_upper - v.phi_found);
+            break;
+        }
+      }
+    };
+  });
+}
+
+// Pass 2: util_lo / util_hi of every inside cell.
+bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
+                    const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
+  const Lattice& lattice = table->lattice;
+  UtilBoundsOptions uopt;
+  uopt.certify = options.certify_util;
+  // Multi-start search for the util extremes (they can sit in several local optima of a cell).
+  // Certified: 4 starts and 64 interior samples found the sampled optimum in 3000 of 3000
+  // random Puma cells at n_d = 20 (4^5 grid + 200 random points each); fast: 2 starts, 16
+  // samples, missed 2 of 3000 by at most 1.8e-4 at a third of the cost.
+  const bool fast = options.mode == ContainmentMode::kFast;
+  uopt.starts = fast ? 2 : 4;
+  uopt.interior = fast ? 16 : 64;
+  return runChunks(lattice.cellCount64(), kChunkCells, control, "utility", [&](int t) {
+    return [&, t, bounder = std::make_shared<UtilBounder>(spec.tape, spec.util_output, uopt),
+            box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
+      ThreadStats& s = (*ts)[t];
+      for (uint64_t c = begin; c < end; ++c) {
+        if (table->status[c] != CellStatus::kInside) continue;
+        lattice.box(static_cast<CellId>(c), box);
+        const UtilBounds u = bounder->bound(box);
+        table->util_lo[c] = u.lo;
+        table->util_hi[c] = u.hi;
+        s.failed_runs += static_cast<uint64_t>(u.failed_runs);
+        if (options.certify_util) {
+          // max(0, .): the optimiser's double value may sit an ulp past a tight bound.
+          s.util_lo_gap = std::max(s.util_lo_gap, std::max(0.0, u.lo - u.lo_bound));
+          s.util_hi_gap = std::max(s.util_hi_gap, std::max(0.0, u.hi_bound - u.hi));
+        }
+      }
+    };
+  });
+}
+
+}  // namespace
+
+std::string formatBytes(uint64_t bytes) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = static_cast<double>(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 6) {
+    v /= 1024;
+    ++u;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, u == 0 || v >= 100 ? "%.0f %s" : "%.1f %s", v, units[u]);
+  return buf;
+}
+
+DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads) {
+  DecomposeEstimate e;
+  const Lattice lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
+  uint64_t cells = 1;
+  for (int j = 0; j < lattice.dims(); ++j) {
+    if (__builtin_mul_overflow(cells, static_cast<uint64_t>(lattice.axis(j).count), &cells)) {
+      e.cells_overflow = true;
+      cells = UINT64_MAX;
+      break;
+    }
+  }
+  e.cells = cells;
+  if (e.cells_overflow || __builtin_mul_overflow(cells, kCellTableBytesPerCell, &e.table_bytes)) {
+    e.table_bytes = UINT64_MAX;
+  }
+  // Per thread: value, gradient and interval evaluators over at most two copies of the tape
+  // (formula and util tapes), about 100 bytes per slot, plus optimiser and sample buffers.
+  const uint64_t per_thread = 2 * 100 * static_cast<uint64_t>(spec.tape.n_slots) + (64u << 10);
+  e.scratch_bytes = per_thread * static_cast<uint64_t>(std::max(threads, 1));
+  return e;
+}
+
+StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
+                      const RunControl& control, CellTable* out, DecomposeStats* stats) {
+  const auto t0 = Clock::now();
+  *out = CellTable();
+  *stats = DecomposeStats();
+  if (spec.grid.n_d < 1) {
+    return {StageStatus::kError, "n_d must be at least 1 (got " + std::to_string(spec.grid.n_d) + ")"};
+  }
+  stats->estimate = estimateDecomposition(spec, control.threads);
+  const DecomposeEstimate& e = stats->estimate;
+  const Lattice lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
+  const std::string n_d = "n_d = " + std::to_string(spec.grid.n_d);
+  if (e.cells_overflow || e.cells > kMaxCells) {
+    return {StageStatus::kOutOfMemoryBudget,
+            n_d + " gives " + (e.cells_overflow ? std::string("more than 2^64") : std::to_string(e.cells)) +
+                " cells in the joint limits (" + axisCounts(lattice) + "), more than the " +
+                std::to_string(kMaxCells) + " a cell id can address; lower n_d"};
+  }
+  if (e.total_bytes() > options.max_memory_bytes) {
+    return {StageStatus::kOutOfMemoryBudget,
+            "the decomposition at " + n_d + " needs about " + formatBytes(e.total_bytes()) + " (" +
+                std::to_string(e.cells) + " cells (" + axisCounts(lattice) + ") x " +
+                std::to_string(kCellTableBytesPerCell) + " bytes for the cell table + " +
+                formatBytes(e.scratch_bytes) + " of per-thread scratch), over the memory budget of " +
+                formatBytes(options.max_memory_bytes) + "; lower n_d or raise --max-memory"};
+  }
+  CellTable table;
+  table.lattice = lattice;
+  table.status.assign(e.cells, CellStatus::kOutside);
+  table.util_lo.assign(e.cells, kNaN);
+  table.util_hi.assign(e.cells, kNaN);
+  std::vector<ThreadStats> ts(static_cast<std::size_t>(std::max(control.threads, 1)));
+
+  const auto t1 = Clock::now();
+  if (!classifyCells(spec, options, control, &table, &ts)) return stopped(control, "decomposition");
+  stats->seconds_classification = secondsSince(t1);
+  const auto t2 = Clock::now();
+  if (!boundUtilities(spec, options, control, &table, &ts)) return stopped(control, "decomposition");
+  stats->seconds_util = secondsSince(t2);
+
+  stats->in_limits = e.cells;
+  stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
+  stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
+  stats->containment_gap = options.mode == ContainmentMode::kFast ? kNaN : 0.0;
+  for (const ThreadStats& s : ts) {
+    stats->inside += s.inside;
+    stats->outside += s.outside;
+    stats->unknown += s.unknown;
+    stats->boxes += s.boxes;
+    stats->failed_nlopt_runs += s.failed_runs;
+    if (options.mode != ContainmentMode::kFast) {
+      stats->containment_gap = std::max(stats->containment_gap, s.containment_gap);
+    }
+    if (options.certify_util) {
+      stats->util_lo_gap = std::max(stats->util_lo_gap, s.util_lo_gap);
+      stats->util_hi_gap = std::max(stats->util_hi_gap, s.util_hi_gap);
+    }
+  }
+  const double table_bytes = static_cast<double>(table.status.capacity() * sizeof(CellStatus) +
+                                                 table.util_lo.capacity() * sizeof(double) +
+                                                 table.util_hi.capacity() * sizeof(double));
+  stats->table_bytes_per_cell = e.cells ? table_bytes / static_cast<double>(e.cells) : 0.0;
+  *out = std::move(table);
+  stats->seconds_total = secondsSince(t0);
+  return {};
+}
+
+}  // namespace lc::runtime

@@ -1,0 +1,61 @@
+#pragma once
+// The decomposition stage (SEMANTICS.md 3, paper 4.1): the lattice of cells in the joint
+// limits, a containment verdict for every cell and utility bounds for the inside cells.
+// Work is split into a fixed partition of cell ids handed to threads by an atomic counter;
+// each cell's result depends only on the cell, so the table is identical for any thread count.
+
+#include <cstdint>
+#include <string>
+
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/exec/run_control.h"
+
+namespace lc::runtime {
+
+struct DecomposeOptions {
+  ContainmentMode mode = ContainmentMode::kCertified;
+  int split_depth = 4;                     ///< certified: bisection depth of undecided cells
+  uint64_t max_memory_bytes = 8ull << 30;  ///< refuse before allocating more than this
+  /// Compute the interval certificate of util_lo/util_hi (default: in certified mode only).
+  bool certify_util = true;
+};
+
+/// What a decomposition would allocate, from the spec alone (the memory guard).
+struct DecomposeEstimate {
+  uint64_t cells = 0;            ///< cells in the limits (saturates at UINT64_MAX)
+  bool cells_overflow = false;   ///< the count does not fit in 64 bits
+  uint64_t table_bytes = 0;      ///< cell table
+  uint64_t scratch_bytes = 0;    ///< per-thread evaluators and optimisers, all threads
+  uint64_t total_bytes() const { return table_bytes + scratch_bytes; }
+};
+
+/// Resident bytes per cell of the CellTable (status + util_lo + util_hi).
+inline constexpr uint64_t kCellTableBytesPerCell = 1 + 8 + 8;
+
+DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads);
+
+struct DecomposeStats {
+  uint64_t in_limits = 0, inside = 0, outside = 0, unknown = 0;
+  /// Certified mode: largest (phi upper bound - largest phi found) over unknown cells, 0 when
+  /// none is unknown; NaN in fast mode (nothing is proved).
+  double containment_gap = 0;
+  /// Largest (util_lo - certified lower bound) and (certified upper bound - util_hi) over the
+  /// inside cells; NaN when not computed, +inf when some cell had no certificate.
+  double util_lo_gap = 0, util_hi_gap = 0;
+  uint64_t boxes = 0;              ///< boxes examined by containment (cells + bisection pieces)
+  uint64_t failed_nlopt_runs = 0;  ///< NLopt runs that failed (never used as evidence)
+  double seconds_classification = 0, seconds_util = 0, seconds_total = 0;
+  double table_bytes_per_cell = 0;
+  DecomposeEstimate estimate;
+};
+
+/// Formats a byte count for messages: "512 MiB", "1.2 GiB", "870 B".
+std::string formatBytes(uint64_t bytes);
+
+/// Runs the decomposition of spec.task on the lattice of spec.grid into *out. On any status
+/// but kOk *out is left empty (nothing half-done) and the message says why.
+StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
+                      const RunControl& control, CellTable* out, DecomposeStats* stats);
+
+}  // namespace lc::runtime

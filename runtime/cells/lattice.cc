@@ -1,0 +1,94 @@
+#include "runtime/cells/lattice.h"
+
+#include <cmath>
+
+#include "runtime/cells/cell_table.h"
+
+namespace lc::runtime {
+
+namespace {
+// Limits that sit on a lattice point up to rounding (e.g. -180 deg given in radians) must count
+// as on it, so ceil/floor are taken with this slack (in units of cells).
+constexpr double kLatticeSlack = 1e-9;
+}  // namespace
+
+Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin) {
+  const double width = 2.0 * M_PI / n_d;
+  axes_.resize(joints.size());
+  stride_.assign(joints.size(), 1);
+  total_ = 1;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    LatticeAxis& ax = axes_[j];
+    const double k_first = std::ceil((joints[j].lo - origin) / width - kLatticeSlack);
+    const double k_end = std::floor((joints[j].hi - origin) / width + kLatticeSlack);
+    ax.k0 = static_cast<int64_t>(k_first);
+    ax.count = k_end > k_first ? static_cast<int32_t>(k_end - k_first) : 0;
+    ax.width = width;
+    ax.lo = origin + static_cast<double>(ax.k0) * width;
+    total_ *= static_cast<uint64_t>(ax.count);
+  }
+  for (int j = static_cast<int>(joints.size()) - 2; j >= 0; --j) {
+    stride_[j] = stride_[j + 1] * static_cast<uint64_t>(axes_[j + 1].count);
+  }
+}
+
+CellId Lattice::id(std::span<const int32_t> x) const {
+  uint64_t c = 0;
+  for (std::size_t j = 0; j < axes_.size(); ++j) c += static_cast<uint64_t>(x[j]) * stride_[j];
+  return static_cast<CellId>(c);
+}
+
+void Lattice::coords(CellId c, std::span<int32_t> x) const {
+  for (std::size_t j = 0; j < axes_.size(); ++j) {
+    x[j] = static_cast<int32_t>((c / stride_[j]) % static_cast<uint64_t>(axes_[j].count));
+  }
+}
+
+CellId Lattice::neighbour(CellId c, int j, int dir) const {
+  const int32_t x = coord(c, j) + dir;
+  if (x < 0 || x >= axes_[j].count) return kNoCell;
+  return dir > 0 ? static_cast<CellId>(c + stride_[j]) : static_cast<CellId>(c - stride_[j]);
+}
+
+void Lattice::box(CellId c, std::span<Interval> out) const {
+  for (std::size_t j = 0; j < axes_.size(); ++j) {
+    const LatticeAxis& ax = axes_[j];
+    const double k = static_cast<double>(ax.k0 + coord(c, static_cast<int>(j)));
+    const double origin = ax.lo - static_cast<double>(ax.k0) * ax.width;
+    out[j] = Interval(origin + k * ax.width, origin + (k + 1) * ax.width);
+  }
+}
+
+void Lattice::centre(CellId c, std::span<double> out) const {
+  for (std::size_t j = 0; j < axes_.size(); ++j) {
+    const LatticeAxis& ax = axes_[j];
+    const double k = static_cast<double>(ax.k0 + coord(c, static_cast<int>(j)));
+    const double origin = ax.lo - static_cast<double>(ax.k0) * ax.width;
+    out[j] = origin + (k + 0.5) * ax.width;
+  }
+}
+
+CellId Lattice::containing(std::span<const double> q) const {
+  if (total_ == 0) return kNoCell;
+  uint64_t c = 0;
+  for (std::size_t j = 0; j < axes_.size(); ++j) {
+    const LatticeAxis& ax = axes_[j];
+    const double u = (q[j] - ax.lo) / ax.width;
+    if (!(u >= 0) || u > ax.count) return kNoCell;  // also rejects NaN
+    int32_t x = static_cast<int32_t>(std::floor(u));
+    if (x == ax.count) x = ax.count - 1;  // the top face belongs to the last cell
+    c += static_cast<uint64_t>(x) * stride_[j];
+  }
+  return static_cast<CellId>(c);
+}
+
+const char* statusName(CellStatus s) {
+  switch (s) {
+    case CellStatus::kOutside: return "outside";
+    case CellStatus::kInside: return "inside";
+    case CellStatus::kUnknown: return "unknown";
+  }
+  return "?";
+}
+
+}  // namespace lc::runtime

@@ -1,0 +1,224 @@
+#include "runtime/cells/util_bounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lc::runtime {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+class UtilFunction : public BoxFunction {
+ public:
+  UtilFunction(ValueEvaluator* value, GradientEvaluator* gradient)
+      : value_(value), gradient_(gradient) {}
+  double eval(std::span<const double> x, std::span<double> grad) override {
+    double v = 0;
+    if (grad.empty()) {
+      value_->eval(x, std::span<double>(&v, 1));
+    } else {
+      gradient_->eval(x, 0, &v, grad);
+    }
+    return v;
+  }
+
+ private:
+  ValueEvaluator* value_;
+  GradientEvaluator* gradient_;
+};
+
+}  // namespace
+
+struct UtilBounder::Impl {
+  Impl(const Tape& spec_tape, uint32_t util_output, UtilBoundsOptions o)
+      : options(o),
+        tape(spec_tape.extract({util_output})),
+        value(tape),
+        gradient(tape),
+        interval(tape),
+        affine(tape),
+        optimizer(static_cast<int>(tape.n_vars), BoxOptimizerOptions{o.max_evals, 1e-8, 1e-13}),
+        fn(&value, &gradient) {
+    const std::size_t n = tape.n_vars;
+    pattern = SamplePattern(static_cast<int>(n), o.corners, o.interior);
+    sample_values.resize(static_cast<std::size_t>(pattern.size()));
+    x.resize(n);
+    centre.resize(n);
+    grad.resize(n);
+    corner.resize(n);
+    point_box.resize(n);
+    children.assign(2 * static_cast<std::size_t>(std::max(o.certify_depth, 0) + 1),
+                    std::vector<Interval>(n));
+    grad_box.resize(n);
+  }
+
+  /// The util value at x as the value evaluator gives it (the number we report).
+  double valueAt(std::span<const double> x) {
+    double v = 0;
+    value.eval(x, std::span<double>(&v, 1));
+    return v;
+  }
+  double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
+  void certify(std::span<const Interval> box, UtilBounds* out);
+  bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
+  void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
+              UtilBounds* out);
+
+  UtilBoundsOptions options;
+  Tape tape;
+  ValueEvaluator value;
+  GradientEvaluator gradient;
+  IntervalEvaluator interval;
+  AffineEvaluator affine;
+  BoxOptimizer optimizer;
+  UtilFunction fn;
+  SamplePattern pattern;
+  std::vector<double> centre, grad, corner, x, sample_values;
+  std::vector<int> order;
+  std::vector<std::vector<double>> starts;
+  std::vector<Interval> point_box, grad_box;
+  std::vector<std::vector<Interval>> children;  ///< [2*depth], [2*depth+1]: the two halves
+};
+
+// Best value over local runs started at the best distinct sample points and at the corner the
+// centre gradient points to (the optimum of the linearisation). Only re-evaluated values count;
+// NaN points are skipped (util is defined wherever the task holds).
+double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, UtilBounds* out) {
+  const bool max = sense == Sense::kMaximise;
+  auto better = [max](double a, double b) { return max ? a > b : a < b; };
+  // Sample indices ordered best first (ties by index: deterministic).
+  order.resize(sample_values.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const double va = sample_values[a], vb = sample_values[b];
+    if (std::isnan(vb)) return !std::isnan(va);
+    return !std::isnan(va) && better(va, vb);
+  });
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (double v : sample_values) {
+    if (!std::isnan(v) && (std::isnan(best) || better(v, best))) best = v;
+  }
+  const std::size_t n = corner.size();
+  for (std::size_t j = 0; j < n; ++j) corner[j] = (grad[j] > 0) == max ? box[j].hi : box[j].lo;
+  starts.clear();
+  starts.push_back(corner);
+  for (int idx : order) {
+    if (static_cast<int>(starts.size()) >= options.starts + 1) break;
+    if (std::isnan(sample_values[idx])) break;
+    pattern.point(idx, box, x);
+    if (std::find(starts.begin(), starts.end(), x) == starts.end()) starts.push_back(x);
+  }
+  const double stop = max ? kInf : -kInf;
+  for (const std::vector<double>& start : starts) {
+    const BoxRunResult r = optimizer.run(fn, sense, box, start, stop);
+    if (r.outcome == RunOutcome::kFailed) ++out->failed_runs;
+    const double v = valueAt(r.best_x);
+    if (!std::isnan(v) && (std::isnan(best) || better(v, best))) best = v;
+  }
+  return best;
+}
+
+// Sound enclosure of util over one box: the natural extension intersected with the affine
+// enclosure and (mean_value) the mean-value form around the centre, f(m) enclosed by an
+// interval evaluation at [m, m]. False if neither the natural nor the affine evaluation is
+// free of domain errors. *split: the side to bisect (widest, ties by affine sensitivity).
+bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, Interval* out,
+                                int* split) {
+  Interval natural, aff;
+  const bool natural_ok = interval.eval(box, std::span<Interval>(&natural, 1));
+  const bool affine_ok = affine.eval(box, std::span<Interval>(&aff, 1));
+  Interval e = natural;
+  const double lo = std::max(e.lo, aff.lo), hi = std::min(e.hi, aff.hi);
+  if (lo <= hi) e = Interval(lo, hi);
+  const std::span<const double> g = affine.coefficients(0);
+  *split = 0;
+  for (std::size_t j = 1; j < box.size(); ++j) {
+    const double wb = box[*split].width(), wj = box[j].width();
+    const bool wider = wj > wb * (1 + 1e-9);
+    const bool tie = !wider && wj >= wb * (1 - 1e-9);
+    if (wider || (tie && !g.empty() && std::fabs(g[j]) > std::fabs(g[*split]))) *split = static_cast<int>(j);
+  }
+  if (mean_value && natural_ok) {
+    for (std::size_t j = 0; j < box.size(); ++j) point_box[j] = Interval(box[j].mid());
+    Interval fm, value_box;
+    if (interval.eval(point_box, std::span<Interval>(&fm, 1)) &&
+        interval.evalGradient(box, 0, &value_box, grad_box)) {
+      Interval mv = fm;
+      for (std::size_t j = 0; j < box.size(); ++j) mv = mv + grad_box[j] * (box[j] - point_box[j]);
+      const double l2 = std::max(e.lo, mv.lo), h2 = std::min(e.hi, mv.hi);
+      if (!std::isnan(mv.lo) && !std::isnan(mv.hi) && l2 <= h2) e = Interval(l2, h2);
+    }
+  }
+  *out = e;
+  return (natural_ok || affine_ok) && !std::isnan(e.lo) && !std::isnan(e.hi);
+}
+
+// Branch and bound on the certificate: a piece whose lower (upper) bound is more than kTol
+// below util_lo (above util_hi) is bisected, up to certify_depth (3: on the Puma 560 at
+// n_d = 10 the largest gaps fall from 0.28 / 0.24 to 0.14 / 0.18 for 1.9 times the cost); the bounds are the min
+// (max) over the final pieces. Gates of literals the cell satisfies only piecewise (their
+// enclosures undecided on the whole cell) resolve on the pieces.
+void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo,
+                               bool need_hi, UtilBounds* out) {
+  constexpr double kTol = 1e-3;
+  Interval e;
+  int dim = 0;
+  if (!enclose(box, depth == 0, &e, &dim)) e = Interval::entire();
+  const bool refine_lo = need_lo && e.lo < out->lo - kTol;
+  const bool refine_hi = need_hi && e.hi > out->hi + kTol;
+  const bool last = depth >= options.certify_depth;
+  if (need_lo && (!refine_lo || last)) out->lo_bound = std::min(out->lo_bound, e.lo);
+  if (need_hi && (!refine_hi || last)) out->hi_bound = std::max(out->hi_bound, e.hi);
+  if (last || (!refine_lo && !refine_hi)) return;
+  std::vector<Interval>& left = children[2 * static_cast<std::size_t>(depth)];
+  std::vector<Interval>& right = children[2 * static_cast<std::size_t>(depth) + 1];
+  std::copy(box.begin(), box.end(), left.begin());
+  std::copy(box.begin(), box.end(), right.begin());
+  const double mid = box[dim].mid();
+  left[dim].hi = mid;
+  right[dim].lo = mid;
+  refine(left, depth + 1, refine_lo, refine_hi, out);
+  refine(right, depth + 1, refine_lo, refine_hi, out);
+}
+
+void UtilBounder::Impl::certify(std::span<const Interval> box, UtilBounds* out) {
+  out->lo_bound = kInf;
+  out->hi_bound = -kInf;
+  refine(box, 0, true, true, out);
+  if (std::isnan(out->lo_bound)) out->lo_bound = -kInf;
+  if (std::isnan(out->hi_bound)) out->hi_bound = kInf;
+}
+
+UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBoundsOptions options)
+    : impl_(std::make_unique<Impl>(spec_tape, util_output, options)) {}
+
+UtilBounder::~UtilBounder() = default;
+
+UtilBounds UtilBounder::bound(std::span<const Interval> box) {
+  Impl& m = *impl_;
+  UtilBounds out;
+  for (std::size_t j = 0; j < box.size(); ++j) m.centre[j] = box[j].mid();
+  double cv = 0;
+  m.gradient.eval(m.centre, 0, &cv, m.grad);
+  (void)cv;  // the centre is sample 0
+  for (double& g : m.grad) {
+    if (!std::isfinite(g)) g = 0;
+  }
+  for (int i = 0; i < m.pattern.size(); ++i) {
+    m.pattern.point(i, box, m.x);
+    m.sample_values[static_cast<std::size_t>(i)] = m.valueAt(m.x);
+  }
+  out.lo = m.optimise(Sense::kMinimise, box, &out);
+  out.hi = m.optimise(Sense::kMaximise, box, &out);
+  if (m.options.certify) {
+    m.certify(box, &out);
+  } else {
+    out.lo_bound = -kInf;
+    out.hi_bound = kInf;
+  }
+  return out;
+}
+
+}  // namespace lc::runtime

@@ -1,0 +1,53 @@
+#pragma once
+// Utility bounds of a cell (SEMANTICS.md 3): util_lo = min and util_hi = max of util over the
+// cell, from bound-constrained NLopt runs (the reported values: real points' values), with
+// a sound interval enclosure (natural and mean-value forms) as their certificate. One object
+// per thread; the tape is shared read-only.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "runtime/eval/affine_eval.h"
+#include "runtime/optim/box_optimizer.h"
+#include "runtime/eval/interval.h"
+#include "runtime/optim/sample_pattern.h"
+#include "ir/tape.h"
+#include "runtime/eval/tape_eval.h"
+
+namespace lc::runtime {
+
+struct UtilBoundsOptions {
+  /// Local runs per direction: from the best distinct points of the sample set (centre,
+  /// corners, interior points) and the corner the centre gradient points to.
+  int starts = 4;
+  int corners = 32;      ///< fixed corners sampled (all 2^n when fewer)
+  int interior = 64;     ///< fixed interior (Halton) points sampled
+  bool certify = true;   ///< compute the interval enclosure
+  int certify_depth = 3; ///< bisection depth of the certificate's branch and bound
+  int max_evals = 60;    ///< evaluations per local run
+};
+
+struct UtilBounds {
+  double lo = 0;   ///< smallest util found at a point of the box (>= the true minimum)
+  double hi = 0;   ///< largest util found at a point of the box (<= the true maximum)
+  /// Certificate: the true minimum is >= lo_bound and the true maximum <= hi_bound
+  /// (-inf / +inf when not computed or when the interval evaluation hit a domain error).
+  double lo_bound = 0;
+  double hi_bound = 0;
+  int failed_runs = 0;
+};
+
+class UtilBounder {
+ public:
+  UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBoundsOptions options);
+  ~UtilBounder();
+  UtilBounds bound(std::span<const Interval> box);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lc::runtime

@@ -1,0 +1,255 @@
+#include "runtime/eval/affine_eval.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "runtime/eval/interval_step.h"
+
+namespace lc::runtime {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Two units in the last place relative: bounds one rounding (or one libm call) of a result.
+constexpr double kU = 2.0 * std::numeric_limits<double>::epsilon();
+// Absolute slack per operation, for underflow.
+constexpr double kTiny = 1e-300;
+
+double mag(Interval v) { return std::max(std::fabs(v.lo), std::fabs(v.hi)); }
+
+Interval intersect(Interval a, Interval b) {
+  const double lo = std::max(a.lo, b.lo), hi = std::min(a.hi, b.hi);
+  return lo <= hi ? Interval(lo, hi) : a;  // both sound: disjoint only through NaN; keep a
+}
+
+bool finiteInterval(Interval v) { return std::isfinite(v.lo) && std::isfinite(v.hi); }
+
+/// Natural interval step: the same rules and domain checks as IntervalEvaluator.
+Interval naturalStep(const Instr& in, const Tape& tape, const Interval* s,
+                     std::span<const Interval> box, bool* ok) {
+  if (in.op == Op::kConst) return Interval(tape.constants[in.a]);
+  if (in.op == Op::kVar) return box[in.a];
+  return intervalOpStep(in, s, ok);
+}
+
+}  // namespace
+
+AffineEvaluator::AffineEvaluator(const Tape& tape) : tape_(tape), n_(tape.n_vars) {
+  c_.assign(tape.n_slots, 0.0);
+  r_.assign(tape.n_slots, 0.0);
+  g_.assign(static_cast<std::size_t>(tape.n_slots) * n_, 0.0);
+  affine_.assign(tape.n_slots, 0);
+  iv_.assign(tape.n_slots, Interval());
+}
+
+double AffineEvaluator::radius(uint32_t slot) const {
+  const double* gs = g(slot);
+  double sum = r_[slot];
+  for (uint32_t i = 0; i < n_; ++i) sum += std::fabs(gs[i]);
+  return sum * (1 + n_ * kU) + kTiny;  // rounded up
+}
+
+Interval AffineEvaluator::range(uint32_t slot) const { return iv_[slot]; }
+
+void AffineEvaluator::setInterval(uint32_t slot, Interval v) {
+  iv_[slot] = v;
+  double* gs = g(slot);
+  std::fill(gs, gs + n_, 0.0);
+  if (!finiteInterval(v)) {
+    affine_[slot] = 0;
+    return;
+  }
+  affine_[slot] = 1;
+  if (v.lo == v.hi) {  // a sound point enclosure is the exact value (constants)
+    c_[slot] = v.lo;
+    r_[slot] = 0;
+    return;
+  }
+  c_[slot] = 0.5 * v.lo + 0.5 * v.hi;
+  r_[slot] = (0.5 * v.hi - 0.5 * v.lo) * (1 + kU) + kU * (std::fabs(v.lo) + std::fabs(v.hi)) + kTiny;
+}
+
+// Adds the rounding error of the centre and coefficients (extra: the op's own error terms),
+// then intersects the form's range with the natural enclosure already in iv_[slot].
+void AffineEvaluator::finish(uint32_t slot, double extra_err) {
+  double err = kU * std::fabs(c_[slot]) + extra_err;
+  const double* gs = g(slot);
+  for (uint32_t i = 0; i < n_; ++i) err += kU * std::fabs(gs[i]);
+  r_[slot] = (r_[slot] + err) * (1 + 4 * kU) + kTiny;
+  const double rad = radius(slot);
+  if (!std::isfinite(c_[slot]) || !std::isfinite(rad)) {
+    affine_[slot] = 0;
+    return;
+  }
+  affine_[slot] = 1;
+  const Interval form(std::nextafter(c_[slot] - rad, -kInf), std::nextafter(c_[slot] + rad, kInf));
+  iv_[slot] = intersect(iv_[slot], form);
+}
+
+void AffineEvaluator::copySlot(uint32_t out, uint32_t from) {
+  c_[out] = c_[from];
+  r_[out] = r_[from];
+  std::copy(g(from), g(from) + n_, g(out));
+  affine_[out] = affine_[from];
+  iv_[out] = intersect(iv_[out], iv_[from]);
+}
+
+void AffineEvaluator::addSub(uint32_t out, uint32_t a, uint32_t b, double sign) {
+  c_[out] = c_[a] + sign * c_[b];
+  const double *ga = g(a), *gb = g(b);
+  double* go = g(out);
+  for (uint32_t i = 0; i < n_; ++i) go[i] = ga[i] + sign * gb[i];
+  r_[out] = r_[a] + r_[b];
+  finish(out, 0);
+}
+
+// (ca + Da)(cb + Db) = ca cb + ca Lb + cb La + [ca Rb + cb Ra + Da Db].
+void AffineEvaluator::mul(uint32_t out, uint32_t a, uint32_t b) {
+  const double ca = c_[a], cb = c_[b];
+  const double ra = radius(a), rb = radius(b);
+  const double *ga = g(a), *gb = g(b);
+  double* go = g(out);
+  double err = 0;
+  for (uint32_t i = 0; i < n_; ++i) {
+    const double t1 = ca * gb[i], t2 = cb * ga[i];
+    go[i] = t1 + t2;
+    err += 2 * kU * (std::fabs(t1) + std::fabs(t2));
+  }
+  c_[out] = ca * cb;
+  r_[out] = std::fabs(ca) * r_[b] + std::fabs(cb) * r_[a] + ra * rb;
+  finish(out, err);
+}
+
+// (ca + D)^2 = ca^2 + 2 ca L + 2 ca R + D^2, D^2 in [0, rad^2] = rad^2/2 +- rad^2/2.
+void AffineEvaluator::sqrSlot(uint32_t out, uint32_t a) {
+  const double ca = c_[a], rad = radius(a);
+  const double half = 0.5 * rad * rad;
+  const double* ga = g(a);
+  double* go = g(out);
+  for (uint32_t i = 0; i < n_; ++i) go[i] = 2 * ca * ga[i];
+  c_[out] = ca * ca + half;
+  r_[out] = 2 * std::fabs(ca) * r_[a] + half;
+  finish(out, kU * (ca * ca + half));
+}
+
+// f(a) = f0 + d1 (La + Ra) + f''(xi)/2 (a - ca)^2 with |f''|/2 <= half_d2_max on the hull of
+// the slot's range and its centre; f0 and d1 carry one libm rounding each.
+void AffineEvaluator::linearise(uint32_t out, uint32_t a, double f0, double d1,
+                                double half_d2_max) {
+  const double rad = radius(a);
+  const double* ga = g(a);
+  double* go = g(out);
+  for (uint32_t i = 0; i < n_; ++i) go[i] = d1 * ga[i];
+  c_[out] = f0;
+  r_[out] = std::fabs(d1) * r_[a] + half_d2_max * rad * rad;
+  finish(out, kU * (std::fabs(f0) + std::fabs(d1) * rad));
+}
+
+bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
+  bool ok = true;
+  const uint32_t o = in.out;
+  iv_[o] = naturalStep(in, tape_, iv_.data(), box, &ok);
+  const bool fa = slotArity(in.op) > 0 && affine_[in.a];
+  const bool fb = slotArity(in.op) > 1 && affine_[in.b];
+  switch (in.op) {
+    case Op::kConst: setInterval(o, iv_[o]); return ok;
+    case Op::kVar: {
+      const Interval x = box[in.a];
+      double* go = g(o);
+      std::fill(go, go + n_, 0.0);
+      go[in.a] = 0.5 * x.hi - 0.5 * x.lo;
+      c_[o] = 0.5 * x.lo + 0.5 * x.hi;
+      r_[o] = kU * (std::fabs(x.lo) + std::fabs(x.hi));
+      finish(o, 0);
+      return ok;
+    }
+    case Op::kAdd: if (fa && fb) { addSub(o, in.a, in.b, 1); return ok; } break;
+    case Op::kSub: if (fa && fb) { addSub(o, in.a, in.b, -1); return ok; } break;
+    case Op::kNeg:
+      if (fa) {
+        c_[o] = -c_[in.a];
+        r_[o] = r_[in.a];
+        for (uint32_t i = 0; i < n_; ++i) g(o)[i] = -g(in.a)[i];
+        finish(o, 0);
+        return ok;
+      }
+      break;
+    case Op::kMul: if (fa && fb) { mul(o, in.a, in.b); return ok; } break;
+    case Op::kSqr: if (fa) { sqrSlot(o, in.a); return ok; } break;
+    case Op::kDiv:
+      // By an exact constant: a * (1/cb), the reciprocal's rounding added to the error.
+      if (fa && fb && r_[in.b] == 0 && c_[in.b] != 0 &&
+          std::all_of(g(in.b), g(in.b) + n_, [](double v) { return v == 0; })) {
+        const double inv = 1.0 / c_[in.b];
+        const double rad = radius(in.a);
+        c_[o] = c_[in.a] * inv;
+        for (uint32_t i = 0; i < n_; ++i) g(o)[i] = g(in.a)[i] * inv;
+        r_[o] = r_[in.a] * std::fabs(inv);
+        finish(o, 2 * kU * (std::fabs(c_[in.a]) + rad) * std::fabs(inv));
+        return ok;
+      }
+      break;
+    case Op::kSin:
+    case Op::kCos:
+    case Op::kExp:
+    case Op::kSqrt: {
+      if (!fa) break;
+      const double ca = c_[in.a];
+      const Interval h = hull(iv_[in.a], Interval(ca));
+      if (in.op == Op::kSin) {
+        linearise(o, in.a, std::sin(ca), std::cos(ca), 0.5 * mag(sin(h)));
+      } else if (in.op == Op::kCos) {
+        linearise(o, in.a, std::cos(ca), -std::sin(ca), 0.5 * mag(cos(h)));
+      } else if (in.op == Op::kExp) {
+        const double e = std::exp(ca);
+        linearise(o, in.a, e, e, 0.5 * exp(h).hi);
+      } else {
+        if (!(h.lo > 0)) break;  // sqrt is not C^2 up to 0: intervals only
+        const double s = std::sqrt(ca);
+        // |f''| / 2 = 1 / (8 x^1.5), largest at h.lo; rounded up by a few ulps.
+        const double half = 0.125 / (h.lo * std::sqrt(h.lo)) * (1 + 8 * kU);
+        linearise(o, in.a, s, 0.5 / s, half);
+      }
+      return ok;
+    }
+    case Op::kMin:
+    case Op::kMax: {
+      const Interval a = iv_[in.a], b = iv_[in.b];
+      const bool a_low = a.hi <= b.lo, b_low = b.hi <= a.lo;
+      const bool take_a = in.op == Op::kMin ? a_low : b_low;
+      const bool take_b = in.op == Op::kMin ? b_low : a_low;
+      if (take_a) { copySlot(o, in.a); return ok; }
+      if (take_b) { copySlot(o, in.b); return ok; }
+      break;
+    }
+    case Op::kSelect:
+      if (iv_[in.a].hi <= 0) { copySlot(o, in.b); return ok; }
+      if (iv_[in.a].lo > 0) { copySlot(o, in.c); return ok; }
+      break;
+    case Op::kGate:
+      if (iv_[in.a].hi <= 0) { copySlot(o, in.b); return ok; }
+      break;
+    default:
+      break;
+  }
+  setInterval(o, iv_[o]);  // no affine rule applies: the natural enclosure alone
+  return ok;
+}
+
+std::span<const double> AffineEvaluator::coefficients(uint32_t output) const {
+  const uint32_t slot = tape_.outputs[output];
+  if (!affine_[slot]) return {};
+  return {g(slot), n_};
+}
+
+bool AffineEvaluator::eval(std::span<const Interval> box, std::span<Interval> out) {
+  bool ok = true;
+  for (const Instr& in : tape_.code) ok = step(in, box) && ok;
+  for (std::size_t k = 0; k < tape_.outputs.size() && k < out.size(); ++k) {
+    out[k] = iv_[tape_.outputs[k]];
+  }
+  return ok;
+}
+
+}  // namespace lc::runtime

@@ -1,0 +1,129 @@
+// Preparation of a tape for the double evaluators: constant pre-loading, sincos fusion,
+// product-into-sum fusion, and the slots that certify a sweep finite.
+
+#include "runtime/eval/eval_program.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+namespace lc::runtime {
+namespace {
+
+bool allSlotsWrittenOnce(const Tape& tape) {
+  std::vector<char> seen(tape.n_slots, 0);
+  for (const Instr& ins : tape.code) {
+    if (ins.out >= tape.n_slots || seen[ins.out]) return false;
+    seen[ins.out] = 1;
+  }
+  return true;
+}
+
+/// Operands at which a non-finite value can vanish (the result may be finite again).
+void absorbingOperands(const Instr& ins, std::vector<uint32_t>* out) {
+  switch (ins.op) {
+    case Op::kDiv: out->push_back(ins.b); break;                 // x / inf = 0
+    case Op::kPowInt:                                             // inf^-1 = 0, NaN^0 = 1
+      if (static_cast<int32_t>(ins.b) <= 0) out->push_back(ins.a);
+      break;
+    case Op::kExp:                                                // exp(-inf) = 0
+    case Op::kAtan: out->push_back(ins.a); break;                 // atan(inf) = pi/2
+    case Op::kPow:                                                // pow(NaN, 0) = 1
+    case Op::kAtan2:
+    case Op::kGate:                                               // the branch not taken
+      out->push_back(ins.a);
+      out->push_back(ins.b);
+      break;
+    case Op::kSelect:
+      out->push_back(ins.a);
+      out->push_back(ins.b);
+      out->push_back(ins.c);
+      break;
+    default: break;
+  }
+}
+
+/// Number of readers of every slot (outputs count as readers).
+std::vector<uint32_t> useCounts(const Tape& tape) {
+  std::vector<uint32_t> uses(tape.n_slots, 0);
+  for (const Instr& ins : tape.code) {
+    const int n = operandCount(ins.op);
+    if (n > 0) ++uses[ins.a];
+    if (n > 1) ++uses[ins.b];
+    if (n > 2) ++uses[ins.c];
+  }
+  for (uint32_t o : tape.outputs) uses[o] += 2;  // never fuse an output away
+  return uses;
+}
+
+}  // namespace
+
+EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(tape.n_slots, 0.0) {
+  const bool ssa = allSlotsWrittenOnce(tape);
+  std::vector<uint32_t> writer(tape.n_slots, kNoSlot);
+  for (uint32_t i = 0; i < tape.code.size(); ++i) writer[tape.code[i].out] = i;
+  const std::vector<uint32_t> uses = useCounts(tape);
+  // sin(a) and cos(a) of the same slot become one step at the earlier of the two.
+  std::unordered_map<uint32_t, uint32_t> sin_of, cos_of;  // argument slot -> instruction
+  if (ssa) {
+    for (uint32_t i = 0; i < tape.code.size(); ++i) {
+      const Instr& ins = tape.code[i];
+      if (ins.op == Op::kSin) sin_of.try_emplace(ins.a, i);
+      if (ins.op == Op::kCos) cos_of.try_emplace(ins.a, i);
+    }
+  }
+  // A product is fused into its only reader, an add or sub.
+  auto fusible = [&](uint32_t slot) {
+    if (!ssa || !fuse_arithmetic || uses[slot] != 1) return false;
+    const uint32_t w = writer[slot];
+    return w != kNoSlot && tape.code[w].op == Op::kMul;
+  };
+  std::vector<char> skip(tape.code.size(), 0);
+  for (uint32_t i = 0; i < tape.code.size(); ++i) {
+    const Instr& in = tape.code[i];
+    const bool sum = in.op == Op::kAdd || in.op == Op::kSub;
+    if (sum && fusible(in.a)) skip[writer[in.a]] = 1;
+    if (sum && fusible(in.b)) skip[writer[in.b]] = 1;
+  }
+  for (uint32_t i = 0; i < tape.code.size(); ++i) {
+    const Instr& in = tape.code[i];
+    absorbingOperands(in, &check_slots);
+    if (in.op == Op::kConst) {
+      init_slots[in.out] = tape.constants.at(in.a);
+      continue;
+    }
+    if (skip[i]) continue;
+    Step st{codeOf(in.op), in.out, in.a, in.b, in.c, 0};
+    if (in.op == Op::kSin || in.op == Op::kCos) {
+      auto s = sin_of.find(in.a);
+      auto c = cos_of.find(in.a);
+      if (s != sin_of.end() && c != cos_of.end() && (s->second == i || c->second == i)) {
+        skip[s->second == i ? c->second : s->second] = 1;
+        st = Step{Code::kSinCos, tape.code[s->second].out, in.a, 0, tape.code[c->second].out, 0};
+      }
+    } else if (in.op == Op::kAdd || in.op == Op::kSub) {
+      const bool fa = fusible(in.a), fb = fusible(in.b);
+      const Instr* ma = fa ? &tape.code[writer[in.a]] : nullptr;
+      const Instr* mb = fb ? &tape.code[writer[in.b]] : nullptr;
+      const bool add = in.op == Op::kAdd;
+      if (fa && fb) {
+        st = Step{add ? Code::kDot2 : Code::kDot2Sub, in.out, ma->a, ma->b, mb->a, mb->b};
+      } else if (fa) {
+        st = Step{add ? Code::kMulAdd : Code::kMulSub, in.out, ma->a, ma->b, in.b, 0};
+      } else if (fb) {
+        st = Step{add ? Code::kMulAdd : Code::kSubMul, in.out, mb->a, mb->b, in.a, 0};
+      }
+    }
+    code.push_back(st);
+  }
+  for (uint32_t o : tape.outputs) check_slots.push_back(o);
+  // Constant slots need no check unless the constant itself is not finite.
+  std::erase_if(check_slots, [&](uint32_t s) {
+    const uint32_t w = writer[s];
+    return w != kNoSlot && tape.code[w].op == Op::kConst && std::isfinite(init_slots[s]);
+  });
+  std::sort(check_slots.begin(), check_slots.end());
+  check_slots.erase(std::unique(check_slots.begin(), check_slots.end()), check_slots.end());
+}
+
+}  // namespace lc::runtime

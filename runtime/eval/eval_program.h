@@ -1,0 +1,66 @@
+#pragma once
+// A tape prepared for the double evaluators (runtime/tape_eval.h): constants pre-loaded into a
+// slot image, sin/cos of one argument fused into one sincos step, and (for the value
+// evaluator) single-use products fused into the sum that consumes them (a*b + c, a*b + c*d),
+// which halves the dispatches of the matrix products forward kinematics is made of. Fused
+// steps round exactly as the separate instructions do, so results are bit-identical.
+
+#include <cstdint>
+#include <vector>
+
+#include "ir/tape.h"
+
+namespace lc::runtime {
+
+/// Step opcodes: the tape's Op values, then the fused forms.
+enum class Code : uint8_t {
+  kConst, kVar, kAdd, kSub, kMul, kDiv, kNeg, kSqr, kPowInt, kPow, kSqrt, kExp, kLog,
+  kSin, kCos, kTan, kAsin, kAcos, kAtan, kAtan2, kAbs, kMin, kMax, kSelect, kGate,
+  kSinCos,   ///< s[out] = sin(s[a]), s[c] = cos(s[a])
+  kMulAdd,   ///< s[out] = s[a] * s[b] + s[c]
+  kMulSub,   ///< s[out] = s[a] * s[b] - s[c]
+  kSubMul,   ///< s[out] = s[c] - s[a] * s[b]
+  kDot2,     ///< s[out] = s[a] * s[b] + s[c] * s[d]
+  kDot2Sub,  ///< s[out] = s[a] * s[b] - s[c] * s[d]
+};
+
+constexpr Code codeOf(Op op) { return static_cast<Code>(op); }
+constexpr bool codeMirrorsOp() {
+  constexpr Op kOps[] = {Op::kConst, Op::kVar,  Op::kAdd,  Op::kSub,   Op::kMul,  Op::kDiv,
+                         Op::kNeg,   Op::kSqr,  Op::kPowInt, Op::kPow, Op::kSqrt, Op::kExp,
+                         Op::kLog,   Op::kSin,  Op::kCos,  Op::kTan,   Op::kAsin, Op::kAcos,
+                         Op::kAtan,  Op::kAtan2, Op::kAbs, Op::kMin,   Op::kMax,  Op::kSelect,
+                         Op::kGate};
+  constexpr Code kCodes[] = {Code::kConst, Code::kVar,  Code::kAdd,  Code::kSub,   Code::kMul,
+                             Code::kDiv,   Code::kNeg,  Code::kSqr,  Code::kPowInt, Code::kPow,
+                             Code::kSqrt,  Code::kExp,  Code::kLog,  Code::kSin,   Code::kCos,
+                             Code::kTan,   Code::kAsin, Code::kAcos, Code::kAtan,  Code::kAtan2,
+                             Code::kAbs,   Code::kMin,  Code::kMax,  Code::kSelect, Code::kGate};
+  for (int i = 0; i < 25; ++i) {
+    if (codeOf(kOps[i]) != kCodes[i]) return false;
+  }
+  return true;
+}
+static_assert(codeMirrorsOp(), "Code must list the Op values in the same order");
+
+struct Step {
+  Code op;
+  uint32_t out;
+  uint32_t a, b, c, d;
+};
+
+struct EvalProgram {
+  static constexpr uint32_t kNoSlot = 0xffffffffu;
+  std::vector<Step> code;
+  std::vector<double> init_slots;  ///< n_slots values, constants filled in
+  /// If these slots are finite after a sweep, so is every slot of the tape: non-finite values
+  /// propagate through every operation except at the operands listed here (x / inf = 0,
+  /// min(NaN, x), exp(-inf), ...) and the outputs.
+  std::vector<uint32_t> check_slots;
+
+  /// fuse_arithmetic: also fuse products into sums (value evaluator only; the gradient
+  /// evaluator needs every intermediate).
+  EvalProgram(const Tape& tape, bool fuse_arithmetic);
+};
+
+}  // namespace lc::runtime

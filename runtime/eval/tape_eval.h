@@ -1,0 +1,117 @@
+#pragma once
+// Evaluators over one tape (runtime/tape.h). Each evaluator owns its scratch slots: construct
+// one per thread; the Tape itself is shared read-only. None of them allocate after construction.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "runtime/eval/eval_program.h"
+#include "runtime/eval/interval.h"
+#include "ir/tape.h"
+
+namespace lc::runtime {
+
+/// Outcome of a point evaluation: the first instruction (in tape order) whose result was NaN or
+/// +-infinity where its inputs were finite, so the caller can name tape.origins[...] in a
+/// diagnostic. kGate's -inf is a value, not an error, and so is anything computed only for the
+/// branch a select or gate does not take at this point.
+struct EvalStatus {
+  bool ok = true;
+  uint32_t bad_instr = 0;  ///< valid when !ok
+};
+
+/// Value of every output at one point (double).
+class ValueEvaluator {
+ public:
+  explicit ValueEvaluator(const Tape& tape);
+  /// x: n_vars values (radians); out: one value per tape output.
+  EvalStatus eval(std::span<const double> x, std::span<double> out);
+  /// Batch: xs is n_points * n_vars (point-major), out is n_points * n_outputs. No status:
+  /// non-finite results are returned as they are.
+  void evalBatch(std::span<const double> xs, std::size_t n_points, std::span<double> out);
+
+ private:
+  void run(const double* x);
+  EvalStatus status(const double* x);
+
+  const Tape& tape_;
+  EvalProgram program_;
+  std::vector<double> slots_;
+  std::vector<char> live_;  ///< status check scratch
+};
+
+/// Value and exact gradient (reverse mode) of one output.
+class GradientEvaluator {
+ public:
+  explicit GradientEvaluator(const Tape& tape);
+  /// grad: n_vars entries, d output / d x (per radian).
+  EvalStatus eval(std::span<const double> x, uint32_t output, double* value,
+                  std::span<double> grad);
+
+ private:
+  struct Partial {
+    double a, b, c;  ///< d out / d operand a, b, c
+  };
+  const Tape& tape_;
+  EvalProgram program_;
+  std::vector<double> slots_;
+  std::vector<double> adjoint_;
+  std::vector<Partial> partials_;  ///< per code entry
+  std::vector<char> live_;         ///< status check scratch
+};
+
+/// Sound interval enclosures over a box.
+class IntervalEvaluator {
+ public:
+  explicit IntervalEvaluator(const Tape& tape);
+  /// Natural interval extension of every output over the box x (n_vars intervals).
+  /// Returns false if some operation's domain was violated somewhere in the box (e.g. sqrt
+  /// of an interval reaching below 0); the enclosures are then still sound for the points
+  /// of the box where the expression is defined. Violations in a select/gate branch that the
+  /// condition rules out on the whole box do not count.
+  bool eval(std::span<const Interval> x, std::span<Interval> out);
+  /// Interval value and interval gradient (reverse mode over intervals) of one output: a sound
+  /// enclosure of the gradient over the whole box, as the mean-value form needs.
+  bool evalGradient(std::span<const Interval> x, uint32_t output, Interval* value,
+                    std::span<Interval> grad);
+  /// Mean-value (centred) form of one output: f(m) + sum_i g_i * (x_i - m_i), intersected with
+  /// the natural extension. Sound; tighter than natural on small boxes. Where an operation may
+  /// be discontinuous in the box (undecided select/gate, atan2 across its cut) the gradient is
+  /// entire() and the result is the natural extension; likewise after a domain violation.
+  /// Cost: about 4-5 natural evaluations (docs/benchmarks.md).
+  Interval meanValue(std::span<const Interval> x, uint32_t output);
+  /// The tightest sound enclosure offered here: natural extension, mean-value form, and the
+  /// monotonicity test (along axes where the gradient enclosure has one sign, the bounds are
+  /// taken on the corresponding faces, each again natural and centred). About twice the cost
+  /// of meanValue.
+  Interval enclose(std::span<const Interval> x, uint32_t output);
+
+ private:
+  /// f(m) + sum_i grad_i * (box_i - m_i) at the centre m of box; grad must enclose the
+  /// gradient over box.
+  Interval centred(std::span<const Interval> box, uint32_t output,
+                   std::span<const Interval> grad);
+
+  struct Partial {
+    Interval a, b, c;  ///< enclosures of d out / d operand a, b, c over the box
+  };
+  /// One sweep over the box; records which instructions violated their domain.
+  template <bool kPartials>
+  bool forward(std::span<const Interval> x);
+  /// After forward(): false if a recorded violation lies in what the roots depend on.
+  bool domainOk(std::span<const uint32_t> roots);
+
+  const Tape& tape_;
+  std::vector<Interval> slots_;
+  std::vector<Interval> adjoint_;
+  std::vector<Partial> partials_;  ///< per instruction
+  std::vector<Interval> point_;    ///< meanValue: the centre as a degenerate box
+  std::vector<Interval> grad_;     ///< meanValue: gradient enclosure
+  std::vector<Interval> low_face_, high_face_;  ///< enclose: faces of the monotone axes
+  std::vector<char> violated_;  ///< per instruction: domain violated in the last sweep
+  std::vector<char> live_;      ///< per slot: domainOk scratch
+  bool any_violation_ = false;
+};
+
+}  // namespace lc::runtime

@@ -1,0 +1,58 @@
+#pragma once
+// The global maximum (or minimum) of one tape output over a box: what `param d_max =
+// max_over_q(e)` asks for, the box being the task joints' limits (SEMANTICS.md 8: the paper's
+// d_max = 1826 mm is "the maximum distance from the goal over the workspace"). A fixed sample
+// set (centre, corners, Halton points) and bound-constrained local runs from its best points
+// give the attained extremum, a real point's value; an interval branch and bound (the tighter
+// of IntervalEvaluator::enclose and the affine enclosure per box, split along the largest
+// |gradient enclosure| x width) certifies how far beyond it the true extremum can lie.
+// Deterministic and single-threaded: the result depends only on the tape and the box.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/optim/box_optimizer.h"
+#include "runtime/eval/interval.h"
+#include "ir/tape.h"
+
+namespace lc::runtime {
+
+struct ExtremumOptions {
+  int corners = 64;        ///< corners sampled (all 2^n when fewer)
+  int interior = 512;      ///< Halton points sampled
+  int local_runs = 12;     ///< local runs, from the best distinct samples
+  int local_evals = 400;   ///< evaluations per local run
+  /// The branch and bound stops once the certified bound is within rel_tol * max(1, |value|)
+  /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound).
+  /// About 13 us per box on the Puma's distance (5 joints): max_over_q(norm(position(q) -
+  /// goal)) with the paper's goal is certified within 1e-4 after 357,000 boxes (4.7 s).
+  double rel_tol = 1e-4;
+  std::size_t max_boxes = 400000;
+  /// Budget in boxes x tape instructions, so a large expression cannot keep `lcrun check`
+  /// busy for minutes: the box budget is min(max_boxes, max_work / instructions), at least
+  /// 1000 (deterministic, unlike a time limit). The Puma's distance (63 instructions) keeps
+  /// all 400,000 boxes.
+  double max_work = 3e7;
+};
+
+struct ExtremumResult {
+  bool ok = false;
+  std::string error;       ///< !ok: why no value could be given
+  double value = 0;        ///< the extremum found, attained at `at`
+  std::vector<double> at;  ///< the point (radians)
+  /// Sound bound: for a maximum the true maximum is <= bound, for a minimum >= bound (+-inf
+  /// where the interval evaluation could not bound it, e.g. after a domain error).
+  double bound = 0;
+  bool certified = false;  ///< |bound - value| within the tolerance
+  std::size_t boxes = 0;   ///< boxes the branch and bound examined
+  int evals = 0;           ///< point evaluations (samples and local runs)
+};
+
+/// Extremum of tape output `output` over `box` (tape.n_vars intervals, bounded and nonempty).
+ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
+                            std::span<const Interval> box, const ExtremumOptions& options = {});
+
+}  // namespace lc::runtime

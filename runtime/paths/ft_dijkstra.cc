@@ -1,0 +1,151 @@
+#include "runtime/paths/ft_dijkstra.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "runtime/paths/sorted_min.h"
+
+namespace lc::runtime {
+
+namespace {
+
+/// Value universe: the distinct perf values, ascending; value_index[v] into it.
+std::vector<uint32_t> indexValues(std::span<const double> perf, uint32_t* universe) {
+  std::vector<double> values;
+  for (double p : perf) {
+    if (!std::isnan(p)) values.push_back(p);
+  }
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  *universe = static_cast<uint32_t>(values.size());
+  std::vector<uint32_t> index(perf.size(), 0);
+  for (std::size_t v = 0; v < perf.size(); ++v) {
+    if (std::isnan(perf[v])) continue;
+    index[v] = static_cast<uint32_t>(std::lower_bound(values.begin(), values.end(), perf[v]) -
+                                     values.begin());
+  }
+  return index;
+}
+
+/// A discovered vertex: its label = perf value `value` + the label of its parent, whose dense
+/// rank is parent_rank (-1 for V0: the parent is the empty label of a virtual root).
+struct HeapEntry {
+  LabelStore::Label label;
+  int32_t parent_rank;
+  uint32_t value;      ///< value index (index order is value order)
+  uint32_t vertex;
+  uint32_t min_value;  ///< smallest value index in the label
+  uint32_t min_count;  ///< its multiplicity
+};
+
+/// Sorted-minimum comparison of two heap entries, +1 if a is better. O(1) when the ranks of
+/// the parents decide (exact, by sorted_min.h's rules): equal ranks mean equal parent labels A,
+/// and x + A beats y + A iff x > y (the only differing values are x and y; at the smaller one
+/// its holder has more copies); if A beats B and x >= y then x + A >= y + A > y + B (extension
+/// keeps the order). Then the minima: the smallest differing multiplicity is at the smaller
+/// minimum if they differ (larger minimum wins), else at the common minimum if the counts
+/// differ (fewer wins). Otherwise the label trees decide (O(log K)).
+int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry& b) {
+  if (a.parent_rank == b.parent_rank) return a.value > b.value ? 1 : (a.value < b.value ? -1 : 0);
+  if (a.parent_rank < b.parent_rank && a.value >= b.value) return 1;
+  if (b.parent_rank < a.parent_rank && b.value >= a.value) return -1;
+  if (a.min_value != b.min_value) return a.min_value > b.min_value ? 1 : -1;
+  if (a.min_count != b.min_count) return a.min_count < b.min_count ? 1 : -1;
+  return store.compare(a.label, b.label);
+}
+
+}  // namespace
+
+SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
+                                int max_degree, const RunControl* control) {
+  const auto n = static_cast<uint32_t>(perf.size());
+  SortedMinTree tree;
+  tree.parent.assign(n, kNoVertex);
+  tree.rank.assign(n, -1);
+  tree.max_perf = std::numeric_limits<double>::quiet_NaN();
+  for (double p : perf) {
+    if (!std::isnan(p) && (std::isnan(tree.max_perf) || p > tree.max_perf)) tree.max_perf = p;
+  }
+  if (std::isnan(tree.max_perf)) return tree;
+
+  uint32_t universe = 0;
+  const std::vector<uint32_t> value_index = indexValues(perf, &universe);
+  LabelStore store(universe);
+  std::vector<LabelStore::Label> label(n, LabelStore::kEmpty);
+  std::vector<uint8_t> state(n, 0);  // 0 undiscovered, 1 in heap, 2 settled
+  // Max-heap on labels; among equal labels the smaller vertex id pops first.
+  auto worse = [&store](const HeapEntry& a, const HeapEntry& b) {
+    const int c = compareEntries(store, a, b);
+    return c != 0 ? c < 0 : a.vertex > b.vertex;
+  };
+  std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
+  for (uint32_t v = 0; v < n; ++v) {
+    if (std::isnan(perf[v]) || perf[v] < tree.max_perf - kV0Tolerance) continue;
+    tree.v0.push_back(v);
+    label[v] = store.insert(LabelStore::kEmpty, value_index[v]);
+    state[v] = 1;
+    heap.push({label[v], -1, value_index[v], v, value_index[v], 1});
+  }
+
+  std::vector<uint32_t> nb(static_cast<std::size_t>(std::max(max_degree, 1)));
+  int32_t rank = -1;
+  LabelStore::Label previous = LabelStore::kEmpty;  // no real label is empty
+  while (!heap.empty()) {
+    const HeapEntry top = heap.top();  // copied: its minimum passes to the children
+    heap.pop();
+    const uint32_t u = top.vertex;
+    if (top.label != previous) ++rank;  // equal labels pop consecutively (non-increasing order)
+    previous = top.label;
+    tree.rank[u] = rank;
+    state[u] = 2;
+    tree.order.push_back(u);
+    if (control && (tree.order.size() & 0xffff) == 0) {
+      if (control->stopRequested()) {
+        tree.status = {StageStatus::kCancelled, "path search stopped before it finished"};
+        return tree;
+      }
+      if (control->progress) control->progress("paths", tree.order.size(), n);
+    }
+    const int deg = neighbours(u, nb.data());
+    for (int i = 0; i < deg; ++i) {
+      const uint32_t v = nb[static_cast<std::size_t>(i)];
+      if (v >= n || std::isnan(perf[v]) || state[v] == 2) continue;
+      if (state[v] == 0) {  // first settled neighbour: v's final label
+        state[v] = 1;
+        tree.parent[v] = u;
+        label[v] = store.insert(label[u], value_index[v]);
+        const uint32_t x = value_index[v];
+        const uint32_t m = top.min_value, k = top.min_count;
+        heap.push({label[v], rank, x, v, std::min(x, m), x < m ? 1 : (x == m ? k + 1 : k)});
+      } else if (tree.parent[v] != kNoVertex && u < tree.parent[v] &&
+                 label[u] == label[tree.parent[v]]) {
+        tree.parent[v] = u;  // same label (same interned root), smaller id
+      }
+    }
+  }
+  return tree;
+}
+
+std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {
+  std::vector<uint32_t> path;
+  if (from >= tree.rank.size() || tree.rank[from] < 0) return path;
+  for (uint32_t v = from; v != kNoVertex; v = tree.parent[v]) path.push_back(v);
+  return path;
+}
+
+NeighbourFn latticeNeighbours(const Lattice& lat) {
+  return [&lat](uint32_t v, uint32_t* out) {
+    int k = 0;
+    for (int j = 0; j < lat.dims(); ++j) {
+      for (int dir : {-1, 1}) {
+        const CellId w = lat.neighbour(v, j, dir);
+        if (w != kNoCell) out[k++] = w;
+      }
+    }
+    return k;
+  };
+}
+
+}  // namespace lc::runtime

@@ -1,0 +1,61 @@
+#pragma once
+// Multi-source Dijkstra with the sorted-minimum order (paper 4.4-4.5, SEMANTICS.md 6): for
+// every vertex the best path to V0 (the vertices of maximal perf), as a parent pointer.
+//
+// Why it is exact and needs no path copies (the order's properties are proved in
+// sorted_min.h: extension by a common cell preserves the order, and strictly worsens a path):
+//  * Settled labels come out of the heap in non-increasing order (a new candidate x + L(u) is
+//    strictly worse than L(u), the current maximum).
+//  * All candidates into v are perf(v) + L(u) for settled neighbours u, and "+ perf(v)"
+//    preserves the order, so v's best candidate is the one from its FIRST settled neighbour.
+//    Later neighbours are never better: each vertex gets its final label when it is first
+//    discovered, is pushed once, and the heap needs no decrease-key (at most V pushes/pops).
+//  * Labels are persistent hash-consed multisets (LabelStore): creating v's label costs
+//    O(log K) interned nodes, comparing two labels O(log K), exactly.
+// Total: O(V log V log K + E) time, O(V log K) memory (K = distinct perf values).
+// An optimal path never passes a V0 vertex before its end (truncating it there is strictly
+// better), so V0 vertices are roots with label {perf(s)}.
+//
+// Deterministic tie-breaking: among equal labels the heap pops the smaller vertex id first;
+// a vertex's parent is the smallest-id neighbour among those with the best label (all of them
+// are settled before the vertex, since their label is strictly better than its own).
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "runtime/cells/lattice.h"
+#include "runtime/exec/run_control.h"
+
+namespace lc::runtime {
+
+inline constexpr uint32_t kNoVertex = 0xffffffffu;
+/// V0 = vertices with perf >= max perf - kV0Tolerance (SEMANTICS.md 6).
+inline constexpr double kV0Tolerance = 1e-12;
+
+/// Writes the neighbours of v into out (capacity max_degree) and returns how many. May list
+/// non-vertices (NaN perf); they are skipped.
+using NeighbourFn = std::function<int(uint32_t v, uint32_t* out)>;
+
+/// The face neighbours of a lattice's cells (at most 2 per joint), in (joint ascending, -1
+/// before +1) order. The lattice must outlive the function.
+NeighbourFn latticeNeighbours(const Lattice& lattice);
+
+struct SortedMinTree {
+  std::vector<uint32_t> parent;  ///< next vertex toward V0; kNoVertex at V0 and if unreached
+  std::vector<int32_t> rank;     ///< dense rank of the optimal label (0 = best), -1 unreached
+  std::vector<uint32_t> order;   ///< settle order (reached vertices, best first)
+  std::vector<uint32_t> v0;      ///< the sources, ascending
+  double max_perf = 0;           ///< NaN when no vertex has a perf
+  StageResult status;
+};
+
+/// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached.
+SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
+                                int max_degree, const RunControl* control = nullptr);
+
+/// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
+std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);
+
+}  // namespace lc::runtime

@@ -1,0 +1,355 @@
+#include "runtime/paths/ft_paths.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <numeric>
+
+#include "runtime/paths/perf.h"
+#include "runtime/eval/tape_eval.h"
+
+namespace lc::runtime {
+
+namespace {
+
+/// Max perf over the face-connected component of `start` (inside cells).
+double bestPerfInComponent(const Lattice& lat, const std::vector<double>& perf, CellId start) {
+  std::vector<uint8_t> seen(perf.size(), 0);
+  std::deque<CellId> queue{start};
+  seen[start] = 1;
+  double best = perf[start];
+  std::vector<uint32_t> nb(static_cast<std::size_t>(2 * lat.dims()));
+  const NeighbourFn next = latticeNeighbours(lat);
+  while (!queue.empty()) {
+    const CellId c = queue.front();
+    queue.pop_front();
+    best = std::max(best, perf[c]);
+    const int deg = next(c, nb.data());
+    for (int i = 0; i < deg; ++i) {
+      const CellId w = nb[static_cast<std::size_t>(i)];
+      if (seen[w] || std::isnan(perf[w])) continue;
+      seen[w] = 1;
+      queue.push_back(w);
+    }
+  }
+  return best;
+}
+
+/// Evaluates the spec's position outputs (mm) at q, if the spec has them.
+class PositionProbe {
+ public:
+  explicit PositionProbe(const CompiledSpec& spec)
+      : spec_(spec), eval_(spec.tape), out_(spec.tape.outputs.size()) {}
+  std::optional<std::array<double, 3>> at(const std::vector<double>& q) {
+    if (!spec_.position_output) return std::nullopt;
+    if (!eval_.eval(q, out_).ok) return std::nullopt;
+    const uint32_t p = *spec_.position_output;
+    return std::array<double, 3>{out_[p], out_[p + 1], out_[p + 2]};
+  }
+
+ private:
+  const CompiledSpec& spec_;
+  ValueEvaluator eval_;
+  std::vector<double> out_;
+};
+
+void describeStep(const CellTable& cells, const RecoveryResult& recovery,
+                  const std::vector<double>& perf, PositionProbe& probe, PathStep* s) {
+  const Lattice& lat = cells.lattice;
+  const auto n = static_cast<std::size_t>(lat.dims());
+  s->centre.resize(n);
+  lat.centre(s->cell, s->centre);
+  if (s->q.empty()) s->q = s->centre;
+  s->util_lo = cells.util_lo[s->cell];
+  s->util_hi = cells.util_hi[s->cell];
+  s->Lw = s->cell < recovery.Lw.size() ? recovery.Lw[s->cell] : NAN;
+  s->perf = perf[s->cell];
+  s->worst_fault = s->cell < recovery.worst_fault.size() ? recovery.worst_fault[s->cell] : -1;
+  s->position = probe.at(s->centre);
+  if (s->worst_fault < 0) return;
+  s->endpoint = recoveryEndpoint(recovery, s->worst_fault, s->cell, &s->endpoint_hops);
+  if (s->endpoint == kNoCell) return;
+  s->endpoint_centre.resize(n);
+  lat.centre(s->endpoint, s->endpoint_centre);
+  s->endpoint_position = probe.at(s->endpoint_centre);
+}
+
+/// Seeds for the JI target search: centres of the cells of highest util_hi and of the cells
+/// nearest to the start among those reaching the goal (deterministic: ties by id).
+std::vector<std::vector<double>> jiSeeds(const CellTable& cells, std::span<const double> start,
+                                         double goal) {
+  const Lattice& lat = cells.lattice;
+  std::vector<CellId> inside;
+  for (CellId c = 0; c < lat.cellCount(); ++c) {
+    if (cells.inside(c) && !std::isnan(cells.util_hi[c])) inside.push_back(c);
+  }
+  std::vector<double> centre(static_cast<std::size_t>(lat.dims()));
+  auto dist2 = [&](CellId c) {
+    lat.centre(c, centre);
+    double s = 0;
+    for (std::size_t j = 0; j < centre.size(); ++j) s += (centre[j] - start[j]) * (centre[j] - start[j]);
+    return s;
+  };
+  std::vector<CellId> picks;
+  constexpr std::size_t kTop = 8;
+  std::vector<CellId> by_util = inside;
+  const std::size_t top = std::min(kTop, by_util.size());
+  std::partial_sort(by_util.begin(), by_util.begin() + static_cast<std::ptrdiff_t>(top),
+                    by_util.end(), [&](CellId a, CellId b) {
+                      return cells.util_hi[a] != cells.util_hi[b]
+                                 ? cells.util_hi[a] > cells.util_hi[b] : a < b;
+                    });
+  picks.insert(picks.end(), by_util.begin(), by_util.begin() + static_cast<std::ptrdiff_t>(top));
+  std::vector<std::pair<double, CellId>> near;
+  for (CellId c : inside) {
+    if (cells.util_hi[c] >= goal) near.emplace_back(dist2(c), c);
+  }
+  const std::size_t nn = std::min(kTop, near.size());
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(nn), near.end());
+  for (std::size_t i = 0; i < nn; ++i) picks.push_back(near[i].second);
+  std::vector<std::vector<double>> seeds;
+  for (CellId c : picks) {
+    lat.centre(c, centre);
+    seeds.push_back(centre);
+  }
+  return seeds;
+}
+
+/// JI target: NLopt on the spec's util output, verified; position and goal distance if known.
+void findTarget(const CompiledSpec& spec, const CellTable& cells, std::span<const double> start,
+                PositionProbe& probe, PathsResult* r) {
+  GradientEvaluator grad_eval(spec.tape);
+  ValueEvaluator value_eval(spec.tape);
+  std::vector<double> out(spec.tape.outputs.size());
+  const std::size_t n = spec.joints.size();
+  UtilFn util = [&](const double* q, double* grad) -> double {
+    double v = NAN;
+    if (grad) {
+      if (!grad_eval.eval({q, n}, spec.util_output, &v, {grad, n}).ok) return NAN;
+      return v;
+    }
+    if (!value_eval.eval({q, n}, out).ok) return NAN;
+    return out[spec.util_output];
+  };
+  std::vector<double> lo, hi;
+  for (const JointSpec& j : spec.joints) {
+    lo.push_back(j.lo);
+    hi.push_back(j.hi);
+  }
+  JiTargetOptions options;
+  options.horizon = spec.horizon;
+  options.goal_tol = spec.goal_tol;
+  r->ji_target = findJiTarget(util, lo, hi, start,
+                              jiSeeds(cells, start, spec.horizon - spec.goal_tol), options);
+  if (!r->ji_target.ok) return;
+  r->ji_target_position = probe.at(r->ji_target.q);
+  for (const ParamValue& p : spec.params) {
+    if (p.name == "goal" && p.value.size() == 3 && r->ji_target_position) {
+      const auto& x = *r->ji_target_position;
+      r->ji_target_goal_distance_mm = std::hypot(x[0] - p.value[0], x[1] - p.value[1],
+                                                 x[2] - p.value[2]);
+    }
+  }
+}
+
+std::vector<double> sampleSegment(std::span<const double> a, std::span<const double> b, int i,
+                                  int steps) {
+  const double t = steps > 1 ? static_cast<double>(i) / (steps - 1) : 0.0;
+  std::vector<double> q(a.size());
+  for (std::size_t j = 0; j < a.size(); ++j) q[j] = a[j] + t * (b[j] - a[j]);
+  return q;
+}
+
+}  // namespace
+
+CellId recoveryEndpoint(const RecoveryResult& recovery, int fault, CellId c, int* hops) {
+  *hops = 0;
+  if (fault < 0 || static_cast<std::size_t>(fault) >= recovery.faults.size()) return kNoCell;
+  const std::vector<int32_t>& next = recovery.faults[static_cast<std::size_t>(fault)].next;
+  // eq. 11: follow next hops to the target. A BFS tree has no cycles; the bound guards a
+  // corrupt table.
+  for (std::size_t guard = 0; guard <= next.size(); ++guard) {
+    if (c >= next.size()) return kNoCell;
+    const int32_t h = next[c];
+    if (h == kRecTarget) return c;
+    if (h < 0) return kNoCell;
+    c = static_cast<CellId>(h);
+    ++*hops;
+  }
+  return kNoCell;
+}
+
+namespace {
+
+bool isOne(double Lw, double horizon, double goal_tol) {
+  return !std::isnan(Lw) && Lw >= horizon - goal_tol;
+}
+
+void firstAndToEnd(const std::vector<PathStep>& p, double horizon, double goal_tol, int* first,
+                   int* to_end) {
+  *first = 0;
+  *to_end = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (isOne(p[i].Lw, horizon, goal_tol)) {
+      if (*first == 0) *first = static_cast<int>(i) + 1;
+      if (*to_end == 0) *to_end = static_cast<int>(i) + 1;
+    } else {
+      *to_end = 0;
+    }
+  }
+}
+
+double meanLw(const std::vector<PathStep>& p) {
+  double s = 0;
+  int k = 0;
+  for (const PathStep& st : p) {
+    if (std::isnan(st.Lw)) continue;
+    s += st.Lw;
+    ++k;
+  }
+  return k ? s / k : NAN;
+}
+
+/// FT part: snap the start, read the path from the tree.
+void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
+  const PathSpec& ps = spec.paths.front();
+  r->start_snap = snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start");
+  if (!r->start_snap.ok) {
+    r->status = {StageStatus::kError, (ps.where.empty() ? "" : ps.where + ": ") +
+                                          r->start_snap.message};
+    return;
+  }
+  if (!r->start_snap.contained) r->warnings.push_back(r->start_snap.message);
+  const CellId start = r->start_snap.cell;
+  const std::vector<uint32_t> path = pathToV0(r->tree, start);
+  if (path.empty()) {
+    r->best_perf_reachable = bestPerfInComponent(cells.lattice, r->perf, start);
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "no fault tolerant path: the start cell's component holds no V0 cell (max perf "
+                  "%.6g; best perf reachable from the start %.6g)",
+                  r->tree.max_perf, r->best_perf_reachable);
+    r->ft_message = buf;
+    return;
+  }
+  r->has_ft = true;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    PathStep s;
+    s.cell = path[i];
+    if (i == 0) {
+      s.q.assign(ps.start.begin(), ps.start.end());
+      s.in_cell = r->start_snap.contained;
+      s.snap_distance = r->start_snap.contained ? 0 : r->start_snap.centre_distance;
+    }
+    r->ft.push_back(std::move(s));
+  }
+}
+
+void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& probe,
+             PathsResult* r) {
+  const std::vector<double>& start = spec.paths.front().start;
+  findTarget(spec, cells, start, probe, r);
+  if (!r->ji_target.ok) {
+    r->warnings.push_back("joint-interpolated baseline: " + r->ji_target.message);
+    return;
+  }
+  if (!r->ji_target.goal_reached) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the goal is out of reach within the joint limits: best utility %.6g (gap "
+                  "%.3g to T = %g)",
+                  r->ji_target.max_util, spec.horizon - r->ji_target.max_util, spec.horizon);
+    std::string msg = buf;
+    if (r->ji_target_goal_distance_mm) {
+      std::snprintf(buf, sizeof buf, "; the JI target is %.1f mm from the goal",
+                    *r->ji_target_goal_distance_mm);
+      msg += buf;
+    }
+    r->warnings.push_back(msg);
+  }
+  const int steps = r->has_ft ? static_cast<int>(r->ft.size()) : kDefaultJiSteps;
+  int snapped = 0;
+  double worst_snap = 0;
+  for (int i = 0; i < steps; ++i) {
+    PathStep s;
+    s.q = sampleSegment(start, r->ji_target.q, i, steps);
+    // Samples always snap (no snap_max): the baseline must be evaluated at every step.
+    const SnapResult snap = snapToInside(cells, s.q, HUGE_VAL, "JI sample");
+    if (!snap.ok) {
+      r->warnings.push_back("joint-interpolated baseline: " + snap.message);
+      r->ji.clear();
+      return;
+    }
+    s.cell = snap.cell;
+    s.in_cell = snap.contained;
+    if (!snap.contained) {
+      s.snap_distance = snap.centre_distance;
+      ++snapped;
+      worst_snap = std::max(worst_snap, snap.box_distance_cells);
+    }
+    r->ji.push_back(std::move(s));
+  }
+  if (snapped > 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%d of %d JI samples lie in no inside cell and are evaluated in the nearest "
+                  "(at most %.3g cell widths outside it)",
+                  snapped, steps, worst_snap);
+    r->warnings.push_back(buf);
+  }
+}
+
+}  // namespace
+
+PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<PathStep>& ji,
+                           double horizon, double goal_tol) {
+  PathSummary s;
+  s.ft_mean_Lw = meanLw(ft);
+  s.ji_mean_Lw = meanLw(ji);
+  for (std::size_t i = 0; i < std::min(ft.size(), ji.size()); ++i) {
+    const double gap = ft[i].Lw - ji[i].Lw;
+    if (std::isnan(gap)) continue;
+    if (s.max_Lw_gap_step == 0 || gap > s.max_Lw_gap) {  // first step of the largest gap
+      s.max_Lw_gap = gap;
+      s.max_Lw_gap_step = static_cast<int>(i) + 1;
+    }
+  }
+  firstAndToEnd(ft, horizon, goal_tol, &s.ft_first_Lw1_step, &s.ft_Lw1_to_end_step);
+  firstAndToEnd(ji, horizon, goal_tol, &s.ji_first_Lw1_step, &s.ji_Lw1_to_end_step);
+  return s;
+}
+
+PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
+                         const RecoveryResult& recovery, const RunControl& control) {
+  PathsResult r;
+  r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
+  if (!r.status.ok()) return r;
+  const Lattice& lat = cells.lattice;
+  r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control);
+  if (!r.tree.status.ok()) {
+    r.status = r.tree.status;
+    return r;
+  }
+  if (spec.paths.empty()) {
+    r.ft_message = "the spec has no path block: no fault tolerant path";
+    return r;
+  }
+  if (spec.paths.front().start.size() != spec.joints.size()) {
+    r.status = {StageStatus::kError, spec.paths.front().where + ": the start has " +
+                                         std::to_string(spec.paths.front().start.size()) +
+                                         " values for " + std::to_string(spec.joints.size()) +
+                                         " joints"};
+    return r;
+  }
+  buildFt(spec, cells, &r);
+  if (!r.status.ok()) return r;
+  PositionProbe probe(spec);
+  if (spec.baseline.joint_interpolated) buildJi(spec, cells, probe, &r);
+  for (PathStep& s : r.ft) describeStep(cells, recovery, r.perf, probe, &s);
+  for (PathStep& s : r.ji) describeStep(cells, recovery, r.perf, probe, &s);
+  r.summary = summarisePaths(r.ft, r.ji, spec.horizon, spec.goal_tol);
+  return r;
+}
+
+}  // namespace lc::runtime

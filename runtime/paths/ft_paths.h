@@ -1,0 +1,82 @@
+#pragma once
+// The paths stage (paper 4.4-5, SEMANTICS.md 6-7): perf per cell, the sorted-minimum Dijkstra
+// from V0, the fault tolerant (FT) path from the spec's start and the joint-interpolated (JI)
+// baseline, each step described by its cell, utilities, longevity, perf, worst-case fault and
+// the endpoint of that fault's recovery motion.
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/paths/ft_dijkstra.h"
+#include "runtime/optim/ji_target.h"
+#include "runtime/recovery/recovery_result.h"
+#include "runtime/exec/run_control.h"
+#include "runtime/paths/snap.h"
+
+namespace lc::runtime {
+
+/// The paper's path length (both paths 20 steps), used for the JI motion when there is no FT
+/// path to match.
+inline constexpr int kDefaultJiSteps = 20;
+
+struct PathStep {
+  CellId cell = kNoCell;
+  std::vector<double> q;          ///< the configuration this step stands for (radians): the
+                                  ///< start for FT step 1, the segment sample for JI, else the
+                                  ///< cell centre
+  bool in_cell = true;            ///< q lies in `cell` (false: snapped to the nearest)
+  double snap_distance = 0;       ///< radians, q to the cell centre, when snapped
+  std::vector<double> centre;     ///< radians
+  double util_lo = 0, util_hi = 0, Lw = 0, perf = 0;  ///< Lw NaN: no applicable fault
+  int worst_fault = -1;           ///< index into spec.faults, -1 if none
+  CellId endpoint = kNoCell;      ///< recovery target reached under the worst-case fault
+  int endpoint_hops = 0;          ///< face steps of that recovery motion
+  std::vector<double> endpoint_centre;  ///< radians
+  std::optional<std::array<double, 3>> position;           ///< mm, at the cell centre
+  std::optional<std::array<double, 3>> endpoint_position;  ///< mm, at the endpoint's centre
+};
+
+struct PathSummary {
+  double ft_mean_Lw = NAN, ji_mean_Lw = NAN;  ///< over steps with a defined Lw
+  double max_Lw_gap = NAN;                    ///< max over common steps of FT Lw - JI Lw
+  int max_Lw_gap_step = 0;                    ///< 1-based, 0 if none
+  int ft_first_Lw1_step = 0, ji_first_Lw1_step = 0;  ///< 1-based first step with Lw = T; 0 never
+  int ft_Lw1_to_end_step = 0, ji_Lw1_to_end_step = 0;  ///< 1-based step from which Lw = T to
+                                                        ///< the end; 0 if the last step is not
+};
+
+struct PathsResult {
+  StageResult status;
+  std::vector<double> perf;       ///< per cell, NaN unless inside
+  SortedMinTree tree;
+  SnapResult start_snap;
+  bool has_ft = false;
+  std::string ft_message;         ///< why there is no FT path
+  double best_perf_reachable = NAN;  ///< max perf in the start's component (when no FT path)
+  std::vector<PathStep> ft, ji;
+  JiTarget ji_target;
+  std::vector<std::string> warnings;
+  std::optional<std::array<double, 3>> ji_target_position;  ///< mm
+  std::optional<double> ji_target_goal_distance_mm;  ///< to the spec's `goal` param, if any
+  PathSummary summary;
+};
+
+/// Runs the stage. `cells` and `recovery` come from decompose() and computeRecovery() for the
+/// same spec. Uses spec.paths[0] (the FT start) and spec.baseline. Single-threaded.
+PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
+                         const RecoveryResult& recovery, const RunControl& control);
+
+/// Summary figures of two step lists (exposed for tests). "Lw = T" within goal_tol.
+PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<PathStep>& ji,
+                           double horizon, double goal_tol);
+
+/// The recovery motion's target from cell c under fault w: follows next hops (eq. 11).
+/// kNoCell if the fault is not applicable at c. *hops receives the number of face steps.
+CellId recoveryEndpoint(const RecoveryResult& recovery, int fault, CellId c, int* hops);
+
+}  // namespace lc::runtime

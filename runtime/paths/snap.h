@@ -1,0 +1,30 @@
+#pragma once
+// Snapping a configuration to an inside cell (SEMANTICS.md 6): the start of the FT path and
+// every sample of the joint-interpolated motion are evaluated in an inside cell.
+
+#include <span>
+#include <string>
+
+#include "runtime/cells/cell_table.h"
+
+namespace lc::runtime {
+
+struct SnapResult {
+  bool ok = false;              ///< false: no inside cell within snap_max (message says why)
+  CellId cell = kNoCell;        ///< the inside cell the configuration is evaluated in
+  bool contained = false;       ///< q lies in `cell` (no snapping happened)
+  double centre_distance = 0;   ///< Euclidean joint-space distance from q to cell's centre, rad
+  double box_distance_cells = 0;  ///< to the cell's box: max over joints of the distance along
+                                  ///< that joint, in cell widths (0 when contained)
+  std::string message;          ///< the warning (snapped) or the error (!ok); empty otherwise
+};
+
+/// q in radians (one per lattice axis). The cell containing q if it is inside; otherwise the
+/// inside cell whose centre is nearest to q (Euclidean, radians; ties: smaller id). It is an
+/// error if every inside cell's box is farther than snap_max_cells cell widths from q along
+/// some joint (the per-joint distance is measured to the box; SEMANTICS.md 6). `what` names the
+/// configuration in messages ("start", "JI sample 3"). O(cells * joints).
+SnapResult snapToInside(const CellTable& cells, std::span<const double> q, double snap_max_cells,
+                        const std::string& what);
+
+}  // namespace lc::runtime

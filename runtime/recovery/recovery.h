@@ -1,0 +1,101 @@
+#pragma once
+// Recovery motions and longevity for every inside cell and every declared fault
+// (SEMANTICS.md 4-5; paper 3.3, 4.2, 4.3, eq. 7, 8, 10, 11).
+//
+// For a fault w the graph is the inside cells joined across shared faces, restricted to the
+// fault: an anchored fault frozen(J) keeps only the moves along the joints not in J, so the
+// graph falls apart into the slices rod(v, J) (eq. 10); a static fault keeps only the cells
+// inside FCT|w. In every connected component (union-find) the targets are the cells whose
+// util_hi is within kTargetTolerance of the component's maximum, and one breadth-first search
+// from all targets at once gives every cell its distance to the nearest target.
+//
+// Next hop (**Decision**, so an independent checker can recompute it from distances alone):
+// rec[c][w] is the FIRST face neighbour, in the order (joint ascending, -1 before +1), that is
+// one step closer to the nearest target; kRecTarget at a target. Following next hops is a
+// shortest recovery motion in face steps; L_lo is util_lo of the target it ends at (eq. 11).
+//
+// Thread safety: all functions are re-entrant; they use RunControl::threads workers internally
+// and their results never depend on the thread count.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "runtime/cells/cell_table.h"
+#include "ir/compiled_spec.h"
+#include "runtime/cells/containment.h"
+#include "runtime/recovery/recovery_result.h"
+#include "runtime/exec/run_control.h"
+#include "runtime/exec/work_pool.h"
+
+namespace lc::runtime {
+
+/// Cells within this (absolute) distance of a component's maximum util_hi are its targets.
+inline constexpr double kTargetTolerance = 1e-12;
+
+struct RecoveryOptions {
+  /// Engine settings for static faults' FCT|w (the same engine and mode as the task's
+  /// decomposition: the caller copies spec.grid or the --containment override).
+  ContainmentOptions containment;
+};
+
+/// Scratch reused across the faults of one table: the union-find forest, BFS distances, border
+/// bits and the inside mask (about 13 bytes per cell), so that computing many faults does not
+/// allocate N_c-sized arrays per fault. Also validates the table once. One call at a time.
+class RecoveryWorkspace {
+ public:
+  explicit RecoveryWorkspace(const CellTable& table);  ///< keeps a reference to table
+  ~RecoveryWorkspace();
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// All faults of the spec, in spec.faults order, plus Lw and the worst-case fault (eq. 8).
+/// Static faults run one containment pass over the inside cells (ContainmentEngine).
+/// Fails (kError) if the table's lattice does not match the spec's joints, or if an inside cell
+/// has no finite util_hi; kCancelled / kTimeLimit when RunControl asks to stop (out is then
+/// incomplete). Progress is reported as stage "recovery" in slices done / slices total.
+StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
+                            const RecoveryOptions& options, const RunControl& control,
+                            RecoveryResult* out);
+
+/// Recovery for an anchored fault that freezes the given joints (0-based, ascending, distinct,
+/// each < dims). Every inside cell is applicable. Slices run in parallel.
+StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
+                          const RunControl& control, FaultRecovery* out,
+                          ProgressCounter* progress = nullptr,
+                          RecoveryWorkspace* workspace = nullptr);
+
+/// Recovery inside a region (a static fault's FCT|w): region[c] != 0 marks the cells of FCT|w
+/// (only inside cells may be marked). Unmarked cells get kRecNotApplicable and NaN.
+StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
+                            const RunControl& control, FaultRecovery* out,
+                            ProgressCounter* progress = nullptr,
+                          RecoveryWorkspace* workspace = nullptr);
+
+/// Number of slices rod(v, J) of an anchored fault on the given joints (the product of their
+/// cell counts); `progress` above advances by one per slice (a region counts as one slice).
+uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen);
+
+/// Peak scratch memory of computeRecovery beyond its result: the RecoveryWorkspace (13 bytes
+/// per cell), a static fault's FCT|w mask (1 byte per cell), and per thread two slice-sized id
+/// buffers. For the benchmark and results.json; static faults' engines are not counted.
+uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
+                              int threads);
+
+/// FCT|w of a static fault: region[c] = 1 iff c is inside and the engine proves (certified) or
+/// finds (fast) the cell box inside fault.constraint. Parallel over cells, one engine per
+/// thread; deterministic.
+StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
+                              const FaultSpec& fault, const ContainmentOptions& options,
+                              const RunControl& control, std::vector<uint8_t>* region);
+
+/// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w); worst_fault = the argmin
+/// (lowest index on exact ties), NaN / -1 where no fault is applicable.
+void combineWorstCase(std::size_t n_cells, RecoveryResult* out);
+
+}  // namespace lc::runtime

@@ -1,0 +1,84 @@
+#pragma once
+// The stored recovery motions (paper 4.3: "the recovery motions can be stored for their timely
+// use in the event of a fault"): a versioned binary file, docs/recovery_format.md. Per fault and
+// cell one next-hop byte (joint*2 + (dir > 0), 0xFE target, 0xFF not applicable) and, per
+// target, its L and L_lo; a header with the spec hash, the lattice and the fault list; an
+// FNV-1a 64 checksum. Loading validates everything and never recomputes anything.
+//
+// The runtime does not write files: encodeRecoveryStore returns the bytes, and the program
+// writes them atomically (src/atomic_file.h).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ir/compiled_spec.h"
+#include "runtime/cells/lattice.h"
+#include "runtime/recovery/recovery_result.h"
+#include "runtime/exec/run_control.h"
+
+namespace lc::runtime {
+
+inline constexpr uint32_t kRecoveryFormatVersion = 1;
+inline constexpr uint8_t kCodeTarget = 0xFE;
+inline constexpr uint8_t kCodeNotApplicable = 0xFF;
+
+/// One fault as stored.
+struct StoredFault {
+  std::string name;
+  FaultSpec::Kind kind = FaultSpec::Kind::kFrozen;
+  std::vector<int> frozen;  ///< 0-based task joints (kFrozen)
+  uint32_t components = 0;
+  uint64_t applicable = 0;
+  std::vector<uint8_t> code;      ///< per cell: next-hop code
+  std::vector<CellId> targets;    ///< cells with kCodeTarget, ascending (rebuilt on load)
+  std::vector<double> target_L;   ///< per target: L (the component's max util_hi)
+  std::vector<double> target_L_lo;  ///< per target: its util_lo
+};
+
+/// A recovery path for one start cell and fault (SEMANTICS.md 5).
+struct StoredPath {
+  std::vector<CellId> cells;  ///< start first, target last
+  double L = 0;
+  double L_lo = 0;
+};
+
+class RecoveryStore {
+ public:
+  uint64_t spec_hash = 0;
+  int n_d = 0;
+  double origin = 0;  ///< radians
+  Lattice lattice;
+  std::vector<StoredFault> faults;
+
+  /// Index of the fault called `name` (spaces ignored: "frozen(2, 3)" = "frozen(2,3)"), or -1.
+  int faultIndex(const std::string& name) const;
+  /// The recovery motion from `start` under fault w: follows next-hop codes (eq. 11). Empty
+  /// cells when the fault is not applicable at start. The file was checked acyclic on load.
+  StoredPath path(int w, CellId start) const;
+  /// The in-memory form of fault w (next, L, L_lo per cell, components, applicable).
+  FaultRecovery expand(int w) const;
+};
+
+/// The file's bytes for the spec's faults and their recovery (result.faults in spec order).
+std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice,
+                                const RecoveryResult& result);
+
+/// Parses and validates bytes; `name` (the path) is used in messages, e.g.
+/// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
+/// "'...' checksum mismatch: the file is corrupted". kError on any failure.
+StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
+                                RecoveryStore* out);
+
+/// Reads the file and decodes it ("cannot read '...': No such file or directory").
+StageResult loadRecoveryStore(const std::string& path, RecoveryStore* out);
+
+/// kError "'<name>' was written for another spec (hash 0x..., this spec has 0x...)" unless the
+/// hashes agree.
+StageResult checkStoreSpec(const RecoveryStore& store, uint64_t spec_hash, const std::string& name);
+
+/// FNV-1a 64 of the bytes (the file's checksum).
+uint64_t fnv1a64(std::string_view bytes);
+
+}  // namespace lc::runtime

@@ -1,0 +1,150 @@
+// Snapping configurations to inside cells (SEMANTICS.md 6) and the JI target search
+// (SEMANTICS.md 7) on synthetic inputs.
+#include "runtime/paths/snap.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "runtime/optim/ji_target.h"
+
+namespace lc::runtime {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+/// 2 joints, limits [-90, 90] deg, n_d = 8 (45 deg cells): a 4 x 4 lattice.
+CellTable table2d() {
+  CellTable t;
+  std::vector<JointSpec> joints = {{"a", 0, -90 * kDeg, 90 * kDeg}, {"b", 1, -90 * kDeg, 90 * kDeg}};
+  t.lattice = Lattice(joints, 8, -M_PI);
+  const CellId n = t.lattice.cellCount();
+  t.status.assign(n, CellStatus::kInside);
+  t.util_lo.assign(n, 0.5);
+  t.util_hi.assign(n, 0.6);
+  return t;
+}
+
+TEST(Snap, ContainedStartDoesNotSnap) {
+  const CellTable t = table2d();
+  const double q[2] = {10 * kDeg, -50 * kDeg};
+  const SnapResult s = snapToInside(t, q, 2.0, "start");
+  ASSERT_TRUE(s.ok);
+  EXPECT_TRUE(s.contained);
+  EXPECT_EQ(s.cell, t.lattice.containing(q));
+  EXPECT_TRUE(s.message.empty());
+}
+
+TEST(Snap, OutsideTheLatticeSnapsToNearestCentreWithAWarning) {
+  const CellTable t = table2d();
+  // 20 deg beyond joint a's upper edge (90): nearest centre is (67.5, 22.5).
+  const double q[2] = {110 * kDeg, 20 * kDeg};
+  const SnapResult s = snapToInside(t, q, 2.0, "start");
+  ASSERT_TRUE(s.ok);
+  EXPECT_FALSE(s.contained);
+  std::vector<int32_t> x(2);
+  t.lattice.coords(s.cell, x);
+  EXPECT_EQ(x[0], 3);
+  EXPECT_EQ(x[1], 2);
+  EXPECT_NEAR(s.centre_distance, std::hypot(42.5, 2.5) * kDeg, 1e-12);
+  EXPECT_NEAR(s.box_distance_cells, 20.0 / 45.0, 1e-12);
+  EXPECT_NE(s.message.find("snapped"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("deg"), std::string::npos) << s.message;
+}
+
+TEST(Snap, OutsideCellsAreSkippedAndTooFarIsAnError) {
+  CellTable t = table2d();
+  const double q[2] = {10 * kDeg, 10 * kDeg};
+  const CellId home = t.lattice.containing(q);
+  t.status[home] = CellStatus::kOutside;
+  const SnapResult near = snapToInside(t, q, 2.0, "start");
+  ASSERT_TRUE(near.ok);
+  EXPECT_NE(near.cell, home);
+  EXPECT_FALSE(near.contained);
+  // 100 deg beyond the lattice along joint b = 2.2 cell widths: farther than snap_max = 2.
+  const double far[2] = {0, 190 * kDeg};
+  const SnapResult bad = snapToInside(t, far, 2.0, "start");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.cell, kNoCell);
+  EXPECT_NE(bad.message.find("snap_max"), std::string::npos) << bad.message;
+  EXPECT_TRUE(snapToInside(t, far, 2.5, "start").ok);
+}
+
+TEST(Snap, NoInsideCellsIsAnError) {
+  CellTable t = table2d();
+  t.status.assign(t.status.size(), CellStatus::kOutside);
+  const double q[2] = {0, 0};
+  EXPECT_FALSE(snapToInside(t, q, 2.0, "start").ok);
+}
+
+// util = 1 - |q - g| / 4 clipped to [0, 1], a reachable goal g inside the limits.
+double coneUtil(const double* q, double* grad, const double* g, double scale) {
+  const double d = std::hypot(q[0] - g[0], q[1] - g[1]);
+  const double u = 1 - d / scale;
+  if (grad) {
+    for (int i = 0; i < 2; ++i) grad[i] = (u >= 1 || d == 0) ? 0 : -(q[i] - g[i]) / (d * scale);
+  }
+  return std::clamp(u, 0.0, 1.0);
+}
+
+TEST(JiTarget, ReachableGoalGivesTheNearestGoalConfiguration) {
+  // util >= 1 - 1e-6 only within 4e-6 of g: the target is g (up to that radius).
+  const double g[2] = {0.3, -0.2};
+  UtilFn util = [&](const double* q, double* grad) { return coneUtil(q, grad, g, 4.0); };
+  const double lo[2] = {-1, -1}, hi[2] = {1, 1};
+  const double start[2] = {-0.9, 0.8};
+  const JiTarget t = findJiTarget(util, lo, hi, start, {}, {});
+  ASSERT_TRUE(t.ok);
+  EXPECT_TRUE(t.goal_reached);
+  EXPECT_GE(t.util, 1 - 1e-6);
+  EXPECT_NEAR(t.q[0], 0.3, 1e-4);
+  EXPECT_NEAR(t.q[1], -0.2, 1e-4);
+}
+
+TEST(JiTarget, PlateauGoalGivesItsNearestPointNotItsCentre) {
+  // The goal region is a disc of radius 0.5 around g (util = 1 there): nearest point to the
+  // start is on the disc's rim, along the line to g.
+  const double g[2] = {0.0, 0.0};
+  UtilFn util = [&](const double* q, double* grad) {
+    const double d = std::hypot(q[0] - g[0], q[1] - g[1]);
+    const double u = std::min(1.0, 1.5 - d);
+    if (grad) {
+      for (int i = 0; i < 2; ++i) grad[i] = (u >= 1 || d == 0) ? 0 : -(q[i] - g[i]) / d;
+    }
+    return u;
+  };
+  const double lo[2] = {-2, -2}, hi[2] = {2, 2};
+  const double start[2] = {1.5, 0.0};
+  const JiTarget t = findJiTarget(util, lo, hi, start, {}, {});
+  ASSERT_TRUE(t.ok);
+  EXPECT_TRUE(t.goal_reached);
+  EXPECT_NEAR(t.distance, 1.0, 1e-5);
+  EXPECT_NEAR(t.q[0], 0.5, 1e-5);
+}
+
+TEST(JiTarget, UnreachableGoalGivesNearestOfMaximalUtilityAndTheGap) {
+  // The goal g = (2, 0) lies outside the limits [-1, 1]^2: the best utility is at (1, 0).
+  const double g[2] = {2.0, 0.0};
+  UtilFn util = [&](const double* q, double* grad) { return coneUtil(q, grad, g, 4.0); };
+  const double lo[2] = {-1, -1}, hi[2] = {1, 1};
+  const double start[2] = {-1.5, 0.5};  // itself outside the limits, as the paper's start
+  const JiTarget t = findJiTarget(util, lo, hi, start, {}, {});
+  ASSERT_TRUE(t.ok);
+  EXPECT_FALSE(t.goal_reached);
+  EXPECT_NEAR(t.max_util, 0.75, 1e-6);
+  EXPECT_GE(t.util, t.threshold);
+  EXPECT_NEAR(t.q[0], 1.0, 1e-4);
+  EXPECT_NEAR(t.q[1], 0.0, 1e-3);
+}
+
+TEST(JiTarget, UndefinedEverywhereIsReported) {
+  UtilFn util = [](const double*, double*) { return std::numeric_limits<double>::quiet_NaN(); };
+  const double lo[1] = {-1}, hi[1] = {1}, start[1] = {0};
+  const JiTarget t = findJiTarget(util, lo, hi, start, {}, {});
+  EXPECT_FALSE(t.ok);
+  EXPECT_FALSE(t.message.empty());
+}
+
+}  // namespace
+}  // namespace lc::runtime

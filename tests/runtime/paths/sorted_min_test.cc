@@ -1,0 +1,273 @@
+// The sorted-minimum order (paper 4.5) and its Dijkstra (paper 4.4), against explicit lists and
+// exhaustive enumeration of simple paths on small random graphs.
+#include "runtime/paths/sorted_min.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "runtime/paths/ft_dijkstra.h"
+#include "runtime/cells/lattice.h"
+
+namespace lc::runtime {
+namespace {
+
+using List = std::vector<double>;
+
+TEST(SortedMin, LargerFirstDifferenceWins) {
+  // The worst cell decides first (paper: "penalises the use of nodes with bad performance").
+  EXPECT_EQ(compareSortedMin(List{0.9, 0.5}, List{0.6, 0.6, 0.6}), -1);
+  EXPECT_EQ(compareSortedMin(List{0.6, 0.6, 0.6}, List{0.9, 0.5}), 1);
+  // Same minimum: the next value decides ("do not overly penalise if inevitable").
+  EXPECT_EQ(compareSortedMin(List{0.5, 0.9}, List{0.8, 0.5}), 1);
+  // Fewer copies of the common minimum wins: {0.5, 0.7} vs {0.5, 0.5}.
+  EXPECT_EQ(compareSortedMin(List{0.7, 0.5}, List{0.5, 0.5}), 1);
+}
+
+TEST(SortedMin, PrefixRuleShorterPathWins) {
+  EXPECT_EQ(compareSortedMin(List{0.5}, List{0.5, 0.9}), 1);
+  EXPECT_EQ(compareSortedMin(List{0.9, 0.5}, List{0.5}), -1);
+  EXPECT_EQ(compareSortedMin(List{}, List{0.1}), 1);
+  // Not a prefix after sorting: {0.5, 0.9} vs {0.5, 0.7, 0.9}: 0.9 > 0.7 at index 1.
+  EXPECT_EQ(compareSortedMin(List{0.9, 0.5}, List{0.5, 0.7, 0.9}), 1);
+}
+
+TEST(SortedMin, TiesAreExactMultisetEquality) {
+  EXPECT_EQ(compareSortedMin(List{0.3, 0.7, 0.7}, List{0.7, 0.3, 0.7}), 0);
+  // Exact doubles: a difference of one ulp is a difference.
+  const double a = 0.7;
+  const double b = std::nextafter(a, 1.0);
+  EXPECT_EQ(compareSortedMin(List{a}, List{b}), -1);
+}
+
+TEST(SortedMin, ExtensionByACommonCellKeepsTheOrderAndWorsens) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> val(0, 4), len(0, 5);
+  for (int trial = 0; trial < 2000; ++trial) {
+    List a, b;
+    for (int i = len(rng); i > 0; --i) a.push_back(0.25 * val(rng));
+    for (int i = len(rng); i > 0; --i) b.push_back(0.25 * val(rng));
+    const double x = 0.25 * val(rng);
+    List ax = a, bx = b;
+    ax.push_back(x);
+    bx.push_back(x);
+    EXPECT_EQ(compareSortedMin(ax, bx), compareSortedMin(a, b));
+    EXPECT_EQ(compareSortedMin(a, ax), 1);
+  }
+}
+
+TEST(LabelStore, AgreesWithTheReferenceComparison) {
+  std::mt19937 rng(11);
+  constexpr uint32_t kUniverse = 13;  // not a power of two on purpose
+  LabelStore store(kUniverse);
+  std::vector<LabelStore::Label> labels;
+  std::vector<List> lists;
+  std::uniform_int_distribution<uint32_t> val(0, kUniverse - 1);
+  for (int i = 0; i < 300; ++i) {
+    // Grow a random existing label (persistence: the old one must stay intact).
+    std::size_t from = labels.empty() ? 0 : rng() % (labels.size() + 1);
+    LabelStore::Label l = from < labels.size() ? labels[from] : LabelStore::kEmpty;
+    List list = from < labels.size() ? lists[from] : List{};
+    const uint32_t v = val(rng);
+    labels.push_back(store.insert(l, v));
+    list.push_back(static_cast<double>(v));
+    lists.push_back(list);
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    for (uint32_t v = 0; v < kUniverse; ++v) {
+      EXPECT_EQ(store.count(labels[i], v),
+                static_cast<uint32_t>(std::count(lists[i].begin(), lists[i].end(), double(v))));
+    }
+    for (std::size_t j = 0; j < labels.size(); ++j) {
+      ASSERT_EQ(store.compare(labels[i], labels[j]), compareSortedMin(lists[i], lists[j]))
+          << i << " vs " << j;
+      EXPECT_EQ(labels[i] == labels[j], compareSortedMin(lists[i], lists[j]) == 0);
+    }
+  }
+}
+
+TEST(LabelStore, SingleValueUniverse) {
+  LabelStore store(1);
+  const auto one = store.insert(LabelStore::kEmpty, 0);
+  const auto two = store.insert(one, 0);
+  EXPECT_EQ(store.compare(one, two), 1);
+  EXPECT_EQ(store.compare(two, one), -1);
+  EXPECT_EQ(store.compare(two, store.insert(store.insert(LabelStore::kEmpty, 0), 0)), 0);
+}
+
+// ---- Dijkstra against exhaustive enumeration ---------------------------------------------
+
+struct Graph {
+  std::vector<double> perf;  // NaN: not a vertex
+  std::vector<std::vector<uint32_t>> adj;
+};
+
+Graph randomGraph(std::mt19937& rng, int n) {
+  Graph g;
+  std::uniform_int_distribution<int> val(0, 5);
+  std::bernoulli_distribution edge(0.35), hole(0.1);
+  for (int v = 0; v < n; ++v) {
+    g.perf.push_back(hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.2 * val(rng));
+  }
+  g.adj.resize(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (!edge(rng)) continue;
+      g.adj[static_cast<std::size_t>(a)].push_back(static_cast<uint32_t>(b));
+      g.adj[static_cast<std::size_t>(b)].push_back(static_cast<uint32_t>(a));
+    }
+  }
+  return g;
+}
+
+/// Best perf list over all simple paths from `from` ending at a V0 vertex (empty optional-like:
+/// found = false when there is none).
+struct Best {
+  bool found = false;
+  List list;
+};
+
+Best bestByEnumeration(const Graph& g, uint32_t from, const std::vector<bool>& in_v0) {
+  Best best;
+  std::vector<bool> on(g.perf.size(), false);
+  List current;
+  std::function<void(uint32_t)> dfs = [&](uint32_t v) {
+    on[v] = true;
+    current.push_back(g.perf[v]);
+    if (in_v0[v] && (!best.found || compareSortedMin(current, best.list) > 0)) {
+      best.found = true;
+      best.list = current;
+    }
+    for (uint32_t w : g.adj[v]) {
+      if (!on[w] && !std::isnan(g.perf[w])) dfs(w);
+    }
+    current.pop_back();
+    on[v] = false;
+  };
+  if (!std::isnan(g.perf[from])) dfs(from);
+  return best;
+}
+
+TEST(SortedMinDijkstra, MatchesExhaustiveEnumerationOnRandomGraphs) {
+  std::mt19937 rng(2026);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Graph g = randomGraph(rng, 3 + trial % 7);
+    const auto n = static_cast<uint32_t>(g.perf.size());
+    NeighbourFn nb = [&g](uint32_t v, uint32_t* out) {
+      for (std::size_t i = 0; i < g.adj[v].size(); ++i) out[i] = g.adj[v][i];
+      return static_cast<int>(g.adj[v].size());
+    };
+    const SortedMinTree tree = sortedMinDijkstra(g.perf, nb, static_cast<int>(n));
+    ASSERT_TRUE(tree.status.ok());
+    std::vector<bool> in_v0(n, false);
+    for (uint32_t s : tree.v0) in_v0[s] = true;
+    for (uint32_t v = 0; v < n; ++v) {
+      EXPECT_EQ(in_v0[v], !std::isnan(g.perf[v]) && g.perf[v] >= tree.max_perf - 1e-12);
+    }
+    std::vector<Best> best(n);
+    for (uint32_t v = 0; v < n; ++v) best[v] = bestByEnumeration(g, v, in_v0);
+    for (uint32_t v = 0; v < n; ++v) {
+      const std::vector<uint32_t> path = pathToV0(tree, v);
+      ASSERT_EQ(!path.empty(), best[v].found) << "trial " << trial << " vertex " << v;
+      if (path.empty()) {
+        EXPECT_EQ(tree.rank[v], -1);
+        continue;
+      }
+      List got;
+      for (uint32_t w : path) got.push_back(g.perf[w]);
+      EXPECT_EQ(compareSortedMin(got, best[v].list), 0) << "trial " << trial << " vertex " << v;
+      EXPECT_TRUE(in_v0[path.back()]);
+      // Ranks order the optimal labels exactly.
+      for (uint32_t w = 0; w < v; ++w) {
+        if (!best[w].found) continue;
+        const int c = compareSortedMin(best[v].list, best[w].list);
+        EXPECT_EQ(c, tree.rank[v] < tree.rank[w] ? 1 : (tree.rank[v] == tree.rank[w] ? 0 : -1));
+      }
+      // Parent: the smallest-id neighbour among those with the best optimal label.
+      if (in_v0[v]) {
+        EXPECT_EQ(tree.parent[v], kNoVertex);
+        continue;
+      }
+      uint32_t expect = kNoVertex;
+      for (uint32_t u : g.adj[v]) {
+        if (!best[u].found) continue;
+        const int c = expect == kNoVertex ? 1 : compareSortedMin(best[u].list, best[expect].list);
+        if (c > 0 || (c == 0 && u < expect)) expect = u;
+      }
+      EXPECT_EQ(tree.parent[v], expect) << "trial " << trial << " vertex " << v;
+    }
+  }
+}
+
+TEST(SortedMinDijkstra, PrefersASaferDetourOverAShortRiskyPath) {
+  // 0 - 1 - 3 (V0) with perf(1) = 0.2; 0 - 2 - 4 - 3 with 0.6, 0.6.
+  Graph g;
+  g.perf = {0.5, 0.2, 0.6, 0.9, 0.6};
+  g.adj = {{1, 2}, {0, 3}, {0, 4}, {1, 4}, {2, 3}};
+  NeighbourFn nb = [&g](uint32_t v, uint32_t* out) {
+    for (std::size_t i = 0; i < g.adj[v].size(); ++i) out[i] = g.adj[v][i];
+    return static_cast<int>(g.adj[v].size());
+  };
+  const SortedMinTree tree = sortedMinDijkstra(g.perf, nb, 4);
+  EXPECT_EQ(pathToV0(tree, 0), (std::vector<uint32_t>{0, 2, 4, 3}));
+  EXPECT_EQ(pathToV0(tree, 1), (std::vector<uint32_t>{1, 3}));
+}
+
+TEST(SortedMinDijkstra, NoVerticesGivesNaNMaximum) {
+  const std::vector<double> perf(3, std::numeric_limits<double>::quiet_NaN());
+  const SortedMinTree tree = sortedMinDijkstra(perf, [](uint32_t, uint32_t*) { return 0; }, 1);
+  EXPECT_TRUE(std::isnan(tree.max_perf));
+  EXPECT_TRUE(tree.v0.empty());
+  EXPECT_TRUE(pathToV0(tree, 0).empty());
+}
+
+}  // namespace
+}  // namespace lc::runtime
+
+namespace lc::runtime {
+namespace {
+
+// On a larger lattice graph (too big to enumerate) the tree must satisfy Bellman's equations:
+// no neighbour's optimal path, extended by v, beats v's path, and v's parent is the smallest
+// id among the neighbours that tie.
+TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
+  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -M_PI, M_PI});
+  const Lattice lat(joints, 7, -M_PI);  // 7^3 = 343 cells
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> val(0, 3);
+  std::bernoulli_distribution hole(0.15);
+  std::vector<double> perf(lat.cellCount());
+  for (double& p : perf) p = hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.25 * val(rng);
+  const NeighbourFn nb = latticeNeighbours(lat);
+  const SortedMinTree tree = sortedMinDijkstra(perf, nb, 6);
+  auto listOf = [&](uint32_t v) {
+    List l;
+    for (uint32_t w : pathToV0(tree, v)) l.push_back(perf[w]);
+    return l;
+  };
+  std::size_t checked = 0;
+  for (uint32_t v = 0; v < lat.cellCount(); ++v) {
+    if (tree.rank[v] < 0 || tree.parent[v] == kNoVertex) continue;
+    const List mine = listOf(v);
+    uint32_t out[6];
+    const int deg = nb(v, out);
+    for (int i = 0; i < deg; ++i) {
+      const uint32_t u = out[i];
+      if (tree.rank[u] < 0) continue;
+      List via = listOf(u);
+      via.push_back(perf[v]);
+      const int c = compareSortedMin(mine, via);
+      EXPECT_GE(c, 0) << v << " via " << u;
+      if (c == 0 && tree.rank[u] < tree.rank[v]) EXPECT_LE(tree.parent[v], u);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500u);
+}
+
+}  // namespace
+}  // namespace lc::runtime

@@ -1,0 +1,88 @@
+// Static faults through the containment engine (SEMANTICS.md 4): FCT|w = the inside cells that
+// are also inside the fault's formula, then recovery over FCT|w. Hand-built spec, no front end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "runtime/recovery/recovery.h"
+#include "tests/runtime/recovery_fixtures.h"
+#include "tests/runtime/tape_builder.h"
+
+namespace lc::runtime {
+namespace {
+
+/// Two joints over [-180, 180] at n_d = 12 (30 deg cells), task true everywhere, utility rising
+/// with joint 1 (util = x1 / 11 by hand). Faults: frozen(2), and a forbidden band |q1| < 20 deg
+/// (an obstacle the task did not model): literal 20deg - |q1| <= 0.
+struct WallSpec {
+  CompiledSpec spec;
+  CellTable table;
+};
+
+WallSpec wallSpec(ContainmentMode mode) {
+  WallSpec w;
+  testing::TapeBuilder b(2);
+  const uint32_t wall = b.op(Op::kSub, b.constant(20 * testing::kDeg), b.op(Op::kAbs, b.var(0)));
+  b.output(b.var(0), "util");
+  b.output(wall, "wall");
+  w.spec.name = "wall";
+  w.spec.joints = {{"q1", 0, -M_PI, M_PI}, {"q2", 1, -M_PI, M_PI}};
+  w.spec.tape = b.take();
+  w.spec.grid.n_d = 12;
+  w.spec.grid.containment = mode;
+  w.spec.task.nodes = {Formula::Node{}};  // kTrue
+  FaultSpec frozen{"frozen(2)", FaultSpec::Kind::kFrozen, {1}, {}, ""};
+  FaultSpec band{"band", FaultSpec::Kind::kStatic, {}, {}, ""};
+  Formula::Node lit;
+  lit.kind = Formula::Kind::kLiteral;
+  lit.output = 1;
+  band.constraint.nodes = {lit};
+  w.spec.faults = {frozen, band};
+  w.table = testing::allInside(Lattice(w.spec.joints, 12, -M_PI));
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
+    w.table.lattice.coords(c, x);
+    w.table.util_hi[c] = w.table.util_lo[c] = x[0] / 11.0;
+  }
+  return w;
+}
+
+class StaticFault : public ::testing::TestWithParam<ContainmentMode> {};
+
+TEST_P(StaticFault, ForbiddenBandSplitsTheRegion) {
+  const WallSpec w = wallSpec(GetParam());
+  RecoveryOptions options;
+  options.containment.mode = GetParam();
+  RunControl rc;
+  rc.threads = 2;
+  RecoveryResult r;
+  ASSERT_TRUE(computeRecovery(w.spec, w.table, options, rc, &r).ok());
+  const FaultRecovery& band = r.faults[1];
+  // Columns x1 = 5, 6 ([-30, 0] and [0, 30] deg) meet the band: not applicable. Left of it
+  // x1 = 0..4 (best cell x1 = 4), right of it x1 = 7..11 (best x1 = 11): two components.
+  EXPECT_EQ(band.components, 2u);
+  EXPECT_EQ(band.applicable, 10u * 12u);
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
+    w.table.lattice.coords(c, x);
+    if (x[0] == 5 || x[0] == 6) {
+      EXPECT_EQ(band.next[c], kRecNotApplicable) << c;
+      EXPECT_TRUE(std::isnan(band.L[c]));
+      // Only frozen(2) applies there.
+      EXPECT_EQ(r.worst_fault[c], 0);
+      continue;
+    }
+    EXPECT_DOUBLE_EQ(band.L[c], x[0] < 5 ? 4 / 11.0 : 1.0) << c;
+    // frozen(2): the slice is the whole row, so L = 1 everywhere; the band is the worst case
+    // left of the band and ties with frozen(2) on the right (lowest index wins).
+    EXPECT_DOUBLE_EQ(r.faults[0].L[c], 1.0);
+    EXPECT_EQ(r.worst_fault[c], x[0] < 5 ? 1 : 0) << c;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, StaticFault,
+                         ::testing::Values(ContainmentMode::kFast, ContainmentMode::kCertified));
+
+}  // namespace
+}  // namespace lc::runtime

@@ -1,0 +1,207 @@
+// The stored recovery motions: round trip, paths, and refusal of damaged or foreign files.
+#include "runtime/recovery/recovery_store.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "runtime/recovery/recovery.h"
+#include "tests/runtime/recovery_fixtures.h"
+
+namespace lc::runtime {
+namespace {
+
+using testing::randomTable;
+
+struct Fixture {
+  CompiledSpec spec;
+  CellTable table;
+  RecoveryResult result;
+};
+
+/// Three faults on a random 4-joint table: frozen(2), frozen(1,3) and a static one whose
+/// region drops every fifth inside cell.
+Fixture makeFixture(uint32_t seed) {
+  Fixture f;
+  f.table = randomTable({5, 4, 6, 3}, 0.7, seed);
+  f.spec.hash = 0x1234abcd5678ef90ull;
+  f.spec.grid.n_d = 12;
+  FaultSpec a{"frozen(2)", FaultSpec::Kind::kFrozen, {1}, {}, ""};
+  FaultSpec b{"frozen(1,3)", FaultSpec::Kind::kFrozen, {0, 2}, {}, ""};
+  FaultSpec s{"box_in_the_way", FaultSpec::Kind::kStatic, {}, {}, ""};
+  f.spec.faults = {a, b, s};
+  RunControl rc;
+  rc.threads = 2;
+  f.result.faults.resize(3);
+  EXPECT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.result.faults[0]).ok());
+  EXPECT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.result.faults[1]).ok());
+  std::vector<uint8_t> region(f.table.status.size());
+  for (CellId c = 0; c < region.size(); ++c) region[c] = f.table.inside(c) && c % 5 != 0;
+  EXPECT_TRUE(recoverInRegion(f.table, region, rc, &f.result.faults[2]).ok());
+  combineWorstCase(f.table.lattice.cellCount(), &f.result);
+  return f;
+}
+
+bool sameValue(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+/// Rewrites the trailing checksum so a deliberately inconsistent file passes the envelope.
+void fixChecksum(std::string* bytes) {
+  const uint64_t sum = fnv1a64(std::string_view(*bytes).substr(0, bytes->size() - 8));
+  std::memcpy(bytes->data() + bytes->size() - 8, &sum, 8);
+}
+
+TEST(RecoveryStore, RoundTripsEveryFault) {
+  const Fixture f = makeFixture(3);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  RecoveryStore store;
+  const StageResult r = decodeRecoveryStore(bytes, "mem", &store);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(store.spec_hash, f.spec.hash);
+  EXPECT_EQ(store.n_d, 12);
+  EXPECT_EQ(store.lattice.cellCount64(), f.table.lattice.cellCount64());
+  ASSERT_EQ(store.faults.size(), 3u);
+  EXPECT_EQ(store.faults[1].name, "frozen(1,3)");
+  EXPECT_EQ(store.faults[1].frozen, (std::vector<int>{0, 2}));
+  EXPECT_EQ(store.faults[2].kind, FaultSpec::Kind::kStatic);
+  for (int w = 0; w < 3; ++w) {
+    const FaultRecovery back = store.expand(w);
+    const FaultRecovery& orig = f.result.faults[w];
+    EXPECT_EQ(back.next, orig.next) << w;
+    EXPECT_EQ(back.components, orig.components);
+    EXPECT_EQ(back.applicable, orig.applicable);
+    for (std::size_t c = 0; c < orig.L.size(); ++c) {
+      ASSERT_TRUE(sameValue(back.L[c], orig.L[c]) && sameValue(back.L_lo[c], orig.L_lo[c]))
+          << "fault " << w << " cell " << c;
+    }
+  }
+}
+
+TEST(RecoveryStore, PathsFollowTheNextHops) {
+  const Fixture f = makeFixture(4);
+  RecoveryStore store;
+  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem",
+                                  &store).ok());
+  std::mt19937 rng(1);
+  for (int k = 0; k < 200; ++k) {
+    const CellId c = rng() % f.table.lattice.cellCount();
+    const int w = static_cast<int>(rng() % 3);
+    const StoredPath p = store.path(w, c);
+    const FaultRecovery& orig = f.result.faults[w];
+    if (orig.next[c] == kRecNotApplicable) {
+      EXPECT_TRUE(p.cells.empty());
+      continue;
+    }
+    ASSERT_FALSE(p.cells.empty());
+    EXPECT_EQ(p.cells.front(), c);
+    for (std::size_t i = 0; i + 1 < p.cells.size(); ++i) {
+      EXPECT_EQ(orig.next[p.cells[i]], static_cast<int32_t>(p.cells[i + 1]));
+    }
+    EXPECT_EQ(orig.next[p.cells.back()], kRecTarget);
+    EXPECT_EQ(p.L, orig.L[c]);
+    EXPECT_EQ(p.L_lo, orig.L_lo[c]);
+  }
+}
+
+TEST(RecoveryStore, FaultNamesIgnoreSpaces) {
+  const Fixture f = makeFixture(5);
+  RecoveryStore store;
+  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem",
+                                  &store).ok());
+  EXPECT_EQ(store.faultIndex("frozen(1, 3)"), 1);
+  EXPECT_EQ(store.faultIndex("frozen(2)"), 0);
+  EXPECT_EQ(store.faultIndex("frozen(3)"), -1);
+}
+
+TEST(RecoveryStore, IsCompact) {
+  const Fixture f = makeFixture(6);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  const double per_cell_fault = static_cast<double>(bytes.size()) /
+                                (f.table.lattice.cellCount() * f.spec.faults.size());
+  // One code byte per cell plus 16 bytes per target and the header; this table has many ties.
+  EXPECT_LT(per_cell_fault, 5.0);
+}
+
+TEST(RecoveryStore, RefusesTruncatedFiles) {
+  const Fixture f = makeFixture(7);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  RecoveryStore store;
+  for (std::size_t len : {bytes.size() - 1, bytes.size() / 2, std::size_t{30}}) {
+    const StageResult r = decodeRecoveryStore(bytes.substr(0, len), "out/x/recovery.lcrec", &store);
+    EXPECT_EQ(r.message, "'out/x/recovery.lcrec' is truncated: expected " +
+                             std::to_string(bytes.size()) + " bytes, found " + std::to_string(len));
+  }
+  EXPECT_EQ(decodeRecoveryStore(bytes.substr(0, 12), "f", &store).message,
+            "'f' is truncated: expected at least 24 bytes, found 12");
+  EXPECT_EQ(decodeRecoveryStore(bytes.substr(0, 3), "f", &store).message,
+            "'f' is not an lcrun recovery file (bad magic)");
+}
+
+TEST(RecoveryStore, RefusesCorruptedFiles) {
+  const Fixture f = makeFixture(8);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  RecoveryStore store;
+  for (std::size_t at : {std::size_t{40}, bytes.size() / 2, bytes.size() - 3}) {
+    std::string bad = bytes;
+    bad[at] ^= 0x10;
+    EXPECT_EQ(decodeRecoveryStore(bad, "f", &store).message,
+              "'f' checksum mismatch: the file is corrupted") << at;
+  }
+  EXPECT_NE(decodeRecoveryStore(bytes + "xx", "f", &store).message.find("corrupted"),
+            std::string::npos);
+  std::string v2 = bytes;
+  v2[8] = 2;
+  EXPECT_NE(decodeRecoveryStore(v2, "f", &store).message.find("format version 2"),
+            std::string::npos);
+}
+
+TEST(RecoveryStore, ValidatesContentBehindAGoodChecksum) {
+  const Fixture f = makeFixture(9);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  const std::size_t n = f.table.lattice.cellCount();
+  // The fault bodies are the file's tail: per fault n code bytes and 16 bytes per target.
+  std::size_t body = bytes.size() - 8;
+  for (const FaultRecovery& fr : f.result.faults) {
+    body -= n + 16 * std::count(fr.next.begin(), fr.next.end(), kRecTarget);
+  }
+  const FaultRecovery& fr = f.result.faults[0];
+  // c -> t -> ... with t not a target.
+  CellId c = 0;
+  while (fr.next[c] < 0 || fr.next[fr.next[c]] < 0) ++c;
+  const auto t = static_cast<CellId>(fr.next[c]);
+  RecoveryStore store;
+  // A next hop along the frozen joint 2 (code 2 or 3) is impossible under frozen(2).
+  std::string bad = bytes;
+  bad[body + c] = 3;
+  fixChecksum(&bad);
+  EXPECT_EQ(decodeRecoveryStore(bad, "f", &store).message,
+            "'f' is corrupted: fault 'frozen(2)' has a bad next hop at cell " + std::to_string(c));
+  // t pointing back at c (same joint, other direction): a cycle.
+  bad = bytes;
+  bad[body + t] = static_cast<char>(bytes[body + c] ^ 1);
+  fixChecksum(&bad);
+  EXPECT_NE(decodeRecoveryStore(bad, "f", &store).message.find("has a cycle at cell"),
+            std::string::npos);
+}
+
+TEST(RecoveryStore, RefusesAnotherSpec) {
+  const Fixture f = makeFixture(10);
+  RecoveryStore store;
+  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "f",
+                                  &store).ok());
+  EXPECT_TRUE(checkStoreSpec(store, f.spec.hash, "f").ok());
+  EXPECT_EQ(checkStoreSpec(store, 1, "out/r.lcrec").message,
+            "'out/r.lcrec' was written for another spec (hash 0x1234abcd5678ef90, this spec has "
+            "0x0000000000000001); rerun lcrun recover");
+}
+
+TEST(RecoveryStore, ReportsUnreadableFiles) {
+  RecoveryStore store;
+  EXPECT_EQ(loadRecoveryStore("/nonexistent/recovery.lcrec", &store).message,
+            "cannot read '/nonexistent/recovery.lcrec': No such file or directory");
+}
+
+}  // namespace
+}  // namespace lc::runtime

@@ -1,0 +1,353 @@
+// Recovery motions and longevity (SEMANTICS.md 4-5) against an independent brute force, a
+// hand-reasoned planar 3R case, static regions that split, determinism and cancellation.
+#include "runtime/recovery/recovery.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <vector>
+
+#include "tests/runtime/recovery_fixtures.h"
+
+namespace lc::runtime {
+namespace {
+
+using testing::allInside;
+using testing::boxLattice;
+using testing::randomTable;
+using testing::setOutside;
+
+/// Face neighbours of c that stay in its slice (free joints) and in the graph, in the fixed
+/// order: joint ascending, -1 before +1.
+std::vector<CellId> graphNeighbours(const CellTable& t, const std::vector<uint8_t>& active,
+                                    const std::vector<int>& frozen, CellId c) {
+  std::vector<CellId> out;
+  for (int j = 0; j < t.lattice.dims(); ++j) {
+    if (std::find(frozen.begin(), frozen.end(), j) != frozen.end()) continue;
+    for (int dir : {-1, 1}) {
+      const CellId n = t.lattice.neighbour(c, j, dir);
+      if (n != kNoCell && active[n]) out.push_back(n);
+    }
+  }
+  return out;
+}
+
+/// BFS distances from one cell (-1: unreachable).
+std::vector<int> distancesFrom(const CellTable& t, const std::vector<uint8_t>& active,
+                               const std::vector<int>& frozen, CellId start) {
+  std::vector<int> d(t.lattice.cellCount(), -1);
+  std::deque<CellId> q{start};
+  d[start] = 0;
+  while (!q.empty()) {
+    const CellId v = q.front();
+    q.pop_front();
+    for (CellId n : graphNeighbours(t, active, frozen, v)) {
+      if (d[n] < 0) {
+        d[n] = d[v] + 1;
+        q.push_back(n);
+      }
+    }
+  }
+  return d;
+}
+
+struct BruteCell {
+  double L = std::numeric_limits<double>::quiet_NaN();
+  int dist = -1;  ///< face steps to the nearest target
+};
+
+/// For every cell on its own: its component (BFS), the component's max util_hi, the targets,
+/// and the distance to the nearest one.
+std::vector<BruteCell> bruteForce(const CellTable& t, const std::vector<uint8_t>& active,
+                                  const std::vector<int>& frozen) {
+  std::vector<BruteCell> out(t.lattice.cellCount());
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    if (!active[c]) continue;
+    const std::vector<int> d = distancesFrom(t, active, frozen, c);
+    double best = -std::numeric_limits<double>::infinity();
+    for (CellId k = 0; k < d.size(); ++k) {
+      if (d[k] >= 0) best = std::max(best, t.util_hi[k]);
+    }
+    out[c].L = best;
+    for (CellId k = 0; k < d.size(); ++k) {
+      if (d[k] >= 0 && t.util_hi[k] >= best - 1e-12 && (out[c].dist < 0 || d[k] < out[c].dist)) {
+        out[c].dist = d[k];
+      }
+    }
+  }
+  return out;
+}
+
+/// Checks one fault's recovery against the brute force, cell by cell.
+void expectMatchesBruteForce(const CellTable& t, const std::vector<uint8_t>& active,
+                             const std::vector<int>& frozen, const FaultRecovery& rec) {
+  const std::vector<BruteCell> brute = bruteForce(t, active, frozen);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    if (!active[c]) {
+      EXPECT_EQ(rec.next[c], kRecNotApplicable) << c;
+      EXPECT_TRUE(std::isnan(rec.L[c]) && std::isnan(rec.L_lo[c])) << c;
+      continue;
+    }
+    ASSERT_EQ(rec.L[c], brute[c].L) << "cell " << c;
+    // Follow the next hops: a shortest path to a target, L_lo = util_lo of the end (eq. 11).
+    CellId v = c;
+    int steps = 0;
+    while (rec.next[v] != kRecTarget) {
+      ASSERT_GE(rec.next[v], 0) << "cell " << v;
+      const auto n = static_cast<CellId>(rec.next[v]);
+      const std::vector<CellId> nb = graphNeighbours(t, active, frozen, v);
+      // The first neighbour (fixed order) one step closer to the nearest target.
+      CellId expected = kNoCell;
+      for (CellId k : nb) {
+        if (brute[k].dist == brute[v].dist - 1) {
+          expected = k;
+          break;
+        }
+      }
+      ASSERT_EQ(n, expected) << "cell " << v;
+      v = n;
+      ASSERT_LE(++steps, static_cast<int>(t.lattice.cellCount()));
+    }
+    EXPECT_EQ(steps, brute[c].dist) << "cell " << c;
+    EXPECT_GE(t.util_hi[v], brute[c].L - 1e-12) << "path of " << c << " ends at a non-target";
+    EXPECT_EQ(rec.L_lo[c], t.util_lo[v]) << "cell " << c;
+  }
+}
+
+std::vector<uint8_t> insideOf(const CellTable& t) {
+  std::vector<uint8_t> a(t.status.size());
+  for (CellId c = 0; c < a.size(); ++c) a[c] = t.inside(c);
+  return a;
+}
+
+RunControl threads(int n) {
+  RunControl rc;
+  rc.threads = n;
+  return rc;
+}
+
+TEST(Recovery, FrozenFaultsMatchBruteForceOnRandomGrids) {
+  const std::vector<std::vector<int>> frozen_sets = {{0}, {1}, {2}, {3}, {0, 2}, {1, 3}, {0, 1, 2}};
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const CellTable t = randomTable({5, 4, 6, 3}, seed % 2 ? 0.7 : 0.55, seed);
+    for (const std::vector<int>& frozen : frozen_sets) {
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << " frozen[0] " << frozen[0]
+                                        << " size " << frozen.size());
+      FaultRecovery rec;
+      ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &rec).ok());
+      expectMatchesBruteForce(t, insideOf(t), frozen, rec);
+      EXPECT_EQ(rec.applicable, static_cast<uint64_t>(std::count(
+                                    t.status.begin(), t.status.end(), CellStatus::kInside)));
+    }
+  }
+}
+
+TEST(Recovery, RegionMatchesBruteForceOnRandomGrids) {
+  for (uint32_t seed = 11; seed <= 14; ++seed) {
+    const CellTable t = randomTable({6, 5, 4}, 0.8, seed);
+    std::vector<uint8_t> region = insideOf(t);
+    for (CellId c = 0; c < region.size(); c += 3) region[c] = 0;  // a static fault's holes
+    FaultRecovery rec;
+    ASSERT_TRUE(recoverInRegion(t, region, threads(1), &rec).ok());
+    expectMatchesBruteForce(t, region, {}, rec);
+  }
+}
+
+TEST(Recovery, ResultsDoNotDependOnThreads) {
+  const CellTable t = randomTable({7, 6, 5, 4}, 0.75, 99);
+  FaultRecovery one, many;
+  const std::vector<int> frozen = {1};
+  ASSERT_TRUE(recoverFrozen(t, frozen, threads(1), &one).ok());
+  ASSERT_TRUE(recoverFrozen(t, frozen, threads(4), &many).ok());
+  EXPECT_EQ(one.next, many.next);
+  EXPECT_EQ(one.components, many.components);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    EXPECT_TRUE(one.L[c] == many.L[c] || (std::isnan(one.L[c]) && std::isnan(many.L[c])));
+    EXPECT_TRUE(one.L_lo[c] == many.L_lo[c] || (std::isnan(one.L_lo[c]) && std::isnan(many.L_lo[c])));
+  }
+}
+
+/// A planar 3R arm on 8 x 8 x 8 cells (45 deg) whose utility grows with every joint,
+/// util = (x1 + x2 + x3) / 21, best at (7, 7, 7); a wall of outside cells at x2 = 3 (joint 2
+/// blocked there, e.g. a self-collision band). Every longevity follows by hand:
+/// - frozen(1): the slice x1 = a is the (x2, x3) square cut by the wall; below the wall the
+///   best cell is (a, 2, 7), above it (a, 7, 7): L = (a + 2 + 7)/21 or (a + 14)/21;
+/// - frozen(2): the slice x2 = b (b != 3) is a whole (x1, x3) square: L = (14 + b)/21;
+/// - frozen(3): the slice x3 = c: L = (7 + 2 + c)/21 below the wall, (7 + 7 + c)/21 above;
+/// - Lw = the least of the three, the worst fault its index (the lowest on ties): e.g. at
+///   (0, 0, 5) frozen(1) gives 9/21, frozen(2) 14/21, frozen(3) 14/21: Lw = 9/21 by frozen(1).
+TEST(Recovery, Planar3RLongevitiesByHand) {
+  CellTable t = allInside(boxLattice({8, 8, 8}, 8));
+  std::vector<int32_t> x(3);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    if (x[1] == 3) {
+      setOutside(&t, c);
+    } else {
+      t.util_hi[c] = (x[0] + x[1] + x[2]) / 21.0;
+      t.util_lo[c] = t.util_hi[c] - 1.0 / 21.0;
+    }
+  }
+  RecoveryResult r;
+  r.faults.resize(3);
+  for (int j = 0; j < 3; ++j) {
+    const std::vector<int> frozen = {j};
+    ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &r.faults[j]).ok());
+  }
+  combineWorstCase(t.lattice.cellCount(), &r);
+  EXPECT_EQ(r.faults[0].components, 16u);  // 8 slices, each cut in two
+  EXPECT_EQ(r.faults[1].components, 7u);   // 7 whole slices, the wall's slice is empty
+  EXPECT_EQ(r.faults[2].components, 16u);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    const int a = x[0], b = x[1], cc = x[2];
+    if (b == 3) {
+      EXPECT_EQ(r.worst_fault[c], -1);
+      EXPECT_TRUE(std::isnan(r.Lw[c]));
+      continue;
+    }
+    const int top = b < 3 ? 2 : 7;  // best x2 on c's side of the wall
+    EXPECT_DOUBLE_EQ(r.faults[0].L[c], (a + top + 7) / 21.0) << c;
+    EXPECT_DOUBLE_EQ(r.faults[1].L[c], (14 + b) / 21.0) << c;
+    EXPECT_DOUBLE_EQ(r.faults[2].L[c], (7 + top + cc) / 21.0) << c;
+    // Recovery path length under frozen(1): (top - b) + (7 - x3) face steps, no detours.
+    int steps = 0;
+    for (CellId v = c; r.faults[0].next[v] != kRecTarget; v = r.faults[0].next[v]) ++steps;
+    EXPECT_EQ(steps, std::abs(top - b) + (7 - cc)) << c;
+    EXPECT_DOUBLE_EQ(r.faults[0].L_lo[c], (a + top + 6) / 21.0) << c;
+  }
+  const CellId example = t.lattice.id(std::vector<int32_t>{0, 0, 5});
+  EXPECT_EQ(r.worst_fault[example], 0);
+  EXPECT_DOUBLE_EQ(r.Lw[example], 9 / 21.0);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    const int a = x[0], b = x[1], cc = x[2];
+    if (b == 3) continue;
+    const int top = b < 3 ? 2 : 7;
+    const int sums[3] = {a + top + 7, 14 + b, 7 + top + cc};  // 21 * L per fault
+    const int worst = static_cast<int>(std::min_element(sums, sums + 3) - sums);
+    EXPECT_EQ(r.worst_fault[c], worst) << c;
+    EXPECT_DOUBLE_EQ(r.Lw[c], sums[worst] / 21.0) << c;
+  }
+}
+
+/// A static fault: a wall across a 10 x 10 region (all inside, util rising with x1) splits it
+/// in two components; with a gap in the wall it is one, and the motion goes through the gap.
+TEST(Recovery, StaticFaultWallSplitsRegion) {
+  CellTable t = allInside(boxLattice({10, 10}, 20));
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    t.util_hi[c] = t.util_lo[c] = x[0] / 9.0 + x[1] / 100.0;
+  }
+  std::vector<uint8_t> region(t.lattice.cellCount(), 1);
+  for (int32_t k = 0; k < 10; ++k) region[t.lattice.id(std::vector<int32_t>{4, k})] = 0;
+  FaultRecovery split;
+  ASSERT_TRUE(recoverInRegion(t, region, threads(2), &split).ok());
+  EXPECT_EQ(split.components, 2u);
+  EXPECT_EQ(split.applicable, 90u);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    if (x[0] == 4) {
+      EXPECT_EQ(split.next[c], kRecNotApplicable);
+      continue;
+    }
+    // Left of the wall the best cell is (3, 9), right of it (9, 9).
+    EXPECT_DOUBLE_EQ(split.L[c], x[0] < 4 ? 3 / 9.0 + 0.09 : 1.0 + 0.09) << c;
+  }
+  // A gap at (4, 0): one component; from (0, 9) the motion runs down to the gap and back up:
+  // 3 steps along x1 to (3, 9), 9 down to row 0, 1 through the gap, 5 along x1, 9 up = 27.
+  region[t.lattice.id(std::vector<int32_t>{4, 0})] = 1;
+  FaultRecovery gap;
+  ASSERT_TRUE(recoverInRegion(t, region, threads(2), &gap).ok());
+  EXPECT_EQ(gap.components, 1u);
+  int steps = 0;
+  for (CellId v = t.lattice.id(std::vector<int32_t>{0, 9}); gap.next[v] != kRecTarget;
+       v = gap.next[v]) {
+    ++steps;
+  }
+  EXPECT_EQ(steps, 3 + 9 + 1 + 5 + 9);
+  EXPECT_DOUBLE_EQ(gap.L[t.lattice.id(std::vector<int32_t>{0, 9})], 1.09);
+}
+
+TEST(Recovery, WorstCaseTakesLowestIndexOnTiesAndSkipsInapplicable) {
+  RecoveryResult r;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.faults.resize(3);
+  r.faults[0].L = {0.5, nan, 0.7, nan};
+  r.faults[1].L = {0.5, 0.2, 0.6, nan};
+  r.faults[2].L = {0.4, 0.2, nan, nan};
+  combineWorstCase(4, &r);
+  EXPECT_EQ(r.Lw[0], 0.4);
+  EXPECT_EQ(r.worst_fault[0], 2);
+  EXPECT_EQ(r.Lw[1], 0.2);
+  EXPECT_EQ(r.worst_fault[1], 1);
+  EXPECT_EQ(r.Lw[2], 0.6);
+  EXPECT_EQ(r.worst_fault[2], 1);
+  EXPECT_TRUE(std::isnan(r.Lw[3]));
+  EXPECT_EQ(r.worst_fault[3], -1);
+}
+
+TEST(Recovery, TargetsWithinToleranceOfTheMaximum) {
+  CellTable t = allInside(boxLattice({5}, 20));
+  t.util_hi = {1.0, 0.2, 0.3, 1.0 - 5e-13, 1.0 - 2e-12};
+  t.util_lo = {0.9, 0.1, 0.2, 0.8, 0.7};
+  FaultRecovery rec;
+  ASSERT_TRUE(recoverInRegion(t, std::vector<uint8_t>(5, 1), threads(1), &rec).ok());
+  EXPECT_EQ(rec.next, (std::vector<int32_t>{kRecTarget, 0, 3, kRecTarget, 3}));
+  for (double L : rec.L) EXPECT_EQ(L, 1.0);
+  EXPECT_EQ(rec.L_lo, (std::vector<double>{0.9, 0.9, 0.8, 0.8, 0.8}));
+}
+
+TEST(Recovery, RejectsBadInput) {
+  CellTable t = allInside(boxLattice({3, 3}, 20));
+  FaultRecovery rec;
+  const std::vector<int> out_of_range = {2};
+  EXPECT_EQ(recoverFrozen(t, out_of_range, threads(1), &rec).status, StageStatus::kError);
+  const std::vector<int> unsorted = {1, 0};
+  EXPECT_EQ(recoverFrozen(t, unsorted, threads(1), &rec).status, StageStatus::kError);
+  std::vector<uint8_t> region(9, 1);
+  setOutside(&t, 4);
+  EXPECT_EQ(recoverInRegion(t, region, threads(1), &rec).status, StageStatus::kError);
+  t.status[4] = CellStatus::kInside;  // inside but util NaN
+  const std::vector<int> ok = {0};
+  const StageResult r = recoverFrozen(t, ok, threads(1), &rec);
+  EXPECT_EQ(r.status, StageStatus::kError);
+  EXPECT_NE(r.message.find("cell 4"), std::string::npos) << r.message;
+}
+
+TEST(Recovery, StopsWhenCancelled) {
+  const CellTable t = randomTable({6, 6, 6}, 0.8, 5);
+  std::atomic<bool> cancel{true};
+  RunControl rc;
+  rc.threads = 2;
+  rc.cancel = &cancel;
+  FaultRecovery rec;
+  const std::vector<int> frozen = {0};
+  EXPECT_EQ(recoverFrozen(t, frozen, rc, &rec).status, StageStatus::kCancelled);
+}
+
+TEST(Recovery, ReportsProgressPerSlice) {
+  const CellTable t = randomTable({4, 5, 6}, 0.8, 7);
+  uint64_t last_done = 0, last_total = 0;
+  RunControl rc;
+  rc.progress = [&](const char*, uint64_t done, uint64_t total) {
+    last_done = done;
+    last_total = total;
+  };
+  const std::vector<int> frozen = {1};
+  EXPECT_EQ(sliceCount(t.lattice, frozen), 5u);
+  ProgressCounter progress(rc, "recovery", 5);
+  FaultRecovery rec;
+  ASSERT_TRUE(recoverFrozen(t, frozen, rc, &rec, &progress).ok());
+  progress.finish();
+  EXPECT_EQ(last_done, 5u);
+  EXPECT_EQ(last_total, 5u);
+}
+
+}  // namespace
+}  // namespace lc::runtime
