@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Whole-pipeline time of `lcrun SPEC` (compile, decompose, recovery, paths, write) for the Puma
-# spec at n_d = 10, 14, 20, broken down by stage (results.json "timings_s"), plus peak memory.
+# spec at n_d = 10, 14, 20, broken down by stage (results.json "run"."timings_s"), plus peak memory.
 #
 #   bench/run_pipeline_bench.sh [LCRUN] [SPEC] [THREADS] [MODE] [N_D...]
 #     LCRUN   default: the first of build/release/lcrun, build/dev/lcrun
@@ -38,7 +38,7 @@ with tempfile.TemporaryDirectory() as tmp:
                         "--containment", mode, "--out", out, "--quiet"], check=True)
         peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss  # max over children so far
         r = json.load(open(os.path.join(out, "results.json")))
-        t = r["timings_s"]
+        t = r["run"]["timings_s"]
         print(f"{n:>4} {r['cells']['in_limits']:>8} " +
               " ".join(f"{t.get(c, float('nan')):>9.2f}" for c in cols) +
               f" {peak / 1024:>9.0f}" + ("" if peak > before else " (<= earlier)"))

@@ -7,7 +7,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "src/cli_common.h"
+#include "src/cli_values.h"
+#include "src/compile_spec.h"
+#include "src/exit_codes.h"
+#include "src/terminal.h"
 #include "src/commands.h"
 
 namespace lc::cli {

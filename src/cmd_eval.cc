@@ -9,7 +9,10 @@
 
 #include "lang/value_ops.h"
 #include "runtime/eval/tape_eval.h"
-#include "src/cli_common.h"
+#include "src/cli_values.h"
+#include "src/compile_spec.h"
+#include "src/exit_codes.h"
+#include "src/terminal.h"
 #include "src/commands.h"
 
 namespace lc::cli {

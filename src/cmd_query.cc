@@ -13,7 +13,10 @@
 
 #include "lang/diagnostics.h"
 #include "runtime/recovery/recovery_store.h"
-#include "src/cli_common.h"
+#include "src/cli_values.h"
+#include "src/compile_spec.h"
+#include "src/exit_codes.h"
+#include "src/terminal.h"
 #include "src/commands.h"
 
 namespace lc::cli {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "src/cli_common.h"
+#include "src/cli_values.h"
 
 namespace lc::cli {
 
@@ -19,34 +19,6 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
   sub->add_option("--max-memory", opts->max_memory,
                   "refuse to start when the decomposition would need more memory than this "
                   "(e.g. 512M, 8G; default min(RAM/2, 8G))");
-}
-
-CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning) {
-  return CLI::Validator(
-      [lo, hi, meaning](std::string& text) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const long v = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-          return "'" + text + "' is not " + meaning + ": give a whole number from " +
-                 std::to_string(lo) + " to " + std::to_string(hi);
-        }
-        return "";
-      },
-      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
-CLI::Validator secondsValidator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0) {
-          return "'" + text + "' is not a number of seconds >= 0";
-        }
-        return "";
-      },
-      "SECONDS");
 }
 
 bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,

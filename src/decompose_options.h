@@ -20,12 +20,6 @@ struct DecomposeCliOptions {
 
 void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts);
 
-/// Check for --time-limit: a finite number of seconds >= 0. Says "--time-limit: 'soon' is not
-/// a number of seconds >= 0" (CLI::NonNegativeNumber prints its range as a 309-digit number).
-CLI::Validator secondsValidator();
-/// A whole number in [lo, hi]; the message names what it is ("a thread count (0 = all cores)").
-CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning);
-
 /// The stage options for this spec and command line; false with *error on a bad value.
 bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,
                           runtime::DecomposeOptions* out, std::string* error);

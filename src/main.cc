@@ -11,16 +11,17 @@
 #include <vector>
 
 #include "src/atomic_file.h"
-#include "src/cli_common.h"
 #include "src/commands.h"
+#include "src/exit_codes.h"
+#include "src/terminal.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"lcrun: interpreter for least-constraint (LC) task specs "
                "(Ralph & Pai, Computing Fault Tolerant Motions for a Robot Manipulator)",
                "lcrun"};
   app.require_subcommand(1, 1);
-  app.footer("\n`lcrun SPEC [options]` is short for `lcrun run SPEC [options]`.\n"
-             "Exit status: 0 ok, 1 error in the spec or its inputs, 2 usage error.");
+  app.footer(std::string("\n`lcrun SPEC [options]` is short for `lcrun run SPEC [options]`.\n") +
+             lc::cli::kExitStatusHelp);
   int exit_code = lc::cli::kExitOk;
   lc::cli::addRunCommand(app, &exit_code);
   lc::cli::addCheckCommand(app, &exit_code);
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     lc::cli::removeTemporaries();
     lc::cli::printError(std::string("internal error: ") + e.what());
-    return 3;
+    return lc::cli::kExitInternal;
   }
   return exit_code;
 }

@@ -76,11 +76,7 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                       {"failed_nlopt_runs", stats.failed_nlopt_runs}};
   r["util_bounds"] = {{"certified_gap_lo", number(stats.util_lo_gap)},
                       {"certified_gap_hi", number(stats.util_hi_gap)}};
-  r["timings_s"] = {{"classification", stats.seconds_classification},
-                    {"util_bounds", stats.seconds_util},
-                    {"decompose", stats.seconds_total}};
-  r["memory"] = {{"cell_table_bytes_per_cell", stats.table_bytes_per_cell},
-                 {"estimated_bytes", stats.estimate.total_bytes()}};
+  r["memory"] = {{"cell_table_bytes_per_cell", stats.table_bytes_per_cell}};
 }
 
 }  // namespace lc::cli

@@ -8,8 +8,9 @@
 //   "util_bounds": {"certified_gap_lo", "certified_gap_hi"}: largest (util_lo - certified lower
 //                   bound) and (certified upper bound - util_hi) over inside cells; null when
 //                   not computed or when some cell had no certificate (domain error)
-//   "timings_s":   {"classification", "util_bounds", "decompose"}
-//   "memory":      {"cell_table_bytes_per_cell", "estimated_bytes"}
+//   "memory":      {"cell_table_bytes_per_cell"}
+// (the stage's seconds and the memory estimate, which depends on the thread count, are process
+// facts: results.json's "run", src/pipeline.h)
 
 #include <nlohmann/json.hpp>
 

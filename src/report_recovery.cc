@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <sys/resource.h>
-
 namespace lc::cli {
 
 using runtime::FaultSpec;
@@ -72,22 +70,14 @@ uint64_t recoveryResultBytes(const runtime::RecoveryResult& result) {
   return bytes;
 }
 
-nlohmann::json recoveryStageJson(double seconds, int threads,
-                                 const runtime::RecoveryResult& result, uint64_t store_bytes,
-                                 uint64_t scratch_bytes) {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
+nlohmann::json recoveryStageJson(const runtime::RecoveryResult& result, uint64_t store_bytes) {
   const double cell_faults =
       static_cast<double>(result.Lw.size()) * static_cast<double>(result.faults.size());
   return {{"recovery_stage",
-           {{"seconds", seconds},
-            {"threads", threads},
-            {"result_bytes", recoveryResultBytes(result)},
-            {"scratch_bytes", scratch_bytes},
+           {{"result_bytes", recoveryResultBytes(result)},
             {"store_bytes", store_bytes},
             {"store_bytes_per_cell_fault",
-             cell_faults > 0 ? nlohmann::json(store_bytes / cell_faults) : nullptr},
-            {"process_peak_rss_bytes", static_cast<uint64_t>(usage.ru_maxrss) * 1024}}}};
+             cell_faults > 0 ? nlohmann::json(store_bytes / cell_faults) : nullptr}}}};
 }
 
 }  // namespace lc::cli

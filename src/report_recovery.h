@@ -27,12 +27,10 @@ nlohmann::json recoveryReportJson(const runtime::CompiledSpec& spec,
                                   const runtime::CellTable& table,
                                   const runtime::RecoveryResult& result);
 
-/// {"recovery_stage": {"seconds", "threads", "result_bytes", "scratch_bytes", "store_bytes",
-/// "store_bytes_per_cell_fault", "process_peak_rss_bytes"}}: how long recovery took and what it
-/// holds (measurements, not recomputable). scratch_bytes: runtime::recoveryScratchBytes.
-nlohmann::json recoveryStageJson(double seconds, int threads,
-                                 const runtime::RecoveryResult& result, uint64_t store_bytes,
-                                 uint64_t scratch_bytes = 0);
+/// {"recovery_stage": {"result_bytes", "store_bytes", "store_bytes_per_cell_fault"}}: what the
+/// recovery result holds and what its stored file takes (independent of threads and runs; the
+/// stage's seconds, scratch and peak memory are process facts, under results.json's "run").
+nlohmann::json recoveryStageJson(const runtime::RecoveryResult& result, uint64_t store_bytes);
 
 /// Resident bytes of a RecoveryResult's arrays.
 uint64_t recoveryResultBytes(const runtime::RecoveryResult& result);

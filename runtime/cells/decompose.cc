@@ -33,13 +33,6 @@ struct alignas(64) ThreadStats {
   double util_lo_gap = 0, util_hi_gap = 0;
 };
 
-StageResult stopped(const RunControl& control, const char* what) {
-  const bool cancelled = control.cancel && control.cancel->load();
-  return {cancelled ? StageStatus::kCancelled : StageStatus::kTimeLimit,
-          std::string(what) + (cancelled ? " interrupted" : " stopped by the time limit") +
-              "; nothing was written"};
-}
-
 std::string axisCounts(const Lattice& lattice) {
   std::string s;
   for (int j = 0; j < lattice.dims(); ++j) {
@@ -184,10 +177,10 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   std::vector<ThreadStats> ts(static_cast<std::size_t>(std::max(control.threads, 1)));
 
   const auto t1 = Clock::now();
-  if (!classifyCells(spec, options, control, &table, &ts)) return stopped(control, "decomposition");
+  if (!classifyCells(spec, options, control, &table, &ts)) return control.stopResult("decomposition");
   stats->seconds_classification = secondsSince(t1);
   const auto t2 = Clock::now();
-  if (!boundUtilities(spec, options, control, &table, &ts)) return stopped(control, "decomposition");
+  if (!boundUtilities(spec, options, control, &table, &ts)) return control.stopResult("decomposition");
   stats->seconds_util = secondsSince(t2);
 
   stats->in_limits = e.cells;

@@ -1,6 +1,8 @@
 #pragma once
 // What a long-running stage needs from its caller: thread count, cancellation (Ctrl-C,
-// --time-limit) and progress reporting. The runtime never prints; the program renders progress.
+// SIGTERM, --time-limit) and progress reporting. The runtime never prints; the program renders
+// progress. Every stage that stops on request says so through RunControl::stopResult, so the
+// status (and the program's exit code, src/exit_codes.h) depends on the cause, not the stage.
 
 #include <atomic>
 #include <chrono>
@@ -8,8 +10,18 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace lc::runtime {
+
+/// How a stage ended. Stages return this (never throw) with a message on failure.
+enum class StageStatus { kOk, kCancelled, kTimeLimit, kOutOfMemoryBudget, kError };
+
+struct StageResult {
+  StageStatus status = StageStatus::kOk;
+  std::string message;
+  bool ok() const { return status == StageStatus::kOk; }
+};
 
 struct RunControl {
   int threads = 1;  ///< worker threads (>= 1); results never depend on it
@@ -20,19 +32,17 @@ struct RunControl {
   /// Called from any thread, at most a few times a second per stage: (stage, done, total).
   std::function<void(const char* stage, uint64_t done, uint64_t total)> progress;
 
-  bool stopRequested() const {
-    if (cancel && cancel->load(std::memory_order_relaxed)) return true;
-    return deadline && std::chrono::steady_clock::now() > *deadline;
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
+  bool pastDeadline() const { return deadline && std::chrono::steady_clock::now() > *deadline; }
+  bool stopRequested() const { return cancelled() || pastDeadline(); }
+
+  /// The result of a stage that stopped because this control asked it to: kCancelled
+  /// ("<stage> interrupted") or kTimeLimit ("time limit reached during <stage>"). The one way
+  /// every stage reports a stop.
+  StageResult stopResult(std::string_view stage) const {
+    if (cancelled()) return {StageStatus::kCancelled, std::string(stage) + " interrupted"};
+    return {StageStatus::kTimeLimit, "time limit reached during " + std::string(stage)};
   }
-};
-
-/// How a stage ended. Stages return this (never throw) with a message on failure.
-enum class StageStatus { kOk, kCancelled, kTimeLimit, kOutOfMemoryBudget, kError };
-
-struct StageResult {
-  StageStatus status = StageStatus::kOk;
-  std::string message;
-  bool ok() const { return status == StageStatus::kOk; }
 };
 
 }  // namespace lc::runtime

@@ -58,14 +58,6 @@ bool forEachIndexParallel(uint64_t count, const RunControl& control, MakeState m
   return !stopped.load();
 }
 
-/// The StageResult of a stage that stopped because control asked it to.
-inline StageResult stoppedResult(const RunControl& control, const char* stage) {
-  if (control.cancel && control.cancel->load()) {
-    return {StageStatus::kCancelled, std::string(stage) + " cancelled"};
-  }
-  return {StageStatus::kTimeLimit, std::string("time limit reached during ") + stage};
-}
-
 /// Counts finished work and calls RunControl::progress at most every 200 ms (from whichever
 /// thread crosses the interval), plus once at finish(). Thread-safe.
 class ProgressCounter {

@@ -71,7 +71,13 @@ class Search {
       r.evals = fn_.evals;
       return r;
     }
-    const double bound = branchAndBound(&r.boxes);
+    const double bound = stopAsked() ? 0 : branchAndBound(&r.boxes);
+    if (stop_asked_) {
+      r.stopped = true;
+      r.error = "stopped before the extremum was found";
+      r.evals = fn_.evals;
+      return r;
+    }
     r.ok = true;
     r.value = sign_ * best_;
     r.at = best_x_;
@@ -82,6 +88,11 @@ class Search {
   }
 
  private:
+  bool stopAsked() {
+    if (!stop_asked_ && options_.should_stop) stop_asked_ = options_.should_stop();
+    return stop_asked_;
+  }
+
   double tolerance() const { return options_.rel_tol * std::max(1.0, std::abs(best_)); }
 
   void consider(std::span<const double> x) { consider(x, fn_.at(x)); }
@@ -183,8 +194,10 @@ class Search {
       }
     };
     add(box_);
+    uint64_t splits = 0;
     while (!open.empty() && *boxes < options_.max_boxes) {
       if (open.top().ub <= best_ + tolerance()) break;
+      if ((++splits & 127) == 0 && stopAsked()) break;  // 256 boxes
       Leaf leaf = open.top();
       open.pop();
       const std::size_t axis = leaf.axis;
@@ -212,6 +225,7 @@ class Search {
   AffineEvaluator affine_;
   BoxOptimizer optimizer_;
   double best_ = -kInf;
+  bool stop_asked_ = false;
   std::vector<double> best_x_;
   std::vector<Interval> grad_;
 };

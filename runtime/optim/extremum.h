@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -36,6 +37,10 @@ struct ExtremumOptions {
   /// 1000 (deterministic, unlike a time limit). The Puma's distance (63 instructions) keeps
   /// all 400,000 boxes.
   double max_work = 3e7;
+  /// Asked every 256 boxes of the branch and bound (and once after sampling): when it returns
+  /// true the search stops and the result is !ok with `stopped` set (Ctrl-C, --time-limit
+  /// during a compile). Empty: never stops early.
+  std::function<bool()> should_stop;
 };
 
 struct ExtremumResult {
@@ -49,6 +54,7 @@ struct ExtremumResult {
   bool certified = false;  ///< |bound - value| within the tolerance
   std::size_t boxes = 0;   ///< boxes the branch and bound examined
   int evals = 0;           ///< point evaluations (samples and local runs)
+  bool stopped = false;    ///< options.should_stop ended the search (then !ok)
 };
 
 /// Extremum of tape output `output` over `box` (tape.n_vars intervals, bounded and nonempty).

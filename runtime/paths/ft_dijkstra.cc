@@ -101,9 +101,9 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
     tree.rank[u] = rank;
     state[u] = 2;
     tree.order.push_back(u);
-    if (control && (tree.order.size() & 0xffff) == 0) {
+    if (control && (tree.order.size() & 0xffff) == 1) {  // the first pop, then every 65536
       if (control->stopRequested()) {
-        tree.status = {StageStatus::kCancelled, "path search stopped before it finished"};
+        tree.status = control->stopResult("the path search");
         return tree;
       }
       if (control->progress) control->progress("paths", tree.order.size(), n);

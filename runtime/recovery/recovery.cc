@@ -284,7 +284,7 @@ StageResult recoverSlices(RecoveryWorkspace::Impl& ws, const uint8_t* active,
         sliceRecovery(ctx, buf.cells, &buf.queue);
         if (progress) progress->add(1);
       });
-  if (!finished) return stoppedResult(control, "recovery");
+  if (!finished) return control.stopResult("recovery");
   out->components = components.load();
   out->applicable = 0;
   for (std::size_t c = 0; c < n; ++c) out->applicable += active[c] ? 1 : 0;

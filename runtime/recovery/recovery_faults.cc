@@ -47,7 +47,7 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
         }
         progress.add(1);
       });
-  if (!finished) return stoppedResult(control, "fault region");
+  if (!finished) return control.stopResult("fault region");
   progress.finish();
   return {};
 }

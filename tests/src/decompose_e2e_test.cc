@@ -153,7 +153,7 @@ TEST(DecomposeE2e, InterruptedRunWritesNothing) {
   std::string err;
   EXPECT_EQ(lcrun("decompose " + spec("puma560_obstacle.lc") + " --time-limit 0.2 --quiet --out " + out,
                   &err),
-            1);
+            124);
   EXPECT_NE(err.find("time limit"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out + "/cells.csv"));
   // Ctrl-C (SIGINT) half a second in: exit 130, no output, no temporaries.

@@ -1,6 +1,6 @@
 #pragma once
-// Comparing lcrun output folders: byte-identical files, results.json equal except the fields
-// that legitimately vary between runs (timings, thread count, peak memory).
+// Comparing lcrun output folders: byte-identical files, results.json equal except its "run"
+// object (timings, thread count, peak memory: the fields that legitimately vary between runs).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -11,29 +11,11 @@
 
 namespace lc::testing {
 
-/// True for results.json keys that measure the run rather than the result: times, the thread
-/// count, and memory figures that grow with the thread count (per-thread scratch).
-inline bool isRunMeasurement(const std::string& key) {
-  for (const char* part : {"timing", "threads", "rss", "seconds", "elapsed", "estimated_bytes",
-                           "scratch_bytes"}) {
-    if (key.find(part) != std::string::npos) return true;
-  }
-  return false;
-}
-
+/// results.json keeps every process fact (timings, thread count, memory that grows with the
+/// threads) under the top-level "run" object, and only there: dropping it leaves what must be
+/// identical across runs, threads and ranks.
 inline void dropRunMeasurements(nlohmann::json* j) {
-  if (j->is_object()) {
-    for (auto it = j->begin(); it != j->end();) {
-      if (isRunMeasurement(it.key())) {
-        it = j->erase(it);
-      } else {
-        dropRunMeasurements(&it.value());
-        ++it;
-      }
-    }
-  } else if (j->is_array()) {
-    for (auto& v : *j) dropRunMeasurements(&v);
-  }
+  if (j->is_object()) j->erase("run");
 }
 
 inline nlohmann::json resultsWithoutMeasurements(const fs::path& p) {

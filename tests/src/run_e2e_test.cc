@@ -122,12 +122,16 @@ void checkRun(const fs::path& out) {
     ASSERT_TRUE(fs::exists(out / f)) << f;
   }
   const json r = json::parse(readFile(out / "results.json"));
-  for (const char* key : {"ft_path", "ji_path", "summary", "timings_s", "cells", "faults"}) {
+  for (const char* key : {"ft_path", "ji_path", "summary", "run", "cells", "faults"}) {
     EXPECT_TRUE(r.contains(key)) << "results.json lacks \"" << key << "\"";
+  }
+  EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();
+  for (const char* stage : {"compile", "decompose", "recovery", "paths", "write", "total"}) {
+    EXPECT_TRUE(r["run"]["timings_s"].contains(stage)) << stage;
   }
   const json& s = r["summary"];
   for (const char* key : {"ft_mean_Lw", "ji_mean_Lw", "max_Lw_gap", "max_Lw_gap_step",
-                          "ft_first_Lw1_step", "ji_first_Lw1_step", "timings_s"}) {
+                          "ft_first_Lw1_step", "ji_first_Lw1_step"}) {
     EXPECT_TRUE(s.contains(key)) << "summary lacks \"" << key << "\"";
   }
   const std::size_t n = 5;

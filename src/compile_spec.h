@@ -1,0 +1,22 @@
+#pragma once
+// Compiling a spec as every lcrun command does: --set overrides, max_over_q / min_over_q params
+// answered by runtime::findExtremum (the front end never solves), diagnostics printed clang
+// style (colour on a terminal).
+
+#include <string>
+#include <vector>
+
+#include "lang/compiler.h"
+#include "runtime/exec/run_control.h"
+
+namespace lc::cli {
+
+/// Compiles the spec with the given --set texts and prints its diagnostics to stderr. With a
+/// control, a max_over_q computation stops when it asks to (Ctrl-C, --time-limit): the result
+/// then has errors and control->stopRequested() tells why (no diagnostics are printed for a
+/// stopped compile). Check result.ok().
+lang::CompileResult compileAndReport(const std::string& spec_path,
+                                     const std::vector<std::string>& sets,
+                                     const runtime::RunControl* control = nullptr);
+
+}  // namespace lc::cli

@@ -1,0 +1,90 @@
+#pragma once
+// The one pipeline every decomposing command runs, up to its stage:
+//
+//   compile (lang/) -> decompose (paper 4.1) -> recovery (4.2-4.3) -> paths (4.4-5) -> write
+//
+// `lcrun decompose` stops after kDecompose, `lcrun recover` after kRecovery, `lcrun run` runs
+// everything. One owner of the timings, one results.json builder, one writer of the output
+// folder and one failure path (message, temporaries removed, the exit code of src/exit_codes.h).
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lang/compiler.h"
+#include "runtime/cells/cell_table.h"
+#include "runtime/cells/decompose.h"
+#include "runtime/exec/run_control.h"
+#include "runtime/paths/ft_paths.h"
+#include "runtime/recovery/recovery_result.h"
+#include "src/decompose_options.h"
+
+namespace lc::cli {
+
+/// The stages in pipeline order; a command runs every stage up to and including its last.
+enum class Stage { kCompile, kDecompose, kRecovery, kPaths };
+
+/// The options every decomposing command shares.
+struct PipelineArgs {
+  std::string spec;
+  std::vector<std::string> sets;
+  int threads = 0;
+  double time_limit = 0;
+  bool quiet = false;
+  std::string out;
+  DecomposeCliOptions decomp;
+  bool export_cells = false;  ///< lcrun run: also cells.csv (decompose / recover always write it)
+};
+
+/// Registers SPEC, --set, --threads, --time-limit, --quiet, --out (help: out_help) and the
+/// decomposition's options on `sub`. With out_required = false an empty --out means
+/// "out/<spec name>" (lcrun run).
+void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help,
+                     bool out_required = true);
+
+/// Wall-clock seconds per stage, in the order they ran.
+class StageTimings {
+ public:
+  /// Records (or replaces) a stage's figure.
+  void set(const std::string& stage, double seconds);
+  double get(const std::string& stage) const;
+  nlohmann::json json() const;
+  const std::vector<std::pair<std::string, double>>& entries() const { return entries_; }
+
+ private:
+  std::vector<std::pair<std::string, double>> entries_;
+};
+
+/// Everything the stages computed (what `last` reached), for the writers and the summaries.
+struct PipelineRun {
+  Stage last = Stage::kCompile;
+  lang::CompileResult compiled;
+  runtime::DecomposeOptions options;
+  runtime::RunControl control;
+  runtime::CellTable table;
+  runtime::DecomposeStats stats;
+  runtime::RecoveryResult recovery;
+  runtime::PathsResult paths;
+  std::string out_dir;  ///< args.out, or "out/<spec name>" when that is empty
+  StageTimings timings;
+  const runtime::CompiledSpec& spec() const { return compiled.spec; }
+  bool reached(Stage s) const { return static_cast<int>(last) >= static_cast<int>(s); }
+};
+
+/// Runs the stages up to `last` and writes their outputs into the output folder. Returns
+/// kExitOk, or the exit code after printing what went wrong (diagnostics, a bad option, a failed
+/// or stopped stage, a file that could not be written).
+int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run);
+
+/// results.json for what the run computed: the spec, the decomposition, then (as reached) the
+/// faults and longevity, the paths; process facts (timings, threads, memory) under "run" only,
+/// so everything else is byte-identical across runs and thread counts.
+nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes);
+
+/// The files this run writes, by name (results.json last).
+std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells);
+
+}  // namespace lc::cli

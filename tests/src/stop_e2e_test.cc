@@ -1,0 +1,105 @@
+// Stopping, stage by stage (issue 10): one cause, one exit code, whatever the stage. The time
+// limit is made to expire as each stage starts (the LCRUN_TEST_STOP_AT hook of src/pipeline.cc,
+// which sets the run's deadline in the past, so the real stop path runs); every run must exit
+// kExitTimeLimit (124), say which stage it stopped in, and leave no output file and no
+// temporary. A real --time-limit during a max_over_q compile must stop the same way.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "tests/src/lcrun_process.h"
+
+namespace lc::testing {
+namespace {
+
+const std::string kSpec = std::string(LC_SOURCE_DIR) + "/specs/planar3r_faults.lc";
+
+void expectNothingWritten(const fs::path& out) {
+  if (!fs::exists(out)) return;
+  for (const auto& e : fs::directory_iterator(out)) {
+    ADD_FAILURE() << "a stopped run left " << e.path();
+  }
+}
+
+struct StopCase {
+  const char* stage;     // LCRUN_TEST_STOP_AT
+  const char* message;   // what stderr must say
+};
+
+class StopAtStage : public ::testing::TestWithParam<StopCase> {};
+
+TEST_P(StopAtStage, ExitsWithTheTimeLimitCodeAndWritesNothing) {
+  const StopCase& c = GetParam();
+  TempDir dir(std::string("stop_") + c.stage);
+  const fs::path out = dir.path() / "out";
+  ::setenv("LCRUN_TEST_STOP_AT", c.stage, 1);
+  const ProcessResult r =
+      runLcrun({kSpec, "--set", "n_d=12", "--quiet", "--export-cells", "--out", out.string()},
+               dir.path());
+  ::unsetenv("LCRUN_TEST_STOP_AT");
+  EXPECT_EQ(r.exit_code, 124) << r.err;
+  EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  expectNothingWritten(out);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryStage, StopAtStage,
+    ::testing::Values(StopCase{"compile", "time limit reached during the compile"},
+                      StopCase{"decompose", "time limit reached during decomposition"},
+                      StopCase{"recovery", "time limit reached during recovery"},
+                      StopCase{"paths", "time limit reached during the path search"},
+                      StopCase{"write", "time limit reached during writing"}),
+    [](const ::testing::TestParamInfo<StopCase>& info) { return std::string(info.param.stage); });
+
+TEST(StopAtStage, DecomposeAndRecoverCommandsUseTheSameCode) {
+  for (const char* command : {"decompose", "recover"}) {
+    TempDir dir(std::string("stop_cmd_") + command);
+    const fs::path out = dir.path() / "out";
+    ::setenv("LCRUN_TEST_STOP_AT", "decompose", 1);
+    const ProcessResult r = runLcrun(
+        {command, kSpec, "--set", "n_d=12", "--quiet", "--out", out.string()}, dir.path());
+    ::unsetenv("LCRUN_TEST_STOP_AT");
+    EXPECT_EQ(r.exit_code, 124) << command << ": " << r.err;
+    expectNothingWritten(out);
+  }
+}
+
+TEST(TimeLimit, StopsAMaxOverQCompile) {
+  // The Puma's d_max by max_over_q takes seconds (docs/benchmarks.md); a 0.3 s limit must stop
+  // it, in the compile, with the time-limit code, well before the search would have finished.
+  TempDir dir("stop_extremum");
+  const fs::path spec = dir.path() / "dmax.lc";
+  writeFile(spec,
+            "robot puma = \"" + std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml\"\n"
+            "joints 1..5\n"
+            "param goal = [55, -430, 1472]\n"
+            "param d_max = max_over_q(norm(position(q) - goal))\n"
+            "task { (d_max - norm(position(q) - goal)) / d_max >= t }\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.3", "--quiet", "--out",
+                                    (dir.path() / "out").string()},
+                                   dir.path());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.exit_code, 124) << r.err;
+  EXPECT_NE(r.err.find("time limit reached during the compile"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("error: max_over_q"), std::string::npos) << "no spec diagnostic for a stop";
+  EXPECT_LT(seconds, 3.0);
+  expectNothingWritten(dir.path() / "out");
+}
+
+TEST(TimeLimit, HugeLimitMeansNoLimit) {
+  // 1e10 s overflowed the clock and stopped at once (issue 16): it must run to the end.
+  TempDir dir("stop_huge");
+  const ProcessResult r = runLcrun({kSpec, "--set", "n_d=8", "--time-limit", "1e10", "--quiet",
+                                    "--out", (dir.path() / "out").string()},
+                                   dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "results.json"));
+}
+
+}  // namespace
+}  // namespace lc::testing
