@@ -1,7 +1,8 @@
 #pragma once
 // Scalar semantics of every tape operation in double precision, shared by the value and
-// gradient evaluators (runtime/tape_eval.cc) and the front end's constant folder (lang/dag.cc),
-// so a folded constant is bit-for-bit what the evaluator would have computed.
+// gradient evaluators (runtime/eval/tape_eval.cc) and the front end's constant folder
+// (lang/dag.cc), so a folded constant is bit-for-bit what the evaluator would have computed.
+// The ops' other facts (arity, domain, ...) are ir/op_table.h.
 
 #include <cmath>
 #include <cstdint>
@@ -10,25 +11,6 @@
 #include "ir/tape.h"
 
 namespace lc::runtime {
-
-/// operandCount (runtime/tape.h) inlined for evaluator loops.
-constexpr int slotArity(Op op) {
-  switch (op) {
-    case Op::kConst:
-    case Op::kVar: return 0;
-    case Op::kAdd:
-    case Op::kSub:
-    case Op::kMul:
-    case Op::kDiv:
-    case Op::kPow:
-    case Op::kAtan2:
-    case Op::kMin:
-    case Op::kMax:
-    case Op::kGate: return 2;
-    case Op::kSelect: return 3;
-    default: return 1;
-  }
-}
 
 /// x^n by binary exponentiation (the interval evaluator uses the same multiplication order,
 /// so its outward-rounded enclosure contains this value). n < 0 gives 1 / x^-n; x^0 = 1.

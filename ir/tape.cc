@@ -1,4 +1,4 @@
-// The flat tape: op metadata, output lookup, dead-code elimination and the --dump-tape listing.
+// The flat tape: output lookup, dead-code elimination and the --dump-tape listing.
 
 #include "ir/tape.h"
 
@@ -8,42 +8,7 @@
 #include <cstdlib>
 #include <unordered_map>
 
-#include "ir/scalar_ops.h"
-
 namespace lc::runtime {
-
-int operandCount(Op op) { return slotArity(op); }
-
-const char* opName(Op op) {
-  switch (op) {
-    case Op::kConst: return "const";
-    case Op::kVar: return "var";
-    case Op::kAdd: return "add";
-    case Op::kSub: return "sub";
-    case Op::kMul: return "mul";
-    case Op::kDiv: return "div";
-    case Op::kNeg: return "neg";
-    case Op::kSqr: return "sqr";
-    case Op::kPowInt: return "powi";
-    case Op::kPow: return "pow";
-    case Op::kSqrt: return "sqrt";
-    case Op::kExp: return "exp";
-    case Op::kLog: return "log";
-    case Op::kSin: return "sin";
-    case Op::kCos: return "cos";
-    case Op::kTan: return "tan";
-    case Op::kAsin: return "asin";
-    case Op::kAcos: return "acos";
-    case Op::kAtan: return "atan";
-    case Op::kAtan2: return "atan2";
-    case Op::kAbs: return "abs";
-    case Op::kMin: return "min";
-    case Op::kMax: return "max";
-    case Op::kSelect: return "select";
-    case Op::kGate: return "gate";
-  }
-  return "?";
-}
 
 int Tape::outputIndex(const std::string& name) const {
   for (std::size_t i = 0; i < output_names.size(); ++i) {
@@ -169,7 +134,7 @@ std::string Tape::dump() const {
       uint32_t ops[3];
       const int n = slotOperands(ins, ops);
       for (int k = 0; k < n; ++k) line += (k == 0 ? " " : ", ") + operand(ops[k]);
-      if (ins.op == Op::kPowInt) line += ", " + std::to_string(static_cast<int32_t>(ins.b));
+      if (opInfo(ins.op).immediate_b) line += ", " + std::to_string(static_cast<int32_t>(ins.b));
     }
     const uint32_t o = i < origin.size() ? origin[i] : kNoOrigin;
     if (o != kNoOrigin && o < origins.size()) {

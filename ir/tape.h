@@ -8,41 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "ir/op_table.h"
+
 namespace lc::runtime {
-
-/// One scalar operation. Operands are slot indices unless noted.
-enum class Op : uint8_t {
-  kConst,   ///< out = constants[a]
-  kVar,     ///< out = x[a]
-  kAdd,     ///< out = s[a] + s[b]
-  kSub,     ///< out = s[a] - s[b]
-  kMul,     ///< out = s[a] * s[b]
-  kDiv,     ///< out = s[a] / s[b]
-  kNeg,     ///< out = -s[a]
-  kSqr,     ///< out = s[a]^2
-  kPowInt,  ///< out = s[a]^n, n = static_cast<int32_t>(b)
-  kPow,     ///< out = s[a]^s[b], defined for s[a] > 0 (or s[a] == 0, s[b] > 0)
-  kSqrt,    ///< out = sqrt(s[a]), domain s[a] >= 0
-  kExp,
-  kLog,     ///< domain s[a] > 0
-  kSin,
-  kCos,
-  kTan,
-  kAsin,    ///< domain [-1, 1]
-  kAcos,    ///< domain [-1, 1]
-  kAtan,
-  kAtan2,   ///< out = atan2(s[a], s[b]) (y, x)
-  kAbs,
-  kMin,
-  kMax,
-  kSelect,  ///< out = s[a] <= 0 ? s[b] : s[c]   (if-then-else; condition as h <= 0)
-  kGate,    ///< out = s[a] <= 0 ? s[b] : -inf   (utility of a constraint that holds or fails)
-};
-
-/// Number of slot operands an op reads (0, 1, 2 or 3).
-int operandCount(Op op);
-/// Lowercase mnemonic for dumps ("add", "sin", ...).
-const char* opName(Op op);
 
 /// One instruction. `out` is the slot written; with the front end's emitter out == index.
 /// `c` is used by kSelect only.

@@ -24,12 +24,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
   std::abort();
 }
 
-bool isCommutative(Op op) {
-  return op == Op::kAdd || op == Op::kMul || op == Op::kMin || op == Op::kMax;
-}
-
-bool isUnary(Op op) { return runtime::slotArity(op) == 1 && op != Op::kPowInt; }
-bool isBinary(Op op) { return runtime::slotArity(op) == 2; }
+bool isUnary(Op op) { return runtime::operandCount(op) == 1 && !runtime::opInfo(op).immediate_b; }
+bool isBinary(Op op) { return runtime::operandCount(op) == 2; }
 
 /// Bound-propagation result guarded against NaN (0 * inf) and overflow.
 double finiteOrInf(double b) { return b == b && b < kInf ? b : kInf; }
@@ -64,21 +60,30 @@ double Dag::magnitudeBound(const Node& n) const {
       return e >= 0 ? finiteOrInf(std::pow(b(n.a), e)) : kInf;
     }
     case Op::kSin:
-    case Op::kCos: return b(n.a) < kInf ? 1.0 : kInf;
-    case Op::kAtan: return b(n.a) < kInf ? 2.0 : kInf;
-    case Op::kAtan2: return b(n.a) < kInf && b(n.b) < kInf ? 4.0 : kInf;
+    case Op::kCos:
+    case Op::kAtan: return b(n.a) < kInf ? runtime::opInfo(n.op).range_bound : kInf;
+    case Op::kAtan2:
+      return b(n.a) < kInf && b(n.b) < kInf ? runtime::opInfo(n.op).range_bound : kInf;
     case Op::kExp: return b(n.a) < 700 ? finiteOrInf(std::exp(b(n.a)) * 1.01) : kInf;
     case Op::kMin:
     case Op::kMax: return std::max(b(n.a), b(n.b));
     case Op::kSelect: return std::max(b(n.b), b(n.c));
-    default: return kInf;  // division, roots, logs, gates: may be non-finite
+    case Op::kDiv:  // division, powers, roots, logs, tan, gates: may be non-finite
+    case Op::kPow:
+    case Op::kSqrt:
+    case Op::kLog:
+    case Op::kTan:
+    case Op::kAsin:
+    case Op::kAcos:
+    case Op::kGate: return kInf;
   }
+  return kInf;
 }
 
 uint64_t Dag::varMask(const Node& n) const {
   if (n.op == Op::kConst) return 0;
   if (n.op == Op::kVar) return uint64_t{1} << std::min<uint32_t>(n.a, 63);
-  const int k = runtime::slotArity(n.op);
+  const int k = runtime::operandCount(n.op);
   uint64_t m = var_mask_[n.a];
   if (k > 1) m |= var_mask_[n.b];
   if (k > 2) m |= var_mask_[n.c];
@@ -125,7 +130,7 @@ bool Dag::isConstant(NodeId n, double* value) const {
 
 std::span<const NodeId> Dag::operands(NodeId n) const {
   const Node& node = nodes_[n];
-  const int k = runtime::slotArity(node.op);
+  const int k = runtime::operandCount(node.op);
   return {&node.a, static_cast<std::size_t>(k)};  // a, b, c are laid out consecutively
 }
 
@@ -146,7 +151,7 @@ NodeId Dag::unary(Op op, NodeId a, uint32_t origin) {
 
 NodeId Dag::binary(Op op, NodeId a, NodeId b, uint32_t origin) {
   if (!isBinary(op)) dagInvariant("binary() called with a non-binary op");
-  if (isCommutative(op) && a > b) std::swap(a, b);
+  if (runtime::opInfo(op).commutative && a > b) std::swap(a, b);
   double ca = 0, cb = 0;
   const bool ka = isConstant(a, &ca), kb = isConstant(b, &cb);
   if (ka && kb) {
@@ -189,7 +194,23 @@ NodeId Dag::binary(Op op, NodeId a, NodeId b, uint32_t origin) {
     case Op::kGate:
       if (ka && ca <= 0) return b;  // the constraint holds everywhere
       break;
-    default: break;
+    case Op::kAtan2:  // no identity used
+    case Op::kConst:  // not binary: refused above
+    case Op::kVar:
+    case Op::kNeg:
+    case Op::kSqr:
+    case Op::kPowInt:
+    case Op::kSqrt:
+    case Op::kExp:
+    case Op::kLog:
+    case Op::kSin:
+    case Op::kCos:
+    case Op::kTan:
+    case Op::kAsin:
+    case Op::kAcos:
+    case Op::kAtan:
+    case Op::kAbs:
+    case Op::kSelect: break;
   }
   const NodeId pushed = pushNegation(op, a, b, origin);
   if (pushed != kNoNode) return pushed;
@@ -214,8 +235,29 @@ NodeId Dag::pushNegation(Op op, NodeId a, NodeId b, uint32_t origin) {
       return neg_b ? binary(Op::kSub, a, ib, origin) : binary(Op::kSub, b, ia, origin);
     case Op::kSub:
       return neg_b ? binary(Op::kAdd, a, ib, origin) : kNoNode;
-    default: return kNoNode;
+    case Op::kConst:  // no negation moves through these
+    case Op::kVar:
+    case Op::kNeg:
+    case Op::kSqr:
+    case Op::kPowInt:
+    case Op::kPow:
+    case Op::kSqrt:
+    case Op::kExp:
+    case Op::kLog:
+    case Op::kSin:
+    case Op::kCos:
+    case Op::kTan:
+    case Op::kAsin:
+    case Op::kAcos:
+    case Op::kAtan:
+    case Op::kAtan2:
+    case Op::kAbs:
+    case Op::kMin:
+    case Op::kMax:
+    case Op::kSelect:
+    case Op::kGate: return kNoNode;
   }
+  return kNoNode;
 }
 
 NodeId Dag::powInt(NodeId a, int n, uint32_t origin) {
@@ -310,7 +352,7 @@ runtime::Tape Dag::emit(std::span<const NodeId> outputs, std::span<const std::st
       if (n.a >= n_vars) dagInvariant("emit: a variable beyond n_vars is reachable");
       ins.a = n.a;
     } else {
-      const int k = runtime::slotArity(n.op);
+      const int k = runtime::operandCount(n.op);
       ins.a = slot[n.a];
       ins.b = k > 1 ? slot[n.b] : n.b;  // kPowInt keeps its exponent
       ins.c = k > 2 ? slot[n.c] : 0;

@@ -95,31 +95,32 @@ bool ValueOps::checkConstantDomain(Op op, NodeId a, NodeId b, Site s) {
   const bool ca = dag_.isConstant(a, &x);
   const bool cb = runtime::operandCount(op) >= 2 && dag_.isConstant(b, &y);
   std::string message;
-  switch (op) {
-    case Op::kDiv:
+  const std::string name = runtime::opName(op);
+  switch (runtime::opInfo(op).domain) {
+    case runtime::Domain::kAll:
+    case runtime::Domain::kNoPole: break;  // tan of a double is finite
+    case runtime::Domain::kNonZeroB:
       if (cb && y == 0) message = "division by zero";
       break;
-    case Op::kSqrt:
-      if (ca && x < 0) message = "sqrt of a negative number (" + formatNumber(x) + ")";
+    case runtime::Domain::kNonNegativeA:
+      if (ca && x < 0) message = name + " of a negative number (" + formatNumber(x) + ")";
       break;
-    case Op::kLog:
-      if (ca && x <= 0) message = "log of a number <= 0 (" + formatNumber(x) + ")";
+    case runtime::Domain::kPositiveA:
+      if (ca && x <= 0) message = name + " of a number <= 0 (" + formatNumber(x) + ")";
       break;
-    case Op::kAsin:
-    case Op::kAcos:
+    case runtime::Domain::kUnitA:
       if (ca && (x < -1 || x > 1)) {
-        message = std::string(op == Op::kAsin ? "asin" : "acos") +
-                  " of a number outside [-1, 1] (" + formatNumber(x) + ")";
+        message = name + " of a number outside [-1, 1] (" + formatNumber(x) + ")";
       }
       break;
-    case Op::kPow:
+    case runtime::Domain::kPowBase:
+    case runtime::Domain::kPowIntBase:
+      // The language's power also takes a negative base to an integer power (folded to powi).
       if (ca && cb && x < 0 && y != std::floor(y)) {
         message = "negative number (" + formatNumber(x) + ") to a fractional power";
       } else if (ca && cb && x == 0 && y < 0) {
         message = "zero to a negative power (division by zero)";
       }
-      break;
-    default:
       break;
   }
   if (message.empty()) return true;

@@ -150,8 +150,8 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
   bool ok = true;
   const uint32_t o = in.out;
   iv_[o] = naturalStep(in, tape_, iv_.data(), box, &ok);
-  const bool fa = slotArity(in.op) > 0 && affine_[in.a];
-  const bool fb = slotArity(in.op) > 1 && affine_[in.b];
+  const bool fa = operandCount(in.op) > 0 && affine_[in.a];
+  const bool fb = operandCount(in.op) > 1 && affine_[in.b];
   switch (in.op) {
     case Op::kConst: setInterval(o, iv_[o]); return ok;
     case Op::kVar: {
@@ -230,8 +230,15 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
     case Op::kGate:
       if (iv_[in.a].hi <= 0) { copySlot(o, in.b); return ok; }
       break;
-    default:
-      break;
+    case Op::kPowInt:  // no affine rule: the natural enclosure alone
+    case Op::kPow:
+    case Op::kLog:
+    case Op::kTan:
+    case Op::kAsin:
+    case Op::kAcos:
+    case Op::kAtan:
+    case Op::kAtan2:
+    case Op::kAbs: break;
   }
   setInterval(o, iv_[o]);  // no affine rule applies: the natural enclosure alone
   return ok;

@@ -21,26 +21,10 @@ bool allSlotsWrittenOnce(const Tape& tape) {
 
 /// Operands at which a non-finite value can vanish (the result may be finite again).
 void absorbingOperands(const Instr& ins, std::vector<uint32_t>* out) {
-  switch (ins.op) {
-    case Op::kDiv: out->push_back(ins.b); break;                 // x / inf = 0
-    case Op::kPowInt:                                             // inf^-1 = 0, NaN^0 = 1
-      if (static_cast<int32_t>(ins.b) <= 0) out->push_back(ins.a);
-      break;
-    case Op::kExp:                                                // exp(-inf) = 0
-    case Op::kAtan: out->push_back(ins.a); break;                 // atan(inf) = pi/2
-    case Op::kPow:                                                // pow(NaN, 0) = 1
-    case Op::kAtan2:
-    case Op::kGate:                                               // the branch not taken
-      out->push_back(ins.a);
-      out->push_back(ins.b);
-      break;
-    case Op::kSelect:
-      out->push_back(ins.a);
-      out->push_back(ins.b);
-      out->push_back(ins.c);
-      break;
-    default: break;
-  }
+  const uint8_t absorbs = opInfo(ins.op).absorbs;
+  if (absorbs & kOperandA) out->push_back(ins.a);
+  if (absorbs & kOperandB) out->push_back(ins.b);
+  if (absorbs & kOperandC) out->push_back(ins.c);
 }
 
 /// Number of readers of every slot (outputs count as readers).

@@ -12,10 +12,12 @@
 
 namespace lc::runtime {
 
-/// Step opcodes: the tape's Op values, then the fused forms.
+/// Step opcodes: the tape's Op values (generated from the same op table, ir/op_table.h), then
+/// the fused forms.
 enum class Code : uint8_t {
-  kConst, kVar, kAdd, kSub, kMul, kDiv, kNeg, kSqr, kPowInt, kPow, kSqrt, kExp, kLog,
-  kSin, kCos, kTan, kAsin, kAcos, kAtan, kAtan2, kAbs, kMin, kMax, kSelect, kGate,
+#define LC_CODE_ENUMERATOR(op, ...) op,
+  LC_IR_OPS(LC_CODE_ENUMERATOR)
+#undef LC_CODE_ENUMERATOR
   kSinCos,   ///< s[out] = sin(s[a]), s[c] = cos(s[a])
   kMulAdd,   ///< s[out] = s[a] * s[b] + s[c]
   kMulSub,   ///< s[out] = s[a] * s[b] - s[c]
@@ -23,25 +25,9 @@ enum class Code : uint8_t {
   kDot2,     ///< s[out] = s[a] * s[b] + s[c] * s[d]
   kDot2Sub,  ///< s[out] = s[a] * s[b] - s[c] * s[d]
 };
+static_assert(static_cast<int>(Code::kSinCos) == kOpCount);
 
 constexpr Code codeOf(Op op) { return static_cast<Code>(op); }
-constexpr bool codeMirrorsOp() {
-  constexpr Op kOps[] = {Op::kConst, Op::kVar,  Op::kAdd,  Op::kSub,   Op::kMul,  Op::kDiv,
-                         Op::kNeg,   Op::kSqr,  Op::kPowInt, Op::kPow, Op::kSqrt, Op::kExp,
-                         Op::kLog,   Op::kSin,  Op::kCos,  Op::kTan,   Op::kAsin, Op::kAcos,
-                         Op::kAtan,  Op::kAtan2, Op::kAbs, Op::kMin,   Op::kMax,  Op::kSelect,
-                         Op::kGate};
-  constexpr Code kCodes[] = {Code::kConst, Code::kVar,  Code::kAdd,  Code::kSub,   Code::kMul,
-                             Code::kDiv,   Code::kNeg,  Code::kSqr,  Code::kPowInt, Code::kPow,
-                             Code::kSqrt,  Code::kExp,  Code::kLog,  Code::kSin,   Code::kCos,
-                             Code::kTan,   Code::kAsin, Code::kAcos, Code::kAtan,  Code::kAtan2,
-                             Code::kAbs,   Code::kMin,  Code::kMax,  Code::kSelect, Code::kGate};
-  for (int i = 0; i < 25; ++i) {
-    if (codeOf(kOps[i]) != kCodes[i]) return false;
-  }
-  return true;
-}
-static_assert(codeMirrorsOp(), "Code must list the Op values in the same order");
 
 struct Step {
   Code op;

@@ -34,7 +34,7 @@ bool anyNonFinite(const double* s, const std::vector<uint32_t>& slots) {
 EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
                                 std::span<const uint32_t> roots, std::vector<char>& live) {
   for (const Instr& in : tape.code) {
-    const int n = slotArity(in.op);
+    const int n = operandCount(in.op);
     const double a = n > 0 ? s[in.a] : in.op == Op::kVar ? x[in.a] : tape.constants[in.a];
     s[in.out] = applyOp(in.op, a, n > 1 ? s[in.b] : 0.0, n > 2 ? s[in.c] : 0.0, in.b);
   }
@@ -43,22 +43,23 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
   for (std::size_t i = tape.code.size(); i-- > 0;) {
     const Instr& in = tape.code[i];
     if (!live[in.out]) continue;
-    const int n = slotArity(in.op);
-    if (in.op == Op::kSelect || in.op == Op::kGate) {
+    const int n = operandCount(in.op);
+    if (opInfo(in.op).conditional) {  // the condition, and only the branch taken
       live[in.a] = 1;
       if (s[in.a] <= 0) live[in.b] = 1;
-      if (in.op == Op::kSelect && !(s[in.a] <= 0)) live[in.c] = 1;
+      if (n > 2 && !(s[in.a] <= 0)) live[in.c] = 1;
       continue;
     }
     if (n > 0) live[in.a] = 1;
     if (n > 1) live[in.b] = 1;
+    if (n > 2) live[in.c] = 1;
   }
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
     const Instr& in = tape.code[i];
     const double v = s[in.out];
     if (!live[in.out] || std::isfinite(v) || in.op == Op::kConst || in.op == Op::kVar) continue;
     if (in.op == Op::kGate && v == -kInf) continue;
-    const int n = slotArity(in.op);
+    const int n = operandCount(in.op);
     const bool finite_in = (n < 1 || std::isfinite(s[in.a])) &&
                            (n < 2 || std::isfinite(s[in.b])) && (n < 3 || std::isfinite(s[in.c]));
     if (finite_in) return {false, i};
@@ -97,13 +98,27 @@ void ValueEvaluator::run(const double* __restrict x) {
       case Code::kSqrt: s[in.out] = std::sqrt(s[in.a]); break;
       case Code::kSin: s[in.out] = std::sin(s[in.a]); break;
       case Code::kCos: s[in.out] = std::cos(s[in.a]); break;
-      default: {
+      case Code::kPowInt:
+      case Code::kPow:
+      case Code::kExp:
+      case Code::kLog:
+      case Code::kTan:
+      case Code::kAsin:
+      case Code::kAcos:
+      case Code::kAtan:
+      case Code::kAtan2:
+      case Code::kAbs:
+      case Code::kMin:
+      case Code::kMax:
+      case Code::kSelect:
+      case Code::kGate: {
         // The rarer operations share applyOp with the reference sweep and the folder.
         const Op op = static_cast<Op>(in.op);
-        const int n = slotArity(op);
+        const int n = operandCount(op);
         s[in.out] = applyOp(op, s[in.a], n > 1 ? s[in.b] : 0.0, n > 2 ? s[in.c] : 0.0, in.b);
         break;
       }
+      case Code::kConst: break;  // pre-loaded into the slot image, never a step
     }
   }
 }
@@ -152,8 +167,15 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p) {
     s[in.out] = x[in.a];
     return;
   }
-  const double a = s[in.a];  // kConst never reaches here (pre-loaded)
+  const double a = s[in.a];
   switch (in.op) {
+    case Code::kConst:  // pre-loaded, never a step
+    case Code::kVar:    // above
+    case Code::kMulAdd:  // fused arithmetic is not used by this evaluator
+    case Code::kMulSub:
+    case Code::kSubMul:
+    case Code::kDot2:
+    case Code::kDot2Sub: break;
     case Code::kSinCos: {
       double sn, cs;
       ::sincos(a, &sn, &cs);
@@ -225,7 +247,6 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p) {
       p = {0, holds ? 1.0 : 0.0, 0};
       break;
     }
-    default: break;  // fused arithmetic is not used by this evaluator
   }
 }
 
@@ -268,9 +289,27 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
         adj[in.a] += p.a * g;
         adj[in.b] += p.b * g;
         break;
-      default:
+      case Code::kNeg:
+      case Code::kSqr:
+      case Code::kPowInt:
+      case Code::kSqrt:
+      case Code::kExp:
+      case Code::kLog:
+      case Code::kSin:
+      case Code::kCos:
+      case Code::kTan:
+      case Code::kAsin:
+      case Code::kAcos:
+      case Code::kAtan:
+      case Code::kAbs:
         if (g != 0) adj[in.a] += p.a * g;
         break;
+      case Code::kConst:  // pre-loaded, never a step
+      case Code::kMulAdd:  // fused arithmetic is not used by this evaluator
+      case Code::kMulSub:
+      case Code::kSubMul:
+      case Code::kDot2:
+      case Code::kDot2Sub: break;
     }
   }
   if (!anyNonFinite(s, program_.check_slots)) return {};
@@ -298,7 +337,7 @@ inline Interval intervalStep(const Instr& in, const Interval* s, const Interval*
 template <typename P>
 inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& p) {
   const Interval one(1.0), zero(0.0);
-  const Interval a = slotArity(in.op) > 0 ? s[in.a] : Interval();
+  const Interval a = operandCount(in.op) > 0 ? s[in.a] : Interval();
   switch (in.op) {
     case Op::kConst:
     case Op::kVar: break;
@@ -414,16 +453,17 @@ bool IntervalEvaluator::domainOk(std::span<const uint32_t> roots) {
     const Instr& in = tape_.code[k];
     if (!live_[in.out]) continue;
     if (violated_[k]) return false;
-    const int n = slotArity(in.op);
-    if (in.op == Op::kSelect || in.op == Op::kGate) {
+    const int n = operandCount(in.op);
+    if (opInfo(in.op).conditional) {  // the condition, and the branches it may take
       const Interval h = s[in.a];
       live_[in.a] = 1;
       if (!(h.lo > 0)) live_[in.b] = 1;
-      if (in.op == Op::kSelect && !(h.hi <= 0)) live_[in.c] = 1;
+      if (n > 2 && !(h.hi <= 0)) live_[in.c] = 1;
       continue;
     }
     if (n > 0) live_[in.a] = 1;
     if (n > 1) live_[in.b] = 1;
+    if (n > 2) live_[in.c] = 1;
   }
   return true;
 }
@@ -452,7 +492,7 @@ bool IntervalEvaluator::evalGradient(std::span<const Interval> x, uint32_t outpu
     const Interval g = adj[in.out];
     if (g.lo == 0 && g.hi == 0) continue;
     const Partial& p = partials_[k];
-    const int n = slotArity(in.op);
+    const int n = operandCount(in.op);
     if (in.op == Op::kVar) {
       if (in.a < grad.size()) grad[in.a] = grad[in.a] + g;
       continue;

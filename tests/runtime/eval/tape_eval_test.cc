@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "tests/runtime/tape_builder.h"
@@ -363,6 +364,90 @@ TEST(ValueEvaluator, FindsFailuresThatLaterOperationsAbsorb) {
   st = v3.eval(std::vector<double>{1e110}, {&out, 1});
   EXPECT_FALSE(st.ok);
   EXPECT_EQ(st.bad_instr, cube);
+}
+
+TEST(ValueEvaluator, FindsFailuresThatMinAndMaxAbsorb) {
+  // min(1 / x, 3) is 3 at x = 0 and max(log(x), -1) is -1: min(inf, 3) and max(-inf, -1) drop
+  // the infinity, yet the division and the log failed (the op table lists min and max as
+  // absorbing; the evaluator used to miss these).
+  uint32_t quotient = 0, logarithm = 0;
+  const Tape t1 = singleOutput([&](TapeBuilder& t, uint32_t x) {
+    quotient = t.op(Op::kDiv, t.constant(1), x);
+    return t.op(Op::kMin, quotient, t.constant(3));
+  });
+  const Tape t2 = singleOutput([&](TapeBuilder& t, uint32_t x) {
+    logarithm = t.op(Op::kLog, x);
+    return t.op(Op::kMax, logarithm, t.constant(-1));
+  });
+  double out = 0;
+  ValueEvaluator v1(t1), v2(t2);
+  EvalStatus st = v1.eval(std::vector<double>{0.0}, {&out, 1});
+  EXPECT_EQ(out, 3);
+  EXPECT_FALSE(st.ok);
+  EXPECT_EQ(st.bad_instr, quotient);
+  EXPECT_TRUE(v1.eval(std::vector<double>{2.0}, {&out, 1}).ok);
+  st = v2.eval(std::vector<double>{0.0}, {&out, 1});
+  EXPECT_EQ(out, -1);
+  EXPECT_FALSE(st.ok);
+  EXPECT_EQ(st.bad_instr, logarithm);
+  GradientEvaluator g1(t1);
+  double grad = 0;
+  st = g1.eval(std::vector<double>{0.0}, 0, &out, {&grad, 1});
+  EXPECT_FALSE(st.ok);
+  EXPECT_EQ(st.bad_instr, quotient);
+}
+
+/// For every op with a domain: the interval evaluator reports a violation on each sampled box
+/// that holds a point outside the op's scalar domain (ir/op_table.h inDomain), and none on a
+/// box inside it.
+TEST(IntervalEvaluator, DomainChecksAgreeWithTheScalarDomain) {
+  const std::vector<Interval> boxes = {{-2, -1}, {-1, 1}, {-0.5, 0.5}, {0, 1},  {0.5, 2},
+                                       {1, 3},   {-3, 0}, {2, 2},      {0, 0},  {-1, -1},
+                                       {1, 1},   {1.5, 1.6}, {-0.25, 0}, {3, 4}};
+  for (Op op : kAllOps) {
+    const OpInfo& info = opInfo(op);
+    if (info.domain == Domain::kAll || info.arity == 0) continue;
+    for (int32_t n : {-2, 3}) {
+      if (!info.immediate_b && n != 3) continue;
+      for (const Interval& a : boxes) {
+        for (const Interval& b : boxes) {
+          if (info.arity < 2 && &b != &boxes[0]) continue;
+          TapeBuilder t(2);
+          const uint32_t x = t.var(0), y = t.var(1);
+          const uint32_t r = info.immediate_b ? t.powi(x, n) : t.op(op, x, y);
+          t.output(r, "f");
+          const Tape tape = t.take();
+          IntervalEvaluator ie(tape);
+          Interval out;
+          const bool ok = ie.eval(std::vector<Interval>{a, b}, {&out, 1});
+          bool outside = false;
+          for (int i = 0; i <= 64; ++i) {
+            for (int j = 0; j <= (info.arity > 1 ? 64 : 0); ++j) {
+              const double xa = a.lo + (a.hi - a.lo) * i / 64.0;
+              const double xb = b.lo + (b.hi - b.lo) * j / 64.0;
+              outside |= !inDomain(op, xa, xb, n);
+            }
+          }
+          const std::string what = std::string(opName(op)) + " over [" + std::to_string(a.lo) +
+                                   ", " + std::to_string(a.hi) + "] x [" + std::to_string(b.lo) +
+                                   ", " + std::to_string(b.hi) + "]";
+          if (outside) {
+            EXPECT_FALSE(ok) << what << " holds a point outside the domain";
+          } else if (info.domain != Domain::kNoPole) {
+            EXPECT_TRUE(ok) << what << " lies inside the domain";
+          }
+        }
+      }
+    }
+  }
+  // tan: a box around the pole pi/2 is a violation, one away from it is not.
+  TapeBuilder t(1);
+  t.output(t.op(Op::kTan, t.var(0)), "tan");
+  const Tape tape = t.take();
+  IntervalEvaluator ie(tape);
+  Interval out;
+  EXPECT_FALSE(ie.eval(std::vector<Interval>{{1.5, 1.6}}, {&out, 1}));
+  EXPECT_TRUE(ie.eval(std::vector<Interval>{{1.4, 1.5}}, {&out, 1}));
 }
 
 TEST(ValueEvaluator, FusedProductsRoundExactlyLikeSeparateInstructions) {
