@@ -1,6 +1,6 @@
 #pragma once
 // The compiled spec: where the front end (lang/) and the runtime meet. Everything the runtime
-// needs is here as numbers and tapes; no source text, no AST. See SEMANTICS.md for the meaning
+// needs is here as numbers and tapes; no source text, no AST. See docs/semantics.md for the meaning
 // of every field. Angles are radians throughout.
 
 #include <cstdint>
@@ -16,13 +16,13 @@ namespace lc::runtime {
 struct JointSpec {
   std::string name;     ///< from the robot YAML, or "q[k]"
   int robot_index = 0;  ///< 0-based index of the joint in the robot model
-  double lo = 0;        ///< joint limit, radians (JL(q) of SEMANTICS.md 1)
+  double lo = 0;        ///< joint limit, radians (JL(q) of docs/semantics.md 1)
   double hi = 0;        ///< joint limit, radians
 };
 
 /// A boolean formula over literals h(q) <= 0 (time already eliminated, t = 0), kept as a tree
 /// (and/or nesting as written; `not` pushed to literals by the compiler). Robustness
-/// phi (SEMANTICS.md 3): phi(lit) = h, phi(and) = max, phi(or) = min.
+/// phi (docs/semantics.md 3): phi(lit) = h, phi(and) = max, phi(or) = min.
 struct Formula {
   enum class Kind : uint8_t { kLiteral, kAnd, kOr, kTrue, kFalse };
   struct Node {
@@ -36,7 +36,7 @@ struct Formula {
   uint32_t root = 0;
 };
 
-/// A fault (SEMANTICS.md 4): anchored (frozen joints) or static (extra constraints on q).
+/// A fault (docs/semantics.md 4): anchored (frozen joints) or static (extra constraints on q).
 struct FaultSpec {
   enum class Kind : uint8_t { kFrozen, kStatic };
   std::string name;               ///< "frozen(1)", "frozen(2,3)", "box_in_the_way"
@@ -49,13 +49,13 @@ struct FaultSpec {
 enum class ContainmentMode : uint8_t { kFast, kCertified };
 
 struct GridSpec {
-  int n_d = 20;                 ///< cells per 360 deg (SEMANTICS.md 3)
+  int n_d = 20;                 ///< cells per 360 deg (docs/semantics.md 3)
   double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
   ContainmentMode containment = ContainmentMode::kCertified;
   int split_depth = 4;          ///< certified mode: max bisection depth of undecided cells
 };
 
-/// perf(c) (SEMANTICS.md 6). Default: eq. 15. Custom: a tape over vars [Lw, util_lo, util_hi]
+/// perf(c) (docs/semantics.md 6). Default: eq. 15. Custom: a tape over vars [Lw, util_lo, util_hi]
 /// with one output.
 struct PerfSpec {
   bool is_default = true;
@@ -66,7 +66,7 @@ struct PerfSpec {
 struct PathSpec {
   std::string name;               ///< "ft"
   std::vector<double> start;      ///< radians, one per task joint
-  double snap_max_cells = 2.0;    ///< snap distance in cell widths (SEMANTICS.md 6)
+  double snap_max_cells = 2.0;    ///< snap distance in cell widths (docs/semantics.md 6)
   std::string where;
 };
 
@@ -103,11 +103,11 @@ struct CompiledSpec {
   std::string robot_name;   ///< "" when the spec has no robot
   std::vector<JointSpec> joints;
 
-  double horizon = 1.0;     ///< T (SEMANTICS.md 2)
+  double horizon = 1.0;     ///< T (docs/semantics.md 2)
   double goal_tol = 1e-6;   ///< L = 1 / util = T decided within this tolerance
 
   /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
-  /// "util" (time-free reduction, SEMANTICS.md 2), "phi" (robustness at t = 0), one output per
+  /// "util" (time-free reduction, docs/semantics.md 2), "phi" (robustness at t = 0), one output per
   /// task and fault literal (referenced by Formula nodes), "position.x/y/z" (mm) when the spec
   /// has a robot.
   Tape tape;

@@ -33,7 +33,7 @@ struct ExtremumRequest {
   SourceRange range;            ///< the call, in the spec file (for diagnostics)
 };
 
-/// The solver's answer (SEMANTICS.md 8; runtime/optim/extremum.h computes it in lcrun).
+/// The solver's answer (docs/semantics.md 8; runtime/optim/extremum.h computes it in lcrun).
 struct ExtremumAnswer {
   bool ok = false;
   std::string error;        ///< !ok: why, shown at the call

@@ -1,4 +1,4 @@
-// Faults (SEMANTICS.md 4): anchored `frozen(j, ...)` faults, static `NAME { constraints }`
+// Faults (docs/semantics.md 4): anchored `frozen(j, ...)` faults, static `NAME { constraints }`
 // faults, and `for` families of either (one FaultSpec per binding, clauses nested left to
 // right; a later range may use earlier variables: `k in j+1..5`).
 

@@ -1,6 +1,6 @@
 #pragma once
-// A serial robot model read from YAML (LANGUAGE.md "The robot model"). Lengths in mm, angles in
-// radians once loaded (the YAML's units say what it is written in).
+// A serial robot model read from YAML (docs/language.md 8, "The robot model"). Lengths in mm,
+// angles in radians once loaded (the YAML's units say what it is written in).
 //
 // Loading reports every problem in the file, not only the first, each located (file, line,
 // column, key). A file that cannot be read gives one error without a location ("cannot open

@@ -1,12 +1,12 @@
 #pragma once
-// The time-free reduction of SEMANTICS.md 2 (the paper's section 5): when every literal that
+// The time-free reduction of docs/semantics.md 2 (the paper's section 5): when every literal that
 // mentions t is a progress constraint a*t - f(q) <= 0 with a constant a > 0, the utility
 //   util(q) = sup { t in [0, T] : G(q, t) }
 // has a closed form over the formula tree:
 //   literal without t       -> T where it holds, -inf where it fails   (runtime::Op::kGate)
 //   progress literal        -> min(f(q) / a, T)                        (negative: fails at t=0)
 //   and -> min, or -> max.
-// The robustness at t = 0 (SEMANTICS.md 3) is phi: literal h(q, 0), and -> max, or -> min.
+// The robustness at t = 0 (docs/semantics.md 3) is phi: literal h(q, 0), and -> max, or -> min.
 // Any other use of t is rejected with a located error (it needs the time-extended
 // decomposition, which lcrun does not have).
 

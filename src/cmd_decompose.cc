@@ -1,7 +1,7 @@
 // lcrun decompose SPEC [--set n_d=N]... [--threads T] [--containment fast|certified]
 //                      [--max-memory SIZE] [--time-limit S] [--quiet] --out DIR
 // The lattice of cells, a containment verdict per cell and utility bounds of the inside cells
-// (SEMANTICS.md 3, paper 4.1): the pipeline up to the decomposition; writes DIR/cells.csv and
+// (docs/semantics.md 3, paper 4.1): the pipeline up to the decomposition; writes DIR/cells.csv and
 // DIR/results.json atomically.
 #include <cstdio>
 

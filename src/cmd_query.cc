@@ -1,5 +1,5 @@
 // lcrun query OUTDIR --at A,B,... --fault NAME [--spec SPEC]: the stored recovery motion from a
-// configuration under a fault (SEMANTICS.md 5), read from OUTDIR/recovery.lcrec without
+// configuration under a fault (docs/semantics.md 5), read from OUTDIR/recovery.lcrec without
 // recomputing anything. Prints JSON on stdout.
 #include <algorithm>
 #include <cmath>

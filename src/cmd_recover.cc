@@ -1,6 +1,6 @@
 // lcrun recover SPEC [--set ...] [--threads T] [--containment fast|certified] [--quiet] --out DIR
-// Decomposition (SEMANTICS.md 3), then recovery motions and longevity for every declared fault
-// (SEMANTICS.md 4-5, paper 4.3): the pipeline up to recovery; writes DIR/cells.csv (with Lw,
+// Decomposition (docs/semantics.md 3), then recovery motions and longevity for every declared fault
+// (docs/semantics.md 4-5, paper 4.3): the pipeline up to recovery; writes DIR/cells.csv (with Lw,
 // worst_fault, L_<fault>), DIR/results.json and DIR/recovery.lcrec (docs/recovery_format.md),
 // each atomically.
 #include <cstdio>

@@ -10,7 +10,7 @@ namespace lc::cli {
 
 namespace {
 
-/// Answers a max_over_q / min_over_q param over the joint limits (SEMANTICS.md 8).
+/// Answers a max_over_q / min_over_q param over the joint limits (docs/semantics.md 8).
 lang::ExtremumAnswer solveExtremum(const lang::ExtremumRequest& request,
                                    const runtime::RunControl* control) {
   // A few seconds of work before anything else shows: say what it is, on a terminal only.

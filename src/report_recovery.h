@@ -1,5 +1,5 @@
 #pragma once
-// The recovery stage's part of results.json (SEMANTICS.md 4-5): the fault list with per-fault
+// The recovery stage's part of results.json (docs/semantics.md 4-5): the fault list with per-fault
 // figures, and a histogram of the worst-case longevity L_w (eq. 8). Every number is recomputable
 // from cells.csv: see the field comments.
 

@@ -7,18 +7,18 @@ exported files alone, and fails on any disagreement.
                                    (runs lcrun into a temporary folder first: the ctests)
 
 Reads cells.csv, results.json, recovery.lcrec (docs/recovery_format.md), ft_path.csv and
-ji_path.csv, and checks against SEMANTICS.md:
+ji_path.csv, and checks against docs/semantics.md:
   - cell counts and the Lw histogram of results.json against cells.csv;
   - per fault: components of the face graph (slices rod(v, J) for frozen sets, the applicable
     cells for static faults), targets = cells of maximal util_hi (within 1e-12), L = that
     maximum, L_lo = the target's util_lo, every cell's stored next hop: a face neighbour in its
     component, one breadth-first step nearer a target, the first such in (joint ascending, -1
-    before +1) order (SEMANTICS.md 5, decision in docs/recovery_format.md);
+    before +1) order (docs/semantics.md 5, decision in docs/recovery_format.md);
   - Lw = min over applicable faults of L, worst fault = the first fault attaining it (eq. 8);
   - perf (eq. 15), V0, and the FT path: face-connected, ends in V0, each step's numbers equal
     cells.csv's, and its sorted perf list equals the optimum of the sorted-minimum order over
     all paths from the start cell to V0, found here by a separate Dijkstra over explicit
-    lists (SEMANTICS.md 6);
+    lists (docs/semantics.md 6);
   - the JI path's steps carry their cells' numbers; summary means equal the paths' means.
 Only the standard library: runs wherever the tests run.
 """
@@ -317,7 +317,7 @@ def check_dir(outdir):
 
 def check_samples(cells, by_x, inside, results):
     """The start and every JI sample are evaluated in the inside cell whose box holds them, or
-    else in the nearest inside cell by joint-space distance of centres (SEMANTICS.md 6-7); the
+    else in the nearest inside cell by joint-space distance of centres (docs/semantics.md 6-7); the
     JI samples lie evenly on the segment start -> target, both ends included."""
     lattice = results["lattice"]
     lo = [a["lo_deg"] for a in lattice]

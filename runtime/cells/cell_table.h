@@ -1,5 +1,5 @@
 #pragma once
-// The decomposition's result (SEMANTICS.md 3): a verdict and utility bounds for every cell of
+// The decomposition's result (docs/semantics.md 3): a verdict and utility bounds for every cell of
 // the lattice. Struct-of-arrays so the hot loops of recovery and paths stay in cache.
 
 #include <cstdint>

@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Sample sets (SEMANTICS.md 3: centre, corners, best sampled point as starts). Certified mode
+// Sample sets (docs/semantics.md 3: centre, corners, best sampled point as starts). Certified mode
 // searches harder because its searches decide which cells are worth bisecting.
 constexpr int kFastCorners = 8, kFastInterior = 4;
 constexpr int kCertifiedCorners = 16, kCertifiedInterior = 8;
@@ -195,7 +195,7 @@ ContainmentVerdict ContainmentEngine::Impl::classifyFast(Prepared& p,
   if (sample(p, box, true, &ev) || localSearch(p, box, conj, &ev, &evidence_inside)) {
     v.status = CellStatus::kOutside;
   } else {
-    // Local maxima <= 0 from converged runs: evidence, not proof (SEMANTICS.md 3).
+    // Local maxima <= 0 from converged runs: evidence, not proof (docs/semantics.md 3).
     v.status = evidence_inside ? CellStatus::kInside : CellStatus::kUnknown;
   }
   v.phi_found = ev.found;
@@ -222,7 +222,7 @@ int ContainmentEngine::Impl::splitDimension(std::span<const Interval> box,
 
 // Certified containment of a box: inside only when proved by intervals on the box or on
 // every piece of its bisection; outside when a point with phi > 0 is found or intervals prove
-// phi > 0 everywhere; otherwise unknown (SEMANTICS.md 3).
+// phi > 0 everywhere; otherwise unknown (docs/semantics.md 3).
 CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval> box, int depth,
                                           Evidence* ev) {
   FormulaEvaluator& fe = p.fe;

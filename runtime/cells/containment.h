@@ -1,5 +1,5 @@
 #pragma once
-// Cell containment (SEMANTICS.md 3, paper 4.1): is every point of a box inside a Formula?
+// Cell containment (docs/semantics.md 3, paper 4.1): is every point of a box inside a Formula?
 // Two engines: NLopt local maximisation of phi (finds counterexamples: proves "not inside"),
 // interval arithmetic, natural and mean-value forms (proves inside or outside). One engine
 // object per thread; the CompiledSpec is shared read-only. Verdicts depend only on the box and

@@ -1,5 +1,5 @@
 #pragma once
-// The decomposition stage (SEMANTICS.md 3, paper 4.1): the lattice of cells in the joint
+// The decomposition stage (docs/semantics.md 3, paper 4.1): the lattice of cells in the joint
 // limits, a containment verdict for every cell and utility bounds for the inside cells.
 // Work is split into a fixed partition of cell ids handed to threads by an atomic counter;
 // each cell's result depends only on the cell, so the table is identical for any thread count.

@@ -1,5 +1,5 @@
 #pragma once
-// The lattice of cells over joint space (SEMANTICS.md 3, paper 4.1). On every task joint the
+// The lattice of cells over joint space (docs/semantics.md 3, paper 4.1). On every task joint the
 // lattice points are origin + k*w, w = 2*pi/n_d, k any integer; a cell is a product of lattice
 // intervals and exists only if it lies entirely inside the joint limits. The cells in the
 // limits therefore form a box of counts[0] x ... x counts[n-1] cells; a cell's id is its

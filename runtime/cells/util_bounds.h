@@ -1,5 +1,5 @@
 #pragma once
-// Utility bounds of a cell (SEMANTICS.md 3): util_lo = min and util_hi = max of util over the
+// Utility bounds of a cell (docs/semantics.md 3): util_lo = min and util_hi = max of util over the
 // cell, from bound-constrained NLopt runs (the reported values: real points' values), with
 // a sound interval enclosure (natural and mean-value forms) as their certificate. One object
 // per thread; the tape is shared read-only.

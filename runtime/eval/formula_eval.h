@@ -1,5 +1,5 @@
 #pragma once
-// Robustness phi of a Formula (SEMANTICS.md 3) at points and over boxes:
+// Robustness phi of a Formula (docs/semantics.md 3) at points and over boxes:
 // phi(literal) = h, phi(and) = max, phi(or) = min; a box is inside iff max phi <= 0.
 // The formula's literal outputs are extracted from the spec tape into a tape of their own so
 // that a point evaluation costs only what the formula needs. One object per thread.

@@ -1,6 +1,6 @@
 #pragma once
 // Bound-constrained local optimisation over a box with NLopt, shared by cell containment
-// (maximise phi, SEMANTICS.md 3) and utility bounds (min and max of util over a cell).
+// (maximise phi, docs/semantics.md 3) and utility bounds (min and max of util over a cell).
 // The NLopt C API is used so that every outcome is a return code handled here (no exception
 // crosses this boundary); NLopt's gradient-based local algorithms are deterministic, so the
 // result depends only on the function, the box and the start. One object per thread.

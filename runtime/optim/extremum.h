@@ -1,6 +1,6 @@
 #pragma once
 // The global maximum (or minimum) of one tape output over a box: what `param d_max =
-// max_over_q(e)` asks for, the box being the task joints' limits (SEMANTICS.md 8: the paper's
+// max_over_q(e)` asks for, the box being the task joints' limits (docs/semantics.md 8: the paper's
 // d_max = 1826 mm is "the maximum distance from the goal over the workspace"). A fixed sample
 // set (centre, corners, Halton points) and bound-constrained local runs from its best points
 // give the attained extremum, a real point's value; an interval branch and bound (the tighter

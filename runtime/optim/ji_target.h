@@ -1,5 +1,5 @@
 #pragma once
-// The joint-interpolated baseline's target (SEMANTICS.md 7, paper 5): the configuration
+// The joint-interpolated baseline's target (docs/semantics.md 7, paper 5): the configuration
 // nearest to the start (Euclidean, radians) that reaches the goal, util >= T - goal_tol, within
 // the joint limits. When no configuration reaches the goal, the nearest among those of maximal
 // utility (util >= max - goal_tol). NLopt SLSQP from several starts; every candidate is

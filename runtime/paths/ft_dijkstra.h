@@ -1,5 +1,5 @@
 #pragma once
-// Multi-source Dijkstra with the sorted-minimum order (paper 4.4-4.5, SEMANTICS.md 6): for
+// Multi-source Dijkstra with the sorted-minimum order (paper 4.4-4.5, docs/semantics.md 6): for
 // every vertex the best path to V0 (the vertices of maximal perf), as a parent pointer.
 //
 // Why it is exact and needs no path copies (the order's properties are proved in
@@ -31,7 +31,7 @@
 namespace lc::runtime {
 
 inline constexpr uint32_t kNoVertex = 0xffffffffu;
-/// V0 = vertices with perf >= max perf - kV0Tolerance (SEMANTICS.md 6).
+/// V0 = vertices with perf >= max perf - kV0Tolerance (docs/semantics.md 6).
 inline constexpr double kV0Tolerance = 1e-12;
 
 /// Writes the neighbours of v into out (capacity max_degree) and returns how many. May list

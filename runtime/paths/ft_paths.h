@@ -1,5 +1,5 @@
 #pragma once
-// The paths stage (paper 4.4-5, SEMANTICS.md 6-7): perf per cell, the sorted-minimum Dijkstra
+// The paths stage (paper 4.4-5, docs/semantics.md 6-7): perf per cell, the sorted-minimum Dijkstra
 // from V0, the fault tolerant (FT) path from the spec's start and the joint-interpolated (JI)
 // baseline, each step described by its cell, utilities, longevity, perf, worst-case fault and
 // the endpoint of that fault's recovery motion.

@@ -1,5 +1,5 @@
 #pragma once
-// The performance measure perf(c) of every inside cell (paper eq. 15, SEMANTICS.md 6), the
+// The performance measure perf(c) of every inside cell (paper eq. 15, docs/semantics.md 6), the
 // quantity the fault tolerant path maximises in the sorted-minimum order.
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Snapping a configuration to an inside cell (SEMANTICS.md 6): the start of the FT path and
+// Snapping a configuration to an inside cell (docs/semantics.md 6): the start of the FT path and
 // every sample of the joint-interpolated motion are evaluated in an inside cell.
 
 #include <span>
@@ -22,8 +22,8 @@ struct SnapResult {
 /// q in radians (one per lattice axis). The cell containing q if it is inside; otherwise the
 /// inside cell whose centre is nearest to q (Euclidean, radians; ties: smaller id). It is an
 /// error if every inside cell's box is farther than snap_max_cells cell widths from q along
-/// some joint (the per-joint distance is measured to the box; SEMANTICS.md 6). `what` names the
-/// configuration in messages ("start", "JI sample 3"). O(cells * joints).
+/// some joint (the per-joint distance is measured to the box; docs/semantics.md 6). `what`
+/// names the configuration in messages ("start", "JI sample 3"). O(cells * joints).
 SnapResult snapToInside(const CellTable& cells, std::span<const double> q, double snap_max_cells,
                         const std::string& what);
 

@@ -1,5 +1,5 @@
 #pragma once
-// The sorted-minimum order on paths (paper 4.5, SEMANTICS.md 6) and the persistent label
+// The sorted-minimum order on paths (paper 4.5, docs/semantics.md 6) and the persistent label
 // store that lets Dijkstra compare paths exactly without copying them.
 //
 // Order. A path's label is the multiset of perf values of its cells. Sort each label

@@ -1,6 +1,6 @@
 #pragma once
 // Recovery motions and longevity for every inside cell and every declared fault
-// (SEMANTICS.md 4-5; paper 3.3, 4.2, 4.3, eq. 7, 8, 10, 11).
+// (docs/semantics.md 4-5; paper 3.3, 4.2, 4.3, eq. 7, 8, 10, 11).
 //
 // For a fault w the graph is the inside cells joined across shared faces, restricted to the
 // fault: an anchored fault frozen(J) keeps only the moves along the joints not in J, so the

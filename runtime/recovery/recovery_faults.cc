@@ -1,4 +1,4 @@
-// computeRecovery over the spec's fault list, and FCT|w of a static fault (SEMANTICS.md 4):
+// computeRecovery over the spec's fault list, and FCT|w of a static fault (docs/semantics.md 4):
 // one more containment pass over the inside cells, with the same engine and mode as the task's
 // decomposition. The slice algorithms themselves are in recovery.cc.
 #include <string>

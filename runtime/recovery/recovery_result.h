@@ -1,5 +1,5 @@
 #pragma once
-// Recovery motions and longevity (SEMANTICS.md 4-5, paper eq. 7, 8, 11), in memory.
+// Recovery motions and longevity (docs/semantics.md 4-5, paper eq. 7, 8, 11), in memory.
 
 #include <cstdint>
 #include <vector>

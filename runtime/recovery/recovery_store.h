@@ -37,7 +37,7 @@ struct StoredFault {
   std::vector<double> target_L_lo;  ///< per target: its util_lo
 };
 
-/// A recovery path for one start cell and fault (SEMANTICS.md 5).
+/// A recovery path for one start cell and fault (docs/semantics.md 5).
 struct StoredPath {
   std::vector<CellId> cells;  ///< start first, target last
   double L = 0;

@@ -15,7 +15,7 @@ SourceRange rangeOf(const SourceFile& f, const std::string& what, std::size_t fr
 }
 
 TEST(Diagnostics, RendersTheStyleGuideExample) {
-  // STYLE.md's example (its header column 9 does not match its own line; ours is consistent):
+  // The clang-style example of the project's diagnostics (header column consistent with its line):
   // 'prox' defined on line 9, column 5, the misspelt use on line 12, column 3.
   std::string text;
   for (int i = 1; i <= 8; ++i) text += "# line " + std::to_string(i) + "\n";

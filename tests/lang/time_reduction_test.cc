@@ -1,4 +1,4 @@
-// The time-free reduction (SEMANTICS.md 2): util and phi against hand computation, and the
+// The time-free reduction (docs/semantics.md 2): util and phi against hand computation, and the
 // uses of t that are rejected.
 
 #include "lang/time_reduction.h"

@@ -55,7 +55,7 @@ TEST(EvalCli, PaperStartPosition) {
   EXPECT_NEAR(j["position"][0].get<double>(), 101.6, 0.1);
   EXPECT_NEAR(j["position"][1].get<double>(), 155.7, 0.1);
   EXPECT_NEAR(j["position"][2].get<double>(), 216.0, 0.1);
-  EXPECT_FALSE(j["in_limits"].get<bool>());  // q1 = -171 is outside +-160 (SEMANTICS.md 8)
+  EXPECT_FALSE(j["in_limits"].get<bool>());  // q1 = -171 is outside +-160 (docs/semantics.md 8)
   const double p[3] = {j["position"][0], j["position"][1], j["position"][2]};
   const double dist = std::hypot(p[0] - 55, p[1] + 430, p[2] - 1472);
   EXPECT_NEAR(j["util"].get<double>(), (1826 - dist) / 1826, 1e-12);

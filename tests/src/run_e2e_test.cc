@@ -147,7 +147,7 @@ void checkRun(const fs::path& out) {
     for (std::size_t j = 0; j < n; ++j) d += std::abs(ft[i]["x"][j].get<int>() - ft[i + 1]["x"][j].get<int>());
     EXPECT_EQ(d, 1) << "steps " << i + 1 << ", " << i + 2;
   }
-  // V0: perf within 1e-12 of the maximum (SEMANTICS.md 6).
+  // V0: perf within 1e-12 of the maximum (docs/semantics.md 6).
   EXPECT_GE(ft.back()["perf"].get<double>(), r["paths"]["v0"]["max_perf"].get<double>() - 1e-12);
 
   const Csv cells = readCsv(out / "cells.csv");

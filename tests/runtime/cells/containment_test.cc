@@ -1,4 +1,4 @@
-// Cell containment (SEMANTICS.md 3): interval proofs, NLopt counterexamples, bisection of
+// Cell containment (docs/semantics.md 3): interval proofs, NLopt counterexamples, bisection of
 // disjunctions, domain errors, and soundness against dense sampling.
 #include "runtime/cells/containment.h"
 
@@ -56,7 +56,7 @@ TEST(Containment, CertifiesAndRefutesHalfPlane) {
 }
 
 // q1 <= 10 deg or q1 >= 5 deg over q1 in [0, 30] deg: neither disjunct holds on the whole
-// cell, but each holds on a piece of it, so certified mode must split (SEMANTICS.md 3).
+// cell, but each holds on a piece of it, so certified mode must split (docs/semantics.md 3).
 CompiledSpec overlapSpec() {
   TapeBuilder b(1);
   const uint32_t q = b.var(0);

@@ -1,5 +1,5 @@
 // The decomposition stage: analytic counts, utility brackets against sampling, determinism
-// for any thread count, the memory guard, cancellation (SEMANTICS.md 3).
+// for any thread count, the memory guard, cancellation (docs/semantics.md 3).
 #include "runtime/cells/decompose.h"
 
 #include <gtest/gtest.h>
@@ -149,7 +149,7 @@ TEST(Decompose, IdenticalForAnyThreadCount) {
 }
 
 // The paper's Puma 560 (five task joints, limits of specs/robots/puma560.yaml) at n_d = 20:
-// 16 x 14 x 14 x 15 x 10 = 470,400 cells (SEMANTICS.md 3). Counting only: cheap.
+// 16 x 14 x 14 x 15 x 10 = 470,400 cells (docs/semantics.md 3). Counting only: cheap.
 TEST(Decompose, PumaCellCountAtTwenty) {
   CompiledSpec spec;
   spec.joints = {testing::joint("waist", -160, 160), testing::joint("shoulder", -225, 45),

@@ -1,5 +1,5 @@
-// Snapping configurations to inside cells (SEMANTICS.md 6) and the JI target search
-// (SEMANTICS.md 7) on synthetic inputs.
+// Snapping configurations to inside cells (docs/semantics.md 6) and the JI target search
+// (docs/semantics.md 7) on synthetic inputs.
 #include "runtime/paths/snap.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Static faults through the containment engine (SEMANTICS.md 4): FCT|w = the inside cells that
+// Static faults through the containment engine (docs/semantics.md 4): FCT|w = the inside cells that
 // are also inside the fault's formula, then recovery over FCT|w. Hand-built spec, no front end.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Recovery motions and longevity (SEMANTICS.md 4-5) against an independent brute force, a
+// Recovery motions and longevity (docs/semantics.md 4-5) against an independent brute force, a
 // hand-reasoned planar 3R case, static regions that split, determinism and cancellation.
 #include "runtime/recovery/recovery.h"
 
