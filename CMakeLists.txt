@@ -67,3 +67,28 @@ add_subdirectory(fuzz)  # fuzz entry points and their regression replay; fuzzers
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# A known GCC 12 false positive, silenced where it fires: `"text" + std::string(...)` inlines
+# basic_string::insert into _M_replace, and -Wrestrict then reports a memcpy "accessing
+# 9223372036854775810 or more bytes" that "may overlap" (GCC bug 105329 and its duplicates; no
+# such copy exists). These are the files where a GCC 12.2 build (Debian 12) shows it; the warning
+# stays on everywhere else and for every other compiler. If a new file shows this same message,
+# add it here; any other -Wrestrict warning is real.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set(lc_wrestrict_false_positive  # target|file
+      lc_ir|ir/tape.cc lc_lang|lang/ast_dump.cc lc_lang|lang/lower_faults.cc
+      lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc)
+  if(LC_BUILD_TESTS)
+    list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
+         runtime_optim_tests|tests/runtime/optim/extremum_test.cc
+         src_tests|tests/src/recovery_e2e_test.cc src_tests|tests/src/slice_svg_test.cc)
+  endif()
+  foreach(entry ${lc_wrestrict_false_positive})
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 target)
+    list(GET parts 1 file)
+    set_source_files_properties(${file} TARGET_DIRECTORY ${target}
+                                PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+  endforeach()
+endif()

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Set up (apt, configure, Release build) and run lcrun: scripts/run.sh [lcrun arguments]
+# Set up (apt, configure, build the lcrun program only) and run lcrun:
+#   scripts/run.sh [lcrun arguments]        (default: the repository's specs/puma560.lc)
+# lcrun runs in the folder you call this from: relative paths in the arguments, and the default
+# output folder out/<spec name>/, are relative to it.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-scripts/setup.sh release >&2
-exec build/release/src/lcrun "${@:-specs/puma560.lc}"
+root=$(cd "$(dirname "$0")/.." && pwd)
+(cd "$root" && scripts/setup.sh run) >&2
+[ $# -gt 0 ] || set -- "$root/specs/puma560.lc"
+exec "$root/build/release/src/lcrun" "$@"

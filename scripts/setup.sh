@@ -1,13 +1,28 @@
 #!/usr/bin/env bash
-# Installs what lcrun needs on Debian 12 (as root, or with sudo) and configures + builds it.
-#   scripts/setup.sh [release|asan]      -> build/<kind>/
+# Installs what lcrun needs on Debian 12 (as root, or with sudo), configures a build tree and
+# builds it.
+#   scripts/setup.sh run                 build/release/, the lcrun program only (scripts/run.sh)
+#   scripts/setup.sh release [TARGET...] build/release/ with the tests; every target by default
+#   scripts/setup.sh asan [TARGET...]    build/asan/: GCC, ASan + UBSan, with the tests
+#   scripts/setup.sh fuzz [TARGET...]    build/fuzz/: clang, the libFuzzer targets (scripts/fuzz.sh)
+# `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
+# configures build/release without the tests when it is new; `release` turns them on. ccache is
+# used when installed (it is in the list): a second tree with the same flags, or a rerun in a
+# fresh clone, then compiles almost nothing (CCACHE_DIR, default ~/.cache/ccache).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
+[ $# -gt 0 ] && shift
+targets=("$@")
 
-packages=(g++ clang cmake ninja-build pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-          libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
-          libclang-rt-14-dev python3)
+run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-dev
+              libyaml-cpp-dev libcli11-dev nlohmann-json3-dev)
+test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev python3)
+case "$kind" in
+  run) packages=("${run_packages[@]}") ;;
+  release|asan|fuzz) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "setup: unknown build kind '$kind' (run|release|asan|fuzz)" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -19,10 +34,24 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+dir=build/$kind
+flags=()
 case "$kind" in
-  release) flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLC_SANITIZE=ON) ;;
-  *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
+  run)
+    dir=build/release
+    flags=(-DCMAKE_BUILD_TYPE=Release)
+    # A new tree needs no test tools; an existing one keeps its LC_BUILD_TESTS.
+    [ -f "$dir/CMakeCache.txt" ] || flags+=(-DLC_BUILD_TESTS=OFF)
+    [ ${#targets[@]} -gt 0 ] || targets=(lcrun) ;;
+  release) flags=(-DCMAKE_BUILD_TYPE=Release -DLC_BUILD_TESTS=ON) ;;
+  asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLC_SANITIZE=ON -DLC_BUILD_TESTS=ON) ;;
+  fuzz)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=OFF)
+           [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
 esac
-cmake -S . -B "build/$kind" -G Ninja "${flags[@]}" >/dev/null
-cmake --build "build/$kind" -j "$(nproc)"
+if command -v ccache >/dev/null; then
+  flags+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  # Paths under the checkout are hashed relative to it, so another clone hits the same cache.
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+fi
+cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
+cmake --build "$dir" -j "$(nproc)" ${targets[@]:+--target "${targets[@]}"}
