@@ -12,11 +12,7 @@ seconds=${1:?usage: scripts/fuzz.sh SECONDS [parser|frontend|robot_yaml]}
 targets=(${2:-parser frontend robot_yaml})
 case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2 ;; esac
 
-if [ ! -f build/fuzz/build.ninja ]; then
-  CC=clang CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=OFF >/dev/null
-fi
-cmake --build build/fuzz -j "$(nproc)" --target "${targets[@]/%/_fuzzer}"
+scripts/setup.sh fuzz "${targets[@]/%/_fuzzer}"
 
 seeds() {
   case "$1" in

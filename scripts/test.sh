@@ -1,16 +1,46 @@
 #!/usr/bin/env bash
-# Set up and run every test: the Release build's ctest, then the unit tests (lang, runtime, src
-# and the fuzz regression replays) again under AddressSanitizer + UndefinedBehaviorSanitizer,
-# then each libFuzzer target for a bounded time (LC_FUZZ_SECONDS, default 60; 0 skips).
+# Set up and run every test, in this order:
+#  1. build/release (GCC, every target) and its whole ctest: labels unit, diag and exports;
+#  2. in the background, scripts/fuzz.sh: build/fuzz (clang, ASan + UBSan, libFuzzer), then
+#     each fuzzer for LC_FUZZ_SECONDS (default 60; 0 skips), one after the other, while
+#  3. build/asan (GCC, ASan + UBSan) builds only the programs behind the `unit` label (the
+#     `unit_tests` target) and runs that label again, except the cases listed in $release_only:
+#     end-to-end runs of the lcrun program that exist for signals, timing or determinism and
+#     repeat whole runs (they passed in step 1; the sanitizer still runs every other lcrun e2e
+#     case, and every in-process test).
+# Steps 2 and 3 share the machine (on 2 cores a lone fuzzer would leave one idle). Each fuzzer's
+# 60 s are wall-clock time, so beside step 3 it executes fewer inputs than alone (the counts are
+# printed at the end); scripts/fuzz.sh SECONDS is the long run.
+# ccache, when installed (scripts/setup.sh installs it), makes a rerun or another clone cheap.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+fuzz_seconds=${LC_FUZZ_SECONDS:-60}
+case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a whole number" >&2; exit 2 ;; esac
+release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$)'
+
 scripts/setup.sh release
 ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
-scripts/setup.sh asan
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit --timeout 900
-fuzz_seconds=${LC_FUZZ_SECONDS:-60}
+
+fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
-  scripts/fuzz.sh "$fuzz_seconds"
+  mkdir -p build/fuzz
+  set -m  # its own process group, so that a failure below can stop all of it
+  scripts/fuzz.sh "$fuzz_seconds" >build/fuzz/test_sh.log 2>&1 &
+  fuzz_pid=$!
+  set +m
+  trap 'if [ -n "$fuzz_pid" ]; then kill -- -"$fuzz_pid" 2>/dev/null || true; fi' EXIT
+fi
+
+scripts/setup.sh asan unit_tests
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" \
+        --timeout 900
+
+if [ -n "$fuzz_pid" ]; then
+  status=0
+  wait "$fuzz_pid" || status=$?
+  fuzz_pid=
+  cat build/fuzz/test_sh.log
+  [ "$status" -eq 0 ] || { echo "test.sh: fuzzing failed" >&2; exit 1; }
 fi
 echo "all tests passed"

@@ -12,6 +12,9 @@ set(lc_test_libs_runtime_cells lc_cells)
 set(lc_test_libs_runtime_recovery lc_recovery)
 set(lc_test_libs_runtime_paths lc_paths)
 set(lc_test_libs_src lcrun_cli)
+# Every program behind the ctest label `unit` (the gtest binaries here, fuzz_replay in fuzz/):
+# scripts/test.sh builds only this target in the sanitizer tree.
+add_custom_target(unit_tests)
 foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
         runtime/paths src)
   string(REPLACE "/" "_" name ${dir})
@@ -26,6 +29,7 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     if(dir STREQUAL "src")
       add_dependencies(${name}_tests lcrun)
     endif()
+    add_dependencies(unit_tests ${name}_tests)
     gtest_discover_tests(${name}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   endif()
