@@ -22,6 +22,7 @@ find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)  # formatting in src/ (no fixed snprintf buffers)
 find_package(Threads REQUIRED)
 
 # Warnings and sanitizers are attached to our targets only (no global flags).

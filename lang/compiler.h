@@ -12,6 +12,7 @@
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
 #include "ir/compiled_spec.h"
+#include "ir/extremum_request.h"
 
 namespace lc::lang {
 
@@ -20,28 +21,12 @@ struct ParamOverride {
   std::string text;
 };
 
-/// A param defined as an extremum over the joint limits, `param d = max_over_q(e)` (or
-/// min_over_q): the front end compiles e to a tape and asks CompileOptions::extremum for the
-/// value; it never solves anything itself.
-struct ExtremumRequest {
-  std::string param;
-  bool maximise = true;
-  runtime::Tape tape;           ///< one output, e; variables: the task joints (radians)
-  std::vector<double> lo, hi;   ///< the box: the task joints' limits (radians)
-  std::string where;            ///< "file:line:col" of the call
-  std::string text;             ///< "max_over_q(norm(position(q) - goal))"
-  SourceRange range;            ///< the call, in the spec file (for diagnostics)
+/// A `max_over_q` / `min_over_q` param still to compute (ir/extremum_request.h), with the
+/// call's place in the spec for diagnostics.
+struct ExtremumRequest : runtime::ExtremumRequest {
+  SourceRange range;  ///< the call, in the spec file
 };
-
-/// The solver's answer (SEMANTICS.md 8; runtime/optim/extremum.h computes it in lcrun).
-struct ExtremumAnswer {
-  bool ok = false;
-  std::string error;        ///< !ok: why, shown at the call
-  double value = 0;         ///< attained at `at` (the param's value; radians for angles)
-  std::vector<double> at;   ///< radians, one per task joint
-  double bound = 0;         ///< certified: the true extremum is no further than this
-  bool certified = false;   ///< bound within the solver's tolerance of value
-};
+using ExtremumAnswer = runtime::ExtremumAnswer;
 
 using ExtremumSolver = std::function<ExtremumAnswer(const ExtremumRequest&)>;
 

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 kind=${1:-release}
 
 packages=(g++ clang cmake ninja-build pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
-          libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
+          libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           libclang-rt-14-dev python3)
 missing=()
 for p in "${packages[@]}"; do

@@ -4,6 +4,7 @@ list(REMOVE_ITEM LCRUN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(lcrun_cli STATIC ${LCRUN_SOURCES})
 target_include_directories(lcrun_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime CLI11::CLI11 nlohmann_json::nlohmann_json
+                      fmt::fmt
                       PRIVATE lc_warnings)
 add_executable(lcrun main.cc)
 target_link_libraries(lcrun PRIVATE lcrun_cli lc_warnings)

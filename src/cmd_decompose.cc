@@ -3,7 +3,7 @@
 // The lattice of cells, a containment verdict per cell and utility bounds of the inside cells
 // (SEMANTICS.md 3, paper 4.1): the pipeline up to the decomposition; writes DIR/cells.csv and
 // DIR/results.json atomically.
-#include <cstdio>
+#include <fmt/core.h>
 
 #include "src/commands.h"
 #include "src/exit_codes.h"
@@ -19,14 +19,11 @@ int runDecompose(const PipelineArgs& args) {
   if (const int rc = runPipeline(args, Stage::kDecompose, &run); rc != kExitOk) return rc;
   if (!args.quiet) {
     const runtime::DecomposeStats& stats = run.stats;
-    std::printf("%s: %llu cells in the limits: %llu inside, %llu outside, %llu unknown "
-                "(%s containment) in %.2f s\nwrote %s/cells.csv, %s/results.json\n",
-                run.spec().name.c_str(), static_cast<unsigned long long>(stats.in_limits),
-                static_cast<unsigned long long>(stats.inside),
-                static_cast<unsigned long long>(stats.outside),
-                static_cast<unsigned long long>(stats.unknown),
-                containmentModeName(run.options.mode), run.timings.get("decompose"),
-                run.out_dir.c_str(), run.out_dir.c_str());
+    fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown "
+               "({} containment) in {:.2f} s\nwrote {}/cells.csv, {}/results.json\n",
+               run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.unknown,
+               containmentModeName(run.options.mode), run.timings.get("decompose"), run.out_dir,
+               run.out_dir);
   }
   return kExitOk;
 }

@@ -3,7 +3,7 @@
 // (SEMANTICS.md 4-5, paper 4.3): the pipeline up to recovery; writes DIR/cells.csv (with Lw,
 // worst_fault, L_<fault>), DIR/results.json and DIR/recovery.lcrec (docs/recovery_format.md),
 // each atomically.
-#include <cstdio>
+#include <fmt/core.h>
 
 #include "src/commands.h"
 #include "src/exit_codes.h"
@@ -15,16 +15,13 @@ namespace {
 
 void printSummary(const PipelineRun& run) {
   const runtime::CompiledSpec& spec = run.spec();
-  std::printf("%s: recovery for %zu faults in %.2f s\n", spec.name.c_str(), spec.faults.size(),
-              run.timings.get("recovery"));
+  fmt::print("{}: recovery for {} faults in {:.2f} s\n", spec.name, spec.faults.size(),
+             run.timings.get("recovery"));
   for (std::size_t w = 0; w < spec.faults.size(); ++w) {
-    std::printf("  %-16s %10llu cells applicable, %8u components\n", spec.faults[w].name.c_str(),
-                static_cast<unsigned long long>(run.recovery.faults[w].applicable),
-                run.recovery.faults[w].components);
+    fmt::print("  {:<16} {:>10} cells applicable, {:>8} components\n", spec.faults[w].name,
+               run.recovery.faults[w].applicable, run.recovery.faults[w].components);
   }
-  const std::string& out = run.out_dir;
-  std::printf("wrote %s/cells.csv, %s/results.json, %s/recovery.lcrec\n", out.c_str(),
-              out.c_str(), out.c_str());
+  fmt::print("wrote {0}/cells.csv, {0}/results.json, {0}/recovery.lcrec\n", run.out_dir);
 }
 
 int runRecover(const PipelineArgs& args) {

@@ -5,7 +5,7 @@
 // results.json, ft_path.csv, ji_path.csv, recovery.lcrec, fig4.svg, slice.svg and, with
 // --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
 // stage finished.
-#include <cstdio>
+#include <fmt/core.h>
 
 #include "src/commands.h"
 #include "src/exit_codes.h"
@@ -20,23 +20,19 @@ namespace {
 void printSummary(const PipelineRun& run, bool export_cells) {
   const runtime::CompiledSpec& spec = run.spec();
   const runtime::DecomposeStats& s = run.stats;
-  std::printf("%s: %llu cells in the limits: %llu inside, %llu outside, %llu unknown (%s)\n",
-              spec.name.c_str(), static_cast<unsigned long long>(s.in_limits),
-              static_cast<unsigned long long>(s.inside), static_cast<unsigned long long>(s.outside),
-              static_cast<unsigned long long>(s.unknown), containmentModeName(run.options.mode));
-  std::printf("faults: %zu; V0: %zu cells of perf %.6g; cells connected to V0: %zu\n",
-              spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
-              run.paths.tree.order.size());
-  std::printf("timings (s):");
-  for (const auto& [stage, seconds] : run.timings.entries()) {
-    std::printf(" %s %.2f", stage.c_str(), seconds);
-  }
-  std::printf("\n");
-  if (!run.paths.has_ft) std::printf("%s\n", run.paths.ft_message.c_str());
-  if (!spec.paths.empty()) std::printf("%s", comparisonTable(spec, run.paths).c_str());
+  fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
+             s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.mode));
+  fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
+             spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
+             run.paths.tree.order.size());
+  fmt::print("timings (s):");
+  for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
+  fmt::print("\n");
+  if (!run.paths.has_ft) fmt::print("{}\n", run.paths.ft_message);
+  if (!spec.paths.empty()) fmt::print("{}", comparisonTable(spec, run.paths));
   std::string files;
   for (const std::string& f : outputFiles(run, export_cells)) files += (files.empty() ? "" : ", ") + f;
-  std::printf("wrote %s/{%s}\n", run.out_dir.c_str(), files.c_str());
+  fmt::print("wrote {}/{{{}}}\n", run.out_dir, files);
 }
 
 int runAll(const PipelineArgs& args) {

@@ -1,7 +1,7 @@
 #include "src/report_decomposition.h"
 
 #include <cmath>
-#include <cstdio>
+#include <fmt/core.h>
 
 namespace lc::cli {
 
@@ -23,8 +23,7 @@ double originDegrees(double origin_rad) {
 }  // namespace
 
 nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
-  char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(spec.hash));
+  const std::string hash = fmt::format("{:016x}", spec.hash);
   nlohmann::json params = nlohmann::json::array();
   for (const runtime::ParamValue& p : spec.params) {
     nlohmann::json j = {{"name", p.name},

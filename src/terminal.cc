@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fmt/core.h>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -50,8 +51,8 @@ class ProgressBar {
     const int filled = static_cast<int>(frac * kWidth);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
-    std::fprintf(stderr, "\r%-12s [%s] %5.1f%%  %.0f/s  eta %.0fs   ", stage, bar.c_str(),
-                 100.0 * frac, rate, eta);
+    fmt::print(stderr, "\r{:<12} [{}] {:5.1f}%  {:.0f}/s  eta {:.0f}s   ", stage, bar, 100.0 * frac,
+               rate, eta);
     if (done >= total) {
       std::fputs("\n", stderr);
       stage_.clear();

@@ -253,4 +253,17 @@ ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
   return search.run();
 }
 
+ExtremumResult solveExtremum(const ExtremumRequest& request, const ExtremumOptions& options) {
+  if (request.lo.size() != request.hi.size()) {
+    ExtremumResult r;
+    r.error = "internal: the request's box has " + std::to_string(request.lo.size()) +
+              " lower and " + std::to_string(request.hi.size()) + " upper bounds";
+    return r;
+  }
+  std::vector<Interval> box;
+  for (std::size_t i = 0; i < request.lo.size(); ++i) box.emplace_back(request.lo[i], request.hi[i]);
+  return findExtremum(request.tape, 0, request.maximise ? Sense::kMaximise : Sense::kMinimise, box,
+                      options);
+}
+
 }  // namespace lc::runtime

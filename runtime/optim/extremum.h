@@ -17,6 +17,7 @@
 
 #include "runtime/optim/box_optimizer.h"
 #include "runtime/eval/interval.h"
+#include "ir/extremum_request.h"
 #include "ir/tape.h"
 
 namespace lc::runtime {
@@ -43,15 +44,9 @@ struct ExtremumOptions {
   std::function<bool()> should_stop;
 };
 
-struct ExtremumResult {
-  bool ok = false;
-  std::string error;       ///< !ok: why no value could be given
-  double value = 0;        ///< the extremum found, attained at `at`
-  std::vector<double> at;  ///< the point (radians)
-  /// Sound bound: for a maximum the true maximum is <= bound, for a minimum >= bound (+-inf
-  /// where the interval evaluation could not bound it, e.g. after a domain error).
-  double bound = 0;
-  bool certified = false;  ///< |bound - value| within the tolerance
+/// The answer (ir/extremum_request.h: ok, error, value, at, bound, certified) and how the
+/// search went.
+struct ExtremumResult : ExtremumAnswer {
   std::size_t boxes = 0;   ///< boxes the branch and bound examined
   int evals = 0;           ///< point evaluations (samples and local runs)
   bool stopped = false;    ///< options.should_stop ended the search (then !ok)
@@ -60,5 +55,8 @@ struct ExtremumResult {
 /// Extremum of tape output `output` over `box` (tape.n_vars intervals, bounded and nonempty).
 ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
                             std::span<const Interval> box, const ExtremumOptions& options = {});
+
+/// A compiled max_over_q / min_over_q request, over its box (the joint limits).
+ExtremumResult solveExtremum(const ExtremumRequest& request, const ExtremumOptions& options = {});
 
 }  // namespace lc::runtime
