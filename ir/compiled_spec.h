@@ -12,6 +12,11 @@
 
 namespace lc::runtime {
 
+/// Most joints a robot model or a spec may have (the front end refuses more, located). The
+/// recovery file stores a next hop in one byte, joint * 2 + direction below its two special
+/// codes (docs/recovery_format.md), so it could hold 126; 64 is the limit `joints 1..n` had.
+inline constexpr int kMaxJoints = 64;
+
 /// One task joint (a joint that moves; `joints 1..5` in the spec).
 struct JointSpec {
   std::string name;     ///< from the robot YAML, or "q[k]"
@@ -105,6 +110,9 @@ struct CompiledSpec {
 
   double horizon = 1.0;     ///< T (docs/semantics.md 2)
   double goal_tol = 1e-6;   ///< L = 1 / util = T decided within this tolerance
+  /// settings { joint_limits }: false means the lattice spans one turn of every joint (the
+  /// robot's limits in `joints` are then replaced by -pi..pi).
+  bool joint_limits = true;
 
   /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
   /// "util" (time-free reduction, docs/semantics.md 2), "phi" (robustness at t = 0), one output per

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <string_view>
 
 namespace lc::lang {
 namespace {
@@ -125,22 +126,40 @@ std::string snippet(const SourceFile& file, SourceRange range, bool color) {
   return out;
 }
 
-/// Optimal-string-alignment distance (Damerau-Levenshtein with adjacent swaps).
-std::size_t editDistance(const std::string& x, const std::string& y) {
+/// Optimal-string-alignment distance (Damerau-Levenshtein with adjacent swaps) of x and y if
+/// it is at most `bound`, else bound + 1. Only the band |i - j| <= bound of the matrix is
+/// computed (a cell outside it is more than bound: the distance is at least the length
+/// difference), three rows at a time, and the scan stops once a whole row exceeds bound:
+/// O(|x| * bound) time and O(|y|) memory (issue 16: the full matrix of a 20,000-character name
+/// took 15 s and 3.2 GB).
+std::size_t boundedEditDistance(std::string_view x, std::string_view y, std::size_t bound) {
   const std::size_t n = x.size(), m = y.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  const std::size_t over = bound + 1;
+  if ((n > m ? n - m : m - n) > bound) return over;
+  // rows[k % 3] is row i - 2 + k; entries outside the band stay `over`, which is <= their true
+  // value, so no path through them can come out at or below bound.
+  std::vector<std::size_t> before(m + 1, over), prev(m + 1, over), cur(m + 1, over);
+  for (std::size_t j = 0; j <= std::min(m, bound); ++j) prev[j] = j;
   for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
+    std::fill(cur.begin(), cur.end(), over);
+    if (i <= bound) cur[0] = i;
+    const std::size_t lo = i > bound ? i - bound : 1;
+    const std::size_t hi = std::min(m, i + bound);
+    std::size_t row_min = cur[0];
+    for (std::size_t j = lo; j <= hi; ++j) {
       const std::size_t cost = x[i - 1] == y[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      std::size_t d = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost});
       if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        d = std::min(d, before[j - 2] + 1);
       }
+      cur[j] = std::min(d, over);
+      row_min = std::min(row_min, cur[j]);
     }
+    if (row_min > bound) return over;
+    std::swap(before, prev);
+    std::swap(prev, cur);
   }
-  return d[n][m];
+  return std::min(prev[m], over);
 }
 
 }  // namespace
@@ -212,6 +231,7 @@ std::string renderAll(const DiagnosticEngine& engine, bool color) {
 }
 
 std::string closestName(const std::string& name, const std::vector<std::string>& candidates) {
+  if (name.size() > kMaxSuggestedNameLength) return "";
   const std::size_t limit = std::max<std::size_t>(1, name.size() / 3);
   std::string best;
   std::size_t best_distance = limit + 1;
@@ -220,7 +240,7 @@ std::string closestName(const std::string& name, const std::vector<std::string>&
     const std::size_t len_diff = c.size() > name.size() ? c.size() - name.size()
                                                         : name.size() - c.size();
     if (len_diff > limit) continue;
-    const std::size_t dist = editDistance(name, c);
+    const std::size_t dist = boundedEditDistance(name, c, limit);
     if (dist == 0 || dist > limit || dist >= name.size()) continue;
     if (dist < best_distance || (dist == best_distance && c < best)) {
       best = c;

@@ -24,6 +24,7 @@
 // - Colour (optional): ANSI bold location, red "error", magenta "warning", cyan "note",
 //   green caret line, as clang does.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -79,12 +80,17 @@ std::string renderDiagnostic(const Diagnostic& d, bool color = false);
 /// Renders all, in order, plus a final "N errors generated" line when there were errors.
 std::string renderAll(const DiagnosticEngine& engine, bool color = false);
 
+/// Names longer than this get no "did you mean" (nobody mistypes a 100-character name, and
+/// the search must stay cheap for any input).
+inline constexpr std::size_t kMaxSuggestedNameLength = 64;
+
 /// The closest candidate to `name` by edit distance (for "did you mean"), or "" if none is
 /// close enough. Distance is Damerau-Levenshtein (optimal string alignment: insert, delete,
 /// substitute, swap adjacent), case-sensitive. Accepted when 0 < distance <= max(1, len/3) and
-/// distance < len (len = name's length), so one-letter names never get suggestions. Ties go
-/// to the lexicographically smallest candidate, so the answer does not depend on the order of
-/// `candidates`.
+/// distance < len (len = name's length), so one-letter names never get suggestions; "" when
+/// len > kMaxSuggestedNameLength. Ties go to the lexicographically smallest candidate, so the
+/// answer does not depend on the order of `candidates`. Cost: O(len^2) per candidate at most
+/// (only distances up to len/3 are computed), so O(kMaxSuggestedNameLength^2) per candidate.
 std::string closestName(const std::string& name, const std::vector<std::string>& candidates);
 
 }  // namespace lc::lang

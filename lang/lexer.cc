@@ -61,7 +61,7 @@ bool Lexer::lastTokenContinues() const {
   }
 }
 
-TokenKind Lexer::nextLineStart() const {
+TokenKind Lexer::nextLineStart(uint32_t* first) const {
   // Look past blanks, comments and empty lines for the next line's first word.
   uint32_t i = pos_;
   while (i < text_.size()) {
@@ -74,6 +74,7 @@ TokenKind Lexer::nextLineStart() const {
       break;
     }
   }
+  *first = i;
   uint32_t j = i;
   while (j < text_.size() && isIdentChar(text_[j])) ++j;
   return keywordKind(text_.substr(i, j - i));
@@ -90,7 +91,13 @@ Token Lexer::next() {
     }
     if (text_[pos_] == '\n') {
       const uint32_t at = pos_++;
-      const TokenKind next_kind = nextLineStart();
+      uint32_t first = pos_;
+      const TokenKind next_kind = nextLineStart(&first);
+      // Every newline of the run of blank and comment lines up to `first` would decide the
+      // same way (same next line, same brackets, and after one newline token the rest are
+      // swallowed), so the run is consumed here at once: lexing stays linear in the file size
+      // (rescanning the run at each of its newlines made it quadratic; issue 16).
+      pos_ = first;
       // No item can start inside brackets: an item keyword at the start of a line means an
       // unclosed '(' or '[' before it, and the newline still ends that item.
       if (isItemKeyword(next_kind)) bracket_depth_ = 0;
@@ -231,13 +238,18 @@ Token Lexer::string(uint32_t start) {
       pos_ += (e == '\n' || e == '\0') ? 1 : 2;
       continue;
     }
+    // A control byte (a NUL in a robot path would cut the path short; issue 16).
+    const auto u = static_cast<unsigned char>(text_[pos_]);
+    if ((u < 0x20 && u != '\t') || u == 0x7f) {
+      if (bad.kind != TokenKind::kError) bad = error(LexError::kControlInString, pos_, pos_ + 1);
+    }
     ++pos_;
   }
   if (pos_ >= text_.size() || text_[pos_] != '"') {
     return error(LexError::kUnterminatedString, start, pos_);
   }
   ++pos_;  // closing quote
-  // A bad escape is reported at the escape itself; lexing resumes after the string.
+  // A bad escape or control byte is reported where it is; lexing resumes after the string.
   if (bad.kind == TokenKind::kError) return bad;
   return make(TokenKind::kString, start);
 }

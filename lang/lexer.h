@@ -41,8 +41,9 @@ class Lexer {
   /// Skips spaces, tabs, CRs and comments (not newlines).
   void skipBlanks();
   /// After a newline at pos_: the keyword kind of the next non-blank line's first word
-  /// (kIdent if it is not a keyword or not a word).
-  TokenKind nextLineStart() const;
+  /// (kIdent if it is not a keyword or not a word); *first is that word's offset (the end of
+  /// the run of blanks, comments and newlines from pos_).
+  TokenKind nextLineStart(uint32_t* first) const;
   bool lastTokenContinues() const;
   char peek(uint32_t k = 0) const;
 

@@ -16,6 +16,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+/// An angle in radians as degrees for messages, rounded to 1e-9 deg (so -170deg read from a
+/// YAML in degrees prints as -170, not -170.00000000000003).
+std::string degreesText(double rad) {
+  return formatNumber(std::round(rad * 180 / kPi * 1e9) / 1e9 + 0.0) + "deg";
+}
+
 std::string joinedNumbers(const std::vector<int>& robot_of_task) {
   std::string out;
   for (std::size_t i = 0; i < robot_of_task.size(); ++i) {
@@ -137,11 +143,12 @@ void SpecBuilder::lowerJoints() {
   std::vector<std::string> names;
   for (const RobotJoint& j : robot_.joints) names.push_back(j.name);
   auto add = [&](long long j, SourceRange range) {
-    if (j < 1 || (has_robot_ && j > n_robot) || j > 64) {
+    if (j < 1 || (has_robot_ && j > n_robot) || j > runtime::kMaxJoints) {
       const std::string shown = j >= 1000000000 ? std::string(file_.slice(range)) : std::to_string(j);
       error(range, "joint " + shown + " does not exist" +
                        (has_robot_ ? ": the robot has joints 1.." + std::to_string(n_robot)
-                                   : std::string(" (joints are numbered from 1, at most 64)")));
+                                   : " (joints are numbered from 1, at most " +
+                                         std::to_string(runtime::kMaxJoints) + ")"));
       return;
     }
     if (std::find(listed.begin(), listed.end(), j) != listed.end()) {
@@ -179,7 +186,9 @@ void SpecBuilder::lowerJoints() {
       if (!lo || !hi) continue;
       if (*lo > *hi) error(entry->range, "empty joint range (" + std::to_string(*lo) + " > " +
                                              std::to_string(*hi) + ")");
-      for (long long j = *lo; j <= *hi && j - *lo < 65; ++j) add(j, entry->range);
+      for (long long j = *lo; j <= *hi && j - *lo <= runtime::kMaxJoints; ++j) {
+        add(j, entry->range);
+      }
     }
   }
   std::sort(listed.begin(), listed.end());
@@ -217,6 +226,7 @@ void SpecBuilder::lowerSettings() {
       (s.key.text == "horizon" ? spec_.horizon : spec_.goal_tol) = *v;
     }
   }
+  spec_.joint_limits = joint_limits_;
   if (!joint_limits_) {
     // Without joint limits the lattice covers one turn of every joint.
     for (runtime::JointSpec& j : spec_.joints) {
@@ -260,6 +270,13 @@ void SpecBuilder::lowerGrid() {
           continue;
         }
         dag_.isConstant(lowerer_->ops().withDim(v.elem(), Dim::kAngle).node, &x);
+        // Every origin has an equivalent within one turn (the lattice repeats every cell);
+        // far ones only lose precision (1e17deg gave 0 cells; issue 16).
+        if (!(std::abs(x) <= 2 * kPi * (1 + 1e-12))) {
+          settingError(s, "'origin' must be within one turn (-360deg to 360deg), got " +
+                              formatNumber(x * 180 / kPi) + "deg");
+          continue;
+        }
         spec_.grid.origin = x;
         continue;
       }
@@ -286,6 +303,13 @@ void SpecBuilder::lowerTask() {
     return;
   }
   if (env_.joints.taskCount() == 0) return;  // reported by lowerJoints
+  for (const Item& item : ast_.items) {
+    const auto* task = std::get_if<TaskItem>(&item.node);
+    if (task && task->constraints.empty()) {
+      diags_.warning(&file_, item.keyword, "this task has no constraints: every configuration "
+                                           "within the joint limits satisfies it");
+    }
+  }
   CondTree tree;
   CondTree::Node all{CondTree::Kind::kAnd, 0, {}, {}};
   LowerContext ctx;
@@ -393,6 +417,21 @@ void SpecBuilder::lowerPaths() {
       double x = 0;
       dag_.isConstant(lowerer_->ops().withDim(e, Dim::kAngle).node, &x);
       path.start.push_back(x);
+    }
+    for (std::size_t i = 0; ok && i < path.start.size(); ++i) {
+      const runtime::JointSpec& j = spec_.joints[i];
+      const double x = path.start[i];
+      if (x >= j.lo - 1e-12 && x <= j.hi + 1e-12) continue;
+      const bool literal = p->start->kind == ExprKind::kVector && p->start->args.size() == v.size();
+      const std::string named = "q[" + std::to_string(j.robot_index + 1) + "]";
+      diags_.warning(&file_, literal ? p->start->arg(i).range : p->start->range,
+                     "the start of path '" + p->name.text + "' is outside the " +
+                         (joint_limits_ ? "joint limits: " : "lattice: ") +
+                         (j.name == named ? named : "joint '" + j.name + "' (" + named + ")") +
+                         " is at " + degreesText(x) +
+                         (joint_limits_ ? ", its limits are " : ", the lattice spans ") +
+                         degreesText(j.lo) + " to " + degreesText(j.hi) +
+                         (joint_limits_ ? "" : " (joint_limits = false)"));
     }
     std::vector<const Setting*> keys;
     for (const Setting& s : p->options) {

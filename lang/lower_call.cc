@@ -65,9 +65,10 @@ Value Lowerer::lowerDef(const Expr& e, const DefItem& def, std::vector<Value> ar
   for (std::size_t i = 0; i < args.size(); ++i) {
     locals.values.emplace_back(def.params[i].text, std::move(args[i]));
   }
+  if (def_depth_ == 0) outer_call_ = &e;
   ++def_depth_;
   const Value v = lower(*def.body, &locals, LowerContext{});
-  --def_depth_;
+  if (--def_depth_ == 0) outer_call_ = nullptr;
   return v;
 }
 

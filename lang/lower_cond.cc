@@ -3,6 +3,9 @@
 // means `>=` (a cell either lies in the closed set or it does not; the boundary has no volume),
 // so not (a <= b) is the closed a >= b.
 
+#include <cmath>
+#include <numbers>
+
 #include "lang/lowerer.h"
 
 namespace lc::lang {
@@ -23,7 +26,33 @@ bool isComparison(const Expr& e) {
   }
 }
 
+/// The common angle in radians (pi/6, pi/4, ..., 2 pi) that |v| is within 1% of, or 0. A plain
+/// number compared with an angle is degrees, so `q[1] <= 1.57` bounds q[1] by 1.57deg: such a
+/// number was probably meant in radians.
+double radianLookAlike(double v) {
+  constexpr double kPi = std::numbers::pi;
+  for (double r : {kPi / 6, kPi / 4, kPi / 3, kPi / 2, 2 * kPi / 3, 3 * kPi / 4, 5 * kPi / 6, kPi,
+                   3 * kPi / 2, 2 * kPi}) {
+    if (std::abs(std::abs(v) - r) <= 0.01 * r) return v < 0 ? -r : r;
+  }
+  return 0;
+}
+
 }  // namespace
+
+void Lowerer::warnRadianLookAlike(const Elem& angle, const Elem& plain, const Expr& at) {
+  double v = 0;
+  if (angle.dim != Dim::kAngle || plain.dim != Dim::kFree || !dag_.isConstant(plain.node, &v)) {
+    return;
+  }
+  const double r = radianLookAlike(v);
+  if (r == 0 || !env_.radian_warnings.insert(at.range.begin).second) return;
+  env_.diags->warning(env_.file, at.range,
+                      "the plain number " + formatNumber(v) + " is compared with an angle, so "
+                          "it means " + formatNumber(v) + "deg; if it is in radians, write " +
+                          formatNumber(v) + "rad (about " +
+                          formatNumber(std::round(r * 180 / std::numbers::pi)) + "deg)");
+}
 
 std::optional<uint32_t> Lowerer::lowerCond(const Expr& e, const Bindings* b,
                                            const LowerContext& ctx, bool negate, CondTree* tree) {
@@ -86,10 +115,19 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
   Value lhs = lower(e.arg(0), b, ctx);
   Value rhs = lower(e.arg(1), b, ctx);
   if (!lhs.ok() || !rhs.ok()) return std::nullopt;
-  if (!lhs.sameShape(rhs)) {
-    error(e.op_range, "cannot compare " + lhs.shapePhrase() + " and " + rhs.shapePhrase());
+  // Comparisons take scalars (docs/language.md): `position(q) <= goal` is not "every
+  // coordinate", it is a mistake (issue 16 found it accepted, with a false warning).
+  if (!lhs.isScalar() || !rhs.isScalar()) {
+    const bool vectors = !lhs.isMatrix() && !rhs.isMatrix();
+    error(e.op_range, "cannot compare " + lhs.shapePhrase() + " and " + rhs.shapePhrase() +
+                          "; a constraint compares numbers: compare " +
+                          (vectors ? "one coordinate, e.g. x_of(a) <= x_of(b), or a distance, "
+                                     "e.g. norm(a - b) <= r"
+                                   : "single elements, e.g. m[1, 4] <= x"));
     return std::nullopt;
   }
+  warnRadianLookAlike(lhs.elem(), rhs.elem(), e.arg(1));
+  warnRadianLookAlike(rhs.elem(), lhs.elem(), e.arg(0));
   const Site s = site(e);
   // x <= y with (x, y) = (lhs, rhs) for < and <=, (rhs, lhs) for > and >=; not swaps them.
   const bool less = op == BinaryOp::kLess || op == BinaryOp::kLessEq || op == BinaryOp::kEq;

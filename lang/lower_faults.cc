@@ -42,7 +42,16 @@ void SpecBuilder::lowerFaults() {
       continue;
     }
     Bindings bound;
+    const std::size_t faults_before = spec_.faults.size();
+    const int errors_before = diags_.errorCount();
+    empty_range_.reset();
     expandFault(*f, 0, &bound, file_.where(item.range.begin));
+    if (empty_range_ && spec_.faults.size() == faults_before &&
+        diags_.errorCount() == errors_before) {
+      diags_.warning(&file_, empty_range_->first,
+                     "the range " + empty_range_->second + " is empty, so this line declares "
+                                                           "no fault");
+    }
   }
 }
 
@@ -69,6 +78,9 @@ void SpecBuilder::expandFault(const FaultItem& f, std::size_t clause, Bindings* 
   const auto hi = lowerer_->constantInteger(lowerer_->lower(fc.range->arg(1), bound, ctx),
                                             fc.range->arg(1).range, "a range bound");
   if (!lo || !hi) return;
+  if (*lo > *hi && !empty_range_) {
+    empty_range_.emplace(fc.range->range, std::to_string(*lo) + ".." + std::to_string(*hi));
+  }
   if (*hi - *lo >= kMaxFaults) {
     error(fc.range->range, "this range gives more than " + std::to_string(kMaxFaults) + " faults");
     return;
@@ -88,6 +100,13 @@ void SpecBuilder::addFrozenFault(const FaultItem& f, const Bindings* bound,
   LowerContext ctx{false, false, false, "a fault's joint list"};
   std::vector<long long> joints;
   for (const ExprPtr& a : f.args) {
+    const bool is_bound = bound && bound->find(a->text);
+    if (!is_bound && symbols_.isJointNameCandidate(*a, nullptr)) {
+      const auto j = jointByName(*a, bound);
+      if (!j) return;
+      joints.push_back(*j);
+      continue;
+    }
     const auto j = lowerer_->constantInteger(lowerer_->lower(*a, bound, ctx), a->range,
                                              "a frozen joint");
     if (!j) return;
@@ -117,6 +136,32 @@ void SpecBuilder::addFrozenFault(const FaultItem& f, const Bindings* bound,
   }
   std::sort(fault.frozen.begin(), fault.frozen.end());
   addFault(std::move(fault), f.name.range);
+}
+
+std::optional<long long> SpecBuilder::jointByName(const Expr& name, const Bindings* bound) {
+  std::vector<std::string> joints;
+  for (const RobotJoint& j : robot_.joints) joints.push_back(j.name);
+  if (has_robot_) {
+    const auto it = std::find(joints.begin(), joints.end(), name.text);
+    if (it != joints.end()) return (it - joints.begin()) + 1;
+  } else if (env_.joints.robot_failed) {
+    return std::nullopt;  // the model's errors say why
+  }
+  // A typo of a joint, a loop variable or a global.
+  std::vector<std::string> candidates = joints;
+  for (const Bindings* b = bound; b; b = b->parent) {
+    for (const auto& [n, v] : b->values) candidates.push_back(n);
+  }
+  for (const auto& [n, sym] : symbols_.all()) {
+    if (sym.kind != SymbolKind::kDef) candidates.push_back(n);
+  }
+  const std::string guess = closestName(name.text, candidates);
+  error(name.range, (has_robot_ ? "unknown joint or name '" : "unknown name '") + name.text +
+                        "'" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+  if (const Symbol* s = guess.empty() ? nullptr : symbols_.find(guess)) {
+    note(s->range, "'" + guess + "' defined here");
+  }
+  return std::nullopt;
 }
 
 void SpecBuilder::addStaticFault(const FaultItem& f, const Bindings* bound,

@@ -11,6 +11,7 @@ Value Lowerer::paramValue(const Symbol& sym) {
   auto it = env_.params.find(sym.name);
   if (it == env_.params.end()) {
     if (env_.params_in_progress[sym.name]) return Value::error();  // cycle: reported already
+    lowerDependencies(sym);
     env_.params_in_progress[sym.name] = true;
     std::optional<ConstValue> c = computeParam(sym);
     env_.params_in_progress[sym.name] = false;

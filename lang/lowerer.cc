@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 
 namespace lc::lang {
 
@@ -77,7 +78,28 @@ std::optional<long long> Lowerer::constantInteger(const Value& v, SourceRange ra
   return static_cast<long long>(x);
 }
 
+void Lowerer::overBudget(const Expr& e, bool nodes) {
+  env_.over_budget = true;
+  const std::string limit = nodes ? "more than " + std::to_string(kMaxDagNodes) + " operations"
+                                  : "more than " + std::to_string(kMaxLowerSteps) + " steps";
+  if (!outer_call_) {
+    error(e.range, nodes ? "the compiled spec grows to " + limit + " here"
+                         : "compiling the spec takes " + limit + " here");
+    return;
+  }
+  error(outer_call_->op_range,
+        "expanding this call of '" + outer_call_->text + "' " +
+            (nodes ? "makes " + limit : "takes " + limit) +
+            " (a def is copied wherever it is called, so a def that calls another twice "
+            "doubles the work at every level)");
+}
+
 Value Lowerer::lower(const Expr& e, const Bindings* b, const LowerContext& ctx) {
+  if (env_.over_budget) return Value::error();
+  if (++env_.lower_steps > kMaxLowerSteps || dag_.size() > kMaxDagNodes) {
+    overBudget(e, dag_.size() > kMaxDagNodes);
+    return Value::error();
+  }
   switch (e.kind) {
     case ExprKind::kNumber: return lowerNumber(e);
     case ExprKind::kName: return lowerName(e, b, ctx);
@@ -152,9 +174,50 @@ Value Lowerer::lowerName(const Expr& e, const Bindings* b, const LowerContext& c
   return sym->kind == SymbolKind::kParam ? paramValue(*sym) : letValue(*sym);
 }
 
+bool Lowerer::isPending(const Symbol& sym) const {
+  if (env_.symbols->isCyclic(sym.name)) return false;
+  if (sym.kind == SymbolKind::kLet) return !lets_.count(sym.name);
+  if (sym.kind != SymbolKind::kParam || env_.params.count(sym.name)) return false;
+  const auto it = env_.params_in_progress.find(sym.name);
+  return it == env_.params_in_progress.end() || !it->second;
+}
+
+// Depth-first over "the value of X names Y" with an explicit stack, then lowering in post-order
+// (dependencies first): each one's own names are then done, so a chain of 10,000 lets or
+// params costs no call depth (issue 16: the recursive lowering overflowed the stack).
+void Lowerer::lowerDependencies(const Symbol& root) {
+  struct Frame {
+    const Symbol* sym;
+    std::size_t next = 0;
+  };
+  std::vector<Frame> frames{{&root}};
+  std::set<const Symbol*> seen{&root};
+  std::vector<const Symbol*> order;
+  while (!frames.empty()) {
+    Frame& f = frames.back();
+    const std::vector<const Symbol*>& refs = env_.symbols->valueRefs(f.sym->name);
+    if (f.next < refs.size()) {
+      const Symbol* r = refs[f.next++];
+      if (isPending(*r) && seen.insert(r).second) frames.push_back({r});
+      continue;
+    }
+    order.push_back(f.sym);
+    frames.pop_back();
+  }
+  order.pop_back();  // the root: the caller lowers it
+  for (const Symbol* s : order) {
+    if (s->kind == SymbolKind::kParam) {
+      paramValue(*s);
+    } else {
+      letValue(*s);
+    }
+  }
+}
+
 Value Lowerer::letValue(const Symbol& sym) {
   const auto it = lets_.find(sym.name);
   if (it != lets_.end()) return it->second ? *it->second : Value::error();
+  lowerDependencies(sym);
   lets_[sym.name] = std::nullopt;
   // A let is pure and lexically global: lowered once, with no local bindings.
   const Value v = lower(*sym.let->value, nullptr, LowerContext{});

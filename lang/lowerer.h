@@ -8,6 +8,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -62,7 +63,20 @@ struct SpecEnv {
   /// requests this round adds (lang/compiler.cc answers them and compiles again).
   const std::map<std::string, ExtremumAnswer>* computed = nullptr;
   std::vector<ExtremumRequest> requests;
+  /// The compile's work budget (issue 16: `def f_k(x) = f_(k-1)(f_(k-1)(x))` expands 2^k
+  /// calls): lower() steps taken by every Lowerer of this round, and whether the budget ran out
+  /// (reported once; every later lower() then yields an error value at once).
+  uint64_t lower_steps = 0;
+  bool over_budget = false;
+  /// Where a radian look-alike was warned about (a def body or fault family lowered many
+  /// times warns once).
+  std::set<uint32_t> radian_warnings;
 };
+
+/// Most lower() steps one compile round may take, and most nodes one Dag may hold. The
+/// largest spec of specs/ takes under 100 steps and 110 nodes.
+inline constexpr uint64_t kMaxLowerSteps = 1000000;
+inline constexpr std::size_t kMaxDagNodes = 1000000;
 
 /// Values bound to local names (def parameters, loop variables, perf variables).
 struct Bindings {
@@ -136,12 +150,20 @@ class Lowerer {
   Value lowerBuiltin(const Expr& e, std::vector<Value> args);                  // lower_call.cc
   Value lowerKinematics(const Expr& e, const std::vector<Value>& args);        // lower_call.cc
   Value lowerDef(const Expr& e, const DefItem& def, std::vector<Value> args);  // lower_call.cc
+  /// True if sym is a let this Lowerer has not lowered, or a param not computed yet (and
+  /// neither is part of a reported cycle).
+  bool isPending(const Symbol& sym) const;
+  /// Lowers the pending params and lets that root's value needs (transitively, by name),
+  /// dependencies first, without recursion.
+  void lowerDependencies(const Symbol& root);
   std::optional<ConstValue> computeParam(const Symbol& sym);
   /// `param p = max_over_q(e)`: the answer of an earlier round, or a new request (nullopt).
   std::optional<ConstValue> computeExtremumParam(const Symbol& sym, bool overridden);
   std::optional<ConstValue> overrideValue(const Symbol& sym, const ConstValue* declared);
   std::optional<uint32_t> lowerCompare(const Expr& e, const Bindings* b, const LowerContext& ctx,
                                        bool negate, CondTree* tree);
+  /// Warns at `at` when a plain number compared with an angle looks like radians (1.57).
+  void warnRadianLookAlike(const Elem& angle, const Elem& plain, const Expr& at);
   void error(SourceRange r, std::string message);
 
   SpecEnv& env_;
@@ -149,8 +171,12 @@ class Lowerer {
   LowerContext base_;
   ValueOps ops_;
   std::map<std::string, std::optional<Value>> lets_;  ///< nullopt: in progress
+  /// Reports the exhausted budget at the outermost def call being expanded (or at e).
+  void overBudget(const Expr& e, bool nodes);
+
   std::map<const Expr*, uint32_t> origins_;
   int def_depth_ = 0;
+  const Expr* outer_call_ = nullptr;  ///< the def call at depth 0 while one is expanded
 };
 
 /// True if e is a call of max_over_q or min_over_q (the built-ins of param values only).

@@ -106,7 +106,12 @@ void SymbolTable::checkItem(const Item& item) {
             }
             locals.names.push_back(f.var);
           }
-          for (const ExprPtr& a : node.args) checkExpr(*a, &locals);
+          for (const ExprPtr& a : node.args) {
+            // frozen(elbow): a name that is nothing else may be a robot joint's; the fault's
+            // lowering knows the robot and reports it if it is not (lang/lower_faults.cc).
+            if (node.name.text == "frozen" && isJointNameCandidate(*a, &locals)) continue;
+            checkExpr(*a, &locals);
+          }
           for (const ExprPtr& c : node.constraints) checkExpr(*c, &locals);
         } else if constexpr (std::is_same_v<T, GridItem> || std::is_same_v<T, SettingsItem> ||
                              std::is_same_v<T, OutputItem>) {
@@ -123,6 +128,11 @@ void SymbolTable::checkItem(const Item& item) {
         }
       },
       item.node);
+}
+
+bool SymbolTable::isJointNameCandidate(const Expr& e, const LocalScope* locals) const {
+  return e.kind == ExprKind::kName && !(locals && locals->has(e.text)) && e.text != "q" &&
+         e.text != "t" && !find(e.text) && !findBuiltin(e.text);
 }
 
 void SymbolTable::checkExpr(const Expr& e, const LocalScope* locals) {
@@ -221,21 +231,7 @@ void SymbolTable::collectRefs(const Expr& e, const LocalScope* locals,
   for (const ExprPtr& a : e.args) collectRefs(*a, locals, out);
 }
 
-void SymbolTable::checkCycles() {
-  std::map<std::string, int> state;  // 0 new, 1 on the stack, 2 done
-  std::vector<std::string> stack;
-  for (const auto& [name, sym] : globals_) {
-    if (state[name] == 0) visit(name, &stack, &state);
-  }
-}
-
-// Depth-first search over "global X refers to global Y"; a reference to a global on the
-// stack closes a cycle, reported at that reference.
-bool SymbolTable::visit(const std::string& name, std::vector<std::string>* stack,
-                        std::map<std::string, int>* state) {
-  (*state)[name] = 1;
-  stack->push_back(name);
-  const Symbol& sym = globals_.at(name);
+std::vector<std::pair<std::string, const Expr*>> SymbolTable::refsOf(const Symbol& sym) const {
   std::vector<std::pair<std::string, const Expr*>> refs;
   if (sym.kind == SymbolKind::kDef) {
     LocalScope locals;
@@ -245,34 +241,121 @@ bool SymbolTable::visit(const std::string& name, std::vector<std::string>* stack
     collectRefs(sym.kind == SymbolKind::kParam ? *sym.param->value : *sym.let->value, nullptr,
                 &refs);
   }
-  for (const auto& [ref, expr] : refs) {
-    const int s = (*state)[ref];
-    if (s == 2) continue;
-    if (s == 0) {
-      visit(ref, stack, state);
-      continue;
+  return refs;
+}
+
+namespace {
+
+/// "a -> b -> c -> a" for the cycle stack[first..] -> ref; a long cycle shows its first and
+/// last names only (a cycle of 100,000 lets must not make a 100,000-name message).
+std::string cyclePath(const std::vector<const std::string*>& stack, std::size_t first,
+                      const std::string& ref) {
+  constexpr std::size_t kShown = 4;
+  const std::size_t n = stack.size() - first;
+  std::string path;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (n > 2 * kShown && k == kShown) {
+      path += "... (" + std::to_string(n - 2 * kShown) + " more) -> ";
+      k = n - kShown;
     }
-    const auto first = std::find(stack->begin(), stack->end(), ref);
-    std::string path;
-    for (auto it = first; it != stack->end(); ++it) {
-      path += *it + " -> ";
-      cyclic_[*it] = true;
-    }
-    path += ref;
-    const Symbol& target = globals_.at(ref);
-    if (target.kind == SymbolKind::kDef) {
-      diags_->error(file_, expr->op_range,
-                    "recursive call of '" + ref + "' (" + path +
-                        "); defs are expanded where they are called and cannot recurse");
-    } else {
-      diags_->error(file_, expr->range,
-                    "'" + ref + "' is defined in terms of itself (" + path + ")");
-    }
-    diags_->note(file_, target.range, "'" + ref + "' defined here");
+    path += *stack[first + k] + " -> ";
   }
-  stack->pop_back();
-  (*state)[name] = 2;
-  return true;
+  return path + ref;
+}
+
+}  // namespace
+
+// Depth-first search over "global X refers to global Y", with an explicit stack (a chain of
+// 10,000 lets must not overflow the call stack; issue 16). A reference to a global on the
+// stack closes a cycle, reported at that reference. Every global of a strongly connected
+// component with a cycle (Tarjan's lowlinks) is marked cyclic, so lowering skips them all.
+// Globals are numbered in name order; the search is O(globals + references).
+void SymbolTable::checkCycles() {
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<const Symbol*> syms;
+  std::map<std::string, std::size_t> number;
+  for (const auto& [name, sym] : globals_) {
+    number.emplace(name, syms.size());
+    syms.push_back(&sym);
+  }
+  const std::size_t n = syms.size();
+  std::vector<std::vector<std::pair<std::size_t, const Expr*>>> refs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const auto& [ref, expr] : refsOf(*syms[i])) {
+      const std::size_t k = number.at(ref);
+      refs[i].emplace_back(k, expr);
+      if (syms[i]->kind != SymbolKind::kDef && expr->kind == ExprKind::kName &&
+          syms[k]->kind != SymbolKind::kDef) {
+        value_refs_[syms[i]->name].push_back(syms[k]);
+      }
+    }
+  }
+  std::vector<std::size_t> index(n, kNone), lowlink(n, 0), on_path(n, kNone);
+  std::vector<char> in_component(n, 0), self_loop(n, 0);
+  std::vector<const std::string*> path;  // the DFS path, as names (for cycle messages)
+  std::vector<std::size_t> component;    // Tarjan's stack
+  std::vector<std::pair<std::size_t, std::size_t>> frames;  // (global, next reference)
+  std::size_t counter = 0;
+  auto enter = [&](std::size_t v) {
+    index[v] = lowlink[v] = counter++;
+    on_path[v] = path.size();
+    path.push_back(&syms[v]->name);
+    component.push_back(v);
+    in_component[v] = 1;
+    frames.emplace_back(v, 0);
+  };
+  for (std::size_t root = 0; root < n; ++root) {
+    if (index[root] != kNone) continue;
+    enter(root);
+    while (!frames.empty()) {
+      const std::size_t v = frames.back().first;
+      if (frames.back().second < refs[v].size()) {
+        const auto [w, expr] = refs[v][frames.back().second++];
+        if (index[w] == kNone) {
+          enter(w);
+          continue;
+        }
+        if (in_component[w]) lowlink[v] = std::min(lowlink[v], index[w]);
+        if (w == v) self_loop[v] = 1;
+        if (on_path[w] == kNone) continue;
+        const std::string& ref = syms[w]->name;
+        const std::string cycle = cyclePath(path, on_path[w], ref);
+        if (syms[w]->kind == SymbolKind::kDef) {
+          diags_->error(file_, expr->op_range,
+                        "recursive call of '" + ref + "' (" + cycle +
+                            "); defs are expanded where they are called and cannot recurse");
+        } else {
+          diags_->error(file_, expr->range,
+                        "'" + ref + "' is defined in terms of itself (" + cycle + ")");
+        }
+        diags_->note(file_, syms[w]->range, "'" + ref + "' defined here");
+        continue;
+      }
+      frames.pop_back();
+      on_path[v] = kNone;
+      path.pop_back();
+      if (!frames.empty()) {
+        const std::size_t parent = frames.back().first;
+        lowlink[parent] = std::min(lowlink[parent], lowlink[v]);
+      }
+      if (lowlink[v] != index[v]) continue;
+      std::vector<std::size_t> members;
+      do {
+        members.push_back(component.back());
+        in_component[component.back()] = 0;
+        component.pop_back();
+      } while (members.back() != v);
+      if (members.size() > 1 || self_loop[v]) {
+        for (std::size_t m : members) cyclic_[syms[m]->name] = true;
+      }
+    }
+  }
+}
+
+const std::vector<const Symbol*>& SymbolTable::valueRefs(const std::string& name) const {
+  static const std::vector<const Symbol*> kNone;
+  const auto it = value_refs_.find(name);
+  return it == value_refs_.end() ? kNone : it->second;
 }
 
 }  // namespace lc::lang

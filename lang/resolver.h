@@ -40,10 +40,18 @@ class SymbolTable {
   void build(const SpecAst& ast, DiagnosticEngine& diags);
 
   const Symbol* find(const std::string& name) const;
+  /// True if e is a bare name that is not a local, a global, q, t or a built-in: in
+  /// `frozen(...)` it names a robot joint (or nothing: reported where the fault is lowered).
+  bool isJointNameCandidate(const Expr& e, const LocalScope* locals) const;
   const std::map<std::string, Symbol>& all() const { return globals_; }
   /// True if the global is part of a definition cycle (recursive def, let defined in terms of
   /// itself; already reported): lowering skips it.
   bool isCyclic(const std::string& name) const;
+
+  /// The params and lets that the value of param or let `name` names directly (not through
+  /// def calls), each once per use, in the order of use. Lowering computes them first
+  /// (lang/lowerer.cc), so a chain of names is never lowered by recursion.
+  const std::vector<const Symbol*>& valueRefs(const std::string& name) const;
 
   /// Names of the perf expression's variables.
   static const std::vector<std::string>& perfNames();
@@ -55,8 +63,8 @@ class SymbolTable {
   void checkCall(const Expr& e, const LocalScope* locals);
   void checkItem(const Item& item);
   void checkCycles();
-  bool visit(const std::string& name, std::vector<std::string>* stack,
-             std::map<std::string, int>* state);
+  /// The globals sym's value or body refers to, each with its first use.
+  std::vector<std::pair<std::string, const Expr*>> refsOf(const Symbol& sym) const;
   std::vector<std::string> candidates(const LocalScope* locals, bool functions) const;
   /// The globals an expression refers to (names not shadowed by locals, and def calls), each
   /// with its first use.
@@ -67,6 +75,7 @@ class SymbolTable {
   DiagnosticEngine* diags_ = nullptr;
   std::map<std::string, Symbol> globals_;
   std::map<std::string, bool> cyclic_;
+  std::map<std::string, std::vector<const Symbol*>> value_refs_;
 };
 
 }  // namespace lc::lang

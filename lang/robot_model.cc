@@ -8,6 +8,8 @@
 #include <optional>
 #include <set>
 
+#include "ir/compiled_spec.h"
+
 namespace lc::lang {
 namespace {
 
@@ -330,6 +332,10 @@ void Loader::loadJoints(const YAML::Node& joints, RobotModel* out) {
     }
     seen.emplace_back(joint.name, name);
     out->joints.push_back(std::move(joint));
+  }
+  if (joints.size() > static_cast<std::size_t>(runtime::kMaxJoints)) {
+    error(joints, "robot model has " + std::to_string(joints.size()) + " joints; lcrun handles "
+                      "at most " + std::to_string(runtime::kMaxJoints));
   }
 }
 

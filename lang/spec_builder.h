@@ -6,6 +6,7 @@
 // lang/lower_faults.cc.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,10 @@ class SpecBuilder {
   void expandFault(const FaultItem& f, std::size_t clause, Bindings* bound,
                    const std::string& where);
   void addFrozenFault(const FaultItem& f, const Bindings* bound, const std::string& where);
+  /// The 1-based robot joint named by a bare name in frozen(...) (not a loop variable or a
+  /// global), or nullopt after an error (with a "did you mean" among joints, loop variables and
+  /// globals).
+  std::optional<long long> jointByName(const Expr& name, const Bindings* bound);
   void addStaticFault(const FaultItem& f, const Bindings* bound, const std::string& where);
   void addFault(runtime::FaultSpec fault, SourceRange range);
 
@@ -87,6 +92,8 @@ class SpecBuilder {
   std::vector<NodeId> outputs_;
   std::vector<std::string> output_names_;
   std::vector<std::pair<std::string, SourceRange>> fault_names_;
+  /// The first empty `for` range met while expanding the current fault item, and its values.
+  std::optional<std::pair<SourceRange, std::string>> empty_range_;
 };
 
 }  // namespace lc::lang

@@ -1,8 +1,8 @@
 #include "lang/time_reduction.h"
 
-#include <vector>
-
 #include <limits>
+#include <unordered_map>
+#include <vector>
 
 namespace lc::lang {
 
@@ -64,22 +64,46 @@ uint32_t simplifyCond(const Dag& dag, const CondTree& in, uint32_t root, ValueOp
   return s.run(root);
 }
 
-std::optional<LinearInTime> linearInTime(Dag& dag, NodeId n, uint32_t t_var) {
-  if (!dag.dependsOn(n, t_var)) return LinearInTime{0, n};
+namespace {
+
+/// The operands linearInTime needs for node n (children first, in this order), or nullopt if n
+/// cannot be linear in t whatever its operands are. Only called for nodes that depend on t.
+std::optional<std::vector<NodeId>> linearOperands(const Dag& dag, NodeId n) {
+  const Op op = dag.op(n);
+  const auto args = dag.operands(n);
+  if (op == Op::kVar) return std::vector<NodeId>{};
+  if (op == Op::kNeg) return std::vector<NodeId>{args[0]};
+  if (op == Op::kAdd || op == Op::kSub) return std::vector<NodeId>{args[0], args[1]};
+  double c = 0;
+  if (op == Op::kMul) {
+    const bool left_const = dag.isConstant(args[0], &c);
+    if (!left_const && !dag.isConstant(args[1], &c)) return std::nullopt;
+    return std::vector<NodeId>{args[left_const ? 1 : 0]};
+  }
+  if (op == Op::kDiv && dag.isConstant(args[1], &c) && c != 0) {
+    return std::vector<NodeId>{args[0]};
+  }
+  return std::nullopt;
+}
+
+/// n's decomposition from its operands' (all known in `done`).
+std::optional<LinearInTime> combineLinear(
+    Dag& dag, NodeId n, const std::unordered_map<NodeId, std::optional<LinearInTime>>& done) {
   const Op op = dag.op(n);
   if (op == Op::kVar) return LinearInTime{1, dag.constant(0)};
-  // Copy the operands: the recursive calls add nodes, which may reallocate the Dag's storage
-  // that dag.operands() points into (found by ASan).
+  // Copy the operands: the calls below add nodes, which may reallocate the Dag's storage that
+  // dag.operands() points into (found by ASan).
   const auto operand_span = dag.operands(n);
   const std::vector<NodeId> args(operand_span.begin(), operand_span.end());
+  const auto sub = [&](NodeId a) { return done.at(a); };
   if (op == Op::kNeg) {
-    const auto a = linearInTime(dag, args[0], t_var);
+    const auto a = sub(args[0]);
     if (!a) return std::nullopt;
     return LinearInTime{-a->slope, dag.unary(Op::kNeg, a->rest)};
   }
   if (op == Op::kAdd || op == Op::kSub) {
-    const auto a = linearInTime(dag, args[0], t_var);
-    const auto b = linearInTime(dag, args[1], t_var);
+    const auto a = sub(args[0]);
+    const auto b = sub(args[1]);
     if (!a || !b) return std::nullopt;
     const double slope = op == Op::kAdd ? a->slope + b->slope : a->slope - b->slope;
     return LinearInTime{slope, dag.binary(op, a->rest, b->rest)};
@@ -87,17 +111,47 @@ std::optional<LinearInTime> linearInTime(Dag& dag, NodeId n, uint32_t t_var) {
   double c = 0;
   if (op == Op::kMul) {
     const bool left_const = dag.isConstant(args[0], &c);
-    if (!left_const && !dag.isConstant(args[1], &c)) return std::nullopt;
-    const auto a = linearInTime(dag, args[left_const ? 1 : 0], t_var);
+    if (!left_const) dag.isConstant(args[1], &c);
+    const auto a = sub(args[left_const ? 1 : 0]);
     if (!a) return std::nullopt;
     return LinearInTime{c * a->slope, dag.binary(Op::kMul, dag.constant(c), a->rest)};
   }
-  if (op == Op::kDiv && dag.isConstant(args[1], &c) && c != 0) {
-    const auto a = linearInTime(dag, args[0], t_var);
-    if (!a) return std::nullopt;
-    return LinearInTime{a->slope / c, dag.binary(Op::kDiv, a->rest, args[1])};
+  dag.isConstant(args[1], &c);  // kDiv by a nonzero constant (linearOperands checked)
+  const auto a = sub(args[0]);
+  if (!a) return std::nullopt;
+  return LinearInTime{a->slope / c, dag.binary(Op::kDiv, a->rest, args[1])};
+}
+
+}  // namespace
+
+// Post-order over the cone of n with an explicit stack and one result per node: a chain of
+// 100,000 lets adding to t has that depth (the recursion overflowed the stack; issue 16), and
+// a node used twice (let a2 = a1 + a1) is decomposed once. Operands are visited in the order
+// the recursive definition visits them, so the nodes are created in the same order.
+std::optional<LinearInTime> linearInTime(Dag& dag, NodeId n, uint32_t t_var) {
+  std::unordered_map<NodeId, std::optional<LinearInTime>> done;
+  std::vector<std::pair<NodeId, bool>> stack{{n, false}};  // (node, operands pushed)
+  while (!stack.empty()) {
+    const auto [m, expanded] = stack.back();
+    stack.pop_back();
+    if (done.count(m)) continue;
+    if (!dag.dependsOn(m, t_var)) {
+      done.emplace(m, LinearInTime{0, m});
+      continue;
+    }
+    if (expanded) {
+      done.emplace(m, combineLinear(dag, m, done));
+      continue;
+    }
+    const auto operands = linearOperands(dag, m);
+    if (!operands) {
+      done.emplace(m, std::nullopt);
+      continue;
+    }
+    stack.emplace_back(m, true);
+    for (auto it = operands->rbegin(); it != operands->rend(); ++it) stack.emplace_back(*it, false);
   }
-  return std::nullopt;
+  return done.at(n);
 }
 
 namespace {

@@ -30,11 +30,16 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kLookAlik
     {"\u2026", "'..'"},
 }};
 
+/// "0x00": the first byte of t in hex.
+std::string byteHex(const std::string& t) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "0x%02x", t.empty() ? 0u : static_cast<unsigned char>(t[0]));
+  return buf;
+}
+
 std::string nonAsciiMessage(const std::string& t) {
   if (!t.empty() && static_cast<unsigned char>(t[0]) < 0x80) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", static_cast<unsigned char>(t[0]));
-    return std::string("unexpected control character (byte ") + buf + ")";
+    return "unexpected control character (byte " + byteHex(t) + ")";
   }
   for (const auto& [glyph, ascii] : kLookAlikes) {
     if (t == glyph) return "unexpected character '" + t + "'; write " + std::string(ascii);
@@ -101,6 +106,8 @@ std::string lexErrorMessage(LexError error, std::string_view text) {
     case LexError::kUnterminatedString: return "unterminated string";
     case LexError::kBadEscape:
       return "invalid escape sequence '" + t + "' in string (escapes are \\\" \\\\ \\n \\t)";
+    case LexError::kControlInString:
+      return "control character (byte " + byteHex(t) + ") in string; a string holds text only";
     case LexError::kBadFraction:
       return "expected a digit after the decimal point in '" + t + "'";
     case LexError::kTooManyDots: return "too many decimal points in number '" + t + "'";

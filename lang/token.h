@@ -36,6 +36,7 @@ enum class LexError : uint8_t {
   kUnexpectedChar,       ///< a character that starts no token ('@', '$', a lone '!', '.')
   kUnterminatedString,   ///< '"' without a closing '"' on the same line
   kBadEscape,            ///< "\q": only \" \\ \n \t are escapes
+  kControlInString,      ///< a control byte (other than tab) inside a string, e.g. a NUL
   kBadFraction,          ///< "5." not followed by a digit
   kTooManyDots,          ///< "1.2.3"
   kMissingExponent,      ///< "1e", "1e+"

@@ -22,6 +22,18 @@ int countLiterals(const runtime::Formula& f) {
   return n;
 }
 
+/// "3 comparisons", or what a task folded to a constant means ("1 >= 2" is no constraint).
+std::string taskPhrase(const runtime::Formula& task) {
+  const int literals = countLiterals(task);
+  if (literals > 0) {
+    return std::to_string(literals) + (literals == 1 ? " comparison" : " comparisons");
+  }
+  const bool never =
+      !task.nodes.empty() && task.nodes[task.root].kind == runtime::Formula::Kind::kFalse;
+  return never ? "always false (its constraints are constant; no configuration satisfies it)"
+               : "always true (no constraint on q)";
+}
+
 std::string summary(const runtime::CompiledSpec& spec) {
   std::ostringstream out;
   out << spec.source_path << ": ok\n";
@@ -29,10 +41,11 @@ std::string summary(const runtime::CompiledSpec& spec) {
   out << "  joints   " << spec.joints.size() << ":";
   for (const runtime::JointSpec& j : spec.joints) out << " " << j.name;
   out << "\n";
-  const int literals = countLiterals(spec.task);
-  out << "  task     " << literals << (literals == 1 ? " constraint" : " constraints")
-      << " (joint limits from the robot model are kept by the lattice), horizon T = "
-      << spec.horizon << "\n";
+  out << "  task     " << taskPhrase(spec.task) << " ("
+      << (!spec.joint_limits     ? "joint_limits = false: the lattice spans one turn of every joint"
+          : spec.robot_name.empty() ? "no robot: the lattice spans one turn of every joint"
+                                    : "joint limits from the robot model are kept by the lattice")
+      << "), horizon T = " << spec.horizon << "\n";
   int frozen = 0, fixed = 0;
   for (const runtime::FaultSpec& f : spec.faults) {
     (f.kind == runtime::FaultSpec::Kind::kFrozen ? frozen : fixed) += 1;

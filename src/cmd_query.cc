@@ -97,20 +97,21 @@ std::string noCellMessage(const runtime::Lattice& lat, const std::vector<double>
   return msg.str();
 }
 
-/// Why fault w has no recovery at cell c: for anchored faults the cell is not inside FCT; for a
-/// static fault it is either that or the fault's own constraint (an anchored fault in the same
-/// file tells the two apart).
+/// Why fault w has no recovery at cell c: for anchored faults the cell is not an inside cell of
+/// the task (FCT); for a static fault it is either that or the fault's own constraint (FCT|w;
+/// an anchored fault in the same file tells the two apart). Said in words, not symbols.
 std::string notApplicableMessage(const runtime::RecoveryStore& store, int w, runtime::CellId c) {
   const runtime::StoredFault& f = store.faults[w];
   std::string msg = "fault '" + f.name + "' is not applicable at cell " + std::to_string(c) + ": ";
-  if (f.kind == runtime::FaultSpec::Kind::kFrozen) return msg + "the cell is not inside FCT";
+  constexpr const char* kOutside = "the cell is not inside the task (not an inside cell)";
+  if (f.kind == runtime::FaultSpec::Kind::kFrozen) return msg + kOutside;
   for (const runtime::StoredFault& g : store.faults) {
     if (g.kind != runtime::FaultSpec::Kind::kFrozen) continue;
     return msg + (g.code[c] == runtime::kCodeNotApplicable
-                      ? "the cell is not inside FCT"
-                      : "the cell is not inside FCT|w (the fault's constraint fails in it)");
+                      ? kOutside
+                      : "the cell is inside the task, but the fault's constraint fails in it");
   }
-  return msg + "the cell is not inside FCT|w (outside the task, or the fault's constraint fails)";
+  return msg + "the cell is outside the task, or the fault's constraint fails in it";
 }
 
 nlohmann::json pathJson(const runtime::RecoveryStore& store, int w, runtime::CellId start,

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <string>
+#include <vector>
 
 namespace lc::lang {
 namespace {
@@ -215,6 +218,54 @@ TEST(ClosestName, RejectsFarAndExactAndTinyNames) {
 TEST(ClosestName, TieBreakIsIndependentOfOrder) {
   EXPECT_EQ(closestName("cat", {"cut", "bat"}), "bat");
   EXPECT_EQ(closestName("cat", {"bat", "cut"}), "bat");
+}
+
+// The full optimal-string-alignment matrix, as closestName computed it before issue 16.
+std::size_t fullDistance(const std::string& x, const std::string& y) {
+  const std::size_t n = x.size(), m = y.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
+                          d[i - 1][j - 1] + (x[i - 1] == y[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+// The banded search accepts exactly what the full matrix accepts (random short names over a
+// small alphabet, so that many pairs are close).
+TEST(ClosestName, BandedSearchAgreesWithTheFullMatrix) {
+  std::mt19937 rng(16);
+  auto word = [&](std::size_t max_len) {
+    std::string w(1 + rng() % max_len, 'a');
+    for (char& c : w) c = static_cast<char>('a' + rng() % 3);
+    return w;
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const std::string name = word(12), cand = word(12);
+    const std::size_t limit = std::max<std::size_t>(1, name.size() / 3);
+    const std::size_t d = fullDistance(name, cand);
+    const bool close = d > 0 && d <= limit && d < name.size();
+    EXPECT_EQ(closestName(name, {cand}), close ? cand : "") << name << " / " << cand;
+  }
+}
+
+// Issue 16: one typo in a 20,000-character name took 15 s and 3.2 GB (a full matrix per
+// candidate). Such a name gets no suggestion; a 64-character one still does.
+TEST(ClosestName, LongNamesAreCutOff) {
+  const std::string huge(20000, 'a');
+  std::string typo = huge;
+  typo[10000] = 'b';
+  EXPECT_EQ(closestName(typo, {huge, huge + "c"}), "");
+  const std::string long_name(kMaxSuggestedNameLength - 1, 'x');
+  EXPECT_EQ(closestName(long_name + "y", {long_name + "z"}), long_name + "z");
+  EXPECT_EQ(closestName(long_name + "yy", {long_name + "zy"}), "");
 }
 
 }  // namespace

@@ -123,6 +123,21 @@ TEST(Lexer, CommentsAndBlankLinesGiveOneNewline) {
   EXPECT_EQ(lex("\n\n# head\na\n\n  # c\n\nb # tail"), (V{"a", "NL", "b"}));
 }
 
+// A run of blank and comment lines is scanned once, not once per newline (issue 16: 200,000
+// newlines took 24 s). Two million lines lex in milliseconds when linear; the old quadratic
+// scan needs about 2e12 steps for them and never finishes within the test's timeout.
+TEST(Lexer, LongRunsOfBlankAndCommentLinesLexInLinearTime) {
+  std::string text = "a";
+  for (int i = 0; i < 1000000; ++i) text += "\n";
+  for (int i = 0; i < 1000000; ++i) text += "# c\n";
+  text += "b";
+  EXPECT_EQ(lex(text), (V{"a", "NL", "b"}));
+  std::string in_brackets = "f(";
+  for (int i = 0; i < 2000000; ++i) in_brackets += "\n";
+  in_brackets += ")";
+  EXPECT_EQ(lex(in_brackets), (V{"f", "(", ")"}));
+}
+
 TEST(Lexer, NewlinesInsideBracketsAreIgnored) {
   EXPECT_EQ(lex("f(a,\n  b)\nx"), (V{"f", "(", "a", ",", "b", ")", "NL", "x"}));
   EXPECT_EQ(lex("[1\n,2\n]\n"), (V{"[", "1", ",", "2", "]", "NL"}));

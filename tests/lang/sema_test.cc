@@ -94,7 +94,7 @@ TEST(Shapes, VectorArithmetic) {
             "cannot multiply two vectors; use dot(a, b) or cross(a, b)");
   EXPECT_EQ(firstError(puma("let v = 1 / [1, 2]\ntask { q[1] <= 1 }\n")),
             "cannot divide by a vector of 2");
-  EXPECT_EQ(firstError(puma("task { position(q) <= 1 }\n")),
+  EXPECT_EQ(firstError(puma("task { position(q) <= 1 }\n")).substr(0, 41),
             "cannot compare a vector of 3 and a scalar");
 }
 
@@ -297,6 +297,98 @@ TEST(Blocks, FaultErrors) {
   EXPECT_EQ(firstError(puma("task { q[1] <= 1 }\nfault stuck(1)\n")),
             "unknown fault 'stuck': write frozen(j) for a frozen joint, or stuck { constraints } "
             "for a static fault");
+}
+
+// Issue 16: chains of names were resolved and lowered by recursion, one call level per link,
+// and 10,000 of them overflowed the stack (SIGSEGV). Both orders of declaration compile.
+TEST(Chains, TenThousandLetsAndParamsCompile) {
+  constexpr int kN = 10000;
+  std::string backward, forward = "let a0 = q[1] / 1deg\n", params;
+  for (int i = 0; i < kN; ++i) {
+    backward += "let a" + std::to_string(i) + " = a" + std::to_string(i + 1) + " + 1\n";
+    forward += "let a" + std::to_string(i + 1) + " = a" + std::to_string(i) + " + 1\n";
+    params += "param p" + std::to_string(i) + " = p" + std::to_string(i + 1) + " + 1\n";
+  }
+  backward += "let a" + std::to_string(kN) + " = q[1] / 1deg\ntask { a0 <= 10010 }\n";
+  forward += "task { a" + std::to_string(kN) + " <= 10010 }\n";
+  params += "param p" + std::to_string(kN) + " = 0\ntask { q[1] / 1deg + 9990 <= p0 }\n";
+  for (const std::string& body : {backward, forward, params}) {
+    const CompileResult r = puma(body);
+    ASSERT_TRUE(r.ok()) << joined(r).substr(0, 2000);
+    // util = T where the task holds: q1 <= 10 deg.
+    EXPECT_EQ(evalOutput(r, "phi", {9, 0, 0, 0, 0}) <= 0, true);
+    EXPECT_EQ(evalOutput(r, "phi", {11, 0, 0, 0, 0}) <= 0, false);
+  }
+}
+
+// A cycle of 10,000 lets: one error, its path cut to the ends, no stack overflow.
+TEST(Chains, LongCycleIsOneShortError) {
+  constexpr int kN = 10000;
+  std::string body;
+  for (int i = 0; i < kN; ++i) {
+    body += "let c" + std::to_string(i) + " = c" + std::to_string((i + 1) % kN) + " + 1\n";
+  }
+  const CompileResult r = puma(body + "task { q[1] <= c0 }\n");
+  ASSERT_EQ(r.diags.errorCount(), 1) << joined(r).substr(0, 2000);
+  EXPECT_EQ(firstError(r), "'c0' is defined in terms of itself (c0 -> c1 -> c2 -> c3 -> ... (" +
+                               std::to_string(kN - 8) + " more) -> c9996 -> c9997 -> c9998 -> "
+                               "c9999 -> c0)");
+}
+
+// `def f_k(x) = f_(k-1)(f_(k-1)(x))` expanded 2^k copies (k = 26: 60 s, 1.4 GB). The budget
+// stops it with one error at the call that set off the expansion.
+TEST(Chains, ExponentialDefExpansionIsCutOff) {
+  std::string body = "def f0(x) = x + 1deg\n";
+  for (int k = 1; k <= 26; ++k) {
+    body += "def f" + std::to_string(k) + "(x) = f" + std::to_string(k - 1) + "(f" +
+            std::to_string(k - 1) + "(x))\n";
+  }
+  const CompileResult r = puma(body + "task { f26(q[1]) <= 10deg }\n");
+  EXPECT_EQ(messages(r), (std::vector<std::string>{
+                             "30:8: expanding this call of 'f26' takes more than 1000000 steps (a "
+                             "def is copied wherever it is called, so a def that calls another "
+                             "twice doubles the work at every level)"}));
+  // Twelve levels (4096 copies) are fine.
+  const CompileResult ok = puma(body + "task { f12(q[1]) <= 10deg }\n");
+  EXPECT_TRUE(ok.ok()) << joined(ok);
+}
+
+// Few steps, many operations: 4x4 products of symbolic frames (about 220 new nodes per let).
+TEST(Chains, OperationBudgetStopsAGrowingSpec) {
+  std::string body = "let m0 = frame(q, 5)\n";
+  for (int i = 0; i < 6000; ++i) {
+    const std::string m = "m" + std::to_string(i);
+    body += "let m" + std::to_string(i + 1) + " = " + m + " * " + m + " * m0\n";
+  }
+  const CompileResult r = puma(body + "task { m6000[1, 4] <= 1 }\n");
+  ASSERT_EQ(r.diags.errorCount(), 1) << joined(r).substr(0, 2000);
+  EXPECT_EQ(firstError(r), "the compiled spec grows to more than 1000000 operations here");
+}
+
+TEST(Faults, FrozenTakesJointNames) {
+  const CompileResult r = puma("task { q[1] <= 1 }\nfault frozen(elbow)\n"
+                               "fault frozen(waist, wrist2)\nfault frozen(j) for j in 2..2\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  ASSERT_EQ(r.spec.faults.size(), 3u);
+  EXPECT_EQ(r.spec.faults[0].name, "frozen(3)");
+  EXPECT_EQ(r.spec.faults[1].name, "frozen(1,5)");
+  EXPECT_EQ(r.spec.faults[2].name, "frozen(2)");
+  EXPECT_EQ(firstError(puma("task { q[1] <= 1 }\nfault frozen(flange)\n")),
+            "frozen(6): joint 6 is not a task joint (the task joints are 1, 2, 3, 4, 5)");
+  EXPECT_EQ(firstError(puma("task { q[1] <= 1 }\nfault frozen(jj) for j in 1..2\n")),
+            "unknown joint or name 'jj'; did you mean 'j'?");
+  EXPECT_EQ(firstError(compile("joints 1..2\ntask { q[1] <= 1 }\nfault frozen(elbow)\n")),
+            "unknown name 'elbow'");
+}
+
+TEST(Shapes, ComparisonsTakeScalars) {
+  EXPECT_EQ(firstError(puma("param goal = [55, -430, 1472]\ntask { position(q) <= goal }\n")),
+            "cannot compare a vector of 3 and a vector of 3; a constraint compares numbers: "
+            "compare one coordinate, e.g. x_of(a) <= x_of(b), or a distance, e.g. "
+            "norm(a - b) <= r");
+  EXPECT_EQ(firstError(puma("task { frame(q, 5) >= frame(q, 4) }\n")),
+            "cannot compare a 4x4 matrix and a 4x4 matrix; a constraint compares numbers: compare "
+            "single elements, e.g. m[1, 4] <= x");
 }
 
 TEST(Builtins, TableIsConsistent) {

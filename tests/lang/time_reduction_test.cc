@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "tests/lang/compile_helpers.h"
@@ -126,6 +127,25 @@ TEST(TimeReduction, LinearDecomposition) {
   EXPECT_DOUBLE_EQ(lin->slope, 1.5);
   EXPECT_FALSE(dag.dependsOn(lin->rest, 2));
   EXPECT_FALSE(linearInTime(dag, dag.unary(runtime::Op::kSin, t), 2).has_value());
+}
+
+// Issue 16: linearInTime recursed once per node, so a chain of 100,000 lets adding to t
+// overflowed the stack; and a node used twice (a2 = a1 + a1) was decomposed twice per level,
+// 2^depth work. A million-node chain and a 200-level doubling both decompose.
+TEST(TimeReduction, LinearDecompositionOfDeepAndSharedChains) {
+  Dag dag;
+  const NodeId t = dag.variable(2), x = dag.variable(0);
+  NodeId h = t;
+  for (int i = 0; i < 1000000; ++i) h = dag.binary(runtime::Op::kAdd, h, x);  // t + 10^6 x
+  const auto lin = linearInTime(dag, h, 2);
+  ASSERT_TRUE(lin.has_value());
+  EXPECT_EQ(lin->slope, 1.0);
+  EXPECT_FALSE(dag.dependsOn(lin->rest, 2));
+  NodeId d = dag.binary(runtime::Op::kSub, t, x);
+  for (int i = 0; i < 200; ++i) d = dag.binary(runtime::Op::kAdd, d, d);  // 2^200 (t - x)
+  const auto twice = linearInTime(dag, d, 2);
+  ASSERT_TRUE(twice.has_value());
+  EXPECT_EQ(twice->slope, std::ldexp(1.0, 200));
 }
 
 }  // namespace

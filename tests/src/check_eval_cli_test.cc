@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -37,6 +38,28 @@ TEST(CheckCli, SummaryForTheReferenceSpec) {
   EXPECT_NE(r.out.find("joints   5: waist shoulder elbow wrist1 wrist2"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("faults   5"), std::string::npos) << r.out;
+}
+
+// Issue 16: `1 >= 2` made "task 0 constraints", and "joint limits from the robot model are
+// kept" was printed with joint_limits = false.
+TEST(CheckCli, SummarySaysWhatTheTaskAndTheLatticeAre) {
+  const std::string dir = std::string(LC_BINARY_DIR) + "/e2e/check_summary";
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& body) {
+    std::ofstream(dir + "/" + name)
+        << "robot puma = \"" LC_SOURCE_DIR "/specs/robots/puma560.yaml\"\njoints 1..5\n" << body;
+    return "check '" + dir + "/" + name + "'";
+  };
+  CliRun r = lcrun(write("false.lc", "task { 1 >= 2 }\n"));
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("task     always false (its constraints are constant; no configuration "
+                       "satisfies it)"), std::string::npos) << r.out;
+  r = lcrun(write("two.lc", "task {\n  q[1] <= 10deg\n  q[2] >= 0deg or q[3] >= 0deg\n}\n"));
+  EXPECT_NE(r.out.find("task     3 comparisons (joint limits from the robot model are kept by "
+                       "the lattice)"), std::string::npos) << r.out;
+  r = lcrun(write("nolimits.lc", "task { q[1] <= 10deg }\nsettings { joint_limits = false }\n"));
+  EXPECT_NE(r.out.find("task     1 comparison (joint_limits = false: the lattice spans one turn "
+                       "of every joint)"), std::string::npos) << r.out;
 }
 
 TEST(CheckCli, DumpTapeAndErrors) {

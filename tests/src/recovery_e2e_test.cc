@@ -280,7 +280,7 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
   r = lcrun("query " + small.string() + " --at " + at + " --fault 'frozen(3)'");
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("fault 'frozen(3)' is not applicable at cell " + std::to_string(out_cell) +
-                       ": the cell is not inside FCT"),
+                       ": the cell is not inside the task (not an inside cell)"),
             std::string::npos) << r.err;
 }
 
