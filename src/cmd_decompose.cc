@@ -25,7 +25,7 @@ int runDecompose(const PipelineArgs& args) {
                 static_cast<unsigned long long>(stats.inside),
                 static_cast<unsigned long long>(stats.outside),
                 static_cast<unsigned long long>(stats.unknown),
-                containmentModeName(run.options.mode), run.timings.get("decompose"),
+                containmentModeName(run.options.containment.mode), run.timings.get("decompose"),
                 run.out_dir.c_str(), run.out_dir.c_str());
   }
   return kExitOk;

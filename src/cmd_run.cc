@@ -23,7 +23,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   std::printf("%s: %llu cells in the limits: %llu inside, %llu outside, %llu unknown (%s)\n",
               spec.name.c_str(), static_cast<unsigned long long>(s.in_limits),
               static_cast<unsigned long long>(s.inside), static_cast<unsigned long long>(s.outside),
-              static_cast<unsigned long long>(s.unknown), containmentModeName(run.options.mode));
+              static_cast<unsigned long long>(s.unknown), containmentModeName(run.options.containment.mode));
   std::printf("faults: %zu; V0: %zu cells of perf %.6g; cells connected to V0: %zu\n",
               spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
               run.paths.tree.order.size());

@@ -24,17 +24,17 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
 bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,
                           runtime::DecomposeOptions* out, std::string* error) {
   runtime::DecomposeOptions o;
-  o.mode = spec.grid.containment;
-  if (cli.containment == "fast") o.mode = runtime::ContainmentMode::kFast;
-  if (cli.containment == "certified") o.mode = runtime::ContainmentMode::kCertified;
-  o.split_depth = cli.split_depth >= 0 ? cli.split_depth : spec.grid.split_depth;
+  o.containment.mode = spec.grid.containment;
+  if (cli.containment == "fast") o.containment.mode = runtime::ContainmentMode::kFast;
+  if (cli.containment == "certified") o.containment.mode = runtime::ContainmentMode::kCertified;
+  o.containment.split_depth = cli.split_depth >= 0 ? cli.split_depth : spec.grid.split_depth;
   o.max_memory_bytes = defaultMaxMemory();
   if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, &o.max_memory_bytes, error)) {
     *error = "--max-memory: " + *error;
     return false;
   }
   // The util certificate costs interval evaluations; only certified runs pay for it.
-  o.certify_util = o.mode == runtime::ContainmentMode::kCertified;
+  o.certify_util = o.containment.mode == runtime::ContainmentMode::kCertified;
   *out = o;
   return true;
 }

@@ -242,8 +242,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     applyStopHook("recovery", &control);
     t = Clock::now();
     runtime::RecoveryOptions rec_options;
-    rec_options.containment.mode = run->options.mode;  // SEMANTICS.md 4: the task's engine
-    rec_options.containment.split_depth = run->options.split_depth;
+    rec_options.containment = run->options.containment;  // SEMANTICS.md 4: the task's engine
     if (const runtime::StageResult r =
             runtime::computeRecovery(spec, run->table, rec_options, control, &run->recovery);
         !r.ok()) {

@@ -67,15 +67,21 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                        {"count", ax.count}});
   }
   r["lattice"] = lattice;
-  const bool certified = options.mode == runtime::ContainmentMode::kCertified;
-  r["containment"] = {{"mode", containmentModeName(options.mode)},
-                      {"split_depth", certified ? nlohmann::json(options.split_depth) : nullptr},
+  const bool certified = options.containment.mode == runtime::ContainmentMode::kCertified;
+  r["containment"] = {{"mode", containmentModeName(options.containment.mode)},
+                      {"split_depth", certified ? nlohmann::json(options.containment.split_depth) : nullptr},
                       {"certified_gap", number(stats.containment_gap)},
                       {"unknown", stats.unknown},
                       {"boxes", stats.boxes},
                       {"failed_nlopt_runs", stats.failed_nlopt_runs}};
   r["util_bounds"] = {{"certified_gap_lo", number(stats.util_lo_gap)},
-                      {"certified_gap_hi", number(stats.util_hi_gap)}};
+                      {"certified_gap_hi", number(stats.util_hi_gap)},
+                      {"undecided_cells", stats.util_undecided},
+                      {"util_lo", options.certify_util ? "proven lower bound of the cell minimum"
+                                                       : "optimiser's value (not proved)"},
+                      {"util_lo_from_bound", options.certify_util
+                                                 ? nlohmann::json(stats.util_lo_from_bound)
+                                                 : nullptr}};
   r["memory"] = {{"cell_table_bytes_per_cell", stats.table_bytes_per_cell}};
 }
 

@@ -92,6 +92,8 @@ struct ContainmentEngine::Impl {
 
   const CompiledSpec& spec;
   ContainmentOptions options;
+  const RunControl* control = nullptr;  ///< of the classify() call under way, may be null
+  bool stopped = false;                 ///< control asked to stop during this classify()
   int n;
   int starts = 2;
   BoxOptimizer optimizer;
@@ -124,6 +126,7 @@ bool ContainmentEngine::Impl::sample(Prepared& p, std::span<const Interval> box,
   for (int s = 0; s < count; ++s) {
     pattern.point(s, box, x);  // point 0 is the centre
     const double v = fe.phi(x);
+    if (fe.overflowed()) continue;  // a double overflow is no evidence either way
     ev->found = std::max(ev->found, v);
     if (v > 0) return true;
     for (std::size_t k = 0; k < conj.size(); ++k) {
@@ -150,6 +153,10 @@ bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval>
     const auto k = static_cast<std::size_t>(std::find(all.begin(), all.end(), node) - all.begin());
     for (int j = 0; j < n; ++j) centre[j] = box[j].mid();
     const double vc = fe.nodePhiGrad(node, centre, grad);
+    if (fe.overflowed()) {  // no value, no gradient to search with: no evidence
+      *evidence_inside = false;
+      continue;
+    }
     if (!(vc <= 0)) {  // NaN (undefined) or a violation at the centre
       ev->found = std::max(ev->found, std::isnan(vc) ? kInf : vc);
       return true;
@@ -171,8 +178,9 @@ bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval>
     for (const auto& s : start_list) {
       const BoxRunResult r = optimizer.run(f, Sense::kMaximise, box, s, 0.0);
       if (r.outcome == RunOutcome::kFailed) ++ev->failed_runs;
-      if (r.outcome == RunOutcome::kConverged) converged = true;
       const double v = fe.phi(r.best_x);  // re-evaluated: the only value we use
+      if (fe.overflowed()) continue;  // neither a counterexample nor a maximum found
+      if (r.outcome == RunOutcome::kConverged) converged = true;
       ev->found = std::max(ev->found, v);
       if (v > 0) return true;
     }
@@ -226,6 +234,10 @@ int ContainmentEngine::Impl::splitDimension(std::span<const Interval> box,
 CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval> box, int depth,
                                           Evidence* ev) {
   FormulaEvaluator& fe = p.fe;
+  if (stopped || (control && control->stopRequested())) {
+    stopped = true;
+    return CellStatus::kUnknown;
+  }
   ++ev->boxes;
   const PhiBound b = fe.bound(box, true);
   if (b.lo > 0) {
@@ -260,11 +272,34 @@ CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval>
   left[dim].hi = mid;
   right[dim].lo = mid;
   const CellStatus a = prove(p, left, depth + 1, ev);
-  if (a == CellStatus::kOutside) return a;
+  if (a == CellStatus::kOutside || stopped) return a;
   const CellStatus c = prove(p, right, depth + 1, ev);
   if (c == CellStatus::kOutside) return c;
   return a == CellStatus::kInside && c == CellStatus::kInside ? CellStatus::kInside
                                                               : CellStatus::kUnknown;
+}
+
+bool ContainmentOptions::IsValid(std::string* error) const {
+  if (mode != ContainmentMode::kFast && mode != ContainmentMode::kCertified) {
+    *error = "ContainmentOptions.mode is neither fast nor certified (" +
+             std::to_string(static_cast<int>(mode)) + ")";
+    return false;
+  }
+  if (split_depth < 0 || split_depth > kMaxSplitDepth) {
+    *error = "ContainmentOptions.split_depth must be from 0 to " + std::to_string(kMaxSplitDepth) +
+             " (got " + std::to_string(split_depth) + ")";
+    return false;
+  }
+  if (nlopt_starts < 0 || nlopt_starts > 3) {
+    *error = "ContainmentOptions.nlopt_starts must be from 0 (the mode's default) to 3 (got " +
+             std::to_string(nlopt_starts) + ")";
+    return false;
+  }
+  if (max_evals < 1) {
+    *error = "ContainmentOptions.max_evals must be at least 1 (got " + std::to_string(max_evals) + ")";
+    return false;
+  }
+  return true;
 }
 
 ContainmentEngine::ContainmentEngine(const CompiledSpec& spec, ContainmentOptions options)
@@ -273,12 +308,21 @@ ContainmentEngine::ContainmentEngine(const CompiledSpec& spec, ContainmentOption
 ContainmentEngine::~ContainmentEngine() = default;
 
 ContainmentVerdict ContainmentEngine::classify(const Formula& formula,
-                                               std::span<const Interval> box) {
+                                               std::span<const Interval> box,
+                                               const RunControl* control) {
   Prepared& p = impl_->prepare(formula);
   if (impl_->options.mode == ContainmentMode::kFast) return impl_->classifyFast(p, box);
+  impl_->control = control;
+  impl_->stopped = false;
   Evidence ev;
   ContainmentVerdict v;
   v.status = impl_->prove(p, box, 0, &ev);
+  impl_->control = nullptr;
+  if (impl_->stopped) {
+    v.status = CellStatus::kUnknown;
+    v.stopped = true;
+    return v;
+  }
   v.phi_upper = v.status == CellStatus::kOutside ? kInf : ev.upper;
   v.phi_found = ev.found;
   v.boxes = ev.boxes;

@@ -7,20 +7,31 @@
 
 #include <memory>
 #include <span>
+#include <string>
 
 #include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
 #include "runtime/eval/interval.h"
+#include "runtime/exec/run_control.h"
 
 namespace lc::runtime {
 
+/// Deepest bisection a certified containment accepts (the language's split_depth range).
+inline constexpr int kMaxSplitDepth = 30;
+
+/// The containment engine's settings: one object for the task's cells and every static
+/// fault's FCT|w (SEMANTICS.md 4: a static fault is classified by the task's engine).
 struct ContainmentOptions {
   ContainmentMode mode = ContainmentMode::kCertified;
-  int split_depth = 4;  ///< certified: bisection depth for undecided boxes
+  int split_depth = 4;  ///< certified: bisection depth for undecided boxes, 0..kMaxSplitDepth
   /// Local NLopt runs per conjunct (distinct starts: best sample, gradient corner, centre);
-  /// 0 = the mode's default (fast 2, certified 3).
+  /// 0 = the mode's default (fast 2, certified 3); at most 3.
   int nlopt_starts = 0;
-  int max_evals = 60;   ///< evaluations per local run
+  int max_evals = 60;   ///< evaluations per local run, >= 1
+
+  /// False with *error naming the field and its range when a value is out of range (never
+  /// clamped: a stage returns the message as a kError StageResult).
+  bool IsValid(std::string* error) const;
 };
 
 /// A verdict with the evidence behind it.
@@ -33,6 +44,9 @@ struct ContainmentVerdict {
   double phi_found = 0;
   int boxes = 0;        ///< boxes examined (1 + the sub-boxes of bisection)
   int failed_runs = 0;  ///< NLopt runs that failed (never used as evidence)
+  /// The classification was cut short by RunControl::stopRequested(): status is kUnknown and
+  /// means nothing; the caller abandons its stage.
+  bool stopped = false;
 };
 
 class ContainmentEngine {
@@ -42,8 +56,11 @@ class ContainmentEngine {
   ContainmentEngine(const ContainmentEngine&) = delete;
   ContainmentEngine& operator=(const ContainmentEngine&) = delete;
 
-  /// Verdict of `formula` (literals over spec.tape outputs) over the box (radians).
-  ContainmentVerdict classify(const Formula& formula, std::span<const Interval> box);
+  /// Verdict of `formula` (literals over spec.tape outputs) over the box (radians). With
+  /// `control`, the bisection checks stopRequested() at every box (a cell at a deep
+  /// split_depth can take seconds) and returns a verdict marked `stopped` when asked to.
+  ContainmentVerdict classify(const Formula& formula, std::span<const Interval> box,
+                              const RunControl* control = nullptr);
 
  private:
   struct Impl;

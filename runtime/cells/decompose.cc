@@ -29,8 +29,13 @@ double secondsSince(Clock::time_point t0) {
 /// values do not depend on which thread did which chunk).
 struct alignas(64) ThreadStats {
   uint64_t inside = 0, outside = 0, unknown = 0, boxes = 0, failed_runs = 0;
+  uint64_t util_undecided = 0, util_lo_from_bound = 0;
   double containment_gap = 0;
   double util_lo_gap = 0, util_hi_gap = 0;
+  /// Lowest cell whose certificate contradicts the optimiser's values beyond the tolerance
+  /// (kNoCell if none), and the message for it.
+  CellId unsound_cell = kNoCell;
+  std::string unsound;
 };
 
 std::string axisCounts(const Lattice& lattice) {
@@ -46,16 +51,16 @@ std::string axisCounts(const Lattice& lattice) {
 bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
                    const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
   const Lattice& lattice = table->lattice;
-  ContainmentOptions copt;
-  copt.mode = options.mode;
-  copt.split_depth = options.split_depth;
+  const ContainmentOptions& copt = options.containment;
   return runChunks(lattice.cellCount64(), kChunkCells, control, "decompose", [&](int t) {
     return [&, t, engine = std::make_shared<ContainmentEngine>(spec, copt),
             box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
       ThreadStats& s = (*ts)[t];
       for (uint64_t c = begin; c < end; ++c) {
+        if (control.stopRequested()) return false;
         lattice.box(static_cast<CellId>(c), box);
-        const ContainmentVerdict v = engine->classify(spec.task, box);
+        const ContainmentVerdict v = engine->classify(spec.task, box, &control);
+        if (v.stopped) return false;
         table->status[c] = v.status;
         s.boxes += static_cast<uint64_t>(v.boxes);
         s.failed_runs += static_cast<uint64_t>(v.failed_runs);
@@ -68,40 +73,76 @@ bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
             break;
         }
       }
+      return true;
     };
   });
 }
 
-// Pass 2: util_lo / util_hi of every inside cell.
-bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
-                    const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
-  const Lattice& lattice = table->lattice;
+/// The utility bounder's settings for this decomposition.
+UtilBoundsOptions utilOptions(const DecomposeOptions& options) {
   UtilBoundsOptions uopt;
   uopt.certify = options.certify_util;
   // Multi-start search for the util extremes (they can sit in several local optima of a cell).
   // Certified: 4 starts and 64 interior samples found the sampled optimum in 3000 of 3000
   // random Puma cells at n_d = 20 (4^5 grid + 200 random points each); fast: 2 starts, 16
   // samples, missed 2 of 3000 by at most 1.8e-4 at a third of the cost.
-  const bool fast = options.mode == ContainmentMode::kFast;
+  const bool fast = options.containment.mode == ContainmentMode::kFast;
   uopt.starts = fast ? 2 : 4;
   uopt.interior = fast ? 16 : 64;
+  return uopt;
+}
+
+// Pass 2: util_lo / util_hi of every inside cell.
+bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
+                    const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
+  const Lattice& lattice = table->lattice;
+  const UtilBoundsOptions uopt = utilOptions(options);
   return runChunks(lattice.cellCount64(), kChunkCells, control, "utility", [&](int t) {
     return [&, t, bounder = std::make_shared<UtilBounder>(spec.tape, spec.util_output, uopt),
             box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
       ThreadStats& s = (*ts)[t];
       for (uint64_t c = begin; c < end; ++c) {
         if (table->status[c] != CellStatus::kInside) continue;
+        if (control.stopRequested()) return false;
         lattice.box(static_cast<CellId>(c), box);
         const UtilBounds u = bounder->bound(box);
+        s.failed_runs += static_cast<uint64_t>(u.failed_runs);
+        if (!std::isfinite(u.lo) || !std::isfinite(u.hi)) {
+          // No finite util found in a cell called inside (fast mode's evidence missed an
+          // infeasible point, or every evaluation overflowed): its utility is undecided, so
+          // the cell is too. It leaves the graph as unknown, counted (util_undecided).
+          table->status[c] = CellStatus::kUnknown;
+          ++s.util_undecided;  // moved from inside to unknown when the tallies are merged
+          continue;
+        }
         table->util_lo[c] = u.lo;
         table->util_hi[c] = u.hi;
-        s.failed_runs += static_cast<uint64_t>(u.failed_runs);
-        if (options.certify_util) {
-          // max(0, .): the optimiser's double value may sit an ulp past a tight bound.
-          s.util_lo_gap = std::max(s.util_lo_gap, std::max(0.0, u.lo - u.lo_bound));
-          s.util_hi_gap = std::max(s.util_hi_gap, std::max(0.0, u.hi_bound - u.hi));
+        if (!options.certify_util) continue;  // fast: the optimiser's values, not proved
+        double gap_lo = 0, gap_hi = 0;
+        std::string why;
+        if (!checkUtilCertificate(u, &gap_lo, &gap_hi, &why)) {
+          if (c < s.unsound_cell) {
+            s.unsound_cell = static_cast<CellId>(c);
+            s.unsound = why;
+          }
+          continue;
         }
+        // SEMANTICS.md 3 (revised): certified util_lo is a proven lower bound of the cell's
+        // minimum, so that L_lo is a guarantee: the optimiser's value where the certificate
+        // puts it within goal_tol of the minimum, else the certified bound itself.
+        if (!(gap_lo <= spec.goal_tol) && !std::isfinite(u.lo_bound)) {
+          table->status[c] = CellStatus::kUnknown;  // no proven bound at all: undecided
+          table->util_lo[c] = table->util_hi[c] = kNaN;
+          ++s.util_undecided;
+          continue;
+        }
+        s.util_lo_gap = std::max(s.util_lo_gap, gap_lo);
+        s.util_hi_gap = std::max(s.util_hi_gap, gap_hi);
+        if (gap_lo <= spec.goal_tol) continue;
+        table->util_lo[c] = u.lo_bound;
+        ++s.util_lo_from_bound;
       }
+      return true;
     };
   });
 }
@@ -119,6 +160,18 @@ std::string formatBytes(uint64_t bytes) {
   char buf[32];
   std::snprintf(buf, sizeof buf, u == 0 || v >= 100 ? "%.0f %s" : "%.1f %s", v, units[u]);
   return buf;
+}
+
+bool DecomposeOptions::IsValid(std::string* error) const {
+  if (!containment.IsValid(error)) {
+    *error = "DecomposeOptions.containment." + error->substr(error->find('.') + 1);
+    return false;
+  }
+  if (max_memory_bytes < 1) {
+    *error = "DecomposeOptions.max_memory_bytes must be at least 1 (got 0)";
+    return false;
+  }
+  return true;
 }
 
 DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads) {
@@ -148,6 +201,10 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   const auto t0 = Clock::now();
   *out = CellTable();
   *stats = DecomposeStats();
+  std::string invalid;
+  if (!options.IsValid(&invalid) || !utilOptions(options).IsValid(&invalid)) {
+    return {StageStatus::kError, "decomposition: " + invalid};
+  }
   if (spec.grid.n_d < 1) {
     return {StageStatus::kError, "n_d must be at least 1 (got " + std::to_string(spec.grid.n_d) + ")"};
   }
@@ -183,17 +240,31 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   if (!boundUtilities(spec, options, control, &table, &ts)) return control.stopResult("decomposition");
   stats->seconds_util = secondsSince(t2);
 
+  // An unsound certificate is a bug in an enclosure, never a property of the spec: the stage
+  // fails, naming the lowest such cell (thread order does not matter: lowest id).
+  const ThreadStats* unsound = nullptr;
+  for (const ThreadStats& s : ts) {
+    if (s.unsound_cell != kNoCell && (!unsound || s.unsound_cell < unsound->unsound_cell)) unsound = &s;
+  }
+  if (unsound) {
+    return {StageStatus::kError, "decomposition: utility certificate of cell " +
+                                     std::to_string(unsound->unsound_cell) + " is unsound: " +
+                                     unsound->unsound + " (an internal error; please report it)"};
+  }
+
   stats->in_limits = e.cells;
   stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
   stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
-  stats->containment_gap = options.mode == ContainmentMode::kFast ? kNaN : 0.0;
+  stats->containment_gap = options.containment.mode == ContainmentMode::kFast ? kNaN : 0.0;
   for (const ThreadStats& s : ts) {
     stats->inside += s.inside;
     stats->outside += s.outside;
     stats->unknown += s.unknown;
+    stats->util_undecided += s.util_undecided;
+    stats->util_lo_from_bound += s.util_lo_from_bound;
     stats->boxes += s.boxes;
     stats->failed_nlopt_runs += s.failed_runs;
-    if (options.mode != ContainmentMode::kFast) {
+    if (options.containment.mode != ContainmentMode::kFast) {
       stats->containment_gap = std::max(stats->containment_gap, s.containment_gap);
     }
     if (options.certify_util) {
@@ -201,6 +272,8 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
       stats->util_hi_gap = std::max(stats->util_hi_gap, s.util_hi_gap);
     }
   }
+  stats->inside -= stats->util_undecided;  // pass 1 counted them inside
+  stats->unknown += stats->util_undecided;
   const double table_bytes = static_cast<double>(table.status.capacity() * sizeof(CellStatus) +
                                                  table.util_lo.capacity() * sizeof(double) +
                                                  table.util_hi.capacity() * sizeof(double));

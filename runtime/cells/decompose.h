@@ -8,17 +8,28 @@
 #include <string>
 
 #include "runtime/cells/cell_table.h"
+#include "runtime/cells/containment.h"
 #include "ir/compiled_spec.h"
 #include "runtime/exec/run_control.h"
 
 namespace lc::runtime {
 
 struct DecomposeOptions {
-  ContainmentMode mode = ContainmentMode::kCertified;
-  int split_depth = 4;                     ///< certified: bisection depth of undecided cells
-  uint64_t max_memory_bytes = 8ull << 30;  ///< refuse before allocating more than this
+  /// The containment engine's settings (mode, split depth): the one object recovery's static
+  /// faults are classified with too (RecoveryOptions::containment), never copied field by field.
+  ContainmentOptions containment;
+  uint64_t max_memory_bytes = 8ull << 30;  ///< refuse before allocating more than this, >= 1
   /// Compute the interval certificate of util_lo/util_hi (default: in certified mode only).
+  /// With it, the exported util_lo is a proven lower bound of the cell's minimum
+  /// (SEMANTICS.md 3 revised): the optimiser's value where the certificate shows it within
+  /// spec.goal_tol of the minimum, else the certified bound; an inside cell without a finite
+  /// bound becomes unknown. Without it (fast), util_lo is the optimiser's value: a real
+  /// point's util, >= the true minimum, not proved. util_hi is always a value attained in the
+  /// cell.
   bool certify_util = true;
+
+  /// False with *error naming the field ("DecomposeOptions.containment.split_depth ...").
+  bool IsValid(std::string* error) const;
 };
 
 /// What a decomposition would allocate, from the spec alone (the memory guard).
@@ -37,11 +48,22 @@ DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads);
 
 struct DecomposeStats {
   uint64_t in_limits = 0, inside = 0, outside = 0, unknown = 0;
+  /// Cells containment called inside whose utility bounder found no finite util (fast mode's
+  /// evidence missed an infeasible point, or the evaluation overflowed everywhere): they are
+  /// counted unknown (included in `unknown`), never inside without utilities.
+  uint64_t util_undecided = 0;
+  /// certify_util: inside cells whose util_lo is the certified lower bound (the optimiser's
+  /// minimum not proved within goal_tol of the true minimum); the others export the
+  /// optimiser's value, proved within goal_tol.
+  uint64_t util_lo_from_bound = 0;
   /// Certified mode: largest (phi upper bound - largest phi found) over unknown cells, 0 when
   /// none is unknown; NaN in fast mode (nothing is proved).
   double containment_gap = 0;
-  /// Largest (util_lo - certified lower bound) and (certified upper bound - util_hi) over the
-  /// inside cells; NaN when not computed, +inf when some cell had no certificate.
+  /// Largest (optimiser's minimum - certified lower bound) and (certified upper bound -
+  /// util_hi) over the inside cells; NaN when not computed, +inf when some cell had no upper
+  /// certificate. A negative
+  /// gap within the rounding tolerance of the point evaluation (1024 ulps of max(1, |util|))
+  /// counts as 0; beyond it the stage fails with kError (an unsound enclosure).
   double util_lo_gap = 0, util_hi_gap = 0;
   uint64_t boxes = 0;              ///< boxes examined by containment (cells + bisection pieces)
   uint64_t failed_nlopt_runs = 0;  ///< NLopt runs that failed (never used as evidence)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace lc::runtime {
@@ -54,11 +55,12 @@ struct UtilBounder::Impl {
     grad_box.resize(n);
   }
 
-  /// The util value at x as the value evaluator gives it (the number we report).
-  double valueAt(std::span<const double> x) {
+  /// The util value at x as the value evaluator gives it (the number we report); NaN where
+  /// the evaluation overflowed (no value to report).
+  double valueAt(std::span<const double> point) {
     double v = 0;
-    value.eval(x, std::span<double>(&v, 1));
-    return v;
+    const EvalStatus st = value.eval(point, std::span<double>(&v, 1));
+    return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
   void certify(std::span<const Interval> box, UtilBounds* out);
@@ -123,11 +125,14 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
 // Sound enclosure of util over one box: the natural extension intersected with the affine
 // enclosure and (mean_value) the mean-value form around the centre, f(m) enclosed by an
 // interval evaluation at [m, m]. False if neither the natural nor the affine evaluation is
-// free of domain errors. *split: the side to bisect (widest, ties by affine sensitivity).
+// free of domain errors, or if the natural one overflowed. *split: the side to bisect (widest,
+// ties by affine sensitivity).
 bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, Interval* out,
                                 int* split) {
   Interval natural, aff;
   const bool natural_ok = interval.eval(box, std::span<Interval>(&natural, 1));
+  // An enclosure that overflowed certifies nothing (IntervalEvaluator::overflowed).
+  const bool overflow = interval.overflowed(0);
   const bool affine_ok = affine.eval(box, std::span<Interval>(&aff, 1));
   Interval e = natural;
   const double lo = std::max(e.lo, aff.lo), hi = std::min(e.hi, aff.hi);
@@ -152,7 +157,7 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, 
     }
   }
   *out = e;
-  return (natural_ok || affine_ok) && !std::isnan(e.lo) && !std::isnan(e.hi);
+  return !overflow && (natural_ok || affine_ok) && !std::isnan(e.lo) && !std::isnan(e.hi);
 }
 
 // Branch and bound on the certificate: a piece whose lower (upper) bound is more than kTol
@@ -189,6 +194,51 @@ void UtilBounder::Impl::certify(std::span<const Interval> box, UtilBounds* out) 
   refine(box, 0, true, true, out);
   if (std::isnan(out->lo_bound)) out->lo_bound = -kInf;
   if (std::isnan(out->hi_bound)) out->hi_bound = kInf;
+}
+
+namespace {
+
+double certificateTolerance(double value) {
+  return kCertificateUlps * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(value));
+}
+
+std::string numberText(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+bool UtilBoundsOptions::IsValid(std::string* error) const {
+  auto bad = [error](const char* field, const std::string& range, int got) {
+    *error = std::string("UtilBoundsOptions.") + field + " must be " + range + " (got " +
+             std::to_string(got) + ")";
+    return false;
+  };
+  if (starts < 1) return bad("starts", "at least 1", starts);
+  if (corners < 0) return bad("corners", "at least 0", corners);
+  if (interior < 0) return bad("interior", "at least 0", interior);
+  if (certify_depth < 0 || certify_depth > 30) return bad("certify_depth", "from 0 to 30", certify_depth);
+  if (max_evals < 1) return bad("max_evals", "at least 1", max_evals);
+  return true;
+}
+
+bool checkUtilCertificate(const UtilBounds& u, double* gap_lo, double* gap_hi, std::string* why) {
+  const double lo_gap = u.lo - u.lo_bound, hi_gap = u.hi_bound - u.hi;
+  if (lo_gap < -certificateTolerance(u.lo)) {
+    *why = "certified lower bound " + numberText(u.lo_bound) + " lies above util " +
+           numberText(u.lo) + " attained in the cell";
+    return false;
+  }
+  if (hi_gap < -certificateTolerance(u.hi)) {
+    *why = "certified upper bound " + numberText(u.hi_bound) + " lies below util " +
+           numberText(u.hi) + " attained in the cell";
+    return false;
+  }
+  *gap_lo = std::isnan(lo_gap) ? kInf : std::max(0.0, lo_gap);
+  *gap_hi = std::isnan(hi_gap) ? kInf : std::max(0.0, hi_gap);
+  return true;
 }
 
 UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBoundsOptions options)

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "runtime/eval/affine_eval.h"
@@ -27,6 +28,10 @@ struct UtilBoundsOptions {
   bool certify = true;   ///< compute the interval enclosure
   int certify_depth = 3; ///< bisection depth of the certificate's branch and bound
   int max_evals = 60;    ///< evaluations per local run
+
+  /// False with *error naming the field: starts >= 1, corners >= 0, interior >= 0,
+  /// certify_depth 0..30, max_evals >= 1.
+  bool IsValid(std::string* error) const;
 };
 
 struct UtilBounds {
@@ -38,6 +43,18 @@ struct UtilBounds {
   double hi_bound = 0;
   int failed_runs = 0;
 };
+
+/// The optimiser's util values are double evaluations of the tape (rounded at every
+/// operation) while the certificate encloses the exact real values, so a value may sit past a
+/// tight certified bound by its accumulated rounding error: up to kCertificateUlps ulps of
+/// max(1, |value|) (2.3e-13 for |value| <= 1; a tape of a few hundred operations).
+inline constexpr double kCertificateUlps = 1024;
+
+/// Checks u's certificate against its attained values. True with *gap_lo = lo - lo_bound and
+/// *gap_hi = hi_bound - hi (0 where negative within the tolerance above, +inf without a
+/// certificate); false with *why (both numbers) where a bound excludes a value attained in the
+/// box beyond that tolerance: an unsound enclosure, which a caller reports as an error.
+bool checkUtilCertificate(const UtilBounds& u, double* gap_lo, double* gap_hi, std::string* why);
 
 class UtilBounder {
  public:

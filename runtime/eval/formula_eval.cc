@@ -49,6 +49,7 @@ FormulaEvaluator::FormulaEvaluator(const Tape& spec_tape, const Formula& formula
   point_bounds_.assign(lit_outputs_.size(), Interval());
   grad_bounds_.assign(n_vars_, Interval());
   smear_.assign(n_vars_, 0.0);
+  lit_overflow_.assign(lit_outputs_.size(), 0);
 }
 
 void FormulaEvaluator::collect(uint32_t node, std::vector<uint32_t>* outputs) {
@@ -84,8 +85,12 @@ double FormulaEvaluator::combine(uint32_t node) const {
 }
 
 double FormulaEvaluator::phi(std::span<const double> x) {
+  overflowed_ = false;
   if (formula_.nodes.empty()) return -kInf;  // no task: every point satisfies it
-  if (value_) value_->eval(x, lit_values_);   // non-finite values are handled by combine()
+  if (value_) {
+    const EvalStatus st = value_->eval(x, lit_values_);  // non-finite: handled by combine()
+    overflowed_ = !st.ok && st.overflow;
+  }
   return combine(formula_.root);
 }
 
@@ -111,17 +116,20 @@ int FormulaEvaluator::activeLiteral(uint32_t node) const {
 double FormulaEvaluator::nodePhiGrad(uint32_t node, std::span<const double> x,
                                      std::span<double> grad) {
   std::fill(grad.begin(), grad.end(), 0.0);
+  overflowed_ = false;
   int lit = node_lit_[node];
   double v = 0;
   if (lit < 0) {
     if (!value_) return combine(node);
-    value_->eval(x, lit_values_);
+    const EvalStatus vs = value_->eval(x, lit_values_);
+    overflowed_ = !vs.ok && vs.overflow;
     v = combine(node);
     lit = activeLiteral(node);
     if (lit < 0 || !std::isfinite(v)) return v;  // no gradient to give
   }
   double h = 0;
   const EvalStatus st = gradient_->eval(x, static_cast<uint32_t>(lit), &h, grad);
+  if (!st.ok && st.overflow) overflowed_ = true;
   if (!st.ok || std::isnan(h)) return std::numeric_limits<double>::quiet_NaN();
   return node_lit_[node] >= 0 ? h : v;
 }
@@ -163,8 +171,11 @@ PhiBound FormulaEvaluator::bound(std::span<const Interval> box, bool refine) {
   }
   auto undecided = [](Interval b) { return b.lo <= 0 && b.hi > 0; };
   if (interval_) out.domain_ok = interval_->eval(box, lit_bounds_);
-  for (Interval& b : lit_bounds_) {
-    if (std::isnan(b.lo) || std::isnan(b.hi)) b = Interval::entire();
+  for (std::size_t i = 0; i < lit_bounds_.size(); ++i) {
+    lit_overflow_[i] = interval_->overflowed(static_cast<uint32_t>(i)) ? 1 : 0;
+    out.overflow = out.overflow || lit_overflow_[i];
+    Interval& b = lit_bounds_[i];
+    if (std::isnan(b.lo) || std::isnan(b.hi) || lit_overflow_[i]) b = Interval::entire();
   }
   if (!refine || !interval_) return finishBound(out);
   if (out.domain_ok && std::none_of(lit_bounds_.begin(), lit_bounds_.end(), undecided)) {
@@ -208,7 +219,12 @@ void FormulaEvaluator::meanValueRefine(std::span<const Interval> box) {
   }
 }
 
-PhiBound FormulaEvaluator::finishBound(PhiBound out) const {
+PhiBound FormulaEvaluator::finishBound(PhiBound out) {
+  // A literal whose natural enclosure overflowed stays undecided whatever the refinements
+  // gave (their intersections would narrow it again): never a certificate.
+  for (std::size_t i = 0; i < lit_bounds_.size(); ++i) {
+    if (lit_overflow_[i]) lit_bounds_[i] = Interval::entire();
+  }
   const Interval root = combineBound(formula_.root);
   out.lo = root.lo;
   out.hi = root.hi;

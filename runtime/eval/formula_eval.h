@@ -25,6 +25,10 @@ struct PhiBound {
   /// bound over the whole box (undefined points violate the task), so it cannot prove inside.
   /// lo stays sound (every defined point has phi >= lo, undefined points violate anyway).
   bool domain_ok = true;
+  /// Some literal's natural enclosure overflowed (IntervalEvaluator::overflowed): that
+  /// literal's bound is taken as [-inf, inf], undecided, so it proves neither inside nor
+  /// outside.
+  bool overflow = false;
 };
 
 class FormulaEvaluator {
@@ -46,6 +50,9 @@ class FormulaEvaluator {
   /// phi of `node` at x and its gradient: the literal's gradient, or for an and/or node the
   /// gradient of its active literal (a subgradient). NaN where undefined.
   double nodePhiGrad(uint32_t node, std::span<const double> x, std::span<double> grad);
+  /// Whether the last phi() or nodePhiGrad() call met a double overflow (EvalStatus::overflow):
+  /// its value is then no evidence about the task, neither a violation nor a pass.
+  bool overflowed() const { return overflowed_; }
 
   /// Enclosure of phi over the box: the natural interval extension; with `refine`, where it
   /// leaves a literal undecided (lo <= 0 < hi) or reports a domain error, also the affine
@@ -64,7 +71,7 @@ class FormulaEvaluator {
   Interval combineBound(uint32_t node) const;
   int activeLiteral(uint32_t node) const;
   void meanValueRefine(std::span<const Interval> box);
-  PhiBound finishBound(PhiBound out) const;
+  PhiBound finishBound(PhiBound out);
   void collect(uint32_t node, std::vector<uint32_t>* outputs);
 
   const Formula& formula_;
@@ -82,6 +89,8 @@ class FormulaEvaluator {
   std::vector<Interval> lit_bounds_;
   std::vector<Interval> point_box_, point_bounds_, grad_bounds_;
   std::vector<double> smear_;
+  std::vector<char> lit_overflow_;  ///< per literal: its natural enclosure overflowed
+  bool overflowed_ = false;
 };
 
 }  // namespace lc::runtime

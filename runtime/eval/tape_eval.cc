@@ -62,7 +62,11 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
     const int n = operandCount(in.op);
     const bool finite_in = (n < 1 || std::isfinite(s[in.a])) &&
                            (n < 2 || std::isfinite(s[in.b])) && (n < 3 || std::isfinite(s[in.c]));
-    if (finite_in) return {false, i};
+    if (finite_in) {
+      // Operands in the op's domain (ir/op_table.h): the non-finite result is an overflow.
+      return {false, i,
+              inDomain(in.op, n > 0 ? s[in.a] : 0.0, n > 1 ? s[in.b] : 0.0, static_cast<int32_t>(in.b))};
+    }
   }
   return {};
 }
@@ -417,6 +421,7 @@ IntervalEvaluator::IntervalEvaluator(const Tape& tape)
       low_face_(tape.n_vars, Interval()),
       high_face_(tape.n_vars, Interval()),
       violated_(tape.code.size(), 0),
+      overflowed_(tape.code.size(), 0),
       live_(tape.n_slots, 0) {
   for (const Instr& ins : tape.code) {
     if (ins.op == Op::kConst) slots_[ins.out] = Interval(tape.constants.at(ins.a));
@@ -426,7 +431,11 @@ IntervalEvaluator::IntervalEvaluator(const Tape& tape)
 template <bool kPartials>
 bool IntervalEvaluator::forward(std::span<const Interval> x) {
   if (any_violation_) std::fill(violated_.begin(), violated_.end(), 0);
+  if (any_overflow_) std::fill(overflowed_.begin(), overflowed_.end(), 0);
   any_violation_ = false;
+  any_overflow_ = false;
+  constexpr double kMax = std::numeric_limits<double>::max();
+  auto bounded = [kMax](Interval v) { return std::fabs(v.lo) < kMax && std::fabs(v.hi) < kMax; };
   Interval* s = slots_.data();
   for (std::size_t k = 0; k < tape_.code.size(); ++k) {
     const Instr& in = tape_.code[k];
@@ -436,6 +445,14 @@ bool IntervalEvaluator::forward(std::span<const Interval> x) {
     if (!ok) {
       violated_[k] = 1;
       any_violation_ = true;
+    } else if (in.op != Op::kVar && in.op != Op::kGate && !bounded(s[in.out])) {
+      // Overflow: finite operands, an endpoint past the double range (kGate's -inf is a value).
+      const int n = operandCount(in.op);
+      if ((n < 1 || bounded(s[in.a])) && (n < 2 || bounded(s[in.b])) &&
+          (n < 3 || bounded(s[in.c]))) {
+        overflowed_[k] = 1;
+        any_overflow_ = true;
+      }
     }
     if constexpr (kPartials) intervalPartials(in, s, s[in.out], partials_[k]);
   }
@@ -444,6 +461,16 @@ bool IntervalEvaluator::forward(std::span<const Interval> x) {
 
 bool IntervalEvaluator::domainOk(std::span<const uint32_t> roots) {
   if (!any_violation_) return true;
+  return !anyLive(roots, violated_);
+}
+
+bool IntervalEvaluator::overflowed(uint32_t output) {
+  if (!any_overflow_) return false;
+  const uint32_t slot = tape_.outputs.at(output);
+  return anyLive({&slot, 1}, overflowed_);
+}
+
+bool IntervalEvaluator::anyLive(std::span<const uint32_t> roots, const std::vector<char>& flags) {
   // A violation counts only where the roots depend on it over the box: not in the branch of a
   // select or gate that its condition rules out on the whole box.
   std::fill(live_.begin(), live_.end(), 0);
@@ -452,7 +479,7 @@ bool IntervalEvaluator::domainOk(std::span<const uint32_t> roots) {
   for (std::size_t k = tape_.code.size(); k-- > 0;) {
     const Instr& in = tape_.code[k];
     if (!live_[in.out]) continue;
-    if (violated_[k]) return false;
+    if (flags[k]) return true;
     const int n = operandCount(in.op);
     if (opInfo(in.op).conditional) {  // the condition, and the branches it may take
       const Interval h = s[in.a];
@@ -465,7 +492,7 @@ bool IntervalEvaluator::domainOk(std::span<const uint32_t> roots) {
     if (n > 1) live_[in.b] = 1;
     if (n > 2) live_[in.c] = 1;
   }
-  return true;
+  return false;
 }
 
 bool IntervalEvaluator::eval(std::span<const Interval> x, std::span<Interval> out) {

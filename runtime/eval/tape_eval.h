@@ -19,6 +19,10 @@ namespace lc::runtime {
 struct EvalStatus {
   bool ok = true;
   uint32_t bad_instr = 0;  ///< valid when !ok
+  /// Valid when !ok: the bad instruction's operands lie in its domain, so its non-finite
+  /// result is a double overflow (a real number too large for a double, e.g. 1e308 * 10),
+  /// not an undefined value. Such a point is no evidence about the task either way.
+  bool overflow = false;
 };
 
 /// Value of every output at one point (double).
@@ -71,6 +75,12 @@ class IntervalEvaluator {
   /// of the box where the expression is defined. Violations in a select/gate branch that the
   /// condition rules out on the whole box do not count.
   bool eval(std::span<const Interval> x, std::span<Interval> out);
+  /// After eval(): whether output k's enclosure depends on an operation that overflowed (an
+  /// endpoint at +-inf or +-DBL_MAX from finite operands, where no domain was violated: a real
+  /// bound past the double range). Such an enclosure is sound for the reals but proves
+  /// nothing about what the point evaluators compute (they overflow there): a caller must
+  /// treat it as undecided, never as a certificate.
+  bool overflowed(uint32_t output);
   /// Interval value and interval gradient (reverse mode over intervals) of one output: a sound
   /// enclosure of the gradient over the whole box, as the mean-value form needs.
   bool evalGradient(std::span<const Interval> x, uint32_t output, Interval* value,
@@ -101,6 +111,9 @@ class IntervalEvaluator {
   bool forward(std::span<const Interval> x);
   /// After forward(): false if a recorded violation lies in what the roots depend on.
   bool domainOk(std::span<const uint32_t> roots);
+  /// After forward(): true if an instruction flagged in `flags` lies in what the roots
+  /// depend on over the box (not in a select/gate branch the box rules out).
+  bool anyLive(std::span<const uint32_t> roots, const std::vector<char>& flags);
 
   const Tape& tape_;
   std::vector<Interval> slots_;
@@ -110,8 +123,10 @@ class IntervalEvaluator {
   std::vector<Interval> grad_;     ///< meanValue: gradient enclosure
   std::vector<Interval> low_face_, high_face_;  ///< enclose: faces of the monotone axes
   std::vector<char> violated_;  ///< per instruction: domain violated in the last sweep
+  std::vector<char> overflowed_;  ///< per instruction: overflowed in the last sweep
   std::vector<char> live_;      ///< per slot: domainOk scratch
   bool any_violation_ = false;
+  bool any_overflow_ = false;
 };
 
 }  // namespace lc::runtime

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "runtime/exec/run_control.h"
@@ -20,7 +21,9 @@ namespace lc::runtime {
 
 /// Runs body(state, i) for i in [0, count) on min(control.threads, count) threads; each thread
 /// first builds its own state with make_state() (buffers, an engine). Stops handing out items
-/// when control.stopRequested(); returns false then. An exception thrown by a body is
+/// when control.stopRequested(); returns false then. A body that itself checks for a stop
+/// within a long item returns bool: false means it stopped part-way (the loop then ends and
+/// returns false); a void body always finishes its item. An exception thrown by a body is
 /// rethrown here after all threads have stopped.
 template <class MakeState, class Body>
 bool forEachIndexParallel(uint64_t count, const RunControl& control, MakeState make_state,
@@ -40,7 +43,14 @@ bool forEachIndexParallel(uint64_t count, const RunControl& control, MakeState m
           stopped = true;
           return;
         }
-        body(state, i);
+        if constexpr (std::is_same_v<decltype(body(state, i)), bool>) {
+          if (!body(state, i)) {
+            stopped = true;
+            return;
+          }
+        } else {
+          body(state, i);
+        }
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mutex);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <queue>
 
@@ -232,9 +233,27 @@ class Search {
 
 }  // namespace
 
+bool ExtremumOptions::IsValid(std::string* error) const {
+  auto bad = [error](const char* field, const char* range, double got) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", got);
+    *error = std::string("ExtremumOptions.") + field + " must be " + range + " (got " + buf + ")";
+    return false;
+  };
+  if (corners < 0) return bad("corners", "at least 0", corners);
+  if (interior < 0) return bad("interior", "at least 0", interior);
+  if (local_runs < 0) return bad("local_runs", "at least 0", local_runs);
+  if (local_evals < 1) return bad("local_evals", "at least 1", local_evals);
+  if (!(std::isfinite(rel_tol) && rel_tol >= 0)) return bad("rel_tol", "a finite number >= 0", rel_tol);
+  if (max_boxes < 1) return bad("max_boxes", "at least 1", static_cast<double>(max_boxes));
+  if (!(std::isfinite(max_work) && max_work > 0)) return bad("max_work", "a finite number > 0", max_work);
+  return true;
+}
+
 ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
                             std::span<const Interval> box, const ExtremumOptions& options) {
   ExtremumResult r;
+  if (!options.IsValid(&r.error)) return r;
   if (box.size() != tape.n_vars || output >= tape.outputs.size()) {
     r.error = "internal: the box or the output does not match the tape";
     return r;

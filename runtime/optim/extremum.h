@@ -41,6 +41,10 @@ struct ExtremumOptions {
   /// true the search stops and the result is !ok with `stopped` set (Ctrl-C, --time-limit
   /// during a compile). Empty: never stops early.
   std::function<bool()> should_stop;
+
+  /// False with *error naming the field: corners, interior, local_runs >= 0, local_evals >= 1,
+  /// rel_tol finite >= 0, max_boxes >= 1, max_work finite > 0.
+  bool IsValid(std::string* error) const;
 };
 
 struct ExtremumResult {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace lc::runtime {
 
@@ -117,11 +118,25 @@ void pullToBoundary(const UtilFn& util, std::span<const double> lo, std::span<co
 
 }  // namespace
 
+bool JiTargetOptions::IsValid(std::string* error) const {
+  auto bad = [error](const char* field, const char* range, double got) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", got);
+    *error = std::string("JiTargetOptions.") + field + " must " + range + " (got " + buf + ")";
+    return false;
+  };
+  if (!(std::isfinite(horizon) && horizon > 0)) return bad("horizon", "be a finite number > 0", horizon);
+  if (!(goal_tol > 0 && goal_tol < 1)) return bad("goal_tol", "lie in (0, 1)", goal_tol);
+  if (max_evals < 1) return bad("max_evals", "be at least 1", max_evals);
+  return true;
+}
+
 JiTarget findJiTarget(const UtilFn& util, std::span<const double> lo, std::span<const double> hi,
                       std::span<const double> start,
                       const std::vector<std::vector<double>>& seeds,
                       const JiTargetOptions& options) {
   JiTarget r;
+  if (!options.IsValid(&r.message)) return r;
   const std::size_t n = start.size();
   std::vector<std::vector<double>> starts;
   starts.emplace_back(start.begin(), start.end());

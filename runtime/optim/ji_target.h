@@ -20,6 +20,10 @@ struct JiTargetOptions {
   double horizon = 1.0;   ///< T: util = T is "goal reached"
   double goal_tol = 1e-6;
   int max_evals = 400;    ///< per local run
+
+  /// False with *error naming the field: horizon finite > 0, goal_tol in (0, 1),
+  /// max_evals >= 1.
+  bool IsValid(std::string* error) const;
 };
 
 struct JiTarget {

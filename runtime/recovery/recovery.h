@@ -35,9 +35,12 @@ namespace lc::runtime {
 inline constexpr double kTargetTolerance = 1e-12;
 
 struct RecoveryOptions {
-  /// Engine settings for static faults' FCT|w (the same engine and mode as the task's
-  /// decomposition: the caller copies spec.grid or the --containment override).
+  /// Engine settings for static faults' FCT|w: the task's own (DecomposeOptions::containment
+  /// of the decomposition the table came from, passed as one object; SEMANTICS.md 4).
   ContainmentOptions containment;
+
+  /// False with *error naming the field ("RecoveryOptions.containment.split_depth ...").
+  bool IsValid(std::string* error) const;
 };
 
 /// Scratch reused across the faults of one table: the union-find forest, BFS distances, border

@@ -20,6 +20,8 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
   if (fault.kind != FaultSpec::Kind::kStatic) {
     return {StageStatus::kError, "fault '" + fault.name + "' is not a static fault"};
   }
+  std::string invalid;
+  if (!options.IsValid(&invalid)) return {StageStatus::kError, "fault region: " + invalid};
   const Lattice& lat = table.lattice;
   const uint64_t n = lat.cellCount();
   region->assign(n, 0);
@@ -35,26 +37,38 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
         return Worker{std::make_unique<ContainmentEngine>(spec, options),
                       std::vector<Interval>(static_cast<std::size_t>(lat.dims()))};
       },
-      [&](Worker& w, uint64_t chunk) {
+      [&](Worker& w, uint64_t chunk) -> bool {
         const uint64_t end = std::min(n, (chunk + 1) * kChunk);
         for (uint64_t c = chunk * kChunk; c < end; ++c) {
           const auto id = static_cast<CellId>(c);
           if (!table.inside(id)) continue;
+          if (control.stopRequested()) return false;  // per cell: a stop acts within a chunk
           lat.box(id, w.box);
           // A fault is applicable only where the cell is inside FCT|w (eq. 8's w_i(q) <= 0):
           // "unknown" counts as not inside, as for the task.
-          (*region)[c] = w.engine->classify(fault.constraint, w.box).status == CellStatus::kInside;
+          const ContainmentVerdict v = w.engine->classify(fault.constraint, w.box, &control);
+          if (v.stopped) return false;
+          (*region)[c] = v.status == CellStatus::kInside;
         }
         progress.add(1);
+        return true;
       });
   if (!finished) return control.stopResult("fault region");
   progress.finish();
   return {};
 }
 
+bool RecoveryOptions::IsValid(std::string* error) const {
+  if (containment.IsValid(error)) return true;
+  *error = "RecoveryOptions.containment." + error->substr(error->find('.') + 1);
+  return false;
+}
+
 StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
                             const RecoveryOptions& options, const RunControl& control,
                             RecoveryResult* out) {
+  std::string invalid;
+  if (!options.IsValid(&invalid)) return {StageStatus::kError, "recovery: " + invalid};
   if (static_cast<std::size_t>(table.lattice.dims()) != spec.joints.size()) {
     return {StageStatus::kError, "recovery: the cell table has " +
                                      std::to_string(table.lattice.dims()) + " joints, the spec " +

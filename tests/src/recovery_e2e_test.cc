@@ -120,7 +120,7 @@ class RecoveryE2E : public ::testing::Test {
     ASSERT_TRUE(runtime::decompose(compiled_->spec, decompose_options, control, table_, &stats).ok());
     rec_ = new runtime::RecoveryResult;
     runtime::RecoveryOptions rec_options;
-    rec_options.containment = {decompose_options.mode, decompose_options.split_depth};
+    rec_options.containment = decompose_options.containment;
     ASSERT_TRUE(runtime::computeRecovery(compiled_->spec, *table_, rec_options, control, rec_).ok());
   }
   static void TearDownTestSuite() {

@@ -214,5 +214,74 @@ TEST(BoxOptimizer, ConvergesInsideTheBoxAndReportsUndefinedPoints) {
   EXPECT_GT(e.best_value, -1.0);
 }
 
+// A bound or a point value that overflowed the double range is no proof either way (issue
+// 16: certified mode read such a bound as a certificate). Literal 0: h = -1e308 * q1 / deg,
+// which holds for q1 >= 0 but overflows to -inf past q1 = 1.8 deg (and +inf for q1 < -1.8
+// deg); literal 1: h = 1000 - sqrt((1e300 cos q1)^2 + (1e300 sin q1)^2), which holds
+// everywhere (|p| = 1e300) but whose square overflows at every point.
+CompiledSpec overflowSpec(int literal) {
+  TapeBuilder b(2);
+  const uint32_t q1 = b.var(0);
+  const uint32_t deg_q1 = b.op(Op::kMul, q1, b.constant(180 / M_PI));
+  b.output(b.op(Op::kNeg, b.op(Op::kMul, b.constant(1e308), deg_q1)), "big");
+  const uint32_t x = b.op(Op::kMul, b.constant(1e300), b.op(Op::kCos, q1));
+  const uint32_t y = b.op(Op::kMul, b.constant(1e300), b.op(Op::kSin, q1));
+  const uint32_t norm = b.op(Op::kSqrt, b.op(Op::kAdd, b.op(Op::kSqr, x), b.op(Op::kSqr, y)));
+  b.output(b.op(Op::kSub, b.constant(1000), norm), "huge_reach");
+  CompiledSpec spec;
+  spec.joints = {testing::joint("q1", -180, 180), testing::joint("q2", -180, 180)};
+  spec.task.root = addLiteral(&spec.task, static_cast<uint32_t>(literal));
+  spec.tape = b.take();
+  return spec;
+}
+
+TEST(Containment, OverflowIsNeverACertificate) {
+  const std::vector<Interval> holds = {{0, deg(60)}, {0, deg(60)}};
+  const std::vector<Interval> far = {{deg(60), deg(120)}, {0, deg(60)}};
+  const std::vector<Interval> violated = {{deg(-120), deg(-60)}, {0, deg(60)}};
+  for (ContainmentMode m : {ContainmentMode::kFast, ContainmentMode::kCertified}) {
+    SCOPED_TRACE(m == ContainmentMode::kFast ? "fast" : "certified");
+    const CompiledSpec big = overflowSpec(0);
+    ContainmentEngine engine(big, mode(m));
+    // It holds on [0, 60] deg: called outside before (an overflowed value read as a violation).
+    EXPECT_NE(engine.classify(big.task, holds).status, CellStatus::kOutside);
+    // Every value overflows: undecided, neither inside (hi = -DBL_MAX) nor outside.
+    EXPECT_EQ(engine.classify(big.task, far).status, CellStatus::kUnknown);
+    EXPECT_EQ(engine.classify(big.task, violated).status, CellStatus::kUnknown);
+    const CompiledSpec huge = overflowSpec(1);
+    ContainmentEngine huge_engine(huge, mode(m));
+    // Called inside before: the enclosure [1.3e154, inf] of |p| is "proof" of 1000 - |p| <= 0.
+    EXPECT_EQ(huge_engine.classify(huge.task, holds).status, CellStatus::kUnknown);
+  }
+}
+
+// Option validation (issue 10): a bad value is an error naming the field, never clamped.
+TEST(ContainmentOptions, IsValidNamesTheField) {
+  std::string error;
+  EXPECT_TRUE(ContainmentOptions{}.IsValid(&error));
+  const auto bad = [](auto set) {
+    ContainmentOptions o;
+    set(o);
+    std::string e;
+    EXPECT_FALSE(o.IsValid(&e));
+    return e;
+  };
+  EXPECT_EQ(bad([](ContainmentOptions& o) { o.split_depth = -1; }),
+            "ContainmentOptions.split_depth must be from 0 to 30 (got -1)");
+  EXPECT_EQ(bad([](ContainmentOptions& o) { o.split_depth = 31; }),
+            "ContainmentOptions.split_depth must be from 0 to 30 (got 31)");
+  EXPECT_EQ(bad([](ContainmentOptions& o) { o.nlopt_starts = 4; }),
+            "ContainmentOptions.nlopt_starts must be from 0 (the mode's default) to 3 (got 4)");
+  EXPECT_EQ(bad([](ContainmentOptions& o) { o.max_evals = 0; }),
+            "ContainmentOptions.max_evals must be at least 1 (got 0)");
+  EXPECT_EQ(bad([](ContainmentOptions& o) { o.mode = static_cast<ContainmentMode>(7); }),
+            "ContainmentOptions.mode is neither fast nor certified (7)");
+  ContainmentOptions edge;
+  edge.split_depth = 30;
+  edge.nlopt_starts = 3;
+  edge.max_evals = 1;
+  EXPECT_TRUE(edge.IsValid(&error)) << error;
+}
+
 }  // namespace
 }  // namespace lc::runtime

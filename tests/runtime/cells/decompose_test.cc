@@ -41,8 +41,8 @@ CompiledSpec reachSpec(int n_d, ContainmentMode m) {
 
 DecomposeOptions optionsFor(const CompiledSpec& spec) {
   DecomposeOptions o;
-  o.mode = spec.grid.containment;
-  o.split_depth = spec.grid.split_depth;
+  o.containment.mode = spec.grid.containment;
+  o.containment.split_depth = spec.grid.split_depth;
   o.certify_util = true;
   return o;
 }
@@ -98,8 +98,10 @@ TEST(Decompose, UtilityBoundsBracketSamples) {
   ASSERT_TRUE(decompose(spec, optionsFor(spec), control, &table, &stats).ok());
   ASSERT_GT(stats.inside, 0u);
   ASSERT_GT(stats.outside, 0u);
-  EXPECT_GE(stats.util_lo_gap, 0);
-  EXPECT_GE(stats.util_hi_gap, 0);
+  // Every inside cell has a certificate (an unsound one fails the stage: util_bounds_test.cc).
+  EXPECT_TRUE(std::isfinite(stats.util_lo_gap));
+  EXPECT_TRUE(std::isfinite(stats.util_hi_gap));
+  EXPECT_EQ(stats.util_undecided, 0u);
   const Tape util = spec.tape.extract({spec.util_output});
   ValueEvaluator value(util);
   std::vector<Interval> box(2);
@@ -199,6 +201,111 @@ TEST(Decompose, StopRequestLeavesNothing) {
   r = decompose(spec, optionsFor(spec), timed, &table, &stats);
   EXPECT_EQ(r.status, StageStatus::kTimeLimit);
   EXPECT_TRUE(table.status.empty());
+}
+
+// SEMANTICS.md 3 (revised): in certified mode util_lo is a proven lower bound of the cell's
+// minimum, so L_lo is a guarantee; fast mode exports the optimiser's values. The task is an
+// `or` ((q1 <= 1.5) or (q2 <= 1.5)); util = 0.6 + 0.2 sin(q1) cos(q2) minus a narrow dip of
+// depth 0.3 around (0.3, 0.2) rad (radius about 0.007 rad: between the sample points, and
+// flat where they are, so a local optimiser misses it while the interval certificate cannot).
+// Every inside cell is sampled on a 41 x 41 grid plus the dip's centre when it lies in the
+// cell: the smallest sample must be >= util_lo - goal_tol (util_lo may be the optimiser's
+// value only where the certificate proves it within goal_tol).
+CompiledSpec dipSpec() {
+  testing::TapeBuilder b(2);
+  const uint32_t q1 = b.var(0), q2 = b.var(1);
+  const uint32_t wave = b.op(Op::kMul, b.constant(0.2),
+                             b.op(Op::kMul, b.op(Op::kSin, q1), b.op(Op::kCos, q2)));
+  const uint32_t r2 = b.op(Op::kAdd, b.op(Op::kSqr, b.op(Op::kSub, q1, b.constant(0.3))),
+                           b.op(Op::kSqr, b.op(Op::kSub, q2, b.constant(0.2))));
+  const uint32_t dip = b.op(Op::kMul, b.constant(0.3),
+                            b.op(Op::kExp, b.op(Op::kMul, b.constant(-20000), r2)));
+  b.output(b.op(Op::kSub, b.op(Op::kAdd, b.constant(0.6), wave), dip), "util");
+  b.output(b.op(Op::kSub, q1, b.constant(1.5)), "q1_low");
+  b.output(b.op(Op::kSub, q2, b.constant(1.5)), "q2_low");
+  CompiledSpec spec;
+  spec.name = "dip_test";
+  spec.joints = {testing::joint("q1", -180, 180), testing::joint("q2", -180, 180)};
+  spec.util_output = 0;
+  const uint32_t a = testing::addLiteral(&spec.task, 1), c = testing::addLiteral(&spec.task, 2);
+  spec.task.root = testing::addNode(&spec.task, Formula::Kind::kOr, {a, c});
+  spec.tape = b.take();
+  spec.grid.n_d = 12;
+  return spec;
+}
+
+TEST(Decompose, CertifiedUtilLoIsAProvenLowerBound) {
+  const CompiledSpec spec = dipSpec();
+  const Tape util = spec.tape.extract({spec.util_output});
+  ValueEvaluator value(util);
+  const double dip_q[2] = {0.3, 0.2};
+  for (ContainmentMode m : {ContainmentMode::kCertified, ContainmentMode::kFast}) {
+    SCOPED_TRACE(m == ContainmentMode::kFast ? "fast" : "certified");
+    DecomposeOptions options;
+    options.containment.mode = m;
+    options.certify_util = m == ContainmentMode::kCertified;
+    CellTable table;
+    DecomposeStats stats;
+    ASSERT_TRUE(decompose(spec, options, RunControl{}, &table, &stats).ok());
+    ASSERT_GT(stats.inside, 100u);
+    std::vector<Interval> box(2);
+    int dip_cells = 0;
+    double dip_util_lo = 0;
+    for (CellId c = 0; c < table.lattice.cellCount(); ++c) {
+      if (!table.inside(c)) continue;
+      table.lattice.box(c, box);
+      double lo = INFINITY;
+      auto sample = [&](double x, double y) {
+        const double q[2] = {x, y};
+        double u = 0;
+        value.eval(q, std::span<double>(&u, 1));
+        lo = std::min(lo, u);
+      };
+      for (int i = 0; i <= 40; ++i) {
+        for (int k = 0; k <= 40; ++k) {
+          sample(box[0].lo + box[0].width() * i / 40, box[1].lo + box[1].width() * k / 40);
+        }
+      }
+      if (box[0].contains(dip_q[0]) && box[1].contains(dip_q[1])) {
+        sample(dip_q[0], dip_q[1]);
+        ++dip_cells;
+        dip_util_lo = table.util_lo[c];
+      }
+      if (m == ContainmentMode::kCertified) {
+        EXPECT_GE(lo, table.util_lo[c] - spec.goal_tol) << "cell " << c;
+      }
+      EXPECT_LE(table.util_lo[c], table.util_hi[c]) << c;
+    }
+    ASSERT_EQ(dip_cells, 1);
+    if (m == ContainmentMode::kCertified) {
+      EXPECT_LE(dip_util_lo, 0.6 + 0.2 * std::sin(0.3) * std::cos(0.2) - 0.3 + 1e-12);
+      EXPECT_GT(stats.util_lo_from_bound, 0u);
+    } else {
+      // Fast mode reports the optimiser's value: here above the dip's minimum (not proved).
+      EXPECT_GT(dip_util_lo, 0.6 + 0.2 * std::sin(0.3) * std::cos(0.2) - 0.3 + 0.1);
+    }
+  }
+}
+
+// Option validation at the stage entry (issue 10): a StageResult error naming the field.
+TEST(Decompose, InvalidOptionsAreAnErrorNamingTheField) {
+  DecomposeOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error));
+  o.containment.split_depth = 40;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "DecomposeOptions.containment.split_depth must be from 0 to 30 (got 40)");
+  const CompiledSpec spec = reachSpec(12, ContainmentMode::kCertified);
+  CellTable table;
+  DecomposeStats stats;
+  const StageResult r = decompose(spec, o, RunControl{}, &table, &stats);
+  EXPECT_EQ(r.status, StageStatus::kError);
+  EXPECT_EQ(r.message, "decomposition: " + error);
+  EXPECT_TRUE(table.status.empty());
+  o = DecomposeOptions();
+  o.max_memory_bytes = 0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "DecomposeOptions.max_memory_bytes must be at least 1 (got 0)");
 }
 
 }  // namespace

@@ -574,5 +574,45 @@ TEST(ValueEvaluator, BatchAgreesWithPointwiseAndSinCosFusionIsExact) {
   }
 }
 
+// A double overflow (finite operands in the domain, a result past the double range) is told
+// apart from an undefined value, at points and over boxes (issue 16: an overflowed bound was
+// read as a proof). Outputs: 0 = 1e308 * x - 1 (overflows for x > ~1.8), 1 = sqrt(x) - 1
+// (undefined for x < 0), 2 = a gate whose -inf is a value, not an overflow.
+TEST(Evaluators, OverflowIsToldApartFromDomainErrors) {
+  TapeBuilder t(1);
+  const uint32_t x = t.var(0);
+  t.output(t.op(Op::kSub, t.op(Op::kMul, t.constant(1e308), x), t.constant(1)), "big");
+  t.output(t.op(Op::kSub, t.op(Op::kSqrt, x), t.constant(1)), "sqrt");
+  t.output(t.op(Op::kGate, x, t.constant(2)), "gate");
+  const Tape tape = t.take();
+  ValueEvaluator ve(tape);
+  double out[3];
+  EvalStatus st = ve.eval(std::vector<double>{1.0}, out);
+  EXPECT_TRUE(st.ok);  // the gate's -inf (x > 0: its constraint fails) is a value
+  st = ve.eval(std::vector<double>{10.0}, out);
+  EXPECT_FALSE(st.ok);
+  EXPECT_TRUE(st.overflow);
+  EXPECT_EQ(out[0], kInf);
+  st = ve.eval(std::vector<double>{-1.0}, out);
+  EXPECT_FALSE(st.ok);
+  EXPECT_FALSE(st.overflow);  // sqrt(-1): undefined
+  GradientEvaluator ge(tape);
+  double v = 0, g = 0;
+  st = ge.eval(std::vector<double>{10.0}, 0, &v, std::span<double>(&g, 1));
+  EXPECT_FALSE(st.ok);
+  EXPECT_TRUE(st.overflow);
+
+  IntervalEvaluator ie(tape);
+  Interval box[3];
+  EXPECT_TRUE(ie.eval(std::vector<Interval>{{0, 1}}, box));
+  EXPECT_FALSE(ie.overflowed(0));
+  EXPECT_FALSE(ie.overflowed(2));  // the gate is undecided on [0, 1]: [-inf, 2] is a value
+  EXPECT_TRUE(ie.eval(std::vector<Interval>{{0, 10}}, box));  // no domain error ...
+  EXPECT_TRUE(ie.overflowed(0));                              // ... but an overflow
+  EXPECT_FALSE(ie.overflowed(1));  // sqrt(x) - 1 does not depend on the product
+  EXPECT_FALSE(ie.eval(std::vector<Interval>{{-1, 1}}, box));  // sqrt: a domain error
+  EXPECT_FALSE(ie.overflowed(1));
+}
+
 }  // namespace
 }  // namespace lc::runtime

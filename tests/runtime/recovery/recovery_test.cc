@@ -349,5 +349,19 @@ TEST(Recovery, ReportsProgressPerSlice) {
   EXPECT_EQ(last_total, 5u);
 }
 
+// Option validation at the stage entry (issue 10): static faults' engine settings.
+TEST(Recovery, InvalidOptionsAreAnErrorNamingTheField) {
+  RecoveryOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error));
+  o.containment.split_depth = -2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "RecoveryOptions.containment.split_depth must be from 0 to 30 (got -2)");
+  RecoveryResult out;
+  const StageResult r = computeRecovery(CompiledSpec{}, CellTable{}, o, RunControl{}, &out);
+  EXPECT_EQ(r.status, StageStatus::kError);
+  EXPECT_EQ(r.message, "recovery: " + error);
+}
+
 }  // namespace
 }  // namespace lc::runtime
