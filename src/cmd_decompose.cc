@@ -22,7 +22,7 @@ int runDecompose(const PipelineArgs& args) {
     fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown "
                "({} containment) in {:.2f} s\nwrote {}/cells.csv, {}/results.json\n",
                run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.unknown,
-               containmentModeName(run.options.mode), run.timings.get("decompose"), run.out_dir,
+               containmentModeName(run.options.containment.mode), run.timings.get("decompose"), run.out_dir,
                run.out_dir);
   }
   return kExitOk;

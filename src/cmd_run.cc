@@ -21,7 +21,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   const runtime::CompiledSpec& spec = run.spec();
   const runtime::DecomposeStats& s = run.stats;
   fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
-             s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.mode));
+             s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.containment.mode));
   fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
              spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
              run.paths.tree.order.size());
