@@ -20,7 +20,7 @@ namespace lc::runtime {
 inline constexpr int kMaxSplitDepth = 30;
 
 /// The containment engine's settings: one object for the task's cells and every static
-/// fault's FCT|w (SEMANTICS.md 4: a static fault is classified by the task's engine).
+/// fault's FCT|w (docs/semantics.md 4: a static fault is classified by the task's engine).
 struct ContainmentOptions {
   ContainmentMode mode = ContainmentMode::kCertified;
   int split_depth = 4;  ///< certified: bisection depth for undecided boxes, 0..kMaxSplitDepth

@@ -127,7 +127,7 @@ bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
           }
           continue;
         }
-        // SEMANTICS.md 3 (revised): certified util_lo is a proven lower bound of the cell's
+        // docs/semantics.md 3 (revised): certified util_lo is a proven lower bound of the cell's
         // minimum, so that L_lo is a guarantee: the optimiser's value where the certificate
         // puts it within goal_tol of the minimum, else the certified bound itself.
         if (!(gap_lo <= spec.goal_tol) && !std::isfinite(u.lo_bound)) {

@@ -21,7 +21,7 @@ struct DecomposeOptions {
   uint64_t max_memory_bytes = 8ull << 30;  ///< refuse before allocating more than this, >= 1
   /// Compute the interval certificate of util_lo/util_hi (default: in certified mode only).
   /// With it, the exported util_lo is a proven lower bound of the cell's minimum
-  /// (SEMANTICS.md 3 revised): the optimiser's value where the certificate shows it within
+  /// (docs/semantics.md 3 revised): the optimiser's value where the certificate shows it within
   /// spec.goal_tol of the minimum, else the certified bound; an inside cell without a finite
   /// bound becomes unknown. Without it (fast), util_lo is the optimiser's value: a real
   /// point's util, >= the true minimum, not proved. util_hi is always a value attained in the

@@ -36,7 +36,7 @@ inline constexpr double kTargetTolerance = 1e-12;
 
 struct RecoveryOptions {
   /// Engine settings for static faults' FCT|w: the task's own (DecomposeOptions::containment
-  /// of the decomposition the table came from, passed as one object; SEMANTICS.md 4).
+  /// of the decomposition the table came from, passed as one object; docs/semantics.md 4).
   ContainmentOptions containment;
 
   /// False with *error naming the field ("RecoveryOptions.containment.split_depth ...").

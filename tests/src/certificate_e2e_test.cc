@@ -1,5 +1,5 @@
 // Certificates as a user meets them (issue 16): a bound that overflowed the double range is no
-// proof either way (SEMANTICS.md 3: a non-finite bound is "undecided"), and a cell containment
+// proof either way (docs/semantics.md 3: a non-finite bound is "undecided"), and a cell containment
 // calls inside whose utility has no finite value is decided once, as unknown, instead of
 // aborting the run in recovery.
 #include <gtest/gtest.h>

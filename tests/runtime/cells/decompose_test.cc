@@ -203,7 +203,7 @@ TEST(Decompose, StopRequestLeavesNothing) {
   EXPECT_TRUE(table.status.empty());
 }
 
-// SEMANTICS.md 3 (revised): in certified mode util_lo is a proven lower bound of the cell's
+// docs/semantics.md 3 (revised): in certified mode util_lo is a proven lower bound of the cell's
 // minimum, so L_lo is a guarantee; fast mode exports the optimiser's values. The task is an
 // `or` ((q1 <= 1.5) or (q2 <= 1.5)); util = 0.6 + 0.2 sin(q1) cos(q2) minus a narrow dip of
 // depth 0.3 around (0.3, 0.2) rad (radius about 0.007 rad: between the sample points, and
