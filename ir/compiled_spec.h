@@ -96,6 +96,11 @@ struct ParamValue {
   std::vector<double> at_deg;
 };
 
+/// Which longevity L_w, perf and the paths use (SEMANTICS.md 5, `settings { longevity = .. }`):
+/// kPaper: L = util_hi of the recovery targets (the paper's figure, optimistic by up to the
+/// target cell's utility spread); kGuaranteed: L_lo = util_lo of the target reached.
+enum class Longevity : uint8_t { kPaper, kGuaranteed };
+
 struct CompiledSpec {
   std::string name;         ///< spec file stem, "puma560"
   std::string source_path;
@@ -105,6 +110,7 @@ struct CompiledSpec {
 
   double horizon = 1.0;     ///< T (SEMANTICS.md 2)
   double goal_tol = 1e-6;   ///< L = 1 / util = T decided within this tolerance
+  Longevity longevity = Longevity::kPaper;  ///< settings { longevity = paper | guaranteed }
 
   /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
   /// "util" (time-free reduction, SEMANTICS.md 2), "phi" (robustness at t = 0), one output per

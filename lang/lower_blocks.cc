@@ -201,9 +201,23 @@ void SpecBuilder::lowerSettings() {
   std::vector<const Setting*> seen;
   for (const SettingsItem* item : itemsOf<SettingsItem>("settings", true)) {
     for (const Setting& s : item->settings) {
-      if (!checkKey(s, {"horizon", "goal_tol", "joint_limits"}, "settings", &seen)) continue;
+      if (!checkKey(s, {"horizon", "goal_tol", "joint_limits", "longevity"}, "settings", &seen)) {
+        continue;
+      }
       if (s.key.text == "joint_limits") {
         if (const auto b = boolSetting(s)) joint_limits_ = *b;
+        continue;
+      }
+      if (s.key.text == "longevity") {  // SEMANTICS.md 5: which L the paths use
+        const std::string word = s.value->kind == ExprKind::kName ? s.value->text : "";
+        if (word == "paper" || word == "guaranteed") {
+          spec_.longevity =
+              word == "paper" ? runtime::Longevity::kPaper : runtime::Longevity::kGuaranteed;
+        } else {
+          const std::string guess = word.empty() ? "" : closestName(word, {"paper", "guaranteed"});
+          settingError(s, "longevity must be 'paper' or 'guaranteed'" +
+                              (guess.empty() ? std::string() : "; did you mean '" + guess + "'?"));
+        }
         continue;
       }
       const auto v = constantSetting(s, "a setting");

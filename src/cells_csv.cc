@@ -40,9 +40,11 @@ std::string header(const runtime::CompiledSpec& spec, const runtime::CellTable& 
   h += ",status,util_lo,util_hi";
   if (rec) {
     h += ",Lw,worst_fault";
-    for (const runtime::FaultSpec& f : spec.faults) {
-      h.push_back(',');
-      appendCsvField("L_" + f.name, &h);
+    for (const char* prefix : {"L_", "L_lo_"}) {
+      for (const runtime::FaultSpec& f : spec.faults) {
+        h.push_back(',');
+        appendCsvField(prefix + f.name, &h);
+      }
     }
   }
   h.push_back('\n');
@@ -76,6 +78,12 @@ void appendRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellT
     for (std::size_t f = 0; f < spec.faults.size(); ++f) {
       line->push_back(',');
       if (f < rec->faults.size() && !rec->faults[f].L.empty()) appendNumber(rec->faults[f].L[c], line);
+    }
+    for (std::size_t f = 0; f < spec.faults.size(); ++f) {
+      line->push_back(',');
+      if (f < rec->faults.size() && !rec->faults[f].L_lo.empty()) {
+        appendNumber(rec->faults[f].L_lo[c], line);
+      }
     }
   }
   line->push_back('\n');

@@ -1,10 +1,11 @@
 #pragma once
 // DIR/cells.csv (issue 3 and 4 contracts): one row per cell in the joint limits,
-//   id,x1,...,xn,status,util_lo,util_hi[,Lw,worst_fault,L_<fault>...]
+//   id,x1,...,xn,status,util_lo,util_hi[,Lw,worst_fault,L_<fault>...,L_lo_<fault>...]
 // x = 0-based lattice index per task joint counted from the lowest cell in the limits,
 // status inside/outside/unknown, util empty unless inside; with recovery results, Lw and the
-// worst-case fault's name (empty where no fault applies) and one L column per fault (empty
-// where that fault is not applicable). Numbers in shortest round-trip form (std::to_chars).
+// worst-case fault's name (empty where no fault applies), one L column per fault (empty
+// where that fault is not applicable, 0 where a static fault violates the task at once), then
+// one L_lo column per fault (the guaranteed longevity, SEMANTICS.md 5). Numbers in shortest round-trip form (std::to_chars).
 // Fields that contain a comma or a quote (fault names such as frozen(2,3)) are quoted as in
 // RFC 4180. Written atomically and streamed, never built as one string.
 

@@ -97,41 +97,65 @@ std::string noCellMessage(const runtime::Lattice& lat, const std::vector<double>
   return msg.str();
 }
 
-/// Why fault w has no recovery at cell c: for anchored faults the cell is not inside FCT; for a
-/// static fault it is either that or the fault's own constraint (an anchored fault in the same
-/// file tells the two apart).
+/// Why fault w has no recovery at cell c: the cell is not inside the task (a static fault that
+/// the task survives but the fault does not is "violated", answered by pathJson).
 std::string notApplicableMessage(const runtime::RecoveryStore& store, int w, runtime::CellId c) {
-  const runtime::StoredFault& f = store.faults[w];
-  std::string msg = "fault '" + f.name + "' is not applicable at cell " + std::to_string(c) + ": ";
-  if (f.kind == runtime::FaultSpec::Kind::kFrozen) return msg + "the cell is not inside FCT";
-  for (const runtime::StoredFault& g : store.faults) {
-    if (g.kind != runtime::FaultSpec::Kind::kFrozen) continue;
-    return msg + (g.code[c] == runtime::kCodeNotApplicable
-                      ? "the cell is not inside FCT"
-                      : "the cell is not inside FCT|w (the fault's constraint fails in it)");
+  return "fault '" + store.faults[w].name + "' is not applicable at cell " + std::to_string(c) +
+         ": the cell is not inside the task's feasible set";
+}
+
+/// What the two longevities mean (SEMANTICS.md 5), printed beside them.
+constexpr const char* kLMeaning =
+    "the paper's longevity: util_hi of the recovery target, the best utility reachable in it "
+    "(optimistic by up to the target cell's utility spread)";
+constexpr const char* kLloMeaning =
+    "guaranteed longevity: util_lo of the recovery target, a utility the robot reaches for sure "
+    "with this fault";
+
+/// The waypoints of a recovery motion (degrees): cell centres, except that the joints the fault
+/// freezes stay at the value they froze at, the query's --at value (SEMANTICS.md 5 revised).
+nlohmann::json waypoints(const runtime::RecoveryStore& store, const runtime::StoredFault& f,
+                         const std::vector<double>& at_deg, const runtime::StoredPath& path) {
+  nlohmann::json q_deg = nlohmann::json::array();
+  std::vector<double> centre(static_cast<std::size_t>(store.lattice.dims()));
+  for (runtime::CellId c : path.cells) {
+    store.lattice.centreDeg(c, centre);
+    for (int j : f.frozen) centre[static_cast<std::size_t>(j)] = at_deg[static_cast<std::size_t>(j)];
+    q_deg.push_back(centre);
   }
-  return msg + "the cell is not inside FCT|w (outside the task, or the fault's constraint fails)";
+  return q_deg;
 }
 
 nlohmann::json pathJson(const runtime::RecoveryStore& store, int w, runtime::CellId start,
                         const std::vector<double>& at_deg, const runtime::StoredPath& path) {
-  nlohmann::json q_deg = nlohmann::json::array();
-  std::vector<double> centre(static_cast<std::size_t>(store.lattice.dims()));
-  for (runtime::CellId c : path.cells) {
-    store.lattice.centre(c, centre);
-    nlohmann::json row = nlohmann::json::array();
-    for (double v : centre) row.push_back(v * kRadToDeg);
-    q_deg.push_back(row);
+  const runtime::StoredFault& f = store.faults[w];
+  nlohmann::json frozen = nlohmann::json::array();
+  for (int j : f.frozen) frozen.push_back(j + 1);
+  nlohmann::json j = {{"fault", f.name},
+                      {"at_deg", at_deg},
+                      {"cell", start},
+                      {"frozen_joints", frozen},
+                      {"violated", path.violated},
+                      {"L", path.L},
+                      {"L_lo", path.L_lo},
+                      {"L_meaning", kLMeaning},
+                      {"L_lo_meaning", kLloMeaning}};
+  if (path.violated) {
+    j["message"] = "fault '" + f.name + "' violates the task at once in cell " +
+                   std::to_string(start) +
+                   " (the cell is inside the task but not inside it with the fault): no "
+                   "recovery motion, L = L_lo = 0";
+    j["cells"] = nlohmann::json::array();
+    j["q_deg"] = nlohmann::json::array();
+    j["steps"] = nullptr;
+    j["target"] = nullptr;
+    return j;
   }
-  return {{"fault", store.faults[w].name},
-          {"at_deg", at_deg},
-          {"cell", start},
-          {"cells", path.cells},
-          {"q_deg", q_deg},
-          {"steps", path.cells.size() - 1},
-          {"L", path.L},
-          {"L_lo", path.L_lo},
-          {"target", path.cells.back()}};
+  j["cells"] = path.cells;
+  j["q_deg"] = waypoints(store, f, at_deg, path);
+  j["steps"] = path.cells.size() - 1;
+  j["target"] = path.cells.back();
+  return j;
 }
 
 int runQuery(const QueryArgs& args) {

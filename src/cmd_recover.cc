@@ -8,6 +8,7 @@
 #include "src/commands.h"
 #include "src/exit_codes.h"
 #include "src/pipeline.h"
+#include "src/report_recovery.h"
 
 namespace lc::cli {
 
@@ -22,6 +23,7 @@ void printSummary(const PipelineRun& run) {
                 static_cast<unsigned long long>(run.recovery.faults[w].applicable),
                 run.recovery.faults[w].components);
   }
+  std::printf("%s", violatedFaultLines(spec, run.recovery).c_str());
   const std::string& out = run.out_dir;
   std::printf("wrote %s/cells.csv, %s/results.json, %s/recovery.lcrec\n", out.c_str(),
               out.c_str(), out.c_str());

@@ -12,6 +12,7 @@
 #include "src/paths_report.h"
 #include "src/pipeline.h"
 #include "src/report_decomposition.h"
+#include "src/report_recovery.h"
 
 namespace lc::cli {
 
@@ -27,6 +28,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   std::printf("faults: %zu; V0: %zu cells of perf %.6g; cells connected to V0: %zu\n",
               spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
               run.paths.tree.order.size());
+  std::printf("%s", violatedFaultLines(spec, run.recovery).c_str());
   std::printf("timings (s):");
   for (const auto& [stage, seconds] : run.timings.entries()) {
     std::printf(" %s %.2f", stage.c_str(), seconds);

@@ -23,6 +23,13 @@ json degrees(const std::vector<double>& q) {
   return a;
 }
 
+/// Numbers already in degrees (cell centres from Lattice::centreDeg).
+json plain(const std::vector<double>& q) {
+  json a = json::array();
+  for (double v : q) a.push_back(num(v));
+  return a;
+}
+
 json position(const std::optional<std::array<double, 3>>& p) {
   if (!p) return nullptr;
   return json::array({num((*p)[0]), num((*p)[1]), num((*p)[2])});
@@ -69,9 +76,11 @@ json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice
   std::vector<int32_t> x(static_cast<std::size_t>(lattice.dims()));
   lattice.coords(s.cell, x);
   j["x"] = x;
-  j["q_deg"] = degrees(s.centre);
-  j["sample_q_deg"] = degrees(s.q);
+  j["q_deg"] = plain(s.centre_deg);
+  j["sample_q_deg"] = plain(s.q_deg);
   j["in_cell"] = s.in_cell;
+  j["violates"] = s.violates;
+  j["sample_util"] = num(s.sample_util);
   if (!s.in_cell) j["snap_distance_deg"] = s.snap_distance * kRadToDeg;
   j["util"] = num(s.util_lo);
   j["util_hi"] = num(s.util_hi);
@@ -80,7 +89,7 @@ json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice
   j["worst_fault"] = s.worst_fault >= 0 ? json(faultName(spec, s.worst_fault)) : json(nullptr);
   if (s.endpoint != runtime::kNoCell) {
     j["recovery_endpoint"] = {{"cell", s.endpoint},
-                              {"q_deg", degrees(s.endpoint_centre)},
+                              {"q_deg", plain(s.endpoint_centre_deg)},
                               {"hops", s.endpoint_hops},
                               {"position", position(s.endpoint_position)}};
   } else {
@@ -108,6 +117,12 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["ft_Lw1_to_end_step"] = stepOrNull(s.ft_Lw1_to_end_step);
   j["ji_Lw1_to_end_step"] = stepOrNull(s.ji_Lw1_to_end_step);
   j["goal_reachable"] = r.ji_target.ok ? json(r.ji_target.goal_reached) : json(nullptr);
+  j["ji_violations"] = s.ji_violations;
+  j["ft_best_Lw"] = num(s.ft_best_Lw);
+  j["ft_best_Lw_step"] = stepOrNull(s.ft_best_Lw_step);
+  j["ft_dip_after_best"] = s.ft_dip_step > 0
+                               ? json{{"step", s.ft_dip_step}, {"Lw", num(s.ft_dip_Lw)}}
+                               : json(nullptr);
   return j;
 }
 
@@ -121,6 +136,8 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   (*out)["summary"] = summaryJson(spec, r);
   json p;
   p["perf"] = spec.perf.is_default ? "eq. 15" : "custom (" + spec.perf.where + ")";
+  p["horizon"] = spec.horizon;
+  p["goal_tol"] = spec.goal_tol;  // also V0's tie tolerance (SEMANTICS.md 6)
   p["v0"] = {{"cells", r.tree.v0.size()}, {"max_perf", num(r.tree.max_perf)}};
   p["reached_cells"] = r.tree.order.size();
   p["has_ft_path"] = r.has_ft;
@@ -131,6 +148,8 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
                   {"cell", r.start_snap.cell == runtime::kNoCell ? json(nullptr)
                                                                  : json(r.start_snap.cell)},
                   {"snapped", !r.start_snap.contained},
+                  {"motion_start_deg", r.motion_start.empty() ? json(nullptr)
+                                                              : degrees(r.motion_start)},
                   {"centre_distance_deg", r.start_snap.centre_distance * kRadToDeg},
                   {"box_distance_cells", r.start_snap.box_distance_cells}};
   }
@@ -160,7 +179,8 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
   const bool pos = spec.position_output.has_value();
   std::string o = "step,cell";
   for (std::size_t j = 1; j <= n; ++j) o += ",q" + std::to_string(j) + "_deg";
-  o += ",util,util_hi,Lw,perf,worst_fault,endpoint_cell,endpoint_hops";
+  for (std::size_t j = 1; j <= n; ++j) o += ",sample_q" + std::to_string(j) + "_deg";
+  o += ",violates,util,util_hi,Lw,perf,worst_fault,endpoint_cell,endpoint_hops";
   for (std::size_t j = 1; j <= n; ++j) o += ",endpoint_q" + std::to_string(j) + "_deg";
   if (pos) o += ",x_mm,y_mm,z_mm,endpoint_x_mm,endpoint_y_mm,endpoint_z_mm";
   o += '\n';
@@ -174,14 +194,16 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
   for (std::size_t i = 0; i < p.size(); ++i) {
     const PathStep& s = p[i];
     o += std::to_string(i + 1) + ',' + std::to_string(s.cell);
-    for (double q : s.centre) number(q * kRadToDeg);
+    for (double q : s.centre_deg) number(q);
+    for (double q : s.q_deg) number(q);
+    o += s.violates ? ",true" : ",false";
     for (double v : {s.util_lo, s.util_hi, s.Lw, s.perf}) number(v);
     o += ',';
     appendCsvField(faultName(spec, s.worst_fault), &o);  // "frozen(2,3)" gets quoted
     const bool has_end = s.endpoint != runtime::kNoCell;
     o += ',' + (has_end ? std::to_string(s.endpoint) : "") + ',' +
          (has_end ? std::to_string(s.endpoint_hops) : "");
-    for (std::size_t j = 0; j < n; ++j) number(has_end ? s.endpoint_centre[j] * kRadToDeg : NAN);
+    for (std::size_t j = 0; j < n; ++j) number(has_end ? s.endpoint_centre_deg[j] : NAN);
     if (pos) {
       triple(s.position);
       triple(s.endpoint_position);
@@ -244,6 +266,23 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
         f3(utilAt(r.ft, 14)) + " / " + f3(utilAt(r.ji, 14)));
     row("FT mean util over steps 1-11", "~0.725", f3(meanUtil(r.ft, 1, 11)));
   }
+  if (s.ji_violations > 0) {
+    std::snprintf(line, sizeof line,
+                  "  note: %d JI steps violate the task; they count as Lw = 0, util = 0\n",
+                  s.ji_violations);
+    o << line;
+  }
+  if (s.ft_dip_step > 0) {
+    std::snprintf(line, sizeof line,
+                  "  note: the FT path reaches its best Lw %.3f at step %d, then passes through "
+                  "Lw %.3f (step %d) on its way to V0 (ends at Lw %.3f)\n",
+                  s.ft_best_Lw, s.ft_best_Lw_step, s.ft_dip_Lw, s.ft_dip_step, r.ft.back().Lw);
+    o << line;
+  }
+  o << (spec.longevity == runtime::Longevity::kGuaranteed
+            ? "  Lw here is the guaranteed longevity L_lo (util_lo of the recovery target)\n"
+            : "  Lw here is the paper's longevity L (util_hi of the recovery target, optimistic); "
+              "the guaranteed L_lo is in cells.csv's L_lo_ columns\n");
   if (r.ji_target.ok && !r.ji_target.goal_reached) {
     std::snprintf(line, sizeof line,
                   "  note: the goal is out of reach (best utility %.4f), so Lw = 1 cannot occur\n",

@@ -250,6 +250,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
       return fail(r);
     }
     run->timings.set("recovery", since(t));
+    for (const std::string& w : recoveryWarnings(spec, run->recovery)) printWarning(w);
   }
   if (run->reached(Stage::kPaths)) {
     applyStopHook("paths", &control);

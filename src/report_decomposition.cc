@@ -12,14 +12,6 @@ nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-// Degrees of a lattice edge, exact for the usual origin: the origin is held in radians, so its
-// degree value is snapped to 1e-9 deg to undo the conversion's rounding (-180, not -180.0000001).
-double originDegrees(double origin_rad) {
-  const double deg = origin_rad * (180.0 / M_PI);
-  const double snapped = std::round(deg * 1e9) / 1e9;
-  return std::fabs(deg - snapped) < 1e-9 ? snapped : deg;
-}
-
 }  // namespace
 
 nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
@@ -58,13 +50,15 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                 {"unknown", stats.unknown}};
   nlohmann::json lattice = nlohmann::json::array();
   const double width_deg = 360.0 / spec.grid.n_d;
-  const double origin_deg = originDegrees(spec.grid.origin);
   for (int j = 0; j < table.lattice.dims(); ++j) {
     const runtime::LatticeAxis& ax = table.lattice.axis(j);
+    // Degrees from the lattice index (Lattice::planeDeg), so that round edges stay round.
     lattice.push_back({{"joint", spec.joints[j].name},
-                       {"lo_deg", origin_deg + static_cast<double>(ax.k0) * width_deg},
+                       {"lo_deg", table.lattice.planeDeg(ax.k0)},
                        {"width_deg", width_deg},
-                       {"count", ax.count}});
+                       {"count", ax.count},
+                       {"k0", ax.k0},
+                       {"origin_deg", table.lattice.originDeg()}});
   }
   r["lattice"] = lattice;
   const bool certified = options.mode == runtime::ContainmentMode::kCertified;

@@ -9,6 +9,27 @@ using runtime::FaultSpec;
 
 namespace {
 
+nlohmann::json meanOf(const std::vector<double>& v) {
+  double sum = 0;  // in cell id order: the same sum for any thread count
+  uint64_t n = 0;
+  for (double x : v) {
+    if (std::isnan(x)) continue;
+    sum += x;
+    ++n;
+  }
+  return n > 0 ? nlohmann::json(sum / static_cast<double>(n)) : nlohmann::json(nullptr);
+}
+
+/// The warning of a static fault that no inside cell survives, "" otherwise.
+std::string noSurvivorWarning(const FaultSpec& spec, const runtime::FaultRecovery& rec) {
+  if (spec.kind != FaultSpec::Kind::kStatic || rec.applicable > 0 || rec.violated == 0) return "";
+  return (spec.where.empty() ? "" : spec.where + ": ") + "fault '" + spec.name +
+         "' leaves no inside cell: its constraints cannot be shown to hold on any of the " +
+         std::to_string(rec.violated) +
+         " inside cells (always false, or an equality with no interior), so L = 0 and L_w = 0 "
+         "everywhere";
+}
+
 nlohmann::json faultJson(const FaultSpec& spec, const runtime::FaultRecovery& rec) {
   nlohmann::json f;
   f["name"] = spec.name;
@@ -17,15 +38,12 @@ nlohmann::json faultJson(const FaultSpec& spec, const runtime::FaultRecovery& re
   for (int j : spec.frozen) joints.push_back(j + 1);
   f["joints"] = joints;
   f["applicable"] = rec.applicable;
+  f["violated"] = rec.violated;
   f["components"] = rec.components;
-  double sum = 0;  // in cell id order: the same sum for any thread count
-  uint64_t n = 0;
-  for (double L : rec.L) {
-    if (std::isnan(L)) continue;
-    sum += L;
-    ++n;
-  }
-  f["mean_L"] = n > 0 ? nlohmann::json(sum / static_cast<double>(n)) : nlohmann::json(nullptr);
+  f["mean_L"] = meanOf(rec.L);
+  f["mean_L_lo"] = meanOf(rec.L_lo);
+  const std::string warning = noSurvivorWarning(spec, rec);
+  f["warning"] = warning.empty() ? nlohmann::json(nullptr) : nlohmann::json(warning);
   return f;
 }
 
@@ -59,7 +77,33 @@ nlohmann::json recoveryReportJson(const runtime::CompiledSpec& spec,
   for (std::size_t w = 0; w < spec.faults.size(); ++w) {
     faults.push_back(faultJson(spec.faults[w], result.faults[w]));
   }
-  return {{"faults", faults}, {"Lw_histogram", histogramJson(spec, table, result)}};
+  return {{"longevity",
+           spec.longevity == runtime::Longevity::kGuaranteed ? "guaranteed" : "paper"},
+          {"faults", faults},
+          {"Lw_histogram", histogramJson(spec, table, result)}};
+}
+
+std::vector<std::string> recoveryWarnings(const runtime::CompiledSpec& spec,
+                                          const runtime::RecoveryResult& result) {
+  std::vector<std::string> out;
+  for (std::size_t w = 0; w < spec.faults.size() && w < result.faults.size(); ++w) {
+    std::string m = noSurvivorWarning(spec.faults[w], result.faults[w]);
+    if (!m.empty()) out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::string violatedFaultLines(const runtime::CompiledSpec& spec,
+                               const runtime::RecoveryResult& result) {
+  std::string out;
+  for (std::size_t w = 0; w < spec.faults.size() && w < result.faults.size(); ++w) {
+    if (spec.faults[w].kind != FaultSpec::Kind::kStatic) continue;
+    const runtime::FaultRecovery& f = result.faults[w];
+    out += "  " + spec.faults[w].name + ": violates the task at once in " +
+           std::to_string(f.violated) + " of " + std::to_string(f.violated + f.applicable) +
+           " inside cells (L = 0 there)\n";
+  }
+  return out;
 }
 
 uint64_t recoveryResultBytes(const runtime::RecoveryResult& result) {

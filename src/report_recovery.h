@@ -4,6 +4,8 @@
 // from cells.csv: see the field comments.
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,10 +17,14 @@ namespace lc::cli {
 
 inline constexpr int kLwHistogramBins = 20;
 
-/// {"faults": [...], "Lw_histogram": {...}}, to be merged into results.json's top level.
+/// {"longevity", "faults": [...], "Lw_histogram": {...}}, to be merged into results.json's top
+/// level. "longevity": "paper" (L_w from L, the util_hi of the recovery targets) or
+/// "guaranteed" (from L_lo, the util_lo of the target reached; SEMANTICS.md 5).
 /// faults[i]: "name", "kind" ("frozen" | "static"), "joints" (1-based task joints, as in
-/// frozen(j); empty for static), "applicable" (cells), "components", "mean_L" (mean of L over
-/// the applicable cells, null if none).
+/// frozen(j); empty for static), "applicable" (cells with a recovery motion), "violated"
+/// (inside cells where a static fault violates the task at once: L = L_lo = 0, SEMANTICS.md 4),
+/// "components", "mean_L" and "mean_L_lo" (over the applicable and violated cells, null if
+/// none), "warning" (null, or why the fault leaves no inside cell: recoveryWarnings).
 /// Lw_histogram: "lo" = 0, "hi" = horizon T, "bins", "counts" (bin i holds
 /// lo + i*w <= Lw < lo + (i+1)*w, w = (hi - lo)/bins; Lw = hi goes to the last bin), "cells"
 /// (cells with an Lw), "at_goal" (Lw >= T - goal_tol), "no_fault_applicable" (inside cells
@@ -26,6 +32,17 @@ inline constexpr int kLwHistogramBins = 20;
 nlohmann::json recoveryReportJson(const runtime::CompiledSpec& spec,
                                   const runtime::CellTable& table,
                                   const runtime::RecoveryResult& result);
+
+/// One warning per static fault that no inside cell survives (every inside cell violates the
+/// task at once, so L_w = 0 everywhere: a `{ false }` fault, or `==` with an empty interior),
+/// naming the fault and where it is declared.
+std::vector<std::string> recoveryWarnings(const runtime::CompiledSpec& spec,
+                                          const runtime::RecoveryResult& result);
+
+/// Terminal lines "  wall: violates the task at once in 34 of 1728 inside cells (L = 0 there)",
+/// one per static fault, each ending in a newline ("" when the spec has none).
+std::string violatedFaultLines(const runtime::CompiledSpec& spec,
+                               const runtime::RecoveryResult& result);
 
 /// {"recovery_stage": {"result_bytes", "store_bytes", "store_bytes_per_cell_fault"}}: what the
 /// recovery result holds and what its stored file takes (independent of threads and runs; the

@@ -13,11 +13,11 @@ namespace {
 
 constexpr double kPlot = 480;  // the longer side of the cell grid, px
 constexpr double kLeft = 80, kTop = 60, kRight = 230, kBottom = 60;
-constexpr double kRadToDeg = 180.0 / M_PI;
 
-/// Red (0) -> yellow (0.5) -> green (1), as "#rrggbb".
-std::string lwColour(double v) {
-  v = std::clamp(v, 0.0, 1.0);
+/// Red (0) -> yellow (T/2) -> green (T), as "#rrggbb": the colour scale spans [0, horizon T]
+/// (L_w ranges over [0, T], SEMANTICS.md 2).
+std::string lwColour(double lw, double horizon) {
+  const double v = std::clamp(lw / horizon, 0.0, 1.0);
   const double r0[3] = {192, 57, 43}, r1[3] = {241, 196, 15}, r2[3] = {39, 174, 96};
   const double* a = v < 0.5 ? r0 : r1;
   const double* b = v < 0.5 ? r1 : r2;
@@ -91,12 +91,14 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
        "</style>\n"
     << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   std::string fixed;
+  std::vector<double> start_deg(static_cast<std::size_t>(lat.dims()));
+  lat.centreDeg(ft.front().cell, start_deg);  // degrees from the index: round values stay round
   for (int j = 0; j < lat.dims(); ++j) {
     if (j == a || j == b) continue;
     char buf[96];
-    const double centre = lat.axis(j).lo + (x[static_cast<std::size_t>(j)] + 0.5) * lat.axis(j).width;
     std::snprintf(buf, sizeof buf, "%s%s = %.4g deg", fixed.empty() ? "" : ", ",
-                  spec.joints[static_cast<std::size_t>(j)].name.c_str(), centre * kRadToDeg);
+                  spec.joints[static_cast<std::size_t>(j)].name.c_str(),
+                  start_deg[static_cast<std::size_t>(j)]);
     fixed += buf;
   }
   o << "<text x=\"12\" y=\"20\" class=\"title\">" << escapeXml(spec.name + ": worst-case longevity L_w on a slice") << "</text>\n"
@@ -114,7 +116,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
       std::string fill = "#dddddd";  // outside
       if (table.status[c] == runtime::CellStatus::kUnknown) fill = "#9e9e9e";
       if (table.status[c] == runtime::CellStatus::kInside) {
-        fill = std::isnan(Lw[c]) ? "#8fb8de" : lwColour(Lw[c]);
+        fill = std::isnan(Lw[c]) ? "#8fb8de" : lwColour(Lw[c], spec.horizon);
       }
       o << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" ", px(ia), py(ib + 1), cell,
                cell)
@@ -127,7 +129,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
     const runtime::LatticeAxis& ax = lat.axis(j);
     const int every = std::max(1, n / 6);
     for (int k = 0; k <= n; k += every) {
-      const double deg = (ax.lo + k * ax.width) * kRadToDeg;
+      const double deg = lat.planeDeg(ax.k0 + k);  // from the index: 0, not -2.544e-14
       if (horizontal) {
         o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
                  kTop + h + 16, deg);
@@ -160,10 +162,11 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
   const double lx = kLeft + w + 30;
   for (int k = 0; k <= 10; ++k) {
     o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, kTop + (10 - k) * 16)
-      << "fill=\"" << lwColour(k / 10.0) << "\"/>\n";
+      << "fill=\"" << lwColour(spec.horizon * k / 10.0, spec.horizon) << "\"/>\n";
   }
-  o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = 1</text>\n", lx + 24, kTop + 12)
-    << svgf("<text x=\"%.1f\" y=\"%.1f\">0.5</text>\n", lx + 24, kTop + 5 * 16 + 12)
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = %.4g</text>\n", lx + 24, kTop + 12, spec.horizon)
+    << svgf("<text x=\"%.1f\" y=\"%.1f\">%.4g</text>\n", lx + 24, kTop + 5 * 16 + 12,
+            spec.horizon / 2)
     << svgf("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", lx + 24, kTop + 10 * 16 + 12);
   const char* swatches[3][2] = {{"#8fb8de", "inside, no fault applies"},
                                 {"#9e9e9e", "unknown"},

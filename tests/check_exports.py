@@ -14,12 +14,22 @@ ji_path.csv, and checks against SEMANTICS.md:
     maximum, L_lo = the target's util_lo, every cell's stored next hop: a face neighbour in its
     component, one breadth-first step nearer a target, the first such in (joint ascending, -1
     before +1) order (SEMANTICS.md 5, decision in docs/recovery_format.md);
-  - Lw = min over applicable faults of L, worst fault = the first fault attaining it (eq. 8);
-  - perf (eq. 15), V0, and the FT path: face-connected, ends in V0, each step's numbers equal
-    cells.csv's, and its sorted perf list equals the optimum of the sorted-minimum order over
-    all paths from the start cell to V0, found here by a separate Dijkstra over explicit
-    lists (SEMANTICS.md 6);
-  - the JI path's steps carry their cells' numbers; summary means equal the paths' means.
+  - static faults (SEMANTICS.md 4): every inside cell is either in FCT|w (a recovery motion) or
+    violated at once (code 0xFD, L = L_lo = 0); anchored faults violate nowhere;
+  - L_lo per cell = util_lo of the target its next hops end at (eq. 11);
+  - Lw = min over applicable faults of L (of L_lo with `longevity = guaranteed`), worst fault =
+    the first fault attaining it (eq. 8);
+  - perf (eq. 15), V0 (ties within goal_tol), and the FT path: face-connected, ends in V0, each
+    step's numbers equal cells.csv's, and its sorted perf list equals the optimum of the
+    sorted-minimum order over all paths from the start cell to V0, found here by a separate
+    Dijkstra over explicit lists (SEMANTICS.md 6); the reported dip after its best Lw;
+  - the start and JI samples: the holding inside cell of best perf (a point on a lattice plane
+    lies in several), else the nearest; both motions start at the snapped cell's point nearest
+    to the start; JI steps that violate the task count as 0 (SEMANTICS.md 7), a sample inside
+    an inside cell never violates; the JI steps carry their cells' numbers otherwise; summary
+    means equal the paths' means;
+  - cell centres in degrees are (origin * n_d + (2k + 1) * 180) / n_d exactly (round values
+    stay round).
 Only the standard library: runs wherever the tests run.
 """
 
@@ -54,6 +64,14 @@ def read_cells(outdir):
     header, body = rows[0], rows[1:]
     col = {name: i for i, name in enumerate(header)}
     dims = sum(1 for h in header if h.startswith("x") and h[1:].isdigit())
+    # After worst_fault: one L_<fault> column per fault, then one L_lo_<fault> column per fault.
+    first = col["worst_fault"] + 1 if "worst_fault" in col else len(header)
+    n_faults = (len(header) - first) // 2
+    l_cols = {header[first + k][2:]: first + k for k in range(n_faults)}
+    lo_cols = {header[first + n_faults + k][5:]: first + n_faults + k for k in range(n_faults)}
+    check(all(header[first + k].startswith("L_") and header[first + n_faults + k].startswith("L_lo_")
+              for k in range(n_faults)) and first + 2 * n_faults == len(header),
+          "cells.csv: L_ and L_lo_ columns")
     cells = []
     for r in body:
         cells.append({
@@ -64,7 +82,8 @@ def read_cells(outdir):
             "util_hi": num(r[col["util_hi"]]),
             "Lw": num(r[col["Lw"]]) if "Lw" in col else math.nan,
             "worst": r[col["worst_fault"]] if "worst_fault" in col else "",
-            "L": {h[2:]: num(r[i]) for h, i in col.items() if h.startswith("L_")},
+            "L": {name: num(r[i]) for name, i in l_cols.items()},
+            "L_lo": {name: num(r[i]) for name, i in lo_cols.items()},
         })
     return header, dims, cells
 
@@ -73,7 +92,7 @@ def read_store(path):
     data = open(path, "rb").read()
     check(data[:8] == b"LCREC\r\n\x1a", "recovery.lcrec: bad magic")
     version, _, size, spec_hash = struct.unpack_from("<IIQQ", data, 8)
-    check(version == 1, f"recovery.lcrec: version {version}")
+    check(version == 2, f"recovery.lcrec: version {version}")
     check(size == len(data), "recovery.lcrec: size field")
     # FNV-1a 64 checksum over everything before the last 8 bytes.
     h = 0xcbf29ce484222325
@@ -134,7 +153,24 @@ def check_recovery(cells, by_x, counts, store, results):
         meta = results["faults"][w]
         check(meta["name"] == name, f"fault {w}: results.json names {meta['name']}, file {name}")
         free = None if f["kind"] == 1 else set(range(dims)) - set(f["frozen"])
-        applicable = {c["x"] for c in cells if c["status"] == "inside" and not math.isnan(c["L"][name])}
+        # SEMANTICS.md 4 (revised): a static fault violates the task at once at the inside cells
+        # outside FCT|w (code 0xFD): L = L_lo = 0 there; the rest of the inside cells recover.
+        violated = {c["x"] for c in cells if f["codes"][c["id"]] == 0xFD}
+        inside_all = {c["x"] for c in cells if c["status"] == "inside"}
+        check(violated <= inside_all, f"{name}: a violated cell is not inside")
+        check(f["kind"] == 1 or not violated, f"{name}: an anchored fault violates cells")
+        check(len(violated) == meta["violated"],
+              f"{name}: {len(violated)} violated cells, results.json {meta['violated']}")
+        for x in violated:
+            c = by_x[x]
+            check(c["L"][name] == 0 and c["L_lo"][name] == 0,
+                  f"{name}: violated cell {c['id']} has L {c['L'][name]}, L_lo {c['L_lo'][name]}")
+        applicable = {c["x"] for c in cells if c["status"] == "inside"
+                      and not math.isnan(c["L"][name]) and c["x"] not in violated}
+        check(f["kind"] != 1 or applicable | violated == inside_all,
+              f"{name}: inside cells neither recovering nor violated")
+        check((meta["warning"] is not None) == (f["kind"] == 1 and not applicable and bool(violated)),
+              f"{name}: warning {meta['warning']!r} for {len(applicable)} surviving cells")
         check(len(applicable) == f["applicable"] == meta["applicable"],
               f"{name}: applicable cells {len(applicable)} (cells.csv), {f['applicable']} (file), "
               f"{meta['applicable']} (results.json)")
@@ -178,8 +214,18 @@ def check_recovery(cells, by_x, counts, store, results):
         check(n_comp == f["components"] == meta["components"],
               f"{name}: {n_comp} components, file {f['components']}, results.json {meta['components']}")
         for c in cells:
-            if c["x"] not in applicable:
+            if c["x"] not in applicable and c["x"] not in violated:
                 check(f["codes"][c["id"]] == 0xFF, f"{name}: inapplicable cell {c['id']} has a code")
+        # eq. 11: L_lo of a cell is util_lo of the target its next hops end at.
+        for x in applicable:
+            c = by_x[x]
+            y = x
+            while f["codes"][by_x[y]["id"]] != 0xFE:
+                code = f["codes"][by_x[y]["id"]]
+                y = tuple(v + ((1 if code & 1 else -1) if j == code >> 1 else 0)
+                          for j, v in enumerate(y))
+            check(c["L_lo"][name] == by_x[y]["util_lo"],
+                  f"{name}: cell {c['id']} L_lo {c['L_lo'][name]}, target util_lo {by_x[y]['util_lo']}")
         # Stored target L / L_lo: targets in increasing cell id.
         target_ids = sorted(c["id"] for c in cells if f["codes"][c["id"]] == 0xFE)
         check(len(target_ids) == f["n_targets"], f"{name}: target count")
@@ -188,10 +234,13 @@ def check_recovery(cells, by_x, counts, store, results):
             check(L == c["L"][name], f"{name}: stored L of target {cid}")
             check(L_lo == c["util_lo"], f"{name}: stored L_lo of target {cid} is not its util_lo")
     names = [f["name"] for f in store["faults"]]
+    longevity = results["longevity"]
+    check(longevity in ("paper", "guaranteed"), f"longevity {longevity}")
+    key = "L" if longevity == "paper" else "L_lo"  # SEMANTICS.md 5
     for c in cells:
         if c["status"] != "inside":
             continue
-        values = [(c["L"][n], i) for i, n in enumerate(names) if not math.isnan(c["L"][n])]
+        values = [(c[key][n], i) for i, n in enumerate(names) if not math.isnan(c[key][n])]
         if not values:
             check(math.isnan(c["Lw"]) and c["worst"] == "", f"cell {c['id']}: Lw without a fault")
             continue
@@ -218,10 +267,10 @@ class Label:
         return better(self.values, other.values)
 
 
-def optimal_labels(inside, counts, perf):
+def optimal_labels(inside, counts, perf, goal_tol):
     """Best sorted perf list of any face path from each cell to V0 (multi-source Dijkstra)."""
     top = max(perf.values())
-    v0 = {x for x, p in perf.items() if p >= top - 1e-12}
+    v0 = {x for x, p in perf.items() if p >= top - goal_tol}  # SEMANTICS.md 6: ties within goal_tol
     label = {x: [perf[x]] for x in v0}
     heap = [(Label(label[x]), x) for x in sorted(v0)]
     heapq.heapify(heap)
@@ -243,7 +292,7 @@ def optimal_labels(inside, counts, perf):
 
 
 def check_paths(cells, by_x, counts, results, outdir):
-    horizon, goal_tol = 1.0, 1e-6  # the specs checked use the defaults
+    horizon, goal_tol = results["paths"]["horizon"], results["paths"]["goal_tol"]
     if results["paths"].get("perf") != "eq. 15":
         print(f"check_exports: custom perf ({results['paths'].get('perf')}): paths not rechecked")
         return
@@ -253,7 +302,7 @@ def check_paths(cells, by_x, counts, results, outdir):
         c = by_x[x]
         lw = c["Lw"]
         perf[x] = lw if (not math.isnan(lw) and lw < horizon - goal_tol) else horizon + c["util_lo"]
-    v0, label = optimal_labels(inside, counts, perf)
+    v0, label = optimal_labels(inside, counts, perf, goal_tol)
     check(len(v0) == results["paths"]["v0"]["cells"], "V0 size")
     check(max(perf.values()) == results["paths"]["v0"]["max_perf"], "V0 perf")
     by_id = {c["id"]: c for c in cells}
@@ -265,16 +314,41 @@ def check_paths(cells, by_x, counts, results, outdir):
     if not results["paths"].get("has_ft_path") and results["summary"]["ft_steps"] == 0:
         check(results["paths"].get("ft_message"), "no FT path and no message saying why")
         return
-    for name in ("ft_path.csv", "ji_path.csv"):
-        for s in read_path(name):
+    lattice = results["lattice"]
+    n_d = results["n_d"]
+
+    def centre_deg(x):  # (origin * n_d + (2k + 1) * 180) / n_d, k the absolute lattice index
+        return [(a["origin_deg"] * n_d + (2 * (a["k0"] + x[j]) + 1) * 180.0) / n_d
+                for j, a in enumerate(lattice)]
+
+    for name, key in (("ft_path.csv", "ft_path"), ("ji_path.csv", "ji_path")):
+        steps = results[key]
+        rows = read_path(name)
+        check(len(rows) == len(steps), f"{name}: {len(rows)} rows, results.json {len(steps)} steps")
+        for s, js in zip(rows, steps):
             c = by_id[int(s["cell"])]
-            check(c["status"] == "inside", f"{name} step {s['step']}: cell not inside")
-            for key, csv_key in (("util_lo", "util"), ("util_hi", "util_hi"), ("Lw", "Lw")):
+            what = f"{name} step {s['step']}"
+            check(c["status"] == "inside", f"{what}: cell not inside")
+            want_q = centre_deg(c["x"])
+            check([num(s[f"q{j + 1}_deg"]) for j in range(len(want_q))] == want_q == js["q_deg"],
+                  f"{what}: centre {js['q_deg']}, expected {want_q}")
+            sample = [num(s[f"sample_q{j + 1}_deg"]) for j in range(len(want_q))]
+            check(sample == js["sample_q_deg"], f"{what}: CSV sample_q {sample}, JSON {js['sample_q_deg']}")
+            violates = s["violates"] == "true"
+            check(s["violates"] in ("true", "false") and violates == js["violates"],
+                  f"{what}: violates {s['violates']}, JSON {js['violates']}")
+            check(not violates or key == "ji_path", f"{what}: an FT step violates the task")
+            if violates:  # SEMANTICS.md 7 (revised): counted as L_w = 0, util = 0
+                for csv_key in ("util", "util_hi", "Lw", "perf"):
+                    check(num(s[csv_key]) == 0, f"{what}: violating step has {csv_key} {s[csv_key]}")
+                check(s["worst_fault"] == "", f"{what}: violating step has a worst fault")
+                continue
+            for key_c, csv_key in (("util_lo", "util"), ("util_hi", "util_hi"), ("Lw", "Lw")):
                 got = num(s[csv_key])
-                check(got == c[key] or (math.isnan(got) and math.isnan(c[key])),
-                      f"{name} step {s['step']}: {csv_key} {got}, cells.csv {c[key]}")
-            check(num(s["perf"]) == perf[c["x"]], f"{name} step {s['step']}: perf")
-            check(s["worst_fault"] == c["worst"], f"{name} step {s['step']}: worst fault")
+                check(got == c[key_c] or (math.isnan(got) and math.isnan(c[key_c])),
+                      f"{what}: {csv_key} {got}, cells.csv {c[key_c]}")
+            check(num(s["perf"]) == perf[c["x"]], f"{what}: perf")
+            check(s["worst_fault"] == c["worst"], f"{what}: worst fault")
     ft = read_path("ft_path.csv")
     xs = [by_id[int(s["cell"])]["x"] for s in ft]
     for a, b in zip(xs, xs[1:]):
@@ -284,13 +358,30 @@ def check_paths(cells, by_x, counts, results, outdir):
     check(got == label[xs[0]],
           f"FT path is not optimal in the sorted-minimum order: its sorted perf {got[:6]}..., "
           f"the optimum {label[xs[0]][:6]}...")
-    check_samples(cells, by_x, inside, results)
+    check_samples(cells, inside, perf, results)
     summary = results["summary"]
     ji = read_path("ji_path.csv")
     check(len(ft) == summary["ft_steps"] and len(ji) == summary["ji_steps"], "summary step counts")
     mean = lambda p: sum(num(s["Lw"]) for s in p) / len(p)
     check(abs(mean(ft) - summary["ft_mean_Lw"]) <= 1e-12, "summary ft_mean_Lw")
-    check(abs(mean(ji) - summary["ji_mean_Lw"]) <= 1e-12, "summary ji_mean_Lw")
+    if ji:
+        check(abs(mean(ji) - summary["ji_mean_Lw"]) <= 1e-12, "summary ji_mean_Lw")
+    check(summary["ji_violations"] == sum(1 for s in ji if s["violates"] == "true"),
+          "summary ji_violations")
+    # SEMANTICS.md 6: a dip below the path's best Lw after it first reached it is reported.
+    lws = [num(s["Lw"]) for s in ft]
+    defined = [i for i in range(len(lws)) if not math.isnan(lws[i])]
+    best_i = max(defined, key=lambda i: (lws[i], -i)) if defined else len(lws)
+    later = [(lws[i], i) for i in defined if i > best_i and lws[i] < lws[best_i] - goal_tol]
+    dip = summary["ft_dip_after_best"]
+    if defined:
+        check(summary["ft_best_Lw"] == lws[best_i] and summary["ft_best_Lw_step"] == best_i + 1,
+              f"summary ft_best_Lw {summary['ft_best_Lw']} at {summary['ft_best_Lw_step']}")
+    if later:
+        lw, i = min(later)
+        check(dip == {"step": i + 1, "Lw": lw}, f"summary ft_dip_after_best {dip}, expected step {i + 1}")
+    else:
+        check(dip is None, f"summary ft_dip_after_best {dip}, expected none")
 
 
 def run_lcrun(argv):
@@ -315,25 +406,33 @@ def check_dir(outdir):
     return 0
 
 
-def check_samples(cells, by_x, inside, results):
-    """The start and every JI sample are evaluated in the inside cell whose box holds them, or
-    else in the nearest inside cell by joint-space distance of centres (SEMANTICS.md 6-7); the
-    JI samples lie evenly on the segment start -> target, both ends included."""
+def check_samples(cells, inside, perf, results):
+    """The start and every JI sample are evaluated in the inside cell of best perf (ties: lowest
+    id) among those whose closed box holds them, or else in the nearest inside cell by
+    joint-space distance of centres (SEMANTICS.md 6-7); both motions start at the point of the
+    start cell's box nearest to the given start; the JI samples lie evenly on the segment from
+    there to the target, both ends included. A sample well inside an inside cell cannot violate
+    the task (every point of an inside cell satisfies it)."""
     lattice = results["lattice"]
     lo = [a["lo_deg"] for a in lattice]
     w = [a["width_deg"] for a in lattice]
     centres = {x: [lo[j] + (x[j] + 0.5) * w[j] for j in range(len(x))] for x in inside}
+    id_of = {c["x"]: c["id"] for c in cells}
 
-    def holds(x, q):
-        return all(lo[j] + x[j] * w[j] - 1e-9 <= q[j] <= lo[j] + (x[j] + 1) * w[j] + 1e-9
+    def holds(x, q, slack=1e-9):  # slack in cell widths, as runtime/paths/snap.cc's planes
+        return all(lo[j] + x[j] * w[j] - slack * w[j] <= q[j] <= lo[j] + (x[j] + 1) * w[j] + slack * w[j]
                    for j in range(len(q)))
 
     def expect_cell(q, cell_id, in_cell, what):
         x = cells[cell_id]["x"]
+        holding = [y for y in inside if holds(y, q)]
         if in_cell:
             check(x in inside and holds(x, q), f"{what}: cell {cell_id} does not hold {q}")
+            best = min(holding, key=lambda y: (-perf[y], id_of[y]))
+            check(x == best, f"{what}: cell {cell_id} holds {q}, but cell {id_of[best]} of "
+                             f"perf {perf[best]} (or equal perf and lower id) does too")
             return
-        check(not any(holds(y, q) for y in inside), f"{what}: {q} lies in an inside cell")
+        check(not holding, f"{what}: {q} lies in an inside cell")
         d = lambda y: math.dist(q, centres[y])
         best = min(d(y) for y in inside)
         check(abs(d(x) - best) <= 1e-9, f"{what}: cell {cell_id} is {d(x)} deg away, nearest {best}")
@@ -342,17 +441,28 @@ def check_samples(cells, by_x, inside, results):
     ft = results.get("ft_path") or []
     if start and ft:
         expect_cell(start["q_deg"], ft[0]["cell"], not start["snapped"], "FT start")
+        x = cells[ft[0]["cell"]]["x"]
+        box_lo = [lo[j] + x[j] * w[j] for j in range(len(x))]
+        want = [min(max(q, a), a + w[j]) for j, (q, a) in enumerate(zip(start["q_deg"], box_lo))]
+        got = start["motion_start_deg"]
+        check(all(abs(p - q) <= 1e-9 for p, q in zip(got, want)),
+              f"motion start {got}, expected the start cell's point nearest the start {want}")
+        check(all(abs(p - q) <= 1e-9 for p, q in zip(ft[0]["sample_q_deg"], got)),
+              "FT step 1 does not stand for the motion start")
     ji = results.get("ji_path") or []
     target = (results["paths"].get("ji_target") or {}).get("q_deg")
     if ji and target and start:
         n = len(ji)
         for i, step in enumerate(ji):
             f = i / (n - 1) if n > 1 else 0.0
-            want = [a + (b - a) * f for a, b in zip(start["q_deg"], target)]
+            want = [a + (b - a) * f for a, b in zip(start["motion_start_deg"], target)]
             got = step["sample_q_deg"]
             check(all(abs(p - q) <= 1e-9 for p, q in zip(got, want)),
                   f"JI step {i + 1}: sample {got}, expected {want} on the segment")
             expect_cell(got, step["cell"], step["in_cell"], f"JI step {i + 1}")
+            if step["violates"]:
+                check(not any(holds(y, got, -1e-6) for y in inside),
+                      f"JI step {i + 1}: violates the task inside inside cell")
 
 
 def main(outdir):

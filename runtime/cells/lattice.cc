@@ -14,6 +14,12 @@ constexpr double kLatticeSlack = 1e-9;
 
 Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin) {
   const double width = 2.0 * M_PI / n_d;
+  n_d_ = n_d;
+  // The origin is held in radians: its degree value is snapped to 1e-9 deg to undo the
+  // conversion's rounding (-180, not -180.00000000000003).
+  const double deg = origin * (180.0 / M_PI);
+  const double snapped = std::round(deg * 1e9) / 1e9;
+  origin_deg_ = std::fabs(deg - snapped) < 1e-9 ? snapped : deg;
   axes_.resize(joints.size());
   stride_.assign(joints.size(), 1);
   total_ = 1;
@@ -66,6 +72,17 @@ void Lattice::centre(CellId c, std::span<double> out) const {
     const double origin = ax.lo - static_cast<double>(ax.k0) * ax.width;
     out[j] = origin + (k + 0.5) * ax.width;
   }
+}
+
+void Lattice::centreDeg(CellId c, std::span<double> out) const {
+  for (std::size_t j = 0; j < axes_.size(); ++j) {
+    const double k = static_cast<double>(axes_[j].k0 + coord(c, static_cast<int>(j)));
+    out[j] = (origin_deg_ * n_d_ + (2 * k + 1) * 180.0) / n_d_;
+  }
+}
+
+double Lattice::planeDeg(int64_t k) const {
+  return (origin_deg_ * n_d_ + static_cast<double>(k) * 360.0) / n_d_;
 }
 
 CellId Lattice::containing(std::span<const double> q) const {

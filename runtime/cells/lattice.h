@@ -45,6 +45,15 @@ class Lattice {
   /// The cell as a box of intervals (radians) and its centre.
   void box(CellId c, std::span<Interval> out) const;
   void centre(CellId c, std::span<double> out) const;
+  /// The centre in degrees, computed from the lattice index so that round values stay round:
+  /// (origin_deg * n_d + (2k + 1) * 180) / n_d with one rounding (k the absolute index), e.g.
+  /// 165, not 164.99999999999997 (for reports; the runtime works in radians).
+  void centreDeg(CellId c, std::span<double> out) const;
+  /// The lattice plane origin + k * 360deg / n_d in degrees, rounded the same way.
+  double planeDeg(int64_t k) const;
+  /// The lattice origin in degrees (snapped to a multiple of 1e-9 deg when within 1e-9 of it,
+  /// so that -pi gives -180).
+  double originDeg() const { return origin_deg_; }
   /// The cell containing q (radians), or kNoCell when q lies in no cell (outside every cell in
   /// the limits). Points on a shared face go to the cell above.
   CellId containing(std::span<const double> q) const;
@@ -53,6 +62,8 @@ class Lattice {
   std::vector<LatticeAxis> axes_;
   std::vector<uint64_t> stride_;
   uint64_t total_ = 0;
+  int n_d_ = 0;
+  double origin_deg_ = 0;
 };
 
 }  // namespace lc::runtime

@@ -59,7 +59,8 @@ int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry&
 }  // namespace
 
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control) {
+                                int max_degree, const RunControl* control,
+                                double v0_tolerance) {
   const auto n = static_cast<uint32_t>(perf.size());
   SortedMinTree tree;
   tree.parent.assign(n, kNoVertex);
@@ -82,7 +83,7 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
   };
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
   for (uint32_t v = 0; v < n; ++v) {
-    if (std::isnan(perf[v]) || perf[v] < tree.max_perf - kV0Tolerance) continue;
+    if (std::isnan(perf[v]) || perf[v] < tree.max_perf - v0_tolerance) continue;
     tree.v0.push_back(v);
     label[v] = store.insert(LabelStore::kEmpty, value_index[v]);
     state[v] = 1;

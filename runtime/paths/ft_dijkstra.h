@@ -31,7 +31,8 @@
 namespace lc::runtime {
 
 inline constexpr uint32_t kNoVertex = 0xffffffffu;
-/// V0 = vertices with perf >= max perf - kV0Tolerance (SEMANTICS.md 6).
+/// The default V0 tolerance: V0 = vertices with perf >= max perf - tolerance. The paths stage
+/// passes the spec's goal_tol (SEMANTICS.md 6 revised: ties within goal_tol all count).
 inline constexpr double kV0Tolerance = 1e-12;
 
 /// Writes the neighbours of v into out (capacity max_degree) and returns how many. May list
@@ -51,9 +52,11 @@ struct SortedMinTree {
   StageResult status;
 };
 
-/// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached.
+/// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
+/// every vertex within v0_tolerance of the maximum perf.
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control = nullptr);
+                                int max_degree, const RunControl* control = nullptr,
+                                double v0_tolerance = kV0Tolerance);
 
 /// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);

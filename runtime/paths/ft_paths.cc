@@ -60,7 +60,21 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
   const auto n = static_cast<std::size_t>(lat.dims());
   s->centre.resize(n);
   lat.centre(s->cell, s->centre);
-  if (s->q.empty()) s->q = s->centre;
+  s->centre_deg.resize(n);
+  lat.centreDeg(s->cell, s->centre_deg);
+  if (s->q.empty()) {
+    s->q = s->centre;
+    s->q_deg = s->centre_deg;
+  } else {
+    s->q_deg.resize(n);
+    for (std::size_t j = 0; j < n; ++j) s->q_deg[j] = s->q[j] * (180.0 / M_PI);
+  }
+  if (s->violates) {  // SEMANTICS.md 7 (revised): the configuration itself fails the task
+    s->util_lo = s->util_hi = s->Lw = s->perf = 0;
+    s->worst_fault = -1;
+    s->position = probe.at(s->q);
+    return;
+  }
   s->util_lo = cells.util_lo[s->cell];
   s->util_hi = cells.util_hi[s->cell];
   s->Lw = s->cell < recovery.Lw.size() ? recovery.Lw[s->cell] : NAN;
@@ -72,6 +86,8 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
   if (s->endpoint == kNoCell) return;
   s->endpoint_centre.resize(n);
   lat.centre(s->endpoint, s->endpoint_centre);
+  s->endpoint_centre_deg.resize(n);
+  lat.centreDeg(s->endpoint, s->endpoint_centre_deg);
   s->endpoint_position = probe.at(s->endpoint_centre);
 }
 
@@ -211,17 +227,43 @@ double meanLw(const std::vector<PathStep>& p) {
   return k ? s / k : NAN;
 }
 
-/// FT part: snap the start, read the path from the tree.
+/// "; joint 1 (waist) at -171 deg is outside its limits [-160, 160] deg" for every joint of q
+/// outside the spec's joint limits, "" if none is.
+std::string limitsNote(const CompiledSpec& spec, std::span<const double> q) {
+  std::string note;
+  constexpr double kDegPerRad = 180.0 / M_PI;
+  for (std::size_t j = 0; j < spec.joints.size() && j < q.size(); ++j) {
+    const JointSpec& js = spec.joints[j];
+    if (q[j] >= js.lo && q[j] <= js.hi) continue;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "; joint %zu (%s) at %.6g deg is outside its limits [%.6g, %.6g] deg",
+                  j + 1, js.name.c_str(), q[j] * kDegPerRad, js.lo * kDegPerRad,
+                  js.hi * kDegPerRad);
+    note += buf;
+  }
+  return note;
+}
+
+/// FT part: snap the start (SEMANTICS.md 6: on a lattice plane, the holding inside cell of best
+/// perf), set where both motions start, read the path from the tree.
 void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
   const PathSpec& ps = spec.paths.front();
-  r->start_snap = snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start");
+  r->start_snap = snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start",
+                               r->perf);
   if (!r->start_snap.ok) {
     r->status = {StageStatus::kError, (ps.where.empty() ? "" : ps.where + ": ") +
-                                          r->start_snap.message};
+                                          r->start_snap.message + limitsNote(spec, ps.start)};
     return;
   }
-  if (!r->start_snap.contained) r->warnings.push_back(r->start_snap.message);
   const CellId start = r->start_snap.cell;
+  if (r->start_snap.contained) {
+    r->motion_start.assign(ps.start.begin(), ps.start.end());
+  } else {
+    r->warnings.push_back(r->start_snap.message + limitsNote(spec, ps.start) +
+                          "; both motions start from the snapped cell");
+    // SEMANTICS.md 7 (revised): the point of the snapped cell nearest to the given start.
+    r->motion_start = nearestPointInCell(cells.lattice, start, ps.start);
+  }
   const std::vector<uint32_t> path = pathToV0(r->tree, start);
   if (path.empty()) {
     r->best_perf_reachable = bestPerfInComponent(cells.lattice, r->perf, start);
@@ -238,7 +280,7 @@ void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
     PathStep s;
     s.cell = path[i];
     if (i == 0) {
-      s.q.assign(ps.start.begin(), ps.start.end());
+      s.q = r->motion_start;
       s.in_cell = r->start_snap.contained;
       s.snap_distance = r->start_snap.contained ? 0 : r->start_snap.centre_distance;
     }
@@ -246,9 +288,32 @@ void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
   }
 }
 
+/// Evaluates the task at one configuration (SEMANTICS.md 7 revised): util(q), and whether G
+/// fails there (phi > 0, not evaluable, or outside the joint limits).
+class TaskProbe {
+ public:
+  explicit TaskProbe(const CompiledSpec& spec)
+      : spec_(spec), eval_(spec.tape), out_(spec.tape.outputs.size()) {}
+  /// True if the task fails at q; *util receives util(q) (NaN if not evaluable).
+  bool violates(const std::vector<double>& q, double* util) {
+    *util = NAN;
+    if (!eval_.eval(q, out_).ok) return true;
+    *util = out_[spec_.util_output];
+    for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
+      if (!(q[j] >= spec_.joints[j].lo && q[j] <= spec_.joints[j].hi)) return true;
+    }
+    return !(out_[spec_.phi_output] <= 0);
+  }
+
+ private:
+  const CompiledSpec& spec_;
+  ValueEvaluator eval_;
+  std::vector<double> out_;
+};
+
 void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& probe,
              PathsResult* r) {
-  const std::vector<double>& start = spec.paths.front().start;
+  const std::vector<double>& start = r->motion_start;
   findTarget(spec, cells, start, probe, r);
   if (!r->ji_target.ok) {
     r->warnings.push_back("joint-interpolated baseline: " + r->ji_target.message);
@@ -269,13 +334,16 @@ void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& pr
     r->warnings.push_back(msg);
   }
   const int steps = r->has_ft ? static_cast<int>(r->ft.size()) : kDefaultJiSteps;
-  int snapped = 0;
+  int snapped = 0, violations = 0;
   double worst_snap = 0;
+  TaskProbe task(spec);
   for (int i = 0; i < steps; ++i) {
     PathStep s;
     s.q = sampleSegment(start, r->ji_target.q, i, steps);
+    s.violates = task.violates(s.q, &s.sample_util);
+    violations += s.violates ? 1 : 0;
     // Samples always snap (no snap_max): the baseline must be evaluated at every step.
-    const SnapResult snap = snapToInside(cells, s.q, HUGE_VAL, "JI sample");
+    const SnapResult snap = snapToInside(cells, s.q, HUGE_VAL, "JI sample", r->perf);
     if (!snap.ok) {
       r->warnings.push_back("joint-interpolated baseline: " + snap.message);
       r->ji.clear();
@@ -285,8 +353,10 @@ void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& pr
     s.in_cell = snap.contained;
     if (!snap.contained) {
       s.snap_distance = snap.centre_distance;
-      ++snapped;
-      worst_snap = std::max(worst_snap, snap.box_distance_cells);
+      if (!s.violates) {  // a violating sample lies in no inside cell anyway: counted below
+        ++snapped;
+        worst_snap = std::max(worst_snap, snap.box_distance_cells);
+      }
     }
     r->ji.push_back(std::move(s));
   }
@@ -296,6 +366,14 @@ void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& pr
                   "%d of %d JI samples lie in no inside cell and are evaluated in the nearest "
                   "(at most %.3g cell widths outside it)",
                   snapped, steps, worst_snap);
+    r->warnings.push_back(buf);
+  }
+  if (violations > 0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%d of %d JI samples violate the task (the motion leaves the feasible set); "
+                  "they count as L_w = 0, util = 0",
+                  violations, steps);
     r->warnings.push_back(buf);
   }
 }
@@ -317,6 +395,22 @@ PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<Pa
   }
   firstAndToEnd(ft, horizon, goal_tol, &s.ft_first_Lw1_step, &s.ft_Lw1_to_end_step);
   firstAndToEnd(ji, horizon, goal_tol, &s.ji_first_Lw1_step, &s.ji_Lw1_to_end_step);
+  for (const PathStep& st : ji) s.ji_violations += st.violates ? 1 : 0;
+  for (std::size_t i = 0; i < ft.size(); ++i) {
+    if (std::isnan(ft[i].Lw)) continue;
+    if (s.ft_best_Lw_step == 0 || ft[i].Lw > s.ft_best_Lw) {
+      s.ft_best_Lw = ft[i].Lw;
+      s.ft_best_Lw_step = static_cast<int>(i) + 1;
+    }
+  }
+  for (std::size_t i = static_cast<std::size_t>(std::max(s.ft_best_Lw_step, 1)); i < ft.size();
+       ++i) {
+    if (std::isnan(ft[i].Lw) || !(ft[i].Lw < s.ft_best_Lw - goal_tol)) continue;
+    if (s.ft_dip_step == 0 || ft[i].Lw < s.ft_dip_Lw) {
+      s.ft_dip_Lw = ft[i].Lw;
+      s.ft_dip_step = static_cast<int>(i) + 1;
+    }
+  }
   return s;
 }
 
@@ -326,7 +420,9 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
   r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
   if (!r.status.ok()) return r;
   const Lattice& lat = cells.lattice;
-  r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control);
+  // SEMANTICS.md 6 (revised): V0 ties within goal_tol.
+  r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control,
+                             spec.goal_tol);
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
     return r;

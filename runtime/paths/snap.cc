@@ -26,10 +26,69 @@ double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
   }
   return worst;
 }
+/// A plane closer than this (in cell widths) counts as holding q: a start typed in degrees
+/// lands on a lattice plane only up to rounding.
+constexpr double kPlaneSlack = 1e-9;
+/// More candidate cells than this (q on many planes at once) are not enumerated: the cell
+/// Lattice::containing picks is used alone.
+constexpr uint64_t kMaxCandidates = 4096;
+
+/// The inside cell of best perf (ties: smaller id) among the cells whose closed box holds q,
+/// or kNoCell when none is inside.
+CellId bestHoldingCell(const CellTable& cells, std::span<const double> q,
+                       std::span<const double> perf) {
+  const Lattice& lat = cells.lattice;
+  const auto n = static_cast<std::size_t>(lat.dims());
+  std::vector<std::vector<int32_t>> options(n);  // candidate coordinates per joint
+  uint64_t combos = 1;
+  for (std::size_t j = 0; j < n; ++j) {
+    const LatticeAxis& ax = lat.axis(static_cast<int>(j));
+    const double u = (q[j] - ax.lo) / ax.width;
+    if (!(u >= -kPlaneSlack && u <= ax.count + kPlaneSlack)) return kNoCell;  // also NaN
+    const double m = std::round(u);
+    if (std::abs(u - m) <= kPlaneSlack) {  // on the plane between cells m - 1 and m
+      for (const double x : {m - 1, m}) {
+        if (x >= 0 && x < ax.count) options[j].push_back(static_cast<int32_t>(x));
+      }
+    } else {
+      options[j].push_back(static_cast<int32_t>(std::floor(u)));
+    }
+    combos *= options[j].size();
+  }
+  if (combos > kMaxCandidates) {
+    const CellId c = lat.containing(q);
+    return c != kNoCell && cells.inside(c) ? c : kNoCell;
+  }
+  CellId best = kNoCell;
+  std::vector<int32_t> x(n);
+  for (uint64_t k = 0; k < combos; ++k) {
+    uint64_t r = k;
+    for (std::size_t j = n; j-- > 0;) {
+      x[j] = options[j][r % options[j].size()];
+      r /= options[j].size();
+    }
+    const CellId c = lat.id(x);
+    if (!cells.inside(c)) continue;
+    const auto score = [&](CellId v) { return perf.empty() ? 0.0 : perf[v]; };
+    if (best == kNoCell || score(c) > score(best) || (score(c) == score(best) && c < best)) {
+      best = c;
+    }
+  }
+  return best;
+}
 }  // namespace
 
+std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c,
+                                       std::span<const double> q) {
+  std::vector<Interval> box(static_cast<std::size_t>(lattice.dims()));
+  lattice.box(c, box);
+  std::vector<double> p(q.begin(), q.end());
+  for (std::size_t j = 0; j < p.size(); ++j) p[j] = std::clamp(p[j], box[j].lo, box[j].hi);
+  return p;
+}
+
 SnapResult snapToInside(const CellTable& cells, std::span<const double> q, double snap_max_cells,
-                        const std::string& what) {
+                        const std::string& what, std::span<const double> perf) {
   const Lattice& lat = cells.lattice;
   SnapResult r;
   const int n = lat.dims();
@@ -40,8 +99,8 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
   }
   std::vector<double> centre(static_cast<std::size_t>(n));
   std::vector<Interval> box(static_cast<std::size_t>(n));
-  const CellId home = lat.containing(q);
-  if (home != kNoCell && cells.inside(home)) {
+  const CellId home = bestHoldingCell(cells, q, perf);
+  if (home != kNoCell) {
     lat.centre(home, centre);
     double d2 = 0;
     for (int j = 0; j < n; ++j) d2 += (q[j] - centre[j]) * (q[j] - centre[j]);

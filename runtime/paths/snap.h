@@ -4,6 +4,7 @@
 
 #include <span>
 #include <string>
+#include <vector>
 
 #include "runtime/cells/cell_table.h"
 
@@ -19,12 +20,18 @@ struct SnapResult {
   std::string message;          ///< the warning (snapped) or the error (!ok); empty otherwise
 };
 
-/// q in radians (one per lattice axis). The cell containing q if it is inside; otherwise the
-/// inside cell whose centre is nearest to q (Euclidean, radians; ties: smaller id). It is an
-/// error if every inside cell's box is farther than snap_max_cells cell widths from q along
-/// some joint (the per-joint distance is measured to the box; SEMANTICS.md 6). `what` names the
-/// configuration in messages ("start", "JI sample 3"). O(cells * joints).
+/// q in radians (one per lattice axis). Among the inside cells whose closed box holds q (a q
+/// on a lattice plane, e.g. a start of round angles, lies in several; a plane within 1e-9 cell
+/// widths counts), the one of best perf, ties by smaller id (perf empty: the smaller id);
+/// otherwise the inside cell whose centre is nearest to q (Euclidean, radians; ties: smaller
+/// id). It is an error if every inside cell's box is farther than snap_max_cells cell widths
+/// from q along some joint (the per-joint distance is measured to the box; SEMANTICS.md 6).
+/// `what` names the configuration in messages ("start", "JI sample 3"). O(cells * joints).
 SnapResult snapToInside(const CellTable& cells, std::span<const double> q, double snap_max_cells,
-                        const std::string& what);
+                        const std::string& what, std::span<const double> perf = {});
+
+/// The point of cell c's box nearest to q (radians): q clamped to the box on every joint.
+std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c,
+                                       std::span<const double> q);
 
 }  // namespace lc::runtime

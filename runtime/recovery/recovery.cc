@@ -328,7 +328,20 @@ StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& 
   RecoveryWorkspace::Impl& ws = workspaceFor(table, workspace, &local);
   if (!ws.check.ok()) return ws.check;
   const SliceShape shape = sliceShape(table.lattice, {});
-  return recoverSlices(ws, region.data(), shape, control, progress, out);
+  if (StageResult r = recoverSlices(ws, region.data(), shape, control, progress, out); !r.ok()) {
+    return r;
+  }
+  // SEMANTICS.md 4 (revised): an inside cell outside FCT|w has L = 0, not "no value" (eq. 8
+  // read literally would drop the fault from the minimum exactly where it hits).
+  out->violated = 0;
+  for (std::size_t c = 0; c < region.size(); ++c) {
+    if (region[c] || !ws.inside[c]) continue;
+    out->next[c] = kRecViolated;
+    out->L[c] = 0;
+    out->L_lo[c] = 0;
+    ++out->violated;
+  }
+  return {};
 }
 
 uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen) {
@@ -352,11 +365,12 @@ uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpe
   return workspace + peak;
 }
 
-void combineWorstCase(std::size_t n_cells, RecoveryResult* out) {
+void combineWorstCase(std::size_t n_cells, RecoveryResult* out, Longevity longevity) {
   out->Lw.assign(n_cells, kNaN);
   out->worst_fault.assign(n_cells, -1);
   for (std::size_t w = 0; w < out->faults.size(); ++w) {
-    const std::vector<double>& L = out->faults[w].L;
+    const FaultRecovery& f = out->faults[w];
+    const std::vector<double>& L = longevity == Longevity::kGuaranteed ? f.L_lo : f.L;
     for (std::size_t c = 0; c < n_cells; ++c) {
       // eq. 8: min over the faults applicable at c; strict < keeps the lowest index on ties.
       if (!std::isnan(L[c]) && (out->worst_fault[c] < 0 || L[c] < out->Lw[c])) {

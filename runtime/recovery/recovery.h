@@ -71,7 +71,9 @@ StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
                           RecoveryWorkspace* workspace = nullptr);
 
 /// Recovery inside a region (a static fault's FCT|w): region[c] != 0 marks the cells of FCT|w
-/// (only inside cells may be marked). Unmarked cells get kRecNotApplicable and NaN.
+/// (only inside cells may be marked). Unmarked inside cells are where the fault violates the
+/// task at once (SEMANTICS.md 4 revised): kRecViolated, L = L_lo = 0, counted in `violated`.
+/// Cells that are not inside get kRecNotApplicable and NaN.
 StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
                             const RunControl& control, FaultRecovery* out,
                             ProgressCounter* progress = nullptr,
@@ -94,8 +96,10 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
                               const FaultSpec& fault, const ContainmentOptions& options,
                               const RunControl& control, std::vector<uint8_t>* region);
 
-/// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w); worst_fault = the argmin
-/// (lowest index on exact ties), NaN / -1 where no fault is applicable.
-void combineWorstCase(std::size_t n_cells, RecoveryResult* out);
+/// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with
+/// Longevity::kGuaranteed); worst_fault = the argmin (lowest index on exact ties), NaN / -1
+/// where no fault is applicable. A violated static fault (L = 0) counts.
+void combineWorstCase(std::size_t n_cells, RecoveryResult* out,
+                      Longevity longevity = Longevity::kPaper);
 
 }  // namespace lc::runtime

@@ -84,7 +84,7 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
       return r;
     }
   }
-  combineWorstCase(table.lattice.cellCount(), out);
+  combineWorstCase(table.lattice.cellCount(), out, spec.longevity);
   progress.finish();
   return {};
 }

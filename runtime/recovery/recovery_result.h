@@ -10,14 +10,22 @@ namespace lc::runtime {
 
 /// next[c] values beyond a cell id.
 inline constexpr int32_t kRecTarget = -1;         ///< c is a target: recovery is null
-inline constexpr int32_t kRecNotApplicable = -2;  ///< c not inside, or not inside FCT|w
+inline constexpr int32_t kRecNotApplicable = -2;  ///< c not inside FCT (no fault applies)
+/// c is inside FCT but not inside FCT|w of a static fault w: if w appears while the robot is
+/// in c, the task is violated at once, so L(c, w) = L_lo(c, w) = 0 (SEMANTICS.md 4 revised).
+inline constexpr int32_t kRecViolated = -3;
 
 struct FaultRecovery {
-  std::vector<int32_t> next;  ///< per cell: next hop (a CellId) or kRecTarget / kRecNotApplicable
-  std::vector<double> L;      ///< per cell: L(c, w) = util_hi of c's targets; NaN if n/a
-  std::vector<double> L_lo;   ///< per cell: util_lo of the target reached; NaN if n/a
+  std::vector<int32_t> next;  ///< per cell: next hop (a CellId) or kRecTarget /
+                              ///< kRecNotApplicable / kRecViolated
+  std::vector<double> L;      ///< per cell: L(c, w) = util_hi of c's targets; 0 where
+                              ///< violated; NaN if n/a
+  std::vector<double> L_lo;   ///< per cell: util_lo of the target reached; 0 where violated;
+                              ///< NaN if n/a
   uint32_t components = 0;    ///< connected components over all slices (or of FCT|w)
-  uint64_t applicable = 0;    ///< cells where the fault is applicable (next != kRecNotApplicable)
+  uint64_t applicable = 0;    ///< cells with a recovery motion (next >= 0 or kRecTarget)
+  uint64_t violated = 0;      ///< inside cells where the fault violates the task at once
+                              ///< (kRecViolated; static faults only)
 };
 
 struct RecoveryResult {

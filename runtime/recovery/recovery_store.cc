@@ -101,6 +101,10 @@ bool nextHopCode(const Lattice& lat, CellId c, int32_t next, uint8_t* code) {
     *code = kCodeNotApplicable;
     return true;
   }
+  if (next == kRecViolated) {
+    *code = kCodeViolated;
+    return true;
+  }
   const int64_t delta = static_cast<int64_t>(next) - static_cast<int64_t>(c);
   const int dir = delta > 0 ? 1 : -1;
   for (int j = 0; j < lat.dims(); ++j) {
@@ -113,9 +117,9 @@ bool nextHopCode(const Lattice& lat, CellId c, int32_t next, uint8_t* code) {
   return false;
 }
 
-/// The cell a code points to, or kNoCell (target, n/a, or off the lattice).
+/// The cell a code points to, or kNoCell (violated, target, n/a, or off the lattice).
 CellId codeTarget(const Lattice& lat, CellId c, uint8_t code) {
-  if (code >= kCodeTarget) return kNoCell;
+  if (code >= kCodeViolated) return kNoCell;
   const int j = code >> 1;
   if (j >= lat.dims()) return kNoCell;
   return lat.neighbour(c, j, (code & 1) ? 1 : -1);
@@ -266,12 +270,22 @@ StageResult validateCodes(const Lattice& lat, const StoredFault& f, const std::s
   for (std::size_t c = 0; c < n; ++c) {
     const uint8_t code = f.code[c];
     if (code == kCodeNotApplicable) continue;
+    if (code == kCodeViolated) {
+      if (f.kind != FaultSpec::Kind::kStatic) {
+        return fail(what + " is corrupted: anchored fault '" + f.name +
+                    "' marks cell " + std::to_string(c) + " violated");
+      }
+      continue;
+    }
     ++applicable;
     if (code == kCodeTarget) continue;
     const CellId t = codeTarget(lat, static_cast<CellId>(c), code);
     const bool frozen_axis =
         std::find(f.frozen.begin(), f.frozen.end(), code >> 1) != f.frozen.end();
-    if (t == kNoCell || frozen_axis || f.code[t] == kCodeNotApplicable) {
+    // A next hop leads to a cell with a recovery motion (a target or another hop).
+    const bool dead_end = t != kNoCell && (f.code[t] == kCodeNotApplicable ||
+                                           f.code[t] == kCodeViolated);
+    if (t == kNoCell || frozen_axis || dead_end) {
       return fail(what + " is corrupted: fault '" + f.name + "' has a bad next hop at cell " +
                   std::to_string(c));
     }
@@ -284,7 +298,7 @@ StageResult validateCodes(const Lattice& lat, const StoredFault& f, const std::s
   for (std::size_t c0 = 0; c0 < n; ++c0) {
     chain.clear();
     CellId c = static_cast<CellId>(c0);
-    while (f.code[c] != kCodeNotApplicable && state[c] == 0 && f.code[c] != kCodeTarget) {
+    while (f.code[c] < kCodeViolated && state[c] == 0) {
       state[c] = 1;
       chain.push_back(c);
       c = codeTarget(lat, c, f.code[c]);
@@ -410,6 +424,10 @@ StoredPath RecoveryStore::path(int w, CellId start) const {
   if (start >= f.code.size() || f.code[start] == kCodeNotApplicable) return p;
   CellId c = start;
   p.cells.push_back(c);
+  if (f.code[start] == kCodeViolated) {  // SEMANTICS.md 4: violated at once, L = 0
+    p.violated = true;
+    return p;
+  }
   while (f.code[c] != kCodeTarget) {  // eq. 11: follow the next hops to the target
     c = codeTarget(lattice, c, f.code[c]);
     p.cells.push_back(c);
@@ -434,6 +452,12 @@ FaultRecovery RecoveryStore::expand(int w) const {
   std::vector<CellId> chain;
   for (std::size_t c0 = 0; c0 < n; ++c0) {
     if (f.code[c0] == kCodeNotApplicable) continue;
+    if (f.code[c0] == kCodeViolated) {
+      out.next[c0] = kRecViolated;
+      out.L[c0] = out.L_lo[c0] = 0;
+      ++out.violated;
+      continue;
+    }
     chain.clear();
     CellId c = static_cast<CellId>(c0);
     while (target_index[c] < 0) {

@@ -1,7 +1,8 @@
 #pragma once
 // The stored recovery motions (paper 4.3: "the recovery motions can be stored for their timely
 // use in the event of a fault"): a versioned binary file, docs/recovery_format.md. Per fault and
-// cell one next-hop byte (joint*2 + (dir > 0), 0xFE target, 0xFF not applicable) and, per
+// cell one next-hop byte (joint*2 + (dir > 0), 0xFD violated at once, 0xFE target, 0xFF not
+// applicable) and, per
 // target, its L and L_lo; a header with the spec hash, the lattice and the fault list; an
 // FNV-1a 64 checksum. Loading validates everything and never recomputes anything.
 //
@@ -20,7 +21,9 @@
 
 namespace lc::runtime {
 
-inline constexpr uint32_t kRecoveryFormatVersion = 1;
+/// Version 2: code 0xFD (a static fault violates the task at once, L = 0; SEMANTICS.md 4).
+inline constexpr uint32_t kRecoveryFormatVersion = 2;
+inline constexpr uint8_t kCodeViolated = 0xFD;
 inline constexpr uint8_t kCodeTarget = 0xFE;
 inline constexpr uint8_t kCodeNotApplicable = 0xFF;
 
@@ -39,9 +42,10 @@ struct StoredFault {
 
 /// A recovery path for one start cell and fault (SEMANTICS.md 5).
 struct StoredPath {
-  std::vector<CellId> cells;  ///< start first, target last
+  std::vector<CellId> cells;  ///< start first, target last (only the start when violated)
   double L = 0;
   double L_lo = 0;
+  bool violated = false;      ///< the fault violates the task at once at the start: L = 0
 };
 
 class RecoveryStore {
@@ -55,7 +59,8 @@ class RecoveryStore {
   /// Index of the fault called `name` (spaces ignored: "frozen(2, 3)" = "frozen(2,3)"), or -1.
   int faultIndex(const std::string& name) const;
   /// The recovery motion from `start` under fault w: follows next-hop codes (eq. 11). Empty
-  /// cells when the fault is not applicable at start. The file was checked acyclic on load.
+  /// cells when the fault is not applicable at start; {start}, L = L_lo = 0 and `violated`
+  /// where a static fault violates the task at once. The file was checked acyclic on load.
   StoredPath path(int w, CellId start) const;
   /// The in-memory form of fault w (next, L, L_lo per cell, components, applicable).
   FaultRecovery expand(int w) const;

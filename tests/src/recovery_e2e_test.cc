@@ -280,7 +280,7 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
   r = lcrun("query " + small.string() + " --at " + at + " --fault 'frozen(3)'");
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("fault 'frozen(3)' is not applicable at cell " + std::to_string(out_cell) +
-                       ": the cell is not inside FCT"),
+                       ": the cell is not inside the task's feasible set"),
             std::string::npos) << r.err;
 }
 
@@ -357,7 +357,7 @@ TEST(RecoveryE2EPlanar3R, FrozenJointLongevitiesByHand) {
   std::string line;
   std::getline(in, line);
   ASSERT_EQ(line, "id,x1,x2,x3,status,util_lo,util_hi,Lw,worst_fault,L_frozen(1),L_frozen(2),"
-                  "L_frozen(3)");
+                  "L_frozen(3),L_lo_frozen(1),L_lo_frozen(2),L_lo_frozen(3)");
   int rows = 0, not_one = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = splitCsvLine(line);

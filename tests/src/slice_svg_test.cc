@@ -85,5 +85,26 @@ TEST(SliceSvg, OneRectanglePerSliceCellAndThePath) {
   EXPECT_NE(svg.find("other joints at the start cell's: j2 = -90 deg"), std::string::npos) << svg;
 }
 
+TEST(SliceSvg, ColoursScaleWithTheHorizon) {
+  // T = 2: L_w = 1 is the middle of the scale (yellow), L_w = 2 its top (green).
+  Fixture f([](const std::vector<int32_t>& x) { return x[0] == 0 ? 1.0 : 2.0; });
+  f.spec.horizon = 2;
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  EXPECT_EQ(countOf(svg, "fill=\"#f1c40f\""), 6u + 1u);   // the L_w = 1 column + ramp middle
+  EXPECT_EQ(countOf(svg, "fill=\"#27ae60\""), 30u + 1u);  // the rest + ramp top
+  EXPECT_NE(svg.find(">L_w = 2</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">1</text>"), std::string::npos);
+}
+
+TEST(SliceSvg, TickLabelsAreRoundDegrees) {
+  // n_d = 6 over +-180: planes at -180, -120, ..., 180; the one at 0 must read "0".
+  Fixture f([](const std::vector<int32_t>& x) { return 0.1 * x[0] + 0.05 * x[2]; });
+  f.spec.grid.n_d = 6;
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  for (const char* noise : {"e-1", "e-0", "e+"}) EXPECT_EQ(svg.find(noise), std::string::npos) << svg;
+  EXPECT_NE(svg.find("\">0</text>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("\">-120</text>"), std::string::npos) << svg;
+}
+
 }  // namespace
 }  // namespace lc::cli

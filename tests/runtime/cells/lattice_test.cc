@@ -26,6 +26,20 @@ TEST(Lattice, PumaAtTwentyCellsHasThePapersCount) {
   EXPECT_NEAR(lat.axis(1).lo / kDeg, -216.0, 1e-9);
 }
 
+TEST(Lattice, CentresInDegreesStayRound) {
+  // n_d = 24 (15 deg cells): the radian centre times 180/pi gives 164.99999999999997 for the
+  // cell [150, 180]; centreDeg computes it from the index.
+  std::vector<JointSpec> joints = {{"a", 0, -M_PI, M_PI}};
+  Lattice lat(joints, 24, -M_PI);
+  std::vector<double> deg(1);
+  for (CellId c = 0; c < lat.cellCount(); ++c) {
+    lat.centreDeg(c, deg);
+    EXPECT_EQ(deg[0], -172.5 + 15.0 * c) << c;
+  }
+  EXPECT_EQ(lat.planeDeg(lat.axis(0).k0 + 12), 0.0);
+  EXPECT_EQ(lat.originDeg(), -180.0);
+}
+
 TEST(Lattice, LimitsOnLatticePointsKeepTheirCells) {
   std::vector<JointSpec> joints = {{"a", 0, -M_PI, M_PI}, {"b", 1, -90 * kDeg, 90 * kDeg}};
   Lattice lat(joints, 20, -M_PI);

@@ -36,6 +36,38 @@ TEST(Snap, ContainedStartDoesNotSnap) {
   EXPECT_TRUE(s.message.empty());
 }
 
+TEST(Snap, StartOnALatticePlaneTakesTheHoldingInsideCellOfBestPerf) {
+  CellTable t = table2d();
+  // The corner (0, 0) deg of four cells, computed as the lattice computes its planes.
+  std::vector<Interval> box(2);
+  const CellId upper = t.lattice.id(std::vector<int32_t>{2, 2});
+  t.lattice.box(upper, box);
+  const double q[2] = {box[0].lo, box[1].lo};
+  t.status[upper] = CellStatus::kOutside;  // Lattice::containing's pick is not inside
+  std::vector<double> perf(t.lattice.cellCount(), 0.5);
+  const CellId a = t.lattice.id(std::vector<int32_t>{1, 2});
+  const CellId b = t.lattice.id(std::vector<int32_t>{2, 1});
+  perf[a] = perf[b] = 0.9;  // a tie between two holding cells: the smaller id
+  const SnapResult s = snapToInside(t, q, 2.0, "start", perf);
+  ASSERT_TRUE(s.ok);
+  EXPECT_TRUE(s.contained) << s.message;
+  EXPECT_EQ(s.cell, std::min(a, b));
+  EXPECT_TRUE(s.message.empty());
+  // Without perf: the smallest id among the inside holding cells.
+  const SnapResult by_id = snapToInside(t, q, 2.0, "start");
+  EXPECT_TRUE(by_id.contained);
+  EXPECT_EQ(by_id.cell, t.lattice.id(std::vector<int32_t>{1, 1}));
+}
+
+TEST(Snap, NearestPointInCellClampsToTheBox) {
+  const CellTable t = table2d();
+  const CellId c = t.lattice.id(std::vector<int32_t>{3, 0});  // [45, 90] x [-90, -45]
+  const double q[2] = {110 * kDeg, -60 * kDeg};
+  const std::vector<double> p = nearestPointInCell(t.lattice, c, q);
+  EXPECT_NEAR(p[0], 90 * kDeg, 1e-12);
+  EXPECT_EQ(p[1], q[1]);
+}
+
 TEST(Snap, OutsideTheLatticeSnapsToNearestCentreWithAWarning) {
   const CellTable t = table2d();
   // 20 deg beyond joint a's upper edge (90): nearest centre is (67.5, 22.5).

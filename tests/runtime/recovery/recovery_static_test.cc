@@ -59,18 +59,22 @@ TEST_P(StaticFault, ForbiddenBandSplitsTheRegion) {
   RecoveryResult r;
   ASSERT_TRUE(computeRecovery(w.spec, w.table, options, rc, &r).ok());
   const FaultRecovery& band = r.faults[1];
-  // Columns x1 = 5, 6 ([-30, 0] and [0, 30] deg) meet the band: not applicable. Left of it
-  // x1 = 0..4 (best cell x1 = 4), right of it x1 = 7..11 (best x1 = 11): two components.
+  // Columns x1 = 5, 6 ([-30, 0] and [0, 30] deg) meet the band: the fault violates the task at
+  // once there (SEMANTICS.md 4 revised: L = 0, not "no value"). Left of it x1 = 0..4 (best
+  // cell x1 = 4), right of it x1 = 7..11 (best x1 = 11): two components.
   EXPECT_EQ(band.components, 2u);
   EXPECT_EQ(band.applicable, 10u * 12u);
+  EXPECT_EQ(band.violated, 2u * 12u);
   std::vector<int32_t> x(2);
   for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
     w.table.lattice.coords(c, x);
     if (x[0] == 5 || x[0] == 6) {
-      EXPECT_EQ(band.next[c], kRecNotApplicable) << c;
-      EXPECT_TRUE(std::isnan(band.L[c]));
-      // Only frozen(2) applies there.
-      EXPECT_EQ(r.worst_fault[c], 0);
+      EXPECT_EQ(band.next[c], kRecViolated) << c;
+      EXPECT_EQ(band.L[c], 0.0);
+      EXPECT_EQ(band.L_lo[c], 0.0);
+      // The band is the worst case there: L_w = 0.
+      EXPECT_EQ(r.worst_fault[c], 1);
+      EXPECT_EQ(r.Lw[c], 0.0);
       continue;
     }
     EXPECT_DOUBLE_EQ(band.L[c], x[0] < 5 ? 4 / 11.0 : 1.0) << c;
@@ -78,6 +82,29 @@ TEST_P(StaticFault, ForbiddenBandSplitsTheRegion) {
     // left of the band and ties with frozen(2) on the right (lowest index wins).
     EXPECT_DOUBLE_EQ(r.faults[0].L[c], 1.0);
     EXPECT_EQ(r.worst_fault[c], x[0] < 5 ? 1 : 0) << c;
+  }
+}
+
+TEST(StaticFault, GuaranteedLongevityTakesTheMinimumOfLlo) {
+  WallSpec w = wallSpec(ContainmentMode::kFast);
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {  // util_lo a step below util_hi
+    w.table.lattice.coords(c, x);
+    w.table.util_lo[c] = x[0] / 11.0 - 0.05;
+  }
+  w.spec.longevity = Longevity::kGuaranteed;
+  RecoveryOptions options;
+  options.containment.mode = ContainmentMode::kFast;
+  RunControl rc;
+  RecoveryResult r;
+  ASSERT_TRUE(computeRecovery(w.spec, w.table, options, rc, &r).ok());
+  for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
+    const double want = std::min(r.faults[0].L_lo[c], r.faults[1].L_lo[c]);
+    EXPECT_EQ(r.Lw[c], want) << c;
+    // util_lo < util_hi at every target, so L_lo < L wherever the fault does not violate.
+    if (r.Lw[c] > 0) {
+      EXPECT_LT(r.Lw[c], std::min(r.faults[0].L[c], r.faults[1].L[c])) << c;
+    }
   }
 }
 

@@ -72,6 +72,8 @@ TEST(RecoveryStore, RoundTripsEveryFault) {
     EXPECT_EQ(back.next, orig.next) << w;
     EXPECT_EQ(back.components, orig.components);
     EXPECT_EQ(back.applicable, orig.applicable);
+    EXPECT_EQ(back.violated, orig.violated);
+    EXPECT_EQ(orig.violated > 0, w == 2) << "only the static fault violates (c % 5 == 0)";
     for (std::size_t c = 0; c < orig.L.size(); ++c) {
       ASSERT_TRUE(sameValue(back.L[c], orig.L[c]) && sameValue(back.L_lo[c], orig.L_lo[c]))
           << "fault " << w << " cell " << c;
@@ -94,6 +96,14 @@ TEST(RecoveryStore, PathsFollowTheNextHops) {
       EXPECT_TRUE(p.cells.empty());
       continue;
     }
+    if (orig.next[c] == kRecViolated) {  // SEMANTICS.md 4: no motion, L = 0
+      EXPECT_EQ(p.cells, std::vector<CellId>{c});
+      EXPECT_TRUE(p.violated);
+      EXPECT_EQ(p.L, 0.0);
+      EXPECT_EQ(p.L_lo, 0.0);
+      continue;
+    }
+    EXPECT_FALSE(p.violated);
     ASSERT_FALSE(p.cells.empty());
     EXPECT_EQ(p.cells.front(), c);
     for (std::size_t i = 0; i + 1 < p.cells.size(); ++i) {
@@ -151,9 +161,9 @@ TEST(RecoveryStore, RefusesCorruptedFiles) {
   }
   EXPECT_NE(decodeRecoveryStore(bytes + "xx", "f", &store).message.find("corrupted"),
             std::string::npos);
-  std::string v2 = bytes;
-  v2[8] = 2;
-  EXPECT_NE(decodeRecoveryStore(v2, "f", &store).message.find("format version 2"),
+  std::string v1 = bytes;  // version 1 had no "violated" code: refused, not misread
+  v1[8] = 1;
+  EXPECT_NE(decodeRecoveryStore(v1, "f", &store).message.find("format version 1"),
             std::string::npos);
 }
 

@@ -88,6 +88,11 @@ void expectMatchesBruteForce(const CellTable& t, const std::vector<uint8_t>& act
   const std::vector<BruteCell> brute = bruteForce(t, active, frozen);
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     if (!active[c]) {
+      if (frozen.empty() && t.inside(c)) {  // a region's inside cell outside it: violated
+        EXPECT_EQ(rec.next[c], kRecViolated) << c;
+        EXPECT_TRUE(rec.L[c] == 0 && rec.L_lo[c] == 0) << c;
+        continue;
+      }
       EXPECT_EQ(rec.next[c], kRecNotApplicable) << c;
       EXPECT_TRUE(std::isnan(rec.L[c]) && std::isnan(rec.L_lo[c])) << c;
       continue;
@@ -250,10 +255,12 @@ TEST(Recovery, StaticFaultWallSplitsRegion) {
   ASSERT_TRUE(recoverInRegion(t, region, threads(2), &split).ok());
   EXPECT_EQ(split.components, 2u);
   EXPECT_EQ(split.applicable, 90u);
+  EXPECT_EQ(split.violated, 10u);
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     t.lattice.coords(c, x);
-    if (x[0] == 4) {
-      EXPECT_EQ(split.next[c], kRecNotApplicable);
+    if (x[0] == 4) {  // the wall: the fault violates the task at once there (L = 0)
+      EXPECT_EQ(split.next[c], kRecViolated);
+      EXPECT_EQ(split.L[c], 0.0);
       continue;
     }
     // Left of the wall the best cell is (3, 9), right of it (9, 9).
