@@ -101,6 +101,11 @@ struct ParamValue {
   std::vector<double> at_deg;
 };
 
+/// Which longevity L_w, perf and the paths use (docs/semantics.md 5, `settings { longevity = .. }`):
+/// kPaper: L = util_hi of the recovery targets (the paper's figure, optimistic by up to the
+/// target cell's utility spread); kGuaranteed: L_lo = util_lo of the target reached.
+enum class Longevity : uint8_t { kPaper, kGuaranteed };
+
 struct CompiledSpec {
   std::string name;         ///< spec file stem, "puma560"
   std::string source_path;
@@ -113,6 +118,7 @@ struct CompiledSpec {
   /// settings { joint_limits }: false means the lattice spans one turn of every joint (the
   /// robot's limits in `joints` are then replaced by -pi..pi).
   bool joint_limits = true;
+  Longevity longevity = Longevity::kPaper;  ///< settings { longevity = paper | guaranteed }
 
   /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
   /// "util" (time-free reduction, docs/semantics.md 2), "phi" (robustness at t = 0), one output per

@@ -8,6 +8,7 @@
 #include "src/commands.h"
 #include "src/exit_codes.h"
 #include "src/pipeline.h"
+#include "src/report_recovery.h"
 
 namespace lc::cli {
 
@@ -21,6 +22,7 @@ void printSummary(const PipelineRun& run) {
     fmt::print("  {:<16} {:>10} cells applicable, {:>8} components\n", spec.faults[w].name,
                run.recovery.faults[w].applicable, run.recovery.faults[w].components);
   }
+  fmt::print("{}", violatedFaultLines(spec, run.recovery));
   fmt::print("wrote {0}/cells.csv, {0}/results.json, {0}/recovery.lcrec\n", run.out_dir);
 }
 

@@ -12,6 +12,7 @@
 #include "src/paths_report.h"
 #include "src/pipeline.h"
 #include "src/report_decomposition.h"
+#include "src/report_recovery.h"
 
 namespace lc::cli {
 
@@ -25,6 +26,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
              spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
              run.paths.tree.order.size());
+  fmt::print("{}", violatedFaultLines(spec, run.recovery));
   fmt::print("timings (s):");
   for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
   fmt::print("\n");
