@@ -4,7 +4,7 @@
 #   (every crashing input found so far) as ctests labelled unit, so gcc and the sanitizer build
 #   replay them too.
 # - <target>_fuzzer: libFuzzer binaries (clang only; -DLC_BUILD_FUZZERS=ON), ASan + UBSan.
-set(lc_fuzz_targets parser frontend robot_yaml)
+set(lc_fuzz_targets parser frontend robot_yaml robot_urdf)
 list(TRANSFORM lc_fuzz_targets PREPEND entry_ OUTPUT_VARIABLE lc_fuzz_entry_files)
 list(TRANSFORM lc_fuzz_entry_files APPEND .cc)
 add_library(lc_fuzz_entries STATIC ${lc_fuzz_entry_files})
@@ -20,6 +20,7 @@ set(lc_fuzz_seeds_frontend ${lc_fuzz_seeds_parser})
 set(lc_fuzz_seeds_robot_yaml ${PROJECT_SOURCE_DIR}/specs/robots
     ${PROJECT_SOURCE_DIR}/tests/diag/robots
     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/robot_yaml)
+set(lc_fuzz_seeds_robot_urdf ${PROJECT_SOURCE_DIR}/specs/robots ${PROJECT_SOURCE_DIR}/tests/diag/robots)
 
 if(LC_BUILD_TESTS)
   foreach(t ${lc_fuzz_targets})

@@ -21,4 +21,7 @@ int frontendOneInput(const uint8_t* data, std::size_t size);
 /// The robot YAML loader (loadRobotModelText) on any bytes.
 int robotYamlOneInput(const uint8_t* data, std::size_t size);
 
+/// The URDF reader (loadUrdfModelText, default chain) on any bytes.
+int robotUrdfOneInput(const uint8_t* data, std::size_t size);
+
 }  // namespace lc::fuzz

@@ -1,6 +1,6 @@
 // Replays fuzz inputs through the fuzz entry points without libFuzzer (so it builds with gcc and
 // runs as a ctest, also under the sanitizer build): every crash the fuzzers found stays fixed.
-//   fuzz_replay TARGET PATH...     TARGET: parser | frontend | robot_yaml
+//   fuzz_replay TARGET PATH...     TARGET: parser | frontend | robot_yaml | robot_urdf
 // PATH is a file or a folder (all regular files below it, in sorted order). Exit 0 when every
 // input ran; a crash aborts the process (the test fails), a missing path exits 2.
 #include <algorithm>
@@ -21,6 +21,7 @@ Entry entryFor(const std::string& target) {
   if (target == "parser") return lc::fuzz::parserOneInput;
   if (target == "frontend") return lc::fuzz::frontendOneInput;
   if (target == "robot_yaml") return lc::fuzz::robotYamlOneInput;
+  if (target == "robot_urdf") return lc::fuzz::robotUrdfOneInput;
   return nullptr;
 }
 
@@ -41,7 +42,7 @@ bool collect(const std::filesystem::path& p, std::vector<std::filesystem::path>*
 
 int main(int argc, char** argv) {
   if (argc < 3 || entryFor(argv[1]) == nullptr) {
-    std::fprintf(stderr, "usage: fuzz_replay parser|frontend|robot_yaml PATH...\n");
+    std::fprintf(stderr, "usage: fuzz_replay parser|frontend|robot_yaml|robot_urdf PATH...\n");
     return 2;
   }
   const Entry entry = entryFor(argv[1]);

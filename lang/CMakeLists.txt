@@ -4,5 +4,9 @@
 file(GLOB LC_LANG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(lc_lang STATIC ${LC_LANG_SOURCES})
 target_include_directories(lc_lang PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_lang PUBLIC lc_ir yaml-cpp PRIVATE lc_warnings)
+find_package(PkgConfig REQUIRED)
+# URDF robots (lang/urdf_model.cc): liburdfdom, its TinyXML (line numbers) and console_bridge
+# (its error messages, captured). Only lc_lang links them.
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET GLOBAL urdfdom tinyxml console_bridge)
+target_link_libraries(lc_lang PUBLIC lc_ir yaml-cpp PRIVATE lc_warnings PkgConfig::URDFDOM)
 lc_check_includes(lc_lang ${CMAKE_CURRENT_SOURCE_DIR} ALLOW lang/ ir/)

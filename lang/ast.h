@@ -94,10 +94,12 @@ struct Setting {
 };
 
 /// robot NAME = "path"   (path relative to the spec's folder)
+/// robot NAME = "x.urdf" { base = "link0"  tip = "hand" }   (a URDF's chain; options optional)
 struct RobotItem {
   Ident name;
   std::string path;  ///< decoded
   SourceRange path_range;
+  std::vector<Setting> options;  ///< the { ... } after the path, if any
 };
 
 /// joints 1..5  |  joints 1, 2, 4..6   (1-based robot joint numbers, or joint names)

@@ -93,7 +93,7 @@ class Dumper {
   }
 
   std::string node(const RobotItem& n) {
-    return "(robot " + ident(n.name) + " " + quoted(n.path) + ")";
+    return "(robot " + ident(n.name) + " " + quoted(n.path) + settings(n.options) + ")";
   }
   std::string node(const JointsItem& n) { return "(joints" + list(n.entries) + ")"; }
   std::string node(const ParamItem& n) {

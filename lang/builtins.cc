@@ -7,7 +7,7 @@ namespace {
 
 // Units vocabulary (lang/value.h): an angle (q, 30deg, 0.5rad), a length (mm, from the robot
 // model), a number written without a unit (degrees when it meets an angle), a plain number.
-constexpr std::array<Builtin, 23> kBuiltins = {{
+constexpr std::array<Builtin, 26> kBuiltins = {{
     {BuiltinId::kSin, "sin", 1, 1, "sin(x)", "scalar -> scalar", "all reals",
      "x an angle (a number without unit is degrees); result a plain number", "sine"},
     {BuiltinId::kCos, "cos", 1, 1, "cos(x)", "scalar -> scalar", "all reals",
@@ -57,6 +57,18 @@ constexpr std::array<Builtin, 23> kBuiltins = {{
      "keeps the unit", "second element of a vector, or the y translation of a frame"},
     {BuiltinId::kZOf, "z_of", 1, 1, "z_of(p)", "vector or 4x4 frame -> scalar", "all reals",
      "keeps the unit", "third element of a vector, or the z translation of a frame"},
+    {BuiltinId::kRotation, "rotation", 1, 1, "rotation(F)", "4x4 frame -> 3x3 matrix",
+     "all reals", "plain numbers in and out",
+     "the rotation part of a frame (its upper-left 3x3): columns are the frame's x, y, z axes "
+     "in the base frame"},
+    {BuiltinId::kAxis, "axis", 2, 2, "axis(F, i)",
+     "4x4 frame or 3x3 matrix, constant integer i -> vector 3", "1 <= i <= 3",
+     "keeps the unit of the entries (plain numbers for a frame's rotation)",
+     "column i of the rotation: the frame's x (1), y (2) or z (3) axis in the base frame"},
+    {BuiltinId::kAngleBetween, "angle_between", 2, 2, "angle_between(u, v)",
+     "vector 3, vector 3 -> scalar", "all reals (0 if u or v is zero)",
+     "u and v each of one unit (any, the same for both); result an angle",
+     "angle between two directions, atan2(norm(cross(u, v)), dot(u, v)), in [0deg, 180deg]"},
     {BuiltinId::kMaxOverQ, "max_over_q", 1, 1, "max_over_q(e)",
      "scalar expression of q -> scalar", "the whole value of a param",
      "keeps the unit of e",

@@ -16,6 +16,7 @@ enum class BuiltinId : uint8_t {
   kSqrt, kExp, kLog, kAbs, kMin, kMax,
   kNorm, kDot, kCross,
   kPosition, kFrame, kXOf, kYOf, kZOf,
+  kRotation, kAxis, kAngleBetween,
   kMaxOverQ, kMinOverQ,
 };
 

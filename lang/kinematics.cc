@@ -6,13 +6,7 @@
 #include <string>
 
 namespace lc::lang {
-namespace {
 
-using runtime::Op;
-
-/// cos and sin of a constant angle, exact (0, +-1) at multiples of 90 degrees so that the
-/// common alpha = 0, +-90 deg and fixed joints at 0 cost no operations after folding (and
-/// cos(pi/2) is not the 6e-17 that std::cos gives).
 void constantTrig(double angle, double* c, double* s) {
   constexpr double kQuarter = std::numbers::pi / 2;
   const double k = std::round(angle / kQuarter);
@@ -27,6 +21,10 @@ void constantTrig(double angle, double* c, double* s) {
   *c = std::cos(angle);
   *s = std::sin(angle);
 }
+
+namespace {
+
+using runtime::Op;
 
 /// Plain doubles. Every joint angle is a value here, so it gets constantTrig's exact
 /// quarter turns like constant nodes in the Dag do.
@@ -121,6 +119,102 @@ Affine<typename Ops::Value> compose(const Ops& o, const Affine<typename Ops::Val
   return r;
 }
 
+/// A URDF joint as x -> M(theta) x + t with M(theta) = K + cos(theta) L + sin(theta) N: the
+/// origin's rotation R times Rot(a, theta) = a a^T + cos(theta) (I - a a^T) + sin(theta) [a]x
+/// (Rodrigues), so K = R a a^T, L = R (I - a a^T), N = R [a]x are constants. With an axis along
+/// a coordinate axis and R a signed permutation (rpy in quarter turns) most of their entries
+/// are exact zeros, and a joint costs what a DH joint costs.
+struct UrdfMotion {
+  double k[3][3], l[3][3], n[3][3];
+  double t[3];
+};
+
+UrdfMotion urdfMotion(const RobotJoint& j) {
+  const auto& a = j.axis;
+  const double cross[3][3] = {{0, -a[2], a[1]}, {a[2], 0, -a[0]}, {-a[1], a[0], 0}};
+  UrdfMotion m{};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      double k = 0, l = 0, n = 0;
+      for (int i = 0; i < 3; ++i) {
+        const double rri = j.origin.r[r * 3 + i];
+        if (rri == 0) continue;
+        const double aa = a[i] * a[c];
+        k += rri * aa;
+        l += rri * ((i == c ? 1.0 : 0.0) - aa);
+        n += rri * cross[i][c];
+      }
+      m.k[r][c] = k, m.l[r][c] = l, m.n[r][c] = n;
+    }
+    m.t[r] = j.origin.t[r];
+  }
+  return m;
+}
+
+/// Sum of coef[i] * v[i] with the zero coefficients left out.
+template <class Ops>
+typename Ops::Value dotConst(const Ops& o, const double (&coef)[3],
+                             const std::array<typename Ops::Value, 3>& v) {
+  auto sum = o.c(0);
+  for (int i = 0; i < 3; ++i) {
+    if (coef[i] != 0) sum = o.add(sum, o.mul(o.c(coef[i]), v[i]));
+  }
+  return sum;
+}
+
+/// M(theta) = K + cos L + sin N for one entry.
+template <class Ops>
+typename Ops::Value motionEntry(const Ops& o, const UrdfMotion& m, int r, int c,
+                                typename Ops::Value ct, typename Ops::Value st) {
+  return o.add(o.add(o.c(m.k[r][c]), o.mul(o.c(m.l[r][c]), ct)), o.mul(o.c(m.n[r][c]), st));
+}
+
+template <class Ops>
+Affine<typename Ops::Value> urdfLink(const Ops& o, const RobotJoint& j, typename Ops::Value q) {
+  typename Ops::Value ct, st;
+  o.trig(j.theta_offset == 0 ? q : o.add(q, o.c(j.theta_offset)), &ct, &st);
+  const UrdfMotion m = urdfMotion(j);
+  Affine<typename Ops::Value> out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.m[r][c] = motionEntry(o, m, r, c, ct, st);
+    out.m[r][3] = o.c(m.t[r]);
+  }
+  return out;
+}
+
+template <class Ops>
+Affine<typename Ops::Value> constantAffine(const Ops& o, const RigidTransform& t) {
+  Affine<typename Ops::Value> out;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.m[r][c] = o.c(t.r[r * 3 + c]);
+    out.m[r][3] = o.c(t.t[r]);
+  }
+  return out;
+}
+
+/// Origin of the tip link of a URDF chain, from the tip inwards: p = M_1 (... (M_n tip.t +
+/// t_n) ...) + t_1, each M_i applied as K p + cos (L p) + sin (N p).
+template <class Ops>
+std::array<typename Ops::Value, 3> urdfPosition(const Ops& o, const RobotModel& robot,
+                                                std::span<const typename Ops::Value> q) {
+  using V = typename Ops::Value;
+  std::array<V, 3> p = {o.c(robot.tip.t[0]), o.c(robot.tip.t[1]), o.c(robot.tip.t[2])};
+  for (std::size_t i = robot.joints.size(); i-- > 0;) {
+    const RobotJoint& j = robot.joints[i];
+    V ct, st;
+    o.trig(j.theta_offset == 0 ? q[i] : o.add(q[i], o.c(j.theta_offset)), &ct, &st);
+    const UrdfMotion m = urdfMotion(j);
+    std::array<V, 3> next;
+    for (int r = 0; r < 3; ++r) {
+      next[r] = o.add(o.add(o.add(dotConst(o, m.k[r], p), o.mul(ct, dotConst(o, m.l[r], p))),
+                            o.mul(st, dotConst(o, m.n[r], p))),
+                      o.c(m.t[r]));
+    }
+    p = next;
+  }
+  return p;
+}
+
 template <class V>
 void checkArguments(const RobotModel& robot, std::span<const V> q, int k) {
   // Callers (the compiler) check frame indices and joint counts with located diagnostics;
@@ -144,8 +238,13 @@ std::array<typename Ops::Value, 16> frameImpl(const Ops& o, const RobotModel& ro
   const V zero = o.c(0), one = o.c(1);
   Affine<V> t = {{{one, zero, zero, zero}, {zero, one, zero, zero}, {zero, zero, one, zero}}};
   for (int i = 0; i < k; ++i) {
-    const auto link = linkTransform(o, robot.convention, robot.joints[i], q[i]);
+    const auto link = robot.convention == DhConvention::kUrdf
+                          ? urdfLink(o, robot.joints[i], q[i])
+                          : linkTransform(o, robot.convention, robot.joints[i], q[i]);
     t = i == 0 ? link : compose(o, t, link);
+  }
+  if (robot.convention == DhConvention::kUrdf && k == static_cast<int>(robot.joints.size())) {
+    t = compose(o, t, constantAffine(o, robot.tip));  // the tip link (docs/language.md)
   }
   std::array<V, 16> out;
   for (int i = 0; i < 3; ++i) {
@@ -162,6 +261,7 @@ template <class Ops>
 std::array<typename Ops::Value, 3> positionImpl(const Ops& o, const RobotModel& robot,
                                                 std::span<const typename Ops::Value> q) {
   checkArguments(robot, q, static_cast<int>(robot.joints.size()));
+  if (robot.convention == DhConvention::kUrdf) return urdfPosition(o, robot, q);
   using V = typename Ops::Value;
   V x = o.c(0), y = o.c(0), z = o.c(0);
   const auto rotX = [&](double alpha) {  // Rx(alpha) (x, y, z)
@@ -181,7 +281,7 @@ std::array<typename Ops::Value, 3> positionImpl(const Ops& o, const RobotModel& 
   };
   for (std::size_t i = robot.joints.size(); i-- > 0;) {
     const RobotJoint& j = robot.joints[i];
-    if (robot.convention == DhConvention::kStandard) {  // Rz(theta) Tz(d) Tx(a) Rx(alpha)
+    if (robot.convention != DhConvention::kModified) {  // Rz(theta) Tz(d) Tx(a) Rx(alpha)
       rotX(j.alpha);
       x = o.add(x, o.c(j.a));
       z = o.add(z, o.c(j.d));

@@ -107,15 +107,51 @@ void SpecBuilder::lowerRobot() {
     return;
   }
   result_.files.push_back(std::make_unique<SourceFile>(resolved, ""));
-  SourceFile* yaml = result_.files.back().get();
-  has_robot_ = loadRobotModel(resolved, yaml, diags_, &robot_);
-  robot_text_ = yaml->text();
+  SourceFile* model_file = result_.files.back().get();
+  if (isUrdfPath(r.path)) {
+    UrdfChainOptions chain;
+    if (!urdfOptions(r, &chain)) return;
+    has_robot_ = loadUrdfModel(resolved, chain, model_file, diags_, &robot_);
+  } else {
+    if (!r.options.empty()) {
+      error(r.options[0].key.range, "'" + r.options[0].key.text + "' selects the chain of a "
+                                    "URDF robot (a file ending in .urdf); a robot YAML is one "
+                                    "chain already");
+      return;
+    }
+    has_robot_ = loadRobotModel(resolved, model_file, diags_, &robot_);
+  }
+  robot_text_ = model_file->text();
   if (!has_robot_) {
-    note(r.path_range, "robot model named here");
+    // An error about the chain options is already at the spec's robot item.
+    const auto& all = diags_.all();
+    if (all.empty() || all.back().file != &file_) note(r.path_range, "robot model named here");
     return;
   }
   env_.joints.robot_failed = false;
   spec_.robot_name = robot_.name.empty() ? r.name.text : robot_.name;
+}
+
+bool SpecBuilder::urdfOptions(const RobotItem& r, UrdfChainOptions* out) {
+  std::vector<const Setting*> seen;
+  bool ok = true;
+  out->spec = &file_;
+  out->at = r.path_range;
+  for (const Setting& s : r.options) {
+    if (!checkKey(s, {"base", "tip"}, "robot", &seen)) {
+      ok = false;
+      continue;
+    }
+    if (s.value->kind != ExprKind::kString || s.value->text.empty()) {
+      settingError(s, "'" + s.key.text + "' must be a link name in quotes, as in " + s.key.text +
+                          " = \"" + (s.key.text == "base" ? "base_link" : "tool0") + "\"");
+      ok = false;
+      continue;
+    }
+    (s.key.text == "base" ? out->base : out->tip) = s.value->text;
+    (s.key.text == "base" ? out->base_range : out->tip_range) = s.value->range;
+  }
+  return ok;
 }
 
 void SpecBuilder::lowerJoints() {

@@ -209,9 +209,89 @@ Value Lowerer::lowerBuiltin(const Expr& e, std::vector<Value> args) {
                                 " or a 4x4 frame, got " + v.shapePhrase());
       return Value::error();
     }
+    case BuiltinId::kRotation:
+    case BuiltinId::kAxis:
+    case BuiltinId::kAngleBetween:
+      return lowerOrientation(e, args);
     default:
       return Value::error();
   }
+}
+
+Value Lowerer::lowerOrientation(const Expr& e, const std::vector<Value>& args) {
+  const Builtin& fn = *findBuiltin(e.text);
+  const std::string name = fn.name;
+  const Site s = site(e);
+  const Value& m = args[0];
+  const bool frame = m.isMatrix() && m.rows == 4 && m.cols == 4;
+  const bool rot = m.isMatrix() && m.rows == 3 && m.cols == 3;
+  if (fn.id == BuiltinId::kRotation) {
+    if (!frame) {
+      error(e.arg(0).range, "rotation expects a 4x4 frame, as frame(q, k), got " +
+                                m.shapePhrase());
+      return Value::error();
+    }
+    std::vector<Elem> out;
+    for (uint32_t r = 0; r < 3; ++r) {
+      for (uint32_t c = 0; c < 3; ++c) out.push_back(m.elems[r * 4 + c]);
+    }
+    return Value::matrix(3, 3, std::move(out));
+  }
+  if (fn.id == BuiltinId::kAxis) {
+    if (!frame && !rot) {
+      error(e.arg(0).range, "axis expects a 4x4 frame or a 3x3 rotation, got " +
+                                m.shapePhrase());
+      return Value::error();
+    }
+    const auto i = constantInteger(args[1], e.arg(1).range, "the axis number");
+    if (!i) return Value::error();
+    if (*i < 1 || *i > 3) {
+      error(e.arg(1).range, "axis " + std::to_string(*i) + " does not exist: the axes are 1 "
+                                "(x), 2 (y) and 3 (z)");
+      return Value::error();
+    }
+    const uint32_t col = static_cast<uint32_t>(*i - 1);
+    std::vector<Elem> out;
+    for (uint32_t r = 0; r < 3; ++r) out.push_back(m.elems[r * m.cols + col]);
+    return Value::vector(std::move(out));
+  }
+  // angle_between(u, v) = atan2(|u x v|, u . v): defined everywhere, accurate near 0 and 180
+  // degrees (where acos of the normalised dot product loses half its digits).
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (!args[k].isVector() || args[k].rows != 3) {
+      error(e.arg(k).range, name + " expects two vectors of 3, got " + args[k].shapePhrase());
+      return Value::error();
+    }
+  }
+  std::vector<Elem> u = args[0].elems, v = args[1].elems;
+  for (std::vector<Elem>* w : {&u, &v}) {
+    for (std::size_t i = 1; i < 3; ++i) {
+      if (!ops_.unify((*w)[0], (*w)[i], "take the angle between", s)) return Value::error();
+    }
+    for (Elem& x : *w) {
+      if (x.dim == Dim::kAngle) {
+        error(e.op_range, name + " expects directions (lengths or plain numbers), not angles");
+        return Value::error();
+      }
+      x = ops_.withDim(x, Dim::kScalar);  // a direction's unit does not change its angle
+    }
+  }
+  auto mul = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kMul, a, b, Dim::kScalar, s); };
+  auto add = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kAdd, a, b, Dim::kScalar, s); };
+  auto sub = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kSub, a, b, Dim::kScalar, s); };
+  Elem dot = add(add(mul(u[0], v[0]), mul(u[1], v[1])), mul(u[2], v[2]));
+  Elem cross2;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const Elem c = sub(mul(u[j], v[k]), mul(u[k], v[j]));
+    const Elem c2 = ops_.unary(Op::kSqr, c, Dim::kScalar, s);
+    cross2 = i == 0 ? c2 : add(cross2, c2);
+  }
+  const Elem sine = ops_.unary(Op::kSqrt, cross2, Dim::kScalar, s);
+  // |atan2|: the same value (sine >= 0), but an interval enclosure across atan2's cut (u and v
+  // possibly opposite on a box) is [0, pi] rather than [-pi, pi].
+  const Elem angle = ops_.binary(Op::kAtan2, sine, dot, Dim::kAngle, s);
+  return Value::scalar(ops_.unary(Op::kAbs, angle, Dim::kAngle, s));
 }
 
 Value Lowerer::lowerKinematics(const Expr& e, const std::vector<Value>& args) {

@@ -134,6 +134,8 @@ class Lowerer {
   Value lowerIf(const Expr& e, const Bindings* b, const LowerContext& ctx);
   Value lowerCall(const Expr& e, const Bindings* b, const LowerContext& ctx);  // lower_call.cc
   Value lowerBuiltin(const Expr& e, std::vector<Value> args);                  // lower_call.cc
+  /// rotation(F), axis(F, i), angle_between(u, v).
+  Value lowerOrientation(const Expr& e, const std::vector<Value>& args);
   Value lowerKinematics(const Expr& e, const std::vector<Value>& args);        // lower_call.cc
   Value lowerDef(const Expr& e, const DefItem& def, std::vector<Value> args);  // lower_call.cc
   std::optional<ConstValue> computeParam(const Symbol& sym);

@@ -77,7 +77,7 @@ class Parser {
   // --- items (parser_items.cc)
   void parseItem(SpecAst* ast);
   Ident parseName(std::string_view after);
-  ItemNode parseRobot();
+  ItemNode parseRobot(const Token& keyword);
   ItemNode parseJoints();
   ItemNode parseParam();
   ItemNode parseLet();

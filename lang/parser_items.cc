@@ -15,7 +15,7 @@ void Parser::parseItem(SpecAst* ast) {
   const Token kw = advance();
   ItemNode node;
   switch (kw.kind) {
-    case TokenKind::kRobot: node = parseRobot(); break;
+    case TokenKind::kRobot: node = parseRobot(kw); break;
     case TokenKind::kJoints: node = parseJoints(); break;
     case TokenKind::kParam: node = parseParam(); break;
     case TokenKind::kLet: node = parseLet(); break;
@@ -55,8 +55,8 @@ Ident Parser::parseName(std::string_view after) {
   return Ident{"", t.range};
 }
 
-// robot -> 'robot' NAME '=' STRING
-ItemNode Parser::parseRobot() {
+// robot -> 'robot' NAME '=' STRING [ settingblock ]
+ItemNode Parser::parseRobot(const Token& keyword) {
   RobotItem r;
   r.name = parseName("'robot'");
   if (panic_ || !expect(TokenKind::kAssign, "'robot " + r.name.text + "'")) return r;
@@ -68,6 +68,7 @@ ItemNode Parser::parseRobot() {
   const Token& s = advance();
   r.path = decodeString(text(s));
   r.path_range = s.range;
+  if (check(TokenKind::kLBrace)) parseSettingBlock(keyword, &r.options);
   return r;
 }
 

@@ -376,6 +376,21 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
 
 }  // namespace
 
+RigidTransform composeRigid(const RigidTransform& a, const RigidTransform& b) {
+  RigidTransform out;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      double sum = 0;
+      for (int j = 0; j < 3; ++j) sum += a.r[i * 3 + j] * b.r[j * 3 + k];
+      out.r[i * 3 + k] = sum;
+    }
+    double t = a.t[i];
+    for (int j = 0; j < 3; ++j) t += a.r[i * 3 + j] * b.t[j];
+    out.t[i] = t;
+  }
+  return out;
+}
+
 bool loadRobotModel(const std::string& path, SourceFile* source, DiagnosticEngine& diags,
                     RobotModel* out) {
   std::string why;

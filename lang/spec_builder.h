@@ -14,6 +14,7 @@
 #include "lang/lowerer.h"
 #include "lang/resolver.h"
 #include "lang/robot_model.h"
+#include "lang/urdf_model.h"
 
 namespace lc::lang {
 
@@ -78,6 +79,8 @@ class SpecBuilder {
   SpecEnv env_;
   Dag dag_;
   std::unique_ptr<Lowerer> lowerer_;
+  /// The `{ base = ..  tip = .. }` of a URDF robot item; false after reporting a bad one.
+  bool urdfOptions(const RobotItem& r, UrdfChainOptions* out);
   RobotModel robot_;
   bool has_robot_ = false;
   std::string robot_text_;

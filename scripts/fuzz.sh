@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan) in build/fuzz/ and fuzzes each for SECONDS.
-#   scripts/fuzz.sh SECONDS [TARGET]    TARGET: parser | frontend | robot_yaml (default: all)
+#   scripts/fuzz.sh SECONDS [TARGET]    TARGET: parser | frontend | robot_yaml | robot_urdf
+#                                       (default: all)
 # Each target starts from its seeds (specs/, tests/diag/, specs/robots/, fuzz/corpus/<target>/)
 # and its regression inputs (fuzz/corpus/regression/<target>/), and keeps the grown corpus in
 # build/fuzz/corpus/<target>/. A crash, leak, timeout (> 10 s per input) or > 2 GB RSS fails the
@@ -8,8 +9,8 @@
 # input into fuzz/corpus/regression/<target>/ (the fuzz_regression_<target> ctest replays it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds=${1:?usage: scripts/fuzz.sh SECONDS [parser|frontend|robot_yaml]}
-targets=(${2:-parser frontend robot_yaml})
+seconds=${1:?usage: scripts/fuzz.sh SECONDS [parser|frontend|robot_yaml|robot_urdf]}
+targets=(${2:-parser frontend robot_yaml robot_urdf})
 case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2 ;; esac
 
 if [ ! -f build/fuzz/build.ninja ]; then
@@ -23,6 +24,7 @@ seeds() {
     parser|frontend) echo specs tests/diag fuzz/corpus/regression/$1 ;;
     robot_yaml) echo specs/robots tests/diag/robots fuzz/corpus/robot_yaml \
                      fuzz/corpus/regression/robot_yaml ;;
+    robot_urdf) echo specs/robots tests/diag/robots fuzz/corpus/regression/robot_urdf ;;
     *) echo "fuzz.sh: unknown target '$1'" >&2; exit 2 ;;
   esac
 }

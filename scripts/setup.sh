@@ -7,7 +7,7 @@ kind=${1:-release}
 
 packages=(g++ clang cmake ninja-build pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
-          libclang-rt-14-dev python3)
+          libclang-rt-14-dev liburdfdom-dev liborocos-kdl-dev python3)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

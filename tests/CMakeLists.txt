@@ -4,7 +4,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 set(lc_test_libs_ir lc_ir)
-set(lc_test_libs_lang lc_lang lc_eval)
+# orocos KDL: an independent forward kinematics for the URDF robots (tests/lang only).
+find_package(orocos_kdl REQUIRED)
+set(lc_test_libs_lang lc_lang lc_eval ${orocos_kdl_LIBRARIES} PkgConfig::URDFDOM)
 set(lc_test_libs_runtime_exec lc_exec)
 set(lc_test_libs_runtime_eval lc_eval)
 set(lc_test_libs_runtime_optim lc_optim)
@@ -20,6 +22,9 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     add_executable(${name}_tests ${tests_${name}})
     target_link_libraries(${name}_tests PRIVATE ${lc_test_libs_${name}} GTest::gtest_main
                           lc_warnings)
+    if(dir STREQUAL "lang")
+      target_include_directories(${name}_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+    endif()
     target_compile_definitions(${name}_tests PRIVATE
         LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LC_BINARY_DIR="${PROJECT_BINARY_DIR}"
         LCRUN_PATH="$<TARGET_FILE:lcrun>")

@@ -1,8 +1,10 @@
-// End to end: `lcrun SPEC` on both Puma specs at a small n_d, checking the files' contracts
-// (issue 5) and that the FT path's mean Lw is at least the JI path's.
+// End to end: `lcrun SPEC` on both Puma specs, the Puma from URDF, the Panda (URDF) and the UR5
+// at a small n_d, checking the files' contracts (issue 5) and that the FT path's mean Lw is at
+// least the JI path's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -70,12 +72,13 @@ std::size_t countOf(const std::string& s, const std::string& what) {
   return n;
 }
 
-/// Runs lcrun on the spec at n_d = 10 into a fresh folder; returns the folder.
-fs::path runPipeline(const std::string& spec, const std::string& tag) {
+/// Runs lcrun on the spec at n_d = 10 (or with `sets`) into a fresh folder; returns the folder.
+fs::path runPipeline(const std::string& spec, const std::string& tag,
+                     const std::string& sets = "--set n_d=10") {
   const fs::path out = fs::path(LC_BINARY_DIR) / "e2e" / tag;
   fs::remove_all(out);
-  const std::string cmd = std::string(LCRUN_PATH) + " " + LC_SOURCE_DIR + "/" + spec +
-                          " --set n_d=10 --threads 2 --export-cells --out " + out.string() +
+  const std::string cmd = std::string(LCRUN_PATH) + " " + LC_SOURCE_DIR + "/" + spec + " " +
+                          sets + " --threads 2 --export-cells --out " + out.string() +
                           " > " + out.string() + ".stdout 2> " + out.string() + ".stderr";
   fs::create_directories(out.parent_path());
   const int rc = std::system(cmd.c_str());
@@ -116,7 +119,10 @@ void checkAgainstCells(const json& path, const Csv& cells) {
   }
 }
 
-void checkRun(const fs::path& out) {
+/// `ft_ge_ji`: also check that the FT path's mean Lw is at least the JI path's (true of the
+/// Puma runs; not a property of the method: the FT path maximises the sorted minimum of perf
+/// over inside cells, JI samples may lie outside every inside cell).
+void checkRun(const fs::path& out, std::size_t n = 5, bool ft_ge_ji = true) {
   for (const char* f : {"results.json", "ft_path.csv", "ji_path.csv", "cells.csv", "fig4.svg",
                         "slice.svg", "recovery.lcrec"}) {
     ASSERT_TRUE(fs::exists(out / f)) << f;
@@ -134,12 +140,11 @@ void checkRun(const fs::path& out) {
                           "ft_first_Lw1_step", "ji_first_Lw1_step"}) {
     EXPECT_TRUE(s.contains(key)) << "summary lacks \"" << key << "\"";
   }
-  const std::size_t n = 5;
   ASSERT_FALSE(r["ft_path"].empty());
   EXPECT_EQ(r["ft_path"].size(), r["ji_path"].size());
   for (const json& st : r["ft_path"]) checkStep(st, n);
   for (const json& st : r["ji_path"]) checkStep(st, n);
-  EXPECT_GE(s["ft_mean_Lw"].get<double>(), s["ji_mean_Lw"].get<double>());
+  if (ft_ge_ji) EXPECT_GE(s["ft_mean_Lw"].get<double>(), s["ji_mean_Lw"].get<double>());
   // FT: consecutive cells share a face; the last one has the maximal perf.
   const json& ft = r["ft_path"];
   for (std::size_t i = 0; i + 1 < ft.size(); ++i) {
@@ -157,10 +162,16 @@ void checkRun(const fs::path& out) {
     const Csv p = readCsv(out / f);
     const json& steps = r[std::string(f) == "ft_path.csv" ? "ft_path" : "ji_path"];
     ASSERT_EQ(p.rows.size(), steps.size()) << f;
-    for (const char* col : {"step", "cell", "q1_deg", "q5_deg", "util", "util_hi", "Lw", "perf",
-                            "worst_fault", "endpoint_cell", "endpoint_q1_deg"}) {
+    for (const char* col : {"step", "cell", "util", "util_hi", "Lw", "perf", "worst_fault",
+                            "endpoint_cell"}) {
       EXPECT_GE(p.col(col), 0) << f << " lacks column " << col;
     }
+    std::size_t q_cols = 0;  // q<k>_deg, one per task joint (k the robot joint number)
+    for (const std::string& h : p.header) {
+      q_cols += h.size() > 5 && h[0] == 'q' && h.substr(h.size() - 4) == "_deg" &&
+                std::isdigit(static_cast<unsigned char>(h[1]));
+    }
+    EXPECT_EQ(q_cols, n) << f;
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
       EXPECT_EQ(p.rows[i].size(), p.header.size()) << f << " row " << i + 1;
       EXPECT_EQ(std::stoul(p.rows[i][static_cast<std::size_t>(p.col("cell"))]),
@@ -185,6 +196,24 @@ void checkRun(const fs::path& out) {
 }
 
 TEST(RunEndToEnd, LiteralPumaSpec) { checkRun(runPipeline("specs/puma560.lc", "puma560")); }
+
+TEST(RunEndToEnd, PumaFromUrdf) {
+  checkRun(runPipeline("specs/puma560_urdf.lc", "puma560_urdf"));
+}
+
+// The Panda (URDF, 4 moving joints) and the UR5 (DH, 4 moving joints) with their orientation
+// cones widened to 60 degrees so that cells of 20 and 22.5 degrees can lie inside them (with
+// n_d = 12 none is certified inside: the cone's enclosure over a 30 degree cell is too wide).
+TEST(RunEndToEnd, PandaReachSpec) {
+  checkRun(runPipeline("specs/panda_reach.lc", "panda_reach", "--set n_d=18 --set cone=60deg"), 4);
+}
+
+// At this coarse n_d the UR5's JI path keeps Lw 0.964 while 5 of its 16 samples lie in no
+// inside cell; the FT path (inside cells only) dips to 0.793 on its way: mean Lw FT < JI here.
+TEST(RunEndToEnd, Ur5PickSpec) {
+  checkRun(runPipeline("specs/ur5_pick.lc", "ur5_pick", "--set n_d=16 --set cone=60deg"), 4,
+           false);
+}
 
 TEST(RunEndToEnd, ReachablePumaSpec) {
   checkRun(runPipeline("specs/puma560_reachable.lc", "puma560_reachable"));

@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<robot name="arm">
+  <link name="base">
+  <link name="upper"/>
+</robot>
