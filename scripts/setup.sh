@@ -16,8 +16,9 @@ kind=${1:-release}
 targets=("$@")
 
 run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-dev
-              libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev)
-test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev python3)
+              libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
+              liburdfdom-dev)
+test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3)
 case "$kind" in
   run) packages=("${run_packages[@]}") ;;
   release|asan|fuzz) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
