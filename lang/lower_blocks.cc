@@ -101,9 +101,19 @@ void SpecBuilder::lowerRobot() {
   if (path.is_relative() && !spec_dir_.empty()) path = std::filesystem::path(spec_dir_) / path;
   const std::string resolved = path.lexically_normal().string();
   env_.joints.robot_failed = true;  // until the model has loaded
-  if (!std::ifstream(resolved).good()) {
+  // Looked at, not opened: opening a FIFO would wait for a writer forever.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(resolved, ec);
+  if (ec || !std::filesystem::exists(st)) {
     error(r.path_range, "cannot open robot model '" + r.path + "' (looked for " + resolved +
                             "; a robot path is relative to the spec's folder)");
+    return;
+  }
+  if (!std::filesystem::is_regular_file(st)) {
+    error(r.path_range, "robot model '" + r.path + "' is not a regular file (" + resolved +
+                            (std::filesystem::is_directory(st) ? " is a folder)"
+                             : std::filesystem::is_fifo(st)    ? " is a FIFO)"
+                                                               : " is a device or socket)"));
     return;
   }
   result_.files.push_back(std::make_unique<SourceFile>(resolved, ""));

@@ -85,7 +85,7 @@ void appendRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellT
 
 bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
                    const runtime::CellTable& table, const runtime::RecoveryResult* rec,
-                   const runtime::RunControl* control, std::string* error) {
+                   const runtime::RunControl* control, std::string* error, FileDigest* digest) {
   AtomicFileWriter out(path);
   out.write(header(spec, table, rec));
   std::vector<int32_t> x(static_cast<std::size_t>(table.lattice.dims()));
@@ -100,7 +100,7 @@ bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
     appendRow(static_cast<CellId>(c), spec, table, rec, &x, &line);
     out.write(line);
   }
-  return out.commit(error);
+  return out.commit(error, digest);
 }
 
 }  // namespace lc::cli

@@ -14,6 +14,7 @@
 #include "ir/compiled_spec.h"
 #include "runtime/recovery/recovery_result.h"
 #include "runtime/exec/run_control.h"
+#include "src/atomic_file.h"
 
 namespace lc::cli {
 
@@ -21,7 +22,8 @@ namespace lc::cli {
 /// when control->stopRequested() (control may be null). False with *error on failure or stop.
 bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
                    const runtime::CellTable& table, const runtime::RecoveryResult* rec,
-                   const runtime::RunControl* control, std::string* error);
+                   const runtime::RunControl* control, std::string* error,
+                   FileDigest* digest = nullptr);
 
 /// Appends the shortest round-trip decimal form of v (nothing for NaN) to *out.
 void appendNumber(double v, std::string* out);

@@ -18,6 +18,7 @@
 #include "src/exit_codes.h"
 #include "src/terminal.h"
 #include "src/commands.h"
+#include "src/output_folder.h"
 
 namespace lc::cli {
 
@@ -61,10 +62,12 @@ struct QueryArgs {
   std::vector<std::string> sets;
 };
 
-/// OUTDIR/recovery.lcrec, or the path itself when it names a file.
+/// OUTDIR/recovery.lcrec, or the path itself when it names anything but a folder (the loader
+/// then refuses what is not a regular file).
 std::string storePath(const std::string& out_dir) {
   std::error_code ec;
-  if (std::filesystem::is_regular_file(out_dir, ec)) return out_dir;
+  const auto st = std::filesystem::status(out_dir, ec);
+  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_directory(st)) return out_dir;
   return (std::filesystem::path(out_dir) / "recovery.lcrec").string();
 }
 
@@ -145,6 +148,14 @@ int runQuery(const QueryArgs& args) {
   runtime::RecoveryStore store;
   if (runtime::StageResult r = runtime::loadRecoveryStore(path, &store); !r.ok()) {
     printError(r.message);
+    return kExitSpecError;
+  }
+  // A folder: its recovery.lcrec and results.json must be the set its manifest lists, never
+  // files of two runs (docs/outputs.md). The file's digest comes from the one read above.
+  if (path != args.out_dir &&
+      !checkOutputSet(args.out_dir, {"recovery.lcrec", "results.json"},
+                      {{"recovery.lcrec", {store.file_bytes, store.file_fnv1a64}}}, &error)) {
+    printError(error);
     return kExitSpecError;
   }
   if (!args.spec.empty()) {

@@ -42,7 +42,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
 int runAll(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
-  if (!args.quiet) printSummary(run, args.export_cells);
+  if (!args.quiet) printSummary(run, run.export_cells);
   return kExitOk;
 }
 

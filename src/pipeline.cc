@@ -2,6 +2,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -69,63 +70,127 @@ bool hasPathFiles(const PipelineRun& run) {
   return run.reached(Stage::kPaths) && !run.spec().paths.empty();
 }
 
+/// The memory guard of the stages after the decomposition (which checks its own, eq. in
+/// runtime/cells/decompose.h): `need` more bytes for `stage` while the earlier stages keep
+/// `held`, against --max-memory. docs/benchmarks.md says what each estimate counts.
+runtime::StageResult checkMemory(const PipelineRun& run, const std::string& stage, uint64_t held,
+                                 uint64_t need, const std::string& breakdown) {
+  const uint64_t budget = run.options.max_memory_bytes;
+  if (held <= budget && need <= budget - held) return {};
+  return {runtime::StageStatus::kOutOfMemoryBudget,
+          stage + " at n_d = " + std::to_string(run.spec().grid.n_d) + " needs about " +
+              runtime::formatBytes(need) + " (" + breakdown + ") on top of the " +
+              runtime::formatBytes(held) + " the earlier stages keep, over the memory budget of " +
+              runtime::formatBytes(budget) + "; lower n_d or raise --max-memory"};
+}
+
+std::string cellsTimes(uint64_t cells, uint64_t bytes, const char* what) {
+  return std::to_string(cells) + " cells x " + std::to_string(bytes) + " bytes " + what;
+}
+
+/// What the recovery stage keeps and needs (runtime::estimateRecovery).
+runtime::StageResult checkRecoveryMemory(const PipelineRun& run, runtime::RecoveryEstimate* e) {
+  const runtime::Lattice& lattice = run.table.lattice;
+  const std::vector<runtime::FaultSpec>& faults = run.spec().faults;
+  *e = runtime::estimateRecovery(lattice, faults, run.control.threads,
+                                 run.stats.estimate.scratch_bytes);
+  const uint64_t cells = lattice.cellCount64();
+  return checkMemory(run, "the recovery stage", run.stats.estimate.table_bytes, e->total_bytes(),
+                     std::to_string(faults.size()) + " faults: " +
+                         cellsTimes(cells, e->result_bytes / std::max<uint64_t>(cells, 1),
+                                    "for the motions and longevities") +
+                         " + " + runtime::formatBytes(e->scratch_bytes) + " of scratch");
+}
+
+/// The write phase: the recovery file is built in memory (exactly its size), then its next-hop
+/// codes (one byte per cell), the cells.csv buffer (1 MiB), slice.svg (at most 256 bytes per
+/// cell of its slice) and the small reports (1 MiB).
+uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
+  const runtime::Lattice& lattice = run.table.lattice;
+  *store_bytes = run.reached(Stage::kRecovery)
+                     ? runtime::recoveryStoreBytes(run.spec(), lattice, run.recovery)
+                     : 0;
+  uint64_t slice = 0;
+  if (lattice.dims() >= 2) {
+    std::vector<uint64_t> counts;
+    for (int j = 0; j < lattice.dims(); ++j) counts.push_back(lattice.axis(j).count);
+    std::sort(counts.rbegin(), counts.rend());
+    slice = counts[0] * counts[1] * 256;
+  }
+  return *store_bytes + (*store_bytes > 0 ? lattice.cellCount64() : 0) + (2u << 20) + slice;
+}
+
+/// The files the run will write, known once the spec is compiled (before anything is
+/// computed): what OutputFolder::open checks the folder's own files against.
+std::vector<std::string> plannedFiles(const PipelineRun& run) {
+  std::vector<std::string> files = {"results.json"};
+  if (run.reached(Stage::kRecovery)) files.push_back("recovery.lcrec");
+  if (run.reached(Stage::kPaths) && !run.spec().paths.empty()) {
+    for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) files.push_back(f);
+    if (run.spec().joints.size() >= 2) files.push_back("slice.svg");
+  }
+  if (run.last != Stage::kPaths || run.export_cells) files.push_back("cells.csv");
+  return files;
+}
+
+const char* commandName(Stage last) {
+  switch (last) {
+    case Stage::kCompile: return "check";
+    case Stage::kDecompose: return "decompose";
+    case Stage::kRecovery: return "recover";
+    case Stage::kPaths: return "run";
+  }
+  return "run";
+}
+
+/// Every file goes into the run's staging folder; commit() swaps the whole set into place.
 int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   runtime::RunControl& control = run->control;
   applyStopHook("write", &control);
   const runtime::CompiledSpec& spec = run->spec();
-  const std::string& dir = run->out_dir;
+  OutputFolder& folder = run->folder;
   const auto t = Clock::now();
   std::string error;
   uint64_t store_bytes = 0;
   auto ok = [&] { return !control.stopRequested(); };
+  auto put = [&](const char* name, const std::string& content) {
+    return ok() && folder.write(name, content, &error);
+  };
   bool written = ok();
   if (written && run->reached(Stage::kRecovery)) {
     const std::string data = runtime::encodeRecoveryStore(spec, run->table.lattice, run->recovery);
     store_bytes = data.size();
-    written = writeFileAtomic(dir + "/recovery.lcrec", data, &error) && ok();
+    written = put("recovery.lcrec", data);
   }
-  if (run->reached(Stage::kPaths)) {
-    if (hasPathFiles(*run)) {
-      const std::string title = spec.name;
-      const std::string subtitle =
-          "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
-      written = written && writeFileAtomic(dir + "/ft_path.csv", pathCsv(spec, run->paths.ft), &error) &&
-                writeFileAtomic(dir + "/ji_path.csv", pathCsv(spec, run->paths.ji), &error) &&
-                writeFileAtomic(dir + "/fig4.svg",
-                                fig4Svg(run->paths.ft, run->paths.ji, title, subtitle), &error) &&
-                ok();
-    } else {
-      // No path block: no path files. Remove those of an earlier run into this folder, which
-      // would otherwise sit next to results that do not describe them.
-      for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) {
-        std::error_code ec;
-        std::filesystem::remove(dir + "/" + f, ec);
-      }
-    }
-    if (hasSlicePlot(*run)) {
-      written = written &&
-                writeFileAtomic(dir + "/slice.svg",
-                                sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft),
-                                &error) &&
-                ok();
-    } else {
-      std::error_code ec;
-      std::filesystem::remove(dir + "/slice.svg", ec);
-    }
+  if (written && hasPathFiles(*run)) {
+    const std::string title = spec.name;
+    const std::string subtitle =
+        "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
+    written = put("ft_path.csv", pathCsv(spec, run->paths.ft)) &&
+              put("ji_path.csv", pathCsv(spec, run->paths.ji)) &&
+              put("fig4.svg", fig4Svg(run->paths.ft, run->paths.ji, title, subtitle));
+  }
+  if (written && hasSlicePlot(*run)) {
+    written = put("slice.svg", sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
   }
   // decompose and recover always write cells.csv; run only with --export-cells.
-  const bool cells = run->last != Stage::kPaths || args.export_cells;
-  if (written && cells) {
-    written = writeCellsCsv(dir + "/cells.csv", spec, run->table,
+  if (written && (run->last != Stage::kPaths || run->export_cells)) {
+    FileDigest digest;
+    written = writeCellsCsv(folder.stagedPath("cells.csv"), spec, run->table,
                             run->reached(Stage::kRecovery) ? &run->recovery : nullptr, &control,
-                            &error);
+                            &error, &digest);
+    if (written) folder.record("cells.csv", digest);
   }
   run->timings.set("write", since(t));
-  if (written) {
-    written = writeFileAtomic(dir + "/results.json",
-                              buildResults(*run, store_bytes).dump(2) + "\n", &error) &&
-              ok();
+  if (written) written = put("results.json", buildResults(*run, store_bytes).dump(2) + "\n");
+  std::vector<std::string> warnings;
+  if (written && ok()) {
+    written = folder.commit({{"command", commandName(run->last)}, {"spec", args.spec}}, &error,
+                            &warnings);
+  } else {
+    written = false;
   }
+  for (const std::string& w : warnings) printWarning(w);
   if (!written) return failWrite(control, error);
   return kExitOk;
 }
@@ -177,6 +242,7 @@ std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) 
   if (hasSlicePlot(run)) files.push_back("slice.svg");
   if (run.last != Stage::kPaths || export_cells) files.push_back("cells.csv");
   files.push_back("results.json");
+  files.push_back(kManifestName);
   return files;
 }
 
@@ -184,7 +250,8 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   const runtime::CompiledSpec& spec = run.spec();
   nlohmann::json results = resultsHeaderJson(spec);
   addDecompositionReport(spec, run.table, run.options, run.stats, &results);
-  nlohmann::json process = {{"threads", run.control.threads},
+  nlohmann::json process = {{"id", run.folder.runId()},
+                            {"threads", run.control.threads},
                             {"process_peak_rss_bytes", peakRssBytes()},
                             {"estimated_bytes", run.stats.estimate.total_bytes()}};
   if (run.reached(Stage::kRecovery)) {
@@ -225,6 +292,17 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     return kExitUsageError;
   }
 
+  // The output folder is taken (locked, checked, staged) before anything is computed, so a
+  // second writer or a folder in the way is refused at once; nothing appears in it unless the
+  // run gets to the end (docs/outputs.md).
+  run->out_dir = !args.out.empty()              ? args.out
+                 : !spec.output.directory.empty() ? spec.output.directory
+                                                  : "out/" + folderNameFor(spec.name);
+  run->export_cells = args.export_cells || spec.output.export_cells;
+  if (!run->folder.open(run->out_dir, plannedFiles(*run), &error)) {
+    return fail({runtime::StageStatus::kError, error});
+  }
+
   applyStopHook("decompose", &control);
   auto t = Clock::now();
   if (const runtime::StageResult r =
@@ -233,12 +311,12 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     return fail(r);
   }
   run->timings.set("decompose", since(t));
-  // The folder is made only after the decomposition, so a refused (memory guard) or
-  // interrupted run leaves nothing behind.
-  run->out_dir = args.out.empty() ? "out/" + spec.name : args.out;
-  if (!makeDirectories(run->out_dir, &error)) return fail({runtime::StageStatus::kError, error});
 
+  runtime::RecoveryEstimate recovery_memory;
   if (run->reached(Stage::kRecovery)) {
+    if (const runtime::StageResult r = checkRecoveryMemory(*run, &recovery_memory); !r.ok()) {
+      return fail(r);
+    }
     applyStopHook("recovery", &control);
     t = Clock::now();
     runtime::RecoveryOptions rec_options;
@@ -251,7 +329,17 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     }
     run->timings.set("recovery", since(t));
   }
+  const uint64_t held = run->stats.estimate.table_bytes + recovery_memory.result_bytes;
+  const uint64_t paths_bytes =
+      run->reached(Stage::kPaths) ? runtime::estimatePathsBytes(run->table.lattice) : 0;
   if (run->reached(Stage::kPaths)) {
+    if (const runtime::StageResult r =
+            checkMemory(*run, "the paths stage", held, paths_bytes,
+                        "at most " + runtime::formatBytes(paths_bytes) +
+                            " for perf, the path search and its labels");
+        !r.ok()) {
+      return fail(r);
+    }
     applyStopHook("paths", &control);
     t = Clock::now();
     run->paths = runtime::computePaths(spec, run->table, run->recovery, control);
@@ -260,6 +348,17 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     for (const std::string& w : run->paths.warnings) printWarning(w);
   }
   run->timings.set("total", since(t0));  // results.json gets the figure up to writing
+  // The paths stage keeps perf and its tree (8 + 12 bytes per cell) for the reports.
+  uint64_t store_bytes = 0;
+  const uint64_t write_bytes = writeBytes(*run, &store_bytes);
+  if (const runtime::StageResult r =
+          checkMemory(*run, "writing the outputs", held + (paths_bytes > 0 ? 20 * run->table.lattice.cellCount64() : 0),
+                      write_bytes,
+                      "the recovery file's " + runtime::formatBytes(store_bytes) +
+                          " built in memory, its codes, the writers' buffers");
+      !r.ok()) {
+    return fail(r);
+  }
   const int rc = writeOutputs(args, run);
   run->timings.set("total", since(t0));  // the summary, after writing
   return rc;

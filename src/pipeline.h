@@ -21,6 +21,7 @@
 #include "runtime/paths/ft_paths.h"
 #include "runtime/recovery/recovery_result.h"
 #include "src/decompose_options.h"
+#include "src/output_folder.h"
 
 namespace lc::cli {
 
@@ -68,7 +69,9 @@ struct PipelineRun {
   runtime::DecomposeStats stats;
   runtime::RecoveryResult recovery;
   runtime::PathsResult paths;
-  std::string out_dir;  ///< args.out, or "out/<spec name>" when that is empty
+  std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
+  bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }
+  OutputFolder folder;  ///< the output set being written (docs/outputs.md)
   StageTimings timings;
   const runtime::CompiledSpec& spec() const { return compiled.spec; }
   bool reached(Stage s) const { return static_cast<int>(last) >= static_cast<int>(s); }

@@ -163,6 +163,14 @@ std::vector<double> sampleSegment(std::span<const double> a, std::span<const dou
 
 }  // namespace
 
+uint64_t estimatePathsBytes(const Lattice& lattice) {
+  const uint64_t cells = lattice.cellCount64();
+  uint64_t levels = 0;  // ceil(log2(cells)): the label trees' depth (universe <= cells)
+  while ((uint64_t{1} << levels) < cells && levels < 63) ++levels;
+  const uint64_t per_cell = 8 + 4 + 4 + 8 + 4 + 4 + 1 + 8 + 48 + 1 + 40 * (levels + 1);
+  return cells * per_cell + (64u << 10);
+}
+
 CellId recoveryEndpoint(const RecoveryResult& recovery, int fault, CellId c, int* hops) {
   *hops = 0;
   if (fault < 0 || static_cast<std::size_t>(fault) >= recovery.faults.size()) return kNoCell;

@@ -71,6 +71,16 @@ struct PathsResult {
 PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                          const RecoveryResult& recovery, const RunControl& control);
 
+/// An upper bound of what computePaths allocates for a lattice (the memory guard), per cell:
+/// perf (8), the Dijkstra tree's parent and rank (4 each) and order (8, with the vector's
+/// growth slack), its value index, label and state (4 + 4 + 1), the sorted perf values (8), one
+/// heap entry (24, 48 with growth slack), the component search's mark (1), and the label
+/// store: each vertex's insert adds at most ceil(log2(cells)) + 1 nodes of at most 40 bytes
+/// (key 8, 16 with slack; hash table at load >= 1/4, 16, plus the half-size table during a
+/// growth, 8). Plus 64 KiB for the step lists. Measured use is far lower (labels share nodes):
+/// docs/benchmarks.md.
+uint64_t estimatePathsBytes(const Lattice& lattice);
+
 /// Summary figures of two step lists (exposed for tests). "Lw = T" within goal_tol.
 PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<PathStep>& ji,
                            double horizon, double goal_tol);

@@ -352,6 +352,22 @@ uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpe
   return workspace + peak;
 }
 
+RecoveryEstimate estimateRecovery(const Lattice& lattice, const std::vector<FaultSpec>& faults,
+                                  int threads, uint64_t engine_bytes) {
+  RecoveryEstimate e;
+  const uint64_t cells = lattice.cellCount64();
+  const uint64_t per_fault = sizeof(int32_t) + 2 * sizeof(double);  // next, L, L_lo
+  e.result_bytes = cells * (faults.size() * per_fault + sizeof(double) + sizeof(int16_t));
+  e.scratch_bytes = recoveryScratchBytes(lattice, faults, threads);
+  for (const FaultSpec& f : faults) {
+    if (f.kind != FaultSpec::Kind::kFrozen) {
+      e.scratch_bytes += engine_bytes;
+      break;
+    }
+  }
+  return e;
+}
+
 void combineWorstCase(std::size_t n_cells, RecoveryResult* out) {
   out->Lw.assign(n_cells, kNaN);
   out->worst_fault.assign(n_cells, -1);

@@ -87,6 +87,21 @@ uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen);
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads);
 
+/// What computeRecovery allocates, from the lattice and the fault list alone (the memory guard,
+/// checked before the stage starts).
+struct RecoveryEstimate {
+  uint64_t result_bytes = 0;   ///< RecoveryResult: per fault and cell next (4), L and L_lo (8
+                               ///< each); per cell Lw (8) and worst_fault (2)
+  uint64_t scratch_bytes = 0;  ///< recoveryScratchBytes, plus engine_bytes with a static fault
+  uint64_t total_bytes() const { return result_bytes + scratch_bytes; }
+};
+
+/// engine_bytes: the per-thread containment engines a static fault's FCT|w needs (the same
+/// engine over the same tapes as the decomposition: its DecomposeEstimate::scratch_bytes).
+/// Exact for the result, an upper bound for the scratch.
+RecoveryEstimate estimateRecovery(const Lattice& lattice, const std::vector<FaultSpec>& faults,
+                                  int threads, uint64_t engine_bytes);
+
 /// FCT|w of a static fault: region[c] = 1 iff c is inside and the engine proves (certified) or
 /// finds (fast) the cell box inside fault.constraint. Parallel over cells, one engine per
 /// thread; deterministic.

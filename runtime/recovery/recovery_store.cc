@@ -1,5 +1,9 @@
 #include "runtime/recovery/recovery_store.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <bit>
 #include <cctype>
@@ -7,9 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace lc::runtime {
@@ -157,8 +159,8 @@ void encodeHeader(const CompiledSpec& spec, const Lattice& lattice, const Recove
 
 }  // namespace
 
-uint64_t fnv1a64(std::string_view bytes) {
-  uint64_t h = 0xcbf29ce484222325ull;
+uint64_t fnv1a64(std::string_view bytes, uint64_t state) {
+  uint64_t h = state;
   for (const char ch : bytes) {
     h ^= static_cast<uint8_t>(ch);
     h *= 0x100000001b3ull;
@@ -166,10 +168,23 @@ uint64_t fnv1a64(std::string_view bytes) {
   return h;
 }
 
+uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
+                            const RecoveryResult& result) {
+  ByteWriter header;
+  encodeHeader(spec, lattice, result, &header);
+  uint64_t bytes = header.bytes().size() + kChecksumBytes;
+  for (const FaultRecovery& fr : result.faults) {
+    const auto targets = static_cast<uint64_t>(std::count(fr.next.begin(), fr.next.end(), kRecTarget));
+    bytes += lattice.cellCount64() + targets * 2 * sizeof(double);
+  }
+  return bytes;
+}
+
 std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice,
                                 const RecoveryResult& result) {
   const std::size_t n = lattice.cellCount();
   ByteWriter w;
+  w.bytes().reserve(recoveryStoreBytes(spec, lattice, result));  // one allocation, no doubling
   encodeHeader(spec, lattice, result, &w);
   std::vector<uint8_t> code(n);
   for (const FaultRecovery& fr : result.faults) {
@@ -324,16 +339,17 @@ StageResult decodeFaultBodies(ByteReader* r, const std::string& what,
   return {};
 }
 
-/// Size, version and checksum, before anything in the file is trusted.
-StageResult checkEnvelope(std::string_view bytes, const std::string& what) {
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+/// Magic, version and the size the preamble states against the file's size `file_bytes`:
+/// `head` holds the file's first bytes (at least kPreambleBytes when the file has them).
+StageResult checkPreamble(std::string_view head, uint64_t file_bytes, const std::string& what) {
+  if (head.size() < sizeof kMagic || std::memcmp(head.data(), kMagic, sizeof kMagic) != 0) {
     return fail(what + " is not an lcrun recovery file (bad magic)");
   }
-  if (bytes.size() < kPreambleBytes) {
+  if (file_bytes < kPreambleBytes) {
     return fail(what + " is truncated: expected at least " + std::to_string(kPreambleBytes) +
-                " bytes, found " + std::to_string(bytes.size()));
+                " bytes, found " + std::to_string(file_bytes));
   }
-  ByteReader r(bytes, sizeof kMagic);
+  ByteReader r(head, sizeof kMagic);
   const auto version = r.get<uint32_t>();
   r.get<uint32_t>();
   const auto size = r.get<uint64_t>();
@@ -341,14 +357,21 @@ StageResult checkEnvelope(std::string_view bytes, const std::string& what) {
     return fail(what + " has format version " + std::to_string(version) + "; this lcrun reads " +
                 "version " + std::to_string(kRecoveryFormatVersion) + " (rerun lcrun recover)");
   }
-  if (bytes.size() < size) {
+  if (file_bytes < size) {
     return fail(what + " is truncated: expected " + std::to_string(size) + " bytes, found " +
-                std::to_string(bytes.size()));
+                std::to_string(file_bytes));
   }
-  if (bytes.size() > size || size < kPreambleBytes + kChecksumBytes) {
-    return fail(what + " has " + std::to_string(bytes.size()) + " bytes where its header says " +
+  if (file_bytes > size || size < kPreambleBytes + kChecksumBytes) {
+    return fail(what + " has " + std::to_string(file_bytes) + " bytes where its header says " +
                 std::to_string(size) + ": the file is corrupted");
   }
+  return {};
+}
+
+/// Size, version and checksum, before anything in the file is trusted.
+StageResult checkEnvelope(std::string_view bytes, const std::string& what) {
+  if (StageResult e = checkPreamble(bytes, bytes.size(), what); !e.ok()) return e;
+  const uint64_t size = bytes.size();
   uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + size - kChecksumBytes, sizeof stored);
   if (fnv1a64(bytes.substr(0, size - kChecksumBytes)) != stored) {
@@ -372,16 +395,71 @@ StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
   if (StageResult e = decodeFaultHeaders(&r, what, out, &n_targets); !e.ok()) return e;
   if (StageResult e = decodeFaultBodies(&r, what, n_targets, out); !e.ok()) return e;
   if (r.pos() != body.size()) return fail(what + " is corrupted: unexpected bytes at the end");
+  uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + body.size(), sizeof stored);
+  out->file_bytes = bytes.size();
+  out->file_fnv1a64 = fnv1a64(bytes.substr(body.size()), stored);  // stored = FNV of the body
   return {};
 }
 
+namespace {
+
+const char* fileKind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "a special file";
+}
+
+/// Reads exactly `n` bytes at the file's current offset into dst; false on error or early end.
+bool readExactly(int fd, char* dst, std::size_t n) {
+  std::size_t done = 0;
+  while (done < n) {
+    const ssize_t k = ::read(fd, dst + done, n - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    done += static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+StageResult loadOpened(int fd, const std::string& path, RecoveryStore* out) {
+  const std::string what = quoted(path);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return fail("cannot read " + what + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) {
+    return fail(what + " is not a regular file (it is " + fileKind(st.st_mode) + ")");
+  }
+  const uint64_t file_bytes = static_cast<uint64_t>(st.st_size);
+  std::string bytes(std::min<uint64_t>(file_bytes, kPreambleBytes), '\0');
+  if (!readExactly(fd, bytes.data(), bytes.size())) {
+    return fail("cannot read " + what + ": " + std::strerror(errno));
+  }
+  if (StageResult e = checkPreamble(bytes, file_bytes, what); !e.ok()) return e;
+  const uint64_t memory =
+      static_cast<uint64_t>(::sysconf(_SC_PHYS_PAGES)) * static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
+  if (file_bytes > memory) {
+    return fail(what + " has " + std::to_string(file_bytes) + " bytes, more than this machine's " +
+                std::to_string(memory) + " bytes of memory");
+  }
+  bytes.resize(static_cast<std::size_t>(file_bytes));
+  if (!readExactly(fd, bytes.data() + kPreambleBytes, bytes.size() - kPreambleBytes)) {
+    return fail("cannot read " + what + ": " + (errno != 0 ? std::strerror(errno) : "it shrank"));
+  }
+  return decodeRecoveryStore(bytes, path, out);
+}
+
+}  // namespace
+
 StageResult loadRecoveryStore(const std::string& path, RecoveryStore* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail("cannot read " + quoted(path) + ": " + std::strerror(errno));
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) return fail("cannot read " + quoted(path) + ": " + std::strerror(errno));
-  return decodeRecoveryStore(buf.str(), path, out);
+  // O_NONBLOCK: opening a FIFO without a writer returns at once, and fstat refuses it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail("cannot read " + quoted(path) + ": " + std::strerror(errno));
+  errno = 0;
+  StageResult r = loadOpened(fd, path, out);
+  ::close(fd);
+  return r;
 }
 
 StageResult checkStoreSpec(const RecoveryStore& store, uint64_t spec_hash,

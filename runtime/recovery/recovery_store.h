@@ -51,6 +51,8 @@ class RecoveryStore {
   double origin = 0;  ///< radians
   Lattice lattice;
   std::vector<StoredFault> faults;
+  uint64_t file_bytes = 0;    ///< size of the file it was decoded from
+  uint64_t file_fnv1a64 = 0;  ///< FNV-1a 64 of all those bytes (checksum included)
 
   /// Index of the fault called `name` (spaces ignored: "frozen(2, 3)" = "frozen(2,3)"), or -1.
   int faultIndex(const std::string& name) const;
@@ -65,20 +67,30 @@ class RecoveryStore {
 std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice,
                                 const RecoveryResult& result);
 
+/// The size encodeRecoveryStore's bytes will have (exact; the memory guard of the write phase).
+uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
+                            const RecoveryResult& result);
+
 /// Parses and validates bytes; `name` (the path) is used in messages, e.g.
 /// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
 /// "'...' checksum mismatch: the file is corrupted". kError on any failure.
 StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
                                 RecoveryStore* out);
 
-/// Reads the file and decodes it ("cannot read '...': No such file or directory").
+/// Reads the file and decodes it ("cannot read '...': No such file or directory"). Refuses,
+/// without blocking, anything that is not a regular file ("'...' is not a regular file (it is a
+/// FIFO)"); reads the preamble first and refuses a file whose size disagrees with it, or that
+/// is larger than this machine's memory, before reading the rest; then reads the file once into
+/// one buffer of exactly its size (peak memory: the file plus its decoded next-hop codes).
 StageResult loadRecoveryStore(const std::string& path, RecoveryStore* out);
 
 /// kError "'<name>' was written for another spec (hash 0x..., this spec has 0x...)" unless the
 /// hashes agree.
 StageResult checkStoreSpec(const RecoveryStore& store, uint64_t spec_hash, const std::string& name);
 
-/// FNV-1a 64 of the bytes (the file's checksum).
-uint64_t fnv1a64(std::string_view bytes);
+inline constexpr uint64_t kFnv1a64Offset = 0xcbf29ce484222325ull;
+/// FNV-1a 64 of the bytes (the file's checksum), continuing from `state` (the hash of the bytes
+/// before them; the offset basis for none).
+uint64_t fnv1a64(std::string_view bytes, uint64_t state = kFnv1a64Offset);
 
 }  // namespace lc::runtime

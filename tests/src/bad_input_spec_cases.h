@@ -104,7 +104,7 @@ inline std::vector<BadInputCase> specCases() {
       {.name = "yaml_not_a_map", .spec = kBaseSpec, .files = {{"arm.yaml", "- 1\n- 2\n"}},
        .args = check, .expect = {"{dir}/arm.yaml:1:1: error: robot model must be a mapping with keys name, units, convention and joints"}},
       {.name = "yaml_is_a_directory", .spec = baseWith(1, "robot arm = \"sub\""),
-       .files = {{"sub/x", ""}}, .args = check, .expect = {"error: cannot open robot model '{dir}/sub'", "{dir}/s.lc:1:13: note: robot model named here"}},
+       .files = {{"sub/x", ""}}, .args = check, .expect = {"{dir}/s.lc:1:13: error: robot model 'sub' is not a regular file ({dir}/sub is a folder)"}},
   };
   return c;
 }

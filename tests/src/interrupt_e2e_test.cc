@@ -43,6 +43,8 @@ void checkLeftovers(const fs::path& out, const fs::path& ref, bool allow_tempora
       const nlohmann::json got = resultsWithoutMeasurements(e.path());
       const nlohmann::json want = resultsWithoutMeasurements(ref / name);
       EXPECT_TRUE(got == want) << "results.json differs: " << nlohmann::json::diff(want, got).dump();
+    } else if (name == "manifest.json") {
+      EXPECT_TRUE(manifestWithoutRun(e.path()) == manifestWithoutRun(ref / name));
     } else {
       EXPECT_TRUE(readFile(e.path()) == readFile(ref / name)) << name << " is partial";
     }

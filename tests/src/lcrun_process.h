@@ -65,11 +65,13 @@ struct ProcessResult {
   std::string out, err;
 };
 
-/// Starts `lcrun args...` with stdout/stderr redirected to files; returns the pid.
+/// Starts `lcrun args...` with stdout/stderr redirected to files (in the working folder `cwd`
+/// when given); returns the pid.
 inline pid_t startLcrun(const std::vector<std::string>& args, const fs::path& out_file,
-                        const fs::path& err_file) {
+                        const fs::path& err_file, const fs::path& cwd = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
     const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int in = ::open("/dev/null", O_RDONLY);
@@ -102,6 +104,17 @@ inline ProcessResult runLcrun(const std::vector<std::string>& args, const fs::pa
   const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
   ProcessResult r;
   r.exit_code = waitExitCode(startLcrun(args, out, err));
+  r.out = readFile(out);
+  r.err = readFile(err);
+  return r;
+}
+
+/// runLcrun in the working folder `cwd`.
+inline ProcessResult runLcrunIn(const fs::path& cwd, const std::vector<std::string>& args,
+                                const fs::path& scratch) {
+  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  ProcessResult r;
+  r.exit_code = waitExitCode(startLcrun(args, out, err, cwd));
   r.out = readFile(out);
   r.err = readFile(err);
   return r;

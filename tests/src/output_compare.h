@@ -24,6 +24,18 @@ inline nlohmann::json resultsWithoutMeasurements(const fs::path& p) {
   return j;
 }
 
+/// manifest.json without what names the run (docs/outputs.md): its id, its staging folder and
+/// results.json's digest (results.json holds the run's timings). The rest (the other files'
+/// sizes and hashes, the command, the spec) must be identical across runs.
+inline nlohmann::json manifestWithoutRun(const fs::path& p) {
+  nlohmann::json j = nlohmann::json::parse(readFile(p), nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return j;
+  j.erase("run_id");
+  j.erase("staging");
+  if (j.contains("files") && j["files"].is_object()) j["files"].erase("results.json");
+  return j;
+}
+
 /// Expects every file of `a` to exist in `b` with the same bytes (results.json: same JSON
 /// without run measurements), and the same set of files.
 inline void expectSameOutputs(const fs::path& a, const fs::path& b) {
@@ -37,6 +49,10 @@ inline void expectSameOutputs(const fs::path& a, const fs::path& b) {
     if (n == "results.json") {
       const nlohmann::json ja = resultsWithoutMeasurements(a / n);
       const nlohmann::json jb = resultsWithoutMeasurements(b / n);
+      EXPECT_TRUE(ja == jb) << n << " differs: " << nlohmann::json::diff(ja, jb).dump();
+    } else if (n == "manifest.json") {
+      const nlohmann::json ja = manifestWithoutRun(a / n);
+      const nlohmann::json jb = manifestWithoutRun(b / n);
       EXPECT_TRUE(ja == jb) << n << " differs: " << nlohmann::json::diff(ja, jb).dump();
     } else {
       EXPECT_TRUE(readFile(a / n) == readFile(b / n)) << n << " differs between " << a << " and "
