@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cmath>
 #include <random>
 #include <string>
 #include <thread>
@@ -64,9 +65,16 @@ void killMidway(const std::string& tag, const std::vector<std::string>& args, in
   std::mt19937 rng(std::random_device{}());
   std::uniform_real_distribution<double> when(0.05 * seconds, 0.95 * seconds);
   int interrupted = 0;
-  for (int round = 0; round < rounds; ++round) {
+  // The reference's time is measured under whatever else runs on the machine (ctest -j), so a
+  // later run may be faster and finish before a delay drawn from it. Rounds after the first
+  // `rounds` are taken only while nothing was interrupted yet, with delays halved each time
+  // (down to ~1/64 of the reference), so the check below fails only if no kill ever landed.
+  const int max_rounds = rounds + 6;
+  for (int round = 0; round < max_rounds; ++round) {
+    if (round >= rounds && interrupted > 0) break;
     const fs::path out = dir.path() / ("run" + std::to_string(round));
-    const double delay = when(rng);
+    const double delay =
+        round < rounds ? when(rng) : 0.05 * seconds * std::ldexp(1.0, -(round - rounds));
     SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) +
                  " s of a " + std::to_string(seconds) + " s run");
     const pid_t pid = startLcrun(withOut(args, out), dir.path() / "o.txt", dir.path() / "e.txt");
@@ -83,8 +91,7 @@ void killMidway(const std::string& tag, const std::vector<std::string>& args, in
     checkLeftovers(out, ref, /*allow_temporaries=*/sig == SIGKILL);
     if (code != 0) ++interrupted;
   }
-  // The delays lie within the reference's run time: a test where every run finished first
-  // would check nothing.
+  // A test where every run finished first would check nothing.
   EXPECT_GT(interrupted, 0);
 }
 
