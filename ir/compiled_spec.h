@@ -25,13 +25,20 @@ struct JointSpec {
   double hi = 0;        ///< joint limit, radians
 };
 
-/// A boolean formula over literals h(q) <= 0 (time already eliminated, t = 0), kept as a tree
-/// (and/or nesting as written; `not` pushed to literals by the compiler). Robustness
-/// phi (docs/semantics.md 3): phi(lit) = h, phi(and) = max, phi(or) = min.
+/// A boolean formula over literals h(q) <= 0 (time-free mode: time already eliminated, t = 0)
+/// or h(q, t) <= 0 (time-extended mode, docs/semantics.md 9: t is the tape's last variable), kept
+/// as a tree (and/or nesting as written; `not` pushed to literals by the compiler).
+/// Robustness phi (docs/semantics.md 3): phi(lit) = h, phi(and) = max, phi(or) = min.
 struct Formula {
   enum class Kind : uint8_t { kLiteral, kAnd, kOr, kTrue, kFalse };
+  /// How a literal uses t (time-extended mode; always kNone in time-free mode):
+  /// kNone: h does not depend on t; kProgress: h(q, t) = slope*t + h(q, 0) with a constant
+  /// slope > 0 (holds on a slice iff it holds at the slice's end); kVarying: any other use.
+  enum class TimeUse : uint8_t { kNone, kProgress, kVarying };
   struct Node {
     Kind kind = Kind::kTrue;
+    TimeUse time = TimeUse::kNone;   ///< kLiteral only
+    double slope = 0;                ///< kProgress: the constant a of a*t + h(q, 0)
     uint32_t output = 0;             ///< kLiteral: index into CompiledSpec::tape outputs of h
     std::vector<uint32_t> children;  ///< kAnd / kOr: node indices
     std::string where;               ///< "file:line:col" of the constraint, for messages
@@ -57,11 +64,23 @@ struct GridSpec {
   int n_d = 20;                 ///< cells per 360 deg (docs/semantics.md 3)
   double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
   ContainmentMode containment = ContainmentMode::kCertified;
-  int split_depth = 4;          ///< certified mode: max bisection depth of undecided cells
+  int split_depth = 4;          ///< certified: max bisection depth of undecided cells
+  int n_t = 0;                  ///< time slices as the spec sets them (grid or --set); 0 = unset
+};
+
+/// The spec's mode (docs/semantics.md 9 "When"): time-free (the reduction of section 2) or
+/// time-extended (cells over q x t). In time-extended mode the tape has one more variable, t,
+/// after the task joints, and util_output is not a utility (see CompiledSpec::tape).
+struct TimeSpec {
+  bool extended = false;
+  int n_t = 0;               ///< time-extended: slices of [0, T] (grid.n_t, default n_d)
+  std::string reason;        ///< time-extended: what decided it ("the task's 't <= 0.5' ...")
+  std::string reason_where;  ///< "file:line:col" of that literal or setting ("--set" for one)
 };
 
 /// perf(c) (docs/semantics.md 6). Default: eq. 15. Custom: a tape over vars [Lw, util_lo, util_hi]
-/// with one output.
+/// with one output. Time-extended (docs/semantics.md 9): vars [Lw, util_lo, util_hi, t_lo, t_hi]
+/// (util_lo = util_hi = U of the space-time cell), default perf = Lw.
 struct PerfSpec {
   bool is_default = true;
   Tape tape;
@@ -77,6 +96,9 @@ struct PathSpec {
 
 struct BaselineSpec {
   bool joint_interpolated = false;
+  /// `baseline joint_interpolated to [..]`: the target (radians, one per task joint); empty =
+  /// the default target (docs/semantics.md 7, time-extended: 9).
+  std::vector<double> target;
   std::string where;
 };
 
@@ -120,8 +142,10 @@ struct CompiledSpec {
   bool joint_limits = true;
   Longevity longevity = Longevity::kPaper;  ///< settings { longevity = paper | guaranteed }
 
-  /// One tape for everything, variables q (radians, n = joints.size()). Named outputs:
-  /// "util" (time-free reduction, docs/semantics.md 2), "phi" (robustness at t = 0), one output per
+  /// One tape for everything, variables q (radians, n = joints.size()) and, in time-extended
+  /// mode, t last (n + 1 variables). Named outputs: "util" (time-free reduction, docs/semantics.md 2;
+  /// in time-extended mode a NaN constant: no closed form exists), "phi" (robustness at t = 0;
+  /// time-extended: of G(q, t)), one output per
   /// task and fault literal (referenced by Formula nodes), "position.x/y/z" (mm) when the spec
   /// has a robot.
   Tape tape;
@@ -132,6 +156,7 @@ struct CompiledSpec {
 
   std::vector<FaultSpec> faults;
   GridSpec grid;
+  TimeSpec time;
   PerfSpec perf;
   std::vector<PathSpec> paths;
   BaselineSpec baseline;

@@ -179,9 +179,10 @@ struct PathItem {
   std::vector<Setting> options;  ///< e.g. snap_max (in cell widths)
 };
 
-/// baseline joint_interpolated
+/// baseline joint_interpolated [to expr]
 struct BaselineItem {
   Ident method;
+  ExprPtr target;  ///< null unless `to [..]` is written
 };
 
 using ItemNode = std::variant<RobotItem, JointsItem, ParamItem, LetItem, DefItem, TaskItem,

@@ -122,7 +122,9 @@ class Dumper {
   std::string node(const PathItem& n) {
     return "(path " + ident(n.name) + " " + expr(*n.start) + settings(n.options) + ")";
   }
-  std::string node(const BaselineItem& n) { return "(baseline " + ident(n.method) + ")"; }
+  std::string node(const BaselineItem& n) {
+    return "(baseline " + ident(n.method) + (n.target ? " to " + expr(*n.target) : "") + ")";
+  }
 
   bool ranges_;
 };

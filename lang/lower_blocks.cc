@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 
 #include "lang/kinematics.h"
@@ -300,7 +301,9 @@ void SpecBuilder::lowerGrid() {
   std::vector<const Setting*> seen;
   for (const GridItem* item : itemsOf<GridItem>("grid", true)) {
     for (const Setting& s : item->settings) {
-      if (!checkKey(s, {"n_d", "origin", "containment", "split_depth"}, "grid", &seen)) continue;
+      if (!checkKey(s, {"n_d", "n_t", "origin", "containment", "split_depth"}, "grid", &seen)) {
+        continue;
+      }
       const std::string& key = s.key.text;
       if (key == "containment") {
         const std::vector<std::string> modes = {"fast", "certified"};
@@ -342,13 +345,19 @@ void SpecBuilder::lowerGrid() {
       }
       const auto v = constantSetting(s, "a grid setting");
       if (!v) continue;
-      const bool is_nd = key == "n_d";
-      const double lo = is_nd ? 1 : 0, hi = is_nd ? 100000 : 30;
+      const bool is_nd = key == "n_d", is_nt = key == "n_t";
+      const double lo = is_nd || is_nt ? 1 : 0, hi = is_nd ? 100000 : is_nt ? 10000 : 30;
       if (*v != std::floor(*v) || *v < lo || *v > hi) {
         settingError(s, "'" + key + "' must be an integer " +
-                                  (is_nd ? "from 1 to 100000 (cells per 360 deg)"
-                                         : "from 0 to 30 (bisection depth)") +
+                                  (is_nd   ? "from 1 to 100000 (cells per 360 deg)"
+                                   : is_nt ? "from 1 to 10000 (time slices of [0, T])"
+                                           : "from 0 to 30 (bisection depth)") +
                                   ", got " + formatNumber(*v));
+        continue;
+      }
+      if (is_nt) {
+        spec_.grid.n_t = static_cast<int>(*v);
+        spec_.time.reason_where = file_.where(s.key.range.begin);
         continue;
       }
       (is_nd ? spec_.grid.n_d : spec_.grid.split_depth) = static_cast<int>(*v);
@@ -388,16 +397,66 @@ void SpecBuilder::lowerTask() {
   if (!ok || diags_.errorCount() > errors_before) return;
   if (all.children.empty()) all.kind = CondTree::Kind::kTrue;
   const uint32_t root = tree.add(std::move(all));
-  CondTree simple;
-  const uint32_t simple_root = simplifyCond(dag_, tree, root, lowerer_->ops(), &simple);
-  TimeReduction tr;
-  if (!reduceTime(dag_, &simple, simple_root, env_.joints.timeVar(), spec_.horizon,
-                  lowerer_->ops(), &tr)) {
-    return;
+  task_root_ = simplifyCond(dag_, tree, root, lowerer_->ops(), &task_tree_);
+  task_lowered_ = true;
+  task_ok_ = true;  // faults may add their literals to the tape
+}
+
+// docs/semantics.md 9 "When": time-extended when a task literal uses t other than as a progress
+// constraint, when a fault uses t at all (faults have no time-free reduction), or when n_t is
+// set (grid or --set). The first reason found is kept for `lcrun check`.
+void SpecBuilder::decideTimeMode() {
+  runtime::TimeSpec& time = spec_.time;
+  const uint32_t t_var = env_.joints.timeVar();
+  if (task_lowered_) {
+    for (const CondTree::Node& n : task_tree_.nodes) {
+      if (n.kind != CondTree::Kind::kLiteral || !dag_.dependsOn(n.h, t_var)) continue;
+      const auto lin = linearInTime(dag_, n.h, t_var);
+      if (lin && lin->slope > 0) continue;  // progress: the time-free reduction handles it
+      time.extended = true;
+      time.reason = "the task's '" + std::string(file_.slice(n.range)) + "' " +
+                    (lin ? "bounds t from below" : "uses t other than as a progress constraint");
+      time.reason_where = file_.where(n.range.begin);
+      break;
+    }
   }
-  spec_.util_output = addOutput(tr.util, "util");
-  spec_.phi_output = addOutput(tr.phi, "phi");
-  spec_.task = buildFormula(simple, simple_root, "task");
+  if (!time.extended && !fault_time_reason_.empty()) {
+    time.extended = true;
+    time.reason = fault_time_reason_;
+    time.reason_where = fault_time_where_;
+  }
+  if (!time.extended && set_n_t_) {
+    time.extended = true;
+    time.reason = "--set n_t=" + std::to_string(*set_n_t_);
+    time.reason_where = "--set";
+  } else if (!time.extended && spec_.grid.n_t > 0) {
+    time.extended = true;
+    time.reason = "the grid sets n_t = " + std::to_string(spec_.grid.n_t);
+  }
+  if (set_n_t_) spec_.grid.n_t = *set_n_t_;
+  if (!time.extended) time.reason_where.clear();
+  // Decision (docs/semantics.md 9): n_t defaults to n_d.
+  time.n_t = time.extended ? (spec_.grid.n_t > 0 ? spec_.grid.n_t : spec_.grid.n_d) : 0;
+}
+
+// The task's outputs: the time-free reduction (util, phi at t = 0) or, time-extended, phi of
+// G(q, t) with t kept as a tape variable (util has no closed form there: a NaN output).
+void SpecBuilder::finishTask() {
+  if (!task_lowered_) return;
+  if (spec_.time.extended) {
+    spec_.util_output = addOutput(dag_.constant(std::numeric_limits<double>::quiet_NaN()), "util");
+    spec_.phi_output = addOutput(lowerer_->robustness(task_tree_, task_root_), "phi");
+  } else {
+    TimeReduction tr;
+    if (!reduceTime(dag_, &task_tree_, task_root_, env_.joints.timeVar(), spec_.horizon,
+                    lowerer_->ops(), &tr)) {
+      task_ok_ = false;
+      return;
+    }
+    spec_.util_output = addOutput(tr.util, "util");
+    spec_.phi_output = addOutput(tr.phi, "phi");
+  }
+  spec_.task = buildFormula(task_tree_, task_root_, "task");
   if (has_robot_) {
     const Value q = lowerer_->jointVector();
     std::vector<NodeId> angles;
@@ -407,15 +466,18 @@ void SpecBuilder::lowerTask() {
     addOutput(p[1], "position.y");
     addOutput(p[2], "position.z");
   }
-  task_ok_ = true;
 }
 
 void SpecBuilder::lowerPerf() {
   // Default (eq. 15): perf = Lw if Lw < 1 (decided with goal_tol), else 1 + util_lo.
+  // Time-extended (docs/semantics.md 9): perf = Lw; the tape has two more variables, t_lo, t_hi.
+  const bool timed = spec_.time.extended;
   Dag dag;
   const NodeId lw = dag.variable(0), util_lo = dag.variable(1), util_hi = dag.variable(2);
-  NodeId perf = dag.select(dag.binary(runtime::Op::kSub, dag.constant(1 - spec_.goal_tol), lw),
-                           dag.binary(runtime::Op::kAdd, dag.constant(1), util_lo), lw);
+  NodeId perf = timed ? lw
+                      : dag.select(dag.binary(runtime::Op::kSub,
+                                              dag.constant(1 - spec_.goal_tol), lw),
+                                   dag.binary(runtime::Op::kAdd, dag.constant(1), util_lo), lw);
   spec_.perf.is_default = true;
   const auto items = itemsOf<PerfItem>("perf", true);
   if (!items.empty()) {
@@ -425,6 +487,8 @@ void SpecBuilder::lowerPerf() {
                    {"util", Value::scalar({util_lo, Dim::kScalar})},
                    {"util_lo", Value::scalar({util_lo, Dim::kScalar})},
                    {"util_hi", Value::scalar({util_hi, Dim::kScalar})}};
+    vars.values.push_back({"t_lo", Value::scalar({dag.variable(3), Dim::kScalar})});
+    vars.values.push_back({"t_hi", Value::scalar({dag.variable(4), Dim::kScalar})});
     const Expr& e = *items[0]->value;
     const Value v = lowerer.lower(e, &vars, LowerContext{false, false, false, "perf"});
     if (!v.ok()) return;
@@ -433,17 +497,23 @@ void SpecBuilder::lowerPerf() {
       return;
     }
     perf = v.elem().node;
+    if (!timed && (dag.dependsOn(perf, 3) || dag.dependsOn(perf, 4))) {
+      error(e.range, "perf uses t_lo or t_hi, the time interval of a space-time cell, but this "
+                     "spec is time-free (set n_t to run it time-extended, docs/semantics.md section 9)");
+      return;
+    }
     spec_.perf.is_default = false;
     spec_.perf.where = file_.where(e.range.begin);
   }
   const std::vector<std::string> out_names = {"perf"};
-  const std::vector<std::string> var_names = {"Lw", "util_lo", "util_hi"};
-  spec_.perf.tape = dag.emit(std::span<const NodeId>(&perf, 1), out_names, 3, var_names);
+  std::vector<std::string> var_names = {"Lw", "util_lo", "util_hi"};
+  if (timed) var_names.insert(var_names.end(), {"t_lo", "t_hi"});
+  spec_.perf.tape = dag.emit(std::span<const NodeId>(&perf, 1), out_names,
+                             static_cast<uint32_t>(var_names.size()), var_names);
 }
 
 void SpecBuilder::lowerPaths() {
   std::vector<const PathItem*> seen;
-  const int n = env_.joints.taskCount();
   for (const PathItem* p : itemsOf<PathItem>("path", false)) {
     const auto dup = std::find_if(seen.begin(), seen.end(),
                                   [&](const PathItem* o) { return o->name.text == p->name.text; });
@@ -454,44 +524,12 @@ void SpecBuilder::lowerPaths() {
     }
     seen.push_back(p);
     runtime::PathSpec path{p->name.text, {}, 2.0, file_.where(p->name.range.begin)};
-    LowerContext ctx{false, false, false, "a path start"};
-    const Value v = lowerer_->lower(*p->start, nullptr, ctx);
-    if (!v.ok()) continue;
-    if (!v.isVector() || static_cast<int>(v.rows) != n || !isConstantValue(dag_, v)) {
-      error(p->start->range,
-            "the start of path '" + p->name.text + "' must be a constant vector of " +
-                std::to_string(n) + " angles, one per task joint (" +
-                joinedNumbers(env_.joints.robot_of_task) + "), got " +
-                (isConstantValue(dag_, v) ? v.shapePhrase() : "an expression of the joints"));
-      continue;
-    }
-    bool ok = true;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const Elem& e = v.elems[i];
-      if (e.dim != Dim::kAngle && e.dim != Dim::kFree) {
-        error(p->start->range, "the start of a path is made of angles, but element " +
-                                   std::to_string(i + 1) + " is " + dimPhrase(e.dim));
-        ok = false;
-        break;
-      }
-      double x = 0;
-      dag_.isConstant(lowerer_->ops().withDim(e, Dim::kAngle).node, &x);
-      path.start.push_back(x);
-    }
-    for (std::size_t i = 0; ok && i < path.start.size(); ++i) {
-      const runtime::JointSpec& j = spec_.joints[i];
-      const double x = path.start[i];
-      if (x >= j.lo - 1e-12 && x <= j.hi + 1e-12) continue;
-      const bool literal = p->start->kind == ExprKind::kVector && p->start->args.size() == v.size();
-      const std::string named = "q[" + std::to_string(j.robot_index + 1) + "]";
-      diags_.warning(&file_, literal ? p->start->arg(i).range : p->start->range,
-                     "the start of path '" + p->name.text + "' is outside the " +
-                         (joint_limits_ ? "joint limits: " : "lattice: ") +
-                         (j.name == named ? named : "joint '" + j.name + "' (" + named + ")") +
-                         " is at " + degreesText(x) +
-                         (joint_limits_ ? ", its limits are " : ", the lattice spans ") +
-                         degreesText(j.lo) + " to " + degreesText(j.hi) +
-                         (joint_limits_ ? "" : " (joint_limits = false)"));
+    const auto start =
+        constantAngles(*p->start, "the start of path '" + p->name.text + "'", "a path start");
+    const bool ok = start.has_value();
+    if (ok) {
+      path.start = *start;
+      warnOutsideLattice(*p->start, path.start, "the start of path '" + p->name.text + "'");
     }
     std::vector<const Setting*> keys;
     for (const Setting& s : p->options) {
@@ -507,10 +545,66 @@ void SpecBuilder::lowerPaths() {
   }
 }
 
+std::optional<std::vector<double>> SpecBuilder::constantAngles(const Expr& e,
+                                                               const std::string& what,
+                                                               const char* construct) {
+  const int n = env_.joints.taskCount();
+  LowerContext ctx{false, false, false, construct};
+  const Value v = lowerer_->lower(e, nullptr, ctx);
+  if (!v.ok()) return std::nullopt;
+  if (!v.isVector() || static_cast<int>(v.rows) != n || !isConstantValue(dag_, v)) {
+    error(e.range, what + " must be a constant vector of " + std::to_string(n) +
+                       " angles, one per task joint (" +
+                       joinedNumbers(env_.joints.robot_of_task) + "), got " +
+                       (isConstantValue(dag_, v) ? v.shapePhrase() : "an expression of the joints"));
+    return std::nullopt;
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Elem& el = v.elems[i];
+    if (el.dim != Dim::kAngle && el.dim != Dim::kFree) {
+      error(e.range, what + " is made of angles, but element " + std::to_string(i + 1) +
+                         " is " + dimPhrase(el.dim));
+      return std::nullopt;
+    }
+    double x = 0;
+    dag_.isConstant(lowerer_->ops().withDim(el, Dim::kAngle).node, &x);
+    out.push_back(x);
+  }
+  return out;
+}
+
+void SpecBuilder::warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
+                                     const std::string& what) {
+  for (std::size_t i = 0; i < angles.size() && i < spec_.joints.size(); ++i) {
+    const runtime::JointSpec& j = spec_.joints[i];
+    const double x = angles[i];
+    if (x >= j.lo - 1e-12 && x <= j.hi + 1e-12) continue;
+    const bool literal = e.kind == ExprKind::kVector && e.args.size() == angles.size();
+    const std::string named = "q[" + std::to_string(j.robot_index + 1) + "]";
+    diags_.warning(&file_, literal ? e.arg(i).range : e.range,
+                   what + " is outside the " +
+                       (joint_limits_ ? "joint limits: " : "lattice: ") +
+                       (j.name == named ? named : "joint '" + j.name + "' (" + named + ")") +
+                       " is at " + degreesText(x) +
+                       (joint_limits_ ? ", its limits are " : ", the lattice spans ") +
+                       degreesText(j.lo) + " to " + degreesText(j.hi) +
+                       (joint_limits_ ? "" : " (joint_limits = false)"));
+  }
+}
+
 void SpecBuilder::lowerBaseline() {
   for (const BaselineItem* b : itemsOf<BaselineItem>("baseline", true)) {
     if (b->method.text == "joint_interpolated") {
-      spec_.baseline = {true, file_.where(b->method.range.begin)};
+      spec_.baseline = {true, {}, file_.where(b->method.range.begin)};
+      if (b->target) {
+        const auto target =
+            constantAngles(*b->target, "the baseline's target", "a baseline target");
+        if (target) {
+          spec_.baseline.target = *target;
+          warnOutsideLattice(*b->target, *target, "the baseline's target");
+        }
+      }
       continue;
     }
     const std::string guess = closestName(b->method.text, {"joint_interpolated"});

@@ -167,7 +167,7 @@ std::optional<long long> SpecBuilder::jointByName(const Expr& name, const Bindin
 void SpecBuilder::addStaticFault(const FaultItem& f, const Bindings* bound,
                                  const std::string& where) {
   std::string name = f.name.text;
-  LowerContext ctx{true, false, true, "a fault"};
+  LowerContext ctx{true, true, true, "a fault"};  // t allowed: docs/semantics.md 9
   if (f.has_args) {
     std::vector<long long> values;
     for (const ExprPtr& a : f.args) {
@@ -196,7 +196,15 @@ void SpecBuilder::addStaticFault(const FaultItem& f, const Bindings* bound,
   const uint32_t root = tree.add(std::move(all));
   CondTree simple;
   const uint32_t simple_root = simplifyCond(dag_, tree, root, lowerer_->ops(), &simple);
-  if (!checkNoTime(dag_, simple, env_.joints.timeVar(), lowerer_->ops(), "a fault")) return;
+  // A fault that uses t makes the spec time-extended (docs/semantics.md 9: static faults may use t
+  // there; the time-free reduction has none for a fault).
+  for (const CondTree::Node& n : simple.nodes) {
+    if (fault_time_reason_.empty() && n.kind == CondTree::Kind::kLiteral &&
+        dag_.dependsOn(n.h, env_.joints.timeVar())) {
+      fault_time_reason_ = "fault " + name + "'s '" + std::string(file_.slice(n.range)) + "' uses t";
+      fault_time_where_ = file_.where(n.range.begin);
+    }
+  }
   runtime::FaultSpec fault{name, runtime::FaultSpec::Kind::kStatic, {},
                            buildFormula(simple, simple_root, "fault." + name), where};
   addFault(std::move(fault), f.name.range);

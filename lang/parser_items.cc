@@ -223,10 +223,14 @@ ItemNode Parser::parsePath() {
   return p;
 }
 
-// baseline -> 'baseline' NAME
+// baseline -> 'baseline' NAME [ 'to' expr ]      ('to' is a contextual word, not reserved)
 ItemNode Parser::parseBaseline() {
   BaselineItem b;
   b.method = parseName("'baseline' (as in 'baseline joint_interpolated')");
+  if (!panic_ && check(TokenKind::kIdent) && text(cur()) == "to") {
+    advance();
+    b.target = parseExpr();
+  }
   return b;
 }
 

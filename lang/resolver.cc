@@ -26,7 +26,7 @@ bool LocalScope::has(const std::string& name) const {
 }
 
 const std::vector<std::string>& SymbolTable::perfNames() {
-  static const std::vector<std::string> kNames = {"Lw", "util", "util_lo", "util_hi"};
+  static const std::vector<std::string> kNames = {"Lw", "util", "util_lo", "util_hi", "t_lo", "t_hi"};
   return kNames;
 }
 
@@ -125,6 +125,8 @@ void SymbolTable::checkItem(const Item& item) {
         } else if constexpr (std::is_same_v<T, PathItem>) {
           checkExpr(*node.start, nullptr);
           for (const Setting& s : node.options) checkExpr(*s.value, nullptr);
+        } else if constexpr (std::is_same_v<T, BaselineItem>) {
+          if (node.target) checkExpr(*node.target, nullptr);
         }
       },
       item.node);

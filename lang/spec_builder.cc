@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "lang/param_override.h"
+#include "lang/time_reduction.h"
 
 namespace lc::lang {
 
@@ -52,6 +53,8 @@ void SpecBuilder::run() {
   lowerTask();
   lowerFaults();
   lowerGrid();
+  decideTimeMode();
+  finishTask();
   lowerPerf();
   lowerPaths();
   lowerBaseline();
@@ -90,6 +93,18 @@ void SpecBuilder::checkOverrideNames() {
     const SourceFile* f = env_.override_files.at(name);
     const Symbol* sym = symbols_.find(name);
     if (sym && sym->kind == SymbolKind::kParam) continue;
+    if (name == "n_t" && !sym) {
+      // The time slices (docs/semantics.md 9), settable on any spec: a time-free one then runs
+      // time-extended.
+      if (po.kind != Value::Kind::kScalar || po.units[0] != Unit::kNone ||
+          po.numbers[0] != std::floor(po.numbers[0]) || po.numbers[0] < 1 ||
+          po.numbers[0] > 10000) {
+        diags_.error(f, po.value_range, "n_t must be an integer from 1 to 10000 (time slices of [0, T])");
+        continue;
+      }
+      set_n_t_ = static_cast<int>(po.numbers[0]);
+      continue;
+    }
     if (sym) {
       diags_.error(f, po.name_range, "'" + name + "' is a " +
                                          (sym->kind == SymbolKind::kLet ? "let" : "def") +
@@ -162,10 +177,19 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
     out.where = file_.where(n.range.begin);
     out.text = std::string(file_.slice(n.range));
     switch (n.kind) {
-      case CondTree::Kind::kLiteral:
+      case CondTree::Kind::kLiteral: {
         out.kind = runtime::Formula::Kind::kLiteral;
         out.output = addOutput(n.h, prefix + "[" + std::to_string(++literal_count) + "]");
+        const uint32_t t_var = env_.joints.timeVar();
+        if (dag_.dependsOn(n.h, t_var)) {
+          const auto lin = linearInTime(dag_, n.h, t_var);
+          const bool progress = lin && lin->slope > 0;
+          out.time = progress ? runtime::Formula::TimeUse::kProgress
+                              : runtime::Formula::TimeUse::kVarying;
+          out.slope = progress ? lin->slope : 0;
+        }
         break;
+      }
       case CondTree::Kind::kTrue: out.kind = runtime::Formula::Kind::kTrue; break;
       case CondTree::Kind::kFalse: out.kind = runtime::Formula::Kind::kFalse; break;
       case CondTree::Kind::kAnd:
@@ -183,7 +207,8 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
 }
 
 void SpecBuilder::emitTape() {
-  const std::vector<std::string> var_names = env_.joints.varNames();
+  std::vector<std::string> var_names = env_.joints.varNames();
+  if (spec_.time.extended) var_names.push_back("t");  // docs/semantics.md 9: t is one more input
   spec_.tape = dag_.emit(outputs_, output_names_, static_cast<uint32_t>(var_names.size()),
                          var_names);
 }

@@ -42,6 +42,8 @@ class SpecBuilder {
   void lowerSettings();
   void lowerGrid();
   void lowerTask();
+  void decideTimeMode();
+  void finishTask();
   void lowerPerf();
   void lowerPaths();
   void lowerBaseline();
@@ -61,6 +63,14 @@ class SpecBuilder {
   /// A setting's value as a constant scalar (nullopt after an error); `what` names it.
   std::optional<double> constantSetting(const Setting& s, const char* construct);
   std::optional<bool> boolSetting(const Setting& s);
+  /// A constant vector of task-joint angles (radians; nullopt after a located error).
+  /// `construct` names the place for the lowerer's messages ("a path start").
+  std::optional<std::vector<double>> constantAngles(const Expr& e, const std::string& what,
+                                                    const char* construct);
+  /// Warns (located at the element when `e` is a vector literal) for each angle outside its
+  /// joint's limits, or outside the lattice when joint_limits = false.
+  void warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
+                          const std::string& what);
   /// Reports duplicate and unknown keys of a settings block; true if `s` is to be used.
   bool checkKey(const Setting& s, const std::vector<std::string>& keys, const char* block,
                 std::vector<const Setting*>* seen);
@@ -91,6 +101,14 @@ class SpecBuilder {
   std::string robot_text_;
   bool joint_limits_ = true;
   bool task_ok_ = false;
+  // The task's simplified tree, kept from lowerTask to finishTask (the mode decides how it is
+  // reduced: docs/semantics.md 2 or 9).
+  CondTree task_tree_;
+  uint32_t task_root_ = 0;
+  bool task_lowered_ = false;
+  // The first fault literal that uses t (it makes the spec time-extended), and --set n_t.
+  std::string fault_time_reason_, fault_time_where_;
+  std::optional<int> set_n_t_;
 
   std::vector<NodeId> outputs_;
   std::vector<std::string> output_names_;

@@ -51,10 +51,11 @@ struct Simplifier {
   }
 };
 
+// Unreachable from SpecBuilder (such a literal makes the spec time-extended first); kept so
+// that reduceTime's contract holds for any caller.
 constexpr const char* kTimeExtended =
-    "this use of 't' needs the time-extended decomposition (cells over q and t), which lcrun "
-    "does not support yet; without it a constraint may use t only as a progress constraint "
-    "'a*t <= f(q)' with a constant a > 0, e.g. 'prox >= t'";
+    "this use of 't' needs the time-extended decomposition (docs/semantics.md section 9); the time-free "
+    "reduction accepts t only as a progress constraint 'a*t <= f(q)' with a constant a > 0";
 
 }  // namespace
 
@@ -194,9 +195,8 @@ struct Reducer {
       return {big_t, big_t};
     }
     if (lin->slope < 0) {
-      ops.error(n.range, "this constraint bounds 't' from below (it fails at t = 0 and holds "
-                         "later); lcrun supports only progress constraints 'a*t <= f(q)' with "
-                         "a > 0 until it has the time-extended decomposition");
+      ops.error(n.range, "this constraint bounds 't' from below; the time-free reduction "
+                         "accepts only progress constraints 'a*t <= f(q)' with a > 0");
       ok = false;
       return {big_t, big_t};
     }
@@ -218,19 +218,6 @@ bool reduceTime(Dag& dag, CondTree* tree, uint32_t root, uint32_t t_var, double 
   out->util = util;
   out->phi = phi;
   return r.ok;
-}
-
-bool checkNoTime(const Dag& dag, const CondTree& tree, uint32_t t_var, ValueOps& ops,
-                 const char* construct) {
-  bool ok = true;
-  for (const CondTree::Node& n : tree.nodes) {
-    if (n.kind == Kind::kLiteral && dag.dependsOn(n.h, t_var)) {
-      ops.error(n.range, std::string("this constraint depends on 't', but ") + construct +
-                             " is a constraint on q alone");
-      ok = false;
-    }
-  }
-  return ok;
 }
 
 }  // namespace lc::lang

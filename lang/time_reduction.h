@@ -7,8 +7,8 @@
 //   progress literal        -> min(f(q) / a, T)                        (negative: fails at t=0)
 //   and -> min, or -> max.
 // The robustness at t = 0 (docs/semantics.md 3) is phi: literal h(q, 0), and -> max, or -> min.
-// Any other use of t is rejected with a located error (it needs the time-extended
-// decomposition, which lcrun does not have).
+// Any other use of t makes the spec time-extended (docs/semantics.md 9; decided in
+// SpecBuilder::decideTimeMode before this reduction runs, so it never sees one).
 
 #include <optional>
 
@@ -39,9 +39,5 @@ struct TimeReduction {
 bool reduceTime(Dag& dag, CondTree* tree, uint32_t root, uint32_t t_var, double horizon,
                 ValueOps& ops, TimeReduction* out);
 
-/// Checks that no literal of the tree depends on t (faults: constraints on q alone); reports
-/// each offending literal with `construct` ("a fault").
-bool checkNoTime(const Dag& dag, const CondTree& tree, uint32_t t_var, ValueOps& ops,
-                 const char* construct);
 
 }  // namespace lc::lang

@@ -10,6 +10,10 @@
 #   cells     lattice, cell table, containment, utility bounds, the decomposition
 #   recovery  faults, recovery motions, longevity, the stored recovery file
 #   paths     perf (eq. 15), sorted-minimum Dijkstra, snapping, FT and JI paths
+#   time      the time-extended pipeline (docs/semantics.md 9): space-time cells, the backward
+#             recursion over slices (U, faults, L_w, next hops), perf, the FT path by dynamic
+#             programming, the JI baseline; beside cells -> recovery -> paths, reusing the
+#             cells stage's engines and the paths stage's snapping
 function(lc_runtime_stage name)
   cmake_parse_arguments(S "" "" "LINK;ALLOW" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
@@ -40,7 +44,11 @@ lc_runtime_stage(recovery LINK lc_cells
 lc_runtime_stage(paths LINK lc_recovery
                  ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
                        runtime/recovery/recovery_result.h)
+lc_runtime_stage(time LINK lc_paths
+                 ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
+                       runtime/cells/containment.h runtime/cells/util_bounds.h
+                       runtime/cells/decompose.h runtime/paths/snap.h)
 
 # lc_runtime: every stage, for the program and the tests that run the whole pipeline.
 add_library(lc_runtime INTERFACE)
-target_link_libraries(lc_runtime INTERFACE lc_paths)
+target_link_libraries(lc_runtime INTERFACE lc_paths lc_time)

@@ -58,7 +58,18 @@ std::string summary(const runtime::CompiledSpec& spec) {
   out << "  grid     n_d = " << spec.grid.n_d << ", "
       << (spec.grid.containment == runtime::ContainmentMode::kFast ? "fast" : "certified")
       << " containment, split depth " << spec.grid.split_depth << "\n";
-  out << "  perf     " << (spec.perf.is_default ? "eq. 15 (default)" : "custom, " + spec.perf.where)
+  const runtime::TimeSpec& time = spec.time;
+  if (time.extended) {
+    out << "  time     time-extended (docs/semantics.md section 9), n_t = " << time.n_t << " slices of tau = "
+        << spec.horizon / time.n_t << ": " << time.reason
+        << (time.reason_where.empty() || time.reason_where == "--set" ? ""
+                                                                      : " (" + time.reason_where + ")")
+        << "\n";
+  } else {
+    out << "  time     time-free (t only in progress constraints: the reduction of docs/semantics.md section 2)\n";
+  }
+  const char* default_perf = time.extended ? "L_w (the time-extended default)" : "eq. 15 (default)";
+  out << "  perf     " << (spec.perf.is_default ? default_perf : "custom, " + spec.perf.where)
       << "\n";
   for (const runtime::PathSpec& p : spec.paths) out << "  path     " << p.name << "\n";
   if (spec.baseline.joint_interpolated) out << "  baseline joint_interpolated\n";

@@ -40,7 +40,8 @@ void printSummary(const PipelineRun& run, bool export_cells) {
 int runAll(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
-  if (!args.quiet) printSummary(run, run.export_cells);
+  // A time-extended run printed its own summary (src/time_run.cc).
+  if (!args.quiet && !run.spec().time.extended) printSummary(run, run.export_cells);
   return kExitOk;
 }
 

@@ -20,6 +20,7 @@
 #include "src/report_recovery.h"
 #include "src/slice_svg.h"
 #include "src/terminal.h"
+#include "src/time_run.h"
 
 namespace lc::cli {
 
@@ -290,6 +291,17 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   if (!makeDecomposeOptions(spec, args.decomp, &run->options, &error)) {
     printError(error);
     return kExitUsageError;
+  }
+  if (spec.time.extended) {  // docs/semantics.md 9, cells over q x t: src/time_run.h
+    if (last != Stage::kPaths) {
+      printError(spec.source_path + " is time-extended (" + spec.time.reason +
+                 "); this command runs time-free specs only: `lcrun run` runs the whole "
+                 "time-extended pipeline (docs/time.md)");
+      return kExitUsageError;
+    }
+    run->out_dir = args.out.empty() ? "out/" + spec.name : args.out;
+    return runTimeExtended(spec, run->options, control, run->out_dir, args.export_cells,
+                           args.quiet);
   }
 
   // The output folder is taken (locked, checked, staged) before anything is computed, so a

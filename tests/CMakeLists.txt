@@ -1,5 +1,5 @@
 # Unit tests mirror the source tree, one gtest binary per folder, each linking only what it
-# tests: tests/ir, tests/lang, tests/runtime/<stage> (exec, eval, optim, cells, recovery, paths;
+# tests: tests/ir, tests/lang, tests/runtime/<stage> (exec, eval, optim, cells, recovery, paths, time;
 # shared fixtures in tests/runtime/*.h), tests/src.
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -13,12 +13,14 @@ set(lc_test_libs_runtime_optim lc_optim)
 set(lc_test_libs_runtime_cells lc_cells)
 set(lc_test_libs_runtime_recovery lc_recovery)
 set(lc_test_libs_runtime_paths lc_paths)
+# The time stage's tests compile small specs (consistency with the time-free run).
+set(lc_test_libs_runtime_time lc_time lc_lang)
 set(lc_test_libs_src lcrun_cli)
 # Every program behind the ctest label `unit` (the gtest binaries here, fuzz_replay in fuzz/):
 # scripts/test.sh builds only this target in the sanitizer tree.
 add_custom_target(unit_tests)
 foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
-        runtime/paths src)
+        runtime/paths runtime/time src)
   string(REPLACE "/" "_" name ${dir})
   file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   if(tests_${name})

@@ -71,34 +71,56 @@ TEST(TimeReduction, HorizonScalesTheClip) {
   EXPECT_NEAR(evalOutput(r, "util", {80, 0, 0, 0, 0}), 0.5, 1e-12);
 }
 
-TEST(TimeReduction, NonlinearTimeIsRejected) {
+// docs/semantics.md 9 "When": any use of t other than a progress literal makes the spec
+// time-extended; the tape then has t as its last variable and each literal says how it uses t.
+TEST(TimeMode, NonlinearTimeMakesTheSpecTimeExtended) {
   const CompileResult r = compile(kPumaHeader + "task { q[1] / 1deg >= t * t }\n");
-  EXPECT_EQ(firstError(r).rfind("this use of 't' needs the time-extended decomposition", 0), 0u)
-      << joined(r);
-  const CompileResult s = compile(kPumaHeader + "task { sin(q[1]) >= t * q[2] / 1deg }\n");
-  EXPECT_EQ(firstError(s).rfind("this use of 't' needs the time-extended decomposition", 0), 0u)
-      << joined(s);
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_TRUE(r.spec.time.extended);
+  EXPECT_EQ(r.spec.time.reason,
+            "the task's 'q[1] / 1deg >= t * t' uses t other than as a progress constraint");
+  EXPECT_EQ(r.spec.tape.n_vars, 6u);
+  EXPECT_EQ(r.spec.time.n_t, r.spec.grid.n_d);  // the default: n_t = n_d
+  const auto& lit = r.spec.task.nodes[r.spec.task.root];
+  EXPECT_EQ(lit.time, runtime::Formula::TimeUse::kVarying);
 }
 
-TEST(TimeReduction, LowerBoundOnTimeIsRejected) {
+TEST(TimeMode, LowerBoundOnTimeMakesTheSpecTimeExtended) {
   const CompileResult r = compile(kPumaHeader + "task { q[1] / 1deg <= t }\n");
-  EXPECT_EQ(firstError(r).rfind("this constraint bounds 't' from below", 0), 0u) << joined(r);
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.time.reason, "the task's 'q[1] / 1deg <= t' bounds t from below");
   // not (prox >= t) is prox < t: a lower bound too.
   const CompileResult s = compile(kPumaHeader + "task { not (q[1] / 1deg >= t) }\n");
-  EXPECT_EQ(firstError(s).rfind("this constraint bounds 't' from below", 0), 0u) << joined(s);
+  ASSERT_TRUE(s.ok()) << joined(s);
+  EXPECT_TRUE(s.spec.time.extended);
 }
 
-TEST(TimeReduction, TimeInAFaultIsRejected) {
+TEST(TimeMode, TimeInAFaultMakesTheSpecTimeExtended) {
   const CompileResult r = compile(kPumaHeader +
                                   "task { q[1] <= 10 }\n"
                                   "fault late { q[2] / 1deg <= t }\n");
-  EXPECT_EQ(firstError(r), "'t' cannot be used in a fault (it must not depend on time)");
-  const CompileResult s = compile(kPumaHeader +
-                                  "let late = t\n"
-                                  "task { q[1] <= 10 }\n"
-                                  "fault f { q[2] / 1deg <= late }\n");
-  EXPECT_EQ(firstError(s),
-            "this constraint depends on 't', but a fault is a constraint on q alone");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.time.reason, "fault late's 'q[2] / 1deg <= t' uses t");
+}
+
+TEST(TimeMode, ProgressOnlyIsTimeFreeUnlessNtIsSet) {
+  const std::string task = "task { q[1] / 1deg / 100 >= t }\n";
+  const CompileResult r = compile(kPumaHeader + task);
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_FALSE(r.spec.time.extended);
+  EXPECT_EQ(r.spec.tape.n_vars, 5u);
+  const CompileResult g = compile(kPumaHeader + task + "grid { n_d = 12  n_t = 7 }\n");
+  ASSERT_TRUE(g.ok()) << joined(g);
+  EXPECT_TRUE(g.spec.time.extended);
+  EXPECT_EQ(g.spec.time.n_t, 7);
+  EXPECT_EQ(g.spec.time.reason, "the grid sets n_t = 7");
+  const auto& lit = g.spec.task.nodes[g.spec.task.root];
+  EXPECT_EQ(lit.time, runtime::Formula::TimeUse::kProgress);
+  EXPECT_DOUBLE_EQ(lit.slope, 1.0);
+  const CompileResult s = compile(kPumaHeader + task, {"n_t=4"});
+  ASSERT_TRUE(s.ok()) << joined(s);
+  EXPECT_EQ(s.spec.time.n_t, 4);
+  EXPECT_EQ(s.spec.time.reason, "--set n_t=4");
 }
 
 TEST(TimeReduction, ConstantConstraintWarns) {

@@ -122,6 +122,7 @@ TEST(CheckCli, ComputedParamIsShownAndExported) {
   EXPECT_NE(set.out.find("--set    d_max = 1826"), std::string::npos) << set.out;
 
   const std::string dir = std::string(LC_BINARY_DIR) + "/e2e/planar2r_dmax";
+  std::filesystem::remove_all(dir);  // a folder an older build left is not lcrun's to replace
   const CliRun run = lcrun("decompose specs/planar2r_dmax.lc --quiet --out '" + dir + "'");
   ASSERT_EQ(run.status, 0);
   std::ifstream in(dir + "/results.json");

@@ -1,0 +1,354 @@
+#include "runtime/time/time_decompose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "runtime/cells/containment.h"
+#include "runtime/cells/util_bounds.h"
+#include "runtime/exec/parallel_chunks.h"
+
+namespace lc::runtime {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr uint64_t kMaxQCells = 0xfffffffeull;  // CellId kNoCell is reserved
+constexpr uint64_t kChunkQCells = 64;
+using TimeUse = Formula::TimeUse;
+using Kind = Formula::Kind;
+
+/// A formula of one literal (the engine classifies literals one at a time).
+Formula singleLiteral(const Formula::Node& lit) {
+  Formula f;
+  f.nodes.push_back(lit);
+  f.root = 0;
+  return f;
+}
+
+/// Per-literal plan of a formula, shared read-only by the threads.
+struct Plan {
+  const Formula& formula;
+  std::vector<int> slot;          ///< per formula node: index into literals, -1 if not one
+  std::vector<uint32_t> literals;  ///< literal node indices
+  std::vector<Formula> single;     ///< per literal
+  std::vector<int> progress_slot;  ///< per literal: index of its bounder, -1 unless progress
+
+  explicit Plan(const Formula& f) : formula(f), slot(f.nodes.size(), -1) {
+    int bounders = 0;
+    for (uint32_t i = 0; i < f.nodes.size(); ++i) {
+      if (f.nodes[i].kind != Kind::kLiteral) continue;
+      slot[i] = static_cast<int>(literals.size());
+      literals.push_back(i);
+      single.push_back(singleLiteral(f.nodes[i]));
+      progress_slot.push_back(f.nodes[i].time == TimeUse::kProgress ? bounders++ : -1);
+    }
+  }
+};
+
+struct alignas(64) ThreadTally {
+  uint64_t inside = 0, outside = 0, unknown = 0, literal = 0, varying = 0, whole = 0;
+  double gap = 0;
+};
+
+/// One thread's engines and the verdicts of the q-cell in hand.
+class CellClassifier {
+ public:
+  /// `control` is passed to the containment engine so a slow cell's bisection stops when
+  /// asked to (its verdict is then meaningless; the caller abandons the stage).
+  CellClassifier(const CompiledSpec& spec, const Plan& plan, const DecomposeOptions& options,
+                 const RunControl* control)
+      : spec_(spec),
+        plan_(plan),
+        fast_(options.containment.mode == ContainmentMode::kFast),
+        engine_(spec, options.containment),
+        control_(control),
+        n_(static_cast<int>(spec.joints.size())),
+        box_(n_ + 1),
+        fixed_(plan.literals.size()),
+        max_h0_(plan.literals.size()),
+        max_h0_bound_(plan.literals.size()),
+        varying_(plan.literals.size()),
+        varying_slice_(plan.literals.size(), -1) {
+    UtilBoundsOptions u;
+    u.certify = !fast_;
+    u.starts = fast_ ? 2 : 4;
+    u.interior = fast_ ? 16 : 64;
+    for (std::size_t l = 0; l < plan.literals.size(); ++l) {
+      if (plan.progress_slot[l] < 0) continue;
+      bounders_.push_back(std::make_unique<UtilBounder>(
+          spec.tape, plan.formula.nodes[plan.literals[l]].output, u));
+    }
+  }
+
+  /// Decides the per-q-cell literals of c (those without t, and the progress bounds).
+  void beginCell(const Lattice& lattice, CellId c, ThreadTally* tally) {
+    lattice.box(c, std::span<Interval>(box_.data(), n_));
+    std::fill(varying_slice_.begin(), varying_slice_.end(), -1);
+    for (std::size_t l = 0; l < plan_.literals.size(); ++l) {
+      const Formula::Node& lit = plan_.formula.nodes[plan_.literals[l]];
+      if (lit.time == TimeUse::kNone) {
+        box_[n_] = Interval{0, spec_.horizon};
+        fixed_[l] = engine_.classify(plan_.single[l], box_, control_).status;
+        ++tally->literal;
+      } else if (lit.time == TimeUse::kProgress) {
+        box_[n_] = Interval{0, 0};  // h(q, 0): the literal is a*t + h(q, 0)
+        const UtilBounds b = bounders_[plan_.progress_slot[l]]->bound(box_);
+        max_h0_[l] = b.hi;
+        max_h0_bound_[l] = fast_ ? b.hi : b.hi_bound;
+        ++tally->literal;
+      }
+    }
+  }
+
+  /// Verdict of (c, k), t in [t_lo, t_hi].
+  CellStatus classify(int k, double t_lo, double t_hi, ThreadTally* tally) {
+    k_ = k;
+    t_lo_ = t_lo;
+    t_hi_ = t_hi;
+    tally_ = tally;
+    const CellStatus s = node(plan_.formula.root);
+    if (s != CellStatus::kUnknown) return s;
+    box_[n_] = Interval{t_lo, t_hi};
+    const ContainmentVerdict v = engine_.classify(plan_.formula, box_, control_);
+    ++tally->whole;
+    if (v.status == CellStatus::kUnknown && !fast_) {
+      tally->gap = std::max(tally->gap, v.phi_upper - v.phi_found);
+    }
+    return v.status;
+  }
+
+ private:
+  CellStatus literal(uint32_t i) {
+    const int l = plan_.slot[i];
+    const Formula::Node& lit = plan_.formula.nodes[i];
+    switch (lit.time) {
+      case TimeUse::kNone: return fixed_[l];
+      case TimeUse::kProgress: {
+        // Increasing in t: it holds on the slice iff it holds at t_hi (docs/semantics.md 9).
+        const double a_t = lit.slope * t_hi_;
+        if (max_h0_[l] + a_t > 0) return CellStatus::kOutside;  // a point of the box fails
+        if (max_h0_bound_[l] + a_t <= 0) return CellStatus::kInside;
+        return CellStatus::kUnknown;
+      }
+      case TimeUse::kVarying:
+        if (varying_slice_[l] != k_) {
+          box_[n_] = Interval{t_lo_, t_hi_};
+          varying_[l] = engine_.classify(plan_.single[l], box_, control_).status;
+          varying_slice_[l] = k_;
+          ++tally_->literal;
+          ++tally_->varying;
+        }
+        return varying_[l];
+    }
+    return CellStatus::kUnknown;
+  }
+
+  // Three-valued combination (sound both ways: a point failing a conjunct fails the and; a
+  // disjunct holding on the whole box makes the or hold there).
+  CellStatus node(uint32_t i) {
+    const Formula::Node& n = plan_.formula.nodes[i];
+    switch (n.kind) {
+      case Kind::kTrue: return CellStatus::kInside;
+      case Kind::kFalse: return CellStatus::kOutside;
+      case Kind::kLiteral: return literal(i);
+      case Kind::kAnd: {
+        bool all_inside = true;
+        for (uint32_t c : n.children) {
+          const CellStatus s = node(c);
+          if (s == CellStatus::kOutside) return s;
+          all_inside = all_inside && s == CellStatus::kInside;
+        }
+        return all_inside ? CellStatus::kInside : CellStatus::kUnknown;
+      }
+      case Kind::kOr:
+        for (uint32_t c : n.children) {
+          if (node(c) == CellStatus::kInside) return CellStatus::kInside;
+        }
+        return CellStatus::kUnknown;
+    }
+    return CellStatus::kUnknown;
+  }
+
+  const CompiledSpec& spec_;
+  const Plan& plan_;
+  bool fast_;
+  ContainmentEngine engine_;
+  const RunControl* control_;
+  int n_;
+  std::vector<Interval> box_;  ///< the q-cell's box and, last, the time interval
+  std::vector<std::unique_ptr<UtilBounder>> bounders_;
+  std::vector<CellStatus> fixed_;
+  std::vector<double> max_h0_, max_h0_bound_;
+  std::vector<CellStatus> varying_;
+  std::vector<int> varying_slice_;
+  int k_ = 0;
+  double t_lo_ = 0, t_hi_ = 0;
+  ThreadTally* tally_ = nullptr;
+};
+
+/// Classifies `formula` on the space-time cells where mask (if given) is inside; the others
+/// get kOutside.
+bool classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTable& shape,
+                 const std::vector<CellStatus>* mask, const DecomposeOptions& options,
+                 const RunControl& control, const char* stage, std::vector<CellStatus>* out,
+                 std::vector<ThreadTally>* tallies) {
+  const Plan plan(formula);
+  const uint64_t n = shape.qCells();
+  out->assign(shape.size(), CellStatus::kOutside);
+  tallies->assign(static_cast<std::size_t>(std::max(control.threads, 1)), ThreadTally{});
+  return runChunks(n, kChunkQCells, control, stage, [&](int t) {
+    return [&, t, cc = std::make_shared<CellClassifier>(spec, plan, options, &control)](
+               uint64_t begin, uint64_t end) {
+      ThreadTally& tally = (*tallies)[t];
+      for (uint64_t c = begin; c < end; ++c) {
+        if (control.stopRequested()) return false;
+        bool any = mask == nullptr;
+        for (int k = 0; k < shape.n_t && !any; ++k) {
+          any = (*mask)[shape.id(static_cast<CellId>(c), k)] == CellStatus::kInside;
+        }
+        if (!any) continue;
+        cc->beginCell(shape.lattice, static_cast<CellId>(c), &tally);
+        for (int k = 0; k < shape.n_t; ++k) {
+          const StId id = shape.id(static_cast<CellId>(c), k);
+          if (mask && (*mask)[id] != CellStatus::kInside) continue;
+          const CellStatus s = cc->classify(k, shape.tLo(k), shape.tHi(k), &tally);
+          (*out)[id] = s;
+          switch (s) {
+            case CellStatus::kInside: ++tally.inside; break;
+            case CellStatus::kOutside: ++tally.outside; break;
+            case CellStatus::kUnknown: ++tally.unknown; break;
+          }
+        }
+      }
+      return true;
+    };
+  });
+}
+
+std::string stopped(const RunControl& control) {
+  const bool cancelled = control.cancel && control.cancel->load();
+  return std::string("time-extended decomposition") +
+         (cancelled ? " interrupted" : " stopped by the time limit") + "; nothing was written";
+}
+
+}  // namespace
+
+uint64_t spaceTimeCells(const CompiledSpec& spec, bool* overflow) {
+  const DecomposeEstimate e = estimateDecomposition(spec, 1);
+  uint64_t cells = 0;
+  *overflow = e.cells_overflow ||
+              __builtin_mul_overflow(e.cells, static_cast<uint64_t>(std::max(spec.time.n_t, 0)),
+                                     &cells);
+  return *overflow ? UINT64_MAX : cells;
+}
+
+uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells) {
+  // status 1; U and every fault: last slice (2) + next hop (1); L_w (2) + worst fault (2);
+  // one region mask (1) while a static fault is classified.
+  const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1;
+  uint64_t bytes = 0;
+  if (__builtin_mul_overflow(space_time_cells, per_cell, &bytes)) return UINT64_MAX;
+  return bytes;
+}
+
+StageResult checkTimeBudget(const CompiledSpec& spec, uint64_t max_memory_bytes, int threads) {
+  const DecomposeEstimate e = estimateDecomposition(spec, threads);
+  bool overflow = false;
+  const uint64_t cells = spaceTimeCells(spec, &overflow);
+  const std::string grid = "n_d = " + std::to_string(spec.grid.n_d) +
+                           ", n_t = " + std::to_string(spec.time.n_t);
+  if (e.cells_overflow || e.cells > kMaxQCells || overflow) {
+    return {StageStatus::kOutOfMemoryBudget,
+            grid + " gives more space-time cells than lcrun can address (" +
+                (overflow ? std::string("over 2^64") : std::to_string(cells)) +
+                "); lower n_d or n_t"};
+  }
+  const uint64_t bytes = estimateTimeBytes(spec, cells);
+  const uint64_t total = bytes == UINT64_MAX ? bytes : bytes + e.scratch_bytes;
+  if (total > max_memory_bytes) {
+    return {StageStatus::kOutOfMemoryBudget,
+            "the time-extended run at " + grid + " needs about " + formatBytes(total) + " (" +
+                std::to_string(e.cells) + " q-cells x " + std::to_string(spec.time.n_t) +
+                " slices = " + std::to_string(cells) + " space-time cells), over the memory "
+                "budget of " + formatBytes(max_memory_bytes) +
+                "; lower n_d or n_t or raise --max-memory"};
+  }
+  return {};
+}
+
+StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& options,
+                          const RunControl& control, TimeTable* out, TimeDecomposeStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  *out = TimeTable();
+  *stats = TimeDecomposeStats();
+  if (!spec.time.extended || spec.time.n_t < 1) {
+    return {StageStatus::kError, "the spec is not time-extended (n_t unset)"};
+  }
+  if (spec.tape.n_vars != spec.joints.size() + 1) {
+    return {StageStatus::kError, "a time-extended tape has the joints and t as variables"};
+  }
+  if (StageResult r = checkTimeBudget(spec, options.max_memory_bytes, control.threads); !r.ok()) {
+    return r;
+  }
+  TimeTable table;
+  table.lattice = Lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
+  table.n_t = spec.time.n_t;
+  table.horizon = spec.horizon;
+  std::vector<ThreadTally> tallies;
+  if (!classifyAll(spec, spec.task, table, nullptr, options, control, "decompose",
+                   &table.status, &tallies)) {
+    return {control.cancel && control.cancel->load() ? StageStatus::kCancelled
+                                                     : StageStatus::kTimeLimit,
+            stopped(control)};
+  }
+  stats->q_cells = table.qCells();
+  stats->cells = table.size();
+  stats->containment_gap =
+      options.containment.mode == ContainmentMode::kFast ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+  for (const ThreadTally& t : tallies) {
+    stats->inside += t.inside;
+    stats->outside += t.outside;
+    stats->unknown += t.unknown;
+    stats->literal_decisions += t.literal;
+    stats->varying_decisions += t.varying;
+    stats->whole_formula_calls += t.whole;
+    if (options.containment.mode != ContainmentMode::kFast) {
+      stats->containment_gap = std::max(stats->containment_gap, t.gap);
+    }
+  }
+  // Cells never classified (no mask here, so none) count as outside in the table.
+  stats->outside += table.size() - stats->inside - stats->outside - stats->unknown;
+  stats->inside_per_slice.assign(table.n_t, 0);
+  for (int k = 0; k < table.n_t; ++k) {
+    for (CellId c = 0; c < table.qCells(); ++c) stats->inside_per_slice[k] += table.inside(c, k);
+  }
+  *out = std::move(table);
+  stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {};
+}
+
+StageResult classifyFaultRegion(const CompiledSpec& spec, const Formula& constraint,
+                                const TimeTable& table, const DecomposeOptions& options,
+                                const RunControl& control, std::vector<uint8_t>* region) {
+  std::vector<CellStatus> status;
+  std::vector<ThreadTally> tallies;
+  RunControl quiet = control;
+  quiet.progress = nullptr;
+  if (!classifyAll(spec, constraint, table, &table.status, options, quiet, "recovery", &status,
+                   &tallies)) {
+    return {control.cancel && control.cancel->load() ? StageStatus::kCancelled
+                                                     : StageStatus::kTimeLimit,
+            stopped(control)};
+  }
+  region->assign(status.size(), 0);
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    (*region)[i] = status[i] == CellStatus::kInside && table.status[i] == CellStatus::kInside;
+  }
+  return {};
+}
+
+}  // namespace lc::runtime
