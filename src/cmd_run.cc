@@ -13,10 +13,23 @@
 #include "src/pipeline.h"
 #include "src/report_decomposition.h"
 #include "src/report_recovery.h"
+#include "src/report_time.h"
 
 namespace lc::cli {
 
 namespace {
+
+void printTimings(const PipelineRun& run) {
+  fmt::print("timings (s):");
+  for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
+  fmt::print("\n");
+}
+
+void printWritten(const PipelineRun& run, bool export_cells) {
+  std::string files;
+  for (const std::string& f : outputFiles(run, export_cells)) files += (files.empty() ? "" : ", ") + f;
+  fmt::print("wrote {}/{{{}}}\n", run.out_dir, files);
+}
 
 void printSummary(const PipelineRun& run, bool export_cells) {
   const runtime::CompiledSpec& spec = run.spec();
@@ -27,21 +40,23 @@ void printSummary(const PipelineRun& run, bool export_cells) {
              spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
              run.paths.tree.order.size());
   fmt::print("{}", violatedFaultLines(spec, run.recovery));
-  fmt::print("timings (s):");
-  for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
-  fmt::print("\n");
+  printTimings(run);
   if (!run.paths.has_ft) fmt::print("{}\n", run.paths.ft_message);
   if (!spec.paths.empty()) fmt::print("{}", comparisonTable(spec, run.paths));
-  std::string files;
-  for (const std::string& f : outputFiles(run, export_cells)) files += (files.empty() ? "" : ", ") + f;
-  fmt::print("wrote {}/{{{}}}\n", run.out_dir, files);
+  printWritten(run, export_cells);
 }
 
 int runAll(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
-  // A time-extended run printed its own summary (src/time_run.cc).
-  if (!args.quiet && !run.spec().time.extended) printSummary(run, run.export_cells);
+  if (args.quiet) return kExitOk;
+  if (run.spec().time.extended) {
+    printTimeSummary(run.spec(), run.options, run.time);
+    printTimings(run);
+    printWritten(run, run.export_cells);
+  } else {
+    printSummary(run, run.export_cells);
+  }
   return kExitOk;
 }
 

@@ -15,14 +15,15 @@ constexpr double kWidth = 760, kHeight = 460;
 constexpr double kLeft = 70, kRight = 190, kTop = 50, kBottom = 60;  // margins
 
 struct Frame {
-  int steps = 1;
+  Fig4Axis axis;
   double y_max = 1;
-  double x(double step) const {
+  double x(double v) const {
     const double w = kWidth - kLeft - kRight;
-    return kLeft + (steps > 1 ? (step - 1) / (steps - 1) : 0.5) * w;
+    return kLeft + (axis.hi > axis.lo ? (v - axis.lo) / (axis.hi - axis.lo) : 0.5) * w;
   }
   double y(double v) const { return kTop + (1 - v / y_max) * (kHeight - kTop - kBottom); }
 };
+
 
 void axes(std::ostringstream& o, const Frame& fr) {
   const double x0 = kLeft, x1 = kWidth - kRight, y0 = kHeight - kBottom, y1 = kTop;
@@ -33,34 +34,43 @@ void axes(std::ostringstream& o, const Frame& fr) {
     o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n", x0 - 6,
              fr.y(v) + 4, v);
   }
-  const int every = fr.steps > 30 ? 5 : (fr.steps > 15 ? 2 : 1);
-  for (int s = 1; s <= fr.steps; ++s) {
-    if (s != 1 && s % every != 0 && s != fr.steps) continue;
+  auto tick = [&](double v, const char* format) {
     o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n",
-             fr.x(s), y0, fr.x(s), y0 + 5);
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.0f</text>\n", fr.x(s),
-             y0 + 20, s);
+             fr.x(v), y0, fr.x(v), y0 + 5);
+    o << svgf(format, fr.x(v), y0 + 20, v);
+  };
+  if (fr.axis.integer_steps) {
+    const int steps = static_cast<int>(std::lround(fr.axis.hi));
+    const int every = steps > 30 ? 5 : (steps > 15 ? 2 : 1);
+    for (int s = 1; s <= steps; ++s) {
+      if (s != 1 && s % every != 0 && s != steps) continue;
+      tick(s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.0f</text>\n");
+    }
+  } else {
+    const double step = roundTickStep(fr.axis.hi - fr.axis.lo);
+    for (double k = std::ceil(fr.axis.lo / step - 1e-9); k * step <= fr.axis.hi + 1e-9 * step; ++k) {
+      tick(k * step + 0.0, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n");
+    }
   }
   o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
            x1, y0);
   o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
            x0, y1);
-  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">path step</text>\n",
-           (x0 + x1) / 2, kHeight - 18);
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", (x0 + x1) / 2, kHeight - 18)
+    << escapeXml(fr.axis.label) << "</text>\n";
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
-           "%.1f)\">utility, worst-case longevity L_w</text>\n",
-           18, (y0 + y1) / 2, 18, (y0 + y1) / 2);
+           "%.1f)\">",
+           18, (y0 + y1) / 2, 18, (y0 + y1) / 2)
+    << escapeXml(fr.axis.util_name) << ", worst-case longevity L_w</text>\n";
 }
 
-template <class Get>
-void series(std::ostringstream& o, const Frame& fr, const std::vector<runtime::PathStep>& p,
-            Get get, const char* cls, const char* marker) {
+void series(std::ostringstream& o, const Frame& fr, const std::vector<double>& xs,
+            const std::vector<double>& ys, const char* cls, const char* marker) {
   std::string points;
   std::ostringstream marks;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double v = get(p[i]);
-    if (std::isnan(v)) continue;
-    const double x = fr.x(static_cast<double>(i + 1)), y = fr.y(v);
+  for (std::size_t i = 0; i < xs.size() && i < ys.size(); ++i) {
+    if (std::isnan(ys[i])) continue;
+    const double x = fr.x(xs[i]), y = fr.y(ys[i]);
     points += svgf("%.1f,%.1f ", x, y);
     if (std::string(marker) == "circle") {
       marks << svgf("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\"/>\n", x, y);
@@ -73,64 +83,72 @@ void series(std::ostringstream& o, const Frame& fr, const std::vector<runtime::P
     << marks.str() << "</g>\n";
 }
 
-void legend(std::ostringstream& o) {
-  const char* rows[4][2] = {{"ft lw", "FT  worst-case L_w"},
-                            {"ji lw", "JI  worst-case L_w"},
-                            {"ft util", "FT  utility"},
-                            {"ji util", "JI  utility"}};
+void legend(std::ostringstream& o, const std::string& util_name) {
+  const std::string rows[4][2] = {{"ft lw", "FT  worst-case L_w"},
+                                  {"ji lw", "JI  worst-case L_w"},
+                                  {"ft util", "FT  " + util_name},
+                                  {"ji util", "JI  " + util_name}};
   const double x = kWidth - kRight + 20;
   for (int i = 0; i < 4; ++i) {
     const double y = kTop + 20 + 24.0 * i;
     o << "<g class=\"" << rows[i][0] << "\">"
       << svgf("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << rows[i][1] << "</text>\n";
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << escapeXml(rows[i][1])
+      << "</text>\n";
   }
 }
 
 }  // namespace
 
-std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
-                    const std::vector<runtime::PathStep>& ji, const std::string& title,
-                    const std::string& subtitle) {
+std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& axis,
+                    const std::string& title, const std::string& subtitle) {
   Frame fr;
-  fr.steps = static_cast<int>(std::max<std::size_t>({ft.size(), ji.size(), 2}));
+  fr.axis = axis;
   double top = 1;
-  for (const auto* p : {&ft, &ji}) {
-    for (const auto& s : *p) {
-      if (std::isfinite(s.Lw)) top = std::max(top, s.Lw);
-      if (std::isfinite(s.util_lo)) top = std::max(top, s.util_lo);
+  for (const Fig4Series* p : {&ft, &ji}) {
+    for (const std::vector<double>* v : {&p->Lw, &p->util}) {
+      for (double y : *v) {
+        if (std::isfinite(y)) top = std::max(top, y);
+      }
     }
   }
   fr.y_max = std::ceil(top * 10 - 1e-9) / 10;
   std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << svgf("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
-           "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n",
-           kWidth, kHeight, kWidth, kHeight)
-    << "<style>\n"
-       "text { font-family: sans-serif; font-size: 12px; fill: #222; }\n"
-       ".title { font-size: 15px; font-weight: bold; }\n"
-       ".axis { stroke: #222; stroke-width: 1; }\n"
-       ".grid { stroke: #ddd; stroke-width: 1; }\n"
-       "polyline { fill: none; stroke-width: 2; }\n"
-       ".ft polyline { stroke: #1f5fbf; } .ft circle, .ft rect { fill: #1f5fbf; }\n"
-       ".ji polyline { stroke: #c0392b; } .ji circle, .ji rect { fill: #c0392b; }\n"
-       ".util polyline { stroke-dasharray: 6 4; }\n"
-       "</style>\n"
-    << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+  o << svgStart(kWidth, kHeight,
+                ".axis { stroke: #222; stroke-width: 1; }\n"
+                ".grid { stroke: #ddd; stroke-width: 1; }\n"
+                "polyline { fill: none; stroke-width: 2; }\n"
+                ".ft polyline { stroke: #1f5fbf; } .ft circle, .ft rect { fill: #1f5fbf; }\n"
+                ".ji polyline { stroke: #c0392b; } .ji circle, .ji rect { fill: #c0392b; }\n"
+                ".util polyline { stroke-dasharray: 6 4; }\n")
     << svgf("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
     << "</text>\n"
     << svgf("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
   axes(o, fr);
-  auto lw = [](const runtime::PathStep& s) { return s.Lw; };
-  auto util = [](const runtime::PathStep& s) { return s.util_lo; };
-  series(o, fr, ft, lw, "ft lw", "circle");
-  series(o, fr, ji, lw, "ji lw", "rect");
-  series(o, fr, ft, util, "ft util", "circle");
-  series(o, fr, ji, util, "ji util", "rect");
-  legend(o);
+  series(o, fr, ft.x, ft.Lw, "ft lw", "circle");
+  series(o, fr, ji.x, ji.Lw, "ji lw", "rect");
+  series(o, fr, ft.x, ft.util, "ft util", "circle");
+  series(o, fr, ji.x, ji.util, "ji util", "rect");
+  legend(o, axis.util_name);
   o << "</svg>\n";
   return o.str();
+}
+
+std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
+                    const std::vector<runtime::PathStep>& ji, const std::string& title,
+                    const std::string& subtitle) {
+  auto bySteps = [](const std::vector<runtime::PathStep>& p) {
+    Fig4Series s;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      s.x.push_back(static_cast<double>(i + 1));
+      s.util.push_back(p[i].util_lo);
+      s.Lw.push_back(p[i].Lw);
+    }
+    return s;
+  };
+  const double steps = static_cast<double>(std::max<std::size_t>({ft.size(), ji.size(), 2}));
+  return fig4Svg(bySteps(ft), bySteps(ji), Fig4Axis{"path step", "utility", 1, steps, true},
+                 title, subtitle);
 }
 
 }  // namespace lc::cli

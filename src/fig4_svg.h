@@ -10,6 +10,25 @@
 
 namespace lc::cli {
 
+/// One path's curves: per point its position on the x axis, its utility (util_lo; U in a
+/// time-extended run) and its L_w (NaN: not drawn).
+struct Fig4Series {
+  std::vector<double> x, util, Lw;
+};
+
+/// The x axis: its label, range, and whether ticks are the integer steps 1..hi (else round
+/// numbers). `util_name` names the utility curves ("utility"; "U" for a time-extended run).
+struct Fig4Axis {
+  std::string label;
+  std::string util_name;
+  double lo = 0, hi = 1;
+  bool integer_steps = false;
+};
+
+/// The figure for two series on a common axis.
+std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& axis,
+                    const std::string& title, const std::string& subtitle);
+
 /// The figure for two paths (either may be empty). `title` (bold) and `subtitle` (the line
 /// below it) are escaped for XML.
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,

@@ -20,7 +20,8 @@
 #include "src/report_recovery.h"
 #include "src/slice_svg.h"
 #include "src/terminal.h"
-#include "src/time_run.h"
+#include "src/report_time.h"
+#include "src/time_svg.h"
 
 namespace lc::cli {
 
@@ -62,9 +63,11 @@ int failWrite(const runtime::RunControl& control, const std::string& error) {
   return fail({runtime::StageStatus::kError, error});
 }
 
-/// slice.svg needs an FT path and at least two task joints.
+/// slice.svg needs an FT path and at least two task joints (a time-extended run draws
+/// time.svg instead).
 bool hasSlicePlot(const PipelineRun& run) {
-  return run.reached(Stage::kPaths) && !run.paths.ft.empty() && run.table.lattice.dims() >= 2;
+  return run.reached(Stage::kPaths) && !run.spec().time.extended && !run.paths.ft.empty() &&
+         run.table.lattice.dims() >= 2;
 }
 
 bool hasPathFiles(const PipelineRun& run) {
@@ -125,6 +128,13 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
 /// computed): what OutputFolder::open checks the folder's own files against.
 std::vector<std::string> plannedFiles(const PipelineRun& run) {
   std::vector<std::string> files = {"results.json"};
+  if (run.spec().time.extended) {  // lcrun run only (runPipeline refuses the other commands)
+    if (!run.spec().paths.empty()) {
+      for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"}) files.push_back(f);
+    }
+    if (run.export_cells) files.push_back("cells.csv");
+    return files;
+  }
   if (run.reached(Stage::kRecovery)) files.push_back("recovery.lcrec");
   if (run.reached(Stage::kPaths) && !run.spec().paths.empty()) {
     for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) files.push_back(f);
@@ -144,6 +154,18 @@ const char* commandName(Stage last) {
   return "run";
 }
 
+/// A time-extended run's path files and pictures (cells.csv and results.json are written by
+/// writeOutputs as for a time-free run).
+template <typename Put>
+bool writeTimeFiles(const PipelineRun& run, Put& put, std::string* error) {
+  (void)error;  // put() records it
+  if (run.spec().paths.empty()) return true;
+  return put("ft_path.csv", timePathCsv(run.spec(), run.time, false)) &&
+         put("ji_path.csv", timePathCsv(run.spec(), run.time, true)) &&
+         put("fig4.svg", timeFig4Svg(run.spec(), run.time)) &&
+         put("time.svg", timeSvg(run.spec(), run.time));
+}
+
 /// Every file goes into the run's staging folder; commit() swaps the whole set into place.
 int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   runtime::RunControl& control = run->control;
@@ -158,12 +180,14 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
     return ok() && folder.write(name, content, &error);
   };
   bool written = ok();
-  if (written && run->reached(Stage::kRecovery)) {
+  if (spec.time.extended) {
+    written = written && writeTimeFiles(*run, put, &error);
+  } else if (written && run->reached(Stage::kRecovery)) {
     const std::string data = runtime::encodeRecoveryStore(spec, run->table.lattice, run->recovery);
     store_bytes = data.size();
     written = put("recovery.lcrec", data);
   }
-  if (written && hasPathFiles(*run)) {
+  if (written && !spec.time.extended && hasPathFiles(*run)) {
     const std::string title = spec.name;
     const std::string subtitle =
         "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
@@ -175,7 +199,12 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
     written = put("slice.svg", sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
   }
   // decompose and recover always write cells.csv; run only with --export-cells.
-  if (written && (run->last != Stage::kPaths || run->export_cells)) {
+  if (written && spec.time.extended && run->export_cells) {
+    FileDigest digest;
+    written = writeTimeCellsCsv(folder.stagedPath("cells.csv"), spec, run->time, control, &error,
+                                &digest);
+    if (written) folder.record("cells.csv", digest);
+  } else if (written && (run->last != Stage::kPaths || run->export_cells)) {
     FileDigest digest;
     written = writeCellsCsv(folder.stagedPath("cells.csv"), spec, run->table,
                             run->reached(Stage::kRecovery) ? &run->recovery : nullptr, &control,
@@ -194,6 +223,41 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   for (const std::string& w : warnings) printWarning(w);
   if (!written) return failWrite(control, error);
   return kExitOk;
+}
+
+/// The time-extended stages (docs/semantics.md 9; runtime/time/): decompose over q x t (its
+/// memory guard counts every stage's space-time arrays before allocating), U and the faults'
+/// L by the backward recursion over slices, perf and the paths; then the outputs.
+int runTimeStages(const PipelineArgs& args, Clock::time_point t0, PipelineRun* run) {
+  runtime::RunControl& control = run->control;
+  const runtime::CompiledSpec& spec = run->spec();
+  TimeRun& time = run->time;
+  applyStopHook("decompose", &control);
+  auto t = Clock::now();
+  if (const runtime::StageResult r =
+          runtime::decomposeTime(spec, run->options, control, &time.table, &time.stats);
+      !r.ok()) {
+    return fail(r);
+  }
+  run->timings.set("decompose", since(t));
+  applyStopHook("recovery", &control);
+  t = Clock::now();
+  if (const runtime::StageResult r =
+          runtime::computeTimeRecovery(spec, time.table, run->options, control, &time.rec);
+      !r.ok()) {
+    return fail(r);
+  }
+  run->timings.set("recovery", since(t));
+  applyStopHook("paths", &control);
+  t = Clock::now();
+  time.paths = runtime::computeTimePaths(spec, time.table, time.rec, control);
+  if (!time.paths.status.ok()) return fail(time.paths.status);
+  run->timings.set("paths", since(t));
+  for (const std::string& w : time.paths.warnings) printWarning(w);
+  run->timings.set("total", since(t0));
+  const int rc = writeOutputs(args, run);
+  run->timings.set("total", since(t0));
+  return rc;
 }
 
 }  // namespace
@@ -236,6 +300,15 @@ nlohmann::json StageTimings::json() const {
 
 std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) {
   std::vector<std::string> files;
+  if (run.spec().time.extended) {
+    if (hasPathFiles(run)) {
+      for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"}) files.push_back(f);
+    }
+    if (export_cells) files.push_back("cells.csv");
+    files.push_back("results.json");
+    files.push_back(kManifestName);
+    return files;
+  }
   if (run.reached(Stage::kRecovery)) files.push_back("recovery.lcrec");
   if (hasPathFiles(run)) {
     for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) files.push_back(f);
@@ -249,6 +322,17 @@ std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) 
 
 nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   const runtime::CompiledSpec& spec = run.spec();
+  if (spec.time.extended) {
+    nlohmann::json results = timeResultsJson(spec, run.options, run.time);
+    bool overflow = false;
+    const uint64_t cells = runtime::spaceTimeCells(spec, &overflow);
+    results["run"] = {{"id", run.folder.runId()},
+                      {"threads", run.control.threads},
+                      {"process_peak_rss_bytes", peakRssBytes()},
+                      {"estimated_bytes", runtime::estimateTimeBytes(spec, cells)},
+                      {"timings_s", run.timings.json()}};
+    return results;
+  }
   nlohmann::json results = resultsHeaderJson(spec);
   addDecompositionReport(spec, run.table, run.options, run.stats, &results);
   nlohmann::json process = {{"id", run.folder.runId()},
@@ -292,16 +376,11 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     printError(error);
     return kExitUsageError;
   }
-  if (spec.time.extended) {  // docs/semantics.md 9, cells over q x t: src/time_run.h
-    if (last != Stage::kPaths) {
-      printError(spec.source_path + " is time-extended (" + spec.time.reason +
-                 "); this command runs time-free specs only: `lcrun run` runs the whole "
-                 "time-extended pipeline (docs/time.md)");
-      return kExitUsageError;
-    }
-    run->out_dir = args.out.empty() ? "out/" + spec.name : args.out;
-    return runTimeExtended(spec, run->options, control, run->out_dir, args.export_cells,
-                           args.quiet);
+  if (spec.time.extended && last != Stage::kPaths) {  // docs/semantics.md 9
+    printError(spec.source_path + " is time-extended (" + spec.time.reason +
+               "); this command runs time-free specs only: `lcrun run` runs the whole "
+               "time-extended pipeline (docs/time.md)");
+    return kExitUsageError;
   }
 
   // The output folder is taken (locked, checked, staged) before anything is computed, so a
@@ -314,6 +393,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   if (!run->folder.open(run->out_dir, plannedFiles(*run), &error)) {
     return fail({runtime::StageStatus::kError, error});
   }
+  if (spec.time.extended) return runTimeStages(args, t0, run);
 
   applyStopHook("decompose", &control);
   auto t = Clock::now();

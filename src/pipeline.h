@@ -22,6 +22,7 @@
 #include "runtime/recovery/recovery_result.h"
 #include "src/decompose_options.h"
 #include "src/output_folder.h"
+#include "src/report_time.h"
 
 namespace lc::cli {
 
@@ -69,6 +70,7 @@ struct PipelineRun {
   runtime::DecomposeStats stats;
   runtime::RecoveryResult recovery;
   runtime::PathsResult paths;
+  TimeRun time;  ///< a time-extended spec's stages (docs/semantics.md 9); the four above unused
   std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }
   OutputFolder folder;  ///< the output set being written (docs/outputs.md)

@@ -14,21 +14,6 @@ namespace {
 constexpr double kPlot = 480;  // the longer side of the cell grid, px
 constexpr double kLeft = 80, kTop = 60, kRight = 230, kBottom = 60;
 
-/// Red (0) -> yellow (T/2) -> green (T), as "#rrggbb": the colour scale spans [0, horizon T]
-/// (L_w ranges over [0, T], docs/semantics.md 2).
-std::string lwColour(double lw, double horizon) {
-  const double v = std::clamp(lw / horizon, 0.0, 1.0);
-  const double r0[3] = {192, 57, 43}, r1[3] = {241, 196, 15}, r2[3] = {39, 174, 96};
-  const double* a = v < 0.5 ? r0 : r1;
-  const double* b = v < 0.5 ? r1 : r2;
-  const double t = v < 0.5 ? v / 0.5 : (v - 0.5) / 0.5;
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(a[0] + t * (b[0] - a[0]))),
-                static_cast<int>(std::lround(a[1] + t * (b[1] - a[1]))),
-                static_cast<int>(std::lround(a[2] + t * (b[2] - a[2]))));
-  return buf;
-}
-
 }  // namespace
 
 std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const double> Lw,
@@ -80,16 +65,9 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
   std::vector<int32_t> x(static_cast<std::size_t>(lat.dims()));
   lat.coords(ft.front().cell, x);
   std::ostringstream o;
-  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << svgf("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
-           "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n", width, height, width, height)
-    << "<style>\n"
-       "text { font-family: sans-serif; font-size: 12px; fill: #222; }\n"
-       ".title { font-size: 15px; font-weight: bold; }\n"
-       ".cells rect { stroke: white; stroke-width: 0.5; }\n"
-       ".path { fill: none; stroke: #1f5fbf; stroke-width: 2.5; }\n"
-       "</style>\n"
-    << "<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << svgStart(width, height,
+                ".cells rect { stroke: white; stroke-width: 0.5; }\n"
+                ".path { fill: none; stroke: #1f5fbf; stroke-width: 2.5; }\n");
   std::string fixed;
   std::vector<double> start_deg(static_cast<std::size_t>(lat.dims()));
   lat.centreDeg(ft.front().cell, start_deg);  // degrees from the index: round values stay round
@@ -158,25 +136,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
            px(lat.coord(first.cell, a) + 0.5), py(lat.coord(first.cell, b) + 0.5))
     << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
            px(lat.coord(last.cell, a) + 0.5) - 5, py(lat.coord(last.cell, b) + 0.5) - 5);
-  // Legend: the colour ramp and the grey swatches.
-  const double lx = kLeft + w + 30;
-  for (int k = 0; k <= 10; ++k) {
-    o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, kTop + (10 - k) * 16)
-      << "fill=\"" << lwColour(spec.horizon * k / 10.0, spec.horizon) << "\"/>\n";
-  }
-  o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = %.4g</text>\n", lx + 24, kTop + 12, spec.horizon)
-    << svgf("<text x=\"%.1f\" y=\"%.1f\">%.4g</text>\n", lx + 24, kTop + 5 * 16 + 12,
-            spec.horizon / 2)
-    << svgf("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", lx + 24, kTop + 10 * 16 + 12);
-  const char* swatches[3][2] = {{"#8fb8de", "inside, no fault applies"},
-                                {"#9e9e9e", "unknown"},
-                                {"#dddddd", "outside"}};
-  for (int k = 0; k < 3; ++k) {
-    const double y = kTop + 11 * 16 + 20 + k * 22;
-    o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", lx, y) << "fill=\""
-      << swatches[k][0] << "\"/>\n"
-      << svgf("<text x=\"%.1f\" y=\"%.1f\">", lx + 24, y + 12) << swatches[k][1] << "</text>\n";
-  }
+  o << lwLegend(kLeft + w + 30, kTop, spec.horizon, "inside, no fault applies");
   o << "</svg>\n";
   return o.str();
 }

@@ -3,6 +3,7 @@
 // refuse a time-extended spec.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -73,6 +74,46 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
       << cells.substr(0, 120);
   EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 1440);
   EXPECT_FALSE(fs::exists(dir.path() / "out/recovery.lcrec"));
+}
+
+// The folder is one set like a time-free run's (docs/outputs.md): manifest.json lists every
+// file, process facts only under "run"; fig4.svg has the time axis and time.svg one column per
+// slice with the closed zone's cells grey.
+TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
+  TempDir dir("time_window_set");
+  const json r = runSpec("planar2r_time_window.lc", {}, dir);
+  const fs::path out = dir.path() / "out";
+  const json manifest = json::parse(readFile(out / "manifest.json"));
+  std::vector<std::string> listed;
+  for (const auto& [name, entry] : manifest["files"].items()) listed.push_back(name);
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(listed, (std::vector<std::string>{"cells.csv", "fig4.svg", "ft_path.csv",
+                                              "ji_path.csv", "results.json", "time.svg"}))
+      << manifest.dump();
+  EXPECT_FALSE(r.contains("timings_s"));
+  EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();
+  for (const char* stage : {"compile", "decompose", "recovery", "paths", "write"}) {
+    EXPECT_TRUE(r["run"]["timings_s"].contains(stage)) << stage;
+  }
+  const std::string fig4 = readFile(out / "fig4.svg");
+  EXPECT_NE(fig4.find(">t (each point: the middle of its slice)</text>"), std::string::npos);
+  EXPECT_NE(fig4.find(">FT  U</text>"), std::string::npos);
+  EXPECT_EQ(fig4.find(">-0</text>"), std::string::npos);
+  const std::string svg = readFile(out / "time.svg");
+  const std::size_t begin = svg.find("<g class=\"cells\">"), end = svg.find("</g>", begin);
+  ASSERT_NE(begin, std::string::npos);
+  const std::string cells = svg.substr(begin, end - begin);
+  // 10 slices x 12 shoulder cells (30 deg over +-180).
+  std::size_t rects = 0, grey = 0;
+  for (std::size_t p = cells.find("<rect"); p != std::string::npos; p = cells.find("<rect", p + 1)) {
+    ++rects;
+    const std::string outside = "fill=\"#dddddd\"";
+    if (cells.compare(cells.find("fill=", p), outside.size(), outside) == 0) ++grey;
+  }
+  EXPECT_EQ(rects, 120u);
+  EXPECT_GT(grey, 0u);
+  EXPECT_LT(grey, rects);
+  EXPECT_NE(svg.find("shoulder against time"), std::string::npos) << svg.substr(0, 600);
 }
 
 TEST(TimeE2e, DeadlineSpecWithAStaticFaultThatUsesTime) {

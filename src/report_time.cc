@@ -1,4 +1,4 @@
-#include "src/time_run.h"
+#include "src/report_time.h"
 
 #include <chrono>
 #include <cmath>
@@ -6,14 +6,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "runtime/time/time_decompose.h"
-#include "runtime/time/time_paths.h"
-#include "runtime/time/time_recovery.h"
-#include "src/atomic_file.h"
+#include <fmt/core.h>
+
 #include "src/cells_csv.h"
-#include "src/exit_codes.h"
 #include "src/report_decomposition.h"
-#include "src/terminal.h"
 
 namespace lc::cli {
 
@@ -22,27 +18,14 @@ namespace {
 using nlohmann::json;
 using runtime::StId;
 using runtime::TimeStep;
-using Clock = std::chrono::steady_clock;
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string faultName(const runtime::CompiledSpec& spec, int w) {
   return w >= 0 && static_cast<std::size_t>(w) < spec.faults.size() ? spec.faults[w].name : "";
 }
-
-struct TimeRun {
-  runtime::TimeTable table;
-  runtime::TimeDecomposeStats stats;
-  runtime::TimeRecoveryResult rec;
-  runtime::TimePathsResult paths;
-  json timings = json::object();
-};
 
 /// The worst-case fault's recovery motion end from a step's space-time cell.
 std::pair<runtime::CellId, int> endpoint(const TimeRun& r, const TimeStep& s) {
@@ -84,8 +67,10 @@ json stepJson(const runtime::CompiledSpec& spec, const TimeRun& r, const TimeSte
   return j;
 }
 
-json buildResults(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
-                  const TimeRun& r) {
+}  // namespace
+
+json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
+                     const TimeRun& r) {
   json results = resultsHeaderJson(spec);
   results["time"] = timeJson(spec, r);
   results["cells"] = {{"q_cells", r.stats.q_cells},      {"space_time_cells", r.stats.cells},
@@ -134,12 +119,11 @@ json buildResults(const runtime::CompiledSpec& spec, const runtime::DecomposeOpt
                      {"steps", ji}}}};
   }
   results["paths"] = paths;
-  results["timings_s"] = r.timings;
   return results;
 }
 
-std::string pathCsv(const runtime::CompiledSpec& spec, const TimeRun& r,
-                    const std::vector<TimeStep>& steps, bool ji) {
+std::string timePathCsv(const runtime::CompiledSpec& spec, const TimeRun& r, bool ji) {
+  const std::vector<TimeStep>& steps = ji ? r.paths.ji : r.paths.ft;
   const std::size_t n = spec.joints.size();
   const bool pos = spec.position_output.has_value();
   std::string o = "step,k,t_lo,t_hi,cell";
@@ -178,9 +162,9 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const TimeRun& r,
   return o;
 }
 
-/// cells.csv: one row per space-time cell in the limits (id unique: k * q_cells + c).
-bool writeCells(const std::string& path, const runtime::CompiledSpec& spec, const TimeRun& r,
-                const runtime::RunControl& control, std::string* error) {
+bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
+                       const TimeRun& r, const runtime::RunControl& control, std::string* error,
+                       FileDigest* digest) {
   AtomicFileWriter out(path);
   const runtime::TimeTable& t = r.table;
   const int dims = t.lattice.dims();
@@ -224,102 +208,30 @@ bool writeCells(const std::string& path, const runtime::CompiledSpec& spec, cons
     line.push_back('\n');
     out.write(line);
   }
-  return out.commit(error);
+  return out.commit(error, digest);
 }
 
-int fail(const runtime::StageResult& r) {
-  removeTemporaries();
-  printError(r.message);
-  return exitCodeFor(r.status);
-}
-
-void printSummary(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
-                  const TimeRun& r, const std::string& dir, bool export_cells) {
-  std::printf("%s: time-extended, %llu q-cells x %d slices (tau = %g) = %llu space-time cells: "
-              "%llu inside, %llu outside, %llu unknown (%s)\n",
-              spec.name.c_str(), static_cast<unsigned long long>(r.stats.q_cells), r.table.n_t,
-              r.table.tau(), static_cast<unsigned long long>(r.stats.cells),
-              static_cast<unsigned long long>(r.stats.inside),
-              static_cast<unsigned long long>(r.stats.outside),
-              static_cast<unsigned long long>(r.stats.unknown),
-              containmentModeName(options.containment.mode));
+void printTimeSummary(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
+                      const TimeRun& r) {
+  fmt::print("{}: time-extended, {} q-cells x {} slices (tau = {:g}) = {} space-time cells: "
+             "{} inside, {} outside, {} unknown ({})\n",
+             spec.name, r.stats.q_cells, r.table.n_t, r.table.tau(), r.stats.cells,
+             r.stats.inside, r.stats.outside, r.stats.unknown,
+             containmentModeName(options.containment.mode));
   const runtime::TimePathsResult& p = r.paths;
-  if (!spec.paths.empty()) {
-    std::printf("FT path: %zu steps (slices 0..%d), mean L_w %.4g", p.ft.size(),
-                p.ft_last_slice, p.ft_mean_Lw);
-    if (p.has_ji) {
-      std::printf("; JI: %zu steps, mean L_w %.4g, %d violating the task", p.ji.size(),
-                  p.ji_mean_Lw, p.ji_violations);
-    }
-    std::printf("\n");
-    if (!p.ji_message.empty()) std::printf("%s\n", p.ji_message.c_str());
+  if (spec.paths.empty()) return;
+  if (p.has_ft) {
+    fmt::print("FT path: {} steps (slices 0..{}), mean L_w {:.4g}", p.ft.size(), p.ft_last_slice,
+               p.ft_mean_Lw);
+  } else {
+    fmt::print("FT path: none ({})", p.ft_message);
   }
-  std::printf("timings (s):");
-  for (const auto& [k, v] : r.timings.items()) std::printf(" %s %.2f", k.c_str(), v.get<double>());
-  std::printf("\nwrote %s/{results.json%s%s}\n", dir.c_str(),
-              spec.paths.empty() ? "" : ", ft_path.csv, ji_path.csv",
-              export_cells ? ", cells.csv" : "");
-}
-
-}  // namespace
-
-int runTimeExtended(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
-                    const runtime::RunControl& control, const std::string& out_dir,
-                    bool export_cells, bool quiet) {
-  const auto t0 = Clock::now();
-  TimeRun r;
-  if (runtime::StageResult s =
-          runtime::decomposeTime(spec, options, control, &r.table, &r.stats);
-      !s.ok()) {
-    return fail(s);
+  if (p.has_ji) {
+    fmt::print("; JI: {} steps, mean L_w {:.4g}, {} violating the task", p.ji.size(),
+               p.ji_mean_Lw, p.ji_violations);
   }
-  r.timings["decompose"] = since(t0);
-  auto t = Clock::now();
-  if (runtime::StageResult s =
-          runtime::computeTimeRecovery(spec, r.table, options, control, &r.rec);
-      !s.ok()) {
-    return fail(s);
-  }
-  r.timings["recovery"] = since(t);
-  t = Clock::now();
-  r.paths = runtime::computeTimePaths(spec, r.table, r.rec, control);
-  if (!r.paths.status.ok()) return fail(r.paths.status);
-  r.timings["paths"] = since(t);
-  for (const std::string& w : r.paths.warnings) printWarning(w);
-
-  std::string error;
-  if (!makeDirectories(out_dir, &error)) {
-    printError(error);
-    return kExitSpecError;
-  }
-  t = Clock::now();
-  bool ok = true;
-  const bool has_paths = !spec.paths.empty();
-  // Files a time-free run into this folder may have left, which would not describe this run.
-  std::vector<std::string> stale = {"recovery.lcrec", "slice.svg", "fig4.svg"};
-  if (!has_paths) stale.insert(stale.end(), {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"});
-  for (const std::string& f : stale) {
-    std::error_code ec;
-    std::filesystem::remove(out_dir + "/" + f, ec);
-  }
-  if (has_paths) {
-    ok = writeFileAtomic(out_dir + "/ft_path.csv", pathCsv(spec, r, r.paths.ft, false), &error) &&
-         writeFileAtomic(out_dir + "/ji_path.csv", pathCsv(spec, r, r.paths.ji, true), &error);
-  }
-  if (ok && export_cells) ok = writeCells(out_dir + "/cells.csv", spec, r, control, &error);
-  r.timings["write"] = since(t);
-  r.timings["total"] = since(t0);
-  if (ok) {
-    ok = writeFileAtomic(out_dir + "/results.json", buildResults(spec, options, r).dump(2) + "\n", &error);
-  }
-  if (!ok) {
-    removeTemporaries();
-    printError(error);
-    return control.stopRequested() ? exitCodeFor(control.stopResult("writing").status)
-                                   : kExitSpecError;
-  }
-  if (!quiet) printSummary(spec, options, r, out_dir, export_cells);
-  return kExitOk;
+  fmt::print("\n");
+  if (!p.ji_message.empty()) fmt::print("{}\n", p.ji_message);
 }
 
 }  // namespace lc::cli
