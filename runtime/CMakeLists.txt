@@ -13,7 +13,8 @@
 #   time      the time-extended pipeline (docs/semantics.md 9): space-time cells, the backward
 #             recursion over slices (U, faults, L_w, next hops), perf, the FT path by dynamic
 #             programming, the JI baseline; beside cells -> recovery -> paths, reusing the
-#             cells stage's engines and the paths stage's snapping
+#             cells stage's engines, the paths stage's snapping and the recovery file's
+#             framing (recovery/store_format.h: its version 3 carries the time axis)
 function(lc_runtime_stage name)
   cmake_parse_arguments(S "" "" "LINK;ALLOW" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)
@@ -47,7 +48,8 @@ lc_runtime_stage(paths LINK lc_recovery
 lc_runtime_stage(time LINK lc_paths
                  ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
                        runtime/cells/containment.h runtime/cells/util_bounds.h
-                       runtime/cells/decompose.h runtime/paths/snap.h)
+                       runtime/cells/decompose.h runtime/paths/snap.h
+                       runtime/recovery/store_format.h)
 
 # lc_runtime: every stage, for the program and the tests that run the whole pipeline.
 add_library(lc_runtime INTERFACE)

@@ -1,10 +1,13 @@
-// lcrun query OUTDIR --at A,B,... --fault NAME [--spec SPEC]: the stored recovery motion from a
-// configuration under a fault (docs/semantics.md 5), read from OUTDIR/recovery.lcrec without
-// recomputing anything. Prints JSON on stdout.
+// lcrun query OUTDIR --at A,B,... [--t T] --fault NAME [--spec SPEC]: the stored recovery
+// motion from a configuration (at a time, for a time-extended run) under a fault
+// (docs/semantics.md 5, 9), read from OUTDIR/recovery.lcrec without recomputing anything.
+// Prints JSON on stdout. A time-free file (version 2) answers without --t, a time-extended one
+// (version 3) only with it; each refuses the other use (docs/recovery_format.md).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -13,6 +16,7 @@
 
 #include "lang/diagnostics.h"
 #include "runtime/recovery/recovery_store.h"
+#include "runtime/time/time_store.h"
 #include "src/cli_values.h"
 #include "src/compile_spec.h"
 #include "src/exit_codes.h"
@@ -58,6 +62,7 @@ struct QueryArgs {
   std::string out_dir;
   std::string at;
   std::string fault;
+  std::optional<std::string> t;  ///< --t: the query's time (time-extended files)
   std::string spec;
   std::vector<std::string> sets;
 };
@@ -71,9 +76,7 @@ std::string storePath(const std::string& out_dir) {
   return (std::filesystem::path(out_dir) / "recovery.lcrec").string();
 }
 
-std::string unknownFaultMessage(const runtime::RecoveryStore& store, const std::string& name) {
-  std::vector<std::string> names;
-  for (const runtime::StoredFault& f : store.faults) names.push_back(f.name);
+std::string unknownFaultMessage(const std::vector<std::string>& names, const std::string& name) {
   std::string msg = "unknown fault '" + name + "'";
   const std::string close = lang::closestName(name, names);
   if (!close.empty()) msg += "; did you mean '" + close + "'?";
@@ -117,13 +120,14 @@ constexpr const char* kLloMeaning =
 
 /// The waypoints of a recovery motion (degrees): cell centres, except that the joints the fault
 /// freezes stay at the value they froze at, the query's --at value (docs/semantics.md 5 revised).
-nlohmann::json waypoints(const runtime::RecoveryStore& store, const runtime::StoredFault& f,
-                         const std::vector<double>& at_deg, const runtime::StoredPath& path) {
+nlohmann::json waypoints(const runtime::Lattice& lattice, const std::vector<int>& frozen,
+                         const std::vector<double>& at_deg,
+                         const std::vector<runtime::CellId>& cells) {
   nlohmann::json q_deg = nlohmann::json::array();
-  std::vector<double> centre(static_cast<std::size_t>(store.lattice.dims()));
-  for (runtime::CellId c : path.cells) {
-    store.lattice.centreDeg(c, centre);
-    for (int j : f.frozen) centre[static_cast<std::size_t>(j)] = at_deg[static_cast<std::size_t>(j)];
+  std::vector<double> centre(static_cast<std::size_t>(lattice.dims()));
+  for (runtime::CellId c : cells) {
+    lattice.centreDeg(c, centre);
+    for (int j : frozen) centre[static_cast<std::size_t>(j)] = at_deg[static_cast<std::size_t>(j)];
     q_deg.push_back(centre);
   }
   return q_deg;
@@ -155,10 +159,203 @@ nlohmann::json pathJson(const runtime::RecoveryStore& store, int w, runtime::Cel
     return j;
   }
   j["cells"] = path.cells;
-  j["q_deg"] = waypoints(store, f, at_deg, path);
+  j["q_deg"] = waypoints(store.lattice, f.frozen, at_deg, path.cells);
   j["steps"] = path.cells.size() - 1;
   j["target"] = path.cells.back();
   return j;
+}
+
+/// What both file versions have, for the checks every query makes.
+struct StoreFacts {
+  const runtime::Lattice* lattice = nullptr;
+  std::vector<std::string> fault_names;
+  uint64_t spec_hash = 0, file_bytes = 0, file_fnv1a64 = 0;
+  const char* rerun = "";  ///< the command that writes this version ("lcrun recover")
+};
+
+/// The checks of every query after the file is read: the folder's set (manifest), --spec, the
+/// length of --at, the fault, the cell holding --at. kExitOk with *w and *cell set, or the
+/// exit code after printing why.
+int locate(const QueryArgs& args, const std::string& path, const StoreFacts& facts,
+           const std::vector<double>& at_deg, int* w, runtime::CellId* cell) {
+  std::string error;
+  // A folder: its recovery.lcrec and results.json must be the set its manifest lists, never
+  // files of two runs (docs/outputs.md). The file's digest comes from the one read already.
+  if (path != args.out_dir &&
+      !checkOutputSet(args.out_dir, {"recovery.lcrec", "results.json"},
+                      {{"recovery.lcrec", {facts.file_bytes, facts.file_fnv1a64}}}, &error)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  if (!args.spec.empty()) {
+    const lang::CompileResult compiled = compileAndReport(args.spec, args.sets);
+    if (!compiled.ok()) return kExitSpecError;
+    if (runtime::StageResult r = runtime::store::checkSpecHash(
+            facts.spec_hash, compiled.spec.hash, path, facts.rerun);
+        !r.ok()) {
+      printError(r.message);
+      return kExitSpecError;
+    }
+  }
+  const runtime::Lattice& lattice = *facts.lattice;
+  if (static_cast<int>(at_deg.size()) != lattice.dims()) {
+    const std::size_t n = at_deg.size();
+    printError("--at gives " + std::to_string(n) + (n == 1 ? " value" : " values") +
+               "; the spec has " + std::to_string(lattice.dims()) +
+               " task joints (one angle per joint, in degrees: --at A,B,...)");
+    return kExitUsageError;
+  }
+  const std::string name = canonicalFaultName(args.fault);
+  *w = -1;
+  for (std::size_t f = 0; f < facts.fault_names.size() && *w < 0; ++f) {
+    if (runtime::store::sameFaultName(facts.fault_names[f], name)) *w = static_cast<int>(f);
+  }
+  if (*w < 0) {
+    printError(unknownFaultMessage(facts.fault_names, args.fault));
+    return kExitSpecError;
+  }
+  std::vector<double> q(at_deg.size());
+  for (std::size_t j = 0; j < q.size(); ++j) q[j] = at_deg[j] / kRadToDeg;
+  *cell = lattice.containing(q);
+  if (*cell == runtime::kNoCell) {
+    printError(noCellMessage(lattice, at_deg));
+    return kExitSpecError;
+  }
+  return kExitOk;
+}
+
+int queryTimeFree(const QueryArgs& args, const std::string& path,
+                  const std::vector<double>& at_deg) {
+  runtime::RecoveryStore store;
+  if (runtime::StageResult r = runtime::loadRecoveryStore(path, &store); !r.ok()) {
+    printError(r.message);
+    return kExitSpecError;
+  }
+  StoreFacts facts{&store.lattice, {}, store.spec_hash, store.file_bytes, store.file_fnv1a64,
+                   "lcrun recover"};
+  for (const runtime::StoredFault& f : store.faults) facts.fault_names.push_back(f.name);
+  int w = -1;
+  runtime::CellId cell = runtime::kNoCell;
+  if (const int rc = locate(args, path, facts, at_deg, &w, &cell); rc != kExitOk) return rc;
+  const runtime::StoredPath p = store.path(w, cell);
+  if (p.cells.empty()) {
+    printError(notApplicableMessage(store, w, cell));
+    return kExitSpecError;
+  }
+  std::cout << pathJson(store, w, cell, at_deg, p).dump(2) << "\n";
+  return kExitOk;
+}
+
+/// --t's value: one finite number >= 0 (the horizon is checked against the file). False with
+/// the message printed.
+bool parseQueryTime(const std::string& text, double* t) {
+  std::vector<double> v;
+  std::string error;
+  if (!parseNumberList(text, &v, &error)) {
+    printError("--t: " + error + " (a time in [0, T], T the run's horizon)");
+    return false;
+  }
+  if (v.size() != 1) {
+    printError("--t: '" + text + "' gives " + std::to_string(v.size()) +
+               " values; give one time in [0, T]");
+    return false;
+  }
+  if (v[0] < 0) {
+    printError("--t: " + text + " is before the run's start (times are in [0, T])");
+    return false;
+  }
+  *t = v[0];
+  return true;
+}
+
+/// What a time-extended L means (docs/semantics.md 9): one figure, guaranteed.
+constexpr const char* kTimeLMeaning =
+    "guaranteed longevity: the end of the last time slice the recovery motion reaches with this "
+    "fault through inside space-time cells (every cell on it satisfies the task for all its "
+    "(q, t))";
+constexpr const char* kTimeLloMeaning =
+    "the same as L: in a time-extended run L is itself guaranteed (no utility spread)";
+
+/// The time-extended answer: the space-time cell (cell, k), its status, U and L_w, and the
+/// fault's recovery motion as (cell, slice) hops with the frozen joints held at --at.
+nlohmann::json timePathJson(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell,
+                            int k, double t, const std::vector<double>& at_deg,
+                            const runtime::TimeStoredPath& p) {
+  const runtime::TimeStoredRecursion& f = store.faults[w];
+  nlohmann::json frozen = nlohmann::json::array();
+  for (int j : f.frozen) frozen.push_back(j + 1);
+  const auto [lw_last, worst] = store.worst(cell, k);
+  nlohmann::json j = {{"fault", f.name},
+                      {"at_deg", at_deg},
+                      {"t", t},
+                      {"cell", cell},
+                      {"k", k},
+                      {"t_lo", store.tLo(k)},
+                      {"t_hi", store.tHi(k)},
+                      {"status", "inside"},
+                      {"U", store.endTime(store.U.last[store.id(cell, k)])},
+                      {"Lw", store.endTime(lw_last)},
+                      {"worst_fault", store.faults[worst].name},
+                      {"frozen_joints", frozen},
+                      {"violated", p.violated},
+                      {"L", p.L},
+                      {"L_lo", p.L},
+                      {"L_meaning", kTimeLMeaning},
+                      {"L_lo_meaning", kTimeLloMeaning}};
+  if (p.violated) {
+    j["message"] = "fault '" + f.name + "' violates the task at once in cell " +
+                   std::to_string(cell) + " at slice " + std::to_string(k) +
+                   " (the space-time cell is inside the task but not inside it with the fault): "
+                   "no recovery motion, L = 0";
+    j["cells"] = j["slices"] = j["q_deg"] = nlohmann::json::array();
+    j["steps"] = j["target"] = j["target_k"] = nullptr;
+    return j;
+  }
+  j["cells"] = p.cells;
+  j["slices"] = p.slices;
+  j["q_deg"] = waypoints(store.lattice, f.frozen, at_deg, p.cells);
+  j["steps"] = p.cells.size() - 1;
+  j["target"] = p.cells.back();
+  j["target_k"] = p.slices.back();
+  return j;
+}
+
+int queryTimeExtended(const QueryArgs& args, const std::string& path,
+                      const std::vector<double>& at_deg) {
+  double t = 0;
+  if (!parseQueryTime(*args.t, &t)) return kExitUsageError;
+  runtime::TimeRecoveryStore store;
+  if (runtime::StageResult r = runtime::loadTimeRecoveryStore(path, &store); !r.ok()) {
+    printError(r.message);
+    return kExitSpecError;
+  }
+  StoreFacts facts{&store.lattice, {}, store.spec_hash, store.file_bytes, store.file_fnv1a64,
+                   "lcrun run"};
+  for (const runtime::TimeStoredRecursion& f : store.faults) facts.fault_names.push_back(f.name);
+  int w = -1;
+  runtime::CellId cell = runtime::kNoCell;
+  if (const int rc = locate(args, path, facts, at_deg, &w, &cell); rc != kExitOk) return rc;
+  const int k = store.sliceAt(t);
+  if (k < 0) {
+    std::ostringstream msg;
+    msg << "--t: " << *args.t << " is after the horizon of this run: its " << store.n_t
+        << " slices cover [0, " << store.horizon << "]";
+    printError(msg.str());
+    return kExitSpecError;
+  }
+  const runtime::TimeStoredPath p = store.path(store.faults[w], cell, k);
+  if (p.cells.empty()) {
+    const runtime::CellStatus st = store.status[store.id(cell, k)];
+    std::ostringstream msg;
+    msg << "fault '" << store.faults[w].name << "' is not applicable at cell " << cell
+        << ", slice " << k << " (t in [" << store.tLo(k) << ", " << store.tHi(k)
+        << "]): the space-time cell is not inside the task's feasible set (it is "
+        << runtime::statusName(st) << ")";
+    printError(msg.str());
+    return kExitSpecError;
+  }
+  std::cout << timePathJson(store, w, cell, k, t, at_deg, p).dump(2) << "\n";
+  return kExitOk;
 }
 
 int runQuery(const QueryArgs& args) {
@@ -169,54 +366,7 @@ int runQuery(const QueryArgs& args) {
     return kExitUsageError;
   }
   const std::string path = storePath(args.out_dir);
-  runtime::RecoveryStore store;
-  if (runtime::StageResult r = runtime::loadRecoveryStore(path, &store); !r.ok()) {
-    printError(r.message);
-    return kExitSpecError;
-  }
-  // A folder: its recovery.lcrec and results.json must be the set its manifest lists, never
-  // files of two runs (docs/outputs.md). The file's digest comes from the one read above.
-  if (path != args.out_dir &&
-      !checkOutputSet(args.out_dir, {"recovery.lcrec", "results.json"},
-                      {{"recovery.lcrec", {store.file_bytes, store.file_fnv1a64}}}, &error)) {
-    printError(error);
-    return kExitSpecError;
-  }
-  if (!args.spec.empty()) {
-    const lang::CompileResult compiled = compileAndReport(args.spec, args.sets);
-    if (!compiled.ok()) return kExitSpecError;
-    if (runtime::StageResult r = runtime::checkStoreSpec(store, compiled.spec.hash, path);
-        !r.ok()) {
-      printError(r.message);
-      return kExitSpecError;
-    }
-  }
-  if (static_cast<int>(at_deg.size()) != store.lattice.dims()) {
-    const std::size_t n = at_deg.size();
-    printError("--at gives " + std::to_string(n) + (n == 1 ? " value" : " values") +
-               "; the spec has " + std::to_string(store.lattice.dims()) +
-               " task joints (one angle per joint, in degrees: --at A,B,...)");
-    return kExitUsageError;
-  }
-  const int w = store.faultIndex(canonicalFaultName(args.fault));
-  if (w < 0) {
-    printError(unknownFaultMessage(store, args.fault));
-    return kExitSpecError;
-  }
-  std::vector<double> q(at_deg.size());
-  for (std::size_t j = 0; j < q.size(); ++j) q[j] = at_deg[j] / kRadToDeg;
-  const runtime::CellId cell = store.lattice.containing(q);
-  if (cell == runtime::kNoCell) {
-    printError(noCellMessage(store.lattice, at_deg));
-    return kExitSpecError;
-  }
-  const runtime::StoredPath p = store.path(w, cell);
-  if (p.cells.empty()) {
-    printError(notApplicableMessage(store, w, cell));
-    return kExitSpecError;
-  }
-  std::cout << pathJson(store, w, cell, at_deg, p).dump(2) << "\n";
-  return kExitOk;
+  return args.t ? queryTimeExtended(args, path, at_deg) : queryTimeFree(args, path, at_deg);
 }
 
 }  // namespace
@@ -229,6 +379,9 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
       ->required();
   sub->add_option("--at", args->at, "Configuration A,B,... in degrees, one per task joint")
       ->required();
+  sub->add_option("--t", args->t,
+                  "Time in [0, T] (a time-extended run's file only): the space-time cell holding "
+                  "(--at, --t)");
   sub->add_option("--fault", args->fault, "Fault name, e.g. 'frozen(2)'")->required();
   sub->add_option("--spec", args->spec, "Check that the file was written for this spec");
   sub->add_option("--set", args->sets, "With --spec: parameter override name=value");

@@ -9,6 +9,7 @@
 
 #include "runtime/recovery/recovery.h"
 #include "runtime/recovery/recovery_store.h"
+#include "runtime/time/time_store.h"
 #include "src/atomic_file.h"
 #include "src/cells_csv.h"
 #include "src/cli_values.h"
@@ -129,6 +130,7 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
 std::vector<std::string> plannedFiles(const PipelineRun& run) {
   std::vector<std::string> files = {"results.json"};
   if (run.spec().time.extended) {  // lcrun run only (runPipeline refuses the other commands)
+    files.push_back("recovery.lcrec");  // format version 3
     if (!run.spec().paths.empty()) {
       for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"}) files.push_back(f);
     }
@@ -181,7 +183,10 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   };
   bool written = ok();
   if (spec.time.extended) {
-    written = written && writeTimeFiles(*run, put, &error);
+    // The recovery motions with the time axis (format version 3, docs/recovery_format.md).
+    written = written && put("recovery.lcrec", runtime::encodeTimeRecoveryStore(
+                                                   spec, run->time.table, run->time.rec)) &&
+              writeTimeFiles(*run, put, &error);
   } else if (written && run->reached(Stage::kRecovery)) {
     const std::string data = runtime::encodeRecoveryStore(spec, run->table.lattice, run->recovery);
     store_bytes = data.size();
@@ -301,6 +306,7 @@ nlohmann::json StageTimings::json() const {
 std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) {
   std::vector<std::string> files;
   if (run.spec().time.extended) {
+    files.push_back("recovery.lcrec");
     if (hasPathFiles(run)) {
       for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"}) files.push_back(f);
     }

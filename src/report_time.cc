@@ -43,7 +43,8 @@ json timeJson(const runtime::CompiledSpec& spec, const TimeRun& r) {
           {"speed_bound_deg_per_t", width_deg / r.table.tau()},
           {"reason", spec.time.reason},
           {"reason_where", spec.time.reason_where},
-          {"inside_per_slice", r.stats.inside_per_slice}};
+          {"inside_per_slice", r.stats.inside_per_slice},
+          {"perf", spec.perf.is_default ? "Lw" : "custom"}};
 }
 
 json stepJson(const runtime::CompiledSpec& spec, const TimeRun& r, const TimeStep& s, bool ji) {

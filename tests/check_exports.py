@@ -30,6 +30,25 @@ ji_path.csv, and checks against docs/semantics.md:
     means equal the paths' means;
   - cell centres in degrees are (origin * n_d + (2k + 1) * 180) / n_d exactly (round values
     stay round).
+A time-extended run (results.json has "time"; docs/semantics.md 9, docs/time.md) is checked from
+its cells.csv (one row per space-time cell), recovery.lcrec (format version 3), results.json
+and the path files:
+  - ids k * N + c, slice intervals k*T/n_t, statuses (also the file's), counts, inside cells
+    per slice, tau, the speed bound;
+  - U by a backward recursion over the slices from the statuses alone, and its stored next
+    hops (largest U, then fewest cell changes, then stay, joint ascending, -1 before +1);
+  - per fault the same recursion: frozen sets move only the other joints; a static fault runs
+    in its region FCT|w, taken as the inside cells where its L is not 0 (cells.csv records
+    FCT|w no other way; on the region L >= the cell's slice end > 0), its violated-at-once
+    counts (all slices, slice 0) and code 0xFD there; every L and stored next hop;
+  - L_w = the minimum of the faults' L, worst fault the first attaining it (U without faults);
+    perf = L_w (the default perf);
+  - the FT path: from the start cell at slice 0 to the last slice it reaches, the optimum of
+    the sorted-minimum order with its tie rules, by a dynamic programme written here; every
+    FT and JI step's slice, cell, centre, U, L_w, perf, worst fault and recovery endpoint;
+  - JI: samples on the segment at (k + 1/2) / n_t, t = (k + 1/2) * tau, the cell holding the
+    sample or the nearest inside cell of its slice (in_cell), no violation strictly inside an
+    inside space-time cell, the violation and snapped-step counts, the means; the CSVs.
 Only the standard library: runs wherever the tests run.
 """
 
@@ -88,11 +107,14 @@ def read_cells(outdir):
     return header, dims, cells
 
 
-def read_store(path):
+def read_store_header(path, version):
+    """The framing both versions share (docs/recovery_format.md): magic, version, size, spec
+    hash, the FNV-1a 64 checksum, the lattice header. Returns the bytes, the header and the
+    offset after the lattice's cell count."""
     data = open(path, "rb").read()
     check(data[:8] == b"LCREC\r\n\x1a", "recovery.lcrec: bad magic")
-    version, _, size, spec_hash = struct.unpack_from("<IIQQ", data, 8)
-    check(version == 2, f"recovery.lcrec: version {version}")
+    got, _, size, spec_hash = struct.unpack_from("<IIQQ", data, 8)
+    check(got == version, f"recovery.lcrec: version {got}, expected {version}")
     check(size == len(data), "recovery.lcrec: size field")
     # FNV-1a 64 checksum over everything before the last 8 bytes.
     h = 0xcbf29ce484222325
@@ -106,32 +128,45 @@ def read_store(path):
     axes = []
     for _ in range(dims):
         k0, count, _, width, lo = struct.unpack_from("<qiidd", data, off)
-        axes.append((k0, count, width, lo))
+        axes.append({"k0": k0, "count": count, "width": width, "lo": lo})
         off += 32
-    n_cells, n_faults = struct.unpack_from("<QI", data, off)
-    off += 12
+    (n_cells,) = struct.unpack_from("<Q", data, off)
+    return data, {"n_d": n_d, "dims": dims, "origin": origin, "axes": axes, "n_cells": n_cells,
+                  "hash": spec_hash}, off + 8
+
+
+def read_fault_identity(data, off):
+    """kind, reserved, name, frozen joints; returns the fault and the offset after it."""
+    kind = data[off]
+    off += 4
+    (n,) = struct.unpack_from("<I", data, off)
+    name = data[off + 4:off + 4 + n].decode()
+    off += 4 + n
+    (k,) = struct.unpack_from("<I", data, off)
+    frozen = list(struct.unpack_from(f"<{k}I", data, off + 4))
+    return {"kind": kind, "name": name, "frozen": frozen}, off + 4 + 4 * k
+
+
+def read_store(path):
+    data, head, off = read_store_header(path, 2)
+    n_cells = head["n_cells"]
+    (n_faults,) = struct.unpack_from("<I", data, off)
+    off += 4
     faults = []
     for _ in range(n_faults):
-        kind = data[off]
-        off += 4
-        (n,) = struct.unpack_from("<I", data, off)
-        name = data[off + 4:off + 4 + n].decode()
-        off += 4 + n
-        (k,) = struct.unpack_from("<I", data, off)
-        frozen = list(struct.unpack_from(f"<{k}I", data, off + 4))
-        off += 4 + 4 * k
+        f, off = read_fault_identity(data, off)
         components, applicable, targets = struct.unpack_from("<IQQ", data, off)
         off += 20
-        faults.append({"kind": kind, "name": name, "frozen": frozen, "components": components,
-                       "applicable": applicable, "n_targets": targets})
+        f.update({"components": components, "applicable": applicable, "n_targets": targets})
+        faults.append(f)
     for f in faults:
         f["codes"] = data[off:off + n_cells]
         off += n_cells
         f["target_L"] = [struct.unpack_from("<dd", data, off + 16 * i) for i in range(f["n_targets"])]
         off += 16 * f["n_targets"]
     check(off == len(data) - 8, "recovery.lcrec: layout does not add up")
-    return {"n_d": n_d, "dims": dims, "axes": axes, "n_cells": n_cells, "faults": faults,
-            "hash": spec_hash}
+    head["faults"] = faults
+    return head
 
 
 def neighbours(x, counts, joints=None):
@@ -465,8 +500,406 @@ def check_samples(cells, inside, perf, results):
                       f"JI step {i + 1}: violates the task inside inside cell")
 
 
+# ---- time-extended runs (docs/semantics.md 9): results.json has "time" ------------------------
+
+END, VIOLATED, NOT_INSIDE = 0xFE, 0xFD, 0xFF
+
+
+def read_time_store(path, dims_expected):
+    """recovery.lcrec format version 3 (docs/recovery_format.md): the version 2 header (the
+    lattice), the time axis, the fault identities, then per space-time cell a status byte, a U
+    code and one code per fault."""
+    data, head, off = read_store_header(path, 3)
+    check(head["dims"] == dims_expected, "recovery.lcrec: dims")
+    n_q = head["n_cells"]
+    n_t, _, horizon, n_st, n_faults = struct.unpack_from("<IIdQI", data, off)
+    off += 28
+    check(n_st == n_q * n_t, "recovery.lcrec: space-time cell count")
+    faults = []
+    for _ in range(n_faults):
+        f, off = read_fault_identity(data, off)
+        (f["violated"],) = struct.unpack_from("<Q", data, off)
+        off += 8
+        faults.append(f)
+    status = data[off:off + n_st]
+    off += n_st
+    u_codes = data[off:off + n_st]
+    off += n_st
+    for f in faults:
+        f["codes"] = data[off:off + n_st]
+        off += n_st
+    check(off == len(data) - 8, "recovery.lcrec: layout does not add up")
+    head.update({"n_q": n_q, "n_t": n_t, "horizon": horizon, "status": status,
+                 "U_codes": u_codes, "faults": faults})
+    return head
+
+
+def time_moves(x, counts, movable):
+    """Successors of q-cell x one slice later, in the tie order of docs/semantics.md 9: stay
+    (code 0), then joint ascending, -1 before +1 (code 1 + 2j + (dir > 0))."""
+    yield x, 0
+    for j in range(len(counts)):
+        if j not in movable:
+            continue
+        for d, code in ((-1, 1 + 2 * j), (1, 2 + 2 * j)):
+            y = list(x)
+            y[j] += d
+            if 0 <= y[j] < counts[j]:
+                yield tuple(y), code
+
+
+def time_recursion(region, counts, n_t, movable):
+    """U (or L under a fault) by backward recursion over slices, written out anew: for every
+    (x, k) in `region`, the last slice reachable, the next hop (max last slice, then fewest
+    cell changes of the continuation, then the move order) and the hop's code."""
+    last, hop, changes = {}, {}, {}
+    for k in range(n_t - 1, -1, -1):
+        for (x, kk) in [key for key in region if key[1] == k]:
+            best = (k, 0, None)  # (last, changes, code)
+            if k + 1 < n_t:
+                for y, code in time_moves(x, counts, movable):
+                    if (y, k + 1) not in region:
+                        continue
+                    cand = (last[(y, k + 1)], changes[(y, k + 1)] + (code != 0), code)
+                    if best[2] is None or cand[0] > best[0] or (cand[0] == best[0] and cand[1] < best[1]):
+                        best = cand
+            last[(x, k)], changes[(x, k)], hop[(x, k)] = best[0], best[1], best[2]
+    return last, hop
+
+
+def apply_code(x, code):
+    if code == 0:
+        return x
+    j, up = (code - 1) // 2, (code - 1) % 2 == 1
+    return tuple(v + ((1 if up else -1) if i == j else 0) for i, v in enumerate(x))
+
+
+def read_time_cells(outdir):
+    with open(f"{outdir}/cells.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    col = {name: i for i, name in enumerate(header)}
+    dims = sum(1 for h in header if h.startswith("x") and h[1:].isdigit())
+    check(header[:4] == ["id", "k", "t_lo", "t_hi"] and header[-1] == "perf",
+          f"cells.csv header {header[:6]}...")
+    first = col["worst_fault"] + 1
+    fault_cols = {header[i][2:]: i for i in range(first, len(header) - 1)}
+    check(all(header[i].startswith("L_") for i in range(first, len(header) - 1)), "L_ columns")
+    cells = []
+    for r in body:
+        cells.append({
+            "id": int(r[0]), "k": int(r[1]), "t_lo": float(r[2]), "t_hi": float(r[3]),
+            "x": tuple(int(r[col[f"x{j + 1}"]]) for j in range(dims)),
+            "status": r[col["status"]], "U": num(r[col["U"]]), "Lw": num(r[col["Lw"]]),
+            "worst": r[col["worst_fault"]], "perf": num(r[col["perf"]]),
+            "L": {name: num(r[i]) for name, i in fault_cols.items()},
+        })
+    return dims, list(fault_cols), cells
+
+
+def best_time_path(inside_u, counts, n_t, perf, start):
+    """The FT path of docs/semantics.md 9 by its own dynamic programme: from (start, 0) to the
+    last slice K the start reaches, the path whose perf values sorted ascending are largest in
+    the sorted-minimum order, then fewest cell changes, then the move order at the first
+    difference from the start."""
+    last_u = inside_u
+    K = last_u[(start, 0)]
+    layers = [{start}]
+    for k in range(K):
+        layers.append({y for x in layers[k] for y, _ in time_moves(x, counts, range(len(counts)))
+                       if (y, k + 1) in last_u and last_u[(y, k + 1)] >= K})
+    best = {}  # (x, k) -> (sorted perf list, changes, first code)
+    for k in range(K, -1, -1):
+        for x in layers[k]:
+            p = perf[(x, k)]
+            if k == K:
+                best[(x, k)] = ([p], 0, None)
+                continue
+            chosen = None
+            for y, code in time_moves(x, counts, range(len(counts))):
+                if (y, k + 1) not in best or y not in layers[k + 1]:
+                    continue
+                tail, ch, _ = best[(y, k + 1)]
+                cand = sorted(tail + [p])
+                ch += code != 0
+                if chosen is None or better_same_length(cand, chosen[0]) or \
+                        (cand == chosen[0] and ch < chosen[1]):
+                    chosen = (cand, ch, code)
+            best[(x, k)] = chosen
+    path, x = [], start
+    for k in range(K + 1):
+        path.append(x)
+        if k < K:
+            x = apply_code(x, best[(x, k)][2])
+    return path, best[(start, 0)][0]
+
+
+def better_same_length(a, b):
+    for p, q in zip(a, b):
+        if p != q:
+            return p > q
+    return False
+
+
+def main_time(outdir, results):
+    time = results["time"]
+    n_t, horizon = time["n_t"], time["horizon"]
+    check(time["mode"] == "time-extended", f"time mode {time['mode']}")
+    check(time["tau"] == horizon / n_t, "tau")
+    dims, fault_names, cells = read_time_cells(outdir)
+    st = read_time_store(f"{outdir}/recovery.lcrec", dims)
+    check(st["hash"] == int(results["spec"]["hash"], 16), "recovery.lcrec spec hash")
+    check(st["n_t"] == n_t and st["horizon"] == horizon, "recovery.lcrec time axis")
+    check(st["n_d"] == results["n_d"], "recovery.lcrec n_d")
+    counts = [a["count"] for a in st["axes"]]
+    n_q = math.prod(counts)
+    check(n_q == st["n_q"] == results["cells"]["q_cells"], "q-cell count")
+    check(len(cells) == n_q * n_t == results["cells"]["space_time_cells"], "cells.csv rows")
+    check(math.isclose(time["speed_bound_deg_per_t"], (360.0 / results["n_d"]) / time["tau"],
+                       rel_tol=1e-12), "speed bound")
+    t_lo = lambda k: k * horizon / n_t  # slice edges k*T/n_t (docs/time.md)
+    t_hi = lambda k: (k + 1) * horizon / n_t
+    by_key = {}
+    for i, c in enumerate(cells):
+        check(c["id"] == i, f"cell ids: row {i} has id {c['id']}")
+        cid = 0
+        for j in range(dims):
+            cid = cid * counts[j] + c["x"][j]
+        check(c["id"] == c["k"] * n_q + cid, f"space-time cell {c['id']}: id is not k * N + c")
+        check(c["t_lo"] == t_lo(c["k"]) and c["t_hi"] == t_hi(c["k"]),
+              f"space-time cell {c['id']}: slice interval")
+        check(st["status"][c["id"]] == {"outside": 0, "inside": 1, "unknown": 2}[c["status"]],
+              f"space-time cell {c['id']}: status in recovery.lcrec")
+        by_key[(c["x"], c["k"])] = c
+    for status in ("inside", "outside", "unknown"):
+        n = sum(1 for c in cells if c["status"] == status)
+        check(n == results["cells"][status], f"{status} count {n}, results.json {results['cells'][status]}")
+    per_slice = [sum(1 for c in cells if c["k"] == k and c["status"] == "inside") for k in range(n_t)]
+    check(per_slice == time["inside_per_slice"], f"inside per slice {per_slice}, results.json "
+                                                 f"{time['inside_per_slice']}")
+    inside = {key for key, c in by_key.items() if c["status"] == "inside"}
+    value = lambda last: t_hi(last) if last >= 0 else 0.0
+    # U: backward recursion over the slices from the statuses alone.
+    u_last, u_hop = time_recursion(inside, counts, n_t, set(range(dims)))
+    for key, c in by_key.items():
+        code = st["U_codes"][c["id"]]
+        if key not in inside:
+            check(math.isnan(c["U"]) and math.isnan(c["Lw"]) and c["worst"] == "" and
+                  math.isnan(c["perf"]) and code == NOT_INSIDE,
+                  f"space-time cell {c['id']} ({c['status']}) has recovery figures")
+            continue
+        check(c["U"] == value(u_last[key]), f"space-time cell {c['id']}: U {c['U']}, "
+                                            f"recomputed {value(u_last[key])}")
+        want = END if u_hop[key] is None else u_hop[key]
+        check(code == want, f"space-time cell {c['id']}: stored U code {code}, expected {want}")
+    # Faults: frozen sets move only the other joints; a static fault's region FCT|w is the inside
+    # cells where its L is not 0 (cells.csv has no other record of it; L > 0 on the region since
+    # a cell reaches at least its own slice's end), and L = 0 is stored as code 0xFD.
+    check([f["name"] for f in st["faults"]] == fault_names ==
+          [f["name"] for f in results["faults"]], "fault lists of cells.csv, recovery.lcrec, results.json")
+    fault_last = []
+    for f, meta in zip(st["faults"], results["faults"]):
+        name = f["name"]
+        check(meta["kind"] == ("frozen" if f["kind"] == 0 else "static"), f"{name}: kind")
+        if f["kind"] == 0:
+            region, movable = inside, set(range(dims)) - set(f["frozen"])
+        else:
+            region, movable = {key for key in inside if by_key[key]["L"][name] != 0}, set(range(dims))
+        violated = inside - region
+        check(len(violated) == meta["violated_at_once"] == f["violated"],
+              f"{name}: {len(violated)} violated at once, results.json {meta['violated_at_once']}, "
+              f"file {f['violated']}")
+        check(sum(1 for key in violated if key[1] == 0) == meta["violated_at_once_slice0"],
+              f"{name}: violated at slice 0")
+        last, hop = time_recursion(region, counts, n_t, movable)
+        for key, c in by_key.items():
+            code = f["codes"][c["id"]]
+            if key not in inside:
+                check(math.isnan(c["L"][name]) and code == NOT_INSIDE, f"{name}: cell {c['id']} not inside")
+                continue
+            if key in violated:
+                check(c["L"][name] == 0 and code == VIOLATED, f"{name}: violated cell {c['id']}")
+                last[key] = -1
+                continue
+            check(c["L"][name] == value(last[key]),
+                  f"{name}: space-time cell {c['id']} L {c['L'][name]}, recomputed {value(last[key])}")
+            want = END if hop[key] is None else hop[key]
+            check(code == want, f"{name}: space-time cell {c['id']} stored code {code}, expected {want}")
+        fault_last.append((last, hop))
+    # L_w = min over the faults, the first attaining it; without faults U (docs/semantics.md 9).
+    for key in inside:
+        c = by_key[key]
+        if not fault_names:
+            check(c["Lw"] == c["U"] and c["worst"] == "", f"cell {c['id']}: Lw without faults")
+            continue
+        lw, i = min((c["L"][n], i) for i, n in enumerate(fault_names))
+        check(c["Lw"] == lw and c["worst"] == fault_names[i],
+              f"cell {c['id']}: Lw {c['Lw']} / {c['worst']}, expected {lw} / {fault_names[i]}")
+    custom = time.get("perf") != "Lw"
+    if not custom:
+        for key in inside:
+            c = by_key[key]
+            check(c["perf"] == c["Lw"], f"cell {c['id']}: perf {c['perf']}, Lw {c['Lw']}")
+    check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fault_names, counts,
+                     custom)
+    print(f"check_exports: {outdir}: {len(cells)} space-time cells ({n_q} x {n_t}), "
+          f"{len(fault_names)} faults, FT {len(results['paths'].get('ft', {}).get('steps', []))} "
+          f"steps: all numbers agree")
+
+
+def check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fault_names, counts, custom):
+    paths = results["paths"]
+    if not paths:
+        return
+    n_t, horizon, dims = st["n_t"], st["horizon"], len(counts)
+    axes = st["axes"]
+    deg = 180.0 / math.pi
+    n_q = st["n_q"]
+
+    def x_of(cell):
+        x = []
+        for j in range(dims - 1, -1, -1):
+            x.append(cell % counts[j])
+            cell //= counts[j]
+        return tuple(reversed(x))
+
+    def centre_deg(x):
+        return [(st["origin"] * deg * st["n_d"] + (2 * (a["k0"] + x[j]) + 1) * 180.0) / st["n_d"]
+                for j, a in enumerate(axes)]
+
+    def endpoint(w, x, k):
+        _, hop = fault_last[w]
+        while hop.get((x, k)) is not None:
+            x, k = apply_code(x, hop[(x, k)]), k + 1
+        return x, k
+
+    def check_step(step, what, ji):
+        k = step["k"]
+        check(step["t_lo"] == k * horizon / n_t and step["t_hi"] == (k + 1) * horizon / n_t,
+              f"{what}: slice interval")
+        if ji and step["violates"]:  # docs/semantics.md 9: counted as L_w = 0
+            check(step["U"] == step["Lw"] == step["perf"] == 0 and step["worst_fault"] is None and
+                  step["endpoint"] is None, f"{what}: a violating step has figures")
+            return
+        x = x_of(step["cell"])
+        c = by_key[(x, k)]
+        check((x, k) in inside, f"{what}: space-time cell not inside")
+        for a, b in (("U", "U"), ("Lw", "Lw"), ("perf", "perf")):
+            check(step[a] == c[b], f"{what}: {a} {step[a]}, cells.csv {c[b]}")
+        worst = c["worst"] or None
+        check(step["worst_fault"] == worst, f"{what}: worst fault {step['worst_fault']}, cells.csv {worst}")
+        check(all(abs(p - q) <= 1e-9 for p, q in zip(step["centre_deg"], centre_deg(x))),
+              f"{what}: centre {step['centre_deg']}")
+        if worst is None:
+            check(step["endpoint"] is None, f"{what}: an endpoint without a fault")
+        else:
+            ex, ek = endpoint(fault_names.index(worst), x, k)
+            want = {"cell": sum(v * math.prod(counts[j + 1:]) for j, v in enumerate(ex)), "k": ek}
+            check(step["endpoint"] == want, f"{what}: endpoint {step['endpoint']}, expected {want}")
+
+    ft = paths["ft"]
+    steps = ft["steps"]
+    for i, s in enumerate(steps):
+        check(s["k"] == i, f"FT step {i + 1}: slice {s['k']}")
+        check_step(s, f"FT step {i + 1}", False)
+        if i > 0:
+            check(all(abs(p - q) <= 1e-9 for p, q in zip(s["q_deg"], s["centre_deg"])),
+                  f"FT step {i + 1}: q is not the cell centre")
+    if steps:
+        check(steps[0]["q_deg"] == ft["motion_start_deg"], "FT step 1 does not stand for the motion start")
+        check(steps[0]["cell"] == ft["start_cell"], "FT start cell")
+        start = x_of(ft["start_cell"])
+        check(ft["last_slice"] == u_last[(start, 0)] == len(steps) - 1,
+              f"FT path ends at slice {ft['last_slice']}; the start reaches {u_last[(start, 0)]}")
+        if not custom:
+            perf = {key: by_key[key]["perf"] for key in inside}
+            want_path, want_list = best_time_path(u_last, counts, n_t, perf, start)
+            got = [x_of(s["cell"]) for s in steps]
+            check(sorted(perf[(x, k)] for k, x in enumerate(got)) == want_list,
+                  "FT path is not optimal in the sorted-minimum order")
+            check(got == want_path, f"FT path {got[:4]}..., the tie rule gives {want_path[:4]}...")
+        mean = sum(s["Lw"] for s in steps) / len(steps)
+        check(abs(mean - ft["mean_Lw"]) <= 1e-12, "FT mean_Lw")
+    check_time_csv(outdir, "ft_path.csv", steps, False)
+    ji = paths["ji"]
+    if not ji["has_path"]:
+        return
+    jsteps = ji["steps"]
+    check(len(jsteps) == n_t, f"JI: {len(jsteps)} steps, {n_t} slices")
+    start_q, target = ft["motion_start_deg"], ji["target_deg"]
+    if ji["target_source"] == "ft_end":
+        check(all(abs(p - q) <= 1e-9 for p, q in zip(target, steps[-1]["centre_deg"])),
+              "JI target is not the FT path's last centre")
+    lo = [a["lo"] * deg for a in axes]
+    w = [a["width"] * deg for a in axes]
+    violations = snapped = 0
+    for i, s in enumerate(jsteps):
+        what = f"JI step {i + 1}"
+        check(s["k"] == i, f"{what}: slice")
+        f = (i + 0.5) / n_t
+        want = [a + f * (b - a) for a, b in zip(start_q, target)]
+        check(all(abs(p - q) <= 1e-9 for p, q in zip(s["q_deg"], want)), f"{what}: sample {s['q_deg']}, "
+                                                                        f"expected {want}")
+        check(abs(s["t"] - (i + 0.5) * horizon / n_t) <= 1e-12, f"{what}: t")
+        q = s["q_deg"]
+        # The cell holding the sample, the top face belonging to the last cell (lattice.h).
+        home = []
+        for j in range(dims):
+            u = (q[j] - lo[j]) / w[j]
+            home.append(None if not (0 <= u <= counts[j]) else min(int(math.floor(u)), counts[j] - 1))
+        home = None if None in home else tuple(home)
+        # A sample strictly inside an inside space-time cell satisfies the task.
+        deep = home is not None and (home, i) in inside and all(
+            lo[j] + home[j] * w[j] + 1e-6 < q[j] < lo[j] + (home[j] + 1) * w[j] - 1e-6 for j in range(dims))
+        check(not (deep and s["violates"]), f"{what}: violates the task inside an inside cell")
+        violations += s["violates"]
+        if s["in_cell"]:
+            check(home is not None and x_of(s["cell"]) == home and (home, i) in inside,
+                  f"{what}: in_cell but cell {s['cell']} does not hold the sample")
+        else:
+            check(home is None or (home, i) not in inside, f"{what}: snapped though its cell is inside")
+            snapped += not s["violates"]
+            if s["cell"] is not None:
+                d = lambda x: math.dist([v / deg for v in q], [v / deg for v in centre_deg(x)])
+                cands = [x for (x, k) in inside if k == i]
+                check(abs(d(x_of(s["cell"])) - min(d(x) for x in cands)) <= 1e-9,
+                      f"{what}: cell {s['cell']} is not the nearest inside cell of its slice")
+        check_step(s, what, True)
+    check(violations == ji["violations"], f"JI violations {violations}, results.json {ji['violations']}")
+    check(snapped == ji["snapped_steps"], f"JI snapped steps {snapped}, results.json {ji['snapped_steps']}")
+    mean = sum(s["Lw"] for s in jsteps) / len(jsteps)
+    check(abs(mean - ji["mean_Lw"]) <= 1e-12, "JI mean_Lw")
+    check_time_csv(outdir, "ji_path.csv", jsteps, True)
+
+
+def check_time_csv(outdir, name, steps, ji):
+    """The path CSV repeats results.json's steps (docs/time.md)."""
+    with open(f"{outdir}/{name}", newline="") as f:
+        rows = list(csv.DictReader(f))
+    check(len(rows) == len(steps), f"{name}: {len(rows)} rows, results.json {len(steps)} steps")
+    for r, s in zip(rows, steps):
+        what = f"{name} step {r['step']}"
+        check(int(r["k"]) == s["k"] and num(r["t_lo"]) == s["t_lo"] and num(r["t_hi"]) == s["t_hi"],
+              f"{what}: slice")
+        check((r["cell"] == "" and s["cell"] is None) or int(r["cell"]) == s["cell"], f"{what}: cell")
+        for key in ("U", "Lw", "perf"):
+            check(num(r[key]) == s[key], f"{what}: {key} {r[key]}, results.json {s[key]}")
+        check(r["worst_fault"] == (s["worst_fault"] or ""), f"{what}: worst fault")
+        end = s["endpoint"]
+        check((r["endpoint_cell"], r["endpoint_k"]) ==
+              (("", "") if end is None else (str(end["cell"]), str(end["k"]))), f"{what}: endpoint")
+        q = [num(r[f"q{j + 1}_deg"]) for j in range(len(s["q_deg"]))]
+        check(all(abs(a - b) <= 1e-9 for a, b in zip(q, s["q_deg"])), f"{what}: q")
+        if ji:
+            check(r["violates"] == ("true" if s["violates"] else "false") and
+                  r["in_cell"] == ("true" if s["in_cell"] else "false"), f"{what}: flags")
+
+
 def main(outdir):
     results = json.load(open(f"{outdir}/results.json"))
+    if "time" in results:
+        main_time(outdir, results)
+        return
     header, dims, cells = read_cells(outdir)
     counts = [a["count"] for a in results["lattice"]]
     check(len(counts) == dims, "lattice dims")

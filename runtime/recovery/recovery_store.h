@@ -17,12 +17,13 @@
 #include "ir/compiled_spec.h"
 #include "runtime/cells/lattice.h"
 #include "runtime/recovery/recovery_result.h"
+#include "runtime/recovery/store_format.h"
 #include "runtime/exec/run_control.h"
 
 namespace lc::runtime {
 
 /// Version 2: code 0xFD (a static fault violates the task at once, L = 0; docs/semantics.md 4).
-inline constexpr uint32_t kRecoveryFormatVersion = 2;
+inline constexpr uint32_t kRecoveryFormatVersion = store::kTimeFreeVersion;
 inline constexpr uint8_t kCodeViolated = 0xFD;
 inline constexpr uint8_t kCodeTarget = 0xFE;
 inline constexpr uint8_t kCodeNotApplicable = 0xFF;
@@ -78,7 +79,9 @@ uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
 
 /// Parses and validates bytes; `name` (the path) is used in messages, e.g.
 /// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
-/// "'...' checksum mismatch: the file is corrupted". kError on any failure.
+/// "'...' checksum mismatch: the file is corrupted". kError on any failure, also on a sound
+/// version 3 file ("'...' holds a time-extended run (format version 3): it answers at a time,
+/// so give one (lcrun query ... --t T)"; runtime/time/time_store.h reads those).
 StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
                                 RecoveryStore* out);
 
@@ -92,10 +95,5 @@ StageResult loadRecoveryStore(const std::string& path, RecoveryStore* out);
 /// kError "'<name>' was written for another spec (hash 0x..., this spec has 0x...)" unless the
 /// hashes agree.
 StageResult checkStoreSpec(const RecoveryStore& store, uint64_t spec_hash, const std::string& name);
-
-inline constexpr uint64_t kFnv1a64Offset = 0xcbf29ce484222325ull;
-/// FNV-1a 64 of the bytes (the file's checksum), continuing from `state` (the hash of the bytes
-/// before them; the offset basis for none).
-uint64_t fnv1a64(std::string_view bytes, uint64_t state = kFnv1a64Offset);
 
 }  // namespace lc::runtime

@@ -248,8 +248,9 @@ uint64_t spaceTimeCells(const CompiledSpec& spec, bool* overflow) {
 
 uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells) {
   // status 1; U and every fault: last slice (2) + next hop (1); L_w (2) + worst fault (2);
-  // one region mask (1) while a static fault is classified.
-  const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1;
+  // one region mask (1) while a static fault is classified; the stored recovery file built in
+  // memory when writing (status + U + one code per fault, time_store.h).
+  const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1 + (2 + spec.faults.size());
   uint64_t bytes = 0;
   if (__builtin_mul_overflow(space_time_cells, per_cell, &bytes)) return UINT64_MAX;
   return bytes;

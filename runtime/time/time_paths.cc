@@ -232,8 +232,11 @@ void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeReco
       const SnapResult snap = snapToInside(slices[k], st.q, HUGE_VAL, "JI step");
       st.cell = snap.ok ? snap.cell : kNoCell;
       st.in_cell = false;
-      if (!st.violates) ++r->ji_snapped;
-      if (!snap.ok && !st.violates) st.violates = true;  // no inside cell in the slice at all
+      if (!snap.ok) {
+        st.violates = true;  // no inside cell in the slice at all
+      } else if (!st.violates) {
+        ++r->ji_snapped;  // evaluated in the nearest inside cell (a failed snap is not one)
+      }
     }
     r->ji_violations += st.violates;
     describe(spec, table, rec, perf, tape_eval, &st);

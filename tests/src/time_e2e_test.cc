@@ -73,7 +73,7 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
   EXPECT_EQ(cells.rfind("id,k,t_lo,t_hi,x1,x2,status,U,Lw,worst_fault,L_frozen(1),L_frozen(2),perf\n", 0), 0u)
       << cells.substr(0, 120);
   EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 1440);
-  EXPECT_FALSE(fs::exists(dir.path() / "out/recovery.lcrec"));
+  EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 3
 }
 
 // The folder is one set like a time-free run's (docs/outputs.md): manifest.json lists every
@@ -88,7 +88,8 @@ TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   for (const auto& [name, entry] : manifest["files"].items()) listed.push_back(name);
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(listed, (std::vector<std::string>{"cells.csv", "fig4.svg", "ft_path.csv",
-                                              "ji_path.csv", "results.json", "time.svg"}))
+                                              "ji_path.csv", "recovery.lcrec", "results.json",
+                                              "time.svg"}))
       << manifest.dump();
   EXPECT_FALSE(r.contains("timings_s"));
   EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();

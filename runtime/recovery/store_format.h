@@ -1,0 +1,144 @@
+#pragma once
+// The framing every version of the recovery file shares (docs/recovery_format.md): the 24-byte
+// preamble (magic, version, reserved, file size), the spec hash, the lattice header, the fault
+// identities (kind, name, frozen joints) and the trailing FNV-1a 64 checksum; bounds-checked
+// little-endian reads and writes; reading a file without blocking. Version 2 (time-free,
+// recovery_store.h) and version 3 (time-extended, runtime/time/time_store.h) add their own
+// bodies between the header and the checksum.
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ir/compiled_spec.h"
+#include "runtime/cells/lattice.h"
+#include "runtime/exec/run_control.h"
+
+namespace lc::runtime {
+
+inline constexpr uint64_t kFnv1a64Offset = 0xcbf29ce484222325ull;
+/// FNV-1a 64 of the bytes (the file's checksum), continuing from `state` (the hash of the bytes
+/// before them; the offset basis for none).
+uint64_t fnv1a64(std::string_view bytes, uint64_t state = kFnv1a64Offset);
+
+}  // namespace lc::runtime
+
+namespace lc::runtime::store {
+
+inline constexpr uint32_t kTimeFreeVersion = 2;      ///< recovery_store.h
+inline constexpr uint32_t kTimeExtendedVersion = 3;  ///< runtime/time/time_store.h
+inline constexpr std::size_t kPreambleBytes = 24;    ///< magic, version, reserved, file size
+inline constexpr std::size_t kChecksumBytes = 8;
+inline constexpr std::size_t kSizeOffset = 16;
+
+class ByteWriter {
+ public:
+  template <class T>
+  void put(T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    bytes_.append(b, sizeof(T));
+  }
+  void putBytes(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  void putString(const std::string& s) {
+    put<uint32_t>(static_cast<uint32_t>(s.size()));
+    bytes_ += s;
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+/// Bounds-checked reads; after the first failure every read fails and returns zeros.
+class ByteReader {
+ public:
+  ByteReader(std::string_view bytes, std::size_t pos) : bytes_(bytes), pos_(pos) {}
+  template <class T>
+  T get() {
+    T v{};
+    if (ok_ && pos_ + sizeof(T) <= bytes_.size()) {
+      std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+      pos_ += sizeof(T);
+    } else {
+      ok_ = false;
+    }
+    return v;
+  }
+  std::string_view getBytes(std::size_t n) {
+    if (!ok_ || n > bytes_.size() - pos_) {
+      ok_ = false;
+      return {};
+    }
+    pos_ += n;
+    return bytes_.substr(pos_ - n, n);
+  }
+  std::string getString(std::size_t max_len) {
+    const auto n = get<uint32_t>();
+    if (n > max_len) ok_ = false;
+    return std::string(getBytes(ok_ ? n : 0));
+  }
+  bool ok() const { return ok_; }
+  void invalidate() { ok_ = false; }
+  std::size_t pos() const { return pos_; }
+
+ private:
+  std::string_view bytes_;
+  std::size_t pos_;
+  bool ok_ = true;
+};
+
+/// "'name'", the way messages name a file.
+std::string quoted(const std::string& name);
+StageResult fail(std::string message);
+
+/// Preamble (the size patched by finishFile), spec hash and the lattice header:
+/// n_d, dims, origin, per axis (k0, count, reserved, width, lo), cell count.
+void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
+               const Lattice& lattice, ByteWriter* w);
+/// Patches the file size into the preamble and appends the checksum; returns the bytes.
+std::string finishFile(ByteWriter* w);
+
+/// A fault's identity as stored: u8 kind (0 anchored, 1 static), u8[3] reserved, name, the
+/// frozen joints (u32 count + u32 each, 0-based).
+void putFaultIdentity(const FaultSpec& fault, ByteWriter* w);
+/// Reads one; false (and *r invalidated) on a bad kind or a frozen joint >= dims.
+bool getFaultIdentity(ByteReader* r, int dims, std::string* name, FaultSpec::Kind* kind,
+                      std::vector<int>* frozen);
+
+/// What a decoder needs before trusting the body: the spec hash and the lattice.
+struct FileHeader {
+  uint32_t version = 0;
+  uint64_t spec_hash = 0;
+  int n_d = 0;
+  double origin = 0;
+  Lattice lattice;
+};
+
+/// Checks the envelope (magic, a known version, size, checksum) and decodes the header up to
+/// the end of the lattice; `r` is left just after it, bounded by the body (checksum excluded).
+/// Messages name the file: "'F' is truncated: expected N bytes, found M", "'F' checksum
+/// mismatch: the file is corrupted", "'F' has format version 7; this lcrun reads versions 2
+/// (time-free) and 3 (time-extended) (rerun lcrun)".
+StageResult openFile(std::string_view bytes, const std::string& name, FileHeader* header,
+                     ByteReader* r);
+
+/// The file's bytes, read once, after refusing without blocking anything but a regular file,
+/// a preamble that is not ours or disagrees with the file's size, and a file larger than this
+/// machine's memory ("cannot read 'F': No such file or directory").
+StageResult readFile(const std::string& path, std::string* bytes);
+
+/// FNV-1a 64 of the whole file, from the stored checksum (= the FNV-1a 64 of the body).
+uint64_t fileDigest(std::string_view bytes);
+
+/// kError "'<name>' was written for another spec (hash 0x..., this spec has 0x...); rerun
+/// <rerun>" unless the hashes agree.
+StageResult checkSpecHash(uint64_t stored, uint64_t spec_hash, const std::string& name,
+                          const std::string& rerun);
+
+/// Fault names compared with spaces ignored ("frozen(2, 3)" = "frozen(2,3)").
+bool sameFaultName(const std::string& a, const std::string& b);
+
+}  // namespace lc::runtime::store
