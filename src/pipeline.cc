@@ -184,9 +184,11 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   bool written = ok();
   if (spec.time.extended) {
     // The recovery motions with the time axis (format version 3, docs/recovery_format.md).
-    written = written && put("recovery.lcrec", runtime::encodeTimeRecoveryStore(
-                                                   spec, run->time.table, run->time.rec)) &&
-              writeTimeFiles(*run, put, &error);
+    if (written) {
+      const std::string data = runtime::encodeTimeRecoveryStore(spec, run->time.table, run->time.rec);
+      store_bytes = data.size();
+      written = put("recovery.lcrec", data) && writeTimeFiles(*run, put, &error);
+    }
   } else if (written && run->reached(Stage::kRecovery)) {
     const std::string data = runtime::encodeRecoveryStore(spec, run->table.lattice, run->recovery);
     store_bytes = data.size();
@@ -330,6 +332,11 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   const runtime::CompiledSpec& spec = run.spec();
   if (spec.time.extended) {
     nlohmann::json results = timeResultsJson(spec, run.options, run.time);
+    const uint64_t st_cells = run.time.table.size();
+    results["recovery_stage"] = {
+        {"store_bytes", store_bytes},
+        {"store_bytes_per_space_time_cell",
+         st_cells > 0 ? nlohmann::json(static_cast<double>(store_bytes) / st_cells) : nullptr}};
     bool overflow = false;
     const uint64_t cells = runtime::spaceTimeCells(spec, &overflow);
     results["run"] = {{"id", run.folder.runId()},

@@ -57,6 +57,7 @@ import csv
 import heapq
 import json
 import math
+import os
 import struct
 import subprocess
 import sys
@@ -651,6 +652,9 @@ def main_time(outdir, results):
     check(st["hash"] == int(results["spec"]["hash"], 16), "recovery.lcrec spec hash")
     check(st["n_t"] == n_t and st["horizon"] == horizon, "recovery.lcrec time axis")
     check(st["n_d"] == results["n_d"], "recovery.lcrec n_d")
+    store_bytes = os.path.getsize(f"{outdir}/recovery.lcrec")
+    check(results["recovery_stage"]["store_bytes"] == store_bytes,
+          f"recovery_stage.store_bytes {results['recovery_stage']['store_bytes']}, file {store_bytes}")
     counts = [a["count"] for a in st["axes"]]
     n_q = math.prod(counts)
     check(n_q == st["n_q"] == results["cells"]["q_cells"], "q-cell count")

@@ -23,3 +23,11 @@ foreach(lc_case ${LC_EXPORT_CASES})
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(exports.${lc_name} PROPERTIES LABELS exports TIMEOUT 300)
 endforeach()
+
+# check_exports.py must be able to fail: one exported number changed at a time (time-extended
+# and time-free folders), each copy refused with a message naming it.
+add_test(NAME exports.mutations_refused
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_exports_mutations.py
+                 --lcrun $<TARGET_FILE:lcrun>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(exports.mutations_refused PROPERTIES LABELS exports TIMEOUT 300)
