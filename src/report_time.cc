@@ -82,6 +82,7 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
                             {"certified_gap", num(r.stats.containment_gap)},
                             {"literal_decisions", r.stats.literal_decisions},
                             {"varying_literal_decisions", r.stats.varying_decisions},
+                            {"varying_range_bounds", r.stats.varying_range_bounds},
                             {"whole_formula_calls", r.stats.whole_formula_calls}};
   json faults = json::array();
   for (std::size_t f = 0; f < spec.faults.size(); ++f) {

@@ -279,6 +279,11 @@ CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval>
                                                               : CellStatus::kUnknown;
 }
 
+bool ContainmentEngine::insideByOneBound(const Formula& formula, std::span<const Interval> box) {
+  const PhiBound b = impl_->prepare(formula).fe.bound(box, true);
+  return b.domain_ok && b.hi <= 0;
+}
+
 bool ContainmentOptions::IsValid(std::string* error) const {
   if (mode != ContainmentMode::kFast && mode != ContainmentMode::kCertified) {
     *error = "ContainmentOptions.mode is neither fast nor certified (" +

@@ -62,6 +62,11 @@ class ContainmentEngine {
   ContainmentVerdict classify(const Formula& formula, std::span<const Interval> box,
                               const RunControl* control = nullptr);
 
+  /// True when one interval enclosure of phi over the whole box (no sampling, no splitting)
+  /// proves every point inside: a cheap sufficient test, used to prove a literal over a range
+  /// of time slices at once before classifying slice by slice (runtime/time/).
+  bool insideByOneBound(const Formula& formula, std::span<const Interval> box);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -51,6 +51,7 @@ struct Plan {
 
 struct alignas(64) ThreadTally {
   uint64_t inside = 0, outside = 0, unknown = 0, literal = 0, varying = 0, whole = 0;
+  uint64_t range = 0;  ///< interval bounds of a varying literal over a range of slices
   double gap = 0;
 };
 
@@ -72,7 +73,16 @@ class CellClassifier {
         max_h0_(plan.literals.size()),
         max_h0_bound_(plan.literals.size()),
         varying_(plan.literals.size()),
-        varying_slice_(plan.literals.size(), -1) {
+        varying_slice_(plan.literals.size(), -1),
+        n_t_(spec.time.n_t),
+        range_stamp_(plan.literals.size()),
+        range_proved_(plan.literals.size()) {
+    // Nodes of the binary tree over the slices (heap order, root 1): fewer than 4 * n_t.
+    for (std::size_t l = 0; l < plan.literals.size(); ++l) {
+      if (plan.formula.nodes[plan.literals[l]].time != TimeUse::kVarying) continue;
+      range_stamp_[l].assign(4 * static_cast<std::size_t>(std::max(n_t_, 1)), 0);
+      range_proved_[l].assign(4 * static_cast<std::size_t>(std::max(n_t_, 1)), 0);
+    }
     UtilBoundsOptions u;
     u.certify = !fast_;
     u.starts = fast_ ? 2 : 4;
@@ -88,6 +98,7 @@ class CellClassifier {
   void beginCell(const Lattice& lattice, CellId c, ThreadTally* tally) {
     lattice.box(c, std::span<Interval>(box_.data(), n_));
     std::fill(varying_slice_.begin(), varying_slice_.end(), -1);
+    ++generation_;  // forgets the range proofs of the previous q-cell
     for (std::size_t l = 0; l < plan_.literals.size(); ++l) {
       const Formula::Node& lit = plan_.formula.nodes[plan_.literals[l]];
       if (lit.time == TimeUse::kNone) {
@@ -136,15 +147,51 @@ class CellClassifier {
       }
       case TimeUse::kVarying:
         if (varying_slice_[l] != k_) {
-          box_[n_] = Interval{t_lo_, t_hi_};
-          varying_[l] = engine_.classify(plan_.single[l], box_, control_).status;
           varying_slice_[l] = k_;
-          ++tally_->literal;
-          ++tally_->varying;
+          if (insideOverARange(l)) {
+            varying_[l] = CellStatus::kInside;
+          } else {
+            box_[n_] = Interval{t_lo_, t_hi_};
+            varying_[l] = engine_.classify(plan_.single[l], box_, control_).status;
+            ++tally_->literal;
+            ++tally_->varying;
+          }
         }
         return varying_[l];
     }
     return CellStatus::kUnknown;
+  }
+
+  /// Whether one interval bound proves varying literal l over a range of slices holding k_:
+  /// the ranges of a binary tree over [0, n_t) (the root is the whole horizon, a node's
+  /// children its halves) from the root down to k_'s parent, each tested once per q-cell
+  /// (cached under the cell's generation). A literal far from where it fails (a cell the
+  /// moving obstacle never comes near) is then proved for every slice by one bound; the
+  /// verdicts are those of the slice-by-slice classification or better (inside over a range is
+  /// inside over each slice of it).
+  bool insideOverARange(int l) {
+    const int n_t = n_t_;
+    int node = 1, a = 0, b = n_t;
+    std::vector<uint32_t>& stamp = range_stamp_[l];
+    std::vector<uint8_t>& proved = range_proved_[l];
+    while (b - a > 1) {
+      if (stamp[node] != generation_) {
+        stamp[node] = generation_;
+        box_[n_] = Interval{a * spec_.horizon / n_t, b * spec_.horizon / n_t};
+        proved[node] = engine_.insideByOneBound(plan_.single[l], box_) ? 1 : 0;
+        ++tally_->range;
+      }
+      if (proved[node]) return true;
+      const int m = a + (b - a) / 2;
+      if (k_ < m) {
+        node = 2 * node;
+        b = m;
+      } else {
+        node = 2 * node + 1;
+        a = m;
+      }
+    }
+    return false;
   }
 
   // Three-valued combination (sound both ways: a point failing a conjunct fails the and; a
@@ -185,6 +232,10 @@ class CellClassifier {
   std::vector<double> max_h0_, max_h0_bound_;
   std::vector<CellStatus> varying_;
   std::vector<int> varying_slice_;
+  int n_t_;
+  std::vector<std::vector<uint32_t>> range_stamp_;  ///< per varying literal, per tree node
+  std::vector<std::vector<uint8_t>> range_proved_;
+  uint32_t generation_ = 0;                         ///< q-cells begun (0: none)
   int k_ = 0;
   double t_lo_ = 0, t_hi_ = 0;
   ThreadTally* tally_ = nullptr;
@@ -316,6 +367,7 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
     stats->unknown += t.unknown;
     stats->literal_decisions += t.literal;
     stats->varying_decisions += t.varying;
+    stats->varying_range_bounds += t.range;
     stats->whole_formula_calls += t.whole;
     if (options.containment.mode != ContainmentMode::kFast) {
       stats->containment_gap = std::max(stats->containment_gap, t.gap);

@@ -31,6 +31,9 @@ struct TimeDecomposeStats {
   double containment_gap = 0;
   uint64_t literal_decisions = 0;  ///< per-literal verdicts computed (all kinds)
   uint64_t varying_decisions = 0;  ///< of which per space-time cell (TimeUse::kVarying)
+  /// Interval bounds of a varying literal over a range of slices (one per tree node tested);
+  /// a slice proved inside by one is not classified on its own.
+  uint64_t varying_range_bounds = 0;
   uint64_t whole_formula_calls = 0;  ///< (c, k) classified as a whole (undecided by literals)
   double seconds = 0;
 };

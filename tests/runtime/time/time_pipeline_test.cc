@@ -26,10 +26,14 @@ lang::CompileResult compileSpec(const std::string& name, std::vector<std::string
   return lang::compileSpecFile(std::string(LC_SOURCE_DIR) + "/specs/" + name, options);
 }
 
-TEST(TimeConsistency, ProgressOnlySpecMatchesTheTimeFreeRun) {
-  const lang::CompileResult free_run = compileSpec("planar3r_reach.lc", {"n_d=8"});
-  const lang::CompileResult timed = compileSpec("planar3r_reach.lc", {"n_d=8", "n_t=6"});
-  ASSERT_TRUE(free_run.ok() && timed.ok());
+/// docs/semantics.md 9's consistency property on `spec` at n_d, run time-extended with n_t
+/// slices: compared at no fewer than `min_compared` (c, k).
+void expectConsistentWithTheTimeFreeRun(const std::string& spec, int n_d, int n_t,
+                                        int min_compared) {
+  const std::string nd = "n_d=" + std::to_string(n_d);
+  const lang::CompileResult free_run = compileSpec(spec, {nd});
+  const lang::CompileResult timed = compileSpec(spec, {nd, "n_t=" + std::to_string(n_t)});
+  ASSERT_TRUE(free_run.ok() && timed.ok()) << spec;
   ASSERT_FALSE(free_run.spec.time.extended);
   ASSERT_TRUE(timed.spec.time.extended);
   RunControl control;
@@ -69,8 +73,18 @@ TEST(TimeConsistency, ProgressOnlySpecMatchesTheTimeFreeRun) {
       EXPECT_LE(L_timed, rec.faults[w].L[c] + 1e-9) << "cell " << c << " fault " << w;
     }
   }
-  EXPECT_GT(compared, 1000);
+  EXPECT_GT(compared, min_compared);
 }
+
+TEST(TimeConsistency, ProgressOnlySpecMatchesTheTimeFreeRun) {
+  expectConsistentWithTheTimeFreeRun("planar3r_reach.lc", 8, 6, 1000);
+}
+
+// The Puma reachable task (prox >= t only) at 45 deg cells, 4 slices.
+TEST(TimeConsistency, PumaReachableMatchesTheTimeFreeRun) {
+  expectConsistentWithTheTimeFreeRun("puma560_reachable.lc", 8, 4, 2000);
+}
+
 
 TEST(TimeSoundness, SampledPointsOfInsideCellsSatisfyTheTask) {
   const lang::CompileResult r =
