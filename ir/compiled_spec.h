@@ -3,7 +3,9 @@
 // needs is here as numbers and tapes; no source text, no AST. See docs/semantics.md for the meaning
 // of every field. Angles are radians throughout.
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,6 +111,22 @@ struct OutputSpec {
   std::string where;
 };
 
+/// Which published experiment a spec declares it reproduces (`settings { reproduces = .. }`).
+enum class Reproduction : uint8_t { kNone, kPaperSection5 };
+
+/// What the reports need beyond the tapes (filled by the front end from `settings { goal = ..,
+/// distance_scale = .., reproduces = .. }`; nothing is guessed from param names).
+struct ReportSpec {
+  /// The point the end effector is to reach (mm, base frame): the JI target's distance to it.
+  std::optional<std::array<double, 3>> goal_mm;
+  /// Millimetres per unit of utility (d_max for the paper's proximity, eq. 13): "mm" figures.
+  double distance_scale_mm = std::numeric_limits<double>::quiet_NaN();
+  /// The experiment the spec says it reproduces; the reports check the spec against it before
+  /// they put its published figures beside the run's (src/paper_experiment.h).
+  Reproduction reproduces = Reproduction::kNone;
+  std::string reproduces_where;  ///< "file:line:col" of the declaration
+};
+
 /// A parameter's final value (after --set), for reports.
 struct ParamValue {
   std::string name;
@@ -162,6 +180,7 @@ struct CompiledSpec {
   BaselineSpec baseline;
   std::vector<ParamValue> params;
   OutputSpec output;
+  ReportSpec report;
 };
 
 }  // namespace lc::runtime

@@ -8,7 +8,9 @@ namespace lc::lang {
 namespace {
 
 /// Settings whose value is a word, not an expression (checked where the setting is lowered).
-bool isWordSetting(const std::string& key) { return key == "containment" || key == "longevity"; }
+bool isWordSetting(const std::string& key) {
+  return key == "containment" || key == "longevity" || key == "reproduces";
+}
 
 std::string plural(std::size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");

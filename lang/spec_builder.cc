@@ -59,6 +59,7 @@ void SpecBuilder::run() {
   lowerPaths();
   lowerBaseline();
   lowerOutput();
+  lowerReport();
   // Extremum params still to compute: the box is the task joints' lattice limits.
   for (ExtremumRequest& r : env_.requests) {
     for (const runtime::JointSpec& j : spec_.joints) {

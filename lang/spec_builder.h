@@ -48,6 +48,7 @@ class SpecBuilder {
   void lowerPaths();
   void lowerBaseline();
   void lowerOutput();
+  void lowerReport();
   // lang/lower_faults.cc
   void lowerFaults();
   void expandFault(const FaultItem& f, std::size_t clause, Bindings* bound,

@@ -1,10 +1,12 @@
 #include "src/paths_report.h"
 
 #include "src/cells_csv.h"
+#include "src/paper_experiment.h"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 
 namespace lc::cli {
 
@@ -42,12 +44,31 @@ std::string faultName(const runtime::CompiledSpec& spec, int w) {
              ? spec.faults[static_cast<std::size_t>(w)].name : "";
 }
 
-/// A scalar param's value, NaN if the spec has none of that name.
-double scalarParam(const runtime::CompiledSpec& spec, const char* name) {
-  for (const auto& p : spec.params) {
-    if (p.name == name && p.value.size() == 1) return p.value[0];
+/// The paper's section 5 figures (Ralph & Pai, Fig. 4 and its text), one per row of the
+/// comparison table, printed only beside the paper's experiment (src/paper_experiment.h).
+struct PaperFigure {
+  const char* row;
+  const char* value;
+};
+constexpr PaperFigure kPaperSection5[] = {
+    {"", "paper"},
+    {"path length (steps) FT / JI", "20 / 20"},
+    {"mean Lw FT", "0.907"},
+    {"mean Lw JI", "0.849"},
+    {"mean Lw difference FT - JI", "0.058 (106 mm)"},
+    {"largest Lw difference (step)", "0.114 (11)"},
+    {"FT Lw = 1 from step", "14 (to the end)"},
+    {"JI Lw = 1 from step", "19"},
+    {"util at step 14 FT / JI", "0.365 / 0.653"},
+    {"FT mean util over steps 1-11", "~0.725"},
+};
+
+/// The paper's figure for a row of the table ("" for a row the paper has no figure for).
+std::string paperFigure(const char* row) {
+  for (const PaperFigure& f : kPaperSection5) {
+    if (std::string_view(row) == f.row) return f.value;
   }
-  return NAN;
+  return "";
 }
 
 /// Mean util (util_lo) over steps [from, to] (1-based, inclusive) of a path, NaN if empty.
@@ -107,9 +128,10 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["ft_mean_Lw"] = num(s.ft_mean_Lw);
   j["ji_mean_Lw"] = num(s.ji_mean_Lw);
   j["mean_Lw_difference"] = num(s.ft_mean_Lw - s.ji_mean_Lw);
-  const double d_max = scalarParam(spec, "d_max");
-  // prox = (d_max - distance) / d_max: a Lw difference times d_max is millimetres (paper 5).
-  j["mean_Lw_difference_mm"] = num((s.ft_mean_Lw - s.ji_mean_Lw) * d_max);
+  // settings { distance_scale }: mm per unit of utility (d_max for the paper's proximity, whose
+  // Lw difference times d_max is millimetres, paper 5); null without it.
+  j["mean_Lw_difference_mm"] =
+      num((s.ft_mean_Lw - s.ji_mean_Lw) * spec.report.distance_scale_mm);
   j["max_Lw_gap"] = num(s.max_Lw_gap);
   j["max_Lw_gap_step"] = stepOrNull(s.max_Lw_gap_step);
   j["ft_first_Lw1_step"] = stepOrNull(s.ft_first_Lw1_step);
@@ -124,6 +146,15 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
                                ? json{{"step", s.ft_dip_step}, {"Lw", num(s.ft_dip_Lw)}}
                                : json(nullptr);
   return j;
+}
+
+json paperComparisonJson(const runtime::CompiledSpec& spec) {
+  const PaperComparison c = comparePaperExperiment(spec);
+  if (!c.declared) return nullptr;
+  return {{"declared", "paper_section5"},
+          {"where", spec.report.reproduces_where},
+          {"shown", c.shown()},
+          {"differences", c.differences}};
 }
 
 void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
@@ -171,6 +202,7 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
     p["ji_target"] = nullptr;
   }
   p["warnings"] = r.warnings;
+  p["paper_comparison"] = paperComparisonJson(spec);
   (*out)["paths"] = p;
 }
 
@@ -215,7 +247,7 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
 
 std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::PathsResult& r) {
   const runtime::PathSummary& s = r.summary;
-  const double d_max = scalarParam(spec, "d_max");
+  const double d_max = spec.report.distance_scale_mm;
   char line[200];
   std::ostringstream o;
   auto f3 = [](double v) {
@@ -225,46 +257,45 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
     return std::string(b);
   };
   auto st = [](int step) { return step > 0 ? std::to_string(step) : std::string("never"); };
-  // The paper's column only for its experiment (the Puma with frozen(1) .. frozen(5)): other
-  // robots' or faults' figures have nothing to compare with.
-  bool paper = spec.robot_name == "puma560" && spec.faults.size() == 5;
-  for (std::size_t w = 0; paper && w < spec.faults.size(); ++w) {
-    paper = spec.faults[w].kind == runtime::FaultSpec::Kind::kFrozen &&
-            spec.faults[w].frozen == std::vector<int>{static_cast<int>(w)};
-  }
-  auto row = [&](const char* what, const std::string& theirs, const std::string& ours) {
-    if (paper) {
-      std::snprintf(line, sizeof line, "  %-34s %-16s %s\n", what, theirs.c_str(), ours.c_str());
+  // The paper's column only for its experiment, declared and checked (src/paper_experiment.h).
+  const PaperComparison paper = comparePaperExperiment(spec);
+  auto row = [&](const char* what, const std::string& ours) {
+    if (paper.shown()) {
+      std::snprintf(line, sizeof line, "  %-34s %-16s %s\n", what, paperFigure(what).c_str(),
+                    ours.c_str());
     } else {
       std::snprintf(line, sizeof line, "  %-34s %s\n", what, ours.c_str());
     }
     o << line;
   };
-  o << (paper ? "FT path vs joint-interpolated (JI) motion, beside the paper's section 5:\n"
-              : "FT path vs joint-interpolated (JI) motion:\n");
-  row("", "paper", "this run");
-  row("path length (steps) FT / JI", "20 / 20",
+  o << (paper.shown() ? "FT path vs joint-interpolated (JI) motion, beside the paper's section 5:\n"
+                      : "FT path vs joint-interpolated (JI) motion:\n");
+  if (paper.declared && !paper.shown()) {
+    o << "  no paper column: the spec declares 'reproduces = paper_section5' ("
+      << spec.report.reproduces_where << ") but is not the paper's experiment:\n";
+    for (const std::string& d : paper.differences) o << "    - " << d << "\n";
+  }
+  row("", "this run");
+  row("path length (steps) FT / JI",
       std::to_string(r.ft.size()) + " / " + std::to_string(r.ji.size()));
-  row("mean Lw FT", "0.907", f3(s.ft_mean_Lw));
-  row("mean Lw JI", "0.849", f3(s.ji_mean_Lw));
+  row("mean Lw FT", f3(s.ft_mean_Lw));
+  row("mean Lw JI", f3(s.ji_mean_Lw));
   std::string diff = f3(s.ft_mean_Lw - s.ji_mean_Lw);
   if (!std::isnan(d_max) && !std::isnan(s.ft_mean_Lw - s.ji_mean_Lw)) {
     std::snprintf(line, sizeof line, " (%.0f mm)", (s.ft_mean_Lw - s.ji_mean_Lw) * d_max);
     diff += line;
   }
-  row("mean Lw difference FT - JI", "0.058 (106 mm)", diff);
-  row("largest Lw difference (step)", "0.114 (11)",
-      f3(s.max_Lw_gap) + " (" + st(s.max_Lw_gap_step) + ")");
+  row("mean Lw difference FT - JI", diff);
+  row("largest Lw difference (step)", f3(s.max_Lw_gap) + " (" + st(s.max_Lw_gap_step) + ")");
   auto from = [&st](int first, int to_end) {
     if (first == 0 || first == to_end) return st(first);
     return st(first) + " (stays 1 from " + st(to_end) + ")";
   };
-  row("FT Lw = 1 from step", "14 (to the end)", from(s.ft_first_Lw1_step, s.ft_Lw1_to_end_step));
-  row("JI Lw = 1 from step", "19", from(s.ji_first_Lw1_step, s.ji_Lw1_to_end_step));
-  if (paper) {
-    row("util at step 14 FT / JI", "0.365 / 0.653",
-        f3(utilAt(r.ft, 14)) + " / " + f3(utilAt(r.ji, 14)));
-    row("FT mean util over steps 1-11", "~0.725", f3(meanUtil(r.ft, 1, 11)));
+  row("FT Lw = 1 from step", from(s.ft_first_Lw1_step, s.ft_Lw1_to_end_step));
+  row("JI Lw = 1 from step", from(s.ji_first_Lw1_step, s.ji_Lw1_to_end_step));
+  if (paper.shown()) {
+    row("util at step 14 FT / JI", f3(utilAt(r.ft, 14)) + " / " + f3(utilAt(r.ji, 14)));
+    row("FT mean util over steps 1-11", f3(meanUtil(r.ft, 1, 11)));
   }
   if (s.ji_violations > 0) {
     std::snprintf(line, sizeof line,

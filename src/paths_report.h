@@ -27,12 +27,17 @@ nlohmann::json summaryJson(const runtime::CompiledSpec& spec, const runtime::Pat
 void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
                   const runtime::PathsResult& r, nlohmann::json* out);
 
+/// results.json paths.paper_comparison: null when the spec declares no reproduction, else
+/// {"declared", "where", "shown", "differences"} (src/paper_experiment.h).
+nlohmann::json paperComparisonJson(const runtime::CompiledSpec& spec);
+
 /// CSV of a path: header step,cell,q1_deg..qn_deg,util,util_hi,Lw,perf,worst_fault,
 /// endpoint_cell,endpoint_hops,endpoint_q1_deg..endpoint_qn_deg (+ x_mm,y_mm,z_mm and
 /// endpoint_x_mm.. when the spec has positions). Empty fields where a value is undefined.
 std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<runtime::PathStep>& p);
 
-/// The terminal comparison of FT, JI and the paper's figures (a fixed-width table).
+/// The terminal comparison of FT and JI (a fixed-width table), with the paper's figures beside
+/// them only for the paper's experiment; a spec that declares it but differs gets the reasons.
 std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::PathsResult& r);
 
 }  // namespace lc::cli

@@ -160,12 +160,10 @@ void findTarget(const CompiledSpec& spec, const CellTable& cells, std::span<cons
                               jiSeeds(cells, start, spec.horizon - spec.goal_tol), options);
   if (!r->ji_target.ok) return;
   r->ji_target_position = probe.at(r->ji_target.q);
-  for (const ParamValue& p : spec.params) {
-    if (p.name == "goal" && p.value.size() == 3 && r->ji_target_position) {
-      const auto& x = *r->ji_target_position;
-      r->ji_target_goal_distance_mm = std::hypot(x[0] - p.value[0], x[1] - p.value[1],
-                                                 x[2] - p.value[2]);
-    }
+  if (spec.report.goal_mm && r->ji_target_position) {  // settings { goal = .. }
+    const auto& x = *r->ji_target_position;
+    const auto& g = *spec.report.goal_mm;
+    r->ji_target_goal_distance_mm = std::hypot(x[0] - g[0], x[1] - g[1], x[2] - g[2]);
   }
 }
 

@@ -195,7 +195,46 @@ void checkRun(const fs::path& out, std::size_t n = 5, bool ft_ge_ji = true) {
   EXPECT_GT(countOf(slice, "<rect"), slice_cells);
 }
 
-TEST(RunEndToEnd, LiteralPumaSpec) { checkRun(runPipeline("specs/puma560.lc", "puma560")); }
+/// The terminal output of a runPipeline run.
+std::string stdoutOf(const fs::path& out) { return readFile(out.string() + ".stdout"); }
+
+TEST(RunEndToEnd, LiteralPumaSpec) {
+  const fs::path out = runPipeline("specs/puma560.lc", "puma560");
+  checkRun(out);
+  // It declares the paper's experiment, but n_d = 10 is not the paper's 20: no paper column,
+  // and the table says why (issue 16 item 8).
+  const std::string text = stdoutOf(out);
+  EXPECT_EQ(text.find("beside the paper"), std::string::npos) << text;
+  EXPECT_NE(text.find("no paper column: the spec declares 'reproduces = paper_section5'"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("the lattice is n_d = 10"), std::string::npos) << text;
+  const json r = json::parse(readFile(out / "results.json"));
+  EXPECT_EQ(r["paths"]["paper_comparison"]["shown"], false);
+  EXPECT_EQ(r["paths"]["paper_comparison"]["differences"].size(), 1u)
+      << r["paths"]["paper_comparison"].dump();
+  EXPECT_NEAR(r["summary"]["mean_Lw_difference_mm"].get<double>(),
+              r["summary"]["mean_Lw_difference"].get<double>() * 1826, 1e-9);
+}
+
+// A Puma spec with another goal, and the obstacle spec: never the paper's figures beside them.
+TEST(RunEndToEnd, MovedGoalAndObstacleGetNoPaperColumn) {
+  const fs::path moved = runPipeline("specs/puma560.lc", "puma560_moved_goal",
+                                     "--set n_d=8 --set goal=[55,-430,1372]");
+  std::string text = stdoutOf(moved);
+  EXPECT_EQ(text.find("beside the paper"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0.907"), std::string::npos) << text;  // the paper's mean Lw FT
+  EXPECT_NE(text.find("the goal is (55, -430, 1372) mm, the paper's (55, -430, 1472)"),
+            std::string::npos) << text;
+  const fs::path obstacle =
+      runPipeline("specs/puma560_obstacle.lc", "puma560_obstacle_table", "--set n_d=8");
+  text = stdoutOf(obstacle);
+  EXPECT_NE(text.find("FT path vs joint-interpolated (JI) motion:"), std::string::npos) << text;
+  EXPECT_EQ(text.find("beside the paper"), std::string::npos) << text;
+  EXPECT_EQ(text.find("0.907"), std::string::npos) << text;
+  EXPECT_EQ(text.find("no paper column"), std::string::npos) << text;  // declares nothing
+  const json r = json::parse(readFile(obstacle / "results.json"));
+  EXPECT_TRUE(r["paths"]["paper_comparison"].is_null());
+}
 
 TEST(RunEndToEnd, PumaFromUrdf) {
   checkRun(runPipeline("specs/puma560_urdf.lc", "puma560_urdf"));

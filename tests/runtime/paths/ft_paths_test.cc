@@ -51,10 +51,7 @@ Problem makeProblem() {
   p.spec.faults.push_back({"frozen(1)", FaultSpec::Kind::kFrozen, {0}, {}, ""});
   p.spec.paths.push_back({"ft", {170 * kDeg, 170 * kDeg}, 2.0, "disc.lc:9:1"});
   p.spec.baseline.joint_interpolated = true;
-  runtime::ParamValue d_max;
-  d_max.name = "d_max";
-  d_max.value = {10.0};
-  p.spec.params.push_back(d_max);
+  p.spec.report.distance_scale_mm = 10.0;
   CellTable& t = p.cells;
   t.lattice = Lattice(p.spec.joints, 8, -M_PI);
   const CellId n = t.lattice.cellCount();
