@@ -94,6 +94,10 @@ struct PathSpec {
   std::vector<double> start;      ///< radians, one per task joint
   double snap_max_cells = 2.0;    ///< snap distance in cell widths (docs/semantics.md 6)
   std::string where;
+  /// `path .. to [..]`: the end (radians, one per task joint, within the lattice); V0 is then
+  /// the inside cell holding it (docs/semantics.md 6). Empty: V0 = the cells of maximal perf.
+  std::vector<double> end;
+  std::string end_where;          ///< "file:line:col" of the end, for the paths stage's errors
 };
 
 struct BaselineSpec {

@@ -176,6 +176,7 @@ struct PerfItem {
 struct PathItem {
   Ident name;
   ExprPtr start;
+  ExprPtr end;                   ///< `to [..]`, or null (V0 by perf)
   std::vector<Setting> options;  ///< e.g. snap_max (in cell widths)
 };
 

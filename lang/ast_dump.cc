@@ -120,7 +120,8 @@ class Dumper {
   std::string node(const OutputItem& n) { return "(output" + settings(n.settings) + ")"; }
   std::string node(const PerfItem& n) { return "(perf " + expr(*n.value) + ")"; }
   std::string node(const PathItem& n) {
-    return "(path " + ident(n.name) + " " + expr(*n.start) + settings(n.options) + ")";
+    return "(path " + ident(n.name) + " " + expr(*n.start) + (n.end ? " to " + expr(*n.end) : "") +
+           settings(n.options) + ")";
   }
   std::string node(const BaselineItem& n) {
     return "(baseline " + ident(n.method) + (n.target ? " to " + expr(*n.target) : "") + ")";

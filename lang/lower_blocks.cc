@@ -529,13 +529,33 @@ void SpecBuilder::lowerPaths() {
       continue;
     }
     seen.push_back(p);
-    runtime::PathSpec path{p->name.text, {}, 2.0, file_.where(p->name.range.begin)};
+    runtime::PathSpec path{p->name.text, {}, 2.0, file_.where(p->name.range.begin),
+                           {}, {}};
     const auto start =
         constantAngles(*p->start, "the start of path '" + p->name.text + "'", "a path start");
     const bool ok = start.has_value();
     if (ok) {
       path.start = *start;
       warnOutsideLattice(*p->start, path.start, "the start of path '" + p->name.text + "'");
+    }
+    // `to [..]` (docs/semantics.md 6): V0 is the inside cell holding the end, so the end must lie
+    // in the lattice; whether its cell is inside is known after the decomposition.
+    bool end_ok = true;
+    if (p->end) {
+      const std::string what = "the end of path '" + p->name.text + "'";
+      const auto end = constantAngles(*p->end, what, "a path end");
+      end_ok = end && warnOutsideLattice(*p->end, *end, what, true);
+      if (end_ok && spec_.time.extended) {
+        error(p->end->range, what + " is named, but this spec is time-extended (" +
+                                 spec_.time.reason + "), whose FT path goes to the latest slice "
+                                 "it can reach (docs/semantics.md 9); a named end is for "
+                                 "time-free specs");
+        end_ok = false;
+      }
+      if (end_ok) {
+        path.end = *end;
+        path.end_where = file_.where(p->end->range.begin);
+      }
     }
     std::vector<const Setting*> keys;
     for (const Setting& s : p->options) {
@@ -547,7 +567,7 @@ void SpecBuilder::lowerPaths() {
         path.snap_max_cells = *x;
       }
     }
-    if (ok) spec_.paths.push_back(std::move(path));
+    if (ok && end_ok) spec_.paths.push_back(std::move(path));
   }
 }
 
@@ -580,23 +600,31 @@ std::optional<std::vector<double>> SpecBuilder::constantAngles(const Expr& e,
   return out;
 }
 
-void SpecBuilder::warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
-                                     const std::string& what) {
+bool SpecBuilder::warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
+                                     const std::string& what, bool is_error) {
+  bool inside = true;
   for (std::size_t i = 0; i < angles.size() && i < spec_.joints.size(); ++i) {
     const runtime::JointSpec& j = spec_.joints[i];
     const double x = angles[i];
     if (x >= j.lo - 1e-12 && x <= j.hi + 1e-12) continue;
+    inside = false;
     const bool literal = e.kind == ExprKind::kVector && e.args.size() == angles.size();
     const std::string named = "q[" + std::to_string(j.robot_index + 1) + "]";
-    diags_.warning(&file_, literal ? e.arg(i).range : e.range,
-                   what + " is outside the " +
-                       (joint_limits_ ? "joint limits: " : "lattice: ") +
-                       (j.name == named ? named : "joint '" + j.name + "' (" + named + ")") +
-                       " is at " + degreesText(x) +
-                       (joint_limits_ ? ", its limits are " : ", the lattice spans ") +
-                       degreesText(j.lo) + " to " + degreesText(j.hi) +
-                       (joint_limits_ ? "" : " (joint_limits = false)"));
+    std::string message = what + " is outside the " +
+                          (joint_limits_ ? "joint limits: " : "lattice: ") +
+                          (j.name == named ? named : "joint '" + j.name + "' (" + named + ")") +
+                          " is at " + degreesText(x) +
+                          (joint_limits_ ? ", its limits are " : ", the lattice spans ") +
+                          degreesText(j.lo) + " to " + degreesText(j.hi) +
+                          (joint_limits_ ? "" : " (joint_limits = false)");
+    const SourceRange at = literal ? e.arg(i).range : e.range;
+    if (is_error) {
+      diags_.error(&file_, at, std::move(message));
+    } else {
+      diags_.warning(&file_, at, std::move(message));
+    }
   }
+  return inside;
 }
 
 void SpecBuilder::lowerBaseline() {

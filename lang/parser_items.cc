@@ -208,7 +208,7 @@ ItemNode Parser::parsePerf(const Token& keyword) {
   return p;
 }
 
-// path -> 'path' NAME 'from' expr { setting }
+// path -> 'path' NAME 'from' expr [ 'to' expr ] { setting }   ('to' is a contextual word)
 ItemNode Parser::parsePath() {
   PathItem p;
   p.name = parseName("'path'");
@@ -219,6 +219,10 @@ ItemNode Parser::parsePath() {
     return p;
   }
   p.start = parseExpr();
+  if (!panic_ && check(TokenKind::kIdent) && text(cur()) == "to") {
+    advance();
+    p.end = parseExpr();
+  }
   while (!panic_ && check(TokenKind::kIdent)) p.options.push_back(parseSetting());
   return p;
 }

@@ -126,6 +126,7 @@ void SymbolTable::checkItem(const Item& item) {
           checkExpr(*node.value, &locals);
         } else if constexpr (std::is_same_v<T, PathItem>) {
           checkExpr(*node.start, nullptr);
+          if (node.end) checkExpr(*node.end, nullptr);
           for (const Setting& s : node.options) checkExpr(*s.value, nullptr);
         } else if constexpr (std::is_same_v<T, BaselineItem>) {
           if (node.target) checkExpr(*node.target, nullptr);

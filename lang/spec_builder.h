@@ -68,10 +68,11 @@ class SpecBuilder {
   /// `construct` names the place for the lowerer's messages ("a path start").
   std::optional<std::vector<double>> constantAngles(const Expr& e, const std::string& what,
                                                     const char* construct);
-  /// Warns (located at the element when `e` is a vector literal) for each angle outside its
-  /// joint's limits, or outside the lattice when joint_limits = false.
-  void warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
-                          const std::string& what);
+  /// Warns (or, with `is_error`, reports an error; located at the element when `e` is a vector
+  /// literal) for each angle outside its joint's limits, or outside the lattice when
+  /// joint_limits = false. True if every angle is inside.
+  bool warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
+                          const std::string& what, bool is_error = false);
   /// Reports duplicate and unknown keys of a settings block; true if `s` is to be used.
   bool checkKey(const Setting& s, const std::vector<std::string>& keys, const char* block,
                 std::vector<const Setting*>* seen);

@@ -36,9 +36,16 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   const runtime::DecomposeStats& s = run.stats;
   fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
              s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.containment.mode));
-  fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
-             spec.faults.size(), run.paths.tree.v0.size(), run.paths.tree.max_perf,
-             run.paths.tree.order.size());
+  const runtime::PathsResult& p = run.paths;
+  if (p.end_cell != runtime::kNoCell) {  // `path .. to [..]`: V0 is the end's cell
+    fmt::print("faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
+               "connected to it: {}\n",
+               spec.faults.size(), p.end_cell, p.perf[p.end_cell], p.tree.max_perf,
+               p.tree.order.size());
+  } else {
+    fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
+               spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.order.size());
+  }
   fmt::print("{}", violatedFaultLines(spec, run.recovery));
   printTimings(run);
   if (!run.paths.has_ft) fmt::print("{}\n", run.paths.ft_message);

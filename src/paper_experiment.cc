@@ -161,6 +161,10 @@ PaperComparison comparePaperExperiment(const runtime::CompiledSpec& spec) {
     start = std::abs(spec.paths[0].start[j] / kDeg - kStartDeg[j]) <= 1e-9;
   }
   if (!start) diff.push_back("the path does not start at (-171, -171, 27, 153, -27) deg");
+  if (!spec.paths.empty() && !spec.paths[0].end.empty()) {
+    diff.push_back("the path names its end ('to [..]'); the paper's goes to the cells of "
+                   "maximal perf");
+  }
   if (!spec.baseline.joint_interpolated) diff.push_back("there is no JI baseline");
   return c;
 }

@@ -169,7 +169,18 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   p["perf"] = spec.perf.is_default ? "eq. 15" : "custom (" + spec.perf.where + ")";
   p["horizon"] = spec.horizon;
   p["goal_tol"] = spec.goal_tol;  // also V0's tie tolerance (docs/semantics.md 6)
-  p["v0"] = {{"cells", r.tree.v0.size()}, {"max_perf", num(r.tree.max_perf)}};
+  // docs/semantics.md 6: V0 is the cells of maximal perf, or the cell of the path's named end.
+  p["v0"] = {{"cells", r.tree.v0.size()},
+             {"max_perf", num(r.tree.max_perf)},
+             {"rule", r.end_cell == runtime::kNoCell ? "max perf within goal_tol"
+                                                     : "the path's end"}};
+  if (!spec.paths.empty() && !spec.paths.front().end.empty()) {
+    p["end"] = {{"q_deg", degrees(spec.paths.front().end)},
+                {"cell", r.end_cell == runtime::kNoCell ? json(nullptr) : json(r.end_cell)},
+                {"perf", r.end_cell == runtime::kNoCell ? json(nullptr) : num(r.perf[r.end_cell])}};
+  } else {
+    p["end"] = nullptr;
+  }
   p["reached_cells"] = r.tree.order.size();
   p["has_ft_path"] = r.has_ft;
   p["ft_message"] = r.ft_message.empty() ? json(nullptr) : json(r.ft_message);

@@ -407,11 +407,13 @@ def check_paths(cells, by_x, counts, results, outdir):
     # docs/semantics.md 6: a dip below the path's best Lw after it first reached it is reported.
     lws = [num(s["Lw"]) for s in ft]
     defined = [i for i in range(len(lws)) if not math.isnan(lws[i])]
-    best_i = max(defined, key=lambda i: (lws[i], -i)) if defined else len(lws)
-    later = [(lws[i], i) for i in defined if i > best_i and lws[i] < lws[best_i] - goal_tol]
+    # The best is the path's largest Lw; its step the first within goal_tol of it.
+    best = max(lws[i] for i in defined) if defined else math.nan
+    best_i = min(i for i in defined if lws[i] >= best - goal_tol) if defined else len(lws)
+    later = [(lws[i], i) for i in defined if i > best_i and lws[i] < best - goal_tol]
     dip = summary["ft_dip_after_best"]
     if defined:
-        check(summary["ft_best_Lw"] == lws[best_i] and summary["ft_best_Lw_step"] == best_i + 1,
+        check(summary["ft_best_Lw"] == best and summary["ft_best_Lw_step"] == best_i + 1,
               f"summary ft_best_Lw {summary['ft_best_Lw']} at {summary['ft_best_Lw_step']}")
     if later:
         lw, i = min(later)

@@ -56,19 +56,24 @@ int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry&
   return store.compare(a.label, b.label);
 }
 
-}  // namespace
+/// The largest perf, NaN when no vertex has one.
+double maxPerf(std::span<const double> perf) {
+  double m = std::numeric_limits<double>::quiet_NaN();
+  for (double p : perf) {
+    if (!std::isnan(p) && (std::isnan(m) || p > m)) m = p;
+  }
+  return m;
+}
 
-SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control,
-                                double v0_tolerance) {
+/// The search from the sources (ascending vertices with a perf), as the header describes.
+SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighbours,
+                         int max_degree, std::vector<uint32_t> sources,
+                         const RunControl* control) {
   const auto n = static_cast<uint32_t>(perf.size());
   SortedMinTree tree;
   tree.parent.assign(n, kNoVertex);
   tree.rank.assign(n, -1);
-  tree.max_perf = std::numeric_limits<double>::quiet_NaN();
-  for (double p : perf) {
-    if (!std::isnan(p) && (std::isnan(tree.max_perf) || p > tree.max_perf)) tree.max_perf = p;
-  }
+  tree.max_perf = maxPerf(perf);
   if (std::isnan(tree.max_perf)) return tree;
 
   uint32_t universe = 0;
@@ -82,8 +87,7 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
     return c != 0 ? c < 0 : a.vertex > b.vertex;
   };
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
-  for (uint32_t v = 0; v < n; ++v) {
-    if (std::isnan(perf[v]) || perf[v] < tree.max_perf - v0_tolerance) continue;
+  for (uint32_t v : sources) {
     tree.v0.push_back(v);
     label[v] = store.insert(LabelStore::kEmpty, value_index[v]);
     state[v] = 1;
@@ -127,6 +131,31 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
     }
   }
   return tree;
+}
+
+}  // namespace
+
+SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
+                                int max_degree, const RunControl* control,
+                                double v0_tolerance) {
+  const double max_perf = maxPerf(perf);
+  std::vector<uint32_t> sources;
+  for (uint32_t v = 0; v < perf.size(); ++v) {
+    if (!std::isnan(perf[v]) && perf[v] >= max_perf - v0_tolerance) sources.push_back(v);
+  }
+  return searchFrom(perf, neighbours, max_degree, std::move(sources), control);
+}
+
+SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
+                                    int max_degree, std::span<const uint32_t> sources,
+                                    const RunControl* control) {
+  std::vector<uint32_t> v0;
+  for (uint32_t v : sources) {
+    if (v < perf.size() && !std::isnan(perf[v])) v0.push_back(v);
+  }
+  std::sort(v0.begin(), v0.end());
+  v0.erase(std::unique(v0.begin(), v0.end()), v0.end());
+  return searchFrom(perf, neighbours, max_degree, std::move(v0), control);
 }
 
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {

@@ -58,6 +58,13 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
                                 int max_degree, const RunControl* control = nullptr,
                                 double v0_tolerance = kV0Tolerance);
 
+/// The same search with V0 given: `sources` (a path's named end, docs/semantics.md 6: the
+/// inside cell holding `path .. to [..]`); sources without a perf are ignored. max_perf is still
+/// the maximum over all vertices (for reports).
+SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
+                                    int max_degree, std::span<const uint32_t> sources,
+                                    const RunControl* control = nullptr);
+
 /// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);
 

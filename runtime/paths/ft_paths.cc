@@ -250,6 +250,37 @@ std::string limitsNote(const CompiledSpec& spec, std::span<const double> q) {
   return note;
 }
 
+/// The inside cell holding the path's named end (docs/semantics.md 6: V0 for `to [..]`; on a
+/// lattice plane, the holding inside cell of best perf, ties by id). kNoCell and an error in
+/// r->status when no inside cell's closed box holds it.
+CellId locateEnd(const CompiledSpec& spec, const CellTable& cells, const PathSpec& ps,
+                 PathsResult* r) {
+  const SnapResult snap = snapToInside(cells, ps.end, 0.0, "path '" + ps.name + "' end", r->perf);
+  if (snap.ok && snap.contained) return snap.cell;
+  std::string why;
+  const CellId holder = cells.lattice.containing(ps.end);
+  if (holder == kNoCell) {
+    why = "it lies in no cell of the lattice";
+  } else {
+    why = "the cell holding it, " + std::to_string(holder) + ", is " +
+          (cells.status[holder] == CellStatus::kOutside
+               ? std::string("outside the task")
+               : std::string("unknown (its containment was not decided; a larger split_depth "
+                             "or n_d may decide it)"));
+  }
+  std::string q;
+  for (std::size_t j = 0; j < ps.end.size(); ++j) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%s%.6g", j ? ", " : "", ps.end[j] * 180.0 / M_PI);
+    q += b;
+  }
+  r->status = {StageStatus::kError, (ps.end_where.empty() ? "" : ps.end_where + ": ") +
+                                        "the end of path '" + ps.name + "', (" + q +
+                                        ") deg, is in no inside cell: " + why +
+                                        limitsNote(spec, ps.end)};
+  return kNoCell;
+}
+
 /// FT part: snap the start (docs/semantics.md 6: on a lattice plane, the holding inside cell of best
 /// perf), set where both motions start, read the path from the tree.
 void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
@@ -273,11 +304,18 @@ void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
   const std::vector<uint32_t> path = pathToV0(r->tree, start);
   if (path.empty()) {
     r->best_perf_reachable = bestPerfInComponent(cells.lattice, r->perf, start);
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "no fault tolerant path: the start cell's component holds no V0 cell (max perf "
-                  "%.6g; best perf reachable from the start %.6g)",
-                  r->tree.max_perf, r->best_perf_reachable);
+    char buf[220];
+    if (ps.end.empty()) {
+      std::snprintf(buf, sizeof buf,
+                    "no fault tolerant path: the start cell's component holds no V0 cell (max "
+                    "perf %.6g; best perf reachable from the start %.6g)",
+                    r->tree.max_perf, r->best_perf_reachable);
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "no fault tolerant path: the path's end (cell %u) is not connected to the "
+                    "start cell through inside cells (best perf reachable from the start %.6g)",
+                    r->end_cell, r->best_perf_reachable);
+    }
     r->ft_message = buf;
     return;
   }
@@ -404,9 +442,15 @@ PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<Pa
   for (const PathStep& st : ji) s.ji_violations += st.violates ? 1 : 0;
   for (std::size_t i = 0; i < ft.size(); ++i) {
     if (std::isnan(ft[i].Lw)) continue;
-    if (s.ft_best_Lw_step == 0 || ft[i].Lw > s.ft_best_Lw) {
-      s.ft_best_Lw = ft[i].Lw;
+    if (s.ft_best_Lw_step == 0 || ft[i].Lw > s.ft_best_Lw) s.ft_best_Lw = ft[i].Lw;
+    if (s.ft_best_Lw_step == 0) s.ft_best_Lw_step = static_cast<int>(i) + 1;
+  }
+  // The first step whose Lw is the best within goal_tol (docs/semantics.md 6: values within the
+  // tolerance are equal), so a dip after Lw = 1 - 1e-9 is not hidden by a later exact 1.
+  for (std::size_t i = 0; i < ft.size(); ++i) {
+    if (!std::isnan(ft[i].Lw) && ft[i].Lw >= s.ft_best_Lw - goal_tol) {
       s.ft_best_Lw_step = static_cast<int>(i) + 1;
+      break;
     }
   }
   for (std::size_t i = static_cast<std::size_t>(std::max(s.ft_best_Lw_step, 1)); i < ft.size();
@@ -426,9 +470,25 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
   r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
   if (!r.status.ok()) return r;
   const Lattice& lat = cells.lattice;
-  // docs/semantics.md 6 (revised): V0 ties within goal_tol.
-  r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control,
-                             spec.goal_tol);
+  const PathSpec* named = spec.paths.empty() || spec.paths.front().end.empty()
+                              ? nullptr : &spec.paths.front();
+  if (named && named->end.size() != spec.joints.size()) {
+    r.status = {StageStatus::kError, named->end_where + ": the end has " +
+                                         std::to_string(named->end.size()) + " values for " +
+                                         std::to_string(spec.joints.size()) + " joints"};
+    return r;
+  }
+  if (named) {
+    // docs/semantics.md 6: a named end is V0 alone.
+    r.end_cell = locateEnd(spec, cells, *named, &r);
+    if (r.end_cell == kNoCell) return r;
+    r.tree = sortedMinDijkstraFrom(r.perf, latticeNeighbours(lat), 2 * lat.dims(),
+                                   std::span<const uint32_t>(&r.end_cell, 1), &control);
+  } else {
+    // docs/semantics.md 6 (revised): V0 ties within goal_tol.
+    r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control,
+                               spec.goal_tol);
+  }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
     return r;

@@ -59,7 +59,8 @@ struct PathSummary {
                                                         ///< the end; 0 if the last step is not
   int ji_violations = 0;                      ///< JI steps where the task fails (Lw counted 0)
   /// docs/semantics.md 6: the FT path must reach V0, so it may pass through worse cells after it
-  /// first reached its best Lw. ft_best_Lw_step: 1-based first step of the path's maximum Lw;
+  /// first reached its best Lw. ft_best_Lw_step: 1-based first step whose Lw is within goal_tol
+  /// of the path's maximum Lw (ft_best_Lw);
   /// ft_dip_step: the step of the lowest Lw after it, 0 if none is lower by more than goal_tol.
   double ft_best_Lw = NAN, ft_dip_Lw = NAN;
   int ft_best_Lw_step = 0, ft_dip_step = 0;
@@ -69,6 +70,9 @@ struct PathsResult {
   StageResult status;
   std::vector<double> perf;       ///< per cell, NaN unless inside
   SortedMinTree tree;
+  /// `path .. to [..]`: the inside cell holding the end, V0 alone (docs/semantics.md 6);
+  /// kNoCell when the path names no end.
+  CellId end_cell = kNoCell;
   SnapResult start_snap;
   std::vector<double> motion_start;  ///< radians: where both motions start (docs/semantics.md 7):
                                      ///< the start, or the snapped cell's point nearest to it

@@ -136,6 +136,11 @@ TEST(PaperExperiment, EveryOtherPartOfTheExperimentIsChecked) {
                            "puma560", {}, "grid { n_d = n_d }",
                            "grid { n_d = n_d }\nperf = Lw")),
                        "perf is the spec's own"));
+  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec("puma560", {},
+                                                          "[-171, -171, 27, 153, -27]",
+                                                          "[-171, -171, 27, 153, -27] to "
+                                                          "[-135, -9, 27, 153, -27]")),
+                       "the path names its end"));
   // Another robot: the DH table's a2 changed (the start position moves).
   const std::string yaml = readFile(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml");
   const fs::path dir = fs::path(LC_BINARY_DIR) / "paper_experiment_test";

@@ -49,7 +49,7 @@ Problem makeProblem() {
   p.spec.util_output = 0;
   p.spec.position_output = 1;
   p.spec.faults.push_back({"frozen(1)", FaultSpec::Kind::kFrozen, {0}, {}, ""});
-  p.spec.paths.push_back({"ft", {170 * kDeg, 170 * kDeg}, 2.0, "disc.lc:9:1"});
+  p.spec.paths.push_back({"ft", {170 * kDeg, 170 * kDeg}, 2.0, "disc.lc:9:1", {}, {}});
   p.spec.baseline.joint_interpolated = true;
   p.spec.report.distance_scale_mm = 10.0;
   CellTable& t = p.cells;
@@ -260,6 +260,23 @@ TEST(PathSummary, MeansGapsAndFirstStepsAtOne) {
   const PathSummary none = summarisePaths(steps({0.5}), {}, 1.0, 1e-6);
   EXPECT_EQ(none.ft_first_Lw1_step, 0);
   EXPECT_EQ(none.max_Lw_gap_step, 0);
+  // The dip after the best: 0.95 after the 1.0 of step 3.
+  EXPECT_EQ(s.ft_best_Lw_step, 3);
+  EXPECT_EQ(s.ft_dip_step, 4);
+  EXPECT_DOUBLE_EQ(s.ft_dip_Lw, 0.95);
+}
+
+// The reachable Puma run's shape (docs/reproduction.md): Lw 1 - 1e-9 at step 2, a dip, then an
+// exact 1: the best is the first step within goal_tol of the maximum, so the dip is reported.
+TEST(PathSummary, ADipAfterABestWithinGoalTolIsReported) {
+  std::vector<PathStep> ft(5);
+  const double lw[] = {0.8, 1.0 - 1e-9, 0.87, 0.95, 1.0};
+  for (std::size_t i = 0; i < ft.size(); ++i) ft[i].Lw = lw[i];
+  const PathSummary s = summarisePaths(ft, {}, 1.0, 1e-6);
+  EXPECT_EQ(s.ft_best_Lw, 1.0);
+  EXPECT_EQ(s.ft_best_Lw_step, 2);
+  EXPECT_EQ(s.ft_dip_step, 3);
+  EXPECT_DOUBLE_EQ(s.ft_dip_Lw, 0.87);
 }
 
 }  // namespace

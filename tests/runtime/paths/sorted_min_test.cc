@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/paths/ft_dijkstra.h"
@@ -199,6 +200,80 @@ TEST(SortedMinDijkstra, MatchesExhaustiveEnumerationOnRandomGraphs) {
         if (c > 0 || (c == 0 && u < expect)) expect = u;
       }
       EXPECT_EQ(tree.parent[v], expect) << "trial " << trial << " vertex " << v;
+    }
+  }
+}
+
+/// Checks a tree searched from one named end against exhaustive enumeration of the simple
+/// paths that end there (docs/semantics.md 6: V0 = the end's cell alone): reachability, label
+/// and that the path ends at the end.
+void expectNamedEndMatchesEnumeration(const Graph& g, uint32_t end, const SortedMinTree& tree,
+                                      const std::string& context) {
+  const auto n = static_cast<uint32_t>(g.perf.size());
+  std::vector<bool> in_v0(n, false);
+  in_v0[end] = true;
+  ASSERT_EQ(tree.v0, (std::vector<uint32_t>{end})) << context;
+  for (uint32_t v = 0; v < n; ++v) {
+    const Best best = bestByEnumeration(g, v, in_v0);
+    const std::vector<uint32_t> path = pathToV0(tree, v);
+    ASSERT_EQ(!path.empty(), best.found) << context << " vertex " << v;
+    if (path.empty()) continue;
+    List got;
+    for (uint32_t w : path) got.push_back(g.perf[w]);
+    EXPECT_EQ(compareSortedMin(got, best.list), 0) << context << " vertex " << v;
+    EXPECT_EQ(path.back(), end) << context << " vertex " << v;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) EXPECT_NE(path[i], end) << context;
+  }
+}
+
+TEST(SortedMinDijkstra, NamedEndMatchesExhaustiveEnumerationOnRandomGraphs) {
+  std::mt19937 rng(2027);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Graph g = randomGraph(rng, 3 + trial % 7);
+    const auto n = static_cast<uint32_t>(g.perf.size());
+    NeighbourFn nb = [&g](uint32_t v, uint32_t* out) {
+      for (std::size_t i = 0; i < g.adj[v].size(); ++i) out[i] = g.adj[v][i];
+      return static_cast<int>(g.adj[v].size());
+    };
+    const uint32_t end = static_cast<uint32_t>(trial) % n;
+    if (std::isnan(g.perf[end])) {  // not a vertex: no source at all
+      const uint32_t e[] = {end};
+      EXPECT_TRUE(sortedMinDijkstraFrom(g.perf, nb, static_cast<int>(n), e).v0.empty());
+      continue;
+    }
+    const uint32_t e[] = {end};
+    expectNamedEndMatchesEnumeration(
+        g, end, sortedMinDijkstraFrom(g.perf, nb, static_cast<int>(n), e),
+        "trial " + std::to_string(trial));
+  }
+}
+
+// A small planar grid (2 joints, 4 x 4 cells, some cells not inside), every cell in turn the
+// named end: the lattice's face graph against enumeration.
+TEST(SortedMinDijkstra, NamedEndMatchesEnumerationOnASmallPlanarGrid) {
+  std::vector<JointSpec> joints(2, JointSpec{"q", 0, -M_PI, M_PI});
+  const Lattice lat(joints, 4, -M_PI);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> val(0, 4);
+  std::bernoulli_distribution hole(0.2);
+  for (int trial = 0; trial < 5; ++trial) {
+    Graph g;
+    for (CellId c = 0; c < lat.cellCount(); ++c) {
+      g.perf.push_back(hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.25 * val(rng));
+    }
+    const NeighbourFn nb = latticeNeighbours(lat);
+    g.adj.resize(lat.cellCount());
+    for (uint32_t v = 0; v < lat.cellCount(); ++v) {
+      uint32_t out[4];
+      const int deg = nb(v, out);
+      g.adj[v].assign(out, out + deg);
+    }
+    for (uint32_t end = 0; end < lat.cellCount(); ++end) {
+      if (std::isnan(g.perf[end])) continue;
+      const uint32_t e[] = {end};
+      expectNamedEndMatchesEnumeration(g, end, sortedMinDijkstraFrom(g.perf, nb, 4, e),
+                                       "trial " + std::to_string(trial) + " end " +
+                                           std::to_string(end));
     }
   }
 }
