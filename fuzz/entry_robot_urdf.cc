@@ -12,7 +12,8 @@ namespace lc::fuzz {
 
 // Any bytes must load or be rejected with located diagnostics (liburdfdom's messages captured,
 // nothing printed); a chain that loads has finite unit axes and forward kinematics at q = 0
-// that is finite when its lengths are moderate, and lowers to the DAG.
+// that is finite when its lengths are moderate, and lowers to the DAG; a continuous joint has
+// the one-turn range -pi..pi.
 int robotUrdfOneInput(const uint8_t* data, std::size_t size) {
   const lang::SourceFile source("fuzz.urdf", fuzzBytes(data, size));
   lang::DiagnosticEngine diags;
@@ -27,6 +28,8 @@ int robotUrdfOneInput(const uint8_t* data, std::size_t size) {
   for (const auto& j : model.joints) {
     const double n = std::hypot(j.axis[0], j.axis[1], j.axis[2]);
     if (!(std::fabs(n - 1) < 1e-9) || !(j.min <= j.max)) std::abort();
+    // A continuous joint spans exactly one turn (docs/semantics.md 3), whatever its <limit>.
+    if (j.continuous && !(j.min == -M_PI && j.max == M_PI)) std::abort();
     for (double t : j.origin.t) moderate &= std::fabs(t) < 1e150;
   }
   for (double t : model.tip.t) moderate &= std::fabs(t) < 1e150;

@@ -25,6 +25,9 @@ struct JointSpec {
   int robot_index = 0;  ///< 0-based index of the joint in the robot model
   double lo = 0;        ///< joint limit, radians (JL(q) of docs/semantics.md 1)
   double hi = 0;        ///< joint limit, radians
+  /// A continuous joint (URDF `continuous`, YAML `continuous: true`; docs/semantics.md 3): no
+  /// limits, lo..hi is one turn (-pi..pi) and the lattice along it wraps around.
+  bool continuous = false;
 };
 
 /// A boolean formula over literals h(q) <= 0 (time-free mode: time already eliminated, t = 0)

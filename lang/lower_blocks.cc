@@ -248,7 +248,7 @@ void SpecBuilder::lowerJoints() {
     runtime::JointSpec js{"q[" + std::to_string(j) + "]", j - 1, -kPi, kPi};
     if (has_robot_) {
       const RobotJoint& rj = robot_.joints[j - 1];
-      js = {rj.name.empty() ? js.name : rj.name, j - 1, rj.min, rj.max};
+      js = {rj.name.empty() ? js.name : rj.name, j - 1, rj.min, rj.max, rj.continuous};
     }
     spec_.joints.push_back(js);
   }
@@ -536,6 +536,7 @@ void SpecBuilder::lowerPaths() {
     const bool ok = start.has_value();
     if (ok) {
       path.start = *start;
+      wrapContinuous(&path.start);
       warnOutsideLattice(*p->start, path.start, "the start of path '" + p->name.text + "'");
     }
     // `to [..]` (docs/semantics.md 6): V0 is the inside cell holding the end, so the end must lie
@@ -543,7 +544,8 @@ void SpecBuilder::lowerPaths() {
     bool end_ok = true;
     if (p->end) {
       const std::string what = "the end of path '" + p->name.text + "'";
-      const auto end = constantAngles(*p->end, what, "a path end");
+      auto end = constantAngles(*p->end, what, "a path end");
+      if (end) wrapContinuous(&*end);
       end_ok = end && warnOutsideLattice(*p->end, *end, what, true);
       if (end_ok && spec_.time.extended) {
         error(p->end->range, what + " is named, but this spec is time-extended (" +
@@ -600,6 +602,14 @@ std::optional<std::vector<double>> SpecBuilder::constantAngles(const Expr& e,
   return out;
 }
 
+void SpecBuilder::wrapContinuous(std::vector<double>* angles) const {
+  for (std::size_t i = 0; i < angles->size() && i < spec_.joints.size(); ++i) {
+    double& x = (*angles)[i];
+    if (!spec_.joints[i].continuous || !std::isfinite(x) || (x >= -kPi && x < kPi)) continue;
+    x -= 2 * kPi * std::floor((x + kPi) / (2 * kPi));
+  }
+}
+
 bool SpecBuilder::warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
                                      const std::string& what, bool is_error) {
   bool inside = true;
@@ -636,6 +646,7 @@ void SpecBuilder::lowerBaseline() {
             constantAngles(*b->target, "the baseline's target", "a baseline target");
         if (target) {
           spec_.baseline.target = *target;
+          wrapContinuous(&spec_.baseline.target);
           warnOutsideLattice(*b->target, *target, "the baseline's target");
         }
       }

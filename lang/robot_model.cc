@@ -13,9 +13,12 @@
 namespace lc::lang {
 namespace {
 
+constexpr double kPi = std::numbers::pi;
+
 const std::vector<std::string> kTopKeys = {"name", "units", "convention", "joints"};
 const std::vector<std::string> kUnitKeys = {"length", "angle"};
-const std::vector<std::string> kJointKeys = {"name", "d", "a", "alpha", "min", "max", "offset"};
+const std::vector<std::string> kJointKeys = {"name", "d", "a", "alpha", "min", "max", "offset",
+                                             "continuous"};
 const std::vector<std::string> kConventions = {"standard_dh", "modified_dh"};
 const std::vector<std::string> kLengthUnits = {"mm", "m"};
 const std::vector<std::string> kAngleUnits = {"deg", "rad"};
@@ -117,6 +120,8 @@ class Loader {
                             const std::string& context);
   bool number(const YAML::Node& v, const std::string& key, const std::string& context,
               double* out);
+  bool boolean(const YAML::Node& v, const std::string& key, const std::string& context,
+               bool* out);
   bool string(const YAML::Node& v, const std::string& key, const std::string& context,
               std::string* out);
   void loadUnits(const YAML::Node& units);
@@ -222,6 +227,16 @@ bool Loader::number(const YAML::Node& v, const std::string& key, const std::stri
     return false;
   }
   *out = *x;
+  return true;
+}
+
+bool Loader::boolean(const YAML::Node& v, const std::string& key, const std::string& context,
+                     bool* out) {
+  if (!v.IsScalar() || v.Tag() == "!" || (v.Scalar() != "true" && v.Scalar() != "false")) {
+    error(v, "key '" + key + "' of " + context + " must be true or false, got " + describe(v));
+    return false;
+  }
+  *out = v.Scalar() == "true";
   return true;
 }
 
@@ -359,8 +374,25 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
   if ((v = require(kv, j, "d", ctx))) number(*v, "d", ctx, &d);
   if ((v = require(kv, j, "a", ctx))) number(*v, "a", ctx, &a);
   if ((v = require(kv, j, "alpha", ctx))) number(*v, "alpha", ctx, &alpha);
-  const YAML::Node* min_node = require(kv, j, "min", ctx);
-  const YAML::Node* max_node = require(kv, j, "max", ctx);
+  bool continuous = false;
+  if ((v = find(kv, "continuous"))) boolean(*v, "continuous", ctx, &continuous);
+  const YAML::Node* min_node = nullptr;
+  const YAML::Node* max_node = nullptr;
+  if (continuous) {
+    // A continuous joint has no limits (docs/semantics.md 3): limits beside it would either be
+    // ignored or contradict it, so they are refused.
+    for (const char* key : {"min", "max"}) {
+      if (const YAML::Node* limit = find(kv, key)) {
+        error(*limit, std::string("key '") + key + "' of " + ctx + " is not allowed: the joint " +
+                          "is continuous (it turns freely; its lattice spans one turn and wraps "
+                          "around, docs/semantics.md section 3); remove '" + key +
+                          "', or drop 'continuous: true' to give it limits");
+      }
+    }
+  } else {
+    min_node = require(kv, j, "min", ctx);
+    max_node = require(kv, j, "max", ctx);
+  }
   const bool have_min = min_node != nullptr && number(*min_node, "min", ctx, &lo);
   const bool have_max = max_node != nullptr && number(*max_node, "max", ctx, &hi);
   if ((v = find(kv, "offset"))) number(*v, "offset", ctx, &offset);
@@ -375,8 +407,9 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
   out->a = a * length_scale_;
   out->alpha = alpha * angle_scale_;
   out->theta_offset = offset * angle_scale_;
-  out->min = lo * angle_scale_;
-  out->max = hi * angle_scale_;
+  out->continuous = continuous;
+  out->min = continuous ? -kPi : lo * angle_scale_;
+  out->max = continuous ? kPi : hi * angle_scale_;
   return ok;
 }
 

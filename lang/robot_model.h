@@ -39,7 +39,10 @@ struct RobotJoint {
   std::string name;
   double d = 0, a = 0, alpha = 0;  ///< mm, mm, rad (DH conventions)
   double theta_offset = 0;         ///< rad, added to q (optional key `offset`)
-  double min = 0, max = 0;         ///< rad
+  double min = 0, max = 0;         ///< rad; -pi, pi for a continuous joint
+  /// A continuous joint (YAML `continuous: true`, URDF type="continuous"): no limits, one turn
+  /// with a wrapping lattice (docs/semantics.md 3).
+  bool continuous = false;
   /// kUrdf: from the previous moving joint's frame (or the base link) to this joint's frame,
   /// the fixed joints between them folded in.
   RigidTransform origin;

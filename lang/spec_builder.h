@@ -68,6 +68,9 @@ class SpecBuilder {
   /// `construct` names the place for the lowerer's messages ("a path start").
   std::optional<std::vector<double>> constantAngles(const Expr& e, const std::string& what,
                                                     const char* construct);
+  /// A continuous joint has no limits (docs/semantics.md 3): its angle in `angles` (one per
+  /// task joint, radians) is taken as the same angle in -180..180 deg, e.g. 190 deg -> -170.
+  void wrapContinuous(std::vector<double>* angles) const;
   /// Warns (or, with `is_error`, reports an error; located at the element when `e` is a vector
   /// literal) for each angle outside its joint's limits, or outside the lattice when
   /// joint_limits = false. True if every angle is inside.

@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -126,7 +127,12 @@ class UrdfLoader {
   void loadChain(const urdf::ModelInterface& model, RobotModel* out);
   bool chooseEnds(const urdf::ModelInterface& model, std::string* base, std::string* tip);
   RigidTransform jointOrigin(const urdf::Joint& j);
+  /// A revolute joint: its limits, then loadAxis.
   bool loadRevolute(const urdf::Joint& j, RobotJoint* out);
+  /// A continuous joint: one turn, no limits (lower/upper ignored, as the URDF spec says).
+  bool loadContinuous(const urdf::Joint& j, RobotJoint* out);
+  /// The joint's name and unit axis; false (reported) for a zero or non-finite axis.
+  bool loadAxis(const urdf::Joint& j, RobotJoint* out);
 
   const SourceFile& src_;
   const UrdfChainOptions& options_;
@@ -338,17 +344,30 @@ bool UrdfLoader::loadRevolute(const urdf::Joint& j, RobotJoint* out) {
                              ") is greater than upper (" + formatValue(hi) + ")");
     return false;
   }
+  out->min = lo;
+  out->max = hi;
+  return loadAxis(j, out);
+}
+
+bool UrdfLoader::loadContinuous(const urdf::Joint& j, RobotJoint* out) {
+  // The URDF specification says a continuous joint's lower and upper are not used; they are
+  // ignored here too. The joint spans one turn with a wrapping lattice (docs/semantics.md 3).
+  out->continuous = true;
+  out->min = -std::numbers::pi;
+  out->max = std::numbers::pi;
+  return loadAxis(j, out);
+}
+
+bool UrdfLoader::loadAxis(const urdf::Joint& j, RobotJoint* out) {
   const double ax = j.axis.x, ay = j.axis.y, az = j.axis.z;
   const double norm = std::sqrt(ax * ax + ay * ay + az * az);
   if (!(norm > 0) || !std::isfinite(norm)) {
-    errorAtJoint(j.name, "axis of " + what + " must be a nonzero finite vector, got (" +
+    errorAtJoint(j.name, "axis of joint '" + j.name + "' must be a nonzero finite vector, got (" +
                              formatValue(ax) + ", " + formatValue(ay) + ", " + formatValue(az) +
                              ")");
     return false;
   }
   out->name = j.name;
-  out->min = lo;
-  out->max = hi;
   out->axis = {ax / norm, ay / norm, az / norm};
   return true;
 }
@@ -384,23 +403,21 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
       case urdf::Joint::FIXED:
         pending = origin;
         continue;
-      case urdf::Joint::REVOLUTE: {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS: {
         RobotJoint rj;
-        if (!loadRevolute(*j, &rj)) continue;
+        const bool ok = j->type == urdf::Joint::REVOLUTE ? loadRevolute(*j, &rj)
+                                                         : loadContinuous(*j, &rj);
+        if (!ok) continue;
         rj.origin = origin;
         out->joints.push_back(std::move(rj));
         pending = RigidTransform{};
         continue;
       }
-      case urdf::Joint::CONTINUOUS:
-        errorAtJoint(j->name, what + " is continuous: lcrun does not support continuous "
-                                     "joints yet (their lattice must wrap around, "
-                                     "docs/semantics.md section 3); make it revolute with "
-                                     "<limit lower=\"-3.14159\" upper=\"3.14159\" .../>");
-        continue;
       case urdf::Joint::PRISMATIC:
-        errorAtJoint(j->name, what + " is prismatic: lcrun supports revolute and fixed joints "
-                                     "only (a sliding joint would need a length cell width)");
+        errorAtJoint(j->name, what + " is prismatic: lcrun supports revolute, continuous and "
+                                     "fixed joints only (a sliding joint would need a length "
+                                     "cell width)");
         continue;
       case urdf::Joint::FLOATING:
       case urdf::Joint::PLANAR:
@@ -409,14 +426,14 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
                                                                   ? joints_.at(j->name).element
                                                                   : nullptr,
                                                               "type") +
-                                  "': lcrun supports revolute and fixed joints only");
+                                  "': lcrun supports revolute, continuous and fixed joints only");
         continue;
     }
   }
   if (failed_) return;
   if (out->joints.empty()) {
     specError(options_.at, "the chain from '" + base + "' to '" + tip + "' in " + src_.path() +
-                               " has no revolute joint");
+                               " has no revolute or continuous joint");
     return;
   }
   out->tip = pending;

@@ -57,7 +57,8 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                        {"width_deg", width_deg},
                        {"count", ax.count},
                        {"k0", ax.k0},
-                       {"origin_deg", table.lattice.originDeg()}});
+                       {"origin_deg", table.lattice.originDeg()},
+                       {"wraps", ax.wraps}});  // a continuous joint (docs/semantics.md 3)
   }
   r["lattice"] = lattice;
   const bool certified = options.containment.mode == runtime::ContainmentMode::kCertified;

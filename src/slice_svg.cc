@@ -117,17 +117,35 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
       }
     }
   };
+  // A continuous joint's axis wraps: its two ends are the same angle.
+  const auto axisUnit = [&](int j) {
+    return std::string(lat.axis(j).wraps ? " (deg, continuous: the ends meet)" : " (deg)");
+  };
   ticks(a, na, true);
   ticks(b, nb, false);
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, kTop + h + 40)
-    << escapeXml(spec.joints[static_cast<std::size_t>(a)].name + " (deg)") << "</text>\n"
+    << escapeXml(spec.joints[static_cast<std::size_t>(a)].name + axisUnit(a)) << "</text>\n"
     << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
            kLeft - 50, kTop + h / 2, kLeft - 50, kTop + h / 2)
-    << escapeXml(spec.joints[static_cast<std::size_t>(b)].name + " (deg)") << "</text>\n";
-  // The FT path, projected.
+    << escapeXml(spec.joints[static_cast<std::size_t>(b)].name + axisUnit(b)) << "</text>\n";
+  // The FT path, projected. A step across the seam of a continuous joint (docs/semantics.md 3)
+  // leaves the picture on one side and comes back on the other: the line is cut there into
+  // two half steps to the borders, not drawn across the whole grid.
+  const auto seamStep = [&](int j, int32_t from, int32_t to) {
+    return lat.axis(j).wraps && std::abs(from - to) > 1 ? (from == 0 ? -1 : +1) : 0;
+  };
   o << "<polyline class=\"path\" points=\"";
-  for (const runtime::PathStep& s : ft) {
-    o << svgf("%.2f,%.2f ", px(lat.coord(s.cell, a) + 0.5), py(lat.coord(s.cell, b) + 0.5));
+  for (std::size_t i = 0; i < ft.size(); ++i) {
+    const double xa = lat.coord(ft[i].cell, a) + 0.5, xb = lat.coord(ft[i].cell, b) + 0.5;
+    o << svgf("%.2f,%.2f ", px(xa), py(xb));
+    if (i + 1 == ft.size()) break;
+    const int sa = seamStep(a, lat.coord(ft[i].cell, a), lat.coord(ft[i + 1].cell, a));
+    const int sb = seamStep(b, lat.coord(ft[i].cell, b), lat.coord(ft[i + 1].cell, b));
+    if (sa == 0 && sb == 0) continue;
+    const double na = lat.coord(ft[i + 1].cell, a) + 0.5, nb2 = lat.coord(ft[i + 1].cell, b) + 0.5;
+    o << svgf("%.2f,%.2f", px(xa + 0.5 * sa), py(xb + 0.5 * sb)) << "\"/>\n"
+      << "<polyline class=\"path\" points=\""
+      << svgf("%.2f,%.2f ", px(na - 0.5 * sa), py(nb2 - 0.5 * sb));
   }
   o << "\"/>\n";
   const runtime::PathStep& first = ft.front();

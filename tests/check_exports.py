@@ -128,8 +128,9 @@ def read_store_header(path, version):
     off = 48
     axes = []
     for _ in range(dims):
-        k0, count, _, width, lo = struct.unpack_from("<qiidd", data, off)
-        axes.append({"k0": k0, "count": count, "width": width, "lo": lo})
+        k0, count, flags, width, lo = struct.unpack_from("<qiidd", data, off)
+        check(flags in (0, 1), f"recovery.lcrec: axis flags {flags}")
+        axes.append({"k0": k0, "count": count, "width": width, "lo": lo, "wraps": flags == 1})
         off += 32
     (n_cells,) = struct.unpack_from("<Q", data, off)
     return data, {"n_d": n_d, "dims": dims, "origin": origin, "axes": axes, "n_cells": n_cells,
@@ -170,6 +171,11 @@ def read_store(path):
     return head
 
 
+# Per joint: does its lattice wrap (a continuous joint, docs/semantics.md 3: the last cell and
+# the first are face neighbours)? Set by main from results.json and checked against the store.
+WRAPS = []
+
+
 def neighbours(x, counts, joints=None):
     """Face neighbours in (joint ascending, -1 before +1) order, with the move's code."""
     for j in range(len(counts)):
@@ -178,8 +184,24 @@ def neighbours(x, counts, joints=None):
         for d, code in ((-1, 2 * j), (1, 2 * j + 1)):
             y = list(x)
             y[j] += d
-            if 0 <= y[j] < counts[j]:
+            if WRAPS[j]:
+                y[j] %= counts[j]
+            if 0 <= y[j] < counts[j] and y[j] != x[j]:
                 yield tuple(y), code
+
+
+def steps_apart(a, b, counts):
+    """Face steps between two cells' indices, the short way round on wrapping joints."""
+    total = 0
+    for j, (p, q) in enumerate(zip(a, b)):
+        d = abs(p - q)
+        total += min(d, counts[j] - d) if WRAPS[j] else d
+    return total
+
+
+def near(j, q, ref):
+    """q (deg) moved by whole turns to within half a turn of ref on a wrapping joint."""
+    return q - 360.0 * round((q - ref) / 360.0) if WRAPS[j] else q
 
 
 def check_recovery(cells, by_x, counts, store, results):
@@ -258,8 +280,8 @@ def check_recovery(cells, by_x, counts, store, results):
             y = x
             while f["codes"][by_x[y]["id"]] != 0xFE:
                 code = f["codes"][by_x[y]["id"]]
-                y = tuple(v + ((1 if code & 1 else -1) if j == code >> 1 else 0)
-                          for j, v in enumerate(y))
+                y = tuple((v + ((1 if code & 1 else -1) if j == code >> 1 else 0)) %
+                          (counts[j] if WRAPS[j] else 1 << 62) for j, v in enumerate(y))
             check(c["L_lo"][name] == by_x[y]["util_lo"],
                   f"{name}: cell {c['id']} L_lo {c['L_lo'][name]}, target util_lo {by_x[y]['util_lo']}")
         # Stored target L / L_lo: targets in increasing cell id.
@@ -388,7 +410,7 @@ def check_paths(cells, by_x, counts, results, outdir):
     ft = read_path("ft_path.csv")
     xs = [by_id[int(s["cell"])]["x"] for s in ft]
     for a, b in zip(xs, xs[1:]):
-        check(sum(abs(p - q) for p, q in zip(a, b)) == 1, f"FT path: {a} -> {b} is not a face step")
+        check(steps_apart(a, b, counts) == 1, f"FT path: {a} -> {b} is not a face step")
     check(xs[-1] in v0, "FT path does not end in V0")
     got = sorted(perf[x] for x in xs)
     check(got == label[xs[0]],
@@ -458,8 +480,11 @@ def check_samples(cells, inside, perf, results):
     id_of = {c["x"]: c["id"] for c in cells}
 
     def holds(x, q, slack=1e-9):  # slack in cell widths, as runtime/paths/snap.cc's planes
-        return all(lo[j] + x[j] * w[j] - slack * w[j] <= q[j] <= lo[j] + (x[j] + 1) * w[j] + slack * w[j]
-                   for j in range(len(q)))
+        return all(lo[j] + x[j] * w[j] - slack * w[j] <= near(j, q[j], centres_of(x)[j])
+                   <= lo[j] + (x[j] + 1) * w[j] + slack * w[j] for j in range(len(q)))
+
+    def centres_of(x):
+        return [lo[j] + (x[j] + 0.5) * w[j] for j in range(len(x))]
 
     def expect_cell(q, cell_id, in_cell, what):
         x = cells[cell_id]["x"]
@@ -471,7 +496,8 @@ def check_samples(cells, inside, perf, results):
                              f"perf {perf[best]} (or equal perf and lower id) does too")
             return
         check(not holding, f"{what}: {q} lies in an inside cell")
-        d = lambda y: math.dist(q, centres[y])
+        d = lambda y: math.dist([near(j, p, c) for j, (p, c) in enumerate(zip(q, centres[y]))],
+                                centres[y])
         best = min(d(y) for y in inside)
         check(abs(d(x) - best) <= 1e-9, f"{what}: cell {cell_id} is {d(x)} deg away, nearest {best}")
 
@@ -481,7 +507,8 @@ def check_samples(cells, inside, perf, results):
         expect_cell(start["q_deg"], ft[0]["cell"], not start["snapped"], "FT start")
         x = cells[ft[0]["cell"]]["x"]
         box_lo = [lo[j] + x[j] * w[j] for j in range(len(x))]
-        want = [min(max(q, a), a + w[j]) for j, (q, a) in enumerate(zip(start["q_deg"], box_lo))]
+        want = [min(max(near(j, q, a + w[j] / 2), a), a + w[j])
+                for j, (q, a) in enumerate(zip(start["q_deg"], box_lo))]
         got = start["motion_start_deg"]
         check(all(abs(p - q) <= 1e-9 for p, q in zip(got, want)),
               f"motion start {got}, expected the start cell's point nearest the start {want}")
@@ -547,7 +574,9 @@ def time_moves(x, counts, movable):
         for d, code in ((-1, 1 + 2 * j), (1, 2 + 2 * j)):
             y = list(x)
             y[j] += d
-            if 0 <= y[j] < counts[j]:
+            if WRAPS[j]:
+                y[j] %= counts[j]
+            if 0 <= y[j] < counts[j] and y[j] != x[j]:
                 yield tuple(y), code
 
 
@@ -658,6 +687,7 @@ def main_time(outdir, results):
     check(results["recovery_stage"]["store_bytes"] == store_bytes,
           f"recovery_stage.store_bytes {results['recovery_stage']['store_bytes']}, file {store_bytes}")
     counts = [a["count"] for a in st["axes"]]
+    WRAPS[:] = [a["wraps"] for a in st["axes"]]  # continuous joints (docs/semantics.md 3)
     n_q = math.prod(counts)
     check(n_q == st["n_q"] == results["cells"]["q_cells"], "q-cell count")
     check(len(cells) == n_q * n_t == results["cells"]["space_time_cells"], "cells.csv rows")
@@ -909,6 +939,10 @@ def main(outdir):
     header, dims, cells = read_cells(outdir)
     counts = [a["count"] for a in results["lattice"]]
     check(len(counts) == dims, "lattice dims")
+    WRAPS[:] = [a["wraps"] for a in results["lattice"]]
+    for j, a in enumerate(results["lattice"]):
+        check(not a["wraps"] or a["count"] == results["n_d"],
+              f"joint {j + 1} wraps but holds {a['count']} cells, not n_d")
     check(len(cells) == math.prod(counts), "cells.csv rows")
     check([c["id"] for c in cells] == list(range(len(cells))), "cell ids")
     by_x = {c["x"]: c for c in cells}
@@ -927,6 +961,7 @@ def main(outdir):
     check(sum(hist["counts"]) == len(lws), "Lw histogram counts")
     store = read_store(f"{outdir}/recovery.lcrec")
     check(store["n_cells"] == len(cells), "recovery.lcrec cell count")
+    check([a["wraps"] for a in store["axes"]] == WRAPS, "recovery.lcrec axis flags vs results.json")
     check(store["hash"] == int(results["spec"]["hash"], 16), "recovery.lcrec spec hash")
     check_recovery(cells, by_x, counts, store, results)
     check_paths(cells, by_x, counts, results, outdir)

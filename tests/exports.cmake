@@ -6,6 +6,7 @@ set(LC_EXPORT_CASES
     "planar3r_faults|specs/planar3r_faults.lc"
     "planar2r_dmax|specs/planar2r_dmax.lc"
     "planar3r_reach|specs/planar3r_reach.lc"
+    "planar3r_continuous|specs/planar3r_continuous.lc"
     "puma560_n8|specs/puma560.lc|--set|n_d=8"
     "puma560_reachable_n8|specs/puma560_reachable.lc|--set|n_d=8"
     "puma560_faults_n8|specs/puma560_faults.lc|--set|n_d=8"

@@ -25,10 +25,18 @@ Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin) {
   total_ = 1;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     LatticeAxis& ax = axes_[j];
-    const double k_first = std::ceil((joints[j].lo - origin) / width - kLatticeSlack);
-    const double k_end = std::floor((joints[j].hi - origin) / width + kLatticeSlack);
-    ax.k0 = static_cast<int64_t>(k_first);
-    ax.count = k_end > k_first ? static_cast<int32_t>(k_end - k_first) : 0;
+    if (joints[j].continuous) {
+      // One whole turn from the first lattice point at or above -pi: n_d cells, whatever the
+      // origin (the joint has no limits to trim them).
+      ax.k0 = static_cast<int64_t>(std::ceil((-M_PI - origin) / width - kLatticeSlack));
+      ax.count = n_d;
+      ax.wraps = true;
+    } else {
+      const double k_first = std::ceil((joints[j].lo - origin) / width - kLatticeSlack);
+      const double k_end = std::floor((joints[j].hi - origin) / width + kLatticeSlack);
+      ax.k0 = static_cast<int64_t>(k_first);
+      ax.count = k_end > k_first ? static_cast<int32_t>(k_end - k_first) : 0;
+    }
     ax.width = width;
     ax.lo = origin + static_cast<double>(ax.k0) * width;
     total_ *= static_cast<uint64_t>(ax.count);
@@ -51,9 +59,21 @@ void Lattice::coords(CellId c, std::span<int32_t> x) const {
 }
 
 CellId Lattice::neighbour(CellId c, int j, int dir) const {
-  const int32_t x = coord(c, j) + dir;
-  if (x < 0 || x >= axes_[j].count) return kNoCell;
+  const int32_t from = coord(c, j);
+  const int32_t x = from + dir;
+  if (x < 0 || x >= axes_[j].count) {
+    if (!crossesSeam(j, from, dir)) return kNoCell;
+    // Across the seam: to the other end of the turn.
+    const uint64_t span = static_cast<uint64_t>(axes_[j].count - 1) * stride_[j];
+    return dir > 0 ? static_cast<CellId>(c - span) : static_cast<CellId>(c + span);
+  }
   return dir > 0 ? static_cast<CellId>(c + stride_[j]) : static_cast<CellId>(c - stride_[j]);
+}
+
+double Lattice::nearestImage(int j, double x, double ref) const {
+  if (!axes_[j].wraps) return x;
+  const double turn = 2.0 * M_PI;
+  return x - turn * std::round((x - ref) / turn);
 }
 
 void Lattice::box(CellId c, std::span<Interval> out) const {
@@ -90,7 +110,8 @@ CellId Lattice::containing(std::span<const double> q) const {
   uint64_t c = 0;
   for (std::size_t j = 0; j < axes_.size(); ++j) {
     const LatticeAxis& ax = axes_[j];
-    const double u = (q[j] - ax.lo) / ax.width;
+    double u = (q[j] - ax.lo) / ax.width;
+    if (ax.wraps && std::isfinite(u)) u -= ax.count * std::floor(u / ax.count);
     if (!(u >= 0) || u > ax.count) return kNoCell;  // also rejects NaN
     int32_t x = static_cast<int32_t>(std::floor(u));
     if (x == ax.count) x = ax.count - 1;  // the top face belongs to the last cell

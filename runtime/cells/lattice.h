@@ -4,6 +4,11 @@
 // intervals and exists only if it lies entirely inside the joint limits. The cells in the
 // limits therefore form a box of counts[0] x ... x counts[n-1] cells; a cell's id is its
 // mixed-radix index with joint 1 most significant (the last joint varies fastest).
+//
+// A continuous joint (JointSpec::continuous) has no limits: its axis holds the n_d cells of one
+// turn starting at the first lattice point at or above -pi, and it wraps: the last cell and the
+// first are face neighbours (docs/semantics.md 3, "full turns"), and a point is reduced modulo
+// the turn before it is located.
 
 #include <cstdint>
 #include <span>
@@ -22,6 +27,7 @@ struct LatticeAxis {
   int32_t count = 0;  ///< cells along this joint (0 if the limits hold no whole cell)
   double lo = 0;      ///< lower edge of the lowest cell, radians = origin + k0 * width
   double width = 0;   ///< radians
+  bool wraps = false; ///< a continuous joint: cell count-1 and cell 0 are face neighbours
 };
 
 class Lattice {
@@ -40,8 +46,19 @@ class Lattice {
   void coords(CellId c, std::span<int32_t> x) const;
   int32_t coord(CellId c, int j) const { return static_cast<int32_t>((c / stride_[j]) % axes_[j].count); }
   uint64_t stride(int j) const { return stride_[j]; }
-  /// Face neighbour along joint j in direction dir (-1 or +1), or kNoCell at the border.
+  /// Face neighbour along joint j in direction dir (-1 or +1), or kNoCell at the border. On a
+  /// wrapping axis there is no border (with 2 cells both directions give the other cell; a
+  /// single cell has no neighbour).
   CellId neighbour(CellId c, int j, int dir) const;
+  /// Whether the step from coordinate x along joint j in direction dir crosses the seam of a
+  /// wrapping axis (from the last cell to the first or back).
+  bool crossesSeam(int j, int32_t x, int dir) const {
+    const LatticeAxis& ax = axes_[j];
+    return ax.wraps && ax.count > 1 && (dir > 0 ? x == ax.count - 1 : x == 0);
+  }
+  /// x moved by whole turns to lie within half a turn of ref on a wrapping axis (so that
+  /// x - ref is the signed shortest way round); x itself on any other axis.
+  double nearestImage(int j, double x, double ref) const;
   /// The cell as a box of intervals (radians) and its centre.
   void box(CellId c, std::span<Interval> out) const;
   void centre(CellId c, std::span<double> out) const;
@@ -55,7 +72,8 @@ class Lattice {
   /// so that -pi gives -180).
   double originDeg() const { return origin_deg_; }
   /// The cell containing q (radians), or kNoCell when q lies in no cell (outside every cell in
-  /// the limits). Points on a shared face go to the cell above.
+  /// the limits). Points on a shared face go to the cell above. On a wrapping axis q is first
+  /// reduced modulo the turn (2 pi), so every finite value lies in a cell.
   CellId containing(std::span<const double> q) const;
 
  private:

@@ -14,6 +14,25 @@ std::string degrees(double rad) {
   return buf;
 }
 
+/// q[j] on the turn nearest to the box's middle: on a continuous joint (a wrapping axis) the
+/// distances below go the shortest way round (docs/semantics.md 3).
+double nearBox(const Lattice& lat, int j, double q, const Interval& b) {
+  return lat.nearestImage(j, q, 0.5 * (b.lo + b.hi));
+}
+
+/// The squared joint-space distance from q to the cell's centre (radians^2), the shortest way
+/// round along continuous joints; `centre` is scratch.
+double centreDistance2(const Lattice& lat, CellId c, std::span<const double> q,
+                       std::vector<double>& centre) {
+  lat.centre(c, centre);
+  double d2 = 0;
+  for (int j = 0; j < lat.dims(); ++j) {
+    const double d = lat.nearestImage(j, q[j], centre[j]) - centre[j];
+    d2 += d * d;
+  }
+  return d2;
+}
+
 /// Max over joints of the distance from q to the box along that joint, in cell widths.
 double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
                         std::vector<Interval>& box) {
@@ -21,7 +40,8 @@ double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
   double worst = 0;
   for (int j = 0; j < lat.dims(); ++j) {
     const Interval& b = box[static_cast<std::size_t>(j)];
-    const double d = std::max({b.lo - q[j], q[j] - b.hi, 0.0});
+    const double qj = nearBox(lat, j, q[j], b);
+    const double d = std::max({b.lo - qj, qj - b.hi, 0.0});
     worst = std::max(worst, d / lat.axis(j).width);
   }
   return worst;
@@ -43,15 +63,18 @@ CellId bestHoldingCell(const CellTable& cells, std::span<const double> q,
   uint64_t combos = 1;
   for (std::size_t j = 0; j < n; ++j) {
     const LatticeAxis& ax = lat.axis(static_cast<int>(j));
-    const double u = (q[j] - ax.lo) / ax.width;
+    double u = (q[j] - ax.lo) / ax.width;
+    if (ax.wraps && std::isfinite(u)) u -= ax.count * std::floor(u / ax.count);  // one turn
     if (!(u >= -kPlaneSlack && u <= ax.count + kPlaneSlack)) return kNoCell;  // also NaN
     const double m = std::round(u);
     if (std::abs(u - m) <= kPlaneSlack) {  // on the plane between cells m - 1 and m
-      for (const double x : {m - 1, m}) {
-        if (x >= 0 && x < ax.count) options[j].push_back(static_cast<int32_t>(x));
+      for (double x : {m - 1, m}) {
+        if (ax.wraps) x -= ax.count * std::floor(x / ax.count);  // the seam: last and first
+        const bool fresh = options[j].empty() || options[j].back() != static_cast<int32_t>(x);
+        if (x >= 0 && x < ax.count && fresh) options[j].push_back(static_cast<int32_t>(x));
       }
     } else {
-      options[j].push_back(static_cast<int32_t>(std::floor(u)));
+      options[j].push_back(std::min(static_cast<int32_t>(std::floor(u)), ax.count - 1));
     }
     combos *= options[j].size();
   }
@@ -83,7 +106,9 @@ std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c,
   std::vector<Interval> box(static_cast<std::size_t>(lattice.dims()));
   lattice.box(c, box);
   std::vector<double> p(q.begin(), q.end());
-  for (std::size_t j = 0; j < p.size(); ++j) p[j] = std::clamp(p[j], box[j].lo, box[j].hi);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    p[j] = std::clamp(nearBox(lattice, static_cast<int>(j), p[j], box[j]), box[j].lo, box[j].hi);
+  }
   return p;
 }
 
@@ -101,9 +126,7 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
   std::vector<Interval> box(static_cast<std::size_t>(n));
   const CellId home = bestHoldingCell(cells, q, perf);
   if (home != kNoCell) {
-    lat.centre(home, centre);
-    double d2 = 0;
-    for (int j = 0; j < n; ++j) d2 += (q[j] - centre[j]) * (q[j] - centre[j]);
+    const double d2 = centreDistance2(lat, home, q, centre);
     r.ok = true;
     r.cell = home;
     r.contained = true;
@@ -114,9 +137,7 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
   double nearest_box = HUGE_VAL;  // over all inside cells (the error test)
   for (CellId c = 0; c < lat.cellCount(); ++c) {
     if (!cells.inside(c)) continue;
-    lat.centre(c, centre);
-    double d2 = 0;
-    for (int j = 0; j < n; ++j) d2 += (q[j] - centre[j]) * (q[j] - centre[j]);
+    const double d2 = centreDistance2(lat, c, q, centre);
     if (d2 < best_d2) {  // strict: ties keep the smaller id
       best_d2 = d2;
       r.cell = c;

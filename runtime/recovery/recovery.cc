@@ -41,13 +41,18 @@ SliceShape sliceShape(const Lattice& lattice, std::span<const int> frozen) {
 
 /// Face neighbours without divisions: per cell two bits per joint, "on the lower border" and
 /// "on the upper border", built in one pass over the lattice. Lattices of more than 16 joints
-/// fall back to Lattice::neighbour.
+/// fall back to Lattice::neighbour. On a wrapping axis (a continuous joint) a border step goes
+/// across the seam to the other end of the turn, as Lattice::neighbour does.
 class FaceSteps {
  public:
   explicit FaceSteps(const Lattice& lattice) : lattice_(lattice) {
     const int dims = lattice.dims();
     if (dims > 16) return;
-    for (int j = 0; j < dims; ++j) stride_[j] = lattice.stride(j);
+    for (int j = 0; j < dims; ++j) {
+      stride_[j] = lattice.stride(j);
+      const LatticeAxis& ax = lattice.axis(j);
+      seam_[j] = ax.wraps && ax.count > 1 ? static_cast<uint64_t>(ax.count - 1) * stride_[j] : 0;
+    }
     border_.resize(lattice.cellCount());
     std::vector<int32_t> x(static_cast<std::size_t>(dims), 0);  // odometer, last joint fastest
     for (std::size_t c = 0; c < border_.size(); ++c) {
@@ -63,13 +68,17 @@ class FaceSteps {
   /// The face neighbour along joint j in direction dir (-1 or +1), or kNoCell at the border.
   CellId neighbour(CellId c, int j, int dir) const {
     if (border_.empty()) return lattice_.neighbour(c, j, dir);
-    if (border_[c] & ((dir > 0 ? 2u : 1u) << (2 * j))) return kNoCell;
+    if (border_[c] & ((dir > 0 ? 2u : 1u) << (2 * j))) {
+      if (seam_[j] == 0) return kNoCell;
+      return dir > 0 ? static_cast<CellId>(c - seam_[j]) : static_cast<CellId>(c + seam_[j]);
+    }
     return dir > 0 ? static_cast<CellId>(c + stride_[j]) : static_cast<CellId>(c - stride_[j]);
   }
 
  private:
   const Lattice& lattice_;
   uint64_t stride_[16] = {};
+  uint64_t seam_[16] = {};  ///< (count - 1) * stride on a wrapping axis of 2+ cells, else 0
   std::vector<uint32_t> border_;
 };
 
@@ -148,9 +157,14 @@ uint32_t sliceComponents(const FaultContext& ctx, std::span<const CellId> cells)
       continue;
     }
     ctx.parent[c] = c;
-    for (const int j : ctx.shape->free_axes) {  // the -1 neighbour is already in the forest
-      const CellId n = ctx.steps->neighbour(c, j, -1);
-      if (n != kNoCell && ctx.active[n]) unite(ctx.parent, n, c);
+    // Cells come in increasing id order: a neighbour with a smaller id is already in the
+    // forest. That is the -1 neighbour, or across a wrapping axis's seam the +1 neighbour of
+    // the last cell (the first cell of the turn).
+    for (const int j : ctx.shape->free_axes) {
+      for (const int dir : {-1, +1}) {
+        const CellId n = ctx.steps->neighbour(c, j, dir);
+        if (n != kNoCell && n < c && ctx.active[n]) unite(ctx.parent, n, c);
+      }
     }
   }
   uint32_t components = 0;

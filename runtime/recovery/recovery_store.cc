@@ -39,6 +39,12 @@ bool nextHopCode(const Lattice& lat, CellId c, int32_t next, uint8_t* code) {
       *code = static_cast<uint8_t>(j * 2 + (dir > 0 ? 1 : 0));
       return true;
     }
+    // Across a wrapping axis's seam the id moves the other way: a step up from the last cell
+    // lands on the first (a lower id).
+    if (lat.axis(j).wraps && lat.neighbour(c, j, -dir) == static_cast<CellId>(next)) {
+      *code = static_cast<uint8_t>(j * 2 + (dir > 0 ? 0 : 1));
+      return true;
+    }
   }
   return false;
 }

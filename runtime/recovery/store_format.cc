@@ -80,18 +80,20 @@ StageResult decodeLattice(ByteReader* r, const std::string& what, FileHeader* ou
   for (uint32_t j = 0; j < dims; ++j) {
     axes[j].k0 = r->get<int64_t>();
     axes[j].count = r->get<int32_t>();
-    r->get<int32_t>();
+    const auto flags = r->get<int32_t>();
     axes[j].width = r->get<double>();
     axes[j].lo = r->get<double>();
+    if ((flags & ~kAxisWraps) != 0) r->invalidate();
+    axes[j].wraps = (flags & kAxisWraps) != 0;
     joints[j] = {"q[" + std::to_string(j + 1) + "]", static_cast<int>(j), axes[j].lo,
-                 axes[j].lo + axes[j].count * axes[j].width};
+                 axes[j].lo + axes[j].count * axes[j].width, axes[j].wraps};
   }
   const auto cells = r->get<uint64_t>();
   if (!r->ok()) return fail(what + " is corrupted: bad lattice header");
   out->lattice = Lattice(joints, out->n_d, out->origin);
   for (uint32_t j = 0; j < dims; ++j) {
     const LatticeAxis& ax = out->lattice.axis(static_cast<int>(j));
-    if (ax.k0 != axes[j].k0 || ax.count != axes[j].count ||
+    if (ax.k0 != axes[j].k0 || ax.count != axes[j].count || ax.wraps != axes[j].wraps ||
         std::abs(ax.width - axes[j].width) > 1e-12) {
       return fail(what + " is corrupted: its lattice axis " + std::to_string(j + 1) +
                   " does not match n_d and the origin");
@@ -170,7 +172,7 @@ void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
     const LatticeAxis& ax = lattice.axis(j);
     w->put<int64_t>(ax.k0);
     w->put<int32_t>(ax.count);
-    w->put<int32_t>(0);  // reserved
+    w->put<int32_t>(ax.wraps ? kAxisWraps : 0);  // flags
     w->put<double>(ax.width);
     w->put<double>(ax.lo);
   }

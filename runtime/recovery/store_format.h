@@ -30,6 +30,10 @@ namespace lc::runtime::store {
 inline constexpr uint32_t kTimeFreeVersion = 2;      ///< recovery_store.h
 inline constexpr uint32_t kTimeExtendedVersion = 3;  ///< runtime/time/time_store.h
 inline constexpr std::size_t kPreambleBytes = 24;    ///< magic, version, reserved, file size
+/// The per-axis flags word of the lattice header (written 0 and ignored before continuous
+/// joints): bit 0 marks a wrapping axis, a continuous joint whose first and last cells are face
+/// neighbours (docs/semantics.md 3). Other bits are refused.
+inline constexpr int32_t kAxisWraps = 1;
 inline constexpr std::size_t kChecksumBytes = 8;
 inline constexpr std::size_t kSizeOffset = 16;
 
@@ -95,7 +99,7 @@ std::string quoted(const std::string& name);
 StageResult fail(std::string message);
 
 /// Preamble (the size patched by finishFile), spec hash and the lattice header:
-/// n_d, dims, origin, per axis (k0, count, reserved, width, lo), cell count.
+/// n_d, dims, origin, per axis (k0, count, flags, width, lo), cell count.
 void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
                const Lattice& lattice, ByteWriter* w);
 /// Patches the file size into the preamble and appends the checksum; returns the bytes.

@@ -261,11 +261,9 @@ TimePathsResult computeTimePaths(const CompiledSpec& spec, const TimeTable& tabl
     return r;
   }
   if (!r.start_snap.contained) r.warnings.push_back(r.start_snap.message);
-  // The motion starts at the point of the start cell nearest to the given start.
-  const int n = table.lattice.dims();
-  std::vector<Interval> box(n);
-  table.lattice.box(r.start_snap.cell, box);
-  for (int j = 0; j < n; ++j) r.motion_start.push_back(std::clamp(path.start[j], box[j].lo, box[j].hi));
+  // The motion starts at the point of the start cell nearest to the given start (the shorter
+  // way round along a continuous joint, docs/semantics.md 3).
+  r.motion_start = nearestPointInCell(table.lattice, r.start_snap.cell, path.start);
   ValueEvaluator tape_eval(spec.tape);
   const std::vector<StId> cells = bestTimePath(table, rec.U, r.perf, r.start_snap.cell);
   r.has_ft = !cells.empty();

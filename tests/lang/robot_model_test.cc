@@ -116,6 +116,23 @@ TEST(RobotModel, AcceptsNumberForms) {
   EXPECT_DOUBLE_EQ(l->model.joints[0].theta_offset, 5 * kDeg);
 }
 
+/// `continuous: true` (docs/semantics.md 3): no min/max, the joint spans one turn -180..180.
+TEST(RobotModel, ContinuousJointHasOneTurnAndNoLimits) {
+  const auto l = loadText(armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, continuous: true }\n"));
+  ASSERT_TRUE(l->ok) << l->rendered;
+  ASSERT_EQ(l->model.joints.size(), 2u);
+  EXPECT_TRUE(l->model.joints[0].continuous);
+  EXPECT_DOUBLE_EQ(l->model.joints[0].min, -std::numbers::pi);
+  EXPECT_DOUBLE_EQ(l->model.joints[0].max, std::numbers::pi);
+  EXPECT_FALSE(l->model.joints[1].continuous);
+  EXPECT_DOUBLE_EQ(l->model.joints[1].max, 180 * kDeg);
+  const auto f = loadText(armWith("  - { name: j1, d: 0, a: 1, alpha: 0, continuous: false, "
+                                  "min: -10, max: 10 }\n"));
+  ASSERT_TRUE(f->ok) << f->rendered;
+  EXPECT_FALSE(f->model.joints[0].continuous);
+  EXPECT_DOUBLE_EQ(f->model.joints[0].min, -10 * kDeg);
+}
+
 TEST(RobotModel, EqualLimitsAreAllowed) {
   const auto l = loadText(armWith("  - { name: j1, d: 0, a: 1, alpha: 0, min: 10, max: 10 }\n"));
   EXPECT_TRUE(l->ok) << l->rendered;
@@ -184,6 +201,17 @@ const BadCase kBadCases[] = {
      "2:8: error: missing key 'angle' in units"},
     {"missing alpha", armWith("  - { name: j1, d: 0, a: 1000, min: -180, max: 180 }\n"),
      "5:5: error: missing key 'alpha' in joint 1 'j1'"},
+    {"continuous with min",
+     armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, continuous: true, min: -90 }\n"),
+     "5:65: error: key 'min' of joint 1 'j1' is not allowed: the joint is continuous (it turns "
+     "freely; its lattice spans one turn and wraps around, docs/semantics.md section 3); remove "
+     "'min', or drop 'continuous: true' to give it limits"},
+    {"continuous not a boolean",
+     armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, continuous: yes }\n"),
+     "5:54: error: key 'continuous' of joint 1 'j1' must be true or false, got 'yes'"},
+    {"continuous false needs limits",
+     armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, continuous: false }\n"),
+     "5:5: error: missing key 'min' in joint 1 'j1'"},
     {"missing joint name", armWith("  - { d: 0, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
      "5:5: error: missing key 'name' in joint 1"},
     {"block-style missing max",
@@ -217,7 +245,7 @@ const BadCase kBadCases[] = {
     {"unknown key far from any", armWith("  - { name: j1, d: 0, a: 1, alpha: 0, min: 0, max: 1, "
                                          "velocity: 3 }\n"),
      "5:55: error: unknown key 'velocity' in joint 1 'j1' (expected name, d, a, alpha, min, "
-     "max or offset)"},
+     "max, offset or continuous)"},
     {"duplicate key",
      kHead + "joints:\n  - name: j1\n    d: 0\n    d: 1\n    a: 1\n    alpha: 0\n    min: 0\n"
              "    max: 1\n",
@@ -246,8 +274,8 @@ const BadCase kBadCases[] = {
     {"joints null", kHead + "joints:\n",
      "4:1: error: key 'joints' of robot model must be a list of joints, got an empty value"},
     {"joint not a map", kHead + "joints:\n  - 5\n" + kJoint2,
-     "5:5: error: joint 1 must be a mapping with keys name, d, a, alpha, min, max and offset, "
-     "got '5'"},
+     "5:5: error: joint 1 must be a mapping with keys name, d, a, alpha, min, max, offset and "
+     "continuous, got '5'"},
     {"duplicate joint names", kHead + "joints:\n" + kJoint2 + kJoint2,
      "6:13: error: duplicate joint name 'j2'"},
     {"name is a list", "name: [a, b]\n" + kHead.substr(10) + "joints:\n" + kJoint2,

@@ -328,10 +328,10 @@ std::vector<BadUrdf> badCases() {
        "<joint name='j1' type='fixed'><parent link='b'/><child link='c'/></joint>\n"
        "<joint name='j2' type='fixed'><parent link='c'/><child link='b'/></joint>\n</robot>\n",
        {}, "a loop", 5},
-      {"continuous",
+      {"continuous_zero_axis",
        robotWith("<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
-                 "</joint>\n"),
-       {}, "is continuous", 4},
+                 "<axis xyz='0 0 0'/></joint>\n"),
+       {}, "axis of joint 'j' must be a nonzero finite vector", 4},
       {"prismatic",
        robotWith("<joint name='j' type='prismatic'><parent link='a'/><child link='b'/>" + kLimit +
                  "</joint>\n"),
@@ -361,7 +361,7 @@ std::vector<BadUrdf> badCases() {
        chain("", "bb"), "tip link 'bb' is not a link of x.urdf; did you mean 'b'?", 0},
       {"no_revolute",
        robotWith("<joint name='j' type='fixed'><parent link='a'/><child link='b'/></joint>\n"),
-       {}, "has no revolute joint", 0},
+       {}, "has no revolute or continuous joint", 0},
       {"empty", "", {}, "invalid XML", 1},
   };
 }
@@ -381,6 +381,29 @@ TEST(UrdfModel, BadInputsGiveLocatedErrors) {
       EXPECT_EQ(src.lineCol(d.range.begin).line, static_cast<uint32_t>(c.line)) << d.message;
     }
   }
+}
+
+/// A continuous joint (docs/semantics.md 3): one turn, no limits; lower/upper in its <limit>
+/// are ignored, as the URDF specification says. Its kinematics are a revolute joint's.
+TEST(UrdfModel, ContinuousJointsSpanOneTurn) {
+  const SourceFile src("x.urdf", robotWith("<joint name='j' type='continuous'><parent link='a'/>"
+                                           "<child link='b'/><axis xyz='0 0 2'/>"
+                                           "<limit lower='-0.5' upper='0.5' effort='1' "
+                                           "velocity='1'/></joint>\n"));
+  DiagnosticEngine diags;
+  RobotModel m;
+  ASSERT_TRUE(loadUrdfModelText(src, {}, diags, &m)) << renderAll(diags);
+  ASSERT_EQ(m.joints.size(), 1u);
+  EXPECT_TRUE(m.joints[0].continuous);
+  EXPECT_EQ(m.joints[0].name, "j");
+  EXPECT_DOUBLE_EQ(m.joints[0].min, -std::numbers::pi);
+  EXPECT_DOUBLE_EQ(m.joints[0].max, std::numbers::pi);
+  EXPECT_EQ(m.joints[0].axis, (std::array<double, 3>{0, 0, 1}));
+  const SourceFile rev("x.urdf", robotWith("<joint name='j' type='revolute'><parent link='a'/>"
+                                           "<child link='b'/>" + kLimit + "</joint>\n"));
+  RobotModel r;
+  ASSERT_TRUE(loadUrdfModelText(rev, {}, diags, &r));
+  EXPECT_FALSE(r.joints[0].continuous);
 }
 
 TEST(UrdfModel, UrdfPathsByExtension) {

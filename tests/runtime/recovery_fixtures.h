@@ -2,10 +2,12 @@
 // Synthetic cell tables for the recovery tests: a lattice from joint limits, statuses and
 // utilities set by hand or at random. No front end, no decomposition.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/cells/cell_table.h"
@@ -14,13 +16,18 @@ namespace lc::runtime::testing {
 
 inline constexpr double kDeg = M_PI / 180.0;
 
-/// A lattice of n_d cells per turn with counts[j] cells on joint j, starting at -180 deg.
-inline Lattice boxLattice(const std::vector<int>& counts, int n_d) {
+/// A lattice of n_d cells per turn with counts[j] cells on joint j, starting at -180 deg. The
+/// joints listed in `continuous` wrap (docs/semantics.md 3): they hold n_d cells whatever
+/// counts[j] says.
+inline Lattice boxLattice(const std::vector<int>& counts, int n_d,
+                          const std::vector<int>& continuous = {}) {
   std::vector<JointSpec> joints;
   const double w = 360.0 / n_d;
   for (std::size_t j = 0; j < counts.size(); ++j) {
+    const bool wraps =
+        std::find(continuous.begin(), continuous.end(), static_cast<int>(j)) != continuous.end();
     joints.push_back({"q[" + std::to_string(j + 1) + "]", static_cast<int>(j), -180.0 * kDeg,
-                      (-180.0 + counts[j] * w) * kDeg});
+                      (-180.0 + counts[j] * w) * kDeg, wraps});
   }
   return Lattice(joints, n_d, -M_PI);
 }
@@ -44,11 +51,13 @@ inline void setOutside(CellTable* t, CellId c) {
 
 /// Random statuses (inside with probability p_inside, else outside or unknown) and utilities
 /// drawn from a few levels so that ties (several targets per component) are common.
-inline CellTable randomTable(const std::vector<int>& counts, double p_inside, uint32_t seed) {
+/// Joints listed in `continuous` wrap and hold 12 cells (n_d = 12).
+inline CellTable randomTable(const std::vector<int>& counts, double p_inside, uint32_t seed,
+                             const std::vector<int>& continuous = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_int_distribution<int> level(0, 5);
-  CellTable t = allInside(boxLattice(counts, 12));
+  CellTable t = allInside(boxLattice(counts, 12, continuous));
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     if (unit(rng) >= p_inside) {
       setOutside(&t, c);

@@ -106,5 +106,29 @@ TEST(SliceSvg, TickLabelsAreRoundDegrees) {
   EXPECT_NE(svg.find("\">-120</text>"), std::string::npos) << svg;
 }
 
+/// A continuous joint 1 (docs/semantics.md 3): a path step from its last cell to its first
+/// leaves the picture at the right border and comes back at the left one, in two polylines,
+/// never a line across the grid; the axis label says the ends meet.
+TEST(SliceSvg, PathAcrossTheSeamOfAContinuousJointIsCutAtTheBorders) {
+  Fixture f([](const std::vector<int32_t>& x) { return 0.1 * x[0] + 0.05 * x[2]; });
+  f.spec.joints[0].continuous = true;
+  f.table.lattice = Lattice(f.spec.joints, 6, -M_PI);  // still 6 cells, now wrapping
+  ASSERT_TRUE(f.table.lattice.axis(0).wraps);
+  f.ft.clear();
+  for (const std::vector<int32_t>& x : {std::vector<int32_t>{5, 1, 1}, {0, 1, 1}, {0, 1, 2}}) {
+    PathStep s;
+    s.cell = f.table.lattice.id(x);
+    f.ft.push_back(s);
+  }
+  ASSERT_EQ(sliceAxes(f.table, f.Lw, f.ft), (std::pair<int, int>{0, 2}));
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  // 80 px cells from x = 80: cell 5's centre at 520, the right border at 560, the left at 80.
+  EXPECT_EQ(countOf(svg, "<polyline"), 2u);
+  EXPECT_NE(svg.find("points=\"520.00,420.00 560.00,420.00\"/>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("points=\"80.00,420.00 120.00,420.00 120.00,340.00 \"/>"), std::string::npos);
+  EXPECT_NE(svg.find("j1 (deg, continuous: the ends meet)"), std::string::npos);
+  EXPECT_NE(svg.find("j3 (deg)"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lc::cli

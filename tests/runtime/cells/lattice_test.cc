@@ -80,5 +80,70 @@ TEST(Lattice, ContainingFindsTheCellWhoseBoxHoldsThePoint) {
   EXPECT_EQ(lat.containing(q), kNoCell);
 }
 
+/// A continuous joint (docs/semantics.md 3, full turns): n_d cells of one turn whatever its
+/// lo/hi say, the last and the first cells face neighbours, points taken modulo the turn.
+TEST(Lattice, ContinuousJointWrapsAroundOneTurn) {
+  // Joint 1 continuous (its lo/hi are not limits: even a narrow pair gives the whole turn),
+  // joint 2 an ordinary joint of 3 cells.
+  std::vector<JointSpec> joints = {{"base", 0, -10 * kDeg, 10 * kDeg, true},
+                                   {"arm", 1, -90 * kDeg, 0.0}};
+  Lattice lat(joints, 12, -M_PI);  // 30 deg cells
+  ASSERT_EQ(lat.axis(0).count, 12);
+  EXPECT_TRUE(lat.axis(0).wraps);
+  EXPECT_FALSE(lat.axis(1).wraps);
+  EXPECT_NEAR(lat.axis(0).lo, -M_PI, 1e-15);
+  ASSERT_EQ(lat.axis(1).count, 3);
+  for (int32_t x1 = 0; x1 < 3; ++x1) {
+    const CellId first = lat.id(std::vector<int32_t>{0, x1});
+    const CellId last = lat.id(std::vector<int32_t>{11, x1});
+    EXPECT_EQ(lat.neighbour(first, 0, -1), last);  // across the seam at 180 = -180 deg
+    EXPECT_EQ(lat.neighbour(last, 0, +1), first);
+    EXPECT_EQ(lat.neighbour(first, 0, +1), lat.id(std::vector<int32_t>{1, x1}));
+    EXPECT_TRUE(lat.crossesSeam(0, 0, -1) && lat.crossesSeam(0, 11, +1));
+    EXPECT_FALSE(lat.crossesSeam(0, 0, +1) || lat.crossesSeam(1, 0, -1));
+  }
+  // The ordinary joint keeps its borders.
+  EXPECT_EQ(lat.neighbour(lat.id(std::vector<int32_t>{5, 0}), 1, -1), kNoCell);
+  EXPECT_EQ(lat.neighbour(lat.id(std::vector<int32_t>{5, 2}), 1, +1), kNoCell);
+  // Every point of the turn and beyond lies in a cell: 190 deg is -170 deg (cell 0), -190 deg
+  // is 170 deg (cell 11), 180 deg itself is the seam plane, given to the cell above (cell 0).
+  const auto cellOfBase = [&](double deg) {
+    const std::vector<double> q = {deg * kDeg, -45 * kDeg};
+    const CellId c = lat.containing(q);
+    return c == kNoCell ? -1 : lat.coord(c, 0);
+  };
+  EXPECT_EQ(cellOfBase(190), 0);
+  EXPECT_EQ(cellOfBase(-190), 11);
+  EXPECT_EQ(cellOfBase(180), 0);
+  EXPECT_EQ(cellOfBase(-180), 0);
+  EXPECT_EQ(cellOfBase(175 + 720), 11);
+  EXPECT_EQ(cellOfBase(15), 6);
+  EXPECT_EQ(lat.containing(std::vector<double>{NAN, -45 * kDeg}), kNoCell);
+  // Shortest way round: 170 deg seen from -170 deg is -190 deg.
+  EXPECT_NEAR(lat.nearestImage(0, 170 * kDeg, -170 * kDeg) / kDeg, -190, 1e-12);
+  EXPECT_NEAR(lat.nearestImage(1, 170 * kDeg, -170 * kDeg) / kDeg, 170, 1e-12);
+}
+
+TEST(Lattice, ContinuousJointCellsFollowTheOriginAndSmallTurns) {
+  // Origin -175 deg, n_d = 12: the turn starts at the first lattice point at or above -180,
+  // -175 deg itself, and still holds 12 cells (a limited joint over -180..180 would hold 11).
+  std::vector<JointSpec> joints = {{"base", 0, -M_PI, M_PI, true}};
+  Lattice lat(joints, 12, -175 * kDeg);
+  EXPECT_EQ(lat.axis(0).count, 12);
+  EXPECT_NEAR(lat.axis(0).lo / kDeg, -175, 1e-9);
+  EXPECT_EQ(lat.coord(lat.containing(std::vector<double>{-178 * kDeg}), 0), 11);
+  std::vector<JointSpec> limited = {{"base", 0, -M_PI, M_PI}};
+  EXPECT_EQ(Lattice(limited, 12, -175 * kDeg).axis(0).count, 11);
+  // Two cells: each is the other's neighbour both ways; one cell has no neighbour.
+  Lattice two(joints, 2, -M_PI);
+  EXPECT_EQ(two.neighbour(0, 0, -1), 1u);
+  EXPECT_EQ(two.neighbour(0, 0, +1), 1u);
+  EXPECT_EQ(two.neighbour(1, 0, +1), 0u);
+  Lattice one(joints, 1, -M_PI);
+  EXPECT_EQ(one.axis(0).count, 1);
+  EXPECT_EQ(one.neighbour(0, 0, -1), kNoCell);
+  EXPECT_EQ(one.neighbour(0, 0, +1), kNoCell);
+}
+
 }  // namespace
 }  // namespace lc::runtime

@@ -178,5 +178,50 @@ TEST(JiTarget, UndefinedEverywhereIsReported) {
   EXPECT_FALSE(t.message.empty());
 }
 
+/// A continuous joint a (8 cells of 45 deg, wrapping) and b limited to [-90, 90] (4 cells).
+/// Distances go the shortest way round (docs/semantics.md 3).
+TEST(Snap, ContinuousJointSnapsAndHoldsAcrossTheSeam) {
+  CellTable t;
+  std::vector<JointSpec> joints = {{"a", 0, -M_PI, M_PI, true}, {"b", 1, -90 * kDeg, 90 * kDeg}};
+  t.lattice = Lattice(joints, 8, -M_PI);
+  ASSERT_EQ(t.lattice.cellCount(), 32u);
+  const CellId n = t.lattice.cellCount();
+  t.status.assign(n, CellStatus::kInside);
+  t.util_lo.assign(n, 0.5);
+  t.util_hi.assign(n, 0.6);
+  std::vector<double> perf(n, 1.0);
+  // On the seam plane (180 = -180 deg) the cells 7 and 0 both hold the start: the better wins.
+  const CellId c7 = t.lattice.id(std::vector<int32_t>{7, 2});
+  const CellId c0 = t.lattice.id(std::vector<int32_t>{0, 2});
+  perf[c7] = 2.0;
+  const double on_seam[2] = {180 * kDeg, 10 * kDeg};
+  SnapResult s = snapToInside(t, on_seam, 2.0, "start", perf);
+  ASSERT_TRUE(s.ok);
+  EXPECT_TRUE(s.contained);
+  EXPECT_EQ(s.cell, c7);
+  perf[c7] = 1.0;
+  perf[c0] = 2.0;
+  const double on_seam_below[2] = {-180 * kDeg, 10 * kDeg};
+  EXPECT_EQ(snapToInside(t, on_seam_below, 2.0, "start", perf).cell, c0);
+  // Column x_a = 0 outside: a start at -170 deg snaps to cell 7 (centre 157.5 deg, 32.5 deg
+  // away round the seam), not to cell 1 (centre -112.5 deg, 57.5 deg away).
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < n; ++c) {
+    t.lattice.coords(c, x);
+    if (x[0] == 0) t.status[c] = CellStatus::kOutside;
+  }
+  const double q[2] = {-170 * kDeg, 10 * kDeg};
+  s = snapToInside(t, q, 2.0, "start");
+  ASSERT_TRUE(s.ok) << s.message;
+  EXPECT_FALSE(s.contained);
+  EXPECT_EQ(s.cell, c7);
+  EXPECT_NEAR(s.centre_distance / kDeg, std::hypot(32.5, 12.5), 1e-9);
+  EXPECT_NEAR(s.box_distance_cells, 10.0 / 45.0, 1e-9);
+  // The nearest point of cell 7's box to -170 deg is its edge at 180 deg (= -180).
+  const std::vector<double> p = nearestPointInCell(t.lattice, c7, q);
+  EXPECT_NEAR(p[0] / kDeg, 180.0, 1e-9);
+  EXPECT_NEAR(p[1] / kDeg, 10.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace lc::runtime

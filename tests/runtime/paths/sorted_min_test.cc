@@ -344,5 +344,27 @@ TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
   EXPECT_GT(checked, 500u);
 }
 
+/// A continuous joint (docs/semantics.md 3): a ring of 8 cells (45 deg), V0 at cell 7 (135 to
+/// 180 deg), the start at cell 0 (-180 to -135). Across the seam the path is 0 -> 7; the other
+/// way round it is 8 cells long, and with cell 3 outside it does not exist at all.
+TEST(SortedMinDijkstra, ContinuousJointPathCrossesTheSeam) {
+  const std::vector<JointSpec> joints = {{"base", 0, -M_PI, M_PI, true}};
+  const Lattice lat(joints, 8, -M_PI);
+  ASSERT_EQ(lat.cellCount(), 8u);
+  const NeighbourFn nb = latticeNeighbours(lat);
+  std::vector<double> perf = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.9};
+  // Shortest: every cell has the same perf, the prefix rule takes the shorter path.
+  EXPECT_EQ(pathToV0(sortedMinDijkstra(perf, nb, 2), 0), (std::vector<uint32_t>{0, 7}));
+  EXPECT_EQ(pathToV0(sortedMinDijkstra(perf, nb, 2), 2), (std::vector<uint32_t>{2, 1, 0, 7}));
+  // Feasible only across the seam: cell 6 is outside, so 0 .. 5 reach V0 only through it.
+  perf[6] = std::numeric_limits<double>::quiet_NaN();
+  const SortedMinTree tree = sortedMinDijkstra(perf, nb, 2);
+  EXPECT_EQ(pathToV0(tree, 5), (std::vector<uint32_t>{5, 4, 3, 2, 1, 0, 7}));
+  // The same ring as an ordinary joint over -180..180 has no path from 5 at all.
+  const std::vector<JointSpec> limited = {{"base", 0, -M_PI, M_PI}};
+  const Lattice line(limited, 8, -M_PI);
+  EXPECT_TRUE(pathToV0(sortedMinDijkstra(perf, latticeNeighbours(line), 2), 5).empty());
+}
+
 }  // namespace
 }  // namespace lc::runtime

@@ -115,6 +115,52 @@ TEST(RecoveryStore, PathsFollowTheNextHops) {
   }
 }
 
+/// A continuous joint 1 (a wrapping axis, docs/semantics.md 3): its flag is stored, next hops
+/// across the seam (code "down" from the first cell to the last, "up" from the last to the
+/// first) round-trip, and a file whose flag is cleared is refused, not misread.
+TEST(RecoveryStore, RoundTripsStepsAcrossTheSeam) {
+  Fixture f;
+  f.table = randomTable({12, 4, 3}, 0.8, 17, {0});
+  f.spec.hash = 42;
+  f.spec.grid.n_d = 12;
+  FaultSpec a{"frozen(2)", FaultSpec::Kind::kFrozen, {1}, {}, ""};
+  FaultSpec b{"frozen(2,3)", FaultSpec::Kind::kFrozen, {1, 2}, {}, ""};
+  f.spec.faults = {a, b};
+  RunControl rc;
+  f.result.faults.resize(2);
+  ASSERT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.result.faults[0]).ok());
+  ASSERT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.result.faults[1]).ok());
+  combineWorstCase(f.table.lattice.cellCount(), &f.result);
+  const Lattice& lat = f.table.lattice;
+  int seam_steps = 0;
+  for (const FaultRecovery& fr : f.result.faults) {
+    for (CellId c = 0; c < lat.cellCount(); ++c) {
+      if (fr.next[c] < 0) continue;
+      const int32_t x = lat.coord(c, 0), y = lat.coord(static_cast<CellId>(fr.next[c]), 0);
+      seam_steps += (x == 0 && y == 11) || (x == 11 && y == 0);
+    }
+  }
+  ASSERT_GT(seam_steps, 0) << "the table has no recovery step across the seam to test";
+  const std::string bytes = encodeRecoveryStore(f.spec, lat, f.result);
+  RecoveryStore store;
+  const StageResult r = decodeRecoveryStore(bytes, "mem", &store);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(store.lattice.axis(0).wraps);
+  EXPECT_FALSE(store.lattice.axis(1).wraps);
+  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.result.faults[w].next) << w;
+  // The flags word of axis 1 (offset 48 + 12): cleared, the seam steps point off the lattice.
+  std::string cleared = bytes;
+  ASSERT_EQ(cleared[60], 1);
+  cleared[60] = 0;
+  fixChecksum(&cleared);
+  EXPECT_NE(decodeRecoveryStore(cleared, "f", &store).message.find("corrupted"), std::string::npos);
+  std::string unknown = bytes;  // a flag bit this version does not know
+  unknown[60] = 3;
+  fixChecksum(&unknown);
+  EXPECT_NE(decodeRecoveryStore(unknown, "f", &store).message.find("bad lattice header"),
+            std::string::npos);
+}
+
 TEST(RecoveryStore, FaultNamesIgnoreSpaces) {
   const Fixture f = makeFixture(5);
   RecoveryStore store;

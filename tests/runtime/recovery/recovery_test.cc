@@ -22,15 +22,24 @@ using testing::randomTable;
 using testing::setOutside;
 
 /// Face neighbours of c that stay in its slice (free joints) and in the graph, in the fixed
-/// order: joint ascending, -1 before +1.
+/// order: joint ascending, -1 before +1. Computed from the coordinates, not with
+/// Lattice::neighbour: on a wrapping axis (a continuous joint) coordinates are taken modulo
+/// the count, so the last and first cells are neighbours.
 std::vector<CellId> graphNeighbours(const CellTable& t, const std::vector<uint8_t>& active,
                                     const std::vector<int>& frozen, CellId c) {
   std::vector<CellId> out;
+  std::vector<int32_t> x(static_cast<std::size_t>(t.lattice.dims()));
+  t.lattice.coords(c, x);
   for (int j = 0; j < t.lattice.dims(); ++j) {
     if (std::find(frozen.begin(), frozen.end(), j) != frozen.end()) continue;
+    const int32_t count = t.lattice.axis(j).count;
     for (int dir : {-1, 1}) {
-      const CellId n = t.lattice.neighbour(c, j, dir);
-      if (n != kNoCell && active[n]) out.push_back(n);
+      std::vector<int32_t> y = x;
+      y[j] += dir;
+      if (t.lattice.axis(j).wraps) y[j] = (y[j] + count) % count;
+      if (y[j] < 0 || y[j] >= count || y[j] == x[j]) continue;
+      const CellId n = t.lattice.id(y);
+      if (active[n]) out.push_back(n);
     }
   }
   return out;
@@ -149,6 +158,77 @@ TEST(Recovery, FrozenFaultsMatchBruteForceOnRandomGrids) {
                                     t.status.begin(), t.status.end(), CellStatus::kInside)));
     }
   }
+}
+
+/// The same brute force with continuous joints (wrapping axes of 12 cells): components,
+/// targets and shortest recovery motions may go across the seam.
+TEST(Recovery, ContinuousJointsMatchBruteForceOnRandomGrids) {
+  const std::vector<std::vector<int>> frozen_sets = {{0}, {1}, {2}, {0, 2}, {1, 2}};
+  const std::vector<std::vector<int>> continuous_sets = {{0}, {2}, {0, 2}};
+  for (uint32_t seed = 21; seed <= 22; ++seed) {
+    for (const std::vector<int>& continuous : continuous_sets) {
+      const CellTable t = randomTable({4, 3, 5}, seed % 2 ? 0.75 : 0.6, seed, continuous);
+      for (const std::vector<int>& frozen : frozen_sets) {
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " continuous[0] "
+                                          << continuous[0] << " frozen[0] " << frozen[0]);
+        FaultRecovery rec;
+        ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &rec).ok());
+        expectMatchesBruteForce(t, insideOf(t), frozen, rec);
+      }
+      std::vector<uint8_t> region = insideOf(t);
+      for (CellId c = 0; c < region.size(); c += 4) region[c] = 0;
+      FaultRecovery rec;
+      ASSERT_TRUE(recoverInRegion(t, region, threads(2), &rec).ok());
+      expectMatchesBruteForce(t, region, {}, rec);
+    }
+  }
+}
+
+/// A planar arm whose base (joint 1) is continuous, 8 cells of 45 deg, joint 2 limited to 4
+/// cells; a wall of outside cells at x1 = 3; util_hi = u[x1] + x2 / 100 with u rising to
+/// x1 = 7 (the cell 135..180 deg), util_lo = util_hi - 0.05. By hand:
+/// - frozen(2) leaves the ring of joint 1 cut only by the wall: 4, 5, 6, 7, 0, 1, 2 is one
+///   chain through the seam (7 and 0 are neighbours), so every cell has L = u[7] + x2 / 100,
+///   and from x1 = 0, 1, 2 the motion goes down across the seam: 0 -> 7 in one step, 2 -> 1
+///   -> 0 -> 7 in three. Without the wrap 0, 1, 2 would be a component of their own with
+///   L = u[0] + x2 / 100.
+/// - frozen(1) leaves joint 2's line (no wrap): L = u[x1] + 0.03, the motion straight up x2.
+TEST(Recovery, ContinuousBaseRecoversAcrossTheSeamByHand) {
+  CellTable t = allInside(boxLattice({8, 4}, 8, {0}));
+  ASSERT_EQ(t.lattice.cellCount(), 32u);
+  const double u[8] = {0.5, 0.4, 0.3, 0.0, 0.2, 0.6, 0.7, 0.9};
+  std::vector<int32_t> x(2);
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    if (x[0] == 3) {
+      setOutside(&t, c);
+      continue;
+    }
+    t.util_hi[c] = u[x[0]] + x[1] / 100.0;
+    t.util_lo[c] = t.util_hi[c] - 0.05;
+  }
+  RecoveryResult r;
+  r.faults.resize(2);
+  ASSERT_TRUE(recoverFrozen(t, std::vector<int>{1}, threads(2), &r.faults[0]).ok());
+  ASSERT_TRUE(recoverFrozen(t, std::vector<int>{0}, threads(2), &r.faults[1]).ok());
+  EXPECT_EQ(r.faults[0].components, 4u);  // one chain per x2, through the seam
+  EXPECT_EQ(r.faults[1].components, 7u);  // one line per x1 off the wall
+  const int steps_to_7[8] = {1, 2, 3, -1, 3, 2, 1, 0};  // face steps along the ring to x1 = 7
+  for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+    t.lattice.coords(c, x);
+    if (x[0] == 3) continue;
+    const CellId target = t.lattice.id(std::vector<int32_t>{7, x[1]});
+    EXPECT_DOUBLE_EQ(r.faults[0].L[c], u[7] + x[1] / 100.0) << c;
+    EXPECT_DOUBLE_EQ(r.faults[0].L_lo[c], u[7] + x[1] / 100.0 - 0.05) << c;
+    int steps = 0;
+    CellId v = c;
+    for (; r.faults[0].next[v] != kRecTarget; v = r.faults[0].next[v]) ++steps;
+    EXPECT_EQ(v, target) << c;
+    EXPECT_EQ(steps, steps_to_7[x[0]]) << c;
+    EXPECT_DOUBLE_EQ(r.faults[1].L[c], u[x[0]] + 0.03) << c;
+  }
+  EXPECT_EQ(r.faults[0].next[t.lattice.id(std::vector<int32_t>{0, 2})],
+            static_cast<int32_t>(t.lattice.id(std::vector<int32_t>{7, 2})));
 }
 
 TEST(Recovery, RegionMatchesBruteForceOnRandomGrids) {

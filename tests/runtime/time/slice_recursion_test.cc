@@ -117,6 +117,39 @@ TEST(SliceRecursion, MatchesBruteForceOnRandomGrids) {
   }
 }
 
+/// A continuous joint (docs/semantics.md 3) in the time-extended model: a ring of 6 cells over
+/// 4 slices. Cell 1 is outside at every slice and cell 0 from slice 1 on, cell 5 inside at
+/// every slice. From (0, 0) the only way to the last slice is one step across the seam to cell
+/// 5 (move code 1: joint 1, direction -1), then staying; on the same line without the wrap the
+/// path ends at slice 0.
+TEST(SliceRecursion, ContinuousJointStepsAcrossTheSeam) {
+  for (const bool wraps : {true, false}) {
+    TimeTable t;
+    t.lattice = Lattice({{"base", 0, -kPi, kPi, wraps}}, 6, -kPi);
+    ASSERT_EQ(t.lattice.cellCount(), 6u);
+    t.n_t = 4;
+    t.horizon = 1.0;
+    t.status.assign(t.size(), CellStatus::kInside);
+    for (int k = 0; k < t.n_t; ++k) {
+      t.status[t.id(1, k)] = CellStatus::kOutside;
+      if (k > 0) t.status[t.id(0, k)] = CellStatus::kOutside;
+    }
+    const std::vector<uint8_t> region = maskOf(t);
+    SliceRecursion rec;
+    ASSERT_TRUE(sliceRecursion(t.lattice, t.n_t, region, ~0ull, RunControl{}, &rec));
+    const StId start = t.id(0, 0);
+    if (!wraps) {
+      EXPECT_EQ(rec.last[start], 0);
+      EXPECT_EQ(rec.hop[start], kHopEnd);
+      continue;
+    }
+    EXPECT_EQ(rec.last[start], 3);
+    EXPECT_EQ(rec.hop[start], 1);
+    EXPECT_EQ(followHops(t, rec, 0, 0),
+              (std::vector<StId>{t.id(0, 0), t.id(5, 1), t.id(5, 2), t.id(5, 3)}));
+  }
+}
+
 TEST(SliceRecursion, FtPathIsTheBestSortedPerfPathByBruteForce) {
   std::mt19937 rng(7);
   RunControl control;
