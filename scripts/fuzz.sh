@@ -34,6 +34,7 @@ for t in "${targets[@]}"; do
   for d in $(seeds "$t"); do [ -d "$d" ] && existing+=("$d"); done
   echo "fuzz.sh: $t for ${seconds}s (seeds: ${existing[*]})"
   if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
       "build/fuzz/fuzz/${t}_fuzzer" -max_total_time="$seconds" -max_len=4096 -timeout=10 \
       -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" \
       "$corpus" "${existing[@]}" 2>"build/fuzz/$t.log"; then

@@ -33,7 +33,7 @@ fi
 
 scripts/setup.sh asan unit_tests
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" \
+  LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" \
         --timeout 900
 
 if [ -n "$fuzz_pid" ]; then
