@@ -200,6 +200,37 @@ bool UrdfLoader::checkSingleParents() {
                 "joint '" + it->second + "' is its first parent");
     return false;
   }
+  // With one parent per link, links in a loop are the ones whose chain of parents comes back
+  // to them. Refused here, before liburdfdom builds them: it links them to each other with
+  // shared pointers, a cycle that it leaks when it then finds no root (found by the robot_urdf
+  // fuzzer under LeakSanitizer).
+  std::map<std::string, std::string> parent_link;  // child link -> its parent link
+  for (const TiXmlElement* e = robot_->FirstChildElement("joint"); e;
+       e = e->NextSiblingElement("joint")) {
+    const std::string child = childAttribute(e, "child", "link");
+    if (!child.empty()) parent_link.emplace(child, childAttribute(e, "parent", "link"));
+  }
+  for (const auto& [start, first_parent] : parent_link) {
+    std::vector<std::string> loop = {parent_joint.at(start)};
+    std::string at = first_parent;
+    for (std::size_t steps = 0; steps <= parent_link.size() && at != start; ++steps) {
+      const auto up = parent_link.find(at);
+      if (up == parent_link.end()) break;
+      loop.push_back(parent_joint.at(at));
+      at = up->second;
+    }
+    if (at != start) continue;
+    const auto order = [&](const std::string& j) {
+      return std::find(joint_order_.begin(), joint_order_.end(), j) - joint_order_.begin();
+    };
+    std::sort(loop.begin(), loop.end(),
+              [&](const std::string& a, const std::string& b) { return order(a) < order(b); });
+    errorAtJoint(loop.front(), "joint" + std::string(loop.size() > 1 ? "s " : " ") +
+                                   quotedList(loop) + (loop.size() > 1 ? " form" : " forms") +
+                                   " a loop of links: a closed chain (lcrun reads tree-shaped "
+                                   "URDFs only)");
+    return false;
+  }
   return true;
 }
 
@@ -233,6 +264,8 @@ void UrdfLoader::reportUrdfdomError(const std::vector<std::string>& messages) {
 
 /// Every link must hang below the root: links that are not form a loop among themselves
 /// (liburdfdom finds the root as the one link without a parent and looks no further).
+/// checkSingleParents refuses such loops from the XML first; this stays as the check on what
+/// liburdfdom built.
 bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   std::set<std::string> reached;
   std::vector<urdf::LinkConstSharedPtr> todo = {model.getRoot()};
@@ -457,6 +490,21 @@ void UrdfLoader::load(RobotModel* out) {
   }
   if (!indexDocument(doc) || !checkSingleParents()) return;
   urdf::ModelInterfaceSharedPtr model;
+  // Links in a loop (which checkTree refuses) hold each other through child_links, a cycle of
+  // shared pointers that would outlive the model: the links' edges are dropped on every way
+  // out. Found by the robot_urdf fuzzer (LeakSanitizer) on tests/diag/robots/loop.urdf.
+  struct ReleaseLinks {
+    const urdf::ModelInterfaceSharedPtr& model;
+    ~ReleaseLinks() {
+      if (!model) return;
+      for (const auto& [name, link] : model->links_) {
+        if (!link) continue;
+        link->child_links.clear();
+        link->child_joints.clear();
+        link->parent_joint.reset();
+      }
+    }
+  } release{model};
   {
     CapturedLog log;
     try {
