@@ -476,9 +476,14 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
 }
 
 void UrdfLoader::load(RobotModel* out) {
+  // TinyXML 2.6 steps over a UTF-8 sequence by the length its lead byte announces, so a file
+  // ending in a lead byte (e.g. 0xC6) makes it read past the string's terminating NUL (found by
+  // the robot_urdf fuzzer under AddressSanitizer). Both parses (ours and liburdfdom's) get the
+  // text followed by NUL padding longer than any sequence; they stop at the first NUL.
+  const std::string padded = src_.text() + std::string(8, '\0');
   TiXmlDocument doc;
   doc.SetTabSize(1);
-  doc.Parse(src_.text().c_str(), nullptr, TIXML_ENCODING_UTF8);
+  doc.Parse(padded.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error()) {
     error(rangeAt(std::max(doc.ErrorRow(), 1), std::max(doc.ErrorCol(), 1)),
           std::string("invalid XML: ") + doc.ErrorDesc());
@@ -508,7 +513,7 @@ void UrdfLoader::load(RobotModel* out) {
   {
     CapturedLog log;
     try {
-      model = urdf::parseURDF(src_.text());
+      model = urdf::parseURDF(padded);
     } catch (const std::exception& e) {
       log.errors.insert(log.errors.begin(), e.what());
     }
