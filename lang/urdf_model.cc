@@ -127,6 +127,9 @@ class UrdfLoader {
   void loadChain(const urdf::ModelInterface& model, RobotModel* out);
   bool chooseEnds(const urdf::ModelInterface& model, std::string* base, std::string* tip);
   RigidTransform jointOrigin(const urdf::Joint& j);
+  /// No '%' in the attribute values of e, its siblings after it and their descendants (except
+  /// file names); false (reported at the element) otherwise.
+  bool checkNoPercent(const TiXmlElement* e);
   /// A revolute joint: its limits, then loadAxis.
   bool loadRevolute(const urdf::Joint& j, RobotJoint* out);
   /// A continuous joint: one turn, no limits (lower/upper ignored, as the URDF spec says).
@@ -178,6 +181,26 @@ bool UrdfLoader::indexDocument(const TiXmlDocument& doc) {
     } else if (e->ValueStr() == "link") {
       links_.try_emplace(name, XmlItem{e, "", ""});
     }
+  }
+  return true;
+}
+
+/// liburdfdom builds some messages by pasting attribute text into them and hands the result to
+/// console_bridge as a printf format ("Unable to parse component [..]"), so a '%' in such a
+/// value makes it read arguments that do not exist (a crash found by the robot_urdf fuzzer).
+/// Refused before liburdfdom sees the file; mesh and texture file names (URL-escaped paths) are
+/// not parsed by it and keep theirs.
+bool UrdfLoader::checkNoPercent(const TiXmlElement* e) {
+  for (; e; e = e->NextSiblingElement()) {
+    for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+      const std::string value = a->ValueStr();
+      if (value.find('%') == std::string::npos || a->NameTStr() == "filename") continue;
+      error(rangeOf(e), "attribute '" + a->NameTStr() + "' of <" + e->ValueStr() +
+                            "> contains '%': lcrun refuses it (liburdfdom would use the text "
+                            "as a printf format in its messages)");
+      return false;
+    }
+    if (!checkNoPercent(e->FirstChildElement())) return false;
   }
   return true;
 }
@@ -493,7 +516,7 @@ void UrdfLoader::load(RobotModel* out) {
     error(rangeAt(1, 1), "invalid XML: the file contains a NUL byte");
     return;
   }
-  if (!indexDocument(doc) || !checkSingleParents()) return;
+  if (!indexDocument(doc) || !checkNoPercent(robot_) || !checkSingleParents()) return;
   urdf::ModelInterfaceSharedPtr model;
   // Links in a loop (which checkTree refuses) hold each other through child_links, a cycle of
   // shared pointers that would outlive the model: the links' edges are dropped on every way

@@ -332,6 +332,10 @@ std::vector<BadUrdf> badCases() {
        robotWith("<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
                  "<axis xyz='0 0 0'/></joint>\n"),
        {}, "axis of joint 'j' must be a nonzero finite vector", 4},
+      {"percent_in_a_number",  // liburdfdom would printf its message with this as the format
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
+                 "<origin xyz='0 0 0' rpy='0 %s%n 0'/></joint>\n"),
+       {}, "attribute 'rpy' of <origin> contains '%'", 4},
       {"prismatic",
        robotWith("<joint name='j' type='prismatic'><parent link='a'/><child link='b'/>" + kLimit +
                  "</joint>\n"),
