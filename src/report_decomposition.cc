@@ -35,6 +35,23 @@ nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
           {"params", std::move(params)}};
 }
 
+nlohmann::json latticeJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice) {
+  nlohmann::json axes = nlohmann::json::array();
+  const double width_deg = 360.0 / spec.grid.n_d;
+  for (int j = 0; j < lattice.dims(); ++j) {
+    const runtime::LatticeAxis& ax = lattice.axis(j);
+    // Degrees from the lattice index (Lattice::planeDeg), so that round edges stay round.
+    axes.push_back({{"joint", spec.joints[j].name},
+                    {"lo_deg", lattice.planeDeg(ax.k0)},
+                    {"width_deg", width_deg},
+                    {"count", ax.count},
+                    {"k0", ax.k0},
+                    {"origin_deg", lattice.originDeg()},
+                    {"wraps", ax.wraps}});  // a continuous joint (docs/semantics.md 3)
+  }
+  return axes;
+}
+
 const char* containmentModeName(runtime::ContainmentMode mode) {
   return mode == runtime::ContainmentMode::kFast ? "fast" : "certified";
 }
@@ -47,20 +64,7 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                 {"inside", stats.inside},
                 {"outside", stats.outside},
                 {"unknown", stats.unknown}};
-  nlohmann::json lattice = nlohmann::json::array();
-  const double width_deg = 360.0 / spec.grid.n_d;
-  for (int j = 0; j < table.lattice.dims(); ++j) {
-    const runtime::LatticeAxis& ax = table.lattice.axis(j);
-    // Degrees from the lattice index (Lattice::planeDeg), so that round edges stay round.
-    lattice.push_back({{"joint", spec.joints[j].name},
-                       {"lo_deg", table.lattice.planeDeg(ax.k0)},
-                       {"width_deg", width_deg},
-                       {"count", ax.count},
-                       {"k0", ax.k0},
-                       {"origin_deg", table.lattice.originDeg()},
-                       {"wraps", ax.wraps}});  // a continuous joint (docs/semantics.md 3)
-  }
-  r["lattice"] = lattice;
+  r["lattice"] = latticeJson(spec, table.lattice);
   const bool certified = options.containment.mode == runtime::ContainmentMode::kCertified;
   r["containment"] = {{"mode", containmentModeName(options.containment.mode)},
                       {"split_depth", certified ? nlohmann::json(options.containment.split_depth) : nullptr},

@@ -1,7 +1,7 @@
 #pragma once
 // The decomposition's sections of DIR/results.json (issue 3 contract):
 //   "cells":       {"in_limits", "inside", "outside", "unknown"}
-//   "lattice":     [{"joint", "lo_deg", "width_deg", "count"}] per task joint
+//   "lattice":     latticeJson below
 //   "containment": {"mode", "split_depth", "certified_gap", "unknown", "boxes",
 //                   "failed_nlopt_runs"}   certified_gap: largest (interval upper bound of phi
 //                   - largest phi found) over unknown cells, 0 if none, null in fast mode
@@ -17,11 +17,17 @@
 #include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
 #include "runtime/cells/decompose.h"
+#include "runtime/cells/lattice.h"
 
 namespace lc::cli {
 
 /// The top of every results.json: {"spec": {"name", "path", "hash" (16 hex digits)}, "n_d"}.
 nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec);
+
+/// results.json's "lattice" (time-free and time-extended runs alike): per task joint
+/// {"joint", "lo_deg", "width_deg", "count", "k0", "origin_deg", "wraps"} (wraps: a continuous
+/// joint, docs/semantics.md 3).
+nlohmann::json latticeJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice);
 
 /// Adds the sections above to *results (an object).
 void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::CellTable& table,

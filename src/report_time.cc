@@ -74,6 +74,7 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
                      const TimeRun& r) {
   json results = resultsHeaderJson(spec);
   results["time"] = timeJson(spec, r);
+  results["lattice"] = latticeJson(spec, r.table.lattice);
   results["cells"] = {{"q_cells", r.stats.q_cells},      {"space_time_cells", r.stats.cells},
                       {"inside", r.stats.inside},        {"outside", r.stats.outside},
                       {"unknown", r.stats.unknown}};

@@ -688,6 +688,14 @@ def main_time(outdir, results):
           f"recovery_stage.store_bytes {results['recovery_stage']['store_bytes']}, file {store_bytes}")
     counts = [a["count"] for a in st["axes"]]
     WRAPS[:] = [a["wraps"] for a in st["axes"]]  # continuous joints (docs/semantics.md 3)
+    # results.json's lattice (as a time-free run's) against the store's axes.
+    lattice = results["lattice"]
+    check(len(lattice) == dims, "lattice dims")
+    for j, (a, s) in enumerate(zip(lattice, st["axes"])):
+        check(a["count"] == s["count"] and a["k0"] == s["k0"] and a["wraps"] == s["wraps"] and
+              abs(a["lo_deg"] - math.degrees(s["lo"])) <= 1e-9 and
+              abs(a["width_deg"] - 360.0 / results["n_d"]) <= 1e-12,
+              f"lattice joint {j + 1}: results.json {a}, recovery.lcrec {s}")
     n_q = math.prod(counts)
     check(n_q == st["n_q"] == results["cells"]["q_cells"], "q-cell count")
     check(len(cells) == n_q * n_t == results["cells"]["space_time_cells"], "cells.csv rows")

@@ -100,6 +100,28 @@ const char* kTurntableUrdf = R"(<?xml version="1.0"?>
 </robot>
 )";
 
+// Run time-extended (n_t set), results.json reports the lattice as a time-free run does: the
+// continuous base wraps (it lacked "lattice" before, so a reader could not tell).
+TEST(ContinuousE2e, TimeExtendedRunReportsTheWrappingLattice) {
+  TempDir tmp("continuous_time");
+  const std::string out = (tmp.path() / "out").string();
+  const auto r = runLcrun({"run", "specs/planar3r_continuous.lc", "--set", "n_d=8", "--set",
+                           "n_t=3", "--quiet", "--threads", "2", "--out", out},
+                          tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json res = json::parse(readFile(out + "/results.json"));
+  ASSERT_EQ(res["time"]["mode"], "time-extended");
+  const json& lattice = res["lattice"];
+  ASSERT_EQ(lattice.size(), 3u);
+  EXPECT_EQ(lattice[0]["joint"], "turntable");
+  EXPECT_EQ(lattice[0]["wraps"], true);
+  EXPECT_EQ(lattice[0]["count"], 8);
+  EXPECT_EQ(lattice[1]["wraps"], false);
+  EXPECT_EQ(res["cells"]["q_cells"], lattice[0]["count"].get<int>() *
+                                         lattice[1]["count"].get<int>() *
+                                         lattice[2]["count"].get<int>());
+}
+
 TEST(ContinuousE2e, UrdfContinuousJointRunsAndItsStartWraps) {
   TempDir tmp("continuous_urdf");
   writeFile(tmp.path() / "turntable2r.urdf", kTurntableUrdf);

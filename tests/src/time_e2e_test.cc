@@ -47,6 +47,10 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
   // |q2| <= 90 deg: 72 q-cells; while the zone y >= 600 is closed (slices 3-5) half of them.
   const std::vector<int> per_slice = time["inside_per_slice"];
   EXPECT_EQ(per_slice, (std::vector<int>{72, 72, 72, 36, 36, 36, 72, 72, 72, 72}));
+  // The lattice as a time-free run reports it: two joints, neither wraps.
+  ASSERT_EQ(r["lattice"].size(), 2u);
+  EXPECT_EQ(r["lattice"][0]["wraps"], false);
+  EXPECT_EQ(r["lattice"][1]["count"], 6);  // |q2| <= 90 deg in 30 deg cells
   const json& ft = r["paths"]["ft"];
   ASSERT_TRUE(ft["has_path"].get<bool>());
   ASSERT_EQ(ft["steps"].size(), 10u);  // reaches the horizon
