@@ -28,9 +28,9 @@ double secondsSince(Clock::time_point t0) {
 /// Per-thread tallies, merged in thread order after the pass (sums and maxima: the merged
 /// values do not depend on which thread did which chunk).
 struct alignas(64) ThreadStats {
-  uint64_t inside = 0, outside = 0, unknown = 0, boxes = 0, failed_runs = 0;
+  VerdictTally verdicts;
+  uint64_t boxes = 0, failed_runs = 0;
   uint64_t util_undecided = 0, util_lo_from_bound = 0;
-  double containment_gap = 0;
   double util_lo_gap = 0, util_hi_gap = 0;
   /// Lowest cell whose certificate contradicts the optimiser's values beyond the tolerance
   /// (kNoCell if none), and the message for it.
@@ -64,14 +64,8 @@ bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
         table->status[c] = v.status;
         s.boxes += static_cast<uint64_t>(v.boxes);
         s.failed_runs += static_cast<uint64_t>(v.failed_runs);
-        switch (v.status) {
-          case CellStatus::kInside: ++s.inside; break;
-          case CellStatus::kOutside: ++s.outside; break;
-          case CellStatus::kUnknown:
-            ++s.unknown;
-            s.containment_gap = std::max(s.containment_gap, v.phi_upper - v.phi_found);
-            break;
-        }
+        s.verdicts.count(v.status);
+        if (v.status == CellStatus::kUnknown) s.verdicts.noteGap(v.phi_upper, v.phi_found);
       }
       return true;
     };
@@ -255,25 +249,22 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   stats->in_limits = e.cells;
   stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
   stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
-  stats->containment_gap = options.containment.mode == ContainmentMode::kFast ? kNaN : 0.0;
+  VerdictTally verdicts;
   for (const ThreadStats& s : ts) {
-    stats->inside += s.inside;
-    stats->outside += s.outside;
-    stats->unknown += s.unknown;
+    verdicts.merge(s.verdicts, options.containment.mode);
     stats->util_undecided += s.util_undecided;
     stats->util_lo_from_bound += s.util_lo_from_bound;
     stats->boxes += s.boxes;
     stats->failed_nlopt_runs += s.failed_runs;
-    if (options.containment.mode != ContainmentMode::kFast) {
-      stats->containment_gap = std::max(stats->containment_gap, s.containment_gap);
-    }
     if (options.certify_util) {
       stats->util_lo_gap = std::max(stats->util_lo_gap, s.util_lo_gap);
       stats->util_hi_gap = std::max(stats->util_hi_gap, s.util_hi_gap);
     }
   }
-  stats->inside -= stats->util_undecided;  // pass 1 counted them inside
-  stats->unknown += stats->util_undecided;
+  stats->inside = verdicts.inside - stats->util_undecided;  // pass 1 counted them inside
+  stats->outside = verdicts.outside;
+  stats->unknown = verdicts.unknown + stats->util_undecided;
+  stats->containment_gap = verdicts.containment_gap;
   const double table_bytes = static_cast<double>(table.status.capacity() * sizeof(CellStatus) +
                                                  table.util_lo.capacity() * sizeof(double) +
                                                  table.util_hi.capacity() * sizeof(double));

@@ -4,7 +4,9 @@
 // Work is split into a fixed partition of cell ids handed to threads by an atomic counter;
 // each cell's result depends only on the cell, so the table is identical for any thread count.
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "runtime/cells/cell_table.h"
@@ -30,6 +32,35 @@ struct DecomposeOptions {
 
   /// False with *error naming the field ("DecomposeOptions.containment.split_depth ...").
   bool IsValid(std::string* error) const;
+};
+
+/// One thread's containment verdicts: counts and the certified gap, merged in thread order
+/// after a pass (sums and a maximum, so the merged values do not depend on which thread did
+/// which chunk). The time-free and the time-extended decompositions (runtime/time/) both keep
+/// one per thread.
+struct VerdictTally {
+  uint64_t inside = 0, outside = 0, unknown = 0;
+  double containment_gap = 0;  ///< largest (phi upper bound - largest phi found) noted
+
+  void count(CellStatus s) {
+    switch (s) {
+      case CellStatus::kInside: ++inside; break;
+      case CellStatus::kOutside: ++outside; break;
+      case CellStatus::kUnknown: ++unknown; break;
+    }
+  }
+  /// An unknown verdict's gap (ContainmentVerdict::phi_upper - phi_found).
+  void noteGap(double phi_upper, double phi_found) {
+    containment_gap = std::max(containment_gap, phi_upper - phi_found);
+  }
+  /// Adds `t`; in fast mode the gap is NaN (nothing is proved), else the maximum (0 if none).
+  void merge(const VerdictTally& t, ContainmentMode mode) {
+    inside += t.inside;
+    outside += t.outside;
+    unknown += t.unknown;
+    containment_gap = mode == ContainmentMode::kFast ? std::numeric_limits<double>::quiet_NaN()
+                                                     : std::max(containment_gap, t.containment_gap);
+  }
 };
 
 /// What a decomposition would allocate, from the spec alone (the memory guard).

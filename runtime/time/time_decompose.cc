@@ -50,9 +50,9 @@ struct Plan {
 };
 
 struct alignas(64) ThreadTally {
-  uint64_t inside = 0, outside = 0, unknown = 0, literal = 0, varying = 0, whole = 0;
+  VerdictTally verdicts;  ///< per space-time cell; the gap of whole-formula unknowns
+  uint64_t literal = 0, varying = 0, whole = 0;
   uint64_t range = 0;  ///< interval bounds of a varying literal over a range of slices
-  double gap = 0;
 };
 
 /// One thread's engines and the verdicts of the q-cell in hand.
@@ -126,9 +126,7 @@ class CellClassifier {
     box_[n_] = Interval{t_lo, t_hi};
     const ContainmentVerdict v = engine_.classify(plan_.formula, box_, control_);
     ++tally->whole;
-    if (v.status == CellStatus::kUnknown && !fast_) {
-      tally->gap = std::max(tally->gap, v.phi_upper - v.phi_found);
-    }
+    if (v.status == CellStatus::kUnknown) tally->verdicts.noteGap(v.phi_upper, v.phi_found);
     return v.status;
   }
 
@@ -268,11 +266,7 @@ bool classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTab
           if (mask && (*mask)[id] != CellStatus::kInside) continue;
           const CellStatus s = cc->classify(k, shape.tLo(k), shape.tHi(k), &tally);
           (*out)[id] = s;
-          switch (s) {
-            case CellStatus::kInside: ++tally.inside; break;
-            case CellStatus::kOutside: ++tally.outside; break;
-            case CellStatus::kUnknown: ++tally.unknown; break;
-          }
+          tally.verdicts.count(s);
         }
       }
       return true;
@@ -359,20 +353,18 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
   }
   stats->q_cells = table.qCells();
   stats->cells = table.size();
-  stats->containment_gap =
-      options.containment.mode == ContainmentMode::kFast ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+  VerdictTally verdicts;
   for (const ThreadTally& t : tallies) {
-    stats->inside += t.inside;
-    stats->outside += t.outside;
-    stats->unknown += t.unknown;
+    verdicts.merge(t.verdicts, options.containment.mode);
     stats->literal_decisions += t.literal;
     stats->varying_decisions += t.varying;
     stats->varying_range_bounds += t.range;
     stats->whole_formula_calls += t.whole;
-    if (options.containment.mode != ContainmentMode::kFast) {
-      stats->containment_gap = std::max(stats->containment_gap, t.gap);
-    }
   }
+  stats->inside = verdicts.inside;
+  stats->outside = verdicts.outside;
+  stats->unknown = verdicts.unknown;
+  stats->containment_gap = verdicts.containment_gap;
   // Cells never classified (no mask here, so none) count as outside in the table.
   stats->outside += table.size() - stats->inside - stats->outside - stats->unknown;
   stats->inside_per_slice.assign(table.n_t, 0);
