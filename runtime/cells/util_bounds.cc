@@ -63,7 +63,8 @@ struct UtilBounder::Impl {
     return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
-  void certify(std::span<const Interval> box, UtilBounds* out);
+  void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
+  UtilBounds bound(std::span<const Interval> box, bool need_lo);
   bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
   void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
               UtilBounds* out);
@@ -188,10 +189,13 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   refine(right, depth + 1, refine_lo, refine_hi, out);
 }
 
-void UtilBounder::Impl::certify(std::span<const Interval> box, UtilBounds* out) {
+// The pieces refined for the maximum do not depend on need_lo: a piece is bisected for the
+// maximum only when its parent was (refine's need_hi), so hi_bound is the same either way.
+void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, UtilBounds* out) {
   out->lo_bound = kInf;
   out->hi_bound = -kInf;
-  refine(box, 0, true, true, out);
+  refine(box, 0, need_lo, true, out);
+  if (!need_lo) out->lo_bound = -kInf;
   if (std::isnan(out->lo_bound)) out->lo_bound = -kInf;
   if (std::isnan(out->hi_bound)) out->hi_bound = kInf;
 }
@@ -246,8 +250,14 @@ UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBounds
 
 UtilBounder::~UtilBounder() = default;
 
-UtilBounds UtilBounder::bound(std::span<const Interval> box) {
-  Impl& m = *impl_;
+UtilBounds UtilBounder::bound(std::span<const Interval> box) { return impl_->bound(box, true); }
+
+UtilBounds UtilBounder::boundMax(std::span<const Interval> box) {
+  return impl_->bound(box, false);
+}
+
+UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo) {
+  Impl& m = *this;
   UtilBounds out;
   for (std::size_t j = 0; j < box.size(); ++j) m.centre[j] = box[j].mid();
   double cv = 0;
@@ -260,10 +270,11 @@ UtilBounds UtilBounder::bound(std::span<const Interval> box) {
     m.pattern.point(i, box, m.x);
     m.sample_values[static_cast<std::size_t>(i)] = m.valueAt(m.x);
   }
-  out.lo = m.optimise(Sense::kMinimise, box, &out);
+  out.lo = need_lo ? m.optimise(Sense::kMinimise, box, &out)
+                   : std::numeric_limits<double>::quiet_NaN();
   out.hi = m.optimise(Sense::kMaximise, box, &out);
   if (m.options.certify) {
-    m.certify(box, &out);
+    m.certify(box, need_lo, &out);
   } else {
     out.lo_bound = -kInf;
     out.hi_bound = kInf;

@@ -61,6 +61,11 @@ class UtilBounder {
   UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBoundsOptions options);
   ~UtilBounder();
   UtilBounds bound(std::span<const Interval> box);
+  /// The maximum side of bound() alone: hi and hi_bound exactly as bound() gives them (the
+  /// minimum's runs and certificate pieces never feed the maximum's), lo = NaN and lo_bound =
+  /// -inf. For a caller that needs an upper bound only (a progress literal's max over a
+  /// q-cell, runtime/time/): about half the work.
+  UtilBounds boundMax(std::span<const Interval> box);
 
  private:
   struct Impl;

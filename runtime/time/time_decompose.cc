@@ -107,7 +107,7 @@ class CellClassifier {
         ++tally->literal;
       } else if (lit.time == TimeUse::kProgress) {
         box_[n_] = Interval{0, 0};  // h(q, 0): the literal is a*t + h(q, 0)
-        const UtilBounds b = bounders_[plan_.progress_slot[l]]->bound(box_);
+        const UtilBounds b = bounders_[plan_.progress_slot[l]]->boundMax(box_);
         max_h0_[l] = b.hi;
         max_h0_bound_[l] = fast_ ? b.hi : b.hi_bound;
         ++tally->literal;

@@ -72,20 +72,27 @@ double tolerance(double v) {
   return kCertificateUlps * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(v));
 }
 
+/// A 2-D box with centres in [-2.5, 2.5] and half-widths in [0.02, 0.6].
+std::vector<Interval> randomBox(std::mt19937& rng) {
+  std::uniform_real_distribution<double> centre(-2.5, 2.5), half(0.02, 0.6);
+  std::vector<Interval> box(2);
+  for (Interval& b : box) {
+    const double c = centre(rng), h = half(rng);
+    b = Interval(c - h, c + h);
+  }
+  return box;
+}
+
 TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
   std::mt19937 rng(16);
-  std::uniform_real_distribution<double> centre(-2.5, 2.5), half(0.02, 0.6), unit(0, 1);
+  std::uniform_real_distribution<double> unit(0, 1);
   for (NamedTape& t : kinkyTapes()) {
     SCOPED_TRACE(t.name);
     UtilBounder bounder(t.tape, 0, UtilBoundsOptions{});
     ValueEvaluator value(t.tape);
     int kinked = 0;  // boxes where the optimiser's values did not meet the bounds: a real test
     for (int trial = 0; trial < 60; ++trial) {
-      std::vector<Interval> box(2);
-      for (Interval& b : box) {
-        const double c = centre(rng), h = half(rng);
-        b = Interval(c - h, c + h);
-      }
+      const std::vector<Interval> box = randomBox(rng);
       const UtilBounds u = bounder.bound(box);
       ASSERT_TRUE(std::isfinite(u.lo_bound) && std::isfinite(u.hi_bound)) << trial;
       EXPECT_LE(u.lo_bound, u.lo + tolerance(u.lo)) << trial;
@@ -112,6 +119,25 @@ TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
       }
     }
     EXPECT_GT(kinked, 0);  // the certificate is not trivially equal to the optimiser's values
+  }
+}
+
+// boundMax (the time stage's progress bound) is bound()'s maximum side exactly, bit for bit,
+// from a fresh bounder and from one that has bounded other boxes before (no state carried).
+TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
+  std::mt19937 rng(11);
+  for (NamedTape& t : kinkyTapes()) {
+    SCOPED_TRACE(t.name);
+    UtilBounder both(t.tape, 0, UtilBoundsOptions{}), max_only(t.tape, 0, UtilBoundsOptions{});
+    for (int trial = 0; trial < 40; ++trial) {
+      const std::vector<Interval> box = randomBox(rng);
+      const UtilBounds u = both.bound(box);
+      const UtilBounds m = max_only.boundMax(box);
+      EXPECT_EQ(m.hi, u.hi) << trial;
+      EXPECT_EQ(m.hi_bound, u.hi_bound) << trial;
+      EXPECT_TRUE(std::isnan(m.lo)) << trial;
+      EXPECT_EQ(m.lo_bound, -std::numeric_limits<double>::infinity()) << trial;
+    }
   }
 }
 
