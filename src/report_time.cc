@@ -207,7 +207,7 @@ bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spe
     if (inside) appendCsvField(faultName(spec, r.rec.worst[s]), &line);
     for (const runtime::TimeFault& f : r.rec.faults) value(f.rec.last[s]);
     line.push_back(',');
-    if (inside && !r.paths.perf.empty()) appendNumber(r.paths.perf[s], &line);
+    if (inside) appendNumber(r.paths.perf.at(t, r.rec, s), &line);
     line.push_back('\n');
     out.write(line);
   }

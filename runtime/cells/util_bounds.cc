@@ -64,7 +64,7 @@ struct UtilBounder::Impl {
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
   void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
-  UtilBounds bound(std::span<const Interval> box, bool need_lo);
+  UtilBounds bound(std::span<const Interval> box, bool need_lo, double certify_up_to);
   bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
   void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
               UtilBounds* out);
@@ -250,13 +250,16 @@ UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBounds
 
 UtilBounder::~UtilBounder() = default;
 
-UtilBounds UtilBounder::bound(std::span<const Interval> box) { return impl_->bound(box, true); }
-
-UtilBounds UtilBounder::boundMax(std::span<const Interval> box) {
-  return impl_->bound(box, false);
+UtilBounds UtilBounder::bound(std::span<const Interval> box) {
+  return impl_->bound(box, true, kInf);
 }
 
-UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo) {
+UtilBounds UtilBounder::boundMax(std::span<const Interval> box, double certify_up_to) {
+  return impl_->bound(box, false, certify_up_to);
+}
+
+UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
+                                    double certify_up_to) {
   Impl& m = *this;
   UtilBounds out;
   for (std::size_t j = 0; j < box.size(); ++j) m.centre[j] = box[j].mid();
@@ -273,7 +276,7 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo)
   out.lo = need_lo ? m.optimise(Sense::kMinimise, box, &out)
                    : std::numeric_limits<double>::quiet_NaN();
   out.hi = m.optimise(Sense::kMaximise, box, &out);
-  if (m.options.certify) {
+  if (m.options.certify && (need_lo || !(out.hi > certify_up_to))) {
     m.certify(box, need_lo, &out);
   } else {
     out.lo_bound = -kInf;

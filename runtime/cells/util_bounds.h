@@ -5,6 +5,7 @@
 // per thread; the tape is shared read-only.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -64,8 +65,11 @@ class UtilBounder {
   /// The maximum side of bound() alone: hi and hi_bound exactly as bound() gives them (the
   /// minimum's runs and certificate pieces never feed the maximum's), lo = NaN and lo_bound =
   /// -inf. For a caller that needs an upper bound only (a progress literal's max over a
-  /// q-cell, runtime/time/): about half the work.
-  UtilBounds boundMax(std::span<const Interval> box);
+  /// q-cell, runtime/time/): about half the work. The certificate is computed only when hi
+  /// <= certify_up_to (else hi_bound = +inf): a caller for whom a found value above it already
+  /// decides everything skips it.
+  UtilBounds boundMax(std::span<const Interval> box,
+                      double certify_up_to = std::numeric_limits<double>::infinity());
 
  private:
   struct Impl;

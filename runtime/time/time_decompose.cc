@@ -60,8 +60,8 @@ class CellClassifier {
  public:
   /// `control` is passed to the containment engine so a slow cell's bisection stops when
   /// asked to (its verdict is then meaningless; the caller abandons the stage).
-  CellClassifier(const CompiledSpec& spec, const Plan& plan, const DecomposeOptions& options,
-                 const RunControl* control)
+  CellClassifier(const CompiledSpec& spec, const Plan& plan, const TimeTable& shape,
+                 const DecomposeOptions& options, const RunControl* control)
       : spec_(spec),
         plan_(plan),
         fast_(options.containment.mode == ContainmentMode::kFast),
@@ -72,6 +72,7 @@ class CellClassifier {
         fixed_(plan.literals.size()),
         max_h0_(plan.literals.size()),
         max_h0_bound_(plan.literals.size()),
+        certify_up_to_(plan.literals.size(), -kInf),
         varying_(plan.literals.size()),
         varying_slice_(plan.literals.size(), -1),
         n_t_(spec.time.n_t),
@@ -89,6 +90,12 @@ class CellClassifier {
     u.interior = fast_ ? 16 : 64;
     for (std::size_t l = 0; l < plan.literals.size(); ++l) {
       if (plan.progress_slot[l] < 0) continue;
+      // A found max h(q, 0) above -a*t_hi of every slice fails the literal on every slice
+      // (literal(): outside before the certificate is read), so it needs no certificate.
+      const double slope = plan.formula.nodes[plan.literals[l]].slope;
+      for (int k = 0; k < shape.n_t; ++k) {
+        certify_up_to_[l] = std::max(certify_up_to_[l], -(slope * shape.tHi(k)));
+      }
       bounders_.push_back(std::make_unique<UtilBounder>(
           spec.tape, plan.formula.nodes[plan.literals[l]].output, u));
     }
@@ -107,7 +114,7 @@ class CellClassifier {
         ++tally->literal;
       } else if (lit.time == TimeUse::kProgress) {
         box_[n_] = Interval{0, 0};  // h(q, 0): the literal is a*t + h(q, 0)
-        const UtilBounds b = bounders_[plan_.progress_slot[l]]->boundMax(box_);
+        const UtilBounds b = bounders_[plan_.progress_slot[l]]->boundMax(box_, certify_up_to_[l]);
         max_h0_[l] = b.hi;
         max_h0_bound_[l] = fast_ ? b.hi : b.hi_bound;
         ++tally->literal;
@@ -228,6 +235,7 @@ class CellClassifier {
   std::vector<std::unique_ptr<UtilBounder>> bounders_;
   std::vector<CellStatus> fixed_;
   std::vector<double> max_h0_, max_h0_bound_;
+  std::vector<double> certify_up_to_;  ///< per progress literal: see the constructor
   std::vector<CellStatus> varying_;
   std::vector<int> varying_slice_;
   int n_t_;
@@ -250,7 +258,7 @@ bool classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTab
   out->assign(shape.size(), CellStatus::kOutside);
   tallies->assign(static_cast<std::size_t>(std::max(control.threads, 1)), ThreadTally{});
   return runChunks(n, kChunkQCells, control, stage, [&](int t) {
-    return [&, t, cc = std::make_shared<CellClassifier>(spec, plan, options, &control)](
+    return [&, t, cc = std::make_shared<CellClassifier>(spec, plan, shape, options, &control)](
                uint64_t begin, uint64_t end) {
       ThreadTally& tally = (*tallies)[t];
       for (uint64_t c = begin; c < end; ++c) {
@@ -293,9 +301,11 @@ uint64_t spaceTimeCells(const CompiledSpec& spec, bool* overflow) {
 
 uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells) {
   // status 1; U and every fault: last slice (2) + next hop (1); L_w (2) + worst fault (2);
-  // one region mask (1) while a static fault is classified; the stored recovery file built in
-  // memory when writing (status + U + one code per fault, time_store.h).
-  const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1 + (2 + spec.faults.size());
+  // one region mask (1) while a static fault is classified; a spec's own perf (8; the default
+  // perf = L_w is not stored, time_paths.h); the stored recovery file built in memory when
+  // writing (status + U + one code per fault, time_store.h).
+  const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1 +
+                            (spec.perf.is_default ? 0 : 8) + (2 + spec.faults.size());
   uint64_t bytes = 0;
   if (__builtin_mul_overflow(space_time_cells, per_cell, &bytes)) return UINT64_MAX;
   return bytes;

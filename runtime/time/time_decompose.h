@@ -38,8 +38,8 @@ struct TimeDecomposeStats {
   double seconds = 0;
 };
 
-/// Bytes per space-time cell the time-extended pipeline keeps (status; U and L_w; hops and
-/// L per fault: see estimateTimeRun).
+/// Bytes the time-extended pipeline keeps for `space_time_cells` (status; U and L_w; hops and
+/// L per fault; a custom perf; the recovery file while writing).
 uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells);
 
 /// Space-time cells of the spec: q-cells x n_t, saturating; *overflow when over 2^64.

@@ -41,41 +41,37 @@ int compareSorted(std::span<const double> a, std::span<const double> b) {
 }  // namespace
 
 StageResult computeTimePerf(const CompiledSpec& spec, const TimeTable& table,
-                            const TimeRecoveryResult& rec, std::vector<double>* perf) {
-  perf->assign(table.size(), kNaN);
-  const bool custom = !spec.perf.is_default;
-  if (custom && (spec.perf.tape.n_vars != 5 || spec.perf.tape.outputs.size() != 1)) {
+                            const TimeRecoveryResult& rec, TimePerf* perf) {
+  perf->custom.clear();
+  if (spec.perf.is_default) return {};  // docs/semantics.md 9: perf = L_w, read when asked
+  if (spec.perf.tape.n_vars != 5 || spec.perf.tape.outputs.size() != 1) {
     return {StageStatus::kError,
             spec.perf.where + ": a time-extended perf is one expression of Lw, util, t_lo, t_hi"};
   }
-  std::optional<ValueEvaluator> eval;
-  if (custom) eval.emplace(spec.perf.tape);
+  perf->custom.assign(table.size(), kNaN);
+  ValueEvaluator eval(spec.perf.tape);
   std::array<double, 5> x{};
   std::array<double, 1> out{};
   for (StId s = 0; s < table.size(); ++s) {
     if (table.status[s] != CellStatus::kInside) continue;
     const int k = table.sliceOf(s);
     const double lw = sliceEnd(table, rec.lw_last[s]);
-    if (!custom) {
-      (*perf)[s] = lw;  // docs/semantics.md 9: perf = L_w
-      continue;
-    }
     const double u = sliceEnd(table, rec.U.last[s]);
     x = {lw, u, u, table.tLo(k), table.tHi(k)};
-    eval->eval(x, out);
+    eval.eval(x, out);
     if (!std::isfinite(out[0])) {
       return {StageStatus::kError,
               spec.perf.where + ": perf is not a finite number at space-time cell " +
                   std::to_string(s) + " (Lw = " + std::to_string(lw) + ", util = " +
                   std::to_string(u) + ", slice " + std::to_string(k) + ")"};
     }
-    (*perf)[s] = out[0];
+    perf->custom[s] = out[0];
   }
   return {};
 }
 
 std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
-                               std::span<const double> perf, CellId start) {
+                               const std::function<double(StId)>& perf, CellId start) {
   const Lattice& lat = table.lattice;
   const int K = U.last[table.id(start, 0)];
   if (K < 0) return {};
@@ -106,7 +102,7 @@ std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
     std::vector<double> cand(static_cast<std::size_t>(L.len));
     for (std::size_t i = 0; i < L.cells.size(); ++i) {
       const CellId c = L.cells[i];
-      const double p = perf[table.id(c, k)];
+      const double p = perf(table.id(c, k));
       double* mine = L.lists.data() + i * static_cast<std::size_t>(L.len);
       if (k == K) {
         mine[0] = p;
@@ -134,6 +130,10 @@ std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
         }
       }
     }
+    if (k < K) {  // the layer above is read no more: its lists go (the path needs its choices)
+      std::vector<double>().swap(layers[k + 1].lists);
+      std::vector<uint32_t>().swap(layers[k + 1].changes);
+    }
   }
   std::vector<StId> path;
   CellId c = start;
@@ -148,7 +148,7 @@ std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
 namespace {
 
 void describe(const CompiledSpec& spec, const TimeTable& table, const TimeRecoveryResult& rec,
-              std::span<const double> perf, ValueEvaluator& tape_eval, TimeStep* step) {
+              const TimePerf& perf, ValueEvaluator& tape_eval, TimeStep* step) {
   const int n = table.lattice.dims();
   step->t_lo = table.tLo(step->k);
   step->t_hi = table.tHi(step->k);
@@ -161,7 +161,7 @@ void describe(const CompiledSpec& spec, const TimeTable& table, const TimeRecove
     const StId s = table.id(step->cell, step->k);
     step->U = sliceEnd(table, rec.U.last[s]);
     step->Lw = sliceEnd(table, rec.lw_last[s]);
-    step->perf = perf[s];
+    step->perf = perf.at(table, rec, s);
     step->worst_fault = rec.worst[s];
   } else {
     step->U = step->Lw = step->perf = 0;  // docs/semantics.md 7 / 9: a violation counts L_w = 0
@@ -192,7 +192,7 @@ bool withinLimits(const CompiledSpec& spec, std::span<const double> q) {
 }
 
 void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeRecoveryResult& rec,
-                std::span<const double> perf, ValueEvaluator& tape_eval, TimePathsResult* r) {
+                const TimePerf& perf, ValueEvaluator& tape_eval, TimePathsResult* r) {
   const int n = table.lattice.dims();
   if (!spec.baseline.target.empty()) {
     r->ji_target = spec.baseline.target;
@@ -207,7 +207,6 @@ void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeReco
   }
   r->has_ji = true;
   std::vector<double> x(static_cast<std::size_t>(n) + 1), out(spec.tape.outputs.size());
-  std::vector<CellTable> slices;  // built on first need (snapping a sample)
   for (int k = 0; k < table.n_t; ++k) {
     TimeStep st;
     st.k = k;
@@ -226,10 +225,9 @@ void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeReco
     if (home != kNoCell && table.inside(home, k)) {
       st.cell = home;
     } else {
-      if (slices.empty()) {
-        for (int i = 0; i < table.n_t; ++i) slices.push_back(sliceTable(table, i));
-      }
-      const SnapResult snap = snapToInside(slices[k], st.q, HUGE_VAL, "JI step");
+      // The slice's table for this snap only (one per slice held at once would be 17 bytes
+      // per space-time cell: the paths stage's peak).
+      const SnapResult snap = snapToInside(sliceTable(table, k), st.q, HUGE_VAL, "JI step");
       st.cell = snap.ok ? snap.cell : kNoCell;
       st.in_cell = false;
       if (!snap.ok) {
@@ -265,7 +263,8 @@ TimePathsResult computeTimePaths(const CompiledSpec& spec, const TimeTable& tabl
   // way round along a continuous joint, docs/semantics.md 3).
   r.motion_start = nearestPointInCell(table.lattice, r.start_snap.cell, path.start);
   ValueEvaluator tape_eval(spec.tape);
-  const std::vector<StId> cells = bestTimePath(table, rec.U, r.perf, r.start_snap.cell);
+  const std::vector<StId> cells = bestTimePath(
+      table, rec.U, [&](StId s) { return r.perf.at(table, rec, s); }, r.start_snap.cell);
   r.has_ft = !cells.empty();
   r.ft_last_slice = static_cast<int>(cells.size()) - 1;
   for (StId s : cells) {

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -41,9 +42,21 @@ struct TimeStep {
   std::optional<std::array<double, 3>> position;  ///< mm, at q
 };
 
+/// perf of the space-time cells (docs/semantics.md 9). By default perf = L_w, read from the
+/// recovery's L_w slice when asked (nothing stored: 8 bytes per space-time cell saved); a
+/// spec's own perf is computed once per inside cell and stored.
+struct TimePerf {
+  std::vector<double> custom;  ///< the spec's perf per space-time cell (NaN unless inside); empty: L_w
+  /// perf at s (NaN unless s is inside).
+  double at(const TimeTable& table, const TimeRecoveryResult& rec, StId s) const {
+    if (!custom.empty()) return custom[s];
+    return table.status[s] == CellStatus::kInside ? sliceEnd(table, rec.lw_last[s]) : NAN;
+  }
+};
+
 struct TimePathsResult {
   StageResult status;
-  std::vector<double> perf;          ///< per space-time cell, NaN unless inside
+  TimePerf perf;
   SnapResult start_snap;
   std::vector<double> motion_start;  ///< radians: the start clamped to its cell's box
   bool has_ft = false;
@@ -59,14 +72,15 @@ struct TimePathsResult {
   std::vector<std::string> warnings;
 };
 
-/// perf of every space-time cell (NaN unless inside). Errors name the cell on a non-finite
-/// custom perf.
+/// perf of every space-time cell: *perf empty (perf = L_w) for the default, else the spec's
+/// perf per inside cell. Errors name the cell on a non-finite custom perf.
 StageResult computeTimePerf(const CompiledSpec& spec, const TimeTable& table,
-                            const TimeRecoveryResult& rec, std::vector<double>* perf);
+                            const TimeRecoveryResult& rec, TimePerf* perf);
 
-/// The FT path's space-time cells from (start, 0) (which must be inside), by the order above.
+/// The FT path's space-time cells from (start, 0) (which must be inside), by the order above;
+/// perf(s) is read for inside cells only.
 std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
-                               std::span<const double> perf, CellId start);
+                               const std::function<double(StId)>& perf, CellId start);
 
 TimePathsResult computeTimePaths(const CompiledSpec& spec, const TimeTable& table,
                                  const TimeRecoveryResult& rec, const RunControl& control);

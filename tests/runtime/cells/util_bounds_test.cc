@@ -123,7 +123,8 @@ TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
 }
 
 // boundMax (the time stage's progress bound) is bound()'s maximum side exactly, bit for bit,
-// from a fresh bounder and from one that has bounded other boxes before (no state carried).
+// from a fresh bounder and from one that has bounded other boxes before (no state carried);
+// with certify_up_to below the maximum found it skips the certificate (hi_bound +inf).
 TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
   std::mt19937 rng(11);
   for (NamedTape& t : kinkyTapes()) {
@@ -137,6 +138,12 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
       EXPECT_EQ(m.hi_bound, u.hi_bound) << trial;
       EXPECT_TRUE(std::isnan(m.lo)) << trial;
       EXPECT_EQ(m.lo_bound, -std::numeric_limits<double>::infinity()) << trial;
+      // certify_up_to: the certificate only where the found maximum does not exceed it.
+      const UtilBounds below = max_only.boundMax(box, u.hi - 0.125);
+      EXPECT_EQ(below.hi, u.hi) << trial;
+      EXPECT_EQ(below.hi_bound, std::numeric_limits<double>::infinity()) << trial;
+      const UtilBounds at = max_only.boundMax(box, u.hi);
+      EXPECT_EQ(at.hi_bound, u.hi_bound) << trial;
     }
   }
 }

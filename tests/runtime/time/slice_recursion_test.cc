@@ -189,7 +189,8 @@ TEST(SliceRecursion, FtPathIsTheBestSortedPerfPathByBruteForce) {
         }
       }
       ASSERT_NE(pick, nullptr);
-      EXPECT_EQ(bestTimePath(t, U, perf, start), pick->cells) << "trial " << trial;
+      EXPECT_EQ(bestTimePath(t, U, [&](StId s) { return perf[s]; }, start), pick->cells)
+          << "trial " << trial;
       ++checked;
     }
   }
