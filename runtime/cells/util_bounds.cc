@@ -64,12 +64,13 @@ struct UtilBounder::Impl {
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
   void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
-  UtilBounds bound(std::span<const Interval> box, bool need_lo, double certify_up_to);
+  UtilBounds bound(std::span<const Interval> box, bool need_lo, std::span<const double> offsets);
   bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
   void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
               UtilBounds* out);
 
   UtilBoundsOptions options;
+  double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
   Tape tape;
   ValueEvaluator value;
   GradientEvaluator gradient;
@@ -173,7 +174,7 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   int dim = 0;
   if (!enclose(box, depth == 0, &e, &dim)) e = Interval::entire();
   const bool refine_lo = need_lo && e.lo < out->lo - kTol;
-  const bool refine_hi = need_hi && e.hi > out->hi + kTol;
+  const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
   const bool last = depth >= options.certify_depth;
   if (need_lo && (!refine_lo || last)) out->lo_bound = std::min(out->lo_bound, e.lo);
   if (need_hi && (!refine_hi || last)) out->hi_bound = std::max(out->hi_bound, e.hi);
@@ -251,15 +252,15 @@ UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBounds
 UtilBounder::~UtilBounder() = default;
 
 UtilBounds UtilBounder::bound(std::span<const Interval> box) {
-  return impl_->bound(box, true, kInf);
+  return impl_->bound(box, true, {});
 }
 
-UtilBounds UtilBounder::boundMax(std::span<const Interval> box, double certify_up_to) {
-  return impl_->bound(box, false, certify_up_to);
+UtilBounds UtilBounder::boundMax(std::span<const Interval> box, std::span<const double> offsets) {
+  return impl_->bound(box, false, offsets);
 }
 
 UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
-                                    double certify_up_to) {
+                                    std::span<const double> offsets) {
   Impl& m = *this;
   UtilBounds out;
   for (std::size_t j = 0; j < box.size(); ++j) m.centre[j] = box[j].mid();
@@ -276,7 +277,17 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   out.lo = need_lo ? m.optimise(Sense::kMinimise, box, &out)
                    : std::numeric_limits<double>::quiet_NaN();
   out.hi = m.optimise(Sense::kMaximise, box, &out);
-  if (m.options.certify && (need_lo || !(out.hi > certify_up_to))) {
+  // boundMax's offsets: the largest a whose question hi_bound + a <= 0 is still open.
+  bool open = offsets.empty();
+  double a_max = -kInf;
+  for (double a : offsets) {
+    if (!(out.hi + a > 0)) {
+      open = true;
+      a_max = std::max(a_max, a);
+    }
+  }
+  m.hi_enough = offsets.empty() ? -kInf : -a_max;
+  if (m.options.certify && open) {
     m.certify(box, need_lo, &out);
   } else {
     out.lo_bound = -kInf;

@@ -5,7 +5,6 @@
 // per thread; the tape is shared read-only.
 
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -64,12 +63,17 @@ class UtilBounder {
   UtilBounds bound(std::span<const Interval> box);
   /// The maximum side of bound() alone: hi and hi_bound exactly as bound() gives them (the
   /// minimum's runs and certificate pieces never feed the maximum's), lo = NaN and lo_bound =
-  /// -inf. For a caller that needs an upper bound only (a progress literal's max over a
-  /// q-cell, runtime/time/): about half the work. The certificate is computed only when hi
-  /// <= certify_up_to (else hi_bound = +inf): a caller for whom a found value above it already
-  /// decides everything skips it.
-  UtilBounds boundMax(std::span<const Interval> box,
-                      double certify_up_to = std::numeric_limits<double>::infinity());
+  /// -inf. For a caller that needs an upper bound only: about half the work.
+  ///
+  /// With `offsets`, the caller asks only whether hi_bound + a <= 0 for each a given (a
+  /// progress literal a*t + h(q, 0) at each slice's end, runtime/time/), and nothing is
+  /// computed that those answers do not need: no certificate when hi + a > 0 for every a
+  /// (every answer is no; hi_bound = +inf), and a piece of the certificate's bisection whose
+  /// enclosure is at most -a for the largest a with hi + a <= 0 is not bisected further (it
+  /// already answers yes for all of them). hi_bound is then a sound upper bound that answers
+  /// as bound()'s does, or yes where bound()'s bisection of such a piece came out looser than
+  /// the piece's own enclosure.
+  UtilBounds boundMax(std::span<const Interval> box, std::span<const double> offsets = {});
 
  private:
   struct Impl;

@@ -72,7 +72,7 @@ class CellClassifier {
         fixed_(plan.literals.size()),
         max_h0_(plan.literals.size()),
         max_h0_bound_(plan.literals.size()),
-        certify_up_to_(plan.literals.size(), -kInf),
+        offsets_(plan.literals.size()),
         varying_(plan.literals.size()),
         varying_slice_(plan.literals.size(), -1),
         n_t_(spec.time.n_t),
@@ -90,12 +90,10 @@ class CellClassifier {
     u.interior = fast_ ? 16 : 64;
     for (std::size_t l = 0; l < plan.literals.size(); ++l) {
       if (plan.progress_slot[l] < 0) continue;
-      // A found max h(q, 0) above -a*t_hi of every slice fails the literal on every slice
-      // (literal(): outside before the certificate is read), so it needs no certificate.
+      // literal() asks max_h0_bound + a*t_hi <= 0 of each slice: the bound is computed as far
+      // as those answers need (UtilBounder::boundMax).
       const double slope = plan.formula.nodes[plan.literals[l]].slope;
-      for (int k = 0; k < shape.n_t; ++k) {
-        certify_up_to_[l] = std::max(certify_up_to_[l], -(slope * shape.tHi(k)));
-      }
+      for (int k = 0; k < shape.n_t; ++k) offsets_[l].push_back(slope * shape.tHi(k));
       bounders_.push_back(std::make_unique<UtilBounder>(
           spec.tape, plan.formula.nodes[plan.literals[l]].output, u));
     }
@@ -114,7 +112,7 @@ class CellClassifier {
         ++tally->literal;
       } else if (lit.time == TimeUse::kProgress) {
         box_[n_] = Interval{0, 0};  // h(q, 0): the literal is a*t + h(q, 0)
-        const UtilBounds b = bounders_[plan_.progress_slot[l]]->boundMax(box_, certify_up_to_[l]);
+        const UtilBounds b = bounders_[plan_.progress_slot[l]]->boundMax(box_, offsets_[l]);
         max_h0_[l] = b.hi;
         max_h0_bound_[l] = fast_ ? b.hi : b.hi_bound;
         ++tally->literal;
@@ -235,7 +233,7 @@ class CellClassifier {
   std::vector<std::unique_ptr<UtilBounder>> bounders_;
   std::vector<CellStatus> fixed_;
   std::vector<double> max_h0_, max_h0_bound_;
-  std::vector<double> certify_up_to_;  ///< per progress literal: see the constructor
+  std::vector<std::vector<double>> offsets_;  ///< per progress literal: a*t_hi of each slice
   std::vector<CellStatus> varying_;
   std::vector<int> varying_slice_;
   int n_t_;

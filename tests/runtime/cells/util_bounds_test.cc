@@ -124,7 +124,7 @@ TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
 
 // boundMax (the time stage's progress bound) is bound()'s maximum side exactly, bit for bit,
 // from a fresh bounder and from one that has bounded other boxes before (no state carried);
-// with certify_up_to below the maximum found it skips the certificate (hi_bound +inf).
+// with offsets it computes only what their questions need (runtime/time/'s progress literal).
 TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
   std::mt19937 rng(11);
   for (NamedTape& t : kinkyTapes()) {
@@ -138,12 +138,23 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
       EXPECT_EQ(m.hi_bound, u.hi_bound) << trial;
       EXPECT_TRUE(std::isnan(m.lo)) << trial;
       EXPECT_EQ(m.lo_bound, -std::numeric_limits<double>::infinity()) << trial;
-      // certify_up_to: the certificate only where the found maximum does not exceed it.
-      const UtilBounds below = max_only.boundMax(box, u.hi - 0.125);
-      EXPECT_EQ(below.hi, u.hi) << trial;
-      EXPECT_EQ(below.hi_bound, std::numeric_limits<double>::infinity()) << trial;
-      const UtilBounds at = max_only.boundMax(box, u.hi);
-      EXPECT_EQ(at.hi_bound, u.hi_bound) << trial;
+      // Offsets: no certificate when every question hi_bound + a <= 0 is answered no by hi.
+      const std::vector<double> closed = {-u.hi + 0.125, -u.hi + 0.5};
+      const UtilBounds none = max_only.boundMax(box, closed);
+      EXPECT_EQ(none.hi, u.hi) << trial;
+      EXPECT_EQ(none.hi_bound, std::numeric_limits<double>::infinity()) << trial;
+      // The question at the maximum found: open, and no piece refined by bound() is at most
+      // hi (those stop at hi + 1e-3), so nothing is pruned: bound()'s bound.
+      const std::vector<double> at_hi = {-u.hi};
+      EXPECT_EQ(max_only.boundMax(box, at_hi).hi_bound, u.hi_bound) << trial;
+      // A question the certificate answers yes: still answered yes, by a sound bound no looser.
+      const std::vector<double> yes = {-u.hi_bound};
+      if (u.hi + yes[0] <= 0) {
+        const UtilBounds y = max_only.boundMax(box, yes);
+        EXPECT_LE(y.hi_bound + yes[0], 0) << trial;
+        EXPECT_LE(y.hi_bound, u.hi_bound) << trial;
+        EXPECT_GE(y.hi_bound, u.hi - tolerance(u.hi)) << trial;
+      }
     }
   }
 }
