@@ -101,6 +101,11 @@ struct PathSpec {
   /// the inside cell holding it (docs/semantics.md 6). Empty: V0 = the cells of maximal perf.
   std::vector<double> end;
   std::string end_where;          ///< "file:line:col" of the end, for the paths stage's errors
+  /// The trajectory files (docs/trajectories.md): `max_speed = 45deg`, the joint speed bound in
+  /// rad per second of trajectory time, and `sample_rate = 10`, Hz; 0 = not set (the defaults,
+  /// runtime/paths/trajectory.h, or the command line's --trajectory-rate).
+  double max_speed = 0;
+  double sample_rate = 0;
 };
 
 struct BaselineSpec {

@@ -74,11 +74,15 @@ bool SpecBuilder::checkKey(const Setting& s, const std::vector<std::string>& key
   return true;
 }
 
-std::optional<double> SpecBuilder::constantSetting(const Setting& s, const char* construct) {
+Value SpecBuilder::lowerSettingValue(const Setting& s, const char* construct) {
   LowerContext ctx;
   ctx.allow_q = ctx.allow_t = false;
   ctx.construct = construct;
-  const Value v = lowerer_->lower(*s.value, nullptr, ctx);
+  return lowerer_->lower(*s.value, nullptr, ctx);
+}
+
+std::optional<double> SpecBuilder::constantSetting(const Setting& s, const char* construct) {
+  const Value v = lowerSettingValue(s, construct);
   if (!v.ok()) return std::nullopt;
   double x = 0;
   if (!v.isScalar() || !dag_.isConstant(v.elem().node, &x)) {
@@ -90,6 +94,25 @@ std::optional<double> SpecBuilder::constantSetting(const Setting& s, const char*
   if (v.elem().dim == Dim::kAngle || v.elem().dim == Dim::kLength) {
     settingError(s, "'" + s.key.text + "' is a plain number, not " +
                               dimPhrase(v.elem().dim));
+    return std::nullopt;
+  }
+  return x;
+}
+
+std::optional<double> SpecBuilder::constantAngleSetting(const Setting& s, const char* construct,
+                                                        const char* kind) {
+  const Value v = lowerSettingValue(s, construct);
+  if (!v.ok()) return std::nullopt;
+  double x = 0;
+  if (!v.isScalar() || !dag_.isConstant(v.elem().node) ||
+      (v.elem().dim != Dim::kAngle && v.elem().dim != Dim::kFree)) {
+    settingError(s, "'" + s.key.text + "' must be a constant " + kind + ", got " +
+                        (v.isScalar() ? std::string(dimPhrase(v.elem().dim)) : v.shapePhrase()));
+    return std::nullopt;
+  }
+  dag_.isConstant(lowerer_->ops().withDim(v.elem(), Dim::kAngle).node, &x);
+  if (!std::isfinite(x)) {
+    settingError(s, "'" + s.key.text + "' must be a finite angle, got " + formatNumber(x));
     return std::nullopt;
   }
   return x;
@@ -325,20 +348,9 @@ void SpecBuilder::lowerGrid() {
         continue;
       }
       if (key == "origin") {
-        LowerContext ctx;
-        ctx.allow_q = ctx.allow_t = false;
-        ctx.construct = "a grid setting";
-        const Value v = lowerer_->lower(*s.value, nullptr, ctx);
-        double x = 0;
-        if (!v.ok()) continue;
-        if (!v.isScalar() || !dag_.isConstant(v.elem().node) ||
-            (v.elem().dim != Dim::kAngle && v.elem().dim != Dim::kFree)) {
-          settingError(s, "'origin' must be a constant angle (e.g. -180deg), got " +
-                                    (v.isScalar() ? std::string(dimPhrase(v.elem().dim))
-                                                  : v.shapePhrase()));
-          continue;
-        }
-        dag_.isConstant(lowerer_->ops().withDim(v.elem(), Dim::kAngle).node, &x);
+        const auto angle = constantAngleSetting(s, "a grid setting", "angle (e.g. -180deg)");
+        if (!angle) continue;
+        const double x = *angle;
         // Every origin has an equivalent within one turn (the lattice repeats every cell);
         // far ones only lose precision (1e17deg gave 0 cells; issue 16).
         if (!(std::abs(x) <= 2 * kPi * (1 + 1e-12))) {
@@ -561,8 +573,35 @@ void SpecBuilder::lowerPaths() {
     }
     std::vector<const Setting*> keys;
     for (const Setting& s : p->options) {
-      if (!checkKey(s, {"snap_max"}, "path", &keys)) continue;
+      if (!checkKey(s, {"snap_max", "max_speed", "sample_rate"}, "path", &keys)) continue;
+      if (spec_.time.extended && s.key.text != "snap_max") {
+        diags_.warning(&file_, s.key.range,
+                       "'" + s.key.text + "' is not used: this spec is time-extended (" +
+                           spec_.time.reason + "), and trajectory files are written for "
+                           "time-free specs only (docs/trajectories.md)");
+      }
+      if (s.key.text == "max_speed") {
+        // docs/trajectories.md: an angle per second of trajectory time.
+        const auto v = constantAngleSetting(s, "a path setting",
+                                            "angle per second of trajectory time (e.g. 45deg)");
+        if (v && !(*v > 0)) {
+          settingError(s, "'max_speed' must be > 0 (a joint speed, deg per second), got " +
+                              degreesText(*v));
+        } else if (v) {
+          path.max_speed = *v;
+        }
+        continue;
+      }
       const auto x = constantSetting(s, "a path setting");
+      if (s.key.text == "sample_rate") {
+        if (x && (!(*x > 0) || !std::isfinite(*x) || *x > 1000)) {
+          settingError(s, "'sample_rate' must be in (0, 1000] (samples per second of trajectory "
+                          "time), got " + formatNumber(*x));
+        } else if (x) {
+          path.sample_rate = *x;
+        }
+        continue;
+      }
       if (x && (!(*x > 0) || !std::isfinite(*x))) {
         settingError(s, "'snap_max' must be > 0 (cell widths), got " + formatNumber(*x));
       } else if (x) {

@@ -61,9 +61,16 @@ class SpecBuilder {
   void addStaticFault(const FaultItem& f, const Bindings* bound, const std::string& where);
   void addFault(runtime::FaultSpec fault, SourceRange range);
 
+  /// A setting's value lowered as a constant expression (no q, no t; `construct` names the
+  /// place in the lowerer's messages).
+  Value lowerSettingValue(const Setting& s, const char* construct);
   /// A setting's value as a constant scalar (nullopt after an error); `what` names it.
   std::optional<double> constantSetting(const Setting& s, const char* construct);
   std::optional<bool> boolSetting(const Setting& s);
+  /// A setting's value as a constant angle (radians; a plain number is degrees), nullopt after
+  /// a located error naming `kind` ("an angle (e.g. -180deg)").
+  std::optional<double> constantAngleSetting(const Setting& s, const char* construct,
+                                             const char* kind);
   /// A constant vector of task-joint angles (radians; nullopt after a located error).
   /// `construct` names the place for the lowerer's messages ("a path start").
   std::optional<std::vector<double>> constantAngles(const Expr& e, const std::string& what,

@@ -25,5 +25,9 @@ uint64_t defaultMaxMemory();
 CLI::Validator secondsValidator();
 /// A whole number in [lo, hi]; the message names what it is ("a thread count (0 = all cores)").
 CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning);
+/// A finite number in (0, hi]; the message names what it is ("a sample rate in Hz"); `type`
+/// is the help's placeholder ("HZ").
+CLI::Validator positiveNumberValidator(double hi, const std::string& meaning,
+                                       const std::string& type);
 
 }  // namespace lc::cli

@@ -1,4 +1,5 @@
-// lcrun query OUTDIR --at A,B,... [--t T] --fault NAME [--spec SPEC]: the stored recovery
+// lcrun query OUTDIR --at A,B,... [--t T] --fault NAME [--spec SPEC] [--trajectory FILE
+//   [--max-speed DEG] [--trajectory-rate HZ]]: the stored recovery
 // motion from a configuration (at a time, for a time-extended run) under a fault
 // (docs/semantics.md 5, 9), read from OUTDIR/recovery.lcrec without recomputing anything.
 // Prints JSON on stdout. A time-free file (version 2) answers without --t, a time-extended one
@@ -23,6 +24,9 @@
 #include "src/terminal.h"
 #include "src/commands.h"
 #include "src/output_folder.h"
+#include "src/atomic_file.h"
+#include "runtime/paths/trajectory.h"
+#include "src/trajectory_report.h"
 
 namespace lc::cli {
 
@@ -65,6 +69,9 @@ struct QueryArgs {
   std::optional<std::string> t;  ///< --t: the query's time (time-extended files)
   std::string spec;
   std::vector<std::string> sets;
+  std::string trajectory;   ///< --trajectory FILE: the recovery motion as a timed trajectory
+  double max_speed = 0;     ///< --max-speed DEG (per second); 0: the run's or the default
+  double rate = 0;          ///< --trajectory-rate HZ; 0: the run's or the default
 };
 
 /// OUTDIR/recovery.lcrec, or the path itself when it names anything but a folder (the loader
@@ -177,7 +184,8 @@ struct StoreFacts {
 /// length of --at, the fault, the cell holding --at. kExitOk with *w and *cell set, or the
 /// exit code after printing why.
 int locate(const QueryArgs& args, const std::string& path, const StoreFacts& facts,
-           const std::vector<double>& at_deg, int* w, runtime::CellId* cell) {
+           const std::vector<double>& at_deg, int* w, runtime::CellId* cell,
+           std::optional<lang::CompileResult>* compiled_spec = nullptr) {
   std::string error;
   // A folder: its recovery.lcrec and results.json must be the set its manifest lists, never
   // files of two runs (docs/outputs.md). The file's digest comes from the one read already.
@@ -188,7 +196,7 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
     return kExitSpecError;
   }
   if (!args.spec.empty()) {
-    const lang::CompileResult compiled = compileAndReport(args.spec, args.sets);
+    lang::CompileResult compiled = compileAndReport(args.spec, args.sets);
     if (!compiled.ok()) return kExitSpecError;
     if (runtime::StageResult r = runtime::store::checkSpecHash(
             facts.spec_hash, compiled.spec.hash, path, facts.rerun);
@@ -196,6 +204,7 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
       printError(r.message);
       return kExitSpecError;
     }
+    if (compiled_spec != nullptr) *compiled_spec = std::move(compiled);
   }
   const runtime::Lattice& lattice = *facts.lattice;
   if (static_cast<int>(at_deg.size()) != lattice.dims()) {
@@ -224,6 +233,121 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
   return kExitOk;
 }
 
+/// What the trajectory of a query is labelled and timed with (docs/trajectories.md): joint
+/// names and settings from --spec, else from the folder's results.json (the run's
+/// ft_trajectory settings, its lattice's joint names), else q[k] and the defaults; --max-speed
+/// and --trajectory-rate win over all of them.
+struct QueryTrajectoryContext {
+  std::vector<std::string> joint_names;
+  TrajectorySettings settings;
+};
+
+QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::string& path,
+                                         const runtime::Lattice& lattice,
+                                         const lang::CompileResult* compiled) {
+  QueryTrajectoryContext c;
+  for (int j = 0; j < lattice.dims(); ++j) c.joint_names.push_back("q[" + std::to_string(j + 1) + "]");
+  if (compiled != nullptr) {
+    c.joint_names.clear();
+    for (const runtime::JointSpec& j : compiled->spec.joints) c.joint_names.push_back(j.name);
+    if (!compiled->spec.paths.empty()) c.settings = ftTrajectorySettings(compiled->spec.paths[0], 0);
+    if (c.settings.max_speed_from == "spec") c.settings.max_speed_from = "--spec";
+    if (c.settings.sample_rate_from == "spec") c.settings.sample_rate_from = "--spec";
+  } else if (path != args.out_dir) {  // a folder: its results.json (checked with the set)
+    std::string text, error;
+    const std::string results = (std::filesystem::path(args.out_dir) / "results.json").string();
+    if (readRegularFile(results, 64u << 20, &text, &error)) {
+      const nlohmann::json r = nlohmann::json::parse(text, nullptr, false);
+      if (r.is_object() && r.contains("lattice") && r["lattice"].is_array() &&
+          static_cast<int>(r["lattice"].size()) == lattice.dims()) {
+        for (int j = 0; j < lattice.dims(); ++j) {
+          const nlohmann::json& a = r["lattice"][j];
+          if (a.is_object() && a.contains("joint") && a["joint"].is_string()) {
+            c.joint_names[j] = a["joint"].get<std::string>();
+          }
+        }
+      }
+      const nlohmann::json* t = r.is_object() && r.contains("trajectory") ? &r["trajectory"] : nullptr;
+      if (t != nullptr && t->is_object()) {
+        const auto positive = [&](const char* key, double* v) {
+          if (!t->contains(key) || !(*t)[key].is_number()) return false;
+          *v = (*t)[key].get<double>();
+          return std::isfinite(*v) && *v > 0;
+        };
+        if (positive("max_speed_deg_per_s", &c.settings.max_speed_deg)) {
+          c.settings.max_speed_from = "results.json";
+        }
+        if (positive("sample_rate_hz", &c.settings.sample_rate_hz)) {
+          c.settings.sample_rate_from = "results.json";
+        }
+      }
+    }
+  }
+  if (args.max_speed > 0) {
+    c.settings.max_speed_deg = args.max_speed;
+    c.settings.max_speed_from = "--max-speed";
+  }
+  if (args.rate > 0) {
+    c.settings.sample_rate_hz = args.rate;
+    c.settings.sample_rate_from = "--trajectory-rate";
+  }
+  return c;
+}
+
+/// --trajectory FILE: the recovery motion from --at through the stored cells to the target's
+/// centre, the frozen joints held at their --at values (docs/semantics.md 5), written
+/// atomically as JSON, or CSV when FILE ends in .csv. Adds "trajectory" to the answer; kExitOk,
+/// or the exit code after printing why.
+int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
+                         const runtime::RecoveryStore& store, int w,
+                         const std::vector<double>& at_deg, const runtime::StoredPath& p,
+                         const lang::CompileResult* compiled, nlohmann::json* answer) {
+  if (p.violated) {
+    (*answer)["trajectory"] = noTrajectoryJson("the fault violates the task at once here: there "
+                                               "is no recovery motion");
+    printWarning("no trajectory written to " + args.trajectory + ": fault '" +
+                 store.faults[w].name + "' violates the task at once here");
+    return kExitOk;
+  }
+  const QueryTrajectoryContext c = trajectoryContext(args, path, store.lattice, compiled);
+  std::vector<double> start(at_deg.size()), end(at_deg.size());
+  for (std::size_t j = 0; j < start.size(); ++j) start[j] = at_deg[j] / kRadToDeg;
+  store.lattice.centre(p.cells.back(), end);
+  runtime::Trajectory traj;
+  if (const runtime::StageResult r = runtime::buildTrajectory(
+          store.lattice, p.cells, start, end, store.faults[w].frozen, c.settings.options(), &traj);
+      !r.ok()) {
+    printError("--trajectory: " + r.message);
+    return kExitSpecError;
+  }
+  nlohmann::json frozen = nlohmann::json::array();
+  for (int j : store.faults[w].frozen) frozen.push_back(j + 1);
+  const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
+  const std::string content =
+      csv ? trajectoryCsv(traj)
+          : trajectoryJson(c.joint_names, traj, c.settings,
+                           {{"motion", "recovery"}, {"fault", store.faults[w].name},
+                            {"frozen_joints", frozen}, {"at_deg", at_deg}})
+                    .dump(1) +
+                "\n";
+  std::string error;
+  if (!writeFileAtomic(args.trajectory, content, &error)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  (*answer)["trajectory"] = {{"written", true},
+                             {"file", args.trajectory},
+                             {"format", csv ? "csv" : "json"},
+                             {"max_speed_deg_per_s", c.settings.max_speed_deg},
+                             {"max_speed_from", c.settings.max_speed_from},
+                             {"sample_rate_hz", c.settings.sample_rate_hz},
+                             {"sample_rate_from", c.settings.sample_rate_from},
+                             {"duration_s", traj.duration},
+                             {"waypoints", traj.waypoints.size()},
+                             {"points", traj.points.size()}};
+  return kExitOk;
+}
+
 int queryTimeFree(const QueryArgs& args, const std::string& path,
                   const std::vector<double>& at_deg) {
   runtime::RecoveryStore store;
@@ -236,13 +360,24 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
   for (const runtime::StoredFault& f : store.faults) facts.fault_names.push_back(f.name);
   int w = -1;
   runtime::CellId cell = runtime::kNoCell;
-  if (const int rc = locate(args, path, facts, at_deg, &w, &cell); rc != kExitOk) return rc;
+  std::optional<lang::CompileResult> compiled;
+  if (const int rc = locate(args, path, facts, at_deg, &w, &cell, &compiled); rc != kExitOk) {
+    return rc;
+  }
   const runtime::StoredPath p = store.path(w, cell);
   if (p.cells.empty()) {
     printError(notApplicableMessage(store, w, cell));
     return kExitSpecError;
   }
-  std::cout << pathJson(store, w, cell, at_deg, p).dump(2) << "\n";
+  nlohmann::json answer = pathJson(store, w, cell, at_deg, p);
+  if (!args.trajectory.empty()) {
+    if (const int rc = writeQueryTrajectory(args, path, store, w, at_deg, p,
+                                            compiled ? &*compiled : nullptr, &answer);
+        rc != kExitOk) {
+      return rc;
+    }
+  }
+  std::cout << answer.dump(2) << "\n";
   return kExitOk;
 }
 
@@ -324,6 +459,13 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
                       const std::vector<double>& at_deg) {
   double t = 0;
   if (!parseQueryTime(*args.t, &t)) return kExitUsageError;
+  if (!args.trajectory.empty()) {
+    printError("--trajectory: trajectories are written for time-free runs only: a "
+               "time-extended recovery motion steps through time slices, each with its own "
+               "time interval, which a joint-speed timing would not honour "
+               "(docs/trajectories.md)");
+    return kExitUsageError;
+  }
   runtime::TimeRecoveryStore store;
   if (runtime::StageResult r = runtime::loadTimeRecoveryStore(path, &store); !r.ok()) {
     printError(r.message);
@@ -385,6 +527,17 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--fault", args->fault, "Fault name, e.g. 'frozen(2)'")->required();
   sub->add_option("--spec", args->spec, "Check that the file was written for this spec");
   sub->add_option("--set", args->sets, "With --spec: parameter override name=value");
+  sub->add_option("--trajectory", args->trajectory,
+                  "Also write the recovery motion as a timed joint trajectory to FILE: JSON "
+                  "shaped like a ROS JointTrajectory, or CSV when FILE ends in .csv "
+                  "(docs/trajectories.md)");
+  sub->add_option("--max-speed", args->max_speed,
+                  "With --trajectory: the joint speed bound in deg per second (default: the "
+                  "run's, else 45)")
+      ->check(positiveNumberValidator(1e6, "a joint speed in deg per second", "DEG_PER_S"));
+  sub->add_option("--trajectory-rate", args->rate,
+                  "With --trajectory: samples per second (default: the run's, else 10)")
+      ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
   sub->callback([args, exit_code] { *exit_code = runQuery(*args); });
 }
 

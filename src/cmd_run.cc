@@ -1,12 +1,14 @@
 // lcrun run SPEC (= lcrun SPEC) [--set k=v]... [--threads T] [--containment fast|certified]
-//   [--out DIR] [--export-cells] [--quiet] [--time-limit S] [--max-memory SIZE]
+//   [--out DIR] [--export-cells] [--trajectory-rate HZ] [--quiet] [--time-limit S]
+//   [--max-memory SIZE]
 // The whole pipeline: compile -> decompose (paper 4.1) -> recovery and longevity (4.2-4.3) ->
 // perf, the fault tolerant path and the joint-interpolated baseline (4.4-5) -> out/<spec>/:
-// results.json, ft_path.csv, ji_path.csv, recovery.lcrec, fig4.svg, slice.svg and, with
-// --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
+// results.json, ft_path.csv, ji_path.csv, ft_trajectory.csv/.json, recovery.lcrec, fig4.svg,
+// slice.svg and, with --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
 // stage finished.
 #include <fmt/core.h>
 
+#include "src/cli_values.h"
 #include "src/commands.h"
 #include "src/exit_codes.h"
 #include "src/paths_report.h"
@@ -50,6 +52,14 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   printTimings(run);
   if (!run.paths.has_ft) fmt::print("{}\n", run.paths.ft_message);
   if (!spec.paths.empty()) fmt::print("{}", comparisonTable(spec, run.paths));
+  if (run.has_trajectory) {
+    const TrajectorySettings& t = run.trajectory_settings;
+    fmt::print("FT trajectory: {:.3f} s at {:g} deg/s ({}), {} points at {:g} Hz ({})\n",
+               run.trajectory.duration, t.max_speed_deg, t.max_speed_from,
+               run.trajectory.points.size(), t.sample_rate_hz, t.sample_rate_from);
+  } else if (!spec.paths.empty()) {
+    fmt::print("no FT trajectory files: {}\n", run.trajectory_reason);
+  }
   printWritten(run, export_cells);
 }
 
@@ -76,6 +86,10 @@ void addRunCommand(CLI::App& app, int* exit_code) {
              "baseline; writes out/<spec name>/ (or --out)");
   addPipelineArgs(sub, args.get(), "output folder (default: out/<spec name>)", false);
   sub->add_flag("--export-cells", args->export_cells, "also write cells.csv (one row per cell)");
+  sub->add_option("--trajectory-rate", args->trajectory_rate,
+                  "samples per second of ft_trajectory.csv/.json (default: the path's "
+                  "sample_rate, else 10; docs/trajectories.md)")
+      ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
   sub->callback([args, exit_code] { *exit_code = runAll(*args); });
 }
 

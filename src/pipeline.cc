@@ -23,6 +23,7 @@
 #include "src/terminal.h"
 #include "src/report_time.h"
 #include "src/time_svg.h"
+#include "src/trajectory_report.h"
 
 namespace lc::cli {
 
@@ -109,7 +110,7 @@ runtime::StageResult checkRecoveryMemory(const PipelineRun& run, runtime::Recove
 
 /// The write phase: the recovery file is built in memory (exactly its size), then its next-hop
 /// codes (one byte per cell), the cells.csv buffer (1 MiB), slice.svg (at most 256 bytes per
-/// cell of its slice) and the small reports (1 MiB).
+/// cell of its slice), the trajectory files and the small reports (1 MiB).
 uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
   const runtime::Lattice& lattice = run.table.lattice;
   *store_bytes = run.reached(Stage::kRecovery)
@@ -122,7 +123,11 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
     std::sort(counts.rbegin(), counts.rend());
     slice = counts[0] * counts[1] * 256;
   }
-  return *store_bytes + (*store_bytes > 0 ? lattice.cellCount64() : 0) + (2u << 20) + slice;
+  // The trajectory files: at most ~40 bytes per number in the JSON tree and the CSV text.
+  const uint64_t trajectory = run.trajectory.points.size() *
+                              (2 * static_cast<uint64_t>(lattice.dims()) + 4) * 40;
+  return *store_bytes + (*store_bytes > 0 ? lattice.cellCount64() : 0) + (2u << 20) + slice +
+         trajectory;
 }
 
 /// The files the run will write, known once the spec is compiled (before anything is
@@ -139,7 +144,10 @@ std::vector<std::string> plannedFiles(const PipelineRun& run) {
   }
   if (run.reached(Stage::kRecovery)) files.push_back("recovery.lcrec");
   if (run.reached(Stage::kPaths) && !run.spec().paths.empty()) {
-    for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) files.push_back(f);
+    for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "ft_trajectory.csv",
+                          "ft_trajectory.json"}) {
+      files.push_back(f);
+    }
     if (run.spec().joints.size() >= 2) files.push_back("slice.svg");
   }
   if (run.last != Stage::kPaths || run.export_cells) files.push_back("cells.csv");
@@ -166,6 +174,51 @@ bool writeTimeFiles(const PipelineRun& run, Put& put, std::string* error) {
          put("ji_path.csv", timePathCsv(run.spec(), run.time, true)) &&
          put("fig4.svg", timeFig4Svg(run.spec(), run.time)) &&
          put("time.svg", timeSvg(run.spec(), run.time));
+}
+
+/// Why a time-extended run writes no trajectory files (results.json "trajectory").
+constexpr const char* kTimeTrajectoryReason =
+    "trajectory files are written for time-free specs only: a time-extended FT path steps "
+    "through time slices, each with its own time interval, which a joint-speed timing would not "
+    "honour (docs/trajectories.md)";
+
+std::vector<std::string> jointNames(const runtime::CompiledSpec& spec) {
+  std::vector<std::string> names;
+  for (const runtime::JointSpec& j : spec.joints) names.push_back(j.name);
+  return names;
+}
+
+/// The FT path as a timed trajectory (docs/trajectories.md): from where the motion starts,
+/// through the path's cells, to the path's end (`to [..]`) or the last cell's centre. Without an
+/// FT path, or when the trajectory cannot be built at these settings, no files and the reason.
+void buildFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
+  const runtime::CompiledSpec& spec = run->spec();
+  if (spec.paths.empty()) {
+    run->trajectory_reason = "the spec has no path block";
+    return;
+  }
+  const runtime::PathSpec& ps = spec.paths.front();
+  run->trajectory_settings = ftTrajectorySettings(ps, args.trajectory_rate);
+  const runtime::PathsResult& p = run->paths;
+  if (!p.has_ft) {
+    run->trajectory_reason = p.ft_message;
+    return;
+  }
+  std::vector<runtime::CellId> cells;
+  for (const runtime::PathStep& s : p.ft) cells.push_back(s.cell);
+  std::vector<double> end(ps.end);
+  if (end.empty()) {
+    end.resize(static_cast<std::size_t>(run->table.lattice.dims()));
+    run->table.lattice.centre(cells.back(), end);
+  }
+  const runtime::StageResult r =
+      runtime::buildTrajectory(run->table.lattice, cells, p.motion_start, end, {},
+                               run->trajectory_settings.options(), &run->trajectory);
+  run->has_trajectory = r.ok();
+  if (!r.ok()) {
+    run->trajectory_reason = r.message;
+    printWarning("no ft_trajectory files: " + r.message);
+  }
 }
 
 /// Every file goes into the run's staging folder; commit() swaps the whole set into place.
@@ -201,6 +254,15 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
     written = put("ft_path.csv", pathCsv(spec, run->paths.ft)) &&
               put("ji_path.csv", pathCsv(spec, run->paths.ji)) &&
               put("fig4.svg", fig4Svg(run->paths.ft, run->paths.ji, title, subtitle));
+  }
+  if (written && run->has_trajectory) {
+    const std::vector<std::string> names = jointNames(spec);
+    written = put("ft_trajectory.csv", trajectoryCsv(run->trajectory)) &&
+              put("ft_trajectory.json",
+                  trajectoryJson(names, run->trajectory, run->trajectory_settings,
+                                 {{"motion", "ft_path"}, {"spec", spec.name}})
+                          .dump(1) +
+                      "\n");
   }
   if (written && hasSlicePlot(*run)) {
     written = put("slice.svg", sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
@@ -321,6 +383,9 @@ std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) 
   if (hasPathFiles(run)) {
     for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg"}) files.push_back(f);
   }
+  if (run.has_trajectory) {
+    for (const char* f : {"ft_trajectory.csv", "ft_trajectory.json"}) files.push_back(f);
+  }
   if (hasSlicePlot(run)) files.push_back("slice.svg");
   if (run.last != Stage::kPaths || export_cells) files.push_back("cells.csv");
   files.push_back("results.json");
@@ -332,6 +397,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   const runtime::CompiledSpec& spec = run.spec();
   if (spec.time.extended) {
     nlohmann::json results = timeResultsJson(spec, run.options, run.time);
+    if (!spec.paths.empty()) results["trajectory"] = noTrajectoryJson(kTimeTrajectoryReason);
     const uint64_t st_cells = run.time.table.size();
     results["recovery_stage"] = {
         {"store_bytes", store_bytes},
@@ -358,7 +424,12 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
     process["recovery_scratch_bytes"] =
         runtime::recoveryScratchBytes(run.table.lattice, spec.faults, run.control.threads);
   }
-  if (run.reached(Stage::kPaths)) addPathsJson(spec, run.table.lattice, run.paths, &results);
+  if (run.reached(Stage::kPaths)) {
+    addPathsJson(spec, run.table.lattice, run.paths, &results);
+    results["trajectory"] = run.has_trajectory
+                                ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
+                                : noTrajectoryJson(run.trajectory_reason);
+  }
   // Per stage (compile, decompose with its classification / util_bounds parts, recovery,
   // paths, write) and the total up to writing results.json.
   nlohmann::json timings = run.timings.json();
@@ -451,6 +522,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     if (!run->paths.status.ok()) return fail(run->paths.status);
     run->timings.set("paths", since(t));
     for (const std::string& w : run->paths.warnings) printWarning(w);
+    buildFtTrajectory(args, run);
   }
   run->timings.set("total", since(t0));  // results.json gets the figure up to writing
   // The paths stage keeps perf and its tree (8 + 12 bytes per cell) for the reports.

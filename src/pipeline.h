@@ -23,6 +23,7 @@
 #include "src/decompose_options.h"
 #include "src/output_folder.h"
 #include "src/report_time.h"
+#include "src/trajectory_report.h"
 
 namespace lc::cli {
 
@@ -39,6 +40,7 @@ struct PipelineArgs {
   std::string out;
   DecomposeCliOptions decomp;
   bool export_cells = false;  ///< lcrun run: also cells.csv (decompose / recover always write it)
+  double trajectory_rate = 0;  ///< lcrun run --trajectory-rate HZ; 0 = the spec's or the default
 };
 
 /// Registers SPEC, --set, --threads, --time-limit, --quiet, --out (help: out_help) and the
@@ -70,6 +72,12 @@ struct PipelineRun {
   runtime::DecomposeStats stats;
   runtime::RecoveryResult recovery;
   runtime::PathsResult paths;
+  /// The FT path as a timed joint trajectory (docs/trajectories.md): written when has_trajectory,
+  /// else trajectory_reason says why not (a time-free run that reached the paths stage).
+  runtime::Trajectory trajectory;
+  TrajectorySettings trajectory_settings;
+  bool has_trajectory = false;
+  std::string trajectory_reason;
   TimeRun time;  ///< a time-extended spec's stages (docs/semantics.md 9); the four above unused
   std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }

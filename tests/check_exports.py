@@ -28,6 +28,11 @@ ji_path.csv, and checks against docs/semantics.md:
     to the start; JI steps that violate the task count as 0 (docs/semantics.md 7), a sample inside
     an inside cell never violates; the JI steps carry their cells' numbers otherwise; summary
     means equal the paths' means;
+  - ft_trajectory.csv / .json (docs/trajectories.md): the same points in both, each in the
+    closed box of an inside FT cell, times whole nanoseconds and increasing, every segment
+    between waypoints max_j |dq_j| / max_speed long, samples on the segments at multiples of the
+    period, no joint faster than max_speed, the motion's start first and the path's end last;
+    none for a time-extended run (results.json says why);
   - cell centres in degrees are (origin * n_d + (2k + 1) * 180) / n_d exactly (round values
     stay round).
 A time-extended run (results.json has "time"; docs/semantics.md 9, docs/time.md) is checked from
@@ -371,6 +376,7 @@ def check_paths(cells, by_x, counts, results, outdir):
 
     if not results["paths"].get("has_ft_path") and results["summary"]["ft_steps"] == 0:
         check(results["paths"].get("ft_message"), "no FT path and no message saying why")
+        check_trajectory(cells, results, outdir)
         return
     lattice = results["lattice"]
     n_d = results["n_d"]
@@ -417,6 +423,7 @@ def check_paths(cells, by_x, counts, results, outdir):
           f"FT path is not optimal in the sorted-minimum order: its sorted perf {got[:6]}..., "
           f"the optimum {label[xs[0]][:6]}...")
     check_samples(cells, inside, perf, results)
+    check_trajectory(cells, results, outdir)
     summary = results["summary"]
     ji = read_path("ji_path.csv")
     check(len(ft) == summary["ft_steps"] and len(ji) == summary["ji_steps"], "summary step counts")
@@ -442,6 +449,105 @@ def check_paths(cells, by_x, counts, results, outdir):
         check(dip == {"step": i + 1, "Lw": lw}, f"summary ft_dip_after_best {dip}, expected step {i + 1}")
     else:
         check(dip is None, f"summary ft_dip_after_best {dip}, expected none")
+
+
+def check_trajectory(cells, results, outdir):
+    """ft_trajectory.csv / .json (docs/trajectories.md): the same points in both; each in the
+    closed box of an inside cell of the FT path; times whole nanoseconds, increasing, each
+    segment between waypoints exactly max_j |dq_j| / max_speed rounded up to a nanosecond; rate
+    samples at multiples of the period, on the straight segment; no joint faster than the bound;
+    first point the motion's start, last the path's end."""
+    t = results.get("trajectory")
+    check(t is not None, "results.json has no trajectory entry")
+    files = [f"{outdir}/ft_trajectory.csv", f"{outdir}/ft_trajectory.json"]
+    if not t["written"]:
+        check(t.get("reason"), "trajectory not written and no reason given")
+        check(not any(os.path.exists(f) for f in files), "trajectory files written though "
+              "results.json says they were not")
+        return
+    lattice = results["lattice"]
+    n_d, n = results["n_d"], len(lattice)
+    by_id = {c["id"]: c for c in cells}
+    ft_cells = {s["cell"] for s in results["ft_path"]}
+    j = json.load(open(files[1]))
+    with open(files[0], newline="") as f:
+        rows = list(csv.DictReader(f))
+    check(j["joint_names"] == [a["joint"] for a in lattice], "ft_trajectory.json joint_names")
+    speed, rate = t["max_speed_deg_per_s"], t["sample_rate_hz"]
+    check(j["max_speed_deg_per_s"] == speed and j["sample_rate_hz"] == rate,
+          "ft_trajectory.json speed or rate differs from results.json")
+    check(t["max_speed_from"] in ("spec", "default") and
+          t["sample_rate_from"] in ("spec", "default", "--trajectory-rate"),
+          f"trajectory settings' sources {t['max_speed_from']}, {t['sample_rate_from']}")
+    pts = j["points"]
+    check(len(pts) == len(rows) == t["points"],
+          f"trajectory points: JSON {len(pts)}, CSV {len(rows)}, results.json {t['points']}")
+    ns, q_rad = [], []
+    for i, (p, r) in enumerate(zip(pts, rows)):
+        what = f"ft_trajectory point {i}"
+        tf = p["time_from_start"]
+        check(isinstance(tf["sec"], int) and isinstance(tf["nanosec"], int) and
+              0 <= tf["nanosec"] < 10 ** 9, f"{what}: time_from_start {tf}")
+        ns.append(tf["sec"] * 10 ** 9 + tf["nanosec"])
+        check(float(r["time_s"]) == ns[-1] / 1e9, f"{what}: CSV time_s {r['time_s']}, JSON {tf}")
+        q = [float(r[f"q{k + 1}_rad"]) for k in range(n)]
+        check(q == p["positions"], f"{what}: CSV positions {q}, JSON {p['positions']}")
+        for k in range(n):
+            check(abs(float(r[f"q{k + 1}_deg"]) - math.degrees(q[k])) <= 1e-9, f"{what}: q{k + 1}_deg")
+        q_rad.append(q)
+        cell = int(r["cell"])
+        check(cell in ft_cells, f"{what}: cell {cell} is not on the FT path")
+        c = by_id[cell]
+        check(c["status"] == "inside", f"{what}: cell {cell} is not inside")
+        for k, a in enumerate(lattice):
+            lo = (a["origin_deg"] * n_d + 2 * (a["k0"] + c["x"][k]) * 180.0) / n_d
+            hi = lo + 360.0 / n_d
+            x = math.degrees(q[k])
+            if a["wraps"]:
+                x -= 360.0 * round((x - (lo + hi) / 2) / 360.0)
+            check(lo - 1e-9 <= x <= hi + 1e-9,
+                  f"{what}: joint {k + 1} at {x} deg is outside its cell {cell} [{lo}, {hi}]")
+    check(ns[0] == 0 and all(b > a for a, b in zip(ns, ns[1:])), "trajectory times do not increase")
+    for i in range(1, len(ns)):
+        dt = (ns[i] - ns[i - 1]) / 1e9
+        for k in range(n):
+            dq = abs(math.degrees(q_rad[i][k] - q_rad[i - 1][k]))
+            check(dq <= speed * dt * (1 + 1e-12) + 1e-9,
+                  f"ft_trajectory point {i}: joint {k + 1} moves {dq} deg in {dt} s, over "
+                  f"{speed} deg/s")
+    way = [i for i, r in enumerate(rows) if r["waypoint"] != ""]
+    check([int(rows[i]["waypoint"]) for i in way] == list(range(len(way))) == list(range(t["waypoints"])),
+          "trajectory waypoint numbering")
+    check(j["waypoint_indices"] == way, "ft_trajectory.json waypoint_indices")
+    check(way[0] == 0 and way[-1] == len(rows) - 1, "trajectory does not start and end at waypoints")
+    v = math.radians(speed)
+    period = 1e9 / rate
+    for a, b in zip(way, way[1:]):
+        step = max(abs(q_rad[b][k] - q_rad[a][k]) for k in range(n))
+        want = math.ceil(step / v * 1e9)
+        check(abs((ns[b] - ns[a]) - want) <= 1,
+              f"trajectory waypoints {a} -> {b}: {ns[b] - ns[a]} ns, max step / speed gives {want}")
+        for i in range(a + 1, b):
+            check(math.floor(round(ns[i] / period) * period + 0.5) == ns[i],
+                  f"ft_trajectory point {i}: {ns[i]} ns is not a multiple of 1/{rate} s")
+            s = (ns[i] - ns[a]) / (ns[b] - ns[a])
+            for k in range(n):
+                want_q = q_rad[a][k] + (q_rad[b][k] - q_rad[a][k]) * s
+                check(abs(q_rad[i][k] - want_q) <= 1e-12,
+                      f"ft_trajectory point {i}: joint {k + 1} is not on the segment")
+    times = set(ns)
+    missing = sum(1 for k in range(1, int(ns[-1] / period) + 1)
+                  if math.floor(k * period + 0.5) < ns[-1] and math.floor(k * period + 0.5) not in times)
+    check(missing == 0, f"ft_trajectory: {missing} rate samples missing")
+    start = results["paths"]["start"]["motion_start_deg"]
+    end = results["paths"]["end"]["q_deg"] if results["paths"].get("end") else results["ft_path"][-1]["q_deg"]
+    check(all(abs(math.degrees(q_rad[0][k]) - start[k]) <= 1e-9 for k in range(n)),
+          "trajectory does not start at the motion's start")
+    check(all(abs(math.degrees(q_rad[-1][k]) - end[k]) <= 1e-9 or lattice[k]["wraps"] and
+              abs((math.degrees(q_rad[-1][k]) - end[k] + 180) % 360 - 180) <= 1e-9 for k in range(n)),
+          "trajectory does not end at the path's end")
+    check(abs(t["duration_s"] - ns[-1] / 1e9) <= 1e-12 and j["duration_s"] == t["duration_s"],
+          "trajectory duration")
 
 
 def run_lcrun(argv):
@@ -942,6 +1048,11 @@ def check_time_csv(outdir, name, steps, ji):
 def main(outdir):
     results = json.load(open(f"{outdir}/results.json"))
     if "time" in results:
+        if "ft_path.csv" in os.listdir(outdir):  # docs/trajectories.md: time-free specs only
+            check(results.get("trajectory", {}).get("written") is False and
+                  results["trajectory"].get("reason"), "time-extended run: trajectory entry")
+            check(not os.path.exists(f"{outdir}/ft_trajectory.json"),
+                  "time-extended run wrote a trajectory")
         main_time(outdir, results)
         return
     header, dims, cells = read_cells(outdir)

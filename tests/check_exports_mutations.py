@@ -2,7 +2,7 @@
 """Shows that tests/check_exports.py can fail: runs lcrun on a time-extended and a time-free
 spec, checks that the untouched folders pass, then changes one exported number at a time
 (cells.csv, results.json, a path CSV, a next-hop code of recovery.lcrec behind a rewritten
-checksum) and requires check_exports.py to refuse each copy with a message naming what is wrong.
+checksum, a point, a time or the speed bound of the FT trajectory) and requires check_exports.py to refuse each copy with a message naming what is wrong.
 
     check_exports_mutations.py --lcrun PATH
 """
@@ -115,9 +115,38 @@ def time_mutations(d):
     ]
 
 
+def edit_trajectory_point(d, index, joint, delta):
+    """Moves one point of ft_trajectory.csv and .json alike (radians and degrees)."""
+    j = json.load(open(f"{d}/ft_trajectory.json"))
+    j["points"][index]["positions"][joint] += delta
+    json.dump(j, open(f"{d}/ft_trajectory.json", "w"), indent=1)
+    new = j["points"][index]["positions"][joint]
+    with open(f"{d}/ft_trajectory.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+        fields = list(rows[0].keys())
+    rows[index][f"q{joint + 1}_rad"] = repr(new)
+    rows[index][f"q{joint + 1}_deg"] = repr(new * 180 / 3.141592653589793)
+    with open(f"{d}/ft_trajectory.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, lineterminator="\n")
+        w.writeheader()
+        w.writerows(rows)
+    return True
+
+
 def free_mutations(d):
     inside = lambda r: r["status"] == "inside"
+    slower = lambda j: j.update(max_speed_deg_per_s=20.0)
     return [
+        ("a trajectory point moved out of its cell", lambda: edit_trajectory_point(d, 1, 0, 0.6),
+         "ft_trajectory point 1: joint 1"),
+        ("a trajectory point moved within its cell", lambda: edit_trajectory_point(d, 1, 1, 0.001),
+         "ft_trajectory point 1: joint 2 is not on the segment"),
+        ("a lower speed bound",
+         lambda: edit_json(f"{d}/results.json", lambda j: slower(j["trajectory"])) and
+         edit_json(f"{d}/ft_trajectory.json", slower), "over 20.0 deg/s"),
+        ("a trajectory time", lambda: edit_json(f"{d}/ft_trajectory.json",
+                                                lambda j: j["points"][2]["time_from_start"].update(nanosec=7)),
+         "ft_trajectory point 2: CSV time_s"),
         ("an L_lo in cells.csv",
          lambda: edit_csv(f"{d}/cells.csv", lambda r: inside(r) and r["L_lo_frozen(1)"] not in ("", "0"),
                           "L_lo_frozen(1)", "0.001"),

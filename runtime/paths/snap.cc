@@ -33,7 +33,8 @@ double centreDistance2(const Lattice& lat, CellId c, std::span<const double> q,
   return d2;
 }
 
-/// Max over joints of the distance from q to the box along that joint, in cell widths.
+}  // namespace
+
 double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
                         std::vector<Interval>& box) {
   lat.box(c, box);
@@ -46,6 +47,8 @@ double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
   }
   return worst;
 }
+
+namespace {
 /// A plane closer than this (in cell widths) counts as holding q: a start typed in degrees
 /// lands on a lattice plane only up to rounding.
 constexpr double kPlaneSlack = 1e-9;

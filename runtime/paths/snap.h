@@ -30,6 +30,12 @@ struct SnapResult {
 SnapResult snapToInside(const CellTable& cells, std::span<const double> q, double snap_max_cells,
                         const std::string& what, std::span<const double> perf = {});
 
+/// Max over joints of the distance from q (radians) to cell c's closed box along that joint, in
+/// cell widths (0: the box holds q), the shorter way round on a continuous joint. `box` is
+/// scratch (resized by the caller to the lattice's dims).
+double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
+                        std::vector<Interval>& box);
+
 /// The point of cell c's box nearest to q (radians): q clamped to the box on every joint.
 std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c,
                                        std::span<const double> q);

@@ -23,6 +23,22 @@ inline std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
+/// The fields of one CSV line ("a,\"b,c\"" -> a, b,c): quotes group, and are dropped.
+inline std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
 inline void writeFile(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p, std::ios::binary) << text;

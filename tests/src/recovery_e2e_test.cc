@@ -24,12 +24,14 @@
 #include "runtime/recovery/recovery.h"
 #include "runtime/recovery/recovery_store.h"
 #include "src/decompose_options.h"
+#include "tests/src/lcrun_process.h"
 
 namespace lc {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::splitCsvLine;
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 const char* kSpec = "specs/puma560.lc";
@@ -73,17 +75,6 @@ CmdResult lcrun(const std::string& args) {
   r.out = readFile(base.string() + ".out");
   r.err = readFile(base.string() + ".err");
   return r;
-}
-
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
 }
 
 double csvNumber(const std::string& field) {

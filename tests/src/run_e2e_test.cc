@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/src/lcrun_process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -28,23 +30,7 @@ std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
+using lc::testing::splitCsvLine;
 
 struct Csv {
   std::vector<std::string> header;
