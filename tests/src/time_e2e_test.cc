@@ -50,7 +50,9 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
   // The lattice as a time-free run reports it: two joints, neither wraps.
   ASSERT_EQ(r["lattice"].size(), 2u);
   EXPECT_EQ(r["lattice"][0]["wraps"], false);
-  EXPECT_EQ(r["lattice"][1]["count"], 6);  // |q2| <= 90 deg in 30 deg cells
+  // The lattice spans the joint limits (docs/semantics.md 3), -180..180 deg in 30 deg cells;
+  // |q2| <= 90 deg is the task's, not the lattice's.
+  EXPECT_EQ(r["lattice"][1]["count"], 12);
   const json& ft = r["paths"]["ft"];
   ASSERT_TRUE(ft["has_path"].get<bool>());
   ASSERT_EQ(ft["steps"].size(), 10u);  // reaches the horizon
