@@ -83,25 +83,56 @@ void series(std::ostringstream& o, const Frame& fr, const std::vector<double>& x
     << marks.str() << "</g>\n";
 }
 
-void legend(std::ostringstream& o, const std::string& util_name) {
-  const std::string rows[4][2] = {{"ft lw", "FT  worst-case L_w"},
-                                  {"ji lw", "JI  worst-case L_w"},
-                                  {"ft util", "FT  " + util_name},
-                                  {"ji util", "JI  " + util_name}};
+bool hasPoints(const Fig4Series& s) {
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if ((i < s.Lw.size() && !std::isnan(s.Lw[i])) || (i < s.util.size() && !std::isnan(s.util[i]))) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The legend: two rows (L_w, utility) per path drawn; for a path not drawn, why (wrapped).
+void legend(std::ostringstream& o, const std::string& util_name, const Fig4Series& ft,
+            const Fig4Series& ji, const Fig4Missing& missing) {
+  struct Path {
+    const char* cls;
+    const char* name;
+    const Fig4Series* series;
+    std::string why;
+    const char* none;
+  };
+  const Path paths[2] = {{"ft", "FT ", &ft, missing.ft, "no FT path"},
+                         {"ji", "JI ", &ji, missing.ji, "no JI baseline"}};
   const double x = kWidth - kRight + 20;
-  for (int i = 0; i < 4; ++i) {
-    const double y = kTop + 20 + 24.0 * i;
-    o << "<g class=\"" << rows[i][0] << "\">"
-      << svgf("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << escapeXml(rows[i][1])
-      << "</text>\n";
+  double y = kTop + 20;
+  for (const Path& p : paths) {
+    if (!hasPoints(*p.series)) {
+      const std::string why = std::string(p.none) + ": " + (p.why.empty() ? "none" : p.why);
+      for (const std::string& line : wrapWords(why, 28)) {
+        o << svgf("<text x=\"%.1f\" y=\"%.1f\" class=\"missing\">", x, y + 4) << escapeXml(line)
+          << "</text>\n";
+        y += 15;
+      }
+      y += 9;
+      continue;
+    }
+    const std::string rows[2][2] = {{std::string(p.cls) + " lw", std::string(p.name) + " worst-case L_w"},
+                                    {std::string(p.cls) + " util", std::string(p.name) + " " + util_name}};
+    for (const auto& row : rows) {
+      o << "<g class=\"" << row[0] << "\">"
+        << svgf("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
+      o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << escapeXml(row[1]) << "</text>\n";
+      y += 24;
+    }
   }
 }
 
 }  // namespace
 
 std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& axis,
-                    const std::string& title, const std::string& subtitle) {
+                    const std::string& title, const std::string& subtitle,
+                    const Fig4Missing& missing) {
   Frame fr;
   fr.axis = axis;
   double top = 1;
@@ -120,7 +151,8 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
                 "polyline { fill: none; stroke-width: 2; }\n"
                 ".ft polyline { stroke: #1f5fbf; } .ft circle, .ft rect { fill: #1f5fbf; }\n"
                 ".ji polyline { stroke: #c0392b; } .ji circle, .ji rect { fill: #c0392b; }\n"
-                ".util polyline { stroke-dasharray: 6 4; }\n")
+                ".util polyline { stroke-dasharray: 6 4; }\n"
+                ".missing { font-size: 11px; fill: #666; }\n")
     << svgf("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
     << "</text>\n"
     << svgf("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
@@ -129,14 +161,14 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
   series(o, fr, ji.x, ji.Lw, "ji lw", "rect");
   series(o, fr, ft.x, ft.util, "ft util", "circle");
   series(o, fr, ji.x, ji.util, "ji util", "rect");
-  legend(o, axis.util_name);
+  legend(o, axis.util_name, ft, ji, missing);
   o << "</svg>\n";
   return o.str();
 }
 
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
                     const std::vector<runtime::PathStep>& ji, const std::string& title,
-                    const std::string& subtitle) {
+                    const std::string& subtitle, const Fig4Missing& missing) {
   auto bySteps = [](const std::vector<runtime::PathStep>& p) {
     Fig4Series s;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -148,7 +180,7 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
   };
   const double steps = static_cast<double>(std::max<std::size_t>({ft.size(), ji.size(), 2}));
   return fig4Svg(bySteps(ft), bySteps(ji), Fig4Axis{"path step", "utility", 1, steps, true},
-                 title, subtitle);
+                 title, subtitle, missing);
 }
 
 }  // namespace lc::cli

@@ -25,14 +25,23 @@ struct Fig4Axis {
   bool integer_steps = false;
 };
 
-/// The figure for two series on a common axis.
+/// Why a path has no curve ("" when it has one): the legend names only the paths drawn and
+/// says, in place of the others' entries, why they are missing ("no FT path: the start cell's
+/// component holds no V0 cell ...", "no JI baseline: the spec has no `baseline`").
+struct Fig4Missing {
+  std::string ft, ji;
+};
+
+/// The figure for two series on a common axis. A series without points gets no legend entry
+/// but the reason `missing` gives (or "none" when it gives none).
 std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& axis,
-                    const std::string& title, const std::string& subtitle);
+                    const std::string& title, const std::string& subtitle,
+                    const Fig4Missing& missing = {});
 
 /// The figure for two paths (either may be empty). `title` (bold) and `subtitle` (the line
 /// below it) are escaped for XML.
 std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
                     const std::vector<runtime::PathStep>& ji, const std::string& title,
-                    const std::string& subtitle);
+                    const std::string& subtitle, const Fig4Missing& missing = {});
 
 }  // namespace lc::cli

@@ -65,10 +65,12 @@ int failWrite(const runtime::RunControl& control, const std::string& error) {
   return fail({runtime::StageStatus::kError, error});
 }
 
-/// slice.svg needs an FT path and at least two task joints (a time-extended run draws
-/// time.svg instead).
+/// slice.svg needs a start cell (an FT path, or a start that snapped to an inside cell: the
+/// picture then says why there is no path) and at least two task joints (a time-extended run
+/// draws time.svg instead).
 bool hasSlicePlot(const PipelineRun& run) {
-  return run.reached(Stage::kPaths) && !run.spec().time.extended && !run.paths.ft.empty() &&
+  return run.reached(Stage::kPaths) && !run.spec().time.extended &&
+         (!run.paths.ft.empty() || run.paths.start_snap.cell != runtime::kNoCell) &&
          run.table.lattice.dims() >= 2;
 }
 
@@ -176,6 +178,12 @@ bool writeTimeFiles(const PipelineRun& run, Put& put, std::string* error) {
          put("time.svg", timeSvg(run.spec(), run.time));
 }
 
+/// Why fig4.svg has no JI curves (docs/semantics.md 7: the baseline is the spec's choice).
+std::string jiMissing(const runtime::CompiledSpec& spec) {
+  return spec.baseline.joint_interpolated ? ""
+                                          : "the spec has no `baseline joint_interpolated`";
+}
+
 /// Why a time-extended run writes no trajectory files (results.json "trajectory").
 constexpr const char* kTimeTrajectoryReason =
     "trajectory files are written for time-free specs only: a time-extended FT path steps "
@@ -253,7 +261,9 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
         "utility and worst-case longevity along the FT and JI paths (cf. paper Fig. 4)";
     written = put("ft_path.csv", pathCsv(spec, run->paths.ft)) &&
               put("ji_path.csv", pathCsv(spec, run->paths.ji)) &&
-              put("fig4.svg", fig4Svg(run->paths.ft, run->paths.ji, title, subtitle));
+              put("fig4.svg", fig4Svg(run->paths.ft, run->paths.ji, title, subtitle,
+                                      {run->paths.has_ft ? "" : run->paths.ft_message,
+                                       jiMissing(spec)}));
   }
   if (written && run->has_trajectory) {
     const std::vector<std::string> names = jointNames(spec);
@@ -265,7 +275,11 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
                       "\n");
   }
   if (written && hasSlicePlot(*run)) {
-    written = put("slice.svg", sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
+    written = put("slice.svg",
+                  run->paths.ft.empty()
+                      ? sliceSvgWithoutPath(spec, run->table, run->recovery.Lw,
+                                            run->paths.start_snap.cell, run->paths.ft_message)
+                      : sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
   }
   // decompose and recover always write cells.csv; run only with --export-cells.
   if (written && spec.time.extended && run->export_cells) {

@@ -50,24 +50,32 @@ std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const d
   return {std::min(order[0], order[1]), std::max(order[0], order[1])};
 }
 
-std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
-                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft) {
+namespace {
+
+/// The figure; with `why` (no FT path) `ft` is the start cell alone, drawn as the start only.
+std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                      std::span<const double> Lw, const std::vector<runtime::PathStep>& ft,
+                      const std::string* why) {
   const runtime::Lattice& lat = table.lattice;
   const auto [a, b] = sliceAxes(table, Lw, ft);
   const int na = lat.axis(a).count, nb = lat.axis(b).count;
   const double cell = kPlot / std::max(na, nb);
   const double w = na * cell, h = nb * cell;
-  const double width = kLeft + w + kRight, height = kTop + h + kBottom;
+  // Without a path the reason takes up to three lines under the subtitle: the grid moves down.
+  const std::vector<std::string> why_lines = why != nullptr ? wrapWords(*why, 120) : std::vector<std::string>{};
+  const double top = kTop + 12.0 * static_cast<double>(std::min<std::size_t>(why_lines.size(), 3));
+  const double width = kLeft + w + kRight, height = top + h + kBottom;
   // Joint a runs left to right, joint b bottom to top.
   auto px = [&](double xa) { return kLeft + xa * cell; };
-  auto py = [&](double xb) { return kTop + h - xb * cell; };
+  auto py = [&](double xb) { return top + h - xb * cell; };
 
   std::vector<int32_t> x(static_cast<std::size_t>(lat.dims()));
   lat.coords(ft.front().cell, x);
   std::ostringstream o;
   o << svgStart(width, height,
                 ".cells rect { stroke: white; stroke-width: 0.5; }\n"
-                ".path { fill: none; stroke: #1f5fbf; stroke-width: 2.5; }\n");
+                ".path { fill: none; stroke: #1f5fbf; stroke-width: 2.5; }\n"
+                ".missing { font-size: 11px; fill: #666; }\n");
   std::string fixed;
   std::vector<double> start_deg(static_cast<std::size_t>(lat.dims()));
   lat.centreDeg(ft.front().cell, start_deg);  // degrees from the index: round values stay round
@@ -79,12 +87,23 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
                   start_deg[static_cast<std::size_t>(j)]);
     fixed += buf;
   }
-  o << "<text x=\"12\" y=\"20\" class=\"title\">" << escapeXml(spec.name + ": worst-case longevity L_w on a slice") << "</text>\n"
-    << "<text x=\"12\" y=\"38\">"
-    << escapeXml(fixed.empty() ? "all cells; FT path in blue (start: circle, end: square)"
-                               : "other joints at the start cell's: " + fixed +
-                                     "; FT path projected, in blue")
-    << "</text>\n";
+  o << "<text x=\"12\" y=\"20\" class=\"title\">" << escapeXml(spec.name + ": worst-case longevity L_w on a slice") << "</text>\n";
+  if (why == nullptr) {
+    o << "<text x=\"12\" y=\"38\">"
+      << escapeXml(fixed.empty() ? "all cells; FT path in blue (start: circle, end: square)"
+                                 : "other joints at the start cell's: " + fixed +
+                                       "; FT path projected, in blue")
+      << "</text>\n";
+  } else {  // no path to draw or name in a legend: say why instead
+    o << "<text x=\"12\" y=\"38\">"
+      << escapeXml((fixed.empty() ? std::string("all cells") : "other joints at the start cell's: " + fixed) +
+                   "; the start cell: blue circle")
+      << "</text>\n";
+    for (std::size_t i = 0; i < why_lines.size() && i < 3; ++i) {
+      o << svgf("<text x=\"12\" y=\"%.1f\" class=\"missing\">", 54 + 12.0 * static_cast<double>(i))
+        << escapeXml(why_lines[i] + (i == 2 && why_lines.size() > 3 ? " ..." : "")) << "</text>\n";
+    }
+  }
   o << "<g class=\"cells\">\n";
   for (int ib = 0; ib < nb; ++ib) {
     for (int ia = 0; ia < na; ++ia) {
@@ -110,7 +129,7 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
       const double deg = lat.planeDeg(ax.k0 + k);  // from the index: 0, not -2.544e-14
       if (horizontal) {
         o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
-                 kTop + h + 16, deg);
+                 top + h + 16, deg);
       } else {
         o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
                  py(k) + 4, deg);
@@ -123,10 +142,10 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
   };
   ticks(a, na, true);
   ticks(b, nb, false);
-  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, kTop + h + 40)
+  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", kLeft + w / 2, top + h + 40)
     << escapeXml(spec.joints[static_cast<std::size_t>(a)].name + axisUnit(a)) << "</text>\n"
     << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
-           kLeft - 50, kTop + h / 2, kLeft - 50, kTop + h / 2)
+           kLeft - 50, top + h / 2, kLeft - 50, top + h / 2)
     << escapeXml(spec.joints[static_cast<std::size_t>(b)].name + axisUnit(b)) << "</text>\n";
   // The FT path, projected. A step across the seam of a continuous joint (docs/semantics.md 3)
   // leaves the picture on one side and comes back on the other: the line is cut there into
@@ -134,6 +153,17 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
   const auto seamStep = [&](int j, int32_t from, int32_t to) {
     return lat.axis(j).wraps && std::abs(from - to) > 1 ? (from == 0 ? -1 : +1) : 0;
   };
+  const runtime::PathStep& first = ft.front();
+  const runtime::PathStep& last = ft.back();
+  const std::string start_mark =
+      svgf("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"#1f5fbf\"/>\n",
+           px(lat.coord(first.cell, a) + 0.5), py(lat.coord(first.cell, b) + 0.5));
+  if (why != nullptr) {
+    o << start_mark;
+    o << lwLegend(kLeft + w + 30, top, spec.horizon, "inside, no fault applies");
+    o << "</svg>\n";
+    return o.str();
+  }
   o << "<polyline class=\"path\" points=\"";
   for (std::size_t i = 0; i < ft.size(); ++i) {
     const double xa = lat.coord(ft[i].cell, a) + 0.5, xb = lat.coord(ft[i].cell, b) + 0.5;
@@ -147,16 +177,27 @@ std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable
       << "<polyline class=\"path\" points=\""
       << svgf("%.2f,%.2f ", px(na - 0.5 * sa), py(nb2 - 0.5 * sb));
   }
-  o << "\"/>\n";
-  const runtime::PathStep& first = ft.front();
-  const runtime::PathStep& last = ft.back();
-  o << svgf("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"5\" fill=\"#1f5fbf\"/>\n",
-           px(lat.coord(first.cell, a) + 0.5), py(lat.coord(first.cell, b) + 0.5))
-    << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
+  o << "\"/>\n" << start_mark;
+  o << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",
            px(lat.coord(last.cell, a) + 0.5) - 5, py(lat.coord(last.cell, b) + 0.5) - 5);
-  o << lwLegend(kLeft + w + 30, kTop, spec.horizon, "inside, no fault applies");
+  o << lwLegend(kLeft + w + 30, top, spec.horizon, "inside, no fault applies");
   o << "</svg>\n";
   return o.str();
+}
+
+}  // namespace
+
+std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft) {
+  return drawSlice(spec, table, Lw, ft, nullptr);
+}
+
+std::string sliceSvgWithoutPath(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                                std::span<const double> Lw, runtime::CellId start,
+                                const std::string& why) {
+  runtime::PathStep s;
+  s.cell = start;
+  return drawSlice(spec, table, Lw, {s}, &why);
 }
 
 }  // namespace lc::cli

@@ -25,4 +25,11 @@ std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const d
 std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                      std::span<const double> Lw, const std::vector<runtime::PathStep>& ft);
 
+/// The figure of a run without an FT path: the slice through the start cell `start` (the cell
+/// the start snapped to), the start drawn, no path and no path legend, and `why` (the paths
+/// stage's message) said under the title.
+std::string sliceSvgWithoutPath(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                                std::span<const double> Lw, runtime::CellId start,
+                                const std::string& why);
+
 }  // namespace lc::cli

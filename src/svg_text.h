@@ -3,6 +3,7 @@
 // src/time_svg.cc).
 
 #include <string>
+#include <vector>
 
 namespace lc::cli {
 
@@ -15,6 +16,9 @@ std::string svgf(const char* format, double a, double b = 0, double c = 0, doubl
 /// The XML declaration, the <svg> element of that size, the common text styles plus `style`
 /// (CSS rules, each ending in a newline) and a white background.
 std::string svgStart(double width, double height, const std::string& style);
+
+/// The words of `text` in lines of at most `width` characters (a longer word stands alone).
+std::vector<std::string> wrapWords(const std::string& text, std::size_t width);
 
 /// A round tick spacing (1, 2 or 5 times a power of ten) giving about 5-10 ticks over span.
 double roundTickStep(double span);

@@ -43,7 +43,9 @@ std::string timeFig4Svg(const runtime::CompiledSpec& spec, const TimeRun& r) {
                  Fig4Axis{"t (each point: the middle of its slice)", "U", 0, r.table.horizon, false},
                  spec.name,
                  "U and worst-case longevity L_w along the FT and JI paths, against time "
-                 "(cf. paper Fig. 4)");
+                 "(cf. paper Fig. 4)",
+                 {r.paths.has_ft ? "" : r.paths.ft_message,
+                  r.paths.has_ji ? "" : "the spec has no `baseline joint_interpolated`"});
 }
 
 int timeSvgJoint(const runtime::TimeTable& table, const runtime::TimePathsResult& paths) {
@@ -91,7 +93,8 @@ std::string timeSvg(const runtime::CompiledSpec& spec, const TimeRun& r) {
     << escapeXml(spec.name + ": " + jname + " against time, worst-case longevity L_w") << "</text>\n"
     << "<text x=\"12\" y=\"38\">"
     << escapeXml(std::string("each column: the slice's cells that share the FT path's cell in "
-                             "every other joint; FT path in blue") +
+                             "every other joint; ") +
+                 (r.paths.ft.empty() ? "no FT path (" + r.paths.ft_message + ")" : "FT path in blue") +
                  (r.paths.has_ji ? ", JI baseline dashed red (x: violates the task)" : ""))
     << "</text>\n";
   o << "<g class=\"cells\">\n";
