@@ -14,7 +14,7 @@ void compileRound(CompileResult& result, const CompileOptions& options) {
   const std::filesystem::path path(file.path());
   result.spec.source_path = file.path();
   result.spec.name = path.stem().string();
-  const SpecAst ast = parseSpec(file, result.diags);
+  const SpecAst ast = parseSpec(file, result.diags, &options.guard);
   // A tree with syntax errors holds kError nodes: resolving it would only add noise.
   if (result.diags.hasErrors()) return;
   SpecBuilder builder(result, file, ast, options, path.parent_path().string());
@@ -63,6 +63,17 @@ CompileResult compileSpecFile(const std::string& path, const CompileOptions& opt
   CompileResult result;
   auto file = std::make_unique<SourceFile>(path, "");
   std::string error;
+  if (options.guard) {  // before the file is read: it is held whole, and lexed
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      if (const std::optional<std::string> why = options.guard(size)) {
+        result.diags.error(nullptr, {}, "cannot read spec '" + path + "' (" +
+                                            std::to_string(size) + " bytes): " + *why);
+        return result;
+      }
+    }
+  }
   if (!SourceFile::load(path, file.get(), &error)) {
     result.diags.error(nullptr, {}, "cannot read spec '" + path + "': " + error);
     return result;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "lang/compile_guard.h"
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
 #include "ir/compiled_spec.h"
@@ -34,6 +35,8 @@ struct CompileOptions {
   std::vector<ParamOverride> overrides;
   /// Computes max_over_q / min_over_q params; without one such a param is an error.
   ExtremumSolver extremum;
+  /// Asked as the compile goes (lang/compile_guard.h): --time-limit, Ctrl-C, --max-memory.
+  CompileGuard guard;
 };
 
 /// Everything a compile produced: the spec (valid only if !diags.hasErrors()) and the source

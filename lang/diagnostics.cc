@@ -9,6 +9,10 @@ namespace {
 
 constexpr int kTabStop = 8;
 constexpr int kMinLineNumberWidth = 4;
+/// Source lines longer than this are shown as a window of this many bytes around the caret,
+/// starting kSnippetContext bytes before it.
+constexpr std::size_t kMaxSnippetBytes = 320;
+constexpr std::size_t kSnippetContext = 100;
 
 constexpr const char* kReset = "\033[0m";
 constexpr const char* kBold = "\033[1m";
@@ -92,18 +96,31 @@ std::string header(Severity severity, const SourceFile* file, SourceRange range,
 /// The source line of range.begin and the caret / underline beneath it.
 std::string snippet(const SourceFile& file, SourceRange range, bool color) {
   const LineCol begin = file.lineCol(range.begin);
-  const std::string_view raw = file.lineText(begin.line);
-  const ExpandedLine line = expandLine(raw);
-
-  const std::size_t raw_len = raw.size();
-  const std::size_t b = std::min<std::size_t>(begin.col - 1, raw_len);
+  std::string_view raw = file.lineText(begin.line);
+  std::size_t b = std::min<std::size_t>(begin.col - 1, raw.size());
   std::size_t e = b;  // end byte on this line (exclusive)
   if (range.end > range.begin) {
     const LineCol end = file.lineCol(range.end);
-    e = end.line == begin.line ? std::min<std::size_t>(end.col - 1, raw_len) : raw_len;
+    e = end.line == begin.line ? std::min<std::size_t>(end.col - 1, raw.size()) : raw.size();
   }
-  const int caret_col = line.display_col[b];
-  const int end_col = std::max(line.display_col[e], caret_col + 1);
+  // A very long line (generated specs: one line of megabytes) is shown as a window around the
+  // caret, "..." marking what is cut, so that one error does not print the whole line.
+  std::string before, after;
+  if (raw.size() > kMaxSnippetBytes) {
+    std::size_t ws = b > kSnippetContext ? b - kSnippetContext : 0;
+    std::size_t we = std::min(raw.size(), ws + kMaxSnippetBytes);
+    while (ws > 0 && isUtf8Continuation(raw[ws])) --ws;
+    while (we < raw.size() && isUtf8Continuation(raw[we])) ++we;
+    if (ws > 0) before = "...";
+    if (we < raw.size()) after = "...";
+    raw = raw.substr(ws, we - ws);
+    b -= ws;
+    e = std::min(e, we) - ws;
+  }
+  const ExpandedLine line = expandLine(raw);
+  const int shift = static_cast<int>(before.size());
+  const int caret_col = line.display_col[b] + shift;
+  const int end_col = std::max(line.display_col[e] + shift, caret_col + 1);
 
   std::string caret_line(static_cast<std::size_t>(caret_col), ' ');
   caret_line += '^';
@@ -114,7 +131,7 @@ std::string snippet(const SourceFile& file, SourceRange range, bool color) {
   std::string out(static_cast<std::size_t>(1 + width) - number.size(), ' ');
   out += number;
   out += " |";
-  if (!line.text.empty()) out += " " + line.text;
+  if (!line.text.empty()) out += " " + before + line.text + after;
   while (!out.empty() && out.back() == ' ') out.pop_back();
   out += "\n";
   out.append(static_cast<std::size_t>(1 + width), ' ');

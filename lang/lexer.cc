@@ -259,12 +259,23 @@ Token Lexer::word(uint32_t start) {
   return make(keywordKind(text_.substr(start, pos_ - start)), start);
 }
 
-std::vector<Token> lexAll(const SourceFile& file) {
+std::vector<Token> lexAll(const SourceFile& file, const CompileGuard* guard,
+                         std::optional<std::string>* stopped) {
   Lexer lexer(file);
   std::vector<Token> out;
   for (;;) {
     out.push_back(lexer.next());
     if (out.back().kind == TokenKind::kEof) return out;
+    if (guard && *guard && out.size() % kGuardEvery == 0) {
+      // At a power of two the next token doubles the array: ask with that in hand.
+      const uint64_t growth = out.size() == out.capacity() ? out.size() * sizeof(Token) : 0;
+      if (std::optional<std::string> why = (*guard)(growth)) {
+        if (stopped) *stopped = std::move(why);
+        const uint32_t at = out.back().range.end;
+        out.push_back(Token{TokenKind::kEof, LexError::kNone, SourceRange{at, at}});
+        return out;
+      }
+    }
   }
 }
 

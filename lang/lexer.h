@@ -16,10 +16,12 @@
 // before the first token of the file.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "lang/compile_guard.h"
 #include "lang/source_file.h"
 #include "lang/token.h"
 
@@ -54,7 +56,10 @@ class Lexer {
 };
 
 /// All tokens of `file`, ending with one kEof.
-std::vector<Token> lexAll(const SourceFile& file);
+/// With a guard (lang/compile_guard.h; may be null), asked every kGuardEvery tokens: when it
+/// answers, the tokens end there (with kEof) and *stopped holds why.
+std::vector<Token> lexAll(const SourceFile& file, const CompileGuard* guard = nullptr,
+                         std::optional<std::string>* stopped = nullptr);
 
 /// The decoded contents of a string token (quotes removed, escapes applied). The token must be
 /// a well-formed kString.

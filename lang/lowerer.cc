@@ -100,6 +100,13 @@ Value Lowerer::lower(const Expr& e, const Bindings* b, const LowerContext& ctx) 
     overBudget(e, dag_.size() > kMaxDagNodes);
     return Value::error();
   }
+  if (env_.guard && env_.lower_steps % kGuardEvery == 0) {
+    if (const std::optional<std::string> why = (*env_.guard)(0)) {
+      env_.over_budget = true;
+      error(e.range, "the compile stopped here: " + *why);
+      return Value::error();
+    }
+  }
   switch (e.kind) {
     case ExprKind::kNumber: return lowerNumber(e);
     case ExprKind::kName: return lowerName(e, b, ctx);

@@ -65,9 +65,12 @@ struct SpecEnv {
   std::vector<ExtremumRequest> requests;
   /// The compile's work budget (issue 16: `def f_k(x) = f_(k-1)(f_(k-1)(x))` expands 2^k
   /// calls): lower() steps taken by every Lowerer of this round, and whether the budget ran out
-  /// (reported once; every later lower() then yields an error value at once).
+  /// (reported once; every later lower() then yields an error value at once). The guard (may
+  /// be null; lang/compile_guard.h) is asked every kGuardEvery steps and stops the compile the
+  /// same way.
   uint64_t lower_steps = 0;
   bool over_budget = false;
+  const CompileGuard* guard = nullptr;
   /// Where a radian look-alike was warned about (a def body or fault family lowered many
   /// times warns once).
   std::set<uint32_t> radian_warnings;

@@ -8,8 +8,24 @@
 
 namespace lc::lang {
 
-Parser::Parser(const SourceFile& file, DiagnosticEngine& diags)
-    : file_(file), diags_(diags), toks_(lexAll(file)) {}
+Parser::Parser(const SourceFile& file, DiagnosticEngine& diags, const CompileGuard* guard)
+    : file_(file), diags_(diags), guard_(guard && *guard ? guard : nullptr) {
+  std::optional<std::string> why;
+  toks_ = lexAll(file, guard_, &why);
+  if (why) {
+    pos_ = toks_.size() - 1;  // where the lexer stopped
+    stop(*why);
+  }
+}
+
+void Parser::stop(const std::string& why) {
+  // Reported where the parse (or the lexer) stands; then the parse jumps to the end of the
+  // file, quietly (no "expected ..." errors for what it no longer reads).
+  diags_.error(&file_, toks_[pos_].range, "the compile stopped here: " + why);
+  ++errors_;
+  stopped_ = true;
+  pos_ = toks_.size() - 1;
+}
 
 const Token& Parser::peekAt(std::size_t k) const {
   const std::size_t i = pos_ + k;
@@ -25,6 +41,9 @@ bool Parser::match(TokenKind k) {
 const Token& Parser::advance() {
   const Token& t = toks_[pos_];
   if (pos_ + 1 < toks_.size()) ++pos_;  // the final kEof is never passed
+  if (guard_ && pos_ % kGuardEvery == 0) {
+    if (const std::optional<std::string> why = (*guard_)(0)) stop(*why);
+  }
   return t;
 }
 
@@ -49,7 +68,7 @@ std::string Parser::describe(const Token& t) const {
 }
 
 void Parser::errorAt(SourceRange range, std::string message) {
-  if (panic_) return;  // one error per broken construct; the next sync point re-arms
+  if (panic_ || stopped_) return;  // one error per broken construct; the next sync point re-arms
   panic_ = true;
   ++errors_;
   diags_.error(&file_, range, std::move(message));
@@ -199,8 +218,8 @@ ExprPtr Parser::parseWholeExpression() {
   return e;
 }
 
-SpecAst parseSpec(const SourceFile& file, DiagnosticEngine& diags) {
-  return Parser(file, diags).parseSpec();
+SpecAst parseSpec(const SourceFile& file, DiagnosticEngine& diags, const CompileGuard* guard) {
+  return Parser(file, diags, guard).parseSpec();
 }
 
 ExprPtr parseExpression(const SourceFile& file, DiagnosticEngine& diags) {

@@ -6,6 +6,7 @@
 // and never crashes, and limits nesting depth.
 
 #include "lang/ast.h"
+#include "lang/compile_guard.h"
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
 
@@ -15,8 +16,10 @@ namespace lc::lang {
 /// line of a block) with a syntax error is left out of the tree, so the tree holds only
 /// well-formed items and no ExprKind::kError node. A compiler should still stop after a parse
 /// with errors: names defined by a dropped item would be reported as unknown.
-/// `file` must outlive the tree's use (diagnostics point into it).
-SpecAst parseSpec(const SourceFile& file, DiagnosticEngine& diags);
+/// `file` must outlive the tree's use (diagnostics point into it). A guard (may be null) can
+/// stop the parse (lang/compile_guard.h): one located error, and the rest of the file unread.
+SpecAst parseSpec(const SourceFile& file, DiagnosticEngine& diags,
+                  const CompileGuard* guard = nullptr);
 
 /// Parses one expression (e.g. the value of `--set goal=[1,2,3]`): the whole text must be one
 /// expression. Returns nullptr (with errors in `diags`) if it is not.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lang/ast.h"
+#include "lang/compile_guard.h"
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
 #include "lang/token.h"
@@ -20,7 +21,8 @@ inline constexpr int kMaxNesting = 100;
 
 class Parser {
  public:
-  Parser(const SourceFile& file, DiagnosticEngine& diags);
+  /// `guard` (may be null) is asked every kGuardEvery tokens (lang/compile_guard.h).
+  Parser(const SourceFile& file, DiagnosticEngine& diags, const CompileGuard* guard = nullptr);
 
   SpecAst parseSpec();
   ExprPtr parseWholeExpression();
@@ -97,10 +99,15 @@ class Parser {
   Setting parseSetting();
   void parseForClause(std::vector<ForClause>* out);
 
+  /// The guard stopped the compile: one error at the current token, then the end of the file.
+  void stop(const std::string& why);
+
   const SourceFile& file_;
   DiagnosticEngine& diags_;
+  const CompileGuard* guard_ = nullptr;
   std::vector<Token> toks_;
   std::size_t pos_ = 0;
+  bool stopped_ = false;  ///< the guard stopped the parse: no more errors are reported
   bool panic_ = false;  ///< an error was reported; stay quiet until the next sync point
   int depth_ = 0;       ///< current expression nesting
   int errors_ = 0;      ///< errors this parser reported

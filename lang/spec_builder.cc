@@ -46,6 +46,7 @@ void SpecBuilder::run() {
   env_.diags = &diags_;
   env_.symbols = &symbols_;
   env_.computed = &result_.computed;
+  if (options_.guard) env_.guard = &options_.guard;
   lowerer_ = std::make_unique<Lowerer>(env_, dag_);
   checkOverrideNames();
   lowerSettings();

@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
+#include <optional>
 
+#include "runtime/cells/decompose.h"
 #include "runtime/optim/extremum.h"
+#include "src/process_memory.h"
 
 namespace lc::cli {
 
@@ -27,8 +31,30 @@ lang::ExtremumAnswer answerExtremum(const lang::ExtremumRequest& request,
 
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets,
-                                     const runtime::RunControl* control) {
+                                     const runtime::RunControl* control,
+                                     uint64_t max_memory_bytes) {
   lang::CompileOptions options;
+  // The budget counts what the compile adds to the program's own memory (as each stage
+  // counts what it allocates): anonymous resident memory now less at the start (the code
+  // paged in as the compile runs is not the compile's data).
+  // Resident memory moves in pages, and any compile takes some: below 1 MiB the budget is
+  // one for the stages' data (tests use 1 KiB), and the compile may still take 1 MiB.
+  const uint64_t baseline = max_memory_bytes > 0 ? anonymousResidentBytes() : 0;
+  const uint64_t budget =
+      max_memory_bytes > 0 ? std::max<uint64_t>(max_memory_bytes, 1u << 20) : 0;
+  options.guard = [control, max_memory_bytes, budget,
+                   baseline](uint64_t more) -> std::optional<std::string> {
+    if (control && control->stopRequested()) return control->stopResult("the compile").message;
+    if (max_memory_bytes == 0) return std::nullopt;
+    const uint64_t now = anonymousResidentBytes();
+    const uint64_t held = now > baseline ? now - baseline : 0;
+    if (held <= budget && more <= budget - held) return std::nullopt;
+    std::string why = "the memory budget of " + runtime::formatBytes(max_memory_bytes) +
+                      " (--max-memory) " + (more > 0 ? "would be passed" : "is passed") +
+                      ": the compile holds " + runtime::formatBytes(held);
+    if (more > 0) why += " and needs " + runtime::formatBytes(more) + " more";
+    return why;
+  };
   for (const std::string& s : sets) options.overrides.push_back({s});
   options.extremum = [control](const lang::ExtremumRequest& request) {
     return answerExtremum(request, control);

@@ -3,6 +3,7 @@
 // answered by runtime::findExtremum (the front end never solves), diagnostics printed clang
 // style (colour on a terminal).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,13 @@ namespace lc::cli {
 /// Compiles the spec with the given --set texts and prints its diagnostics to stderr. With a
 /// control, a max_over_q computation stops when it asks to (Ctrl-C, --time-limit): the result
 /// then has errors and control->stopRequested() tells why (no diagnostics are printed for a
-/// stopped compile). Check result.ok().
+/// stopped compile). The same control stops the parse and the lowering (lang/compile_guard.h),
+/// and so does `max_memory_bytes` (0: none) once what the compile adds to the process's
+/// resident memory (with a file about to be read: and its size) would pass it: then a located
+/// error says so. Check result.ok().
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets,
-                                     const runtime::RunControl* control = nullptr);
+                                     const runtime::RunControl* control = nullptr,
+                                     uint64_t max_memory_bytes = 0);
 
 }  // namespace lc::cli

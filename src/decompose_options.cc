@@ -17,8 +17,18 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
                   "certified mode: bisection depth for undecided cells (default: the spec's, 4)")
       ->check(wholeNumberValidator(0, 30, "a bisection depth"));
   sub->add_option("--max-memory", opts->max_memory,
-                  "refuse to start when the decomposition would need more memory than this "
+                  "the run's memory budget: the compile stops when the process holds more, and "
+                  "each stage refuses to start when it would need more "
                   "(e.g. 512M, 8G; default min(RAM/2, 8G))");
+}
+
+bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error) {
+  *bytes = defaultMaxMemory();
+  if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, bytes, error)) {
+    *error = "--max-memory: " + *error;
+    return false;
+  }
+  return true;
 }
 
 bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,
@@ -28,11 +38,7 @@ bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliO
   if (cli.containment == "fast") o.containment.mode = runtime::ContainmentMode::kFast;
   if (cli.containment == "certified") o.containment.mode = runtime::ContainmentMode::kCertified;
   o.containment.split_depth = cli.split_depth >= 0 ? cli.split_depth : spec.grid.split_depth;
-  o.max_memory_bytes = defaultMaxMemory();
-  if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, &o.max_memory_bytes, error)) {
-    *error = "--max-memory: " + *error;
-    return false;
-  }
+  if (!maxMemoryBytes(cli, &o.max_memory_bytes, error)) return false;
   // The util certificate costs interval evaluations; only certified runs pay for it.
   o.certify_util = o.containment.mode == runtime::ContainmentMode::kCertified;
   *out = o;

@@ -2,7 +2,7 @@
 // The decomposition's command-line options, shared by `lcrun decompose` and `lcrun run`:
 //   --containment fast|certified   (default: the spec's grid block, else certified)
 //   --split-depth D                (default: the spec's grid block, else 4)
-//   --max-memory SIZE              (default: min(physical RAM / 2, 8 GiB))
+//   --max-memory SIZE              (default: min(physical RAM / 2, 8 GiB); the compile too)
 
 #include <CLI/CLI.hpp>
 #include <string>
@@ -19,6 +19,9 @@ struct DecomposeCliOptions {
 };
 
 void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts);
+
+/// --max-memory in bytes (defaultMaxMemory() when not given); false with *error on a bad value.
+bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error);
 
 /// The stage options for this spec and command line; false with *error on a bad value.
 bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,

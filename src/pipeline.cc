@@ -1,7 +1,5 @@
 #include "src/pipeline.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -17,6 +15,7 @@
 #include "src/exit_codes.h"
 #include "src/fig4_svg.h"
 #include "src/paths_report.h"
+#include "src/process_memory.h"
 #include "src/report_decomposition.h"
 #include "src/report_recovery.h"
 #include "src/slice_svg.h"
@@ -32,12 +31,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-uint64_t peakRssBytes() {
-  rusage usage{};
-  ::getrusage(RUSAGE_SELF, &usage);
-  return static_cast<uint64_t>(usage.ru_maxrss) * 1024;  // Linux: kilobytes
 }
 
 /// The one failure path: temporaries removed, the message, the exit code of the cause.
@@ -460,8 +453,15 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   run->control = makeRunControl(args.threads, args.time_limit, args.quiet);
   runtime::RunControl& control = run->control;
 
+  // The memory budget covers the compile as well (src/compile_spec.h), so it is read first.
+  uint64_t max_memory = 0;
+  std::string error;
+  if (!maxMemoryBytes(args.decomp, &max_memory, &error)) {
+    printError(error);
+    return kExitUsageError;
+  }
   applyStopHook("compile", &control);
-  run->compiled = compileAndReport(args.spec, args.sets, &control);
+  run->compiled = compileAndReport(args.spec, args.sets, &control, max_memory);
   if (!run->compiled.ok()) {
     if (control.stopRequested()) return fail(control.stopResult("the compile"));
     return kExitSpecError;
@@ -469,7 +469,6 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   if (control.stopRequested()) return fail(control.stopResult("the compile"));
   run->timings.set("compile", since(t0));
   const runtime::CompiledSpec& spec = run->spec();
-  std::string error;
   if (!makeDecomposeOptions(spec, args.decomp, &run->options, &error)) {
     printError(error);
     return kExitUsageError;

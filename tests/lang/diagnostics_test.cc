@@ -74,6 +74,27 @@ TEST(Diagnostics, CaretAtEndOfLine) {
             "      |            ^\n");
 }
 
+TEST(Diagnostics, VeryLongLineShowsAWindowAroundTheCaret) {
+  // A generated spec may hold megabytes on one line: the snippet shows 320 bytes of it, from
+  // 100 before the caret, and "..." where it is cut (the underline cut with it).
+  const std::string head = "let x = " + std::string(1000, '1');
+  SourceFile f("a.lc", head + " + yy" + std::string(1000, ' ') + "+ 2\n");
+  DiagnosticEngine diags;
+  const uint32_t at = static_cast<uint32_t>(head.size() + 3);
+  diags.error(&f, {at, at + 2}, "unknown name 'yy'");
+  const std::string window = std::string(f.text()).substr(at - 100, 320);
+  EXPECT_EQ(renderDiagnostic(diags.all()[0]),
+            "a.lc:1:1012: error: unknown name 'yy'\n"
+            "    1 | ..." + window + "...\n"
+            "      | " + std::string(103, ' ') + "^~\n");
+  // Near the start of the line nothing is cut before the caret.
+  DiagnosticEngine start;
+  start.error(&f, {4, 5}, "x");
+  const std::string rendered = renderDiagnostic(start.all()[0]);
+  EXPECT_NE(rendered.find("    1 | let x = 111"), std::string::npos) << rendered;
+  EXPECT_NE(rendered.find("...\n      |     ^\n"), std::string::npos) << rendered;
+}
+
 TEST(Diagnostics, MultiLineRangeUnderlinesToEndOfFirstLine) {
   SourceFile f("a.lc", "let v = [1,\n  2, 3]\n");
   DiagnosticEngine diags;

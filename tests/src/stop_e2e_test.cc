@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(
                       StopCase{"recovery", "time limit reached during recovery"},
                       StopCase{"paths", "time limit reached during the path search"},
                       StopCase{"write", "time limit reached during writing"}),
-    [](const ::testing::TestParamInfo<StopCase>& info) { return std::string(info.param.stage); });
+    [](const ::testing::TestParamInfo<StopCase>& p) { return std::string(p.param.stage); });
 
 TEST(StopAtStage, DecomposeAndRecoverCommandsUseTheSameCode) {
   for (const char* command : {"decompose", "recover"}) {
@@ -88,6 +88,58 @@ TEST(TimeLimit, StopsAMaxOverQCompile) {
   EXPECT_NE(r.err.find("time limit reached during the compile"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("error: max_over_q"), std::string::npos) << "no spec diagnostic for a stop";
   EXPECT_LT(seconds, 3.0);
+  expectNothingWritten(dir.path() / "out");
+}
+
+/// A spec whose lowering takes the whole step budget (2^29 calls of f0) and so a second or
+/// more of compile time: `def f_k(x) = f_(k-1)(f_(k-1)(x))`.
+std::string doublingDefsSpec() {
+  std::string text = "robot arm = \"" + std::string(LC_SOURCE_DIR) +
+                     "/specs/robots/planar3r.yaml\"\njoints 1..3\ndef f0(x) = sin(x) * 1rad + x\n";
+  for (int k = 1; k < 30; ++k) {
+    text += "def f" + std::to_string(k) + "(x) = f" + std::to_string(k - 1) + "(f" +
+            std::to_string(k - 1) + "(x))\n";
+  }
+  return text + "task { f29(q[1]) <= 1rad }\n";
+}
+
+TEST(TimeLimit, StopsTheLoweringOfASpec) {
+  // The limit covers the whole compile (issue 16), not only max_over_q: without a limit this
+  // spec ends on the compile's step budget (exit 1); under 0.2 s the time limit stops it first.
+  TempDir dir("stop_lowering");
+  const fs::path spec = dir.path() / "doubling.lc";
+  writeFile(spec, doublingDefsSpec());
+  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.2", "--quiet", "--out",
+                                    (dir.path() / "out").string()},
+                                   dir.path());
+  EXPECT_EQ(r.exit_code, 124) << r.err;
+  EXPECT_NE(r.err.find("time limit reached during the compile"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("steps"), std::string::npos) << "the limit, not the budget: " << r.err;
+  expectNothingWritten(dir.path() / "out");
+}
+
+TEST(MaxMemory, CoversTheCompile) {
+  // A generated spec of 60,000 lets holds more than 8 MiB while it is lexed and parsed: the
+  // compile stops with a located error naming the budget (under a sanitizer, whose own
+  // memory is larger, it may stop before reading the file: the same budget is named).
+  TempDir dir("stop_memory");
+  const fs::path spec = dir.path() / "lets.lc";
+  std::string text = "robot arm = \"" + std::string(LC_SOURCE_DIR) +
+                     "/specs/robots/planar3r.yaml\"\njoints 1..3\n";
+  for (int i = 0; i < 60000; ++i) {
+    text += "let a" + std::to_string(i) + " = q[1] * 2 + " + std::to_string(i) + "deg\n";
+  }
+  writeFile(spec, text + "task { q[1] <= 1rad }\n");
+  const ProcessResult r = runLcrun({spec.string(), "--max-memory", "8M", "--quiet", "--out",
+                                    (dir.path() / "out").string()},
+                                   dir.path());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("the memory budget of 8.0 MiB (--max-memory)"), std::string::npos)
+      << r.err;
+  const bool located = r.err.find("lets.lc:") != std::string::npos &&
+                       r.err.find("error: the compile stopped here") != std::string::npos;
+  const bool before_reading = r.err.find("cannot read spec") != std::string::npos;
+  EXPECT_TRUE(located || before_reading) << r.err;
   expectNothingWritten(dir.path() / "out");
 }
 

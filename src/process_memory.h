@@ -1,0 +1,16 @@
+#pragma once
+// What this process holds in memory, as the operating system counts it (Linux): for the
+// results' "run" facts and for the compile's --max-memory guard.
+
+#include <cstdint>
+
+namespace lc::cli {
+
+/// The most resident memory the process has had so far (getrusage), in bytes.
+uint64_t peakRssBytes();
+
+/// The anonymous resident memory now (heap and stacks; /proc/self/statm resident - shared), in
+/// bytes; 0 if it cannot be read.
+uint64_t anonymousResidentBytes();
+
+}  // namespace lc::cli
