@@ -30,6 +30,14 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     if(dir STREQUAL "lang")
       target_include_directories(${name}_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
     endif()
+    # The test code of these folders does no heavy computing of its own (it compiles specs or
+    # runs the lcrun program; the libraries it tests keep the build's flags), and its gtest
+    # bodies are the slowest files to optimise: -O1 halves their compile time (GCC 12,
+    # tests/src/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
+    # folders' tests keep the build's level: their brute-force oracles are hot loops.
+    if(dir STREQUAL "ir" OR dir STREQUAL "lang" OR dir STREQUAL "src")
+      target_compile_options(${name}_tests PRIVATE -O1)
+    endif()
     target_compile_definitions(${name}_tests PRIVATE
         LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LC_BINARY_DIR="${PROJECT_BINARY_DIR}"
         LCRUN_PATH="$<TARGET_FILE:lcrun>")

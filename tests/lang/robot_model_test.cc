@@ -287,8 +287,8 @@ const BadCase kBadCases[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Cases, BadRobotYaml, ::testing::ValuesIn(kBadCases),
-                         [](const auto& info) {
-                           std::string n = info.param.what;
+                         [](const auto& p) {
+                           std::string n = p.param.what;
                            for (char& c : n) {
                              if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                            }

@@ -15,7 +15,7 @@ namespace lc::testing {
 
 struct BadInputCase {
   const char* name;
-  std::string spec;  ///< contents of {dir}/s.lc ("" = none)
+  std::string spec = {};  ///< contents of {dir}/s.lc ("" = none)
   std::vector<std::pair<std::string, std::string>> files = {};
   std::vector<std::vector<std::string>> setup = {};
   std::vector<std::pair<std::string, std::function<void(const std::filesystem::path&)>>> edits =

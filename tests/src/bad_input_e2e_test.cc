@@ -87,8 +87,8 @@ TEST_P(BadInput, LocatedMessageAndExitCode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(All, BadInput, ::testing::ValuesIn(badInputCases()),
-                         [](const ::testing::TestParamInfo<BadInputCase>& info) {
-                           return std::string(info.param.name);
+                         [](const ::testing::TestParamInfo<BadInputCase>& p) {
+                           return std::string(p.param.name);
                          });
 
 }  // namespace
