@@ -172,10 +172,11 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
     const int sa = seamStep(a, lat.coord(ft[i].cell, a), lat.coord(ft[i + 1].cell, a));
     const int sb = seamStep(b, lat.coord(ft[i].cell, b), lat.coord(ft[i + 1].cell, b));
     if (sa == 0 && sb == 0) continue;
-    const double na = lat.coord(ft[i + 1].cell, a) + 0.5, nb2 = lat.coord(ft[i + 1].cell, b) + 0.5;
+    const double next_a = lat.coord(ft[i + 1].cell, a) + 0.5;
+    const double next_b = lat.coord(ft[i + 1].cell, b) + 0.5;
     o << svgf("%.2f,%.2f", px(xa + 0.5 * sa), py(xb + 0.5 * sb)) << "\"/>\n"
       << "<polyline class=\"path\" points=\""
-      << svgf("%.2f,%.2f ", px(na - 0.5 * sa), py(nb2 - 0.5 * sb));
+      << svgf("%.2f,%.2f ", px(next_a - 0.5 * sa), py(next_b - 0.5 * sb));
   }
   o << "\"/>\n" << start_mark;
   o << svgf("<rect x=\"%.2f\" y=\"%.2f\" width=\"10\" height=\"10\" fill=\"#1f5fbf\"/>\n",

@@ -130,7 +130,9 @@ void checkRun(const fs::path& out, std::size_t n = 5, bool ft_ge_ji = true) {
   EXPECT_EQ(r["ft_path"].size(), r["ji_path"].size());
   for (const json& st : r["ft_path"]) checkStep(st, n);
   for (const json& st : r["ji_path"]) checkStep(st, n);
-  if (ft_ge_ji) EXPECT_GE(s["ft_mean_Lw"].get<double>(), s["ji_mean_Lw"].get<double>());
+  if (ft_ge_ji) {
+    EXPECT_GE(s["ft_mean_Lw"].get<double>(), s["ji_mean_Lw"].get<double>());
+  }
   // FT: consecutive cells share a face; the last one has the maximal perf.
   const json& ft = r["ft_path"];
   for (std::size_t i = 0; i + 1 < ft.size(); ++i) {

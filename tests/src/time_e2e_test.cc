@@ -138,7 +138,9 @@ TEST(TimeE2e, DeadlineSpecWithAStaticFaultThatUsesTime) {
   expectTimeMonotone(ft["steps"], 0);
   // From the deadline on the tip is in the region x >= 1500 mm (cells are inside there).
   for (const json& s : ft["steps"]) {
-    if (s["t_lo"].get<double>() >= 0.5) EXPECT_GE(s["position_mm"][0].get<double>(), 1500 - 1e-9);
+    if (s["t_lo"].get<double>() >= 0.5) {
+      EXPECT_GE(s["position_mm"][0].get<double>(), 1500 - 1e-9);
+    }
   }
 }
 

@@ -337,7 +337,9 @@ TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
       via.push_back(perf[v]);
       const int c = compareSortedMin(mine, via);
       EXPECT_GE(c, 0) << v << " via " << u;
-      if (c == 0 && tree.rank[u] < tree.rank[v]) EXPECT_LE(tree.parent[v], u);
+      if (c == 0 && tree.rank[u] < tree.rank[v]) {
+        EXPECT_LE(tree.parent[v], u);
+      }
       ++checked;
     }
   }
