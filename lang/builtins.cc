@@ -7,7 +7,7 @@ namespace {
 
 // Units vocabulary (lang/value.h): an angle (q, 30deg, 0.5rad), a length (mm, from the robot
 // model), a number written without a unit (degrees when it meets an angle), a plain number.
-constexpr std::array<Builtin, 26> kBuiltins = {{
+constexpr std::array<Builtin, 28> kBuiltins = {{
     {BuiltinId::kSin, "sin", 1, 1, "sin(x)", "scalar -> scalar", "all reals",
      "x an angle (a number without unit is degrees); result a plain number", "sine"},
     {BuiltinId::kCos, "cos", 1, 1, "cos(x)", "scalar -> scalar", "all reals",
@@ -69,6 +69,14 @@ constexpr std::array<Builtin, 26> kBuiltins = {{
      "vector 3, vector 3 -> scalar", "all reals (0 if u or v is zero)",
      "u and v each of one unit (any, the same for both); result an angle",
      "angle between two directions, atan2(norm(cross(u, v)), dot(u, v)), in [0deg, 180deg]"},
+    {BuiltinId::kSegmentDistance, "segment_distance", 3, 3, "segment_distance(a, b, p)",
+     "vector 3, vector 3, vector 3 -> scalar", "all reals",
+     "lengths (mm; a number without unit is mm); result a length",
+     "distance from the point p to the segment from a to b (a == b: the distance to a)"},
+    {BuiltinId::kSegmentsDistance, "segments_distance", 4, 4, "segments_distance(a, b, c, d)",
+     "vector 3 (x4) -> scalar", "all reals",
+     "lengths (mm; a number without unit is mm); result a length",
+     "distance between the segment a-b and the segment c-d (parallel or degenerate allowed)"},
     {BuiltinId::kMaxOverQ, "max_over_q", 1, 1, "max_over_q(e)",
      "scalar expression of q -> scalar", "the whole value of a param",
      "keeps the unit of e",

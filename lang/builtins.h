@@ -17,6 +17,7 @@ enum class BuiltinId : uint8_t {
   kNorm, kDot, kCross,
   kPosition, kFrame, kXOf, kYOf, kZOf,
   kRotation, kAxis, kAngleBetween,
+  kSegmentDistance, kSegmentsDistance,
   kMaxOverQ, kMinOverQ,
 };
 

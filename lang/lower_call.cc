@@ -214,6 +214,9 @@ Value Lowerer::lowerBuiltin(const Expr& e, std::vector<Value> args) {
     case BuiltinId::kAxis:
     case BuiltinId::kAngleBetween:
       return lowerOrientation(e, args);
+    case BuiltinId::kSegmentDistance:
+    case BuiltinId::kSegmentsDistance:
+      return lowerGeometry(e, args);
     default:
       return Value::error();
   }

@@ -153,6 +153,8 @@ class Lowerer {
   Value lowerBuiltin(const Expr& e, std::vector<Value> args);                  // lower_call.cc
   /// rotation(F), axis(F, i), angle_between(u, v).
   Value lowerOrientation(const Expr& e, const std::vector<Value>& args);
+  /// segment_distance(a, b, p), segments_distance(a, b, c, d) (lower_geometry.cc).
+  Value lowerGeometry(const Expr& e, const std::vector<Value>& args);
   Value lowerKinematics(const Expr& e, const std::vector<Value>& args);        // lower_call.cc
   Value lowerDef(const Expr& e, const DefItem& def, std::vector<Value> args);  // lower_call.cc
   /// True if sym is a let this Lowerer has not lowered, or a param not computed yet (and
