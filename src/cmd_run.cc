@@ -1,5 +1,6 @@
 // lcrun run SPEC (= lcrun SPEC) [--set k=v]... [--threads T] [--containment fast|certified]
-//   [--out DIR] [--export-cells] [--trajectory-rate HZ] [--quiet] [--time-limit S]
+//   [--out DIR] [--export-cells] [--trajectory-rate HZ] [--slice-joints J1,J2] [--quiet]
+//   [--time-limit S]
 //   [--max-memory SIZE]
 // The whole pipeline: compile -> decompose (paper 4.1) -> recovery and longevity (4.2-4.3) ->
 // perf, the fault tolerant path and the joint-interpolated baseline (4.4-5) -> out/<spec>/:
@@ -90,6 +91,10 @@ void addRunCommand(CLI::App& app, int* exit_code) {
                   "samples per second of ft_trajectory.csv/.json (default: the path's "
                   "sample_rate, else 10; docs/trajectories.md)")
       ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
+  sub->add_option("--slice-joints", args->slice_joints,
+                  "the two joints slice.svg spans, J1,J2: robot joint numbers as in the spec's "
+                  "`joints` or joint names (default: where L_w varies most)")
+      ->type_name("J1,J2");
   sub->callback([args, exit_code] { *exit_code = runAll(*args); });
 }
 

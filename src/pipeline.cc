@@ -67,6 +67,30 @@ bool hasSlicePlot(const PipelineRun& run) {
          run.table.lattice.dims() >= 2;
 }
 
+/// The two task joints slice.svg spans and how they were chosen (for its subtitle and
+/// results.json "slice"): --slice-joints, else sliceAxes through the start cell.
+std::pair<std::pair<int, int>, std::string> sliceJoints(const PipelineRun& run) {
+  if (run.slice_joints) return {*run.slice_joints, "joints chosen by --slice-joints"};
+  std::vector<runtime::PathStep> from = run.paths.ft;
+  if (from.empty()) {
+    from.emplace_back();
+    from.back().cell = run.paths.start_snap.cell;
+  }
+  return {sliceAxes(run.table, run.recovery.Lw, from),
+          "joints where L_w varies most through the start cell"};
+}
+
+/// results.json "slice": the joints slice.svg spans (names, robot joint numbers) and why.
+nlohmann::json sliceJson(const PipelineRun& run) {
+  const auto [axes, chosen] = sliceJoints(run);
+  nlohmann::json names = nlohmann::json::array(), numbers = nlohmann::json::array();
+  for (const int j : {axes.first, axes.second}) {
+    names.push_back(run.spec().joints[static_cast<std::size_t>(j)].name);
+    numbers.push_back(run.spec().joints[static_cast<std::size_t>(j)].robot_index + 1);
+  }
+  return {{"joints", names}, {"robot_joints", numbers}, {"chosen", chosen}};
+}
+
 bool hasPathFiles(const PipelineRun& run) {
   return run.reached(Stage::kPaths) && !run.spec().paths.empty();
 }
@@ -268,11 +292,13 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
                       "\n");
   }
   if (written && hasSlicePlot(*run)) {
+    const auto [axes, chosen] = sliceJoints(*run);
     written = put("slice.svg",
                   run->paths.ft.empty()
                       ? sliceSvgWithoutPath(spec, run->table, run->recovery.Lw,
-                                            run->paths.start_snap.cell, run->paths.ft_message)
-                      : sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft));
+                                            run->paths.start_snap.cell, run->paths.ft_message,
+                                            axes, chosen)
+                      : sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft, axes, chosen));
   }
   // decompose and recover always write cells.csv; run only with --export-cells.
   if (written && spec.time.extended && run->export_cells) {
@@ -436,6 +462,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
     results["trajectory"] = run.has_trajectory
                                 ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
                                 : noTrajectoryJson(run.trajectory_reason);
+    if (hasSlicePlot(run)) results["slice"] = sliceJson(run);
   }
   // Per stage (compile, decompose with its classification / util_bounds parts, recovery,
   // paths, write) and the total up to writing results.json.
@@ -472,6 +499,21 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   if (!makeDecomposeOptions(spec, args.decomp, &run->options, &error)) {
     printError(error);
     return kExitUsageError;
+  }
+  if (!args.slice_joints.empty()) {
+    if (spec.time.extended || spec.paths.empty()) {
+      printError("--slice-joints: " + spec.source_path + " writes no slice.svg (" +
+                 (spec.time.extended ? "it is time-extended: time.svg is drawn instead"
+                                     : "it has no path block") +
+                 ")");
+      return kExitUsageError;
+    }
+    std::pair<int, int> axes;
+    if (!parseSliceJoints(spec, args.slice_joints, &axes, &error)) {
+      printError(error);
+      return kExitUsageError;
+    }
+    run->slice_joints = axes;
   }
   if (spec.time.extended && last != Stage::kPaths) {  // docs/semantics.md 9
     printError(spec.source_path + " is time-extended (" + spec.time.reason +

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,7 @@ struct PipelineArgs {
   DecomposeCliOptions decomp;
   bool export_cells = false;  ///< lcrun run: also cells.csv (decompose / recover always write it)
   double trajectory_rate = 0;  ///< lcrun run --trajectory-rate HZ; 0 = the spec's or the default
+  std::string slice_joints;    ///< lcrun run --slice-joints J1,J2; "" = chosen by L_w (slice.svg)
 };
 
 /// Registers SPEC, --set, --threads, --time-limit, --quiet, --out (help: out_help) and the
@@ -78,6 +80,8 @@ struct PipelineRun {
   TrajectorySettings trajectory_settings;
   bool has_trajectory = false;
   std::string trajectory_reason;
+  /// --slice-joints, resolved (0-based task joints); unset: slice.svg picks them (sliceAxes).
+  std::optional<std::pair<int, int>> slice_joints;
   TimeRun time;  ///< a time-extended spec's stages (docs/semantics.md 9); the four above unused
   std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }

@@ -52,12 +52,79 @@ std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const d
 
 namespace {
 
+/// The task joints as the spec's `joints` clause names them: "1 (shoulder), 2 (elbow)".
+std::string taskJointList(const runtime::CompiledSpec& spec) {
+  std::string list;
+  for (const runtime::JointSpec& j : spec.joints) {
+    list += (list.empty() ? "" : ", ") + std::to_string(j.robot_index + 1) + " (" + j.name + ")";
+  }
+  return list;
+}
+
+/// One joint of --slice-joints: a robot joint number or a joint name -> its task joint index.
+bool findTaskJoint(const runtime::CompiledSpec& spec, const std::string& word, int* index,
+                   std::string* error) {
+  const bool number = !word.empty() && word.find_first_not_of("0123456789") == std::string::npos;
+  for (std::size_t i = 0; i < spec.joints.size(); ++i) {
+    const runtime::JointSpec& j = spec.joints[i];
+    if (number ? word == std::to_string(j.robot_index + 1) : word == j.name) {
+      *index = static_cast<int>(i);
+      return true;
+    }
+  }
+  *error = "--slice-joints: '" + word + "' is not a task joint of " + spec.source_path +
+           (number ? " (robot joint numbers are 1-based)" : "") + "; its task joints: " +
+           taskJointList(spec);
+  return false;
+}
+
+}  // namespace
+
+bool parseSliceJoints(const runtime::CompiledSpec& spec, const std::string& text,
+                      std::pair<int, int>* axes, std::string* error) {
+  if (spec.joints.size() < 2) {
+    *error = "--slice-joints: " + spec.source_path + " has one task joint (" +
+             taskJointList(spec) + "); a slice needs two";
+    return false;
+  }
+  std::vector<std::string> words;
+  std::string word;
+  for (char c : text + ",") {
+    if (c == ',') {
+      words.push_back(word);
+      word.clear();
+    } else if (c != ' ') {
+      word += c;
+    }
+  }
+  if (words.size() != 2 || words[0].empty() || words[1].empty()) {
+    *error = "--slice-joints: '" + text +
+             "' is not two joints J1,J2 (robot joint numbers or joint names; task joints: " +
+             taskJointList(spec) + ")";
+    return false;
+  }
+  int a = 0, b = 0;
+  if (!findTaskJoint(spec, words[0], &a, error) || !findTaskJoint(spec, words[1], &b, error)) {
+    return false;
+  }
+  if (a == b) {
+    *error = "--slice-joints: '" + text + "' names joint " +
+             std::to_string(spec.joints[static_cast<std::size_t>(a)].robot_index + 1) + " (" +
+             spec.joints[static_cast<std::size_t>(a)].name + ") twice; a slice needs two different joints";
+    return false;
+  }
+  *axes = {std::min(a, b), std::max(a, b)};
+  return true;
+}
+
+namespace {
+
 /// The figure; with `why` (no FT path) `ft` is the start cell alone, drawn as the start only.
 std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                       std::span<const double> Lw, const std::vector<runtime::PathStep>& ft,
-                      const std::string* why) {
+                      const std::string* why, std::pair<int, int> axes, const std::string& chosen) {
   const runtime::Lattice& lat = table.lattice;
-  const auto [a, b] = sliceAxes(table, Lw, ft);
+  const auto [a, b] = axes;
   const int na = lat.axis(a).count, nb = lat.axis(b).count;
   const double cell = kPlot / std::max(na, nb);
   const double w = na * cell, h = nb * cell;
@@ -90,13 +157,15 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
   o << "<text x=\"12\" y=\"20\" class=\"title\">" << escapeXml(spec.name + ": worst-case longevity L_w on a slice") << "</text>\n";
   if (why == nullptr) {
     o << "<text x=\"12\" y=\"38\">"
-      << escapeXml(fixed.empty() ? "all cells; FT path in blue (start: circle, end: square)"
-                                 : "other joints at the start cell's: " + fixed +
-                                       "; FT path projected, in blue")
+      << escapeXml(chosen + "; " +
+                   (fixed.empty() ? "all cells; FT path in blue (start: circle, end: square)"
+                                  : "other joints at the start cell's: " + fixed +
+                                        "; FT path projected, in blue"))
       << "</text>\n";
   } else {  // no path to draw or name in a legend: say why instead
     o << "<text x=\"12\" y=\"38\">"
-      << escapeXml((fixed.empty() ? std::string("all cells") : "other joints at the start cell's: " + fixed) +
+      << escapeXml(chosen + "; " +
+                   (fixed.empty() ? std::string("all cells") : "other joints at the start cell's: " + fixed) +
                    "; the start cell: blue circle")
       << "</text>\n";
     for (std::size_t i = 0; i < why_lines.size() && i < 3; ++i) {
@@ -121,18 +190,21 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
     }
   }
   o << "</g>\n";
-  // Axes: joint edges in degrees, about 6 ticks per axis.
+  // Axes: degrees at round numbers (roundDegreeStep over the axis' span), placed where that
+  // angle falls in the cell grid.
   auto ticks = [&](int j, int n, bool horizontal) {
     const runtime::LatticeAxis& ax = lat.axis(j);
-    const int every = std::max(1, n / 6);
-    for (int k = 0; k <= n; k += every) {
-      const double deg = lat.planeDeg(ax.k0 + k);  // from the index: 0, not -2.544e-14
+    const double lo = lat.planeDeg(ax.k0), hi = lat.planeDeg(ax.k0 + n);
+    const double step = roundDegreeStep(hi - lo);
+    for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; ++k) {
+      const double deg = k * step + 0.0;  // + 0.0: 0, not -0
+      const double at = (deg - lo) / (hi - lo) * n;
       if (horizontal) {
-        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.4g</text>\n", px(k),
+        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", px(at),
                  top + h + 16, deg);
       } else {
-        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
-                 py(k) + 4, deg);
+        o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n", kLeft - 6,
+                 py(at) + 4, deg);
       }
     }
   };
@@ -189,16 +261,18 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
 }  // namespace
 
 std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
-                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft) {
-  return drawSlice(spec, table, Lw, ft, nullptr);
+                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft,
+                     std::pair<int, int> axes, const std::string& chosen) {
+  return drawSlice(spec, table, Lw, ft, nullptr, axes, chosen);
 }
 
 std::string sliceSvgWithoutPath(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                                 std::span<const double> Lw, runtime::CellId start,
-                                const std::string& why) {
+                                const std::string& why, std::pair<int, int> axes,
+                                const std::string& chosen) {
   runtime::PathStep s;
   s.cell = start;
-  return drawSlice(spec, table, Lw, {s}, &why);
+  return drawSlice(spec, table, Lw, {s}, &why, axes, chosen);
 }
 
 }  // namespace lc::cli

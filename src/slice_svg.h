@@ -2,7 +2,7 @@
 // slice.svg: the decomposition and the worst-case longevity on one 2-D slice of the lattice,
 // with the FT path drawn over it. The slice goes through the FT path's start cell and spans the
 // two joints along which L_w changes the most there (then: along which the path moves the
-// most); the other joints are fixed at the start cell's coordinates. Inside cells are coloured by L_w (red 0 -> yellow -> green 1), outside and
+// most), or the two `--slice-joints` names; the other joints are fixed at the start cell's coordinates. Inside cells are coloured by L_w (red 0 -> yellow -> green 1), outside and
 // unknown cells grey; the path is projected onto the slice (steps that leave it along the fixed
 // joints are drawn where they project). Plain SVG 1.1, like fig4.svg.
 
@@ -20,16 +20,26 @@ namespace lc::cli {
 std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const double> Lw,
                               const std::vector<runtime::PathStep>& ft);
 
-/// The figure; `Lw` per cell (NaN where no fault applies or not inside). Needs >= 2 task joints
-/// and a non-empty path.
+/// The two joints `--slice-joints J1,J2` names: robot joint numbers (1-based, as in the spec's
+/// `joints` clause) or joint names, each a task joint, two different ones. Returns the 0-based
+/// task joints (a < b); false with *error ("--slice-joints: ...") on anything else, a spec with
+/// fewer than two task joints included.
+bool parseSliceJoints(const runtime::CompiledSpec& spec, const std::string& text,
+                      std::pair<int, int>* axes, std::string* error);
+
+/// The figure over the task joints `axes` (0-based, a < b; from sliceAxes or parseSliceJoints);
+/// `Lw` per cell (NaN where no fault applies or not inside). Needs >= 2 task joints and a
+/// non-empty path. `chosen` says in the subtitle how the joints were picked.
 std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
-                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft);
+                     std::span<const double> Lw, const std::vector<runtime::PathStep>& ft,
+                     std::pair<int, int> axes, const std::string& chosen);
 
 /// The figure of a run without an FT path: the slice through the start cell `start` (the cell
 /// the start snapped to), the start drawn, no path and no path legend, and `why` (the paths
 /// stage's message) said under the title.
 std::string sliceSvgWithoutPath(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                                 std::span<const double> Lw, runtime::CellId start,
-                                const std::string& why);
+                                const std::string& why, std::pair<int, int> axes,
+                                const std::string& chosen);
 
 }  // namespace lc::cli

@@ -36,6 +36,13 @@ double roundTickStep(double span) {
   return 10 * p;
 }
 
+double roundDegreeStep(double span_deg) {
+  for (double step : {1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0}) {
+    if (span_deg / step <= 6 + 1e-9) return step;
+  }
+  return 180;
+}
+
 std::string lwColour(double lw, double horizon) {
   const double v = std::clamp(lw / horizon, 0.0, 1.0);
   const double r0[3] = {192, 57, 43}, r1[3] = {241, 196, 15}, r2[3] = {39, 174, 96};

@@ -23,6 +23,10 @@ std::vector<std::string> wrapWords(const std::string& text, std::size_t width);
 /// A round tick spacing (1, 2 or 5 times a power of ten) giving about 5-10 ticks over span.
 double roundTickStep(double span);
 
+/// A round tick spacing for an angle axis spanning `span_deg` degrees: the smallest of 1, 2,
+/// 5, 10, 15, 30, 45, 90, 180 giving at most 7 ticks (a full turn: every 90 deg).
+double roundDegreeStep(double span_deg);
+
 /// Red (0) -> yellow (T/2) -> green (T), as "#rrggbb": the colour scale spans [0, horizon T]
 /// (L_w ranges over [0, T], docs/semantics.md 2).
 std::string lwColour(double lw, double horizon);

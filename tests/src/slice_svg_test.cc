@@ -75,7 +75,7 @@ TEST(SliceSvg, OneRectanglePerSliceCellAndThePath) {
   Fixture f([](const std::vector<int32_t>& x) { return x[0] == 0 ? 1.0 : 0.02 * x[2]; });
   f.table.status[f.table.lattice.id(std::vector<int32_t>{5, 1, 5})] = CellStatus::kOutside;
   f.Lw[f.table.lattice.id(std::vector<int32_t>{4, 1, 5})] = NAN;  // no fault applies there
-  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft, sliceAxes(f.table, f.Lw, f.ft), "joints by L_w");
   // 36 slice cells + 11 ramp + 3 swatches + background + end marker.
   EXPECT_EQ(countOf(svg, "<rect"), 36u + 11u + 3u + 1u + 1u);
   EXPECT_EQ(countOf(svg, "fill=\"#27ae60\""), 6u + 1u);  // L_w = 1 column + ramp top
@@ -89,7 +89,7 @@ TEST(SliceSvg, ColoursScaleWithTheHorizon) {
   // T = 2: L_w = 1 is the middle of the scale (yellow), L_w = 2 its top (green).
   Fixture f([](const std::vector<int32_t>& x) { return x[0] == 0 ? 1.0 : 2.0; });
   f.spec.horizon = 2;
-  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft, sliceAxes(f.table, f.Lw, f.ft), "joints by L_w");
   EXPECT_EQ(countOf(svg, "fill=\"#f1c40f\""), 6u + 1u);   // the L_w = 1 column + ramp middle
   EXPECT_EQ(countOf(svg, "fill=\"#27ae60\""), 30u + 1u);  // the rest + ramp top
   EXPECT_NE(svg.find(">L_w = 2</text>"), std::string::npos);
@@ -97,13 +97,17 @@ TEST(SliceSvg, ColoursScaleWithTheHorizon) {
 }
 
 TEST(SliceSvg, TickLabelsAreRoundDegrees) {
-  // n_d = 6 over +-180: planes at -180, -120, ..., 180; the one at 0 must read "0".
+  // n_d = 6 over +-180: planes at -180, -120, ..., 180; the ticks at round angles, every 90
+  // deg (-180, -90, 0, 90, 180), the one at 0 reading "0"; -120 (a plane) is no tick.
   Fixture f([](const std::vector<int32_t>& x) { return 0.1 * x[0] + 0.05 * x[2]; });
   f.spec.grid.n_d = 6;
-  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft, sliceAxes(f.table, f.Lw, f.ft), "joints by L_w");
   for (const char* noise : {"e-1", "e-0", "e+"}) EXPECT_EQ(svg.find(noise), std::string::npos) << svg;
   EXPECT_NE(svg.find("\">0</text>"), std::string::npos) << svg;
-  EXPECT_NE(svg.find("\">-120</text>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("\">-90</text>"), std::string::npos) << svg;
+  EXPECT_EQ(svg.find("\">-120</text>"), std::string::npos) << svg;
+  // -90 deg lies half way between the planes of cells 1 and 2: x = 80 + 1.5 * 80.
+  EXPECT_NE(svg.find("x=\"200.0\" y=\"556.0\" text-anchor=\"middle\">-90</text>"), std::string::npos) << svg;
 }
 
 /// A continuous joint 1 (docs/semantics.md 3): a path step from its last cell to its first
@@ -121,13 +125,48 @@ TEST(SliceSvg, PathAcrossTheSeamOfAContinuousJointIsCutAtTheBorders) {
     f.ft.push_back(s);
   }
   ASSERT_EQ(sliceAxes(f.table, f.Lw, f.ft), (std::pair<int, int>{0, 2}));
-  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft);
+  const std::string svg = sliceSvg(f.spec, f.table, f.Lw, f.ft, sliceAxes(f.table, f.Lw, f.ft), "joints by L_w");
   // 80 px cells from x = 80: cell 5's centre at 520, the right border at 560, the left at 80.
   EXPECT_EQ(countOf(svg, "<polyline"), 2u);
   EXPECT_NE(svg.find("points=\"520.00,420.00 560.00,420.00\"/>"), std::string::npos) << svg;
   EXPECT_NE(svg.find("points=\"80.00,420.00 120.00,420.00 120.00,340.00 \"/>"), std::string::npos);
   EXPECT_NE(svg.find("j1 (deg, continuous: the ends meet)"), std::string::npos);
   EXPECT_NE(svg.find("j3 (deg)"), std::string::npos);
+}
+
+/// --slice-joints: robot joint numbers (1-based; here the task joints are robot joints 1, 2, 4)
+/// or names, two different task joints; everything else refused with what the spec has.
+TEST(SliceSvg, SliceJointsByNumberOrName) {
+  runtime::CompiledSpec spec;
+  spec.source_path = "arm.lc";
+  for (const auto& [name, robot] : {std::pair<const char*, int>{"waist", 0}, {"shoulder", 1}, {"wrist", 3}}) {
+    spec.joints.push_back(JointSpec{name, robot, -M_PI, M_PI});
+  }
+  std::pair<int, int> axes;
+  std::string error;
+  ASSERT_TRUE(parseSliceJoints(spec, "4,1", &axes, &error)) << error;
+  EXPECT_EQ(axes, (std::pair<int, int>{0, 2}));
+  ASSERT_TRUE(parseSliceJoints(spec, "shoulder, 4", &axes, &error)) << error;
+  EXPECT_EQ(axes, (std::pair<int, int>{1, 2}));
+  const std::pair<const char*, const char*> bad[] = {
+      {"3,1", "'3' is not a task joint of arm.lc (robot joint numbers are 1-based); its task "
+              "joints: 1 (waist), 2 (shoulder), 4 (wrist)"},
+      {"elbow,1", "'elbow' is not a task joint of arm.lc; its task joints"},
+      {"2,shoulder", "names joint 2 (shoulder) twice"},
+      {"2", "'2' is not two joints J1,J2"},
+      {"1,2,4", "is not two joints"},
+      {"1,", "is not two joints"},
+  };
+  for (const auto& [text, message] : bad) {
+    error.clear();
+    EXPECT_FALSE(parseSliceJoints(spec, text, &axes, &error)) << text;
+    EXPECT_NE(error.find(message), std::string::npos) << text << ": " << error;
+    EXPECT_EQ(error.rfind("--slice-joints: ", 0), 0u) << error;
+  }
+  spec.joints.resize(1);
+  EXPECT_FALSE(parseSliceJoints(spec, "1,2", &axes, &error));
+  EXPECT_NE(error.find("arm.lc has one task joint (1 (waist)); a slice needs two"), std::string::npos)
+      << error;
 }
 
 }  // namespace
