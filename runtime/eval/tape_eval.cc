@@ -17,7 +17,6 @@ namespace lc::runtime {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr uint32_t kNoSlot = EvalProgram::kNoSlot;
 
 /// True if any listed slot is +-inf or NaN.
 bool anyNonFinite(const double* s, const std::vector<uint32_t>& slots) {
@@ -435,7 +434,7 @@ bool IntervalEvaluator::forward(std::span<const Interval> x) {
   any_violation_ = false;
   any_overflow_ = false;
   constexpr double kMax = std::numeric_limits<double>::max();
-  auto bounded = [kMax](Interval v) { return std::fabs(v.lo) < kMax && std::fabs(v.hi) < kMax; };
+  auto bounded = [](Interval v) { return std::fabs(v.lo) < kMax && std::fabs(v.hi) < kMax; };
   Interval* s = slots_.data();
   for (std::size_t k = 0; k < tape_.code.size(); ++k) {
     const Instr& in = tape_.code[k];
