@@ -3,6 +3,7 @@
 // 2 threads, the memory guard, and interrupted runs that leave nothing behind.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -34,7 +35,12 @@ std::string spec(const std::string& name) { return std::string(LC_SOURCE_DIR) + 
 
 /// Runs lcrun with the arguments; returns its exit status, stderr in *err.
 int lcrun(const std::string& args, std::string* err = nullptr, const std::string& prefix = "") {
-  const std::string log = fs::path(LC_BINARY_DIR) / "e2e_decompose" / "stderr.txt";
+  // One file per call: ctest runs this binary's cases in parallel processes, and a shared
+  // file let one case read another's stderr (an ASan run failed MemoryGuardRefusesWithFigures
+  // with an empty message).
+  static int calls = 0;
+  const std::string log = fs::path(LC_BINARY_DIR) / "e2e_decompose" /
+                          ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
   fs::create_directories(fs::path(log).parent_path());
   const std::string cmd = prefix + std::string(LCRUN_PATH) + " " + args + " >/dev/null 2>" + log;
   const int rc = std::system(cmd.c_str());
@@ -44,6 +50,7 @@ int lcrun(const std::string& args, std::string* err = nullptr, const std::string
     ss << in.rdbuf();
     *err = ss.str();
   }
+  fs::remove(log);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
