@@ -79,7 +79,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   set(lc_wrestrict_false_positive  # target|file
       lc_ir|ir/tape.cc lc_lang|lang/ast_dump.cc lc_lang|lang/lower_faults.cc
-      lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc)
+      lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc
+      lcrun_cli|src/trajectory_report.cc)
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
          runtime_optim_tests|tests/runtime/optim/extremum_test.cc
