@@ -1,7 +1,5 @@
 #include "src/cli_values.h"
 
-#include <fmt/core.h>
-
 #include <unistd.h>
 
 #include <cctype>
@@ -84,49 +82,6 @@ uint64_t defaultMaxMemory() {
   if (pages <= 0 || page_size <= 0) return kCap;
   const uint64_t half = static_cast<uint64_t>(pages) * static_cast<uint64_t>(page_size) / 2;
   return half < kCap ? half : kCap;
-}
-
-CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning) {
-  return CLI::Validator(
-      [lo, hi, meaning](std::string& text) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const long v = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) {
-          return "'" + text + "' is not " + meaning + ": give a whole number from " +
-                 std::to_string(lo) + " to " + std::to_string(hi);
-        }
-        return "";
-      },
-      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
-CLI::Validator secondsValidator() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0) {
-          return "'" + text + "' is not a number of seconds >= 0";
-        }
-        return "";
-      },
-      "SECONDS");
-}
-
-CLI::Validator positiveNumberValidator(double hi, const std::string& meaning,
-                                       const std::string& type) {
-  return CLI::Validator(
-      [hi, meaning](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0) || v > hi) {
-          return "'" + text + "' is not " + meaning + ": give a number > 0 and <= " +
-                 fmt::format("{}", hi);
-        }
-        return "";
-      },
-      type);
 }
 
 }  // namespace lc::cli

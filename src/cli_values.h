@@ -1,8 +1,7 @@
 #pragma once
-// Values typed on the command line: number lists (--at), memory sizes (--max-memory), and the
-// CLI11 checks for seconds and whole numbers, each saying what it wanted.
+// Values typed on the command line: number lists (--at), memory sizes (--max-memory). (The
+// CLI11 checks of single options are in src/command_line.cc.)
 
-#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,15 +18,5 @@ bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error)
 
 /// Default --max-memory: min(physical RAM / 2, 8 GiB).
 uint64_t defaultMaxMemory();
-
-/// Check for --time-limit: a finite number of seconds >= 0. Says "--time-limit: 'soon' is not
-/// a number of seconds >= 0" (CLI::NonNegativeNumber prints its range as a 309-digit number).
-CLI::Validator secondsValidator();
-/// A whole number in [lo, hi]; the message names what it is ("a thread count (0 = all cores)").
-CLI::Validator wholeNumberValidator(long lo, long hi, const std::string& meaning);
-/// A finite number in (0, hi]; the message names what it is ("a sample rate in Hz"); `type`
-/// is the help's placeholder ("HZ").
-CLI::Validator positiveNumberValidator(double hi, const std::string& meaning,
-                                       const std::string& type);
 
 }  // namespace lc::cli

@@ -96,35 +96,15 @@ std::string summary(const runtime::CompiledSpec& spec) {
 
 }  // namespace
 
-void addCheckCommand(CLI::App& app, int* exit_code) {
-  auto* sub = app.add_subcommand(
-      "check", "Compile a spec: print its mistakes (exit 1) or a short summary (exit 0)");
-  struct Options {
-    std::string spec;
-    std::vector<std::string> sets;
-    bool dump_tape = false;
-  };
-  auto opts = std::make_shared<Options>();
-  sub->add_option("spec", opts->spec, "The .lc task spec")->required();
-  sub->add_option("--set", opts->sets,
-                  "Override a param: NAME=VALUE, e.g. n_d=14, goal=[1,2,3], x=30deg "
-                  "(repeatable)");
-  sub->add_flag("--dump-tape", opts->dump_tape,
-                "Also print the compiled tape (one instruction per line) and the perf tape");
-  sub->callback([opts, exit_code] {
-    const lang::CompileResult result = compileAndReport(opts->spec, opts->sets);
-    if (!result.ok()) {
-      *exit_code = kExitSpecError;
-      return;
-    }
-    std::cout << summary(result.spec);
-    if (opts->dump_tape) {
-      std::cout << "\n# tape\n" << result.spec.tape.dump();
-      std::cout << "\n# perf tape (variables Lw, util_lo, util_hi)\n"
-                << result.spec.perf.tape.dump();
-    }
-    *exit_code = kExitOk;
-  });
+int runCheck(const CheckArgs& args) {
+  const lang::CompileResult result = compileAndReport(args.spec, args.sets);
+  if (!result.ok()) return kExitSpecError;
+  std::cout << summary(result.spec);
+  if (args.dump_tape) {
+    std::cout << "\n# tape\n" << result.spec.tape.dump();
+    std::cout << "\n# perf tape (variables Lw, util_lo, util_hi)\n" << result.spec.perf.tape.dump();
+  }
+  return kExitOk;
 }
 
 }  // namespace lc::cli

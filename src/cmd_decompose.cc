@@ -12,8 +12,6 @@
 
 namespace lc::cli {
 
-namespace {
-
 int runDecompose(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kDecompose, &run); rc != kExitOk) return rc;
@@ -26,16 +24,6 @@ int runDecompose(const PipelineArgs& args) {
                run.out_dir);
   }
   return kExitOk;
-}
-
-}  // namespace
-
-void addDecomposeCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
-  auto* sub = app.add_subcommand(
-      "decompose", "decompose joint space into cells: containment verdicts and utility bounds");
-  addPipelineArgs(sub, args.get(), "output folder for cells.csv and results.json");
-  sub->callback([args, exit_code] { *exit_code = runDecompose(*args); });
 }
 
 }  // namespace lc::cli

@@ -105,47 +105,25 @@ int evaluate(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg
 
 }  // namespace
 
-void addEvalCommand(CLI::App& app, int* exit_code) {
-  auto* sub = app.add_subcommand(
-      "eval", "Evaluate a spec at one configuration and print one JSON object: q_deg, "
-              "position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals");
-  struct Options {
-    std::string spec;
-    std::string at;
-    std::vector<std::string> sets;
-  };
-  auto opts = std::make_shared<Options>();
-  sub->add_option("spec", opts->spec, "The .lc task spec")->required();
-  sub->add_option("--at", opts->at,
-                  "The configuration: one angle in degrees per task joint, comma-separated "
-                  "(e.g. --at=-171,-171,27,153,-27)")
-      ->required();
-  sub->add_option("--set", opts->sets, "Override a param: NAME=VALUE (repeatable)");
-  sub->callback([opts, exit_code] {
-    std::vector<double> q_deg;
-    std::string error;
-    if (!parseNumberList(opts->at, &q_deg, &error)) {
-      printError("--at: " + error);
-      *exit_code = kExitUsageError;
-      return;
-    }
-    const lang::CompileResult result = compileAndReport(opts->spec, opts->sets);
-    if (!result.ok()) {
-      *exit_code = kExitSpecError;
-      return;
-    }
-    const runtime::CompiledSpec& spec = result.spec;
-    if (q_deg.size() != spec.joints.size()) {
-      std::string names;
-      for (const runtime::JointSpec& jt : spec.joints) names += (names.empty() ? "" : ", ") + jt.name;
-      printError("--at gives " + std::to_string(q_deg.size()) + " value" +
-                 (q_deg.size() == 1 ? "" : "s") + ", but the spec has " +
-                 std::to_string(spec.joints.size()) + " task joints (" + names + ")");
-      *exit_code = kExitUsageError;
-      return;
-    }
-    *exit_code = evaluate(spec, q_deg);
-  });
+int runEval(const EvalArgs& args) {
+  std::vector<double> q_deg;
+  std::string error;
+  if (!parseNumberList(args.at, &q_deg, &error)) {
+    printError("--at: " + error);
+    return kExitUsageError;
+  }
+  const lang::CompileResult result = compileAndReport(args.spec, args.sets);
+  if (!result.ok()) return kExitSpecError;
+  const runtime::CompiledSpec& spec = result.spec;
+  if (q_deg.size() != spec.joints.size()) {
+    std::string names;
+    for (const runtime::JointSpec& jt : spec.joints) names += (names.empty() ? "" : ", ") + jt.name;
+    printError("--at gives " + std::to_string(q_deg.size()) + " value" +
+               (q_deg.size() == 1 ? "" : "s") + ", but the spec has " +
+               std::to_string(spec.joints.size()) + " task joints (" + names + ")");
+    return kExitUsageError;
+  }
+  return evaluate(spec, q_deg);
 }
 
 }  // namespace lc::cli

@@ -62,17 +62,6 @@ std::string canonicalFaultName(const std::string& text) {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-struct QueryArgs {
-  std::string out_dir;
-  std::string at;
-  std::string fault;
-  std::optional<std::string> t;  ///< --t: the query's time (time-extended files)
-  std::string spec;
-  std::vector<std::string> sets;
-  std::string trajectory;   ///< --trajectory FILE: the recovery motion as a timed trajectory
-  double max_speed = 0;     ///< --max-speed DEG (per second); 0: the run's or the default
-  double rate = 0;          ///< --trajectory-rate HZ; 0: the run's or the default
-};
 
 /// OUTDIR/recovery.lcrec, or the path itself when it names anything but a folder (the loader
 /// then refuses what is not a regular file).
@@ -500,6 +489,8 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
   return kExitOk;
 }
 
+}  // namespace
+
 int runQuery(const QueryArgs& args) {
   std::vector<double> at_deg;
   std::string error;
@@ -509,36 +500,6 @@ int runQuery(const QueryArgs& args) {
   }
   const std::string path = storePath(args.out_dir);
   return args.t ? queryTimeExtended(args, path, at_deg) : queryTimeFree(args, path, at_deg);
-}
-
-}  // namespace
-
-void addQueryCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<QueryArgs>();
-  auto* sub = app.add_subcommand(
-      "query", "Print the stored recovery motion from a configuration under a fault (JSON)");
-  sub->add_option("outdir", args->out_dir, "Output folder of lcrun recover (or the .lcrec file)")
-      ->required();
-  sub->add_option("--at", args->at, "Configuration A,B,... in degrees, one per task joint")
-      ->required();
-  sub->add_option("--t", args->t,
-                  "Time in [0, T] (a time-extended run's file only): the space-time cell holding "
-                  "(--at, --t)");
-  sub->add_option("--fault", args->fault, "Fault name, e.g. 'frozen(2)'")->required();
-  sub->add_option("--spec", args->spec, "Check that the file was written for this spec");
-  sub->add_option("--set", args->sets, "With --spec: parameter override name=value");
-  sub->add_option("--trajectory", args->trajectory,
-                  "Also write the recovery motion as a timed joint trajectory to FILE: JSON "
-                  "shaped like a ROS JointTrajectory, or CSV when FILE ends in .csv "
-                  "(docs/trajectories.md)");
-  sub->add_option("--max-speed", args->max_speed,
-                  "With --trajectory: the joint speed bound in deg per second (default: the "
-                  "run's, else 45)")
-      ->check(positiveNumberValidator(1e6, "a joint speed in deg per second", "DEG_PER_S"));
-  sub->add_option("--trajectory-rate", args->rate,
-                  "With --trajectory: samples per second (default: the run's, else 10)")
-      ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
-  sub->callback([args, exit_code] { *exit_code = runQuery(*args); });
 }
 
 }  // namespace lc::cli

@@ -26,21 +26,13 @@ void printSummary(const PipelineRun& run) {
   fmt::print("wrote {0}/cells.csv, {0}/results.json, {0}/recovery.lcrec\n", run.out_dir);
 }
 
+}  // namespace
+
 int runRecover(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kRecovery, &run); rc != kExitOk) return rc;
   if (!args.quiet) printSummary(run);
   return kExitOk;
-}
-
-}  // namespace
-
-void addRecoverCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
-  auto* sub = app.add_subcommand(
-      "recover", "decompose, then recovery motions and longevity for every fault of the spec");
-  addPipelineArgs(sub, args.get(), "output folder for cells.csv, results.json and recovery.lcrec");
-  sub->callback([args, exit_code] { *exit_code = runRecover(*args); });
 }
 
 }  // namespace lc::cli

@@ -64,6 +64,8 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   printWritten(run, export_cells);
 }
 
+}  // namespace
+
 int runAll(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
@@ -76,26 +78,6 @@ int runAll(const PipelineArgs& args) {
     printSummary(run, run.export_cells);
   }
   return kExitOk;
-}
-
-}  // namespace
-
-void addRunCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
-  auto* sub = app.add_subcommand(
-      "run", "the whole pipeline: decompose, recover, fault tolerant path vs joint-interpolated "
-             "baseline; writes out/<spec name>/ (or --out)");
-  addPipelineArgs(sub, args.get(), "output folder (default: out/<spec name>)", false);
-  sub->add_flag("--export-cells", args->export_cells, "also write cells.csv (one row per cell)");
-  sub->add_option("--trajectory-rate", args->trajectory_rate,
-                  "samples per second of ft_trajectory.csv/.json (default: the path's "
-                  "sample_rate, else 10; docs/trajectories.md)")
-      ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
-  sub->add_option("--slice-joints", args->slice_joints,
-                  "the two joints slice.svg spans, J1,J2: robot joint numbers as in the spec's "
-                  "`joints` or joint names (default: where L_w varies most)")
-      ->type_name("J1,J2");
-  sub->callback([args, exit_code] { *exit_code = runAll(*args); });
 }
 
 }  // namespace lc::cli

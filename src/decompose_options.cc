@@ -8,20 +8,6 @@
 
 namespace lc::cli {
 
-void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
-  sub->add_option("--containment", opts->containment,
-                  "cell containment: certified (inside only when proved by interval arithmetic; "
-                  "the default) or fast (NLopt local maxima as evidence)")
-      ->check(CLI::IsMember({"fast", "certified"}));
-  sub->add_option("--split-depth", opts->split_depth,
-                  "certified mode: bisection depth for undecided cells (default: the spec's, 4)")
-      ->check(wholeNumberValidator(0, 30, "a bisection depth"));
-  sub->add_option("--max-memory", opts->max_memory,
-                  "the run's memory budget: the compile stops when the process holds more, and "
-                  "each stage refuses to start when it would need more "
-                  "(e.g. 512M, 8G; default min(RAM/2, 8G))");
-}
-
 bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error) {
   *bytes = defaultMaxMemory();
   if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, bytes, error)) {

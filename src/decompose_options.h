@@ -1,10 +1,10 @@
 #pragma once
-// The decomposition's command-line options, shared by `lcrun decompose` and `lcrun run`:
+// The decomposition's command-line options, shared by `lcrun decompose`, `recover` and `run`
+// (registered in src/command_line.cc):
 //   --containment fast|certified   (default: the spec's grid block, else certified)
 //   --split-depth D                (default: the spec's grid block, else 4)
 //   --max-memory SIZE              (default: min(physical RAM / 2, 8 GiB); the compile too)
 
-#include <CLI/CLI.hpp>
 #include <string>
 
 #include "ir/compiled_spec.h"
@@ -17,8 +17,6 @@ struct DecomposeCliOptions {
   int split_depth = -1;     ///< -1 = the spec's
   std::string max_memory;   ///< "" = defaultMaxMemory()
 };
-
-void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts);
 
 /// --max-memory in bytes (defaultMaxMemory() when not given); false with *error on a bad value.
 bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error);

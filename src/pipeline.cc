@@ -364,19 +364,6 @@ int runTimeStages(const PipelineArgs& args, Clock::time_point t0, PipelineRun* r
 
 }  // namespace
 
-void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help, bool out_required) {
-  sub->add_option("spec", args->spec, "the .lc spec file")->required();
-  sub->add_option("--set", args->sets, "override a param: --set n_d=14 (repeatable)");
-  sub->add_option("--threads", args->threads, "worker threads (default: all cores)")
-      ->check(wholeNumberValidator(0, 1024, "a thread count (0 = all cores)"));
-  sub->add_option("--time-limit", args->time_limit,
-                  "stop (writing nothing, exit 124) after S seconds, the compile included")
-      ->check(secondsValidator());
-  sub->add_flag("--quiet", args->quiet, "no progress bar or summary");
-  sub->add_option("--out", args->out, out_help)->required(out_required);
-  addDecomposeOptions(sub, &args->decomp);
-}
-
 void StageTimings::set(const std::string& stage, double seconds) {
   for (auto& [name, value] : entries_) {
     if (name == stage) {

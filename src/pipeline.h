@@ -7,7 +7,6 @@
 // everything. One owner of the timings, one results.json builder, one writer of the output
 // folder and one failure path (message, temporaries removed, the exit code of src/exit_codes.h).
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include <optional>
 #include <utility>
@@ -21,8 +20,8 @@
 #include "runtime/exec/run_control.h"
 #include "runtime/paths/ft_paths.h"
 #include "runtime/recovery/recovery_result.h"
-#include "src/decompose_options.h"
 #include "src/output_folder.h"
+#include "src/pipeline_args.h"
 #include "src/report_time.h"
 #include "src/trajectory_report.h"
 
@@ -30,26 +29,6 @@ namespace lc::cli {
 
 /// The stages in pipeline order; a command runs every stage up to and including its last.
 enum class Stage { kCompile, kDecompose, kRecovery, kPaths };
-
-/// The options every decomposing command shares.
-struct PipelineArgs {
-  std::string spec;
-  std::vector<std::string> sets;
-  int threads = 0;
-  double time_limit = 0;
-  bool quiet = false;
-  std::string out;
-  DecomposeCliOptions decomp;
-  bool export_cells = false;  ///< lcrun run: also cells.csv (decompose / recover always write it)
-  double trajectory_rate = 0;  ///< lcrun run --trajectory-rate HZ; 0 = the spec's or the default
-  std::string slice_joints;    ///< lcrun run --slice-joints J1,J2; "" = chosen by L_w (slice.svg)
-};
-
-/// Registers SPEC, --set, --threads, --time-limit, --quiet, --out (help: out_help) and the
-/// decomposition's options on `sub`. With out_required = false an empty --out means
-/// "out/<spec name>" (lcrun run).
-void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help,
-                     bool out_required = true);
 
 /// Wall-clock seconds per stage, in the order they ran.
 class StageTimings {
