@@ -84,7 +84,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
          runtime_optim_tests|tests/runtime/optim/extremum_test.cc
-         src_tests|tests/src/recovery_e2e_test.cc src_tests|tests/src/slice_svg_test.cc)
+         src_e2e_tests|tests/src/recovery_e2e_test.cc src_tests|tests/src/slice_svg_test.cc)
   endif()
   foreach(entry ${lc_wrestrict_false_positive})
     string(REPLACE "|" ";" parts "${entry}")

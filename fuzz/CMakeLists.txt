@@ -23,7 +23,7 @@ set(lc_fuzz_seeds_robot_yaml ${PROJECT_SOURCE_DIR}/specs/robots
 set(lc_fuzz_seeds_robot_urdf ${PROJECT_SOURCE_DIR}/specs/robots ${PROJECT_SOURCE_DIR}/tests/diag/robots)
 
 if(LC_BUILD_TESTS)
-  add_dependencies(unit_tests fuzz_replay)
+  add_dependencies(in_process_tests fuzz_replay)
   foreach(t ${lc_fuzz_targets})
     set(paths ${CMAKE_CURRENT_SOURCE_DIR}/corpus/regression/${t})
     foreach(seed ${lc_fuzz_seeds_${t}})

@@ -3,7 +3,7 @@
 # builds it.
 #   scripts/setup.sh run                 build/release/, the lcrun program only (scripts/run.sh)
 #   scripts/setup.sh release [TARGET...] build/release/ with the tests; every target by default
-#   scripts/setup.sh asan [TARGET...]    build/asan/: GCC, ASan + UBSan, with the tests
+#   scripts/setup.sh asan [TARGET...]    build/asan/: clang, ASan + UBSan, with the tests
 #   scripts/setup.sh fuzz [TARGET...]    build/fuzz/: clang, the libFuzzer targets (scripts/fuzz.sh)
 # `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
 # configures build/release without the tests when it is new; `release` turns them on. ccache is
@@ -47,8 +47,11 @@ case "$kind" in
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DLC_BUILD_TESTS=ON) ;;
   # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles this tree about a
   # third faster than RelWithDebInfo's -O2 -g, and -O1 is what the sanitizers' docs advise.
+  # clang: with ASan + UBSan it compiles this code about a quarter faster than GCC 12 (e.g.
+  # lang/lower_blocks.cc 8.5 s against 11.9 s), and the fuzz tree uses it already.
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                  -DLC_SANITIZE=ON -DLC_BUILD_TESTS=ON) ;;
+                  -DLC_SANITIZE=ON -DLC_BUILD_TESTS=ON)
+           [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
   fuzz)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=OFF)
            [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
 esac

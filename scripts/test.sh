@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Set up and run every test, in this order:
-#  1. build/release (GCC, every target) and its whole ctest: labels unit, diag and exports;
+#  1. build/release (GCC, every target) and its whole ctest: labels unit (in-process gtests),
+#     e2e (gtests that run the lcrun program), diag and exports;
 #  2. in the background, scripts/fuzz.sh: build/fuzz (clang, ASan + UBSan, libFuzzer), then
 #     each fuzzer for LC_FUZZ_SECONDS (default 60; 0 skips), one after the other, while
-#  3. build/asan (GCC, ASan + UBSan) builds only the programs behind the `unit` label (the
-#     `unit_tests` target) and runs that label again, except the cases listed in $release_only:
-#     end-to-end runs of the lcrun program that exist for signals, timing or determinism and
-#     repeat whole runs (they passed in step 1; the sanitizer still runs every other lcrun e2e
-#     case, and every in-process test).
+#  3. build/asan (clang, ASan + UBSan) builds the in-process test programs (`in_process_tests`)
+#     and lcrun, runs the `unit` label there, then runs the Release tree's `e2e` drivers again
+#     against the sanitized lcrun (LC_TEST_LCRUN): the test drivers need no sanitizer of their
+#     own, the program they run does. Both except the cases listed in $release_only: end-to-end
+#     runs that exist for signals, timing or determinism and repeat whole runs (they passed in
+#     step 1).
 # Steps 2 and 3 share the machine (on 2 cores a lone fuzzer would leave one idle). Each fuzzer's
 # 60 s are wall-clock time, so beside step 3 it executes fewer inputs than alone (the counts are
 # printed at the end); scripts/fuzz.sh SECONDS is the long run.
@@ -31,10 +33,12 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   trap 'if [ -n "$fuzz_pid" ]; then kill -- -"$fuzz_pid" 2>/dev/null || true; fi' EXIT
 fi
 
-scripts/setup.sh asan unit_tests
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" \
-        --timeout 900
+scripts/setup.sh asan in_process_tests lcrun
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+       LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
+ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" --timeout 900
+LC_TEST_LCRUN=$PWD/build/asan/src/lcrun \
+  ctest --test-dir build/release --output-on-failure -j "$(nproc)" -L e2e -E "$release_only" --timeout 900
 
 if [ -n "$fuzz_pid" ]; then
   status=0

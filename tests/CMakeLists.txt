@@ -16,13 +16,28 @@ set(lc_test_libs_runtime_paths lc_paths)
 # The time stage's tests compile small specs (consistency with the time-free run).
 set(lc_test_libs_runtime_time lc_time lc_lang)
 set(lc_test_libs_src lcrun_cli)
-# Every program behind the ctest label `unit` (the gtest binaries here, fuzz_replay in fuzz/):
-# scripts/test.sh builds only this target in the sanitizer tree.
+# The gtest binaries, one per folder (fuzz_replay in fuzz/ too), have the ctest label `unit`,
+# except the end-to-end tests of tests/src (the ones that run the lcrun program: *_e2e_test.cc
+# and check_eval_cli_test.cc): one more binary, src_e2e_tests, label `e2e`. `unit_tests` builds
+# them all; `in_process_tests` all but src_e2e_tests. scripts/test.sh builds only
+# `in_process_tests` and lcrun in the sanitizer tree and runs the Release tree's src_e2e_tests
+# against that sanitized lcrun (LC_TEST_LCRUN, tests/src/lcrun_process.h): the drivers need no
+# sanitizer of their own, and compiling them again cost ~6 CPU-minutes.
+add_custom_target(in_process_tests)
 add_custom_target(unit_tests)
+add_dependencies(unit_tests in_process_tests)
+file(GLOB tests_src_e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_e2e_test.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/check_eval_cli_test.cc)
+set(lc_test_libs_src_e2e lcrun_cli)
 foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
-        runtime/paths runtime/time src)
+        runtime/paths runtime/time src src_e2e)
   string(REPLACE "/" "_" name ${dir})
-  file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  if(NOT dir STREQUAL "src_e2e")
+    file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  endif()
+  if(dir STREQUAL "src")
+    list(REMOVE_ITEM tests_src ${tests_src_e2e})
+  endif()
   if(tests_${name})
     add_executable(${name}_tests ${tests_${name}})
     target_link_libraries(${name}_tests PRIVATE ${lc_test_libs_${name}} GTest::gtest_main
@@ -35,18 +50,24 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     # bodies are the slowest files to optimise: -O1 halves their compile time (GCC 12,
     # tests/src/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
     # folders' tests keep the build's level: their brute-force oracles are hot loops.
-    if(dir STREQUAL "ir" OR dir STREQUAL "lang" OR dir STREQUAL "src")
+    if(dir MATCHES "^(ir|lang|src|src_e2e)$")
       target_compile_options(${name}_tests PRIVATE -O1)
     endif()
     target_compile_definitions(${name}_tests PRIVATE
         LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LC_BINARY_DIR="${PROJECT_BINARY_DIR}"
         LCRUN_PATH="$<TARGET_FILE:lcrun>")
-    if(dir STREQUAL "src")
+    if(dir MATCHES "^src")
       add_dependencies(${name}_tests lcrun)
     endif()
-    add_dependencies(unit_tests ${name}_tests)
+    if(dir STREQUAL "src_e2e")
+      add_dependencies(unit_tests ${name}_tests)
+      set(labels e2e)
+    else()
+      add_dependencies(in_process_tests ${name}_tests)
+      set(labels unit)
+    endif()
     gtest_discover_tests(${name}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
   endif()
 endforeach()
 

@@ -15,7 +15,6 @@ namespace lc::runtime {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr uint64_t kMaxQCells = 0xfffffffeull;  // CellId kNoCell is reserved
 constexpr uint64_t kChunkQCells = 64;
 using TimeUse = Formula::TimeUse;

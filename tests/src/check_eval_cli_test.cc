@@ -1,4 +1,4 @@
-// `lcrun check` and `lcrun eval` end to end (the built lcrun at LCRUN_PATH).
+// `lcrun check` and `lcrun eval` end to end (the lcrun of lcrunPath()).
 
 #include <gtest/gtest.h>
 
@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "tests/src/lcrun_process.h"
 #include <sys/wait.h>
 
 namespace {
@@ -20,7 +22,8 @@ struct CliRun {
 
 // Runs lcrun with `args` (shell words) from the source tree; stdout captured, stderr dropped.
 CliRun lcrun(const std::string& args) {
-  const std::string cmd = "cd '" LC_SOURCE_DIR "' && '" LCRUN_PATH "' " + args + " 2>/dev/null";
+  const std::string cmd =
+      "cd '" LC_SOURCE_DIR "' && '" + lc::testing::lcrunPath() + "' " + args + " 2>/dev/null";
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -19,6 +19,7 @@
 #include "runtime/cells/decompose.h"
 #include "runtime/eval/tape_eval.h"
 #include "src/cells_csv.h"
+#include "tests/src/lcrun_process.h"
 
 namespace {
 
@@ -42,7 +43,7 @@ int lcrun(const std::string& args, std::string* err = nullptr, const std::string
   const std::string log = fs::path(LC_BINARY_DIR) / "e2e_decompose" /
                           ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
   fs::create_directories(fs::path(log).parent_path());
-  const std::string cmd = prefix + std::string(LCRUN_PATH) + " " + args + " >/dev/null 2>" + log;
+  const std::string cmd = prefix + lc::testing::lcrunPath() + " " + args + " >/dev/null 2>" + log;
   const int rc = std::system(cmd.c_str());
   if (err) {
     std::ifstream in(log);

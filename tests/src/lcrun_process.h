@@ -1,11 +1,12 @@
 #pragma once
-// Running the lcrun binary from tests (LCRUN_PATH): capture exit code, stdout and stderr; start
+// Running the lcrun binary from tests (lcrunPath()): capture exit code, stdout and stderr; start
 // it in the background and signal it (interruption tests); fresh temporary folders.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,14 @@
 namespace lc::testing {
 
 namespace fs = std::filesystem;
+
+/// The lcrun program the end-to-end tests run: $LC_TEST_LCRUN when set, else the one built beside
+/// them (LCRUN_PATH). scripts/test.sh points LC_TEST_LCRUN at the sanitizer build's lcrun, so
+/// these drivers (built once, in the Release tree) also check the sanitized program.
+inline std::string lcrunPath() {
+  const char* env = std::getenv("LC_TEST_LCRUN");
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string(LCRUN_PATH);
+}
 
 inline std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -95,12 +104,12 @@ inline pid_t startLcrun(const std::vector<std::string>& args, const fs::path& ou
     ::dup2(err, 2);
     ::dup2(in, 0);
     std::vector<char*> argv;
-    std::string prog = LCRUN_PATH;
+    std::string prog = lcrunPath();
     argv.push_back(prog.data());
     std::vector<std::string> copy = args;
     for (std::string& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
-    ::execv(LCRUN_PATH, argv.data());
+    ::execv(prog.c_str(), argv.data());
     ::_exit(127);
   }
   return pid;

@@ -67,7 +67,7 @@ CmdResult lcrun(const std::string& args) {
   static int counter = 0;
   const fs::path base = scratch("cmd" + std::to_string(counter++));
   fs::create_directories(base.parent_path());
-  const std::string cmd = std::string(LCRUN_PATH) + " " + args + " > " + base.string() +
+  const std::string cmd = lc::testing::lcrunPath() + " " + args + " > " + base.string() +
                           ".out 2> " + base.string() + ".err";
   CmdResult r;
   const int status = std::system(cmd.c_str());

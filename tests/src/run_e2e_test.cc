@@ -63,7 +63,7 @@ fs::path runPipeline(const std::string& spec, const std::string& tag,
                      const std::string& sets = "--set n_d=10") {
   const fs::path out = fs::path(LC_BINARY_DIR) / "e2e" / tag;
   fs::remove_all(out);
-  const std::string cmd = std::string(LCRUN_PATH) + " " + LC_SOURCE_DIR + "/" + spec + " " +
+  const std::string cmd = lc::testing::lcrunPath() + " " + LC_SOURCE_DIR + "/" + spec + " " +
                           sets + " --threads 2 --export-cells --out " + out.string() +
                           " > " + out.string() + ".stdout 2> " + out.string() + ".stderr";
   fs::create_directories(out.parent_path());
