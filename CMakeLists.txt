@@ -17,6 +17,7 @@ endif()
 option(LC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(LC_BUILD_TESTS "Build the unit tests" ON)
 option(LC_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
+option(LC_BUILD_PYTHON "Build the Python module (python/, docs/python.md) when pybind11 is found" ON)
 
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -24,6 +25,36 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)  # formatting in src/ (no fixed snprintf buffers)
 find_package(Threads REQUIRED)
+
+# The Python module (python/): built by default when pybind11 and Python's headers are found.
+# A Python extension is a shared object, so every library it links is compiled as
+# position-independent code then (-fno-semantic-interposition keeps -fPIC's code as fast as
+# the executable's: no call is routed through the PLT for interposition).
+# Not in a sanitizer or fuzzer tree: a module built with ASan cannot be imported by a Python
+# that was not started with the ASan runtime preloaded.
+set(LC_PYTHON_MODULE OFF)
+if(LC_BUILD_PYTHON AND (LC_SANITIZE OR LC_BUILD_FUZZERS))
+  message(STATUS "lcrun Python module: not built in a sanitizer or fuzzer tree")
+elseif(LC_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  # The interpreter: -DPython_EXECUTABLE=..., else Debian's /usr/bin/python3 when it exists
+  # (python3-numpy and python3-pytest install into it), else the first python3 found.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND AND TARGET Python::Module)
+    set(LC_PYTHON_MODULE ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+    message(STATUS "lcrun Python module: built (pybind11 ${pybind11_VERSION}, Python ${Python_VERSION})")
+  else()
+    message(WARNING "lcrun Python module: NOT built: pybind11 and Python's headers were not found "
+                    "(Debian: apt-get install pybind11-dev python3-dev python3-numpy "
+                    "python3-pytest; scripts/setup.sh release installs them). "
+                    "-DLC_BUILD_PYTHON=OFF turns this check off.")
+  endif()
+endif()
 
 # Warnings and sanitizers are attached to our targets only (no global flags).
 add_library(lc_warnings INTERFACE)
@@ -60,6 +91,9 @@ add_subdirectory(ir)
 add_subdirectory(runtime)
 add_subdirectory(lang)
 add_subdirectory(src)
+if(LC_PYTHON_MODULE)
+  add_subdirectory(python)
+endif()
 if(LC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -80,7 +114,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   set(lc_wrestrict_false_positive  # target|file
       lc_ir|ir/tape.cc lc_lang|lang/ast_dump.cc lc_lang|lang/lower_faults.cc
       lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc
-      lcrun_cli|src/trajectory_report.cc)
+      lcrun_cli|src/trajectory_report.cc lcrun_cli|src/query_answer.cc)
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
          runtime_optim_tests|tests/runtime/optim/extremum_test.cc

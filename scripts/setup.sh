@@ -2,7 +2,8 @@
 # Installs what lcrun needs on Debian 12 (as root, or with sudo), configures a build tree and
 # builds it.
 #   scripts/setup.sh run                 build/release/, the lcrun program only (scripts/run.sh)
-#   scripts/setup.sh release [TARGET...] build/release/ with the tests; every target by default
+#   scripts/setup.sh release [TARGET...] build/release/ with the tests and the Python module
+#                                        (build/release/python/); every target by default
 #   scripts/setup.sh asan [TARGET...]    build/asan/: clang, ASan + UBSan, with the tests
 #   scripts/setup.sh fuzz [TARGET...]    build/fuzz/: clang, the libFuzzer targets (scripts/fuzz.sh)
 # `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
@@ -18,7 +19,10 @@ targets=("$@")
 run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-dev
               libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
               liburdfdom-dev)
-test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3)
+# python3-dev, pybind11-dev: the Python module (python/, docs/python.md); numpy and pytest: it
+# and its tests (tests/python/).
+test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3
+               python3-dev pybind11-dev python3-numpy python3-pytest)
 case "$kind" in
   run) packages=("${run_packages[@]}") ;;
   release|asan|fuzz) packages=("${run_packages[@]}" "${test_packages[@]}") ;;

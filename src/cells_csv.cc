@@ -31,9 +31,7 @@ void appendCsvField(const std::string& field, std::string* out) {
   out->push_back('"');
 }
 
-namespace {
-
-std::string header(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+std::string cellsCsvHeader(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                    const runtime::RecoveryResult* rec) {
   std::string h = "id";
   for (int j = 0; j < table.lattice.dims(); ++j) h += ",x" + std::to_string(j + 1);
@@ -51,7 +49,7 @@ std::string header(const runtime::CompiledSpec& spec, const runtime::CellTable& 
   return h;
 }
 
-void appendRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+void appendCellsCsvRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellTable& table,
                const runtime::RecoveryResult* rec, std::vector<int32_t>* x, std::string* line) {
   char buf[24];
   line->append(buf, std::to_chars(buf, buf + sizeof buf, c).ptr);
@@ -89,13 +87,11 @@ void appendRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellT
   line->push_back('\n');
 }
 
-}  // namespace
-
 bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
                    const runtime::CellTable& table, const runtime::RecoveryResult* rec,
                    const runtime::RunControl* control, std::string* error, FileDigest* digest) {
   AtomicFileWriter out(path);
-  out.write(header(spec, table, rec));
+  out.write(cellsCsvHeader(spec, table, rec));
   std::vector<int32_t> x(static_cast<std::size_t>(table.lattice.dims()));
   std::string line;
   const uint64_t n = table.status.size();
@@ -105,7 +101,7 @@ bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
       return false;  // the writer's destructor removes the temporary
     }
     line.clear();
-    appendRow(static_cast<CellId>(c), spec, table, rec, &x, &line);
+    appendCellsCsvRow(static_cast<CellId>(c), spec, table, rec, &x, &line);
     out.write(line);
   }
   return out.commit(error, digest);

@@ -10,6 +10,7 @@
 // RFC 4180. Written atomically and streamed, never built as one string.
 
 #include <string>
+#include <vector>
 
 #include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
@@ -25,6 +26,15 @@ bool writeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
                    const runtime::CellTable& table, const runtime::RecoveryResult* rec,
                    const runtime::RunControl* control, std::string* error,
                    FileDigest* digest = nullptr);
+
+/// cells.csv's header line ('\n' included; rec null: no recovery columns).
+std::string cellsCsvHeader(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
+                           const runtime::RecoveryResult* rec);
+/// Appends cell c's row ('\n' included) to *line; x is scratch of lattice.dims() entries.
+/// writeCellsCsv writes these rows, and the Python module reads them back (Run.cells).
+void appendCellsCsvRow(runtime::CellId c, const runtime::CompiledSpec& spec,
+                       const runtime::CellTable& table, const runtime::RecoveryResult* rec,
+                       std::vector<int32_t>* x, std::string* line);
 
 /// Appends the shortest round-trip decimal form of v (nothing for NaN) to *out.
 void appendNumber(double v, std::string* out);

@@ -29,10 +29,9 @@ lang::ExtremumAnswer answerExtremum(const lang::ExtremumRequest& request,
 
 }  // namespace
 
-lang::CompileResult compileAndReport(const std::string& spec_path,
-                                     const std::vector<std::string>& sets,
-                                     const runtime::RunControl* control,
-                                     uint64_t max_memory_bytes) {
+lang::CompileResult compileSpec(const std::string& spec_path,
+                                const std::vector<std::string>& sets,
+                                const runtime::RunControl* control, uint64_t max_memory_bytes) {
   lang::CompileOptions options;
   // The budget counts what the compile adds to the program's own memory (as each stage
   // counts what it allocates): anonymous resident memory now less at the start (the code
@@ -59,7 +58,14 @@ lang::CompileResult compileAndReport(const std::string& spec_path,
   options.extremum = [control](const lang::ExtremumRequest& request) {
     return answerExtremum(request, control);
   };
-  lang::CompileResult result = lang::compileSpecFile(spec_path, options);
+  return lang::compileSpecFile(spec_path, options);
+}
+
+lang::CompileResult compileAndReport(const std::string& spec_path,
+                                     const std::vector<std::string>& sets,
+                                     const runtime::RunControl* control,
+                                     uint64_t max_memory_bytes) {
+  lang::CompileResult result = compileSpec(spec_path, sets, control, max_memory_bytes);
   const bool stopped = control && control->stopRequested() && !result.ok();
   if (!result.diags.all().empty() && !stopped) {
     std::cerr << lang::renderAll(result.diags, ::isatty(2) != 0);

@@ -24,4 +24,11 @@ lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const runtime::RunControl* control = nullptr,
                                      uint64_t max_memory_bytes = 0);
 
+/// The same compile without printing anything (the Python module raises the rendered
+/// diagnostics, lang::renderAll, as its exception's message).
+lang::CompileResult compileSpec(const std::string& spec_path,
+                                const std::vector<std::string>& sets,
+                                const runtime::RunControl* control = nullptr,
+                                uint64_t max_memory_bytes = 0);
+
 }  // namespace lc::cli

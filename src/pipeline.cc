@@ -242,7 +242,7 @@ void buildFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
   run->has_trajectory = r.ok();
   if (!r.ok()) {
     run->trajectory_reason = r.message;
-    printWarning("no ft_trajectory files: " + r.message);
+    run->warnings.push_back("no ft_trajectory files: " + r.message);
   }
 }
 
@@ -328,38 +328,35 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
 }
 
 /// The time-extended stages (docs/semantics.md 9; runtime/time/): decompose over q x t (its
-/// memory guard counts every stage's space-time arrays before allocating), U and the faults'
-/// L by the backward recursion over slices, perf and the paths; then the outputs.
-int runTimeStages(const PipelineArgs& args, Clock::time_point t0, PipelineRun* run) {
+/// memory guard counts every stage's space-time arrays before allocating), U and every fault's
+/// L by the backward recursion over slices, perf and the paths.
+runtime::StageResult computeTimeStages(PipelineRun* run) {
   runtime::RunControl& control = run->control;
   const runtime::CompiledSpec& spec = run->spec();
   TimeRun& time = run->time;
   applyStopHook("decompose", &control);
   auto t = Clock::now();
-  if (const runtime::StageResult r =
+  if (runtime::StageResult r =
           runtime::decomposeTime(spec, run->options, control, &time.table, &time.stats);
       !r.ok()) {
-    return fail(r);
+    return r;
   }
   run->timings.set("decompose", since(t));
   applyStopHook("recovery", &control);
   t = Clock::now();
-  if (const runtime::StageResult r =
+  if (runtime::StageResult r =
           runtime::computeTimeRecovery(spec, time.table, run->options, control, &time.rec);
       !r.ok()) {
-    return fail(r);
+    return r;
   }
   run->timings.set("recovery", since(t));
   applyStopHook("paths", &control);
   t = Clock::now();
   time.paths = runtime::computeTimePaths(spec, time.table, time.rec, control);
-  if (!time.paths.status.ok()) return fail(time.paths.status);
+  if (!time.paths.status.ok()) return time.paths.status;
   run->timings.set("paths", since(t));
-  for (const std::string& w : time.paths.warnings) printWarning(w);
-  run->timings.set("total", since(t0));
-  const int rc = writeOutputs(args, run);
-  run->timings.set("total", since(t0));
-  return rc;
+  for (const std::string& w : time.paths.warnings) run->warnings.push_back(w);
+  return {};
 }
 
 }  // namespace
@@ -461,6 +458,60 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   return results;
 }
 
+runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
+  if (run->spec().time.extended) return computeTimeStages(run);
+  runtime::RunControl& control = run->control;
+  const runtime::CompiledSpec& spec = run->spec();
+  applyStopHook("decompose", &control);
+  auto t = Clock::now();
+  if (runtime::StageResult r =
+          runtime::decompose(spec, run->options, control, &run->table, &run->stats);
+      !r.ok()) {
+    return r;
+  }
+  run->timings.set("decompose", since(t));
+
+  runtime::RecoveryEstimate recovery_memory;
+  if (run->reached(Stage::kRecovery)) {
+    if (runtime::StageResult r = checkRecoveryMemory(*run, &recovery_memory); !r.ok()) {
+      return r;
+    }
+    applyStopHook("recovery", &control);
+    t = Clock::now();
+    runtime::RecoveryOptions rec_options;
+    rec_options.containment = run->options.containment;  // docs/semantics.md 4: the task's engine
+    if (runtime::StageResult r =
+            runtime::computeRecovery(spec, run->table, rec_options, control, &run->recovery);
+        !r.ok()) {
+      return r;
+    }
+    run->timings.set("recovery", since(t));
+    for (const std::string& w : recoveryWarnings(spec, run->recovery)) run->warnings.push_back(w);
+  }
+  const uint64_t held = run->stats.estimate.table_bytes + recovery_memory.result_bytes;
+  const uint64_t paths_bytes =
+      run->reached(Stage::kPaths) ? runtime::estimatePathsBytes(run->table.lattice) : 0;
+  if (run->reached(Stage::kPaths)) {
+    if (runtime::StageResult r =
+            checkMemory(*run, "the paths stage", held, paths_bytes,
+                        "at most " + runtime::formatBytes(paths_bytes) +
+                            " for perf, the path search and its labels");
+        !r.ok()) {
+      return r;
+    }
+    applyStopHook("paths", &control);
+    t = Clock::now();
+    run->paths = runtime::computePaths(spec, run->table, run->recovery, control);
+    if (!run->paths.status.ok()) return run->paths.status;
+    run->timings.set("paths", since(t));
+    for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);
+    buildFtTrajectory(args, run);
+  }
+  // The paths stage keeps perf and its tree (8 + 12 bytes per cell) for the reports.
+  run->held_bytes = held + (paths_bytes > 0 ? 20 * run->table.lattice.cellCount64() : 0);
+  return {};
+}
+
 int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   const auto t0 = Clock::now();
   run->last = last;
@@ -475,8 +526,9 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     return kExitUsageError;
   }
   applyStopHook("compile", &control);
-  run->compiled = compileAndReport(args.spec, args.sets, &control, max_memory);
-  if (!run->compiled.ok()) {
+  run->compiled = std::make_shared<const lang::CompileResult>(
+      compileAndReport(args.spec, args.sets, &control, max_memory));
+  if (!run->compiled->ok()) {
     if (control.stopRequested()) return fail(control.stopResult("the compile"));
     return kExitSpecError;
   }
@@ -519,64 +571,20 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   if (!run->folder.open(run->out_dir, plannedFiles(*run), &error)) {
     return fail({runtime::StageStatus::kError, error});
   }
-  if (spec.time.extended) return runTimeStages(args, t0, run);
-
-  applyStopHook("decompose", &control);
-  auto t = Clock::now();
-  if (const runtime::StageResult r =
-          runtime::decompose(spec, run->options, control, &run->table, &run->stats);
-      !r.ok()) {
-    return fail(r);
-  }
-  run->timings.set("decompose", since(t));
-
-  runtime::RecoveryEstimate recovery_memory;
-  if (run->reached(Stage::kRecovery)) {
-    if (const runtime::StageResult r = checkRecoveryMemory(*run, &recovery_memory); !r.ok()) {
-      return fail(r);
-    }
-    applyStopHook("recovery", &control);
-    t = Clock::now();
-    runtime::RecoveryOptions rec_options;
-    rec_options.containment = run->options.containment;  // docs/semantics.md 4: the task's engine
-    if (const runtime::StageResult r =
-            runtime::computeRecovery(spec, run->table, rec_options, control, &run->recovery);
-        !r.ok()) {
-      return fail(r);
-    }
-    run->timings.set("recovery", since(t));
-    for (const std::string& w : recoveryWarnings(spec, run->recovery)) printWarning(w);
-  }
-  const uint64_t held = run->stats.estimate.table_bytes + recovery_memory.result_bytes;
-  const uint64_t paths_bytes =
-      run->reached(Stage::kPaths) ? runtime::estimatePathsBytes(run->table.lattice) : 0;
-  if (run->reached(Stage::kPaths)) {
-    if (const runtime::StageResult r =
-            checkMemory(*run, "the paths stage", held, paths_bytes,
-                        "at most " + runtime::formatBytes(paths_bytes) +
-                            " for perf, the path search and its labels");
-        !r.ok()) {
-      return fail(r);
-    }
-    applyStopHook("paths", &control);
-    t = Clock::now();
-    run->paths = runtime::computePaths(spec, run->table, run->recovery, control);
-    if (!run->paths.status.ok()) return fail(run->paths.status);
-    run->timings.set("paths", since(t));
-    for (const std::string& w : run->paths.warnings) printWarning(w);
-    buildFtTrajectory(args, run);
-  }
+  const runtime::StageResult stages = computeStages(args, run);
+  for (const std::string& w : run->warnings) printWarning(w);
+  if (!stages.ok()) return fail(stages);
   run->timings.set("total", since(t0));  // results.json gets the figure up to writing
-  // The paths stage keeps perf and its tree (8 + 12 bytes per cell) for the reports.
-  uint64_t store_bytes = 0;
-  const uint64_t write_bytes = writeBytes(*run, &store_bytes);
-  if (const runtime::StageResult r =
-          checkMemory(*run, "writing the outputs", held + (paths_bytes > 0 ? 20 * run->table.lattice.cellCount64() : 0),
-                      write_bytes,
-                      "the recovery file's " + runtime::formatBytes(store_bytes) +
-                          " built in memory, its codes, the writers' buffers");
-      !r.ok()) {
-    return fail(r);
+  if (!spec.time.extended) {
+    uint64_t store_bytes = 0;
+    const uint64_t write_bytes = writeBytes(*run, &store_bytes);
+    if (const runtime::StageResult r =
+            checkMemory(*run, "writing the outputs", run->held_bytes, write_bytes,
+                        "the recovery file's " + runtime::formatBytes(store_bytes) +
+                            " built in memory, its codes, the writers' buffers");
+        !r.ok()) {
+      return fail(r);
+    }
   }
   const int rc = writeOutputs(args, run);
   run->timings.set("total", since(t0));  // the summary, after writing

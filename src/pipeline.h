@@ -7,6 +7,7 @@
 // everything. One owner of the timings, one results.json builder, one writer of the output
 // folder and one failure path (message, temporaries removed, the exit code of src/exit_codes.h).
 
+#include <memory>
 #include <string>
 #include <optional>
 #include <utility>
@@ -46,7 +47,8 @@ class StageTimings {
 /// Everything the stages computed (what `last` reached), for the writers and the summaries.
 struct PipelineRun {
   Stage last = Stage::kCompile;
-  lang::CompileResult compiled;
+  /// Shared: the Python module's Spec and every Run made from it hold the same compile.
+  std::shared_ptr<const lang::CompileResult> compiled;
   runtime::DecomposeOptions options;
   runtime::RunControl control;
   runtime::CellTable table;
@@ -66,7 +68,11 @@ struct PipelineRun {
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }
   OutputFolder folder;  ///< the output set being written (docs/outputs.md)
   StageTimings timings;
-  const runtime::CompiledSpec& spec() const { return compiled.spec; }
+  /// What the stages warned about, in order (lcrun prints them; the Python module keeps them).
+  std::vector<std::string> warnings;
+  /// What the computed stages keep in memory (the write phase's memory guard counts it).
+  uint64_t held_bytes = 0;
+  const runtime::CompiledSpec& spec() const { return compiled->spec; }
   bool reached(Stage s) const { return static_cast<int>(last) >= static_cast<int>(s); }
 };
 
@@ -74,6 +80,13 @@ struct PipelineRun {
 /// kExitOk, or the exit code after printing what went wrong (diagnostics, a bad option, a failed
 /// or stopped stage, a file that could not be written).
 int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run);
+
+/// The stages after the compile, up to run->last (a time-extended spec: all of runtime/time/),
+/// on run->compiled with run->options and run->control, each behind its memory guard; the FT
+/// trajectory too. Writes nothing and prints nothing: warnings go to run->warnings. The first
+/// failed (or stopped) stage's result, else ok. runPipeline and the Python module
+/// (python/lcrun_module.cc) both run it.
+runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run);
 
 /// results.json for what the run computed: the spec, the decomposition, then (as reached) the
 /// faults and longevity, the paths; process facts (timings, threads, memory) under "run" only,

@@ -165,50 +165,58 @@ std::string timePathCsv(const runtime::CompiledSpec& spec, const TimeRun& r, boo
   return o;
 }
 
-bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
-                       const TimeRun& r, const runtime::RunControl& control, std::string* error,
-                       FileDigest* digest) {
-  AtomicFileWriter out(path);
-  const runtime::TimeTable& t = r.table;
-  const int dims = t.lattice.dims();
+std::string timeCellsCsvHeader(const runtime::CompiledSpec& spec, const TimeRun& r) {
   std::string line = "id,k,t_lo,t_hi";
-  for (int j = 0; j < dims; ++j) line += ",x" + std::to_string(j + 1);
+  for (int j = 0; j < r.table.lattice.dims(); ++j) line += ",x" + std::to_string(j + 1);
   line += ",status,U,Lw,worst_fault";
   for (const runtime::FaultSpec& f : spec.faults) {
     line.push_back(',');
     appendCsvField("L_" + f.name, &line);
   }
-  line += ",perf\n";
-  out.write(line);
-  std::vector<int32_t> x(dims);
-  for (StId s = 0; s < t.size() && out.ok(); ++s) {
+  return line + ",perf\n";
+}
+
+void appendTimeCellsCsvRow(StId s, const runtime::CompiledSpec& spec, const TimeRun& r,
+                           std::vector<int32_t>* x, std::string* line) {
+  const runtime::TimeTable& t = r.table;
+  const int k = t.sliceOf(s);
+  *line += std::to_string(s) + ',' + std::to_string(k);
+  line->push_back(',');
+  appendNumber(t.tLo(k), line);
+  line->push_back(',');
+  appendNumber(t.tHi(k), line);
+  t.lattice.coords(t.cellOf(s), *x);
+  for (int32_t xi : *x) *line += ',' + std::to_string(xi);
+  *line += std::string(",") + runtime::statusName(t.status[s]);
+  const bool inside = t.status[s] == runtime::CellStatus::kInside;
+  auto value = [&](int16_t last) {
+    line->push_back(',');
+    if (inside) appendNumber(runtime::sliceEnd(t, last), line);
+  };
+  value(r.rec.U.last[s]);
+  value(r.rec.lw_last[s]);
+  line->push_back(',');
+  if (inside) appendCsvField(faultName(spec, r.rec.worst[s]), line);
+  for (const runtime::TimeFault& f : r.rec.faults) value(f.rec.last[s]);
+  line->push_back(',');
+  if (inside) appendNumber(r.paths.perf.at(t, r.rec, s), line);
+  line->push_back('\n');
+}
+
+bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
+                       const TimeRun& r, const runtime::RunControl& control, std::string* error,
+                       FileDigest* digest) {
+  AtomicFileWriter out(path);
+  out.write(timeCellsCsvHeader(spec, r));
+  std::vector<int32_t> x(static_cast<std::size_t>(r.table.lattice.dims()));
+  std::string line;
+  for (StId s = 0; s < r.table.size() && out.ok(); ++s) {
     if ((s & 0xffff) == 0 && control.stopRequested()) {
       *error = "writing '" + path + "' interrupted; nothing was written";
       return false;
     }
     line.clear();
-    const int k = t.sliceOf(s);
-    line += std::to_string(s) + ',' + std::to_string(k);
-    line.push_back(',');
-    appendNumber(t.tLo(k), &line);
-    line.push_back(',');
-    appendNumber(t.tHi(k), &line);
-    t.lattice.coords(t.cellOf(s), x);
-    for (int32_t xi : x) line += ',' + std::to_string(xi);
-    line += std::string(",") + runtime::statusName(t.status[s]);
-    const bool inside = t.status[s] == runtime::CellStatus::kInside;
-    auto value = [&](int16_t last) {
-      line.push_back(',');
-      if (inside) appendNumber(runtime::sliceEnd(t, last), &line);
-    };
-    value(r.rec.U.last[s]);
-    value(r.rec.lw_last[s]);
-    line.push_back(',');
-    if (inside) appendCsvField(faultName(spec, r.rec.worst[s]), &line);
-    for (const runtime::TimeFault& f : r.rec.faults) value(f.rec.last[s]);
-    line.push_back(',');
-    if (inside) appendNumber(r.paths.perf.at(t, r.rec, s), &line);
-    line.push_back('\n');
+    appendTimeCellsCsvRow(s, spec, r, &x, &line);
     out.write(line);
   }
   return out.commit(error, digest);

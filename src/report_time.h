@@ -42,6 +42,13 @@ bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spe
                        const TimeRun& r, const runtime::RunControl& control, std::string* error,
                        FileDigest* digest);
 
+/// That cells.csv's header line ('\n' included).
+std::string timeCellsCsvHeader(const runtime::CompiledSpec& spec, const TimeRun& r);
+/// Appends space-time cell s's row ('\n' included) to *line; x is scratch of lattice.dims()
+/// entries. writeTimeCellsCsv writes these rows, and the Python module reads them (Run.cells).
+void appendTimeCellsCsvRow(runtime::StId s, const runtime::CompiledSpec& spec, const TimeRun& r,
+                           std::vector<int32_t>* x, std::string* line);
+
 /// The terminal summary of lcrun run on a time-extended spec.
 void printTimeSummary(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
                       const TimeRun& r);

@@ -78,18 +78,22 @@ int hardwareThreads() {
   return n == 0 ? 1 : static_cast<int>(n);
 }
 
-runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet) {
-  runtime::RunControl rc;
-  rc.threads = threads > 0 ? threads : hardwareThreads();
-  rc.cancel = installInterruptHandler();
+void applyTimeLimit(runtime::RunControl* rc, double time_limit_s) {
   // Beyond ten years is "no limit": converting 1e10 s to the clock's nanoseconds overflowed
   // into the past and stopped the run at once.
   constexpr double kNoLimitBeyond = 10 * 365.25 * 24 * 3600;
   if (time_limit_s > 0 && time_limit_s < kNoLimitBeyond) {
-    rc.deadline = std::chrono::steady_clock::now() +
-                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                      std::chrono::duration<double>(time_limit_s));
+    rc->deadline = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(time_limit_s));
   }
+}
+
+runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet) {
+  runtime::RunControl rc;
+  rc.threads = threads > 0 ? threads : hardwareThreads();
+  rc.cancel = installInterruptHandler();
+  applyTimeLimit(&rc, time_limit_s);
   if (!quiet && ::isatty(2)) {
     auto bar = std::make_shared<ProgressBar>();
     rc.progress = [bar](const char* stage, uint64_t done, uint64_t total) {

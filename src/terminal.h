@@ -21,6 +21,9 @@ const std::atomic<bool>* installInterruptHandler();
 /// Number of hardware threads (>= 1).
 int hardwareThreads();
 
+/// Sets rc's deadline time_limit_s seconds from now (<= 0, or beyond ten years: none).
+void applyTimeLimit(runtime::RunControl* rc, double time_limit_s);
+
 /// A RunControl with the given threads (0 = all cores), the Ctrl-C/SIGTERM flag, an optional
 /// time limit in seconds (<= 0: none; limits beyond ten years mean none) and a progress bar on
 /// stderr when it is a terminal and !quiet.

@@ -1,0 +1,26 @@
+#pragma once
+// A compiled spec's values at one configuration (degrees, one value per task joint): what
+// `lcrun eval` prints and the Python module's Spec.eval returns, built in one place.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ir/compiled_spec.h"
+
+namespace lc::cli {
+
+/// "" when q has one value per task joint, else "3 values, but the spec has 2 task joints
+/// (q1, q2)" (the caller names what gave them: "--at gives ...").
+std::string jointCountError(const runtime::CompiledSpec& spec, std::size_t values);
+
+/// The object `lcrun eval` prints: spec, q_deg, position (mm, when the spec has one), util,
+/// phi (null where not finite), in_limits, in_fct, grad_util (per degree), literals (the task's
+/// and the static faults' constraints: name, where, text, h, holds). q_deg must have one value
+/// per task joint. False with *error when a value is not a finite number (naming the source of
+/// the instruction that went non-finite).
+bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg,
+                nlohmann::ordered_json* out, std::string* error);
+
+}  // namespace lc::cli
