@@ -50,6 +50,11 @@ struct CompileResult {
   std::vector<ExtremumRequest> pending;
   /// The answers used, by param name (for reports: spec.params carries them too).
   std::map<std::string, ExtremumAnswer> computed;
+  /// With a robot: the origins of frame(q, k), k = 0 (base) .. robot joints (the last is
+  /// position(q)), outputs "frame[k].x/y/z" (mm), variables q as in spec.tape (no t). Kept apart
+  /// from spec.tape (the stages never evaluate it): the program's arm picture (src/arm_svg.h)
+  /// draws the stick figure from it. No outputs without a robot.
+  runtime::Tape frames_tape;
   bool ok() const { return !diags.hasErrors(); }
 };
 

@@ -483,6 +483,15 @@ void SpecBuilder::finishTask() {
     spec_.position_output = addOutput(p[0], "position.x");
     addOutput(p[1], "position.y");
     addOutput(p[2], "position.z");
+    // The origins of frames 0..n (frame(q, k)[1..3, 4]) for the arm picture's stick figure.
+    const char* axis[3] = {"x", "y", "z"};
+    for (int k = 0; k <= static_cast<int>(robot_.joints.size()); ++k) {
+      const FrameNodes f = lowerFrame(dag_, robot_, angles, k);
+      for (int r = 0; r < 3; ++r) {
+        frame_outputs_.push_back(f[static_cast<std::size_t>(4 * r + 3)]);
+        frame_names_.push_back("frame[" + std::to_string(k) + "]." + axis[r]);
+      }
+    }
   }
 }
 

@@ -213,6 +213,11 @@ void SpecBuilder::emitTape() {
   if (spec_.time.extended) var_names.push_back("t");  // docs/semantics.md 9: t is one more input
   spec_.tape = dag_.emit(outputs_, output_names_, static_cast<uint32_t>(var_names.size()),
                          var_names);
+  if (!frame_outputs_.empty()) {  // over q only: the frames do not depend on t
+    const std::vector<std::string> q_names = env_.joints.varNames();
+    result_.frames_tape = dag_.emit(frame_outputs_, frame_names_,
+                                    static_cast<uint32_t>(q_names.size()), q_names);
+  }
 }
 
 void SpecBuilder::computeHash() {

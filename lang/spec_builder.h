@@ -124,6 +124,10 @@ class SpecBuilder {
 
   std::vector<NodeId> outputs_;
   std::vector<std::string> output_names_;
+  /// The frame origins of CompileResult::frames_tape (3 per frame), kept apart from outputs_ so
+  /// that the stages' tape does not compute them.
+  std::vector<NodeId> frame_outputs_;
+  std::vector<std::string> frame_names_;
   std::vector<std::pair<std::string, SourceRange>> fault_names_;
   /// The first empty `for` range met while expanding the current fault item, and its values.
   std::optional<std::pair<SourceRange, std::string>> empty_range_;

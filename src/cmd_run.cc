@@ -5,7 +5,7 @@
 // The whole pipeline: compile -> decompose (paper 4.1) -> recovery and longevity (4.2-4.3) ->
 // perf, the fault tolerant path and the joint-interpolated baseline (4.4-5) -> out/<spec>/:
 // results.json, ft_path.csv, ji_path.csv, ft_trajectory.csv/.json, recovery.lcrec, fig4.svg,
-// slice.svg and, with --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
+// slice.svg, arm.svg (a spec with a robot) and, with --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
 // stage finished.
 #include <fmt/core.h>
 

@@ -8,6 +8,7 @@
 #include "runtime/recovery/recovery.h"
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
+#include "src/arm_svg.h"
 #include "src/atomic_file.h"
 #include "src/cells_csv.h"
 #include "src/cli_values.h"
@@ -95,6 +96,40 @@ bool hasPathFiles(const PipelineRun& run) {
   return run.reached(Stage::kPaths) && !run.spec().paths.empty();
 }
 
+/// arm.svg needs the robot's frames (a spec with a robot) and a start (a path block); a
+/// time-extended run draws none (docs/paths.md).
+bool plansArmPlot(const PipelineRun& run) {
+  return !run.spec().time.extended && run.reached(Stage::kPaths) && !run.spec().paths.empty() &&
+         !run.compiled->frames_tape.outputs.empty();
+}
+
+/// results.json "arm": what arm.svg drew, or why it is not written.
+nlohmann::json armJson(const PipelineRun& run) {
+  if (run.compiled->frames_tape.outputs.empty()) {
+    return {{"written", false}, {"reason", "the spec has no robot: there is no arm to draw"}};
+  }
+  if (run.spec().paths.empty()) {
+    return {{"written", false}, {"reason", "the spec has no path block: no start to draw"}};
+  }
+  const ArmPicture pic = armPicture(run.spec(), run.table.lattice, run.recovery, run.paths,
+                                    run.has_trajectory ? &run.trajectory : nullptr);
+  std::vector<std::array<double, 3>> origins;
+  nlohmann::json tool = nullptr;
+  if (frameOrigins(run.compiled->frames_tape, pic.start, &origins)) tool = origins.back();
+  const auto degrees = [](const std::vector<double>& q) {
+    nlohmann::json d = nlohmann::json::array();
+    for (double x : q) d.push_back(x * 180.0 / M_PI);
+    return d;
+  };
+  return {{"written", true},
+          {"start_deg", degrees(pic.start)},
+          {"start_tool_point_mm", tool},
+          {"ft_configurations", pic.along.size()},
+          {"recovery", pic.recovery_end.empty() ? nlohmann::json(nullptr) : nlohmann::json(pic.recovery_label)},
+          {"recovery_end_deg", pic.recovery_end.empty() ? nlohmann::json(nullptr) : degrees(pic.recovery_end)},
+          {"notes", pic.notes}};
+}
+
 /// The memory guard of the stages after the decomposition (which checks its own, eq. in
 /// runtime/cells/decompose.h): `need` more bytes for `stage` while the earlier stages keep
 /// `held`, against --max-memory. docs/benchmarks.md says what each estimate counts.
@@ -169,6 +204,7 @@ std::vector<std::string> plannedFiles(const PipelineRun& run) {
     }
     if (run.spec().joints.size() >= 2) files.push_back("slice.svg");
   }
+  if (plansArmPlot(run)) files.push_back("arm.svg");
   if (run.last != Stage::kPaths || run.export_cells) files.push_back("cells.csv");
   return files;
 }
@@ -300,6 +336,11 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
                                             axes, chosen)
                       : sliceSvg(spec, run->table, run->recovery.Lw, run->paths.ft, axes, chosen));
   }
+  if (written && plansArmPlot(*run)) {
+    written = put("arm.svg", armSvg(spec, run->compiled->frames_tape,
+                                    armPicture(spec, run->table.lattice, run->recovery, run->paths,
+                                               run->has_trajectory ? &run->trajectory : nullptr)));
+  }
   // decompose and recover always write cells.csv; run only with --export-cells.
   if (written && spec.time.extended && run->export_cells) {
     FileDigest digest;
@@ -404,6 +445,7 @@ std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells) 
     for (const char* f : {"ft_trajectory.csv", "ft_trajectory.json"}) files.push_back(f);
   }
   if (hasSlicePlot(run)) files.push_back("slice.svg");
+  if (plansArmPlot(run)) files.push_back("arm.svg");
   if (run.last != Stage::kPaths || export_cells) files.push_back("cells.csv");
   files.push_back("results.json");
   files.push_back(kManifestName);
@@ -447,6 +489,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
                                 ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
                                 : noTrajectoryJson(run.trajectory_reason);
     if (hasSlicePlot(run)) results["slice"] = sliceJson(run);
+    results["arm"] = armJson(run);
   }
   // Per stage (compile, decompose with its classification / util_bounds parts, recovery,
   // paths, write) and the total up to writing results.json.
