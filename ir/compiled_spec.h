@@ -66,11 +66,36 @@ struct FaultSpec {
 enum class ContainmentMode : uint8_t { kFast, kCertified };
 
 struct GridSpec {
-  int n_d = 20;                 ///< cells per 360 deg (docs/semantics.md 3)
+  int n_d = 20;                 ///< cells per 360 deg on every task joint (docs/semantics.md 3);
+                                ///< 0 when n_d_joints holds one per joint
+  std::vector<int> n_d_joints;  ///< `n_d = [..]`: cells per 360 deg of each task joint, in joint
+                                ///< order (empty: n_d on every joint)
   double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
   ContainmentMode containment = ContainmentMode::kCertified;
   int split_depth = 4;          ///< certified: max bisection depth of undecided cells
   int n_t = 0;                  ///< time slices as the spec sets them (grid or --set); 0 = unset
+
+  /// Whether the spec gave one n_d per joint (reports then write n_d as a list).
+  bool byJoint() const { return !n_d_joints.empty(); }
+  /// Cells per 360 deg of each of `dims` task joints.
+  std::vector<int> cellsPerTurn(std::size_t dims) const {
+    return byJoint() ? n_d_joints : std::vector<int>(dims, n_d);
+  }
+  /// "n_d = 20" or "n_d = [20, 20, 12]", as messages name the lattice.
+  std::string ndText() const {
+    if (!byJoint()) return "n_d = " + std::to_string(n_d);
+    std::string s = "n_d = [";
+    for (std::size_t j = 0; j < n_d_joints.size(); ++j) {
+      s += (j ? ", " : "") + std::to_string(n_d_joints[j]);
+    }
+    return s + "]";
+  }
+  /// The largest n_d over the joints (n_d itself for a scalar).
+  int maxCellsPerTurn() const {
+    int m = n_d;
+    for (int n : n_d_joints) m = n > m ? n : m;
+    return m;
+  }
 };
 
 /// The spec's mode (docs/semantics.md 9 "When"): time-free (the reduction of section 2) or

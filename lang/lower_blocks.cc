@@ -82,7 +82,10 @@ Value SpecBuilder::lowerSettingValue(const Setting& s, const char* construct) {
 }
 
 std::optional<double> SpecBuilder::constantSetting(const Setting& s, const char* construct) {
-  const Value v = lowerSettingValue(s, construct);
+  return constantValue(s, lowerSettingValue(s, construct));
+}
+
+std::optional<double> SpecBuilder::constantValue(const Setting& s, const Value& v) {
   if (!v.ok()) return std::nullopt;
   double x = 0;
   if (!v.isScalar() || !dag_.isConstant(v.elem().node, &x)) {
@@ -361,10 +364,12 @@ void SpecBuilder::lowerGrid() {
         spec_.grid.origin = x;
         continue;
       }
-      const auto v = constantSetting(s, "a grid setting");
+      const Value value = lowerSettingValue(s, "a grid setting");
+      if (key == "n_d" && lowerNdList(s, value)) continue;
+      const auto v = constantValue(s, value);
       if (!v) continue;
       const bool is_nd = key == "n_d", is_nt = key == "n_t";
-      const double lo = is_nd || is_nt ? 1 : 0, hi = is_nd ? 100000 : is_nt ? 10000 : 30;
+      const double lo = is_nd || is_nt ? 1 : 0, hi = is_nd ? kMaxNd : is_nt ? 10000 : 30;
       if (*v != std::floor(*v) || *v < lo || *v > hi) {
         settingError(s, "'" + key + "' must be an integer " +
                                   (is_nd   ? "from 1 to 100000 (cells per 360 deg)"
@@ -381,6 +386,75 @@ void SpecBuilder::lowerGrid() {
       (is_nd ? spec_.grid.n_d : spec_.grid.split_depth) = static_cast<int>(*v);
     }
   }
+  if (set_n_d_) {  // `--set n_d=..` on a spec without a param n_d (checkOverrideNames)
+    spec_.grid.n_d = set_n_d_->size() == 1 && !set_n_d_list_ ? (*set_n_d_)[0] : 0;
+    spec_.grid.n_d_joints = set_n_d_list_ ? *set_n_d_ : std::vector<int>{};
+  }
+}
+
+std::string SpecBuilder::ndValueError(double v, int joint) const {
+  if (v == std::floor(v) && v >= 1 && v <= kMaxNd) return "";
+  return (joint < 0 ? std::string("'n_d' must be an integer from 1 to 100000 (cells per 360 deg)")
+                    : "n_d[" + std::to_string(joint + 1) +
+                          "] must be an integer from 1 to 100000 (cells per 360 deg of joint '" +
+                          spec_.joints[joint].name + "')") +
+         ", got " + formatNumber(v);
+}
+
+std::string SpecBuilder::ndCountError(std::size_t values) const {
+  if (values == spec_.joints.size()) return "";
+  std::string names;
+  for (const runtime::JointSpec& j : spec_.joints) names += (names.empty() ? "" : ", ") + j.name;
+  return "'n_d' gives " + std::to_string(values) + " value" + (values == 1 ? "" : "s") +
+         " but the spec has " + std::to_string(spec_.joints.size()) + " task joint" +
+         (spec_.joints.size() == 1 ? "" : "s") + " (" + names +
+         "): give one n_d per task joint, or one number for all";
+}
+
+// `n_d = [20, 20, 12]`: cells per 360 deg of each task joint (docs/semantics.md 3). False when
+// the value is not a list (the scalar path handles it); true once handled, errors included.
+bool SpecBuilder::lowerNdList(const Setting& s, const Value& v) {
+  if (!v.ok() || v.isScalar()) return false;  // a scalar (or its error) goes the common way
+  if (!v.isVector()) {
+    settingError(s, "'n_d' must be an integer or a vector of integers (one per task joint, e.g. "
+                    "[20, 20, 12]), got " + v.shapePhrase());
+    return true;
+  }
+  if (const std::string e = ndCountError(v.size()); !e.empty()) {
+    settingError(s, e);
+    return true;
+  }
+  // Errors at the element when the value is written as a literal vector.
+  const bool literal = s.value->kind == ExprKind::kVector && s.value->args.size() == v.size();
+  std::vector<int> n_d;
+  bool ok = true;
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const Elem& e = v.elems[j];
+    auto report = [&](const std::string& message) {
+      ok = false;
+      if (literal) {
+        error(s.value->arg(j).range, message);
+      } else {
+        settingError(s, message);
+      }
+    };
+    double x = 0;
+    if (!dag_.isConstant(e.node, &x)) {
+      report("n_d[" + std::to_string(j + 1) + "] must be a constant number");
+    } else if (e.dim == Dim::kAngle || e.dim == Dim::kLength) {
+      report("n_d[" + std::to_string(j + 1) + "] is a plain number (cells per 360 deg), not " +
+             dimPhrase(e.dim));
+    } else if (const std::string bad = ndValueError(x, static_cast<int>(j)); !bad.empty()) {
+      report(bad);
+    } else {
+      n_d.push_back(static_cast<int>(x));
+    }
+  }
+  if (ok) {
+    spec_.grid.n_d = 0;
+    spec_.grid.n_d_joints = std::move(n_d);
+  }
+  return true;
 }
 
 void SpecBuilder::lowerTask() {
@@ -453,8 +527,10 @@ void SpecBuilder::decideTimeMode() {
   }
   if (set_n_t_) spec_.grid.n_t = *set_n_t_;
   if (!time.extended) time.reason_where.clear();
-  // Decision (docs/semantics.md 9): n_t defaults to n_d.
-  time.n_t = time.extended ? (spec_.grid.n_t > 0 ? spec_.grid.n_t : spec_.grid.n_d) : 0;
+  // Decision (docs/semantics.md 9): n_t defaults to n_d; for a per-joint n_d, to the largest
+  // (the time axis as finely cut as the finest joint).
+  time.n_t = time.extended ? (spec_.grid.n_t > 0 ? spec_.grid.n_t : spec_.grid.maxCellsPerTurn())
+                           : 0;
 }
 
 // The task's outputs: the time-free reduction (util, phi at t = 0) or, time-extended, phi of

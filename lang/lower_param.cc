@@ -101,6 +101,12 @@ std::optional<ConstValue> Lowerer::overrideValue(const Symbol& sym, const ConstV
                 "'" + sym.name + "' is " + shape_of_declared.shapePhrase() +
                     ", but --set gives " + shape_of_given.shapePhrase());
     diags.note(env_.file, sym.range, "'" + sym.name + "' defined here");
+    if (sym.name == "n_d" && declared->kind == Value::Kind::kScalar &&
+        po.kind == Value::Kind::kVector) {
+      // The usual `param n_d = 20  grid { n_d = n_d }`: say how to get one n_d per joint.
+      diags.note(env_.file, sym.range, "for one n_d per task joint declare it as a vector "
+                                       "(param n_d = [..], one per task joint)");
+    }
     return std::nullopt;
   }
   for (std::size_t i = 0; i < po.numbers.size(); ++i) {

@@ -107,6 +107,12 @@ void SpecBuilder::checkOverrideNames() {
       set_n_t_ = static_cast<int>(po.numbers[0]);
       continue;
     }
+    if (name == "n_d" && !sym) {
+      // The lattice (docs/semantics.md 3), settable on a spec without a param n_d: one number
+      // for every joint (--set n_d=14) or one per task joint (--set 'n_d=[20,20,12]').
+      setNdOverride(po, f);
+      continue;
+    }
     if (sym) {
       diags_.error(f, po.name_range, "'" + name + "' is a " +
                                          (sym->kind == SymbolKind::kLet ? "let" : "def") +
@@ -125,6 +131,34 @@ void SpecBuilder::checkOverrideNames() {
                                     : "; did you mean '" + guess + "'?"));
     if (!guess.empty()) diags_.note(&file_, symbols_.find(guess)->range, "'" + guess + "' defined here");
   }
+}
+
+void SpecBuilder::setNdOverride(const ParsedOverride& po, const SourceFile* f) {
+  if (po.kind == Value::Kind::kMatrix) {
+    diags_.error(f, po.value_range, "n_d must be an integer or a vector of integers (one per "
+                                    "task joint, e.g. [20,20,12]), got a matrix");
+    return;
+  }
+  const bool list = po.kind == Value::Kind::kVector;
+  if (list) {
+    if (const std::string e = ndCountError(po.numbers.size()); !e.empty()) {
+      diags_.error(f, po.value_range, e);
+      return;
+    }
+  }
+  std::vector<int> n_d;
+  for (std::size_t j = 0; j < po.numbers.size(); ++j) {
+    std::string e = po.units[j] != Unit::kNone
+                        ? "n_d is a plain number (cells per 360 deg), not an angle"
+                        : ndValueError(po.numbers[j], list ? static_cast<int>(j) : -1);
+    if (!e.empty()) {
+      diags_.error(f, po.value_range, e);
+      return;
+    }
+    n_d.push_back(static_cast<int>(po.numbers[j]));
+  }
+  set_n_d_ = std::move(n_d);
+  set_n_d_list_ = list;
 }
 
 // Every param and let is lowered once even if unused, so its mistakes are reported.

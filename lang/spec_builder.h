@@ -19,6 +19,9 @@
 
 namespace lc::lang {
 
+/// The largest n_d (cells per 360 deg of a joint) a spec or --set may give.
+inline constexpr int kMaxNd = 100000;
+
 class SpecBuilder {
  public:
   /// `spec_dir`: the folder robot paths are relative to.
@@ -41,6 +44,17 @@ class SpecBuilder {
   void lowerJoints();
   void lowerSettings();
   void lowerGrid();
+  /// `n_d = [..]` (v, the setting's lowered value): false when v is a scalar or an error (the
+  /// common path reports it); true once handled, its errors included.
+  bool lowerNdList(const Setting& s, const Value& v);
+  /// The message for an n_d value that is not an integer in 1..kMaxNd ("" when it is one);
+  /// `joint` >= 0 names an element of a per-joint list.
+  std::string ndValueError(double v, int joint) const;
+  /// The message when a per-joint n_d has `values` values for another number of task joints.
+  std::string ndCountError(std::size_t values) const;
+  /// `--set n_d=..` on a spec without a param n_d: checks the value (errors at it) and keeps it
+  /// for lowerGrid, which lets it replace the grid's n_d.
+  void setNdOverride(const ParsedOverride& po, const SourceFile* f);
   void lowerTask();
   void decideTimeMode();
   void finishTask();
@@ -66,6 +80,8 @@ class SpecBuilder {
   Value lowerSettingValue(const Setting& s, const char* construct);
   /// A setting's value as a constant scalar (nullopt after an error); `what` names it.
   std::optional<double> constantSetting(const Setting& s, const char* construct);
+  /// The same for a value already lowered.
+  std::optional<double> constantValue(const Setting& s, const Value& v);
   std::optional<bool> boolSetting(const Setting& s);
   /// A setting's value as a constant angle (radians; a plain number is degrees), nullopt after
   /// a located error naming `kind` ("an angle (e.g. -180deg)").
@@ -121,6 +137,9 @@ class SpecBuilder {
   // The first fault literal that uses t (it makes the spec time-extended), and --set n_t.
   std::string fault_time_reason_, fault_time_where_;
   std::optional<int> set_n_t_;
+  // `--set n_d=..` on a spec without a param n_d: the number(s), and whether given as a list.
+  std::optional<std::vector<int>> set_n_d_;
+  bool set_n_d_list_ = false;
 
   std::vector<NodeId> outputs_;
   std::vector<std::string> output_names_;

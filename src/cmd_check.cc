@@ -55,7 +55,7 @@ std::string summary(const runtime::CompiledSpec& spec) {
   for (std::size_t i = 0; i < spec.faults.size() && i < 8; ++i) out << " " << spec.faults[i].name;
   if (spec.faults.size() > 8) out << " ...";
   out << "\n";
-  out << "  grid     n_d = " << spec.grid.n_d << ", "
+  out << "  grid     " << spec.grid.ndText() << ", "
       << (spec.grid.containment == runtime::ContainmentMode::kFast ? "fast" : "certified")
       << " containment, split depth " << spec.grid.split_depth << "\n";
   const runtime::TimeSpec& time = spec.time;

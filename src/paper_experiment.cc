@@ -141,8 +141,10 @@ PaperComparison comparePaperExperiment(const runtime::CompiledSpec& spec) {
                        : "the distance scale is " + fmtNumber(spec.report.distance_scale_mm) +
                              " mm, the paper's d_max = 1826");
   }
-  if (spec.grid.n_d != kNd || std::abs(spec.grid.origin + M_PI) > 1e-12) {
-    diff.push_back("the lattice is n_d = " + std::to_string(spec.grid.n_d) + ", origin " +
+  // One n_d for every joint, as the paper has: a per-joint n_d is another experiment even when
+  // its values are all 20.
+  if (spec.grid.byJoint() || spec.grid.n_d != kNd || std::abs(spec.grid.origin + M_PI) > 1e-12) {
+    diff.push_back("the lattice is " + spec.grid.ndText() + ", origin " +
                    fmtNumber(spec.grid.origin / kDeg) + " deg; the paper's n_d = 20 (470,400 "
                    "cells), origin -180");
   }

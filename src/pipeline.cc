@@ -138,7 +138,7 @@ runtime::StageResult checkMemory(const PipelineRun& run, const std::string& stag
   const uint64_t budget = run.options.max_memory_bytes;
   if (held <= budget && need <= budget - held) return {};
   return {runtime::StageStatus::kOutOfMemoryBudget,
-          stage + " at n_d = " + std::to_string(run.spec().grid.n_d) + " needs about " +
+          stage + " at " + run.spec().grid.ndText() + " needs about " +
               runtime::formatBytes(need) + " (" + breakdown + ") on top of the " +
               runtime::formatBytes(held) + " the earlier stages keep, over the memory budget of " +
               runtime::formatBytes(budget) + "; lower n_d or raise --max-memory"};
@@ -189,7 +189,7 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
 std::vector<std::string> plannedFiles(const PipelineRun& run) {
   std::vector<std::string> files = {"results.json"};
   if (run.spec().time.extended) {  // lcrun run only (runPipeline refuses the other commands)
-    files.push_back("recovery.lcrec");  // format version 3
+    files.push_back("recovery.lcrec");  // format version 5
     if (!run.spec().paths.empty()) {
       for (const char* f : {"ft_path.csv", "ji_path.csv", "fig4.svg", "time.svg"}) files.push_back(f);
     }
@@ -297,7 +297,7 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   };
   bool written = ok();
   if (spec.time.extended) {
-    // The recovery motions with the time axis (format version 3, docs/recovery_format.md).
+    // The recovery motions with the time axis (format version 5, docs/recovery_format.md).
     if (written) {
       const std::string data = runtime::encodeTimeRecoveryStore(spec, run->time.table, run->time.rec);
       store_bytes = data.size();

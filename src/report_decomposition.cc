@@ -31,19 +31,22 @@ nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
     params.push_back(std::move(j));
   }
   return {{"spec", {{"name", spec.name}, {"path", spec.source_path}, {"hash", hash}}},
-          {"n_d", spec.grid.n_d},
+          {"n_d", ndJson(spec.grid)},
           {"params", std::move(params)}};
+}
+
+nlohmann::json ndJson(const runtime::GridSpec& grid) {
+  return grid.byJoint() ? nlohmann::json(grid.n_d_joints) : nlohmann::json(grid.n_d);
 }
 
 nlohmann::json latticeJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice) {
   nlohmann::json axes = nlohmann::json::array();
-  const double width_deg = 360.0 / spec.grid.n_d;
   for (int j = 0; j < lattice.dims(); ++j) {
     const runtime::LatticeAxis& ax = lattice.axis(j);
     // Degrees from the lattice index (Lattice::planeDeg), so that round edges stay round.
     axes.push_back({{"joint", spec.joints[j].name},
-                    {"lo_deg", lattice.planeDeg(ax.k0)},
-                    {"width_deg", width_deg},
+                    {"lo_deg", lattice.planeDeg(j, ax.k0)},
+                    {"width_deg", 360.0 / ax.n_d},
                     {"count", ax.count},
                     {"k0", ax.k0},
                     {"origin_deg", lattice.originDeg()},

@@ -24,6 +24,10 @@ namespace lc::cli {
 /// The top of every results.json: {"spec": {"name", "path", "hash" (16 hex digits)}, "n_d"}.
 nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec);
 
+/// results.json's "n_d": the number the spec gives, or the list (one per task joint) of
+/// `grid { n_d = [..] }` (docs/semantics.md 3).
+nlohmann::json ndJson(const runtime::GridSpec& grid);
+
 /// results.json's "lattice" (time-free and time-extended runs alike): per task joint
 /// {"joint", "lo_deg", "width_deg", "count", "k0", "origin_deg", "wraps"} (wraps: a continuous
 /// joint, docs/semantics.md 3).

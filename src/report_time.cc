@@ -35,12 +35,17 @@ std::pair<runtime::CellId, int> endpoint(const TimeRun& r, const TimeStep& s) {
 }
 
 json timeJson(const runtime::CompiledSpec& spec, const TimeRun& r) {
-  const double width_deg = 360.0 / spec.grid.n_d;
+  // One cell width per slice (docs/semantics.md 9): one bound, or one per joint for a
+  // per-joint n_d.
+  json speed = json::array();
+  for (int j = 0; j < r.table.lattice.dims(); ++j) {
+    speed.push_back((360.0 / r.table.lattice.axis(j).n_d) / r.table.tau());
+  }
   return {{"mode", "time-extended"},
           {"n_t", r.table.n_t},
           {"tau", r.table.tau()},
           {"horizon", r.table.horizon},
-          {"speed_bound_deg_per_t", width_deg / r.table.tau()},
+          {"speed_bound_deg_per_t", spec.grid.byJoint() || speed.empty() ? speed : speed[0]},
           {"reason", spec.time.reason},
           {"reason_where", spec.time.reason_where},
           {"inside_per_slice", r.stats.inside_per_slice},

@@ -194,7 +194,7 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
   // angle falls in the cell grid.
   auto ticks = [&](int j, int n, bool horizontal) {
     const runtime::LatticeAxis& ax = lat.axis(j);
-    const double lo = lat.planeDeg(ax.k0), hi = lat.planeDeg(ax.k0 + n);
+    const double lo = lat.planeDeg(j, ax.k0), hi = lat.planeDeg(j, ax.k0 + n);
     const double step = roundDegreeStep(hi - lo);
     for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; ++k) {
       const double deg = k * step + 0.0;  // + 0.0: 0, not -0

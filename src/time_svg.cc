@@ -125,7 +125,7 @@ std::string timeSvg(const runtime::CompiledSpec& spec, const TimeRun& r) {
   const int every_q = std::max(1, nj / 6);
   for (int i = 0; i <= nj; i += every_q) {
     o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.4g</text>\n", kLeft - 6,
-              py(i) + 4, lat.planeDeg(lat.axis(j).k0 + i));
+              py(i) + 4, lat.planeDeg(j, lat.axis(j).k0 + i));
   }
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">t</text>\n", kLeft + kPlotW / 2,
             kTop + kPlotH + 40)

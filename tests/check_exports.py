@@ -36,7 +36,7 @@ ji_path.csv, and checks against docs/semantics.md:
   - cell centres in degrees are (origin * n_d + (2k + 1) * 180) / n_d exactly (round values
     stay round).
 A time-extended run (results.json has "time"; docs/semantics.md 9, docs/time.md) is checked from
-its cells.csv (one row per space-time cell), recovery.lcrec (format version 3), results.json
+its cells.csv (one row per space-time cell), recovery.lcrec (format version 5), results.json
 and the path files:
   - ids k * N + c, slice intervals k*T/n_t, statuses (also the file's), counts, inside cells
     per slice, tau, the speed bound;
@@ -113,10 +113,23 @@ def read_cells(outdir):
     return header, dims, cells
 
 
+def nd_per_joint(results):
+    """results.json's n_d as one value per task joint: a number (one n_d for every joint) or
+    the list of `grid { n_d = [..] }` (docs/semantics.md 3), which must have one per joint."""
+    n_d, dims = results["n_d"], len(results["lattice"])
+    if isinstance(n_d, list):
+        check(len(n_d) == dims and all(isinstance(n, int) and n >= 1 for n in n_d),
+              f"results.json n_d {n_d} for {dims} joints")
+        return n_d
+    check(isinstance(n_d, int) and n_d >= 1, f"results.json n_d {n_d}")
+    return [n_d] * dims
+
+
 def read_store_header(path, version):
     """The framing both versions share (docs/recovery_format.md): magic, version, size, spec
-    hash, the FNV-1a 64 checksum, the lattice header. Returns the bytes, the header and the
-    offset after the lattice's cell count."""
+    hash, the FNV-1a 64 checksum, the lattice header (version 4 or 5: one n_d per axis).
+    Returns the bytes, the header (its "n_d" a list, one per axis) and the offset after the
+    lattice's cell count."""
     data = open(path, "rb").read()
     check(data[:8] == b"LCREC\r\n\x1a", "recovery.lcrec: bad magic")
     got, _, size, spec_hash = struct.unpack_from("<IIQQ", data, 8)
@@ -128,18 +141,22 @@ def read_store_header(path, version):
         h ^= b
         h = (h * 0x100000001b3) & 0xFFFFFFFFFFFFFFFF
     check(struct.unpack_from("<Q", data, len(data) - 8)[0] == h, "recovery.lcrec: checksum")
-    n_d, dims = struct.unpack_from("<II", data, 32)
+    reserved, dims = struct.unpack_from("<II", data, 32)
+    check(reserved == 0, "recovery.lcrec: the reserved lattice word is not 0")
     (origin,) = struct.unpack_from("<d", data, 40)
     off = 48
     axes = []
     for _ in range(dims):
-        k0, count, flags, width, lo = struct.unpack_from("<qiidd", data, off)
+        k0, count, flags, n_d, zero, width, lo = struct.unpack_from("<qiiIIdd", data, off)
         check(flags in (0, 1), f"recovery.lcrec: axis flags {flags}")
-        axes.append({"k0": k0, "count": count, "width": width, "lo": lo, "wraps": flags == 1})
-        off += 32
+        check(zero == 0 and n_d >= 1, f"recovery.lcrec: axis n_d {n_d}, reserved {zero}")
+        check(abs(width - 2 * math.pi / n_d) <= 1e-15, f"recovery.lcrec: axis width {width}")
+        axes.append({"k0": k0, "count": count, "n_d": n_d, "width": width, "lo": lo,
+                     "wraps": flags == 1})
+        off += 40
     (n_cells,) = struct.unpack_from("<Q", data, off)
-    return data, {"n_d": n_d, "dims": dims, "origin": origin, "axes": axes, "n_cells": n_cells,
-                  "hash": spec_hash}, off + 8
+    return data, {"n_d": [a["n_d"] for a in axes], "dims": dims, "origin": origin, "axes": axes,
+                  "n_cells": n_cells, "hash": spec_hash}, off + 8
 
 
 def read_fault_identity(data, off):
@@ -155,7 +172,7 @@ def read_fault_identity(data, off):
 
 
 def read_store(path):
-    data, head, off = read_store_header(path, 2)
+    data, head, off = read_store_header(path, 4)
     n_cells = head["n_cells"]
     (n_faults,) = struct.unpack_from("<I", data, off)
     off += 4
@@ -379,10 +396,10 @@ def check_paths(cells, by_x, counts, results, outdir):
         check_trajectory(cells, results, outdir)
         return
     lattice = results["lattice"]
-    n_d = results["n_d"]
+    n_d = nd_per_joint(results)
 
     def centre_deg(x):  # (origin * n_d + (2k + 1) * 180) / n_d, k the absolute lattice index
-        return [(a["origin_deg"] * n_d + (2 * (a["k0"] + x[j]) + 1) * 180.0) / n_d
+        return [(a["origin_deg"] * n_d[j] + (2 * (a["k0"] + x[j]) + 1) * 180.0) / n_d[j]
                 for j, a in enumerate(lattice)]
 
     for name, key in (("ft_path.csv", "ft_path"), ("ji_path.csv", "ji_path")):
@@ -466,7 +483,7 @@ def check_trajectory(cells, results, outdir):
               "results.json says they were not")
         return
     lattice = results["lattice"]
-    n_d, n = results["n_d"], len(lattice)
+    n_d, n = nd_per_joint(results), len(lattice)
     by_id = {c["id"]: c for c in cells}
     ft_cells = {s["cell"] for s in results["ft_path"]}
     j = json.load(open(files[1]))
@@ -500,8 +517,8 @@ def check_trajectory(cells, results, outdir):
         c = by_id[cell]
         check(c["status"] == "inside", f"{what}: cell {cell} is not inside")
         for k, a in enumerate(lattice):
-            lo = (a["origin_deg"] * n_d + 2 * (a["k0"] + c["x"][k]) * 180.0) / n_d
-            hi = lo + 360.0 / n_d
+            lo = (a["origin_deg"] * n_d[k] + 2 * (a["k0"] + c["x"][k]) * 180.0) / n_d[k]
+            hi = lo + 360.0 / n_d[k]
             x = math.degrees(q[k])
             if a["wraps"]:
                 x -= 360.0 * round((x - (lo + hi) / 2) / 360.0)
@@ -642,10 +659,10 @@ END, VIOLATED, NOT_INSIDE = 0xFE, 0xFD, 0xFF
 
 
 def read_time_store(path, dims_expected):
-    """recovery.lcrec format version 3 (docs/recovery_format.md): the version 2 header (the
+    """recovery.lcrec format version 5 (docs/recovery_format.md): the version 4 header (the
     lattice), the time axis, the fault identities, then per space-time cell a status byte, a U
     code and one code per fault."""
-    data, head, off = read_store_header(path, 3)
+    data, head, off = read_store_header(path, 5)
     check(head["dims"] == dims_expected, "recovery.lcrec: dims")
     n_q = head["n_cells"]
     n_t, _, horizon, n_st, n_faults = struct.unpack_from("<IIdQI", data, off)
@@ -788,7 +805,8 @@ def main_time(outdir, results):
     st = read_time_store(f"{outdir}/recovery.lcrec", dims)
     check(st["hash"] == int(results["spec"]["hash"], 16), "recovery.lcrec spec hash")
     check(st["n_t"] == n_t and st["horizon"] == horizon, "recovery.lcrec time axis")
-    check(st["n_d"] == results["n_d"], "recovery.lcrec n_d")
+    n_d = nd_per_joint(results)
+    check(st["n_d"] == n_d, f"recovery.lcrec n_d {st['n_d']}, results.json {n_d}")
     store_bytes = os.path.getsize(f"{outdir}/recovery.lcrec")
     check(results["recovery_stage"]["store_bytes"] == store_bytes,
           f"recovery_stage.store_bytes {results['recovery_stage']['store_bytes']}, file {store_bytes}")
@@ -800,13 +818,18 @@ def main_time(outdir, results):
     for j, (a, s) in enumerate(zip(lattice, st["axes"])):
         check(a["count"] == s["count"] and a["k0"] == s["k0"] and a["wraps"] == s["wraps"] and
               abs(a["lo_deg"] - math.degrees(s["lo"])) <= 1e-9 and
-              abs(a["width_deg"] - 360.0 / results["n_d"]) <= 1e-12,
+              abs(a["width_deg"] - 360.0 / n_d[j]) <= 1e-12,
               f"lattice joint {j + 1}: results.json {a}, recovery.lcrec {s}")
     n_q = math.prod(counts)
     check(n_q == st["n_q"] == results["cells"]["q_cells"], "q-cell count")
     check(len(cells) == n_q * n_t == results["cells"]["space_time_cells"], "cells.csv rows")
-    check(math.isclose(time["speed_bound_deg_per_t"], (360.0 / results["n_d"]) / time["tau"],
-                       rel_tol=1e-12), "speed bound")
+    # One cell width per slice (docs/semantics.md 9): one bound, or a list for a per-joint n_d.
+    speed = time["speed_bound_deg_per_t"]
+    want = [(360.0 / n) / time["tau"] for n in n_d]
+    check(isinstance(speed, list) == isinstance(results["n_d"], list), "speed bound's shape")
+    check(all(math.isclose(a, b, rel_tol=1e-12)
+              for a, b in zip(speed if isinstance(speed, list) else [speed] * dims, want)) and
+          (not isinstance(speed, list) or len(speed) == dims), f"speed bound {speed}")
     t_lo = lambda k: k * horizon / n_t  # slice edges k*T/n_t (docs/time.md)
     t_hi = lambda k: (k + 1) * horizon / n_t
     by_key = {}
@@ -914,7 +937,7 @@ def check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fa
         return tuple(reversed(x))
 
     def centre_deg(x):
-        return [(st["origin"] * deg * st["n_d"] + (2 * (a["k0"] + x[j]) + 1) * 180.0) / st["n_d"]
+        return [(st["origin"] * deg * a["n_d"] + (2 * (a["k0"] + x[j]) + 1) * 180.0) / a["n_d"]
                 for j, a in enumerate(axes)]
 
     def endpoint(w, x, k):
@@ -1059,9 +1082,12 @@ def main(outdir):
     counts = [a["count"] for a in results["lattice"]]
     check(len(counts) == dims, "lattice dims")
     WRAPS[:] = [a["wraps"] for a in results["lattice"]]
+    n_d = nd_per_joint(results)
     for j, a in enumerate(results["lattice"]):
-        check(not a["wraps"] or a["count"] == results["n_d"],
+        check(not a["wraps"] or a["count"] == n_d[j],
               f"joint {j + 1} wraps but holds {a['count']} cells, not n_d")
+        check(a["width_deg"] == 360.0 / n_d[j], f"joint {j + 1}: width {a['width_deg']} deg, "
+              f"n_d {n_d[j]}")
     check(len(cells) == math.prod(counts), "cells.csv rows")
     check([c["id"] for c in cells] == list(range(len(cells))), "cell ids")
     by_x = {c["x"]: c for c in cells}

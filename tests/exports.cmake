@@ -7,11 +7,16 @@ set(LC_EXPORT_CASES
     "planar2r_dmax|specs/planar2r_dmax.lc"
     "planar3r_reach|specs/planar3r_reach.lc"
     "planar3r_continuous|specs/planar3r_continuous.lc"
+    # One n_d per joint (docs/semantics.md 3): the spec's list, one given with --set, and the
+    # same spec time-extended.
+    "planar3r_per_joint|specs/planar3r_per_joint.lc"
+    "planar3r_per_joint_set|specs/planar3r_per_joint.lc|--set|n_d=[6,12,4]"
+    "planar3r_per_joint_t4|specs/planar3r_per_joint.lc|--set|n_t=4"
     "puma560_n8|specs/puma560.lc|--set|n_d=8"
     "puma560_reachable_n8|specs/puma560_reachable.lc|--set|n_d=8"
     "puma560_faults_n8|specs/puma560_faults.lc|--set|n_d=8"
     "puma560_obstacle_n8_fast|specs/puma560_obstacle.lc|--set|n_d=8|--containment|fast"
-    # Time-extended runs (docs/time.md): recovery.lcrec format version 3, cells over q x t.
+    # Time-extended runs (docs/time.md): recovery.lcrec format version 5, cells over q x t.
     "planar2r_time_window|specs/planar2r_time_window.lc"
     "planar3r_deadline_n8|specs/planar3r_deadline.lc|--set|n_d=8"
     "puma560_moving_obstacle_n6_t4|specs/puma560_moving_obstacle.lc|--set|n_d=6|--set|n_t=4")

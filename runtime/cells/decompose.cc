@@ -168,9 +168,26 @@ bool DecomposeOptions::IsValid(std::string* error) const {
   return true;
 }
 
+StageResult checkGrid(const CompiledSpec& spec) {
+  const GridSpec& g = spec.grid;
+  if (!g.byJoint()) {
+    if (g.n_d >= 1) return {};
+    return {StageStatus::kError, "n_d must be at least 1 (got " + std::to_string(g.n_d) + ")"};
+  }
+  if (g.n_d_joints.size() != spec.joints.size()) {
+    return {StageStatus::kError, g.ndText() + " gives " + std::to_string(g.n_d_joints.size()) +
+                                     " values for " + std::to_string(spec.joints.size()) +
+                                     " task joints"};
+  }
+  for (int n : g.n_d_joints) {
+    if (n < 1) return {StageStatus::kError, "every n_d must be at least 1 (" + g.ndText() + ")"};
+  }
+  return {};
+}
+
 DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads) {
   DecomposeEstimate e;
-  const Lattice lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
+  const Lattice lattice(spec.joints, spec.grid);
   uint64_t cells = 1;
   for (int j = 0; j < lattice.dims(); ++j) {
     if (__builtin_mul_overflow(cells, static_cast<uint64_t>(lattice.axis(j).count), &cells)) {
@@ -199,13 +216,11 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   if (!options.IsValid(&invalid) || !utilOptions(options).IsValid(&invalid)) {
     return {StageStatus::kError, "decomposition: " + invalid};
   }
-  if (spec.grid.n_d < 1) {
-    return {StageStatus::kError, "n_d must be at least 1 (got " + std::to_string(spec.grid.n_d) + ")"};
-  }
+  if (StageResult bad = checkGrid(spec); !bad.ok()) return bad;
   stats->estimate = estimateDecomposition(spec, control.threads);
   const DecomposeEstimate& e = stats->estimate;
-  const Lattice lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
-  const std::string n_d = "n_d = " + std::to_string(spec.grid.n_d);
+  const Lattice lattice(spec.joints, spec.grid);
+  const std::string n_d = spec.grid.ndText();
   if (e.cells_overflow || e.cells > kMaxCells) {
     return {StageStatus::kOutOfMemoryBudget,
             n_d + " gives " + (e.cells_overflow ? std::string("more than 2^64") : std::to_string(e.cells)) +

@@ -75,6 +75,12 @@ struct DecomposeEstimate {
 /// Resident bytes per cell of the CellTable (status + util_lo + util_hi).
 inline constexpr uint64_t kCellTableBytesPerCell = 1 + 8 + 8;
 
+/// kError unless spec.grid describes a lattice: n_d >= 1, or (a per-joint n_d) one value >= 1
+/// per task joint. The front end refuses the rest with located errors; this guards specs built
+/// in code. The estimate and the stages below assume it passed.
+StageResult checkGrid(const CompiledSpec& spec);
+
+/// The cells and bytes the decomposition of spec's lattice needs (spec.grid passed checkGrid).
 DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads);
 
 struct DecomposeStats {

@@ -12,9 +12,13 @@ namespace {
 constexpr double kLatticeSlack = 1e-9;
 }  // namespace
 
-Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin) {
-  const double width = 2.0 * M_PI / n_d;
-  n_d_ = n_d;
+Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin)
+    : Lattice(joints, std::vector<int>(joints.size(), n_d), origin) {}
+
+Lattice::Lattice(const std::vector<JointSpec>& joints, const GridSpec& grid)
+    : Lattice(joints, grid.cellsPerTurn(joints.size()), grid.origin) {}
+
+Lattice::Lattice(const std::vector<JointSpec>& joints, std::span<const int> n_d, double origin) {
   // The origin is held in radians: its degree value is snapped to 1e-9 deg to undo the
   // conversion's rounding (-180, not -180.00000000000003).
   const double deg = origin * (180.0 / M_PI);
@@ -25,11 +29,13 @@ Lattice::Lattice(const std::vector<JointSpec>& joints, int n_d, double origin) {
   total_ = 1;
   for (std::size_t j = 0; j < joints.size(); ++j) {
     LatticeAxis& ax = axes_[j];
+    ax.n_d = n_d[j];
+    const double width = 2.0 * M_PI / ax.n_d;
     if (joints[j].continuous) {
       // One whole turn from the first lattice point at or above -pi: n_d cells, whatever the
       // origin (the joint has no limits to trim them).
       ax.k0 = static_cast<int64_t>(std::ceil((-M_PI - origin) / width - kLatticeSlack));
-      ax.count = n_d;
+      ax.count = ax.n_d;
       ax.wraps = true;
     } else {
       const double k_first = std::ceil((joints[j].lo - origin) / width - kLatticeSlack);
@@ -97,12 +103,14 @@ void Lattice::centre(CellId c, std::span<double> out) const {
 void Lattice::centreDeg(CellId c, std::span<double> out) const {
   for (std::size_t j = 0; j < axes_.size(); ++j) {
     const double k = static_cast<double>(axes_[j].k0 + coord(c, static_cast<int>(j)));
-    out[j] = (origin_deg_ * n_d_ + (2 * k + 1) * 180.0) / n_d_;
+    const double n = axes_[j].n_d;
+    out[j] = (origin_deg_ * n + (2 * k + 1) * 180.0) / n;
   }
 }
 
-double Lattice::planeDeg(int64_t k) const {
-  return (origin_deg_ * n_d_ + static_cast<double>(k) * 360.0) / n_d_;
+double Lattice::planeDeg(int j, int64_t k) const {
+  const double n = axes_[j].n_d;
+  return (origin_deg_ * n + static_cast<double>(k) * 360.0) / n;
 }
 
 CellId Lattice::containing(std::span<const double> q) const {

@@ -1,11 +1,12 @@
 #pragma once
-// The lattice of cells over joint space (docs/semantics.md 3, paper 4.1). On every task joint the
-// lattice points are origin + k*w, w = 2*pi/n_d, k any integer; a cell is a product of lattice
+// The lattice of cells over joint space (docs/semantics.md 3, paper 4.1). On task joint j the
+// lattice points are origin + k*w_j, w_j = 2*pi/n_d_j, k any integer (n_d_j = n_d on every joint
+// unless the spec gives one per joint, `grid { n_d = [..] }`); a cell is a product of lattice
 // intervals and exists only if it lies entirely inside the joint limits. The cells in the
 // limits therefore form a box of counts[0] x ... x counts[n-1] cells; a cell's id is its
 // mixed-radix index with joint 1 most significant (the last joint varies fastest).
 //
-// A continuous joint (JointSpec::continuous) has no limits: its axis holds the n_d cells of one
+// A continuous joint (JointSpec::continuous) has no limits: its axis holds the n_d_j cells of one
 // turn starting at the first lattice point at or above -pi, and it wraps: the last cell and the
 // first are face neighbours (docs/semantics.md 3, "full turns"), and a point is reduced modulo
 // the turn before it is located.
@@ -24,17 +25,23 @@ inline constexpr CellId kNoCell = 0xffffffffu;
 
 struct LatticeAxis {
   int64_t k0 = 0;     ///< lattice index of the lowest cell in the limits
+  int32_t n_d = 0;    ///< cells per 360 deg along this joint
   int32_t count = 0;  ///< cells along this joint (0 if the limits hold no whole cell)
   double lo = 0;      ///< lower edge of the lowest cell, radians = origin + k0 * width
-  double width = 0;   ///< radians
+  double width = 0;   ///< radians = 2 pi / n_d
   bool wraps = false; ///< a continuous joint: cell count-1 and cell 0 are face neighbours
 };
 
 class Lattice {
  public:
   Lattice() = default;
-  /// Lattice of the spec's joints for n_d cells per 360 deg with the given origin (radians).
+  /// Lattice of the spec's joints for n_d cells per 360 deg on every joint with the given origin
+  /// (radians).
   Lattice(const std::vector<JointSpec>& joints, int n_d, double origin);
+  /// The same with n_d[j] cells per 360 deg on joint j (one value per joint, each >= 1).
+  Lattice(const std::vector<JointSpec>& joints, std::span<const int> n_d, double origin);
+  /// The spec's lattice: its joints, grid.n_d (or grid.n_d_joints) and grid.origin.
+  Lattice(const std::vector<JointSpec>& joints, const GridSpec& grid);
 
   int dims() const { return static_cast<int>(axes_.size()); }
   const LatticeAxis& axis(int j) const { return axes_[j]; }
@@ -63,11 +70,11 @@ class Lattice {
   void box(CellId c, std::span<Interval> out) const;
   void centre(CellId c, std::span<double> out) const;
   /// The centre in degrees, computed from the lattice index so that round values stay round:
-  /// (origin_deg * n_d + (2k + 1) * 180) / n_d with one rounding (k the absolute index), e.g.
-  /// 165, not 164.99999999999997 (for reports; the runtime works in radians).
+  /// (origin_deg * n_d_j + (2k + 1) * 180) / n_d_j with one rounding (k the absolute index),
+  /// e.g. 165, not 164.99999999999997 (for reports; the runtime works in radians).
   void centreDeg(CellId c, std::span<double> out) const;
-  /// The lattice plane origin + k * 360deg / n_d in degrees, rounded the same way.
-  double planeDeg(int64_t k) const;
+  /// The lattice plane origin + k * 360deg / n_d_j of joint j in degrees, rounded the same way.
+  double planeDeg(int j, int64_t k) const;
   /// The lattice origin in degrees (snapped to a multiple of 1e-9 deg when within 1e-9 of it,
   /// so that -pi gives -180).
   double originDeg() const { return origin_deg_; }
@@ -80,7 +87,6 @@ class Lattice {
   std::vector<LatticeAxis> axes_;
   std::vector<uint64_t> stride_;
   uint64_t total_ = 0;
-  int n_d_ = 0;
   double origin_deg_ = 0;
 };
 

@@ -59,7 +59,7 @@ CellId codeTarget(const Lattice& lat, CellId c, uint8_t code) {
 
 void encodeHeader(const CompiledSpec& spec, const Lattice& lattice, const RecoveryResult& result,
                   ByteWriter* w) {
-  store::beginFile(kRecoveryFormatVersion, spec.hash, spec.grid.n_d, spec.grid.origin, lattice, w);
+  store::beginFile(kRecoveryFormatVersion, spec.hash, spec.grid.origin, lattice, w);
   w->put<uint32_t>(static_cast<uint32_t>(spec.faults.size()));
   for (std::size_t f = 0; f < spec.faults.size(); ++f) {
     const FaultRecovery& fr = result.faults[f];
@@ -211,14 +211,13 @@ StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
   store::FileHeader header;
   ByteReader r({}, 0);
   if (StageResult e = store::openFile(bytes, name, &header, &r); !e.ok()) return e;
-  if (header.version != kRecoveryFormatVersion) {
+  if (!store::isTimeFreeVersion(header.version)) {
     return fail(what + " holds a time-extended run (format version " +
                 std::to_string(header.version) +
                 "): it answers at a time, so give one (lcrun query ... --t T)");
   }
   *out = RecoveryStore{};
   out->spec_hash = header.spec_hash;
-  out->n_d = header.n_d;
   out->origin = header.origin;
   out->lattice = std::move(header.lattice);
   std::vector<uint64_t> n_targets;

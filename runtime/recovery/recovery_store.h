@@ -22,7 +22,8 @@
 
 namespace lc::runtime {
 
-/// Version 2: code 0xFD (a static fault violates the task at once, L = 0; docs/semantics.md 4).
+/// Version 4: code 0xFD (a static fault violates the task at once, L = 0; docs/semantics.md 4;
+/// since version 2) and one n_d per lattice axis (version 2 files are read too).
 inline constexpr uint32_t kRecoveryFormatVersion = store::kTimeFreeVersion;
 inline constexpr uint8_t kCodeViolated = 0xFD;
 inline constexpr uint8_t kCodeTarget = 0xFE;
@@ -52,8 +53,7 @@ struct StoredPath {
 class RecoveryStore {
  public:
   uint64_t spec_hash = 0;
-  int n_d = 0;
-  double origin = 0;  ///< radians
+  double origin = 0;  ///< radians (each axis's n_d is in the lattice)
   Lattice lattice;
   std::vector<StoredFault> faults;
   uint64_t file_bytes = 0;    ///< size of the file it was decoded from
@@ -80,7 +80,7 @@ uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
 /// Parses and validates bytes; `name` (the path) is used in messages, e.g.
 /// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
 /// "'...' checksum mismatch: the file is corrupted". kError on any failure, also on a sound
-/// version 3 file ("'...' holds a time-extended run (format version 3): it answers at a time,
+/// version 5 (or 3) file ("'...' holds a time-extended run (format version 5): it answers at a time,
 /// so give one (lcrun query ... --t T)"; runtime/time/time_store.h reads those).
 StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
                                 RecoveryStore* out);

@@ -33,7 +33,10 @@ namespace {
 
 constexpr char kMagic[8] = {'L', 'C', 'R', 'E', 'C', '\r', '\n', '\x1a'};
 
-bool knownVersion(uint32_t v) { return v == kTimeFreeVersion || v == kTimeExtendedVersion; }
+bool knownVersion(uint32_t v) { return isTimeFreeVersion(v) || isTimeExtendedVersion(v); }
+
+/// Whether the lattice header of version v has one n_d per axis (versions 4 and 5).
+bool ndPerAxis(uint32_t v) { return v == kTimeFreeVersion || v == kTimeExtendedVersion; }
 
 /// Magic, version and the size the preamble states against the file's size `file_bytes`:
 /// `head` holds the file's first bytes (at least kPreambleBytes when the file has them).
@@ -52,8 +55,10 @@ StageResult checkPreamble(std::string_view head, uint64_t file_bytes, const std:
   const auto size = r.get<uint64_t>();
   if (!knownVersion(*version)) {
     return fail(what + " has format version " + std::to_string(*version) +
-                "; this lcrun reads versions " + std::to_string(kTimeFreeVersion) +
-                " (time-free) and " + std::to_string(kTimeExtendedVersion) +
+                "; this lcrun reads versions " + std::to_string(kTimeFreeVersion) + " and " +
+                std::to_string(kTimeFreeVersionOneNd) + " (time-free) and " +
+                std::to_string(kTimeExtendedVersion) + " and " +
+                std::to_string(kTimeExtendedVersionOneNd) +
                 " (time-extended) (rerun lcrun recover or lcrun run)");
   }
   if (file_bytes < size) {
@@ -67,20 +72,29 @@ StageResult checkPreamble(std::string_view head, uint64_t file_bytes, const std:
   return {};
 }
 
-/// The lattice stored in the header, rebuilt and compared axis by axis.
+/// The lattice stored in the header, rebuilt and compared axis by axis. Versions 2 and 3 hold
+/// one n_d for every axis, versions 4 and 5 one per axis (the header word is then reserved).
 StageResult decodeLattice(ByteReader* r, const std::string& what, FileHeader* out) {
-  out->n_d = static_cast<int>(r->get<uint32_t>());
+  const bool per_axis = ndPerAxis(out->version);
+  const auto n_d_all = static_cast<int64_t>(r->get<uint32_t>());
   const auto dims = r->get<uint32_t>();
   out->origin = r->get<double>();
-  if (!r->ok() || out->n_d <= 0 || dims == 0 || dims > 126) {
+  if (!r->ok() || (per_axis ? n_d_all != 0 : n_d_all <= 0 || n_d_all > 0x7fffffff) ||
+      dims == 0 || dims > 126) {
     return fail(what + " is corrupted: bad lattice header");
   }
   std::vector<LatticeAxis> axes(dims);
   std::vector<JointSpec> joints(dims);
+  std::vector<int> n_d(dims, static_cast<int>(n_d_all));
   for (uint32_t j = 0; j < dims; ++j) {
     axes[j].k0 = r->get<int64_t>();
     axes[j].count = r->get<int32_t>();
     const auto flags = r->get<int32_t>();
+    if (per_axis) {
+      const auto n = r->get<uint32_t>();
+      if (r->get<uint32_t>() != 0 || n == 0 || n > 0x7fffffffu) r->invalidate();
+      n_d[j] = static_cast<int>(n);
+    }
     axes[j].width = r->get<double>();
     axes[j].lo = r->get<double>();
     if ((flags & ~kAxisWraps) != 0) r->invalidate();
@@ -90,7 +104,7 @@ StageResult decodeLattice(ByteReader* r, const std::string& what, FileHeader* ou
   }
   const auto cells = r->get<uint64_t>();
   if (!r->ok()) return fail(what + " is corrupted: bad lattice header");
-  out->lattice = Lattice(joints, out->n_d, out->origin);
+  out->lattice = Lattice(joints, n_d, out->origin);
   for (uint32_t j = 0; j < dims; ++j) {
     const LatticeAxis& ax = out->lattice.axis(static_cast<int>(j));
     if (ax.k0 != axes[j].k0 || ax.count != axes[j].count || ax.wraps != axes[j].wraps ||
@@ -158,14 +172,17 @@ std::string quoted(const std::string& name) { return "'" + name + "'"; }
 
 StageResult fail(std::string message) { return {StageStatus::kError, std::move(message)}; }
 
-void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
-               const Lattice& lattice, ByteWriter* w) {
+void beginFile(uint32_t version, uint64_t spec_hash, double origin, const Lattice& lattice,
+               ByteWriter* w) {
+  const bool per_axis = ndPerAxis(version);
   w->putBytes(kMagic, sizeof kMagic);
   w->put<uint32_t>(version);
   w->put<uint32_t>(0);  // reserved
   w->put<uint64_t>(0);  // file size, patched by finishFile
   w->put<uint64_t>(spec_hash);
-  w->put<uint32_t>(static_cast<uint32_t>(n_d));
+  // Reserved (0) where each axis has its n_d; the one n_d of the older versions.
+  w->put<uint32_t>(per_axis || lattice.dims() == 0 ? 0u
+                                                   : static_cast<uint32_t>(lattice.axis(0).n_d));
   w->put<uint32_t>(static_cast<uint32_t>(lattice.dims()));
   w->put<double>(origin);
   for (int j = 0; j < lattice.dims(); ++j) {
@@ -173,6 +190,10 @@ void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
     w->put<int64_t>(ax.k0);
     w->put<int32_t>(ax.count);
     w->put<int32_t>(ax.wraps ? kAxisWraps : 0);  // flags
+    if (per_axis) {
+      w->put<uint32_t>(static_cast<uint32_t>(ax.n_d));
+      w->put<uint32_t>(0);  // reserved
+    }
     w->put<double>(ax.width);
     w->put<double>(ax.lo);
   }

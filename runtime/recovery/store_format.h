@@ -2,9 +2,10 @@
 // The framing every version of the recovery file shares (docs/recovery_format.md): the 24-byte
 // preamble (magic, version, reserved, file size), the spec hash, the lattice header, the fault
 // identities (kind, name, frozen joints) and the trailing FNV-1a 64 checksum; bounds-checked
-// little-endian reads and writes; reading a file without blocking. Version 2 (time-free,
-// recovery_store.h) and version 3 (time-extended, runtime/time/time_store.h) add their own
-// bodies between the header and the checksum.
+// little-endian reads and writes; reading a file without blocking. Version 4 (time-free,
+// recovery_store.h) and version 5 (time-extended, runtime/time/time_store.h) add their own
+// bodies between the header and the checksum. Versions 2 and 3 are the same with one n_d for
+// every axis in the lattice header (before `grid { n_d = [..] }`); they are still read.
 
 #include <cstdint>
 #include <cstring>
@@ -27,8 +28,16 @@ uint64_t fnv1a64(std::string_view bytes, uint64_t state = kFnv1a64Offset);
 
 namespace lc::runtime::store {
 
-inline constexpr uint32_t kTimeFreeVersion = 2;      ///< recovery_store.h
-inline constexpr uint32_t kTimeExtendedVersion = 3;  ///< runtime/time/time_store.h
+inline constexpr uint32_t kTimeFreeVersion = 4;      ///< recovery_store.h
+inline constexpr uint32_t kTimeExtendedVersion = 5;  ///< runtime/time/time_store.h
+/// The versions before per-joint n_d: the same bodies, one n_d in the lattice header for every
+/// axis (32-byte axis records). Read, never written by lcrun (beginFile writes them for tests).
+inline constexpr uint32_t kTimeFreeVersionOneNd = 2;
+inline constexpr uint32_t kTimeExtendedVersionOneNd = 3;
+inline bool isTimeFreeVersion(uint32_t v) { return v == kTimeFreeVersion || v == kTimeFreeVersionOneNd; }
+inline bool isTimeExtendedVersion(uint32_t v) {
+  return v == kTimeExtendedVersion || v == kTimeExtendedVersionOneNd;
+}
 inline constexpr std::size_t kPreambleBytes = 24;    ///< magic, version, reserved, file size
 /// The per-axis flags word of the lattice header (written 0 and ignored before continuous
 /// joints): bit 0 marks a wrapping axis, a continuous joint whose first and last cells are face
@@ -98,10 +107,12 @@ class ByteReader {
 std::string quoted(const std::string& name);
 StageResult fail(std::string message);
 
-/// Preamble (the size patched by finishFile), spec hash and the lattice header:
-/// n_d, dims, origin, per axis (k0, count, flags, width, lo), cell count.
-void beginFile(uint32_t version, uint64_t spec_hash, int n_d, double origin,
-               const Lattice& lattice, ByteWriter* w);
+/// Preamble (the size patched by finishFile), spec hash and the lattice header: u32 0
+/// (reserved), dims, origin, per axis (k0, count, flags, n_d, reserved, width, lo), cell count.
+/// For the versions before per-joint n_d (tests only): u32 n_d, dims, origin, per axis (k0,
+/// count, flags, width, lo), cell count, the lattice's axis 0 giving n_d.
+void beginFile(uint32_t version, uint64_t spec_hash, double origin, const Lattice& lattice,
+               ByteWriter* w);
 /// Patches the file size into the preamble and appends the checksum; returns the bytes.
 std::string finishFile(ByteWriter* w);
 
@@ -116,7 +127,6 @@ bool getFaultIdentity(ByteReader* r, int dims, std::string* name, FaultSpec::Kin
 struct FileHeader {
   uint32_t version = 0;
   uint64_t spec_hash = 0;
-  int n_d = 0;
   double origin = 0;
   Lattice lattice;
 };
@@ -124,8 +134,8 @@ struct FileHeader {
 /// Checks the envelope (magic, a known version, size, checksum) and decodes the header up to
 /// the end of the lattice; `r` is left just after it, bounded by the body (checksum excluded).
 /// Messages name the file: "'F' is truncated: expected N bytes, found M", "'F' checksum
-/// mismatch: the file is corrupted", "'F' has format version 7; this lcrun reads versions 2
-/// (time-free) and 3 (time-extended) (rerun lcrun)".
+/// mismatch: the file is corrupted", "'F' has format version 7; this lcrun reads versions 4
+/// and 2 (time-free) and 5 and 3 (time-extended) (rerun lcrun recover or lcrun run)".
 StageResult openFile(std::string_view bytes, const std::string& name, FileHeader* header,
                      ByteReader* r);
 

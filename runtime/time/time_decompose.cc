@@ -309,11 +309,11 @@ uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells) 
 }
 
 StageResult checkTimeBudget(const CompiledSpec& spec, uint64_t max_memory_bytes, int threads) {
+  if (StageResult bad = checkGrid(spec); !bad.ok()) return bad;
   const DecomposeEstimate e = estimateDecomposition(spec, threads);
   bool overflow = false;
   const uint64_t cells = spaceTimeCells(spec, &overflow);
-  const std::string grid = "n_d = " + std::to_string(spec.grid.n_d) +
-                           ", n_t = " + std::to_string(spec.time.n_t);
+  const std::string grid = spec.grid.ndText() + ", n_t = " + std::to_string(spec.time.n_t);
   if (e.cells_overflow || e.cells > kMaxQCells || overflow) {
     return {StageStatus::kOutOfMemoryBudget,
             grid + " gives more space-time cells than lcrun can address (" +
@@ -348,7 +348,7 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
     return r;
   }
   TimeTable table;
-  table.lattice = Lattice(spec.joints, spec.grid.n_d, spec.grid.origin);
+  table.lattice = Lattice(spec.joints, spec.grid);
   table.n_t = spec.time.n_t;
   table.horizon = spec.horizon;
   std::vector<ThreadTally> tallies;

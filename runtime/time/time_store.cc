@@ -34,8 +34,7 @@ void putCodes(const TimeTable& table, const SliceRecursion& rec, ByteWriter* w) 
 
 uint64_t headerBytes(const CompiledSpec& spec, const Lattice& lattice) {
   ByteWriter w;
-  store::beginFile(store::kTimeExtendedVersion, spec.hash, spec.grid.n_d, spec.grid.origin,
-                   lattice, &w);
+  store::beginFile(store::kTimeExtendedVersion, spec.hash, spec.grid.origin, lattice, &w);
   for (const FaultSpec& f : spec.faults) store::putFaultIdentity(f, &w);
   // n_t, reserved, horizon, space-time cells, fault count; per fault its violated count.
   return w.bytes().size() + 4 + 4 + 8 + 8 + 4 + 8 * spec.faults.size();
@@ -55,8 +54,7 @@ std::string encodeTimeRecoveryStore(const CompiledSpec& spec, const TimeTable& t
   }
   ByteWriter w;
   w.bytes().reserve(timeRecoveryStoreBytes(spec, table));
-  store::beginFile(store::kTimeExtendedVersion, spec.hash, spec.grid.n_d, spec.grid.origin,
-                   table.lattice, &w);
+  store::beginFile(store::kTimeExtendedVersion, spec.hash, spec.grid.origin, table.lattice, &w);
   w.put<uint32_t>(static_cast<uint32_t>(table.n_t));
   w.put<uint32_t>(0);  // reserved
   w.put<double>(table.horizon);
@@ -154,13 +152,12 @@ StageResult decodeTimeRecoveryStore(std::string_view bytes, const std::string& n
   store::FileHeader header;
   ByteReader r({}, 0);
   if (StageResult e = store::openFile(bytes, name, &header, &r); !e.ok()) return e;
-  if (header.version != store::kTimeExtendedVersion) {
+  if (!store::isTimeExtendedVersion(header.version)) {
     return fail(what + " holds a time-free run (format version " +
                 std::to_string(header.version) + "): it has no time axis, query it without --t");
   }
   *out = TimeRecoveryStore{};
   out->spec_hash = header.spec_hash;
-  out->n_d = header.n_d;
   out->origin = header.origin;
   out->lattice = std::move(header.lattice);
   out->n_t = static_cast<int>(r.get<uint32_t>());

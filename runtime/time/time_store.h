@@ -1,13 +1,14 @@
 #pragma once
 // The stored recovery motions of a time-extended run (docs/semantics.md 9): recovery file
-// format version 3 (docs/recovery_format.md), the framing of version 2 (the preamble, spec
-// hash, lattice header, fault identities and checksum of runtime/recovery/store_format.h) with
+// format version 5 (docs/recovery_format.md; version 3 before per-joint n_d, still read), the
+// framing of version 4 (the preamble, spec hash, lattice header, fault identities and checksum
+// of runtime/recovery/store_format.h) with
 // a time axis: n_t and the horizon T (slice k = [k*T/n_t, (k+1)*T/n_t]), then per space-time
 // cell (ids slice-major, k * N + c as time_table.h) one status byte, one U next-hop code and
 // one next-hop code per fault. The last slice a motion reaches (U, L) is not stored: it is the
 // slice where following the codes ends, recomputed on load in one backward pass.
 //
-// Like version 2 the runtime returns bytes and never writes files; loading validates the
+// Like version 4 the runtime returns bytes and never writes files; loading validates the
 // structure (every hop one slice later, to a cell of the region, along a joint the fault
 // leaves free) and recomputes no verdict.
 
@@ -24,7 +25,7 @@
 
 namespace lc::runtime {
 
-/// Codes of a version 3 file besides the move codes of slice_recursion.h (0 stay, 1 + 2*j +
+/// Codes of a version 5 (and 3) file besides the move codes of slice_recursion.h (0 stay, 1 + 2*j +
 /// (dir > 0) a step along joint j): the motion ends here (its last slice), a static fault
 /// violates the task at once here (L = 0), not in the region (not inside the task).
 inline constexpr uint8_t kTimeCodeEnd = 0xFE;
@@ -52,8 +53,7 @@ struct TimeStoredPath {
 class TimeRecoveryStore {
  public:
   uint64_t spec_hash = 0;
-  int n_d = 0;
-  double origin = 0;  ///< radians
+  double origin = 0;  ///< radians (each axis's n_d is in the lattice)
   Lattice lattice;
   int n_t = 0;
   double horizon = 0;              ///< T
@@ -90,8 +90,8 @@ std::string encodeTimeRecoveryStore(const CompiledSpec& spec, const TimeTable& t
 /// The exact size encodeTimeRecoveryStore's bytes will have (the write phase's memory guard).
 uint64_t timeRecoveryStoreBytes(const CompiledSpec& spec, const TimeTable& table);
 
-/// Parses and validates; messages name the file as decodeRecoveryStore's do. A sound version 2
-/// file is refused: "'F' holds a time-free run (format version 2): it has no time axis, query
+/// Parses and validates; messages name the file as decodeRecoveryStore's do. A sound version 4
+/// (or 2) file is refused: "'F' holds a time-free run (format version 4): it has no time axis, query
 /// it without --t".
 StageResult decodeTimeRecoveryStore(std::string_view bytes, const std::string& name,
                                     TimeRecoveryStore* out);

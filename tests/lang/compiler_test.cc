@@ -296,6 +296,46 @@ TEST(Compiler, GridSettingsAndOutput) {
   EXPECT_TRUE(r.spec.output.export_cells);
 }
 
+// grid { n_d = [..] }: one n_d per task joint (docs/semantics.md 3), from a literal, a vector
+// param or --set; a scalar stays a scalar.
+TEST(Compiler, NdPerJoint) {
+  const std::string task = "task { q[1] <= 100 }\n";
+  CompileResult r = compile(kPumaHeader + task + "grid { n_d = [20, 20, 20, 12, 12] }\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_TRUE(r.spec.grid.byJoint());
+  EXPECT_EQ(r.spec.grid.n_d_joints, (std::vector<int>{20, 20, 20, 12, 12}));
+  EXPECT_EQ(r.spec.grid.n_d, 0);
+  EXPECT_EQ(r.spec.grid.ndText(), "n_d = [20, 20, 20, 12, 12]");
+  EXPECT_EQ(r.spec.grid.cellsPerTurn(5), (std::vector<int>{20, 20, 20, 12, 12}));
+  // A vector param, set from the command line.
+  const std::string with_param = kPumaHeader + "param n_d = [20, 20, 20, 12, 12]\n" + task +
+                                 "grid { n_d = n_d }\n";
+  r = compile(with_param, {"n_d=[10, 10, 8, 6, 6]"});
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.grid.n_d_joints, (std::vector<int>{10, 10, 8, 6, 6}));
+  // --set n_d on a spec without a param n_d replaces the grid's n_d, scalar or list.
+  r = compile(kPumaHeader + task + "grid { n_d = 20 }\n", {"n_d=[8, 8, 8, 4, 4]"});
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.grid.n_d_joints, (std::vector<int>{8, 8, 8, 4, 4}));
+  r = compile(kPumaHeader + task + "grid { n_d = [20, 20, 20, 12, 12] }\n", {"n_d=14"});
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_FALSE(r.spec.grid.byJoint());
+  EXPECT_EQ(r.spec.grid.n_d, 14);
+  r = compile(kPumaHeader + task, {"n_d=[6, 6, 6, 6, 6]"});
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.grid.n_d_joints, (std::vector<int>(5, 6)));  // a list even when all equal
+  // The scalar form is untouched.
+  r = compile(kPumaHeader + task + "grid { n_d = 16 }\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_FALSE(r.spec.grid.byJoint());
+  EXPECT_EQ(r.spec.grid.n_d, 16);
+  EXPECT_EQ(r.spec.grid.ndText(), "n_d = 16");
+  // The spec hash follows the list.
+  const CompileResult a = compile(kPumaHeader + task + "grid { n_d = [20, 20, 20, 12, 12] }\n");
+  const CompileResult b = compile(kPumaHeader + task + "grid { n_d = [20, 20, 20, 12, 10] }\n");
+  EXPECT_NE(a.spec.hash, b.spec.hash);
+}
+
 TEST(Compiler, OriginsNameTheSource) {
   const CompileResult r = compile(kPumaHeader + "task { sqrt(q[1] / 1deg) <= 10 }\n");
   ASSERT_TRUE(r.ok()) << joined(r);

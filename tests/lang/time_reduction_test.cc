@@ -85,6 +85,19 @@ TEST(TimeMode, NonlinearTimeMakesTheSpecTimeExtended) {
   EXPECT_EQ(lit.time, runtime::Formula::TimeUse::kVarying);
 }
 
+// Decision (docs/semantics.md 9): with one n_d per joint, n_t defaults to the largest.
+TEST(TimeMode, NtDefaultsToTheLargestPerJointNd) {
+  CompileResult r = compile(kPumaHeader + "task { q[1] / 1deg >= t * t }\n"
+                                          "grid { n_d = [8, 14, 10, 6, 6] }\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_TRUE(r.spec.time.extended);
+  EXPECT_EQ(r.spec.time.n_t, 14);
+  r = compile(kPumaHeader + "task { q[1] / 1deg >= t * t }\n"
+                            "grid { n_d = [8, 14, 10, 6, 6]  n_t = 5 }\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  EXPECT_EQ(r.spec.time.n_t, 5);
+}
+
 TEST(TimeMode, LowerBoundOnTimeMakesTheSpecTimeExtended) {
   const CompileResult r = compile(kPumaHeader + "task { q[1] / 1deg <= t }\n");
   ASSERT_TRUE(r.ok()) << joined(r);

@@ -50,14 +50,13 @@ inline void setOutside(CellTable* t, CellId c) {
 }
 
 /// Random statuses (inside with probability p_inside, else outside or unknown) and utilities
-/// drawn from a few levels so that ties (several targets per component) are common.
-/// Joints listed in `continuous` wrap and hold 12 cells (n_d = 12).
-inline CellTable randomTable(const std::vector<int>& counts, double p_inside, uint32_t seed,
-                             const std::vector<int>& continuous = {}) {
+/// drawn from a few levels so that ties (several targets per component) are common, on the
+/// given lattice.
+inline CellTable randomTable(const Lattice& lattice, double p_inside, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::uniform_int_distribution<int> level(0, 5);
-  CellTable t = allInside(boxLattice(counts, 12, continuous));
+  CellTable t = allInside(lattice);
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     if (unit(rng) >= p_inside) {
       setOutside(&t, c);
@@ -70,6 +69,13 @@ inline CellTable randomTable(const std::vector<int>& counts, double p_inside, ui
     t.util_lo[c] = hi - 0.3 * unit(rng);
   }
   return t;
+}
+
+/// The same on boxLattice(counts, 12, continuous): joints listed in `continuous` wrap and hold
+/// 12 cells (n_d = 12).
+inline CellTable randomTable(const std::vector<int>& counts, double p_inside, uint32_t seed,
+                             const std::vector<int>& continuous = {}) {
+  return randomTable(boxLattice(counts, 12, continuous), p_inside, seed);
 }
 
 }  // namespace lc::runtime::testing

@@ -30,7 +30,7 @@ inline std::vector<BadInputCase> storeCases() {
        .expect = {"lcrun: error: '{dir}/out/recovery.lcrec' is not an lcrun recovery file (bad magic)"}},
       {.name = "store_truncated_half", .spec = kBaseSpec, .setup = recover,
        .edits = {{file, truncateTo(0.5)}}, .args = query({}),
-       .expect = {"lcrun: error: '{dir}/out/recovery.lcrec' is truncated: expected 470 bytes, found 235"}},
+       .expect = {"lcrun: error: '{dir}/out/recovery.lcrec' is truncated: expected 486 bytes, found 243"}},
       {.name = "store_corrupted_middle", .spec = kBaseSpec, .setup = recover,
        .edits = {{file, flipByte(0.5)}}, .args = query({}),
        .expect = {"lcrun: error: '{dir}/out/recovery.lcrec' checksum mismatch: the file is corrupted"}},

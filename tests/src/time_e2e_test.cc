@@ -79,7 +79,7 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
   EXPECT_EQ(cells.rfind("id,k,t_lo,t_hi,x1,x2,status,U,Lw,worst_fault,L_frozen(1),L_frozen(2),perf\n", 0), 0u)
       << cells.substr(0, 120);
   EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 1440);
-  EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 3
+  EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 5
 }
 
 // The folder is one set like a time-free run's (docs/outputs.md): manifest.json lists every

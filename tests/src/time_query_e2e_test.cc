@@ -1,4 +1,4 @@
-// End to end: `lcrun run` on the time-extended specs writes recovery.lcrec (format version 3)
+// End to end: `lcrun run` on the time-extended specs writes recovery.lcrec (format version 5)
 // and `lcrun query OUT --at Q --t T --fault F` answers from it; checked against the same
 // pipeline run in memory (compile, decomposeTime, computeTimeRecovery) for random space-time
 // cells; bad times, a file of the other mode, damaged and foreign files are refused clearly.
@@ -180,7 +180,7 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   // A time-extended file answers only at a time.
   r = query(*f, {"--at", "60,15", "--fault", "frozen(1)"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("holds a time-extended run (format version 3): it answers at a time, so "
+  EXPECT_NE(r.err.find("holds a time-extended run (format version 5): it answers at a time, so "
                        "give one (lcrun query ... --t T)"),
             std::string::npos) << r.err;
   // A space-time cell that is not inside: q2 = 105 deg breaks |q2| <= 95.
@@ -198,7 +198,7 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   r = runLcrun({"query", free_out, "--at", "0,0,0", "--t", "0.5", "--fault", "frozen(1)"},
                free_dir.path());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("holds a time-free run (format version 2): it has no time axis, query it "
+  EXPECT_NE(r.err.find("holds a time-free run (format version 4): it has no time axis, query it "
                        "without --t"),
             std::string::npos) << r.err;
 }

@@ -36,7 +36,7 @@ TEST(Lattice, CentresInDegreesStayRound) {
     lat.centreDeg(c, deg);
     EXPECT_EQ(deg[0], -172.5 + 15.0 * c) << c;
   }
-  EXPECT_EQ(lat.planeDeg(lat.axis(0).k0 + 12), 0.0);
+  EXPECT_EQ(lat.planeDeg(0, lat.axis(0).k0 + 12), 0.0);
   EXPECT_EQ(lat.originDeg(), -180.0);
 }
 
@@ -143,6 +143,53 @@ TEST(Lattice, ContinuousJointCellsFollowTheOriginAndSmallTurns) {
   EXPECT_EQ(one.axis(0).count, 1);
   EXPECT_EQ(one.neighbour(0, 0, -1), kNoCell);
   EXPECT_EQ(one.neighbour(0, 0, +1), kNoCell);
+}
+
+// grid { n_d = [..] } (docs/semantics.md 3): each joint has its own planes origin + k*360/n_d_j.
+TEST(Lattice, OneNdPerJoint) {
+  // Planar 2R over two full turns of limits: n_d = [4, 6] gives 4 x 6 = 24 cells of 90 x 60 deg.
+  const std::vector<JointSpec> turn = {{"a", 0, -M_PI, M_PI}, {"b", 1, -M_PI, M_PI}};
+  Lattice lat(turn, std::vector<int>{4, 6}, -M_PI);
+  EXPECT_EQ(lat.axis(0).count, 4);
+  EXPECT_EQ(lat.axis(1).count, 6);
+  EXPECT_EQ(lat.cellCount64(), 24u);
+  EXPECT_EQ(lat.axis(0).n_d, 4);
+  EXPECT_EQ(lat.axis(1).n_d, 6);
+  std::vector<double> deg(2);
+  lat.centreDeg(lat.id(std::vector<int32_t>{1, 4}), deg);
+  EXPECT_EQ(deg[0], -45.0);  // [-90, 0]
+  EXPECT_EQ(deg[1], 90.0);   // [60, 120]
+  EXPECT_EQ(lat.planeDeg(0, 1), -90.0);
+  EXPECT_EQ(lat.planeDeg(1, 1), -120.0);
+  EXPECT_EQ(lat.containing(std::vector<double>{10 * kDeg, -130 * kDeg}),
+            lat.id(std::vector<int32_t>{2, 0}));
+  // Limits cut each axis by its own width: [-100, 100] deg holds 2 cells of 90 deg ([-90, 0],
+  // [0, 90]), 2 of 60 deg ([-60, 0], [0, 60]) and 6 of 30 deg ([-90, 90]): 24 cells.
+  const std::vector<JointSpec> cut = {{"a", 0, -100 * kDeg, 100 * kDeg},
+                                      {"b", 1, -100 * kDeg, 100 * kDeg},
+                                      {"c", 2, -100 * kDeg, 100 * kDeg}};
+  Lattice small(cut, std::vector<int>{4, 6, 12}, -M_PI);
+  EXPECT_EQ(small.axis(0).count, 2);
+  EXPECT_EQ(small.axis(1).count, 2);
+  EXPECT_EQ(small.axis(2).count, 6);  // 30 deg cells in [-90, 90]
+  EXPECT_EQ(small.cellCount64(), 24u);
+  EXPECT_NEAR(small.axis(2).lo / kDeg, -90, 1e-9);
+  // A continuous joint holds its own n_d cells of one turn and wraps; with the origin moved
+  // to -175 deg every joint's planes pass through it.
+  const std::vector<JointSpec> wrap = {{"base", 0, -M_PI, M_PI, true}, {"b", 1, -M_PI, M_PI}};
+  Lattice w(wrap, std::vector<int>{8, 3}, -175 * kDeg);
+  EXPECT_EQ(w.axis(0).count, 8);
+  EXPECT_TRUE(w.axis(0).wraps);
+  EXPECT_NEAR(w.axis(0).lo / kDeg, -175, 1e-9);
+  EXPECT_EQ(w.axis(1).count, 2);  // [-175, -55], [-55, 65]; [65, 185] passes the limit
+  EXPECT_EQ(w.neighbour(w.id(std::vector<int32_t>{7, 1}), 0, +1), w.id(std::vector<int32_t>{0, 1}));
+  // The same lattice as one n_d when every joint has it.
+  Lattice same(turn, std::vector<int>{6, 6}, -M_PI), one(turn, 6, -M_PI);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(same.axis(j).width, one.axis(j).width);
+    EXPECT_EQ(same.axis(j).lo, one.axis(j).lo);
+    EXPECT_EQ(same.axis(j).count, one.axis(j).count);
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "runtime/recovery/recovery.h"
 #include "tests/runtime/recovery_fixtures.h"
+#include "tests/runtime/store_versions.h"
 
 namespace lc::runtime {
 namespace {
@@ -60,7 +61,7 @@ TEST(RecoveryStore, RoundTripsEveryFault) {
   const StageResult r = decodeRecoveryStore(bytes, "mem", &store);
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(store.spec_hash, f.spec.hash);
-  EXPECT_EQ(store.n_d, 12);
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(store.lattice.axis(j).n_d, 12) << j;
   EXPECT_EQ(store.lattice.cellCount64(), f.table.lattice.cellCount64());
   ASSERT_EQ(store.faults.size(), 3u);
   EXPECT_EQ(store.faults[1].name, "frozen(1,3)");
@@ -159,6 +160,68 @@ TEST(RecoveryStore, RoundTripsStepsAcrossTheSeam) {
   fixChecksum(&unknown);
   EXPECT_NE(decodeRecoveryStore(unknown, "f", &store).message.find("bad lattice header"),
             std::string::npos);
+}
+
+// grid { n_d = [12, 8, 6] } (docs/semantics.md 3): 30, 45 and 60 deg cells, the last joint a
+// full turn; each axis keeps its own n_d through the file (format version 4).
+TEST(RecoveryStore, KeepsOneNdPerJoint) {
+  const std::vector<JointSpec> joints = {{"a", 0, -M_PI, 0},            // 6 cells of 30 deg
+                                         {"b", 1, -M_PI, M_PI / 2},     // 6 cells of 45 deg
+                                         {"c", 2, -M_PI, M_PI, true}};  // 6 cells of 60 deg
+  Fixture f;
+  f.table = randomTable(Lattice(joints, std::vector<int>{12, 8, 6}, -M_PI), 0.8, 21);
+  ASSERT_EQ(f.table.lattice.cellCount(), 216u);
+  f.spec.hash = 42;
+  f.spec.grid.n_d = 0;
+  f.spec.grid.n_d_joints = {12, 8, 6};
+  f.spec.faults = {{"frozen(1)", FaultSpec::Kind::kFrozen, {0}, {}, ""},
+                   {"frozen(3)", FaultSpec::Kind::kFrozen, {2}, {}, ""}};
+  RunControl rc;
+  f.result.faults.resize(2);
+  for (int w = 0; w < 2; ++w) {
+    ASSERT_TRUE(recoverFrozen(f.table, f.spec.faults[w].frozen, rc, &f.result.faults[w]).ok());
+  }
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  RecoveryStore store;
+  ASSERT_TRUE(decodeRecoveryStore(bytes, "mem", &store).ok());
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(store.lattice.axis(j).n_d, (std::vector<int>{12, 8, 6})[j]) << j;
+    EXPECT_EQ(store.lattice.axis(j).count, 6) << j;
+    EXPECT_EQ(store.lattice.axis(j).width, f.table.lattice.axis(j).width) << j;
+  }
+  EXPECT_TRUE(store.lattice.axis(2).wraps);
+  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.result.faults[w].next) << w;
+  // The header word where versions 2 and 3 kept the one n_d is reserved now.
+  std::string word = bytes;
+  word[32] = 12;
+  fixChecksum(&word);
+  EXPECT_NE(decodeRecoveryStore(word, "f", &store).message.find("bad lattice header"),
+            std::string::npos);
+  // An axis n_d that does not give its width (axis 2's n_d, at 48 + 40 + 16, from 8 to 9).
+  std::string other = bytes;
+  ASSERT_EQ(other[48 + 40 + 16], 8);
+  other[48 + 40 + 16] = 9;
+  fixChecksum(&other);
+  EXPECT_EQ(decodeRecoveryStore(other, "f", &store).message,
+            "'f' is corrupted: its lattice axis 2 does not match n_d and the origin");
+}
+
+// Files of version 2 (one n_d for every axis, before per-joint n_d) are still read.
+TEST(RecoveryStore, ReadsVersion2) {
+  const Fixture f = makeFixture(4);
+  const std::string v4 = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  const std::string v2 = testing::asOneNdVersion(v4, 2);
+  EXPECT_EQ(v2.size(), v4.size() - 8 * 4);
+  RecoveryStore a, b;
+  ASSERT_TRUE(decodeRecoveryStore(v4, "mem", &a).ok());
+  const StageResult r = decodeRecoveryStore(v2, "mem", &b);
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_EQ(b.lattice.axis(j).n_d, 12);
+    EXPECT_EQ(b.lattice.axis(j).k0, a.lattice.axis(j).k0);
+    EXPECT_EQ(b.lattice.axis(j).count, a.lattice.axis(j).count);
+  }
+  for (int w = 0; w < 3; ++w) EXPECT_EQ(b.expand(w).next, a.expand(w).next) << w;
 }
 
 TEST(RecoveryStore, FaultNamesIgnoreSpaces) {

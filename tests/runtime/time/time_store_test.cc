@@ -1,4 +1,4 @@
-// The stored recovery motions of a time-extended run (format version 3): round trip against
+// The stored recovery motions of a time-extended run (format version 5): round trip against
 // the in-memory recursions on random grids, paths by next hops, slices of a time, and refusal
 // of damaged, truncated, foreign and time-free files.
 #include "runtime/time/time_store.h"
@@ -11,6 +11,7 @@
 
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/recovery/store_format.h"
+#include "tests/runtime/store_versions.h"
 
 namespace lc::runtime {
 namespace {
@@ -24,16 +25,18 @@ struct Fixture {
 };
 
 /// A random 3-joint grid of 4-6 cells per joint, 5 slices, ~75 % inside, some unknown; faults
-/// frozen(2), frozen(1,3) and a static one whose region drops every seventh inside cell.
-Fixture makeFixture(uint32_t seed) {
+/// frozen(2), frozen(1,3) and a static one whose region drops every seventh inside cell. The
+/// lattice has n_d = 6, or n_d[j] cells per turn on joint j when `n_d` is given.
+Fixture makeFixture(uint32_t seed, const std::vector<int>& n_d = {}) {
   std::mt19937 rng(seed);
   Fixture f;
   std::vector<JointSpec> joints;
+  const std::vector<int> per_joint = n_d.empty() ? std::vector<int>(3, 6) : n_d;
   for (int j = 0; j < 3; ++j) {
     const int cells = std::uniform_int_distribution<int>(4, 6)(rng);
-    joints.push_back({"q", j, -kPi, -kPi + cells * kPi / 3});
+    joints.push_back({"q", j, -kPi, -kPi + cells * 2 * kPi / per_joint[j]});
   }
-  f.table.lattice = Lattice(joints, 6, -kPi);
+  f.table.lattice = Lattice(joints, per_joint, -kPi);
   f.table.n_t = 5;
   f.table.horizon = 1.0;
   std::uniform_int_distribution<int> pick(0, 99);
@@ -43,7 +46,8 @@ Fixture makeFixture(uint32_t seed) {
     s = v < 75 ? CellStatus::kInside : v < 90 ? CellStatus::kOutside : CellStatus::kUnknown;
   }
   f.spec.hash = 0x1234abcd5678ef90ull;
-  f.spec.grid.n_d = 6;
+  f.spec.grid.n_d = n_d.empty() ? 6 : 0;
+  f.spec.grid.n_d_joints = n_d;
   f.spec.grid.origin = -kPi;
   f.spec.faults = {{"frozen(2)", FaultSpec::Kind::kFrozen, {1}, {}, ""},
                    {"frozen(1,3)", FaultSpec::Kind::kFrozen, {0, 2}, {}, ""},
@@ -81,8 +85,9 @@ void fixChecksum(std::string* bytes) {
 }
 
 TEST(TimeStore, RoundTripsEveryRecursionAndPath) {
-  for (uint32_t seed : {1u, 2u, 3u, 4u}) {
-    const Fixture f = makeFixture(seed);
+  for (uint32_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    // Seed 5: one n_d per joint (grid { n_d = [6, 8, 4] }), each axis keeps its own.
+    const Fixture f = seed == 5 ? makeFixture(seed, {6, 8, 4}) : makeFixture(seed);
     const std::string bytes = encodeTimeRecoveryStore(f.spec, f.table, f.rec);
     EXPECT_EQ(bytes.size(), timeRecoveryStoreBytes(f.spec, f.table));
     TimeRecoveryStore st;
@@ -94,6 +99,10 @@ TEST(TimeStore, RoundTripsEveryRecursionAndPath) {
     EXPECT_EQ(st.status, f.table.status);
     EXPECT_EQ(st.file_bytes, bytes.size());
     EXPECT_EQ(st.file_fnv1a64, fnv1a64(bytes));
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(st.lattice.axis(j).n_d, f.table.lattice.axis(j).n_d) << j;
+      EXPECT_EQ(st.lattice.axis(j).count, f.table.lattice.axis(j).count) << j;
+    }
     ASSERT_EQ(st.faults.size(), 3u);
     EXPECT_EQ(st.faults[1].name, "frozen(1,3)");
     EXPECT_EQ(st.faults[1].frozen, (std::vector<int>{0, 2}));
@@ -132,6 +141,20 @@ TEST(TimeStore, RoundTripsEveryRecursionAndPath) {
   }
 }
 
+// Version 3 files (one n_d for every axis, before per-joint n_d) are still read.
+TEST(TimeStore, ReadsVersion3) {
+  const Fixture f = makeFixture(6);
+  const std::string v5 = encodeTimeRecoveryStore(f.spec, f.table, f.rec);
+  TimeRecoveryStore a, b;
+  ASSERT_TRUE(decodeTimeRecoveryStore(v5, "mem", &a).ok());
+  const StageResult r = decodeTimeRecoveryStore(testing::asOneNdVersion(v5, 3), "mem", &b);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(b.lattice.axis(1).n_d, 6);
+  EXPECT_EQ(b.status, a.status);
+  EXPECT_EQ(b.U.last, a.U.last);
+  for (int w = 0; w < 3; ++w) EXPECT_EQ(b.faults[w].last, a.faults[w].last) << w;
+}
+
 TEST(TimeStore, SliceOfATime) {
   TimeRecoveryStore st;
   st.n_t = 10;
@@ -166,8 +189,8 @@ TEST(TimeStore, RefusesDamagedTruncatedAndForeignFiles) {
   std::string v9 = good;
   v9[8] = 9;
   fixChecksum(&v9);
-  EXPECT_NE(message(v9).find("has format version 9; this lcrun reads versions 2 (time-free) and "
-                             "3 (time-extended)"),
+  EXPECT_NE(message(v9).find("has format version 9; this lcrun reads versions 4 and 2 "
+                             "(time-free) and 5 and 3 (time-extended)"),
             std::string::npos);
   // Behind a valid checksum: a move along a frozen joint, off the region, a bad status.
   const std::size_t body = good.size() - 8 - f.table.size() * 5;  // status, U, 3 faults
@@ -202,7 +225,7 @@ TEST(TimeStore, EachVersionRefusesTheOther) {
   const std::string time_bytes = encodeTimeRecoveryStore(f.spec, f.table, f.rec);
   RecoveryStore v2;
   EXPECT_EQ(decodeRecoveryStore(time_bytes, "r.lcrec", &v2).message,
-            "'r.lcrec' holds a time-extended run (format version 3): it answers at a time, so "
+            "'r.lcrec' holds a time-extended run (format version 5): it answers at a time, so "
             "give one (lcrun query ... --t T)");
   // A time-free file: an empty recovery of the same lattice (no faults).
   CompiledSpec spec = f.spec;
@@ -210,7 +233,7 @@ TEST(TimeStore, EachVersionRefusesTheOther) {
   const std::string free_bytes = encodeRecoveryStore(spec, f.table.lattice, RecoveryResult{});
   TimeRecoveryStore st;
   EXPECT_EQ(decodeTimeRecoveryStore(free_bytes, "r.lcrec", &st).message,
-            "'r.lcrec' holds a time-free run (format version 2): it has no time axis, query it "
+            "'r.lcrec' holds a time-free run (format version 4): it has no time axis, query it "
             "without --t");
 }
 
