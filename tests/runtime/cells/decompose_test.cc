@@ -185,6 +185,42 @@ TEST(Decompose, MemoryGuardRefusesWithFigures) {
   EXPECT_NE(r.message.find("100000 x 100000"), std::string::npos) << r.message;
 }
 
+// One n_d per joint (docs/semantics.md 3): the hand count with joint 1 cut into n1 cells and
+// joint 2 into n2, each q2 cell of its own width inside iff it lies in +-95 deg; and a grid
+// that does not describe a lattice is refused before anything runs.
+TEST(Decompose, PerJointNdCountsByHand) {
+  for (const auto& [n1, n2] : {std::pair{4, 6}, std::pair{12, 24}, std::pair{36, 8}}) {
+    CompiledSpec spec = reachSpec(0, ContainmentMode::kCertified);
+    spec.grid.n_d_joints = {n1, n2};
+    CellTable table;
+    DecomposeStats stats;
+    RunControl control;
+    ASSERT_TRUE(decompose(spec, optionsFor(spec), control, &table, &stats).ok());
+    EXPECT_EQ(stats.in_limits, static_cast<uint64_t>(n1) * n2);
+    // analyticInside(n) = (q2 cells inside at n) * n.
+    EXPECT_EQ(stats.inside, analyticInside(n2) / n2 * n1) << n1 << " x " << n2;
+    EXPECT_EQ(table.lattice.axis(0).n_d, n1);
+    EXPECT_EQ(table.lattice.axis(1).n_d, n2);
+  }
+  // By hand for [4, 6]: 60 deg q2 cells, [-60, 0] and [0, 60] in +-95: 4 x 2 = 8 of 24.
+  EXPECT_EQ(analyticInside(6) / 6 * 4, 8u);
+  CompiledSpec bad = reachSpec(0, ContainmentMode::kCertified);
+  CellTable table;
+  DecomposeStats stats;
+  RunControl control;
+  bad.grid.n_d_joints = {12, 12, 12};
+  StageResult r = decompose(bad, optionsFor(bad), control, &table, &stats);
+  EXPECT_EQ(r.status, StageStatus::kError);
+  EXPECT_EQ(r.message, "n_d = [12, 12, 12] gives 3 values for 2 task joints");
+  bad.grid.n_d_joints = {12, 0};
+  r = decompose(bad, optionsFor(bad), control, &table, &stats);
+  EXPECT_EQ(r.message, "every n_d must be at least 1 (n_d = [12, 0])");
+  bad.grid.n_d_joints.clear();  // n_d = 0 without a list
+  r = decompose(bad, optionsFor(bad), control, &table, &stats);
+  EXPECT_EQ(r.message, "n_d must be at least 1 (got 0)");
+  EXPECT_TRUE(table.status.empty());
+}
+
 TEST(Decompose, StopRequestLeavesNothing) {
   const CompiledSpec spec = reachSpec(24, ContainmentMode::kCertified);
   std::atomic<bool> cancel{true};
