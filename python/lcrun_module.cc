@@ -630,7 +630,13 @@ PYBIND11_MODULE(lcrun, m) {
       .def_property_readonly("joints", [](const Spec& s) { return lc::python::jointNames(s.spec()); },
                              "task joint names")
       .def_property_readonly("faults", [](const Spec& s) { return lc::python::faultNames(s.spec()); })
-      .def_property_readonly("n_d", [](const Spec& s) { return s.spec().grid.n_d; })
+      .def_property_readonly(
+          "n_d",
+          [](const Spec& s) -> py::object {
+            const lc::runtime::GridSpec& g = s.spec().grid;
+            return g.byJoint() ? py::cast(g.n_d_joints) : py::cast(g.n_d);
+          },
+          "cells per 360 deg: a number, or a list (one per task joint) for grid { n_d = [..] }")
       .def_property_readonly("time_extended", [](const Spec& s) { return s.spec().time.extended; })
       .def_property_readonly("warnings",
                              [](const Spec& s) {

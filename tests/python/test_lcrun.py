@@ -92,6 +92,15 @@ def test_compile_reads_the_spec_and_its_overrides(faults_spec):
     assert "planar3r_faults" in repr(faults_spec)
 
 
+def test_n_d_per_joint_is_a_list():
+    # grid { n_d = [..] } (docs/semantics.md 3): one n_d per task joint, also through set=.
+    per_joint = os.path.join(ROOT, "specs", "planar3r_per_joint.lc")
+    assert lcrun.compile(per_joint).n_d == [8, 12, 6]
+    assert lcrun.compile(per_joint, set={"n_d": [4, 6, 6]}).n_d == [4, 6, 6]
+    with pytest.raises(lcrun.Error, match="vector of 3, but --set gives a vector of 2"):
+        lcrun.compile(per_joint, set={"n_d": [4, 6]})
+
+
 def test_set_values_are_written_as_the_language_reads_them():
     assert lcrun.compile(FAULTS, set={"n_d": 8.0}).n_d == 8
     assert lcrun.compile(FAULTS, set={"n_d": "6"}).n_d == 6
