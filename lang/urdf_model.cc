@@ -287,15 +287,35 @@ void UrdfLoader::reportUrdfdomError(const std::vector<std::string>& messages) {
 
 /// Every link must hang below the root: links that are not form a loop among themselves
 /// (liburdfdom finds the root as the one link without a parent and looks no further).
-/// checkSingleParents refuses such loops from the XML first; this stays as the check on what
-/// liburdfdom built.
+/// And no link may be reached twice from the root: liburdfdom links a child below every joint
+/// that names it, so a link reached twice is the child of two joints (a self-loop is one of
+/// them), and every walk down the tree after this one relies on there being none.
+/// checkSingleParents refuses both from the XML first; this stays as the check on what
+/// liburdfdom built, because liburdfdom reads the XML with TinyXML-2 and the locations come from
+/// TinyXML 1: on malformed XML the two can disagree (the robot_urdf fuzzer found a comment that
+/// hid a self-loop joint from one of them, and the walk to the leaves never ended).
 bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   std::set<std::string> reached;
   std::vector<urdf::LinkConstSharedPtr> todo = {model.getRoot()};
   while (!todo.empty()) {
     const urdf::LinkConstSharedPtr l = todo.back();
     todo.pop_back();
-    if (!l || !reached.insert(l->name).second) continue;
+    if (!l) continue;
+    if (!reached.insert(l->name).second) {
+      std::vector<std::string> parents;  // the joints naming l as their child, in file order
+      for (const std::string& j : joint_order_) {
+        const auto it = model.joints_.find(j);
+        if (it != model.joints_.end() && it->second->child_link_name == l->name) {
+          parents.push_back(j);
+        }
+      }
+      errorAtJoint(parents.empty() ? std::string() : parents.back(),
+                   "link '" + l->name + "' is the child of " +
+                       (parents.size() > 1 ? "joints " + quotedList(parents)
+                                           : std::string("more than one joint")) +
+                       ": a closed chain (lcrun reads tree-shaped URDFs only)");
+      return false;
+    }
     for (const auto& c : l->child_links) todo.push_back(c);
   }
   std::vector<std::string> loop;

@@ -328,6 +328,14 @@ std::vector<BadUrdf> badCases() {
        "<joint name='j1' type='fixed'><parent link='b'/><child link='c'/></joint>\n"
        "<joint name='j2' type='fixed'><parent link='c'/><child link='b'/></joint>\n</robot>\n",
        {}, "a loop", 5},
+      {"self_loop_seen_by_liburdfdom_only",  // robot_urdf fuzzer: the walk to the leaves hung
+       // TinyXML 1 (locations, checkSingleParents) steps over "\xdf<" as one UTF-8 sequence and
+       // reads j0 as x -> y; liburdfdom's TinyXML-2 sees the comment and reads j0 as b -> b.
+       "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n"
+       "<joint name='j0' type='fixed'>\xdf<!-- <parent link='x'/><child link='y'/> -->"
+       "<parent link='b'/><child link='b'/></joint>\n"
+       "<joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>\n</robot>\n",
+       {}, "link 'b' is the child of joints 'j0' and 'j1': a closed chain", 5},
       {"continuous_zero_axis",
        robotWith("<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
                  "<axis xyz='0 0 0'/></joint>\n"),
