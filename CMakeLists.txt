@@ -16,7 +16,12 @@ endif()
 
 option(LC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(LC_BUILD_TESTS "Build the unit tests" ON)
-option(LC_BUILD_FUZZERS "Build libFuzzer targets (clang only)" OFF)
+option(LC_BUILD_FUZZERS "Build the libFuzzer targets too (clang only; implies LC_SANITIZE)" OFF)
+# The fuzzers live in the sanitizer tree (scripts/setup.sh asan): they need the same ASan + UBSan
+# build of the front end that the sanitized tests use, and a tree of its own compiled it twice.
+if(LC_BUILD_FUZZERS)
+  set(LC_SANITIZE ON)
+endif()
 option(LC_BUILD_PYTHON "Build the Python module (python/, docs/python.md) when pybind11 is found" ON)
 
 find_package(NLopt REQUIRED)
@@ -32,16 +37,22 @@ find_package(Threads REQUIRED)
 # the executable's: no call is routed through the PLT for interposition).
 # Not in a sanitizer or fuzzer tree: a module built with ASan cannot be imported by a Python
 # that was not started with the ASan runtime preloaded.
+# One Python for everything here (the module, and the test scripts of tests/*.cmake):
+# -DPython_EXECUTABLE=..., else Debian's /usr/bin/python3 when it exists (python3-numpy and
+# python3-pytest install into it), else the first python3 found. A version manager's python3
+# first on PATH is a shell shim that takes about 0.4 s to start (pyenv's, on these machines):
+# the 214 golden-diagnostic tests start one each, which was 118 of ctest's 235 CPU-seconds.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+if(DEFINED Python_EXECUTABLE AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${Python_EXECUTABLE})
+endif()
 set(LC_PYTHON_MODULE OFF)
 if(LC_BUILD_PYTHON AND (LC_SANITIZE OR LC_BUILD_FUZZERS))
   message(STATUS "lcrun Python module: not built in a sanitizer or fuzzer tree")
 elseif(LC_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
-  # The interpreter: -DPython_EXECUTABLE=..., else Debian's /usr/bin/python3 when it exists
-  # (python3-numpy and python3-pytest install into it), else the first python3 found.
-  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python_EXECUTABLE /usr/bin/python3)
-  endif()
   find_package(pybind11 2.6 CONFIG QUIET)
   if(pybind11_FOUND AND TARGET Python::Module)
     set(LC_PYTHON_MODULE ON)
@@ -64,16 +75,25 @@ if(LC_SANITIZE)
                                                -fno-sanitize-recover=undefined)
   target_link_options(lc_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+# Coverage instrumentation for the fuzzers (fuzz/CMakeLists.txt), on the code they explore:
+# lc_fuzz_coverage (libFuzzer's full set: edges, and the operands of comparisons, which is what
+# gets a fuzzer through a parser's keywords) on ir/, lang/ and the fuzz entries; edge counters
+# only on runtime/eval (lc_fuzz_edge_coverage: the front-end target runs the evaluators). The
+# rest of the tree, which the sanitized tests run, is not instrumented: comparison tracing on
+# the evaluators would slow every sanitized end-to-end run down.
+add_library(lc_fuzz_coverage INTERFACE)
+add_library(lc_fuzz_edge_coverage INTERFACE)
 if(LC_BUILD_FUZZERS)
-  # Coverage instrumentation for every library a fuzzer links (fuzz/CMakeLists.txt).
-  target_compile_options(lc_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined)
-  target_link_options(lc_warnings INTERFACE -fsanitize=address,undefined)
+  target_compile_options(lc_fuzz_coverage INTERFACE -fsanitize=fuzzer-no-link)
+  target_compile_options(lc_fuzz_edge_coverage INTERFACE
+                         -fsanitize-coverage=inline-8bit-counters,pc-table)
 endif()
 
 # The layering rule (docs/architecture.md): lc_check_includes(<lib> <dir> ALLOW <prefixes>)
 # refuses, at configure time, an include outside what a library may see, and records the rule
 # for the ctest `layering`, which checks again after later edits.
 include(cmake/check_includes.cmake)
+include(cmake/precompile.cmake)
 set(LC_LAYERING_RULES ${PROJECT_BINARY_DIR}/layering_rules.txt)
 file(WRITE ${LC_LAYERING_RULES} "")
 function(lc_check_includes name dir)
@@ -108,7 +128,11 @@ endif()
 # 9223372036854775810 or more bytes" that "may overlap" (GCC bug 105329 and its duplicates; no
 # such copy exists). These are the files where a GCC 12.2 build (Debian 12) shows it; the warning
 # stays on everywhere else and for every other compiler. If a new file shows this same message,
-# add it here; any other -Wrestrict warning is real.
+# add it here; any other -Wrestrict warning is real. The same inlined copy is reported as
+# -Warray-bounds ("forming offset [32, 43] is out of the bounds [0, 32]") or -Wstringop-overflow
+# ("specified bound between 9223372036854775810 and ...") in some files when the precompiled
+# header changes GCC's inlining (cmake/precompile.cmake): those two are silenced in these files
+# too.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   set(lc_wrestrict_false_positive  # target|file
@@ -117,6 +141,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
       lcrun_cli|src/trajectory_report.cc lcrun_cli|src/query_answer.cc)
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
+         lang_tests|tests/lang/docs_test.cc
          runtime_optim_tests|tests/runtime/optim/extremum_test.cc
          src_e2e_tests|tests/src/recovery_e2e_test.cc src_tests|tests/src/slice_svg_test.cc)
   endif()
@@ -125,6 +150,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
     list(GET parts 0 target)
     list(GET parts 1 file)
     set_source_files_properties(${file} TARGET_DIRECTORY ${target}
-                                PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+                                PROPERTIES COMPILE_OPTIONS
+                                "-Wno-restrict;-Wno-array-bounds;-Wno-stringop-overflow")
   endforeach()
 endif()

@@ -3,13 +3,14 @@
 # - fuzz_replay: runs the entry points over the seed corpora and fuzz/corpus/regression/<target>
 #   (every crashing input found so far) as ctests labelled unit, so gcc and the sanitizer build
 #   replay them too.
-# - <target>_fuzzer: libFuzzer binaries (clang only; -DLC_BUILD_FUZZERS=ON), ASan + UBSan.
+# - <target>_fuzzer: libFuzzer binaries (clang only; -DLC_BUILD_FUZZERS=ON, which builds the
+#   whole tree with ASan + UBSan: scripts/setup.sh asan).
 set(lc_fuzz_targets parser frontend robot_yaml robot_urdf)
 list(TRANSFORM lc_fuzz_targets PREPEND entry_ OUTPUT_VARIABLE lc_fuzz_entry_files)
 list(TRANSFORM lc_fuzz_entry_files APPEND .cc)
 add_library(lc_fuzz_entries STATIC ${lc_fuzz_entry_files})
 target_include_directories(lc_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_fuzz_entries PUBLIC lc_lang lc_eval PRIVATE lc_warnings)
+target_link_libraries(lc_fuzz_entries PUBLIC lc_lang lc_eval PRIVATE lc_warnings lc_fuzz_coverage)
 target_compile_definitions(lc_fuzz_entries PRIVATE LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(fuzz_replay fuzz_replay.cc)
@@ -40,7 +41,7 @@ if(LC_BUILD_FUZZERS)
   foreach(t ${lc_fuzz_targets})
     add_executable(${t}_fuzzer ${t}_fuzzer.cc)
     target_link_libraries(${t}_fuzzer PRIVATE lc_fuzz_entries lc_warnings)
-    target_compile_options(${t}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_options(${t}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_compile_options(${t}_fuzzer PRIVATE -fsanitize=fuzzer)
+    target_link_options(${t}_fuzzer PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()

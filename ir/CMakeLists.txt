@@ -4,5 +4,5 @@
 file(GLOB LC_IR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(lc_ir STATIC ${LC_IR_SOURCES})
 target_include_directories(lc_ir PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lc_ir PRIVATE lc_warnings)
+target_link_libraries(lc_ir PRIVATE lc_warnings lc_fuzz_coverage)
 lc_check_includes(lc_ir ${CMAKE_CURRENT_SOURCE_DIR} ALLOW ir/)

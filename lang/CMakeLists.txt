@@ -8,5 +8,6 @@ find_package(PkgConfig REQUIRED)
 # URDF robots (lang/urdf_model.cc): liburdfdom, its TinyXML (line numbers) and console_bridge
 # (its error messages, captured). Only lc_lang links them.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET GLOBAL urdfdom tinyxml console_bridge)
-target_link_libraries(lc_lang PUBLIC lc_ir yaml-cpp PRIVATE lc_warnings PkgConfig::URDFDOM)
+target_link_libraries(lc_lang PUBLIC lc_ir yaml-cpp PRIVATE lc_warnings lc_fuzz_coverage
+                      PkgConfig::URDFDOM)
 lc_check_includes(lc_lang ${CMAKE_CURRENT_SOURCE_DIR} ALLOW lang/ ir/)

@@ -37,6 +37,7 @@ set(lc_below_optim ${lc_below_eval} runtime/optim/)
 
 lc_runtime_stage(exec LINK lc_ir Threads::Threads ALLOW ir/)
 lc_runtime_stage(eval LINK lc_ir lc_exec ALLOW ${lc_below_exec})
+target_link_libraries(lc_eval PRIVATE lc_fuzz_edge_coverage)  # when LC_BUILD_FUZZERS
 lc_runtime_stage(optim LINK lc_eval NLopt::nlopt ALLOW ${lc_below_eval})
 lc_runtime_stage(cells LINK lc_optim ALLOW ${lc_below_optim})
 lc_runtime_stage(recovery LINK lc_cells

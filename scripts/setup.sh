@@ -4,8 +4,9 @@
 #   scripts/setup.sh run                 build/release/, the lcrun program only (scripts/run.sh)
 #   scripts/setup.sh release [TARGET...] build/release/ with the tests and the Python module
 #                                        (build/release/python/); every target by default
-#   scripts/setup.sh asan [TARGET...]    build/asan/: clang, ASan + UBSan, with the tests
-#   scripts/setup.sh fuzz [TARGET...]    build/fuzz/: clang, the libFuzzer targets (scripts/fuzz.sh)
+#   scripts/setup.sh asan [TARGET...]    build/asan/: clang, ASan + UBSan, with the tests and the
+#                                        libFuzzer targets (<target>_fuzzer, scripts/fuzz.sh)
+#   scripts/setup.sh fuzz [TARGET...]    the same as asan (the fuzzers' tree is build/asan/)
 # `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
 # configures build/release without the tests when it is new; `release` turns them on. ccache is
 # used when installed (it is in the list): a second tree with the same flags, or a rerun in a
@@ -40,6 +41,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 dir=build/$kind
+[ "$kind" = fuzz ] && kind=asan dir=build/asan
 flags=()
 case "$kind" in
   run)
@@ -52,17 +54,19 @@ case "$kind" in
   # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles this tree about a
   # third faster than RelWithDebInfo's -O2 -g, and -O1 is what the sanitizers' docs advise.
   # clang: with ASan + UBSan it compiles this code about a quarter faster than GCC 12 (e.g.
-  # lang/lower_blocks.cc 8.5 s against 11.9 s), and the fuzz tree uses it already.
+  # lang/lower_blocks.cc 8.5 s against 11.9 s), and libFuzzer needs it.
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                  -DLC_SANITIZE=ON -DLC_BUILD_TESTS=ON)
-           [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
-  fuzz)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=OFF)
+                  -DLC_SANITIZE=ON -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=ON)
            [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
 esac
 if command -v ccache >/dev/null; then
   flags+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   # Paths under the checkout are hashed relative to it, so another clone hits the same cache.
   export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
+  # The precompiled headers (cmake/precompile.cmake): ccache caches a file compiled with one
+  # only with this sloppiness (the .gch is hashed by content; it is always newer than the
+  # compile that follows it, hence the include_file_* items).
+  export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}
 fi
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null
 cmake --build "$dir" -j "$(nproc)" ${targets[@]:+--target "${targets[@]}"}

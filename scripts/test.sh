@@ -1,37 +1,39 @@
 #!/usr/bin/env bash
 # Set up and run every test, in this order:
-#  1. build/release (GCC, every target) and its whole ctest: labels unit (in-process gtests),
-#     e2e (gtests that run the lcrun program), diag and exports;
-#  2. in the background, scripts/fuzz.sh: build/fuzz (clang, ASan + UBSan, libFuzzer), then
-#     each fuzzer for LC_FUZZ_SECONDS (default 60; 0 skips), one after the other, while
-#  3. build/asan (clang, ASan + UBSan) builds the in-process test programs (`in_process_tests`)
-#     and lcrun, runs the `unit` label there, then runs the Release tree's `e2e` drivers again
-#     against the sanitized lcrun (LC_TEST_LCRUN): the test drivers need no sanitizer of their
-#     own, the program they run does. Both except the cases listed in $release_only: end-to-end
-#     runs that exist for signals, timing or determinism and repeat whole runs (they passed in
-#     step 1).
-# Steps 2 and 3 share the machine (on 2 cores a lone fuzzer would leave one idle). Each fuzzer's
-# 60 s are wall-clock time, so beside step 3 it executes fewer inputs than alone (the counts are
-# printed at the end); scripts/fuzz.sh SECONDS is the long run.
-# ccache, when installed (scripts/setup.sh installs it), makes a rerun or another clone cheap.
+#  1. build/asan (clang, ASan + UBSan) builds the libFuzzer targets, and scripts/fuzz.sh runs
+#     each for LC_FUZZ_SECONDS (default 60; 0 skips), one after the other, in the background
+#     while the next steps build and test;
+#  2. build/release (GCC, every target) and its whole ctest: labels unit (in-process gtests),
+#     e2e (gtests that run the lcrun program), diag, exports and python;
+#  3. build/asan builds the in-process test programs (`in_process_tests`) and lcrun, runs the
+#     `unit` label there, then runs the Release tree's `e2e` drivers again against the
+#     sanitized lcrun (LC_TEST_LCRUN): the test drivers need no sanitizer of their own, the
+#     program they run does. Both except the cases listed in $release_only: end-to-end runs
+#     that exist for signals, timing or determinism and repeat whole runs (they passed in
+#     step 2).
+# The fuzzers start first because their time is wall-clock time: beside the builds they cost
+# the run no time of their own (on 2 cores a lone fuzzer would leave one idle), and they execute
+# fewer inputs than alone (the counts are printed at the end); scripts/fuzz.sh SECONDS is the
+# long run. ccache, when installed (scripts/setup.sh installs it), makes a rerun or another
+# clone cheap.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${LC_FUZZ_SECONDS:-60}
 case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a whole number" >&2; exit 2 ;; esac
 release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$)'
 
-scripts/setup.sh release
-ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
-
 fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
-  mkdir -p build/fuzz
+  scripts/setup.sh asan parser_fuzzer frontend_fuzzer robot_yaml_fuzzer robot_urdf_fuzzer
   set -m  # its own process group, so that a failure below can stop all of it
-  scripts/fuzz.sh "$fuzz_seconds" >build/fuzz/test_sh.log 2>&1 &
+  LC_FUZZ_NO_BUILD=1 scripts/fuzz.sh "$fuzz_seconds" >build/asan/fuzz/test_sh.log 2>&1 &
   fuzz_pid=$!
   set +m
   trap 'if [ -n "$fuzz_pid" ]; then kill -- -"$fuzz_pid" 2>/dev/null || true; fi' EXIT
 fi
+
+scripts/setup.sh release
+ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
 
 scripts/setup.sh asan in_process_tests lcrun
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -44,7 +46,7 @@ if [ -n "$fuzz_pid" ]; then
   status=0
   wait "$fuzz_pid" || status=$?
   fuzz_pid=
-  cat build/fuzz/test_sh.log
+  cat build/asan/fuzz/test_sh.log
   [ "$status" -eq 0 ] || { echo "test.sh: fuzzing failed" >&2; exit 1; }
 fi
 echo "all tests passed"

@@ -6,5 +6,10 @@ target_include_directories(lcrun_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime nlohmann_json::nlohmann_json
                       fmt::fmt
                       PRIVATE CLI11::CLI11 lc_warnings)
+# The command line, the reports and the output folder: none of it is where a run spends its
+# time (that is runtime/), and GCC's -O3 is a third of these files' compile time (e.g.
+# src/command_line.cc 11.6 s at -O3, 7.3 s at -O1; src/output_folder.cc 8.1 s, 5.5 s).
+target_compile_options(lcrun_cli PRIVATE $<$<CONFIG:Release>:-O1>)
+lc_precompile(lcrun_cli <nlohmann/json.hpp> <filesystem> <string> <vector> <fmt/core.h>)
 add_executable(lcrun main.cc)
 target_link_libraries(lcrun PRIVATE lcrun_cli lc_warnings)

@@ -53,6 +53,21 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     if(dir MATCHES "^(ir|lang|src|src_e2e)$")
       target_compile_options(${name}_tests PRIVATE -O1)
     endif()
+    # One precompiled header per group of test binaries compiled with the same flags (a PCH is
+    # used only with the flags it was made with): building it costs about 4 s, as much as it
+    # saves in three files. Each group uses its first binary's.
+    if(dir MATCHES "^(ir|lang|src|src_e2e)$")
+      set(pch_group o1)
+    else()
+      set(pch_group build)
+    endif()
+    if(NOT DEFINED lc_test_pch_${pch_group})
+      set(lc_test_pch_${pch_group} ${name}_tests)
+      lc_precompile(${name}_tests <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string>
+                    <vector>)
+    else()
+      lc_precompile_reuse(${name}_tests ${lc_test_pch_${pch_group}})
+    endif()
     target_compile_definitions(${name}_tests PRIVATE
         LC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" LC_BINARY_DIR="${PROJECT_BINARY_DIR}"
         LCRUN_PATH="$<TARGET_FILE:lcrun>")

@@ -91,8 +91,8 @@ TEST(TimeLimit, StopsAMaxOverQCompile) {
   expectNothingWritten(dir.path() / "out");
 }
 
-/// A spec whose lowering takes the whole step budget (2^29 calls of f0) and so a second or
-/// more of compile time: `def f_k(x) = f_(k-1)(f_(k-1)(x))`.
+/// A spec whose lowering takes the whole step budget (2^29 calls of f0), a measurable compile
+/// time (about 0.22 s): `def f_k(x) = f_(k-1)(f_(k-1)(x))`.
 std::string doublingDefsSpec() {
   std::string text = "robot arm = \"" + std::string(LC_SOURCE_DIR) +
                      "/specs/robots/planar3r.yaml\"\njoints 1..3\ndef f0(x) = sin(x) * 1rad + x\n";
@@ -105,11 +105,13 @@ std::string doublingDefsSpec() {
 
 TEST(TimeLimit, StopsTheLoweringOfASpec) {
   // The limit covers the whole compile (issue 16), not only max_over_q: without a limit this
-  // spec ends on the compile's step budget (exit 1); under 0.2 s the time limit stops it first.
+  // spec ends on the compile's step budget (exit 1), after about 0.22 s on a 2-core machine
+  // (1.9 s under ASan); a 0.05 s limit stops it first. (It was 0.2 s, which lost that race
+  // once the builds got faster.)
   TempDir dir("stop_lowering");
   const fs::path spec = dir.path() / "doubling.lc";
   writeFile(spec, doublingDefsSpec());
-  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.2", "--quiet", "--out",
+  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.05", "--quiet", "--out",
                                     (dir.path() / "out").string()},
                                    dir.path());
   EXPECT_EQ(r.exit_code, 124) << r.err;
