@@ -8,9 +8,10 @@
 #                                        libFuzzer targets (<target>_fuzzer, scripts/fuzz.sh)
 #   scripts/setup.sh fuzz [TARGET...]    the same as asan (the fuzzers' tree is build/asan/)
 # `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
-# configures build/release without the tests when it is new; `release` turns them on. ccache is
-# used when installed (it is in the list): a second tree with the same flags, or a rerun in a
-# fresh clone, then compiles almost nothing (CCACHE_DIR, default ~/.cache/ccache).
+# configures build/release without the tests and the Python module when it is new; `release`
+# turns them on. ccache is used when installed (it is in the list): a second tree with the same
+# flags, or a rerun in a fresh clone, then compiles almost nothing (CCACHE_DIR, default
+# ~/.cache/ccache).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
@@ -47,10 +48,11 @@ case "$kind" in
   run)
     dir=build/release
     flags=(-DCMAKE_BUILD_TYPE=Release)
-    # A new tree needs no test tools; an existing one keeps its LC_BUILD_TESTS.
-    [ -f "$dir/CMakeCache.txt" ] || flags+=(-DLC_BUILD_TESTS=OFF)
+    # A new tree needs no test tools and no Python module (whose packages `run` does not
+    # install: CMake would warn that it is not built); an existing one keeps its settings.
+    [ -f "$dir/CMakeCache.txt" ] || flags+=(-DLC_BUILD_TESTS=OFF -DLC_BUILD_PYTHON=OFF)
     [ ${#targets[@]} -gt 0 ] || targets=(lcrun) ;;
-  release) flags=(-DCMAKE_BUILD_TYPE=Release -DLC_BUILD_TESTS=ON) ;;
+  release) flags=(-DCMAKE_BUILD_TYPE=Release -DLC_BUILD_TESTS=ON -DLC_BUILD_PYTHON=ON) ;;
   # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles this tree about a
   # third faster than RelWithDebInfo's -O2 -g, and -O1 is what the sanitizers' docs advise.
   # clang: with ASan + UBSan it compiles this code about a quarter faster than GCC 12 (e.g.
