@@ -50,13 +50,11 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     # bodies are the slowest files to optimise: -O1 halves their compile time (GCC 12,
     # tests/src/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
     # folders' tests keep the build's level: their brute-force oracles are hot loops.
-    if(dir MATCHES "^(ir|lang|src|src_e2e)$")
-      target_compile_options(${name}_tests PRIVATE -O1)
-    endif()
     # One precompiled header per group of test binaries compiled with the same flags (a PCH is
     # used only with the flags it was made with): building it costs about 4 s, as much as it
     # saves in three files. Each group uses its first binary's.
     if(dir MATCHES "^(ir|lang|src|src_e2e)$")
+      target_compile_options(${name}_tests PRIVATE -O1)
       set(pch_group o1)
     else()
       set(pch_group build)
