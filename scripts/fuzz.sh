@@ -16,20 +16,6 @@ cd "$(dirname "$0")/.."
 seconds=${1:?usage: scripts/fuzz.sh SECONDS [parser|frontend|robot_yaml|robot_urdf]}
 targets=(${2:-parser frontend robot_yaml robot_urdf})
 case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number" >&2; exit 2 ;; esac
-for t in "${targets[@]}"; do
-  case "$t" in parser|frontend|robot_yaml|robot_urdf) ;;
-    *) echo "fuzz.sh: unknown target '$t' (parser|frontend|robot_yaml|robot_urdf)" >&2; exit 2 ;;
-  esac
-done
-
-tree=build/asan
-if [ "${LC_FUZZ_NO_BUILD:-0}" = 1 ]; then
-  for t in "${targets[@]}"; do
-    [ -x "$tree/fuzz/${t}_fuzzer" ] || { echo "fuzz.sh: $tree/fuzz/${t}_fuzzer is not built" >&2; exit 2; }
-  done
-else
-  scripts/setup.sh asan "${targets[@]/%/_fuzzer}"
-fi
 
 seeds() {
   case "$1" in
@@ -40,6 +26,16 @@ seeds() {
     *) echo "fuzz.sh: unknown target '$1'" >&2; exit 2 ;;
   esac
 }
+for t in "${targets[@]}"; do seeds "$t" >/dev/null; done  # an unknown target stops here
+
+tree=build/asan
+if [ "${LC_FUZZ_NO_BUILD:-0}" = 1 ]; then
+  for t in "${targets[@]}"; do
+    [ -x "$tree/fuzz/${t}_fuzzer" ] || { echo "fuzz.sh: $tree/fuzz/${t}_fuzzer is not built" >&2; exit 2; }
+  done
+else
+  scripts/setup.sh asan "${targets[@]/%/_fuzzer}"
+fi
 
 status=0
 for t in "${targets[@]}"; do

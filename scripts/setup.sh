@@ -66,8 +66,8 @@ if command -v ccache >/dev/null; then
   # Paths under the checkout are hashed relative to it, so another clone hits the same cache.
   export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
   # The precompiled headers (cmake/precompile.cmake): ccache caches a file compiled with one
-  # only with this sloppiness (the .gch is hashed by content; it is always newer than the
-  # compile that follows it, hence the include_file_* items).
+  # only with sloppiness pch_defines,time_macros (its manual, "Precompiled headers"); the .gch
+  # is always newer than the compiles that use it, hence the include_file_* items.
   export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros,include_file_mtime,include_file_ctime}
 fi
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" >/dev/null

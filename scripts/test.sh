@@ -24,7 +24,7 @@ release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTw
 
 fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
-  scripts/setup.sh asan parser_fuzzer frontend_fuzzer robot_yaml_fuzzer robot_urdf_fuzzer
+  scripts/setup.sh asan fuzzers
   set -m  # its own process group, so that a failure below can stop all of it
   LC_FUZZ_NO_BUILD=1 scripts/fuzz.sh "$fuzz_seconds" >build/asan/fuzz/test_sh.log 2>&1 &
   fuzz_pid=$!
