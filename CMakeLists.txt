@@ -22,6 +22,7 @@ option(LC_BUILD_FUZZERS "Build the libFuzzer targets too (clang only; implies LC
 if(LC_BUILD_FUZZERS)
   set(LC_SANITIZE ON)
 endif()
+option(LC_MPI "Build lcrun as an MPI program (OpenMPI; docs/scaling.md) when MPI is found" ON)
 option(LC_BUILD_PYTHON "Build the Python module (python/, docs/python.md) when pybind11 is found" ON)
 
 find_package(NLopt REQUIRED)
@@ -30,6 +31,19 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)  # formatting in src/ (no fixed snprintf buffers)
 find_package(Threads REQUIRED)
+if(LC_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(NOT MPI_CXX_FOUND)
+    message(WARNING "LC_MPI: no MPI found (Debian: libopenmpi-dev); lcrun is built without MPI")
+  endif()
+endif()
+# lcrun's version and the commit it was built from: a checkpoint names it (docs/scaling.md).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE LC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT LC_GIT_COMMIT)
+  set(LC_GIT_COMMIT "unknown")
+endif()
+set(LC_VERSION_STRING "${PROJECT_VERSION} (commit ${LC_GIT_COMMIT})")
 
 # The Python module (python/): built by default when pybind11 and Python's headers are found.
 # A Python extension is a shared object, so every library it links is compiled as

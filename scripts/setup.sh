@@ -20,7 +20,7 @@ targets=("$@")
 
 run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-dev
               libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-              liburdfdom-dev)
+              liburdfdom-dev libopenmpi-dev openmpi-bin)
 # python3-dev, pybind11-dev: the Python module (python/, docs/python.md); numpy and pytest: it
 # and its tests (tests/python/).
 test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3
@@ -58,7 +58,7 @@ case "$kind" in
   # clang: with ASan + UBSan it compiles this code about a quarter faster than GCC 12 (e.g.
   # lang/lower_blocks.cc 8.5 s against 11.9 s), and libFuzzer needs it.
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
-                  -DLC_SANITIZE=ON -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=ON)
+                  -DLC_SANITIZE=ON -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=ON -DLC_MPI=OFF)
            [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;
 esac
 if command -v ccache >/dev/null; then

@@ -11,5 +11,14 @@ target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime nlohmann_json::nlohman
 # src/command_line.cc 11.6 s at -O3, 7.3 s at -O1; src/output_folder.cc 8.1 s, 5.5 s).
 target_compile_options(lcrun_cli PRIVATE $<$<CONFIG:Release>:-O1>)
 lc_precompile(lcrun_cli <nlohmann/json.hpp> <filesystem> <string> <vector> <fmt/core.h>)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/run_checkpoint.cc PROPERTIES
+                            COMPILE_DEFINITIONS "LC_VERSION_STRING=\"${LC_VERSION_STRING}\"")
 add_executable(lcrun main.cc)
 target_link_libraries(lcrun PRIVATE lcrun_cli lc_warnings)
+# src/mpi/: lcrun as an MPI program (docs/scaling.md); only the program links MPI.
+if(LC_MPI AND MPI_CXX_FOUND)
+  add_library(lcrun_mpi STATIC mpi/mpi_job.cc)
+  target_link_libraries(lcrun_mpi PUBLIC lcrun_cli MPI::MPI_CXX PRIVATE lc_warnings)
+  target_link_libraries(lcrun PRIVATE lcrun_mpi)
+  target_compile_definitions(lcrun PRIVATE LC_HAVE_MPI=1)
+endif()

@@ -4,6 +4,8 @@
 
 #include "src/command_line.h"
 
+#include "src/run_checkpoint.h"
+
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -101,7 +103,15 @@ void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help,
                   "stop (writing nothing, exit 124) after S seconds, the compile included")
       ->check(secondsValidator());
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary");
+  sub->add_flag("--progress", args->progress,
+                "show the progress bar even when stderr is not a terminal (under mpirun)");
   sub->add_option("--out", args->out, out_help)->required(out_required);
+  sub->add_option("--checkpoint", args->checkpoint,
+                  "keep finished work in DIR as the run goes, to --resume it after a kill "
+                  "(docs/scaling.md)");
+  sub->add_flag("--resume", args->resume,
+                "continue the checkpoint in --checkpoint DIR; the outputs are those of an "
+                "uninterrupted run");
   addDecomposeOptions(sub, &args->decomp);
 }
 
@@ -201,6 +211,7 @@ int runCommandLine(int argc, char** argv) {
                "(Ralph & Pai, Computing Fault Tolerant Motions for a Robot Manipulator)",
                "lcrun"};
   app.require_subcommand(1, 1);
+  app.set_version_flag("--version", "lcrun " + lcrunVersion());
   app.footer(std::string("\n`lcrun SPEC [options]` is short for `lcrun run SPEC [options]`.\n") +
              kExitStatusHelp);
   int exit_code = kExitOk;

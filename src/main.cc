@@ -4,8 +4,26 @@
 //   decompose                     runtime/      (lcrun decompose)
 //   faults / recovery             runtime/      (lcrun recover, lcrun query)
 //   perf / paths -> report        runtime/, src/ (lcrun SPEC: the whole pipeline)
+//
+// Under an MPI launcher (mpirun -n K lcrun SPEC) every rank runs this main; the decomposition
+// is shared among them and rank 0 reports (src/mpi/mpi_job.h, docs/scaling.md).
 
 #include "src/command_line.h"
+#include "src/job.h"
+#ifdef LC_HAVE_MPI
+#include "src/mpi/mpi_job.h"
+#endif
 
 // The command line and its subcommands: src/command_line.cc; each subcommand: src/cmd_<name>.cc.
-int main(int argc, char** argv) { return lc::cli::runCommandLine(argc, argv); }
+int main(int argc, char** argv) {
+#ifdef LC_HAVE_MPI
+  if (lc::cli::launchedByMpiLauncher()) {
+    lc::cli::MpiJob job(&argc, &argv);
+    lc::cli::setCurrentJob(&job);
+    const int code = lc::cli::runCommandLine(argc, argv);
+    lc::cli::setCurrentJob(nullptr);
+    return job.finish(code);
+  }
+#endif
+  return lc::cli::runCommandLine(argc, argv);
+}

@@ -22,6 +22,8 @@
 #include "src/slice_svg.h"
 #include "src/terminal.h"
 #include "src/report_time.h"
+#include "src/job.h"
+#include "src/run_checkpoint.h"
 #include "src/time_svg.h"
 #include "src/trajectory_report.h"
 
@@ -368,6 +370,45 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   return kExitOk;
 }
 
+/// After the decomposition, the last pass the other ranks take part in: they stop there (the
+/// root goes on alone, src/job.h) and the root's later passes use its checkpoint only.
+/// Returns whether this process goes on.
+bool leaveSharedPasses(PipelineRun* run) {
+  if (!currentJob().isRoot()) return false;
+  run->exchange = run->checkpoint ? std::make_unique<runtime::LocalExchange>(run->checkpoint.get())
+                                  : nullptr;
+  run->control.exchange = run->exchange.get();
+  return true;
+}
+
+/// results.json's "run" facts of the job (docs/outputs.md): the ranks, and with --checkpoint
+/// its folder, its chunks and how many of them a --resume read back instead of computing.
+void addJobFacts(const PipelineRun& run, nlohmann::json* process) {
+  (*process)["ranks"] = currentJob().ranks();
+  if (!run.checkpoint) return;
+  (*process)["checkpoint"] = {{"dir", run.checkpoint->dir()},
+                              {"chunks", run.checkpoint->chunks()},
+                              {"resumed_chunks", run.checkpoint->resumedChunks()}};
+}
+
+/// --checkpoint DIR [--resume]: opens the checkpoint (the root only); kExitOk or the exit code
+/// after saying why it was refused.
+int openCheckpoint(const PipelineArgs& args, PipelineRun* run) {
+  if (args.checkpoint.empty()) {
+    if (!args.resume) return kExitOk;
+    printError("--resume needs --checkpoint DIR (the folder of the run to continue)");
+    return kExitUsageError;
+  }
+  const runtime::CheckpointIdentity id = checkpointIdentity(args, *run->compiled, run->options);
+  if (const runtime::StageResult r =
+          runtime::Checkpoint::open(args.checkpoint, id, args.resume, &run->checkpoint);
+      !r.ok()) {
+    printError(r.message);
+    return args.resume ? kExitUsageError : kExitSpecError;
+  }
+  return kExitOk;
+}
+
 /// The time-extended stages (docs/semantics.md 9; runtime/time/): decompose over q x t (its
 /// memory guard counts every stage's space-time arrays before allocating), U and every fault's
 /// L by the backward recursion over slices, perf and the paths.
@@ -383,6 +424,7 @@ runtime::StageResult computeTimeStages(PipelineRun* run) {
     return r;
   }
   run->timings.set("decompose", since(t));
+  if (!leaveSharedPasses(run)) return {};
   applyStopHook("recovery", &control);
   t = Clock::now();
   if (runtime::StageResult r =
@@ -469,6 +511,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
                       {"process_peak_rss_bytes", peakRssBytes()},
                       {"estimated_bytes", runtime::estimateTimeBytes(spec, cells)},
                       {"timings_s", run.timings.json()}};
+    addJobFacts(run, &results["run"]);
     return results;
   }
   nlohmann::json results = resultsHeaderJson(spec);
@@ -497,6 +540,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   timings["classification"] = run.stats.seconds_classification;
   timings["util_bounds"] = run.stats.seconds_util;
   process["timings_s"] = std::move(timings);
+  addJobFacts(run, &process);
   results["run"] = std::move(process);
   return results;
 }
@@ -513,6 +557,7 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     return r;
   }
   run->timings.set("decompose", since(t));
+  if (!leaveSharedPasses(run)) return {};
 
   runtime::RecoveryEstimate recovery_memory;
   if (run->reached(Stage::kRecovery)) {
@@ -555,10 +600,16 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
   return {};
 }
 
-int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
-  const auto t0 = Clock::now();
+/// Everything before the first stage: the compile, the options, the checkpoint and (on the
+/// root) the output folder. kExitOk when the run can start, else the exit code after saying why.
+int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, PipelineRun* run) {
+  Job& job = currentJob();
   run->last = last;
-  run->control = makeRunControl(args.threads, args.time_limit, args.quiet);
+  run->control = makeRunControl(args.threads, args.time_limit, args.quiet || !job.isRoot(),
+                                args.progress);
+  if (job.isRoot()) {
+    if (const std::string w = job.threadsWarning(run->control.threads); !w.empty()) printWarning(w);
+  }
   runtime::RunControl& control = run->control;
 
   // The memory budget covers the compile as well (src/compile_spec.h), so it is read first.
@@ -611,14 +662,26 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
                  : !spec.output.directory.empty() ? spec.output.directory
                                                   : "out/" + folderNameFor(spec.name);
   run->export_cells = args.export_cells || spec.output.export_cells;
+  if (!job.isRoot()) return kExitOk;  // the root checkpoints and writes (src/job.h)
+  if (const int rc = openCheckpoint(args, run); rc != kExitOk) return rc;
   if (!run->folder.open(run->out_dir, plannedFiles(*run), &error)) {
     return fail({runtime::StageStatus::kError, error});
   }
+  return kExitOk;
+}
+
+int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
+  const auto t0 = Clock::now();
+  Job& job = currentJob();
+  if (const int rc = job.agreeToStart(prepareRun(args, last, t0, run)); rc != kExitOk) return rc;
+  run->exchange = job.makeExchange(run->checkpoint.get());
+  run->control.exchange = run->exchange.get();
   const runtime::StageResult stages = computeStages(args, run);
+  if (!job.isRoot()) return stages.ok() ? kExitOk : exitCodeFor(stages.status);  // silent
   for (const std::string& w : run->warnings) printWarning(w);
   if (!stages.ok()) return fail(stages);
   run->timings.set("total", since(t0));  // results.json gets the figure up to writing
-  if (!spec.time.extended) {
+  if (!run->spec().time.extended) {
     uint64_t store_bytes = 0;
     const uint64_t write_bytes = writeBytes(*run, &store_bytes);
     if (const runtime::StageResult r =

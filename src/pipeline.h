@@ -18,6 +18,8 @@
 #include "lang/compiler.h"
 #include "runtime/cells/cell_table.h"
 #include "runtime/cells/decompose.h"
+#include "runtime/exec/checkpoint.h"
+#include "runtime/exec/chunk_exchange.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/paths/ft_paths.h"
 #include "runtime/recovery/recovery_result.h"
@@ -72,6 +74,11 @@ struct PipelineRun {
   std::vector<std::string> warnings;
   /// What the computed stages keep in memory (the write phase's memory guard counts it).
   uint64_t held_bytes = 0;
+  /// --checkpoint (the root only) and the exchange the shared passes go through (src/job.h):
+  /// the job's while the other ranks take part, then the root's own (null without a
+  /// checkpoint). control.exchange points at it.
+  std::unique_ptr<runtime::Checkpoint> checkpoint;
+  std::unique_ptr<runtime::ChunkExchange> exchange;
   const runtime::CompiledSpec& spec() const { return compiled->spec; }
   bool reached(Stage s) const { return static_cast<int>(last) >= static_cast<int>(s); }
 };

@@ -1,5 +1,7 @@
 #include "src/terminal.h"
 
+#include "src/job.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -89,12 +91,13 @@ void applyTimeLimit(runtime::RunControl* rc, double time_limit_s) {
   }
 }
 
-runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet) {
+runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet,
+                                   bool force_progress) {
   runtime::RunControl rc;
-  rc.threads = threads > 0 ? threads : hardwareThreads();
+  rc.threads = threads > 0 ? threads : currentJob().defaultThreads();
   rc.cancel = installInterruptHandler();
   applyTimeLimit(&rc, time_limit_s);
-  if (!quiet && ::isatty(2)) {
+  if (!quiet && (force_progress || ::isatty(2))) {
     auto bar = std::make_shared<ProgressBar>();
     rc.progress = [bar](const char* stage, uint64_t done, uint64_t total) {
       bar->update(stage, done, total);

@@ -27,6 +27,7 @@ void applyTimeLimit(runtime::RunControl* rc, double time_limit_s);
 /// A RunControl with the given threads (0 = all cores), the Ctrl-C/SIGTERM flag, an optional
 /// time limit in seconds (<= 0: none; limits beyond ten years mean none) and a progress bar on
 /// stderr when it is a terminal and !quiet.
-runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet);
+runtime::RunControl makeRunControl(int threads, double time_limit_s, bool quiet,
+                                   bool force_progress = false);
 
 }  // namespace lc::cli

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <vector>
 
 #include "runtime/cells/containment.h"
+#include "runtime/exec/bytes.h"
 #include "runtime/exec/parallel_chunks.h"
 #include "runtime/cells/util_bounds.h"
 
@@ -25,9 +27,10 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Per-thread tallies, merged in thread order after the pass (sums and maxima: the merged
-/// values do not depend on which thread did which chunk).
-struct alignas(64) ThreadStats {
+/// Per-chunk tallies (both passes use the same chunks), merged in chunk order after the pass
+/// (sums, maxima, the lowest cell: the merged values do not depend on which thread or which
+/// process did which chunk). A chunk's entry travels with its cells (encodeChunk).
+struct ChunkStats {
   VerdictTally verdicts;
   uint64_t boxes = 0, failed_runs = 0;
   uint64_t util_undecided = 0, util_lo_from_bound = 0;
@@ -36,7 +39,67 @@ struct alignas(64) ThreadStats {
   /// (kNoCell if none), and the message for it.
   CellId unsound_cell = kNoCell;
   std::string unsound;
+
+  void put(ByteWriter* w) const {
+    w->put<uint64_t>(verdicts.inside);
+    w->put<uint64_t>(verdicts.outside);
+    w->put<uint64_t>(verdicts.unknown);
+    w->put<double>(verdicts.containment_gap);
+    for (uint64_t v : {boxes, failed_runs, util_undecided, util_lo_from_bound}) w->put<uint64_t>(v);
+    w->put<double>(util_lo_gap);
+    w->put<double>(util_hi_gap);
+    w->put<uint32_t>(unsound_cell);
+    w->putString(unsound);
+  }
+  bool get(ByteReader* r) {
+    verdicts.inside = r->get<uint64_t>();
+    verdicts.outside = r->get<uint64_t>();
+    verdicts.unknown = r->get<uint64_t>();
+    verdicts.containment_gap = r->get<double>();
+    for (uint64_t* v : {&boxes, &failed_runs, &util_undecided, &util_lo_from_bound}) *v = r->get<uint64_t>();
+    util_lo_gap = r->get<double>();
+    util_hi_gap = r->get<double>();
+    unsound_cell = r->get<uint32_t>();
+    unsound = r->getString(1 << 16);
+    return r->ok();
+  }
 };
+
+/// A chunk's result for the other processes and the checkpoint (runSharedChunks): its cells'
+/// status and utility bounds, then its tallies. Both passes send the same record (the
+/// utility pass may turn inside cells unknown).
+ChunkBytes encodeChunk(const CellTable& table, const ChunkStats& s, uint64_t begin, uint64_t end) {
+  ByteWriter w;
+  const std::size_t n = static_cast<std::size_t>(end - begin);
+  w.putBytes(table.status.data() + begin, n * sizeof(CellStatus));
+  w.putBytes(table.util_lo.data() + begin, n * sizeof(double));
+  w.putBytes(table.util_hi.data() + begin, n * sizeof(double));
+  s.put(&w);
+  return std::move(w.bytes());
+}
+
+bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, CellTable* table,
+                 ChunkStats* s) {
+  ByteReader r(bytes, 0);
+  const std::size_t n = static_cast<std::size_t>(end - begin);
+  const std::string_view status = r.getBytes(n * sizeof(CellStatus));
+  const std::string_view lo = r.getBytes(n * sizeof(double));
+  const std::string_view hi = r.getBytes(n * sizeof(double));
+  if (!s->get(&r) || r.pos() != bytes.size()) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto v = static_cast<uint8_t>(status[i]);
+    if (v > static_cast<uint8_t>(CellStatus::kUnknown)) return false;
+  }
+  std::memcpy(table->status.data() + begin, status.data(), status.size());
+  std::memcpy(table->util_lo.data() + begin, lo.data(), lo.size());
+  std::memcpy(table->util_hi.data() + begin, hi.data(), hi.size());
+  return true;
+}
+
+/// The chunks of a pass over every cell of `table`.
+PassShape cellPass(const char* name, const CellTable& table) {
+  return {name, table.lattice.cellCount64(), kChunkCells};
+}
 
 std::string axisCounts(const Lattice& lattice) {
   std::string s;
@@ -47,15 +110,26 @@ std::string axisCounts(const Lattice& lattice) {
   return s;
 }
 
+auto codec(const CellTable* table, const std::vector<ChunkStats>* cs) {
+  return [table, cs](uint64_t c, uint64_t begin, uint64_t end) {
+    return encodeChunk(*table, (*cs)[c], begin, end);
+  };
+}
+auto decoder(CellTable* table, std::vector<ChunkStats>* cs) {
+  return [table, cs](uint64_t c, uint64_t begin, uint64_t end, const ChunkBytes& bytes) {
+    return decodeChunk(bytes, begin, end, table, &(*cs)[c]);
+  };
+}
+
 // Pass 1: a containment verdict for every cell.
-bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
-                   const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
+StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
+                          const RunControl& control, CellTable* table, std::vector<ChunkStats>* cs) {
   const Lattice& lattice = table->lattice;
   const ContainmentOptions& copt = options.containment;
-  return runChunks(lattice.cellCount64(), kChunkCells, control, "decompose", [&](int t) {
-    return [&, t, engine = std::make_shared<ContainmentEngine>(spec, copt),
+  const auto make_worker = [&](int) {
+    return [&, engine = std::make_shared<ContainmentEngine>(spec, copt),
             box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
-      ThreadStats& s = (*ts)[t];
+      ChunkStats& s = (*cs)[begin / kChunkCells];
       for (uint64_t c = begin; c < end; ++c) {
         if (control.stopRequested()) return false;
         lattice.box(static_cast<CellId>(c), box);
@@ -69,7 +143,9 @@ bool classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
       }
       return true;
     };
-  });
+  };
+  return runSharedChunks(cellPass("decompose", *table), control, "decomposition", make_worker,
+                         codec(table, cs), decoder(table, cs));
 }
 
 /// The utility bounder's settings for this decomposition.
@@ -87,14 +163,14 @@ UtilBoundsOptions utilOptions(const DecomposeOptions& options) {
 }
 
 // Pass 2: util_lo / util_hi of every inside cell.
-bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
-                    const RunControl& control, CellTable* table, std::vector<ThreadStats>* ts) {
+StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
+                           const RunControl& control, CellTable* table, std::vector<ChunkStats>* cs) {
   const Lattice& lattice = table->lattice;
   const UtilBoundsOptions uopt = utilOptions(options);
-  return runChunks(lattice.cellCount64(), kChunkCells, control, "utility", [&](int t) {
-    return [&, t, bounder = std::make_shared<UtilBounder>(spec.tape, spec.util_output, uopt),
+  const auto make_worker = [&](int) {
+    return [&, bounder = std::make_shared<UtilBounder>(spec.tape, spec.util_output, uopt),
             box = std::vector<Interval>(lattice.dims())](uint64_t begin, uint64_t end) mutable {
-      ThreadStats& s = (*ts)[t];
+      ChunkStats& s = (*cs)[begin / kChunkCells];
       for (uint64_t c = begin; c < end; ++c) {
         if (table->status[c] != CellStatus::kInside) continue;
         if (control.stopRequested()) return false;
@@ -138,7 +214,9 @@ bool boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
       }
       return true;
     };
-  });
+  };
+  return runSharedChunks(cellPass("utility", *table), control, "decomposition", make_worker,
+                         codec(table, cs), decoder(table, cs));
 }
 
 }  // namespace
@@ -240,19 +318,19 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   table.status.assign(e.cells, CellStatus::kOutside);
   table.util_lo.assign(e.cells, kNaN);
   table.util_hi.assign(e.cells, kNaN);
-  std::vector<ThreadStats> ts(static_cast<std::size_t>(std::max(control.threads, 1)));
+  std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table).chunks()));
 
   const auto t1 = Clock::now();
-  if (!classifyCells(spec, options, control, &table, &ts)) return control.stopResult("decomposition");
+  if (StageResult r = classifyCells(spec, options, control, &table, &cs); !r.ok()) return r;
   stats->seconds_classification = secondsSince(t1);
   const auto t2 = Clock::now();
-  if (!boundUtilities(spec, options, control, &table, &ts)) return control.stopResult("decomposition");
+  if (StageResult r = boundUtilities(spec, options, control, &table, &cs); !r.ok()) return r;
   stats->seconds_util = secondsSince(t2);
 
   // An unsound certificate is a bug in an enclosure, never a property of the spec: the stage
-  // fails, naming the lowest such cell (thread order does not matter: lowest id).
-  const ThreadStats* unsound = nullptr;
-  for (const ThreadStats& s : ts) {
+  // fails, naming the lowest such cell (chunk order does not matter: lowest id).
+  const ChunkStats* unsound = nullptr;
+  for (const ChunkStats& s : cs) {
     if (s.unsound_cell != kNoCell && (!unsound || s.unsound_cell < unsound->unsound_cell)) unsound = &s;
   }
   if (unsound) {
@@ -265,7 +343,7 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
   stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
   VerdictTally verdicts;
-  for (const ThreadStats& s : ts) {
+  for (const ChunkStats& s : cs) {
     verdicts.merge(s.verdicts, options.containment.mode);
     stats->util_undecided += s.util_undecided;
     stats->util_lo_from_bound += s.util_lo_from_bound;

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "runtime/exec/chunk_exchange.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/exec/work_pool.h"
 
@@ -37,6 +38,67 @@ bool runChunks(uint64_t n, uint64_t chunk, const RunControl& control, const char
       });
   if (ok) progress.finish();
   return ok;
+}
+
+/// runChunks shared through control.exchange (runtime/exec/chunk_exchange.h): other processes
+/// and a checkpoint. Without an exchange it is runChunks above. With one, the chunks come from
+/// the exchange; `encode(c, begin, end)` turns a finished chunk's results (its cells and its
+/// tallies, which the pass keeps per chunk, never per thread) into ChunkBytes, and
+/// `decode(c, begin, end, bytes)` writes them back (false: malformed bytes). After the pass this
+/// process decodes every chunk it did not compute, so its state is as if it had computed them
+/// all. Returns kOk, the stop of `what` (RunControl::stopResult), or why the exchange failed.
+template <typename MakeWorker, typename Encode, typename Decode>
+StageResult runSharedChunks(PassShape shape, const RunControl& control, const char* what,
+                            MakeWorker make_worker, Encode encode, Decode decode) {
+  ChunkExchange* exchange = control.exchange;
+  if (!exchange) {
+    if (runChunks(shape.items, shape.chunk, control, shape.name.c_str(), make_worker)) return {};
+    return control.stopResult(what);
+  }
+  ProgressCounter progress(control, shape.name.c_str(), shape.items);
+  if (control.progress) control.progress(shape.name.c_str(), 0, shape.items);
+  if (StageResult r = exchange->beginPass(shape, control, &progress); !r.ok()) return r;
+  const bool encodes = exchange->encodes();
+  std::atomic<int> next_thread{0};
+  const int threads = std::max(control.threads, 1);
+  bool local_ok = true;
+  try {
+    // One item per thread: each claims chunks from the exchange until none is left.
+    RunControl unstoppable = control;  // the exchange's claim() is where a stop is seen
+    unstoppable.cancel = nullptr;
+    unstoppable.deadline.reset();
+    local_ok = forEachIndexParallel(
+        static_cast<uint64_t>(threads), unstoppable,
+        [&] { return make_worker(next_thread.fetch_add(1)); },
+        [&](auto& worker, uint64_t) -> bool {
+          uint64_t c = 0;
+          while (exchange->claim(&c)) {
+            const uint64_t begin = shape.begin(c), end = shape.end(c);
+            if (!worker(begin, end)) return false;
+            exchange->deliver(c, encodes ? encode(c, begin, end) : ChunkBytes());
+            progress.add(end - begin);
+          }
+          return true;
+        });
+  } catch (...) {
+    EncodedChunks ignored;
+    exchange->endPass(false, &ignored);  // the other processes are told this one stopped
+    throw;
+  }
+  EncodedChunks to_decode;
+  StageResult r = exchange->endPass(local_ok, &to_decode);
+  if (r.status == StageStatus::kCancelled || r.status == StageStatus::kTimeLimit) {
+    return RunControl::stopResult(r.status, what);  // the root's stop, in this pass's words
+  }
+  if (!r.ok()) return r;
+  for (const auto& [c, bytes] : to_decode) {
+    if (!decode(c, shape.begin(c), shape.end(c), bytes)) {
+      return {StageStatus::kError, shape.name + ": chunk " + std::to_string(c) +
+                                       " received (or read from the checkpoint) is malformed"};
+    }
+  }
+  progress.finish();
+  return {};
 }
 
 }  // namespace lc::runtime

@@ -14,6 +14,8 @@
 
 namespace lc::runtime {
 
+class ChunkExchange;
+
 /// How a stage ended. Stages return this (never throw) with a message on failure.
 enum class StageStatus { kOk, kCancelled, kTimeLimit, kOutOfMemoryBudget, kError };
 
@@ -31,6 +33,9 @@ struct RunControl {
   std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Called from any thread, at most a few times a second per stage: (stage, done, total).
   std::function<void(const char* stage, uint64_t done, uint64_t total)> progress;
+  /// Where chunked passes share their chunks (other processes, a checkpoint:
+  /// runtime/exec/chunk_exchange.h); null: this process's threads do every chunk. Not owned.
+  ChunkExchange* exchange = nullptr;
 
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
   bool pastDeadline() const { return deadline && std::chrono::steady_clock::now() > *deadline; }
@@ -40,7 +45,14 @@ struct RunControl {
   /// ("<stage> interrupted") or kTimeLimit ("time limit reached during <stage>"). The one way
   /// every stage reports a stop.
   StageResult stopResult(std::string_view stage) const {
-    if (cancelled()) return {StageStatus::kCancelled, std::string(stage) + " interrupted"};
+    return stopResult(cancelled() ? StageStatus::kCancelled : StageStatus::kTimeLimit, stage);
+  }
+  /// The same for a stop of the given kind (kCancelled or kTimeLimit) seen elsewhere (the MPI
+  /// root's stop, as a worker rank learns it).
+  static StageResult stopResult(StageStatus kind, std::string_view stage) {
+    if (kind == StageStatus::kCancelled) {
+      return {StageStatus::kCancelled, std::string(stage) + " interrupted"};
+    }
     return {StageStatus::kTimeLimit, "time limit reached during " + std::string(stage)};
   }
 };

@@ -11,22 +11,6 @@
 #include <cmath>
 #include <cstdio>
 
-namespace lc::runtime {
-
-static_assert(std::endian::native == std::endian::little,
-              "the recovery file is little-endian; add byte swapping for this host");
-
-uint64_t fnv1a64(std::string_view bytes, uint64_t state) {
-  uint64_t h = state;
-  for (const char ch : bytes) {
-    h ^= static_cast<uint8_t>(ch);
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
-}  // namespace lc::runtime
-
 namespace lc::runtime::store {
 
 namespace {

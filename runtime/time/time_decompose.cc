@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <vector>
 
 #include "runtime/cells/containment.h"
 #include "runtime/cells/util_bounds.h"
+#include "runtime/exec/bytes.h"
 #include "runtime/exec/parallel_chunks.h"
 
 namespace lc::runtime {
@@ -244,20 +246,55 @@ class CellClassifier {
   ThreadTally* tally_ = nullptr;
 };
 
+/// A chunk of q-cells' result for the other processes and the checkpoint (runSharedChunks):
+/// their verdicts in every slice, then the chunk's tally.
+ChunkBytes encodeChunk(const TimeTable& shape, const std::vector<CellStatus>& status,
+                       const ThreadTally& t, uint64_t begin, uint64_t end) {
+  ByteWriter w;
+  for (int k = 0; k < shape.n_t; ++k) {
+    w.putBytes(status.data() + shape.id(static_cast<CellId>(begin), k), (end - begin) * sizeof(CellStatus));
+  }
+  for (uint64_t v : {t.verdicts.inside, t.verdicts.outside, t.verdicts.unknown, t.literal,
+                     t.varying, t.whole, t.range}) {
+    w.put<uint64_t>(v);
+  }
+  w.put<double>(t.verdicts.containment_gap);
+  return std::move(w.bytes());
+}
+
+bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin, uint64_t end,
+                 std::vector<CellStatus>* status, ThreadTally* t) {
+  ByteReader r(bytes, 0);
+  for (int k = 0; k < shape.n_t; ++k) {
+    const std::string_view v = r.getBytes((end - begin) * sizeof(CellStatus));
+    if (!r.ok()) return false;
+    for (char ch : v) {
+      if (static_cast<uint8_t>(ch) > static_cast<uint8_t>(CellStatus::kUnknown)) return false;
+    }
+    std::memcpy(status->data() + shape.id(static_cast<CellId>(begin), k), v.data(), v.size());
+  }
+  for (uint64_t* v : {&t->verdicts.inside, &t->verdicts.outside, &t->verdicts.unknown,
+                      &t->literal, &t->varying, &t->whole, &t->range}) {
+    *v = r.get<uint64_t>();
+  }
+  t->verdicts.containment_gap = r.get<double>();
+  return r.ok() && r.pos() == bytes.size();
+}
+
 /// Classifies `formula` on the space-time cells where mask (if given) is inside; the others
-/// get kOutside.
-bool classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTable& shape,
-                 const std::vector<CellStatus>* mask, const DecomposeOptions& options,
-                 const RunControl& control, const char* stage, std::vector<CellStatus>* out,
-                 std::vector<ThreadTally>* tallies) {
+/// get kOutside. Tallies are kept per chunk of q-cells (merged in chunk order by the caller).
+StageResult classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTable& shape,
+                        const std::vector<CellStatus>* mask, const DecomposeOptions& options,
+                        const RunControl& control, const char* stage,
+                        std::vector<CellStatus>* out, std::vector<ThreadTally>* tallies) {
   const Plan plan(formula);
-  const uint64_t n = shape.qCells();
+  const PassShape pass{stage, shape.qCells(), kChunkQCells};
   out->assign(shape.size(), CellStatus::kOutside);
-  tallies->assign(static_cast<std::size_t>(std::max(control.threads, 1)), ThreadTally{});
-  return runChunks(n, kChunkQCells, control, stage, [&](int t) {
-    return [&, t, cc = std::make_shared<CellClassifier>(spec, plan, shape, options, &control)](
+  tallies->assign(static_cast<std::size_t>(pass.chunks()), ThreadTally{});
+  const auto make_worker = [&](int) {
+    return [&, cc = std::make_shared<CellClassifier>(spec, plan, shape, options, &control)](
                uint64_t begin, uint64_t end) {
-      ThreadTally& tally = (*tallies)[t];
+      ThreadTally& tally = (*tallies)[begin / kChunkQCells];
       for (uint64_t c = begin; c < end; ++c) {
         if (control.stopRequested()) return false;
         bool any = mask == nullptr;
@@ -276,13 +313,24 @@ bool classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTab
       }
       return true;
     };
-  });
+  };
+  return runSharedChunks(
+      pass, control, "time-extended decomposition", make_worker,
+      [&](uint64_t c, uint64_t begin, uint64_t end) {
+        return encodeChunk(shape, *out, (*tallies)[c], begin, end);
+      },
+      [&](uint64_t c, uint64_t begin, uint64_t end, const ChunkBytes& bytes) {
+        return decodeChunk(bytes, shape, begin, end, out, &(*tallies)[c]);
+      });
 }
 
-std::string stopped(const RunControl& control) {
-  const bool cancelled = control.cancel && control.cancel->load();
-  return std::string("time-extended decomposition") +
-         (cancelled ? " interrupted" : " stopped by the time limit") + "; nothing was written";
+/// A classification that did not finish: a stop in this stage's words, else its error.
+StageResult stoppedOr(const StageResult& r) {
+  if (r.status != StageStatus::kCancelled && r.status != StageStatus::kTimeLimit) return r;
+  return {r.status, std::string("time-extended decomposition") +
+                        (r.status == StageStatus::kCancelled ? " interrupted"
+                                                             : " stopped by the time limit") +
+                        "; nothing was written"};
 }
 
 }  // namespace
@@ -352,11 +400,10 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
   table.n_t = spec.time.n_t;
   table.horizon = spec.horizon;
   std::vector<ThreadTally> tallies;
-  if (!classifyAll(spec, spec.task, table, nullptr, options, control, "decompose",
-                   &table.status, &tallies)) {
-    return {control.cancel && control.cancel->load() ? StageStatus::kCancelled
-                                                     : StageStatus::kTimeLimit,
-            stopped(control)};
+  if (StageResult r = classifyAll(spec, spec.task, table, nullptr, options, control,
+                                  "decompose", &table.status, &tallies);
+      !r.ok()) {
+    return stoppedOr(r);
   }
   stats->q_cells = table.qCells();
   stats->cells = table.size();
@@ -390,11 +437,10 @@ StageResult classifyFaultRegion(const CompiledSpec& spec, const Formula& constra
   std::vector<ThreadTally> tallies;
   RunControl quiet = control;
   quiet.progress = nullptr;
-  if (!classifyAll(spec, constraint, table, &table.status, options, quiet, "recovery", &status,
-                   &tallies)) {
-    return {control.cancel && control.cancel->load() ? StageStatus::kCancelled
-                                                     : StageStatus::kTimeLimit,
-            stopped(control)};
+  if (StageResult r = classifyAll(spec, constraint, table, &table.status, options, quiet,
+                                  "recovery", &status, &tallies);
+      !r.ok()) {
+    return stoppedOr(r);
   }
   region->assign(status.size(), 0);
   for (std::size_t i = 0; i < status.size(); ++i) {

@@ -1,0 +1,25 @@
+#include "src/job.h"
+
+#include "src/terminal.h"
+
+namespace lc::cli {
+
+int Job::defaultThreads() const { return hardwareThreads(); }
+
+std::unique_ptr<runtime::ChunkExchange> Job::makeExchange(runtime::Checkpoint* checkpoint) {
+  if (!checkpoint) return nullptr;
+  return std::make_unique<runtime::LocalExchange>(checkpoint);
+}
+
+namespace {
+Job* g_job = nullptr;
+}  // namespace
+
+Job& currentJob() {
+  static Job single;
+  return g_job ? *g_job : single;
+}
+
+void setCurrentJob(Job* job) { g_job = job; }
+
+}  // namespace lc::cli
