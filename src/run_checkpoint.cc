@@ -20,6 +20,7 @@ runtime::CheckpointIdentity checkpointIdentity(const PipelineArgs& args,
   runtime::CheckpointIdentity id;
   id.version = "lcrun " + lcrunVersion();
   for (const auto& file : compiled.files) {
+    if (file->path() == "--set") continue;  // the overrides' own source: in params below
     if (!id.spec.empty()) id.spec += "; ";
     id.spec += fmt::format("{} ({} bytes, fnv1a64 {:#018x})", file->path(), file->text().size(),
                            runtime::fnv1a64(file->text()));

@@ -94,3 +94,9 @@ file(GLOB LC_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${LC_TEST_CMAKE})
   include(${f})
 endforeach()
+
+# lcrun as an MPI program (tests/src/mpi_e2e_test.cc): only when it is built with MPI.
+if(TARGET lcrun_mpi AND TARGET src_e2e_tests)
+  target_compile_definitions(src_e2e_tests PRIVATE LC_TEST_MPI=1
+                             LC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
