@@ -5,6 +5,7 @@
 // (runtime/exec/chunk_exchange.h), and only rank 0 (the root) prints, writes checkpoints and
 // writes the outputs.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -34,6 +35,9 @@ class Job {
   /// Returns the code every process goes on with: the root's if it failed, else that of the
   /// first rank that failed (whose message then reaches the terminal), else kExitOk.
   virtual int agreeToStart(int code) { return code; }
+  /// What rank 0 exchanged with the other ranks so far (0 for a single process).
+  virtual uint64_t messages() const { return 0; }
+  virtual uint64_t messageBytes() const { return 0; }
 };
 
 /// The job this process belongs to (a single-process Job unless main() set another).

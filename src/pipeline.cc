@@ -384,7 +384,11 @@ bool leaveSharedPasses(PipelineRun* run) {
 /// results.json's "run" facts of the job (docs/outputs.md): the ranks, and with --checkpoint
 /// its folder, its chunks and how many of them a --resume read back instead of computing.
 void addJobFacts(const PipelineRun& run, nlohmann::json* process) {
-  (*process)["ranks"] = currentJob().ranks();
+  const Job& job = currentJob();
+  (*process)["ranks"] = job.ranks();
+  if (job.ranks() > 1) {
+    (*process)["communication"] = {{"messages", job.messages()}, {"bytes", job.messageBytes()}};
+  }
   if (!run.checkpoint) return;
   (*process)["checkpoint"] = {{"dir", run.checkpoint->dir()},
                               {"chunks", run.checkpoint->chunks()},

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -66,39 +65,48 @@ struct ChunkStats {
 };
 
 /// A chunk's result for the other processes and the checkpoint (runSharedChunks): its cells'
-/// status and utility bounds, then its tallies. Both passes send the same record (the
-/// utility pass may turn inside cells unknown).
-ChunkBytes encodeChunk(const CellTable& table, const ChunkStats& s, uint64_t begin, uint64_t end) {
+/// status; with_util (the utility pass) also util_lo, util_hi of its inside cells (the others
+/// are NaN after that pass, and the classification pass has no utilities yet), then its
+/// tallies. So a chunk costs 1 byte per cell + 16 per inside cell.
+ChunkBytes encodeChunk(const CellTable& table, const ChunkStats& s, uint64_t begin, uint64_t end,
+                       bool with_util) {
   ByteWriter w;
   const std::size_t n = static_cast<std::size_t>(end - begin);
   w.putBytes(table.status.data() + begin, n * sizeof(CellStatus));
-  w.putBytes(table.util_lo.data() + begin, n * sizeof(double));
-  w.putBytes(table.util_hi.data() + begin, n * sizeof(double));
+  if (with_util) {
+    for (uint64_t c = begin; c < end; ++c) {
+      if (table.status[c] != CellStatus::kInside) continue;
+      w.put<double>(table.util_lo[c]);
+      w.put<double>(table.util_hi[c]);
+    }
+  }
   s.put(&w);
   return std::move(w.bytes());
 }
 
-bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, CellTable* table,
-                 ChunkStats* s) {
+bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool with_util,
+                 CellTable* table, ChunkStats* s) {
   ByteReader r(bytes, 0);
   const std::size_t n = static_cast<std::size_t>(end - begin);
   const std::string_view status = r.getBytes(n * sizeof(CellStatus));
-  const std::string_view lo = r.getBytes(n * sizeof(double));
-  const std::string_view hi = r.getBytes(n * sizeof(double));
-  if (!s->get(&r) || r.pos() != bytes.size()) return false;
+  if (!r.ok()) return false;
   for (std::size_t i = 0; i < n; ++i) {
     const auto v = static_cast<uint8_t>(status[i]);
     if (v > static_cast<uint8_t>(CellStatus::kUnknown)) return false;
+    table->status[begin + i] = static_cast<CellStatus>(v);
+    if (!with_util) continue;
+    const bool inside = table->status[begin + i] == CellStatus::kInside;
+    table->util_lo[begin + i] = inside ? r.get<double>() : kNaN;
+    table->util_hi[begin + i] = inside ? r.get<double>() : kNaN;
   }
-  std::memcpy(table->status.data() + begin, status.data(), status.size());
-  std::memcpy(table->util_lo.data() + begin, lo.data(), lo.size());
-  std::memcpy(table->util_hi.data() + begin, hi.data(), hi.size());
-  return true;
+  return s->get(&r) && r.pos() == bytes.size();
 }
 
-/// The chunks of a pass over every cell of `table`.
-PassShape cellPass(const char* name, const CellTable& table) {
-  return {name, table.lattice.cellCount64(), kChunkCells};
+/// The chunks of a pass over every cell of `table`. to_every_rank: the next pass reads its
+/// results (the classification's statuses); the utility pass's go to the root only (the other
+/// ranks stop after the decomposition: src/job.h).
+PassShape cellPass(const char* name, const CellTable& table, bool to_every_rank) {
+  return {name, table.lattice.cellCount64(), kChunkCells, to_every_rank};
 }
 
 std::string axisCounts(const Lattice& lattice) {
@@ -110,14 +118,14 @@ std::string axisCounts(const Lattice& lattice) {
   return s;
 }
 
-auto codec(const CellTable* table, const std::vector<ChunkStats>* cs) {
-  return [table, cs](uint64_t c, uint64_t begin, uint64_t end) {
-    return encodeChunk(*table, (*cs)[c], begin, end);
+auto codec(const CellTable* table, const std::vector<ChunkStats>* cs, bool with_util) {
+  return [table, cs, with_util](uint64_t c, uint64_t begin, uint64_t end) {
+    return encodeChunk(*table, (*cs)[c], begin, end, with_util);
   };
 }
-auto decoder(CellTable* table, std::vector<ChunkStats>* cs) {
-  return [table, cs](uint64_t c, uint64_t begin, uint64_t end, const ChunkBytes& bytes) {
-    return decodeChunk(bytes, begin, end, table, &(*cs)[c]);
+auto decoder(CellTable* table, std::vector<ChunkStats>* cs, bool with_util) {
+  return [table, cs, with_util](uint64_t c, uint64_t begin, uint64_t end, const ChunkBytes& bytes) {
+    return decodeChunk(bytes, begin, end, with_util, table, &(*cs)[c]);
   };
 }
 
@@ -144,8 +152,8 @@ StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& opti
       return true;
     };
   };
-  return runSharedChunks(cellPass("decompose", *table), control, "decomposition", make_worker,
-                         codec(table, cs), decoder(table, cs));
+  return runSharedChunks(cellPass("decompose", *table, true), control, "decomposition",
+                         make_worker, codec(table, cs, false), decoder(table, cs, false));
 }
 
 /// The utility bounder's settings for this decomposition.
@@ -215,8 +223,8 @@ StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& opt
       return true;
     };
   };
-  return runSharedChunks(cellPass("utility", *table), control, "decomposition", make_worker,
-                         codec(table, cs), decoder(table, cs));
+  return runSharedChunks(cellPass("utility", *table, false), control, "decomposition",
+                         make_worker, codec(table, cs, true), decoder(table, cs, true));
 }
 
 }  // namespace
@@ -318,7 +326,7 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   table.status.assign(e.cells, CellStatus::kOutside);
   table.util_lo.assign(e.cells, kNaN);
   table.util_hi.assign(e.cells, kNaN);
-  std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table).chunks()));
+  std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table, false).chunks()));
 
   const auto t1 = Clock::now();
   if (StageResult r = classifyCells(spec, options, control, &table, &cs); !r.ok()) return r;

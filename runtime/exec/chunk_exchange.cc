@@ -67,7 +67,7 @@ std::string ChunkLedger::checkpointError() const {
 }
 
 StageResult LocalExchange::beginPass(const PassShape& shape, const RunControl& control,
-                                     ProgressCounter* progress) {
+                                     ProgressCounter* progress, ChunkDecoder) {
   control_ = &control;
   return ledger_.begin(shape, checkpoint_, progress);
 }

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -43,6 +44,9 @@ struct PassShape {
 using ChunkBytes = std::string;
 /// Chunks by index, ascending.
 using EncodedChunks = std::vector<std::pair<uint64_t, ChunkBytes>>;
+/// Writes a chunk's bytes back into the pass's state; false: malformed. Safe to call for one
+/// chunk while threads compute others (chunks are disjoint).
+using ChunkDecoder = std::function<bool(uint64_t chunk, const ChunkBytes& bytes)>;
 
 /// Where a pass's chunks come from and where their results go. One pass at a time; claim and
 /// deliver are thread-safe, beginPass and endPass are called by one thread of every process
@@ -56,10 +60,12 @@ class ChunkExchange {
   /// Rank 0 of the job (the only process that prints and writes), or the only process.
   virtual bool isRoot() const = 0;
   /// Starts a pass. `progress` (may be null) counts the items finished elsewhere (other
-  /// processes, the checkpoint), so that the root's bar shows the whole job. Fails (a
-  /// checkpoint that does not match, an unreadable log) with the reason.
+  /// processes, the checkpoint), so that the root's bar shows the whole job. `decode` may be
+  /// called during the pass for chunks that arrive from elsewhere (the MPI root decodes them
+  /// as they come instead of holding their bytes). Fails (a checkpoint that does not match,
+  /// an unreadable log) with the reason.
   virtual StageResult beginPass(const PassShape& shape, const RunControl& control,
-                                ProgressCounter* progress) = 0;
+                                ProgressCounter* progress, ChunkDecoder decode) = 0;
   /// The next chunk for this process; false when none is left or the job is stopping.
   virtual bool claim(uint64_t* chunk) = 0;
   /// A finished chunk: its bytes when encodes(), else empty. Called for every claimed chunk
@@ -67,7 +73,8 @@ class ChunkExchange {
   virtual void deliver(uint64_t chunk, ChunkBytes bytes) = 0;
   /// Ends the pass. local_ok: this process's threads finished every chunk they claimed.
   /// kOk when every chunk of the pass is done; then *to_decode holds the chunks this process
-  /// did not compute itself (on the root; on every process with PassShape::to_every_rank).
+  /// did not compute or decode itself (on the root; on every process with
+  /// PassShape::to_every_rank).
   /// Else the status every process returns (the root's stop, or why another rank stopped).
   virtual StageResult endPass(bool local_ok, EncodedChunks* to_decode) = 0;
 };
@@ -112,7 +119,7 @@ class LocalExchange final : public ChunkExchange {
   bool encodes() const override { return checkpoint_ != nullptr; }
   bool isRoot() const override { return true; }
   StageResult beginPass(const PassShape& shape, const RunControl& control,
-                        ProgressCounter* progress) override;
+                        ProgressCounter* progress, ChunkDecoder decode) override;
   bool claim(uint64_t* chunk) override;
   void deliver(uint64_t chunk, ChunkBytes bytes) override;
   StageResult endPass(bool local_ok, EncodedChunks* to_decode) override;

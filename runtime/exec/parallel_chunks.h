@@ -57,7 +57,12 @@ StageResult runSharedChunks(PassShape shape, const RunControl& control, const ch
   }
   ProgressCounter progress(control, shape.name.c_str(), shape.items);
   if (control.progress) control.progress(shape.name.c_str(), 0, shape.items);
-  if (StageResult r = exchange->beginPass(shape, control, &progress); !r.ok()) return r;
+  const ChunkDecoder decode_chunk = [&](uint64_t c, const ChunkBytes& bytes) -> bool {
+    return decode(c, shape.begin(c), shape.end(c), bytes);
+  };
+  if (StageResult r = exchange->beginPass(shape, control, &progress, decode_chunk); !r.ok()) {
+    return r;
+  }
   const bool encodes = exchange->encodes();
   std::atomic<int> next_thread{0};
   const int threads = std::max(control.threads, 1);
@@ -92,7 +97,7 @@ StageResult runSharedChunks(PassShape shape, const RunControl& control, const ch
   }
   if (!r.ok()) return r;
   for (const auto& [c, bytes] : to_decode) {
-    if (!decode(c, shape.begin(c), shape.end(c), bytes)) {
+    if (!decode_chunk(c, bytes)) {
       return {StageStatus::kError, shape.name + ": chunk " + std::to_string(c) +
                                        " received (or read from the checkpoint) is malformed"};
     }

@@ -34,6 +34,15 @@ using runtime::PassShape;
 using runtime::StageResult;
 using runtime::StageStatus;
 
+}  // namespace
+
+void MpiTraffic::add(uint64_t payload_bytes) {
+  messages.fetch_add(1, std::memory_order_relaxed);
+  bytes.fetch_add(payload_bytes, std::memory_order_relaxed);
+}
+
+namespace {
+
 enum Tag : int { kTagClaim = 1, kTagGrant = 2, kTagResult = 3, kTagDone = 4 };
 constexpr uint64_t kNoChunk = UINT64_MAX;
 /// MPI counts are int: large broadcasts go in pieces of at most this many bytes.
@@ -73,15 +82,18 @@ void broadcast(std::string* bytes) {
 /// The exchange of an MPI job (see mpi_job.h). One object per run, on every rank.
 class MpiExchange final : public runtime::ChunkExchange {
  public:
-  MpiExchange(int rank, int ranks, runtime::Checkpoint* checkpoint)
-      : rank_(rank), ranks_(ranks), checkpoint_(rank == 0 ? checkpoint : nullptr) {}
+  MpiExchange(int rank, int ranks, runtime::Checkpoint* checkpoint, MpiTraffic* traffic)
+      : rank_(rank), ranks_(ranks), checkpoint_(rank == 0 ? checkpoint : nullptr),
+        traffic_(traffic) {}
 
   bool encodes() const override { return true; }
   bool isRoot() const override { return rank_ == 0; }
 
   StageResult beginPass(const PassShape& shape, const runtime::RunControl& control,
-                        runtime::ProgressCounter* progress) override {
+                        runtime::ProgressCounter* progress, runtime::ChunkDecoder decode) override {
     shape_ = shape;
+    decode_ = std::move(decode);
+    decoded_.assign(shape.chunks(), 0);
     control_ = &control;
     progress_ = progress;
     mine_.assign(shape.chunks(), 0);
@@ -180,9 +192,10 @@ class MpiExchange final : public runtime::ChunkExchange {
           w.putString(bytes);
         }
         broadcast(&w.bytes());
+        traffic_->add(w.bytes().size() * static_cast<uint64_t>(ranks_ - 1));
       }
       for (auto& [c, bytes] : kept) {
-        if (!mine_[c]) to_decode->emplace_back(c, std::move(bytes));
+        if (!mine_[c] && !decoded_[c]) to_decode->emplace_back(c, std::move(bytes));  // resumed
       }
       return {};
     }
@@ -265,13 +278,20 @@ class MpiExchange final : public runtime::ChunkExchange {
           check(MPI_Send(grant.data(), static_cast<int>(grant.size()), MPI_UINT64_T,
                          st.MPI_SOURCE, kTagGrant, MPI_COMM_WORLD),
                 "send");
+          traffic_->add(grant.size() * sizeof(uint64_t));  // the claim itself is empty
           break;
         }
         case kTagResult: {
           ByteReader rd(buf, 0);
           const uint64_t c = rd.get<uint64_t>();
           if (!rd.ok() || c >= shape_.chunks()) abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
-          ledger_.finish(c, buf.substr(sizeof(uint64_t)), /*keep=*/true);
+          ChunkBytes bytes = buf.substr(sizeof(uint64_t));
+          traffic_->add(buf.size());
+          // Decoded as it comes (its cells are no one else's), so rank 0 holds the bytes only
+          // when it must broadcast them.
+          if (!decode_(c, bytes)) abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
+          decoded_[c] = 1;
+          ledger_.finish(c, std::move(bytes), /*keep=*/shape_.to_every_rank);
           if (progress_) progress_->add(shape_.end(c) - shape_.begin(c));
           break;
         }
@@ -288,7 +308,10 @@ class MpiExchange final : public runtime::ChunkExchange {
 
   int rank_, ranks_;
   runtime::Checkpoint* checkpoint_;
+  MpiTraffic* traffic_;
   runtime::ChunkLedger ledger_;  // rank 0
+  runtime::ChunkDecoder decode_;
+  std::vector<uint8_t> decoded_;  ///< rank 0: chunks decoded as they arrived
   PassShape shape_;
   const runtime::RunControl* control_ = nullptr;
   runtime::ProgressCounter* progress_ = nullptr;
@@ -385,7 +408,7 @@ std::string MpiJob::threadsWarning(int threads) const {
 }
 
 std::unique_ptr<runtime::ChunkExchange> MpiJob::makeExchange(runtime::Checkpoint* checkpoint) {
-  return std::make_unique<MpiExchange>(rank_, ranks_, checkpoint);
+  return std::make_unique<MpiExchange>(rank_, ranks_, checkpoint, &traffic_);
 }
 
 int MpiJob::agreeToStart(int code) {

@@ -14,9 +14,20 @@
 // Threads: MPI_THREAD_SERIALIZED. On rank 0 only the service thread calls MPI during a pass;
 // on the other ranks the worker threads call it one at a time (a mutex).
 
+#include <atomic>
+#include <cstdint>
+
 #include "src/job.h"
 
 namespace lc::cli {
+
+/// Rank 0's count of what the job's passes moved (results received, grants sent, broadcasts
+/// counted once per receiving rank; the status words of each pass not counted): the figures
+/// results.json's run.communication and docs/scaling.md's cost model use.
+struct MpiTraffic {
+  std::atomic<uint64_t> messages{0}, bytes{0};
+  void add(uint64_t payload_bytes);
+};
 
 /// Whether an MPI launcher started this process (its environment says so).
 bool launchedByMpiLauncher();
@@ -34,11 +45,14 @@ class MpiJob final : public Job {
   std::string threadsWarning(int threads) const override;
   std::unique_ptr<runtime::ChunkExchange> makeExchange(runtime::Checkpoint* checkpoint) override;
   int agreeToStart(int code) override;
+  uint64_t messages() const override { return traffic_.messages.load(); }
+  uint64_t messageBytes() const override { return traffic_.bytes.load(); }
   /// The exit code of the process: the run's on rank 0 (the others return theirs).
   int finish(int code);
 
  private:
   int rank_ = 0, ranks_ = 1;
+  MpiTraffic traffic_;
   int saved_stderr_ = -1;  ///< a non-root rank's real stderr while its own is captured
   int captured_ = -1;      ///< the file its stderr goes to
 };
