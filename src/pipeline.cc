@@ -370,9 +370,10 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   return kExitOk;
 }
 
-/// After the decomposition, the last pass the other ranks take part in: they stop there (the
-/// root goes on alone, src/job.h) and the root's later passes use its checkpoint only.
-/// Returns whether this process goes on.
+/// After the last shared stage (the recovery's faults, or the decomposition when a command
+/// stops before recovery or the spec is time-extended): the other ranks stop there (the root
+/// goes on alone, src/job.h) and the root's later passes use its checkpoint only. Returns
+/// whether this process goes on.
 bool leaveSharedPasses(PipelineRun* run) {
   if (!currentJob().isRoot()) return false;
   run->exchange = run->checkpoint ? std::make_unique<runtime::LocalExchange>(run->checkpoint.get())
@@ -561,7 +562,9 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     return r;
   }
   run->timings.set("decompose", since(t));
-  if (!leaveSharedPasses(run)) return {};
+  // The other ranks take part in the recovery's faults too (docs/scaling.md); they stop after
+  // the last shared stage this command reaches.
+  if (!run->reached(Stage::kRecovery) && !leaveSharedPasses(run)) return {};
 
   runtime::RecoveryEstimate recovery_memory;
   if (run->reached(Stage::kRecovery)) {
@@ -578,6 +581,7 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
       return r;
     }
     run->timings.set("recovery", since(t));
+    if (!leaveSharedPasses(run)) return {};
     for (const std::string& w : recoveryWarnings(spec, run->recovery)) run->warnings.push_back(w);
   }
   const uint64_t held = run->stats.estimate.table_bytes + recovery_memory.result_bytes;
@@ -637,6 +641,8 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
     printError(error);
     return kExitUsageError;
   }
+  // Recovery runs on every rank of an MPI job (time-free specs): they all need the table.
+  run->options.table_to_every_rank = !spec.time.extended && last >= Stage::kRecovery;
   if (!args.slice_joints.empty()) {
     if (spec.time.extended || spec.paths.empty()) {
       printError("--slice-joints: " + spec.source_path + " writes no slice.svg (" +

@@ -103,8 +103,8 @@ bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool wit
 }
 
 /// The chunks of a pass over every cell of `table`. to_every_rank: the next pass reads its
-/// results (the classification's statuses); the utility pass's go to the root only (the other
-/// ranks stop after the decomposition: src/job.h).
+/// results (the classification's statuses; the utility pass's when recovery runs on every
+/// process, DecomposeOptions::table_to_every_rank).
 PassShape cellPass(const char* name, const CellTable& table, bool to_every_rank) {
   return {name, table.lattice.cellCount64(), kChunkCells, to_every_rank};
 }
@@ -223,7 +223,8 @@ StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& opt
       return true;
     };
   };
-  return runSharedChunks(cellPass("utility", *table, false), control, "decomposition",
+  return runSharedChunks(cellPass("utility", *table, options.table_to_every_rank), control,
+                         "decomposition",
                          make_worker, codec(table, cs, true), decoder(table, cs, true));
 }
 

@@ -29,6 +29,11 @@ struct DecomposeOptions {
   /// point's util, >= the true minimum, not proved. util_hi is always a value attained in the
   /// cell.
   bool certify_util = true;
+  /// In a job of several processes (RunControl::exchange): every process receives the whole
+  /// table after the utility pass, because the next stage (recovery) runs on all of them;
+  /// false: only the root does (the others stop after the decomposition). No effect on the
+  /// table the root gets.
+  bool table_to_every_rank = false;
 
   /// False with *error naming the field ("DecomposeOptions.containment.split_depth ...").
   bool IsValid(std::string* error) const;

@@ -62,6 +62,9 @@ class RecoveryWorkspace {
 /// Fails (kError) if the table's lattice does not match the spec's joints, or if an inside cell
 /// has no finite util_hi; kCancelled / kTimeLimit when RunControl asks to stop (out is then
 /// incomplete). Progress is reported as stage "recovery" in slices done / slices total.
+/// With RunControl::exchange the faults are a shared pass (one fault per chunk: other
+/// processes, a checkpoint; progress in faults); on a process that is not the root, out then
+/// holds only the faults it computed, without Lw (the root goes on alone).
 StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
                             const RecoveryOptions& options, const RunControl& control,
                             RecoveryResult* out);

@@ -1,10 +1,15 @@
 // computeRecovery over the spec's fault list, and FCT|w of a static fault (docs/semantics.md 4):
 // one more containment pass over the inside cells, with the same engine and mode as the task's
 // decomposition. The slice algorithms themselves are in recovery.cc.
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "runtime/cells/containment.h"
+#include "runtime/exec/bytes.h"
+#include "runtime/exec/parallel_chunks.h"
 #include "runtime/recovery/recovery.h"
 #include "runtime/exec/work_pool.h"
 
@@ -12,6 +17,51 @@ namespace lc::runtime {
 
 namespace {
 constexpr uint64_t kChunk = 64;  // cells per work item: small enough to balance, cancel quickly
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool isNaNBits(double v) { return std::memcmp(&v, &kNaN, sizeof v) == 0; }
+
+/// A fault's recovery for the other processes and the checkpoint: per cell one byte, 0 for a
+/// cell without a recovery (kRecNotApplicable, L and L_lo the NaN every fault starts from),
+/// else 1 and its next hop, L and L_lo; then the counts. About 21 bytes per inside cell.
+ChunkBytes encodeFault(const FaultRecovery& f) {
+  ByteWriter w;
+  const std::size_t n = f.next.size();
+  w.put<uint64_t>(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const bool none = f.next[c] == kRecNotApplicable && isNaNBits(f.L[c]) && isNaNBits(f.L_lo[c]);
+    w.put<uint8_t>(none ? 0 : 1);
+    if (none) continue;
+    w.put<int32_t>(f.next[c]);
+    w.put<double>(f.L[c]);
+    w.put<double>(f.L_lo[c]);
+  }
+  w.put<uint32_t>(f.components);
+  w.put<uint64_t>(f.applicable);
+  w.put<uint64_t>(f.violated);
+  return std::move(w.bytes());
+}
+
+bool decodeFault(const ChunkBytes& bytes, std::size_t cells, FaultRecovery* f) {
+  ByteReader r(bytes, 0);
+  if (r.get<uint64_t>() != cells) return false;
+  f->next.assign(cells, kRecNotApplicable);
+  f->L.assign(cells, kNaN);
+  f->L_lo.assign(cells, kNaN);
+  for (std::size_t c = 0; c < cells && r.ok(); ++c) {
+    const auto tag = r.get<uint8_t>();
+    if (tag == 0) continue;
+    if (tag != 1) return false;
+    f->next[c] = r.get<int32_t>();
+    f->L[c] = r.get<double>();
+    f->L_lo[c] = r.get<double>();
+    if (f->next[c] < kRecViolated || f->next[c] >= static_cast<int64_t>(cells)) return false;
+  }
+  f->components = r.get<uint32_t>();
+  f->applicable = r.get<uint64_t>();
+  f->violated = r.get<uint64_t>();
+  return r.ok() && r.pos() == bytes.size();
+}
 }  // namespace
 
 StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
@@ -79,27 +129,60 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
   for (const FaultSpec& f : spec.faults) {
     total += f.kind == FaultSpec::Kind::kFrozen ? sliceCount(table.lattice, f.frozen) : 1;
   }
-  ProgressCounter progress(control, "recovery", total);
   RecoveryWorkspace workspace(table);
   out->faults.assign(spec.faults.size(), FaultRecovery{});
-  for (std::size_t w = 0; w < spec.faults.size(); ++w) {
+  // One fault: its slices in parallel (control.threads), `progress` counting them.
+  const auto recoverFault = [&](std::size_t w, ProgressCounter* progress) {
     const FaultSpec& f = spec.faults[w];
     StageResult r;
     if (f.kind == FaultSpec::Kind::kFrozen) {
-      r = recoverFrozen(table, f.frozen, control, &out->faults[w], &progress, &workspace);
+      r = recoverFrozen(table, f.frozen, control, &out->faults[w], progress, &workspace);
     } else {
       std::vector<uint8_t> region;
       r = staticFaultRegion(spec, table, f, options.containment, control, &region);
-      if (r.ok()) r = recoverInRegion(table, region, control, &out->faults[w], &progress,
+      if (r.ok()) r = recoverInRegion(table, region, control, &out->faults[w], progress,
                             &workspace);
     }
-    if (!r.ok()) {
-      if (r.status == StageStatus::kError) r.message += " (fault '" + f.name + "')";
-      return r;
+    if (!r.ok() && r.status == StageStatus::kError) r.message += " (fault '" + f.name + "')";
+    return r;
+  };
+  if (!control.exchange) {
+    ProgressCounter progress(control, "recovery", total);
+    for (std::size_t w = 0; w < spec.faults.size(); ++w) {
+      if (StageResult r = recoverFault(w, &progress); !r.ok()) return r;
     }
+    progress.finish();
+  } else {
+    // Shared (other processes, a checkpoint): one fault per chunk, claimed by one thread of
+    // each process (a fault uses every thread for its slices); the bar counts faults.
+    StageResult failed;
+    RunControl pass = control;
+    pass.threads = 1;
+    const std::size_t cells = table.lattice.cellCount();
+    const PassShape shape{"recovery", spec.faults.size(), 1, /*to_every_rank=*/false};
+    StageResult r = runSharedChunks(
+        shape, pass, "recovery",
+        [&](int) {
+          return [&](uint64_t begin, uint64_t end) {
+            for (uint64_t w = begin; w < end; ++w) {
+              if (StageResult e = recoverFault(static_cast<std::size_t>(w), nullptr); !e.ok()) {
+                if (e.status == StageStatus::kError && failed.ok()) failed = e;
+                return false;
+              }
+            }
+            return true;
+          };
+        },
+        [&](uint64_t w, uint64_t, uint64_t) { return encodeFault(out->faults[w]); },
+        [&](uint64_t w, uint64_t, uint64_t, const ChunkBytes& bytes) {
+          return decodeFault(bytes, cells, &out->faults[w]);
+        });
+    if (!failed.ok()) return failed;
+    if (!r.ok()) return r;
+    // The other processes hold only the faults they computed: the root goes on alone.
+    if (!control.exchange->isRoot()) return {};
   }
   combineWorstCase(table.lattice.cellCount(), out, spec.longevity);
-  progress.finish();
   return {};
 }
 
