@@ -69,7 +69,7 @@ std::string ChunkLedger::checkpointError() const {
 StageResult LocalExchange::beginPass(const PassShape& shape, const RunControl& control,
                                      ProgressCounter* progress, ChunkDecoder) {
   control_ = &control;
-  return ledger_.begin(shape, checkpoint_, progress);
+  return ledger_.begin(shape, shape.checkpointed ? checkpoint_ : nullptr, progress);
 }
 
 bool LocalExchange::claim(uint64_t* chunk) { return ledger_.next(*control_, chunk); }
@@ -80,7 +80,7 @@ void LocalExchange::deliver(uint64_t chunk, ChunkBytes bytes) {
 
 StageResult LocalExchange::endPass(bool local_ok, EncodedChunks* to_decode) {
   to_decode->clear();
-  if (checkpoint_) checkpoint_->endPass();
+  if (checkpoint_ && ledger_.shape().checkpointed) checkpoint_->endPass();
   if (std::string e = ledger_.checkpointError(); !e.empty()) return {StageStatus::kError, e};
   if (!local_ok || !ledger_.allDone()) return control_->stopResult(ledger_.shape().name);
   *to_decode = ledger_.takeKept({});  // the chunks the checkpoint held at the start

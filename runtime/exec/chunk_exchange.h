@@ -35,6 +35,8 @@ struct PassShape {
   /// Every process needs every chunk's result after the pass (the next pass or stage reads
   /// them); false for a process's last pass, whose results only the root goes on with.
   bool to_every_rank = true;
+  /// Kept in a checkpoint (false: a pass cheaper to compute again than to write, recovery's).
+  bool checkpointed = true;
   uint64_t chunks() const { return (items + chunk - 1) / chunk; }
   uint64_t begin(uint64_t c) const { return c * chunk; }
   uint64_t end(uint64_t c) const { return std::min(items, (c + 1) * chunk); }
@@ -54,9 +56,9 @@ using ChunkDecoder = std::function<bool(uint64_t chunk, const ChunkBytes& bytes)
 class ChunkExchange {
  public:
   virtual ~ChunkExchange() = default;
-  /// Whether passes must encode their chunks and deliver them (false: one process without a
-  /// checkpoint, whose threads' own results are all there is).
-  virtual bool encodes() const = 0;
+  /// Whether the pass must encode its chunks (false: one process, the pass not checkpointed:
+  /// its threads' own results are all there is).
+  virtual bool encodes(const PassShape& shape) const = 0;
   /// Rank 0 of the job (the only process that prints and writes), or the only process.
   virtual bool isRoot() const = 0;
   /// Starts a pass. `progress` (may be null) counts the items finished elsewhere (other
@@ -68,7 +70,7 @@ class ChunkExchange {
                                 ProgressCounter* progress, ChunkDecoder decode) = 0;
   /// The next chunk for this process; false when none is left or the job is stopping.
   virtual bool claim(uint64_t* chunk) = 0;
-  /// A finished chunk: its bytes when encodes(), else empty. Called for every claimed chunk
+  /// A finished chunk: its bytes when encodes(shape), else empty. Called for every claimed chunk
   /// that was finished.
   virtual void deliver(uint64_t chunk, ChunkBytes bytes) = 0;
   /// Ends the pass. local_ok: this process's threads finished every chunk they claimed.
@@ -116,7 +118,9 @@ class ChunkLedger {
 class LocalExchange final : public ChunkExchange {
  public:
   explicit LocalExchange(Checkpoint* checkpoint) : checkpoint_(checkpoint) {}
-  bool encodes() const override { return checkpoint_ != nullptr; }
+  bool encodes(const PassShape& shape) const override {
+    return checkpoint_ != nullptr && shape.checkpointed;
+  }
   bool isRoot() const override { return true; }
   StageResult beginPass(const PassShape& shape, const RunControl& control,
                         ProgressCounter* progress, ChunkDecoder decode) override;

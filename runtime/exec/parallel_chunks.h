@@ -63,7 +63,7 @@ StageResult runSharedChunks(PassShape shape, const RunControl& control, const ch
   if (StageResult r = exchange->beginPass(shape, control, &progress, decode_chunk); !r.ok()) {
     return r;
   }
-  const bool encodes = exchange->encodes();
+  const bool encodes = exchange->encodes(shape);
   std::atomic<int> next_thread{0};
   const int threads = std::max(control.threads, 1);
   bool local_ok = true;

@@ -153,13 +153,16 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
     }
     progress.finish();
   } else {
-    // Shared (other processes, a checkpoint): one fault per chunk, claimed by one thread of
-    // each process (a fault uses every thread for its slices); the bar counts faults.
+    // Shared with other processes: one fault per chunk, claimed by one thread of each process
+    // (a fault uses every thread for its slices); the bar counts faults. Not checkpointed:
+    // writing the faults costs more than computing them again (Puma n_d = 20: 0.6 s against
+    // 0.18 s, docs/scaling.md).
     StageResult failed;
     RunControl pass = control;
     pass.threads = 1;
     const std::size_t cells = table.lattice.cellCount();
-    const PassShape shape{"recovery", spec.faults.size(), 1, /*to_every_rank=*/false};
+    const PassShape shape{"recovery", spec.faults.size(), 1, /*to_every_rank=*/false,
+                          /*checkpointed=*/false};
     StageResult r = runSharedChunks(
         shape, pass, "recovery",
         [&](int) {

@@ -86,7 +86,7 @@ class MpiExchange final : public runtime::ChunkExchange {
       : rank_(rank), ranks_(ranks), checkpoint_(rank == 0 ? checkpoint : nullptr),
         traffic_(traffic) {}
 
-  bool encodes() const override { return true; }
+  bool encodes(const PassShape&) const override { return true; }
   bool isRoot() const override { return rank_ == 0; }
 
   StageResult beginPass(const PassShape& shape, const runtime::RunControl& control,
@@ -103,7 +103,7 @@ class MpiExchange final : public runtime::ChunkExchange {
     worker_stop_ = -1;
     // The root's checkpoint may refuse the pass: every rank learns it before any chunk moves.
     StageResult r;
-    if (rank_ == 0) r = ledger_.begin(shape, checkpoint_, progress);
+    if (rank_ == 0) r = ledger_.begin(shape, shape.checkpointed ? checkpoint_ : nullptr, progress);
     r = shareStatus(r);
     if (!r.ok()) return r;
     if (rank_ == 0) service_ = std::thread([this] { serve(); });
@@ -165,7 +165,7 @@ class MpiExchange final : public runtime::ChunkExchange {
     if (rank_ == 0) {
       if (!local_ok) stopping_ = true;  // the root's own threads stopped: grant no more
       service_.join();
-      if (checkpoint_) checkpoint_->endPass();
+      if (checkpoint_ && shape_.checkpointed) checkpoint_->endPass();
       if (std::string e = ledger_.checkpointError(); !e.empty()) {
         r = {StageStatus::kError, e};
       } else if (worker_stop_ >= 0) {

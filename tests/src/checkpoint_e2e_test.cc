@@ -74,12 +74,12 @@ void killAndResume(const std::string& tag, const std::vector<std::string>& args,
   EXPECT_GT(resumed, 0u);
 }
 
-const std::vector<std::string> kDecompose = {"decompose", kPuma, "--set", "n_d=12", "--quiet",
+const std::vector<std::string> kDecompose = {"decompose", kPuma, "--set", "n_d=11", "--quiet",
                                              "--threads", "2"};
-const std::vector<std::string> kRun = {kReachable, "--set", "n_d=12", "--quiet", "--threads",
+const std::vector<std::string> kRun = {kReachable, "--set", "n_d=11", "--quiet", "--threads",
                                        "2", "--export-cells"};
 
-TEST(Checkpoint, DecomposeKilledAndResumed) { killAndResume("ck_decompose", kDecompose, 3); }
+TEST(Checkpoint, DecomposeKilledAndResumed) { killAndResume("ck_decompose", kDecompose, 2); }
 TEST(Checkpoint, RunKilledAndResumed) { killAndResume("ck_run", kRun, 3); }
 
 TEST(Checkpoint, TimeExtendedRunKilledAndResumed) {

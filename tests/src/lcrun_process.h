@@ -90,10 +90,12 @@ struct ProcessResult {
   std::string out, err;
 };
 
-/// Starts `lcrun args...` with stdout/stderr redirected to files (in the working folder `cwd`
-/// when given); returns the pid.
-inline pid_t startLcrun(const std::vector<std::string>& args, const fs::path& out_file,
-                        const fs::path& err_file, const fs::path& cwd = {}) {
+/// Starts the program argv[0] (a path) with argv, stdout/stderr redirected to files, stdin
+/// from /dev/null (in the working folder `cwd` when given); returns the pid. With
+/// own_group, the child leads a process group of its own (a test can then kill all it started).
+inline pid_t startProgram(const std::vector<std::string>& argv_in, const fs::path& out_file,
+                          const fs::path& err_file, const fs::path& cwd = {},
+                          bool own_group = false) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
@@ -103,16 +105,24 @@ inline pid_t startLcrun(const std::vector<std::string>& args, const fs::path& ou
     ::dup2(out, 1);
     ::dup2(err, 2);
     ::dup2(in, 0);
+    if (own_group) ::setpgid(0, 0);
+    std::vector<std::string> copy = argv_in;
     std::vector<char*> argv;
-    std::string prog = lcrunPath();
-    argv.push_back(prog.data());
-    std::vector<std::string> copy = args;
     for (std::string& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
-    ::execv(prog.c_str(), argv.data());
+    ::execv(argv[0], argv.data());
     ::_exit(127);
   }
   return pid;
+}
+
+/// Starts `lcrun args...` with stdout/stderr redirected to files (in the working folder `cwd`
+/// when given); returns the pid.
+inline pid_t startLcrun(const std::vector<std::string>& args, const fs::path& out_file,
+                        const fs::path& err_file, const fs::path& cwd = {}) {
+  std::vector<std::string> argv = {lcrunPath()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return startProgram(argv, out_file, err_file, cwd);
 }
 
 inline int waitExitCode(pid_t pid) {

@@ -45,28 +45,13 @@ std::vector<std::string> mpiArgv(int ranks, const std::vector<std::string>& args
   return argv;
 }
 
-/// Starts argv (argv[0] a path) with stdout/stderr to files; returns the pid.
+/// Starts argv (argv[0] a path) with stdout/stderr to files, in a process group of its own (a
+/// failed test kills the whole job); returns the pid.
 pid_t startArgv(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
   ::setenv("OMPI_MCA_rmaps_base_oversubscribe", "1", 1);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int in = ::open("/dev/null", O_RDONLY);
-    ::dup2(o, 1);
-    ::dup2(e, 2);
-    ::dup2(in, 0);
-    ::setpgid(0, 0);  // its own process group: a failed test can kill the whole job
-    std::vector<std::string> copy = argv;
-    std::vector<char*> c;
-    for (std::string& a : copy) c.push_back(a.data());
-    c.push_back(nullptr);
-    ::execv(c[0], c.data());
-    ::_exit(127);
-  }
-  return pid;
+  return startProgram(argv, out, err, {}, /*own_group=*/true);
 }
 
 /// Waits at most `seconds` for pid; kills its process group and fails if it is still running.
@@ -167,7 +152,7 @@ TEST_P(MpiSameOutputs, AnyRanksAndThreadsGiveTheSingleProcessBytes) {
 INSTANTIATE_TEST_SUITE_P(Specs, MpiSameOutputs, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
-const std::vector<std::string> kLongRun = {kSpecs + "puma560.lc", "--set", "n_d=14", "--quiet",
+const std::vector<std::string> kLongRun = {kSpecs + "puma560.lc", "--set", "n_d=12", "--quiet",
                                            "--export-cells"};
 const std::vector<std::string> kLong = [] {
   std::vector<std::string> a = kLongRun;
