@@ -617,6 +617,11 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
                                 args.progress);
   if (job.isRoot()) {
     if (const std::string w = job.threadsWarning(run->control.threads); !w.empty()) printWarning(w);
+  } else {
+    // The root's --time-limit decides for the job (it stops handing out chunks); a rank's own
+    // clock, started a little later, would stop it on its own and turn the job's time limit
+    // into "rank N stopped".
+    run->control.deadline.reset();
   }
   runtime::RunControl& control = run->control;
 

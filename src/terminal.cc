@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -16,8 +17,21 @@
 
 namespace lc::cli {
 
-void printError(const std::string& message) { std::cerr << "lcrun: error: " << message << "\n"; }
+namespace {
+/// A progress bar line is on stderr without its newline yet (a stop mid-stage): the next
+/// message starts on a line of its own.
+std::atomic<bool> g_bar_line_open{false};
+void endBarLine() {
+  if (g_bar_line_open.exchange(false)) std::fputs("\n", stderr);
+}
+}  // namespace
+
+void printError(const std::string& message) {
+  endBarLine();
+  std::cerr << "lcrun: error: " << message << "\n";
+}
 void printWarning(const std::string& message) {
+  endBarLine();
   std::cerr << "lcrun: warning: " << message << "\n";
 }
 
@@ -38,7 +52,7 @@ class ProgressBar {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto now = std::chrono::steady_clock::now();
     if (stage_ != stage) {
-      if (!stage_.empty()) std::fputs("\n", stderr);
+      if (!stage_.empty() && g_bar_line_open.exchange(false)) std::fputs("\n", stderr);
       stage_ = stage;
       start_ = now;
       last_ = {};
@@ -55,8 +69,10 @@ class ProgressBar {
     bar.resize(kWidth, '.');
     fmt::print(stderr, "\r{:<12} [{}] {:5.1f}%  {:.0f}/s  eta {:.0f}s   ", stage, bar, 100.0 * frac,
                rate, eta);
+    g_bar_line_open = true;
     if (done >= total) {
       std::fputs("\n", stderr);
+      g_bar_line_open = false;
       stage_.clear();
     }
     std::fflush(stderr);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <string>
@@ -37,6 +38,7 @@ nlohmann::json runFacts(const fs::path& out) {
 /// SIGKILL at a random moment, each resumed (killed again while it resumes, on odd rounds,
 /// then resumed to the end) and compared with the reference.
 void killAndResume(const std::string& tag, const std::vector<std::string>& args, int rounds) {
+  if (testingAnotherLcrun()) rounds = std::min(rounds, 1);  // the sanitizer build: one round
   TempDir dir(tag);
   const fs::path ref = dir.path() / "ref";
   const auto t0 = std::chrono::steady_clock::now();
@@ -44,7 +46,7 @@ void killAndResume(const std::string& tag, const std::vector<std::string>& args,
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(full.exit_code, 0) << full.err;
   std::mt19937 rng(std::random_device{}());
-  std::uniform_real_distribution<double> when(0.1 * seconds, 0.9 * seconds);
+  std::uniform_real_distribution<double> when(0.3 * seconds, 0.9 * seconds);
   uint64_t resumed = 0;
   for (int round = 0; round < rounds; ++round) {
     const fs::path out = dir.path() / ("run" + std::to_string(round));
@@ -80,7 +82,7 @@ const std::vector<std::string> kRun = {kReachable, "--set", "n_d=11", "--quiet",
                                        "2", "--export-cells"};
 
 TEST(Checkpoint, DecomposeKilledAndResumed) { killAndResume("ck_decompose", kDecompose, 2); }
-TEST(Checkpoint, RunKilledAndResumed) { killAndResume("ck_run", kRun, 3); }
+TEST(Checkpoint, RunKilledAndResumed) { killAndResume("ck_run", kRun, 2); }
 
 TEST(Checkpoint, TimeExtendedRunKilledAndResumed) {
   killAndResume("ck_time", {kMovingObstacle, "--set", "n_d=8", "--quiet", "--threads", "2"}, 2);

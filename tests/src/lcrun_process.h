@@ -25,6 +25,10 @@ inline std::string lcrunPath() {
   return env != nullptr && *env != '\0' ? std::string(env) : std::string(LCRUN_PATH);
 }
 
+/// Whether LC_TEST_LCRUN points the tests at another lcrun (scripts/test.sh: the sanitizer
+/// build, several times slower): the longest randomised tests then take fewer rounds.
+inline bool testingAnotherLcrun() { return lcrunPath() != std::string(LCRUN_PATH); }
+
 inline std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;

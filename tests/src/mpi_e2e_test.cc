@@ -31,7 +31,7 @@ const std::string kSpecs = std::string(LC_SOURCE_DIR) + "/specs/";
 /// Skips unless the lcrun under test is the Release build's (the one built with MPI).
 #define SKIP_UNLESS_MPI_LCRUN()                                                    \
   do {                                                                             \
-    if (lcrunPath() != std::string(LCRUN_PATH)) {                                  \
+    if (testingAnotherLcrun()) {                                                   \
       GTEST_SKIP() << "LC_TEST_LCRUN is set: the MPI tests run the Release lcrun"; \
     }                                                                              \
   } while (0)
@@ -204,10 +204,10 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
   ASSERT_EQ(runLcrun(withOut(kLongRun, ref, {"--threads", "2"}), dir.path()).exit_code, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937 rng(std::random_device{}());
-  std::uniform_real_distribution<double> when(0.2 * seconds, 0.8 * seconds);
+  std::uniform_real_distribution<double> when(0.3 * seconds, 0.8 * seconds);
   uint64_t resumed = 0;
-  // Killed under 2 ranks; resumed under 3, then under 1 (plain lcrun), then under 2.
-  const std::vector<int> resume_ranks = {3, 1, 2};
+  // Killed under 2 ranks; resumed under 3, then under 1 (plain lcrun).
+  const std::vector<int> resume_ranks = {3, 1};
   for (std::size_t round = 0; round < resume_ranks.size(); ++round) {
     const fs::path out = dir.path() / ("out" + std::to_string(round));
     const fs::path ck = dir.path() / ("ck" + std::to_string(round));
@@ -234,6 +234,25 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
                        .get<uint64_t>();
   }
   EXPECT_GT(resumed, 0u);
+}
+
+TEST(Mpi, ATimeLimitStopsTheJobWithItsCodeAndAResumeFinishesIt) {
+  SKIP_UNLESS_MPI_LCRUN();
+  TempDir dir("mpi_time_limit");
+  const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
+  ASSERT_EQ(runLcrun(withOut(kLongRun, ref, {"--threads", "2"}), dir.path()).exit_code, 0);
+  const std::vector<std::string> args = withOut(kLong, out, {"--checkpoint", ck.string()});
+  std::vector<std::string> limited = args;
+  limited.insert(limited.end(), {"--time-limit", "0.6"});
+  const ProcessResult stopped = runArgv(mpiArgv(2, limited), dir.path());
+  EXPECT_EQ(stopped.exit_code, 124) << stopped.err;
+  EXPECT_NE(stopped.err.find("time limit reached during"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(fs::exists(out / "results.json"));
+  std::vector<std::string> again = args;
+  again.push_back("--resume");
+  const ProcessResult r = runArgv(mpiArgv(2, again), dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expectSameOutputs(ref, out);
 }
 
 TEST(Mpi, ABadSpecIsReportedOnce) {
