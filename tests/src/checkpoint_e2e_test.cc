@@ -93,7 +93,10 @@ TEST(Checkpoint, TimeLimitThenResumeGivesTheSameOutputs) {
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
   ASSERT_EQ(runLcrun(plus(kRun, {"--out", ref.string()}), dir.path()).exit_code, 0);
   const std::vector<std::string> args = plus(kRun, {"--out", out.string(), "--checkpoint", ck.string()});
-  const ProcessResult stopped = runLcrun(plus(args, {"--time-limit", "0.4"}), dir.path());
+  // Stopped inside the decomposition (the run takes ~1.2 s, several times that under the
+  // sanitizers), late enough that some chunks are in the checkpoint.
+  const std::string limit = testingAnotherLcrun() ? "1.5" : "0.4";
+  const ProcessResult stopped = runLcrun(plus(args, {"--time-limit", limit}), dir.path());
   ASSERT_EQ(stopped.exit_code, 124) << stopped.err;
   EXPECT_FALSE(fs::exists(out / "results.json"));
   const ProcessResult r = runLcrun(plus(args, {"--resume"}), dir.path());

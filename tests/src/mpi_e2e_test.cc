@@ -182,7 +182,11 @@ TEST(Mpi, AKilledRankEndsTheJobWithoutOutputs) {
   SKIP_UNLESS_MPI_LCRUN();
   TempDir dir("mpi_kill_rank");
   const fs::path out = dir.path() / "out";
-  const pid_t job = startArgv(mpiArgv(2, withOut(kLong, out)), dir.path() / "o.txt", dir.path() / "e.txt");
+  // n_d = 18: about 15 s on 2 ranks, so the kill lands in the decomposition even on a busy
+  // machine (rank 1 ends after recovery: a kill after that would change nothing).
+  std::vector<std::string> args = kLong;
+  args[2] = "n_d=18";
+  const pid_t job = startArgv(mpiArgv(2, withOut(args, out)), dir.path() / "o.txt", dir.path() / "e.txt");
   const pid_t worker = waitForRank(1);
   ASSERT_GT(worker, 0) << "rank 1 never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
