@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -83,13 +84,27 @@ ProcessResult runArgv(const std::vector<std::string>& argv, const fs::path& scra
   return r;
 }
 
-/// The lcrun processes of rank `rank` now running (found by their OMPI_COMM_WORLD_RANK).
-std::vector<pid_t> ranksPids(int rank) {
+/// The parent pid of process `pid` (from /proc/PID/stat), or -1.
+pid_t parentOf(const std::string& pid) {
+  const std::string stat = readFile(fs::path("/proc") / pid / "stat");
+  const std::size_t close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return -1;
+  std::istringstream rest(stat.substr(close + 1));
+  std::string state;
+  long ppid = -1;
+  rest >> state >> ppid;
+  return static_cast<pid_t>(ppid);
+}
+
+/// The lcrun processes of rank `rank` of the job `mpirun` started (its children: another test
+/// may be running an MPI job beside this one), found by their OMPI_COMM_WORLD_RANK.
+std::vector<pid_t> ranksPids(pid_t mpirun, int rank) {
   std::vector<pid_t> pids;
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     if (readFile(e.path() / "comm").rfind("lcrun", 0) != 0) continue;
+    if (parentOf(name) != mpirun) continue;
     const std::string env = readFile(e.path() / "environ");
     const std::string want = std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank);
     for (std::size_t at = 0; at < env.size();) {
@@ -168,10 +183,11 @@ std::vector<std::string> withOut(std::vector<std::string> args, const fs::path& 
   return args;
 }
 
-/// Waits until rank `rank`'s process is running (at most 30 s); its pid, or -1.
-pid_t waitForRank(int rank) {
+/// Waits until rank `rank` of the job `mpirun` started is running (at most 30 s); its pid, or
+/// -1.
+pid_t waitForRank(pid_t mpirun, int rank) {
   for (int i = 0; i < 1500; ++i) {
-    const std::vector<pid_t> p = ranksPids(rank);
+    const std::vector<pid_t> p = ranksPids(mpirun, rank);
     if (p.size() == 1) return p[0];
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -187,7 +203,7 @@ TEST(Mpi, AKilledRankEndsTheJobWithoutOutputs) {
   std::vector<std::string> args = kLong;
   args[2] = "n_d=18";
   const pid_t job = startArgv(mpiArgv(2, withOut(args, out)), dir.path() / "o.txt", dir.path() / "e.txt");
-  const pid_t worker = waitForRank(1);
+  const pid_t worker = waitForRank(job, 1);
   ASSERT_GT(worker, 0) << "rank 1 never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ::kill(worker, SIGKILL);
@@ -221,7 +237,7 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
                  std::to_string(resume_ranks[round]) + " ranks");
     const std::vector<std::string> args = withOut(kLong, out, {"--checkpoint", ck.string()});
     const pid_t job = startArgv(mpiArgv(2, args), dir.path() / "o.txt", dir.path() / "e.txt");
-    const pid_t root = waitForRank(0);
+    const pid_t root = waitForRank(job, 0);
     ASSERT_GT(root, 0);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     ::kill(root, SIGKILL);
