@@ -176,8 +176,8 @@ StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& i
     }
     CheckpointIdentity old;
     if (!decodeIdentity(bytes, &old)) {
-      return fail("--resume: " + what + "/checkpoint.id is not an lcrun checkpoint (bad magic, "
-                  "format or checksum)");
+      return fail("--resume: '" + id_path + "' is not an lcrun checkpoint (bad magic, format "
+                  "or checksum)");
     }
     const auto refuse = [&](const char* which, const std::string& was, const std::string& now) {
       return fail("--resume: " + what + " is of another " + which + ": it was written for\n  " +

@@ -150,6 +150,16 @@ TEST_F(CheckpointTest, IdentityMismatchNamesWhatDiffers) {
   EXPECT_TRUE(Checkpoint::open(dir_.string(), {"lcrun 1", "spec a", "params a"}, true, &c).ok());
 }
 
+TEST_F(CheckpointTest, AnIdentityFileThatIsNotOursIsRefused) {
+  open(false);
+  std::ofstream(dir_ / "checkpoint.id", std::ios::binary) << "not a checkpoint";
+  std::unique_ptr<Checkpoint> c;
+  const StageResult r = Checkpoint::open(dir_.string(), {"v", "s", "p"}, true, &c);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message.find("checkpoint.id' is not an lcrun checkpoint"), std::string::npos)
+      << r.message;
+}
+
 /// A pass over `n` items writing out[i] = f(i) and a per-chunk sum, through a LocalExchange
 /// on `checkpoint`; with `stop_after` chunks done it asks to stop (a kill, as far as the
 /// checkpoint can tell).
