@@ -1,7 +1,7 @@
 #pragma once
 // Sharing a chunked pass (runChunks of runtime/exec/parallel_chunks.h) beyond this process's
-// threads: with other processes (MPI ranks: src/mpi_job.h) and with a checkpoint that keeps
-// finished chunks across a kill (runtime/exec/checkpoint.h).
+// threads: with other processes (MPI ranks: src/mpi/mpi_job.h) and with a checkpoint that
+// keeps finished chunks across a kill (runtime/exec/checkpoint.h).
 //
 // A pass is a fixed partition of its items (cells) into chunks. Whoever computes a chunk
 // encodes its result (the cells' values and the chunk's tallies) into bytes; the exchange hands
@@ -83,7 +83,7 @@ class ChunkExchange {
 
 /// The coordinator's record of the current pass: which chunks are done, the next one to hand
 /// out, the bytes it keeps and the checkpoint it appends to. The single-process exchange below
-/// and the MPI root (src/mpi_job.cc) are both built on it.
+/// and the MPI root (src/mpi/mpi_job.cc) are both built on it.
 class ChunkLedger {
  public:
   /// Starts `shape`: with a checkpoint, reads the chunks it already holds (done, their bytes
@@ -105,7 +105,8 @@ class ChunkLedger {
  private:
   PassShape shape_;
   Checkpoint* checkpoint_ = nullptr;
-  std::vector<uint8_t> done_;       // guarded by mutex_ (read by next() without: set once)
+  std::vector<uint8_t> done_;  // written under mutex_; next() reads it without: a chunk's entry
+                              // changes only after the chunk was handed out
   std::vector<ChunkBytes> kept_;    // by chunk; empty when not kept
   std::atomic<uint64_t> next_{0};
   std::atomic<uint64_t> done_count_{0};
