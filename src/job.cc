@@ -6,9 +6,13 @@ namespace lc::cli {
 
 int Job::defaultThreads() const { return hardwareThreads(); }
 
-std::unique_ptr<runtime::ChunkExchange> Job::makeExchange(runtime::Checkpoint* checkpoint) {
+std::unique_ptr<runtime::ChunkExchange> singleProcessExchange(runtime::Checkpoint* checkpoint) {
   if (!checkpoint) return nullptr;
   return std::make_unique<runtime::LocalExchange>(checkpoint);
+}
+
+std::unique_ptr<runtime::ChunkExchange> Job::makeExchange(runtime::Checkpoint* checkpoint) {
+  return singleProcessExchange(checkpoint);
 }
 
 namespace {

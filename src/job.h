@@ -40,6 +40,10 @@ class Job {
   virtual uint64_t messageBytes() const { return 0; }
 };
 
+/// The exchange of one process: over `checkpoint`, or null without one (its threads then need
+/// none). Job::makeExchange's default, and the root's once the other ranks have left.
+std::unique_ptr<runtime::ChunkExchange> singleProcessExchange(runtime::Checkpoint* checkpoint);
+
 /// The job this process belongs to (a single-process Job unless main() set another).
 Job& currentJob();
 /// Set by main() for the duration of the run (nullptr: back to the single-process job).

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     lc::cli::setCurrentJob(&job);
     const int code = lc::cli::runCommandLine(argc, argv);
     lc::cli::setCurrentJob(nullptr);
-    return job.finish(code);
+    return code;  // every rank exits with its own code; ~MpiJob calls MPI_Finalize first
   }
 #endif
   return lc::cli::runCommandLine(argc, argv);

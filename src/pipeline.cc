@@ -376,8 +376,7 @@ int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
 /// whether this process goes on.
 bool leaveSharedPasses(PipelineRun* run) {
   if (!currentJob().isRoot()) return false;
-  run->exchange = run->checkpoint ? std::make_unique<runtime::LocalExchange>(run->checkpoint.get())
-                                  : nullptr;
+  run->exchange = singleProcessExchange(run->checkpoint.get());
   run->control.exchange = run->exchange.get();
   return true;
 }

@@ -11,6 +11,8 @@ namespace lc::runtime {
 
 enum class CellStatus : uint8_t { kOutside = 0, kInside = 1, kUnknown = 2 };
 const char* statusName(CellStatus s);  ///< "outside", "inside", "unknown"
+/// Whether a byte read from a file or a message is a CellStatus.
+inline bool isCellStatus(uint8_t v) { return v <= static_cast<uint8_t>(CellStatus::kUnknown); }
 
 struct CellTable {
   Lattice lattice;

@@ -92,7 +92,7 @@ bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool wit
   if (!r.ok()) return false;
   for (std::size_t i = 0; i < n; ++i) {
     const auto v = static_cast<uint8_t>(status[i]);
-    if (v > static_cast<uint8_t>(CellStatus::kUnknown)) return false;
+    if (!isCellStatus(v)) return false;
     table->status[begin + i] = static_cast<CellStatus>(v);
     if (!with_util) continue;
     const bool inside = table->status[begin + i] == CellStatus::kInside;

@@ -19,8 +19,6 @@ constexpr char kIdMagic[8] = {'L', 'C', 'C', 'K', 'P', 'T', '\r', '\n'};
 constexpr char kLogMagic[8] = {'L', 'C', 'C', 'K', 'L', 'O', 'G', '\n'};
 constexpr uint32_t kFormat = 1;
 constexpr std::size_t kMaxText = 1 << 20;
-/// A record's fixed part: chunk index, length, checksum.
-constexpr std::size_t kRecordOverhead = 3 * sizeof(uint64_t);
 
 StageResult fail(std::string message) { return {StageStatus::kError, std::move(message)}; }
 
@@ -263,7 +261,6 @@ bool Checkpoint::append(uint64_t chunk, const ChunkBytes& bytes, std::string* er
   w.put<uint64_t>(bytes.size());
   w.putBytes(bytes.data(), bytes.size());
   w.put<uint64_t>(fnv1a64(w.bytes()));
-  static_assert(kRecordOverhead == 24);
   std::lock_guard<std::mutex> lock(mutex_);
   if (fd_ < 0 || !writeAll(fd_, w.bytes())) {
     *error = "cannot append to the checkpoint log in '" + dir_ + "': " + std::strerror(errno);

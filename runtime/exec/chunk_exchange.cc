@@ -50,11 +50,11 @@ void ChunkLedger::finish(uint64_t chunk, ChunkBytes bytes, bool keep) {
   ++done_count_;
 }
 
-EncodedChunks ChunkLedger::takeKept(const std::vector<uint8_t>& skip) {
+EncodedChunks ChunkLedger::takeKept() {
   std::lock_guard<std::mutex> lock(mutex_);
   EncodedChunks out;
   for (uint64_t c = 0; c < kept_.size(); ++c) {
-    if (kept_[c].empty() || (!skip.empty() && skip[c])) continue;
+    if (kept_[c].empty()) continue;
     out.emplace_back(c, std::move(kept_[c]));
     kept_[c] = ChunkBytes();
   }
@@ -83,7 +83,7 @@ StageResult LocalExchange::endPass(bool local_ok, EncodedChunks* to_decode) {
   if (checkpoint_ && ledger_.shape().checkpointed) checkpoint_->endPass();
   if (std::string e = ledger_.checkpointError(); !e.empty()) return {StageStatus::kError, e};
   if (!local_ok || !ledger_.allDone()) return control_->stopResult(ledger_.shape().name);
-  *to_decode = ledger_.takeKept({});  // the chunks the checkpoint held at the start
+  *to_decode = ledger_.takeKept();  // the chunks the checkpoint held at the start
   return {};
 }
 

@@ -96,8 +96,8 @@ class ChunkLedger {
   void finish(uint64_t chunk, ChunkBytes bytes, bool keep);
   uint64_t doneCount() const { return done_count_.load(); }
   bool allDone() const { return doneCount() == shape_.chunks(); }
-  /// The kept chunks, moved out, ascending; `skip` (may be empty) marks chunks to leave out.
-  EncodedChunks takeKept(const std::vector<uint8_t>& skip);
+  /// The kept chunks, moved out, ascending.
+  EncodedChunks takeKept();
   /// The first checkpoint write that failed ("" if none): the pass then fails with it.
   std::string checkpointError() const;
   const PassShape& shape() const { return shape_; }

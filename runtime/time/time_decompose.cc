@@ -269,7 +269,7 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
     const std::string_view v = r.getBytes((end - begin) * sizeof(CellStatus));
     if (!r.ok()) return false;
     for (char ch : v) {
-      if (static_cast<uint8_t>(ch) > static_cast<uint8_t>(CellStatus::kUnknown)) return false;
+      if (!isCellStatus(static_cast<uint8_t>(ch))) return false;
     }
     std::memcpy(status->data() + shape.id(static_cast<CellId>(begin), k), v.data(), v.size());
   }

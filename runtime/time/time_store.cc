@@ -180,7 +180,7 @@ StageResult decodeTimeRecoveryStore(std::string_view bytes, const std::string& n
   if (StageResult e = readCodes(&r, cells, what, &status); !e.ok()) return e;
   out->status.resize(cells);
   for (uint64_t s = 0; s < cells; ++s) {
-    if (status[s] > static_cast<uint8_t>(CellStatus::kUnknown)) {
+    if (!isCellStatus(status[s])) {
       return fail(what + " is corrupted: bad status at space-time cell " + std::to_string(s));
     }
     out->status[s] = static_cast<CellStatus>(status[s]);

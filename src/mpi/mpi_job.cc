@@ -183,7 +183,7 @@ class MpiExchange final : public runtime::ChunkExchange {
     r = shareStatus(r);
     if (!r.ok()) return r;
     if (rank_ == 0) {
-      EncodedChunks kept = ledger_.takeKept({});
+      EncodedChunks kept = ledger_.takeKept();
       if (shape_.to_every_rank) {
         ByteWriter w;
         w.put<uint64_t>(kept.size());
@@ -452,7 +452,5 @@ int MpiJob::agreeToStart(int code) {
   }
   return agreed;
 }
-
-int MpiJob::finish(int code) { return code; }
 
 }  // namespace lc::cli

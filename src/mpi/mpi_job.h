@@ -47,8 +47,6 @@ class MpiJob final : public Job {
   int agreeToStart(int code) override;
   uint64_t messages() const override { return traffic_.messages.load(); }
   uint64_t messageBytes() const override { return traffic_.bytes.load(); }
-  /// The exit code of the process: the run's on rank 0 (the others return theirs).
-  int finish(int code);
 
  private:
   int rank_ = 0, ranks_ = 1;

@@ -38,22 +38,27 @@ class CheckpointTest : public ::testing::Test {
     EXPECT_TRUE(r.ok()) << r.message;
     return c;
   }
+  /// A new checkpoint whose first pass (kShape) logs `records`, in order; closed on return.
+  void writeLog(const std::vector<std::pair<uint64_t, std::string>>& records);
   fs::path dir_;
 };
 
 const PassShape kShape{"pass", 100, 10};
 
-TEST_F(CheckpointTest, RecordsAreReadBackAfterAResume) {
-  {
-    auto c = open(false);
-    EncodedChunks none;
-    ASSERT_TRUE(c->beginPass(kShape, &none).ok());
-    EXPECT_TRUE(none.empty());
+void CheckpointTest::writeLog(const std::vector<std::pair<uint64_t, std::string>>& records) {
+  auto c = open(false);
+  EncodedChunks none;
+  ASSERT_TRUE(c->beginPass(kShape, &none).ok());
+  EXPECT_TRUE(none.empty());
+  for (const auto& [chunk, bytes] : records) {
     std::string error;
-    ASSERT_TRUE(c->append(7, "seven", &error)) << error;
-    ASSERT_TRUE(c->append(2, "", &error)) << error;
-    ASSERT_TRUE(c->append(7, "seven", &error)) << error;  // twice: read once
+    ASSERT_TRUE(c->append(chunk, bytes, &error)) << error;
   }
+}
+
+TEST_F(CheckpointTest, RecordsAreReadBackAfterAResume) {
+  // Chunk 7 logged twice: read once.
+  ASSERT_NO_FATAL_FAILURE(writeLog({{7, "seven"}, {2, ""}, {7, "seven"}}));
   auto c = open(true);
   EncodedChunks got;
   ASSERT_TRUE(c->beginPass(kShape, &got).ok());
@@ -67,14 +72,7 @@ TEST_F(CheckpointTest, RecordsAreReadBackAfterAResume) {
 }
 
 TEST_F(CheckpointTest, ATornTailIsDroppedAndAppendingGoesOnAfterTheWholeRecords) {
-  {
-    auto c = open(false);
-    EncodedChunks none;
-    ASSERT_TRUE(c->beginPass(kShape, &none).ok());
-    std::string error;
-    ASSERT_TRUE(c->append(1, "one", &error));
-    ASSERT_TRUE(c->append(3, "three", &error));
-  }
+  ASSERT_NO_FATAL_FAILURE(writeLog({{1, "one"}, {3, "three"}}));
   const fs::path log = dir_ / "pass-0.log";
   const auto size = fs::file_size(log);
   // Every cut inside the last record loses that record only.
@@ -103,11 +101,7 @@ TEST_F(CheckpointTest, ATornTailIsDroppedAndAppendingGoesOnAfterTheWholeRecords)
 }
 
 TEST_F(CheckpointTest, AnotherPassIsRefused) {
-  {
-    auto c = open(false);
-    EncodedChunks none;
-    ASSERT_TRUE(c->beginPass(kShape, &none).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(writeLog({}));
   auto c = open(true);
   EncodedChunks got;
   const StageResult r = c->beginPass(PassShape{"pass", 100, 20}, &got);
@@ -119,13 +113,7 @@ TEST_F(CheckpointTest, AnotherPassIsRefused) {
 }
 
 TEST_F(CheckpointTest, AChunkOutOfRangeIsRefused) {
-  {
-    auto c = open(false);
-    EncodedChunks none;
-    ASSERT_TRUE(c->beginPass(kShape, &none).ok());
-    std::string error;
-    ASSERT_TRUE(c->append(10, "x", &error));
-  }
+  ASSERT_NO_FATAL_FAILURE(writeLog({{10, "x"}}));
   auto c = open(true);
   EncodedChunks got;
   const StageResult r = c->beginPass(kShape, &got);
