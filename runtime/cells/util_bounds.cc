@@ -71,6 +71,7 @@ struct UtilBounder::Impl {
 
   UtilBoundsOptions options;
   double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
+  bool root_clean = false;   ///< the cell's natural sweep had no domain error and no overflow
   Tape tape;
   ValueEvaluator value;
   GradientEvaluator gradient;
@@ -131,10 +132,16 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
 // ties by affine sensitivity).
 bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, Interval* out,
                                 int* split) {
-  Interval natural, aff;
-  const bool natural_ok = interval.eval(box, std::span<Interval>(&natural, 1));
+  Interval natural = Interval::entire(), aff;
+  // The affine evaluator intersects every slot with the natural step over its operands, so
+  // its enclosure lies inside the natural one: the natural sweep adds only its domain and
+  // overflow checks. On a piece of a cell whose own natural sweep passed both, they pass too
+  // (the natural extension is inclusion-monotone), so the pieces skip it.
+  const bool skip_natural = !mean_value && root_clean;
+  const bool natural_ok = skip_natural || interval.eval(box, std::span<Interval>(&natural, 1));
   // An enclosure that overflowed certifies nothing (IntervalEvaluator::overflowed).
-  const bool overflow = interval.overflowed(0);
+  const bool overflow = !skip_natural && interval.overflowed(0);
+  if (mean_value) root_clean = natural_ok && !overflow;
   const bool affine_ok = affine.eval(box, std::span<Interval>(&aff, 1));
   Interval e = natural;
   const double lo = std::max(e.lo, aff.lo), hi = std::min(e.hi, aff.hi);

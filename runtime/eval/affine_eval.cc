@@ -38,12 +38,13 @@ Interval naturalStep(const Instr& in, const Tape& tape, const Interval* s,
 AffineEvaluator::AffineEvaluator(const Tape& tape) : tape_(tape), n_(tape.n_vars) {
   c_.assign(tape.n_slots, 0.0);
   r_.assign(tape.n_slots, 0.0);
+  rad_.assign(tape.n_slots, 0.0);
   g_.assign(static_cast<std::size_t>(tape.n_slots) * n_, 0.0);
   affine_.assign(tape.n_slots, 0);
   iv_.assign(tape.n_slots, Interval());
 }
 
-double AffineEvaluator::radius(uint32_t slot) const {
+double AffineEvaluator::computeRadius(uint32_t slot) const {
   const double* gs = g(slot);
   double sum = r_[slot];
   for (uint32_t i = 0; i < n_; ++i) sum += std::fabs(gs[i]);
@@ -64,10 +65,11 @@ void AffineEvaluator::setInterval(uint32_t slot, Interval v) {
   if (v.lo == v.hi) {  // a sound point enclosure is the exact value (constants)
     c_[slot] = v.lo;
     r_[slot] = 0;
-    return;
+  } else {
+    c_[slot] = 0.5 * v.lo + 0.5 * v.hi;
+    r_[slot] = (0.5 * v.hi - 0.5 * v.lo) * (1 + kU) + kU * (std::fabs(v.lo) + std::fabs(v.hi)) + kTiny;
   }
-  c_[slot] = 0.5 * v.lo + 0.5 * v.hi;
-  r_[slot] = (0.5 * v.hi - 0.5 * v.lo) * (1 + kU) + kU * (std::fabs(v.lo) + std::fabs(v.hi)) + kTiny;
+  rad_[slot] = computeRadius(slot);
 }
 
 // Adds the rounding error of the centre and coefficients (extra: the op's own error terms),
@@ -77,7 +79,8 @@ void AffineEvaluator::finish(uint32_t slot, double extra_err) {
   const double* gs = g(slot);
   for (uint32_t i = 0; i < n_; ++i) err += kU * std::fabs(gs[i]);
   r_[slot] = (r_[slot] + err) * (1 + 4 * kU) + kTiny;
-  const double rad = radius(slot);
+  const double rad = computeRadius(slot);
+  rad_[slot] = rad;
   if (!std::isfinite(c_[slot]) || !std::isfinite(rad)) {
     affine_[slot] = 0;
     return;
@@ -90,6 +93,7 @@ void AffineEvaluator::finish(uint32_t slot, double extra_err) {
 void AffineEvaluator::copySlot(uint32_t out, uint32_t from) {
   c_[out] = c_[from];
   r_[out] = r_[from];
+  rad_[out] = rad_[from];
   std::copy(g(from), g(from) + n_, g(out));
   affine_[out] = affine_[from];
   iv_[out] = intersect(iv_[out], iv_[from]);
@@ -197,10 +201,13 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
       if (!fa) break;
       const double ca = c_[in.a];
       const Interval h = hull(iv_[in.a], Interval(ca));
+      // iv_[o] is the natural step over iv_[in.a]: sin(h) itself when the centre lies inside
+      // the operand's enclosure (almost always), so it is not computed twice.
+      const bool same = h.lo == iv_[in.a].lo && h.hi == iv_[in.a].hi;
       if (in.op == Op::kSin) {
-        linearise(o, in.a, std::sin(ca), std::cos(ca), 0.5 * mag(sin(h)));
+        linearise(o, in.a, std::sin(ca), std::cos(ca), 0.5 * mag(same ? iv_[o] : sin(h)));
       } else if (in.op == Op::kCos) {
-        linearise(o, in.a, std::cos(ca), -std::sin(ca), 0.5 * mag(cos(h)));
+        linearise(o, in.a, std::cos(ca), -std::sin(ca), 0.5 * mag(same ? iv_[o] : cos(h)));
       } else if (in.op == Op::kExp) {
         const double e = std::exp(ca);
         linearise(o, in.a, e, e, 0.5 * exp(h).hi);

@@ -39,13 +39,16 @@ class AffineEvaluator {
   void addSub(uint32_t out, uint32_t a, uint32_t b, double sign);
   void mul(uint32_t out, uint32_t a, uint32_t b);
   void sqrSlot(uint32_t out, uint32_t a);
-  double radius(uint32_t slot) const;
+  /// sum |g_i| + r of a slot, rounded up: computed by finish() (and setInterval, copySlot)
+  /// when the slot is written, so that an operation reads its operands' radii without a loop.
+  double radius(uint32_t slot) const { return rad_[slot]; }
+  double computeRadius(uint32_t slot) const;
   double* g(uint32_t slot) { return g_.data() + static_cast<std::size_t>(slot) * n_; }
   const double* g(uint32_t slot) const { return g_.data() + static_cast<std::size_t>(slot) * n_; }
 
   const Tape& tape_;
   uint32_t n_ = 0;
-  std::vector<double> c_, r_, g_;
+  std::vector<double> c_, r_, g_, rad_;
   std::vector<uint8_t> affine_;  ///< 1 if c/g/r hold a valid form (finite)
   std::vector<Interval> iv_;     ///< enclosure of the slot: natural step intersected with the form
 };

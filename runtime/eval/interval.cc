@@ -81,7 +81,10 @@ Interval absRange(Interval a) {
 }
 
 /// Enclosure of a 2pi-periodic function with a maximum at phase_max and a minimum at phase_min.
-Interval periodicRange(Interval a, double (*f)(double), double phase_max, double phase_min) {
+/// (A template rather than a function pointer: the libm call is direct, and sin/cos of the
+/// interval are among the hottest calls of a certificate.)
+template <typename F>
+Interval periodicRange(Interval a, F f, double phase_max, double phase_min) {
   if (isNaN(a) || !(a.lo > -kInf) || !(a.hi < kInf) || a.hi - a.lo >= kTwoPi) return {-1, 1};
   const double flo = f(a.lo), fhi = f(a.hi);
   double lo = libmDown(std::min(flo, fhi));
@@ -91,8 +94,12 @@ Interval periodicRange(Interval a, double (*f)(double), double phase_max, double
   return {std::max(lo, -1.0), std::min(hi, 1.0)};
 }
 
-double sinFn(double x) { return std::sin(x); }
-double cosFn(double x) { return std::cos(x); }
+struct SinFn {
+  double operator()(double x) const { return std::sin(x); }
+};
+struct CosFn {
+  double operator()(double x) const { return std::cos(x); }
+};
 
 }  // namespace
 
@@ -206,9 +213,9 @@ Interval log(Interval a) {
   return {lo, libmUp(std::log(a.hi))};
 }
 
-Interval sin(Interval a) { return periodicRange(a, sinFn, M_PI_2, -M_PI_2); }
+Interval sin(Interval a) { return periodicRange(a, SinFn{}, M_PI_2, -M_PI_2); }
 
-Interval cos(Interval a) { return periodicRange(a, cosFn, 0.0, M_PI); }
+Interval cos(Interval a) { return periodicRange(a, CosFn{}, 0.0, M_PI); }
 
 Interval tan(Interval a) {
   if (isNaN(a) || !(a.lo > -kInf) || !(a.hi < kInf) || a.hi - a.lo >= M_PI) {
