@@ -93,14 +93,26 @@ struct UtilBounder::Impl {
 double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, UtilBounds* out) {
   const bool max = sense == Sense::kMaximise;
   auto better = [max](double a, double b) { return max ? a > b : a < b; };
-  // Sample indices ordered best first (ties by index: deterministic).
+  // Sample indices best first (ties by index: deterministic), NaN last. Only the first few
+  // are read (the starts), so they are selected one at a time rather than sorted: the same
+  // order as a stable sort, without sorting the ~100 samples.
+  auto precedes = [&](int a, int b) {
+    const double va = sample_values[a], vb = sample_values[b];
+    if (std::isnan(vb)) return !std::isnan(va) || a < b;
+    if (std::isnan(va)) return false;
+    return better(va, vb) || (!better(vb, va) && a < b);
+  };
   order.resize(sample_values.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const double va = sample_values[a], vb = sample_values[b];
-    if (std::isnan(vb)) return !std::isnan(va);
-    return !std::isnan(va) && better(va, vb);
-  });
+  std::size_t sorted = 0;  // order[0, sorted) holds the best, in order
+  auto next_best = [&]() -> int {
+    std::size_t k = sorted;
+    for (std::size_t i = sorted + 1; i < order.size(); ++i) {
+      if (precedes(order[i], order[k])) k = i;
+    }
+    std::swap(order[sorted], order[k]);
+    return order[sorted++];
+  };
   double best = std::numeric_limits<double>::quiet_NaN();
   for (double v : sample_values) {
     if (!std::isnan(v) && (std::isnan(best) || better(v, best))) best = v;
@@ -109,8 +121,9 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
   for (std::size_t j = 0; j < n; ++j) corner[j] = (grad[j] > 0) == max ? box[j].hi : box[j].lo;
   starts.clear();
   starts.push_back(corner);
-  for (int idx : order) {
+  while (sorted < order.size()) {
     if (static_cast<int>(starts.size()) >= options.starts + 1) break;
+    const int idx = next_best();
     if (std::isnan(sample_values[idx])) break;
     pattern.point(idx, box, x);
     if (std::find(starts.begin(), starts.end(), x) == starts.end()) starts.push_back(x);

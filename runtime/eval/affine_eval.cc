@@ -86,7 +86,7 @@ void AffineEvaluator::finish(uint32_t slot, double extra_err) {
     return;
   }
   affine_[slot] = 1;
-  const Interval form(std::nextafter(c_[slot] - rad, -kInf), std::nextafter(c_[slot] + rad, kInf));
+  const Interval form(nextDown(c_[slot] - rad), nextUp(c_[slot] + rad));
   iv_[slot] = intersect(iv_[slot], form);
 }
 

@@ -17,16 +17,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kLibmUlps = 4;
 
-/// Largest double strictly below x (x itself for -inf); NaN becomes -inf (a sound lower bound).
-inline double nextDown(double x) {
-  if (!(x > -kInf)) return x == x ? x : -kInf;
-  if (x == 0) return -std::numeric_limits<double>::denorm_min();
-  auto bits = std::bit_cast<uint64_t>(x);
-  bits = x > 0 ? bits - 1 : bits + 1;
-  return std::bit_cast<double>(bits);
-}
-inline double nextUp(double x) { return -nextDown(-x); }
-
 inline double libmDown(double x) {
   for (int i = 0; i < kLibmUlps; ++i) x = nextDown(x);
   return x;
@@ -36,7 +26,6 @@ inline double libmUp(double x) {
   return x;
 }
 
-inline bool isNaN(Interval a) { return a.lo != a.lo || a.hi != a.hi; }
 
 // The double constants are the nearest doubles to pi and pi/2; both lie below the true value,
 // so one step up gives sound upper bounds of the ranges of atan, asin, acos and atan2.
@@ -102,47 +91,6 @@ struct CosFn {
 };
 
 }  // namespace
-
-inline bool isZero(Interval a) { return a.lo == 0 && a.hi == 0; }
-
-/// Outward rounding of a sum's bounds. Sums and differences of doubles are exact when the
-/// result is tiny (gradual underflow), so a rounded bound >= 0 means the exact one is >= 0:
-/// lo stays at 0 rather than one ulp below (sqrt(x^2 + y^2) is then no domain error), and
-/// likewise hi <= 0.
-inline Interval roundSum(double lo, double hi) {
-  const double l = nextDown(lo), h = nextUp(hi);
-  return {lo >= 0 ? std::max(l, 0.0) : l, hi <= 0 ? std::min(h, 0.0) : h};
-}
-
-// Adding or multiplying by an exact zero is exact: no widening, so that zero adjoints and the
-// partials of untaken branches stay exactly zero in the interval reverse sweep.
-Interval operator+(Interval a, Interval b) {
-  if (isZero(b)) return a;
-  if (isZero(a)) return b;
-  return roundSum(a.lo + b.lo, a.hi + b.hi);
-}
-
-Interval operator-(Interval a, Interval b) {
-  if (isZero(b)) return a;
-  return roundSum(a.lo - b.hi, a.hi - b.lo);
-}
-
-Interval operator-(Interval a) { return {-a.hi, -a.lo}; }
-
-Interval operator*(Interval a, Interval b) {
-  if (isZero(a) || isZero(b)) return {0, 0};  // also 0 * entire: the variable does not vary
-  if (isNaN(a) || isNaN(b)) return Interval::entire();
-  // 0 * inf counts as 0: the infinite bound stands for arbitrarily large finite values.
-  auto m = [](double x, double y) { return (x == 0 || y == 0) ? 0.0 : x * y; };
-  const double p1 = m(a.lo, b.lo), p2 = m(a.lo, b.hi), p3 = m(a.hi, b.lo), p4 = m(a.hi, b.hi);
-  double lo = nextDown(std::min(std::min(p1, p2), std::min(p3, p4)));
-  double hi = nextUp(std::max(std::max(p1, p2), std::max(p3, p4)));
-  // Products of operands of one sign are >= 0 (of opposite signs <= 0) whatever the rounding.
-  const bool a_pos = a.lo >= 0, a_neg = a.hi <= 0, b_pos = b.lo >= 0, b_neg = b.hi <= 0;
-  if ((a_pos && b_pos) || (a_neg && b_neg)) lo = std::max(lo, 0.0);
-  if ((a_pos && b_neg) || (a_neg && b_pos)) hi = std::min(hi, 0.0);
-  return {lo, hi};
-}
 
 Interval operator/(Interval a, Interval b) {
   if (isNaN(a) || isNaN(b) || (b.lo <= 0 && b.hi >= 0)) return Interval::entire();
