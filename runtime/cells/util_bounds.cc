@@ -10,6 +10,12 @@ namespace lc::runtime {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Certified: the minimum's local runs follow the certificate only where its lower bound is
+/// within this of the sampled minimum (UtilBounder::Impl::bound). The runs lower util_lo's
+/// candidate value by far less on cells of any useful size (Puma n_d = 14: never past the
+/// certificate's own 1e-3 refinement tolerance), so beyond it they could not bring the value
+/// within goal_tol of the bound.
+constexpr double kSearchLoWindow = 1e-2;
 
 class UtilFunction : public BoxFunction {
  public:
@@ -63,6 +69,14 @@ struct UtilBounder::Impl {
     return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
+  /// Smallest value among the samples of the last bound() (NaN if none had one).
+  double sampledMinimum() const {
+    double v = std::numeric_limits<double>::quiet_NaN();
+    for (double s : sample_values) {
+      if (!std::isnan(s) && !(s >= v)) v = s;
+    }
+    return v;
+  }
   void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
   UtilBounds bound(std::span<const Interval> box, bool need_lo, std::span<const double> offsets);
   bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
@@ -294,8 +308,17 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
     m.pattern.point(i, box, m.x);
     m.sample_values[static_cast<std::size_t>(i)] = m.valueAt(m.x);
   }
-  out.lo = need_lo ? m.optimise(Sense::kMinimise, box, &out)
-                   : std::numeric_limits<double>::quiet_NaN();
+  // Certified, the minimum's local runs can change the answer only where the certificate
+  // comes close to the sampled minimum (docs/semantics.md 3: util_lo is the optimiser's value
+  // only where the certificate puts it within goal_tol of the minimum, else the certified bound,
+  // which no run changes). So the certificate is computed first, against the sampled minimum,
+  // and the runs follow only where its lower bound is within kSearchLoWindow of that minimum
+  // (or no sample had a value). Without a certificate (fast) the runs' value is the answer.
+  const double sampled_min = m.sampledMinimum();
+  const bool search_lo_first = need_lo && (!m.options.certify || std::isnan(sampled_min));
+  out.lo = !need_lo          ? std::numeric_limits<double>::quiet_NaN()
+           : search_lo_first ? m.optimise(Sense::kMinimise, box, &out)
+                             : sampled_min;
   out.hi = m.optimise(Sense::kMaximise, box, &out);
   // boundMax's offsets: the largest a whose question hi_bound + a <= 0 is still open.
   bool open = offsets.empty();
@@ -309,6 +332,9 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   m.hi_enough = offsets.empty() ? -kInf : -a_max;
   if (m.options.certify && open) {
     m.certify(box, need_lo, &out);
+    if (need_lo && !search_lo_first && out.lo - out.lo_bound <= kSearchLoWindow) {
+      out.lo = std::min(out.lo, m.optimise(Sense::kMinimise, box, &out));
+    }
   } else {
     out.lo_bound = -kInf;
     out.hi_bound = kInf;
