@@ -47,7 +47,8 @@ struct UtilBounder::Impl {
         interval(tape),
         affine(tape),
         optimizer(static_cast<int>(tape.n_vars), BoxOptimizerOptions{o.max_evals, 1e-8, 1e-13}),
-        fn(&value, &gradient) {
+        fn(&value, &gradient),
+        corner_values(std::min<std::size_t>(spec_tape.n_vars, PointCache::kMaxDims)) {
     const std::size_t n = tape.n_vars;
     pattern = SamplePattern(static_cast<int>(n), o.corners, o.interior);
     sample_values.resize(static_cast<std::size_t>(pattern.size()));
@@ -94,6 +95,7 @@ struct UtilBounder::Impl {
   BoxOptimizer optimizer;
   UtilFunction fn;
   SamplePattern pattern;
+  PointCache corner_values;  ///< util at the corners of the cells this thread bounded lately
   std::vector<double> centre, grad, corner, x, sample_values;
   std::vector<int> order;
   std::vector<std::vector<double>> starts;
@@ -304,9 +306,21 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   for (double& g : m.grad) {
     if (!std::isfinite(g)) g = 0;
   }
+  const bool cache_corners = PointCache::cacheable(box.size()) && box.size() == m.corner_values.dims();
   for (int i = 0; i < m.pattern.size(); ++i) {
     m.pattern.point(i, box, m.x);
-    m.sample_values[static_cast<std::size_t>(i)] = m.valueAt(m.x);
+    double& v = m.sample_values[static_cast<std::size_t>(i)];
+    if (cache_corners && m.pattern.isCorner(i)) {
+      // A lattice vertex, shared with the neighbouring cells (runtime/optim/point_cache.h).
+      if (const double* hit = m.corner_values.find(m.x)) {
+        v = *hit;
+      } else {
+        v = m.valueAt(m.x);
+        m.corner_values.insert(m.x, v);
+      }
+    } else {
+      v = m.valueAt(m.x);
+    }
   }
   // Certified, the minimum's local runs can change the answer only where the certificate
   // comes close to the sampled minimum (docs/semantics.md 3: util_lo is the optimiser's value

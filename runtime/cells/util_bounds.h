@@ -13,6 +13,7 @@
 #include "runtime/eval/affine_eval.h"
 #include "runtime/optim/box_optimizer.h"
 #include "runtime/eval/interval.h"
+#include "runtime/optim/point_cache.h"
 #include "runtime/optim/sample_pattern.h"
 #include "ir/tape.h"
 #include "runtime/eval/tape_eval.h"

@@ -48,7 +48,8 @@ SamplePattern::SamplePattern(int n, int corners, int interior) : n_(n) {
       if (std::find(masks.begin(), masks.end(), bits) == masks.end()) masks.push_back(bits);
     }
   }
-  count_ = 1 + static_cast<int>(masks.size()) + interior;
+  corners_ = static_cast<int>(masks.size());
+  count_ = 1 + corners_ + interior;
   for (const auto& bits : masks) {
     for (int j = 0; j < n; ++j) points_.push_back(bits[j] ? 1.0 : 0.0);
   }

@@ -19,12 +19,15 @@ class SamplePattern {
   SamplePattern(int n, int corners, int interior);
 
   int size() const { return count_; }
+  /// Whether sample s is a corner of the box (its coordinates are the box's exact bounds).
+  bool isCorner(int s) const { return s >= 1 && s <= corners_; }
   /// Point s of the box (s = 0 is the centre) written to x.
   void point(int s, std::span<const Interval> box, std::span<double> x) const;
 
  private:
   int n_ = 0;
   int count_ = 0;
+  int corners_ = 0;
   std::vector<double> points_;  ///< size() * n relative coordinates in [0, 1]
 };
 
