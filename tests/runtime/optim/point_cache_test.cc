@@ -43,7 +43,7 @@ TEST(PointCache, EveryHitIsTheValueStoredForThatPoint) {
       cache.insert(x, f(x));
     }
   }
-  EXPECT_GT(hits, 1000);  // 1024 distinct points: the cache does hold some
+  EXPECT_GT(hits, 300);  // 32 entries for 1024 points: about 20000 * 32 / 1024 hits
 }
 
 TEST(PointCache, Cacheable) {
