@@ -44,14 +44,16 @@ std::map<long, Row> readRows(const fs::path& p, int status_column) {
 }
 
 void compareWithGolden(const std::string& spec, int n_d, int joints, double goal_tol) {
-  std::ostringstream trace;  // (operator+ on strings here trips GCC 12's -Warray-bounds)
+  std::ostringstream trace;  // (operator+ on short strings here trips GCC 12's -Warray-bounds)
   trace << spec << " at n_d = " << n_d;
   SCOPED_TRACE(trace.str());
   TempDir dir("engine_compare_" + spec);
   const fs::path out = dir.path() / "out";
+  const fs::path spec_path = fs::path(LC_SOURCE_DIR) / "specs" / (spec + ".lc");
+  std::string set = "n_d=";
+  set += std::to_string(n_d);
   const ProcessResult r =
-      runLcrun({"decompose", std::string(LC_SOURCE_DIR) + "/specs/" + spec + ".lc", "--set",
-                "n_d=" + std::to_string(n_d), "--quiet", "--out", out.string()},
+      runLcrun({"decompose", spec_path.string(), "--set", set, "--quiet", "--out", out.string()},
                dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::map<long, Row> now = readRows(out / "cells.csv", 1 + joints);
