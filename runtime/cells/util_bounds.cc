@@ -87,6 +87,7 @@ struct UtilBounder::Impl {
   UtilBoundsOptions options;
   double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
   bool root_clean = false;   ///< the cell's natural sweep had no domain error and no overflow
+  bool hi_follows_lo = false;  ///< hi_bound from the minimum's final pieces (certify)
   Tape tape;
   ValueEvaluator value;
   GradientEvaluator gradient;
@@ -212,7 +213,12 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   const bool refine_lo = need_lo && e.lo < out->lo - kTol;
   const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
   const bool last = depth >= options.certify_depth;
-  if (need_lo && (!refine_lo || last)) out->lo_bound = std::min(out->lo_bound, e.lo);
+  if (need_lo && (!refine_lo || last)) {
+    out->lo_bound = std::min(out->lo_bound, e.lo);
+    // The final pieces of the minimum's bisection cover the cell: their upper bounds bound
+    // the maximum too.
+    if (hi_follows_lo) out->hi_bound = std::max(out->hi_bound, e.hi);
+  }
   if (need_hi && (!refine_hi || last)) out->hi_bound = std::max(out->hi_bound, e.hi);
   if (last || (!refine_lo && !refine_hi)) return;
   std::vector<Interval>& left = children[2 * static_cast<std::size_t>(depth)];
@@ -226,12 +232,17 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   refine(right, depth + 1, refine_lo, refine_hi, out);
 }
 
-// The pieces refined for the maximum do not depend on need_lo: a piece is bisected for the
-// maximum only when its parent was (refine's need_hi), so hi_bound is the same either way.
+// What each caller reads decides what is refined. bound() (the decomposition): util_lo is the
+// certified lower bound, while the upper certificate only checks util_hi and reports its gap
+// (util_hi is an attained value either way), so only the minimum is bisected and hi_bound is
+// the maximum over the same pieces (a third of the pieces the old shared bisection evaluated,
+// Puma n_d = 20, were refined for the maximum alone). boundMax() (the time-extended
+// decomposition) answers with hi_bound, so there the maximum is bisected.
 void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, UtilBounds* out) {
   out->lo_bound = kInf;
   out->hi_bound = -kInf;
-  refine(box, 0, need_lo, true, out);
+  hi_follows_lo = need_lo;
+  refine(box, 0, need_lo, !need_lo, out);
   if (!need_lo) out->lo_bound = -kInf;
   if (std::isnan(out->lo_bound)) out->lo_bound = -kInf;
   if (std::isnan(out->hi_bound)) out->hi_bound = kInf;

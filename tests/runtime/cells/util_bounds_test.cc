@@ -122,9 +122,11 @@ TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
   }
 }
 
-// boundMax (the time stage's progress bound) is bound()'s maximum side exactly, bit for bit,
-// from a fresh bounder and from one that has bounded other boxes before (no state carried);
-// with offsets it computes only what their questions need (runtime/time/'s progress literal).
+// boundMax (the time stage's progress bound) finds bound()'s maximum exactly, bit for bit, from
+// a fresh bounder and from one that has bounded other boxes before (no state carried); its
+// upper certificate, bisected for the maximum, is no looser than bound()'s (which takes the
+// upper bounds of the pieces the minimum needed, UtilBounder::Impl::certify). With offsets it
+// computes only what their questions need (runtime/time/'s progress literal).
 TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
   std::mt19937 rng(11);
   for (NamedTape& t : kinkyTapes()) {
@@ -132,8 +134,12 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
     UtilBounder both(t.tape, 0, UtilBoundsOptions{}), max_only(t.tape, 0, UtilBoundsOptions{});
     for (int trial = 0; trial < 40; ++trial) {
       const std::vector<Interval> box = randomBox(rng);
-      const UtilBounds u = both.bound(box);
-      const UtilBounds m = max_only.boundMax(box);
+      const UtilBounds both_sides = both.bound(box);
+      const UtilBounds u = max_only.boundMax(box);
+      EXPECT_EQ(u.hi, both_sides.hi) << trial;
+      EXPECT_LE(u.hi_bound, both_sides.hi_bound) << trial;
+      EXPECT_GE(u.hi_bound, u.hi - tolerance(u.hi)) << trial;
+      const UtilBounds m = max_only.boundMax(box);  // again, after other boxes: the same
       EXPECT_EQ(m.hi, u.hi) << trial;
       EXPECT_EQ(m.hi_bound, u.hi_bound) << trial;
       EXPECT_TRUE(std::isnan(m.lo)) << trial;
@@ -143,8 +149,8 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
       const UtilBounds none = max_only.boundMax(box, closed);
       EXPECT_EQ(none.hi, u.hi) << trial;
       EXPECT_EQ(none.hi_bound, std::numeric_limits<double>::infinity()) << trial;
-      // The question at the maximum found: open, and no piece refined by bound() is at most
-      // hi (those stop at hi + 1e-3), so nothing is pruned: bound()'s bound.
+      // The question at the maximum found: open, and no piece refined for the maximum is at
+      // most hi (those stop at hi + 1e-3), so nothing is pruned: the same bound.
       const std::vector<double> at_hi = {-u.hi};
       EXPECT_EQ(max_only.boundMax(box, at_hi).hi_bound, u.hi_bound) << trial;
       // A question the certificate answers yes: still answered yes, by a sound bound no looser.
