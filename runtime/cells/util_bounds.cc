@@ -80,14 +80,18 @@ struct UtilBounder::Impl {
   }
   void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
   UtilBounds bound(std::span<const Interval> box, bool need_lo, std::span<const double> offsets);
-  bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split);
+  /// parent >= 0: box is a half of the piece whose affine state was saved at that level, cut
+  /// along variable `cut` (AffineEvaluator::evalChanged: the same enclosure, less work).
+  bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split,
+               int parent = -1, int cut = 0);
   void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
-              UtilBounds* out);
+              UtilBounds* out, int parent_cut = -1);
 
   UtilBoundsOptions options;
   double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
   bool root_clean = false;   ///< the cell's natural sweep had no domain error and no overflow
   bool hi_follows_lo = false;  ///< hi_bound from the minimum's final pieces (certify)
+  bool last_affine_ok = false;  ///< the last enclose()'s affine sweep passed its domain checks
   Tape tape;
   ValueEvaluator value;
   GradientEvaluator gradient;
@@ -161,7 +165,7 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
 // free of domain errors, or if the natural one overflowed. *split: the side to bisect (widest,
 // ties by affine sensitivity).
 bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, Interval* out,
-                                int* split) {
+                                int* split, int parent, int cut) {
   Interval natural = Interval::entire(), aff;
   // The affine evaluator intersects every slot with the natural step over its operands, so
   // its enclosure lies inside the natural one: the natural sweep adds only its domain and
@@ -172,7 +176,10 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, 
   // An enclosure that overflowed certifies nothing (IntervalEvaluator::overflowed).
   const bool overflow = !skip_natural && interval.overflowed(0);
   if (mean_value) root_clean = natural_ok && !overflow;
-  const bool affine_ok = affine.eval(box, std::span<Interval>(&aff, 1));
+  const bool affine_ok =
+      parent >= 0 ? affine.evalChanged(box, parent, static_cast<uint32_t>(cut), std::span<Interval>(&aff, 1))
+                  : affine.eval(box, std::span<Interval>(&aff, 1));
+  last_affine_ok = affine_ok;
   Interval e = natural;
   const double lo = std::max(e.lo, aff.lo), hi = std::min(e.hi, aff.hi);
   if (lo <= hi) e = Interval(lo, hi);
@@ -205,11 +212,14 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, 
 // (max) over the final pieces. Gates of literals the cell satisfies only piecewise (their
 // enclosures undecided on the whole cell) resolve on the pieces.
 void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo,
-                               bool need_hi, UtilBounds* out) {
+                               bool need_hi, UtilBounds* out, int parent_cut) {
   constexpr double kTol = 1e-3;
   Interval e;
   int dim = 0;
-  if (!enclose(box, depth == 0, &e, &dim)) e = Interval::entire();
+  // A half of a piece whose affine sweep was saved is evaluated incrementally.
+  const int parent = parent_cut >= 0 ? depth - 1 : -1;
+  if (!enclose(box, depth == 0, &e, &dim, parent, std::max(parent_cut, 0))) e = Interval::entire();
+  const bool saveable = last_affine_ok && affine.canEvalChanged();
   const bool refine_lo = need_lo && e.lo < out->lo - kTol;
   const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
   const bool last = depth >= options.certify_depth;
@@ -228,8 +238,9 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   const double mid = box[dim].mid();
   left[dim].hi = mid;
   right[dim].lo = mid;
-  refine(left, depth + 1, refine_lo, refine_hi, out);
-  refine(right, depth + 1, refine_lo, refine_hi, out);
+  if (saveable) affine.save(depth);
+  refine(left, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
+  refine(right, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
 }
 
 // What each caller reads decides what is refined. bound() (the decomposition): util_lo is the

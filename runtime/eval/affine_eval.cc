@@ -42,6 +42,57 @@ AffineEvaluator::AffineEvaluator(const Tape& tape) : tape_(tape), n_(tape.n_vars
   g_.assign(static_cast<std::size_t>(tape.n_slots) * n_, 0.0);
   affine_.assign(tape.n_slots, 0);
   iv_.assign(tape.n_slots, Interval());
+  // Which variables each instruction depends on (through its operands): evalChanged's guide.
+  if (canEvalChanged()) {
+    std::vector<uint64_t> slot_deps(tape.n_slots, 0);
+    depends_.resize(tape.code.size());
+    for (std::size_t k = 0; k < tape.code.size(); ++k) {
+      const Instr& in = tape.code[k];
+      uint64_t d = 0;
+      if (in.op == Op::kVar) {
+        d = uint64_t{1} << in.a;
+      } else if (in.op != Op::kConst) {
+        const int n = operandCount(in.op);
+        if (n > 0) d |= slot_deps[in.a];
+        if (n > 1) d |= slot_deps[in.b];
+        if (n > 2) d |= slot_deps[in.c];
+      }
+      slot_deps[in.out] = d;
+      depends_[k] = d;
+    }
+  }
+}
+
+void AffineEvaluator::save(int level) {
+  if (saved_.size() <= static_cast<std::size_t>(level)) saved_.resize(static_cast<std::size_t>(level) + 1);
+  Saved& s = saved_[static_cast<std::size_t>(level)];
+  s.c = c_;
+  s.r = r_;
+  s.g = g_;
+  s.rad = rad_;
+  s.affine = affine_;
+  s.iv = iv_;
+}
+
+bool AffineEvaluator::evalChanged(std::span<const Interval> box, int level, uint32_t var,
+                                  std::span<Interval> out) {
+  const Saved& s = saved_.at(static_cast<std::size_t>(level));
+  std::copy(s.c.begin(), s.c.end(), c_.begin());
+  std::copy(s.r.begin(), s.r.end(), r_.begin());
+  std::copy(s.g.begin(), s.g.end(), g_.begin());
+  std::copy(s.rad.begin(), s.rad.end(), rad_.begin());
+  std::copy(s.affine.begin(), s.affine.end(), affine_.begin());
+  std::copy(s.iv.begin(), s.iv.end(), iv_.begin());
+  // The saved sweep passed every domain check, so the instructions not recomputed did too.
+  bool ok = true;
+  const uint64_t bit = uint64_t{1} << var;
+  for (std::size_t k = 0; k < tape_.code.size(); ++k) {
+    if (depends_[k] & bit) ok = step(tape_.code[k], box) && ok;
+  }
+  for (std::size_t k = 0; k < tape_.outputs.size() && k < out.size(); ++k) {
+    out[k] = iv_[tape_.outputs[k]];
+  }
+  return ok;
 }
 
 double AffineEvaluator::computeRadius(uint32_t slot) const {

@@ -29,6 +29,16 @@ class AffineEvaluator {
   /// times half-width, for choosing a split side), or empty if it has no affine form.
   std::span<const double> coefficients(uint32_t output) const;
 
+  /// Incremental evaluation for a bisection. save(level) keeps the state of the last eval()
+  /// (which must have returned true); evalChanged(box, level, var) then gives exactly what
+  /// eval(box) would, for a box that differs from the saved one in variable `var` alone: it
+  /// restores the saved state and recomputes only the instructions that depend on `var` (the
+  /// others' operands are bit for bit the same, so are their results). False from
+  /// canEvalChanged() (more than 64 variables): use eval().
+  bool canEvalChanged() const { return n_ <= 64; }
+  void save(int level);
+  bool evalChanged(std::span<const Interval> box, int level, uint32_t var, std::span<Interval> out);
+
  private:
   bool step(const Instr& in, std::span<const Interval> box);
   Interval range(uint32_t slot) const;
@@ -51,6 +61,14 @@ class AffineEvaluator {
   std::vector<double> c_, r_, g_, rad_;
   std::vector<uint8_t> affine_;  ///< 1 if c/g/r hold a valid form (finite)
   std::vector<Interval> iv_;     ///< enclosure of the slot: natural step intersected with the form
+  std::vector<uint64_t> depends_;  ///< per instruction: bit i set if it depends on variable i
+
+  struct Saved {
+    std::vector<double> c, r, g, rad;
+    std::vector<uint8_t> affine;
+    std::vector<Interval> iv;
+  };
+  std::vector<Saved> saved_;  ///< save(level)'s states
 };
 
 }  // namespace lc::runtime

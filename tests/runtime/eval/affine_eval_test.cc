@@ -79,5 +79,49 @@ TEST(AffineEvaluator, TighterThanNaturalOnKinematics) {
   EXPECT_LT(a[0].width(), 0.5 * n[0].width());
 }
 
+// evalChanged (the bisection's incremental sweep) gives eval()'s enclosures bit for bit, for
+// halves cut along either variable, nested two levels deep (a level's state survives the
+// deeper level's saves), and with instructions that do not depend on the cut variable.
+TEST(AffineEvaluator, IncrementalSweepIsTheFullSweep) {
+  const Tape tapes[] = {mixedTape(), testing::planar2rSpec(1.2, true).tape};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const Tape& tape : tapes) {
+    AffineEvaluator incremental(tape), full(tape);
+    ASSERT_TRUE(incremental.canEvalChanged());
+    std::vector<Interval> a(tape.outputs.size()), b(tape.outputs.size());
+    auto same = [&](const std::vector<Interval>& box, bool ok_inc) {
+      const bool ok_full = full.eval(box, b);
+      EXPECT_EQ(ok_inc, ok_full);
+      for (std::size_t o = 0; o < a.size(); ++o) {
+        EXPECT_EQ(a[o].lo, b[o].lo) << tape.output_names[o];
+        EXPECT_EQ(a[o].hi, b[o].hi) << tape.output_names[o];
+      }
+    };
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Interval> box(tape.n_vars);
+      for (auto& iv : box) {
+        const double lo = -3 + 6 * u(rng);
+        iv = Interval(lo, lo + 1.5 * u(rng));
+      }
+      if (!incremental.eval(box, a)) continue;  // only a sweep that passed is saved
+      incremental.save(0);
+      const uint32_t cut = static_cast<uint32_t>(trial % tape.n_vars);
+      std::vector<Interval> left = box, right = box;
+      left[cut].hi = right[cut].lo = box[cut].mid();
+      const bool ok_left = incremental.evalChanged(left, 0, cut, a);
+      same(left, ok_left);
+      if (ok_left) {
+        incremental.save(1);
+        const uint32_t cut2 = (cut + 1) % tape.n_vars;
+        std::vector<Interval> quarter = left;
+        quarter[cut2].lo = left[cut2].mid();
+        same(quarter, incremental.evalChanged(quarter, 1, cut2, a));
+      }
+      same(right, incremental.evalChanged(right, 0, cut, a));  // level 0 is still the whole box
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lc::runtime
