@@ -79,6 +79,8 @@ struct UtilBounder::Impl {
     return v;
   }
   void certify(std::span<const Interval> box, bool need_lo, UtilBounds* out);
+  bool meanValueMayDecide(std::span<const Interval> box, bool need_lo, bool need_hi,
+                          const UtilBounds& out) const;
   UtilBounds bound(std::span<const Interval> box, bool need_lo, std::span<const double> offsets);
   /// parent >= 0: box is a half of the piece whose affine state was saved at that level, cut
   /// along variable `cut` (AffineEvaluator::evalChanged: the same enclosure, less work).
@@ -102,6 +104,7 @@ struct UtilBounder::Impl {
   SamplePattern pattern;
   PointCache corner_values;  ///< util at the corners of the cells this thread bounded lately
   std::vector<double> centre, grad, corner, x, sample_values;
+  double centre_value = 0;  ///< util at the centre (with grad: the gradient there)
   std::vector<int> order;
   std::vector<std::vector<double>> starts;
   std::vector<Interval> point_box, grad_box;
@@ -218,7 +221,8 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   int dim = 0;
   // A half of a piece whose affine sweep was saved is evaluated incrementally.
   const int parent = parent_cut >= 0 ? depth - 1 : -1;
-  if (!enclose(box, depth == 0, &e, &dim, parent, std::max(parent_cut, 0))) e = Interval::entire();
+  const bool mean_value = depth == 0 && meanValueMayDecide(box, need_lo, need_hi, *out);
+  if (!enclose(box, mean_value, &e, &dim, parent, std::max(parent_cut, 0))) e = Interval::entire();
   const bool saveable = last_affine_ok && affine.canEvalChanged();
   const bool refine_lo = need_lo && e.lo < out->lo - kTol;
   const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
@@ -241,6 +245,30 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   if (saveable) affine.save(depth);
   refine(left, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
   refine(right, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
+}
+
+// The mean-value form can only tighten the cell's own enclosure, and that enclosure is read
+// only if it ends the bisection (the cell is then its own final piece); otherwise the bounds
+// come from the pieces. Its lower end is at most f(m) - sum_j |G_j| h_j for the interval
+// gradient G over the cell, and |G_j| >= |df/dx_j (m)|, so with the centre's value and gradient
+// (computed anyway, for the corner start) it is at most f(m) - sum_j |g_j| h_j (upper end: at
+// least f(m) + sum ...), up to rounding (1e-9 relative covers the point evaluation's error,
+// kCertificateUlps). Where even that cannot end the bisection the form is not computed: the
+// same pieces and bounds, without the costliest part of the cell's enclosure (an interval
+// gradient sweep; about 10% of the decomposition at Puma n_d = 20, where it never decides).
+bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool need_lo,
+                                           bool need_hi, const UtilBounds& out) const {
+  constexpr double kTol = 1e-3;  // refine()'s
+  if (options.certify_depth == 0 || !std::isfinite(centre_value)) return true;
+  double spread = 0;
+  for (std::size_t j = 0; j < box.size(); ++j) spread += std::fabs(grad[j]) * (0.5 * box[j].width());
+  if (!std::isfinite(spread)) return true;
+  const double slack = 1e-9 * (1 + std::fabs(centre_value) + spread);
+  const double lo_at_most = centre_value - spread + slack;
+  const double hi_at_least = centre_value + spread - slack;
+  const bool lo_refined_anyway = lo_at_most < out.lo - kTol;
+  const bool hi_refined_anyway = hi_at_least > out.hi + kTol && hi_at_least > hi_enough;
+  return (need_lo && !lo_refined_anyway) || (need_hi && !hi_refined_anyway);
 }
 
 // What each caller reads decides what is refined. bound() (the decomposition): util_lo is the
@@ -322,9 +350,7 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   Impl& m = *this;
   UtilBounds out;
   for (std::size_t j = 0; j < box.size(); ++j) m.centre[j] = box[j].mid();
-  double cv = 0;
-  m.gradient.eval(m.centre, 0, &cv, m.grad);
-  (void)cv;  // the centre is sample 0
+  m.gradient.eval(m.centre, 0, &m.centre_value, m.grad);
   for (double& g : m.grad) {
     if (!std::isfinite(g)) g = 0;
   }
