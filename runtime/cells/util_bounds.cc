@@ -86,8 +86,10 @@ struct UtilBounder::Impl {
   /// along variable `cut` (AffineEvaluator::evalChanged: the same enclosure, less work).
   bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split,
                int parent = -1, int cut = 0);
+  /// One piece of the certificate's bisection, its enclosure e (split side dim) computed by
+  /// the caller; its affine state saved at `slot` (-1: not saved, its halves are swept whole).
   void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
-              UtilBounds* out, int parent_cut = -1);
+              UtilBounds* out, Interval e, int dim, int slot);
 
   UtilBoundsOptions options;
   double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
@@ -215,16 +217,16 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, 
 // (max) over the final pieces. Gates of literals the cell satisfies only piecewise (their
 // enclosures undecided on the whole cell) resolve on the pieces.
 void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo,
-                               bool need_hi, UtilBounds* out, int parent_cut) {
+                               bool need_hi, UtilBounds* out, Interval e, int dim, int slot) {
   constexpr double kTol = 1e-3;
-  Interval e;
-  int dim = 0;
-  // A half of a piece whose affine sweep was saved is evaluated incrementally.
-  const int parent = parent_cut >= 0 ? depth - 1 : -1;
-  const bool mean_value = depth == 0 && meanValueMayDecide(box, need_lo, need_hi, *out);
-  if (!enclose(box, mean_value, &e, &dim, parent, std::max(parent_cut, 0))) e = Interval::entire();
-  const bool saveable = last_affine_ok && affine.canEvalChanged();
-  const bool refine_lo = need_lo && e.lo < out->lo - kTol;
+  // The minimum alone (bound()): a piece whose lower bound is no lower than the least lower
+  // bound of the final pieces so far cannot lower the result, so it is final as it is. (Its
+  // halves' bounds, were it bisected, would be the same or higher but for the affine form's
+  // rounding, which can put a half's bound below its parent's; then the full bisection
+  // reported that lower value, here the parent's: still a bound of every point of the piece.)
+  // The lower half is bisected first, so that the least bound is found early.
+  const bool cannot_lower = hi_follows_lo && !need_hi && depth > 0 && e.lo >= out->lo_bound;
+  const bool refine_lo = need_lo && e.lo < out->lo - kTol && !cannot_lower;
   const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
   const bool last = depth >= options.certify_depth;
   if (need_lo && (!refine_lo || last)) {
@@ -235,16 +237,26 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   }
   if (need_hi && (!refine_hi || last)) out->hi_bound = std::max(out->hi_bound, e.hi);
   if (last || (!refine_lo && !refine_hi)) return;
-  std::vector<Interval>& left = children[2 * static_cast<std::size_t>(depth)];
-  std::vector<Interval>& right = children[2 * static_cast<std::size_t>(depth) + 1];
-  std::copy(box.begin(), box.end(), left.begin());
-  std::copy(box.begin(), box.end(), right.begin());
+  std::vector<Interval>* half[2] = {&children[2 * static_cast<std::size_t>(depth)],
+                                    &children[2 * static_cast<std::size_t>(depth) + 1]};
   const double mid = box[dim].mid();
-  left[dim].hi = mid;
-  right[dim].lo = mid;
-  if (saveable) affine.save(depth);
-  refine(left, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
-  refine(right, depth + 1, refine_lo, refine_hi, out, saveable ? dim : -1);
+  Interval he[2];
+  int hdim[2] = {0, 0}, hslot[2] = {-1, -1};
+  for (int side = 0; side < 2; ++side) {
+    std::vector<Interval>& h = *half[side];
+    std::copy(box.begin(), box.end(), h.begin());
+    (side == 0 ? h[dim].hi : h[dim].lo) = mid;
+    // A half of a piece whose affine sweep was saved is evaluated incrementally.
+    if (!enclose(h, false, &he[side], &hdim[side], slot, dim)) he[side] = Interval::entire();
+    if (last_affine_ok && affine.canEvalChanged()) {
+      hslot[side] = 2 * (depth + 1) + side;
+      affine.save(hslot[side]);
+    }
+  }
+  const int first = refine_lo && he[1].lo < he[0].lo ? 1 : 0;
+  for (int side : {first, 1 - first}) {
+    refine(*half[side], depth + 1, refine_lo, refine_hi, out, he[side], hdim[side], hslot[side]);
+  }
 }
 
 // The mean-value form can only tighten the cell's own enclosure, and that enclosure is read
@@ -281,7 +293,17 @@ void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, Uti
   out->lo_bound = kInf;
   out->hi_bound = -kInf;
   hi_follows_lo = need_lo;
-  refine(box, 0, need_lo, !need_lo, out);
+  const bool need_hi = !need_lo;
+  Interval e;
+  int dim = 0;
+  const bool mean_value = meanValueMayDecide(box, need_lo, need_hi, *out);
+  if (!enclose(box, mean_value, &e, &dim)) e = Interval::entire();
+  int slot = -1;
+  if (last_affine_ok && affine.canEvalChanged()) {
+    slot = 0;
+    affine.save(slot);
+  }
+  refine(box, 0, need_lo, need_hi, out, e, dim, slot);
   if (!need_lo) out->lo_bound = -kInf;
   if (std::isnan(out->lo_bound)) out->lo_bound = -kInf;
   if (std::isnan(out->hi_bound)) out->hi_bound = kInf;
