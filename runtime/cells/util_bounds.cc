@@ -11,11 +11,13 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Certified: the minimum's local runs follow the certificate only where its lower bound is
-/// within this of the sampled minimum (UtilBounder::Impl::bound). The runs lower util_lo's
-/// candidate value by far less on cells of any useful size (Puma n_d = 14: never past the
-/// certificate's own 1e-3 refinement tolerance), so beyond it they could not bring the value
-/// within goal_tol of the bound.
-constexpr double kSearchLoWindow = 1e-2;
+/// within this of the sampled minimum (UtilBounder::Impl::bound): the certificate's own
+/// resolution (refine()'s kTol: pieces within it of the sampled minimum are not bisected).
+/// The runs matter only where they bring the value within goal_tol of the bound, which never
+/// happened on the Puma 560 (n_d = 10, 14, 20: every util_lo is the bound), and wherever they
+/// do not run the reported value differs from theirs by at most goal_tol. 1e-2 ran them in 47%
+/// of the cells at n_d = 20 for nothing (12% of the decomposition's CPU).
+constexpr double kSearchLoWindow = 1e-3;
 
 class UtilFunction : public BoxFunction {
  public:
