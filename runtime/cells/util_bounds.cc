@@ -86,7 +86,8 @@ struct UtilBounder::Impl {
   UtilBounds bound(std::span<const Interval> box, bool need_lo, std::span<const double> offsets);
   /// parent >= 0: box is a half of the piece whose affine state was saved at that level, cut
   /// along variable `cut` (AffineEvaluator::evalChanged: the same enclosure, less work).
-  bool enclose(std::span<const Interval> box, bool mean_value, Interval* out, int* split,
+  /// whole_cell: box is the cell (its natural sweep's checks then stand for its pieces').
+  bool enclose(std::span<const Interval> box, bool whole_cell, bool mean_value, Interval* out, int* split,
                int parent = -1, int cut = 0);
   /// One piece of the certificate's bisection, its enclosure e (split side dim) computed by
   /// the caller; its affine state saved at `slot` (-1: not saved, its halves are swept whole).
@@ -171,18 +172,19 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
 // interval evaluation at [m, m]. False if neither the natural nor the affine evaluation is
 // free of domain errors, or if the natural one overflowed. *split: the side to bisect (widest,
 // ties by affine sensitivity).
-bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool mean_value, Interval* out,
+bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, bool mean_value,
+                                Interval* out,
                                 int* split, int parent, int cut) {
   Interval natural = Interval::entire(), aff;
   // The affine evaluator intersects every slot with the natural step over its operands, so
   // its enclosure lies inside the natural one: the natural sweep adds only its domain and
   // overflow checks. On a piece of a cell whose own natural sweep passed both, they pass too
   // (the natural extension is inclusion-monotone), so the pieces skip it.
-  const bool skip_natural = !mean_value && root_clean;
+  const bool skip_natural = !whole_cell && root_clean;
   const bool natural_ok = skip_natural || interval.eval(box, std::span<Interval>(&natural, 1));
   // An enclosure that overflowed certifies nothing (IntervalEvaluator::overflowed).
   const bool overflow = !skip_natural && interval.overflowed(0);
-  if (mean_value) root_clean = natural_ok && !overflow;
+  if (whole_cell) root_clean = natural_ok && !overflow;
   const bool affine_ok =
       parent >= 0 ? affine.evalChanged(box, parent, static_cast<uint32_t>(cut), std::span<Interval>(&aff, 1))
                   : affine.eval(box, std::span<Interval>(&aff, 1));
@@ -249,7 +251,7 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
     std::copy(box.begin(), box.end(), h.begin());
     (side == 0 ? h[dim].hi : h[dim].lo) = mid;
     // A half of a piece whose affine sweep was saved is evaluated incrementally.
-    if (!enclose(h, false, &he[side], &hdim[side], slot, dim)) he[side] = Interval::entire();
+    if (!enclose(h, false, false, &he[side], &hdim[side], slot, dim)) he[side] = Interval::entire();
     if (last_affine_ok && affine.canEvalChanged()) {
       hslot[side] = 2 * (depth + 1) + side;
       affine.save(hslot[side]);
@@ -299,7 +301,7 @@ void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, Uti
   Interval e;
   int dim = 0;
   const bool mean_value = meanValueMayDecide(box, need_lo, need_hi, *out);
-  if (!enclose(box, mean_value, &e, &dim)) e = Interval::entire();
+  if (!enclose(box, true, mean_value, &e, &dim)) e = Interval::entire();
   int slot = -1;
   if (last_affine_ok && affine.canEvalChanged()) {
     slot = 0;

@@ -165,6 +165,39 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
   }
 }
 
+// A bounder carries nothing from one box to the next (each thread's bounder walks its own
+// cells, so anything carried would make results depend on the thread count): on boxes where
+// the natural extension hits a domain error (sqrt of an interval reaching below 0) among clean
+// ones, a used bounder gives exactly what a fresh one gives.
+TEST(UtilBounds, NoStateCarriedBetweenBoxes) {
+  TapeBuilder b(2);
+  const uint32_t q1 = b.var(0), q2 = b.var(1);
+  // sqrt(q1 - 0.2 * q2^2 + 0.1): undefined where q1 < 0.2 q2^2 - 0.1.
+  const uint32_t r = b.op(Op::kSub, q1, b.op(Op::kMul, b.constant(0.2), b.op(Op::kSqr, q2)));
+  b.output(b.op(Op::kAdd, b.op(Op::kSqrt, b.op(Op::kAdd, r, b.constant(0.1))), b.op(Op::kSin, q2)), "util");
+  NamedTape domain{"sqrt_domain", b.take()};
+  std::vector<NamedTape> tapes = kinkyTapes();
+  tapes.push_back(std::move(domain));
+  std::mt19937 rng(5);
+  for (NamedTape& t : tapes) {
+    SCOPED_TRACE(t.name);
+    UtilBounder used(t.tape, 0, UtilBoundsOptions{});
+    for (int trial = 0; trial < 60; ++trial) {
+      const std::vector<Interval> box = randomBox(rng);
+      // First a tiny box where everything is defined and the cell's own enclosure decides.
+      const std::vector<Interval> tiny = {Interval(1.0, 1.0001), Interval(0.5, 0.5001)};
+      used.bound(tiny);
+      UtilBounder fresh(t.tape, 0, UtilBoundsOptions{});
+      const UtilBounds a = used.bound(box), f = fresh.bound(box);
+      auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+      EXPECT_TRUE(same(a.lo_bound, f.lo_bound)) << trial << ": " << a.lo_bound << " " << f.lo_bound;
+      EXPECT_TRUE(same(a.hi_bound, f.hi_bound)) << trial << ": " << a.hi_bound << " " << f.hi_bound;
+      EXPECT_TRUE(same(a.hi, f.hi)) << trial;
+      EXPECT_TRUE(same(a.lo, f.lo)) << trial;
+    }
+  }
+}
+
 TEST(UtilBounds, CertificateCheckReportsUnsoundBounds) {
   UtilBounds u;
   u.lo = 0.5;
