@@ -57,20 +57,17 @@ ArmPicture armPicture(const runtime::CompiledSpec& spec, const runtime::Lattice&
     return pic;
   }
   const runtime::FaultSpec& fault = spec.faults[static_cast<std::size_t>(w)];
-  const std::vector<int32_t>& next = recovery.faults[static_cast<std::size_t>(w)].next;
-  if (next[start_cell] == runtime::kRecViolated) {
+  const runtime::FaultMotions& motions = recovery.faults[static_cast<std::size_t>(w)];
+  if (motions.code[start_cell] == runtime::kCodeViolated) {
     pic.notes.push_back("no recovery motion drawn: the worst fault at the start, " + fault.name +
                         ", violates the task at once there (L = 0)");
     return pic;
   }
   // docs/semantics.md 5: the next hops lead to a target; the motion ends at its centre with
   // the frozen joints held where they froze (the start).
-  runtime::CellId c = start_cell;
-  uint64_t steps = 0;
-  while (next[c] >= 0 && steps < lattice.cellCount64()) {
-    c = static_cast<runtime::CellId>(next[c]);
-    ++steps;
-  }
+  int hops = 0;
+  const runtime::CellId c = motions.target(lattice, start_cell, &hops);
+  const auto steps = static_cast<uint64_t>(hops);
   pic.recovery_end.resize(static_cast<std::size_t>(lattice.dims()));
   lattice.centre(c, pic.recovery_end);
   for (int j : fault.frozen) {

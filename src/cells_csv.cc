@@ -73,15 +73,21 @@ void appendCellsCsvRow(CellId c, const runtime::CompiledSpec& spec, const runtim
     if (w >= 0 && static_cast<std::size_t>(w) < spec.faults.size()) {
       appendCsvField(spec.faults[w].name, line);
     }
+    // L(c, w) and L_lo(c, w) from the fault's codes and targets (eq. 11: those of the target
+    // c's motion ends at), one cell at a time: no per-cell array per fault is kept.
+    thread_local std::vector<double> L_lo;
+    L_lo.assign(spec.faults.size(), std::nan(""));
     for (std::size_t f = 0; f < spec.faults.size(); ++f) {
       line->push_back(',');
-      if (f < rec->faults.size() && !rec->faults[f].L.empty()) appendNumber(rec->faults[f].L[c], line);
+      double L = std::nan("");
+      if (f < rec->faults.size() && c < rec->faults[f].code.size()) {
+        rec->faults[f].longevity(table.lattice, c, &L, &L_lo[f]);
+      }
+      appendNumber(L, line);
     }
     for (std::size_t f = 0; f < spec.faults.size(); ++f) {
       line->push_back(',');
-      if (f < rec->faults.size() && !rec->faults[f].L_lo.empty()) {
-        appendNumber(rec->faults[f].L_lo[c], line);
-      }
+      appendNumber(L_lo[f], line);
     }
   }
   line->push_back('\n');

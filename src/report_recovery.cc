@@ -9,19 +9,14 @@ using runtime::FaultSpec;
 
 namespace {
 
-nlohmann::json meanOf(const std::vector<double>& v) {
-  double sum = 0;  // in cell id order: the same sum for any thread count
-  uint64_t n = 0;
-  for (double x : v) {
-    if (std::isnan(x)) continue;
-    sum += x;
-    ++n;
-  }
+/// The mean of L (or L_lo) over the cells with a value, from the sum in cell id order (the same
+/// for any thread count); null when no cell has one.
+nlohmann::json meanOf(double sum, uint64_t n) {
   return n > 0 ? nlohmann::json(sum / static_cast<double>(n)) : nlohmann::json(nullptr);
 }
 
 /// The warning of a static fault that no inside cell survives, "" otherwise.
-std::string noSurvivorWarning(const FaultSpec& spec, const runtime::FaultRecovery& rec) {
+std::string noSurvivorWarning(const FaultSpec& spec, const runtime::FaultMotions& rec) {
   if (spec.kind != FaultSpec::Kind::kStatic || rec.applicable > 0 || rec.violated == 0) return "";
   return (spec.where.empty() ? "" : spec.where + ": ") + "fault '" + spec.name +
          "' leaves no inside cell: its constraints cannot be shown to hold on any of the " +
@@ -30,7 +25,7 @@ std::string noSurvivorWarning(const FaultSpec& spec, const runtime::FaultRecover
          "everywhere";
 }
 
-nlohmann::json faultJson(const FaultSpec& spec, const runtime::FaultRecovery& rec) {
+nlohmann::json faultJson(const FaultSpec& spec, const runtime::FaultMotions& rec) {
   nlohmann::json f;
   f["name"] = spec.name;
   f["kind"] = spec.kind == FaultSpec::Kind::kFrozen ? "frozen" : "static";
@@ -40,8 +35,8 @@ nlohmann::json faultJson(const FaultSpec& spec, const runtime::FaultRecovery& re
   f["applicable"] = rec.applicable;
   f["violated"] = rec.violated;
   f["components"] = rec.components;
-  f["mean_L"] = meanOf(rec.L);
-  f["mean_L_lo"] = meanOf(rec.L_lo);
+  f["mean_L"] = meanOf(rec.sum_L, rec.applicable + rec.violated);
+  f["mean_L_lo"] = meanOf(rec.sum_L_lo, rec.applicable + rec.violated);
   const std::string warning = noSurvivorWarning(spec, rec);
   f["warning"] = warning.empty() ? nlohmann::json(nullptr) : nlohmann::json(warning);
   return f;
@@ -98,7 +93,7 @@ std::string violatedFaultLines(const runtime::CompiledSpec& spec,
   std::string out;
   for (std::size_t w = 0; w < spec.faults.size() && w < result.faults.size(); ++w) {
     if (spec.faults[w].kind != FaultSpec::Kind::kStatic) continue;
-    const runtime::FaultRecovery& f = result.faults[w];
+    const runtime::FaultMotions& f = result.faults[w];
     out += "  " + spec.faults[w].name + ": violates the task at once in " +
            std::to_string(f.violated) + " of " + std::to_string(f.violated + f.applicable) +
            " inside cells (L = 0 there)\n";
@@ -108,9 +103,7 @@ std::string violatedFaultLines(const runtime::CompiledSpec& spec,
 
 uint64_t recoveryResultBytes(const runtime::RecoveryResult& result) {
   uint64_t bytes = result.Lw.size() * sizeof(double) + result.worst_fault.size() * sizeof(int16_t);
-  for (const runtime::FaultRecovery& f : result.faults) {
-    bytes += f.next.size() * sizeof(int32_t) + (f.L.size() + f.L_lo.size()) * sizeof(double);
-  }
+  for (const runtime::FaultMotions& f : result.faults) bytes += f.bytes();
   return bytes;
 }
 

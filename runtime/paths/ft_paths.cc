@@ -82,7 +82,7 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
   s->worst_fault = s->cell < recovery.worst_fault.size() ? recovery.worst_fault[s->cell] : -1;
   s->position = probe.at(s->centre);
   if (s->worst_fault < 0) return;
-  s->endpoint = recoveryEndpoint(recovery, s->worst_fault, s->cell, &s->endpoint_hops);
+  s->endpoint = recoveryEndpoint(lat, recovery, s->worst_fault, s->cell, &s->endpoint_hops);
   if (s->endpoint == kNoCell) return;
   s->endpoint_centre.resize(n);
   lat.centre(s->endpoint, s->endpoint_centre);
@@ -185,21 +185,14 @@ uint64_t estimatePathsBytes(const Lattice& lattice) {
   return cells * per_cell + (64u << 10);
 }
 
-CellId recoveryEndpoint(const RecoveryResult& recovery, int fault, CellId c, int* hops) {
+CellId recoveryEndpoint(const Lattice& lattice, const RecoveryResult& recovery, int fault, CellId c,
+                        int* hops) {
   *hops = 0;
   if (fault < 0 || static_cast<std::size_t>(fault) >= recovery.faults.size()) return kNoCell;
-  const std::vector<int32_t>& next = recovery.faults[static_cast<std::size_t>(fault)].next;
-  // eq. 11: follow next hops to the target. A BFS tree has no cycles; the bound guards a
-  // corrupt table.
-  for (std::size_t guard = 0; guard <= next.size(); ++guard) {
-    if (c >= next.size()) return kNoCell;
-    const int32_t h = next[c];
-    if (h == kRecTarget) return c;
-    if (h < 0) return kNoCell;
-    c = static_cast<CellId>(h);
-    ++*hops;
-  }
-  return kNoCell;
+  // eq. 11: follow next hops to the target.
+  const CellId t = recovery.faults[static_cast<std::size_t>(fault)].target(lattice, c, hops);
+  if (t == kNoCell) *hops = 0;
+  return t;
 }
 
 namespace {

@@ -108,6 +108,7 @@ PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<Pa
 
 /// The recovery motion's target from cell c under fault w: follows next hops (eq. 11).
 /// kNoCell if the fault is not applicable at c. *hops receives the number of face steps.
-CellId recoveryEndpoint(const RecoveryResult& recovery, int fault, CellId c, int* hops);
+CellId recoveryEndpoint(const Lattice& lattice, const RecoveryResult& recovery, int fault, CellId c,
+                        int* hops);
 
 }  // namespace lc::runtime

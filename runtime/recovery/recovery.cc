@@ -364,8 +364,10 @@ uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen) {
 
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads) {
-  // RecoveryWorkspace: forest, distances, border bits (uint32 each) and the inside mask.
-  const uint64_t workspace = lattice.cellCount64() * (3 * sizeof(uint32_t) + 1);
+  // RecoveryWorkspace: forest, distances, border bits (uint32 each) and the inside mask; the
+  // fault being computed with a value per cell (next hop, L, L_lo) until it is compacted.
+  const uint64_t workspace =
+      lattice.cellCount64() * (3 * sizeof(uint32_t) + 1 + sizeof(int32_t) + 2 * sizeof(double));
   uint64_t peak = 0;
   for (const FaultSpec& f : faults) {
     const bool frozen = f.kind == FaultSpec::Kind::kFrozen;
@@ -383,8 +385,9 @@ RecoveryEstimate estimateRecovery(const Lattice& lattice, const std::vector<Faul
                                   int threads, uint64_t engine_bytes) {
   RecoveryEstimate e;
   const uint64_t cells = lattice.cellCount64();
-  const uint64_t per_fault = sizeof(int32_t) + 2 * sizeof(double);  // next, L, L_lo
-  e.result_bytes = cells * (faults.size() * per_fault + sizeof(double) + sizeof(int16_t));
+  // Per fault a code byte per cell (plus 20 bytes per target, not counted: a few per component);
+  // per cell Lw and worst_fault.
+  e.result_bytes = cells * (faults.size() + sizeof(double) + sizeof(int16_t));
   e.scratch_bytes = recoveryScratchBytes(lattice, faults, threads);
   for (const FaultSpec& f : faults) {
     if (f.kind != FaultSpec::Kind::kFrozen) {
@@ -395,19 +398,20 @@ RecoveryEstimate estimateRecovery(const Lattice& lattice, const std::vector<Faul
   return e;
 }
 
-void combineWorstCase(std::size_t n_cells, RecoveryResult* out, Longevity longevity) {
+void combineWorstCase(const Lattice& lattice, RecoveryResult* out, Longevity longevity) {
+  const std::size_t n_cells = lattice.cellCount();
   out->Lw.assign(n_cells, kNaN);
   out->worst_fault.assign(n_cells, -1);
   for (std::size_t w = 0; w < out->faults.size(); ++w) {
-    const FaultRecovery& f = out->faults[w];
-    const std::vector<double>& L = longevity == Longevity::kGuaranteed ? f.L_lo : f.L;
-    for (std::size_t c = 0; c < n_cells; ++c) {
+    const bool guaranteed = longevity == Longevity::kGuaranteed;
+    longevities(lattice, out->faults[w], [&](CellId c, double L_paper, double L_lo) {
+      const double L = guaranteed ? L_lo : L_paper;
       // eq. 8: min over the faults applicable at c; strict < keeps the lowest index on ties.
-      if (!std::isnan(L[c]) && (out->worst_fault[c] < 0 || L[c] < out->Lw[c])) {
-        out->Lw[c] = L[c];
+      if (!std::isnan(L) && (out->worst_fault[c] < 0 || L < out->Lw[c])) {
+        out->Lw[c] = L;
         out->worst_fault[c] = static_cast<int16_t>(w);
       }
-    }
+    });
   }
 }
 

@@ -90,23 +90,24 @@ StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& 
 uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen);
 
 /// Peak scratch memory of computeRecovery beyond its result: the RecoveryWorkspace (13 bytes
-/// per cell), a static fault's FCT|w mask (1 byte per cell), and per thread two slice-sized id
-/// buffers. For the benchmark and results.json; static faults' engines are not counted.
+/// per cell), the fault being computed in its per-cell form (20 bytes per cell, until it is
+/// compacted into FaultMotions), a static fault's FCT|w mask (1 byte per cell), and per thread
+/// two slice-sized id buffers. For the benchmark and results.json; static faults' engines are not counted.
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads);
 
 /// What computeRecovery allocates, from the lattice and the fault list alone (the memory guard,
 /// checked before the stage starts).
 struct RecoveryEstimate {
-  uint64_t result_bytes = 0;   ///< RecoveryResult: per fault and cell next (4), L and L_lo (8
-                               ///< each); per cell Lw (8) and worst_fault (2)
+  uint64_t result_bytes = 0;   ///< RecoveryResult: per fault and cell a code (1; the targets'
+                               ///< longevities not counted); per cell Lw (8), worst_fault (2)
   uint64_t scratch_bytes = 0;  ///< recoveryScratchBytes, plus engine_bytes with a static fault
   uint64_t total_bytes() const { return result_bytes + scratch_bytes; }
 };
 
 /// engine_bytes: the per-thread containment engines a static fault's FCT|w needs (the same
 /// engine over the same tapes as the decomposition: its DecomposeEstimate::scratch_bytes).
-/// Exact for the result, an upper bound for the scratch.
+/// Exact for the result but its targets, an upper bound for the scratch.
 RecoveryEstimate estimateRecovery(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                                   int threads, uint64_t engine_bytes);
 
@@ -119,8 +120,9 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
 
 /// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with
 /// Longevity::kGuaranteed); worst_fault = the argmin (lowest index on exact ties), NaN / -1
-/// where no fault is applicable. A violated static fault (L = 0) counts.
-void combineWorstCase(std::size_t n_cells, RecoveryResult* out,
+/// where no fault is applicable. A violated static fault (L = 0) counts. One pass per fault
+/// over its FaultMotions (`longevities`).
+void combineWorstCase(const Lattice& lattice, RecoveryResult* out,
                       Longevity longevity = Longevity::kPaper);
 
 }  // namespace lc::runtime

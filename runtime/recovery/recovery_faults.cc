@@ -2,9 +2,9 @@
 // one more containment pass over the inside cells, with the same engine and mode as the task's
 // decomposition. The slice algorithms themselves are in recovery.cc.
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "runtime/cells/containment.h"
@@ -17,49 +17,52 @@ namespace lc::runtime {
 
 namespace {
 constexpr uint64_t kChunk = 64;  // cells per work item: small enough to balance, cancel quickly
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool isNaNBits(double v) { return std::memcmp(&v, &kNaN, sizeof v) == 0; }
-
-/// A fault's recovery for the other processes and the checkpoint: per cell one byte, 0 for a
-/// cell without a recovery (kRecNotApplicable, L and L_lo the NaN every fault starts from),
-/// else 1 and its next hop, L and L_lo; then the counts. About 21 bytes per inside cell.
-ChunkBytes encodeFault(const FaultRecovery& f) {
+/// A fault's recovery for the other processes (FaultMotions as kept): the codes, the targets
+/// with their L and L_lo, the counts and the sums. About 1 byte per cell.
+ChunkBytes encodeFault(const FaultMotions& f) {
   ByteWriter w;
-  const std::size_t n = f.next.size();
-  w.put<uint64_t>(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    const bool none = f.next[c] == kRecNotApplicable && isNaNBits(f.L[c]) && isNaNBits(f.L_lo[c]);
-    w.put<uint8_t>(none ? 0 : 1);
-    if (none) continue;
-    w.put<int32_t>(f.next[c]);
-    w.put<double>(f.L[c]);
-    w.put<double>(f.L_lo[c]);
+  w.put<uint64_t>(f.code.size());
+  w.putBytes(f.code.data(), f.code.size());
+  w.put<uint64_t>(f.targets.size());
+  for (std::size_t k = 0; k < f.targets.size(); ++k) {
+    w.put<uint32_t>(f.targets[k]);
+    w.put<double>(f.target_L[k]);
+    w.put<double>(f.target_L_lo[k]);
   }
   w.put<uint32_t>(f.components);
   w.put<uint64_t>(f.applicable);
   w.put<uint64_t>(f.violated);
+  w.put<double>(f.sum_L);
+  w.put<double>(f.sum_L_lo);
   return std::move(w.bytes());
 }
 
-bool decodeFault(const ChunkBytes& bytes, std::size_t cells, FaultRecovery* f) {
+bool decodeFault(const ChunkBytes& bytes, std::size_t cells, FaultMotions* f) {
   ByteReader r(bytes, 0);
   if (r.get<uint64_t>() != cells) return false;
-  f->next.assign(cells, kRecNotApplicable);
-  f->L.assign(cells, kNaN);
-  f->L_lo.assign(cells, kNaN);
-  for (std::size_t c = 0; c < cells && r.ok(); ++c) {
-    const auto tag = r.get<uint8_t>();
-    if (tag == 0) continue;
-    if (tag != 1) return false;
-    f->next[c] = r.get<int32_t>();
-    f->L[c] = r.get<double>();
-    f->L_lo[c] = r.get<double>();
-    if (f->next[c] < kRecViolated || f->next[c] >= static_cast<int64_t>(cells)) return false;
+  const std::string_view code = r.getBytes(cells);
+  if (!r.ok()) return false;
+  f->code.assign(code.begin(), code.end());
+  const auto n_targets = r.get<uint64_t>();
+  if (!r.ok() || n_targets > cells) return false;
+  f->targets.resize(n_targets);
+  f->target_L.resize(n_targets);
+  f->target_L_lo.resize(n_targets);
+  for (std::size_t k = 0; k < n_targets && r.ok(); ++k) {
+    f->targets[k] = r.get<uint32_t>();
+    f->target_L[k] = r.get<double>();
+    f->target_L_lo[k] = r.get<double>();
+    if (f->targets[k] >= cells || f->code[f->targets[k]] != kCodeTarget ||
+        (k > 0 && f->targets[k] <= f->targets[k - 1])) {
+      return false;
+    }
   }
   f->components = r.get<uint32_t>();
   f->applicable = r.get<uint64_t>();
   f->violated = r.get<uint64_t>();
+  f->sum_L = r.get<double>();
+  f->sum_L_lo = r.get<double>();
   return r.ok() && r.pos() == bytes.size();
 }
 }  // namespace
@@ -130,19 +133,21 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
     total += f.kind == FaultSpec::Kind::kFrozen ? sliceCount(table.lattice, f.frozen) : 1;
   }
   RecoveryWorkspace workspace(table);
-  out->faults.assign(spec.faults.size(), FaultRecovery{});
-  // One fault: its slices in parallel (control.threads), `progress` counting them.
+  out->faults.assign(spec.faults.size(), FaultMotions{});
+  // One fault: its slices in parallel (control.threads), `progress` counting them; its per-cell
+  // arrays live only until they are compacted into the codes and targets kept.
   const auto recoverFault = [&](std::size_t w, ProgressCounter* progress) {
     const FaultSpec& f = spec.faults[w];
     StageResult r;
+    FaultRecovery full;
     if (f.kind == FaultSpec::Kind::kFrozen) {
-      r = recoverFrozen(table, f.frozen, control, &out->faults[w], progress, &workspace);
+      r = recoverFrozen(table, f.frozen, control, &full, progress, &workspace);
     } else {
       std::vector<uint8_t> region;
       r = staticFaultRegion(spec, table, f, options.containment, control, &region);
-      if (r.ok()) r = recoverInRegion(table, region, control, &out->faults[w], progress,
-                            &workspace);
+      if (r.ok()) r = recoverInRegion(table, region, control, &full, progress, &workspace);
     }
+    if (r.ok()) out->faults[w] = compactFault(table.lattice, full);
     if (!r.ok() && r.status == StageStatus::kError) r.message += " (fault '" + f.name + "')";
     return r;
   };
@@ -185,7 +190,7 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
     // The other processes hold only the faults they computed: the root goes on alone.
     if (!control.exchange->isRoot()) return {};
   }
-  combineWorstCase(table.lattice.cellCount(), out, spec.longevity);
+  combineWorstCase(table.lattice, out, spec.longevity);
   return {};
 }
 

@@ -1,9 +1,7 @@
 #include "runtime/recovery/recovery_store.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 
 namespace lc::runtime {
@@ -15,46 +13,8 @@ using store::ByteWriter;
 using store::fail;
 using store::quoted;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/// The next-hop code of `next` from c: the joint and direction of the face step.
-bool nextHopCode(const Lattice& lat, CellId c, int32_t next, uint8_t* code) {
-  if (next == kRecTarget) {
-    *code = kCodeTarget;
-    return true;
-  }
-  if (next == kRecNotApplicable) {
-    *code = kCodeNotApplicable;
-    return true;
-  }
-  if (next == kRecViolated) {
-    *code = kCodeViolated;
-    return true;
-  }
-  const int64_t delta = static_cast<int64_t>(next) - static_cast<int64_t>(c);
-  const int dir = delta > 0 ? 1 : -1;
-  for (int j = 0; j < lat.dims(); ++j) {
-    if (static_cast<uint64_t>(delta * dir) == lat.stride(j) &&
-        lat.neighbour(c, j, dir) == static_cast<CellId>(next)) {
-      *code = static_cast<uint8_t>(j * 2 + (dir > 0 ? 1 : 0));
-      return true;
-    }
-    // Across a wrapping axis's seam the id moves the other way: a step up from the last cell
-    // lands on the first (a lower id).
-    if (lat.axis(j).wraps && lat.neighbour(c, j, -dir) == static_cast<CellId>(next)) {
-      *code = static_cast<uint8_t>(j * 2 + (dir > 0 ? 0 : 1));
-      return true;
-    }
-  }
-  return false;
-}
-
-/// The cell a code points to, or kNoCell (violated, target, n/a, or off the lattice).
 CellId codeTarget(const Lattice& lat, CellId c, uint8_t code) {
-  if (code >= kCodeViolated) return kNoCell;
-  const int j = code >> 1;
-  if (j >= lat.dims()) return kNoCell;
-  return lat.neighbour(c, j, (code & 1) ? 1 : -1);
+  return FaultMotions::step(lat, c, code);
 }
 
 void encodeHeader(const CompiledSpec& spec, const Lattice& lattice, const RecoveryResult& result,
@@ -62,11 +22,11 @@ void encodeHeader(const CompiledSpec& spec, const Lattice& lattice, const Recove
   store::beginFile(kRecoveryFormatVersion, spec.hash, spec.grid.origin, lattice, w);
   w->put<uint32_t>(static_cast<uint32_t>(spec.faults.size()));
   for (std::size_t f = 0; f < spec.faults.size(); ++f) {
-    const FaultRecovery& fr = result.faults[f];
+    const FaultMotions& fr = result.faults[f];
     store::putFaultIdentity(spec.faults[f], w);
     w->put<uint32_t>(fr.components);
     w->put<uint64_t>(fr.applicable);
-    w->put<uint64_t>(static_cast<uint64_t>(std::count(fr.next.begin(), fr.next.end(), kRecTarget)));
+    w->put<uint64_t>(fr.targets.size());
   }
 }
 
@@ -77,9 +37,8 @@ uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
   ByteWriter header;
   encodeHeader(spec, lattice, result, &header);
   uint64_t bytes = header.bytes().size() + store::kChecksumBytes;
-  for (const FaultRecovery& fr : result.faults) {
-    const auto targets = static_cast<uint64_t>(std::count(fr.next.begin(), fr.next.end(), kRecTarget));
-    bytes += lattice.cellCount64() + targets * 2 * sizeof(double);
+  for (const FaultMotions& fr : result.faults) {
+    bytes += lattice.cellCount64() + fr.targets.size() * 2 * sizeof(double);
   }
   return bytes;
 }
@@ -90,20 +49,12 @@ std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice
   ByteWriter w;
   w.bytes().reserve(recoveryStoreBytes(spec, lattice, result));  // one allocation, no doubling
   encodeHeader(spec, lattice, result, &w);
-  std::vector<uint8_t> code(n);
-  for (const FaultRecovery& fr : result.faults) {
-    for (std::size_t c = 0; c < n; ++c) {
-      if (!nextHopCode(lattice, static_cast<CellId>(c), fr.next[c], &code[c])) {
-        // The recovery result's invariant (a next hop is a face neighbour) is broken.
-        throw std::logic_error("recovery store: next hop of cell " + std::to_string(c) +
-                               " is not a face neighbour");
-      }
-    }
-    w.putBytes(code.data(), n);
-    for (std::size_t c = 0; c < n; ++c) {  // eq. 11: the longevity data lives at the targets
-      if (fr.next[c] != kRecTarget) continue;
-      w.put<double>(fr.L[c]);
-      w.put<double>(fr.L_lo[c]);
+  for (const FaultMotions& fr : result.faults) {
+    if (fr.code.size() != n) throw std::logic_error("recovery store: a fault's codes do not match the lattice");
+    w.putBytes(fr.code.data(), n);
+    for (std::size_t k = 0; k < fr.targets.size(); ++k) {  // eq. 11: the longevity data lives at the targets
+      w.put<double>(fr.target_L[k]);
+      w.put<double>(fr.target_L_lo[k]);
     }
   }
   return store::finishFile(&w);
@@ -199,6 +150,7 @@ StageResult decodeFaultBodies(ByteReader* r, const std::string& what,
     }
     if (!r->ok()) return fail(what + " is corrupted: fault data too short");
     if (StageResult v = validateCodes(out->lattice, f, what); !v.ok()) return v;
+    f.violated = static_cast<uint64_t>(std::count(f.code.begin(), f.code.end(), kCodeViolated));
   }
   return {};
 }
@@ -267,43 +219,6 @@ StoredPath RecoveryStore::path(int w, CellId start) const {
   p.L = f.target_L[k];
   p.L_lo = f.target_L_lo[k];
   return p;
-}
-
-FaultRecovery RecoveryStore::expand(int w) const {
-  const StoredFault& f = faults[w];
-  const std::size_t n = f.code.size();
-  FaultRecovery out;
-  out.next.assign(n, kRecNotApplicable);
-  out.L.assign(n, kNaN);
-  out.L_lo.assign(n, kNaN);
-  out.components = f.components;
-  out.applicable = f.applicable;
-  std::vector<int64_t> target_index(n, -1);  // memo: index into f.targets of c's target
-  for (std::size_t k = 0; k < f.targets.size(); ++k) target_index[f.targets[k]] = k;
-  std::vector<CellId> chain;
-  for (std::size_t c0 = 0; c0 < n; ++c0) {
-    if (f.code[c0] == kCodeNotApplicable) continue;
-    if (f.code[c0] == kCodeViolated) {
-      out.next[c0] = kRecViolated;
-      out.L[c0] = out.L_lo[c0] = 0;
-      ++out.violated;
-      continue;
-    }
-    chain.clear();
-    CellId c = static_cast<CellId>(c0);
-    while (target_index[c] < 0) {
-      chain.push_back(c);
-      c = codeTarget(lattice, c, f.code[c]);
-    }
-    for (CellId v : chain) target_index[v] = target_index[c];
-    const int64_t k = target_index[c0];
-    out.next[c0] = f.code[c0] == kCodeTarget
-                       ? kRecTarget
-                       : static_cast<int32_t>(codeTarget(lattice, static_cast<CellId>(c0), f.code[c0]));
-    out.L[c0] = f.target_L[k];
-    out.L_lo[c0] = f.target_L_lo[k];
-  }
-  return out;
 }
 
 }  // namespace lc::runtime

@@ -25,21 +25,14 @@ namespace lc::runtime {
 /// Version 4: code 0xFD (a static fault violates the task at once, L = 0; docs/semantics.md 4;
 /// since version 2) and one n_d per lattice axis (version 2 files are read too).
 inline constexpr uint32_t kRecoveryFormatVersion = store::kTimeFreeVersion;
-inline constexpr uint8_t kCodeViolated = 0xFD;
-inline constexpr uint8_t kCodeTarget = 0xFE;
-inline constexpr uint8_t kCodeNotApplicable = 0xFF;
 
-/// One fault as stored.
-struct StoredFault {
+/// One fault as stored: its identity and the FaultMotions the run kept (the codes, the targets
+/// rebuilt on load, their L and L_lo; `violated` counted on load; sum_L and sum_L_lo are not
+/// stored and stay 0).
+struct StoredFault : FaultMotions {
   std::string name;
   FaultSpec::Kind kind = FaultSpec::Kind::kFrozen;
   std::vector<int> frozen;  ///< 0-based task joints (kFrozen)
-  uint32_t components = 0;
-  uint64_t applicable = 0;
-  std::vector<uint8_t> code;      ///< per cell: next-hop code
-  std::vector<CellId> targets;    ///< cells with kCodeTarget, ascending (rebuilt on load)
-  std::vector<double> target_L;   ///< per target: L (the component's max util_hi)
-  std::vector<double> target_L_lo;  ///< per target: its util_lo
 };
 
 /// A recovery path for one start cell and fault (docs/semantics.md 5).
@@ -65,8 +58,8 @@ class RecoveryStore {
   /// cells when the fault is not applicable at start; {start}, L = L_lo = 0 and `violated`
   /// where a static fault violates the task at once. The file was checked acyclic on load.
   StoredPath path(int w, CellId start) const;
-  /// The in-memory form of fault w (next, L, L_lo per cell, components, applicable).
-  FaultRecovery expand(int w) const;
+  /// The per-cell form of fault w (next, L, L_lo per cell, components, applicable).
+  FaultRecovery expand(int w) const { return expandFault(lattice, faults[w]); }
 };
 
 /// The file's bytes for the spec's faults and their recovery (result.faults in spec order).

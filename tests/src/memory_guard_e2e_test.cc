@@ -28,7 +28,7 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
   EXPECT_NE(r.err.find("lcrun: error: the recovery stage at n_d = 100 needs about"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("2 faults: 8836 cells x 50 bytes for the motions and longevities"),
+  EXPECT_NE(r.err.find("2 faults: 8836 cells x 12 bytes for the motions and longevities"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("over the memory budget of 400 KiB"), std::string::npos) << r.err;

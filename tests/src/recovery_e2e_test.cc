@@ -113,8 +113,13 @@ class RecoveryE2E : public ::testing::Test {
     runtime::RecoveryOptions rec_options;
     rec_options.containment = decompose_options.containment;
     ASSERT_TRUE(runtime::computeRecovery(compiled_->spec, *table_, rec_options, control, rec_).ok());
+    full_ = new std::vector<runtime::FaultRecovery>;
+    for (const runtime::FaultMotions& f : rec_->faults) {
+      full_->push_back(runtime::expandFault(table_->lattice, f));
+    }
   }
   static void TearDownTestSuite() {
+    delete full_;
     delete rec_;
     delete table_;
     delete compiled_;
@@ -127,12 +132,14 @@ class RecoveryE2E : public ::testing::Test {
   static lang::CompileResult* compiled_;
   static runtime::CellTable* table_;
   static runtime::RecoveryResult* rec_;
+  static std::vector<runtime::FaultRecovery>* full_;  ///< rec_'s faults, a value per cell
 };
 
 fs::path* RecoveryE2E::dir_ = nullptr;
 lang::CompileResult* RecoveryE2E::compiled_ = nullptr;
 runtime::CellTable* RecoveryE2E::table_ = nullptr;
 runtime::RecoveryResult* RecoveryE2E::rec_ = nullptr;
+std::vector<runtime::FaultRecovery>* RecoveryE2E::full_ = nullptr;
 
 TEST_F(RecoveryE2E, StoredFileMatchesTheInMemoryResult) {
   runtime::RecoveryStore s;
@@ -143,9 +150,9 @@ TEST_F(RecoveryE2E, StoredFileMatchesTheInMemoryResult) {
   for (int w = 0; w < 5; ++w) {
     EXPECT_EQ(s.faults[w].name, "frozen(" + std::to_string(w + 1) + ")");
     const runtime::FaultRecovery back = s.expand(w);
-    EXPECT_EQ(back.next, rec_->faults[w].next) << w;
+    EXPECT_EQ(back.next, (*full_)[w].next) << w;
     for (std::size_t c = 0; c < back.L.size(); ++c) {
-      ASSERT_TRUE(same(back.L[c], rec_->faults[w].L[c]) && same(back.L_lo[c], rec_->faults[w].L_lo[c]));
+      ASSERT_TRUE(same(back.L[c], (*full_)[w].L[c]) && same(back.L_lo[c], (*full_)[w].L_lo[c]));
     }
   }
 }
@@ -173,7 +180,7 @@ TEST_F(RecoveryE2E, CellsCsvCarriesLwWorstFaultAndLPerFault) {
     ASSERT_TRUE(same(csvNumber(f[lw]), rec_->Lw[c])) << line;
     const int wf = rec_->worst_fault[c];
     EXPECT_EQ(f[worst], wf < 0 ? "" : spec().faults[wf].name) << line;
-    for (int w = 0; w < 5; ++w) ASSERT_TRUE(same(csvNumber(f[L[w]]), rec_->faults[w].L[c])) << line;
+    for (int w = 0; w < 5; ++w) ASSERT_TRUE(same(csvNumber(f[L[w]]), (*full_)[w].L[c])) << line;
     ++rows;
   }
   EXPECT_EQ(rows, table_->lattice.cellCount());
@@ -186,8 +193,8 @@ TEST_F(RecoveryE2E, ResultsJsonListsFaultsAndHistogram) {
     EXPECT_EQ(r["faults"][w]["name"], spec().faults[w].name);
     EXPECT_EQ(r["faults"][w]["kind"], "frozen");
     EXPECT_EQ(r["faults"][w]["joints"], json::array({w + 1}));
-    EXPECT_EQ(r["faults"][w]["applicable"], rec_->faults[w].applicable);
-    EXPECT_EQ(r["faults"][w]["components"], rec_->faults[w].components);
+    EXPECT_EQ(r["faults"][w]["applicable"], (*full_)[w].applicable);
+    EXPECT_EQ(r["faults"][w]["components"], (*full_)[w].components);
   }
   uint64_t with_lw = 0;
   for (double v : rec_->Lw) with_lw += std::isnan(v) ? 0 : 1;
@@ -217,11 +224,11 @@ TEST_F(RecoveryE2E, QueryMatchesInMemoryPathsForRandomCells) {
     const json q = json::parse(r.out);
     EXPECT_EQ(q["cell"], c);
     std::vector<runtime::CellId> path{c};
-    while (rec_->faults[w].next[path.back()] >= 0) path.push_back(rec_->faults[w].next[path.back()]);
+    while ((*full_)[w].next[path.back()] >= 0) path.push_back((*full_)[w].next[path.back()]);
     EXPECT_EQ(q["cells"].get<std::vector<runtime::CellId>>(), path);
     EXPECT_EQ(q["target"], path.back());
-    EXPECT_EQ(q["L"].get<double>(), rec_->faults[w].L[c]);
-    EXPECT_EQ(q["L_lo"].get<double>(), rec_->faults[w].L_lo[c]);
+    EXPECT_EQ(q["L"].get<double>(), (*full_)[w].L[c]);
+    EXPECT_EQ(q["L_lo"].get<double>(), (*full_)[w].L_lo[c]);
     ASSERT_EQ(q["q_deg"].size(), path.size());
     table_->lattice.centre(path.back(), centre);
     for (int j = 0; j < 5; ++j) EXPECT_NEAR(q["q_deg"].back()[j].get<double>(), centre[j] * kRadToDeg, 1e-9);

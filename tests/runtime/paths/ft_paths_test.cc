@@ -92,7 +92,7 @@ Problem makeProblem() {
   }
   p.recovery.Lw = f.L;
   p.recovery.worst_fault.assign(n, 0);
-  p.recovery.faults.push_back(std::move(f));
+  p.recovery.faults.push_back(compactFault(t.lattice, f));
   return p;
 }
 
@@ -119,7 +119,7 @@ TEST(FtPaths, FtPathRunsFromTheStartCellToV0ThroughFaces) {
     EXPECT_EQ(s.perf, defaultPerf(s.Lw, s.util_lo, 1.0, 1e-6));
     EXPECT_EQ(s.worst_fault, 0);
     ASSERT_NE(s.endpoint, kNoCell);
-    EXPECT_EQ(p.recovery.faults[0].next[s.endpoint], kRecTarget);
+    EXPECT_EQ(p.recovery.faults[0].code[s.endpoint], kCodeTarget);
     ASSERT_TRUE(s.position.has_value());
     EXPECT_DOUBLE_EQ((*s.position)[0], s.centre[0]);
     EXPECT_DOUBLE_EQ((*s.position)[2], 0.1);

@@ -58,7 +58,8 @@ TEST_P(StaticFault, ForbiddenBandSplitsTheRegion) {
   rc.threads = 2;
   RecoveryResult r;
   ASSERT_TRUE(computeRecovery(w.spec, w.table, options, rc, &r).ok());
-  const FaultRecovery& band = r.faults[1];
+  const FaultRecovery band = expandFault(w.table.lattice, r.faults[1]);
+  const FaultRecovery frozen2 = expandFault(w.table.lattice, r.faults[0]);
   // Columns x1 = 5, 6 ([-30, 0] and [0, 30] deg) meet the band: the fault violates the task at
   // once there (docs/semantics.md 4 revised: L = 0, not "no value"). Left of it x1 = 0..4 (best
   // cell x1 = 4), right of it x1 = 7..11 (best x1 = 11): two components.
@@ -80,7 +81,7 @@ TEST_P(StaticFault, ForbiddenBandSplitsTheRegion) {
     EXPECT_DOUBLE_EQ(band.L[c], x[0] < 5 ? 4 / 11.0 : 1.0) << c;
     // frozen(2): the slice is the whole row, so L = 1 everywhere; the band is the worst case
     // left of the band and ties with frozen(2) on the right (lowest index wins).
-    EXPECT_DOUBLE_EQ(r.faults[0].L[c], 1.0);
+    EXPECT_DOUBLE_EQ(frozen2.L[c], 1.0);
     EXPECT_EQ(r.worst_fault[c], x[0] < 5 ? 1 : 0) << c;
   }
 }
@@ -98,12 +99,14 @@ TEST(StaticFault, GuaranteedLongevityTakesTheMinimumOfLlo) {
   RunControl rc;
   RecoveryResult r;
   ASSERT_TRUE(computeRecovery(w.spec, w.table, options, rc, &r).ok());
+  const FaultRecovery f0 = expandFault(w.table.lattice, r.faults[0]);
+  const FaultRecovery f1 = expandFault(w.table.lattice, r.faults[1]);
   for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
-    const double want = std::min(r.faults[0].L_lo[c], r.faults[1].L_lo[c]);
+    const double want = std::min(f0.L_lo[c], f1.L_lo[c]);
     EXPECT_EQ(r.Lw[c], want) << c;
     // util_lo < util_hi at every target, so L_lo < L wherever the fault does not violate.
     if (r.Lw[c] > 0) {
-      EXPECT_LT(r.Lw[c], std::min(r.faults[0].L[c], r.faults[1].L[c])) << c;
+      EXPECT_LT(r.Lw[c], std::min(f0.L[c], f1.L[c])) << c;
     }
   }
 }

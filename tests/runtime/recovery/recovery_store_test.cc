@@ -20,8 +20,18 @@ using testing::randomTable;
 struct Fixture {
   CompiledSpec spec;
   CellTable table;
-  RecoveryResult result;
+  std::vector<FaultRecovery> full;  ///< per fault, with a value per cell
+  RecoveryResult result;            ///< the same as the run keeps them
 };
+
+/// result from full: each fault compacted, then Lw and the worst fault.
+void keep(Fixture* f) {
+  f->result.faults.clear();
+  for (const FaultRecovery& fr : f->full) {
+    f->result.faults.push_back(compactFault(f->table.lattice, fr));
+  }
+  combineWorstCase(f->table.lattice, &f->result);
+}
 
 /// Three faults on a random 4-joint table: frozen(2), frozen(1,3) and a static one whose
 /// region drops every fifth inside cell.
@@ -36,13 +46,13 @@ Fixture makeFixture(uint32_t seed) {
   f.spec.faults = {a, b, s};
   RunControl rc;
   rc.threads = 2;
-  f.result.faults.resize(3);
-  EXPECT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.result.faults[0]).ok());
-  EXPECT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.result.faults[1]).ok());
+  f.full.resize(3);
+  EXPECT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.full[0]).ok());
+  EXPECT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.full[1]).ok());
   std::vector<uint8_t> region(f.table.status.size());
   for (CellId c = 0; c < region.size(); ++c) region[c] = f.table.inside(c) && c % 5 != 0;
-  EXPECT_TRUE(recoverInRegion(f.table, region, rc, &f.result.faults[2]).ok());
-  combineWorstCase(f.table.lattice.cellCount(), &f.result);
+  EXPECT_TRUE(recoverInRegion(f.table, region, rc, &f.full[2]).ok());
+  keep(&f);
   return f;
 }
 
@@ -69,7 +79,7 @@ TEST(RecoveryStore, RoundTripsEveryFault) {
   EXPECT_EQ(store.faults[2].kind, FaultSpec::Kind::kStatic);
   for (int w = 0; w < 3; ++w) {
     const FaultRecovery back = store.expand(w);
-    const FaultRecovery& orig = f.result.faults[w];
+    const FaultRecovery& orig = f.full[w];
     EXPECT_EQ(back.next, orig.next) << w;
     EXPECT_EQ(back.components, orig.components);
     EXPECT_EQ(back.applicable, orig.applicable);
@@ -92,7 +102,7 @@ TEST(RecoveryStore, PathsFollowTheNextHops) {
     const CellId c = rng() % f.table.lattice.cellCount();
     const int w = static_cast<int>(rng() % 3);
     const StoredPath p = store.path(w, c);
-    const FaultRecovery& orig = f.result.faults[w];
+    const FaultRecovery& orig = f.full[w];
     if (orig.next[c] == kRecNotApplicable) {
       EXPECT_TRUE(p.cells.empty());
       continue;
@@ -128,13 +138,13 @@ TEST(RecoveryStore, RoundTripsStepsAcrossTheSeam) {
   FaultSpec b{"frozen(2,3)", FaultSpec::Kind::kFrozen, {1, 2}, {}, ""};
   f.spec.faults = {a, b};
   RunControl rc;
-  f.result.faults.resize(2);
-  ASSERT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.result.faults[0]).ok());
-  ASSERT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.result.faults[1]).ok());
-  combineWorstCase(f.table.lattice.cellCount(), &f.result);
+  f.full.resize(2);
+  ASSERT_TRUE(recoverFrozen(f.table, a.frozen, rc, &f.full[0]).ok());
+  ASSERT_TRUE(recoverFrozen(f.table, b.frozen, rc, &f.full[1]).ok());
+  keep(&f);
   const Lattice& lat = f.table.lattice;
   int seam_steps = 0;
-  for (const FaultRecovery& fr : f.result.faults) {
+  for (const FaultRecovery& fr : f.full) {
     for (CellId c = 0; c < lat.cellCount(); ++c) {
       if (fr.next[c] < 0) continue;
       const int32_t x = lat.coord(c, 0), y = lat.coord(static_cast<CellId>(fr.next[c]), 0);
@@ -148,7 +158,7 @@ TEST(RecoveryStore, RoundTripsStepsAcrossTheSeam) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_TRUE(store.lattice.axis(0).wraps);
   EXPECT_FALSE(store.lattice.axis(1).wraps);
-  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.result.faults[w].next) << w;
+  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.full[w].next) << w;
   // The flags word of axis 1 (offset 48 + 12): cleared, the seam steps point off the lattice.
   std::string cleared = bytes;
   ASSERT_EQ(cleared[60], 1);
@@ -177,10 +187,11 @@ TEST(RecoveryStore, KeepsOneNdPerJoint) {
   f.spec.faults = {{"frozen(1)", FaultSpec::Kind::kFrozen, {0}, {}, ""},
                    {"frozen(3)", FaultSpec::Kind::kFrozen, {2}, {}, ""}};
   RunControl rc;
-  f.result.faults.resize(2);
+  f.full.resize(2);
   for (int w = 0; w < 2; ++w) {
-    ASSERT_TRUE(recoverFrozen(f.table, f.spec.faults[w].frozen, rc, &f.result.faults[w]).ok());
+    ASSERT_TRUE(recoverFrozen(f.table, f.spec.faults[w].frozen, rc, &f.full[w]).ok());
   }
+  keep(&f);
   const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
   RecoveryStore store;
   ASSERT_TRUE(decodeRecoveryStore(bytes, "mem", &store).ok());
@@ -190,7 +201,7 @@ TEST(RecoveryStore, KeepsOneNdPerJoint) {
     EXPECT_EQ(store.lattice.axis(j).width, f.table.lattice.axis(j).width) << j;
   }
   EXPECT_TRUE(store.lattice.axis(2).wraps);
-  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.result.faults[w].next) << w;
+  for (int w = 0; w < 2; ++w) EXPECT_EQ(store.expand(w).next, f.full[w].next) << w;
   // The header word where versions 2 and 3 kept the one n_d is reserved now.
   std::string word = bytes;
   word[32] = 12;
@@ -282,10 +293,10 @@ TEST(RecoveryStore, ValidatesContentBehindAGoodChecksum) {
   const std::size_t n = f.table.lattice.cellCount();
   // The fault bodies are the file's tail: per fault n code bytes and 16 bytes per target.
   std::size_t body = bytes.size() - 8;
-  for (const FaultRecovery& fr : f.result.faults) {
+  for (const FaultRecovery& fr : f.full) {
     body -= n + 16 * std::count(fr.next.begin(), fr.next.end(), kRecTarget);
   }
-  const FaultRecovery& fr = f.result.faults[0];
+  const FaultRecovery& fr = f.full[0];
   // c -> t -> ... with t not a target.
   CellId c = 0;
   while (fr.next[c] < 0 || fr.next[fr.next[c]] < 0) ++c;

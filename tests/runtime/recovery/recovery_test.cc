@@ -207,7 +207,9 @@ TEST(Recovery, ContinuousBaseRecoversAcrossTheSeamByHand) {
     t.util_hi[c] = u[x[0]] + x[1] / 100.0;
     t.util_lo[c] = t.util_hi[c] - 0.05;
   }
-  RecoveryResult r;
+  struct {
+    std::vector<FaultRecovery> faults;
+  } r;
   r.faults.resize(2);
   ASSERT_TRUE(recoverFrozen(t, std::vector<int>{1}, threads(2), &r.faults[0]).ok());
   ASSERT_TRUE(recoverFrozen(t, std::vector<int>{0}, threads(2), &r.faults[1]).ok());
@@ -277,13 +279,24 @@ TEST(Recovery, Planar3RLongevitiesByHand) {
       t.util_lo[c] = t.util_hi[c] - 1.0 / 21.0;
     }
   }
-  RecoveryResult r;
+  RecoveryResult kept;
+  struct {
+    std::vector<FaultRecovery> faults;
+  } r;
   r.faults.resize(3);
   for (int j = 0; j < 3; ++j) {
     const std::vector<int> frozen = {j};
     ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &r.faults[j]).ok());
+    kept.faults.push_back(compactFault(t.lattice, r.faults[j]));
+    // The kept form gives back every cell's next hop and longevities.
+    const FaultRecovery back = expandFault(t.lattice, kept.faults.back());
+    ASSERT_EQ(back.next, r.faults[j].next);
+    for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
+      const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+      ASSERT_TRUE(same(back.L[c], r.faults[j].L[c]) && same(back.L_lo[c], r.faults[j].L_lo[c])) << c;
+    }
   }
-  combineWorstCase(t.lattice.cellCount(), &r);
+  combineWorstCase(t.lattice, &kept);
   EXPECT_EQ(r.faults[0].components, 16u);  // 8 slices, each cut in two
   EXPECT_EQ(r.faults[1].components, 7u);   // 7 whole slices, the wall's slice is empty
   EXPECT_EQ(r.faults[2].components, 16u);
@@ -291,8 +304,8 @@ TEST(Recovery, Planar3RLongevitiesByHand) {
     t.lattice.coords(c, x);
     const int a = x[0], b = x[1], cc = x[2];
     if (b == 3) {
-      EXPECT_EQ(r.worst_fault[c], -1);
-      EXPECT_TRUE(std::isnan(r.Lw[c]));
+      EXPECT_EQ(kept.worst_fault[c], -1);
+      EXPECT_TRUE(std::isnan(kept.Lw[c]));
       continue;
     }
     const int top = b < 3 ? 2 : 7;  // best x2 on c's side of the wall
@@ -306,8 +319,8 @@ TEST(Recovery, Planar3RLongevitiesByHand) {
     EXPECT_DOUBLE_EQ(r.faults[0].L_lo[c], (a + top + 6) / 21.0) << c;
   }
   const CellId example = t.lattice.id(std::vector<int32_t>{0, 0, 5});
-  EXPECT_EQ(r.worst_fault[example], 0);
-  EXPECT_DOUBLE_EQ(r.Lw[example], 9 / 21.0);
+  EXPECT_EQ(kept.worst_fault[example], 0);
+  EXPECT_DOUBLE_EQ(kept.Lw[example], 9 / 21.0);
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     t.lattice.coords(c, x);
     const int a = x[0], b = x[1], cc = x[2];
@@ -315,8 +328,8 @@ TEST(Recovery, Planar3RLongevitiesByHand) {
     const int top = b < 3 ? 2 : 7;
     const int sums[3] = {a + top + 7, 14 + b, 7 + top + cc};  // 21 * L per fault
     const int worst = static_cast<int>(std::min_element(sums, sums + 3) - sums);
-    EXPECT_EQ(r.worst_fault[c], worst) << c;
-    EXPECT_DOUBLE_EQ(r.Lw[c], sums[worst] / 21.0) << c;
+    EXPECT_EQ(kept.worst_fault[c], worst) << c;
+    EXPECT_DOUBLE_EQ(kept.Lw[c], sums[worst] / 21.0) << c;
   }
 }
 
@@ -364,11 +377,16 @@ TEST(Recovery, StaticFaultWallSplitsRegion) {
 TEST(Recovery, WorstCaseTakesLowestIndexOnTiesAndSkipsInapplicable) {
   RecoveryResult r;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.faults.resize(3);
-  r.faults[0].L = {0.5, nan, 0.7, nan};
-  r.faults[1].L = {0.5, 0.2, 0.6, nan};
-  r.faults[2].L = {0.4, 0.2, nan, nan};
-  combineWorstCase(4, &r);
+  const Lattice lat = boxLattice({4}, 12);
+  const std::vector<std::vector<double>> L = {
+      {0.5, nan, 0.7, nan}, {0.5, 0.2, 0.6, nan}, {0.4, 0.2, nan, nan}};
+  for (const std::vector<double>& l : L) {  // every cell with a value its own target
+    FaultRecovery f;
+    f.L = f.L_lo = l;
+    for (double v : l) f.next.push_back(std::isnan(v) ? kRecNotApplicable : kRecTarget);
+    r.faults.push_back(compactFault(lat, f));
+  }
+  combineWorstCase(lat, &r);
   EXPECT_EQ(r.Lw[0], 0.4);
   EXPECT_EQ(r.worst_fault[0], 2);
   EXPECT_EQ(r.Lw[1], 0.2);

@@ -70,7 +70,9 @@ void expectConsistentWithTheTimeFreeRun(const std::string& spec, int n_d, int n_
     if (!table.inside(c, 0)) continue;
     for (std::size_t w = 0; w < timed.spec.faults.size(); ++w) {
       const double L_timed = sliceEnd(table, trec.faults[w].rec.last[table.id(c, 0)]);
-      EXPECT_LE(L_timed, rec.faults[w].L[c] + 1e-9) << "cell " << c << " fault " << w;
+      double L = 0, L_lo = 0;
+      rec.faults[w].longevity(cells.lattice, c, &L, &L_lo);
+      EXPECT_LE(L_timed, L + 1e-9) << "cell " << c << " fault " << w;
     }
   }
   EXPECT_GT(compared, min_compared);
