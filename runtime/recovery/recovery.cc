@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "runtime/exec/work_pool.h"
@@ -89,8 +90,9 @@ struct FaultContext {
   const FaceSteps* steps = nullptr;
   const uint8_t* active = nullptr;  ///< cells of the fault's graph (inside, or inside FCT|w)
   const SliceShape* shape = nullptr;
-  FaultRecovery* out = nullptr;
-  uint32_t* parent = nullptr;  ///< union-find forest (scratch, N_c)
+  FaultMotions* out = nullptr;  ///< its codes (the targets are gathered after the slices)
+  uint32_t* parent = nullptr;  ///< union-find forest, then each cell's component's best cell
+                               ///< (its maximum util_hi, the lowest id on ties) (scratch, N_c)
   int32_t* dist = nullptr;     ///< BFS distance to the nearest target (scratch, N_c)
 };
 
@@ -146,16 +148,11 @@ void unite(uint32_t* parent, uint32_t a, uint32_t b) {
 }
 
 /// Paper 4.3 line 1: connected components of the slice by union-find over face edges. Returns
-/// the number of components; leaves parent[c] = root and L[root] = the component's max util_hi.
+/// the number of components; leaves parent[c] = the best cell of c's component: the first (by
+/// id) of maximum util_hi, so util_hi[parent[c]] is the component's max util_hi.
 uint32_t sliceComponents(const FaultContext& ctx, std::span<const CellId> cells) {
-  FaultRecovery& out = *ctx.out;
   for (const CellId c : cells) {
-    if (!ctx.active[c]) {
-      out.next[c] = kRecNotApplicable;
-      out.L[c] = kNaN;
-      out.L_lo[c] = kNaN;
-      continue;
-    }
+    if (!ctx.active[c]) continue;  // its code stays kCodeNotApplicable
     ctx.parent[c] = c;
     // Cells come in increasing id order: a neighbour with a smaller id is already in the
     // forest. That is the -1 neighbour, or across a wrapping axis's seam the +1 neighbour of
@@ -168,17 +165,22 @@ uint32_t sliceComponents(const FaultContext& ctx, std::span<const CellId> cells)
     }
   }
   uint32_t components = 0;
+  const std::vector<double>& util_hi = ctx.table->util_hi;
   for (const CellId c : cells) {  // increasing ids: a root comes before its component
     if (!ctx.active[c]) continue;
     const uint32_t r = findRoot(ctx.parent, c);
     ctx.parent[c] = r;
-    const double u = ctx.table->util_hi[c];
     if (r == c) {
-      out.L[c] = u;
+      ctx.dist[c] = static_cast<int32_t>(c);  // the root's best cell so far (dist is free yet)
       ++components;
-    } else if (u > out.L[r]) {
-      out.L[r] = u;
+    } else if (util_hi[c] > util_hi[static_cast<CellId>(ctx.dist[r])]) {
+      ctx.dist[r] = static_cast<int32_t>(c);
     }
+  }
+  // Every cell points at its component's best cell; a root reads its own entry before it
+  // changes, later cells read the root's dist, which this pass does not touch.
+  for (const CellId c : cells) {
+    if (ctx.active[c]) ctx.parent[c] = static_cast<uint32_t>(ctx.dist[ctx.parent[c]]);
   }
   return components;
 }
@@ -186,17 +188,17 @@ uint32_t sliceComponents(const FaultContext& ctx, std::span<const CellId> cells)
 /// Paper 4.3 lines 2-4 and eq. 11: targets of every component, then one breadth-first search
 /// from all of them. A cell's next hop is its first neighbour (joint ascending, -1 before +1)
 /// one step closer to a target; every cell of level d-1 is labelled before any cell of level d
-/// is popped, so that neighbour and its L_lo are known when the cell is popped.
+/// is popped. The hop is stored as its code (nextHopCode, the recovery file's).
 void sliceRecovery(const FaultContext& ctx, std::span<const CellId> cells,
                    std::vector<CellId>* queue) {
-  FaultRecovery& out = *ctx.out;
+  FaultMotions& out = *ctx.out;
+  const Lattice& lattice = ctx.table->lattice;
   queue->clear();
   for (const CellId c : cells) {
     if (!ctx.active[c]) continue;
-    out.L[c] = out.L[ctx.parent[c]];  // L(c, w) = the component's max util_hi
-    if (ctx.table->util_hi[c] >= out.L[c] - kTargetTolerance) {
-      out.next[c] = kRecTarget;
-      out.L_lo[c] = ctx.table->util_lo[c];
+    // L(c, w) = the component's max util_hi; targets are the cells within the tolerance of it.
+    if (ctx.table->util_hi[c] >= ctx.table->util_hi[ctx.parent[c]] - kTargetTolerance) {
+      out.code[c] = kCodeTarget;
       ctx.dist[c] = 0;
       queue->push_back(c);
     } else {
@@ -215,8 +217,11 @@ void sliceRecovery(const FaultContext& ctx, std::span<const CellId> cells,
           ctx.dist[n] = d + 1;
           queue->push_back(n);
         } else if (need_next && ctx.dist[n] == d - 1) {
-          out.next[v] = static_cast<int32_t>(n);  // eq. 11: L_lo follows the next hop
-          out.L_lo[v] = out.L_lo[n];
+          // eq. 11: L and L_lo are those of the target the hops lead to
+          if (!nextHopCode(lattice, v, static_cast<int32_t>(n), &out.code[v])) {
+            throw std::logic_error("recovery: next hop of cell " + std::to_string(v) +
+                                   " is not a face neighbour");
+          }
           need_next = false;
         }
       }
@@ -278,15 +283,16 @@ RecoveryWorkspace::~RecoveryWorkspace() = default;
 
 namespace {
 
-/// Runs every slice of one fault over the active cells. `progress` counts finished slices.
+/// Runs every slice of one fault over the active cells, into its codes, then gathers the
+/// targets (ascending) with their L (the component's max util_hi) and L_lo (their util_lo).
+/// `progress` counts finished slices. The sums are left to combineWorstCase.
 StageResult recoverSlices(RecoveryWorkspace::Impl& ws, const uint8_t* active,
                           const SliceShape& shape, const RunControl& control,
-                          ProgressCounter* progress, FaultRecovery* out) {
+                          ProgressCounter* progress, FaultMotions* out) {
   const CellTable& table = ws.table;
   const std::size_t n = table.lattice.cellCount();
-  out->next.assign(n, kRecNotApplicable);
-  out->L.assign(n, kNaN);
-  out->L_lo.assign(n, kNaN);
+  *out = FaultMotions{};
+  out->code.assign(n, kCodeNotApplicable);
   FaultContext ctx{&table, &ws.steps, active, &shape, out, ws.parent.get(), ws.dist.get()};
   std::atomic<uint32_t> components{0};
   const bool finished = forEachIndexParallel(
@@ -300,8 +306,14 @@ StageResult recoverSlices(RecoveryWorkspace::Impl& ws, const uint8_t* active,
       });
   if (!finished) return control.stopResult("recovery");
   out->components = components.load();
-  out->applicable = 0;
-  for (std::size_t c = 0; c < n; ++c) out->applicable += active[c] ? 1 : 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!active[c]) continue;
+    ++out->applicable;
+    if (out->code[c] != kCodeTarget) continue;
+    out->targets.push_back(static_cast<CellId>(c));
+    out->target_L.push_back(table.util_hi[ws.parent[c]]);
+    out->target_L_lo.push_back(table.util_lo[c]);
+  }
   return {};
 }
 
@@ -316,7 +328,7 @@ RecoveryWorkspace::Impl& workspaceFor(const CellTable& table, RecoveryWorkspace*
 }  // namespace
 
 StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
-                          const RunControl& control, FaultRecovery* out,
+                          const RunControl& control, FaultMotions* out,
                           ProgressCounter* progress, RecoveryWorkspace* workspace) {
   if (StageResult r = checkFrozen(table.lattice, frozen); !r.ok()) return r;
   std::unique_ptr<RecoveryWorkspace> local;
@@ -327,7 +339,7 @@ StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
 }
 
 StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
-                            const RunControl& control, FaultRecovery* out,
+                            const RunControl& control, FaultMotions* out,
                             ProgressCounter* progress, RecoveryWorkspace* workspace) {
   if (region.size() != table.status.size()) {
     return {StageStatus::kError, "recovery: the fault region does not match the lattice"};
@@ -350,12 +362,28 @@ StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& 
   out->violated = 0;
   for (std::size_t c = 0; c < region.size(); ++c) {
     if (region[c] || !ws.inside[c]) continue;
-    out->next[c] = kRecViolated;
-    out->L[c] = 0;
-    out->L_lo[c] = 0;
+    out->code[c] = kCodeViolated;
     ++out->violated;
   }
   return {};
+}
+
+StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
+                          const RunControl& control, FaultRecovery* out,
+                          ProgressCounter* progress, RecoveryWorkspace* workspace) {
+  FaultMotions kept;
+  StageResult r = recoverFrozen(table, frozen, control, &kept, progress, workspace);
+  if (r.ok()) *out = expandFault(table.lattice, kept);
+  return r;
+}
+
+StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
+                            const RunControl& control, FaultRecovery* out,
+                            ProgressCounter* progress, RecoveryWorkspace* workspace) {
+  FaultMotions kept;
+  StageResult r = recoverInRegion(table, region, control, &kept, progress, workspace);
+  if (r.ok()) *out = expandFault(table.lattice, kept);
+  return r;
 }
 
 uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen) {
@@ -364,10 +392,8 @@ uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen) {
 
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads) {
-  // RecoveryWorkspace: forest, distances, border bits (uint32 each) and the inside mask; the
-  // fault being computed with a value per cell (next hop, L, L_lo) until it is compacted.
-  const uint64_t workspace =
-      lattice.cellCount64() * (3 * sizeof(uint32_t) + 1 + sizeof(int32_t) + 2 * sizeof(double));
+  // RecoveryWorkspace: forest, distances, border bits (uint32 each) and the inside mask.
+  const uint64_t workspace = lattice.cellCount64() * (3 * sizeof(uint32_t) + 1);
   uint64_t peak = 0;
   for (const FaultSpec& f : faults) {
     const bool frozen = f.kind == FaultSpec::Kind::kFrozen;
@@ -404,7 +430,13 @@ void combineWorstCase(const Lattice& lattice, RecoveryResult* out, Longevity lon
   out->worst_fault.assign(n_cells, -1);
   for (std::size_t w = 0; w < out->faults.size(); ++w) {
     const bool guaranteed = longevity == Longevity::kGuaranteed;
-    longevities(lattice, out->faults[w], [&](CellId c, double L_paper, double L_lo) {
+    FaultMotions& f = out->faults[w];
+    f.sum_L = f.sum_L_lo = 0;
+    longevities(lattice, f, [&](CellId c, double L_paper, double L_lo) {
+      if (!std::isnan(L_paper)) {  // in cell id order: results.json's means
+        f.sum_L += L_paper;
+        f.sum_L_lo += L_lo;
+      }
       const double L = guaranteed ? L_lo : L_paper;
       // eq. 8: min over the faults applicable at c; strict < keeps the lowest index on ties.
       if (!std::isnan(L) && (out->worst_fault[c] < 0 || L < out->Lw[c])) {

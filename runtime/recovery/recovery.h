@@ -70,7 +70,13 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
                             RecoveryResult* out);
 
 /// Recovery for an anchored fault that freezes the given joints (0-based, ascending, distinct,
-/// each < dims). Every inside cell is applicable. Slices run in parallel.
+/// each < dims). Every inside cell is applicable. Slices run in parallel. Written as kept
+/// (codes and targets; sum_L and sum_L_lo are left 0: combineWorstCase sets them), or, for
+/// tests, in the per-cell form (expandFault of the same).
+StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
+                          const RunControl& control, FaultMotions* out,
+                          ProgressCounter* progress = nullptr,
+                          RecoveryWorkspace* workspace = nullptr);
 StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
                           const RunControl& control, FaultRecovery* out,
                           ProgressCounter* progress = nullptr,
@@ -81,18 +87,21 @@ StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
 /// task at once (docs/semantics.md 4 revised): kRecViolated, L = L_lo = 0, counted in `violated`.
 /// Cells that are not inside get kRecNotApplicable and NaN.
 StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
+                            const RunControl& control, FaultMotions* out,
+                            ProgressCounter* progress = nullptr,
+                            RecoveryWorkspace* workspace = nullptr);
+StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
                             const RunControl& control, FaultRecovery* out,
                             ProgressCounter* progress = nullptr,
-                          RecoveryWorkspace* workspace = nullptr);
+                            RecoveryWorkspace* workspace = nullptr);
 
 /// Number of slices rod(v, J) of an anchored fault on the given joints (the product of their
 /// cell counts); `progress` above advances by one per slice (a region counts as one slice).
 uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen);
 
 /// Peak scratch memory of computeRecovery beyond its result: the RecoveryWorkspace (13 bytes
-/// per cell), the fault being computed in its per-cell form (20 bytes per cell, until it is
-/// compacted into FaultMotions), a static fault's FCT|w mask (1 byte per cell), and per thread
-/// two slice-sized id buffers. For the benchmark and results.json; static faults' engines are not counted.
+/// per cell; the slices write each fault's codes directly), a static fault's FCT|w mask (1 byte
+/// per cell), and per thread two slice-sized id buffers. For the benchmark and results.json; static faults' engines are not counted.
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads);
 
@@ -121,7 +130,7 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
 /// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with
 /// Longevity::kGuaranteed); worst_fault = the argmin (lowest index on exact ties), NaN / -1
 /// where no fault is applicable. A violated static fault (L = 0) counts. One pass per fault
-/// over its FaultMotions (`longevities`).
+/// over its FaultMotions (`longevities`), which also sets the fault's sum_L and sum_L_lo.
 void combineWorstCase(const Lattice& lattice, RecoveryResult* out,
                       Longevity longevity = Longevity::kPaper);
 

@@ -2,6 +2,7 @@
 // one more containment pass over the inside cells, with the same engine and mode as the task's
 // decomposition. The slice algorithms themselves are in recovery.cc.
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -19,7 +20,8 @@ namespace {
 constexpr uint64_t kChunk = 64;  // cells per work item: small enough to balance, cancel quickly
 
 /// A fault's recovery for the other processes (FaultMotions as kept): the codes, the targets
-/// with their L and L_lo, the counts and the sums. About 1 byte per cell.
+/// with their L and L_lo, the counts (the root's combineWorstCase sums them). About 1 byte per
+/// cell.
 ChunkBytes encodeFault(const FaultMotions& f) {
   ByteWriter w;
   w.put<uint64_t>(f.code.size());
@@ -33,8 +35,6 @@ ChunkBytes encodeFault(const FaultMotions& f) {
   w.put<uint32_t>(f.components);
   w.put<uint64_t>(f.applicable);
   w.put<uint64_t>(f.violated);
-  w.put<double>(f.sum_L);
-  w.put<double>(f.sum_L_lo);
   return std::move(w.bytes());
 }
 
@@ -61,8 +61,6 @@ bool decodeFault(const ChunkBytes& bytes, std::size_t cells, FaultMotions* f) {
   f->components = r.get<uint32_t>();
   f->applicable = r.get<uint64_t>();
   f->violated = r.get<uint64_t>();
-  f->sum_L = r.get<double>();
-  f->sum_L_lo = r.get<double>();
   return r.ok() && r.pos() == bytes.size();
 }
 }  // namespace
@@ -132,22 +130,21 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
   for (const FaultSpec& f : spec.faults) {
     total += f.kind == FaultSpec::Kind::kFrozen ? sliceCount(table.lattice, f.frozen) : 1;
   }
-  RecoveryWorkspace workspace(table);
+  auto workspace = std::make_unique<RecoveryWorkspace>(table);  // freed before the worst case
   out->faults.assign(spec.faults.size(), FaultMotions{});
-  // One fault: its slices in parallel (control.threads), `progress` counting them; its per-cell
-  // arrays live only until they are compacted into the codes and targets kept.
+  // One fault: its slices in parallel (control.threads), `progress` counting them, written
+  // straight into the codes and targets kept.
   const auto recoverFault = [&](std::size_t w, ProgressCounter* progress) {
     const FaultSpec& f = spec.faults[w];
     StageResult r;
-    FaultRecovery full;
+    FaultMotions* kept = &out->faults[w];
     if (f.kind == FaultSpec::Kind::kFrozen) {
-      r = recoverFrozen(table, f.frozen, control, &full, progress, &workspace);
+      r = recoverFrozen(table, f.frozen, control, kept, progress, workspace.get());
     } else {
       std::vector<uint8_t> region;
       r = staticFaultRegion(spec, table, f, options.containment, control, &region);
-      if (r.ok()) r = recoverInRegion(table, region, control, &full, progress, &workspace);
+      if (r.ok()) r = recoverInRegion(table, region, control, kept, progress, workspace.get());
     }
-    if (r.ok()) out->faults[w] = compactFault(table.lattice, full);
     if (!r.ok() && r.status == StageStatus::kError) r.message += " (fault '" + f.name + "')";
     return r;
   };
@@ -190,6 +187,7 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
     // The other processes hold only the faults they computed: the root goes on alone.
     if (!control.exchange->isRoot()) return {};
   }
+  workspace.reset();
   combineWorstCase(table.lattice, out, spec.longevity);
   return {};
 }

@@ -23,7 +23,7 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
   writeFile(dir.path() / "s.lc", kBaseSpec);
   writeFile(dir.path() / "arm.yaml", kArmYaml);
   // Enough for the decomposition, not for recovery on top of the cell table.
-  ProcessResult r = runWithBudget(dir, "400K");
+  ProcessResult r = runWithBudget(dir, "330K");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("lcrun: error: the recovery stage at n_d = 100 needs about"),
             std::string::npos)
@@ -31,7 +31,7 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
   EXPECT_NE(r.err.find("2 faults: 8836 cells x 12 bytes for the motions and longevities"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("over the memory budget of 400 KiB"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("over the memory budget of 330 KiB"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
   // Enough for recovery, not for the paths stage's bound.
   r = runWithBudget(dir, "1M");
