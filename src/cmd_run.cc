@@ -44,10 +44,10 @@ void printSummary(const PipelineRun& run, bool export_cells) {
     fmt::print("faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
                "connected to it: {}\n",
                spec.faults.size(), p.end_cell, p.perf[p.end_cell], p.tree.max_perf,
-               p.tree.order.size());
+               p.tree.reached);
   } else {
     fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
-               spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.order.size());
+               spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.reached);
   }
   fmt::print("{}", violatedFaultLines(spec, run.recovery));
   printTimings(run);

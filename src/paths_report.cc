@@ -181,7 +181,7 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   } else {
     p["end"] = nullptr;
   }
-  p["reached_cells"] = r.tree.order.size();
+  p["reached_cells"] = r.tree.reached;
   p["has_ft_path"] = r.has_ft;
   p["ft_message"] = r.ft_message.empty() ? json(nullptr) : json(r.ft_message);
   p["best_perf_reachable"] = num(r.best_perf_reachable);

@@ -602,8 +602,8 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);
     buildFtTrajectory(args, run);
   }
-  // The paths stage keeps perf and its tree (8 + 12 bytes per cell) for the reports.
-  run->held_bytes = held + (paths_bytes > 0 ? 20 * run->table.lattice.cellCount64() : 0);
+  // The paths stage keeps perf and its tree (8 + 8 bytes per cell) for the reports.
+  run->held_bytes = held + (paths_bytes > 0 ? 16 * run->table.lattice.cellCount64() : 0);
   return {};
 }
 

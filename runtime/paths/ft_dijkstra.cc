@@ -66,21 +66,26 @@ double maxPerf(std::span<const double> perf) {
 }
 
 /// The search from the sources (ascending vertices with a perf), as the header describes.
+/// Per vertex it keeps the value index, the parent and the rank (-1 undiscovered, -2 in the
+/// heap): a vertex's label lives only in its heap entry, and two settled vertices have equal
+/// labels iff their ranks are equal (equal labels pop consecutively).
 SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                          int max_degree, std::vector<uint32_t> sources,
-                         const RunControl* control) {
+                         const RunControl* control, bool keep_order) {
+  constexpr int32_t kInHeap = -2;
   const auto n = static_cast<uint32_t>(perf.size());
   SortedMinTree tree;
+  tree.max_perf = maxPerf(perf);
+  if (std::isnan(tree.max_perf)) {
+    tree.parent.assign(n, kNoVertex);
+    tree.rank.assign(n, -1);
+    return tree;
+  }
+  uint32_t universe = 0;
+  const std::vector<uint32_t> value_index = indexValues(perf, &universe);  // before the arrays
   tree.parent.assign(n, kNoVertex);
   tree.rank.assign(n, -1);
-  tree.max_perf = maxPerf(perf);
-  if (std::isnan(tree.max_perf)) return tree;
-
-  uint32_t universe = 0;
-  const std::vector<uint32_t> value_index = indexValues(perf, &universe);
   LabelStore store(universe);
-  std::vector<LabelStore::Label> label(n, LabelStore::kEmpty);
-  std::vector<uint8_t> state(n, 0);  // 0 undiscovered, 1 in heap, 2 settled
   // Max-heap on labels; among equal labels the smaller vertex id pops first.
   auto worse = [&store](const HeapEntry& a, const HeapEntry& b) {
     const int c = compareEntries(store, a, b);
@@ -89,44 +94,44 @@ SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighb
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
   for (uint32_t v : sources) {
     tree.v0.push_back(v);
-    label[v] = store.insert(LabelStore::kEmpty, value_index[v]);
-    state[v] = 1;
-    heap.push({label[v], -1, value_index[v], v, value_index[v], 1});
+    tree.rank[v] = kInHeap;
+    heap.push({store.insert(LabelStore::kEmpty, value_index[v]), -1, value_index[v], v,
+               value_index[v], 1});
   }
 
   std::vector<uint32_t> nb(static_cast<std::size_t>(std::max(max_degree, 1)));
   int32_t rank = -1;
   LabelStore::Label previous = LabelStore::kEmpty;  // no real label is empty
   while (!heap.empty()) {
-    const HeapEntry top = heap.top();  // copied: its minimum passes to the children
+    const HeapEntry top = heap.top();  // copied: its label and minimum pass to the children
     heap.pop();
     const uint32_t u = top.vertex;
     if (top.label != previous) ++rank;  // equal labels pop consecutively (non-increasing order)
     previous = top.label;
     tree.rank[u] = rank;
-    state[u] = 2;
-    tree.order.push_back(u);
-    if (control && (tree.order.size() & 0xffff) == 1) {  // the first pop, then every 65536
+    ++tree.reached;
+    if (keep_order) tree.order.push_back(u);
+    if (control && (tree.reached & 0xffff) == 1) {  // the first pop, then every 65536
       if (control->stopRequested()) {
         tree.status = control->stopResult("the path search");
         return tree;
       }
-      if (control->progress) control->progress("paths", tree.order.size(), n);
+      if (control->progress) control->progress("paths", tree.reached, n);
     }
     const int deg = neighbours(u, nb.data());
     for (int i = 0; i < deg; ++i) {
       const uint32_t v = nb[static_cast<std::size_t>(i)];
-      if (v >= n || std::isnan(perf[v]) || state[v] == 2) continue;
-      if (state[v] == 0) {  // first settled neighbour: v's final label
-        state[v] = 1;
+      if (v >= n || std::isnan(perf[v]) || tree.rank[v] >= 0) continue;
+      if (tree.rank[v] == -1) {  // first settled neighbour: v's final label
+        tree.rank[v] = kInHeap;
         tree.parent[v] = u;
-        label[v] = store.insert(label[u], value_index[v]);
         const uint32_t x = value_index[v];
         const uint32_t m = top.min_value, k = top.min_count;
-        heap.push({label[v], rank, x, v, std::min(x, m), x < m ? 1 : (x == m ? k + 1 : k)});
+        heap.push({store.insert(top.label, x), rank, x, v, std::min(x, m),
+                   x < m ? 1 : (x == m ? k + 1 : k)});
       } else if (tree.parent[v] != kNoVertex && u < tree.parent[v] &&
-                 label[u] == label[tree.parent[v]]) {
-        tree.parent[v] = u;  // same label (same interned root), smaller id
+                 tree.rank[tree.parent[v]] == rank) {
+        tree.parent[v] = u;  // same label (the same rank), smaller id
       }
     }
   }
@@ -137,25 +142,25 @@ SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighb
 
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
-                                double v0_tolerance) {
+                                double v0_tolerance, bool keep_order) {
   const double max_perf = maxPerf(perf);
   std::vector<uint32_t> sources;
   for (uint32_t v = 0; v < perf.size(); ++v) {
     if (!std::isnan(perf[v]) && perf[v] >= max_perf - v0_tolerance) sources.push_back(v);
   }
-  return searchFrom(perf, neighbours, max_degree, std::move(sources), control);
+  return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep_order);
 }
 
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control) {
+                                    const RunControl* control, bool keep_order) {
   std::vector<uint32_t> v0;
   for (uint32_t v : sources) {
     if (v < perf.size() && !std::isnan(perf[v])) v0.push_back(v);
   }
   std::sort(v0.begin(), v0.end());
   v0.erase(std::unique(v0.begin(), v0.end()), v0.end());
-  return searchFrom(perf, neighbours, max_degree, std::move(v0), control);
+  return searchFrom(perf, neighbours, max_degree, std::move(v0), control, keep_order);
 }
 
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {

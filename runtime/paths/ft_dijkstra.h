@@ -46,24 +46,27 @@ NeighbourFn latticeNeighbours(const Lattice& lattice);
 struct SortedMinTree {
   std::vector<uint32_t> parent;  ///< next vertex toward V0; kNoVertex at V0 and if unreached
   std::vector<int32_t> rank;     ///< dense rank of the optimal label (0 = best), -1 unreached
-  std::vector<uint32_t> order;   ///< settle order (reached vertices, best first)
+  std::vector<uint32_t> order;   ///< settle order (reached vertices, best first), when asked
+  uint64_t reached = 0;          ///< settled vertices (order's size when it is kept)
   std::vector<uint32_t> v0;      ///< the sources, ascending
   double max_perf = 0;           ///< NaN when no vertex has a perf
   StageResult status;
 };
 
 /// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
-/// every vertex within v0_tolerance of the maximum perf.
+/// every vertex within v0_tolerance of the maximum perf. keep_order false leaves `order` empty
+/// (the paths stage reads only `reached`: 4 bytes per vertex less). Per vertex the search keeps
+/// parent, rank and a value index (12 bytes), plus the heap and the label store.
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control = nullptr,
-                                double v0_tolerance = kV0Tolerance);
+                                double v0_tolerance = kV0Tolerance, bool keep_order = true);
 
 /// The same search with V0 given: `sources` (a path's named end, docs/semantics.md 6: the
 /// inside cell holding `path .. to [..]`); sources without a perf are ignored. max_perf is still
 /// the maximum over all vertices (for reports).
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control = nullptr);
+                                    const RunControl* control = nullptr, bool keep_order = true);
 
 /// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);

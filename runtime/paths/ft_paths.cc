@@ -181,7 +181,7 @@ uint64_t estimatePathsBytes(const Lattice& lattice) {
   const uint64_t cells = lattice.cellCount64();
   uint64_t levels = 0;  // ceil(log2(cells)): the label trees' depth (universe <= cells)
   while ((uint64_t{1} << levels) < cells && levels < 63) ++levels;
-  const uint64_t per_cell = 8 + 4 + 4 + 8 + 4 + 4 + 1 + 8 + 48 + 1 + 40 * (levels + 1);
+  const uint64_t per_cell = 8 + 4 + 4 + 4 + 8 + 48 + 1 + 40 * (levels + 1);
   return cells * per_cell + (64u << 10);
 }
 
@@ -476,11 +476,12 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
     r.end_cell = locateEnd(spec, cells, *named, &r);
     if (r.end_cell == kNoCell) return r;
     r.tree = sortedMinDijkstraFrom(r.perf, latticeNeighbours(lat), 2 * lat.dims(),
-                                   std::span<const uint32_t>(&r.end_cell, 1), &control);
+                                   std::span<const uint32_t>(&r.end_cell, 1), &control,
+                                   /*keep_order=*/false);
   } else {
     // docs/semantics.md 6 (revised): V0 ties within goal_tol.
     r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control,
-                               spec.goal_tol);
+                               spec.goal_tol, /*keep_order=*/false);
   }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;

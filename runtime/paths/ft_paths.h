@@ -93,8 +93,8 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                          const RecoveryResult& recovery, const RunControl& control);
 
 /// An upper bound of what computePaths allocates for a lattice (the memory guard), per cell:
-/// perf (8), the Dijkstra tree's parent and rank (4 each) and order (8, with the vector's
-/// growth slack), its value index, label and state (4 + 4 + 1), the sorted perf values (8), one
+/// perf (8), the Dijkstra tree's parent and rank (4 each), its value index (4), the sorted perf
+/// values (8, before the tree's arrays), one
 /// heap entry (24, 48 with growth slack), the component search's mark (1), and the label
 /// store: each vertex's insert adds at most ceil(log2(cells)) + 1 nodes of at most 40 bytes
 /// (key 8, 16 with slack; hash table at load >= 1/4, 16, plus the half-size table during a
