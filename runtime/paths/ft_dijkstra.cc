@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <queue>
 
@@ -10,24 +11,6 @@
 namespace lc::runtime {
 
 namespace {
-
-/// Value universe: the distinct perf values, ascending; value_index[v] into it.
-std::vector<uint32_t> indexValues(std::span<const double> perf, uint32_t* universe) {
-  std::vector<double> values;
-  for (double p : perf) {
-    if (!std::isnan(p)) values.push_back(p);
-  }
-  std::sort(values.begin(), values.end());
-  values.erase(std::unique(values.begin(), values.end()), values.end());
-  *universe = static_cast<uint32_t>(values.size());
-  std::vector<uint32_t> index(perf.size(), 0);
-  for (std::size_t v = 0; v < perf.size(); ++v) {
-    if (std::isnan(perf[v])) continue;
-    index[v] = static_cast<uint32_t>(std::lower_bound(values.begin(), values.end(), perf[v]) -
-                                     values.begin());
-  }
-  return index;
-}
 
 /// A discovered vertex: its label = perf value `value` + the label of its parent, whose dense
 /// rank is parent_rank (-1 for V0: the parent is the empty label of a virtual root).
@@ -69,23 +52,18 @@ double maxPerf(std::span<const double> perf) {
 /// Per vertex it keeps the value index, the parent and the rank (-1 undiscovered, -2 in the
 /// heap): a vertex's label lives only in its heap entry, and two settled vertices have equal
 /// labels iff their ranks are equal (equal labels pop consecutively).
-SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighbours,
+SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                          int max_degree, std::vector<uint32_t> sources,
                          const RunControl* control, bool keep_order) {
   constexpr int32_t kInHeap = -2;
-  const auto n = static_cast<uint32_t>(perf.size());
+  const auto n = static_cast<uint32_t>(perf.index.size());
   SortedMinTree tree;
-  tree.max_perf = maxPerf(perf);
-  if (std::isnan(tree.max_perf)) {
-    tree.parent.assign(n, kNoVertex);
-    tree.rank.assign(n, -1);
-    return tree;
-  }
-  uint32_t universe = 0;
-  const std::vector<uint32_t> value_index = indexValues(perf, &universe);  // before the arrays
+  tree.max_perf = perf.max_perf;
   tree.parent.assign(n, kNoVertex);
   tree.rank.assign(n, -1);
-  LabelStore store(universe);
+  if (std::isnan(tree.max_perf)) return tree;
+  const std::vector<uint32_t>& value_index = perf.index;
+  LabelStore store(static_cast<uint32_t>(perf.values.size()));
   // Max-heap on labels; among equal labels the smaller vertex id pops first.
   auto worse = [&store](const HeapEntry& a, const HeapEntry& b) {
     const int c = compareEntries(store, a, b);
@@ -121,7 +99,7 @@ SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighb
     const int deg = neighbours(u, nb.data());
     for (int i = 0; i < deg; ++i) {
       const uint32_t v = nb[static_cast<std::size_t>(i)];
-      if (v >= n || std::isnan(perf[v]) || tree.rank[v] >= 0) continue;
+      if (v >= n || !perf.has(v) || tree.rank[v] >= 0) continue;
       if (tree.rank[v] == -1) {  // first settled neighbour: v's final label
         tree.rank[v] = kInHeap;
         tree.parent[v] = u;
@@ -140,27 +118,71 @@ SortedMinTree searchFrom(std::span<const double> perf, const NeighbourFn& neighb
 
 }  // namespace
 
+PerfIndex indexPerf(std::span<const double> perf) {
+  PerfIndex out;
+  out.max_perf = maxPerf(perf);
+  // The distinct values, merged chunk by chunk (a chunk at least as large as the values so
+  // far: O(N log N) in all, without a copy of every perf value at once).
+  std::vector<double> chunk, merged;
+  const auto flush = [&] {
+    std::sort(chunk.begin(), chunk.end());
+    chunk.erase(std::unique(chunk.begin(), chunk.end()), chunk.end());
+    merged.clear();
+    std::set_union(out.values.begin(), out.values.end(), chunk.begin(), chunk.end(),
+                   std::back_inserter(merged));
+    out.values.swap(merged);
+    chunk.clear();
+  };
+  for (double p : perf) {
+    if (std::isnan(p)) continue;
+    chunk.push_back(p);
+    if (chunk.size() >= std::max<std::size_t>(std::size_t{1} << 16, out.values.size())) flush();
+  }
+  flush();
+  out.values.shrink_to_fit();
+  out.index.assign(perf.size(), PerfIndex::kNoValue);
+  for (std::size_t v = 0; v < perf.size(); ++v) {
+    if (std::isnan(perf[v])) continue;
+    out.index[v] = static_cast<uint32_t>(
+        std::lower_bound(out.values.begin(), out.values.end(), perf[v]) - out.values.begin());
+  }
+  return out;
+}
+
+SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
+                                int max_degree, const RunControl* control,
+                                double v0_tolerance, bool keep_order) {
+  std::vector<uint32_t> sources;
+  for (uint32_t v = 0; v < perf.index.size(); ++v) {
+    if (perf.has(v) && perf.at(v) >= perf.max_perf - v0_tolerance) sources.push_back(v);
+  }
+  return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep_order);
+}
+
+SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
+                                    int max_degree, std::span<const uint32_t> sources,
+                                    const RunControl* control, bool keep_order) {
+  std::vector<uint32_t> v0;
+  for (uint32_t v : sources) {
+    if (v < perf.index.size() && perf.has(v)) v0.push_back(v);
+  }
+  std::sort(v0.begin(), v0.end());
+  v0.erase(std::unique(v0.begin(), v0.end()), v0.end());
+  return searchFrom(perf, neighbours, max_degree, std::move(v0), control, keep_order);
+}
+
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
                                 double v0_tolerance, bool keep_order) {
-  const double max_perf = maxPerf(perf);
-  std::vector<uint32_t> sources;
-  for (uint32_t v = 0; v < perf.size(); ++v) {
-    if (!std::isnan(perf[v]) && perf[v] >= max_perf - v0_tolerance) sources.push_back(v);
-  }
-  return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep_order);
+  return sortedMinDijkstra(indexPerf(perf), neighbours, max_degree, control, v0_tolerance,
+                           keep_order);
 }
 
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
                                     const RunControl* control, bool keep_order) {
-  std::vector<uint32_t> v0;
-  for (uint32_t v : sources) {
-    if (v < perf.size() && !std::isnan(perf[v])) v0.push_back(v);
-  }
-  std::sort(v0.begin(), v0.end());
-  v0.erase(std::unique(v0.begin(), v0.end()), v0.end());
-  return searchFrom(perf, neighbours, max_degree, std::move(v0), control, keep_order);
+  return sortedMinDijkstraFrom(indexPerf(perf), neighbours, max_degree, sources, control,
+                               keep_order);
 }
 
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {

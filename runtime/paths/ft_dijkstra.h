@@ -53,6 +53,18 @@ struct SortedMinTree {
   StageResult status;
 };
 
+/// perf as the search reads it: per vertex an index into the distinct perf values (ascending;
+/// index order is value order), kNoValue for a non-vertex (NaN perf). 4 bytes per vertex.
+struct PerfIndex {
+  static constexpr uint32_t kNoValue = 0xffffffffu;
+  std::vector<uint32_t> index;
+  std::vector<double> values;
+  double max_perf = 0;  ///< the largest perf (as given), NaN when no vertex has one
+  bool has(uint32_t v) const { return index[v] != kNoValue; }
+  double at(uint32_t v) const { return values[index[v]]; }
+};
+PerfIndex indexPerf(std::span<const double> perf);
+
 /// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
 /// every vertex within v0_tolerance of the maximum perf. keep_order false leaves `order` empty
 /// (the paths stage reads only `reached`: 4 bytes per vertex less). Per vertex the search keeps
@@ -67,6 +79,14 @@ SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn&
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
                                     const RunControl* control = nullptr, bool keep_order = true);
+
+/// The same two searches over an index already made (the caller may free perf meanwhile).
+SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
+                                int max_degree, const RunControl* control,
+                                double v0_tolerance, bool keep_order);
+SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
+                                    int max_degree, std::span<const uint32_t> sources,
+                                    const RunControl* control, bool keep_order);
 
 /// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);

@@ -471,17 +471,30 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                                          std::to_string(spec.joints.size()) + " joints"};
     return r;
   }
-  if (named) {
-    // docs/semantics.md 6: a named end is V0 alone.
-    r.end_cell = locateEnd(spec, cells, *named, &r);
-    if (r.end_cell == kNoCell) return r;
-    r.tree = sortedMinDijkstraFrom(r.perf, latticeNeighbours(lat), 2 * lat.dims(),
-                                   std::span<const uint32_t>(&r.end_cell, 1), &control,
-                                   /*keep_order=*/false);
-  } else {
-    // docs/semantics.md 6 (revised): V0 ties within goal_tol.
-    r.tree = sortedMinDijkstra(r.perf, latticeNeighbours(lat), 2 * lat.dims(), &control,
-                               spec.goal_tol, /*keep_order=*/false);
+  {
+    // The search reads perf as an index into its distinct values: perf itself (8 bytes per
+    // cell) is dropped meanwhile and computed again after it (the same values).
+    CellId end_cell = kNoCell;
+    if (named) {
+      // docs/semantics.md 6: a named end is V0 alone.
+      r.end_cell = end_cell = locateEnd(spec, cells, *named, &r);
+      if (r.end_cell == kNoCell) return r;
+    }
+    const PerfIndex index = indexPerf(r.perf);
+    std::vector<double>().swap(r.perf);
+    if (named) {
+      r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
+                                     std::span<const uint32_t>(&end_cell, 1), &control,
+                                     /*keep_order=*/false);
+    } else {
+      // docs/semantics.md 6 (revised): V0 ties within goal_tol.
+      r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,
+                                 spec.goal_tol, /*keep_order=*/false);
+    }
+  }
+  if (r.tree.status.ok()) {
+    r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
+    if (!r.status.ok()) return r;
   }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
