@@ -596,7 +596,7 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     }
     applyStopHook("paths", &control);
     t = Clock::now();
-    run->paths = runtime::computePaths(spec, run->table, run->recovery, control);
+    run->paths = runtime::computePathsReleasing(spec, run->table, &run->recovery, control);
     if (!run->paths.status.ok()) return run->paths.status;
     run->timings.set("paths", since(t));
     for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);

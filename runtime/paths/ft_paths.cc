@@ -96,10 +96,6 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
 std::vector<std::vector<double>> jiSeeds(const CellTable& cells, std::span<const double> start,
                                          double goal) {
   const Lattice& lat = cells.lattice;
-  std::vector<CellId> inside;
-  for (CellId c = 0; c < lat.cellCount(); ++c) {
-    if (cells.inside(c) && !std::isnan(cells.util_hi[c])) inside.push_back(c);
-  }
   std::vector<double> centre(static_cast<std::size_t>(lat.dims()));
   auto dist2 = [&](CellId c) {
     lat.centre(c, centre);
@@ -107,23 +103,30 @@ std::vector<std::vector<double>> jiSeeds(const CellTable& cells, std::span<const
     for (std::size_t j = 0; j < centre.size(); ++j) s += (centre[j] - start[j]) * (centre[j] - start[j]);
     return s;
   };
-  std::vector<CellId> picks;
+  // The kTop best of each kind in one pass (both orders are total, so the picks and their
+  // order are those of sorting every inside cell), without a per-cell list.
   constexpr std::size_t kTop = 8;
-  std::vector<CellId> by_util = inside;
-  const std::size_t top = std::min(kTop, by_util.size());
-  std::partial_sort(by_util.begin(), by_util.begin() + static_cast<std::ptrdiff_t>(top),
-                    by_util.end(), [&](CellId a, CellId b) {
-                      return cells.util_hi[a] != cells.util_hi[b]
-                                 ? cells.util_hi[a] > cells.util_hi[b] : a < b;
-                    });
-  picks.insert(picks.end(), by_util.begin(), by_util.begin() + static_cast<std::ptrdiff_t>(top));
-  std::vector<std::pair<double, CellId>> near;
-  for (CellId c : inside) {
-    if (cells.util_hi[c] >= goal) near.emplace_back(dist2(c), c);
+  const auto higher = [&](CellId a, CellId b) {
+    return cells.util_hi[a] != cells.util_hi[b] ? cells.util_hi[a] > cells.util_hi[b] : a < b;
+  };
+  std::vector<CellId> by_util;                  // sorted by `higher`
+  std::vector<std::pair<double, CellId>> near;  // ascending
+  for (CellId c = 0; c < lat.cellCount(); ++c) {
+    if (!cells.inside(c) || std::isnan(cells.util_hi[c])) continue;
+    if (by_util.size() < kTop || higher(c, by_util.back())) {
+      by_util.insert(std::upper_bound(by_util.begin(), by_util.end(), c, higher), c);
+      if (by_util.size() > kTop) by_util.pop_back();
+    }
+    if (cells.util_hi[c] >= goal) {
+      const std::pair<double, CellId> e(dist2(c), c);
+      if (near.size() < kTop || e < near.back()) {
+        near.insert(std::upper_bound(near.begin(), near.end(), e), e);
+        if (near.size() > kTop) near.pop_back();
+      }
+    }
   }
-  const std::size_t nn = std::min(kTop, near.size());
-  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(nn), near.end());
-  for (std::size_t i = 0; i < nn; ++i) picks.push_back(near[i].second);
+  std::vector<CellId> picks = by_util;
+  for (const auto& e : near) picks.push_back(e.second);
   std::vector<std::vector<double>> seeds;
   for (CellId c : picks) {
     lat.centre(c, centre);
@@ -457,8 +460,12 @@ PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<Pa
   return s;
 }
 
-PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
-                         const RecoveryResult& recovery, const RunControl& control) {
+namespace {
+
+/// computePaths; with `release`, its Lw and worst_fault are freed during the search and rebuilt.
+PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
+                       const RecoveryResult& recovery, RecoveryResult* release,
+                       const RunControl& control) {
   PathsResult r;
   r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
   if (!r.status.ok()) return r;
@@ -482,6 +489,10 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
     }
     const PerfIndex index = indexPerf(r.perf);
     std::vector<double>().swap(r.perf);
+    if (release) {
+      std::vector<double>().swap(release->Lw);
+      std::vector<int16_t>().swap(release->worst_fault);
+    }
     if (named) {
       r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
                                      std::span<const uint32_t>(&end_cell, 1), &control,
@@ -492,6 +503,7 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                                  spec.goal_tol, /*keep_order=*/false);
     }
   }
+  if (release) combineWorstCase(lat, release, spec.longevity);
   if (r.tree.status.ok()) {
     r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
     if (!r.status.ok()) return r;
@@ -519,6 +531,18 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
   for (PathStep& s : r.ji) describeStep(cells, recovery, r.perf, probe, &s);
   r.summary = summarisePaths(r.ft, r.ji, spec.horizon, spec.goal_tol);
   return r;
+}
+
+}  // namespace
+
+PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
+                         const RecoveryResult& recovery, const RunControl& control) {
+  return pathsStage(spec, cells, recovery, nullptr, control);
+}
+
+PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cells,
+                                  RecoveryResult* recovery, const RunControl& control) {
+  return pathsStage(spec, cells, *recovery, recovery, control);
 }
 
 }  // namespace lc::runtime

@@ -91,6 +91,11 @@ struct PathsResult {
 /// same spec. Uses spec.paths[0] (the FT start) and spec.baseline. Single-threaded.
 PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                          const RecoveryResult& recovery, const RunControl& control);
+/// The same, and recovery's worst case (Lw, worst_fault: 10 bytes per cell) is freed during
+/// the path search and rebuilt after it from the faults' codes (combineWorstCase, the same
+/// values): the pipeline's peak memory is the search's.
+PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cells,
+                                  RecoveryResult* recovery, const RunControl& control);
 
 /// An upper bound of what computePaths allocates for a lattice (the memory guard), per cell:
 /// perf (8), the Dijkstra tree's parent and rank (4 each), its value index (4), the sorted perf

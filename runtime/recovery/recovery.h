@@ -127,11 +127,6 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
                               const FaultSpec& fault, const ContainmentOptions& options,
                               const RunControl& control, std::vector<uint8_t>* region);
 
-/// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with
-/// Longevity::kGuaranteed); worst_fault = the argmin (lowest index on exact ties), NaN / -1
-/// where no fault is applicable. A violated static fault (L = 0) counts. One pass per fault
-/// over its FaultMotions (`longevities`), which also sets the fault's sum_L and sum_L_lo.
-void combineWorstCase(const Lattice& lattice, RecoveryResult* out,
-                      Longevity longevity = Longevity::kPaper);
+/// combineWorstCase (eq. 8) is declared in recovery_result.h (the paths stage rebuilds Lw).
 
 }  // namespace lc::runtime

@@ -11,6 +11,7 @@
 #include <functional>
 #include <vector>
 
+#include "ir/compiled_spec.h"
 #include "runtime/cells/cell_table.h"
 
 namespace lc::runtime {
@@ -91,5 +92,12 @@ struct RecoveryResult {
                                       ///< not inside or no fault applicable
   std::vector<int16_t> worst_fault;   ///< per cell: argmin fault index (lowest index on ties), -1
 };
+
+/// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with
+/// Longevity::kGuaranteed); worst_fault = the argmin (lowest index on exact ties), NaN / -1
+/// where no fault is applicable. A violated static fault (L = 0) counts. One pass per fault
+/// over its FaultMotions (`longevities`), which also sets the fault's sum_L and sum_L_lo.
+void combineWorstCase(const Lattice& lattice, RecoveryResult* out,
+                      Longevity longevity = Longevity::kPaper);
 
 }  // namespace lc::runtime
