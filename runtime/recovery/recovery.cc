@@ -368,22 +368,31 @@ StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& 
   return {};
 }
 
+namespace {
+/// The per-cell form of what `compute` writes as kept (the tests' overloads below).
+template <class Compute>
+StageResult expanded(const CellTable& table, FaultRecovery* out, Compute compute) {
+  FaultMotions kept;
+  StageResult r = compute(&kept);
+  if (r.ok()) *out = expandFault(table.lattice, kept);
+  return r;
+}
+}  // namespace
+
 StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
                           const RunControl& control, FaultRecovery* out,
                           ProgressCounter* progress, RecoveryWorkspace* workspace) {
-  FaultMotions kept;
-  StageResult r = recoverFrozen(table, frozen, control, &kept, progress, workspace);
-  if (r.ok()) *out = expandFault(table.lattice, kept);
-  return r;
+  return expanded(table, out, [&](FaultMotions* kept) {
+    return recoverFrozen(table, frozen, control, kept, progress, workspace);
+  });
 }
 
 StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
                             const RunControl& control, FaultRecovery* out,
                             ProgressCounter* progress, RecoveryWorkspace* workspace) {
-  FaultMotions kept;
-  StageResult r = recoverInRegion(table, region, control, &kept, progress, workspace);
-  if (r.ok()) *out = expandFault(table.lattice, kept);
-  return r;
+  return expanded(table, out, [&](FaultMotions* kept) {
+    return recoverInRegion(table, region, control, kept, progress, workspace);
+  });
 }
 
 uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen) {

@@ -258,6 +258,59 @@ TEST(Recovery, ResultsDoNotDependOnThreads) {
   }
 }
 
+// Memory (issue 13): a fault is kept as one code byte per cell and its targets' longevities,
+// never as per-cell next hops and longevities; every reader of the kept form (the one-pass
+// `longevities`, one cell's `longevity`, `target`, `expandFault`) gives back what the slices
+// computed, and combineWorstCase's sums are those of the per-cell arrays in cell id order.
+TEST(Recovery, KeepsOneCodeBytePerCellAndReadsItBack) {
+  for (uint32_t seed = 21; seed <= 23; ++seed) {
+    const CellTable t = randomTable({7, 6, 5, 4}, 0.75, seed, {0});
+    const std::size_t n = t.lattice.cellCount();
+    std::vector<uint8_t> region = insideOf(t);
+    for (CellId c = 0; c < region.size(); c += 4) region[c] = 0;
+    RecoveryResult r;
+    r.faults.resize(2);
+    std::vector<FaultRecovery> full(2);
+    ASSERT_TRUE(recoverFrozen(t, std::vector<int>{1}, threads(2), &r.faults[0]).ok());
+    ASSERT_TRUE(recoverFrozen(t, std::vector<int>{1}, threads(2), &full[0]).ok());
+    ASSERT_TRUE(recoverInRegion(t, region, threads(2), &r.faults[1]).ok());
+    ASSERT_TRUE(recoverInRegion(t, region, threads(2), &full[1]).ok());
+    combineWorstCase(t.lattice, &r);
+    for (int w = 0; w < 2; ++w) {
+      const FaultMotions& f = r.faults[w];
+      ASSERT_EQ(f.code.size(), n);
+      EXPECT_EQ(f.bytes(), n + f.targets.size() * 20) << "one byte per cell, 20 per target";
+      EXPECT_LT(f.targets.size(), n / 2) << "a target per component or so, not per cell";
+      const FaultMotions again = compactFault(t.lattice, full[w]);
+      EXPECT_EQ(again.code, f.code) << w;
+      EXPECT_EQ(again.targets, f.targets) << w;
+      EXPECT_EQ(again.sum_L, f.sum_L) << w;
+      EXPECT_EQ(again.sum_L_lo, f.sum_L_lo) << w;
+      std::size_t seen = 0;
+      longevities(t.lattice, f, [&](CellId c, double L, double L_lo) {
+        ASSERT_EQ(c, seen++);
+        const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+        ASSERT_TRUE(same(L, full[w].L[c]) && same(L_lo, full[w].L_lo[c])) << w << " " << c;
+        double l = 0, l_lo = 0;
+        f.longevity(t.lattice, c, &l, &l_lo);
+        ASSERT_TRUE(same(l, L) && same(l_lo, L_lo)) << w << " " << c;
+        int hops = 0;
+        const CellId target = f.target(t.lattice, c, &hops);
+        if (full[w].next[c] < kRecTarget) {
+          EXPECT_EQ(target, kNoCell);
+          return;
+        }
+        CellId v = c;
+        int steps = 0;
+        for (; full[w].next[v] != kRecTarget; v = static_cast<CellId>(full[w].next[v])) ++steps;
+        EXPECT_EQ(target, v);
+        EXPECT_EQ(hops, steps);
+      });
+      EXPECT_EQ(seen, n);
+    }
+  }
+}
+
 /// A planar 3R arm on 8 x 8 x 8 cells (45 deg) whose utility grows with every joint,
 /// util = (x1 + x2 + x3) / 21, best at (7, 7, 7); a wall of outside cells at x2 = 3 (joint 2
 /// blocked there, e.g. a self-collision band). Every longevity follows by hand:
