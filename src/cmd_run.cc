@@ -43,7 +43,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   if (p.end_cell != runtime::kNoCell) {  // `path .. to [..]`: V0 is the end's cell
     fmt::print("faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
                "connected to it: {}\n",
-               spec.faults.size(), p.end_cell, p.perf[p.end_cell], p.tree.max_perf,
+               spec.faults.size(), p.end_cell, p.end_perf, p.tree.max_perf,
                p.tree.reached);
   } else {
     fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",

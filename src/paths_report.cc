@@ -177,7 +177,7 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   if (!spec.paths.empty() && !spec.paths.front().end.empty()) {
     p["end"] = {{"q_deg", degrees(spec.paths.front().end)},
                 {"cell", r.end_cell == runtime::kNoCell ? json(nullptr) : json(r.end_cell)},
-                {"perf", r.end_cell == runtime::kNoCell ? json(nullptr) : num(r.perf[r.end_cell])}};
+                {"perf", r.end_cell == runtime::kNoCell ? json(nullptr) : num(r.end_perf)}};
   } else {
     p["end"] = nullptr;
   }

@@ -601,9 +601,11 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     run->timings.set("paths", since(t));
     for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);
     buildFtTrajectory(args, run);
+    // The reports read the steps and the counts: perf and the tree's arrays (16 bytes per
+    // cell) are freed before the outputs are written.
+    runtime::releasePathArrays(&run->paths);
   }
-  // The paths stage keeps perf and its tree (8 + 8 bytes per cell) for the reports.
-  run->held_bytes = held + (paths_bytes > 0 ? 16 * run->table.lattice.cellCount64() : 0);
+  run->held_bytes = held;
   return {};
 }
 

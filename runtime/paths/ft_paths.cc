@@ -277,9 +277,9 @@ CellId locateEnd(const CompiledSpec& spec, const CellTable& cells, const PathSpe
   return kNoCell;
 }
 
-/// FT part: snap the start (docs/semantics.md 6: on a lattice plane, the holding inside cell of best
-/// perf), set where both motions start, read the path from the tree.
-void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
+/// FT part, before the search: snap the start (docs/semantics.md 6: on a lattice plane, the
+/// holding inside cell of best perf) and set where both motions start.
+void snapStart(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
   const PathSpec& ps = spec.paths.front();
   r->start_snap = snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start",
                                r->perf);
@@ -297,7 +297,14 @@ void buildFt(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
     // docs/semantics.md 7 (revised): the point of the snapped cell nearest to the given start.
     r->motion_start = nearestPointInCell(cells.lattice, start, ps.start);
   }
-  const std::vector<uint32_t> path = pathToV0(r->tree, start);
+}
+
+/// FT part, after the search: `path` is the start cell's path read from the tree (empty: no FT
+/// path, and why).
+void buildFt(const CompiledSpec& spec, const CellTable& cells, const std::vector<uint32_t>& path,
+             PathsResult* r) {
+  const PathSpec& ps = spec.paths.front();
+  const CellId start = r->start_snap.cell;
   if (path.empty()) {
     r->best_perf_reachable = bestPerfInComponent(cells.lattice, r->perf, start);
     char buf[220];
@@ -478,15 +485,27 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
                                          std::to_string(spec.joints.size()) + " joints"};
     return r;
   }
+  const bool ft_block = !spec.paths.empty();
+  if (ft_block && spec.paths.front().start.size() != spec.joints.size()) {
+    r.status = {StageStatus::kError, spec.paths.front().where + ": the start has " +
+                                         std::to_string(spec.paths.front().start.size()) +
+                                         " values for " + std::to_string(spec.joints.size()) +
+                                         " joints"};
+    return r;
+  }
+  CellId end_cell = kNoCell;
+  if (named) {
+    // docs/semantics.md 6: a named end is V0 alone.
+    r.end_cell = end_cell = locateEnd(spec, cells, *named, &r);
+    if (r.end_cell == kNoCell) return r;
+  }
+  if (ft_block) {  // the start's snap reads perf: before the search frees it
+    snapStart(spec, cells, &r);
+    if (!r.status.ok()) return r;
+  }
   {
     // The search reads perf as an index into its distinct values: perf itself (8 bytes per
     // cell) is dropped meanwhile and computed again after it (the same values).
-    CellId end_cell = kNoCell;
-    if (named) {
-      // docs/semantics.md 6: a named end is V0 alone.
-      r.end_cell = end_cell = locateEnd(spec, cells, *named, &r);
-      if (r.end_cell == kNoCell) return r;
-    }
     const PerfIndex index = indexPerf(r.perf);
     std::vector<double>().swap(r.perf);
     if (release) {
@@ -503,27 +522,28 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
                                  spec.goal_tol, /*keep_order=*/false);
     }
   }
-  if (release) combineWorstCase(lat, release, spec.longevity);
+  std::vector<uint32_t> ft_cells;
+  if (r.tree.status.ok() && ft_block) ft_cells = pathToV0(r.tree, r.start_snap.cell);
+  if (release) {
+    // The pipeline reads only the FT path from the tree: its arrays go before Lw and perf
+    // are made again.
+    releasePathArrays(&r);
+    combineWorstCase(lat, release, spec.longevity);
+  }
   if (r.tree.status.ok()) {
     r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
     if (!r.status.ok()) return r;
+    if (r.end_cell != kNoCell) r.end_perf = r.perf[r.end_cell];
   }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
     return r;
   }
-  if (spec.paths.empty()) {
+  if (!ft_block) {
     r.ft_message = "the spec has no path block: no fault tolerant path";
     return r;
   }
-  if (spec.paths.front().start.size() != spec.joints.size()) {
-    r.status = {StageStatus::kError, spec.paths.front().where + ": the start has " +
-                                         std::to_string(spec.paths.front().start.size()) +
-                                         " values for " + std::to_string(spec.joints.size()) +
-                                         " joints"};
-    return r;
-  }
-  buildFt(spec, cells, &r);
+  buildFt(spec, cells, ft_cells, &r);
   if (!r.status.ok()) return r;
   PositionProbe probe(spec);
   if (spec.baseline.joint_interpolated) buildJi(spec, cells, probe, &r);
@@ -534,6 +554,13 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
 }
 
 }  // namespace
+
+void releasePathArrays(PathsResult* r) {
+  std::vector<double>().swap(r->perf);
+  std::vector<uint32_t>().swap(r->tree.parent);
+  std::vector<int32_t>().swap(r->tree.rank);
+  std::vector<uint32_t>().swap(r->tree.order);
+}
 
 PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                          const RecoveryResult& recovery, const RunControl& control) {

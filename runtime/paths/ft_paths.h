@@ -73,6 +73,7 @@ struct PathsResult {
   /// `path .. to [..]`: the inside cell holding the end, V0 alone (docs/semantics.md 6);
   /// kNoCell when the path names no end.
   CellId end_cell = kNoCell;
+  double end_perf = NAN;          ///< perf of end_cell (the reports read it after perf is freed)
   SnapResult start_snap;
   std::vector<double> motion_start;  ///< radians: where both motions start (docs/semantics.md 7):
                                      ///< the start, or the snapped cell's point nearest to it
@@ -88,7 +89,9 @@ struct PathsResult {
 };
 
 /// Runs the stage. `cells` and `recovery` come from decompose() and computeRecovery() for the
-/// same spec. Uses spec.paths[0] (the FT start) and spec.baseline. Single-threaded.
+/// same spec. Uses spec.paths[0] (the FT start) and spec.baseline. Single-threaded. The
+/// pipeline frees perf and the tree's per-cell arrays once the paths are read
+/// (releasePathArrays): the reports use the steps, end_perf and the tree's counts only.
 PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
                          const RecoveryResult& recovery, const RunControl& control);
 /// The same, and recovery's worst case (Lw, worst_fault: 10 bytes per cell) is freed during
@@ -96,6 +99,10 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
 /// values): the pipeline's peak memory is the search's.
 PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cells,
                                   RecoveryResult* recovery, const RunControl& control);
+
+/// Frees r's per-cell arrays (perf, the tree's parent, rank and order; 16 bytes per cell),
+/// keeping the steps and every figure the reports print.
+void releasePathArrays(PathsResult* r);
 
 /// An upper bound of what computePaths allocates for a lattice (the memory guard), per cell:
 /// perf (8), the Dijkstra tree's parent and rank (4 each), its value index (4), the sorted perf

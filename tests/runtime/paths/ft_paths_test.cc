@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "runtime/paths/perf.h"
@@ -277,6 +278,48 @@ TEST(PathSummary, ADipAfterABestWithinGoalTolIsReported) {
   EXPECT_EQ(s.ft_best_Lw_step, 2);
   EXPECT_EQ(s.ft_dip_step, 3);
   EXPECT_DOUBLE_EQ(s.ft_dip_Lw, 0.87);
+}
+
+// Memory (issue 13): the pipeline's paths stage frees the worst case during the search and
+// rebuilds it from the codes, keeps no settle order and frees the tree once the FT path is
+// read: none of it changes a figure.
+TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
+  const Problem p = makeProblem();
+  const PathsResult kept = computePaths(p.spec, p.cells, p.recovery, RunControl{});
+  RecoveryResult recovery = p.recovery;
+  const PathsResult released = computePathsReleasing(p.spec, p.cells, &recovery, RunControl{});
+  ASSERT_TRUE(kept.status.ok() && released.status.ok());
+  EXPECT_EQ(recovery.Lw, p.recovery.Lw);
+  EXPECT_EQ(recovery.worst_fault, p.recovery.worst_fault);
+  EXPECT_EQ(released.perf, kept.perf);
+  // The pipeline's form keeps no per-cell tree: the FT path was read before it was freed.
+  EXPECT_TRUE(released.tree.parent.empty() && released.tree.rank.empty());
+  EXPECT_TRUE(released.tree.order.empty());
+  EXPECT_EQ(released.tree.reached, kept.tree.reached);
+  EXPECT_EQ(released.tree.v0, kept.tree.v0);
+  EXPECT_EQ(released.tree.max_perf, kept.tree.max_perf);
+  EXPECT_EQ(released.start_snap.cell, kept.start_snap.cell);
+  ASSERT_EQ(released.ft.size(), kept.ft.size());
+  for (std::size_t i = 0; i < kept.ft.size(); ++i) {
+    EXPECT_EQ(released.ft[i].cell, kept.ft[i].cell);
+    EXPECT_EQ(released.ft[i].Lw, kept.ft[i].Lw);
+    EXPECT_EQ(released.ft[i].endpoint, kept.ft[i].endpoint);
+  }
+  // With the order kept, it lists every reached vertex once, best first.
+  const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice),
+                                               4, nullptr, 1e-6, /*keep_order=*/true);
+  EXPECT_EQ(full.order.size(), kept.tree.reached);
+  EXPECT_EQ(full.parent, kept.tree.parent);
+  const PerfIndex index = indexPerf(kept.perf);
+  ASSERT_TRUE(std::is_sorted(index.values.begin(), index.values.end()));
+  EXPECT_EQ(std::adjacent_find(index.values.begin(), index.values.end()), index.values.end());
+  for (uint32_t v = 0; v < kept.perf.size(); ++v) {
+    if (std::isnan(kept.perf[v])) {
+      EXPECT_FALSE(index.has(v));
+    } else {
+      EXPECT_EQ(index.at(v), kept.perf[v]);
+    }
+  }
 }
 
 }  // namespace
