@@ -110,6 +110,9 @@ struct UtilBounder::Impl {
   PointCache corner_values;  ///< util at the corners of the cells this thread bounded lately
   std::vector<double> centre, grad, corner, x, sample_values;
   double centre_value = 0;  ///< util at the centre (with grad: the gradient there)
+  std::vector<int> batch_index;  ///< bound(): the samples evaluated in this cell
+  std::vector<double> batch_points, batch_values;
+  std::vector<EvalStatus> batch_status;
   std::vector<int> order;
   std::vector<std::vector<double>> starts;
   std::vector<Interval> point_box, grad_box;
@@ -380,20 +383,35 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   for (double& g : m.grad) {
     if (!std::isfinite(g)) g = 0;
   }
+  // The samples: corners from the cache of lattice vertices where they are there
+  // (runtime/optim/point_cache.h), the rest evaluated together (ValueEvaluator::evalEach: the
+  // values valueAt gives, a few points per sweep).
   const bool cache_corners = PointCache::cacheable(box.size()) && box.size() == m.corner_values.dims();
+  const std::size_t n = box.size();
+  m.batch_index.clear();
+  m.batch_points.clear();
   for (int i = 0; i < m.pattern.size(); ++i) {
     m.pattern.point(i, box, m.x);
-    double& v = m.sample_values[static_cast<std::size_t>(i)];
     if (cache_corners && m.pattern.isCorner(i)) {
-      // A lattice vertex, shared with the neighbouring cells (runtime/optim/point_cache.h).
       if (const double* hit = m.corner_values.find(m.x)) {
-        v = *hit;
-      } else {
-        v = m.valueAt(m.x);
-        m.corner_values.insert(m.x, v);
+        m.sample_values[static_cast<std::size_t>(i)] = *hit;
+        continue;
       }
-    } else {
-      v = m.valueAt(m.x);
+    }
+    m.batch_index.push_back(i);
+    m.batch_points.insert(m.batch_points.end(), m.x.begin(), m.x.end());
+  }
+  const std::size_t count = m.batch_index.size();
+  m.batch_values.resize(count);
+  m.batch_status.resize(count);
+  m.value.evalEach(m.batch_points, count, m.batch_values, m.batch_status);
+  for (std::size_t k = 0; k < count; ++k) {
+    const EvalStatus& st = m.batch_status[k];
+    const double v = !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : m.batch_values[k];
+    const int i = m.batch_index[k];
+    m.sample_values[static_cast<std::size_t>(i)] = v;
+    if (cache_corners && m.pattern.isCorner(i)) {
+      m.corner_values.insert(std::span<const double>(m.batch_points.data() + k * n, n), v);
     }
   }
   // Certified, the minimum's local runs can change the answer only where the certificate

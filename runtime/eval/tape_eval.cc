@@ -126,6 +126,128 @@ void ValueEvaluator::run(const double* __restrict x) {
   }
 }
 
+// run() for kLanes points at once: the same switch, each case applied lane by lane.
+void ValueEvaluator::runLanes(const double* const* x) {
+  constexpr std::size_t L = kLanes;
+  double* __restrict s = lanes_.data();
+  auto at = [s](uint32_t slot) { return s + static_cast<std::size_t>(slot) * L; };
+  for (const Step& in : program_.code) {
+    double* o = at(in.out);
+    const double* a = at(in.a);
+    switch (in.op) {
+      case Code::kVar:
+        for (std::size_t l = 0; l < L; ++l) o[l] = x[l][in.a];
+        break;
+      case Code::kMulAdd: {
+        const double *b = at(in.b), *c = at(in.c);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] + c[l];
+        break;
+      }
+      case Code::kMulSub: {
+        const double *b = at(in.b), *c = at(in.c);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] - c[l];
+        break;
+      }
+      case Code::kSubMul: {
+        const double *b = at(in.b), *c = at(in.c);
+        for (std::size_t l = 0; l < L; ++l) o[l] = c[l] - a[l] * b[l];
+        break;
+      }
+      case Code::kDot2: {
+        const double *b = at(in.b), *c = at(in.c), *d = at(in.d);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] + c[l] * d[l];
+        break;
+      }
+      case Code::kDot2Sub: {
+        const double *b = at(in.b), *c = at(in.c), *d = at(in.d);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] - c[l] * d[l];
+        break;
+      }
+      case Code::kSinCos: {
+        double* c = at(in.c);
+        for (std::size_t l = 0; l < L; ++l) ::sincos(a[l], &o[l], &c[l]);
+        break;
+      }
+      case Code::kAdd: {
+        const double* b = at(in.b);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] + b[l];
+        break;
+      }
+      case Code::kSub: {
+        const double* b = at(in.b);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] - b[l];
+        break;
+      }
+      case Code::kMul: {
+        const double* b = at(in.b);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l];
+        break;
+      }
+      case Code::kDiv: {
+        const double* b = at(in.b);
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] / b[l];
+        break;
+      }
+      case Code::kNeg:
+        for (std::size_t l = 0; l < L; ++l) o[l] = -a[l];
+        break;
+      case Code::kSqr:
+        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * a[l];
+        break;
+      case Code::kSqrt:
+        for (std::size_t l = 0; l < L; ++l) o[l] = std::sqrt(a[l]);
+        break;
+      case Code::kSin:
+        for (std::size_t l = 0; l < L; ++l) o[l] = std::sin(a[l]);
+        break;
+      case Code::kCos:
+        for (std::size_t l = 0; l < L; ++l) o[l] = std::cos(a[l]);
+        break;
+      case Code::kConst: break;  // pre-loaded into every lane, never a step
+      default: {
+        const Op op = static_cast<Op>(in.op);
+        const int n = operandCount(op);
+        for (std::size_t l = 0; l < L; ++l) {
+          o[l] = applyOp(op, a[l], n > 1 ? at(in.b)[l] : 0.0, n > 2 ? at(in.c)[l] : 0.0, in.b);
+        }
+        break;
+      }
+    }
+  }
+}
+
+void ValueEvaluator::evalEach(std::span<const double> xs, std::size_t n_points,
+                              std::span<double> out, std::span<EvalStatus> status) {
+  const std::size_t n_vars = tape_.n_vars, n_out = tape_.outputs.size();
+  if (lanes_.empty()) {
+    lanes_.resize(program_.init_slots.size() * kLanes);
+    for (std::size_t k = 0; k < program_.init_slots.size(); ++k) {
+      for (std::size_t l = 0; l < kLanes; ++l) lanes_[k * kLanes + l] = program_.init_slots[k];
+    }
+  }
+  for (std::size_t p0 = 0; p0 < n_points; p0 += kLanes) {
+    const std::size_t m = std::min(kLanes, n_points - p0);
+    const double* x[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) x[l] = xs.data() + (p0 + std::min(l, m - 1)) * n_vars;
+    runLanes(x);
+    for (std::size_t l = 0; l < m; ++l) {
+      const std::size_t p = p0 + l;
+      bool clean = true;
+      for (uint32_t slot : program_.check_slots) {
+        if (!std::isfinite(lanes_[static_cast<std::size_t>(slot) * kLanes + l])) clean = false;
+      }
+      if (!clean) {  // alone again, for the exact status (and the same values)
+        status[p] = eval(xs.subspan(p * n_vars, n_vars), out.subspan(p * n_out, n_out));
+        continue;
+      }
+      for (std::size_t k = 0; k < n_out; ++k) {
+        out[p * n_out + k] = lanes_[static_cast<std::size_t>(tape_.outputs[k]) * kLanes + l];
+      }
+      status[p] = {};
+    }
+  }
+}
+
 EvalStatus ValueEvaluator::status(const double* x) {
   if (!anyNonFinite(slots_.data(), program_.check_slots)) return {};
   return locateBadInstruction(tape_, slots_.data(), x, tape_.outputs, live_);

@@ -34,14 +34,24 @@ class ValueEvaluator {
   /// Batch: xs is n_points * n_vars (point-major), out is n_points * n_outputs. No status:
   /// non-finite results are returned as they are.
   void evalBatch(std::span<const double> xs, std::size_t n_points, std::span<double> out);
+  /// Exactly eval() at each of n_points points (xs point-major, out n_points * n_outputs,
+  /// status one per point), faster: kLanes points go through the tape together, each with the
+  /// same operations in the same order (bit-identical results), so the steps' dispatch is paid
+  /// once per kLanes points. A point whose check slots are not all finite is evaluated again
+  /// alone, for its exact status.
+  void evalEach(std::span<const double> xs, std::size_t n_points, std::span<double> out,
+                std::span<EvalStatus> status);
+  static constexpr std::size_t kLanes = 4;
 
  private:
   void run(const double* x);
+  void runLanes(const double* const* x);
   EvalStatus status(const double* x);
 
   const Tape& tape_;
   EvalProgram program_;
   std::vector<double> slots_;
+  std::vector<double> lanes_;  ///< n_slots * kLanes: slot k of lane l at k * kLanes + l
   std::vector<char> live_;  ///< status check scratch
 };
 

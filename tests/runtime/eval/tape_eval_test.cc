@@ -574,6 +574,60 @@ TEST(ValueEvaluator, BatchAgreesWithPointwiseAndSinCosFusionIsExact) {
   }
 }
 
+// evalEach is eval() at every point, bit for bit, status included: random tapes (with
+// undefined points among the random ones) and point counts that do not fill the last sweep.
+TEST(ValueEvaluator, EvalEachIsEvalAtEveryPoint) {
+  std::mt19937_64 rng(9);
+  int bad = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Tape tape = randomTape(rng, 30, false);
+    ValueEvaluator each(tape), one(tape);
+    const std::size_t n = 1 + static_cast<std::size_t>(trial % 11);
+    std::vector<double> xs;
+    for (std::size_t p = 0; p < n; ++p) {
+      for (double v : randomPoint(rng)) xs.push_back(v);
+    }
+    std::vector<double> got(n * 2);
+    std::vector<EvalStatus> st(n);
+    each.evalEach(xs, n, got, st);
+    for (std::size_t p = 0; p < n; ++p) {
+      double out[2];
+      const EvalStatus want = one.eval(std::span<const double>(xs).subspan(p * kVars, kVars), out);
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[0]), std::bit_cast<uint64_t>(got[2 * p]));
+      EXPECT_EQ(std::bit_cast<uint64_t>(out[1]), std::bit_cast<uint64_t>(got[2 * p + 1]));
+      EXPECT_EQ(want.ok, st[p].ok);
+      EXPECT_EQ(want.overflow, st[p].overflow);
+      if (!want.ok) {
+        EXPECT_EQ(want.bad_instr, st[p].bad_instr);
+        ++bad;
+      }
+    }
+  }
+  // Undefined and overflowing points among defined ones (outputs: 1e308 * x - 1 overflows
+  // for x > ~1.8; sqrt(x) - 1 is undefined for x < 0).
+  TapeBuilder t(1);
+  const uint32_t x = t.var(0);
+  t.output(t.op(Op::kSub, t.op(Op::kMul, t.constant(1e308), x), t.constant(1)), "big");
+  t.output(t.op(Op::kSub, t.op(Op::kSqrt, x), t.constant(1)), "root");
+  const Tape tape = t.take();
+  ValueEvaluator each(tape), one(tape);
+  const std::vector<double> xs = {0.5, -1, 3, 0.25, 1, -0.5, 2.5};
+  std::vector<double> got(2 * xs.size());
+  std::vector<EvalStatus> st(xs.size());
+  each.evalEach(xs, xs.size(), got, st);
+  for (std::size_t p = 0; p < xs.size(); ++p) {
+    double out[2];
+    const EvalStatus want = one.eval(std::span<const double>(&xs[p], 1), out);
+    EXPECT_EQ(std::bit_cast<uint64_t>(out[0]), std::bit_cast<uint64_t>(got[2 * p])) << xs[p];
+    EXPECT_EQ(std::bit_cast<uint64_t>(out[1]), std::bit_cast<uint64_t>(got[2 * p + 1])) << xs[p];
+    EXPECT_EQ(want.ok, st[p].ok) << xs[p];
+    EXPECT_EQ(want.overflow, st[p].overflow) << xs[p];
+    EXPECT_EQ(want.bad_instr, st[p].bad_instr) << xs[p];
+    bad += want.ok ? 0 : 1;
+  }
+  EXPECT_GE(bad, 4);  // -1, -0.5 undefined; 3, 2.5 overflow
+}
+
 // A double overflow (finite operands in the domain, a result past the double range) is told
 // apart from an undefined value, at points and over boxes (issue 16: an overflowed bound was
 // read as a proof). Outputs: 0 = 1e308 * x - 1 (overflows for x > ~1.8), 1 = sqrt(x) - 1
