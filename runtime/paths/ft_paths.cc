@@ -506,12 +506,12 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
   {
     // The search reads perf as an index into its distinct values: perf itself (8 bytes per
     // cell) is dropped meanwhile and computed again after it (the same values).
-    const PerfIndex index = indexPerf(r.perf);
-    std::vector<double>().swap(r.perf);
-    if (release) {
+    if (release) {  // perf holds what the search needs of Lw
       std::vector<double>().swap(release->Lw);
       std::vector<int16_t>().swap(release->worst_fault);
     }
+    const PerfIndex index = indexPerf(r.perf);
+    std::vector<double>().swap(r.perf);
     if (named) {
       r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
                                      std::span<const uint32_t>(&end_cell, 1), &control,
