@@ -216,4 +216,53 @@ TEST(DecomposeE2e, PumaObstacleInsideCellsHoldAtSamples) {
   }
 }
 
+// The certified engine of issue 13 (certificate before the minimum's search, bisection for the
+// minimum only, incremental halves, lattice-vertex cache, batched samples) on the Puma 560 task
+// itself at n_d = 12 (26,880 cells, 30 deg): every inside cell's util_lo lies below every
+// sampled utility (it is a proven lower bound, so no sample may fall under it beyond rounding)
+// and the task holds at every sample; 400 cells, 256 samples each (all 32 corners, then uniform).
+TEST(DecomposeE2e, PumaUtilLoIsBelowEverySample) {
+  lc::lang::CompileOptions copt;
+  copt.overrides.push_back({"n_d=12"});
+  lc::lang::CompileResult r = lc::lang::compileSpecFile(spec("puma560.lc"), copt);
+  ASSERT_TRUE(r.ok());
+  const lc::runtime::CompiledSpec& s = r.spec;
+  lc::runtime::DecomposeOptions o;
+  lc::runtime::CellTable table;
+  lc::runtime::DecomposeStats stats;
+  lc::runtime::RunControl control;
+  control.threads = 2;
+  ASSERT_TRUE(lc::runtime::decompose(s, o, control, &table, &stats).ok());
+  ASSERT_GT(stats.inside, 1000u);
+  lc::runtime::ValueEvaluator value(s.tape);
+  std::vector<double> out(s.tape.outputs.size()), q(s.joints.size());
+  std::vector<lc::runtime::Interval> box(s.joints.size());
+  uint64_t state = 777;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  const uint64_t cells = table.lattice.cellCount64();
+  int checked = 0;
+  for (int pick = 0; pick < 400; ++pick) {
+    const auto c = static_cast<lc::runtime::CellId>(uniform() * static_cast<double>(cells));
+    if (!table.inside(c)) continue;
+    ++checked;
+    table.lattice.box(c, box);
+    double lowest = INFINITY;
+    for (int k = 0; k < 256; ++k) {
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        const double u = k < 32 ? ((k >> j) & 1) : uniform();
+        q[j] = box[j].lo + u * box[j].width();
+      }
+      value.eval(q, out);
+      ASSERT_LE(out[s.phi_output], 0.0) << "cell " << c;
+      lowest = std::min(lowest, out[s.util_output]);
+    }
+    ASSERT_LE(table.util_lo[c], lowest + 1e-12) << "cell " << c;
+    ASSERT_LE(table.util_lo[c], table.util_hi[c]) << "cell " << c;
+  }
+  EXPECT_GT(checked, 300);
+}
+
 }  // namespace
