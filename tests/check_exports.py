@@ -722,11 +722,16 @@ def time_recursion(region, counts, n_t, movable):
     return last, hop
 
 
-def apply_code(x, code):
+def apply_code(x, code, counts):
+    """The lattice index a hop code leads to; across the seam of a continuous joint (WRAPS)."""
     if code == 0:
         return x
     j, up = (code - 1) // 2, (code - 1) % 2 == 1
-    return tuple(v + ((1 if up else -1) if i == j else 0) for i, v in enumerate(x))
+    y = list(x)
+    y[j] += 1 if up else -1
+    if WRAPS[j]:
+        y[j] %= counts[j]
+    return tuple(y)
 
 
 def read_time_cells(outdir):
@@ -785,7 +790,7 @@ def best_time_path(inside_u, counts, n_t, perf, start):
     for k in range(K + 1):
         path.append(x)
         if k < K:
-            x = apply_code(x, best[(x, k)][2])
+            x = apply_code(x, best[(x, k)][2], counts)
     return path, best[(start, 0)][0]
 
 
@@ -943,7 +948,7 @@ def check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fa
     def endpoint(w, x, k):
         _, hop = fault_last[w]
         while hop.get((x, k)) is not None:
-            x, k = apply_code(x, hop[(x, k)]), k + 1
+            x, k = apply_code(x, hop[(x, k)], counts), k + 1
         return x, k
 
     def check_step(step, what, ji):
