@@ -72,7 +72,7 @@ struct GridSpec {
                                 ///< order (empty: n_d on every joint)
   double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
   ContainmentMode containment = ContainmentMode::kCertified;
-  int split_depth = 4;          ///< certified: max bisection depth of undecided cells
+  int split_depth = 8;          ///< certified: max bisection depth of undecided cells (docs/decomposition.md)
   int n_t = 0;                  ///< time slices as the spec sets them (grid or --set); 0 = unset
 
   /// Whether the spec gave one n_d per joint (reports then write n_d as a list).

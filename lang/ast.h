@@ -152,7 +152,7 @@ struct FaultItem {
   std::vector<ExprPtr> constraints;  ///< lines of the block, joined by `and`
 };
 
-/// grid { n_d = 20  origin = -180deg  containment = certified  split_depth = 4 }
+/// grid { n_d = 20  origin = -180deg  containment = certified  split_depth = 8 }
 struct GridItem {
   std::vector<Setting> settings;
 };

@@ -83,7 +83,7 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
                   "the default) or fast (NLopt local maxima as evidence)")
       ->check(CLI::IsMember({"fast", "certified"}));
   sub->add_option("--split-depth", opts->split_depth,
-                  "certified mode: bisection depth for undecided cells (default: the spec's, 4)")
+                  "certified mode: bisection depth for undecided cells (default: the spec's, 8)")
       ->check(wholeNumberValidator(0, 30, "a bisection depth"));
   sub->add_option("--max-memory", opts->max_memory,
                   "the run's memory budget: the compile stops when the process holds more, and "

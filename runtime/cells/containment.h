@@ -23,7 +23,7 @@ inline constexpr int kMaxSplitDepth = 30;
 /// fault's FCT|w (docs/semantics.md 4: a static fault is classified by the task's engine).
 struct ContainmentOptions {
   ContainmentMode mode = ContainmentMode::kCertified;
-  int split_depth = 4;  ///< certified: bisection depth for undecided boxes, 0..kMaxSplitDepth
+  int split_depth = 8;  ///< certified: bisection depth for undecided boxes, 0..kMaxSplitDepth
   /// Local NLopt runs per conjunct (distinct starts: best sample, gradient corner, centre);
   /// 0 = the mode's default (fast 2, certified 3); at most 3.
   int nlopt_starts = 0;

@@ -50,7 +50,7 @@ DecomposeOptions optionsFor(const CompiledSpec& spec) {
 TEST(Decompose, PlanarReachCountMatchesHandCount) {
   for (int n_d : {12, 24, 36}) {
     for (ContainmentMode m : {ContainmentMode::kFast, ContainmentMode::kCertified}) {
-      const CompiledSpec spec = reachSpec(n_d, m);  // default split depth 4
+      const CompiledSpec spec = reachSpec(n_d, m);  // default split depth (8)
       CellTable table;
       DecomposeStats stats;
       RunControl control;
