@@ -590,13 +590,16 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     if (runtime::StageResult r =
             checkMemory(*run, "the paths stage", held, paths_bytes,
                         "at most " + runtime::formatBytes(paths_bytes) +
-                            " for perf, the path search and its labels");
+                            " for perf and the path search; its labels are checked as they grow");
         !r.ok()) {
       return r;
     }
+    // What the budget leaves the search's label store (checked as it grows).
+    control.memory_left = run->options.max_memory_bytes - held - paths_bytes;
     applyStopHook("paths", &control);
     t = Clock::now();
     run->paths = runtime::computePathsReleasing(spec, run->table, &run->recovery, control);
+    control.memory_left = UINT64_MAX;
     if (!run->paths.status.ok()) return run->paths.status;
     run->timings.set("paths", since(t));
     for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);

@@ -36,6 +36,11 @@ struct RunControl {
   /// Where chunked passes share their chunks (other processes, a checkpoint:
   /// runtime/exec/chunk_exchange.h); null: this process's threads do every chunk. Not owned.
   ChunkExchange* exchange = nullptr;
+  /// Bytes that a stage's structures which grow as it runs, beyond what its estimate could
+  /// bound beforehand (the path search's label store: runtime/paths/sorted_min.h), may still
+  /// take; past it the stage stops with kOutOfMemoryBudget. The pipeline sets it from
+  /// --max-memory less what is held and what the stage's fixed arrays take.
+  uint64_t memory_left = UINT64_MAX;
 
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
   bool pastDeadline() const { return deadline && std::chrono::steady_clock::now() > *deadline; }

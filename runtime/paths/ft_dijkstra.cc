@@ -5,6 +5,7 @@
 #include <iterator>
 #include <limits>
 #include <queue>
+#include <string>
 
 #include "runtime/paths/sorted_min.h"
 
@@ -89,6 +90,23 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
     tree.rank[u] = rank;
     ++tree.reached;
     if (keep_order) tree.order.push_back(u);
+    // The label store is the one structure no estimate can bound well beforehand (labels
+    // share nodes: 2 B per cell on the Puma 560, 190 on a synthetic worst case, 40 x log2(cells)
+    // at worst): it is checked as it grows, against what the memory budget leaves, before its
+    // next doubling could pass it.
+    if (control && (tree.reached & 0x3ff) == 0 &&
+        2 * static_cast<uint64_t>(store.bytes()) > control->memory_left) {
+      const auto mib = [](uint64_t b) {
+        return std::to_string((b * 10 + (1u << 19)) / (1u << 20) / 10) + "." +
+               std::to_string((b * 10 + (1u << 19)) / (1u << 20) % 10) + " MiB";
+      };
+      tree.status = {StageStatus::kOutOfMemoryBudget,
+                     "the path search's labels take " + mib(store.bytes()) +
+                         " and would grow past the " + mib(control->memory_left) +
+                         " the memory budget leaves them (" + std::to_string(tree.reached) + " of " +
+                         std::to_string(n) + " cells settled); raise --max-memory"};
+      return tree;
+    }
     if (control && (tree.reached & 0xffff) == 1) {  // the first pop, then every 65536
       if (control->stopRequested()) {
         tree.status = control->stopResult("the path search");

@@ -182,9 +182,9 @@ std::vector<double> sampleSegment(std::span<const double> a, std::span<const dou
 
 uint64_t estimatePathsBytes(const Lattice& lattice) {
   const uint64_t cells = lattice.cellCount64();
-  uint64_t levels = 0;  // ceil(log2(cells)): the label trees' depth (universe <= cells)
-  while ((uint64_t{1} << levels) < cells && levels < 63) ++levels;
-  const uint64_t per_cell = 8 + 4 + 4 + 4 + 8 + 48 + 1 + 40 * (levels + 1);
+  // The search's arrays and heap, perf and its index, the path buffers: a bound. The label
+  // store is checked as it grows (RunControl::memory_left, sortedMinDijkstra).
+  const uint64_t per_cell = 8 + 4 + 4 + 4 + 8 + 48 + 1;
   return cells * per_cell + (64u << 10);
 }
 

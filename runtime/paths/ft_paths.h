@@ -104,14 +104,14 @@ PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cel
 /// keeping the steps and every figure the reports print.
 void releasePathArrays(PathsResult* r);
 
-/// An upper bound of what computePaths allocates for a lattice (the memory guard), per cell:
-/// perf (8), the Dijkstra tree's parent and rank (4 each), its value index (4), the sorted perf
-/// values (8, before the tree's arrays), one
-/// heap entry (24, 48 with growth slack), the component search's mark (1), and the label
-/// store: each vertex's insert adds at most ceil(log2(cells)) + 1 nodes of at most 40 bytes
-/// (key 8, 16 with slack; hash table at load >= 1/4, 16, plus the half-size table during a
-/// growth, 8). Plus 64 KiB for the step lists. Measured use is far lower (labels share nodes):
-/// docs/benchmarks.md.
+/// An upper bound of what computePaths allocates for a lattice before its label store (the
+/// memory guard), per cell: perf (8), the Dijkstra tree's parent and rank (4 each), its value
+/// index (4), the sorted perf values (8, before the tree's arrays), one heap entry (24, 48 with
+/// growth slack), the component search's mark (1); plus 64 KiB for the step lists. The label
+/// store is not in it: its worst case (ceil(log2(cells)) + 1 nodes of up to 40 bytes per cell,
+/// about 1 KB per cell at n_d = 36) is rarely approached (labels share nodes: 2 B per cell on
+/// the Puma 560), so the search checks it as it grows against what the budget leaves
+/// (RunControl::memory_left) and stops with kOutOfMemoryBudget past it.
 uint64_t estimatePathsBytes(const Lattice& lattice);
 
 /// Summary figures of two step lists (exposed for tests). "Lw = T" within goal_tol.

@@ -55,6 +55,10 @@ class LabelStore {
   /// Multiplicity of value_index in the label (tests, O(log K)).
   uint32_t count(Label label, uint32_t value_index) const;
   std::size_t nodeCount() const { return keys_.size(); }
+  /// Bytes its arrays hold (their capacities); the next growth of both at most doubles it.
+  std::size_t bytes() const {
+    return keys_.capacity() * sizeof(uint64_t) + table_.capacity() * sizeof(uint32_t);
+  }
 
  private:
   static constexpr uint32_t kLeafTag = 0xffffffffu;

@@ -2,7 +2,8 @@
 // (src/pipeline.cc, runtime::estimateRecovery, runtime::estimatePathsBytes) is checked before it
 // allocates, on top of what the earlier stages keep, and a refusal gives the figures. The base
 // planar arm at n_d = 100 has 8,836 cells: its decomposition needs about 220 KiB, recovery
-// about 560 KiB more, the paths stage (an upper bound) a few MiB more.
+// a little more, the paths stage (a bound of its fixed arrays: its label store is checked as it
+// grows, tests/runtime/paths/sorted_min_test.cc) about 750 KiB more.
 #include <gtest/gtest.h>
 
 #include "tests/src/bad_input_cases.h"
@@ -34,7 +35,7 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
   EXPECT_NE(r.err.find("over the memory budget of 330 KiB"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
   // Enough for recovery, not for the paths stage's bound.
-  r = runWithBudget(dir, "1M");
+  r = runWithBudget(dir, "800K");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("lcrun: error: the paths stage at n_d = 100 needs about"),
             std::string::npos)

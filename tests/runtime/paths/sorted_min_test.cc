@@ -349,6 +349,34 @@ TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
 /// A continuous joint (docs/semantics.md 3): a ring of 8 cells (45 deg), V0 at cell 7 (135 to
 /// 180 deg), the start at cell 0 (-180 to -135). Across the seam the path is 0 -> 7; the other
 /// way round it is 8 cells long, and with cell 3 outside it does not exist at all.
+// The label store is checked as it grows against what the memory budget leaves it
+// (RunControl::memory_left): past it the search stops with kOutOfMemoryBudget and says so;
+// with room, the same tree as without a limit.
+TEST(SortedMinDijkstra, LabelStoreStopsAtTheMemoryLeftForIt) {
+  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -M_PI, M_PI});
+  const Lattice lat(joints, 24, -M_PI);  // 24^3 = 13,824 cells, every perf distinct
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> val(0, 1);
+  std::vector<double> perf(lat.cellCount());
+  for (double& p : perf) p = val(rng);
+  const NeighbourFn nb = latticeNeighbours(lat);
+  const SortedMinTree free_tree = sortedMinDijkstra(perf, nb, 6);
+  ASSERT_TRUE(free_tree.status.ok());
+  RunControl tight;
+  tight.memory_left = 64 << 10;
+  const SortedMinTree stopped = sortedMinDijkstra(perf, nb, 6, &tight);
+  EXPECT_EQ(stopped.status.status, StageStatus::kOutOfMemoryBudget);
+  EXPECT_NE(stopped.status.message.find("the path search's labels take"), std::string::npos)
+      << stopped.status.message;
+  EXPECT_NE(stopped.status.message.find("raise --max-memory"), std::string::npos);
+  RunControl roomy;
+  roomy.memory_left = 1ull << 30;
+  const SortedMinTree tree = sortedMinDijkstra(perf, nb, 6, &roomy);
+  ASSERT_TRUE(tree.status.ok()) << tree.status.message;
+  EXPECT_EQ(tree.parent, free_tree.parent);
+  EXPECT_EQ(tree.rank, free_tree.rank);
+}
+
 TEST(SortedMinDijkstra, ContinuousJointPathCrossesTheSeam) {
   const std::vector<JointSpec> joints = {{"base", 0, -M_PI, M_PI, true}};
   const Lattice lat(joints, 8, -M_PI);
