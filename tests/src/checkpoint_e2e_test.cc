@@ -91,8 +91,14 @@ TEST(Checkpoint, TimeExtendedRunKilledAndResumed) {
 TEST(Checkpoint, TimeLimitThenResumeGivesTheSameOutputs) {
   TempDir dir("ck_time_limit");
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
-  ASSERT_EQ(runLcrun(plus(kRun, {"--out", ref.string()}), dir.path()).exit_code, 0);
-  const std::vector<std::string> args = plus(kRun, {"--out", out.string(), "--checkpoint", ck.string()});
+  // n_d = 14: long enough for the limit below (1.2 s in a Release build; n_d = 11 took 0.4 s
+  // after issue 13's speed-up, so a 0.4 s limit could miss it).
+  std::vector<std::string> run = kRun;
+  for (std::string& a : run) {
+    if (a.rfind("n_d=", 0) == 0) a = "n_d=14";
+  }
+  ASSERT_EQ(runLcrun(plus(run, {"--out", ref.string()}), dir.path()).exit_code, 0);
+  const std::vector<std::string> args = plus(run, {"--out", out.string(), "--checkpoint", ck.string()});
   // Stopped inside the decomposition (the run takes ~1.2 s, several times that under the
   // sanitizers), late enough that some chunks are in the checkpoint.
   const std::string limit = testingAnotherLcrun() ? "1.5" : "0.4";
@@ -106,7 +112,7 @@ TEST(Checkpoint, TimeLimitThenResumeGivesTheSameOutputs) {
   // A finished checkpoint resumes at once to the same outputs.
   const fs::path again = dir.path() / "again";
   const ProcessResult r2 = runLcrun(
-      plus(kRun, {"--out", again.string(), "--checkpoint", ck.string(), "--resume"}), dir.path());
+      plus(run, {"--out", again.string(), "--checkpoint", ck.string(), "--resume"}), dir.path());
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   expectSameOutputs(ref, again);
   const nlohmann::json facts = runFacts(again)["checkpoint"];

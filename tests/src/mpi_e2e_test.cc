@@ -260,8 +260,16 @@ TEST(Mpi, ATimeLimitStopsTheJobWithItsCodeAndAResumeFinishesIt) {
   SKIP_UNLESS_MPI_LCRUN();
   TempDir dir("mpi_time_limit");
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
-  ASSERT_EQ(runLcrun(withOut(kLongRun, ref, {"--threads", "2"}), dir.path()).exit_code, 0);
-  const std::vector<std::string> args = withOut(kLong, out, {"--checkpoint", ck.string()});
+  // n_d = 14 (about 3 s on one thread per rank): with issue 13's speed-up n_d = 12 took about
+  // 0.7 s on 2 ranks, too close to the limit below.
+  auto larger = [](std::vector<std::string> a) {
+    for (std::string& x : a) {
+      if (x.rfind("n_d=", 0) == 0) x = "n_d=14";
+    }
+    return a;
+  };
+  ASSERT_EQ(runLcrun(withOut(larger(kLongRun), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
+  const std::vector<std::string> args = withOut(larger(kLong), out, {"--checkpoint", ck.string()});
   std::vector<std::string> limited = args;
   limited.insert(limited.end(), {"--time-limit", "0.6"});
   const ProcessResult stopped = runArgv(mpiArgv(2, limited), dir.path());
