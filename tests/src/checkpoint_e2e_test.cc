@@ -92,10 +92,11 @@ TEST(Checkpoint, TimeLimitThenResumeGivesTheSameOutputs) {
   TempDir dir("ck_time_limit");
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
   // n_d = 14: long enough for the limit below (1.2 s in a Release build; n_d = 11 took 0.4 s
-  // after issue 13's speed-up, so a 0.4 s limit could miss it).
+  // after issue 13's speed-up, so a 0.4 s limit could miss it). Under the sanitizers n_d = 11
+  // is still several times the 1.5 s limit.
   std::vector<std::string> run = kRun;
   for (std::string& a : run) {
-    if (a.rfind("n_d=", 0) == 0) a = "n_d=14";
+    if (a.rfind("n_d=", 0) == 0 && !testingAnotherLcrun()) a = "n_d=14";
   }
   ASSERT_EQ(runLcrun(plus(run, {"--out", ref.string()}), dir.path()).exit_code, 0);
   const std::vector<std::string> args = plus(run, {"--out", out.string(), "--checkpoint", ck.string()});

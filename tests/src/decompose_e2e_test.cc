@@ -174,31 +174,47 @@ TEST(DecomposeE2e, InterruptedRunWritesNothing) {
   EXPECT_FALSE(fs::exists(out + "/results.json"));
 }
 
+/// `spec_name` compiled at `n_d` and decomposed in-process (default options, 2 threads).
+struct Decomposed {
+  lc::lang::CompileResult compiled;
+  lc::runtime::CellTable table;
+  lc::runtime::DecomposeStats stats;
+};
+void decomposeSpec(const std::string& spec_name, int n_d, Decomposed* d) {
+  lc::lang::CompileOptions copt;
+  copt.overrides.push_back({"n_d=" + std::to_string(n_d)});
+  d->compiled = lc::lang::compileSpecFile(spec(spec_name), copt);
+  ASSERT_TRUE(d->compiled.ok());
+  lc::runtime::RunControl control;
+  control.threads = 2;
+  ASSERT_TRUE(lc::runtime::decompose(d->compiled.spec, lc::runtime::DecomposeOptions{}, control,
+                                     &d->table, &d->stats)
+                  .ok());
+}
+
+/// A fixed-seed uniform [0, 1) sequence (64-bit LCG).
+struct Uniform {
+  uint64_t state;
+  double operator()() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  }
+};
+
 // In-process on the compiled Puma obstacle spec: every sampled point of an inside cell satisfies
 // the task (certified: phi <= 0 exactly at every sample), and util_lo / util_hi bracket every
 // sampled utility within 1e-9.
 TEST(DecomposeE2e, PumaObstacleInsideCellsHoldAtSamples) {
-  lc::lang::CompileOptions copt;
-  copt.overrides.push_back({"n_d=6"});
-  lc::lang::CompileResult r = lc::lang::compileSpecFile(spec("puma560_obstacle.lc"), copt);
-  ASSERT_TRUE(r.ok());
-  const lc::runtime::CompiledSpec& s = r.spec;
-  lc::runtime::DecomposeOptions o;
-  lc::runtime::CellTable table;
-  lc::runtime::DecomposeStats stats;
-  lc::runtime::RunControl control;
-  control.threads = 2;
-  ASSERT_TRUE(lc::runtime::decompose(s, o, control, &table, &stats).ok());
-  ASSERT_GT(stats.inside, 0u);
-  ASSERT_GT(stats.outside, 0u);
+  Decomposed d;
+  ASSERT_NO_FATAL_FAILURE(decomposeSpec("puma560_obstacle.lc", 6, &d));
+  const lc::runtime::CompiledSpec& s = d.compiled.spec;
+  const lc::runtime::CellTable& table = d.table;
+  ASSERT_GT(d.stats.inside, 0u);
+  ASSERT_GT(d.stats.outside, 0u);
   lc::runtime::ValueEvaluator value(s.tape);
   std::vector<double> out(s.tape.outputs.size()), q(s.joints.size());
   std::vector<lc::runtime::Interval> box(s.joints.size());
-  uint64_t state = 12345;
-  auto uniform = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(state >> 11) / 9007199254740992.0;
-  };
+  Uniform uniform{12345};
   for (lc::runtime::CellId c = 0; c < table.lattice.cellCount(); ++c) {
     if (!table.inside(c)) continue;
     table.lattice.box(c, box);
@@ -222,26 +238,15 @@ TEST(DecomposeE2e, PumaObstacleInsideCellsHoldAtSamples) {
 // sampled utility (it is a proven lower bound, so no sample may fall under it beyond rounding)
 // and the task holds at every sample; 400 cells, 256 samples each (all 32 corners, then uniform).
 TEST(DecomposeE2e, PumaUtilLoIsBelowEverySample) {
-  lc::lang::CompileOptions copt;
-  copt.overrides.push_back({"n_d=12"});
-  lc::lang::CompileResult r = lc::lang::compileSpecFile(spec("puma560.lc"), copt);
-  ASSERT_TRUE(r.ok());
-  const lc::runtime::CompiledSpec& s = r.spec;
-  lc::runtime::DecomposeOptions o;
-  lc::runtime::CellTable table;
-  lc::runtime::DecomposeStats stats;
-  lc::runtime::RunControl control;
-  control.threads = 2;
-  ASSERT_TRUE(lc::runtime::decompose(s, o, control, &table, &stats).ok());
-  ASSERT_GT(stats.inside, 1000u);
+  Decomposed d;
+  ASSERT_NO_FATAL_FAILURE(decomposeSpec("puma560.lc", 12, &d));
+  const lc::runtime::CompiledSpec& s = d.compiled.spec;
+  const lc::runtime::CellTable& table = d.table;
+  ASSERT_GT(d.stats.inside, 1000u);
   lc::runtime::ValueEvaluator value(s.tape);
   std::vector<double> out(s.tape.outputs.size()), q(s.joints.size());
   std::vector<lc::runtime::Interval> box(s.joints.size());
-  uint64_t state = 777;
-  auto uniform = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(state >> 11) / 9007199254740992.0;
-  };
+  Uniform uniform{777};
   const uint64_t cells = table.lattice.cellCount64();
   int checked = 0;
   for (int pick = 0; pick < 400; ++pick) {
