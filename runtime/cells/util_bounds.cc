@@ -10,14 +10,22 @@ namespace lc::runtime {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// The certificate's resolution: a piece whose lower (upper) bound lies within this of the
+/// smallest (largest) util found is not bisected (refine()).
+constexpr double kRefineTol = 1e-3;
 /// Certified: the minimum's local runs follow the certificate only where its lower bound is
 /// within this of the sampled minimum (UtilBounder::Impl::bound): the certificate's own
-/// resolution (refine()'s kTol: pieces within it of the sampled minimum are not bisected).
-/// The runs matter only where they bring the value within goal_tol of the bound, which never
-/// happened on the Puma 560 (n_d = 10, 14, 20: every util_lo is the bound), and wherever they
-/// do not run the reported value differs from theirs by at most goal_tol. 1e-2 ran them in 47%
-/// of the cells at n_d = 20 for nothing (12% of the decomposition's CPU).
-constexpr double kSearchLoWindow = 1e-3;
+/// resolution. The runs matter only where they bring the value within goal_tol of the bound,
+/// which never happened on the Puma 560 (n_d = 10, 14, 20: every util_lo is the bound), and
+/// wherever they do not run the reported value differs from theirs by at most goal_tol. 1e-2
+/// ran them in 47% of the cells at n_d = 20 for nothing (12% of the decomposition's CPU).
+constexpr double kSearchLoWindow = kRefineTol;
+
+/// The util a sample reports: the evaluated value, or NaN where the evaluation overflowed
+/// (no value to report).
+double reportedValue(const EvalStatus& st, double v) {
+  return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
+}
 
 class UtilFunction : public BoxFunction {
  public:
@@ -68,8 +76,8 @@ struct UtilBounder::Impl {
   /// the evaluation overflowed (no value to report).
   double valueAt(std::span<const double> point) {
     double v = 0;
-    const EvalStatus st = value.eval(point, std::span<double>(&v, 1));
-    return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
+    const EvalStatus st = value.eval(point, std::span<double>(&v, 1));  // before v is read
+    return reportedValue(st, v);
   }
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
   /// Smallest value among the samples of the last bound() (NaN if none had one).
@@ -218,14 +226,13 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, 
   return !overflow && (natural_ok || affine_ok) && !std::isnan(e.lo) && !std::isnan(e.hi);
 }
 
-// Branch and bound on the certificate: a piece whose lower (upper) bound is more than kTol
+// Branch and bound on the certificate: a piece whose lower (upper) bound is more than kRefineTol
 // below util_lo (above util_hi) is bisected, up to certify_depth (3: on the Puma 560 at
 // n_d = 10 the largest gaps fall from 0.28 / 0.24 to 0.14 / 0.18 for 1.9 times the cost); the bounds are the min
 // (max) over the final pieces. Gates of literals the cell satisfies only piecewise (their
 // enclosures undecided on the whole cell) resolve on the pieces.
 void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo,
                                bool need_hi, UtilBounds* out, Interval e, int dim, int slot) {
-  constexpr double kTol = 1e-3;
   // The minimum alone (bound()): a piece whose lower bound is no lower than the least lower
   // bound of the final pieces so far cannot lower the result, so it is final as it is. (Its
   // halves' bounds, were it bisected, would be the same or higher but for the affine form's
@@ -233,8 +240,8 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
   // reported that lower value, here the parent's: still a bound of every point of the piece.)
   // The lower half is bisected first, so that the least bound is found early.
   const bool cannot_lower = hi_follows_lo && !need_hi && depth > 0 && e.lo >= out->lo_bound;
-  const bool refine_lo = need_lo && e.lo < out->lo - kTol && !cannot_lower;
-  const bool refine_hi = need_hi && e.hi > out->hi + kTol && !(e.hi <= hi_enough);
+  const bool refine_lo = need_lo && e.lo < out->lo - kRefineTol && !cannot_lower;
+  const bool refine_hi = need_hi && e.hi > out->hi + kRefineTol && !(e.hi <= hi_enough);
   const bool last = depth >= options.certify_depth;
   if (need_lo && (!refine_lo || last)) {
     out->lo_bound = std::min(out->lo_bound, e.lo);
@@ -277,7 +284,6 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
 // gradient sweep; about 10% of the decomposition at Puma n_d = 20, where it never decides).
 bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool need_lo,
                                            bool need_hi, const UtilBounds& out) const {
-  constexpr double kTol = 1e-3;  // refine()'s
   if (options.certify_depth == 0 || !std::isfinite(centre_value)) return true;
   double spread = 0;
   for (std::size_t j = 0; j < box.size(); ++j) spread += std::fabs(grad[j]) * (0.5 * box[j].width());
@@ -285,8 +291,8 @@ bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool n
   const double slack = 1e-9 * (1 + std::fabs(centre_value) + spread);
   const double lo_at_most = centre_value - spread + slack;
   const double hi_at_least = centre_value + spread - slack;
-  const bool lo_refined_anyway = lo_at_most < out.lo - kTol;
-  const bool hi_refined_anyway = hi_at_least > out.hi + kTol && hi_at_least > hi_enough;
+  const bool lo_refined_anyway = lo_at_most < out.lo - kRefineTol;
+  const bool hi_refined_anyway = hi_at_least > out.hi + kRefineTol && hi_at_least > hi_enough;
   return (need_lo && !lo_refined_anyway) || (need_hi && !hi_refined_anyway);
 }
 
@@ -406,8 +412,7 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   m.batch_status.resize(count);
   m.value.evalEach(m.batch_points, count, m.batch_values, m.batch_status);
   for (std::size_t k = 0; k < count; ++k) {
-    const EvalStatus& st = m.batch_status[k];
-    const double v = !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : m.batch_values[k];
+    const double v = reportedValue(m.batch_status[k], m.batch_values[k]);
     const int i = m.batch_index[k];
     m.sample_values[static_cast<std::size_t>(i)] = v;
     if (cache_corners && m.pattern.isCorner(i)) {
