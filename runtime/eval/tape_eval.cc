@@ -126,7 +126,9 @@ void ValueEvaluator::run(const double* __restrict x) {
   }
 }
 
-// run() for kLanes points at once: the same switch, each case applied lane by lane.
+// run() for kLanes points at once: the same switch, each case applied lane by lane. (run()
+// keeps its own copy: as this loop's one-lane case it measured 6% slower per point, 124 ->
+// 132 ns on the Puma util tape, bench/run_tape_bench.sh.)
 void ValueEvaluator::runLanes(const double* const* x) {
   constexpr std::size_t L = kLanes;
   double* __restrict s = lanes_.data();
