@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -201,6 +202,16 @@ struct Uniform {
   }
 };
 
+/// Sample k of a cell into q: its corners first (k < 32; bit j of k picks joint j's side, for
+/// up to 5 joints), then uniform points.
+void samplePoint(std::span<const lc::runtime::Interval> box, int k, Uniform& uniform,
+                 std::vector<double>& q) {
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const double u = k < 32 ? ((k >> (j % 5)) & 1) : uniform();
+    q[j] = box[j].lo + u * box[j].width();
+  }
+}
+
 // In-process on the compiled Puma obstacle spec: every sampled point of an inside cell satisfies
 // the task (certified: phi <= 0 exactly at every sample), and util_lo / util_hi bracket every
 // sampled utility within 1e-9.
@@ -219,11 +230,7 @@ TEST(DecomposeE2e, PumaObstacleInsideCellsHoldAtSamples) {
     if (!table.inside(c)) continue;
     table.lattice.box(c, box);
     for (int k = 0; k < 64; ++k) {
-      for (std::size_t j = 0; j < q.size(); ++j) {
-        // corners for the first samples, then uniform points
-        const double u = k < 32 ? ((k >> (j % 5)) & 1) : uniform();
-        q[j] = box[j].lo + u * box[j].width();
-      }
+      samplePoint(box, k, uniform, q);
       value.eval(q, out);
       EXPECT_LE(out[s.phi_output], 0.0) << "cell " << c;
       EXPECT_GE(out[s.util_output], table.util_lo[c] - 1e-9) << "cell " << c;
@@ -256,10 +263,7 @@ TEST(DecomposeE2e, PumaUtilLoIsBelowEverySample) {
     table.lattice.box(c, box);
     double lowest = INFINITY;
     for (int k = 0; k < 256; ++k) {
-      for (std::size_t j = 0; j < q.size(); ++j) {
-        const double u = k < 32 ? ((k >> j) & 1) : uniform();
-        q[j] = box[j].lo + u * box[j].width();
-      }
+      samplePoint(box, k, uniform, q);
       value.eval(q, out);
       ASSERT_LE(out[s.phi_output], 0.0) << "cell " << c;
       lowest = std::min(lowest, out[s.util_output]);
