@@ -175,6 +175,14 @@ const std::vector<std::string> kLong = [] {
   return a;
 }();
 
+/// `args` with its n_d=... replaced by n_d=`nd`.
+std::vector<std::string> withNd(std::vector<std::string> args, int nd) {
+  for (std::string& x : args) {
+    if (x.rfind("n_d=", 0) == 0) x = "n_d=" + std::to_string(nd);
+  }
+  return args;
+}
+
 std::vector<std::string> withOut(std::vector<std::string> args, const fs::path& out,
                                  const std::vector<std::string>& more = {}) {
   args.push_back("--out");
@@ -200,9 +208,7 @@ TEST(Mpi, AKilledRankEndsTheJobWithoutOutputs) {
   const fs::path out = dir.path() / "out";
   // n_d = 18: about 15 s on 2 ranks, so the kill lands in the decomposition even on a busy
   // machine (rank 1 ends after recovery: a kill after that would change nothing).
-  std::vector<std::string> args = kLong;
-  args[2] = "n_d=18";
-  const pid_t job = startArgv(mpiArgv(2, withOut(args, out)), dir.path() / "o.txt", dir.path() / "e.txt");
+  const pid_t job = startArgv(mpiArgv(2, withOut(withNd(kLong, 18), out)), dir.path() / "o.txt", dir.path() / "e.txt");
   const pid_t worker = waitForRank(job, 1);
   ASSERT_GT(worker, 0) << "rank 1 never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
@@ -220,11 +226,14 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
   SKIP_UNLESS_MPI_LCRUN();
   TempDir dir("mpi_resume");
   const fs::path ref = dir.path() / "ref";
+  // n_d = 14: with issue 13's speed-up a whole n_d = 12 run took 0.8 s, and a kill drawn from
+  // the job's start could land before the checkpoint existed (a resume then rightly refuses).
+  // The moment is drawn from when checkpoint.id appears, so every kill hits a started checkpoint.
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(runLcrun(withOut(kLongRun, ref, {"--threads", "2"}), dir.path()).exit_code, 0);
+  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937 rng(std::random_device{}());
-  std::uniform_real_distribution<double> when(0.3 * seconds, 0.8 * seconds);
+  std::uniform_real_distribution<double> when(0.1 * seconds, 0.6 * seconds);
   uint64_t resumed = 0;
   // Killed under 2 ranks; resumed under 3, then under 1 (plain lcrun).
   const std::vector<int> resume_ranks = {3, 1};
@@ -235,10 +244,14 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
     SCOPED_TRACE("rank 0 killed after " + std::to_string(delay) + " s (a plain run takes " +
                  std::to_string(seconds) + " s); resumed with " +
                  std::to_string(resume_ranks[round]) + " ranks");
-    const std::vector<std::string> args = withOut(kLong, out, {"--checkpoint", ck.string()});
+    const std::vector<std::string> args = withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
     const pid_t job = startArgv(mpiArgv(2, args), dir.path() / "o.txt", dir.path() / "e.txt");
     const pid_t root = waitForRank(job, 0);
     ASSERT_GT(root, 0);
+    for (int i = 0; i < 3000 && !fs::exists(ck / "checkpoint.id"); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_TRUE(fs::exists(ck / "checkpoint.id")) << "the job never started its checkpoint";
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     ::kill(root, SIGKILL);
     EXPECT_NE(waitWithin(job, 60), -1);
@@ -262,14 +275,8 @@ TEST(Mpi, ATimeLimitStopsTheJobWithItsCodeAndAResumeFinishesIt) {
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
   // n_d = 14 (about 3 s on one thread per rank): with issue 13's speed-up n_d = 12 took about
   // 0.7 s on 2 ranks, too close to the limit below.
-  auto larger = [](std::vector<std::string> a) {
-    for (std::string& x : a) {
-      if (x.rfind("n_d=", 0) == 0) x = "n_d=14";
-    }
-    return a;
-  };
-  ASSERT_EQ(runLcrun(withOut(larger(kLongRun), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
-  const std::vector<std::string> args = withOut(larger(kLong), out, {"--checkpoint", ck.string()});
+  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
+  const std::vector<std::string> args = withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
   std::vector<std::string> limited = args;
   limited.insert(limited.end(), {"--time-limit", "0.6"});
   const ProcessResult stopped = runArgv(mpiArgv(2, limited), dir.path());
