@@ -29,14 +29,29 @@ double reportedValue(const EvalStatus& st, double v) {
 
 class UtilFunction : public BoxFunction {
  public:
-  UtilFunction(ValueEvaluator* value, GradientEvaluator* gradient)
-      : value_(value), gradient_(gradient) {}
+  UtilFunction(ValueEvaluator* value, GradientEvaluator* gradient, std::size_t n_vars)
+      : value_(value), gradient_(gradient), n_(n_vars), cached_(PointCache::cacheable(n_vars)),
+        evaluated_(cached_ ? n_vars : 1, 256, n_vars + 1), entry_(n_vars + 1) {}
   double eval(std::span<const double> x, std::span<double> grad) override {
     double v = 0;
     if (grad.empty()) {
       value_->eval(x, std::span<double>(&v, 1));
-    } else {
-      gradient_->eval(x, 0, &v, grad);
+      return v;
+    }
+    // About a quarter of the local runs' evaluations are at a point evaluated before (runs end
+    // at the same corner or face point as another run of the cell or of a neighbour): the
+    // memo gives them the same bits the evaluator would (PointCache).
+    if (cached_ && x.size() == n_ && grad.size() == n_) {
+      if (const double* hit = evaluated_.find(x)) {
+        std::copy(hit + 1, hit + 1 + n_, grad.begin());
+        return hit[0];
+      }
+    }
+    gradient_->eval(x, 0, &v, grad);
+    if (cached_ && x.size() == n_ && grad.size() == n_) {
+      entry_[0] = v;
+      std::copy(grad.begin(), grad.end(), entry_.begin() + 1);
+      evaluated_.insert(x, entry_);
     }
     return v;
   }
@@ -44,6 +59,10 @@ class UtilFunction : public BoxFunction {
  private:
   ValueEvaluator* value_;
   GradientEvaluator* gradient_;
+  std::size_t n_;
+  bool cached_;
+  PointCache evaluated_;  ///< value and gradient at points the local runs evaluated lately
+  std::vector<double> entry_;
 };
 
 }  // namespace
@@ -57,9 +76,13 @@ struct UtilBounder::Impl {
         interval(tape),
         affine(tape),
         optimizer(static_cast<int>(tape.n_vars), BoxOptimizerOptions{o.max_evals, 1e-8, 1e-13}),
-        fn(&value, &gradient),
+        fn(&value, &gradient, tape.n_vars),
         corner_values(std::min<std::size_t>(spec_tape.n_vars, PointCache::kMaxDims)) {
     const std::size_t n = tape.n_vars;
+    // The samples' and the local runs' joint values repeat along the lattice (SinCosMemo).
+    sincos_memo = SinCosMemo(std::max(value.sinCosSteps(), gradient.sinCosSteps()));
+    value.memoiseSinCos(&sincos_memo);
+    gradient.memoiseSinCos(&sincos_memo);
     pattern = SamplePattern(static_cast<int>(n), o.corners, o.interior);
     sample_values.resize(static_cast<std::size_t>(pattern.size()));
     x.resize(n);
@@ -108,6 +131,7 @@ struct UtilBounder::Impl {
   bool hi_follows_lo = false;  ///< hi_bound from the minimum's final pieces (certify)
   bool last_affine_ok = false;  ///< the last enclose()'s affine sweep passed its domain checks
   Tape tape;
+  SinCosMemo sincos_memo;  ///< shared by value and gradient (declared before them: outlives them)
   ValueEvaluator value;
   GradientEvaluator gradient;
   IntervalEvaluator interval;

@@ -83,7 +83,8 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
       auto c = cos_of.find(in.a);
       if (s != sin_of.end() && c != cos_of.end() && (s->second == i || c->second == i)) {
         skip[s->second == i ? c->second : s->second] = 1;
-        st = Step{Code::kSinCos, tape.code[s->second].out, in.a, 0, tape.code[c->second].out, 0};
+        st = Step{Code::kSinCos, tape.code[s->second].out, in.a, 0, tape.code[c->second].out,
+                  sincos_steps++};
       }
     } else if (in.op == Op::kAdd || in.op == Op::kSub) {
       const bool fa = fusible(in.a), fb = fusible(in.b);

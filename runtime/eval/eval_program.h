@@ -18,7 +18,7 @@ enum class Code : uint8_t {
 #define LC_CODE_ENUMERATOR(op, ...) op,
   LC_IR_OPS(LC_CODE_ENUMERATOR)
 #undef LC_CODE_ENUMERATOR
-  kSinCos,   ///< s[out] = sin(s[a]), s[c] = cos(s[a])
+  kSinCos,   ///< s[out] = sin(s[a]), s[c] = cos(s[a]); d: its table in a SinCosMemo
   kMulAdd,   ///< s[out] = s[a] * s[b] + s[c]
   kMulSub,   ///< s[out] = s[a] * s[b] - s[c]
   kSubMul,   ///< s[out] = s[c] - s[a] * s[b]
@@ -43,6 +43,7 @@ struct EvalProgram {
   /// propagate through every operation except at the operands listed here (x / inf = 0,
   /// min(NaN, x), exp(-inf), ...) and the outputs.
   std::vector<uint32_t> check_slots;
+  uint32_t sincos_steps = 0;  ///< kSinCos steps, numbered 0.. in their d field
 
   /// fuse_arithmetic: also fuse products into sums (value evaluator only; the gradient
   /// evaluator needs every intermediate).

@@ -91,7 +91,13 @@ void ValueEvaluator::run(const double* __restrict x) {
       case Code::kSubMul: s[in.out] = s[in.c] - s[in.a] * s[in.b]; break;
       case Code::kDot2: s[in.out] = s[in.a] * s[in.b] + s[in.c] * s[in.d]; break;
       case Code::kDot2Sub: s[in.out] = s[in.a] * s[in.b] - s[in.c] * s[in.d]; break;
-      case Code::kSinCos: ::sincos(s[in.a], &s[in.out], &s[in.c]); break;
+      case Code::kSinCos:
+        if (memo_) {
+          memo_->sincos(in.d, s[in.a], &s[in.out], &s[in.c]);
+        } else {
+          ::sincos(s[in.a], &s[in.out], &s[in.c]);
+        }
+        break;
       case Code::kAdd: s[in.out] = s[in.a] + s[in.b]; break;
       case Code::kSub: s[in.out] = s[in.a] - s[in.b]; break;
       case Code::kMul: s[in.out] = s[in.a] * s[in.b]; break;
@@ -167,7 +173,11 @@ void ValueEvaluator::runLanes(const double* const* x) {
       }
       case Code::kSinCos: {
         double* c = at(in.c);
-        for (std::size_t l = 0; l < L; ++l) ::sincos(a[l], &o[l], &c[l]);
+        if (memo_) {
+          for (std::size_t l = 0; l < L; ++l) memo_->sincos(in.d, a[l], &o[l], &c[l]);
+        } else {
+          for (std::size_t l = 0; l < L; ++l) ::sincos(a[l], &o[l], &c[l]);
+        }
         break;
       }
       case Code::kAdd: {
@@ -289,7 +299,7 @@ namespace {
 /// |x|' = 0 at 0, min/max pass the derivative to the operand the value came from (ties: a),
 /// select/gate to the branch taken, none to the condition.
 template <typename P>
-inline void stepWithPartials(const Step& in, double* s, const double* x, P& p) {
+inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, SinCosMemo* memo) {
   if (in.op == Code::kVar) {
     s[in.out] = x[in.a];
     return;
@@ -305,7 +315,11 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p) {
     case Code::kDot2Sub: break;
     case Code::kSinCos: {
       double sn, cs;
-      ::sincos(a, &sn, &cs);
+      if (memo) {
+        memo->sincos(in.d, a, &sn, &cs);
+      } else {
+        ::sincos(a, &sn, &cs);
+      }
       s[in.out] = sn;
       s[in.c] = cs;
       p = {cs, -sn, 0};  // d sin, d cos
@@ -383,7 +397,7 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
                                    std::span<double> grad) {
   double* s = slots_.data();
   const std::vector<Step>& code = program_.code;
-  for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials(code[k], s, x.data(), partials_[k]);
+  for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials(code[k], s, x.data(), partials_[k], memo_);
   const uint32_t out_slot = tape_.outputs.at(output);
   if (value) *value = s[out_slot];
   for (double& g : grad) g = 0;

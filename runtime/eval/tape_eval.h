@@ -8,6 +8,7 @@
 
 #include "runtime/eval/eval_program.h"
 #include "runtime/eval/interval.h"
+#include "runtime/eval/sincos_memo.h"
 #include "ir/tape.h"
 
 namespace lc::runtime {
@@ -42,6 +43,12 @@ class ValueEvaluator {
   void evalEach(std::span<const double> xs, std::size_t n_points, std::span<double> out,
                 std::span<EvalStatus> status);
   static constexpr std::size_t kLanes = 4;
+  /// From now on sincos results come from `memo` (SinCosMemo, with at least sinCosSteps()
+  /// tables; nullptr: libm again): the same bits, faster where arguments repeat (the
+  /// decomposition's lattice points), a little slower where they never do. A value and a
+  /// gradient evaluator of one tape number their sincos steps alike and may share one memo.
+  void memoiseSinCos(SinCosMemo* memo) { memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr; }
+  uint32_t sinCosSteps() const { return program_.sincos_steps; }
 
  private:
   void run(const double* x);
@@ -53,6 +60,7 @@ class ValueEvaluator {
   std::vector<double> slots_;
   std::vector<double> lanes_;  ///< n_slots * kLanes: slot k of lane l at k * kLanes + l
   std::vector<char> live_;  ///< status check scratch
+  SinCosMemo* memo_ = nullptr;  ///< not owned
 };
 
 /// Value and exact gradient (reverse mode) of one output.
@@ -62,6 +70,9 @@ class GradientEvaluator {
   /// grad: n_vars entries, d output / d x (per radian).
   EvalStatus eval(std::span<const double> x, uint32_t output, double* value,
                   std::span<double> grad);
+  /// As ValueEvaluator::memoiseSinCos.
+  void memoiseSinCos(SinCosMemo* memo) { memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr; }
+  uint32_t sinCosSteps() const { return program_.sincos_steps; }
 
  private:
   struct Partial {
@@ -73,6 +84,7 @@ class GradientEvaluator {
   std::vector<double> adjoint_;
   std::vector<Partial> partials_;  ///< per code entry
   std::vector<char> live_;         ///< status check scratch
+  SinCosMemo* memo_ = nullptr;  ///< not owned
 };
 
 /// Sound interval enclosures over a box.

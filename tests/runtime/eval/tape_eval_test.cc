@@ -7,6 +7,7 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -666,6 +667,83 @@ TEST(Evaluators, OverflowIsToldApartFromDomainErrors) {
   EXPECT_FALSE(ie.overflowed(1));  // sqrt(x) - 1 does not depend on the product
   EXPECT_FALSE(ie.eval(std::vector<Interval>{{-1, 1}}, box));  // sqrt: a domain error
   EXPECT_FALSE(ie.overflowed(1));
+}
+
+}  // namespace
+}  // namespace lc::runtime
+
+namespace lc::runtime {
+namespace {
+
+// SinCosMemo (runtime/eval/sincos_memo.h): every answer is ::sincos's, bit for bit, whatever
+// was asked before (repeats, collisions in a table, -0, NaN, infinities, huge arguments).
+TEST(SinCosMemo, EveryAnswerIsLibmsBits) {
+  SinCosMemo memo(2);
+  std::mt19937_64 rng(11);
+  std::vector<double> pool = {0.0, -0.0, 1e300, -1e-310, std::nan(""),
+                              std::numeric_limits<double>::infinity(), M_PI, -M_PI / 2};
+  std::uniform_real_distribution<double> u(-7, 7);
+  for (int i = 0; i < 5000; ++i) pool.push_back(u(rng));  // more arguments than entries
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  for (int i = 0; i < 40000; ++i) {
+    const double x = pool[pick(rng)];
+    double s, c, ws, wc;
+    memo.sincos(static_cast<std::size_t>(i % 2), x, &s, &c);
+    ::sincos(x, &ws, &wc);
+    ASSERT_EQ(std::bit_cast<uint64_t>(s), std::bit_cast<uint64_t>(ws)) << x;
+    ASSERT_EQ(std::bit_cast<uint64_t>(c), std::bit_cast<uint64_t>(wc)) << x;
+  }
+}
+
+// The evaluators with a memo (shared by a value and a gradient evaluator, as the utility
+// bounder shares it) give the same bits as without, on points whose coordinates repeat.
+TEST(SinCosMemo, EvaluatorsGiveTheSameBitsWithIt) {
+  TapeBuilder t(2);
+  const uint32_t a = t.var(0), b = t.var(1), ab = t.op(Op::kAdd, a, b);
+  const uint32_t f = t.op(Op::kAdd, t.op(Op::kMul, t.op(Op::kSin, a), t.op(Op::kCos, ab)),
+                          t.op(Op::kMul, t.op(Op::kCos, a), t.op(Op::kSin, ab)));
+  t.output(f, "f");
+  const Tape tape = t.take();
+  ValueEvaluator plain(tape), memoised(tape);
+  GradientEvaluator plain_grad(tape), memoised_grad(tape);
+  ASSERT_EQ(memoised.sinCosSteps(), 2u);
+  SinCosMemo memo(memoised.sinCosSteps());
+  memoised.memoiseSinCos(&memo);
+  memoised_grad.memoiseSinCos(&memo);
+  const std::vector<double> values = {0.0, -0.0, 0.3, -1.25, 2.0, 1e6, M_PI};
+  std::vector<double> xs;
+  for (int round = 0; round < 3; ++round) {
+    for (double u : values) {
+      for (double v : values) {
+        xs.push_back(u);
+        xs.push_back(v);
+      }
+    }
+  }
+  const std::size_t n = xs.size() / 2;
+  std::vector<double> each(n), want(n);
+  std::vector<EvalStatus> st(n);
+  memoised.evalEach(xs, n, each, st);
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::span<const double> x = std::span<const double>(xs).subspan(2 * p, 2);
+    double got = 0, vg = 0, wg = 0, g[2], wgr[2];
+    memoised.eval(x, std::span<double>(&got, 1));
+    plain.eval(x, std::span<double>(&want[p], 1));
+    memoised_grad.eval(x, 0, &vg, g);
+    plain_grad.eval(x, 0, &wg, wgr);
+    EXPECT_EQ(std::bit_cast<uint64_t>(got), std::bit_cast<uint64_t>(want[p]));
+    EXPECT_EQ(std::bit_cast<uint64_t>(each[p]), std::bit_cast<uint64_t>(want[p]));
+    EXPECT_EQ(std::bit_cast<uint64_t>(vg), std::bit_cast<uint64_t>(wg));
+    for (int j = 0; j < 2; ++j) EXPECT_EQ(std::bit_cast<uint64_t>(g[j]), std::bit_cast<uint64_t>(wgr[j]));
+  }
+  // A memo with too few tables is not used (the evaluator keeps calling libm).
+  SinCosMemo small(1);
+  memoised.memoiseSinCos(&small);
+  double v = 0;
+  memoised.eval(std::vector<double>{0.3, 2.0}, std::span<double>(&v, 1));
+  double w = 0;
+  plain.eval(std::vector<double>{0.3, 2.0}, std::span<double>(&w, 1));
+  EXPECT_EQ(std::bit_cast<uint64_t>(v), std::bit_cast<uint64_t>(w));
 }
 
 }  // namespace

@@ -46,6 +46,27 @@ TEST(PointCache, EveryHitIsTheValueStoredForThatPoint) {
   EXPECT_GT(hits, 300);  // 32 entries for 1024 points: about 20000 * 32 / 1024 hits
 }
 
+TEST(PointCache, AnEntryHoldsWidthValues) {
+  // Value and gradient per point (the utility bounder's local runs): all of them come back,
+  // and only for the exact point, with collisions (16 entries for 100 points).
+  PointCache cache(2, 16, 3);
+  EXPECT_EQ(cache.width(), 3u);
+  auto f = [](double a, double b) { return std::vector<double>{a * b, b, a}; };
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<int> k(0, 9);
+  int hits = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const std::vector<double> x = {static_cast<double>(k(rng)), static_cast<double>(k(rng) - 5)};
+    if (const double* h = cache.find(x)) {
+      ++hits;
+      EXPECT_EQ(std::vector<double>(h, h + 3), f(x[0], x[1]));
+    } else {
+      cache.insert(x, f(x[0], x[1]));
+    }
+  }
+  EXPECT_GT(hits, 100);  // at most about 4000 * 16 / 100 (hash collisions take some)
+}
+
 TEST(PointCache, Cacheable) {
   EXPECT_FALSE(PointCache::cacheable(0));
   EXPECT_TRUE(PointCache::cacheable(1));
