@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "runtime/eval/interval_step.h"
+#include "runtime/eval/sincos_memo.h"
 
 namespace lc::runtime {
 
@@ -255,10 +256,11 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
       // iv_[o] is the natural step over iv_[in.a]: sin(h) itself when the centre lies inside
       // the operand's enclosure (almost always), so it is not computed twice.
       const bool same = h.lo == iv_[in.a].lo && h.hi == iv_[in.a].hi;
+      // (memoSin/memoCos: libm's bits; the centres repeat along the lattice.)
       if (in.op == Op::kSin) {
-        linearise(o, in.a, std::sin(ca), std::cos(ca), 0.5 * mag(same ? iv_[o] : sin(h)));
+        linearise(o, in.a, memoSin(ca), memoCos(ca), 0.5 * mag(same ? iv_[o] : sin(h)));
       } else if (in.op == Op::kCos) {
-        linearise(o, in.a, std::cos(ca), -std::sin(ca), 0.5 * mag(same ? iv_[o] : cos(h)));
+        linearise(o, in.a, memoCos(ca), -memoSin(ca), 0.5 * mag(same ? iv_[o] : cos(h)));
       } else if (in.op == Op::kExp) {
         const double e = std::exp(ca);
         linearise(o, in.a, e, e, 0.5 * exp(h).hi);

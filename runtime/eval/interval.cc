@@ -5,6 +5,7 @@
 // clamped to sound outer bounds of their ranges (e.g. sin to [-1, 1], atan to +-pi/2 rounded up).
 
 #include "runtime/eval/interval.h"
+#include "runtime/eval/sincos_memo.h"
 
 #include <algorithm>
 #include <bit>
@@ -83,11 +84,13 @@ Interval periodicRange(Interval a, F f, double phase_max, double phase_min) {
   return {std::max(lo, -1.0), std::min(hi, 1.0)};
 }
 
+// The endpoints of the boxes a decomposition encloses repeat along the lattice: libm's values
+// come from a per-thread memo (the same bits, runtime/eval/sincos_memo.h).
 struct SinFn {
-  double operator()(double x) const { return std::sin(x); }
+  double operator()(double x) const { return memoSin(x); }
 };
 struct CosFn {
-  double operator()(double x) const { return std::cos(x); }
+  double operator()(double x) const { return memoCos(x); }
 };
 
 }  // namespace

@@ -1,6 +1,9 @@
 #pragma once
-// A memo of sincos at exact arguments, one small direct-mapped table per sincos step of a
-// tape. The decomposition evaluates util at points whose joint values repeat: every cell's
+// Memos of libm's sine and cosine at exact arguments. SinCosMemo: one small direct-mapped
+// table per sincos step of a tape (the point evaluators). memoSin / memoCos: one table per
+// thread for each (the interval and affine evaluators' endpoint and centre values, which sit
+// on the same lattice).
+// The decomposition evaluates util at points whose joint values repeat: every cell's
 // samples sit at the same relative places, so along each joint only a few values occur per
 // lattice row, and a local run's coordinates clipped to the box are the box's bounds. libm's
 // sincos is about a fifth of a certified run; a hit costs a hash and two loads. Keys are the
@@ -40,5 +43,46 @@ class SinCosMemo {
   };
   std::vector<Entry> entries_;
 };
+
+namespace detail {
+
+/// A thread's memo of one function; constant-initialised (an entry starts at +0.0 and the
+/// function's value there), so reading it costs no guard.
+template <double (*F)(double), int kAtZero>
+struct ThreadMemo {
+  static constexpr unsigned kBits = 11;
+  struct Entry {
+    uint64_t key = 0;
+    double value = kAtZero;
+  };
+  Entry entries[std::size_t{1} << kBits];
+
+  double operator()(double x) {
+    const uint64_t key = std::bit_cast<uint64_t>(x);
+    Entry& e = entries[(key * 0x9e3779b97f4a7c15ull) >> (64 - kBits)];
+    if (e.key != key) {
+      e.value = F(x);
+      e.key = key;
+    }
+    return e.value;
+  }
+};
+
+inline double libmSin(double x) { return std::sin(x); }
+inline double libmCos(double x) { return std::cos(x); }
+
+}  // namespace detail
+
+/// std::sin(x), bit for bit, from this thread's memo.
+inline double memoSin(double x) {
+  static thread_local detail::ThreadMemo<detail::libmSin, 0> memo;
+  return memo(x);
+}
+
+/// std::cos(x), bit for bit, from this thread's memo.
+inline double memoCos(double x) {
+  static thread_local detail::ThreadMemo<detail::libmCos, 1> memo;
+  return memo(x);
+}
 
 }  // namespace lc::runtime

@@ -692,7 +692,12 @@ TEST(SinCosMemo, EveryAnswerIsLibmsBits) {
     ::sincos(x, &ws, &wc);
     ASSERT_EQ(std::bit_cast<uint64_t>(s), std::bit_cast<uint64_t>(ws)) << x;
     ASSERT_EQ(std::bit_cast<uint64_t>(c), std::bit_cast<uint64_t>(wc)) << x;
+    // The per-thread memos of the interval and affine evaluators, likewise.
+    ASSERT_EQ(std::bit_cast<uint64_t>(memoSin(x)), std::bit_cast<uint64_t>(std::sin(x))) << x;
+    ASSERT_EQ(std::bit_cast<uint64_t>(memoCos(x)), std::bit_cast<uint64_t>(std::cos(x))) << x;
   }
+  EXPECT_EQ(memoCos(0.0), 1.0);  // an entry never written holds +0's value
+  EXPECT_EQ(std::bit_cast<uint64_t>(memoSin(-0.0)), std::bit_cast<uint64_t>(-0.0));
 }
 
 // The evaluators with a memo (shared by a value and a gradient evaluator, as the utility
