@@ -50,18 +50,19 @@ double maxPerf(std::span<const double> perf) {
 }
 
 /// The search from the sources (ascending vertices with a perf), as the header describes.
-/// Per vertex it keeps the value index, the parent and the rank (-1 undiscovered, -2 in the
-/// heap): a vertex's label lives only in its heap entry, and two settled vertices have equal
-/// labels iff their ranks are equal (equal labels pop consecutively).
+/// Per vertex it keeps the value index and the parent, which also says whether the vertex was
+/// discovered (a source's parent is itself until the search ends): a settled neighbour and
+/// one still in the heap are both passed over (the first settled neighbour is the parent), so
+/// nothing else per vertex is needed. A vertex's label lives only in its heap entry; the
+/// dense rank counts the distinct labels popped so far (equal labels pop consecutively).
 SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                          int max_degree, std::vector<uint32_t> sources,
-                         const RunControl* control, bool keep_order) {
-  constexpr int32_t kInHeap = -2;
+                         const RunControl* control, TreeParts keep) {
   const auto n = static_cast<uint32_t>(perf.index.size());
   SortedMinTree tree;
   tree.max_perf = perf.max_perf;
   tree.parent.assign(n, kNoVertex);
-  tree.rank.assign(n, -1);
+  if (keep.ranks) tree.rank.assign(n, -1);
   if (std::isnan(tree.max_perf)) return tree;
   const std::vector<uint32_t>& value_index = perf.index;
   LabelStore store(static_cast<uint32_t>(perf.values.size()));
@@ -73,10 +74,16 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
   std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
   for (uint32_t v : sources) {
     tree.v0.push_back(v);
-    tree.rank[v] = kInHeap;
+    tree.parent[v] = v;  // discovered; kNoVertex again when the search ends
     heap.push({store.insert(LabelStore::kEmpty, value_index[v]), -1, value_index[v], v,
                value_index[v], 1});
   }
+  // Every return below: the sources' parents back to kNoVertex.
+  const auto finish = [&tree](StageResult status) {
+    for (uint32_t v : tree.v0) tree.parent[v] = kNoVertex;
+    tree.status = std::move(status);
+    return std::move(tree);
+  };
 
   std::vector<uint32_t> nb(static_cast<std::size_t>(std::max(max_degree, 1)));
   int32_t rank = -1;
@@ -87,9 +94,9 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
     const uint32_t u = top.vertex;
     if (top.label != previous) ++rank;  // equal labels pop consecutively (non-increasing order)
     previous = top.label;
-    tree.rank[u] = rank;
+    if (keep.ranks) tree.rank[u] = rank;
     ++tree.reached;
-    if (keep_order) tree.order.push_back(u);
+    if (keep.order) tree.order.push_back(u);
     // The label store is the one structure no estimate can bound well beforehand (labels
     // share nodes: 2 B per cell on the Puma 560, 190 on a synthetic worst case, 40 x log2(cells)
     // at worst): it is checked as it grows, against what the memory budget leaves, before its
@@ -100,38 +107,29 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
         return std::to_string((b * 10 + (1u << 19)) / (1u << 20) / 10) + "." +
                std::to_string((b * 10 + (1u << 19)) / (1u << 20) % 10) + " MiB";
       };
-      tree.status = {StageStatus::kOutOfMemoryBudget,
+      return finish({StageStatus::kOutOfMemoryBudget,
                      "the path search's labels take " + mib(store.bytes()) +
                          " and would grow past the " + mib(control->memory_left) +
                          " the memory budget leaves them (" + std::to_string(tree.reached) + " of " +
-                         std::to_string(n) + " cells settled); raise --max-memory"};
-      return tree;
+                         std::to_string(n) + " cells settled); raise --max-memory"});
     }
     if (control && (tree.reached & 0xffff) == 1) {  // the first pop, then every 65536
-      if (control->stopRequested()) {
-        tree.status = control->stopResult("the path search");
-        return tree;
-      }
+      if (control->stopRequested()) return finish(control->stopResult("the path search"));
       if (control->progress) control->progress("paths", tree.reached, n);
     }
     const int deg = neighbours(u, nb.data());
     for (int i = 0; i < deg; ++i) {
       const uint32_t v = nb[static_cast<std::size_t>(i)];
-      if (v >= n || !perf.has(v) || tree.rank[v] >= 0) continue;
-      if (tree.rank[v] == -1) {  // first settled neighbour: v's final label
-        tree.rank[v] = kInHeap;
-        tree.parent[v] = u;
-        const uint32_t x = value_index[v];
-        const uint32_t m = top.min_value, k = top.min_count;
-        heap.push({store.insert(top.label, x), rank, x, v, std::min(x, m),
-                   x < m ? 1 : (x == m ? k + 1 : k)});
-      } else if (tree.parent[v] != kNoVertex && u < tree.parent[v] &&
-                 tree.rank[tree.parent[v]] == rank) {
-        tree.parent[v] = u;  // same label (the same rank), smaller id
-      }
+      // Discovered before (settled or in the heap): its parent is already its best.
+      if (v >= n || !perf.has(v) || tree.parent[v] != kNoVertex) continue;
+      tree.parent[v] = u;  // first settled neighbour: v's final label
+      const uint32_t x = value_index[v];
+      const uint32_t m = top.min_value, k = top.min_count;
+      heap.push({store.insert(top.label, x), rank, x, v, std::min(x, m),
+                 x < m ? 1 : (x == m ? k + 1 : k)});
     }
   }
-  return tree;
+  return finish({});
 }
 
 }  // namespace
@@ -169,43 +167,46 @@ PerfIndex indexPerf(std::span<const double> perf) {
 
 SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
-                                double v0_tolerance, bool keep_order) {
+                                double v0_tolerance, TreeParts keep) {
   std::vector<uint32_t> sources;
   for (uint32_t v = 0; v < perf.index.size(); ++v) {
     if (perf.has(v) && perf.at(v) >= perf.max_perf - v0_tolerance) sources.push_back(v);
   }
-  return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep_order);
+  return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep);
 }
 
 SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control, bool keep_order) {
+                                    const RunControl* control, TreeParts keep) {
   std::vector<uint32_t> v0;
   for (uint32_t v : sources) {
     if (v < perf.index.size() && perf.has(v)) v0.push_back(v);
   }
   std::sort(v0.begin(), v0.end());
   v0.erase(std::unique(v0.begin(), v0.end()), v0.end());
-  return searchFrom(perf, neighbours, max_degree, std::move(v0), control, keep_order);
+  return searchFrom(perf, neighbours, max_degree, std::move(v0), control, keep);
 }
 
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
-                                double v0_tolerance, bool keep_order) {
-  return sortedMinDijkstra(indexPerf(perf), neighbours, max_degree, control, v0_tolerance,
-                           keep_order);
+                                double v0_tolerance, TreeParts keep) {
+  return sortedMinDijkstra(indexPerf(perf), neighbours, max_degree, control, v0_tolerance, keep);
 }
 
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control, bool keep_order) {
-  return sortedMinDijkstraFrom(indexPerf(perf), neighbours, max_degree, sources, control,
-                               keep_order);
+                                    const RunControl* control, TreeParts keep) {
+  return sortedMinDijkstraFrom(indexPerf(perf), neighbours, max_degree, sources, control, keep);
+}
+
+bool reachedVertex(const SortedMinTree& tree, uint32_t v) {
+  if (!tree.status.ok() || v >= tree.parent.size()) return false;
+  return tree.parent[v] != kNoVertex || std::binary_search(tree.v0.begin(), tree.v0.end(), v);
 }
 
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from) {
   std::vector<uint32_t> path;
-  if (from >= tree.rank.size() || tree.rank[from] < 0) return path;
+  if (!reachedVertex(tree, from)) return path;
   for (uint32_t v = from; v != kNoVertex; v = tree.parent[v]) path.push_back(v);
   return path;
 }

@@ -18,7 +18,10 @@
 //
 // Deterministic tie-breaking: among equal labels the heap pops the smaller vertex id first;
 // a vertex's parent is the smallest-id neighbour among those with the best label (all of them
-// are settled before the vertex, since their label is strictly better than its own).
+// are settled before the vertex, since their label is strictly better than its own). That is
+// its first settled neighbour: no label equal to the one being popped enters the heap while
+// that label's vertices pop (a child's label is strictly worse), so they all pop in ascending
+// id, and the first of them to reach the vertex has the smallest id.
 
 #include <cstdint>
 #include <functional>
@@ -43,9 +46,16 @@ using NeighbourFn = std::function<int(uint32_t v, uint32_t* out)>;
 /// before +1) order. The lattice must outlive the function.
 NeighbourFn latticeNeighbours(const Lattice& lattice);
 
+/// Which optional per-vertex arrays a search fills (the parent is always kept).
+struct TreeParts {
+  bool order = true;  ///< SortedMinTree::order (4 bytes per reached vertex)
+  bool ranks = true;  ///< SortedMinTree::rank (4 bytes per vertex)
+};
+
 struct SortedMinTree {
   std::vector<uint32_t> parent;  ///< next vertex toward V0; kNoVertex at V0 and if unreached
-  std::vector<int32_t> rank;     ///< dense rank of the optimal label (0 = best), -1 unreached
+  std::vector<int32_t> rank;     ///< dense rank of the optimal label (0 = best), -1 unreached;
+                                 ///< when asked
   std::vector<uint32_t> order;   ///< settle order (reached vertices, best first), when asked
   uint64_t reached = 0;          ///< settled vertices (order's size when it is kept)
   std::vector<uint32_t> v0;      ///< the sources, ascending
@@ -66,27 +76,32 @@ struct PerfIndex {
 PerfIndex indexPerf(std::span<const double> perf);
 
 /// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
-/// every vertex within v0_tolerance of the maximum perf. keep_order false leaves `order` empty
-/// (the paths stage reads only `reached`: 4 bytes per vertex less). Per vertex the search keeps
-/// parent, rank and a value index (12 bytes), plus the heap and the label store.
+/// every vertex within v0_tolerance of the maximum perf. `keep` says which of `order` and
+/// `rank` to fill (the paths stage reads neither: the parents give the path, `reached` the
+/// count). Per vertex the search keeps the parent and a value index (8 bytes; the rank's 4
+/// when asked), plus the heap and the label store.
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control = nullptr,
-                                double v0_tolerance = kV0Tolerance, bool keep_order = true);
+                                double v0_tolerance = kV0Tolerance, TreeParts keep = {});
 
 /// The same search with V0 given: `sources` (a path's named end, docs/semantics.md 6: the
 /// inside cell holding `path .. to [..]`); sources without a perf are ignored. max_perf is still
 /// the maximum over all vertices (for reports).
 SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control = nullptr, bool keep_order = true);
+                                    const RunControl* control = nullptr, TreeParts keep = {});
 
 /// The same two searches over an index already made (the caller may free perf meanwhile).
 SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
-                                double v0_tolerance, bool keep_order);
+                                double v0_tolerance, TreeParts keep);
 SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
-                                    const RunControl* control, bool keep_order);
+                                    const RunControl* control, TreeParts keep);
+
+/// Whether the search reached v (v is in V0 or has a parent). False for every vertex of a
+/// search that stopped before its end (tree.status not ok).
+bool reachedVertex(const SortedMinTree& tree, uint32_t v);
 
 /// Reads the path from `from` to V0 by following parents (from first). Empty if unreached.
 std::vector<uint32_t> pathToV0(const SortedMinTree& tree, uint32_t from);

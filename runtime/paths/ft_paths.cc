@@ -512,14 +512,16 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
     }
     const PerfIndex index = indexPerf(r.perf);
     std::vector<double>().swap(r.perf);
+    // The stage reads the FT path and the reached count only: no settle order, no ranks.
+    constexpr TreeParts kPathOnly{.order = false, .ranks = false};
     if (named) {
       r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
                                      std::span<const uint32_t>(&end_cell, 1), &control,
-                                     /*keep_order=*/false);
+                                     kPathOnly);
     } else {
       // docs/semantics.md 6 (revised): V0 ties within goal_tol.
       r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,
-                                 spec.goal_tol, /*keep_order=*/false);
+                                 spec.goal_tol, kPathOnly);
     }
   }
   std::vector<uint32_t> ft_cells;

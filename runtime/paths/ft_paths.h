@@ -100,7 +100,7 @@ PathsResult computePaths(const CompiledSpec& spec, const CellTable& cells,
 PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cells,
                                   RecoveryResult* recovery, const RunControl& control);
 
-/// Frees r's per-cell arrays (perf, the tree's parent, rank and order; 16 bytes per cell),
+/// Frees r's per-cell arrays (perf, the tree's parent, and its rank and order if kept),
 /// keeping the steps and every figure the reports print.
 void releasePathArrays(PathsResult* r);
 

@@ -307,7 +307,7 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   }
   // With the order kept, it lists every reached vertex once, best first.
   const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice),
-                                               4, nullptr, 1e-6, /*keep_order=*/true);
+                                               4, nullptr, 1e-6, TreeParts{});
   EXPECT_EQ(full.order.size(), kept.tree.reached);
   EXPECT_EQ(full.parent, kept.tree.parent);
   const PerfIndex index = indexPerf(kept.perf);

@@ -164,6 +164,15 @@ TEST(SortedMinDijkstra, MatchesExhaustiveEnumerationOnRandomGraphs) {
     };
     const SortedMinTree tree = sortedMinDijkstra(g.perf, nb, static_cast<int>(n));
     ASSERT_TRUE(tree.status.ok());
+    // The paths stage's form (no ranks, no order: the parents alone say who was reached) is
+    // the same tree.
+    const SortedMinTree bare = sortedMinDijkstra(g.perf, nb, static_cast<int>(n), nullptr,
+                                                 kV0Tolerance, {.order = false, .ranks = false});
+    EXPECT_EQ(bare.parent, tree.parent);
+    EXPECT_EQ(bare.v0, tree.v0);
+    EXPECT_EQ(bare.reached, tree.reached);
+    EXPECT_TRUE(bare.rank.empty() && bare.order.empty());
+    for (uint32_t v = 0; v < n; ++v) EXPECT_EQ(reachedVertex(bare, v), tree.rank[v] >= 0);
     std::vector<bool> in_v0(n, false);
     for (uint32_t s : tree.v0) in_v0[s] = true;
     for (uint32_t v = 0; v < n; ++v) {
@@ -369,6 +378,9 @@ TEST(SortedMinDijkstra, LabelStoreStopsAtTheMemoryLeftForIt) {
   EXPECT_NE(stopped.status.message.find("the path search's labels take"), std::string::npos)
       << stopped.status.message;
   EXPECT_NE(stopped.status.message.find("raise --max-memory"), std::string::npos);
+  // A stopped search's tree reaches nothing (its parents are those of a partial search).
+  EXPECT_FALSE(reachedVertex(stopped, stopped.v0.front()));
+  EXPECT_TRUE(pathToV0(stopped, 0).empty());
   RunControl roomy;
   roomy.memory_left = 1ull << 30;
   const SortedMinTree tree = sortedMinDijkstra(perf, nb, 6, &roomy);
