@@ -4,9 +4,9 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
-#include <queue>
 #include <string>
 
+#include "runtime/paths/paged.h"
 #include "runtime/paths/sorted_min.h"
 
 namespace lc::runtime {
@@ -14,29 +14,26 @@ namespace lc::runtime {
 namespace {
 
 /// A discovered vertex: its label = perf value `value` + the label of its parent, whose dense
-/// rank is parent_rank (-1 for V0: the parent is the empty label of a virtual root).
+/// rank is parent_rank (-1 for V0: the parent is the empty label of a virtual root). 16 bytes:
+/// the heap is the search's largest structure after its per-vertex arrays.
 struct HeapEntry {
   LabelStore::Label label;
   int32_t parent_rank;
-  uint32_t value;      ///< value index (index order is value order)
+  uint32_t value;  ///< value index (index order is value order)
   uint32_t vertex;
-  uint32_t min_value;  ///< smallest value index in the label
-  uint32_t min_count;  ///< its multiplicity
 };
+static_assert(sizeof(HeapEntry) == 16);
 
 /// Sorted-minimum comparison of two heap entries, +1 if a is better. O(1) when the ranks of
 /// the parents decide (exact, by sorted_min.h's rules): equal ranks mean equal parent labels A,
 /// and x + A beats y + A iff x > y (the only differing values are x and y; at the smaller one
 /// its holder has more copies); if A beats B and x >= y then x + A >= y + A > y + B (extension
-/// keeps the order). Then the minima: the smallest differing multiplicity is at the smaller
-/// minimum if they differ (larger minimum wins), else at the common minimum if the counts
-/// differ (fewer wins). Otherwise the label trees decide (O(log K)).
+/// keeps the order). Otherwise the label trees decide (O(log K); on the Puma 560 about one
+/// comparison in ten).
 int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry& b) {
   if (a.parent_rank == b.parent_rank) return a.value > b.value ? 1 : (a.value < b.value ? -1 : 0);
   if (a.parent_rank < b.parent_rank && a.value >= b.value) return 1;
   if (b.parent_rank < a.parent_rank && b.value >= a.value) return -1;
-  if (a.min_value != b.min_value) return a.min_value > b.min_value ? 1 : -1;
-  if (a.min_count != b.min_count) return a.min_count < b.min_count ? 1 : -1;
   return store.compare(a.label, b.label);
 }
 
@@ -71,12 +68,11 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
     const int c = compareEntries(store, a, b);
     return c != 0 ? c < 0 : a.vertex > b.vertex;
   };
-  std::priority_queue<HeapEntry, std::vector<HeapEntry>, decltype(worse)> heap(worse);
+  PagedHeap<HeapEntry, decltype(worse)> heap(worse);
   for (uint32_t v : sources) {
     tree.v0.push_back(v);
     tree.parent[v] = v;  // discovered; kNoVertex again when the search ends
-    heap.push({store.insert(LabelStore::kEmpty, value_index[v]), -1, value_index[v], v,
-               value_index[v], 1});
+    heap.push({store.insert(LabelStore::kEmpty, value_index[v]), -1, value_index[v], v});
   }
   // Every return below: the sources' parents back to kNoVertex.
   const auto finish = [&tree](StageResult status) {
@@ -89,7 +85,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
   int32_t rank = -1;
   LabelStore::Label previous = LabelStore::kEmpty;  // no real label is empty
   while (!heap.empty()) {
-    const HeapEntry top = heap.top();  // copied: its label and minimum pass to the children
+    const HeapEntry top = heap.top();  // copied: its label passes to the children
     heap.pop();
     const uint32_t u = top.vertex;
     if (top.label != previous) ++rank;  // equal labels pop consecutively (non-increasing order)
@@ -124,9 +120,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
       if (v >= n || !perf.has(v) || tree.parent[v] != kNoVertex) continue;
       tree.parent[v] = u;  // first settled neighbour: v's final label
       const uint32_t x = value_index[v];
-      const uint32_t m = top.min_value, k = top.min_count;
-      heap.push({store.insert(top.label, x), rank, x, v, std::min(x, m),
-                 x < m ? 1 : (x == m ? k + 1 : k)});
+      heap.push({store.insert(top.label, x), rank, x, v});
     }
   }
   return finish({});
