@@ -35,16 +35,20 @@ LabelStore::LabelStore(uint32_t universe_size) {
   table_.assign(1024, 0);
 }
 
+// The table is rebuilt from the nodes, not from the old table: the old one is freed before
+// the new one is allocated (no moment holds both: at Puma n_d = 36, 33 MB of the search's
+// peak). Where a node lands depends only on the keys and their order, so it stays
+// deterministic, and a lookup finds a key wherever it landed.
 void LabelStore::grow() {
-  std::vector<uint32_t> bigger(table_.size() * 2, 0);
-  const std::size_t mask = bigger.size() - 1;
-  for (uint32_t id : table_) {
-    if (id == 0) continue;
+  const std::size_t slots = table_.size() * 2;
+  std::vector<uint32_t>().swap(table_);
+  table_.assign(slots, 0);
+  const std::size_t mask = slots - 1;
+  for (uint32_t id = 1; id < keys_.size(); ++id) {
     std::size_t slot = mix(keys_[id]) & mask;
-    while (bigger[slot] != 0) slot = (slot + 1) & mask;
-    bigger[slot] = id;
+    while (table_[slot] != 0) slot = (slot + 1) & mask;
+    table_[slot] = id;
   }
-  table_.swap(bigger);
 }
 
 LabelStore::Label LabelStore::intern(uint64_t k) {

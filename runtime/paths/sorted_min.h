@@ -22,6 +22,8 @@
 #include <span>
 #include <vector>
 
+#include "runtime/paths/paged.h"
+
 namespace lc::runtime {
 
 /// Reference comparison of two explicit perf lists (any order; copies and sorts them).
@@ -36,7 +38,8 @@ int compareSortedMin(std::span<const double> a, std::span<const double> b);
 /// level) two nodes at the same level have the same id iff they hold the same counts: the
 /// comparison below is exact, not probabilistic.
 ///
-/// Not thread safe (single Dijkstra); memory about 16 bytes per created node.
+/// Not thread safe (single Dijkstra); memory 8 bytes per created node (paged: no copy as it
+/// grows) plus its intern table's 4 per slot (2 to 4 slots per node).
 class LabelStore {
  public:
   using Label = uint32_t;
@@ -55,10 +58,8 @@ class LabelStore {
   /// Multiplicity of value_index in the label (tests, O(log K)).
   uint32_t count(Label label, uint32_t value_index) const;
   std::size_t nodeCount() const { return keys_.size(); }
-  /// Bytes its arrays hold (their capacities); the next growth of both at most doubles it.
-  std::size_t bytes() const {
-    return keys_.capacity() * sizeof(uint64_t) + table_.capacity() * sizeof(uint32_t);
-  }
+  /// Bytes its arrays hold; the next growth at most doubles it.
+  std::size_t bytes() const { return keys_.bytes() + table_.capacity() * sizeof(uint32_t); }
 
  private:
   static constexpr uint32_t kLeafTag = 0xffffffffu;
@@ -69,7 +70,7 @@ class LabelStore {
   void grow();
 
   int levels_ = 0;               ///< tree depth: 2^levels_ >= universe size
-  std::vector<uint64_t> keys_;   ///< per node: left << 32 | right, or count << 32 | kLeafTag
+  PagedVector<uint64_t> keys_;   ///< per node: left << 32 | right, or count << 32 | kLeafTag
   std::vector<uint32_t> table_;  ///< open addressing over node ids (0 = empty slot)
 };
 

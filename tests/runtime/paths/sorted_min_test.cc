@@ -91,6 +91,41 @@ TEST(LabelStore, AgreesWithTheReferenceComparison) {
   }
 }
 
+// Interning across the store's growth: many intern-table rebuilds (from the nodes) and node
+// pages later, a multiset inserted in another order is still the same node id, and a new one a
+// new id.
+TEST(LabelStore, InternsTheSameMultisetToOneIdAcrossGrowth) {
+  std::mt19937 rng(17);
+  LabelStore store(1000);
+  std::uniform_int_distribution<uint32_t> val(0, 999);
+  std::vector<std::vector<uint32_t>> sets;
+  std::vector<LabelStore::Label> ids;
+  for (int i = 0; i < 12000; ++i) {
+    std::vector<uint32_t> values(1 + rng() % 4);
+    LabelStore::Label l = LabelStore::kEmpty;
+    for (uint32_t& v : values) l = store.insert(l, v = val(rng));
+    sets.push_back(values);
+    ids.push_back(l);
+  }
+  ASSERT_GT(store.nodeCount(), 2u * (1u << 14));  // more than two pages of nodes
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    LabelStore::Label l = LabelStore::kEmpty;
+    for (auto it = sets[i].rbegin(); it != sets[i].rend(); ++it) l = store.insert(l, *it);
+    ASSERT_EQ(l, ids[i]) << i;
+  }
+  // In the first order every node is found again: nothing new.
+  const std::size_t nodes = store.nodeCount();
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    LabelStore::Label l = LabelStore::kEmpty;
+    for (uint32_t v : sets[i]) l = store.insert(l, v);
+    ASSERT_EQ(l, ids[i]) << i;
+  }
+  EXPECT_EQ(store.nodeCount(), nodes);
+  const LabelStore::Label fresh = store.insert(ids[0], 999);
+  EXPECT_NE(fresh, ids[0]);
+  EXPECT_EQ(store.count(fresh, 999), store.count(ids[0], 999) + 1);
+}
+
 TEST(LabelStore, SingleValueUniverse) {
   LabelStore store(1);
   const auto one = store.insert(LabelStore::kEmpty, 0);
