@@ -55,13 +55,12 @@ double maxPerf(std::span<const double> perf) {
 SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                          int max_degree, std::vector<uint32_t> sources,
                          const RunControl* control, TreeParts keep) {
-  const auto n = static_cast<uint32_t>(perf.index.size());
+  const uint32_t n = perf.size();
   SortedMinTree tree;
   tree.max_perf = perf.max_perf;
   tree.parent.assign(n, kNoVertex);
   if (keep.ranks) tree.rank.assign(n, -1);
   if (std::isnan(tree.max_perf)) return tree;
-  const std::vector<uint32_t>& value_index = perf.index;
   LabelStore store(static_cast<uint32_t>(perf.values.size()));
   // Max-heap on labels; among equal labels the smaller vertex id pops first.
   auto worse = [&store](const HeapEntry& a, const HeapEntry& b) {
@@ -72,7 +71,8 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
   for (uint32_t v : sources) {
     tree.v0.push_back(v);
     tree.parent[v] = v;  // discovered; kNoVertex again when the search ends
-    heap.push({store.insert(LabelStore::kEmpty, value_index[v]), -1, value_index[v], v});
+    const uint32_t x = perf.valueIndex(v);
+    heap.push({store.insert(LabelStore::kEmpty, x), -1, x, v});
   }
   // Every return below: the sources' parents back to kNoVertex.
   const auto finish = [&tree](StageResult status) {
@@ -119,7 +119,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
       // Discovered before (settled or in the heap): its parent is already its best.
       if (v >= n || !perf.has(v) || tree.parent[v] != kNoVertex) continue;
       tree.parent[v] = u;  // first settled neighbour: v's final label
-      const uint32_t x = value_index[v];
+      const uint32_t x = perf.valueIndex(v);
       heap.push({store.insert(top.label, x), rank, x, v});
     }
   }
@@ -150,20 +150,40 @@ PerfIndex indexPerf(std::span<const double> perf) {
   }
   flush();
   out.values.shrink_to_fit();
-  out.index.assign(perf.size(), PerfIndex::kNoValue);
+  out.reset(perf.size(), out.values.size());
   for (std::size_t v = 0; v < perf.size(); ++v) {
     if (std::isnan(perf[v])) continue;
-    out.index[v] = static_cast<uint32_t>(
-        std::lower_bound(out.values.begin(), out.values.end(), perf[v]) - out.values.begin());
+    out.set(static_cast<uint32_t>(v),
+            static_cast<uint32_t>(std::lower_bound(out.values.begin(), out.values.end(), perf[v]) -
+                                  out.values.begin()));
   }
   return out;
+}
+
+void PerfIndex::reset(std::size_t n, std::size_t distinct) {
+  // The largest code of a width is the "no value" mark, so a width holds distinct - 1 < mark.
+  width_ = distinct <= 0xff ? 1 : (distinct <= 0xffff ? 2 : 4);
+  bytes_.assign(n * static_cast<std::size_t>(width_), 0xff);  // every byte 0xff: no value
+}
+
+void PerfIndex::set(uint32_t v, uint32_t value_index) {
+  const std::size_t at = std::size_t{v} * static_cast<std::size_t>(width_);
+  switch (width_) {
+    case 1: bytes_[at] = static_cast<uint8_t>(value_index); break;
+    case 2: {
+      const auto x = static_cast<uint16_t>(value_index);
+      std::memcpy(&bytes_[at], &x, 2);
+      break;
+    }
+    default: std::memcpy(&bytes_[at], &value_index, 4);
+  }
 }
 
 SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control,
                                 double v0_tolerance, TreeParts keep) {
   std::vector<uint32_t> sources;
-  for (uint32_t v = 0; v < perf.index.size(); ++v) {
+  for (uint32_t v = 0; v < perf.size(); ++v) {
     if (perf.has(v) && perf.at(v) >= perf.max_perf - v0_tolerance) sources.push_back(v);
   }
   return searchFrom(perf, neighbours, max_degree, std::move(sources), control, keep);
@@ -174,7 +194,7 @@ SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& ne
                                     const RunControl* control, TreeParts keep) {
   std::vector<uint32_t> v0;
   for (uint32_t v : sources) {
-    if (v < perf.index.size() && perf.has(v)) v0.push_back(v);
+    if (v < perf.size() && perf.has(v)) v0.push_back(v);
   }
   std::sort(v0.begin(), v0.end());
   v0.erase(std::unique(v0.begin(), v0.end()), v0.end());

@@ -24,6 +24,7 @@
 // id, and the first of them to reach the vertex has the smallest id.
 
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <span>
 #include <vector>
@@ -64,22 +65,49 @@ struct SortedMinTree {
 };
 
 /// perf as the search reads it: per vertex an index into the distinct perf values (ascending;
-/// index order is value order), kNoValue for a non-vertex (NaN perf). 4 bytes per vertex.
-struct PerfIndex {
+/// index order is value order), kNoValue for a non-vertex (NaN perf). The index takes 1, 2 or
+/// 4 bytes per vertex, the fewest that hold every value index and a mark for "no value" (the
+/// Puma 560 has 36 distinct values at n_d = 20, 88 at n_d = 36: one byte).
+class PerfIndex {
+ public:
   static constexpr uint32_t kNoValue = 0xffffffffu;
-  std::vector<uint32_t> index;
   std::vector<double> values;
   double max_perf = 0;  ///< the largest perf (as given), NaN when no vertex has one
-  bool has(uint32_t v) const { return index[v] != kNoValue; }
-  double at(uint32_t v) const { return values[index[v]]; }
+
+  /// n vertices, none with a value yet, for a universe of `distinct` values.
+  void reset(std::size_t n, std::size_t distinct);
+  void set(uint32_t v, uint32_t value_index);
+  uint32_t size() const { return static_cast<uint32_t>(bytes_.size() / width_); }
+  int width() const { return width_; }  ///< bytes per vertex
+  uint32_t valueIndex(uint32_t v) const {
+    switch (width_) {
+      case 1: return bytes_[v] == 0xff ? kNoValue : bytes_[v];
+      case 2: {
+        uint16_t x;
+        std::memcpy(&x, &bytes_[2 * std::size_t{v}], 2);
+        return x == 0xffff ? kNoValue : x;
+      }
+      default: {
+        uint32_t x;
+        std::memcpy(&x, &bytes_[4 * std::size_t{v}], 4);
+        return x;
+      }
+    }
+  }
+  bool has(uint32_t v) const { return valueIndex(v) != kNoValue; }
+  double at(uint32_t v) const { return values[valueIndex(v)]; }
+
+ private:
+  int width_ = 4;
+  std::vector<uint8_t> bytes_;  ///< per vertex, width_ bytes (native order)
 };
 PerfIndex indexPerf(std::span<const double> perf);
 
 /// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
 /// every vertex within v0_tolerance of the maximum perf. `keep` says which of `order` and
 /// `rank` to fill (the paths stage reads neither: the parents give the path, `reached` the
-/// count). Per vertex the search keeps the parent and a value index (8 bytes; the rank's 4
-/// when asked), plus the heap and the label store.
+/// count). Per vertex the search keeps the parent and a value index (5 to 8 bytes; the rank's
+/// 4 when asked), plus the heap and the label store.
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
                                 int max_degree, const RunControl* control = nullptr,
                                 double v0_tolerance = kV0Tolerance, TreeParts keep = {});

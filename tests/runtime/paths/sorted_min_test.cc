@@ -424,6 +424,31 @@ TEST(SortedMinDijkstra, LabelStoreStopsAtTheMemoryLeftForIt) {
   EXPECT_EQ(tree.rank, free_tree.rank);
 }
 
+// The search's perf index takes the fewest bytes per vertex that hold every value index and
+// the "no value" mark: 255 distinct values in one byte, 256 in two, 65,536 in four; each
+// reads back the perf it was made from.
+TEST(PerfIndex, NarrowestWidthThatHoldsEveryValue) {
+  for (const auto& [distinct, width] :
+       std::vector<std::pair<uint32_t, int>>{{1, 1}, {255, 1}, {256, 2}, {65535, 2}, {65536, 4}}) {
+    std::vector<double> perf;
+    for (uint32_t i = 0; i < distinct; ++i) {
+      perf.push_back(0.5 * ((i * 7919u) % distinct));  // every value once, shuffled
+      if (i % 3 == 0) perf.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
+    const PerfIndex index = indexPerf(perf);
+    ASSERT_EQ(index.width(), width) << distinct;
+    ASSERT_EQ(index.size(), perf.size());
+    ASSERT_EQ(index.values.size(), distinct);
+    for (uint32_t v = 0; v < perf.size(); ++v) {
+      if (std::isnan(perf[v])) {
+        ASSERT_FALSE(index.has(v)) << distinct << " " << v;
+      } else {
+        ASSERT_EQ(index.at(v), perf[v]) << distinct << " " << v;
+      }
+    }
+  }
+}
+
 TEST(SortedMinDijkstra, ContinuousJointPathCrossesTheSeam) {
   const std::vector<JointSpec> joints = {{"base", 0, -M_PI, M_PI, true}};
   const Lattice lat(joints, 8, -M_PI);
