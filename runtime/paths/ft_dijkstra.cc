@@ -160,6 +160,14 @@ PerfIndex indexPerf(std::span<const double> perf) {
   return out;
 }
 
+std::vector<double> expandPerf(const PerfIndex& index) {
+  std::vector<double> perf(index.size(), std::numeric_limits<double>::quiet_NaN());
+  for (uint32_t v = 0; v < index.size(); ++v) {
+    if (index.has(v)) perf[v] = index.at(v);
+  }
+  return perf;
+}
+
 void PerfIndex::reset(std::size_t n, std::size_t distinct) {
   // The largest code of a width is the "no value" mark, so a width holds distinct - 1 < mark.
   width_ = distinct <= 0xff ? 1 : (distinct <= 0xffff ? 2 : 4);

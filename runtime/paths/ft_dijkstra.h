@@ -102,6 +102,8 @@ class PerfIndex {
   std::vector<uint8_t> bytes_;  ///< per vertex, width_ bytes (native order)
 };
 PerfIndex indexPerf(std::span<const double> perf);
+/// The perf indexPerf was made from (NaN for a non-vertex): the same values.
+std::vector<double> expandPerf(const PerfIndex& index);
 
 /// perf[v] NaN means v is not a vertex. Vertices not connected to V0 stay unreached. V0 is
 /// every vertex within v0_tolerance of the maximum perf. `keep` says which of `order` and

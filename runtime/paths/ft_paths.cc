@@ -54,8 +54,10 @@ class PositionProbe {
   std::vector<double> out_;
 };
 
-void describeStep(const CellTable& cells, const RecoveryResult& recovery,
-                  const std::vector<double>& perf, PositionProbe& probe, PathStep* s) {
+/// Everything of a step but its perf (tracePaths sets it): centre, utilities, Lw, worst fault,
+/// its recovery's endpoint, positions.
+void describeStep(const CellTable& cells, const RecoveryResult& recovery, PositionProbe& probe,
+                  PathStep* s) {
   const Lattice& lat = cells.lattice;
   const auto n = static_cast<std::size_t>(lat.dims());
   s->centre.resize(n);
@@ -70,7 +72,7 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
     for (std::size_t j = 0; j < n; ++j) s->q_deg[j] = s->q[j] * (180.0 / M_PI);
   }
   if (s->violates) {  // docs/semantics.md 7 (revised): the configuration itself fails the task
-    s->util_lo = s->util_hi = s->Lw = s->perf = 0;
+    s->util_lo = s->util_hi = s->Lw = 0;  // perf 0 too (tracePaths)
     s->worst_fault = -1;
     s->position = probe.at(s->q);
     return;
@@ -78,7 +80,6 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery,
   s->util_lo = cells.util_lo[s->cell];
   s->util_hi = cells.util_hi[s->cell];
   s->Lw = s->cell < recovery.Lw.size() ? recovery.Lw[s->cell] : NAN;
-  s->perf = perf[s->cell];
   s->worst_fault = s->cell < recovery.worst_fault.size() ? recovery.worst_fault[s->cell] : -1;
   s->position = probe.at(s->centre);
   if (s->worst_fault < 0) return;
@@ -469,6 +470,27 @@ PathSummary summarisePaths(const std::vector<PathStep>& ft, const std::vector<Pa
 
 namespace {
 
+/// After the search, what reads perf (r->perf): the named end's perf, both paths' cells (the
+/// JI samples are snapped by it) and each step's perf. The rest of the steps (describeStep)
+/// reads Lw and the faults, which the pipeline's form makes again only after perf is freed.
+void tracePaths(const CompiledSpec& spec, const CellTable& cells,
+                const std::vector<uint32_t>& ft_cells, PathsResult* r) {
+  if (r->end_cell != kNoCell) r->end_perf = r->perf[r->end_cell];
+  if (spec.paths.empty()) {
+    r->ft_message = "the spec has no path block: no fault tolerant path";
+    return;
+  }
+  buildFt(spec, cells, ft_cells, r);
+  if (!r->status.ok()) return;
+  if (spec.baseline.joint_interpolated) {
+    PositionProbe probe(spec);
+    buildJi(spec, cells, probe, r);
+  }
+  for (std::vector<PathStep>* steps : {&r->ft, &r->ji}) {
+    for (PathStep& s : *steps) s.perf = s.violates ? 0 : r->perf[s.cell];
+  }
+}
+
 /// computePaths; with `release`, its Lw and worst_fault are freed during the search and rebuilt.
 PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
                        const RecoveryResult& recovery, RecoveryResult* release,
@@ -503,54 +525,46 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
     snapStart(spec, cells, &r);
     if (!r.status.ok()) return r;
   }
-  {
-    // The search reads perf as an index into its distinct values: perf itself (8 bytes per
-    // cell) is dropped meanwhile and computed again after it (the same values).
-    if (release) {  // perf holds what the search needs of Lw
-      std::vector<double>().swap(release->Lw);
-      std::vector<int16_t>().swap(release->worst_fault);
-    }
-    const PerfIndex index = indexPerf(r.perf);
-    std::vector<double>().swap(r.perf);
-    // The stage reads the FT path and the reached count only: no settle order, no ranks.
-    constexpr TreeParts kPathOnly{.order = false, .ranks = false};
-    if (named) {
-      r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
-                                     std::span<const uint32_t>(&end_cell, 1), &control,
-                                     kPathOnly);
-    } else {
-      // docs/semantics.md 6 (revised): V0 ties within goal_tol.
-      r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,
-                                 spec.goal_tol, kPathOnly);
-    }
+  // The search reads perf as an index into its distinct values: perf itself (8 bytes per
+  // cell) is dropped meanwhile and made again from the index after it (the same values).
+  if (release) {  // perf holds what the search needs of Lw
+    std::vector<double>().swap(release->Lw);
+    std::vector<int16_t>().swap(release->worst_fault);
+  }
+  PerfIndex index = indexPerf(r.perf);
+  std::vector<double>().swap(r.perf);
+  // The stage reads the FT path and the reached count only: no settle order, no ranks.
+  constexpr TreeParts kPathOnly{.order = false, .ranks = false};
+  if (named) {
+    r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
+                                   std::span<const uint32_t>(&end_cell, 1), &control, kPathOnly);
+  } else {
+    // docs/semantics.md 6 (revised): V0 ties within goal_tol.
+    r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,
+                               spec.goal_tol, kPathOnly);
   }
   std::vector<uint32_t> ft_cells;
   if (r.tree.status.ok() && ft_block) ft_cells = pathToV0(r.tree, r.start_snap.cell);
-  if (release) {
-    // The pipeline reads only the FT path from the tree: its arrays go before Lw and perf
-    // are made again.
-    releasePathArrays(&r);
-    combineWorstCase(lat, release, spec.longevity);
-  }
+  // The pipeline reads only the FT path from the tree: its arrays go first.
+  if (release) releasePathArrays(&r);
   if (r.tree.status.ok()) {
-    r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
-    if (!r.status.ok()) return r;
-    if (r.end_cell != kNoCell) r.end_perf = r.perf[r.end_cell];
+    r.perf = expandPerf(index);
+    index = PerfIndex();  // frees it
+    tracePaths(spec, cells, ft_cells, &r);
+  }
+  if (release) {
+    // The steps hold their perf: perf goes before Lw and worst_fault are made again.
+    std::vector<double>().swap(r.perf);
+    combineWorstCase(lat, release, spec.longevity);
   }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
     return r;
   }
-  if (!ft_block) {
-    r.ft_message = "the spec has no path block: no fault tolerant path";
-    return r;
-  }
-  buildFt(spec, cells, ft_cells, &r);
-  if (!r.status.ok()) return r;
+  if (!r.status.ok() || !ft_block) return r;
   PositionProbe probe(spec);
-  if (spec.baseline.joint_interpolated) buildJi(spec, cells, probe, &r);
-  for (PathStep& s : r.ft) describeStep(cells, recovery, r.perf, probe, &s);
-  for (PathStep& s : r.ji) describeStep(cells, recovery, r.perf, probe, &s);
+  for (PathStep& s : r.ft) describeStep(cells, recovery, probe, &s);
+  for (PathStep& s : r.ji) describeStep(cells, recovery, probe, &s);
   r.summary = summarisePaths(r.ft, r.ji, spec.horizon, spec.goal_tol);
   return r;
 }

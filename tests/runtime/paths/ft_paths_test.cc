@@ -281,8 +281,8 @@ TEST(PathSummary, ADipAfterABestWithinGoalTolIsReported) {
 }
 
 // Memory (issue 13): the pipeline's paths stage frees the worst case during the search and
-// rebuilds it from the codes, keeps no settle order and frees the tree once the FT path is
-// read: none of it changes a figure.
+// rebuilds it from the codes after the steps have read perf (perf is freed first), keeps no
+// settle order and frees the tree once the FT path is read: none of it changes a figure.
 TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   const Problem p = makeProblem();
   const PathsResult kept = computePaths(p.spec, p.cells, p.recovery, RunControl{});
@@ -291,7 +291,15 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   ASSERT_TRUE(kept.status.ok() && released.status.ok());
   EXPECT_EQ(recovery.Lw, p.recovery.Lw);
   EXPECT_EQ(recovery.worst_fault, p.recovery.worst_fault);
-  EXPECT_EQ(released.perf, kept.perf);
+  // perf is made again from the search's index: the values computePerf gives.
+  std::vector<double> perf;
+  ASSERT_TRUE(computePerf(p.spec.perf, p.spec.horizon, p.spec.goal_tol, p.cells, p.recovery.Lw,
+                          &perf).ok());
+  ASSERT_EQ(kept.perf.size(), perf.size());
+  for (std::size_t c = 0; c < perf.size(); ++c) {
+    ASSERT_TRUE(kept.perf[c] == perf[c] || (std::isnan(kept.perf[c]) && std::isnan(perf[c])));
+  }
+  EXPECT_TRUE(released.perf.empty());
   // The pipeline's form keeps no per-cell tree: the FT path was read before it was freed.
   EXPECT_TRUE(released.tree.parent.empty() && released.tree.rank.empty());
   EXPECT_TRUE(released.tree.order.empty());
@@ -299,11 +307,18 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   EXPECT_EQ(released.tree.v0, kept.tree.v0);
   EXPECT_EQ(released.tree.max_perf, kept.tree.max_perf);
   EXPECT_EQ(released.start_snap.cell, kept.start_snap.cell);
+  ASSERT_FALSE(kept.ft.empty());
   ASSERT_EQ(released.ft.size(), kept.ft.size());
-  for (std::size_t i = 0; i < kept.ft.size(); ++i) {
-    EXPECT_EQ(released.ft[i].cell, kept.ft[i].cell);
-    EXPECT_EQ(released.ft[i].Lw, kept.ft[i].Lw);
-    EXPECT_EQ(released.ft[i].endpoint, kept.ft[i].endpoint);
+  ASSERT_EQ(released.ji.size(), kept.ji.size());
+  for (const auto& [got, want] : {std::pair(&released.ft, &kept.ft), std::pair(&released.ji, &kept.ji)}) {
+    for (std::size_t i = 0; i < want->size(); ++i) {
+      EXPECT_EQ((*got)[i].cell, (*want)[i].cell);
+      EXPECT_EQ((*got)[i].Lw, (*want)[i].Lw);
+      EXPECT_EQ((*got)[i].perf, (*want)[i].perf);
+      EXPECT_EQ((*want)[i].perf, (*want)[i].violates ? 0 : perf[(*want)[i].cell]);
+      EXPECT_EQ((*got)[i].worst_fault, (*want)[i].worst_fault);
+      EXPECT_EQ((*got)[i].endpoint, (*want)[i].endpoint);
+    }
   }
   // With the order kept, it lists every reached vertex once, best first.
   const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice),
