@@ -491,12 +491,23 @@ void tracePaths(const CompiledSpec& spec, const CellTable& cells,
   }
 }
 
-/// computePaths; with `release`, its Lw and worst_fault are freed during the search and rebuilt.
-PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
-                       const RecoveryResult& recovery, RecoveryResult* release,
-                       const RunControl& control) {
+/// Everything of the stage up to the steps' perf (tracePaths). With `release` perf is computed
+/// in Lw's place (Lw and worst_fault are gone when it returns, whatever its status); the
+/// caller makes them again.
+PathsResult searchAndTrace(const CompiledSpec& spec, const CellTable& cells,
+                           const RecoveryResult& recovery, RecoveryResult* release,
+                           const RunControl& control) {
   PathsResult r;
-  r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
+  if (release) {
+    // perf holds what the rest of the stage needs of Lw: it takes Lw's array (one cell's perf
+    // reads only that cell's Lw), and worst_fault goes first.
+    std::vector<int16_t>().swap(release->worst_fault);
+    r.perf = std::move(release->Lw);
+    release->Lw.clear();  // a moved-from vector is only valid: made empty
+    r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, r.perf, &r.perf);
+  } else {
+    r.status = computePerf(spec.perf, spec.horizon, spec.goal_tol, cells, recovery.Lw, &r.perf);
+  }
   if (!r.status.ok()) return r;
   const Lattice& lat = cells.lattice;
   const PathSpec* named = spec.paths.empty() || spec.paths.front().end.empty()
@@ -527,10 +538,6 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
   }
   // The search reads perf as an index into its distinct values: perf itself (8 bytes per
   // cell) is dropped meanwhile and made again from the index after it (the same values).
-  if (release) {  // perf holds what the search needs of Lw
-    std::vector<double>().swap(release->Lw);
-    std::vector<int16_t>().swap(release->worst_fault);
-  }
   PerfIndex index = indexPerf(r.perf);
   std::vector<double>().swap(r.perf);
   // The stage reads the FT path and the reached count only: no settle order, no ranks.
@@ -543,25 +550,32 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
     r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,
                                spec.goal_tol, kPathOnly);
   }
-  std::vector<uint32_t> ft_cells;
-  if (r.tree.status.ok() && ft_block) ft_cells = pathToV0(r.tree, r.start_snap.cell);
-  // The pipeline reads only the FT path from the tree: its arrays go first.
-  if (release) releasePathArrays(&r);
-  if (r.tree.status.ok()) {
-    r.perf = expandPerf(index);
-    index = PerfIndex();  // frees it
-    tracePaths(spec, cells, ft_cells, &r);
-  }
-  if (release) {
-    // The steps hold their perf: perf goes before Lw and worst_fault are made again.
-    std::vector<double>().swap(r.perf);
-    combineWorstCase(lat, release, spec.longevity);
-  }
   if (!r.tree.status.ok()) {
     r.status = r.tree.status;
     return r;
   }
-  if (!r.status.ok() || !ft_block) return r;
+  std::vector<uint32_t> ft_cells;
+  if (ft_block) ft_cells = pathToV0(r.tree, r.start_snap.cell);
+  // The pipeline reads only the FT path from the tree: its arrays go first.
+  if (release) releasePathArrays(&r);
+  r.perf = expandPerf(index);
+  index = PerfIndex();  // frees it
+  tracePaths(spec, cells, ft_cells, &r);
+  return r;
+}
+
+/// computePaths; with `release`, its Lw and worst_fault are freed during the search and rebuilt.
+PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
+                       const RecoveryResult& recovery, RecoveryResult* release,
+                       const RunControl& control) {
+  PathsResult r = searchAndTrace(spec, cells, recovery, release, control);
+  if (release) {
+    // The steps hold their perf: perf and the tree go before Lw and worst_fault are made
+    // again (on every outcome: the run reports them).
+    releasePathArrays(&r);
+    combineWorstCase(cells.lattice, release, spec.longevity);
+  }
+  if (!r.status.ok() || spec.paths.empty()) return r;
   PositionProbe probe(spec);
   for (PathStep& s : r.ft) describeStep(cells, recovery, probe, &s);
   for (PathStep& s : r.ji) describeStep(cells, recovery, probe, &s);

@@ -10,12 +10,17 @@ StageResult computePerf(const PerfSpec& perf_spec, double horizon, double goal_t
                         const CellTable& cells, std::span<const double> Lw,
                         std::vector<double>* perf) {
   const std::size_t n = cells.status.size();
-  perf->assign(n, std::nan(""));
-  if (Lw.size() != n) return {StageStatus::kError, "perf: Lw has the wrong number of cells"};
+  if (Lw.size() != n) {
+    perf->assign(n, std::nan(""));
+    return {StageStatus::kError, "perf: Lw has the wrong number of cells"};
+  }
+  // Lw may be *perf's own array (in place): each cell's Lw is read before its perf is written.
+  perf->resize(n);
   if (perf_spec.is_default) {
     for (std::size_t c = 0; c < n; ++c) {
-      if (cells.status[c] != CellStatus::kInside) continue;
-      (*perf)[c] = defaultPerf(Lw[c], cells.util_lo[c], horizon, goal_tol);
+      (*perf)[c] = cells.status[c] != CellStatus::kInside
+                       ? std::nan("")
+                       : defaultPerf(Lw[c], cells.util_lo[c], horizon, goal_tol);
     }
     return {};
   }
@@ -27,7 +32,10 @@ StageResult computePerf(const PerfSpec& perf_spec, double horizon, double goal_t
   std::array<double, 3> x{};
   std::array<double, 1> out{};
   for (std::size_t c = 0; c < n; ++c) {
-    if (cells.status[c] != CellStatus::kInside) continue;
+    if (cells.status[c] != CellStatus::kInside) {
+      (*perf)[c] = std::nan("");
+      continue;
+    }
     x = {std::isnan(Lw[c]) ? kLwNoFault : Lw[c], cells.util_lo[c], cells.util_hi[c]};
     eval.eval(x, out);
     if (!std::isfinite(out[0])) {

@@ -29,7 +29,8 @@ inline constexpr double kLwNoFault = HUGE_VAL;
 /// perf for every cell of the table: NaN unless the cell is inside; otherwise defaultPerf, or
 /// the spec's perf tape evaluated at [Lw, util_lo, util_hi] (Lw = +inf where no fault
 /// applies). A custom perf that evaluates to NaN or infinity at an inside cell is an error
-/// naming the cell and the expression's location. Single-threaded (O(cells)).
+/// naming the cell and the expression's location. Single-threaded (O(cells)). Lw may view
+/// *perf itself (perf computed in Lw's place).
 StageResult computePerf(const PerfSpec& perf_spec, double horizon, double goal_tol,
                         const CellTable& cells, std::span<const double> Lw,
                         std::vector<double>* perf);

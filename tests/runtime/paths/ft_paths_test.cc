@@ -210,6 +210,13 @@ TEST(Perf, EquationFifteenAndTheNoFaultDecision) {
   EXPECT_TRUE(std::isnan(perf[1]));
   EXPECT_EQ(perf[2], 1.9);
   EXPECT_TRUE(std::isnan(perf[3]));  // unknown cells are not vertices
+  // In Lw's place (the pipeline's paths stage): the same values, a non-vertex's Lw overwritten.
+  std::vector<double> in_place = {0.4, 0.7, 1.0, 0.7};
+  ASSERT_TRUE(computePerf(PerfSpec{}, 1.0, 1e-6, t, in_place, &in_place).ok());
+  EXPECT_EQ(in_place[0], 0.4);
+  EXPECT_TRUE(std::isnan(in_place[1]));
+  EXPECT_EQ(in_place[2], 1.9);
+  EXPECT_TRUE(std::isnan(in_place[3]));
 }
 
 TEST(Perf, CustomExpressionOverLwUtilUtilHi) {
@@ -231,6 +238,9 @@ TEST(Perf, CustomExpressionOverLwUtilUtilHi) {
   ASSERT_TRUE(computePerf(ps, 1.0, 1e-6, t, std::vector<double>{0.5, 0.25}, &perf).ok());
   EXPECT_EQ(perf[0], 0.5 + 0.3);
   EXPECT_EQ(perf[1], 0.25 + 0.4);
+  std::vector<double> in_place = {0.5, 0.25};  // in Lw's place: the same values
+  ASSERT_TRUE(computePerf(ps, 1.0, 1e-6, t, in_place, &in_place).ok());
+  EXPECT_EQ(in_place, perf);
   // No applicable fault: Lw = +inf reaches the expression, which is then not finite: an error.
   const StageResult bad = computePerf(ps, 1.0, 1e-6, t, std::vector<double>{NAN, 0.25}, &perf);
   EXPECT_FALSE(bad.ok());
@@ -320,6 +330,13 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
       EXPECT_EQ((*got)[i].endpoint, (*want)[i].endpoint);
     }
   }
+  // perf takes Lw's array during the stage: a stage that fails gives Lw back too.
+  CompiledSpec bad = p.spec;
+  bad.paths.front().end = {0.0};  // a named end with the wrong number of values
+  RecoveryResult failed_recovery = p.recovery;
+  EXPECT_FALSE(computePathsReleasing(bad, p.cells, &failed_recovery, RunControl{}).status.ok());
+  EXPECT_EQ(failed_recovery.Lw, p.recovery.Lw);
+  EXPECT_EQ(failed_recovery.worst_fault, p.recovery.worst_fault);
   // With the order kept, it lists every reached vertex once, best first.
   const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice),
                                                4, nullptr, 1e-6, TreeParts{});
