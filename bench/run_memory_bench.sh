@@ -6,9 +6,8 @@
 # recovery_stage.result_bytes (what the recovery result keeps) and the stage times.
 #   bench/run_memory_bench.sh [n_d ...]   (default 20 36; n_d = 36 takes minutes)
 #     env: LCRUN (default build/release/src/lcrun), SPEC (specs/puma560.lc), THREADS (2),
-#          MAX_MEMORY (--max-memory, default 16G: the paths stage's guard counts a worst-case
-#          label store of about 1000 bytes per cell at n_d = 36, 12.3 GiB, over the default
-#          8 GiB budget, although the search uses a few MB of it),
+#          MAX_MEMORY (--max-memory; default none: lcrun's own budget, min(RAM / 2, 8 GiB),
+#          which n_d = 36 runs within since the path search's labels are checked as they grow),
 #          EXPORT_CELLS=1 adds --export-cells (cells.csv: its per-fault columns are read back
 #          from the codes)
 # One run at a time (the machine's other work changes the times, not the peaks). The figures of
@@ -18,7 +17,8 @@ cd "$(dirname "$0")/.."
 lcrun=${LCRUN:-build/release/src/lcrun}
 spec=${SPEC:-specs/puma560.lc}
 threads=${THREADS:-2}
-extra=(--max-memory "${MAX_MEMORY:-16G}")
+extra=()
+[ -n "${MAX_MEMORY:-}" ] && extra+=(--max-memory "$MAX_MEMORY")
 [ "${EXPORT_CELLS:-0}" = 1 ] && extra+=(--export-cells)
 sizes=("$@")
 [ ${#sizes[@]} -eq 0 ] && sizes=(20 36)

@@ -94,9 +94,9 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
     ++tree.reached;
     if (keep.order) tree.order.push_back(u);
     // The label store is the one structure no estimate can bound well beforehand (labels
-    // share nodes: 2 B per cell on the Puma 560, 190 on a synthetic worst case, 40 x log2(cells)
-    // at worst): it is checked as it grows, against what the memory budget leaves, before its
-    // next doubling could pass it.
+    // share nodes: on the Puma 560 2 B per cell at n_d = 20 and 9 at n_d = 36, far more where
+    // every perf is distinct, 24 x log2(cells) at worst): it is checked as it grows, against
+    // what the memory budget leaves, before its next doubling could pass it.
     if (control && (tree.reached & 0x3ff) == 0 &&
         2 * static_cast<uint64_t>(store.bytes()) > control->memory_left) {
       const auto mib = [](uint64_t b) {

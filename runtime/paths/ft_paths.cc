@@ -185,8 +185,9 @@ uint64_t estimatePathsBytes(const Lattice& lattice) {
   const uint64_t cells = lattice.cellCount64();
   // The search's arrays and heap, perf and its index, the path buffers: a bound. The label
   // store is checked as it grows (RunControl::memory_left, sortedMinDijkstra).
-  const uint64_t per_cell = 8 + 4 + 4 + 4 + 8 + 48 + 1;
-  return cells * per_cell + (64u << 10);
+  const uint64_t per_cell = 8 + 4 + 4 + 8 + 16 + 1;  // ft_paths.h lists them
+  constexpr uint64_t kHeapPage = 1u << 18;  // the frontier's one partly filled page
+  return cells * per_cell + (64u << 10) + kHeapPage;
 }
 
 CellId recoveryEndpoint(const Lattice& lattice, const RecoveryResult& recovery, int fault, CellId c,

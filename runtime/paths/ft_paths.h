@@ -105,13 +105,15 @@ PathsResult computePathsReleasing(const CompiledSpec& spec, const CellTable& cel
 void releasePathArrays(PathsResult* r);
 
 /// An upper bound of what computePaths allocates for a lattice before its label store (the
-/// memory guard), per cell: perf (8), the Dijkstra tree's parent and rank (4 each), its value
-/// index (4), the sorted perf values (8, before the tree's arrays), one heap entry (24, 48 with
-/// growth slack), the component search's mark (1); plus 64 KiB for the step lists. The label
-/// store is not in it: its worst case (ceil(log2(cells)) + 1 nodes of up to 40 bytes per cell,
-/// about 1 KB per cell at n_d = 36) is rarely approached (labels share nodes: 2 B per cell on
-/// the Puma 560), so the search checks it as it grows against what the budget leaves
-/// (RunControl::memory_left) and stops with kOutOfMemoryBudget past it.
+/// memory guard), per cell: perf (8; in the pipeline it takes Lw's array), the Dijkstra tree's
+/// parent (4), its value index (at most 4), the sorted perf values (8, before the tree's
+/// arrays), one frontier entry (16, paged: no growth slack but one page), the component
+/// search's mark (1); plus 64 KiB for the step lists and the frontier's last page. The label
+/// store is not in it: its worst case (ceil(log2(cells)) + 1 nodes per cell of up to 24 bytes
+/// each, about 600 B per cell at n_d = 36) is rarely approached (labels share nodes: on the
+/// Puma 560 2 B per cell at n_d = 20, 9 at n_d = 36), so the search checks it as it grows
+/// against what the budget leaves (RunControl::memory_left) and stops with
+/// kOutOfMemoryBudget past it.
 uint64_t estimatePathsBytes(const Lattice& lattice);
 
 /// Summary figures of two step lists (exposed for tests). "Lw = T" within goal_tol.
