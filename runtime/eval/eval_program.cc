@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
+#include <utility>
 
 namespace lc::runtime {
 namespace {
@@ -56,11 +57,16 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
       if (ins.op == Op::kCos) cos_of.try_emplace(ins.a, i);
     }
   }
-  // A product is fused into its only reader, an add or sub.
+  // A product (a square is a * a) is fused into its only reader, an add or sub.
   auto fusible = [&](uint32_t slot) {
     if (!ssa || !fuse_arithmetic || uses[slot] != 1) return false;
     const uint32_t w = writer[slot];
-    return w != kNoSlot && tape.code[w].op == Op::kMul;
+    return w != kNoSlot && (tape.code[w].op == Op::kMul || tape.code[w].op == Op::kSqr);
+  };
+  // The factors of a fusible product.
+  auto factors = [&](uint32_t slot) {
+    const Instr& m = tape.code[writer[slot]];
+    return std::pair<uint32_t, uint32_t>{m.a, m.op == Op::kSqr ? m.a : m.b};
   };
   std::vector<char> skip(tape.code.size(), 0);
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
@@ -77,6 +83,10 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
       continue;
     }
     if (skip[i]) continue;
+    if (in.op == Op::kVar && ssa) {
+      var_loads.push_back({in.out, in.a});
+      continue;
+    }
     Step st{codeOf(in.op), in.out, in.a, in.b, in.c, 0};
     if (in.op == Op::kSin || in.op == Op::kCos) {
       auto s = sin_of.find(in.a);
@@ -88,15 +98,15 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
       }
     } else if (in.op == Op::kAdd || in.op == Op::kSub) {
       const bool fa = fusible(in.a), fb = fusible(in.b);
-      const Instr* ma = fa ? &tape.code[writer[in.a]] : nullptr;
-      const Instr* mb = fb ? &tape.code[writer[in.b]] : nullptr;
+      const auto ma = fa ? factors(in.a) : std::pair<uint32_t, uint32_t>{};
+      const auto mb = fb ? factors(in.b) : std::pair<uint32_t, uint32_t>{};
       const bool add = in.op == Op::kAdd;
       if (fa && fb) {
-        st = Step{add ? Code::kDot2 : Code::kDot2Sub, in.out, ma->a, ma->b, mb->a, mb->b};
+        st = Step{add ? Code::kDot2 : Code::kDot2Sub, in.out, ma.first, ma.second, mb.first, mb.second};
       } else if (fa) {
-        st = Step{add ? Code::kMulAdd : Code::kMulSub, in.out, ma->a, ma->b, in.b, 0};
+        st = Step{add ? Code::kMulAdd : Code::kMulSub, in.out, ma.first, ma.second, in.b, 0};
       } else if (fb) {
-        st = Step{add ? Code::kMulAdd : Code::kSubMul, in.out, mb->a, mb->b, in.a, 0};
+        st = Step{add ? Code::kMulAdd : Code::kSubMul, in.out, mb.first, mb.second, in.a, 0};
       }
     }
     code.push_back(st);

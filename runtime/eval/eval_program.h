@@ -1,7 +1,8 @@
 #pragma once
 // A tape prepared for the double evaluators (runtime/tape_eval.h): constants pre-loaded into a
-// slot image, sin/cos of one argument fused into one sincos step, and (for the value
-// evaluator) single-use products fused into the sum that consumes them (a*b + c, a*b + c*d),
+// slot image, variables loaded before the steps, sin/cos of one argument fused into one sincos
+// step, and (for the value evaluator) single-use products and squares fused into the sum that
+// consumes them (a*b + c, a*b + c*d, a*a + b*b),
 // which halves the dispatches of the matrix products forward kinematics is made of. Fused
 // steps round exactly as the separate instructions do, so results are bit-identical.
 
@@ -38,6 +39,13 @@ struct Step {
 struct EvalProgram {
   static constexpr uint32_t kNoSlot = 0xffffffffu;
   std::vector<Step> code;
+  /// The variables' slots, in tape order: loaded before the steps run (one dispatch less per
+  /// variable), and for the gradient read after the reverse sweep. Empty if the tape is not in
+  /// single-assignment form; its kVar steps are then in `code`.
+  struct VarLoad {
+    uint32_t slot, var;
+  };
+  std::vector<VarLoad> var_loads;
   std::vector<double> init_slots;  ///< n_slots values, constants filled in
   /// If these slots are finite after a sweep, so is every slot of the tape: non-finite values
   /// propagate through every operation except at the operands listed here (x / inf = 0,

@@ -81,8 +81,14 @@ ValueEvaluator::ValueEvaluator(const Tape& tape)
       slots_(program_.init_slots),
       live_(tape.n_slots, 0) {}
 
-void ValueEvaluator::run(const double* __restrict x) {
+void ValueEvaluator::run(const double* x) { memo_ ? sweep<true>(x) : sweep<false>(x); }
+
+// kMemo: sincos from memo_ (a template parameter, not a test per step: without a memo the
+// sweep is the plain one).
+template <bool kMemo>
+void ValueEvaluator::sweep(const double* __restrict x) {
   double* __restrict s = slots_.data();
+  for (const EvalProgram::VarLoad& v : program_.var_loads) s[v.slot] = x[v.var];
   for (const Step& in : program_.code) {
     switch (in.op) {
       case Code::kVar: s[in.out] = x[in.a]; break;
@@ -92,7 +98,7 @@ void ValueEvaluator::run(const double* __restrict x) {
       case Code::kDot2: s[in.out] = s[in.a] * s[in.b] + s[in.c] * s[in.d]; break;
       case Code::kDot2Sub: s[in.out] = s[in.a] * s[in.b] - s[in.c] * s[in.d]; break;
       case Code::kSinCos:
-        if (memo_) {
+        if constexpr (kMemo) {
           memo_->sincos(in.d, s[in.a], &s[in.out], &s[in.c]);
         } else {
           ::sincos(s[in.a], &s[in.out], &s[in.c]);
@@ -136,9 +142,18 @@ void ValueEvaluator::run(const double* __restrict x) {
 // keeps its own copy: as this loop's one-lane case it measured 6% slower per point, 124 ->
 // 132 ns on the Puma util tape, bench/run_tape_bench.sh.)
 void ValueEvaluator::runLanes(const double* const* x) {
+  memo_ ? sweepLanes<true>(x) : sweepLanes<false>(x);
+}
+
+template <bool kMemo>
+void ValueEvaluator::sweepLanes(const double* const* x) {
   constexpr std::size_t L = kLanes;
   double* __restrict s = lanes_.data();
   auto at = [s](uint32_t slot) { return s + static_cast<std::size_t>(slot) * L; };
+  for (const EvalProgram::VarLoad& v : program_.var_loads) {
+    double* o = at(v.slot);
+    for (std::size_t l = 0; l < L; ++l) o[l] = x[l][v.var];
+  }
   for (const Step& in : program_.code) {
     double* o = at(in.out);
     const double* a = at(in.a);
@@ -173,7 +188,7 @@ void ValueEvaluator::runLanes(const double* const* x) {
       }
       case Code::kSinCos: {
         double* c = at(in.c);
-        if (memo_) {
+        if constexpr (kMemo) {
           for (std::size_t l = 0; l < L; ++l) memo_->sincos(in.d, a[l], &o[l], &c[l]);
         } else {
           for (std::size_t l = 0; l < L; ++l) ::sincos(a[l], &o[l], &c[l]);
@@ -298,7 +313,7 @@ namespace {
 /// Value of one step and its local partial derivatives. Subgradients at kinks are fixed:
 /// |x|' = 0 at 0, min/max pass the derivative to the operand the value came from (ties: a),
 /// select/gate to the branch taken, none to the condition.
-template <typename P>
+template <bool kMemo, typename P>
 inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, SinCosMemo* memo) {
   if (in.op == Code::kVar) {
     s[in.out] = x[in.a];
@@ -315,7 +330,7 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
     case Code::kDot2Sub: break;
     case Code::kSinCos: {
       double sn, cs;
-      if (memo) {
+      if constexpr (kMemo) {
         memo->sincos(in.d, a, &sn, &cs);
       } else {
         ::sincos(a, &sn, &cs);
@@ -397,7 +412,12 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
                                    std::span<double> grad) {
   double* s = slots_.data();
   const std::vector<Step>& code = program_.code;
-  for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials(code[k], s, x.data(), partials_[k], memo_);
+  for (const EvalProgram::VarLoad& v : program_.var_loads) s[v.slot] = x[v.var];
+  if (memo_) {
+    for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials<true>(code[k], s, x.data(), partials_[k], memo_);
+  } else {
+    for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials<false>(code[k], s, x.data(), partials_[k], memo_);
+  }
   const uint32_t out_slot = tape_.outputs.at(output);
   if (value) *value = s[out_slot];
   for (double& g : grad) g = 0;
@@ -452,6 +472,12 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
       case Code::kDot2:
       case Code::kDot2Sub: break;
     }
+  }
+  // The variables' adjoints are final once every later step is swept; added in reverse tape
+  // order, as a kVar step would add them.
+  for (std::size_t k = program_.var_loads.size(); k-- > 0;) {
+    const EvalProgram::VarLoad& v = program_.var_loads[k];
+    if (v.var < grad.size()) grad[v.var] += adj[v.slot];
   }
   if (!anyNonFinite(s, program_.check_slots)) return {};
   return locateBadInstruction(tape_, s, x.data(), {&out_slot, 1}, live_);

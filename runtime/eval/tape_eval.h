@@ -53,6 +53,10 @@ class ValueEvaluator {
  private:
   void run(const double* x);
   void runLanes(const double* const* x);
+  template <bool kMemo>
+  void sweep(const double* x);
+  template <bool kMemo>
+  void sweepLanes(const double* const* x);
   EvalStatus status(const double* x);
 
   const Tape& tape_;

@@ -452,8 +452,9 @@ TEST(IntervalEvaluator, DomainChecksAgreeWithTheScalarDomain) {
 }
 
 TEST(ValueEvaluator, FusedProductsRoundExactlyLikeSeparateInstructions) {
-  // Dot products in every shape the fuser knows (a*b + c, a*b - c, c - a*b, a*b +- c*d),
-  // compared bit for bit with the unfused gradient evaluator's values.
+  // Dot products in every shape the fuser knows (a*b + c, a*b - c, c - a*b, a*b +- c*d, with
+  // squares a*a among the products), compared bit for bit with the unfused gradient
+  // evaluator's values.
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 100; ++trial) {
     TapeBuilder t(kVars);
@@ -461,8 +462,8 @@ TEST(ValueEvaluator, FusedProductsRoundExactlyLikeSeparateInstructions) {
     for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
     auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
     for (int i = 0; i < 30; ++i) {
-      const uint32_t m1 = t.op(Op::kMul, pick(), pick());
-      const uint32_t m2 = t.op(Op::kMul, pick(), pick());
+      const uint32_t m1 = i % 3 == 0 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
+      const uint32_t m2 = i % 4 == 1 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
       const uint32_t c = pick();
       switch (i % 5) {
         case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
