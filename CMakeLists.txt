@@ -37,13 +37,8 @@ if(LC_MPI)
     message(WARNING "LC_MPI: no MPI found (Debian: libopenmpi-dev); lcrun is built without MPI")
   endif()
 endif()
-# lcrun's version and the commit it was built from: a checkpoint names it (docs/scaling.md).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE LC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT LC_GIT_COMMIT)
-  set(LC_GIT_COMMIT "unknown")
-endif()
-set(LC_VERSION_STRING "${PROJECT_VERSION} (commit ${LC_GIT_COMMIT})")
+# lcrun's version and the commit it was built from (a checkpoint names it, docs/scaling.md):
+# written at every build by cmake/write_version.cmake (src/CMakeLists.txt).
 
 # The Python module (python/): built by default when pybind11 and Python's headers are found.
 # A Python extension is a shared object, so every library it links is compiled as

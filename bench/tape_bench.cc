@@ -222,6 +222,12 @@ int main(int argc, char** argv) {
     value.evalBatch(xs, kPoints, batch_out);
     acc += batch_out[kPoints - 1];
   });
+  // evalEach: eval()'s values and status, four points per sweep (the decomposition's samples).
+  std::vector<lc::runtime::EvalStatus> each_status(kPoints);
+  const double tape_e = nsPerEval(kPoints, [&] {
+    value.evalEach(xs, kPoints, batch_out, each_status);
+    acc += batch_out[kPoints - 1];
+  });
   const double hand_g = nsPerEval(kPoints, [&] {
     double g[kJoints];
     for (std::size_t p = 0; p < kPoints; ++p) acc += handUtilGrad(&xs[p * kJoints], g) + g[0];
@@ -288,6 +294,8 @@ int main(int argc, char** argv) {
   std::printf("%-34s %10.1f %10.1f %8.2f  (target <= 2.0)\n", "value (eval, with status)", tape_v,
               hand_v, tape_v / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalBatch)", tape_b, hand_v, tape_b / hand_v);
+  std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalEach, with status)", tape_e, hand_v,
+              tape_e / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f  (target <= 2.5)\n", "value + gradient", tape_g, hand_g,
               tape_g / hand_g);
   std::printf("\ninterval enclosures of util over boxes (mean widths over %zu boxes)\n", kBoxes);

@@ -11,8 +11,15 @@ target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime nlohmann_json::nlohman
 # src/command_line.cc 11.6 s at -O3, 7.3 s at -O1; src/output_folder.cc 8.1 s, 5.5 s).
 target_compile_options(lcrun_cli PRIVATE $<$<CONFIG:Release>:-O1>)
 lc_precompile(lcrun_cli <nlohmann/json.hpp> <filesystem> <string> <vector> <fmt/core.h>)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/run_checkpoint.cc PROPERTIES
-                            COMPILE_DEFINITIONS "LC_VERSION_STRING=\"${LC_VERSION_STRING}\"")
+# generated/lc_version.h: the version and the commit the tree is at when lcrun is built.
+set(LC_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/lc_version.h)
+add_custom_target(lc_version
+                  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${LC_VERSION_HEADER}
+                          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/write_version.cmake
+                  BYPRODUCTS ${LC_VERSION_HEADER}
+                  COMMENT "lcrun version header")
+add_dependencies(lcrun_cli lc_version)
+target_include_directories(lcrun_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_executable(lcrun main.cc)
 target_link_libraries(lcrun PRIVATE lcrun_cli lc_warnings)
 # src/mpi/: lcrun as an MPI program (docs/scaling.md); only the program links MPI.

@@ -6,9 +6,7 @@
 #include "runtime/cells/decompose.h"
 #include "runtime/exec/bytes.h"
 
-#ifndef LC_VERSION_STRING
-#define LC_VERSION_STRING "unknown"
-#endif
+#include "lc_version.h"  // generated at build time (cmake/write_version.cmake)
 
 namespace lc::cli {
 

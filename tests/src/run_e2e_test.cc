@@ -247,3 +247,22 @@ TEST(RunEndToEnd, ReachablePumaSpec) {
 }
 
 }  // namespace
+
+// --version names the commit the binary was built from (generated at every build,
+// cmake/write_version.cmake), not the one its build folder was configured at: a checkpoint
+// records it, and a stale name would let a resume mix two builds' chunks.
+TEST(RunEndToEnd, VersionNamesTheCommitOfTheTree) {
+  lc::testing::TempDir dir("version");
+  std::string commit;
+  if (FILE* git = ::popen(("git -C '" + std::string(LC_SOURCE_DIR) +
+                           "' rev-parse --short=12 HEAD 2>/dev/null").c_str(), "r")) {
+    char line[64] = {};
+    if (std::fgets(line, sizeof line, git)) commit = line;
+    ::pclose(git);
+  }
+  commit = commit.substr(0, commit.find('\n'));
+  if (commit.empty()) commit = "unknown";  // not built from a git tree
+  const lc::testing::ProcessResult r = lc::testing::runLcrun({"--version"}, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(commit " + commit + ")"), std::string::npos) << r.out;
+}
