@@ -340,8 +340,8 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
       p = {cs, -sn, 0};  // d sin, d cos
       break;
     }
-    case Code::kAdd: s[in.out] = a + s[in.b]; p = {1, 1, 0}; break;
-    case Code::kSub: s[in.out] = a - s[in.b]; p = {1, -1, 0}; break;
+    case Code::kAdd: s[in.out] = a + s[in.b]; break;  // partials 1, 1: the reverse sweep's own
+    case Code::kSub: s[in.out] = a - s[in.b]; break;  // partials 1, -1
     case Code::kMul: s[in.out] = a * s[in.b]; p = {s[in.b], a, 0}; break;
     case Code::kDiv: {
       const double v = a / s[in.b];
@@ -349,7 +349,7 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
       p = {1.0 / s[in.b], -v / s[in.b], 0};
       break;
     }
-    case Code::kNeg: s[in.out] = -a; p.a = -1; break;
+    case Code::kNeg: s[in.out] = -a; break;  // partial -1
     case Code::kSqr: s[in.out] = a * a; p.a = 2 * a; break;
     case Code::kPowInt: {
       const auto n = static_cast<int32_t>(in.b);
@@ -432,13 +432,27 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
       case Code::kVar:
         if (in.a < grad.size()) grad[in.a] += g;
         break;
-      case Code::kSinCos: adj[in.a] += p.a * g + p.b * adj[in.c]; break;
+      case Code::kSinCos:
+        adj[in.a] += p.a * g + p.b * adj[in.c];
+        break;
       case Code::kSelect:
         adj[in.b] += p.b * g;
         adj[in.c] += p.c * g;
         break;
+      // 1 * g and -1 * g are g and -g exactly, so these add what the partials would.
       case Code::kAdd:
+        if (g == 0) break;
+        adj[in.a] += g;
+        adj[in.b] += g;
+        break;
       case Code::kSub:
+        if (g == 0) break;
+        adj[in.a] += g;
+        adj[in.b] -= g;
+        break;
+      case Code::kNeg:
+        if (g != 0) adj[in.a] -= g;
+        break;
       case Code::kMul:
       case Code::kDiv:
       case Code::kPow:
@@ -450,7 +464,6 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
         adj[in.a] += p.a * g;
         adj[in.b] += p.b * g;
         break;
-      case Code::kNeg:
       case Code::kSqr:
       case Code::kPowInt:
       case Code::kSqrt:
