@@ -43,7 +43,9 @@ std::vector<uint32_t> useCounts(const Tape& tape) {
 
 }  // namespace
 
-EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(tape.n_slots, 0.0) {
+EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_slots, 0.0) {
+  const bool fuse_arithmetic = fusion != Fusion::kNone;
+  const bool for_gradient = fusion == Fusion::kGradient;
   const bool ssa = allSlotsWrittenOnce(tape);
   std::vector<uint32_t> writer(tape.n_slots, kNoSlot);
   for (uint32_t i = 0; i < tape.code.size(); ++i) writer[tape.code[i].out] = i;
@@ -57,23 +59,75 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
       if (ins.op == Op::kCos) cos_of.try_emplace(ins.a, i);
     }
   }
-  // A product (a square is a * a) is fused into its only reader, an add or sub.
+  // A product (for the value evaluator also a square, a * a) is fused into its only reader,
+  // an add or sub.
   auto fusible = [&](uint32_t slot) {
     if (!ssa || !fuse_arithmetic || uses[slot] != 1) return false;
     const uint32_t w = writer[slot];
-    return w != kNoSlot && (tape.code[w].op == Op::kMul || tape.code[w].op == Op::kSqr);
+    return w != kNoSlot &&
+           (tape.code[w].op == Op::kMul || (!for_gradient && tape.code[w].op == Op::kSqr));
   };
   // The factors of a fusible product.
   auto factors = [&](uint32_t slot) {
     const Instr& m = tape.code[writer[slot]];
     return std::pair<uint32_t, uint32_t>{m.a, m.op == Op::kSqr ? m.a : m.b};
   };
-  std::vector<char> skip(tape.code.size(), 0);
+  // The gradient's reverse sweep adds a product's contributions to its factors' adjoints at
+  // the sum's place instead of the product's. That is the same order of additions (the same
+  // bits) only if no instruction between the two (but `except`, the sum's other fused product)
+  // reads a factor.
+  std::vector<std::vector<uint32_t>> readers(for_gradient ? tape.n_slots : 0);
+  if (for_gradient) {
+    for (uint32_t i = 0; i < tape.code.size(); ++i) {
+      const Instr& in = tape.code[i];
+      const int n = operandCount(in.op);
+      if (n > 0) readers[in.a].push_back(i);
+      if (n > 1) readers[in.b].push_back(i);
+      if (n > 2) readers[in.c].push_back(i);
+    }
+  }
+  auto quiet = [&](uint32_t product, uint32_t sum, uint32_t except) {
+    if (!for_gradient) return true;
+    const uint32_t w = writer[product];
+    const auto [f1, f2] = factors(product);
+    for (uint32_t f : {f1, f2}) {
+      for (uint32_t r : readers[f]) {
+        if (r > w && r < sum && r != except) return false;
+      }
+    }
+    return true;
+  };
+  // Which operands of each add/sub are fused. Both products of a sum: their contributions are
+  // added a's then b's, which is the original order if a's product is the later one or the
+  // two share no factor; an add swaps its operands to make it so (a + b is b + a).
+  std::vector<char> skip(tape.code.size(), 0), fuse_a(tape.code.size(), 0), fuse_b(tape.code.size(), 0),
+      swap(tape.code.size(), 0);
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
     const Instr& in = tape.code[i];
-    const bool sum = in.op == Op::kAdd || in.op == Op::kSub;
-    if (sum && fusible(in.a)) skip[writer[in.a]] = 1;
-    if (sum && fusible(in.b)) skip[writer[in.b]] = 1;
+    if (in.op != Op::kAdd && in.op != Op::kSub) continue;
+    bool fa = fusible(in.a), fb = fusible(in.b);
+    if (fa && fb && for_gradient) {
+      const bool both_quiet = quiet(in.a, i, writer[in.b]) && quiet(in.b, i, writer[in.a]);
+      const auto [a1, a2] = factors(in.a);
+      const auto [b1, b2] = factors(in.b);
+      const bool disjoint = a1 != b1 && a1 != b2 && a2 != b1 && a2 != b2;
+      const bool a_later = writer[in.a] > writer[in.b];
+      if (both_quiet && (a_later || disjoint)) {
+        // in order
+      } else if (both_quiet && in.op == Op::kAdd) {
+        swap[i] = 1;
+      } else {
+        fa = quiet(in.a, i, kNoSlot);
+        fb = !fa && quiet(in.b, i, kNoSlot);
+      }
+    } else if (for_gradient) {
+      fa = fa && quiet(in.a, i, kNoSlot);
+      fb = fb && quiet(in.b, i, kNoSlot);
+    }
+    fuse_a[i] = fa;
+    fuse_b[i] = fb;
+    if (fa) skip[writer[in.a]] = 1;
+    if (fb) skip[writer[in.b]] = 1;
   }
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
     const Instr& in = tape.code[i];
@@ -97,9 +151,10 @@ EvalProgram::EvalProgram(const Tape& tape, bool fuse_arithmetic) : init_slots(ta
                   sincos_steps++};
       }
     } else if (in.op == Op::kAdd || in.op == Op::kSub) {
-      const bool fa = fusible(in.a), fb = fusible(in.b);
-      const auto ma = fa ? factors(in.a) : std::pair<uint32_t, uint32_t>{};
-      const auto mb = fb ? factors(in.b) : std::pair<uint32_t, uint32_t>{};
+      const bool fa = fuse_a[i], fb = fuse_b[i];
+      auto ma = fa ? factors(in.a) : std::pair<uint32_t, uint32_t>{};
+      auto mb = fb ? factors(in.b) : std::pair<uint32_t, uint32_t>{};
+      if (swap[i]) std::swap(ma, mb);
       const bool add = in.op == Op::kAdd;
       if (fa && fb) {
         st = Step{add ? Code::kDot2 : Code::kDot2Sub, in.out, ma.first, ma.second, mb.first, mb.second};

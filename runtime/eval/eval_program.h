@@ -53,9 +53,11 @@ struct EvalProgram {
   std::vector<uint32_t> check_slots;
   uint32_t sincos_steps = 0;  ///< kSinCos steps, numbered 0.. in their d field
 
-  /// fuse_arithmetic: also fuse products into sums (value evaluator only; the gradient
-  /// evaluator needs every intermediate).
-  EvalProgram(const Tape& tape, bool fuse_arithmetic);
+  /// Which products are fused into the sums that read them: kValue every single-use product
+  /// and square; kGradient single-use products whose reverse-sweep contributions then come in
+  /// the same order (the same bits: see eval_program.cc); kNone none.
+  enum class Fusion : uint8_t { kNone, kValue, kGradient };
+  EvalProgram(const Tape& tape, Fusion fusion);
 };
 
 }  // namespace lc::runtime

@@ -77,7 +77,7 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
 
 ValueEvaluator::ValueEvaluator(const Tape& tape)
     : tape_(tape),
-      program_(tape, /*fuse_arithmetic=*/true),
+      program_(tape, EvalProgram::Fusion::kValue),
       slots_(program_.init_slots),
       live_(tape.n_slots, 0) {}
 
@@ -302,7 +302,7 @@ void ValueEvaluator::evalBatch(std::span<const double> xs, std::size_t n_points,
 
 GradientEvaluator::GradientEvaluator(const Tape& tape)
     : tape_(tape),
-      program_(tape, /*fuse_arithmetic=*/false),
+      program_(tape, EvalProgram::Fusion::kGradient),
       slots_(program_.init_slots),
       adjoint_(tape.n_slots, 0.0),
       partials_(program_.code.size(), Partial{0, 0, 0}),
@@ -322,12 +322,14 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
   const double a = s[in.a];
   switch (in.op) {
     case Code::kConst:  // pre-loaded, never a step
-    case Code::kVar:    // above
-    case Code::kMulAdd:  // fused arithmetic is not used by this evaluator
-    case Code::kMulSub:
-    case Code::kSubMul:
-    case Code::kDot2:
-    case Code::kDot2Sub: break;
+    case Code::kVar: break;  // above
+    // Fused products (EvalProgram::Fusion::kGradient): the reverse sweep reads the factors'
+    // slots, so no partials are kept.
+    case Code::kMulAdd: s[in.out] = a * s[in.b] + s[in.c]; break;
+    case Code::kMulSub: s[in.out] = a * s[in.b] - s[in.c]; break;
+    case Code::kSubMul: s[in.out] = s[in.c] - a * s[in.b]; break;
+    case Code::kDot2: s[in.out] = a * s[in.b] + s[in.c] * s[in.d]; break;
+    case Code::kDot2Sub: s[in.out] = a * s[in.b] - s[in.c] * s[in.d]; break;
     case Code::kSinCos: {
       double sn, cs;
       if constexpr (kMemo) {
@@ -478,12 +480,46 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
       case Code::kAbs:
         if (g != 0) adj[in.a] += p.a * g;
         break;
-      case Code::kConst:  // pre-loaded, never a step
-      case Code::kMulAdd:  // fused arithmetic is not used by this evaluator
+      // A fused product's contributions as the sum's and then the product's own reverse steps
+      // would add them: the product's adjoint would be g (or 0 - g behind a minus), then
+      // adj[a] += s[b] * it, adj[b] += s[a] * it.
+      case Code::kMulAdd:
+        if (g == 0) break;
+        adj[in.c] += g;
+        adj[in.a] += s[in.b] * g;
+        adj[in.b] += s[in.a] * g;
+        break;
       case Code::kMulSub:
-      case Code::kSubMul:
+        if (g == 0) break;
+        adj[in.c] -= g;
+        adj[in.a] += s[in.b] * g;
+        adj[in.b] += s[in.a] * g;
+        break;
+      case Code::kSubMul: {
+        if (g == 0) break;
+        adj[in.c] += g;
+        const double h = 0.0 - g;
+        adj[in.a] += s[in.b] * h;
+        adj[in.b] += s[in.a] * h;
+        break;
+      }
       case Code::kDot2:
-      case Code::kDot2Sub: break;
+        if (g == 0) break;
+        adj[in.a] += s[in.b] * g;
+        adj[in.b] += s[in.a] * g;
+        adj[in.c] += s[in.d] * g;
+        adj[in.d] += s[in.c] * g;
+        break;
+      case Code::kDot2Sub: {
+        if (g == 0) break;
+        adj[in.a] += s[in.b] * g;
+        adj[in.b] += s[in.a] * g;
+        const double h = 0.0 - g;
+        adj[in.c] += s[in.d] * h;
+        adj[in.d] += s[in.c] * h;
+        break;
+      }
+      case Code::kConst: break;  // pre-loaded, never a step
     }
   }
   // The variables' adjoints are final once every later step is swept; added in reverse tape

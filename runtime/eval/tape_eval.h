@@ -77,6 +77,8 @@ class GradientEvaluator {
   /// As ValueEvaluator::memoiseSinCos.
   void memoiseSinCos(SinCosMemo* memo) { memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr; }
   uint32_t sinCosSteps() const { return program_.sincos_steps; }
+  /// Steps of one sweep (after fusion).
+  std::size_t steps() const { return program_.code.size(); }
 
  private:
   struct Partial {

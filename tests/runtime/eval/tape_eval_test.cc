@@ -754,3 +754,66 @@ TEST(SinCosMemo, EvaluatorsGiveTheSameBitsWithIt) {
 
 }  // namespace
 }  // namespace lc::runtime
+
+namespace lc::runtime {
+namespace {
+
+// The gradient evaluator fuses a product into its sum only where the reverse sweep then adds
+// the same numbers in the same order (EvalProgram::Fusion::kGradient): its value and gradient
+// are bit for bit those of the same tape with every product kept apart (each product also an
+// output, so none is single-use). Random sums of products over a small pool, so that factors
+// are shared and read between a product and its sum.
+TEST(GradientEvaluator, FusedProductsGiveTheUnfusedBits) {
+  int fused_somewhere = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    auto build = [trial](bool keep_products) {
+      std::mt19937_64 rng(1000 + trial);
+      TapeBuilder t(kVars);
+      std::vector<uint32_t> pool, products;
+      for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
+      auto pick = [&] {
+        return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)];
+      };
+      for (int i = 0; i < 12; ++i) {
+        const uint32_t m1 = t.op(Op::kMul, pick(), pick());
+        if (i % 3 == 1) pool.push_back(t.op(Op::kAdd, pick(), pick()));  // a read in between
+        const uint32_t m2 = t.op(Op::kMul, pick(), pick());
+        products.push_back(m1);
+        products.push_back(m2);
+        const uint32_t c = pick();
+        switch (std::uniform_int_distribution<int>(0, 4)(rng)) {
+          case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
+          case 1: pool.push_back(t.op(Op::kSub, m1, c)); break;
+          case 2: pool.push_back(t.op(Op::kSub, c, m2)); break;
+          case 3: pool.push_back(t.op(Op::kAdd, m1, m2)); break;
+          default: pool.push_back(t.op(Op::kSub, m1, m2)); break;
+        }
+      }
+      t.output(pool.back(), "f");
+      if (keep_products) {
+        for (std::size_t k = 0; k < products.size(); ++k) t.output(products[k], "p" + std::to_string(k));
+      }
+      return t.take();
+    };
+    const Tape fused_tape = build(false), plain_tape = build(true);
+    GradientEvaluator fused(fused_tape), plain(plain_tape);
+    fused_somewhere += fused.steps() < plain.steps();
+    std::mt19937_64 rng(7 + trial);
+    for (int p = 0; p < 4; ++p) {
+      const std::vector<double> x = randomPoint(rng);
+      double v = 0, w = 0;
+      std::vector<double> g(kVars), h(kVars);
+      fused.eval(x, 0, &v, g);
+      plain.eval(x, 0, &w, h);
+      ASSERT_EQ(std::bit_cast<uint64_t>(v), std::bit_cast<uint64_t>(w)) << "trial " << trial;
+      for (uint32_t j = 0; j < kVars; ++j) {
+        ASSERT_EQ(std::bit_cast<uint64_t>(g[j]), std::bit_cast<uint64_t>(h[j]))
+            << "trial " << trial << " d/dx" << j;
+      }
+    }
+  }
+  EXPECT_GT(fused_somewhere, 100);  // most tapes fuse something
+}
+
+}  // namespace
+}  // namespace lc::runtime
