@@ -75,6 +75,39 @@ std::vector<double> randomPoint(std::mt19937_64& rng, double scale = 2.0) {
   return x;
 }
 
+/// Sums of products in every shape the fusers know (a*b + c, a*b - c, c - a*b, a*b +- c*d) over
+/// a small pool of sin(x_i), `sums` of them, the last the output "f". squares: some products
+/// are squares a*a. reads_between: every third sum puts a read of the pool between its two
+/// products (a factor may be read there). keep_products: every product is also an output, so
+/// none is single-use and none can be fused.
+Tape sumsOfProducts(std::mt19937_64& rng, int sums, bool squares, bool reads_between,
+                    bool keep_products = false) {
+  TapeBuilder t(kVars);
+  std::vector<uint32_t> pool, products;
+  for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
+  auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
+  for (int i = 0; i < sums; ++i) {
+    const uint32_t m1 = squares && i % 3 == 0 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
+    if (reads_between && i % 3 == 1) pool.push_back(t.op(Op::kAdd, pick(), pick()));
+    const uint32_t m2 = squares && i % 4 == 1 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
+    products.push_back(m1);
+    products.push_back(m2);
+    const uint32_t c = pick();
+    switch (i % 5) {
+      case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
+      case 1: pool.push_back(t.op(Op::kSub, m1, c)); break;
+      case 2: pool.push_back(t.op(Op::kSub, c, m2)); break;
+      case 3: pool.push_back(t.op(Op::kAdd, m1, m2)); break;
+      default: pool.push_back(t.op(Op::kSub, m1, m2)); break;
+    }
+  }
+  t.output(pool.back(), "f");
+  if (keep_products) {
+    for (std::size_t k = 0; k < products.size(); ++k) t.output(products[k], "p" + std::to_string(k));
+  }
+  return t.take();
+}
+
 TEST(GradientEvaluator, MatchesCentralFiniteDifferencesOnRandomTapes) {
   std::mt19937_64 rng(1);
   int compared = 0;
@@ -457,24 +490,7 @@ TEST(ValueEvaluator, FusedProductsRoundExactlyLikeSeparateInstructions) {
   // evaluator's values.
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 100; ++trial) {
-    TapeBuilder t(kVars);
-    std::vector<uint32_t> pool;
-    for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
-    auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
-    for (int i = 0; i < 30; ++i) {
-      const uint32_t m1 = i % 3 == 0 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
-      const uint32_t m2 = i % 4 == 1 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
-      const uint32_t c = pick();
-      switch (i % 5) {
-        case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
-        case 1: pool.push_back(t.op(Op::kSub, m1, c)); break;
-        case 2: pool.push_back(t.op(Op::kSub, c, m2)); break;
-        case 3: pool.push_back(t.op(Op::kAdd, m1, m2)); break;
-        default: pool.push_back(t.op(Op::kSub, m1, m2)); break;
-      }
-    }
-    t.output(pool.back(), "f");
-    const Tape tape = t.take();
+    const Tape tape = sumsOfProducts(rng, 30, /*squares=*/true, /*reads_between=*/false);
     ValueEvaluator ve(tape);
     GradientEvaluator ge(tape);
     for (int p = 0; p < 5; ++p) {
@@ -766,34 +782,10 @@ namespace {
 TEST(GradientEvaluator, FusedProductsGiveTheUnfusedBits) {
   int fused_somewhere = 0;
   for (int trial = 0; trial < 150; ++trial) {
+    // The same random tape twice (the same seed), the second with every product kept apart.
     auto build = [trial](bool keep_products) {
       std::mt19937_64 rng(1000 + trial);
-      TapeBuilder t(kVars);
-      std::vector<uint32_t> pool, products;
-      for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
-      auto pick = [&] {
-        return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)];
-      };
-      for (int i = 0; i < 12; ++i) {
-        const uint32_t m1 = t.op(Op::kMul, pick(), pick());
-        if (i % 3 == 1) pool.push_back(t.op(Op::kAdd, pick(), pick()));  // a read in between
-        const uint32_t m2 = t.op(Op::kMul, pick(), pick());
-        products.push_back(m1);
-        products.push_back(m2);
-        const uint32_t c = pick();
-        switch (std::uniform_int_distribution<int>(0, 4)(rng)) {
-          case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
-          case 1: pool.push_back(t.op(Op::kSub, m1, c)); break;
-          case 2: pool.push_back(t.op(Op::kSub, c, m2)); break;
-          case 3: pool.push_back(t.op(Op::kAdd, m1, m2)); break;
-          default: pool.push_back(t.op(Op::kSub, m1, m2)); break;
-        }
-      }
-      t.output(pool.back(), "f");
-      if (keep_products) {
-        for (std::size_t k = 0; k < products.size(); ++k) t.output(products[k], "p" + std::to_string(k));
-      }
-      return t.take();
+      return sumsOfProducts(rng, 12, /*squares=*/false, /*reads_between=*/true, keep_products);
     };
     const Tape fused_tape = build(false), plain_tape = build(true);
     GradientEvaluator fused(fused_tape), plain(plain_tape);
