@@ -18,6 +18,12 @@
 
 namespace lc::runtime {
 
+/// The entry of a 2^bits-entry direct-mapped memo for an argument's bit pattern (Fibonacci
+/// hashing: the top bits of key * 2^64 / phi).
+constexpr std::size_t memoEntry(uint64_t key, unsigned bits) {
+  return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ull) >> (64 - bits));
+}
+
 class SinCosMemo {
  public:
   static constexpr unsigned kBits = 11;  ///< 2048 entries per table (48 KiB)
@@ -27,7 +33,7 @@ class SinCosMemo {
   /// sin(x) and cos(x) as ::sincos gives them, from table `table` (< tables).
   void sincos(std::size_t table, double x, double* s, double* c) {
     const uint64_t key = std::bit_cast<uint64_t>(x);
-    Entry& e = entries_[(table << kBits) + ((key * 0x9e3779b97f4a7c15ull) >> (64 - kBits))];
+    Entry& e = entries_[(table << kBits) + memoEntry(key, kBits)];
     if (e.key != key) {
       ::sincos(x, &e.sin, &e.cos);
       e.key = key;
@@ -59,7 +65,7 @@ struct ThreadMemo {
 
   double operator()(double x) {
     const uint64_t key = std::bit_cast<uint64_t>(x);
-    Entry& e = entries[(key * 0x9e3779b97f4a7c15ull) >> (64 - kBits)];
+    Entry& e = entries[memoEntry(key, kBits)];
     if (e.key != key) {
       e.value = F(x);
       e.key = key;
