@@ -104,6 +104,10 @@ EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_sl
       swap(tape.code.size(), 0);
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
     const Instr& in = tape.code[i];
+    if (in.op == Op::kNeg && !for_gradient && fusible(in.a) && tape.code[writer[in.a]].op == Op::kMul) {
+      skip[writer[in.a]] = 1;  // -(a * b): one step (value programs)
+      continue;
+    }
     if (in.op != Op::kAdd && in.op != Op::kSub) continue;
     bool fa = fusible(in.a), fb = fusible(in.b);
     if (fa && fb && for_gradient) {
@@ -150,6 +154,10 @@ EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_sl
         st = Step{Code::kSinCos, tape.code[s->second].out, in.a, 0, tape.code[c->second].out,
                   sincos_steps++};
       }
+    } else if (in.op == Op::kNeg && in.a < tape.n_slots && writer[in.a] != kNoSlot && skip[writer[in.a]] &&
+               tape.code[writer[in.a]].op == Op::kMul) {
+      const Instr& m = tape.code[writer[in.a]];
+      st = Step{Code::kNegMul, in.out, m.a, m.b, 0, 0};
     } else if (in.op == Op::kAdd || in.op == Op::kSub) {
       const bool fa = fuse_a[i], fb = fuse_b[i];
       auto ma = fa ? factors(in.a) : std::pair<uint32_t, uint32_t>{};

@@ -25,10 +25,25 @@ enum class Code : uint8_t {
   kSubMul,   ///< s[out] = s[c] - s[a] * s[b]
   kDot2,     ///< s[out] = s[a] * s[b] + s[c] * s[d]
   kDot2Sub,  ///< s[out] = s[a] * s[b] - s[c] * s[d]
+  kNegMul,   ///< s[out] = -(s[a] * s[b]) (value programs only)
 };
 static_assert(static_cast<int>(Code::kSinCos) == kOpCount);
 
 constexpr Code codeOf(Op op) { return static_cast<Code>(op); }
+
+/// Slots a step reads: a, then b, c, d (a kVar step reads x[a], a kConst none).
+constexpr int stepOperandCount(Code code) {
+  switch (code) {
+    case Code::kSinCos: return 1;
+    case Code::kMulAdd:
+    case Code::kMulSub:
+    case Code::kSubMul: return 3;
+    case Code::kDot2:
+    case Code::kDot2Sub: return 4;
+    case Code::kNegMul: return 2;
+    default: return operandCount(static_cast<Op>(code));
+  }
+}
 
 struct Step {
   Code op;
@@ -54,7 +69,7 @@ struct EvalProgram {
   uint32_t sincos_steps = 0;  ///< kSinCos steps, numbered 0.. in their d field
 
   /// Which products are fused into the sums that read them: kValue every single-use product
-  /// and square; kGradient single-use products whose reverse-sweep contributions then come in
+  /// and square (and a single-use product into the negation that reads it); kGradient single-use products whose reverse-sweep contributions then come in
   /// the same order (the same bits: see eval_program.cc); kNone none.
   enum class Fusion : uint8_t { kNone, kValue, kGradient };
   EvalProgram(const Tape& tape, Fusion fusion);

@@ -63,7 +63,7 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
                            (n < 2 || std::isfinite(s[in.b])) && (n < 3 || std::isfinite(s[in.c]));
     if (finite_in) {
       // Operands in the op's domain (ir/op_table.h): the non-finite result is an overflow.
-      return {false, i,
+      return {i, false,
               inDomain(in.op, n > 0 ? s[in.a] : 0.0, n > 1 ? s[in.b] : 0.0, static_cast<int32_t>(in.b))};
     }
   }
@@ -78,69 +78,83 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
 ValueEvaluator::ValueEvaluator(const Tape& tape)
     : tape_(tape),
       program_(tape, EvalProgram::Fusion::kValue),
+      threaded_(threadProgram(program_, tape.n_slots)),
       slots_(program_.init_slots),
       live_(tape.n_slots, 0) {}
 
 void ValueEvaluator::run(const double* x) { memo_ ? sweep<true>(x) : sweep<false>(x); }
 
-// kMemo: sincos from memo_ (a template parameter, not a test per step: without a memo the
-// sweep is the plain one).
+#ifndef __GNUC__
+#error "ValueEvaluator::sweep needs labels as values and computed goto (GCC, Clang)"
+#endif
+
+// Threaded code (runtime/eval/threaded_program.h): every handler ends in a jump to the next
+// step's. kMemo: sincos from memo_ (a template parameter, not a test per step: without a memo
+// the sweep is the plain one).
 template <bool kMemo>
 void ValueEvaluator::sweep(const double* __restrict x) {
   double* __restrict s = slots_.data();
   for (const EvalProgram::VarLoad& v : program_.var_loads) s[v.slot] = x[v.var];
-  for (const Step& in : program_.code) {
-    switch (in.op) {
-      case Code::kVar: s[in.out] = x[in.a]; break;
-      case Code::kMulAdd: s[in.out] = s[in.a] * s[in.b] + s[in.c]; break;
-      case Code::kMulSub: s[in.out] = s[in.a] * s[in.b] - s[in.c]; break;
-      case Code::kSubMul: s[in.out] = s[in.c] - s[in.a] * s[in.b]; break;
-      case Code::kDot2: s[in.out] = s[in.a] * s[in.b] + s[in.c] * s[in.d]; break;
-      case Code::kDot2Sub: s[in.out] = s[in.a] * s[in.b] - s[in.c] * s[in.d]; break;
-      case Code::kSinCos:
-        if constexpr (kMemo) {
-          memo_->sincos(in.d, s[in.a], &s[in.out], &s[in.c]);
-        } else {
-          ::sincos(s[in.a], &s[in.out], &s[in.c]);
-        }
-        break;
-      case Code::kAdd: s[in.out] = s[in.a] + s[in.b]; break;
-      case Code::kSub: s[in.out] = s[in.a] - s[in.b]; break;
-      case Code::kMul: s[in.out] = s[in.a] * s[in.b]; break;
-      case Code::kDiv: s[in.out] = s[in.a] / s[in.b]; break;
-      case Code::kNeg: s[in.out] = -s[in.a]; break;
-      case Code::kSqr: s[in.out] = s[in.a] * s[in.a]; break;
-      case Code::kSqrt: s[in.out] = std::sqrt(s[in.a]); break;
-      case Code::kSin: s[in.out] = std::sin(s[in.a]); break;
-      case Code::kCos: s[in.out] = std::cos(s[in.a]); break;
-      case Code::kPowInt:
-      case Code::kPow:
-      case Code::kExp:
-      case Code::kLog:
-      case Code::kTan:
-      case Code::kAsin:
-      case Code::kAcos:
-      case Code::kAtan:
-      case Code::kAtan2:
-      case Code::kAbs:
-      case Code::kMin:
-      case Code::kMax:
-      case Code::kSelect:
-      case Code::kGate: {
-        // The rarer operations share applyOp with the reference sweep and the folder.
-        const Op op = static_cast<Op>(in.op);
-        const int n = operandCount(op);
-        s[in.out] = applyOp(op, s[in.a], n > 1 ? s[in.b] : 0.0, n > 2 ? s[in.c] : 0.0, in.b);
-        break;
-      }
-      case Code::kConst: break;  // pre-loaded into the slot image, never a step
-    }
+  const ThreadedStep* in = threaded_.data();
+  double acc = 0;  // the register: the previous step's value, if its handler keeps it
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"  // labels as values and computed goto (GCC, Clang)
+#define LC_JUMP_LABELS(code, value) &&L##code, &&L##code##A, &&L##code##B, &&L##code##C, &&L##code##D,
+  static void* const kJump[] = {LC_REGISTER_CODES(LC_JUMP_LABELS) &&LOther, &&LSinCosS,
+                                &&LSinCosC, &&LVar, &&LEnd};
+#undef LC_JUMP_LABELS
+#define LC_NEXT \
+  ++in;         \
+  goto* kJump[in->handler]
+#define LC_KEEP(v)  \
+  acc = (v);        \
+  s[in->out] = acc; \
+  LC_NEXT
+#define LC_HANDLERS(code, value)                                    \
+  L##code : LC_KEEP(value(s[in->a], s[in->b], s[in->c], s[in->d])); \
+  L##code##A : LC_KEEP(value(acc, s[in->b], s[in->c], s[in->d]));   \
+  L##code##B : LC_KEEP(value(s[in->a], acc, s[in->c], s[in->d]));   \
+  L##code##C : LC_KEEP(value(s[in->a], s[in->b], acc, s[in->d]));   \
+  L##code##D : LC_KEEP(value(s[in->a], s[in->b], s[in->c], acc));
+  goto* kJump[in->handler];
+  LC_REGISTER_CODES(LC_HANDLERS)
+LOther : {
+  // The rarer operations share applyOp with the reference sweep and the folder.
+  const Op op = static_cast<Op>(in->op);
+  const int n = operandCount(op);
+  LC_KEEP(applyOp(op, s[in->a], n > 1 ? s[in->b] : 0.0, n > 2 ? s[in->c] : 0.0, in->b));
+}
+#define LC_SINCOS(result)                                   \
+  {                                                         \
+    double sn, cs;                                          \
+    if constexpr (kMemo) {                                  \
+      memo_->sincos(in->d, s[in->a], &sn, &cs);             \
+    } else {                                                \
+      ::sincos(s[in->a], &sn, &cs);                         \
+    }                                                       \
+    s[in->out] = sn;                                        \
+    s[in->c] = cs;                                          \
+    acc = result;                                           \
+    LC_NEXT;                                                \
   }
+LSinCosS:
+  LC_SINCOS(sn)
+LSinCosC:
+  LC_SINCOS(cs)
+LVar:
+  s[in->out] = x[in->a];
+  LC_NEXT;
+LEnd:
+  return;
+#undef LC_SINCOS
+#undef LC_HANDLERS
+#undef LC_KEEP
+#undef LC_NEXT
+#pragma GCC diagnostic pop
 }
 
-// run() for kLanes points at once: the same switch, each case applied lane by lane. (run()
-// keeps its own copy: as this loop's one-lane case it measured 6% slower per point, 124 ->
-// 132 ns on the Puma util tape, bench/run_tape_bench.sh.)
+// run() for kLanes points at once: a switch over the program's steps (in the tape's order),
+// each case applied lane by lane, so a step's dispatch is paid once per kLanes points.
 void ValueEvaluator::runLanes(const double* const* x) {
   memo_ ? sweepLanes<true>(x) : sweepLanes<false>(x);
 }
@@ -184,6 +198,11 @@ void ValueEvaluator::sweepLanes(const double* const* x) {
       case Code::kDot2Sub: {
         const double *b = at(in.b), *c = at(in.c), *d = at(in.d);
         for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] - c[l] * d[l];
+        break;
+      }
+      case Code::kNegMul: {
+        const double* b = at(in.b);
+        for (std::size_t l = 0; l < L; ++l) o[l] = -(a[l] * b[l]);
         break;
       }
       case Code::kSinCos: {
@@ -276,7 +295,11 @@ void ValueEvaluator::evalEach(std::span<const double> xs, std::size_t n_points,
 }
 
 EvalStatus ValueEvaluator::status(const double* x) {
-  if (!anyNonFinite(slots_.data(), program_.check_slots)) return {};
+  if (!anyNonFinite(slots_.data(), program_.check_slots)) [[likely]] return {};
+  return badStatus(x);
+}
+
+EvalStatus ValueEvaluator::badStatus(const double* x) {
   return locateBadInstruction(tape_, slots_.data(), x, tape_.outputs, live_);
 }
 
@@ -321,7 +344,8 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
   }
   const double a = s[in.a];
   switch (in.op) {
-    case Code::kConst:  // pre-loaded, never a step
+    case Code::kConst:   // pre-loaded, never a step
+    case Code::kNegMul:  // value programs only
     case Code::kVar: break;  // above
     // Fused products (EvalProgram::Fusion::kGradient): the reverse sweep reads the factors'
     // slots, so no partials are kept.
@@ -519,7 +543,9 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
         adj[in.d] += s[in.c] * h;
         break;
       }
-      case Code::kConst: break;  // pre-loaded, never a step
+      case Code::kConst:   // pre-loaded, never a step
+      case Code::kNegMul:  // value programs only
+        break;
     }
   }
   // The variables' adjoints are final once every later step is swept; added in reverse tape

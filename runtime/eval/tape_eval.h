@@ -9,6 +9,7 @@
 #include "runtime/eval/eval_program.h"
 #include "runtime/eval/interval.h"
 #include "runtime/eval/sincos_memo.h"
+#include "runtime/eval/threaded_program.h"
 #include "ir/tape.h"
 
 namespace lc::runtime {
@@ -18,8 +19,8 @@ namespace lc::runtime {
 /// diagnostic. kGate's -inf is a value, not an error, and so is anything computed only for the
 /// branch a select or gate does not take at this point.
 struct EvalStatus {
-  bool ok = true;
   uint32_t bad_instr = 0;  ///< valid when !ok
+  bool ok = true;
   /// Valid when !ok: the bad instruction's operands lie in its domain, so its non-finite
   /// result is a double overflow (a real number too large for a double, e.g. 1e308 * 10),
   /// not an undefined value. Such a point is no evidence about the task either way.
@@ -58,9 +59,13 @@ class ValueEvaluator {
   template <bool kMemo>
   void sweepLanes(const double* const* x);
   EvalStatus status(const double* x);
+  /// status() once a check slot is not finite: out of line, which keeps eval()'s own code
+  /// (and its prologue) small: 1.24-1.27x -> 1.20-1.22x the hand-written C++ (tape bench).
+  [[gnu::noinline]] EvalStatus badStatus(const double* x);
 
   const Tape& tape_;
   EvalProgram program_;
+  std::vector<ThreadedStep> threaded_;  ///< program_ as threaded code, for sweep()
   std::vector<double> slots_;
   std::vector<double> lanes_;  ///< n_slots * kLanes: slot k of lane l at k * kLanes + l
   std::vector<char> live_;  ///< status check scratch

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "ir/scalar_ops.h"
+#include "runtime/eval/threaded_program.h"
 #include "tests/runtime/tape_builder.h"
 
 namespace lc::runtime {
@@ -502,6 +505,120 @@ TEST(ValueEvaluator, FusedProductsRoundExactlyLikeSeparateInstructions) {
       EXPECT_EQ(std::bit_cast<uint64_t>(v), std::bit_cast<uint64_t>(w));
     }
   }
+}
+
+/// The tape's values at x by the reference semantics: every instruction in tape order,
+/// unfused (ir/scalar_ops.h), as the status check's reference sweep computes them.
+std::vector<double> referenceSlots(const Tape& tape, const std::vector<double>& x) {
+  std::vector<double> s(tape.n_slots, 0.0);
+  for (const Instr& in : tape.code) {
+    const int n = operandCount(in.op);
+    const double a = n > 0 ? s[in.a] : in.op == Op::kVar ? x[in.a] : tape.constants[in.a];
+    s[in.out] = applyOp(in.op, a, n > 1 ? s[in.b] : 0.0, n > 2 ? s[in.c] : 0.0, in.b);
+  }
+  return s;
+}
+
+/// Negated single-use products -(a * b) (fused into one value step), among products that are
+/// read twice (not fused), over sin(x_i), summed into the output "f".
+Tape negatedProducts(std::mt19937_64& rng, int n) {
+  TapeBuilder t(kVars);
+  std::vector<uint32_t> pool;
+  for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
+  auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
+  uint32_t sum = pick();
+  for (int i = 0; i < n; ++i) {
+    const uint32_t m = t.op(Op::kMul, pick(), pick());
+    const uint32_t r = t.op(Op::kNeg, m);
+    if (i % 3 == 2) pool.push_back(t.op(Op::kAdd, m, pick()));  // m read twice: kept apart
+    pool.push_back(r);
+    sum = t.op(i % 2 ? Op::kSub : Op::kAdd, sum, r);
+  }
+  t.output(sum, "f");
+  return t.take();
+}
+
+/// Random tapes of every kind the tests build: mixed operations, sums of products, negated
+/// products.
+std::vector<Tape> threadingTapes(std::mt19937_64& rng) {
+  std::vector<Tape> tapes;
+  for (int k = 0; k < 20; ++k) tapes.push_back(negatedProducts(rng, 12));
+  for (int k = 0; k < 40; ++k) tapes.push_back(randomTape(rng, 30, /*smooth=*/k % 2 == 0));
+  for (int k = 0; k < 40; ++k) {
+    tapes.push_back(sumsOfProducts(rng, 20, /*squares=*/k % 2 == 0, /*reads_between=*/k % 3 == 0));
+  }
+  return tapes;
+}
+
+// The threaded order runs every step once, after the steps whose slots it reads, and a
+// handler takes an operand from the register only where the previous step left that very
+// slot there.
+TEST(ThreadedProgram, EveryStepFollowsWhatItReadsAndTheRegisterHoldsWhatItReads) {
+  std::mt19937_64 rng(21);
+  int from_register = 0, moved = 0;
+  for (const Tape& tape : threadingTapes(rng)) {
+    const EvalProgram program(tape, EvalProgram::Fusion::kValue);
+    const std::vector<ThreadedStep> threaded = threadProgram(program, tape.n_slots);
+    ASSERT_EQ(threaded.size(), program.code.size() + 1);
+    EXPECT_EQ(threaded.back().handler, kHEnd);
+    std::vector<char> written(tape.n_slots, 0);  // constants and variables are there first
+    for (const Instr& in : tape.code) {
+      if (in.op == Op::kConst || in.op == Op::kVar) written[in.out] = 1;
+    }
+    std::vector<uint32_t> outs, program_outs;
+    uint32_t in_register = EvalProgram::kNoSlot;
+    for (std::size_t k = 0; k + 1 < threaded.size(); ++k) {
+      const ThreadedStep& st = threaded[k];
+      const uint32_t operands[4] = {st.a, st.b, st.c, st.d};
+      const int n = stepOperandCount(st.op);
+      for (int i = 0; i < n; ++i) EXPECT_TRUE(written[operands[i]]) << "step " << k << " operand " << i;
+      const bool register_code = st.handler < kHOther;
+      const int variant = register_code ? st.handler % 5 : 0;  // 0: slots; 1..4: a..d
+      if (variant > 0) {
+        ASSERT_LE(variant, n);
+        EXPECT_EQ(operands[variant - 1], in_register) << "step " << k;
+        ++from_register;
+      }
+      written[st.out] = 1;
+      if (st.op == Code::kSinCos) written[st.c] = 1;
+      outs.push_back(st.out);
+      program_outs.push_back(program.code[k].out);
+      moved += st.out != program.code[k].out;
+      in_register = st.handler < kHSinCosC    ? st.out  // register codes, the rarer ops, sine
+                    : st.handler == kHSinCosC ? st.c
+                                              : EvalProgram::kNoSlot;
+    }
+    std::sort(outs.begin(), outs.end());
+    std::sort(program_outs.begin(), program_outs.end());
+    EXPECT_EQ(outs, program_outs);
+  }
+  // The test covers what it checks: operands from the register, and reordered steps.
+  EXPECT_GT(from_register, 500);
+  EXPECT_GT(moved, 50);
+}
+
+// The threaded sweep (register operands, reordered steps, fused products) gives the bits of
+// the tape's instructions run one by one in tape order, signed zeros included (x = 0, pi).
+TEST(ValueEvaluator, ThreadedSweepGivesTheBitsOfTheInstructionsInTapeOrder) {
+  std::mt19937_64 rng(22);
+  int neg_products = 0;
+  for (const Tape& tape : threadingTapes(rng)) {
+    for (const Step& st : EvalProgram(tape, EvalProgram::Fusion::kValue).code) {
+      neg_products += st.op == Code::kNegMul;
+    }
+    ValueEvaluator ve(tape);
+    for (int p = 0; p < 10; ++p) {
+      std::vector<double> x = randomPoint(rng, p < 4 ? 2.0 : 40.0);
+      if (p >= 8) x[rng() % kVars] = p == 8 ? 0.0 : M_PI;
+      const std::vector<double> ref = referenceSlots(tape, x);
+      std::vector<double> out(tape.outputs.size());
+      ve.eval(x, out);
+      for (std::size_t k = 0; k < out.size(); ++k) {
+        EXPECT_EQ(std::bit_cast<uint64_t>(out[k]), std::bit_cast<uint64_t>(ref[tape.outputs[k]]));
+      }
+    }
+  }
+  EXPECT_GT(neg_products, 100);
 }
 
 TEST(ValueEvaluator, TheBranchNotTakenMayBeUndefined) {
