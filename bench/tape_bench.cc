@@ -1,7 +1,8 @@
 // Tape evaluation vs hand-written C++ (issue 2 benchmark): the Puma 560 util tape, value and
 // value + gradient, against a hand-written standard-DH forward kinematics with the proximity
 // of eq. 13 and an analytic gradient, on the same random points. Prints ns per evaluation and
-// the ratios tape / hand-written (targets: <= 2.0 value, <= 2.5 with gradient).
+// the ratios tape / hand-written (targets: <= 2.0 value, <= 2.5 with gradient; issue 13: <= 1.25
+// value one point at a time, <= 1.4 with gradient).
 
 #include <algorithm>
 #include <array>
@@ -291,12 +292,12 @@ int main(int argc, char** argv) {
   sink = acc;
   (void)sink;
   std::printf("%-34s %10s %10s %8s\n", "", "tape ns", "hand ns", "ratio");
-  std::printf("%-34s %10.1f %10.1f %8.2f  (target <= 2.0)\n", "value (eval, with status)", tape_v,
+  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.0 issue 2, <= 1.25 issue 13)\n", "value (eval, with status)", tape_v,
               hand_v, tape_v / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalBatch)", tape_b, hand_v, tape_b / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalEach, with status)", tape_e, hand_v,
               tape_e / hand_v);
-  std::printf("%-34s %10.1f %10.1f %8.2f  (target <= 2.5)\n", "value + gradient", tape_g, hand_g,
+  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.5 issue 2, <= 1.4 issue 13)\n", "value + gradient", tape_g, hand_g,
               tape_g / hand_g);
   std::printf("\ninterval enclosures of util over boxes (mean widths over %zu boxes)\n", kBoxes);
   std::printf("%-12s %10s %10s %10s %10s %10s %10s %10s\n", "box", "natural", "meanValue",
