@@ -47,6 +47,7 @@ EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_sl
   const bool fuse_arithmetic = fusion != Fusion::kNone;
   const bool for_gradient = fusion == Fusion::kGradient;
   const bool ssa = allSlotsWrittenOnce(tape);
+  single_assignment = ssa;
   std::vector<uint32_t> writer(tape.n_slots, kNoSlot);
   for (uint32_t i = 0; i < tape.code.size(); ++i) writer[tape.code[i].out] = i;
   const std::vector<uint32_t> uses = useCounts(tape);

@@ -67,6 +67,8 @@ struct EvalProgram {
   /// min(NaN, x), exp(-inf), ...) and the outputs.
   std::vector<uint32_t> check_slots;
   uint32_t sincos_steps = 0;  ///< kSinCos steps, numbered 0.. in their d field
+  /// Every slot of the tape is written once: steps may then be reordered (threaded_program.h).
+  bool single_assignment = false;
 
   /// Which products are fused into the sums that read them: kValue every single-use product
   /// and square (and a single-use product into the negation that reads it); kGradient single-use products whose reverse-sweep contributions then come in

@@ -98,7 +98,10 @@ uint8_t handlerOf(const Step& st, std::size_t in_register) {
 }  // namespace
 
 std::vector<ThreadedStep> threadProgram(const EvalProgram& program, uint32_t n_slots) {
-  const std::vector<Step> order = chainOrder(program.code, n_slots);
+  // Reordered only where every slot is written once (a slot written twice would make an order
+  // of its readers and writers matter that the schedule does not track).
+  const std::vector<Step> order =
+      program.single_assignment ? chainOrder(program.code, n_slots) : program.code;
   std::vector<ThreadedStep> threaded;
   threaded.reserve(order.size() + 1);
   std::size_t in_register = kNone;  // the slot the register holds after the previous step

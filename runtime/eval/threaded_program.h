@@ -73,7 +73,8 @@ struct ThreadedStep {
 };
 
 /// The program's steps in threaded order with their handlers, then a kHEnd step. Every step
-/// comes after the steps whose slots it reads.
+/// comes after the steps whose slots it reads; a program whose tape writes a slot twice keeps
+/// its order.
 std::vector<ThreadedStep> threadProgram(const EvalProgram& program, uint32_t n_slots);
 
 }  // namespace lc::runtime

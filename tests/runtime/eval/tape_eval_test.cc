@@ -621,6 +621,32 @@ TEST(ValueEvaluator, ThreadedSweepGivesTheBitsOfTheInstructionsInTapeOrder) {
   EXPECT_GT(neg_products, 100);
 }
 
+// A tape that writes a slot twice (not what the front end emits, but a tape the evaluators
+// accept) keeps its order, and the register still holds what the previous step wrote.
+TEST(ValueEvaluator, ATapeThatWritesASlotTwiceKeepsItsOrder) {
+  // sin x + sin x overwrites the slot of cos x, which x * cos x reads first: scheduled behind
+  // the sine it reads, the sum would come before both.
+  Tape tape;
+  tape.n_vars = 1;
+  tape.n_slots = 4;
+  tape.code = {{Op::kVar, 0, 0, 0, 0}, {Op::kSin, 1, 0, 0, 0}, {Op::kCos, 2, 0, 0, 0},
+               {Op::kMul, 3, 0, 2, 0}, {Op::kAdd, 2, 1, 1, 0}};
+  tape.outputs = {3, 2};
+  tape.output_names = {"f", "g"};
+  const EvalProgram program(tape, EvalProgram::Fusion::kValue);
+  EXPECT_FALSE(program.single_assignment);
+  const std::vector<ThreadedStep> threaded = threadProgram(program, tape.n_slots);
+  ASSERT_EQ(threaded.size(), program.code.size() + 1);
+  for (std::size_t k = 0; k < program.code.size(); ++k) EXPECT_EQ(threaded[k].out, program.code[k].out);
+  ValueEvaluator ve(tape);
+  for (double x : {0.3, -1.7, 2.5}) {
+    double out[2];
+    ve.eval(std::vector<double>{x}, out);
+    EXPECT_EQ(std::bit_cast<uint64_t>(out[0]), std::bit_cast<uint64_t>(x * std::cos(x)));
+    EXPECT_EQ(std::bit_cast<uint64_t>(out[1]), std::bit_cast<uint64_t>(std::sin(x) + std::sin(x)));
+  }
+}
+
 TEST(ValueEvaluator, TheBranchNotTakenMayBeUndefined) {
   // if x <= 0 then sqrt(-x) else sqrt(x): one sqrt is NaN at every x != 0, never an error;
   // likewise log(-x) under a gate x <= 0 that fails. min propagates NaN, so min(sqrt(x), 5)
