@@ -98,15 +98,17 @@ EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_sl
     }
     return true;
   };
-  // Which operands of each add/sub are fused. Both products of a sum: their contributions are
-  // added a's then b's, which is the original order if a's product is the later one or the
-  // two share no factor; an add swaps its operands to make it so (a + b is b + a).
+  // Which operands of each add/sub (and of each negation) are fused. Both products of a sum:
+  // their contributions are added a's then b's, which is the original order if a's product is
+  // the later one or the two share no factor; an add swaps its operands to make it so
+  // (a + b is b + a).
   std::vector<char> skip(tape.code.size(), 0), fuse_a(tape.code.size(), 0), fuse_b(tape.code.size(), 0),
       swap(tape.code.size(), 0);
   for (uint32_t i = 0; i < tape.code.size(); ++i) {
     const Instr& in = tape.code[i];
     if (in.op == Op::kNeg && !for_gradient && fusible(in.a) && tape.code[writer[in.a]].op == Op::kMul) {
-      skip[writer[in.a]] = 1;  // -(a * b): one step (value programs)
+      fuse_a[i] = 1;  // -(a * b): one step (value programs)
+      skip[writer[in.a]] = 1;
       continue;
     }
     if (in.op != Op::kAdd && in.op != Op::kSub) continue;
@@ -155,10 +157,9 @@ EvalProgram::EvalProgram(const Tape& tape, Fusion fusion) : init_slots(tape.n_sl
         st = Step{Code::kSinCos, tape.code[s->second].out, in.a, 0, tape.code[c->second].out,
                   sincos_steps++};
       }
-    } else if (in.op == Op::kNeg && in.a < tape.n_slots && writer[in.a] != kNoSlot && skip[writer[in.a]] &&
-               tape.code[writer[in.a]].op == Op::kMul) {
-      const Instr& m = tape.code[writer[in.a]];
-      st = Step{Code::kNegMul, in.out, m.a, m.b, 0, 0};
+    } else if (in.op == Op::kNeg && fuse_a[i]) {
+      const auto [f1, f2] = factors(in.a);
+      st = Step{Code::kNegMul, in.out, f1, f2, 0, 0};
     } else if (in.op == Op::kAdd || in.op == Op::kSub) {
       const bool fa = fuse_a[i], fb = fuse_b[i];
       auto ma = fa ? factors(in.a) : std::pair<uint32_t, uint32_t>{};

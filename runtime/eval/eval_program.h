@@ -71,8 +71,9 @@ struct EvalProgram {
   bool single_assignment = false;
 
   /// Which products are fused into the sums that read them: kValue every single-use product
-  /// and square (and a single-use product into the negation that reads it); kGradient single-use products whose reverse-sweep contributions then come in
-  /// the same order (the same bits: see eval_program.cc); kNone none.
+  /// and square (and a single-use product into the negation that reads it); kGradient
+  /// single-use products whose reverse-sweep contributions then come in the same order (the
+  /// same bits: see eval_program.cc); kNone none.
   enum class Fusion : uint8_t { kNone, kValue, kGradient };
   EvalProgram(const Tape& tape, Fusion fusion);
 };
