@@ -147,12 +147,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   set(lc_wrestrict_false_positive  # target|file
       lc_ir|ir/tape.cc lc_lang|lang/ast_dump.cc lc_lang|lang/lower_faults.cc
       lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc
-      lcrun_cli|src/trajectory_report.cc lcrun_cli|src/query_answer.cc)
+      lcrun_cli|src/report/trajectory_report.cc lcrun_cli|src/report/query_answer.cc)
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
          lang_tests|tests/lang/docs_test.cc
          runtime_optim_tests|tests/runtime/optim/extremum_test.cc
-         src_e2e_tests|tests/src/recovery_e2e_test.cc src_tests|tests/src/slice_svg_test.cc)
+         src_e2e_tests|tests/src/e2e/recovery_e2e_test.cc src_svg_tests|tests/src/svg/slice_svg_test.cc)
   endif()
   foreach(entry ${lc_wrestrict_false_positive})
     string(REPLACE "|" ";" parts "${entry}")

@@ -159,7 +159,7 @@ struct ReportSpec {
   /// Millimetres per unit of utility (d_max for the paper's proximity, eq. 13): "mm" figures.
   double distance_scale_mm = std::numeric_limits<double>::quiet_NaN();
   /// The experiment the spec says it reproduces; the reports check the spec against it before
-  /// they put its published figures beside the run's (src/paper_experiment.h).
+  /// they put its published figures beside the run's (src/report/paper_experiment.h).
   Reproduction reproduces = Reproduction::kNone;
   std::string reproduces_where;  ///< "file:line:col" of the declaration
 };

@@ -52,7 +52,7 @@ struct CompileResult {
   std::map<std::string, ExtremumAnswer> computed;
   /// With a robot: the origins of frame(q, k), k = 0 (base) .. robot joints (the last is
   /// position(q)), outputs "frame[k].x/y/z" (mm), variables q as in spec.tape (no t). Kept apart
-  /// from spec.tape (the stages never evaluate it): the program's arm picture (src/arm_svg.h)
+  /// from spec.tape (the stages never evaluate it): the program's arm picture (src/svg/arm_svg.h)
   /// draws the stick figure from it. No outputs without a robot.
   runtime::Tape frames_tape;
   bool ok() const { return !diags.hasErrors(); }

@@ -27,15 +27,15 @@
 
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
-#include "src/cells_csv.h"
-#include "src/compile_spec.h"
-#include "src/output_folder.h"
-#include "src/paths_report.h"
-#include "src/pipeline.h"
-#include "src/query_answer.h"
-#include "src/report_time.h"
-#include "src/spec_eval.h"
-#include "src/terminal.h"
+#include "src/report/cells_csv.h"
+#include "src/pipeline/compile_spec.h"
+#include "src/io/output_folder.h"
+#include "src/report/paths_report.h"
+#include "src/pipeline/pipeline.h"
+#include "src/report/query_answer.h"
+#include "src/report/report_time.h"
+#include "src/report/spec_eval.h"
+#include "src/pipeline/terminal.h"
 
 namespace py = pybind11;
 using namespace pybind11::literals;

@@ -1,6 +1,7 @@
 # The lcrun program: command line, pipeline driver, reports.
-file(GLOB LCRUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(REMOVE_ITEM LCRUN_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
+file(GLOB LCRUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/report/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/svg/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cc)
 add_library(lcrun_cli STATIC ${LCRUN_SOURCES})
 target_include_directories(lcrun_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime nlohmann_json::nlohmann_json
@@ -8,7 +9,7 @@ target_link_libraries(lcrun_cli PUBLIC lc_lang lc_runtime nlohmann_json::nlohman
                       PRIVATE CLI11::CLI11 lc_warnings)
 # The command line, the reports and the output folder: none of it is where a run spends its
 # time (that is runtime/), and GCC's -O3 is a third of these files' compile time (e.g.
-# src/command_line.cc 11.6 s at -O3, 7.3 s at -O1; src/output_folder.cc 8.1 s, 5.5 s).
+# src/cli/command_line.cc 11.6 s at -O3, 7.3 s at -O1; src/io/output_folder.cc 8.1 s, 5.5 s).
 target_compile_options(lcrun_cli PRIVATE $<$<CONFIG:Release>:-O1>)
 lc_precompile(lcrun_cli <nlohmann/json.hpp> <filesystem> <string> <vector> <fmt/core.h>)
 # generated/lc_version.h: the version and the commit the tree is at when lcrun is built.

@@ -8,13 +8,13 @@
 // Under an MPI launcher (mpirun -n K lcrun SPEC) every rank runs this main; the decomposition
 // is shared among them and rank 0 reports (src/mpi/mpi_job.h, docs/scaling.md).
 
-#include "src/command_line.h"
-#include "src/job.h"
+#include "src/cli/command_line.h"
+#include "src/pipeline/job.h"
 #ifdef LC_HAVE_MPI
 #include "src/mpi/mpi_job.h"
 #endif
 
-// The command line and its subcommands: src/command_line.cc; each subcommand: src/cmd_<name>.cc.
+// The command line and its subcommands: src/cli/command_line.cc; each subcommand: src/cmd_<name>.cc.
 int main(int argc, char** argv) {
 #ifdef LC_HAVE_MPI
   if (lc::cli::launchedByMpiLauncher()) {

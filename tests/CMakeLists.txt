@@ -15,29 +15,23 @@ set(lc_test_libs_runtime_recovery lc_recovery)
 set(lc_test_libs_runtime_paths lc_paths)
 # The time stage's tests compile small specs (consistency with the time-free run).
 set(lc_test_libs_runtime_time lc_time lc_lang)
-set(lc_test_libs_src lcrun_cli)
+set(lc_test_libs_src_svg lcrun_cli)
+set(lc_test_libs_src_report lcrun_cli)
 # The gtest binaries, one per folder (fuzz_replay in fuzz/ too), have the ctest label `unit`,
 # except the end-to-end tests of tests/src (the ones that run the lcrun program: *_e2e_test.cc
 # and check_eval_cli_test.cc): one more binary, src_e2e_tests, label `e2e`. `unit_tests` builds
 # them all; `in_process_tests` all but src_e2e_tests. scripts/test.sh builds only
 # `in_process_tests` and lcrun in the sanitizer tree and runs the Release tree's src_e2e_tests
-# against that sanitized lcrun (LC_TEST_LCRUN, tests/src/lcrun_process.h): the drivers need no
+# against that sanitized lcrun (LC_TEST_LCRUN, tests/src/e2e/lcrun_process.h): the drivers need no
 # sanitizer of their own, and compiling them again cost ~6 CPU-minutes.
 add_custom_target(in_process_tests)
 add_custom_target(unit_tests)
 add_dependencies(unit_tests in_process_tests)
-file(GLOB tests_src_e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*_e2e_test.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/check_eval_cli_test.cc)
 set(lc_test_libs_src_e2e lcrun_cli)
 foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
-        runtime/paths runtime/time src src_e2e)
+        runtime/paths runtime/time src/svg src/report src/e2e)
   string(REPLACE "/" "_" name ${dir})
-  if(NOT dir STREQUAL "src_e2e")
-    file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
-  endif()
-  if(dir STREQUAL "src")
-    list(REMOVE_ITEM tests_src ${tests_src_e2e})
-  endif()
+  file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   if(tests_${name})
     add_executable(${name}_tests ${tests_${name}})
     target_link_libraries(${name}_tests PRIVATE ${lc_test_libs_${name}} GTest::gtest_main
@@ -48,12 +42,12 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     # The test code of these folders does no heavy computing of its own (it compiles specs or
     # runs the lcrun program; the libraries it tests keep the build's flags), and its gtest
     # bodies are the slowest files to optimise: -O1 halves their compile time (GCC 12,
-    # tests/src/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
+    # tests/src/e2e/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
     # folders' tests keep the build's level: their brute-force oracles are hot loops.
     # One precompiled header per group of test binaries compiled with the same flags (a PCH is
     # used only with the flags it was made with): building it costs about 4 s, as much as it
     # saves in three files. Each group uses its first binary's.
-    if(dir MATCHES "^(ir|lang|src|src_e2e)$")
+    if(dir MATCHES "^(ir|lang|src/.*)$")
       target_compile_options(${name}_tests PRIVATE -O1)
       set(pch_group o1)
     else()
@@ -72,7 +66,7 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     if(dir MATCHES "^src")
       add_dependencies(${name}_tests lcrun)
     endif()
-    if(dir STREQUAL "src_e2e")
+    if(dir STREQUAL "src/e2e")
       add_dependencies(unit_tests ${name}_tests)
       set(labels e2e)
     else()
@@ -95,7 +89,7 @@ foreach(f ${LC_TEST_CMAKE})
   include(${f})
 endforeach()
 
-# lcrun as an MPI program (tests/src/mpi_e2e_test.cc): only when it is built with MPI.
+# lcrun as an MPI program (tests/src/e2e/mpi_e2e_test.cc): only when it is built with MPI.
 if(TARGET lcrun_mpi AND TARGET src_e2e_tests)
   target_compile_definitions(src_e2e_tests PRIVATE LC_TEST_MPI=1
                              LC_MPIEXEC="${MPIEXEC_EXECUTABLE}")

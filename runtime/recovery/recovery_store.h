@@ -7,7 +7,7 @@
 // FNV-1a 64 checksum. Loading validates everything and never recomputes anything.
 //
 // The runtime does not write files: encodeRecoveryStore returns the bytes, and the program
-// writes them atomically (src/atomic_file.h).
+// writes them atomically (src/io/atomic_file.h).
 
 #include <cstdint>
 #include <string>

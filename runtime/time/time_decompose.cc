@@ -288,7 +288,7 @@ StageResult classifyAll(const CompiledSpec& spec, const Formula& formula, const 
                         const RunControl& control, const char* stage,
                         std::vector<CellStatus>* out, std::vector<ThreadTally>* tallies) {
   const Plan plan(formula);
-  // The other ranks stop after this pass (src/job.h): its results go to the root only.
+  // The other ranks stop after this pass (src/pipeline/job.h): its results go to the root only.
   const PassShape pass{stage, shape.qCells(), kChunkQCells, /*to_every_rank=*/false};
   out->assign(shape.size(), CellStatus::kOutside);
   tallies->assign(static_cast<std::size_t>(pass.chunks()), ThreadTally{});

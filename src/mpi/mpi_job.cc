@@ -19,8 +19,8 @@
 
 #include "runtime/exec/bytes.h"
 #include "runtime/exec/work_pool.h"
-#include "src/exit_codes.h"
-#include "src/terminal.h"
+#include "src/pipeline/exit_codes.h"
+#include "src/pipeline/terminal.h"
 
 namespace lc::cli {
 

@@ -17,7 +17,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "src/job.h"
+#include "src/pipeline/job.h"
 
 namespace lc::cli {
 

@@ -1,0 +1,22 @@
+#pragma once
+// Values typed on the command line: number lists (--at), memory sizes (--max-memory). (The
+// CLI11 checks of single options are in src/cli/command_line.cc.)
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lc::cli {
+
+/// Parses "A,B,C" (numbers, optional spaces). False with *error on anything else.
+bool parseNumberList(const std::string& text, std::vector<double>* out, std::string* error);
+
+/// Parses a memory size: a number with an optional binary suffix K, M, G, T (also KiB, MB,
+/// ..., case-insensitive; all powers of 1024): "512M", "1.5G", "8GiB", "1000000". False with
+/// *error on anything else.
+bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error);
+
+/// Default --max-memory: min(physical RAM / 2, 8 GiB).
+uint64_t defaultMaxMemory();
+
+}  // namespace lc::cli

@@ -1,0 +1,47 @@
+// lcrun eval SPEC --at A,B,... [--set k=v]...: evaluate a compiled spec at one configuration
+// (degrees, one value per task joint) and print one JSON object.
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "src/cli/cli_values.h"
+#include "src/pipeline/compile_spec.h"
+#include "src/pipeline/exit_codes.h"
+#include "src/report/spec_eval.h"
+#include "src/pipeline/terminal.h"
+#include "src/cli/commands.h"
+
+namespace lc::cli {
+namespace {
+
+int evaluate(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg) {
+  nlohmann::ordered_json j;
+  std::string error;
+  if (!evalSpecAt(spec, q_deg, &j, &error)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  std::cout << j.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int runEval(const EvalArgs& args) {
+  std::vector<double> q_deg;
+  std::string error;
+  if (!parseNumberList(args.at, &q_deg, &error)) {
+    printError("--at: " + error);
+    return kExitUsageError;
+  }
+  const lang::CompileResult result = compileAndReport(args.spec, args.sets);
+  if (!result.ok()) return kExitSpecError;
+  const runtime::CompiledSpec& spec = result.spec;
+  if (const std::string e = jointCountError(spec, q_deg.size()); !e.empty()) {
+    printError("--at gives " + e);
+    return kExitUsageError;
+  }
+  return evaluate(spec, q_deg);
+}
+
+}  // namespace lc::cli

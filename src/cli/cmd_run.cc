@@ -1,0 +1,83 @@
+// lcrun run SPEC (= lcrun SPEC) [--set k=v]... [--threads T] [--containment fast|certified]
+//   [--out DIR] [--export-cells] [--trajectory-rate HZ] [--slice-joints J1,J2] [--quiet]
+//   [--time-limit S]
+//   [--max-memory SIZE]
+// The whole pipeline: compile -> decompose (paper 4.1) -> recovery and longevity (4.2-4.3) ->
+// perf, the fault tolerant path and the joint-interpolated baseline (4.4-5) -> out/<spec>/:
+// results.json, ft_path.csv, ji_path.csv, ft_trajectory.csv/.json, recovery.lcrec, fig4.svg,
+// slice.svg, arm.svg (a spec with a robot) and, with --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
+// stage finished.
+#include <fmt/core.h>
+
+#include "src/cli/cli_values.h"
+#include "src/cli/commands.h"
+#include "src/pipeline/exit_codes.h"
+#include "src/report/paths_report.h"
+#include "src/pipeline/pipeline.h"
+#include "src/report/report_decomposition.h"
+#include "src/report/report_recovery.h"
+#include "src/report/report_time.h"
+
+namespace lc::cli {
+
+namespace {
+
+void printTimings(const PipelineRun& run) {
+  fmt::print("timings (s):");
+  for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
+  fmt::print("\n");
+}
+
+void printWritten(const PipelineRun& run, bool export_cells) {
+  std::string files;
+  for (const std::string& f : outputFiles(run, export_cells)) files += (files.empty() ? "" : ", ") + f;
+  fmt::print("wrote {}/{{{}}}\n", run.out_dir, files);
+}
+
+void printSummary(const PipelineRun& run, bool export_cells) {
+  const runtime::CompiledSpec& spec = run.spec();
+  const runtime::DecomposeStats& s = run.stats;
+  fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
+             s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.containment.mode));
+  const runtime::PathsResult& p = run.paths;
+  if (p.end_cell != runtime::kNoCell) {  // `path .. to [..]`: V0 is the end's cell
+    fmt::print("faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
+               "connected to it: {}\n",
+               spec.faults.size(), p.end_cell, p.end_perf, p.tree.max_perf,
+               p.tree.reached);
+  } else {
+    fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
+               spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.reached);
+  }
+  fmt::print("{}", violatedFaultLines(spec, run.recovery));
+  printTimings(run);
+  if (!run.paths.has_ft) fmt::print("{}\n", run.paths.ft_message);
+  if (!spec.paths.empty()) fmt::print("{}", comparisonTable(spec, run.paths));
+  if (run.has_trajectory) {
+    const TrajectorySettings& t = run.trajectory_settings;
+    fmt::print("FT trajectory: {:.3f} s at {:g} deg/s ({}), {} points at {:g} Hz ({})\n",
+               run.trajectory.duration, t.max_speed_deg, t.max_speed_from,
+               run.trajectory.points.size(), t.sample_rate_hz, t.sample_rate_from);
+  } else if (!spec.paths.empty()) {
+    fmt::print("no FT trajectory files: {}\n", run.trajectory_reason);
+  }
+  printWritten(run, export_cells);
+}
+
+}  // namespace
+
+int runAll(const PipelineArgs& args) {
+  PipelineRun run;
+  if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
+  if (args.quiet) return kExitOk;
+  if (run.spec().time.extended) {
+    printTimeSummary(run.spec(), run.options, run.time);
+    printTimings(run);
+    printWritten(run, run.export_cells);
+  } else {
+    printSummary(run, run.export_cells);
+  }
+  return kExitOk;
+}
+
+}  // namespace lc::cli

@@ -1,0 +1,91 @@
+#pragma once
+// The output folder as one unit (docs/outputs.md). A run writes every file into a fresh private
+// staging folder next to --out (".<name>.lcrun-new-XXXXXX", mode 0700, random name), adds
+// manifest.json (the run id and every file's size and FNV-1a 64), then swaps the staging folder
+// with --out in one renameat2(RENAME_EXCHANGE): at every instant --out is the previous complete
+// set or the new complete set. Only then is the previous set removed, and only the files its
+// manifest lists: the user's own files in --out are carried over into the new set (hard links),
+// never deleted. A lock file next to --out (".<name>.lcrun.lock", flock) refuses a second
+// concurrent writer. Links are never followed: --out itself must not be a symbolic link, files
+// are created with O_CREAT|O_EXCL|O_NOFOLLOW inside the private staging folder.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "src/io/atomic_file.h"
+
+namespace lc::cli {
+
+inline constexpr const char* kManifestName = "manifest.json";
+
+class OutputFolder {
+ public:
+  OutputFolder() = default;
+  /// Without a successful commit(): removes the staging folder and releases the lock; --out is
+  /// left as it was.
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  /// Takes `dir` for this run: refuses a symbolic link, something that is not a folder, the
+  /// working folder or a folder that holds it, a folder another lcrun is writing (the lock), and
+  /// a folder holding a file lcrun did not write (no manifest lists it) under a name in
+  /// `may_write` or holding a sub-folder or special file lcrun did not write. Removes what
+  /// earlier killed runs left next to it, then makes the staging folder. Creates dir's parents.
+  /// False with *error ("--out 'x' is a symbolic link ...").
+  bool open(const std::string& dir, const std::vector<std::string>& may_write,
+            std::string* error);
+
+  const std::string& dir() const { return dir_; }
+  /// A fresh random id, stamped into results.json ("run": {"id"}) and manifest.json.
+  const std::string& runId() const { return run_id_; }
+  /// Where output `name` is to be written (inside the staging folder).
+  std::string stagedPath(const std::string& name) const;
+  /// Writes `name` into the staging folder (created exclusively, never through a link, synced)
+  /// and records its digest. False with *error ("cannot write 'out/x/results.json': ...").
+  bool write(const std::string& name, std::string_view content, std::string* error);
+  /// Records a file written to stagedPath(name) by another writer (cells.csv, streamed).
+  void record(const std::string& name, const FileDigest& digest);
+
+  /// Carries the user's files over, writes manifest.json (`facts` added to it), swaps the
+  /// staging folder into place and removes the previous set. False with *error when nothing was
+  /// replaced. *warnings: what was kept that the user should know about.
+  bool commit(const nlohmann::json& facts, std::string* error,
+              std::vector<std::string>* warnings);
+
+ private:
+  void release();
+
+  std::string dir_, parent_, base_, staging_, lock_path_, run_id_;
+  std::vector<std::pair<std::string, FileDigest>> files_;
+  std::vector<std::string> may_write_, warnings_;
+  std::vector<std::string> created_parents_;  ///< made by open(), deepest last
+  int lock_fd_ = -1;
+  bool committed_ = false;
+};
+
+/// The default output folder's name for a spec name: '/', '\\', control bytes and the dots the
+/// name starts with replaced by '_' ("..": "__", ".hidden": "_hidden"), so out/<name> is
+/// always a folder of its own inside out/.
+std::string folderNameFor(const std::string& spec_name);
+
+/// The set `dir` holds, checked against its manifest (query): false with *error when
+/// manifest.json exists and a file in `names` is missing from it, or present with another size
+/// or digest than it lists ("the folder mixes two runs"). `known` gives digests the caller has
+/// already computed (recovery.lcrec while loading it), so no file is read twice. A folder
+/// without manifest.json passes (a file copied by hand, an older lcrun).
+bool checkOutputSet(const std::string& dir, const std::vector<std::string>& names,
+                    const std::vector<std::pair<std::string, FileDigest>>& known,
+                    std::string* error);
+
+/// Reads a regular file whole, once, after refusing anything else (a FIFO, a device, a folder)
+/// without blocking and anything larger than max_bytes. False with *error ("'x' is not a
+/// regular file (a FIFO)").
+bool readRegularFile(const std::string& path, uint64_t max_bytes, std::string* out,
+                     std::string* error);
+
+}  // namespace lc::cli

@@ -1,0 +1,29 @@
+#include "src/pipeline/process_memory.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace lc::cli {
+
+uint64_t peakRssBytes() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<uint64_t>(usage.ru_maxrss) * 1024;  // Linux: kilobytes
+}
+
+uint64_t anonymousResidentBytes() {
+  // statm: size resident shared ... (pages); resident - shared is the anonymous part (heap,
+  // stacks): the program's code being paged in is file-backed and not counted.
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long size_pages = 0, resident_pages = 0, shared_pages = 0;
+  const int n = std::fscanf(f, "%llu %llu %llu", &size_pages, &resident_pages, &shared_pages);
+  std::fclose(f);
+  if (n != 3 || shared_pages > resident_pages) return 0;
+  return static_cast<uint64_t>(resident_pages - shared_pages) *
+         static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+}  // namespace lc::cli

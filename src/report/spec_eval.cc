@@ -1,0 +1,108 @@
+#include "src/report/spec_eval.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "lang/value_ops.h"
+#include "runtime/eval/tape_eval.h"
+
+namespace lc::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+/// JSON has no infinities: -inf utility (a constraint without t fails) is written as null.
+ordered_json number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); }
+
+/// The message naming the source of the instruction that went non-finite.
+std::string nonFiniteMessage(const runtime::Tape& tape, uint32_t instr, const std::string& q) {
+  std::string where = "an expression without source location";
+  if (instr < tape.origin.size() && tape.origin[instr] != runtime::kNoOrigin) {
+    const runtime::Origin& o = tape.origins[tape.origin[instr]];
+    where = o.where + ": '" + o.what + "'";
+  }
+  return "evaluation at q = (" + q + ") deg gives a value that is not a finite number at " +
+         where;
+}
+
+void addLiterals(const runtime::Formula& f, const runtime::Tape& tape,
+                 const std::vector<double>& out, ordered_json* list) {
+  for (const runtime::Formula::Node& n : f.nodes) {
+    if (n.kind != runtime::Formula::Kind::kLiteral) continue;
+    const double h = out[n.output];
+    list->push_back(ordered_json{{"name", tape.output_names[n.output]},
+                                 {"where", n.where},
+                                 {"text", n.text},
+                                 {"h", number(h)},
+                                 {"holds", h <= 0}});
+  }
+}
+
+}  // namespace
+
+std::string jointCountError(const runtime::CompiledSpec& spec, std::size_t values) {
+  if (values == spec.joints.size()) return "";
+  std::string names;
+  for (const runtime::JointSpec& jt : spec.joints) names += (names.empty() ? "" : ", ") + jt.name;
+  return std::to_string(values) + " value" + (values == 1 ? "" : "s") + ", but the spec has " +
+         std::to_string(spec.joints.size()) + " task joints (" + names + ")";
+}
+
+bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg,
+                ordered_json* result, std::string* error) {
+  const runtime::Tape& tape = spec.tape;
+  std::vector<double> q;
+  std::string q_text;
+  for (double d : q_deg) {
+    q.push_back(d * kDegToRad);
+    q_text += (q_text.empty() ? "" : ", ") + lang::formatNumber(d);
+  }
+  std::vector<double> out(tape.outputs.size());
+  runtime::ValueEvaluator values(tape);
+  const runtime::EvalStatus status = values.eval(q, out);
+  if (!status.ok) {
+    *error = nonFiniteMessage(tape, status.bad_instr, q_text);
+    return false;
+  }
+  const double util = out[spec.util_output];
+  std::vector<double> grad(q.size());
+  ordered_json grad_json;
+  if (std::isfinite(util)) {
+    runtime::GradientEvaluator gradient(tape);
+    double value = 0;
+    const runtime::EvalStatus gs = gradient.eval(q, spec.util_output, &value, grad);
+    if (!gs.ok) {
+      *error = nonFiniteMessage(tape, gs.bad_instr, q_text) + " (in the gradient of util)";
+      return false;
+    }
+    for (double g : grad) grad_json.push_back(g * kDegToRad);  // per degree
+  }
+  bool in_limits = true;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    in_limits = in_limits && spec.joints[j].lo <= q[j] && q[j] <= spec.joints[j].hi;
+  }
+  ordered_json& j = *result;
+  j = ordered_json::object();
+  j["spec"] = spec.name;
+  j["q_deg"] = q_deg;
+  if (spec.position_output) {
+    const uint32_t p = *spec.position_output;
+    j["position"] = {out[p], out[p + 1], out[p + 2]};
+  }
+  j["util"] = number(util);
+  j["phi"] = number(out[spec.phi_output]);
+  j["in_limits"] = in_limits;
+  j["in_fct"] = in_limits && out[spec.phi_output] <= 0;
+  j["grad_util"] = grad_json;
+  ordered_json literals = ordered_json::array();
+  addLiterals(spec.task, tape, out, &literals);
+  for (const runtime::FaultSpec& f : spec.faults) {
+    if (f.kind == runtime::FaultSpec::Kind::kStatic) addLiterals(f.constraint, tape, out, &literals);
+  }
+  j["literals"] = literals;
+  return true;
+}
+
+}  // namespace lc::cli

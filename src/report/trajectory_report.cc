@@ -1,0 +1,100 @@
+#include "src/report/trajectory_report.h"
+
+#include <cmath>
+
+#include "src/report/cells_csv.h"
+
+namespace lc::cli {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / M_PI;
+constexpr int64_t kNsPerS = 1000000000;
+}  // namespace
+
+runtime::TrajectoryOptions TrajectorySettings::options() const {
+  return {max_speed_deg / kRadToDeg, sample_rate_hz};
+}
+
+TrajectorySettings ftTrajectorySettings(const runtime::PathSpec& path, double cli_rate_hz) {
+  TrajectorySettings s;
+  if (path.max_speed > 0) {
+    s.max_speed_deg = path.max_speed * kRadToDeg;
+    s.max_speed_from = "spec";
+  }
+  if (cli_rate_hz > 0) {
+    s.sample_rate_hz = cli_rate_hz;
+    s.sample_rate_from = "--trajectory-rate";
+  } else if (path.sample_rate > 0) {
+    s.sample_rate_hz = path.sample_rate;
+    s.sample_rate_from = "spec";
+  }
+  return s;
+}
+
+std::string trajectoryCsv(const runtime::Trajectory& traj) {
+  const std::size_t n = traj.waypoints.empty() ? 0 : traj.waypoints[0].size();
+  std::string out = "time_s,waypoint,cell";
+  for (const char* unit : {"rad", "deg"}) {
+    for (std::size_t j = 0; j < n; ++j) out += ",q" + std::to_string(j + 1) + "_" + unit;
+  }
+  out += "\n";
+  for (const runtime::TrajectoryPoint& p : traj.points) {
+    appendNumber(p.t, &out);
+    out += ",";
+    if (p.waypoint >= 0) out += std::to_string(p.waypoint);
+    out += "," + std::to_string(p.cell);
+    for (double v : p.q) {
+      out += ",";
+      appendNumber(v, &out);
+    }
+    for (double v : p.q) {
+      out += ",";
+      appendNumber(v * kRadToDeg, &out);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+nlohmann::json trajectoryJson(const std::vector<std::string>& joint_names,
+                              const runtime::Trajectory& traj, const TrajectorySettings& settings,
+                              const nlohmann::json& extra) {
+  nlohmann::json points = nlohmann::json::array();
+  nlohmann::json waypoints = nlohmann::json::array();
+  for (std::size_t i = 0; i < traj.points.size(); ++i) {
+    const runtime::TrajectoryPoint& p = traj.points[i];
+    if (p.waypoint >= 0) waypoints.push_back(i);
+    points.push_back({{"positions", p.q},
+                      {"time_from_start",
+                       {{"sec", p.t_ns / kNsPerS}, {"nanosec", p.t_ns % kNsPerS}}}});
+  }
+  nlohmann::json j = {{"joint_names", joint_names},
+                      {"points", std::move(points)},
+                      {"max_speed_deg_per_s", settings.max_speed_deg},
+                      {"max_speed_from", settings.max_speed_from},
+                      {"sample_rate_hz", settings.sample_rate_hz},
+                      {"sample_rate_from", settings.sample_rate_from},
+                      {"duration_s", traj.duration},
+                      {"waypoint_indices", std::move(waypoints)}};
+  for (const auto& [key, value] : extra.items()) j[key] = value;
+  return j;
+}
+
+nlohmann::json trajectoryResultsJson(const runtime::Trajectory& traj,
+                                     const TrajectorySettings& settings) {
+  return {{"written", true},
+          {"files", {"ft_trajectory.csv", "ft_trajectory.json"}},
+          {"max_speed_deg_per_s", settings.max_speed_deg},
+          {"max_speed_from", settings.max_speed_from},
+          {"sample_rate_hz", settings.sample_rate_hz},
+          {"sample_rate_from", settings.sample_rate_from},
+          {"duration_s", traj.duration},
+          {"waypoints", traj.waypoints.size()},
+          {"points", traj.points.size()}};
+}
+
+nlohmann::json noTrajectoryJson(const std::string& reason) {
+  return {{"written", false}, {"reason", reason}};
+}
+
+}  // namespace lc::cli
