@@ -147,7 +147,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
   set(lc_wrestrict_false_positive  # target|file
       lc_ir|ir/tape.cc lc_lang|lang/ast_dump.cc lc_lang|lang/lower_faults.cc
       lc_lang|lang/lowerer.cc lc_lang|lang/parser.cc lc_lang|lang/parser_items.cc
-      lcrun_cli|src/report/trajectory_report.cc lcrun_cli|src/report/query_answer.cc)
+      lcrun_report|src/report/trajectory_report.cc lcrun_report|src/report/query_answer.cc
+      lcrun_pipeline|src/pipeline/output_files.cc)
   if(LC_BUILD_TESTS)
     list(APPEND lc_wrestrict_false_positive lang_tests|tests/lang/kinematics_test.cc
          lang_tests|tests/lang/docs_test.cc

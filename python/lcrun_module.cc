@@ -28,10 +28,12 @@
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
 #include "src/report/cells_csv.h"
+#include "src/cli/decompose_options.h"
 #include "src/pipeline/compile_spec.h"
 #include "src/io/output_folder.h"
 #include "src/report/paths_report.h"
 #include "src/pipeline/pipeline.h"
+#include "src/pipeline/results.h"
 #include "src/report/query_answer.h"
 #include "src/report/report_time.h"
 #include "src/report/spec_eval.h"
@@ -410,9 +412,11 @@ Run runPy(const Spec& s, int threads, double time_limit, const std::string& max_
   args.sets = s.sets;
   args.threads = threads;
   args.quiet = true;
-  args.decomp.max_memory = max_memory;
+  cli::DecomposeCliOptions decomp;
+  decomp.max_memory = max_memory;
   std::string error;
-  if (!cli::makeDecomposeOptions(s.spec(), args.decomp, &run->options, &error)) throw Error(error);
+  if (!cli::decomposeRequest(decomp, &args.decomp, &error)) throw Error(error);
+  run->options = cli::decomposeOptions(s.spec(), args.decomp);
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   run->control.threads = threads > 0 ? threads : cli::hardwareThreads();
   run->control.cancel = cancel.get();

@@ -17,6 +17,7 @@ set(lc_test_libs_runtime_paths lc_paths)
 set(lc_test_libs_runtime_time lc_time lc_lang)
 set(lc_test_libs_src_svg lcrun_cli)
 set(lc_test_libs_src_report lcrun_cli)
+set(lc_test_libs_src_pipeline lcrun_cli)
 # The gtest binaries, one per folder (fuzz_replay in fuzz/ too), have the ctest label `unit`,
 # except the end-to-end tests of tests/src (the ones that run the lcrun program: *_e2e_test.cc
 # and check_eval_cli_test.cc): one more binary, src_e2e_tests, label `e2e`. `unit_tests` builds
@@ -29,7 +30,7 @@ add_custom_target(unit_tests)
 add_dependencies(unit_tests in_process_tests)
 set(lc_test_libs_src_e2e lcrun_cli)
 foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtime/recovery
-        runtime/paths runtime/time src/svg src/report src/e2e)
+        runtime/paths runtime/time src/svg src/report src/pipeline src/e2e)
   string(REPLACE "/" "_" name ${dir})
   file(GLOB tests_${name} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   if(tests_${name})

@@ -16,7 +16,4 @@ bool parseNumberList(const std::string& text, std::vector<double>* out, std::str
 /// *error on anything else.
 bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error);
 
-/// Default --max-memory: min(physical RAM / 2, 8 GiB).
-uint64_t defaultMaxMemory();
-
 }  // namespace lc::cli

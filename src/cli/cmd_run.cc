@@ -13,6 +13,7 @@
 #include "src/cli/commands.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/report/paths_report.h"
+#include "src/pipeline/output_files.h"
 #include "src/pipeline/pipeline.h"
 #include "src/report/report_decomposition.h"
 #include "src/report/report_recovery.h"
@@ -28,13 +29,13 @@ void printTimings(const PipelineRun& run) {
   fmt::print("\n");
 }
 
-void printWritten(const PipelineRun& run, bool export_cells) {
+void printWritten(const PipelineRun& run) {
   std::string files;
-  for (const std::string& f : outputFiles(run, export_cells)) files += (files.empty() ? "" : ", ") + f;
+  for (const std::string& f : outputFiles(run)) files += (files.empty() ? "" : ", ") + f;
   fmt::print("wrote {}/{{{}}}\n", run.out_dir, files);
 }
 
-void printSummary(const PipelineRun& run, bool export_cells) {
+void printSummary(const PipelineRun& run) {
   const runtime::CompiledSpec& spec = run.spec();
   const runtime::DecomposeStats& s = run.stats;
   fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
@@ -61,7 +62,7 @@ void printSummary(const PipelineRun& run, bool export_cells) {
   } else if (!spec.paths.empty()) {
     fmt::print("no FT trajectory files: {}\n", run.trajectory_reason);
   }
-  printWritten(run, export_cells);
+  printWritten(run);
 }
 
 }  // namespace
@@ -73,9 +74,9 @@ int runAll(const PipelineArgs& args) {
   if (run.spec().time.extended) {
     printTimeSummary(run.spec(), run.options, run.time);
     printTimings(run);
-    printWritten(run, run.export_cells);
+    printWritten(run);
   } else {
-    printSummary(run, run.export_cells);
+    printSummary(run);
   }
   return kExitOk;
 }

@@ -21,6 +21,7 @@
 
 #include "src/io/atomic_file.h"
 #include "src/cli/commands.h"
+#include "src/cli/decompose_options.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/terminal.h"
 
@@ -91,10 +92,31 @@ void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
                   "(e.g. 512M, 8G; default min(RAM/2, 8G))");
 }
 
+/// A decomposing command's options: the typed ones bound directly, the text ones kept until
+/// the command runs (typedArgs).
+struct PipelineCli {
+  PipelineArgs args;
+  DecomposeCliOptions decomp;
+  std::string slice_joints;
+};
+
+/// Runs `command` on the typed arguments; a bad option value is a usage error.
+int runTyped(const PipelineCli& cli, int (*command)(const PipelineArgs&)) {
+  PipelineArgs args = cli.args;
+  std::string error;
+  if (!decomposeRequest(cli.decomp, &args.decomp, &error)) {
+    printError(error);
+    return kExitUsageError;
+  }
+  args.slice_joints = sliceJointWords(cli.slice_joints);
+  return command(args);
+}
+
 /// SPEC, --set, --threads, --time-limit, --quiet, --out (help: out_help) and the decomposition's
 /// options. With out_required = false an empty --out means "out/<spec name>" (lcrun run).
-void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help,
+void addPipelineArgs(CLI::App* sub, PipelineCli* cli, const char* out_help,
                      bool out_required = true) {
+  PipelineArgs* args = &cli->args;
   sub->add_option("spec", args->spec, "the .lc spec file")->required();
   sub->add_option("--set", args->sets, "override a param: --set n_d=14 (repeatable)");
   sub->add_option("--threads", args->threads, "worker threads (default: all cores)")
@@ -112,25 +134,26 @@ void addPipelineArgs(CLI::App* sub, PipelineArgs* args, const char* out_help,
   sub->add_flag("--resume", args->resume,
                 "continue the checkpoint in --checkpoint DIR; the outputs are those of an "
                 "uninterrupted run");
-  addDecomposeOptions(sub, &args->decomp);
+  addDecomposeOptions(sub, &cli->decomp);
 }
 
 void addRunCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
+  auto cli = std::make_shared<PipelineCli>();
+  PipelineArgs* args = &cli->args;
   auto* sub = app.add_subcommand(
       "run", "the whole pipeline: decompose, recover, fault tolerant path vs joint-interpolated "
              "baseline; writes out/<spec name>/ (or --out)");
-  addPipelineArgs(sub, args.get(), "output folder (default: out/<spec name>)", false);
+  addPipelineArgs(sub, cli.get(), "output folder (default: out/<spec name>)", false);
   sub->add_flag("--export-cells", args->export_cells, "also write cells.csv (one row per cell)");
   sub->add_option("--trajectory-rate", args->trajectory_rate,
                   "samples per second of ft_trajectory.csv/.json (default: the path's "
                   "sample_rate, else 10; docs/trajectories.md)")
       ->check(positiveNumberValidator(1000, "a sample rate in Hz", "HZ"));
-  sub->add_option("--slice-joints", args->slice_joints,
+  sub->add_option("--slice-joints", cli->slice_joints,
                   "the two joints slice.svg spans, J1,J2: robot joint numbers as in the spec's "
                   "`joints` or joint names (default: where L_w varies most)")
       ->type_name("J1,J2");
-  sub->callback([args, exit_code] { *exit_code = runAll(*args); });
+  sub->callback([cli, exit_code] { *exit_code = runTyped(*cli, runAll); });
 }
 
 void addCheckCommand(CLI::App& app, int* exit_code) {
@@ -161,19 +184,19 @@ void addEvalCommand(CLI::App& app, int* exit_code) {
 }
 
 void addDecomposeCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
+  auto cli = std::make_shared<PipelineCli>();
   auto* sub = app.add_subcommand(
       "decompose", "decompose joint space into cells: containment verdicts and utility bounds");
-  addPipelineArgs(sub, args.get(), "output folder for cells.csv and results.json");
-  sub->callback([args, exit_code] { *exit_code = runDecompose(*args); });
+  addPipelineArgs(sub, cli.get(), "output folder for cells.csv and results.json");
+  sub->callback([cli, exit_code] { *exit_code = runTyped(*cli, runDecompose); });
 }
 
 void addRecoverCommand(CLI::App& app, int* exit_code) {
-  auto args = std::make_shared<PipelineArgs>();
+  auto cli = std::make_shared<PipelineCli>();
   auto* sub = app.add_subcommand(
       "recover", "decompose, then recovery motions and longevity for every fault of the spec");
-  addPipelineArgs(sub, args.get(), "output folder for cells.csv, results.json and recovery.lcrec");
-  sub->callback([args, exit_code] { *exit_code = runRecover(*args); });
+  addPipelineArgs(sub, cli.get(), "output folder for cells.csv, results.json and recovery.lcrec");
+  sub->callback([cli, exit_code] { *exit_code = runTyped(*cli, runRecover); });
 }
 
 void addQueryCommand(CLI::App& app, int* exit_code) {

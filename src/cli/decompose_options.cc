@@ -1,34 +1,35 @@
 #include "src/cli/decompose_options.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-
 #include "src/cli/cli_values.h"
 
 namespace lc::cli {
 
-bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error) {
-  *bytes = defaultMaxMemory();
-  if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, bytes, error)) {
+bool decomposeRequest(const DecomposeCliOptions& cli, DecomposeRequest* out, std::string* error) {
+  DecomposeRequest r;
+  if (cli.containment == "fast") r.containment = runtime::ContainmentMode::kFast;
+  if (cli.containment == "certified") r.containment = runtime::ContainmentMode::kCertified;
+  if (cli.split_depth >= 0) r.split_depth = cli.split_depth;
+  if (!cli.max_memory.empty() && !parseByteSize(cli.max_memory, &r.max_memory_bytes, error)) {
     *error = "--max-memory: " + *error;
     return false;
   }
+  *out = r;
   return true;
 }
 
-bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,
-                          runtime::DecomposeOptions* out, std::string* error) {
-  runtime::DecomposeOptions o;
-  o.containment.mode = spec.grid.containment;
-  if (cli.containment == "fast") o.containment.mode = runtime::ContainmentMode::kFast;
-  if (cli.containment == "certified") o.containment.mode = runtime::ContainmentMode::kCertified;
-  o.containment.split_depth = cli.split_depth >= 0 ? cli.split_depth : spec.grid.split_depth;
-  if (!maxMemoryBytes(cli, &o.max_memory_bytes, error)) return false;
-  // The util certificate costs interval evaluations; only certified runs pay for it.
-  o.certify_util = o.containment.mode == runtime::ContainmentMode::kCertified;
-  *out = o;
-  return true;
+std::vector<std::string> sliceJointWords(const std::string& text) {
+  std::vector<std::string> words;
+  if (text.empty()) return words;
+  std::string word;
+  for (char c : text + ",") {
+    if (c == ',') {
+      words.push_back(word);
+      word.clear();
+    } else if (c != ' ') {
+      word += c;
+    }
+  }
+  return words;
 }
 
 }  // namespace lc::cli

@@ -1,14 +1,14 @@
 #pragma once
 // The decomposition's command-line options, shared by `lcrun decompose`, `recover` and `run`
-// (registered in src/cli/command_line.cc):
+// (registered in src/cli/command_line.cc) and the Python module's keywords, as text:
 //   --containment fast|certified   (default: the spec's grid block, else certified)
 //   --split-depth D                (default: the spec's grid block, else 4)
 //   --max-memory SIZE              (default: min(physical RAM / 2, 8 GiB); the compile too)
+// decomposeRequest turns them into the pipeline's typed request.
 
 #include <string>
 
-#include "ir/compiled_spec.h"
-#include "runtime/cells/decompose.h"
+#include "src/pipeline/pipeline_args.h"
 
 namespace lc::cli {
 
@@ -18,11 +18,11 @@ struct DecomposeCliOptions {
   std::string max_memory;   ///< "" = defaultMaxMemory()
 };
 
-/// --max-memory in bytes (defaultMaxMemory() when not given); false with *error on a bad value.
-bool maxMemoryBytes(const DecomposeCliOptions& cli, uint64_t* bytes, std::string* error);
+/// The typed request; false with *error ("--max-memory: ...") on a bad value.
+bool decomposeRequest(const DecomposeCliOptions& cli, DecomposeRequest* out, std::string* error);
 
-/// The stage options for this spec and command line; false with *error on a bad value.
-bool makeDecomposeOptions(const runtime::CompiledSpec& spec, const DecomposeCliOptions& cli,
-                          runtime::DecomposeOptions* out, std::string* error);
+/// "J1,J2" -> its words, spaces dropped ("1, elbow" -> {"1", "elbow"}); the pipeline resolves
+/// them against the spec's joints.
+std::vector<std::string> sliceJointWords(const std::string& text);
 
 }  // namespace lc::cli

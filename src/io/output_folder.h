@@ -21,6 +21,12 @@
 namespace lc::cli {
 
 inline constexpr const char* kManifestName = "manifest.json";
+// The names of the files a run writes (docs/outputs.md), for the writers and the readers.
+inline constexpr const char* kResultsFile = "results.json";
+inline constexpr const char* kRecoveryFile = "recovery.lcrec";
+inline constexpr const char* kCellsFile = "cells.csv";
+inline constexpr const char* kFtPathFile = "ft_path.csv";
+inline constexpr const char* kJiPathFile = "ji_path.csv";
 
 class OutputFolder {
  public:

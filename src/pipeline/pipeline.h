@@ -4,8 +4,10 @@
 //   compile (lang/) -> decompose (paper 4.1) -> recovery (4.2-4.3) -> paths (4.4-5) -> write
 //
 // `lcrun decompose` stops after kDecompose, `lcrun recover` after kRecovery, `lcrun run` runs
-// everything. One owner of the timings, one results.json builder, one writer of the output
-// folder and one failure path (message, temporaries removed, the exit code of src/pipeline/exit_codes.h).
+// everything. The stages are one table (src/pipeline/stages.h), the output files another
+// (src/pipeline/output_files.h); results.json is built in src/pipeline/results.h. One owner of
+// the timings and one failure path (message, temporaries removed, the exit code of
+// src/pipeline/exit_codes.h).
 
 #include <memory>
 #include <string>
@@ -22,6 +24,7 @@
 #include "runtime/exec/chunk_exchange.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/paths/ft_paths.h"
+#include "runtime/recovery/recovery.h"
 #include "runtime/recovery/recovery_result.h"
 #include "src/io/output_folder.h"
 #include "src/pipeline/pipeline_args.h"
@@ -56,6 +59,8 @@ struct PipelineRun {
   runtime::CellTable table;
   runtime::DecomposeStats stats;
   runtime::RecoveryResult recovery;
+  /// What the recovery stage was estimated to keep (its memory guard; the later guards count it).
+  runtime::RecoveryEstimate recovery_estimate;
   runtime::PathsResult paths;
   /// The FT path as a timed joint trajectory (docs/trajectories.md): written when has_trajectory,
   /// else trajectory_reason says why not (a time-free run that reached the paths stage).
@@ -95,12 +100,8 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run);
 /// (python/lcrun_module.cc) both run it.
 runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run);
 
-/// results.json for what the run computed: the spec, the decomposition, then (as reached) the
-/// faults and longevity, the paths; process facts (timings, threads, memory) under "run" only,
-/// so everything else is byte-identical across runs and thread counts.
-nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes);
-
-/// The files this run writes, by name (results.json last).
-std::vector<std::string> outputFiles(const PipelineRun& run, bool export_cells);
+/// The one failure path: temporaries removed, the message ("; nothing was written" after a
+/// stop), the exit code of the cause.
+int failStage(const runtime::StageResult& r);
 
 }  // namespace lc::cli

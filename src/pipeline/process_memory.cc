@@ -26,4 +26,13 @@ uint64_t anonymousResidentBytes() {
          static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
 }
 
+uint64_t defaultMaxMemory() {
+  constexpr uint64_t kCap = 8ull << 30;
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return kCap;
+  const uint64_t half = static_cast<uint64_t>(pages) * static_cast<uint64_t>(page_size) / 2;
+  return half < kCap ? half : kCap;
+}
+
 }  // namespace lc::cli

@@ -11,21 +11,12 @@
 #include "ir/compiled_spec.h"
 #include "runtime/cells/decompose.h"
 #include "runtime/exec/run_control.h"
-#include "runtime/time/time_decompose.h"
-#include "runtime/time/time_paths.h"
-#include "runtime/time/time_recovery.h"
-#include "runtime/time/time_table.h"
+#include "runtime/time/time_run.h"
 #include "src/io/atomic_file.h"
 
 namespace lc::cli {
 
-/// What the time-extended stages computed.
-struct TimeRun {
-  runtime::TimeTable table;
-  runtime::TimeDecomposeStats stats;
-  runtime::TimeRecoveryResult rec;
-  runtime::TimePathsResult paths;
-};
+using runtime::TimeRun;
 
 /// results.json without its "run" object (process facts, added by src/pipeline/pipeline.cc).
 nlohmann::json timeResultsJson(const runtime::CompiledSpec& spec,

@@ -20,14 +20,7 @@ namespace lc::cli {
 std::pair<int, int> sliceAxes(const runtime::CellTable& table, std::span<const double> Lw,
                               const std::vector<runtime::PathStep>& ft);
 
-/// The two joints `--slice-joints J1,J2` names: robot joint numbers (1-based, as in the spec's
-/// `joints` clause) or joint names, each a task joint, two different ones. Returns the 0-based
-/// task joints (a < b); false with *error ("--slice-joints: ...") on anything else, a spec with
-/// fewer than two task joints included.
-bool parseSliceJoints(const runtime::CompiledSpec& spec, const std::string& text,
-                      std::pair<int, int>* axes, std::string* error);
-
-/// The figure over the task joints `axes` (0-based, a < b; from sliceAxes or parseSliceJoints);
+/// The figure over the task joints `axes` (0-based, a < b; from sliceAxes or --slice-joints);
 /// `Lw` per cell (NaN where no fault applies or not inside). Needs >= 2 task joints and a
 /// non-empty path. `chosen` says in the subtitle how the joints were picked.
 std::string sliceSvg(const runtime::CompiledSpec& spec, const runtime::CellTable& table,

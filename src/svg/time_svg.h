@@ -11,9 +11,11 @@
 #include <string>
 
 #include "ir/compiled_spec.h"
-#include "src/report/report_time.h"
+#include "runtime/time/time_run.h"
 
 namespace lc::cli {
+
+using runtime::TimeRun;
 
 std::string timeFig4Svg(const runtime::CompiledSpec& spec, const TimeRun& r);
 

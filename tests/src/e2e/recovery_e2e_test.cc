@@ -23,7 +23,7 @@
 #include "runtime/cells/decompose.h"
 #include "runtime/recovery/recovery.h"
 #include "runtime/recovery/recovery_store.h"
-#include "src/cli/decompose_options.h"
+#include "src/pipeline/pipeline_args.h"
 #include "tests/src/e2e/lcrun_process.h"
 
 namespace lc {
@@ -98,12 +98,10 @@ class RecoveryE2E : public ::testing::Test {
     compiled_ = new lang::CompileResult(
         lang::compileSpecFile(std::string(LC_SOURCE_DIR) + "/" + kSpec, options));
     ASSERT_TRUE(compiled_->ok());
-    cli::DecomposeCliOptions cli_options;
-    cli_options.containment = "fast";
-    runtime::DecomposeOptions decompose_options;
-    std::string error;
-    ASSERT_TRUE(cli::makeDecomposeOptions(compiled_->spec, cli_options, &decompose_options, &error))
-        << error;
+    cli::DecomposeRequest request;
+    request.containment = runtime::ContainmentMode::kFast;
+    const runtime::DecomposeOptions decompose_options =
+        cli::decomposeOptions(compiled_->spec, request);
     runtime::RunControl control;
     control.threads = 2;
     table_ = new runtime::CellTable;

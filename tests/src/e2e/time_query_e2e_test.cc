@@ -15,7 +15,7 @@
 #include "runtime/time/time_decompose.h"
 #include "runtime/time/time_recovery.h"
 #include "runtime/time/time_store.h"
-#include "src/cli/decompose_options.h"
+#include "src/pipeline/pipeline_args.h"
 #include "tests/src/e2e/lcrun_process.h"
 
 namespace lc::testing {
@@ -43,10 +43,8 @@ std::unique_ptr<TimeRunFixture> runBoth(const std::string& spec) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   f->compiled = lang::compileSpecFile(path, {});
   EXPECT_TRUE(f->compiled.ok());
-  runtime::DecomposeOptions options;
-  std::string error;
-  EXPECT_TRUE(cli::makeDecomposeOptions(f->compiled.spec, cli::DecomposeCliOptions{}, &options,
-                                        &error)) << error;
+  const runtime::DecomposeOptions options =
+      cli::decomposeOptions(f->compiled.spec, cli::DecomposeRequest{});
   runtime::RunControl control;
   control.threads = 2;
   runtime::TimeDecomposeStats stats;
