@@ -19,9 +19,9 @@ target_link_libraries(fuzz_replay PRIVATE lc_fuzz_entries lc_warnings)
 set(lc_fuzz_seeds_parser ${PROJECT_SOURCE_DIR}/specs ${PROJECT_SOURCE_DIR}/tests/diag)
 set(lc_fuzz_seeds_frontend ${lc_fuzz_seeds_parser})
 set(lc_fuzz_seeds_robot_yaml ${PROJECT_SOURCE_DIR}/specs/robots
-    ${PROJECT_SOURCE_DIR}/tests/diag/robots
+    ${PROJECT_SOURCE_DIR}/tests/diag/robot/models
     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/robot_yaml)
-set(lc_fuzz_seeds_robot_urdf ${PROJECT_SOURCE_DIR}/specs/robots ${PROJECT_SOURCE_DIR}/tests/diag/robots)
+set(lc_fuzz_seeds_robot_urdf ${PROJECT_SOURCE_DIR}/specs/robots ${PROJECT_SOURCE_DIR}/tests/diag/robot/models)
 
 if(LC_BUILD_TESTS)
   add_dependencies(in_process_tests fuzz_replay)

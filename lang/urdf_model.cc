@@ -540,7 +540,7 @@ void UrdfLoader::load(RobotModel* out) {
   urdf::ModelInterfaceSharedPtr model;
   // Links in a loop (which checkTree refuses) hold each other through child_links, a cycle of
   // shared pointers that would outlive the model: the links' edges are dropped on every way
-  // out. Found by the robot_urdf fuzzer (LeakSanitizer) on tests/diag/robots/loop.urdf.
+  // out. Found by the robot_urdf fuzzer (LeakSanitizer) on tests/diag/robot/models/loop.urdf.
   struct ReleaseLinks {
     const urdf::ModelInterfaceSharedPtr& model;
     ~ReleaseLinks() {

@@ -20,9 +20,9 @@ case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number" >
 seeds() {
   case "$1" in
     parser|frontend) echo specs tests/diag fuzz/corpus/regression/$1 ;;
-    robot_yaml) echo specs/robots tests/diag/robots fuzz/corpus/robot_yaml \
+    robot_yaml) echo specs/robots tests/diag/robot/models fuzz/corpus/robot_yaml \
                      fuzz/corpus/regression/robot_yaml ;;
-    robot_urdf) echo specs/robots tests/diag/robots fuzz/corpus/regression/robot_urdf ;;
+    robot_urdf) echo specs/robots tests/diag/robot/models fuzz/corpus/regression/robot_urdf ;;
     *) echo "fuzz.sh: unknown target '$1'" >&2; exit 2 ;;
   esac
 }

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Regenerates the golden diagnostics tests/diag/<name>.stderr from lcrun's actual output, on
+# Regenerates the golden diagnostics tests/diag/<kind>/<name>.stderr from lcrun's actual output, on
 # purpose: review the printed diffs (and `git diff tests/diag`) before committing.
 #
 #   scripts/update_diag_goldens.sh [--lcrun PATH] [CASE.lc ...]
 #
-# Without cases, every tests/diag/*.lc. PATH defaults to $LCRUN, then build/dev/src/lcrun,
+# Without cases, every tests/diag/*/*.lc. PATH defaults to $LCRUN, then build/dev/src/lcrun,
 # then build/release/src/lcrun. Cases whose exit status differs from their `# expect-exit:`
 # line are reported and left alone (the script then exits 1).
 set -euo pipefail
@@ -28,7 +28,7 @@ fi
 
 if [[ $# -eq 0 ]]; then
   shopt -s nullglob
-  set -- tests/diag/*.lc
+  set -- tests/diag/*/*.lc
   if [[ $# -eq 0 ]]; then
     echo "no cases in tests/diag" >&2
     exit 0

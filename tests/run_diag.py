@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""Golden-file tests for lcrun's diagnostics (issue 2, "Tests that must exist").
+"""Golden-file tests for lcrun's diagnostics.
 
-Each case is tests/diag/<name>.lc. The runner runs, from the repository root,
+Each case is tests/diag/<kind>/<name>.lc, one folder per kind of mistake (syntax, sema, robot;
+robot/models/ holds the robot files the robot cases read). The runner runs, from the
+repository root,
 
-    lcrun check tests/diag/<name>.lc [ARGS]
+    lcrun check tests/diag/<kind>/<name>.lc [ARGS]
 
-and compares its stderr byte for byte with tests/diag/<name>.stderr and its exit status with
+and compares its stderr byte for byte with <name>.stderr beside it and its exit status with
 the case's expected status. Directives are comment lines anywhere in the .lc file:
 
     # expect-exit: 1          expected exit status (default 1: a malformed spec)
@@ -135,7 +137,7 @@ def main() -> int:
     parser.add_argument("--update", action="store_true",
                         help="rewrite the .stderr goldens from lcrun's output")
     parser.add_argument("--timeout", type=float, default=30.0, help="seconds per case")
-    parser.add_argument("cases", nargs="+", type=Path, help="tests/diag/<name>.lc files")
+    parser.add_argument("cases", nargs="+", type=Path, help="tests/diag/<kind>/<name>.lc files")
     opts = parser.parse_args()
     lcrun = str(Path(opts.lcrun).resolve())
     if not os.access(lcrun, os.X_OK):
