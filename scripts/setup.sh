@@ -7,6 +7,7 @@
 #   scripts/setup.sh asan [TARGET...]    build/asan/: clang, ASan + UBSan, with the tests and the
 #                                        libFuzzer targets (<target>_fuzzer, scripts/fuzz.sh)
 #   scripts/setup.sh fuzz [TARGET...]    the same as asan (the fuzzers' tree is build/asan/)
+#   scripts/setup.sh tools               only the packages of the tests and scripts/check_house.sh
 # `run` installs only what building and running lcrun needs (no clang, GoogleTest or Python) and
 # configures build/release without the tests and the Python module when it is new; `release`
 # turns them on. ccache is used when installed (it is in the list): a second tree with the same
@@ -23,12 +24,13 @@ run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-
               liburdfdom-dev libopenmpi-dev openmpi-bin)
 # python3-dev, pybind11-dev: the Python module (python/, docs/python.md); numpy and pytest: it
 # and its tests (tests/python/).
+# clang-format, universal-ctags: scripts/check_house.sh (formatting, function sizes).
 test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3
-               python3-dev pybind11-dev python3-numpy python3-pytest)
+               python3-dev pybind11-dev python3-numpy python3-pytest clang-format universal-ctags)
 case "$kind" in
   run) packages=("${run_packages[@]}") ;;
-  release|asan|fuzz) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
-  *) echo "setup: unknown build kind '$kind' (run|release|asan|fuzz)" >&2; exit 2 ;;
+  release|asan|fuzz|tools) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "setup: unknown build kind '$kind' (run|release|asan|fuzz|tools)" >&2; exit 2 ;;
 esac
 missing=()
 for p in "${packages[@]}"; do
@@ -40,6 +42,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+[ "$kind" = tools ] && exit 0
 
 dir=build/$kind
 [ "$kind" = fuzz ] && kind=asan dir=build/asan
