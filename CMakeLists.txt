@@ -49,8 +49,8 @@ endif()
 # One Python for everything here (the module, and the test scripts of tests/*.cmake):
 # -DPython_EXECUTABLE=..., else Debian's /usr/bin/python3 when it exists (python3-numpy and
 # python3-pytest install into it), else the first python3 found. A version manager's python3
-# first on PATH is a shell shim that takes about 0.4 s to start (pyenv's, on these machines):
-# the 214 golden-diagnostic tests start one each, which was 118 of ctest's 235 CPU-seconds.
+# first on PATH is often a shell shim that is slow to start, and every golden-diagnostic test
+# starts one (docs/benchmarks.md has the figures).
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()

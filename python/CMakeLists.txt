@@ -9,5 +9,5 @@ target_link_libraries(lcrun_python PRIVATE lcrun_cli lc_warnings)
 # stage's internals: it reuses the pipeline, it does not run stages of its own.
 lc_check_includes(lcrun_python ${CMAKE_CURRENT_SOURCE_DIR}
                   ALLOW src/ runtime/recovery/recovery_store.h runtime/time/time_store.h)
-# Bindings and conversions only (the computing is in the libraries): -O1, as src/ (18 s at -O3).
+# Bindings and conversions only (the computing is in the libraries): -O1, as src/.
 target_compile_options(lcrun_python PRIVATE $<$<CONFIG:Release>:-O1>)

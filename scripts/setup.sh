@@ -56,10 +56,9 @@ case "$kind" in
     [ -f "$dir/CMakeCache.txt" ] || flags+=(-DLC_BUILD_TESTS=OFF -DLC_BUILD_PYTHON=OFF)
     [ ${#targets[@]} -gt 0 ] || targets=(lcrun) ;;
   release) flags=(-DCMAKE_BUILD_TYPE=Release -DLC_BUILD_TESTS=ON -DLC_BUILD_PYTHON=ON) ;;
-  # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles this tree about a
-  # third faster than RelWithDebInfo's -O2 -g, and -O1 is what the sanitizers' docs advise.
-  # clang: with ASan + UBSan it compiles this code about a quarter faster than GCC 12 (e.g.
-  # lang/lower_blocks.cc 8.5 s against 11.9 s), and libFuzzer needs it.
+  # -O1 -g1 (line tables: enough for the sanitizers' stack traces) compiles this tree faster
+  # than RelWithDebInfo's -O2 -g, and -O1 is what the sanitizers' docs advise. clang: with
+  # ASan + UBSan it compiles this code faster than GCC 12, and libFuzzer needs it.
   asan)    flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
                   -DLC_SANITIZE=ON -DLC_BUILD_FUZZERS=ON -DLC_BUILD_TESTS=ON -DLC_MPI=OFF)
            [ -f "$dir/CMakeCache.txt" ] || export CXX=clang++ ;;

@@ -42,12 +42,10 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
     endif()
     # The test code of these folders does no heavy computing of its own (it compiles specs or
     # runs the lcrun program; the libraries it tests keep the build's flags), and its gtest
-    # bodies are the slowest files to optimise: -O1 halves their compile time (GCC 12,
-    # tests/src/e2e/run_e2e_test.cc: 16.3 s at -O3, 9.8 s at -O1, 9.6 s at -O0). The runtime
+    # bodies are the slowest files to optimise: -O1 compiles them much faster. The runtime
     # folders' tests keep the build's level: their brute-force oracles are hot loops.
     # One precompiled header per group of test binaries compiled with the same flags (a PCH is
-    # used only with the flags it was made with): building it costs about 4 s, as much as it
-    # saves in three files. Each group uses its first binary's.
+    # used only with the flags it was made with): each group uses its first binary's.
     if(dir MATCHES "^(ir|lang|src/.*)$")
       target_compile_options(${name}_tests PRIVATE -O1)
       set(pch_group o1)

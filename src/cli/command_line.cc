@@ -1,6 +1,6 @@
 // The lcrun command line (CLI11): every subcommand's options, and the run function each calls
-// (src/cli/commands.h). The only file that includes CLI11: its header-only library costs ~9 s of
-// compile time (~20 s under the sanitizers) in every file that includes it.
+// (src/cli/commands.h). The only file that includes CLI11: its header-only library is slow to
+// compile in every file that includes it.
 
 #include "src/cli/command_line.h"
 

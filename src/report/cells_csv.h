@@ -1,5 +1,5 @@
 #pragma once
-// DIR/cells.csv (issue 3 and 4 contracts): one row per cell in the joint limits,
+// DIR/cells.csv (docs/decomposition.md): one row per cell in the joint limits,
 //   id,x1,...,xn,status,util_lo,util_hi[,Lw,worst_fault,L_<fault>...,L_lo_<fault>...]
 // x = 0-based lattice index per task joint counted from the lowest cell in the limits,
 // status inside/outside/unknown, util empty unless inside; with recovery results, Lw and the

@@ -1,5 +1,5 @@
 #pragma once
-// The paths stage in files (issue 5's contract): "ft_path", "ji_path", "summary" and the
+// The paths stage in files (docs/paths.md): "ft_path", "ji_path", "summary" and the
 // stage's details for results.json, ft_path.csv / ji_path.csv, and the terminal comparison
 // with the paper's section 5 figures. Numbers are written in shortest round-trip form.
 

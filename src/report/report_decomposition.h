@@ -1,5 +1,5 @@
 #pragma once
-// The decomposition's sections of DIR/results.json (issue 3 contract):
+// The decomposition's sections of DIR/results.json (docs/decomposition.md):
 //   "cells":       {"in_limits", "inside", "outside", "unknown"}
 //   "lattice":     latticeJson below
 //   "containment": {"mode", "split_depth", "certified_gap", "unknown", "boxes",
