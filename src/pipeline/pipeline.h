@@ -97,7 +97,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run);
 /// on run->compiled with run->options and run->control, each behind its memory guard; the FT
 /// trajectory too. Writes nothing and prints nothing: warnings go to run->warnings. The first
 /// failed (or stopped) stage's result, else ok. runPipeline and the Python module
-/// (python/lcrun_module.cc) both run it.
+/// (python/run_api.cc) both run it.
 runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run);
 
 /// The one failure path: temporaries removed, the message ("; nothing was written" after a

@@ -117,6 +117,25 @@ def test_eval_equals_lcrun_eval(faults_spec):
     assert faults_spec.eval(np.array(q, dtype=float)) == cli
 
 
+def test_eval_refuses_angles_that_are_not_finite(faults_spec):
+    # As `lcrun eval --at` refuses them (docs/python.md): no NaN positions, no util None.
+    for bad in (math.nan, math.inf, -math.inf):
+        with pytest.raises(lcrun.Error, match=r"eval: q_deg\[1\] = .* is not a finite number"):
+            faults_spec.eval([170, bad, 170])
+    with pytest.raises(lcrun.Error, match="is not a finite number"):
+        faults_spec.eval(np.array([np.nan, 0.0, 0.0]))
+
+
+def test_set_accepts_numpy_arrays_and_scalars_wherever_lists_and_numbers_go():
+    with_list = lcrun.compile(FAULTS, set={"goal": [1200, 600, 0], "n_d": 8})
+    with_numpy = lcrun.compile(FAULTS, set={"goal": np.array([1200.0, 600.0, 0.0]),
+                                            "n_d": np.int64(8)})
+    assert with_numpy.sets == ["goal=[1200.0, 600.0, 0.0]", "n_d=8"]
+    assert with_numpy.n_d == with_list.n_d == 8
+    q = [170, -170, 170]
+    assert with_numpy.eval(q) == with_list.eval(q)
+
+
 def test_eval_with_the_wrong_number_of_angles_raises(faults_spec):
     with pytest.raises(lcrun.Error, match=r"eval: q_deg gives 2 values, but the spec has 3 task "
                                           r"joints \(shoulder, elbow, wrist\)"):

@@ -1,0 +1,35 @@
+#pragma once
+// lcrun.compile and lcrun.Spec: a compiled spec, evaluated at one configuration as `lcrun eval`
+// prints it.
+
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lang/compiler.h"
+
+namespace lc::python {
+
+namespace py = pybind11;
+
+/// A compiled spec (lcrun.compile).
+struct Spec {
+  std::shared_ptr<const lang::CompileResult> compiled;
+  std::string path;
+  std::vector<std::string> sets;
+  const runtime::CompiledSpec& spec() const { return compiled->spec; }
+};
+
+/// lcrun.compile(path, set={...}): the compile, or lcrun.Error with the located diagnostics.
+Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set);
+
+/// Spec.eval(q_deg): what `lcrun eval` prints, as a dict; q_deg in degrees, finite.
+py::object evalPy(const Spec& s, const std::vector<double>& q_deg);
+
+std::vector<std::string> jointNames(const runtime::CompiledSpec& spec);
+std::vector<std::string> faultNames(const runtime::CompiledSpec& spec);
+
+}  // namespace lc::python
