@@ -348,10 +348,13 @@ uint64_t spaceTimeCells(const CompiledSpec& spec, bool* overflow) {
 uint64_t estimateTimeBytes(const CompiledSpec& spec, uint64_t space_time_cells) {
   // status 1; U and every fault: last slice (2) + next hop (1); L_w (2) + worst fault (2);
   // one region mask (1) while a static fault is classified; a spec's own perf (8; the default
-  // perf = L_w is not stored, time_paths.h); the stored recovery file built in memory when
-  // writing (status + U + one code per fault, time_store.h).
+  // perf = L_w is not stored, time_paths.h); the FT path's dynamic programme (time_paths.cc:
+  // every slice's reachable cells (4) and choices (1) until the path is read, and the sorted
+  // perf lists of two adjacent slices, at most 2 x 8 bytes per space-time cell); the stored
+  // recovery file built in memory when writing (status + U + one code per fault, time_store.h).
   const uint64_t per_cell = 1 + 3 * (1 + spec.faults.size()) + 4 + 1 +
-                            (spec.perf.is_default ? 0 : 8) + (2 + spec.faults.size());
+                            (spec.perf.is_default ? 0 : 8) + (4 + 1 + 16) +
+                            (2 + spec.faults.size());
   uint64_t bytes = 0;
   if (__builtin_mul_overflow(space_time_cells, per_cell, &bytes)) return UINT64_MAX;
   return bytes;

@@ -78,20 +78,28 @@ std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
   auto usable = [&](CellId c, int k) {
     return table.inside(c, k) && U.last[table.id(c, k)] >= K;
   };
-  // Forward: the cells reachable from the start at each slice (that can still reach K).
+  // Forward: the cells reachable from the start at each slice (that can still reach K). Each
+  // cell is taken once per slice (stamped), and every layer keeps exactly its cells: all layers
+  // live until the path is read, so neither duplicates nor growth slack may stay in them.
   std::vector<Layer> layers(static_cast<std::size_t>(K) + 1);
   layers[0].cells = {start};
+  std::vector<int32_t> stamp(lat.cellCount64(), -1);
+  std::vector<CellId> next;
   for (int k = 0; k < K; ++k) {
-    std::vector<CellId>& next = layers[k + 1].cells;
+    next.clear();
     for (CellId c : layers[k].cells) {
       for (int8_t code = 0; code <= maxMoveCode(lat.dims()); ++code) {
         const CellId s = applyMove(lat, c, code);
-        if (s != kNoCell && usable(s, k + 1)) next.push_back(s);
+        if (s == kNoCell || stamp[s] == k + 1 || !usable(s, k + 1)) continue;
+        stamp[s] = k + 1;
+        next.push_back(s);
       }
     }
     std::sort(next.begin(), next.end());
-    next.erase(std::unique(next.begin(), next.end()), next.end());
+    layers[k + 1].cells.assign(next.begin(), next.end());
   }
+  std::vector<int32_t>().swap(stamp);
+  std::vector<CellId>().swap(next);
   // Backward: each cell's best continuation to slice K.
   for (int k = K; k >= 0; --k) {
     Layer& L = layers[k];
