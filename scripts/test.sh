@@ -9,7 +9,8 @@
 #     `unit` label there, then runs the Release tree's `e2e` drivers again against the
 #     sanitized lcrun (LC_TEST_LCRUN): the test drivers need no sanitizer of their own, the
 #     program they run does. Both except the cases listed in $release_only: end-to-end runs
-#     that exist for signals, timing or determinism and repeat whole runs (they passed in
+#     that exist for signals, timing, determinism or memory (the sanitizers inflate what a run
+#     holds) and repeat whole runs (they passed in
 #     step 2).
 # The fuzzers start first because their time is wall-clock time: beside the builds they cost
 # the run no time of their own (on 2 cores a lone fuzzer would leave one idle), and they execute
@@ -20,7 +21,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${LC_FUZZ_SECONDS:-60}
 case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a whole number" >&2; exit 2 ;; esac
-release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$)'
+release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$|MemoryGuard\.TimeExtendedEstimateCoversThePeak$)'
 
 fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
