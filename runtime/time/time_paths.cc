@@ -261,7 +261,11 @@ TimePathsResult computeTimePaths(const CompiledSpec& spec, const TimeTable& tabl
   if (!r.status.ok() || spec.paths.empty()) return r;
   const PathSpec& path = spec.paths[0];
   const CellTable slice0 = sliceTable(table, 0);
-  r.start_snap = snapToInside(slice0, path.start, path.snap_max_cells, "the start");
+  // A start on a lattice plane lies in several cells: the one of best perf at slice 0 is taken
+  // (docs/semantics.md 6), as the time-free run does.
+  std::vector<double> perf0(slice0.status.size());
+  for (CellId c = 0; c < perf0.size(); ++c) perf0[c] = r.perf.at(table, rec, table.id(c, 0));
+  r.start_snap = snapToInside(slice0, path.start, path.snap_max_cells, "the start", perf0);
   if (!r.start_snap.ok) {
     r.status = {StageStatus::kError, path.where + ": " + r.start_snap.message};
     return r;

@@ -85,6 +85,34 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
 // The folder is one set like a time-free run's (docs/outputs.md): manifest.json lists every
 // file, process facts only under "run"; fig4.svg has the time axis and time.svg one column per
 // slice with the closed zone's cells grey.
+/// A start of round angles lies on a lattice plane, in several cells: the FT path starts in the
+/// holding inside cell of best perf at slice 0 (docs/semantics.md 6), never merely the one of
+/// smallest id. Here q1 < 0 is closed after t = 0.1: the two cells on that side (the smaller
+/// ids) survive a frozen shoulder only until then (L_w 0.1), the two cells with q1 > 0 to the
+/// end (L_w 1).
+TEST(TimeE2e, StartOnALatticePlaneTakesTheHoldingCellOfBestPerf) {
+  TempDir dir("time_plane");
+  writeFile(dir.path() / "plane.lc",
+            "robot arm = \"" + kSpecs + "robots/planar2r.yaml\"\n"
+            "joints 1..2\n"
+            "task {\n"
+            "  q[1] >= 0deg or t <= 0.1 or t >= 2\n"
+            "}\n"
+            "grid { n_d = 12  n_t = 10 }\n"
+            "fault frozen(j) for j in 1..2\n"
+            "path ft from [0, 0]\n");
+  const ProcessResult r =
+      runLcrun({"run", (dir.path() / "plane.lc").string(), "--out", dir.str() + "/out",
+                "--threads", "2", "--quiet"},
+               dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(readFile(dir.path() / "out/results.json"));
+  const json& first = j["paths"]["ft"]["steps"][0];
+  EXPECT_DOUBLE_EQ(first["Lw"].get<double>(), 1.0) << first.dump();
+  EXPECT_GE(first["centre_deg"][0].get<double>(), 0.0) << first.dump();
+  EXPECT_EQ(j["paths"]["ft"]["steps"].size(), 10u);
+}
+
 TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   TempDir dir("time_window_set");
   const json r = runSpec("planar2r_time_window.lc", {}, dir);
