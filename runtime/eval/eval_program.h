@@ -10,40 +10,9 @@
 #include <vector>
 
 #include "ir/tape.h"
+#include "runtime/eval/step_table.h"
 
 namespace lc::runtime {
-
-/// Step opcodes: the tape's Op values (generated from the same op table, ir/op_table.h), then
-/// the fused forms.
-enum class Code : uint8_t {
-#define LC_CODE_ENUMERATOR(op, ...) op,
-  LC_IR_OPS(LC_CODE_ENUMERATOR)
-#undef LC_CODE_ENUMERATOR
-  kSinCos,   ///< s[out] = sin(s[a]), s[c] = cos(s[a]); d: its table in a SinCosMemo
-  kMulAdd,   ///< s[out] = s[a] * s[b] + s[c]
-  kMulSub,   ///< s[out] = s[a] * s[b] - s[c]
-  kSubMul,   ///< s[out] = s[c] - s[a] * s[b]
-  kDot2,     ///< s[out] = s[a] * s[b] + s[c] * s[d]
-  kDot2Sub,  ///< s[out] = s[a] * s[b] - s[c] * s[d]
-  kNegMul,   ///< s[out] = -(s[a] * s[b]) (value programs only)
-};
-static_assert(static_cast<int>(Code::kSinCos) == kOpCount);
-
-constexpr Code codeOf(Op op) { return static_cast<Code>(op); }
-
-/// Slots a step reads: a, then b, c, d (a kVar step reads x[a], a kConst none).
-constexpr int stepOperandCount(Code code) {
-  switch (code) {
-    case Code::kSinCos: return 1;
-    case Code::kMulAdd:
-    case Code::kMulSub:
-    case Code::kSubMul: return 3;
-    case Code::kDot2:
-    case Code::kDot2Sub: return 4;
-    case Code::kNegMul: return 2;
-    default: return operandCount(static_cast<Op>(code));
-  }
-}
 
 struct Step {
   Code op;

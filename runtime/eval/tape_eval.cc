@@ -10,8 +10,9 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "runtime/eval/interval_step.h"
 #include "ir/scalar_ops.h"
+#include "runtime/eval/interval_step.h"
+#include "runtime/eval/step_rules.h"
 
 namespace lc::runtime {
 namespace {
@@ -99,7 +100,7 @@ void ValueEvaluator::sweep(const double* __restrict x) {
   double acc = 0;  // the register: the previous step's value, if its handler keeps it
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpedantic"  // labels as values and computed goto (GCC, Clang)
-#define LC_JUMP_LABELS(code, value) &&L##code, &&L##code##A, &&L##code##B, &&L##code##C, &&L##code##D,
+#define LC_JUMP_LABELS(code) &&L##code, &&L##code##A, &&L##code##B, &&L##code##C, &&L##code##D,
   static void* const kJump[] = {LC_REGISTER_CODES(LC_JUMP_LABELS) &&LOther, &&LSinCosS,
                                 &&LSinCosC, &&LVar, &&LEnd};
 #undef LC_JUMP_LABELS
@@ -110,12 +111,13 @@ void ValueEvaluator::sweep(const double* __restrict x) {
   acc = (v);        \
   s[in->out] = acc; \
   LC_NEXT
-#define LC_HANDLERS(code, value)                                    \
-  L##code : LC_KEEP(value(s[in->a], s[in->b], s[in->c], s[in->d])); \
-  L##code##A : LC_KEEP(value(acc, s[in->b], s[in->c], s[in->d]));   \
-  L##code##B : LC_KEEP(value(s[in->a], acc, s[in->c], s[in->d]));   \
-  L##code##C : LC_KEEP(value(s[in->a], s[in->b], acc, s[in->d]));   \
-  L##code##D : LC_KEEP(value(s[in->a], s[in->b], s[in->c], acc));
+#define LC_VALUE(code, A, B, C, D) StepRule<Code::code>::value(A, B, C, D, in->b)
+#define LC_HANDLERS(code)                                                   \
+  L##code : LC_KEEP(LC_VALUE(code, s[in->a], s[in->b], s[in->c], s[in->d])); \
+  L##code##A : LC_KEEP(LC_VALUE(code, acc, s[in->b], s[in->c], s[in->d]));   \
+  L##code##B : LC_KEEP(LC_VALUE(code, s[in->a], acc, s[in->c], s[in->d]));   \
+  L##code##C : LC_KEEP(LC_VALUE(code, s[in->a], s[in->b], acc, s[in->d]));   \
+  L##code##D : LC_KEEP(LC_VALUE(code, s[in->a], s[in->b], s[in->c], acc));
   goto* kJump[in->handler];
   LC_REGISTER_CODES(LC_HANDLERS)
 LOther : {
@@ -127,11 +129,7 @@ LOther : {
 #define LC_SINCOS(result)                                   \
   {                                                         \
     double sn, cs;                                          \
-    if constexpr (kMemo) {                                  \
-      memo_->sincos(in->d, s[in->a], &sn, &cs);             \
-    } else {                                                \
-      ::sincos(s[in->a], &sn, &cs);                         \
-    }                                                       \
+    sinCosValue<kMemo>(memo_, in->d, s[in->a], &sn, &cs);   \
     s[in->out] = sn;                                        \
     s[in->c] = cs;                                          \
     acc = result;                                           \
@@ -148,6 +146,7 @@ LEnd:
   return;
 #undef LC_SINCOS
 #undef LC_HANDLERS
+#undef LC_VALUE
 #undef LC_KEEP
 #undef LC_NEXT
 #pragma GCC diagnostic pop
@@ -159,105 +158,52 @@ void ValueEvaluator::runLanes(const double* const* x) {
   memo_ ? sweepLanes<true>(x) : sweepLanes<false>(x);
 }
 
+namespace {
+
+/// One step for kLanes points: the code's value body lane by lane (slot k of lane l at
+/// s[k * kLanes + l]).
+template <Code C, bool kMemo, std::size_t L>
+inline void laneStep(const Step& in, double* __restrict s, const double* const* x,
+                     SinCosMemo* memo) {
+  auto at = [s](uint32_t slot) { return s + static_cast<std::size_t>(slot) * L; };
+  double* o = at(in.out);
+  if constexpr (C == Code::kConst) {
+    // pre-loaded into every lane, never a step
+  } else if constexpr (C == Code::kVar) {
+    for (std::size_t l = 0; l < L; ++l) o[l] = x[l][in.a];
+  } else if constexpr (C == Code::kSinCos) {
+    const double* a = at(in.a);
+    double* c = at(in.c);
+    for (std::size_t l = 0; l < L; ++l) sinCosValue<kMemo>(memo, in.d, a[l], &o[l], &c[l]);
+  } else {
+    constexpr int n = stepOperandCount(C);
+    const double* a = at(in.a);
+    const double* b = n > 1 ? at(in.b) : a;
+    const double* c = n > 2 ? at(in.c) : a;
+    const double* d = n > 3 ? at(in.d) : a;
+    for (std::size_t l = 0; l < L; ++l) {
+      o[l] = StepRule<C>::value(a[l], n > 1 ? b[l] : 0.0, n > 2 ? c[l] : 0.0,
+                                n > 3 ? d[l] : 0.0, in.b);
+    }
+  }
+}
+
+}  // namespace
+
 template <bool kMemo>
 void ValueEvaluator::sweepLanes(const double* const* x) {
   constexpr std::size_t L = kLanes;
   double* __restrict s = lanes_.data();
-  auto at = [s](uint32_t slot) { return s + static_cast<std::size_t>(slot) * L; };
   for (const EvalProgram::VarLoad& v : program_.var_loads) {
-    double* o = at(v.slot);
+    double* o = s + static_cast<std::size_t>(v.slot) * L;
     for (std::size_t l = 0; l < L; ++l) o[l] = x[l][v.var];
   }
   for (const Step& in : program_.code) {
-    double* o = at(in.out);
-    const double* a = at(in.a);
     switch (in.op) {
-      case Code::kVar:
-        for (std::size_t l = 0; l < L; ++l) o[l] = x[l][in.a];
-        break;
-      case Code::kMulAdd: {
-        const double *b = at(in.b), *c = at(in.c);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] + c[l];
-        break;
-      }
-      case Code::kMulSub: {
-        const double *b = at(in.b), *c = at(in.c);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] - c[l];
-        break;
-      }
-      case Code::kSubMul: {
-        const double *b = at(in.b), *c = at(in.c);
-        for (std::size_t l = 0; l < L; ++l) o[l] = c[l] - a[l] * b[l];
-        break;
-      }
-      case Code::kDot2: {
-        const double *b = at(in.b), *c = at(in.c), *d = at(in.d);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] + c[l] * d[l];
-        break;
-      }
-      case Code::kDot2Sub: {
-        const double *b = at(in.b), *c = at(in.c), *d = at(in.d);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l] - c[l] * d[l];
-        break;
-      }
-      case Code::kNegMul: {
-        const double* b = at(in.b);
-        for (std::size_t l = 0; l < L; ++l) o[l] = -(a[l] * b[l]);
-        break;
-      }
-      case Code::kSinCos: {
-        double* c = at(in.c);
-        if constexpr (kMemo) {
-          for (std::size_t l = 0; l < L; ++l) memo_->sincos(in.d, a[l], &o[l], &c[l]);
-        } else {
-          for (std::size_t l = 0; l < L; ++l) ::sincos(a[l], &o[l], &c[l]);
-        }
-        break;
-      }
-      case Code::kAdd: {
-        const double* b = at(in.b);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] + b[l];
-        break;
-      }
-      case Code::kSub: {
-        const double* b = at(in.b);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] - b[l];
-        break;
-      }
-      case Code::kMul: {
-        const double* b = at(in.b);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * b[l];
-        break;
-      }
-      case Code::kDiv: {
-        const double* b = at(in.b);
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] / b[l];
-        break;
-      }
-      case Code::kNeg:
-        for (std::size_t l = 0; l < L; ++l) o[l] = -a[l];
-        break;
-      case Code::kSqr:
-        for (std::size_t l = 0; l < L; ++l) o[l] = a[l] * a[l];
-        break;
-      case Code::kSqrt:
-        for (std::size_t l = 0; l < L; ++l) o[l] = std::sqrt(a[l]);
-        break;
-      case Code::kSin:
-        for (std::size_t l = 0; l < L; ++l) o[l] = std::sin(a[l]);
-        break;
-      case Code::kCos:
-        for (std::size_t l = 0; l < L; ++l) o[l] = std::cos(a[l]);
-        break;
-      case Code::kConst: break;  // pre-loaded into every lane, never a step
-      default: {
-        const Op op = static_cast<Op>(in.op);
-        const int n = operandCount(op);
-        for (std::size_t l = 0; l < L; ++l) {
-          o[l] = applyOp(op, a[l], n > 1 ? at(in.b)[l] : 0.0, n > 2 ? at(in.c)[l] : 0.0, in.b);
-        }
-        break;
-      }
+#define LC_LANE_CASE(code, ...) \
+  case Code::code: laneStep<Code::code, kMemo, L>(in, s, x, memo_); break;
+      LC_STEP_CODES(LC_LANE_CASE)
+#undef LC_LANE_CASE
     }
   }
 }
@@ -328,106 +274,69 @@ GradientEvaluator::GradientEvaluator(const Tape& tape)
       program_(tape, EvalProgram::Fusion::kGradient),
       slots_(program_.init_slots),
       adjoint_(tape.n_slots, 0.0),
-      partials_(program_.code.size(), Partial{0, 0, 0}),
+      partials_(program_.code.size(), StepPartials{0, 0, 0}),
       live_(tape.n_slots, 0) {}
 
 namespace {
 
-/// Value of one step and its local partial derivatives. Subgradients at kinks are fixed:
-/// |x|' = 0 at 0, min/max pass the derivative to the operand the value came from (ties: a),
-/// select/gate to the branch taken, none to the condition.
-template <bool kMemo, typename P>
-inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, SinCosMemo* memo) {
-  if (in.op == Code::kVar) {
+/// Value of one step and, where its rule keeps them, its local partial derivatives.
+template <Code C, bool kMemo>
+inline void gradientStep(const Step& in, double* s, const double* x, StepPartials& p,
+                         SinCosMemo* memo) {
+  if constexpr (C == Code::kConst || C == Code::kNegMul) {
+    // pre-loaded, never a step; value programs only
+  } else if constexpr (C == Code::kVar) {
     s[in.out] = x[in.a];
-    return;
+  } else if constexpr (C == Code::kSinCos) {
+    double sn, cs;
+    sinCosValue<kMemo>(memo, in.d, s[in.a], &sn, &cs);
+    s[in.out] = sn;
+    s[in.c] = cs;
+    p = {cs, -sn, 0};  // d sin, d cos
+  } else {
+    const double a = operand<C, 0>(in, s), b = operand<C, 1>(in, s);
+    const double v =
+        StepRule<C>::value(a, b, operand<C, 2>(in, s), operand<C, 3>(in, s), in.b);
+    s[in.out] = v;
+    if constexpr (keepsPartials<C>()) StepRule<C>::partials(a, b, v, in.b, p);
   }
-  const double a = s[in.a];
-  switch (in.op) {
-    case Code::kConst:   // pre-loaded, never a step
-    case Code::kNegMul:  // value programs only
-    case Code::kVar: break;  // above
-    // Fused products (EvalProgram::Fusion::kGradient): the reverse sweep reads the factors'
-    // slots, so no partials are kept.
-    case Code::kMulAdd: s[in.out] = a * s[in.b] + s[in.c]; break;
-    case Code::kMulSub: s[in.out] = a * s[in.b] - s[in.c]; break;
-    case Code::kSubMul: s[in.out] = s[in.c] - a * s[in.b]; break;
-    case Code::kDot2: s[in.out] = a * s[in.b] + s[in.c] * s[in.d]; break;
-    case Code::kDot2Sub: s[in.out] = a * s[in.b] - s[in.c] * s[in.d]; break;
-    case Code::kSinCos: {
-      double sn, cs;
-      if constexpr (kMemo) {
-        memo->sincos(in.d, a, &sn, &cs);
-      } else {
-        ::sincos(a, &sn, &cs);
-      }
-      s[in.out] = sn;
-      s[in.c] = cs;
-      p = {cs, -sn, 0};  // d sin, d cos
-      break;
+}
+
+template <bool kMemo>
+void forwardSweep(const std::vector<Step>& code, double* s, const double* x,
+                  StepPartials* partials, SinCosMemo* memo) {
+  for (std::size_t k = 0; k < code.size(); ++k) {
+    const Step& in = code[k];
+    switch (in.op) {
+#define LC_FORWARD_CASE(code, ...) \
+  case Code::code: gradientStep<Code::code, kMemo>(in, s, x, partials[k], memo); break;
+      LC_STEP_CODES(LC_FORWARD_CASE)
+#undef LC_FORWARD_CASE
     }
-    case Code::kAdd: s[in.out] = a + s[in.b]; break;  // partials 1, 1: the reverse sweep's own
-    case Code::kSub: s[in.out] = a - s[in.b]; break;  // partials 1, -1
-    case Code::kMul: s[in.out] = a * s[in.b]; p = {s[in.b], a, 0}; break;
-    case Code::kDiv: {
-      const double v = a / s[in.b];
-      s[in.out] = v;
-      p = {1.0 / s[in.b], -v / s[in.b], 0};
-      break;
-    }
-    case Code::kNeg: s[in.out] = -a; break;  // partial -1
-    case Code::kSqr: s[in.out] = a * a; p.a = 2 * a; break;
-    case Code::kPowInt: {
-      const auto n = static_cast<int32_t>(in.b);
-      s[in.out] = powIntValue(a, n);
-      p.a = n == 0 ? 0.0 : n * powIntValue(a, n - 1);
-      break;
-    }
-    case Code::kPow: {
-      const double b = s[in.b], v = std::pow(a, b);
-      s[in.out] = v;
-      p = {b * std::pow(a, b - 1), v == 0 ? 0.0 : v * std::log(a), 0};
-      break;
-    }
-    case Code::kSqrt: s[in.out] = std::sqrt(a); p.a = 0.5 / s[in.out]; break;
-    case Code::kExp: s[in.out] = std::exp(a); p.a = s[in.out]; break;
-    case Code::kLog: s[in.out] = std::log(a); p.a = 1.0 / a; break;
-    case Code::kSin: s[in.out] = std::sin(a); p.a = std::cos(a); break;
-    case Code::kCos: s[in.out] = std::cos(a); p.a = -std::sin(a); break;
-    case Code::kTan: s[in.out] = std::tan(a); p.a = 1 + s[in.out] * s[in.out]; break;
-    case Code::kAsin: s[in.out] = std::asin(a); p.a = 1 / std::sqrt(1 - a * a); break;
-    case Code::kAcos: s[in.out] = std::acos(a); p.a = -1 / std::sqrt(1 - a * a); break;
-    case Code::kAtan: s[in.out] = std::atan(a); p.a = 1 / (1 + a * a); break;
-    case Code::kAtan2: {
-      const double xv = s[in.b], r2 = xv * xv + a * a;
-      s[in.out] = std::atan2(a, xv);
-      p = {xv / r2, -a / r2, 0};
-      break;
-    }
-    case Code::kAbs: s[in.out] = std::fabs(a); p.a = a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0; break;
-    case Code::kMin: {
-      const bool first = a <= s[in.b];
-      s[in.out] = minValue(a, s[in.b]);
-      p = {first ? 1.0 : 0.0, first ? 0.0 : 1.0, 0};
-      break;
-    }
-    case Code::kMax: {
-      const bool first = a >= s[in.b];
-      s[in.out] = maxValue(a, s[in.b]);
-      p = {first ? 1.0 : 0.0, first ? 0.0 : 1.0, 0};
-      break;
-    }
-    case Code::kSelect: {
-      const bool then = a <= 0;
-      s[in.out] = then ? s[in.b] : s[in.c];
-      p = {0, then ? 1.0 : 0.0, then ? 0.0 : 1.0};
-      break;
-    }
-    case Code::kGate: {
-      const bool holds = a <= 0;
-      s[in.out] = holds ? s[in.b] : -kInf;
-      p = {0, holds ? 1.0 : 0.0, 0};
-      break;
+  }
+}
+
+/// One step's contributions to its operands' adjoints; a variable's goes to grad.
+template <Code C>
+inline void reverseStep(const Step& in, const StepPartials& p, const double* s, double* adj,
+                        std::span<double> grad) {
+  const double g = adj[in.out];
+  if constexpr (C == Code::kVar) {
+    if (in.a < grad.size()) grad[in.a] += g;
+  } else {
+    StepRule<C>::adjoint(in, p, g, s, adj);
+  }
+}
+
+void reverseSweep(const std::vector<Step>& code, const StepPartials* partials, const double* s,
+                  double* adj, std::span<double> grad) {
+  for (std::size_t k = code.size(); k-- > 0;) {
+    const Step& in = code[k];
+    switch (in.op) {
+#define LC_REVERSE_CASE(code, ...) \
+  case Code::code: reverseStep<Code::code>(in, partials[k], s, adj, grad); break;
+      LC_STEP_CODES(LC_REVERSE_CASE)
+#undef LC_REVERSE_CASE
     }
   }
 }
@@ -437,12 +346,11 @@ inline void stepWithPartials(const Step& in, double* s, const double* x, P& p, S
 EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, double* value,
                                    std::span<double> grad) {
   double* s = slots_.data();
-  const std::vector<Step>& code = program_.code;
   for (const EvalProgram::VarLoad& v : program_.var_loads) s[v.slot] = x[v.var];
   if (memo_) {
-    for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials<true>(code[k], s, x.data(), partials_[k], memo_);
+    forwardSweep<true>(program_.code, s, x.data(), partials_.data(), memo_);
   } else {
-    for (std::size_t k = 0; k < code.size(); ++k) stepWithPartials<false>(code[k], s, x.data(), partials_[k], memo_);
+    forwardSweep<false>(program_.code, s, x.data(), partials_.data(), memo_);
   }
   const uint32_t out_slot = tape_.outputs.at(output);
   if (value) *value = s[out_slot];
@@ -450,104 +358,7 @@ EvalStatus GradientEvaluator::eval(std::span<const double> x, uint32_t output, d
   double* adj = adjoint_.data();
   std::fill(adjoint_.begin(), adjoint_.end(), 0.0);
   adj[out_slot] = 1;
-  for (std::size_t k = code.size(); k-- > 0;) {
-    const Step& in = code[k];
-    const Partial& p = partials_[k];
-    const double g = adj[in.out];
-    switch (in.op) {
-      case Code::kVar:
-        if (in.a < grad.size()) grad[in.a] += g;
-        break;
-      case Code::kSinCos:
-        adj[in.a] += p.a * g + p.b * adj[in.c];
-        break;
-      case Code::kSelect:
-        adj[in.b] += p.b * g;
-        adj[in.c] += p.c * g;
-        break;
-      // 1 * g and -1 * g are g and -g exactly, so these add what the partials would.
-      case Code::kAdd:
-        if (g == 0) break;
-        adj[in.a] += g;
-        adj[in.b] += g;
-        break;
-      case Code::kSub:
-        if (g == 0) break;
-        adj[in.a] += g;
-        adj[in.b] -= g;
-        break;
-      case Code::kNeg:
-        if (g != 0) adj[in.a] -= g;
-        break;
-      case Code::kMul:
-      case Code::kDiv:
-      case Code::kPow:
-      case Code::kAtan2:
-      case Code::kMin:
-      case Code::kMax:
-      case Code::kGate:
-        if (g == 0) break;  // also keeps 0 * inf partials (sqrt at 0, ...) out
-        adj[in.a] += p.a * g;
-        adj[in.b] += p.b * g;
-        break;
-      case Code::kSqr:
-      case Code::kPowInt:
-      case Code::kSqrt:
-      case Code::kExp:
-      case Code::kLog:
-      case Code::kSin:
-      case Code::kCos:
-      case Code::kTan:
-      case Code::kAsin:
-      case Code::kAcos:
-      case Code::kAtan:
-      case Code::kAbs:
-        if (g != 0) adj[in.a] += p.a * g;
-        break;
-      // A fused product's contributions as the sum's and then the product's own reverse steps
-      // would add them: the product's adjoint would be g (or 0 - g behind a minus), then
-      // adj[a] += s[b] * it, adj[b] += s[a] * it.
-      case Code::kMulAdd:
-        if (g == 0) break;
-        adj[in.c] += g;
-        adj[in.a] += s[in.b] * g;
-        adj[in.b] += s[in.a] * g;
-        break;
-      case Code::kMulSub:
-        if (g == 0) break;
-        adj[in.c] -= g;
-        adj[in.a] += s[in.b] * g;
-        adj[in.b] += s[in.a] * g;
-        break;
-      case Code::kSubMul: {
-        if (g == 0) break;
-        adj[in.c] += g;
-        const double h = 0.0 - g;
-        adj[in.a] += s[in.b] * h;
-        adj[in.b] += s[in.a] * h;
-        break;
-      }
-      case Code::kDot2:
-        if (g == 0) break;
-        adj[in.a] += s[in.b] * g;
-        adj[in.b] += s[in.a] * g;
-        adj[in.c] += s[in.d] * g;
-        adj[in.d] += s[in.c] * g;
-        break;
-      case Code::kDot2Sub: {
-        if (g == 0) break;
-        adj[in.a] += s[in.b] * g;
-        adj[in.b] += s[in.a] * g;
-        const double h = 0.0 - g;
-        adj[in.c] += s[in.d] * h;
-        adj[in.d] += s[in.c] * h;
-        break;
-      }
-      case Code::kConst:   // pre-loaded, never a step
-      case Code::kNegMul:  // value programs only
-        break;
-    }
-  }
+  reverseSweep(program_.code, partials_.data(), s, adj, grad);
   // The variables' adjoints are final once every later step is swept; added in reverse tape
   // order, as a kVar step would add them.
   for (std::size_t k = program_.var_loads.size(); k-- > 0;) {

@@ -9,6 +9,7 @@
 #include "runtime/eval/eval_program.h"
 #include "runtime/eval/interval.h"
 #include "runtime/eval/sincos_memo.h"
+#include "runtime/eval/step_rules.h"
 #include "runtime/eval/threaded_program.h"
 #include "ir/tape.h"
 
@@ -86,14 +87,11 @@ class GradientEvaluator {
   std::size_t steps() const { return program_.code.size(); }
 
  private:
-  struct Partial {
-    double a, b, c;  ///< d out / d operand a, b, c
-  };
   const Tape& tape_;
   EvalProgram program_;
   std::vector<double> slots_;
   std::vector<double> adjoint_;
-  std::vector<Partial> partials_;  ///< per code entry
+  std::vector<StepPartials> partials_;  ///< per code entry
   std::vector<char> live_;         ///< status check scratch
   SinCosMemo* memo_ = nullptr;  ///< not owned
 };

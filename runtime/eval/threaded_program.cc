@@ -2,6 +2,7 @@
 
 #include "runtime/eval/threaded_program.h"
 
+#include <array>
 #include <functional>
 #include <queue>
 
@@ -41,7 +42,7 @@ std::vector<Step> chainOrder(const std::vector<Step>& code, uint32_t n_slots) {
       ++waiting[k];
     }
     producer[st.out] = k;
-    if (st.op == Code::kSinCos) producer[st.c] = k;
+    if (stepInfo(st.op).writes_c) producer[st.c] = k;
   }
   std::priority_queue<std::size_t, std::vector<std::size_t>, std::greater<>> ready;
   for (std::size_t k = 0; k < n; ++k) {
@@ -75,19 +76,25 @@ std::vector<Step> chainOrder(const std::vector<Step>& code, uint32_t n_slots) {
   return order;
 }
 
+/// Every code's first handler: its register handlers' (operands from their slots), or the
+/// handler of the steps that keep nothing in the register.
+constexpr std::array<uint8_t, kCodeCount> baseHandlers() {
+  std::array<uint8_t, kCodeCount> base{};
+  base.fill(kHOther);
+#define LC_BASE_HANDLER(code) base[static_cast<uint8_t>(Code::code)] = kH##code;
+  LC_REGISTER_CODES(LC_BASE_HANDLER)
+#undef LC_BASE_HANDLER
+  base[static_cast<uint8_t>(Code::kSinCos)] = kHSinCosS;
+  base[static_cast<uint8_t>(Code::kVar)] = kHVar;
+  return base;
+}
+constexpr std::array<uint8_t, kCodeCount> kBaseHandler = baseHandlers();
+
 /// The step's handler, given the slot whose value the register holds (kNone: none): the
 /// variant that takes the first operand reading that slot from the register.
 uint8_t handlerOf(const Step& st, std::size_t in_register) {
-  uint8_t base = kHOther;
-  switch (st.op) {
-#define LC_HANDLER_CASE(code, value) \
-  case Code::code: base = kH##code; break;
-    LC_REGISTER_CODES(LC_HANDLER_CASE)
-#undef LC_HANDLER_CASE
-    case Code::kSinCos: return kHSinCosS;
-    case Code::kVar: return kHVar;
-    default: return kHOther;
-  }
+  const uint8_t base = kBaseHandler[static_cast<uint8_t>(st.op)];
+  if (base >= kHOther) return base;
   const uint32_t operands[4] = {st.a, st.b, st.c, st.d};
   for (int k = 0; k < stepOperandCount(st.op); ++k) {
     if (operands[k] == in_register) return static_cast<uint8_t>(base + 1 + k);

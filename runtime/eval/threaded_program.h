@@ -17,45 +17,29 @@
 
 namespace lc::runtime {
 
-// The steps whose handlers leave their value in the register, with their value from operands
-// A, B, C, D (each s[a], s[b], s[c], s[d] or the register): the same expressions as the
-// separate instructions (eval_program.h) and ir/scalar_ops.h.
-#define LC_VALUE_ADD(A, B, C, D) ((A) + (B))
-#define LC_VALUE_SUB(A, B, C, D) ((A) - (B))
-#define LC_VALUE_MUL(A, B, C, D) ((A) * (B))
-#define LC_VALUE_DIV(A, B, C, D) ((A) / (B))
-#define LC_VALUE_NEG(A, B, C, D) (-(A))
-#define LC_VALUE_SQR(A, B, C, D) ((A) * (A))
-#define LC_VALUE_SQRT(A, B, C, D) (std::sqrt(A))
-#define LC_VALUE_MIN(A, B, C, D) (minValue((A), (B)))
-#define LC_VALUE_MAX(A, B, C, D) (maxValue((A), (B)))
-#define LC_VALUE_MULADD(A, B, C, D) ((A) * (B) + (C))
-#define LC_VALUE_MULSUB(A, B, C, D) ((A) * (B) - (C))
-#define LC_VALUE_SUBMUL(A, B, C, D) ((C) - (A) * (B))
-#define LC_VALUE_DOT2(A, B, C, D) ((A) * (B) + (C) * (D))
-#define LC_VALUE_DOT2SUB(A, B, C, D) ((A) * (B) - (C) * (D))
-#define LC_VALUE_NEGMUL(A, B, C, D) (-((A) * (B)))
-#define LC_REGISTER_CODES(X)    \
-  X(kAdd, LC_VALUE_ADD)         \
-  X(kSub, LC_VALUE_SUB)         \
-  X(kMul, LC_VALUE_MUL)         \
-  X(kDiv, LC_VALUE_DIV)         \
-  X(kNeg, LC_VALUE_NEG)         \
-  X(kSqr, LC_VALUE_SQR)         \
-  X(kSqrt, LC_VALUE_SQRT)       \
-  X(kMin, LC_VALUE_MIN)         \
-  X(kMax, LC_VALUE_MAX)         \
-  X(kMulAdd, LC_VALUE_MULADD)   \
-  X(kMulSub, LC_VALUE_MULSUB)   \
-  X(kSubMul, LC_VALUE_SUBMUL)   \
-  X(kDot2, LC_VALUE_DOT2)       \
-  X(kDot2Sub, LC_VALUE_DOT2SUB)  \
-  X(kNegMul, LC_VALUE_NEGMUL)
+// The steps whose handlers leave their value in the register, each computing its value with
+// its StepRule (step_rules.h) from operands taken from their slots or the register.
+#define LC_REGISTER_CODES(X) \
+  X(kAdd)                    \
+  X(kSub)                    \
+  X(kMul)                    \
+  X(kDiv)                    \
+  X(kNeg)                    \
+  X(kSqr)                    \
+  X(kSqrt)                   \
+  X(kMin)                    \
+  X(kMax)                    \
+  X(kMulAdd)                 \
+  X(kMulSub)                 \
+  X(kSubMul)                 \
+  X(kDot2)                   \
+  X(kDot2Sub)                \
+  X(kNegMul)
 
 /// Handlers of the threaded sweep. Per register code: every operand from its slot, then
 /// operand a, b, c or d from the register. Then the other steps.
 enum ThreadedHandler : uint8_t {
-#define LC_HANDLER_ENUMERATORS(code, value) \
+#define LC_HANDLER_ENUMERATORS(code) \
   kH##code, kH##code##A, kH##code##B, kH##code##C, kH##code##D,
   LC_REGISTER_CODES(LC_HANDLER_ENUMERATORS)
 #undef LC_HANDLER_ENUMERATORS
