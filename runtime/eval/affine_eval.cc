@@ -16,6 +16,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kU = 2.0 * std::numeric_limits<double>::epsilon();
 // Absolute slack per operation, for underflow.
 constexpr double kTiny = 1e-300;
+constexpr uint32_t kNoSlot = 0xffffffffu;
 
 double mag(Interval v) { return std::max(std::fabs(v.lo), std::fabs(v.hi)); }
 
@@ -202,94 +203,115 @@ void AffineEvaluator::linearise(uint32_t out, uint32_t a, double f0, double d1,
   finish(out, kU * (std::fabs(f0) + std::fabs(d1) * rad));
 }
 
-bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
-  bool ok = true;
+void AffineEvaluator::varForm(uint32_t o, Interval x, uint32_t var) {
+  double* go = g(o);
+  std::fill(go, go + n_, 0.0);
+  go[var] = 0.5 * x.hi - 0.5 * x.lo;
+  c_[o] = 0.5 * x.lo + 0.5 * x.hi;
+  r_[o] = kU * (std::fabs(x.lo) + std::fabs(x.hi));
+  finish(o, 0);
+}
+
+void AffineEvaluator::negSlot(uint32_t out, uint32_t a) {
+  c_[out] = -c_[a];
+  r_[out] = r_[a];
+  for (uint32_t i = 0; i < n_; ++i) g(out)[i] = -g(a)[i];
+  finish(out, 0);
+}
+
+// By an exact constant: a * (1/cb), the reciprocal's rounding added to the error.
+bool AffineEvaluator::divByConstant(uint32_t out, uint32_t a, uint32_t b) {
+  if (r_[b] != 0 || c_[b] == 0 || !std::all_of(g(b), g(b) + n_, [](double v) { return v == 0; })) {
+    return false;
+  }
+  const double inv = 1.0 / c_[b];
+  const double rad = radius(a);
+  c_[out] = c_[a] * inv;
+  for (uint32_t i = 0; i < n_; ++i) g(out)[i] = g(a)[i] * inv;
+  r_[out] = r_[a] * std::fabs(inv);
+  finish(out, 2 * kU * (std::fabs(c_[a]) + rad) * std::fabs(inv));
+  return true;
+}
+
+// sin, cos, exp and sqrt linearised at the centre; false where the rule does not apply (sqrt
+// is not C^2 up to 0: intervals only).
+bool AffineEvaluator::smoothUnary(const Instr& in) {
   const uint32_t o = in.out;
-  iv_[o] = naturalStep(in, tape_, iv_.data(), box, &ok);
+  const double ca = c_[in.a];
+  const Interval h = hull(iv_[in.a], Interval(ca));
+  // iv_[o] is the natural step over iv_[in.a]: sin(h) itself when the centre lies inside
+  // the operand's enclosure (almost always), so it is not computed twice.
+  const bool same = h.lo == iv_[in.a].lo && h.hi == iv_[in.a].hi;
+  // (memoSin/memoCos: libm's bits; the centres repeat along the lattice.)
+  if (in.op == Op::kSin) {
+    linearise(o, in.a, memoSin(ca), memoCos(ca), 0.5 * mag(same ? iv_[o] : sin(h)));
+  } else if (in.op == Op::kCos) {
+    linearise(o, in.a, memoCos(ca), -memoSin(ca), 0.5 * mag(same ? iv_[o] : cos(h)));
+  } else if (in.op == Op::kExp) {
+    const double e = std::exp(ca);
+    linearise(o, in.a, e, e, 0.5 * exp(h).hi);
+  } else {
+    if (!(h.lo > 0)) return false;
+    const double s = std::sqrt(ca);
+    // |f''| / 2 = 1 / (8 x^1.5), largest at h.lo; rounded up by a few ulps.
+    const double half = 0.125 / (h.lo * std::sqrt(h.lo)) * (1 + 8 * kU);
+    linearise(o, in.a, s, 0.5 / s, half);
+  }
+  return true;
+}
+
+// min, max, select and gate where the box decides which operand the result is: its form.
+bool AffineEvaluator::decidedBranch(const Instr& in) {
+  const uint32_t o = in.out;
+  const Interval a = iv_[in.a];
+  uint32_t from = kNoSlot;
+  if (in.op == Op::kMin || in.op == Op::kMax) {
+    const Interval b = iv_[in.b];
+    const bool a_low = a.hi <= b.lo, b_low = b.hi <= a.lo;
+    const bool take_a = in.op == Op::kMin ? a_low : b_low;
+    const bool take_b = in.op == Op::kMin ? b_low : a_low;
+    from = take_a ? in.a : take_b ? in.b : from;
+  } else if (a.hi <= 0) {
+    from = in.b;  // select and gate: the condition holds on the whole box
+  } else if (in.op == Op::kSelect && a.lo > 0) {
+    from = in.c;
+  }
+  if (from == kNoSlot) return false;
+  copySlot(o, from);
+  return true;
+}
+
+// The op's affine rule, if one applies to its operands' forms; false: the natural enclosure.
+bool AffineEvaluator::affineRule(const Instr& in) {
   const bool fa = operandCount(in.op) > 0 && affine_[in.a];
   const bool fb = operandCount(in.op) > 1 && affine_[in.b];
   switch (in.op) {
-    case Op::kConst: setInterval(o, iv_[o]); return ok;
-    case Op::kVar: {
-      const Interval x = box[in.a];
-      double* go = g(o);
-      std::fill(go, go + n_, 0.0);
-      go[in.a] = 0.5 * x.hi - 0.5 * x.lo;
-      c_[o] = 0.5 * x.lo + 0.5 * x.hi;
-      r_[o] = kU * (std::fabs(x.lo) + std::fabs(x.hi));
-      finish(o, 0);
-      return ok;
-    }
-    case Op::kAdd: if (fa && fb) { addSub(o, in.a, in.b, 1); return ok; } break;
-    case Op::kSub: if (fa && fb) { addSub(o, in.a, in.b, -1); return ok; } break;
+    case Op::kConst:
+    case Op::kVar: return false;  // step() sets their forms
+    case Op::kAdd:
+      if (fa && fb) addSub(in.out, in.a, in.b, 1);
+      return fa && fb;
+    case Op::kSub:
+      if (fa && fb) addSub(in.out, in.a, in.b, -1);
+      return fa && fb;
     case Op::kNeg:
-      if (fa) {
-        c_[o] = -c_[in.a];
-        r_[o] = r_[in.a];
-        for (uint32_t i = 0; i < n_; ++i) g(o)[i] = -g(in.a)[i];
-        finish(o, 0);
-        return ok;
-      }
-      break;
-    case Op::kMul: if (fa && fb) { mul(o, in.a, in.b); return ok; } break;
-    case Op::kSqr: if (fa) { sqrSlot(o, in.a); return ok; } break;
-    case Op::kDiv:
-      // By an exact constant: a * (1/cb), the reciprocal's rounding added to the error.
-      if (fa && fb && r_[in.b] == 0 && c_[in.b] != 0 &&
-          std::all_of(g(in.b), g(in.b) + n_, [](double v) { return v == 0; })) {
-        const double inv = 1.0 / c_[in.b];
-        const double rad = radius(in.a);
-        c_[o] = c_[in.a] * inv;
-        for (uint32_t i = 0; i < n_; ++i) g(o)[i] = g(in.a)[i] * inv;
-        r_[o] = r_[in.a] * std::fabs(inv);
-        finish(o, 2 * kU * (std::fabs(c_[in.a]) + rad) * std::fabs(inv));
-        return ok;
-      }
-      break;
+      if (fa) negSlot(in.out, in.a);
+      return fa;
+    case Op::kMul:
+      if (fa && fb) mul(in.out, in.a, in.b);
+      return fa && fb;
+    case Op::kSqr:
+      if (fa) sqrSlot(in.out, in.a);
+      return fa;
+    case Op::kDiv: return fa && fb && divByConstant(in.out, in.a, in.b);
     case Op::kSin:
     case Op::kCos:
     case Op::kExp:
-    case Op::kSqrt: {
-      if (!fa) break;
-      const double ca = c_[in.a];
-      const Interval h = hull(iv_[in.a], Interval(ca));
-      // iv_[o] is the natural step over iv_[in.a]: sin(h) itself when the centre lies inside
-      // the operand's enclosure (almost always), so it is not computed twice.
-      const bool same = h.lo == iv_[in.a].lo && h.hi == iv_[in.a].hi;
-      // (memoSin/memoCos: libm's bits; the centres repeat along the lattice.)
-      if (in.op == Op::kSin) {
-        linearise(o, in.a, memoSin(ca), memoCos(ca), 0.5 * mag(same ? iv_[o] : sin(h)));
-      } else if (in.op == Op::kCos) {
-        linearise(o, in.a, memoCos(ca), -memoSin(ca), 0.5 * mag(same ? iv_[o] : cos(h)));
-      } else if (in.op == Op::kExp) {
-        const double e = std::exp(ca);
-        linearise(o, in.a, e, e, 0.5 * exp(h).hi);
-      } else {
-        if (!(h.lo > 0)) break;  // sqrt is not C^2 up to 0: intervals only
-        const double s = std::sqrt(ca);
-        // |f''| / 2 = 1 / (8 x^1.5), largest at h.lo; rounded up by a few ulps.
-        const double half = 0.125 / (h.lo * std::sqrt(h.lo)) * (1 + 8 * kU);
-        linearise(o, in.a, s, 0.5 / s, half);
-      }
-      return ok;
-    }
+    case Op::kSqrt: return fa && smoothUnary(in);
     case Op::kMin:
-    case Op::kMax: {
-      const Interval a = iv_[in.a], b = iv_[in.b];
-      const bool a_low = a.hi <= b.lo, b_low = b.hi <= a.lo;
-      const bool take_a = in.op == Op::kMin ? a_low : b_low;
-      const bool take_b = in.op == Op::kMin ? b_low : a_low;
-      if (take_a) { copySlot(o, in.a); return ok; }
-      if (take_b) { copySlot(o, in.b); return ok; }
-      break;
-    }
+    case Op::kMax:
     case Op::kSelect:
-      if (iv_[in.a].hi <= 0) { copySlot(o, in.b); return ok; }
-      if (iv_[in.a].lo > 0) { copySlot(o, in.c); return ok; }
-      break;
-    case Op::kGate:
-      if (iv_[in.a].hi <= 0) { copySlot(o, in.b); return ok; }
-      break;
+    case Op::kGate: return decidedBranch(in);
     case Op::kPowInt:  // no affine rule: the natural enclosure alone
     case Op::kPow:
     case Op::kLog:
@@ -298,9 +320,20 @@ bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
     case Op::kAcos:
     case Op::kAtan:
     case Op::kAtan2:
-    case Op::kAbs: break;
+    case Op::kAbs: return false;
   }
-  setInterval(o, iv_[o]);  // no affine rule applies: the natural enclosure alone
+  return false;
+}
+
+bool AffineEvaluator::step(const Instr& in, std::span<const Interval> box) {
+  bool ok = true;
+  const uint32_t o = in.out;
+  iv_[o] = naturalStep(in, tape_, iv_.data(), box, &ok);
+  if (in.op == Op::kVar) {
+    varForm(o, box[in.a], in.a);
+  } else if (in.op == Op::kConst || !affineRule(in)) {
+    setInterval(o, iv_[o]);  // no affine rule applies: the natural enclosure alone
+  }
   return ok;
 }
 

@@ -41,6 +41,12 @@ class AffineEvaluator {
 
  private:
   bool step(const Instr& in, std::span<const Interval> box);
+  bool affineRule(const Instr& in);
+  void varForm(uint32_t out, Interval x, uint32_t var);
+  void negSlot(uint32_t out, uint32_t a);
+  bool divByConstant(uint32_t out, uint32_t a, uint32_t b);
+  bool smoothUnary(const Instr& in);
+  bool decidedBranch(const Instr& in);
   Interval range(uint32_t slot) const;
   void setInterval(uint32_t slot, Interval v);
   void finish(uint32_t slot, double extra_err);
