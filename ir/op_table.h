@@ -1,11 +1,12 @@
 #pragma once
 // The op table: every fact about a tape operation that more than one pass needs, in one place
 // (as CasADi's calculus.hpp keeps name, arity and traits together). The Op enum, the double
-// evaluators' step codes (runtime/eval/eval_program.h) and the OpInfo rows are all generated
+// evaluators' step codes (runtime/eval/step_table.h) and the OpInfo rows are all generated
 // from LC_IR_OPS, so they cannot drift apart. What an op computes is written once per number
-// type: ir/scalar_ops.h (double, also the front end's constant folder), runtime/eval/
-// interval_step.h (intervals), runtime/eval/tape_eval.cc (derivatives); those switches list
-// every op without `default:`, so -Wswitch names each place a new op still needs.
+// type: ir/scalar_ops.h (double value and partials, OpRule; also the front end's constant
+// folder), runtime/eval/interval_step.h (intervals); their switches list every op without
+// `default:` (or are generated from this table), so the compiler names each place a new op
+// still needs.
 // tests/ir/op_table_test.cc checks the rows against scalar evaluation on sampled inputs.
 
 #include <cstdint>

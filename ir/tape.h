@@ -1,7 +1,7 @@
 #pragma once
 // The flat tape: the compiled form of every expression in a spec (CasADi SXFunction layout).
 // The front end (lang/dag.h) hash-conses a scalar DAG and flattens it here in dependency
-// order; every evaluator (value, gradient, interval; runtime/tape_eval.h) is a walk over the
+// order; every evaluator (value, gradient, interval; runtime/eval/tape_eval.h) is a walk over the
 // same arrays. Variables are the task joints in radians, x[0..n_vars).
 
 #include <cstdint>

@@ -1,10 +1,10 @@
 #pragma once
-// A tape prepared for the double evaluators (runtime/tape_eval.h): constants pre-loaded into a
-// slot image, variables loaded before the steps, sin/cos of one argument fused into one sincos
-// step, and (for the value evaluator) single-use products and squares fused into the sum that
-// consumes them (a*b + c, a*b + c*d, a*a + b*b),
-// which halves the dispatches of the matrix products forward kinematics is made of. Fused
-// steps round exactly as the separate instructions do, so results are bit-identical.
+// A tape prepared for the double evaluators (value_eval.h, gradient_eval.h): constants
+// pre-loaded into a slot image, variables loaded before the steps, sin/cos of one argument
+// fused into one sincos step, and single-use products (for the value evaluator also squares)
+// fused into the sum that consumes them (a*b + c, a*b + c*d, a*a + b*b), which halves the
+// dispatches of the matrix products forward kinematics is made of. Fused steps round exactly as the separate
+// instructions do, so results are bit-identical.
 
 #include <cstdint>
 #include <vector>

@@ -44,7 +44,7 @@ bool mayContainPhase(double lo, double hi, double phase, double period) {
 }
 
 /// [lo, hi]^n for 0 <= lo <= hi by binary exponentiation, in the same multiplication order as
-/// powIntValue (runtime/scalar_ops.h), each product rounded outwards.
+/// powIntValue (ir/scalar_ops.h), each product rounded outwards.
 Interval powNonneg(double lo, double hi, uint64_t n) {
   double rlo = 1, rhi = 1, blo = lo, bhi = hi;
   bool first = true;

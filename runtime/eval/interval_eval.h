@@ -36,12 +36,12 @@ class IntervalEvaluator {
   /// the natural extension. Sound; tighter than natural on small boxes. Where an operation may
   /// be discontinuous in the box (undecided select/gate, atan2 across its cut) the gradient is
   /// entire() and the result is the natural extension; likewise after a domain violation.
-  /// Cost: about 4-5 natural evaluations (docs/benchmarks.md).
+  /// Cost: an interval gradient and a centred sweep (docs/benchmarks.md, "Tape evaluation").
   Interval meanValue(std::span<const Interval> x, uint32_t output);
   /// The tightest sound enclosure offered here: natural extension, mean-value form, and the
   /// monotonicity test (along axes where the gradient enclosure has one sign, the bounds are
-  /// taken on the corresponding faces, each again natural and centred). About twice the cost
-  /// of meanValue.
+  /// taken on the corresponding faces, each again natural and centred): meanValue's sweeps
+  /// and, where an axis is monotone, four more (two per face).
   Interval enclose(std::span<const Interval> x, uint32_t output);
 
  private:

@@ -1,6 +1,6 @@
 #pragma once
 // The natural interval extension of one tape operation, shared by IntervalEvaluator
-// (runtime/tape_eval.cc) and the affine evaluator's interval fallback (runtime/affine_eval.cc),
+// (runtime/eval/interval_eval.cc) and the affine evaluator's interval fallback (affine_eval.cc),
 // so both apply the same enclosure and domain rules.
 
 #include <limits>

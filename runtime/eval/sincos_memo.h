@@ -5,8 +5,8 @@
 // on the same lattice).
 // The decomposition evaluates util at points whose joint values repeat: every cell's
 // samples sit at the same relative places, so along each joint only a few values occur per
-// lattice row, and a local run's coordinates clipped to the box are the box's bounds. libm's
-// sincos is about a fifth of a certified run; a hit costs a hash and two loads. Keys are the
+// lattice row, and a local run's coordinates clipped to the box are the box's bounds. A hit
+// costs a hash and two loads instead of a libm call. Keys are the
 // argument's bit pattern and every entry holds sincos of its own key (entries start at 0,
 // whose sine and cosine are exactly 0 and 1), so a hit gives exactly the bits a call would:
 // results never change, whatever was evaluated before (determinism for any --threads).

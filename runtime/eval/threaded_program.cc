@@ -23,9 +23,8 @@ bool readsSlot(const Step& st, uint32_t slot) {
 /// The steps in an order that puts more of them right after the step whose result they
 /// read: list scheduling that emits, after each step, the first (in the program's order) of
 /// its readers whose operands are all computed, and otherwise the first step whose operands
-/// are. Sincos steps keep their order among the others: moving them all to the front measured
-/// slower (9%, bench/run_tape_bench.sh), as their latency then no longer overlaps the
-/// arithmetic.
+/// are. Sincos steps keep their order among the others, so that their latency overlaps the
+/// arithmetic around them (docs/benchmarks.md, "Tape evaluation").
 std::vector<Step> chainOrder(const std::vector<Step>& code, uint32_t n_slots) {
   const std::size_t n = code.size();
   std::vector<std::size_t> producer(n_slots, kNone);

@@ -1,5 +1,5 @@
 #pragma once
-// The value evaluator's program as threaded code (ValueEvaluator::sweep, tape_eval.cc): each
+// The value evaluator's program as threaded code (ValueEvaluator::sweep, value_eval.cc): each
 // step names its handler, and the sweep jumps from handler to handler (computed goto: one
 // indirect jump per handler instead of one shared switch). The arithmetic handlers keep their
 // result in a register (`acc`) as well as in its slot, and a step that reads the previous

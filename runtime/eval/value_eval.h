@@ -48,7 +48,7 @@ class ValueEvaluator {
   void sweepLanes(const double* const* x);
   EvalStatus status(const double* x);
   /// status() once a check slot is not finite: out of line, which keeps eval()'s own code
-  /// (and its prologue) small: 1.24-1.27x -> 1.20-1.22x the hand-written C++ (tape bench).
+  /// (and its prologue) small.
   [[gnu::noinline]] EvalStatus badStatus(const double* x);
 
   const Tape& tape_;
