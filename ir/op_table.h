@@ -39,9 +39,9 @@ enum class Smoothness : uint8_t {
 inline constexpr uint8_t kOperandA = 1, kOperandB = 2, kOperandC = 4;
 
 struct OpInfo {
-  const char* name = "";      ///< lowercase mnemonic for dumps ("add", "sin", ...)
-  int arity = 0;              ///< slot operands read: a, then b, then c (0..3)
-  bool immediate_b = false;   ///< b holds an int32 immediate (powi's exponent), not a slot
+  const char* name = "";     ///< lowercase mnemonic for dumps ("add", "sin", ...)
+  int arity = 0;             ///< slot operands read: a, then b, then c (0..3)
+  bool immediate_b = false;  ///< b holds an int32 immediate (powi's exponent), not a slot
   /// op(a, b) == op(b, a) for all operands, NaN-ness included; the sign of a zero result may
   /// differ (min(0, -0) is the first operand), as the DAG's documented simplifications allow.
   bool commutative = false;
@@ -129,14 +129,22 @@ constexpr const char* opName(Op op) { return opInfo(op).name; }
 /// True if finite operands a, b (n: powi's exponent) lie in the op's domain (Domain).
 constexpr bool inDomain(Op op, double a, double b, int32_t n) {
   switch (opInfo(op).domain) {
-    case Domain::kAll: return true;
-    case Domain::kNonZeroB: return b != 0;
-    case Domain::kNonNegativeA: return a >= 0;
-    case Domain::kPositiveA: return a > 0;
-    case Domain::kUnitA: return -1 <= a && a <= 1;
-    case Domain::kPowBase: return a > 0 || (a == 0 && b > 0);
-    case Domain::kPowIntBase: return n >= 0 || a != 0;
-    case Domain::kNoPole: return true;  // pi/2 + k pi is no double: tan(a) is finite
+    case Domain::kAll:
+      return true;
+    case Domain::kNonZeroB:
+      return b != 0;
+    case Domain::kNonNegativeA:
+      return a >= 0;
+    case Domain::kPositiveA:
+      return a > 0;
+    case Domain::kUnitA:
+      return -1 <= a && a <= 1;
+    case Domain::kPowBase:
+      return a > 0 || (a == 0 && b > 0);
+    case Domain::kPowIntBase:
+      return n >= 0 || a != 0;
+    case Domain::kNoPole:
+      return true;  // pi/2 + k pi is no double: tan(a) is finite
   }
   return false;
 }

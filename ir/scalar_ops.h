@@ -243,7 +243,8 @@ struct OpRule<Op::kGate> {
 inline double applyOp(Op op, double a, double b, double c, uint32_t raw_b) {
   switch (op) {
 #define LC_APPLY_CASE(op, ...) \
-  case Op::op: return OpRule<Op::op>::value(a, b, c, raw_b);
+  case Op::op:                 \
+    return OpRule<Op::op>::value(a, b, c, raw_b);
     LC_IR_OPS(LC_APPLY_CASE)
 #undef LC_APPLY_CASE
   }

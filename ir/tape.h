@@ -36,9 +36,9 @@ struct Tape {
   uint32_t n_slots = 0;
   std::vector<Instr> code;
   std::vector<double> constants;
-  std::vector<uint32_t> origin;        ///< per instruction: index into origins, or kNoOrigin
+  std::vector<uint32_t> origin;  ///< per instruction: index into origins, or kNoOrigin
   std::vector<Origin> origins;
-  std::vector<uint32_t> outputs;       ///< slot of each output
+  std::vector<uint32_t> outputs;  ///< slot of each output
   std::vector<std::string> output_names;
   std::vector<std::string> var_names;  ///< "q[1]", ... for dumps
 

@@ -66,7 +66,8 @@ AffineEvaluator::AffineEvaluator(const Tape& tape) : tape_(tape), n_(tape.n_vars
 }
 
 void AffineEvaluator::save(int level) {
-  if (saved_.size() <= static_cast<std::size_t>(level)) saved_.resize(static_cast<std::size_t>(level) + 1);
+  if (saved_.size() <= static_cast<std::size_t>(level))
+    saved_.resize(static_cast<std::size_t>(level) + 1);
   Saved& s = saved_[static_cast<std::size_t>(level)];
   s.c = c_;
   s.r = r_;
@@ -120,7 +121,8 @@ void AffineEvaluator::setInterval(uint32_t slot, Interval v) {
     r_[slot] = 0;
   } else {
     c_[slot] = 0.5 * v.lo + 0.5 * v.hi;
-    r_[slot] = (0.5 * v.hi - 0.5 * v.lo) * (1 + kU) + kU * (std::fabs(v.lo) + std::fabs(v.hi)) + kTiny;
+    r_[slot] =
+        (0.5 * v.hi - 0.5 * v.lo) * (1 + kU) + kU * (std::fabs(v.lo) + std::fabs(v.hi)) + kTiny;
   }
   rad_[slot] = computeRadius(slot);
 }
@@ -287,7 +289,8 @@ bool AffineEvaluator::affineRule(const Instr& in) {
   const bool fb = operandCount(in.op) > 1 && affine_[in.b];
   switch (in.op) {
     case Op::kConst:
-    case Op::kVar: return false;  // step() sets their forms
+    case Op::kVar:
+      return false;  // step() sets their forms
     case Op::kAdd:
       if (fa && fb) addSub(in.out, in.a, in.b, 1);
       return fa && fb;
@@ -303,15 +306,18 @@ bool AffineEvaluator::affineRule(const Instr& in) {
     case Op::kSqr:
       if (fa) sqrSlot(in.out, in.a);
       return fa;
-    case Op::kDiv: return fa && fb && divByConstant(in.out, in.a, in.b);
+    case Op::kDiv:
+      return fa && fb && divByConstant(in.out, in.a, in.b);
     case Op::kSin:
     case Op::kCos:
     case Op::kExp:
-    case Op::kSqrt: return fa && smoothUnary(in);
+    case Op::kSqrt:
+      return fa && smoothUnary(in);
     case Op::kMin:
     case Op::kMax:
     case Op::kSelect:
-    case Op::kGate: return decidedBranch(in);
+    case Op::kGate:
+      return decidedBranch(in);
     case Op::kPowInt:  // no affine rule: the natural enclosure alone
     case Op::kPow:
     case Op::kLog:
@@ -320,7 +326,8 @@ bool AffineEvaluator::affineRule(const Instr& in) {
     case Op::kAcos:
     case Op::kAtan:
     case Op::kAtan2:
-    case Op::kAbs: return false;
+    case Op::kAbs:
+      return false;
   }
   return false;
 }

@@ -13,8 +13,8 @@
 #include <span>
 #include <vector>
 
-#include "runtime/eval/interval.h"
 #include "ir/tape.h"
+#include "runtime/eval/interval.h"
 
 namespace lc::runtime {
 

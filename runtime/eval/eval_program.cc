@@ -196,8 +196,9 @@ class ProgramBuilder {
     auto c = cos_of_.find(in.a);
     if (s == sin_of_.end() || c == cos_of_.end() || (s->second != i && c->second != i)) return;
     skip_[s->second == i ? c->second : s->second] = 1;
-    *st = Step{Code::kSinCos, tape_.code[s->second].out, in.a, 0, tape_.code[c->second].out,
-               program_.sincos_steps++};
+    *st =
+        Step{Code::kSinCos,          tape_.code[s->second].out, in.a, 0, tape_.code[c->second].out,
+             program_.sincos_steps++};
   }
 
   void sumStep(uint32_t i, Step* st) {
@@ -208,8 +209,8 @@ class ProgramBuilder {
     if (swap_[i]) std::swap(ma, mb);
     const bool add = in.op == Op::kAdd;
     if (fa && fb) {
-      *st = Step{add ? Code::kDot2 : Code::kDot2Sub, in.out, ma.first, ma.second, mb.first,
-                 mb.second};
+      *st = Step{
+          add ? Code::kDot2 : Code::kDot2Sub, in.out, ma.first, ma.second, mb.first, mb.second};
     } else if (fa) {
       *st = Step{add ? Code::kMulAdd : Code::kMulSub, in.out, ma.first, ma.second, in.b, 0};
     } else if (fb) {

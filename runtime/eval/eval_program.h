@@ -3,8 +3,8 @@
 // pre-loaded into a slot image, variables loaded before the steps, sin/cos of one argument
 // fused into one sincos step, and single-use products (for the value evaluator also squares)
 // fused into the sum that consumes them (a*b + c, a*b + c*d, a*a + b*b), which halves the
-// dispatches of the matrix products forward kinematics is made of. Fused steps round exactly as the separate
-// instructions do, so results are bit-identical.
+// dispatches of the matrix products forward kinematics is made of. Fused steps round exactly as the
+// separate instructions do, so results are bit-identical.
 
 #include <cstdint>
 #include <vector>

@@ -44,12 +44,13 @@ EvalStatus locateBadInstruction(const Tape& tape, double* s, const double* x,
     if (!live[in.out] || std::isfinite(v) || in.op == Op::kConst || in.op == Op::kVar) continue;
     if (in.op == Op::kGate && v == -kInf) continue;
     const int n = operandCount(in.op);
-    const bool finite_in = (n < 1 || std::isfinite(s[in.a])) &&
-                           (n < 2 || std::isfinite(s[in.b])) && (n < 3 || std::isfinite(s[in.c]));
+    const bool finite_in = (n < 1 || std::isfinite(s[in.a])) && (n < 2 || std::isfinite(s[in.b])) &&
+                           (n < 3 || std::isfinite(s[in.c]));
     if (finite_in) {
       // Operands in the op's domain (ir/op_table.h): the non-finite result is an overflow.
       return {i, false,
-              inDomain(in.op, n > 0 ? s[in.a] : 0.0, n > 1 ? s[in.b] : 0.0, static_cast<int32_t>(in.b))};
+              inDomain(in.op, n > 0 ? s[in.a] : 0.0, n > 1 ? s[in.b] : 0.0,
+                       static_cast<int32_t>(in.b))};
     }
   }
   return {};

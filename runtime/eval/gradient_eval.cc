@@ -33,21 +33,22 @@ inline void gradientStep(const Step& in, double* s, const double* x, StepPartial
     p = {cs, -sn, 0};  // d sin, d cos
   } else {
     const double a = operand<C, 0>(in, s), b = operand<C, 1>(in, s);
-    const double v =
-        StepRule<C>::value(a, b, operand<C, 2>(in, s), operand<C, 3>(in, s), in.b);
+    const double v = StepRule<C>::value(a, b, operand<C, 2>(in, s), operand<C, 3>(in, s), in.b);
     s[in.out] = v;
     if constexpr (keepsPartials<C>()) StepRule<C>::partials(a, b, v, in.b, p);
   }
 }
 
 template <bool kMemo>
-void forwardSweep(const std::vector<Step>& code, double* s, const double* x,
-                  StepPartials* partials, SinCosMemo* memo) {
+void forwardSweep(const std::vector<Step>& code, double* s, const double* x, StepPartials* partials,
+                  SinCosMemo* memo) {
   for (std::size_t k = 0; k < code.size(); ++k) {
     const Step& in = code[k];
     switch (in.op) {
-#define LC_FORWARD_CASE(code, ...) \
-  case Code::code: gradientStep<Code::code, kMemo>(in, s, x, partials[k], memo); break;
+#define LC_FORWARD_CASE(code, ...)                                \
+  case Code::code:                                                \
+    gradientStep<Code::code, kMemo>(in, s, x, partials[k], memo); \
+    break;
       LC_STEP_CODES(LC_FORWARD_CASE)
 #undef LC_FORWARD_CASE
     }
@@ -71,8 +72,10 @@ void reverseSweep(const std::vector<Step>& code, const StepPartials* partials, c
   for (std::size_t k = code.size(); k-- > 0;) {
     const Step& in = code[k];
     switch (in.op) {
-#define LC_REVERSE_CASE(code, ...) \
-  case Code::code: reverseStep<Code::code>(in, partials[k], s, adj, grad); break;
+#define LC_REVERSE_CASE(code, ...)                          \
+  case Code::code:                                          \
+    reverseStep<Code::code>(in, partials[k], s, adj, grad); \
+    break;
       LC_STEP_CODES(LC_REVERSE_CASE)
 #undef LC_REVERSE_CASE
     }

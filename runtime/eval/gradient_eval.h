@@ -23,7 +23,9 @@ class GradientEvaluator {
   EvalStatus eval(std::span<const double> x, uint32_t output, double* value,
                   std::span<double> grad);
   /// As ValueEvaluator::memoiseSinCos.
-  void memoiseSinCos(SinCosMemo* memo) { memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr; }
+  void memoiseSinCos(SinCosMemo* memo) {
+    memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr;
+  }
   uint32_t sinCosSteps() const { return program_.sincos_steps; }
   /// Steps of one sweep (after fusion).
   std::size_t steps() const { return program_.code.size(); }
@@ -34,8 +36,8 @@ class GradientEvaluator {
   std::vector<double> slots_;
   std::vector<double> adjoint_;
   std::vector<StepPartials> partials_;  ///< per code entry
-  std::vector<char> live_;         ///< status check scratch
-  SinCosMemo* memo_ = nullptr;  ///< not owned
+  std::vector<char> live_;              ///< status check scratch
+  SinCosMemo* memo_ = nullptr;          ///< not owned
 };
 
 }  // namespace lc::runtime

@@ -5,12 +5,13 @@
 // clamped to sound outer bounds of their ranges (e.g. sin to [-1, 1], atan to +-pi/2 rounded up).
 
 #include "runtime/eval/interval.h"
-#include "runtime/eval/sincos_memo.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+
+#include "runtime/eval/sincos_memo.h"
 
 namespace lc::runtime {
 namespace {
@@ -26,7 +27,6 @@ inline double libmUp(double x) {
   for (int i = 0; i < kLibmUlps; ++i) x = nextUp(x);
   return x;
 }
-
 
 // The double constants are the nearest doubles to pi and pi/2; both lie below the true value,
 // so one step up gives sound upper bounds of the ranges of atan, asin, acos and atan2.

@@ -32,13 +32,26 @@ inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& 
   const Interval a = operandCount(in.op) > 0 ? s[in.a] : Interval();
   switch (in.op) {
     case Op::kConst:
-    case Op::kVar: break;
-    case Op::kAdd: p = {one, one, zero}; break;
-    case Op::kSub: p = {one, Interval(-1.0), zero}; break;
-    case Op::kMul: p = {s[in.b], a, zero}; break;
-    case Op::kDiv: p = {one / s[in.b], -(v / s[in.b]), zero}; break;
-    case Op::kNeg: p.a = Interval(-1.0); break;
-    case Op::kSqr: p.a = Interval(2.0) * a; break;
+    case Op::kVar:
+      break;
+    case Op::kAdd:
+      p = {one, one, zero};
+      break;
+    case Op::kSub:
+      p = {one, Interval(-1.0), zero};
+      break;
+    case Op::kMul:
+      p = {s[in.b], a, zero};
+      break;
+    case Op::kDiv:
+      p = {one / s[in.b], -(v / s[in.b]), zero};
+      break;
+    case Op::kNeg:
+      p.a = Interval(-1.0);
+      break;
+    case Op::kSqr:
+      p.a = Interval(2.0) * a;
+      break;
     case Op::kPowInt: {
       const auto n = static_cast<int32_t>(in.b);
       p.a = n == 0 ? zero : Interval(static_cast<double>(n)) * powInt(a, n - 1);
@@ -49,15 +62,33 @@ inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& 
       p = {b * pow(a, b - one), v * log(a), zero};
       break;
     }
-    case Op::kSqrt: p.a = Interval(0.5) / v; break;
-    case Op::kExp: p.a = v; break;
-    case Op::kLog: p.a = one / a; break;
-    case Op::kSin: p.a = cos(a); break;
-    case Op::kCos: p.a = -sin(a); break;
-    case Op::kTan: p.a = one + sqr(v); break;
-    case Op::kAsin: p.a = one / sqrt(one - sqr(a)); break;
-    case Op::kAcos: p.a = -(one / sqrt(one - sqr(a))); break;
-    case Op::kAtan: p.a = one / (one + sqr(a)); break;
+    case Op::kSqrt:
+      p.a = Interval(0.5) / v;
+      break;
+    case Op::kExp:
+      p.a = v;
+      break;
+    case Op::kLog:
+      p.a = one / a;
+      break;
+    case Op::kSin:
+      p.a = cos(a);
+      break;
+    case Op::kCos:
+      p.a = -sin(a);
+      break;
+    case Op::kTan:
+      p.a = one + sqr(v);
+      break;
+    case Op::kAsin:
+      p.a = one / sqrt(one - sqr(a));
+      break;
+    case Op::kAcos:
+      p.a = -(one / sqrt(one - sqr(a)));
+      break;
+    case Op::kAtan:
+      p.a = one / (one + sqr(a));
+      break;
     case Op::kAtan2: {
       const Interval xb = s[in.b];
       if (a.lo <= 0 && a.hi >= 0 && xb.lo <= 0) {
@@ -68,26 +99,32 @@ inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& 
       }
       break;
     }
-    case Op::kAbs: p.a = a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0); break;
+    case Op::kAbs:
+      p.a = a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0);
+      break;
     case Op::kMin: {
       const Interval b = s[in.b];
-      p = a.hi <= b.lo ? P{one, zero, zero} : b.hi <= a.lo ? P{zero, one, zero}
-                                                           : P{kUnit, kUnit, zero};
+      p = a.hi <= b.lo   ? P{one, zero, zero}
+          : b.hi <= a.lo ? P{zero, one, zero}
+                         : P{kUnit, kUnit, zero};
       break;
     }
     case Op::kMax: {
       const Interval b = s[in.b];
-      p = a.lo >= b.hi ? P{one, zero, zero} : b.lo >= a.hi ? P{zero, one, zero}
-                                                           : P{kUnit, kUnit, zero};
+      p = a.lo >= b.hi   ? P{one, zero, zero}
+          : b.lo >= a.hi ? P{zero, one, zero}
+                         : P{kUnit, kUnit, zero};
       break;
     }
     case Op::kSelect:
-      p = a.hi <= 0 ? P{zero, one, zero} : a.lo > 0 ? P{zero, zero, one}
-                                                    : P{Interval::entire(), kUnit, kUnit};
+      p = a.hi <= 0  ? P{zero, one, zero}
+          : a.lo > 0 ? P{zero, zero, one}
+                     : P{Interval::entire(), kUnit, kUnit};
       break;
     case Op::kGate:
-      p = a.hi <= 0 ? P{zero, one, zero} : a.lo > 0 ? P{zero, zero, zero}
-                                                    : P{Interval::entire(), kUnit, zero};
+      p = a.hi <= 0  ? P{zero, one, zero}
+          : a.lo > 0 ? P{zero, zero, zero}
+                     : P{Interval::entire(), kUnit, zero};
       break;
   }
 }
@@ -192,8 +229,8 @@ bool IntervalEvaluator::eval(std::span<const Interval> x, std::span<Interval> ou
   return ok;
 }
 
-bool IntervalEvaluator::evalGradient(std::span<const Interval> x, uint32_t output,
-                                     Interval* value, std::span<Interval> grad) {
+bool IntervalEvaluator::evalGradient(std::span<const Interval> x, uint32_t output, Interval* value,
+                                     std::span<Interval> grad) {
   forward<true>(x);
   const uint32_t out_slot = tape_.outputs.at(output);
   const bool ok = domainOk({&out_slot, 1});

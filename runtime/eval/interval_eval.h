@@ -47,8 +47,7 @@ class IntervalEvaluator {
  private:
   /// f(m) + sum_i grad_i * (box_i - m_i) at the centre m of box; grad must enclose the
   /// gradient over box.
-  Interval centred(std::span<const Interval> box, uint32_t output,
-                   std::span<const Interval> grad);
+  Interval centred(std::span<const Interval> box, uint32_t output, std::span<const Interval> grad);
 
   struct Partial {
     Interval a, b, c;  ///< enclosures of d out / d operand a, b, c over the box
@@ -65,13 +64,13 @@ class IntervalEvaluator {
   const Tape& tape_;
   std::vector<Interval> slots_;
   std::vector<Interval> adjoint_;
-  std::vector<Partial> partials_;  ///< per instruction
-  std::vector<Interval> point_;    ///< meanValue: the centre as a degenerate box
-  std::vector<Interval> grad_;     ///< meanValue: gradient enclosure
+  std::vector<Partial> partials_;               ///< per instruction
+  std::vector<Interval> point_;                 ///< meanValue: the centre as a degenerate box
+  std::vector<Interval> grad_;                  ///< meanValue: gradient enclosure
   std::vector<Interval> low_face_, high_face_;  ///< enclose: faces of the monotone axes
-  std::vector<char> violated_;  ///< per instruction: domain violated in the last sweep
+  std::vector<char> violated_;    ///< per instruction: domain violated in the last sweep
   std::vector<char> overflowed_;  ///< per instruction: overflowed in the last sweep
-  std::vector<char> live_;      ///< per slot: domainOk scratch
+  std::vector<char> live_;        ///< per slot: domainOk scratch
   bool any_violation_ = false;
   bool any_overflow_ = false;
 };

@@ -5,8 +5,8 @@
 
 #include <limits>
 
-#include "runtime/eval/interval.h"
 #include "ir/tape.h"
+#include "runtime/eval/interval.h"
 
 namespace lc::runtime {
 
@@ -16,14 +16,22 @@ namespace lc::runtime {
 inline bool mayLeaveDomain(Domain d, Interval a, Interval b, int32_t n, Interval v) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   switch (d) {
-    case Domain::kAll: return false;
-    case Domain::kNonZeroB: return b.lo <= 0 && b.hi >= 0;
-    case Domain::kNonNegativeA: return a.lo < 0;
-    case Domain::kPositiveA: return a.lo <= 0;
-    case Domain::kUnitA: return a.lo < -1 || a.hi > 1;
-    case Domain::kPowBase: return a.lo < 0 || (a.lo == 0 && b.lo <= 0);
-    case Domain::kPowIntBase: return n < 0 && a.lo <= 0 && a.hi >= 0;
-    case Domain::kNoPole: return v.lo == -kInf && v.hi == kInf;
+    case Domain::kAll:
+      return false;
+    case Domain::kNonZeroB:
+      return b.lo <= 0 && b.hi >= 0;
+    case Domain::kNonNegativeA:
+      return a.lo < 0;
+    case Domain::kPositiveA:
+      return a.lo <= 0;
+    case Domain::kUnitA:
+      return a.lo < -1 || a.hi > 1;
+    case Domain::kPowBase:
+      return a.lo < 0 || (a.lo == 0 && b.lo <= 0);
+    case Domain::kPowIntBase:
+      return n < 0 && a.lo <= 0 && a.hi >= 0;
+    case Domain::kNoPole:
+      return v.lo == -kInf && v.hi == kInf;
   }
   return true;
 }
@@ -37,28 +45,50 @@ inline Interval intervalOpValue(const Instr& in, const Interval* s) {
   const Interval b = n > 1 ? s[in.b] : Interval();
   switch (in.op) {
     case Op::kConst:
-    case Op::kVar: break;
-    case Op::kAdd: return a + b;
-    case Op::kSub: return a - b;
-    case Op::kMul: return a * b;
-    case Op::kDiv: return a / b;
-    case Op::kNeg: return -a;
-    case Op::kSqr: return sqr(a);
-    case Op::kPowInt: return powInt(a, static_cast<int32_t>(in.b));
-    case Op::kPow: return pow(a, b);
-    case Op::kSqrt: return sqrt(a);
-    case Op::kExp: return exp(a);
-    case Op::kLog: return log(a);
-    case Op::kSin: return sin(a);
-    case Op::kCos: return cos(a);
-    case Op::kTan: return tan(a);
-    case Op::kAsin: return asin(a);
-    case Op::kAcos: return acos(a);
-    case Op::kAtan: return atan(a);
-    case Op::kAtan2: return atan2(a, b);
-    case Op::kAbs: return abs(a);
-    case Op::kMin: return min(a, b);
-    case Op::kMax: return max(a, b);
+    case Op::kVar:
+      break;
+    case Op::kAdd:
+      return a + b;
+    case Op::kSub:
+      return a - b;
+    case Op::kMul:
+      return a * b;
+    case Op::kDiv:
+      return a / b;
+    case Op::kNeg:
+      return -a;
+    case Op::kSqr:
+      return sqr(a);
+    case Op::kPowInt:
+      return powInt(a, static_cast<int32_t>(in.b));
+    case Op::kPow:
+      return pow(a, b);
+    case Op::kSqrt:
+      return sqrt(a);
+    case Op::kExp:
+      return exp(a);
+    case Op::kLog:
+      return log(a);
+    case Op::kSin:
+      return sin(a);
+    case Op::kCos:
+      return cos(a);
+    case Op::kTan:
+      return tan(a);
+    case Op::kAsin:
+      return asin(a);
+    case Op::kAcos:
+      return acos(a);
+    case Op::kAtan:
+      return atan(a);
+    case Op::kAtan2:
+      return atan2(a, b);
+    case Op::kAbs:
+      return abs(a);
+    case Op::kMin:
+      return min(a, b);
+    case Op::kMax:
+      return max(a, b);
     case Op::kSelect:
       if (a.hi <= 0) return b;
       if (a.lo > 0) return s[in.c];

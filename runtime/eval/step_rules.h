@@ -54,22 +54,19 @@ struct NegAdjoint {
   }
 };
 struct UnaryAdjoint {
-  static void adjoint(const Step& in, const StepPartials& p, double g, const double*,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials& p, double g, const double*, double* adj) {
     if (g != 0) adj[in.a] += p.a * g;
   }
 };
 struct BinaryAdjoint {
-  static void adjoint(const Step& in, const StepPartials& p, double g, const double*,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials& p, double g, const double*, double* adj) {
     if (g == 0) return;  // also keeps 0 * inf partials (sqrt at 0, ...) out
     adj[in.a] += p.a * g;
     adj[in.b] += p.b * g;
   }
 };
 struct SelectAdjoint {
-  static void adjoint(const Step& in, const StepPartials& p, double g, const double*,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials& p, double g, const double*, double* adj) {
     adj[in.b] += p.b * g;
     adj[in.c] += p.c * g;
   }
@@ -128,16 +125,14 @@ LC_OP_STEP_RULE(kGate, BinaryAdjoint)
 
 template <>
 struct StepRule<Code::kSinCos> {
-  static void adjoint(const Step& in, const StepPartials& p, double g, const double*,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials& p, double g, const double*, double* adj) {
     adj[in.a] += p.a * g + p.b * adj[in.c];  // d sin, d cos: both results' adjoints
   }
 };
 template <>
 struct StepRule<Code::kMulAdd> {
   static double value(double a, double b, double c, double, uint32_t) { return a * b + c; }
-  static void adjoint(const Step& in, const StepPartials&, double g, const double* s,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials&, double g, const double* s, double* adj) {
     if (g == 0) return;
     adj[in.c] += g;
     productAdjoint(in.a, in.b, g, s, adj);
@@ -146,8 +141,7 @@ struct StepRule<Code::kMulAdd> {
 template <>
 struct StepRule<Code::kMulSub> {
   static double value(double a, double b, double c, double, uint32_t) { return a * b - c; }
-  static void adjoint(const Step& in, const StepPartials&, double g, const double* s,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials&, double g, const double* s, double* adj) {
     if (g == 0) return;
     adj[in.c] -= g;
     productAdjoint(in.a, in.b, g, s, adj);
@@ -156,8 +150,7 @@ struct StepRule<Code::kMulSub> {
 template <>
 struct StepRule<Code::kSubMul> {
   static double value(double a, double b, double c, double, uint32_t) { return c - a * b; }
-  static void adjoint(const Step& in, const StepPartials&, double g, const double* s,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials&, double g, const double* s, double* adj) {
     if (g == 0) return;
     adj[in.c] += g;
     productAdjoint(in.a, in.b, 0.0 - g, s, adj);
@@ -166,8 +159,7 @@ struct StepRule<Code::kSubMul> {
 template <>
 struct StepRule<Code::kDot2> {
   static double value(double a, double b, double c, double d, uint32_t) { return a * b + c * d; }
-  static void adjoint(const Step& in, const StepPartials&, double g, const double* s,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials&, double g, const double* s, double* adj) {
     if (g == 0) return;
     productAdjoint(in.a, in.b, g, s, adj);
     productAdjoint(in.c, in.d, g, s, adj);
@@ -176,8 +168,7 @@ struct StepRule<Code::kDot2> {
 template <>
 struct StepRule<Code::kDot2Sub> {
   static double value(double a, double b, double c, double d, uint32_t) { return a * b - c * d; }
-  static void adjoint(const Step& in, const StepPartials&, double g, const double* s,
-                      double* adj) {
+  static void adjoint(const Step& in, const StepPartials&, double g, const double* s, double* adj) {
     if (g == 0) return;
     productAdjoint(in.a, in.b, g, s, adj);
     productAdjoint(in.c, in.d, 0.0 - g, s, adj);

@@ -117,8 +117,8 @@ std::vector<ThreadedStep> threadProgram(const EvalProgram& program, uint32_t n_s
     in_register = h < kHSinCosS ? st.out : kNone;
     if (h == kHSinCosS) {
       // Leave in the register the result the next step reads (the sine if both).
-      const bool next_reads_cos = k + 1 < order.size() && !readsSlot(order[k + 1], st.out) &&
-                                  readsSlot(order[k + 1], st.c);
+      const bool next_reads_cos =
+          k + 1 < order.size() && !readsSlot(order[k + 1], st.out) && readsSlot(order[k + 1], st.c);
       h = next_reads_cos ? kHSinCosC : kHSinCosS;
       in_register = next_reads_cos ? st.c : st.out;
     }

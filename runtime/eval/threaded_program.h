@@ -38,9 +38,9 @@ namespace lc::runtime {
 
 /// Handlers of the threaded sweep. Per register code: every operand from its slot, then
 /// operand a, b, c or d from the register. Then the other steps.
+// clang-format off
 enum ThreadedHandler : uint8_t {
-#define LC_HANDLER_ENUMERATORS(code) \
-  kH##code, kH##code##A, kH##code##B, kH##code##C, kH##code##D,
+#define LC_HANDLER_ENUMERATORS(code) kH##code, kH##code##A, kH##code##B, kH##code##C, kH##code##D,
   LC_REGISTER_CODES(LC_HANDLER_ENUMERATORS)
 #undef LC_HANDLER_ENUMERATORS
   kHOther,    ///< the rarer operations (applyOp); leaves its value in the register too
@@ -49,6 +49,7 @@ enum ThreadedHandler : uint8_t {
   kHVar,      ///< a variable's load (only when the tape is not in single-assignment form)
   kHEnd,      ///< the end of the sweep
 };
+// clang-format on
 
 struct ThreadedStep {
   uint8_t handler;  ///< ThreadedHandler

@@ -33,8 +33,10 @@ void ValueEvaluator::sweep(const double* __restrict x) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpedantic"  // labels as values and computed goto (GCC, Clang)
 #define LC_JUMP_LABELS(code) &&L##code, &&L##code##A, &&L##code##B, &&L##code##C, &&L##code##D,
-  static void* const kJump[] = {LC_REGISTER_CODES(LC_JUMP_LABELS) &&LOther, &&LSinCosS,
-                                &&LSinCosC, &&LVar, &&LEnd};
+  // clang-format off
+  static void* const kJump[] = {LC_REGISTER_CODES(LC_JUMP_LABELS)
+                                &&LOther, &&LSinCosS, &&LSinCosC, &&LVar, &&LEnd};
+  // clang-format on
 #undef LC_JUMP_LABELS
 #define LC_NEXT \
   ++in;         \
@@ -44,7 +46,7 @@ void ValueEvaluator::sweep(const double* __restrict x) {
   s[in->out] = acc; \
   LC_NEXT
 #define LC_VALUE(code, A, B, C, D) StepRule<Code::code>::value(A, B, C, D, in->b)
-#define LC_HANDLERS(code)                                                   \
+#define LC_HANDLERS(code)                                                    \
   L##code : LC_KEEP(LC_VALUE(code, s[in->a], s[in->b], s[in->c], s[in->d])); \
   L##code##A : LC_KEEP(LC_VALUE(code, acc, s[in->b], s[in->c], s[in->d]));   \
   L##code##B : LC_KEEP(LC_VALUE(code, s[in->a], acc, s[in->c], s[in->d]));   \
@@ -58,14 +60,14 @@ LOther : {
   const int n = operandCount(op);
   LC_KEEP(applyOp(op, s[in->a], n > 1 ? s[in->b] : 0.0, n > 2 ? s[in->c] : 0.0, in->b));
 }
-#define LC_SINCOS(result)                                   \
-  {                                                         \
-    double sn, cs;                                          \
-    sinCosValue<kMemo>(memo_, in->d, s[in->a], &sn, &cs);   \
-    s[in->out] = sn;                                        \
-    s[in->c] = cs;                                          \
-    acc = result;                                           \
-    LC_NEXT;                                                \
+#define LC_SINCOS(result)                                 \
+  {                                                       \
+    double sn, cs;                                        \
+    sinCosValue<kMemo>(memo_, in->d, s[in->a], &sn, &cs); \
+    s[in->out] = sn;                                      \
+    s[in->c] = cs;                                        \
+    acc = result;                                         \
+    LC_NEXT;                                              \
   }
 LSinCosS:
   LC_SINCOS(sn)
@@ -85,7 +87,8 @@ LEnd:
 }
 
 EvalStatus ValueEvaluator::status(const double* x) {
-  if (!anyNonFinite(slots_.data(), program_.check_slots)) [[likely]] return {};
+  if (!anyNonFinite(slots_.data(), program_.check_slots)) [[likely]]
+    return {};
   return badStatus(x);
 }
 

@@ -36,7 +36,9 @@ class ValueEvaluator {
   /// tables; nullptr: libm again): the same bits, faster where arguments repeat (the
   /// decomposition's lattice points), a little slower where they never do. A value and a
   /// gradient evaluator of one tape number their sincos steps alike and may share one memo.
-  void memoiseSinCos(SinCosMemo* memo) { memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr; }
+  void memoiseSinCos(SinCosMemo* memo) {
+    memo_ = memo && memo->tables() >= sinCosSteps() ? memo : nullptr;
+  }
   uint32_t sinCosSteps() const { return program_.sincos_steps; }
 
  private:
@@ -55,8 +57,8 @@ class ValueEvaluator {
   EvalProgram program_;
   std::vector<ThreadedStep> threaded_;  ///< program_ as threaded code, for sweep()
   std::vector<double> slots_;
-  std::vector<double> lanes_;  ///< n_slots * kLanes: slot k of lane l at k * kLanes + l
-  std::vector<char> live_;  ///< status check scratch
+  std::vector<double> lanes_;   ///< n_slots * kLanes: slot k of lane l at k * kLanes + l
+  std::vector<char> live_;      ///< status check scratch
   SinCosMemo* memo_ = nullptr;  ///< not owned
 };
 

@@ -38,8 +38,8 @@ inline void laneStep(const Step& in, double* __restrict s, const double* const* 
     const double* c = n > 2 ? at(in.c) : a;
     const double* d = n > 3 ? at(in.d) : a;
     for (std::size_t l = 0; l < L; ++l) {
-      o[l] = StepRule<C>::value(a[l], n > 1 ? b[l] : 0.0, n > 2 ? c[l] : 0.0,
-                                n > 3 ? d[l] : 0.0, in.b);
+      o[l] = StepRule<C>::value(a[l], n > 1 ? b[l] : 0.0, n > 2 ? c[l] : 0.0, n > 3 ? d[l] : 0.0,
+                                in.b);
     }
   }
 }
@@ -56,8 +56,10 @@ void ValueEvaluator::sweepLanes(const double* const* x) {
   }
   for (const Step& in : program_.code) {
     switch (in.op) {
-#define LC_LANE_CASE(code, ...) \
-  case Code::code: laneStep<Code::code, kMemo, L>(in, s, x, memo_); break;
+#define LC_LANE_CASE(code, ...)                      \
+  case Code::code:                                   \
+    laneStep<Code::code, kMemo, L>(in, s, x, memo_); \
+    break;
       LC_STEP_CODES(LC_LANE_CASE)
 #undef LC_LANE_CASE
     }
