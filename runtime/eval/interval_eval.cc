@@ -22,111 +22,95 @@ inline Interval intervalStep(const Instr& in, const Interval* s, const Interval*
   return intervalOpStep(in, s, ok);
 }
 
-/// Enclosures over the box of the local partial derivatives of one instruction whose value
-/// enclosure is v. Where the operation may be discontinuous on the box (undecided select or
-/// gate, atan2 across its branch cut) the partial towards the switching quantity is entire(),
-/// so the mean-value form degrades to the natural extension instead of becoming unsound.
+/// atan2(a, b)'s partials: entire() where the box may cross the branch cut (a = 0, b <= 0).
 template <typename P>
-inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& p) {
+P atan2Partials(Interval a, Interval b) {
+  if (a.lo <= 0 && a.hi >= 0 && b.lo <= 0) return {Interval::entire(), Interval::entire(), 0.0};
+  const Interval r2 = sqr(b) + sqr(a);
+  return {b / r2, -(a / r2), 0.0};
+}
+
+/// min(a, b) (kMax: max) passes the derivative to the operand the box decides, else [0, 1]
+/// to each.
+template <typename P>
+P minMaxPartials(Op op, Interval a, Interval b) {
+  const bool a_low = a.hi <= b.lo, b_low = b.hi <= a.lo;
+  if (op == Op::kMin ? a_low : b_low) return {1.0, 0.0, 0.0};
+  if (op == Op::kMin ? b_low : a_low) return {0.0, 1.0, 0.0};
+  return {kUnit, kUnit, 0.0};
+}
+
+/// select and gate pass the derivative to the branch the box decides (gate's other branch is
+/// the constant -inf); where undecided, entire() towards the condition.
+template <typename P>
+P branchPartials(Op op, Interval h) {
+  const Interval other = op == Op::kSelect ? 1.0 : 0.0;
+  if (h.hi <= 0) return {0.0, 1.0, 0.0};
+  if (h.lo > 0) return {0.0, 0.0, other};
+  return {Interval::entire(), kUnit, op == Op::kSelect ? kUnit : Interval(0.0)};
+}
+
+/// Enclosures over the box of the local partial derivatives of one instruction whose value
+/// enclosure is v (zero towards the operands it does not read). Where the operation may be
+/// discontinuous on the box (undecided select or gate, atan2 across its branch cut) the partial
+/// towards the switching quantity is entire(), so the mean-value form degrades to the natural
+/// extension instead of becoming unsound.
+template <typename P>
+inline P intervalPartials(const Instr& in, const Interval* s, Interval v) {
   const Interval one(1.0), zero(0.0);
   const Interval a = operandCount(in.op) > 0 ? s[in.a] : Interval();
+  const Interval b = operandCount(in.op) > 1 ? s[in.b] : Interval();
+  const auto n = static_cast<int32_t>(in.b);  // kPowInt's exponent
   switch (in.op) {
     case Op::kConst:
     case Op::kVar:
-      break;
+      return {zero, zero, zero};
     case Op::kAdd:
-      p = {one, one, zero};
-      break;
+      return {one, one, zero};
     case Op::kSub:
-      p = {one, Interval(-1.0), zero};
-      break;
+      return {one, Interval(-1.0), zero};
     case Op::kMul:
-      p = {s[in.b], a, zero};
-      break;
+      return {b, a, zero};
     case Op::kDiv:
-      p = {one / s[in.b], -(v / s[in.b]), zero};
-      break;
+      return {one / b, -(v / b), zero};
     case Op::kNeg:
-      p.a = Interval(-1.0);
-      break;
+      return {Interval(-1.0), zero, zero};
     case Op::kSqr:
-      p.a = Interval(2.0) * a;
-      break;
-    case Op::kPowInt: {
-      const auto n = static_cast<int32_t>(in.b);
-      p.a = n == 0 ? zero : Interval(static_cast<double>(n)) * powInt(a, n - 1);
-      break;
-    }
-    case Op::kPow: {
-      const Interval b = s[in.b];
-      p = {b * pow(a, b - one), v * log(a), zero};
-      break;
-    }
+      return {Interval(2.0) * a, zero, zero};
+    case Op::kPowInt:
+      return {n == 0 ? zero : Interval(static_cast<double>(n)) * powInt(a, n - 1), zero, zero};
+    case Op::kPow:
+      return {b * pow(a, b - one), v * log(a), zero};
     case Op::kSqrt:
-      p.a = Interval(0.5) / v;
-      break;
+      return {Interval(0.5) / v, zero, zero};
     case Op::kExp:
-      p.a = v;
-      break;
+      return {v, zero, zero};
     case Op::kLog:
-      p.a = one / a;
-      break;
+      return {one / a, zero, zero};
     case Op::kSin:
-      p.a = cos(a);
-      break;
+      return {cos(a), zero, zero};
     case Op::kCos:
-      p.a = -sin(a);
-      break;
+      return {-sin(a), zero, zero};
     case Op::kTan:
-      p.a = one + sqr(v);
-      break;
+      return {one + sqr(v), zero, zero};
     case Op::kAsin:
-      p.a = one / sqrt(one - sqr(a));
-      break;
+      return {one / sqrt(one - sqr(a)), zero, zero};
     case Op::kAcos:
-      p.a = -(one / sqrt(one - sqr(a)));
-      break;
+      return {-(one / sqrt(one - sqr(a))), zero, zero};
     case Op::kAtan:
-      p.a = one / (one + sqr(a));
-      break;
-    case Op::kAtan2: {
-      const Interval xb = s[in.b];
-      if (a.lo <= 0 && a.hi >= 0 && xb.lo <= 0) {
-        p = {Interval::entire(), Interval::entire(), zero};
-      } else {
-        const Interval r2 = sqr(xb) + sqr(a);
-        p = {xb / r2, -(a / r2), zero};
-      }
-      break;
-    }
+      return {one / (one + sqr(a)), zero, zero};
+    case Op::kAtan2:
+      return atan2Partials<P>(a, b);
     case Op::kAbs:
-      p.a = a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0);
-      break;
-    case Op::kMin: {
-      const Interval b = s[in.b];
-      p = a.hi <= b.lo   ? P{one, zero, zero}
-          : b.hi <= a.lo ? P{zero, one, zero}
-                         : P{kUnit, kUnit, zero};
-      break;
-    }
-    case Op::kMax: {
-      const Interval b = s[in.b];
-      p = a.lo >= b.hi   ? P{one, zero, zero}
-          : b.lo >= a.hi ? P{zero, one, zero}
-                         : P{kUnit, kUnit, zero};
-      break;
-    }
+      return {a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0), zero, zero};
+    case Op::kMin:
+    case Op::kMax:
+      return minMaxPartials<P>(in.op, a, b);
     case Op::kSelect:
-      p = a.hi <= 0  ? P{zero, one, zero}
-          : a.lo > 0 ? P{zero, zero, one}
-                     : P{Interval::entire(), kUnit, kUnit};
-      break;
     case Op::kGate:
-      p = a.hi <= 0  ? P{zero, one, zero}
-          : a.lo > 0 ? P{zero, zero, zero}
-                     : P{Interval::entire(), kUnit, zero};
-      break;
+      return branchPartials<P>(in.op, a);
   }
+  return {zero, zero, zero};
 }
 
 Interval intersect(Interval a, Interval b) {
@@ -179,7 +163,7 @@ bool IntervalEvaluator::forward(std::span<const Interval> x) {
         any_overflow_ = true;
       }
     }
-    if constexpr (kPartials) intervalPartials(in, s, s[in.out], partials_[k]);
+    if constexpr (kPartials) partials_[k] = intervalPartials<Partial>(in, s, s[in.out]);
   }
   return !any_violation_;
 }
