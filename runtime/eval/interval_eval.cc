@@ -22,96 +22,78 @@ inline Interval intervalStep(const Instr& in, const Interval* s, const Interval*
   return intervalOpStep(in, s, ok);
 }
 
-/// atan2(a, b)'s partials: entire() where the box may cross the branch cut (a = 0, b <= 0).
-template <typename P>
-P atan2Partials(Interval a, Interval b) {
-  if (a.lo <= 0 && a.hi >= 0 && b.lo <= 0) return {Interval::entire(), Interval::entire(), 0.0};
-  const Interval r2 = sqr(b) + sqr(a);
-  return {b / r2, -(a / r2), 0.0};
-}
-
-/// min(a, b) (kMax: max) passes the derivative to the operand the box decides, else [0, 1]
-/// to each.
-template <typename P>
-P minMaxPartials(Op op, Interval a, Interval b) {
-  const bool a_low = a.hi <= b.lo, b_low = b.hi <= a.lo;
-  if (op == Op::kMin ? a_low : b_low) return {1.0, 0.0, 0.0};
-  if (op == Op::kMin ? b_low : a_low) return {0.0, 1.0, 0.0};
-  return {kUnit, kUnit, 0.0};
-}
-
-/// select and gate pass the derivative to the branch the box decides (gate's other branch is
-/// the constant -inf); where undecided, entire() towards the condition.
-template <typename P>
-P branchPartials(Op op, Interval h) {
-  const Interval other = op == Op::kSelect ? 1.0 : 0.0;
-  if (h.hi <= 0) return {0.0, 1.0, 0.0};
-  if (h.lo > 0) return {0.0, 0.0, other};
-  return {Interval::entire(), kUnit, op == Op::kSelect ? kUnit : Interval(0.0)};
-}
-
 /// Enclosures over the box of the local partial derivatives of one instruction whose value
-/// enclosure is v (zero towards the operands it does not read). Where the operation may be
-/// discontinuous on the box (undecided select or gate, atan2 across its branch cut) the partial
-/// towards the switching quantity is entire(), so the mean-value form degrades to the natural
-/// extension instead of becoming unsound.
+/// enclosure is v. Where the operation may be discontinuous on the box (undecided select or
+/// gate, atan2 across its branch cut) the partial towards the switching quantity is entire(),
+/// so the mean-value form degrades to the natural extension instead of becoming unsound.
+// One line per op, as in a table.
+// clang-format off
 template <typename P>
-inline P intervalPartials(const Instr& in, const Interval* s, Interval v) {
+inline void intervalPartials(const Instr& in, const Interval* s, Interval v, P& p) {
   const Interval one(1.0), zero(0.0);
   const Interval a = operandCount(in.op) > 0 ? s[in.a] : Interval();
-  const Interval b = operandCount(in.op) > 1 ? s[in.b] : Interval();
-  const auto n = static_cast<int32_t>(in.b);  // kPowInt's exponent
   switch (in.op) {
     case Op::kConst:
-    case Op::kVar:
-      return {zero, zero, zero};
-    case Op::kAdd:
-      return {one, one, zero};
-    case Op::kSub:
-      return {one, Interval(-1.0), zero};
-    case Op::kMul:
-      return {b, a, zero};
-    case Op::kDiv:
-      return {one / b, -(v / b), zero};
-    case Op::kNeg:
-      return {Interval(-1.0), zero, zero};
-    case Op::kSqr:
-      return {Interval(2.0) * a, zero, zero};
-    case Op::kPowInt:
-      return {n == 0 ? zero : Interval(static_cast<double>(n)) * powInt(a, n - 1), zero, zero};
-    case Op::kPow:
-      return {b * pow(a, b - one), v * log(a), zero};
-    case Op::kSqrt:
-      return {Interval(0.5) / v, zero, zero};
-    case Op::kExp:
-      return {v, zero, zero};
-    case Op::kLog:
-      return {one / a, zero, zero};
-    case Op::kSin:
-      return {cos(a), zero, zero};
-    case Op::kCos:
-      return {-sin(a), zero, zero};
-    case Op::kTan:
-      return {one + sqr(v), zero, zero};
-    case Op::kAsin:
-      return {one / sqrt(one - sqr(a)), zero, zero};
-    case Op::kAcos:
-      return {-(one / sqrt(one - sqr(a))), zero, zero};
-    case Op::kAtan:
-      return {one / (one + sqr(a)), zero, zero};
-    case Op::kAtan2:
-      return atan2Partials<P>(a, b);
-    case Op::kAbs:
-      return {a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0), zero, zero};
-    case Op::kMin:
-    case Op::kMax:
-      return minMaxPartials<P>(in.op, a, b);
+    case Op::kVar: break;
+    case Op::kAdd: p = {one, one, zero}; break;
+    case Op::kSub: p = {one, Interval(-1.0), zero}; break;
+    case Op::kMul: p = {s[in.b], a, zero}; break;
+    case Op::kDiv: p = {one / s[in.b], -(v / s[in.b]), zero}; break;
+    case Op::kNeg: p.a = Interval(-1.0); break;
+    case Op::kSqr: p.a = Interval(2.0) * a; break;
+    case Op::kPowInt: {
+      const auto n = static_cast<int32_t>(in.b);
+      p.a = n == 0 ? zero : Interval(static_cast<double>(n)) * powInt(a, n - 1);
+      break;
+    }
+    case Op::kPow: {
+      const Interval b = s[in.b];
+      p = {b * pow(a, b - one), v * log(a), zero};
+      break;
+    }
+    case Op::kSqrt: p.a = Interval(0.5) / v; break;
+    case Op::kExp: p.a = v; break;
+    case Op::kLog: p.a = one / a; break;
+    case Op::kSin: p.a = cos(a); break;
+    case Op::kCos: p.a = -sin(a); break;
+    case Op::kTan: p.a = one + sqr(v); break;
+    case Op::kAsin: p.a = one / sqrt(one - sqr(a)); break;
+    case Op::kAcos: p.a = -(one / sqrt(one - sqr(a))); break;
+    case Op::kAtan: p.a = one / (one + sqr(a)); break;
+    case Op::kAtan2: {
+      const Interval xb = s[in.b];
+      if (a.lo <= 0 && a.hi >= 0 && xb.lo <= 0) {
+        p = {Interval::entire(), Interval::entire(), zero};
+      } else {
+        const Interval r2 = sqr(xb) + sqr(a);
+        p = {xb / r2, -(a / r2), zero};
+      }
+      break;
+    }
+    case Op::kAbs: p.a = a.lo > 0 ? one : a.hi < 0 ? Interval(-1.0) : Interval(-1.0, 1.0); break;
+    case Op::kMin: {
+      const Interval b = s[in.b];
+      p = a.hi <= b.lo ? P{one, zero, zero} : b.hi <= a.lo ? P{zero, one, zero}
+                                                           : P{kUnit, kUnit, zero};
+      break;
+    }
+    case Op::kMax: {
+      const Interval b = s[in.b];
+      p = a.lo >= b.hi ? P{one, zero, zero} : b.lo >= a.hi ? P{zero, one, zero}
+                                                           : P{kUnit, kUnit, zero};
+      break;
+    }
     case Op::kSelect:
+      p = a.hi <= 0 ? P{zero, one, zero} : a.lo > 0 ? P{zero, zero, one}
+                                                    : P{Interval::entire(), kUnit, kUnit};
+      break;
     case Op::kGate:
-      return branchPartials<P>(in.op, a);
+      p = a.hi <= 0 ? P{zero, one, zero} : a.lo > 0 ? P{zero, zero, zero}
+                                                    : P{Interval::entire(), kUnit, zero};
+      break;
   }
-  return {zero, zero, zero};
 }
+// clang-format on
 
 Interval intersect(Interval a, Interval b) {
   const Interval r{std::max(a.lo, b.lo), std::min(a.hi, b.hi)};
@@ -163,7 +145,7 @@ bool IntervalEvaluator::forward(std::span<const Interval> x) {
         any_overflow_ = true;
       }
     }
-    if constexpr (kPartials) partials_[k] = intervalPartials<Partial>(in, s, s[in.out]);
+    if constexpr (kPartials) intervalPartials(in, s, s[in.out], partials_[k]);
   }
   return !any_violation_;
 }
