@@ -6,3 +6,6 @@ add_library(lc_ir STATIC ${LC_IR_SOURCES})
 target_include_directories(lc_ir PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lc_ir PRIVATE lc_warnings lc_fuzz_coverage)
 lc_check_includes(lc_ir ${CMAKE_CURRENT_SOURCE_DIR} ALLOW ir/)
+# LC_CHECK names files from the project root ("ir/tape.cc", not the build's absolute path).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/check.cc PROPERTIES
+                            COMPILE_DEFINITIONS "LC_SOURCE_ROOT=\"${PROJECT_SOURCE_DIR}/\"")
