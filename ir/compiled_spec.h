@@ -5,12 +5,12 @@
 
 #include <array>
 #include <cstdint>
-#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ir/tape.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -157,7 +157,7 @@ struct ReportSpec {
   /// The point the end effector is to reach (mm, base frame): the JI target's distance to it.
   std::optional<std::array<double, 3>> goal_mm;
   /// Millimetres per unit of utility (d_max for the paper's proximity, eq. 13): "mm" figures.
-  double distance_scale_mm = std::numeric_limits<double>::quiet_NaN();
+  double distance_scale_mm = kNaN;
   /// The experiment the spec says it reproduces; the reports check the spec against it before
   /// they put its published figures beside the run's (src/report/paper_experiment.h).
   Reproduction reproduces = Reproduction::kNone;

@@ -10,7 +10,8 @@
 // tests/ir/op_table_test.cc checks the rows against scalar evaluation on sampled inputs.
 
 #include <cstdint>
-#include <limits>
+
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -56,7 +57,7 @@ struct OpInfo {
   uint8_t absorbs = 0;
   /// |result| <= range_bound whenever the operands are finite; +inf if unbounded or possibly
   /// NaN there.
-  double range_bound = std::numeric_limits<double>::infinity();
+  double range_bound = kInf;
 };
 
 // clang-format off

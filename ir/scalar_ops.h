@@ -7,9 +7,9 @@
 
 #include <cmath>
 #include <cstdint>
-#include <limits>
 
 #include "ir/tape.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -34,10 +34,10 @@ inline double powIntValue(double x, int32_t n) {
 /// min and max propagate NaN (an undefined operand makes the result undefined), which also
 /// makes them commutative, as the DAG's operand canonicalisation assumes. Ties give a.
 inline double minValue(double a, double b) {
-  return a <= b ? a : (b < a ? b : std::numeric_limits<double>::quiet_NaN());
+  return a <= b ? a : (b < a ? b : kNaN);
 }
 inline double maxValue(double a, double b) {
-  return a >= b ? a : (b > a ? b : std::numeric_limits<double>::quiet_NaN());
+  return a >= b ? a : (b > a ? b : kNaN);
 }
 
 /// One op's rule: value(a, b, c, raw_b) is op(a, b, c) (`raw_b`: the undecoded b operand, powi's
@@ -231,7 +231,7 @@ struct OpRule<Op::kSelect> {
 template <>
 struct OpRule<Op::kGate> {
   static double value(double a, double b, double, uint32_t) {
-    return a <= 0 ? b : -std::numeric_limits<double>::infinity();
+    return a <= 0 ? b : -kInf;
   }
   template <typename P>
   static void partials(double a, double, double, uint32_t, P& p) {
@@ -248,7 +248,7 @@ inline double applyOp(Op op, double a, double b, double c, uint32_t raw_b) {
     LC_IR_OPS(LC_APPLY_CASE)
 #undef LC_APPLY_CASE
   }
-  return std::numeric_limits<double>::quiet_NaN();
+  return kNaN;
 }
 
 }  // namespace lc::runtime

@@ -3,10 +3,10 @@
 #include "ir/tape.h"
 
 #include <bit>
-#include <charconv>
-#include <cstdio>
-#include <cstdlib>
 #include <unordered_map>
+
+#include "ir/check.h"
+#include "ir/text.h"
 
 namespace lc::runtime {
 
@@ -30,25 +30,20 @@ int slotOperands(const Instr& ins, uint32_t ops[3]) {
 
 uint32_t* slotOperandRef(Instr& ins, int k) { return k == 0 ? &ins.a : k == 1 ? &ins.b : &ins.c; }
 
-[[noreturn]] void tapeInvariant(const char* what) {
-  std::fprintf(stderr, "internal error: malformed tape: %s\n", what);
-  std::abort();
-}
-
 }  // namespace
 
 Tape Tape::extract(const std::vector<uint32_t>& output_indices) const {
   // Which instruction writes each slot (the emitter writes every slot once).
   std::vector<uint32_t> writer(n_slots, kNoOrigin);
   for (uint32_t i = 0; i < code.size(); ++i) {
-    if (code[i].out >= n_slots) tapeInvariant("output slot out of range");
+    LC_CHECK(code[i].out < n_slots, "malformed tape: output slot out of range");
     writer[code[i].out] = i;
   }
   std::vector<char> live(code.size(), 0);
   for (uint32_t k : output_indices) {
-    if (k >= outputs.size()) tapeInvariant("extract: output index out of range");
+    LC_CHECK(k < outputs.size(), "extract: output index out of range");
     const uint32_t w = writer[outputs[k]];
-    if (w == kNoOrigin) tapeInvariant("extract: output slot never written");
+    LC_CHECK(w != kNoOrigin, "extract: output slot never written");
     live[w] = 1;
   }
   // Backwards sweep: operands are always written before their readers.
@@ -58,7 +53,7 @@ Tape Tape::extract(const std::vector<uint32_t>& output_indices) const {
     const int n = slotOperands(code[i], ops);
     for (int k = 0; k < n; ++k) {
       const uint32_t w = writer[ops[k]];
-      if (w == kNoOrigin || w >= i) tapeInvariant("extract: operand not written before use");
+      LC_CHECK(w != kNoOrigin && w < i, "extract: operand not written before use");
       live[w] = 1;
     }
   }
@@ -100,16 +95,6 @@ Tape Tape::extract(const std::vector<uint32_t>& output_indices) const {
   return t;
 }
 
-namespace {
-
-std::string shortest(double v) {
-  char buf[32];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-}  // namespace
-
 std::string Tape::dump() const {
   // Which slots hold constants, so operands can show the value inline.
   std::vector<int64_t> const_of(n_slots, -1);
@@ -117,7 +102,7 @@ std::string Tape::dump() const {
     if (ins.op == Op::kConst && ins.out < n_slots) const_of[ins.out] = ins.a;
   }
   auto operand = [&](uint32_t slot) {
-    if (slot < n_slots && const_of[slot] >= 0) return shortest(constants.at(const_of[slot]));
+    if (slot < n_slots && const_of[slot] >= 0) return shortestText(constants.at(const_of[slot]));
     return "%" + std::to_string(slot);
   };
   std::string s = "tape: " + std::to_string(n_vars) + " vars, " + std::to_string(code.size()) +
@@ -127,7 +112,7 @@ std::string Tape::dump() const {
     const Instr& ins = code[i];
     std::string line = "  %" + std::to_string(ins.out) + " = " + opName(ins.op);
     if (ins.op == Op::kConst) {
-      line += " " + shortest(constants.at(ins.a));
+      line += " " + shortestText(constants.at(ins.a));
     } else if (ins.op == Op::kVar) {
       line += " " + (ins.a < var_names.size() ? var_names[ins.a] : "x[" + std::to_string(ins.a) + "]");
     } else {

@@ -1,8 +1,15 @@
 #include "ir/text.h"
 
+#include <charconv>
 #include <cstdio>
 
 namespace lc {
+
+std::string shortestText(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
 
 std::string roundTripText(double v) {
   char buf[32];

@@ -1,11 +1,15 @@
 #pragma once
-// Number text every library prints the same way: a double that reads back exactly, a 64-bit
-// hash, a byte count.
+// Number text every library prints the same way: a double that reads back exactly (shortest,
+// or with 17 digits), a 64-bit hash, a byte count.
 
 #include <cstdint>
 #include <string>
 
 namespace lc {
+
+/// The shortest text that reads back as the same double (std::to_chars): "0.1", "1e+300",
+/// "-0", "inf", "nan".
+std::string shortestText(double v);
 
 /// "%.17g": enough significant digits that the text reads back as the same double (a message
 /// quoting a bad value must not round it to a good one). "0.10000000000000001", "inf", "nan".

@@ -12,6 +12,20 @@
 namespace lc {
 namespace {
 
+TEST(Text, ShortestTextIsTheFewestDigitsThatReadBack) {
+  EXPECT_EQ(shortestText(0.1), "0.1");
+  EXPECT_EQ(shortestText(2), "2");
+  EXPECT_EQ(shortestText(-0.0), "-0");
+  EXPECT_EQ(shortestText(1e300), "1e+300");
+  EXPECT_EQ(shortestText(radians(3)), "0.05235987755982989");
+  EXPECT_EQ(shortestText(-kInf), "-inf");
+  EXPECT_EQ(shortestText(kNaN), "nan");
+  for (double v : {0.1, 1.0 / 3, kPi, -std::numeric_limits<double>::denorm_min(),
+                   -std::numeric_limits<double>::max(), -std::numeric_limits<double>::min()}) {
+    EXPECT_EQ(std::strtod(shortestText(v).c_str(), nullptr), v) << shortestText(v);
+  }
+}
+
 TEST(Text, RoundTripTextReadsBackAsTheSameDouble) {
   EXPECT_EQ(roundTripText(0.1), "0.10000000000000001");
   EXPECT_EQ(roundTripText(2), "2");
