@@ -2,18 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "runtime/optim/box_optimizer.h"
 #include "runtime/eval/formula_eval.h"
 #include "runtime/optim/sample_pattern.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Sample sets (docs/semantics.md 3: centre, corners, best sampled point as starts). Certified mode
 // searches harder because its searches decide which cells are worth bisecting.

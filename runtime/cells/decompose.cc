@@ -3,20 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <vector>
 
 #include "runtime/cells/containment.h"
 #include "runtime/exec/bytes.h"
 #include "runtime/exec/parallel_chunks.h"
 #include "runtime/cells/util_bounds.h"
+#include "ir/text.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr uint64_t kMaxCells = 0xfffffffeull;  // CellId kNoCell = 2^32 - 1 is reserved
 constexpr uint64_t kChunkCells = 512;
 
@@ -229,19 +228,6 @@ StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& opt
 }
 
 }  // namespace
-
-std::string formatBytes(uint64_t bytes) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-  double v = static_cast<double>(bytes);
-  int u = 0;
-  while (v >= 1024 && u < 6) {
-    v /= 1024;
-    ++u;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, u == 0 || v >= 100 ? "%.0f %s" : "%.1f %s", v, units[u]);
-  return buf;
-}
 
 bool DecomposeOptions::IsValid(std::string* error) const {
   if (!containment.IsValid(error)) {

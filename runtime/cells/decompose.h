@@ -6,13 +6,14 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <limits>
 #include <string>
 
 #include "runtime/cells/cell_table.h"
 #include "runtime/cells/containment.h"
 #include "ir/compiled_spec.h"
 #include "runtime/exec/run_control.h"
+#include "ir/text.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -63,7 +64,7 @@ struct VerdictTally {
     inside += t.inside;
     outside += t.outside;
     unknown += t.unknown;
-    containment_gap = mode == ContainmentMode::kFast ? std::numeric_limits<double>::quiet_NaN()
+    containment_gap = mode == ContainmentMode::kFast ? kNaN
                                                      : std::max(containment_gap, t.containment_gap);
   }
 };
@@ -114,8 +115,8 @@ struct DecomposeStats {
   DecomposeEstimate estimate;
 };
 
-/// Formats a byte count for messages: "512 MiB", "1.2 GiB", "870 B".
-std::string formatBytes(uint64_t bytes);
+/// ir/text.h's: src/ still names it runtime::formatBytes.
+using lc::formatBytes;
 
 /// Runs the decomposition of spec.task on the lattice of spec.grid into *out. On any status
 /// but kOk *out is left empty (nothing half-done) and the message says why.

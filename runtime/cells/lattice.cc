@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "runtime/cells/cell_table.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -21,7 +22,7 @@ Lattice::Lattice(const std::vector<JointSpec>& joints, const GridSpec& grid)
 Lattice::Lattice(const std::vector<JointSpec>& joints, std::span<const int> n_d, double origin) {
   // The origin is held in radians: its degree value is snapped to 1e-9 deg to undo the
   // conversion's rounding (-180, not -180.00000000000003).
-  const double deg = origin * (180.0 / M_PI);
+  const double deg = degrees(origin);
   const double snapped = std::round(deg * 1e9) / 1e9;
   origin_deg_ = std::fabs(deg - snapped) < 1e-9 ? snapped : deg;
   axes_.resize(joints.size());
@@ -30,11 +31,11 @@ Lattice::Lattice(const std::vector<JointSpec>& joints, std::span<const int> n_d,
   for (std::size_t j = 0; j < joints.size(); ++j) {
     LatticeAxis& ax = axes_[j];
     ax.n_d = n_d[j];
-    const double width = 2.0 * M_PI / ax.n_d;
+    const double width = 2.0 * kPi / ax.n_d;
     if (joints[j].continuous) {
       // One whole turn from the first lattice point at or above -pi: n_d cells, whatever the
       // origin (the joint has no limits to trim them).
-      ax.k0 = static_cast<int64_t>(std::ceil((-M_PI - origin) / width - kLatticeSlack));
+      ax.k0 = static_cast<int64_t>(std::ceil((-kPi - origin) / width - kLatticeSlack));
       ax.count = ax.n_d;
       ax.wraps = true;
     } else {
@@ -78,7 +79,7 @@ CellId Lattice::neighbour(CellId c, int j, int dir) const {
 
 double Lattice::nearestImage(int j, double x, double ref) const {
   if (!axes_[j].wraps) return x;
-  const double turn = 2.0 * M_PI;
+  const double turn = 2.0 * kPi;
   return x - turn * std::round((x - ref) / turn);
 }
 

@@ -2,14 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
+
+#include "ir/text.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// The certificate's resolution: a piece whose lower (upper) bound lies within this of the
 /// smallest (largest) util found is not bisected (refine()).
 constexpr double kRefineTol = 1e-3;
@@ -24,7 +25,7 @@ constexpr double kSearchLoWindow = kRefineTol;
 /// The util a sample reports: the evaluated value, or NaN where the evaluation overflowed
 /// (no value to report).
 double reportedValue(const EvalStatus& st, double v) {
-  return !st.ok && st.overflow ? std::numeric_limits<double>::quiet_NaN() : v;
+  return !st.ok && st.overflow ? kNaN : v;
 }
 
 class UtilFunction : public BoxFunction {
@@ -105,7 +106,7 @@ struct UtilBounder::Impl {
   double optimise(Sense sense, std::span<const Interval> box, UtilBounds* out);
   /// Smallest value among the samples of the last bound() (NaN if none had one).
   double sampledMinimum() const {
-    double v = std::numeric_limits<double>::quiet_NaN();
+    double v = kNaN;
     for (double s : sample_values) {
       if (!std::isnan(s) && !(s >= v)) v = s;
     }
@@ -177,7 +178,7 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
     std::swap(order[sorted], order[k]);
     return order[sorted++];
   };
-  double best = std::numeric_limits<double>::quiet_NaN();
+  double best = kNaN;
   for (double v : sample_values) {
     if (!std::isnan(v) && (std::isnan(best) || better(v, best))) best = v;
   }
@@ -352,12 +353,6 @@ double certificateTolerance(double value) {
   return kCertificateUlps * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(value));
 }
 
-std::string numberText(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 }  // namespace
 
 bool UtilBoundsOptions::IsValid(std::string* error) const {
@@ -377,13 +372,13 @@ bool UtilBoundsOptions::IsValid(std::string* error) const {
 bool checkUtilCertificate(const UtilBounds& u, double* gap_lo, double* gap_hi, std::string* why) {
   const double lo_gap = u.lo - u.lo_bound, hi_gap = u.hi_bound - u.hi;
   if (lo_gap < -certificateTolerance(u.lo)) {
-    *why = "certified lower bound " + numberText(u.lo_bound) + " lies above util " +
-           numberText(u.lo) + " attained in the cell";
+    *why = "certified lower bound " + roundTripText(u.lo_bound) + " lies above util " +
+           roundTripText(u.lo) + " attained in the cell";
     return false;
   }
   if (hi_gap < -certificateTolerance(u.hi)) {
-    *why = "certified upper bound " + numberText(u.hi_bound) + " lies below util " +
-           numberText(u.hi) + " attained in the cell";
+    *why = "certified upper bound " + roundTripText(u.hi_bound) + " lies below util " +
+           roundTripText(u.hi) + " attained in the cell";
     return false;
   }
   *gap_lo = std::isnan(lo_gap) ? kInf : std::max(0.0, lo_gap);
@@ -451,7 +446,7 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   // (or no sample had a value). Without a certificate (fast) the runs' value is the answer.
   const double sampled_min = m.sampledMinimum();
   const bool search_lo_first = need_lo && (!m.options.certify || std::isnan(sampled_min));
-  out.lo = !need_lo          ? std::numeric_limits<double>::quiet_NaN()
+  out.lo = !need_lo          ? kNaN
            : search_lo_first ? m.optimise(Sense::kMinimise, box, &out)
                              : sampled_min;
   out.hi = m.optimise(Sense::kMaximise, box, &out);

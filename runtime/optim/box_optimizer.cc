@@ -4,7 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -127,8 +128,7 @@ BoxRunResult BoxOptimizer::run(BoxFunction& f, Sense sense, std::span<const Inte
   result.best_x.assign(start.begin(), start.end());
   clipToBox(box, result.best_x);
   // Until a point is evaluated the best value is the worst possible one.
-  result.best_value = sense == Sense::kMaximise ? -std::numeric_limits<double>::infinity()
-                                                : std::numeric_limits<double>::infinity();
+  result.best_value = sense == Sense::kMaximise ? -kInf : kInf;
   if (!m.opt) return result;  // nlopt_create failed (out of memory): a failed run
   for (int i = 0; i < m.n; ++i) {
     m.lb[i] = box[i].lo;

@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <limits>
 #include <queue>
 
 #include "runtime/eval/affine_eval.h"
 #include "runtime/optim/sample_pattern.h"
 #include "runtime/eval/tape_eval.h"
+#include "ir/text.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// s * output (s = +1 to maximise, -1 to minimise): the search below always maximises.
 class SignedOutput : public BoxFunction {
@@ -235,9 +233,8 @@ class Search {
 
 bool ExtremumOptions::IsValid(std::string* error) const {
   auto bad = [error](const char* field, const char* range, double got) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", got);
-    *error = std::string("ExtremumOptions.") + field + " must be " + range + " (got " + buf + ")";
+    *error = std::string("ExtremumOptions.") + field + " must be " + range + " (got " +
+             roundTripText(got) + ")";
     return false;
   };
   if (corners < 0) return bad("corners", "at least 0", corners);

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+
+#include "ir/text.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -20,7 +22,7 @@ double safeUtil(const UtilFn& util, const double* q, double* grad, std::size_t n
   const double u = util(q, grad);
   if (std::isnan(u)) {
     if (grad) std::fill(grad, grad + n, 0.0);
-    return -HUGE_VAL;
+    return -kInf;
   }
   return u;
 }
@@ -120,9 +122,8 @@ void pullToBoundary(const UtilFn& util, std::span<const double> lo, std::span<co
 
 bool JiTargetOptions::IsValid(std::string* error) const {
   auto bad = [error](const char* field, const char* range, double got) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", got);
-    *error = std::string("JiTargetOptions.") + field + " must " + range + " (got " + buf + ")";
+    *error = std::string("JiTargetOptions.") + field + " must " + range + " (got " +
+             roundTripText(got) + ")";
     return false;
   };
   if (!(std::isfinite(horizon) && horizon > 0)) return bad("horizon", "be a finite number > 0", horizon);
@@ -147,7 +148,7 @@ JiTarget findJiTarget(const UtilFn& util, std::span<const double> lo, std::span<
   Problem problem{&util, start, 0.0};
 
   // Phase 1: the best utility within the limits (verified values only).
-  double best_u = -HUGE_VAL;
+  double best_u = -kInf;
   std::vector<std::vector<double>> phase1;
   for (const auto& s : starts) {
     best_u = std::max(best_u, safeUtil(util, s.data(), nullptr, n));
@@ -169,7 +170,7 @@ JiTarget findJiTarget(const UtilFn& util, std::span<const double> lo, std::span<
   problem.threshold = r.threshold;
 
   // Phase 2: nearest to the start with util >= threshold, from the starts and phase-1 optima.
-  double best_d = HUGE_VAL;
+  double best_d = kInf;
   auto consider = [&](const std::vector<double>& x) {
     const double u = safeUtil(util, x.data(), nullptr, n);
     const double d = dist(x, start);

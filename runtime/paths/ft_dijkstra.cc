@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <limits>
 #include <string>
 
 #include "runtime/paths/paged.h"
 #include "runtime/paths/sorted_min.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -39,7 +39,7 @@ int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry&
 
 /// The largest perf, NaN when no vertex has one.
 double maxPerf(std::span<const double> perf) {
-  double m = std::numeric_limits<double>::quiet_NaN();
+  double m = kNaN;
   for (double p : perf) {
     if (!std::isnan(p) && (std::isnan(m) || p > m)) m = p;
   }
@@ -161,7 +161,7 @@ PerfIndex indexPerf(std::span<const double> perf) {
 }
 
 std::vector<double> expandPerf(const PerfIndex& index) {
-  std::vector<double> perf(index.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> perf(index.size(), kNaN);
   for (uint32_t v = 0; v < index.size(); ++v) {
     if (index.has(v)) perf[v] = index.at(v);
   }

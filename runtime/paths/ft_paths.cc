@@ -8,6 +8,7 @@
 
 #include "runtime/paths/perf.h"
 #include "runtime/eval/tape_eval.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -69,7 +70,7 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery, Positi
     s->q_deg = s->centre_deg;
   } else {
     s->q_deg.resize(n);
-    for (std::size_t j = 0; j < n; ++j) s->q_deg[j] = s->q[j] * (180.0 / M_PI);
+    for (std::size_t j = 0; j < n; ++j) s->q_deg[j] = degrees(s->q[j]);
   }
   if (s->violates) {  // docs/semantics.md 7 (revised): the configuration itself fails the task
     s->util_lo = s->util_hi = s->Lw = 0;  // perf 0 too (tracePaths)
@@ -79,7 +80,7 @@ void describeStep(const CellTable& cells, const RecoveryResult& recovery, Positi
   }
   s->util_lo = cells.util_lo[s->cell];
   s->util_hi = cells.util_hi[s->cell];
-  s->Lw = s->cell < recovery.Lw.size() ? recovery.Lw[s->cell] : NAN;
+  s->Lw = s->cell < recovery.Lw.size() ? recovery.Lw[s->cell] : kNaN;
   s->worst_fault = s->cell < recovery.worst_fault.size() ? recovery.worst_fault[s->cell] : -1;
   s->position = probe.at(s->centre);
   if (s->worst_fault < 0) return;
@@ -144,12 +145,12 @@ void findTarget(const CompiledSpec& spec, const CellTable& cells, std::span<cons
   std::vector<double> out(spec.tape.outputs.size());
   const std::size_t n = spec.joints.size();
   UtilFn util = [&](const double* q, double* grad) -> double {
-    double v = NAN;
+    double v = kNaN;
     if (grad) {
-      if (!grad_eval.eval({q, n}, spec.util_output, &v, {grad, n}).ok) return NAN;
+      if (!grad_eval.eval({q, n}, spec.util_output, &v, {grad, n}).ok) return kNaN;
       return v;
     }
-    if (!value_eval.eval({q, n}, out).ok) return NAN;
+    if (!value_eval.eval({q, n}, out).ok) return kNaN;
     return out[spec.util_output];
   };
   std::vector<double> lo, hi;
@@ -228,21 +229,19 @@ double meanLw(const std::vector<PathStep>& p) {
     s += st.Lw;
     ++k;
   }
-  return k ? s / k : NAN;
+  return k ? s / k : kNaN;
 }
 
 /// "; joint 1 (waist) at -171 deg is outside its limits [-160, 160] deg" for every joint of q
 /// outside the spec's joint limits, "" if none is.
 std::string limitsNote(const CompiledSpec& spec, std::span<const double> q) {
   std::string note;
-  constexpr double kDegPerRad = 180.0 / M_PI;
   for (std::size_t j = 0; j < spec.joints.size() && j < q.size(); ++j) {
     const JointSpec& js = spec.joints[j];
     if (q[j] >= js.lo && q[j] <= js.hi) continue;
     char buf[200];
     std::snprintf(buf, sizeof buf, "; joint %zu (%s) at %.6g deg is outside its limits [%.6g, %.6g] deg",
-                  j + 1, js.name.c_str(), q[j] * kDegPerRad, js.lo * kDegPerRad,
-                  js.hi * kDegPerRad);
+                  j + 1, js.name.c_str(), degrees(q[j]), degrees(js.lo), degrees(js.hi));
     note += buf;
   }
   return note;
@@ -269,7 +268,7 @@ CellId locateEnd(const CompiledSpec& spec, const CellTable& cells, const PathSpe
   std::string q;
   for (std::size_t j = 0; j < ps.end.size(); ++j) {
     char b[40];
-    std::snprintf(b, sizeof b, "%s%.6g", j ? ", " : "", ps.end[j] * 180.0 / M_PI);
+    std::snprintf(b, sizeof b, "%s%.6g", j ? ", " : "", degreesMulFirst(ps.end[j]));
     q += b;
   }
   r->status = {StageStatus::kError, (ps.end_where.empty() ? "" : ps.end_where + ": ") +
@@ -345,7 +344,7 @@ class TaskProbe {
       : spec_(spec), eval_(spec.tape), out_(spec.tape.outputs.size()) {}
   /// True if the task fails at q; *util receives util(q) (NaN if not evaluable).
   bool violates(const std::vector<double>& q, double* util) {
-    *util = NAN;
+    *util = kNaN;
     if (!eval_.eval(q, out_).ok) return true;
     *util = out_[spec_.util_output];
     for (std::size_t j = 0; j < spec_.joints.size(); ++j) {
@@ -392,7 +391,7 @@ void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& pr
     s.violates = task.violates(s.q, &s.sample_util);
     violations += s.violates ? 1 : 0;
     // Samples always snap (no snap_max): the baseline must be evaluated at every step.
-    const SnapResult snap = snapToInside(cells, s.q, HUGE_VAL, "JI sample", r->perf);
+    const SnapResult snap = snapToInside(cells, s.q, kInf, "JI sample", r->perf);
     if (!snap.ok) {
       r->warnings.push_back("joint-interpolated baseline: " + snap.message);
       r->ji.clear();

@@ -17,6 +17,7 @@
 #include "runtime/recovery/recovery_result.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/paths/snap.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -39,7 +40,7 @@ struct PathStep {
   /// then 0 (a motion through an obstacle is not fault tolerant), worst_fault -1, no endpoint;
   /// `cell` is still the inside cell the sample was snapped to.
   bool violates = false;
-  double sample_util = NAN;       ///< util(q) at the configuration itself (NaN: not evaluated)
+  double sample_util = kNaN;       ///< util(q) at the configuration itself (NaN: not evaluated)
   double util_lo = 0, util_hi = 0, Lw = 0, perf = 0;  ///< Lw NaN: no applicable fault
   int worst_fault = -1;           ///< index into spec.faults, -1 if none
   CellId endpoint = kNoCell;      ///< recovery target reached under the worst-case fault
@@ -51,8 +52,8 @@ struct PathStep {
 };
 
 struct PathSummary {
-  double ft_mean_Lw = NAN, ji_mean_Lw = NAN;  ///< over steps with a defined Lw
-  double max_Lw_gap = NAN;                    ///< max over common steps of FT Lw - JI Lw
+  double ft_mean_Lw = kNaN, ji_mean_Lw = kNaN;  ///< over steps with a defined Lw
+  double max_Lw_gap = kNaN;                    ///< max over common steps of FT Lw - JI Lw
   int max_Lw_gap_step = 0;                    ///< 1-based, 0 if none
   int ft_first_Lw1_step = 0, ji_first_Lw1_step = 0;  ///< 1-based first step with Lw = T; 0 never
   int ft_Lw1_to_end_step = 0, ji_Lw1_to_end_step = 0;  ///< 1-based step from which Lw = T to
@@ -62,7 +63,7 @@ struct PathSummary {
   /// first reached its best Lw. ft_best_Lw_step: 1-based first step whose Lw is within goal_tol
   /// of the path's maximum Lw (ft_best_Lw);
   /// ft_dip_step: the step of the lowest Lw after it, 0 if none is lower by more than goal_tol.
-  double ft_best_Lw = NAN, ft_dip_Lw = NAN;
+  double ft_best_Lw = kNaN, ft_dip_Lw = kNaN;
   int ft_best_Lw_step = 0, ft_dip_step = 0;
 };
 
@@ -73,13 +74,13 @@ struct PathsResult {
   /// `path .. to [..]`: the inside cell holding the end, V0 alone (docs/semantics.md 6);
   /// kNoCell when the path names no end.
   CellId end_cell = kNoCell;
-  double end_perf = NAN;          ///< perf of end_cell (the reports read it after perf is freed)
+  double end_perf = kNaN;          ///< perf of end_cell (the reports read it after perf is freed)
   SnapResult start_snap;
   std::vector<double> motion_start;  ///< radians: where both motions start (docs/semantics.md 7):
                                      ///< the start, or the snapped cell's point nearest to it
   bool has_ft = false;
   std::string ft_message;         ///< why there is no FT path
-  double best_perf_reachable = NAN;  ///< max perf in the start's component (when no FT path)
+  double best_perf_reachable = kNaN;  ///< max perf in the start's component (when no FT path)
   std::vector<PathStep> ft, ji;
   JiTarget ji_target;
   std::vector<std::string> warnings;

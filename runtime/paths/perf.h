@@ -11,6 +11,7 @@
 #include "ir/compiled_spec.h"
 #include "runtime/recovery/recovery_result.h"
 #include "runtime/exec/run_control.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -24,7 +25,7 @@ inline double defaultPerf(double Lw, double util_lo, double horizon, double goal
 }
 
 /// Value passed as `Lw` to a custom perf expression where no fault applies (see defaultPerf).
-inline constexpr double kLwNoFault = HUGE_VAL;
+inline constexpr double kLwNoFault = kInf;
 
 /// perf for every cell of the table: NaN unless the cell is inside; otherwise defaultPerf, or
 /// the spec's perf tape evaluated at [Lw, util_lo, util_hi] (Lw = +inf where no fault

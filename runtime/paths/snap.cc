@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <vector>
 
+#include "ir/units.h"
+
 namespace lc::runtime {
 
 namespace {
-std::string degrees(double rad) {
+std::string degreeText(double rad) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g deg", rad * 180.0 / M_PI);
+  std::snprintf(buf, sizeof buf, "%.3g deg", degreesMulFirst(rad));
   return buf;
 }
 
@@ -136,8 +138,8 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
     r.centre_distance = std::sqrt(d2);
     return r;
   }
-  double best_d2 = HUGE_VAL;
-  double nearest_box = HUGE_VAL;  // over all inside cells (the error test)
+  double best_d2 = kInf;
+  double nearest_box = kInf;  // over all inside cells (the error test)
   for (CellId c = 0; c < lat.cellCount(); ++c) {
     if (!cells.inside(c)) continue;
     const double d2 = centreDistance2(lat, c, q, centre);
@@ -165,7 +167,7 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
   r.ok = true;
   std::snprintf(buf, sizeof buf, "%.3g", r.box_distance_cells);
   r.message = what + " lies in no inside cell; snapped to the nearest inside cell " +
-              std::to_string(r.cell) + " (centre " + degrees(r.centre_distance) +
+              std::to_string(r.cell) + " (centre " + degreeText(r.centre_distance) +
               " away in joint space, " + buf + " cell widths outside its box)";
   return r;
 }

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ir/units.h"
 #include "runtime/paths/snap.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr int64_t kNsPerS = 1000000000;
 /// A start or end farther than this (cell widths) from its cell's box breaks the contract.
 constexpr double kBoxSlack = 1e-9;
@@ -75,7 +75,7 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
   const int n = lattice.dims();
   if (!(options.max_speed > 0) || !std::isfinite(options.max_speed)) {
     return error("the joint speed bound must be a positive number of deg per second, got " +
-                 number(options.max_speed * kRadToDeg));
+                 number(degrees(options.max_speed)));
   }
   if (!(options.sample_rate > 0) || !std::isfinite(options.sample_rate)) {
     return error("the trajectory sample rate must be a positive number of Hz, got " +
@@ -140,7 +140,7 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
   const double samples = std::floor(static_cast<double>(total_ns) / period_ns);
   if (samples + static_cast<double>(ns.size()) > static_cast<double>(kMaxTrajectoryPoints)) {
     return error("the trajectory would take " + number(static_cast<double>(total_ns) / kNsPerS) +
-                 " s at " + number(options.max_speed * kRadToDeg) + " deg/s and hold about " +
+                 " s at " + number(degrees(options.max_speed)) + " deg/s and hold about " +
                  number(samples + static_cast<double>(ns.size())) + " points at " +
                  number(options.sample_rate) + " Hz, more than " +
                  std::to_string(kMaxTrajectoryPoints) +

@@ -3,18 +3,17 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "runtime/exec/work_pool.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The slices of a fault: cells with fixed coordinates on the frozen joints (eq. 10), spanning
 /// the free joints. A static fault is the degenerate case with no frozen joint: one slice.

@@ -1,14 +1,14 @@
 #include "runtime/recovery/recovery_result.h"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr uint32_t kUnset = 0xffffffffu;
 }  // namespace
 

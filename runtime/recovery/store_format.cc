@@ -9,7 +9,8 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
+
+#include "ir/text.h"
 
 namespace lc::runtime::store {
 
@@ -253,11 +254,6 @@ uint64_t fileDigest(std::string_view bytes) {
 StageResult checkSpecHash(uint64_t stored, uint64_t spec_hash, const std::string& name,
                           const std::string& rerun) {
   if (stored == spec_hash) return {};
-  auto hex64 = [](uint64_t v) {
-    char b[24];
-    std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(v));
-    return std::string(b);
-  };
   return fail(quoted(name) + " was written for another spec (hash " + hex64(stored) +
               ", this spec has " + hex64(spec_hash) + "); rerun " + rerun);
 }

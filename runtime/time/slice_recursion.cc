@@ -1,9 +1,9 @@
 #include "runtime/time/slice_recursion.h"
 
 #include <algorithm>
-#include <limits>
 
 #include "runtime/exec/parallel_chunks.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -20,7 +20,7 @@ CellTable sliceTable(const TimeTable& table, int k) {
   const uint64_t n = table.qCells();
   t.status.assign(table.status.begin() + static_cast<std::ptrdiff_t>(k * n),
                   table.status.begin() + static_cast<std::ptrdiff_t>((k + 1) * n));
-  t.util_lo.assign(n, std::numeric_limits<double>::quiet_NaN());
+  t.util_lo.assign(n, kNaN);
   t.util_hi = t.util_lo;
   return t;
 }

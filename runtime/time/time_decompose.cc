@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <memory>
 #include <vector>
 
+#include "ir/text.h"
 #include "runtime/cells/containment.h"
 #include "runtime/cells/util_bounds.h"
 #include "runtime/exec/bytes.h"

@@ -1,15 +1,14 @@
 #include "runtime/time/time_paths.h"
 
 #include <algorithm>
-#include <limits>
 
 #include "runtime/eval/tape_eval.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// One slice of the dynamic programme: its cells (ascending) with their best continuation's
 /// sorted perf values (len each), cell changes and first move.
@@ -235,7 +234,7 @@ void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeReco
     } else {
       // The slice's table for this snap only (one per slice held at once would be 17 bytes
       // per space-time cell: the paths stage's peak).
-      const SnapResult snap = snapToInside(sliceTable(table, k), st.q, HUGE_VAL, "JI step");
+      const SnapResult snap = snapToInside(sliceTable(table, k), st.q, kInf, "JI step");
       st.cell = snap.ok ? snap.cell : kNoCell;
       st.in_cell = false;
       if (!snap.ok) {

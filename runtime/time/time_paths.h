@@ -25,6 +25,7 @@
 #include "runtime/paths/snap.h"
 #include "runtime/time/time_recovery.h"
 #include "runtime/time/time_table.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -32,12 +33,12 @@ struct TimeStep {
   CellId cell = kNoCell;
   int k = 0;
   double t_lo = 0, t_hi = 0;
-  double t = NAN;              ///< JI: the sample's time
+  double t = kNaN;              ///< JI: the sample's time
   std::vector<double> q;       ///< FT: the cell centre (step 0: the motion start); JI: sample
   std::vector<double> centre;  ///< radians (empty when cell is kNoCell)
   bool in_cell = true;         ///< JI: the sample lies in `cell` (false: the nearest inside)
   bool violates = false;       ///< JI: the task fails at (q, t): Lw = perf = U = 0
-  double U = NAN, Lw = NAN, perf = NAN;
+  double U = kNaN, Lw = kNaN, perf = kNaN;
   int worst_fault = -1;
   std::optional<std::array<double, 3>> position;  ///< mm, at q
 };
@@ -50,7 +51,7 @@ struct TimePerf {
   /// perf at s (NaN unless s is inside).
   double at(const TimeTable& table, const TimeRecoveryResult& rec, StId s) const {
     if (!custom.empty()) return custom[s];
-    return table.status[s] == CellStatus::kInside ? sliceEnd(table, rec.lw_last[s]) : NAN;
+    return table.status[s] == CellStatus::kInside ? sliceEnd(table, rec.lw_last[s]) : kNaN;
   }
 };
 
@@ -68,7 +69,7 @@ struct TimePathsResult {
   std::vector<double> ji_target;     ///< radians
   std::string ji_target_source;      ///< "spec" (baseline ... to [..]) or "ft_end"
   int ji_violations = 0, ji_snapped = 0;
-  double ft_mean_Lw = NAN, ji_mean_Lw = NAN;  ///< violations count 0
+  double ft_mean_Lw = kNaN, ji_mean_Lw = kNaN;  ///< violations count 0
   std::vector<std::string> warnings;
 };
 
