@@ -4,10 +4,10 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
-#include <stdexcept>
 #include <string>
 
 #include "runtime/exec/work_pool.h"
+#include "ir/check.h"
 #include "ir/units.h"
 
 namespace lc::runtime {
@@ -217,10 +217,8 @@ void sliceRecovery(const FaultContext& ctx, std::span<const CellId> cells,
           queue->push_back(n);
         } else if (need_next && ctx.dist[n] == d - 1) {
           // eq. 11: L and L_lo are those of the target the hops lead to
-          if (!nextHopCode(lattice, v, static_cast<int32_t>(n), &out.code[v])) {
-            throw std::logic_error("recovery: next hop of cell " + std::to_string(v) +
-                                   " is not a face neighbour");
-          }
+          LC_CHECK(nextHopCode(lattice, v, static_cast<int32_t>(n), &out.code[v]),
+                   "recovery: next hop of cell " + std::to_string(v) + " is not a face neighbour");
           need_next = false;
         }
       }

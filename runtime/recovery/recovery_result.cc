@@ -1,9 +1,9 @@
 #include "runtime/recovery/recovery_result.h"
 
 #include <algorithm>
-#include <stdexcept>
 #include <string>
 
+#include "ir/check.h"
 #include "ir/units.h"
 
 namespace lc::runtime {
@@ -111,10 +111,8 @@ void longevities(const Lattice& lat, const FaultMotions& f,
     while (index[c] == kUnset) {
       chain.push_back(c);
       c = FaultMotions::step(lat, c, f.code[c]);
-      if (c == kNoCell || chain.size() > n) {
-        throw std::logic_error("recovery: the motion from cell " + std::to_string(c0) +
-                               " does not end at a target");
-      }
+      LC_CHECK(c != kNoCell && chain.size() <= n,
+               "recovery: the motion from cell " + std::to_string(c0) + " does not end at a target");
     }
     for (CellId v : chain) index[v] = index[c];
     const uint32_t k = index[c0];
@@ -154,11 +152,8 @@ FaultMotions compactFault(const Lattice& lat, const FaultRecovery& f) {
   out.applicable = f.applicable;
   out.violated = f.violated;
   for (std::size_t c = 0; c < n; ++c) {
-    if (!nextHopCode(lat, static_cast<CellId>(c), f.next[c], &out.code[c])) {
-      // The recovery result's invariant (a next hop is a face neighbour) is broken.
-      throw std::logic_error("recovery: next hop of cell " + std::to_string(c) +
-                             " is not a face neighbour");
-    }
+    LC_CHECK(nextHopCode(lat, static_cast<CellId>(c), f.next[c], &out.code[c]),
+             "recovery: next hop of cell " + std::to_string(c) + " is not a face neighbour");
     if (f.next[c] == kRecTarget) {  // eq. 11: the longevity data lives at the targets
       out.targets.push_back(static_cast<CellId>(c));
       out.target_L.push_back(f.L[c]);

@@ -79,7 +79,7 @@ void longevities(const Lattice& lattice, const FaultMotions& f,
 FaultRecovery expandFault(const Lattice& lattice, const FaultMotions& f);
 
 /// f as kept: codes (nextHopCode of each next hop), targets with their L and L_lo, the counts
-/// and sums. Throws std::logic_error if a next hop is not a face neighbour.
+/// and sums. A next hop must be a face neighbour (LC_CHECK).
 FaultMotions compactFault(const Lattice& lattice, const FaultRecovery& f);
 
 /// The code of the step from c to `next` (a CellId or kRecTarget / kRecNotApplicable /

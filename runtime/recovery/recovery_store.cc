@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
-#include <stdexcept>
+
+#include "ir/check.h"
 
 namespace lc::runtime {
 
@@ -50,7 +51,7 @@ std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice
   w.bytes().reserve(recoveryStoreBytes(spec, lattice, result));  // one allocation, no doubling
   encodeHeader(spec, lattice, result, &w);
   for (const FaultMotions& fr : result.faults) {
-    if (fr.code.size() != n) throw std::logic_error("recovery store: a fault's codes do not match the lattice");
+    LC_CHECK(fr.code.size() == n, "recovery store: a fault's codes do not match the lattice");
     w.putBytes(fr.code.data(), n);
     for (std::size_t k = 0; k < fr.targets.size(); ++k) {  // eq. 11: the longevity data lives at the targets
       w.put<double>(fr.target_L[k]);

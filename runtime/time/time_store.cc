@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
+#include "ir/check.h"
 #include "runtime/recovery/store_format.h"
 
 namespace lc::runtime {
@@ -49,9 +49,8 @@ uint64_t timeRecoveryStoreBytes(const CompiledSpec& spec, const TimeTable& table
 
 std::string encodeTimeRecoveryStore(const CompiledSpec& spec, const TimeTable& table,
                                     const TimeRecoveryResult& rec) {
-  if (rec.faults.size() != spec.faults.size()) {
-    throw std::logic_error("time recovery store: one recursion per fault expected");
-  }
+  LC_CHECK(rec.faults.size() == spec.faults.size(),
+           "time recovery store: one recursion per fault expected");
   ByteWriter w;
   w.bytes().reserve(timeRecoveryStoreBytes(spec, table));
   store::beginFile(store::kTimeExtendedVersion, spec.hash, spec.grid.origin, table.lattice, &w);
