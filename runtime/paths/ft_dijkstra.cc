@@ -23,6 +23,7 @@ struct HeapEntry {
   uint32_t vertex;
 };
 static_assert(sizeof(HeapEntry) == 16);
+static_assert(TreeParts{}.max_label_nodes == LabelStore::kMaxNodes);
 
 /// Sorted-minimum comparison of two heap entries, +1 if a is better. O(1) when the ranks of
 /// the parents decide (exact, by sorted_min.h's rules): equal ranks mean equal parent labels A,
@@ -46,6 +47,11 @@ double maxPerf(std::span<const double> perf) {
   return m;
 }
 
+StageResult labelStoreFull(uint64_t max_nodes) {
+  return {StageStatus::kError, "the path search needs more than " + std::to_string(max_nodes) +
+                                   " label nodes; a coarser lattice (smaller n_d) needs fewer"};
+}
+
 /// The search from the sources (ascending vertices with a perf), as the header describes.
 /// Per vertex it keeps the value index and the parent, which also says whether the vertex was
 /// discovered (a source's parent is itself until the search ends): a settled neighbour and
@@ -61,7 +67,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
   tree.parent.assign(n, kNoVertex);
   if (keep.ranks) tree.rank.assign(n, -1);
   if (std::isnan(tree.max_perf)) return tree;
-  LabelStore store(static_cast<uint32_t>(perf.values.size()));
+  LabelStore store(static_cast<uint32_t>(perf.values.size()), keep.max_label_nodes);
   // Max-heap on labels; among equal labels the smaller vertex id pops first.
   auto worse = [&store](const HeapEntry& a, const HeapEntry& b) {
     const int c = compareEntries(store, a, b);
@@ -80,6 +86,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
     tree.status = std::move(status);
     return std::move(tree);
   };
+  if (store.full()) return finish(labelStoreFull(keep.max_label_nodes));
 
   std::vector<uint32_t> nb(static_cast<std::size_t>(std::max(max_degree, 1)));
   int32_t rank = -1;
@@ -122,6 +129,7 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
       const uint32_t x = perf.valueIndex(v);
       heap.push({store.insert(top.label, x), rank, x, v});
     }
+    if (store.full()) return finish(labelStoreFull(keep.max_label_nodes));
   }
   return finish({});
 }

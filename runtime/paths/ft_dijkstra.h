@@ -47,10 +47,12 @@ using NeighbourFn = std::function<int(uint32_t v, uint32_t* out)>;
 /// before +1) order. The lattice must outlive the function.
 NeighbourFn latticeNeighbours(const Lattice& lattice);
 
-/// Which optional per-vertex arrays a search fills (the parent is always kept).
+/// Which optional per-vertex arrays a search fills (the parent is always kept), and how many
+/// label nodes it may make before it stops with kError.
 struct TreeParts {
   bool order = true;  ///< SortedMinTree::order (4 bytes per reached vertex)
   bool ranks = true;  ///< SortedMinTree::rank (4 bytes per vertex)
+  uint64_t max_label_nodes = 0xfffffffeu;  ///< LabelStore::kMaxNodes (tests lower it)
 };
 
 struct SortedMinTree {

@@ -1,7 +1,6 @@
 #include "runtime/paths/sorted_min.h"
 
 #include <algorithm>
-#include <stdexcept>
 
 namespace lc::runtime {
 
@@ -29,7 +28,7 @@ uint64_t mix(uint64_t x) {  // splitmix64 finaliser: bucket choice only, never e
 }
 }  // namespace
 
-LabelStore::LabelStore(uint32_t universe_size) {
+LabelStore::LabelStore(uint32_t universe_size, uint64_t max_nodes) : max_nodes_(max_nodes) {
   while ((uint64_t{1} << levels_) < universe_size) ++levels_;
   keys_.push_back(0);  // node 0: the all-zero node at every level
   table_.assign(1024, 0);
@@ -60,7 +59,10 @@ LabelStore::Label LabelStore::intern(uint64_t k) {
     if (keys_[table_[slot]] == k) return table_[slot];  // exact key equality
     slot = (slot + 1) & mask;
   }
-  if (keys_.size() >= 0xfffffffeu) throw std::length_error("sorted-minimum label store is full");
+  if (keys_.size() >= max_nodes_) {
+    full_ = true;
+    return kEmpty;
+  }
   const Label id = static_cast<Label>(keys_.size());
   keys_.push_back(k);
   table_[slot] = id;
@@ -85,7 +87,7 @@ LabelStore::Label LabelStore::insert(Label label, uint32_t value_index) {
     const uint64_t r = right ? built : rightOf(k);
     built = intern((l << 32) | r);
   }
-  return built;
+  return full_ ? kEmpty : built;
 }
 
 int LabelStore::compare(Label a, Label b) const {

@@ -44,13 +44,17 @@ class LabelStore {
  public:
   using Label = uint32_t;
   static constexpr Label kEmpty = 0;  ///< the empty multiset (every count zero)
+  static constexpr uint64_t kMaxNodes = 0xfffffffeu;  ///< node ids are 32-bit
 
   /// `universe_size` distinct values, referred to by index 0..universe_size-1 in ascending
-  /// value order (index order IS value order).
-  explicit LabelStore(uint32_t universe_size);
+  /// value order (index order IS value order). At most max_nodes nodes (tests lower it).
+  explicit LabelStore(uint32_t universe_size, uint64_t max_nodes = kMaxNodes);
 
-  /// label + {value_index}; `label` stays valid (persistence).
+  /// label + {value_index}; `label` stays valid (persistence). When the node budget runs out
+  /// it returns kEmpty and full() turns true: a limit a huge lattice can reach, not a bug, so
+  /// the caller stops with a status (the labels made so far stay valid).
   Label insert(Label label, uint32_t value_index);
+  bool full() const { return full_; }
   /// Sorted-minimum comparison: +1 if a is better, -1 if b is, 0 if equal. O(log K): walk down
   /// both trees, into the left half whenever the left halves differ (smaller values decide
   /// first), to the leaf of the smallest differing value; fewer copies there wins.
@@ -69,6 +73,8 @@ class LabelStore {
   Label intern(uint64_t key);
   void grow();
 
+  uint64_t max_nodes_;
+  bool full_ = false;
   int levels_ = 0;               ///< tree depth: 2^levels_ >= universe size
   PagedVector<uint64_t> keys_;   ///< per node: left << 32 | right, or count << 32 | kLeafTag
   std::vector<uint32_t> table_;  ///< open addressing over node ids (0 = empty slot)

@@ -424,6 +424,43 @@ TEST(SortedMinDijkstra, LabelStoreStopsAtTheMemoryLeftForIt) {
   EXPECT_EQ(tree.rank, free_tree.rank);
 }
 
+// Node ids are 32-bit: a store that runs out says so and hands out the empty label instead
+// of throwing; the labels made before stay valid.
+TEST(LabelStore, AFullStoreSaysSoInsteadOfThrowing) {
+  LabelStore store(8, /*max_nodes=*/6);
+  const LabelStore::Label first = store.insert(LabelStore::kEmpty, 3);
+  ASSERT_FALSE(store.full());
+  LabelStore::Label l = first;
+  for (uint32_t i = 0; i < 100 && !store.full(); ++i) l = store.insert(l, i % 8);
+  EXPECT_TRUE(store.full());
+  EXPECT_EQ(l, LabelStore::kEmpty);
+  EXPECT_LE(store.nodeCount(), 6u);
+  EXPECT_EQ(store.count(first, 3), 1u);
+}
+
+// Running out of label nodes is a limit of the lattice's size, not a bug: the search stops with
+// a status naming it; with the default budget the same search finishes.
+TEST(SortedMinDijkstra, RunningOutOfLabelNodesIsAStageErrorNotAnException) {
+  std::vector<double> perf;  // a path of 12 vertices, every perf distinct
+  for (int i = 0; i < 12; ++i) perf.push_back(0.05 * i);
+  const NeighbourFn nb = [n = perf.size()](uint32_t v, uint32_t* out) {
+    int k = 0;
+    if (v > 0) out[k++] = v - 1;
+    if (v + 1 < n) out[k++] = v + 1;
+    return k;
+  };
+  TreeParts few;
+  few.max_label_nodes = 20;
+  const SortedMinTree full = sortedMinDijkstra(perf, nb, 2, nullptr, kV0Tolerance, few);
+  EXPECT_EQ(full.status.status, StageStatus::kError);
+  EXPECT_NE(full.status.message.find("more than 20 label nodes"), std::string::npos)
+      << full.status.message;
+  EXPECT_FALSE(reachedVertex(full, full.v0.front()));
+  const SortedMinTree enough = sortedMinDijkstra(perf, nb, 2);
+  ASSERT_TRUE(enough.status.ok()) << enough.status.message;
+  EXPECT_EQ(enough.order.size(), perf.size());
+}
+
 // The search's perf index takes the fewest bytes per vertex that hold every value index and
 // the "no value" mark: 255 distinct values in one byte, 256 in two, 65,536 in four; each
 // reads back the perf it was made from.
