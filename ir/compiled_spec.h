@@ -56,10 +56,10 @@ struct Formula {
 /// A fault (docs/semantics.md 4): anchored (frozen joints) or static (extra constraints on q).
 struct FaultSpec {
   enum class Kind : uint8_t { kFrozen, kStatic };
-  std::string name;               ///< "frozen(1)", "frozen(2,3)", "box_in_the_way"
+  std::string name;  ///< "frozen(1)", "frozen(2,3)", "box_in_the_way"
   Kind kind = Kind::kFrozen;
-  std::vector<int> frozen;        ///< kFrozen: 0-based task joint indices, ascending
-  Formula constraint;             ///< kStatic: alpha(q) <= 0 literals over CompiledSpec::tape
+  std::vector<int> frozen;  ///< kFrozen: 0-based task joint indices, ascending
+  Formula constraint;       ///< kStatic: alpha(q) <= 0 literals over CompiledSpec::tape
   std::string where;
 };
 
@@ -72,8 +72,9 @@ struct GridSpec {
                                 ///< order (empty: n_d on every joint)
   double origin = -3.14159265358979323846;  ///< lattice origin, radians (-180 deg)
   ContainmentMode containment = ContainmentMode::kCertified;
-  int split_depth = 8;          ///< certified: max bisection depth of undecided cells (docs/decomposition.md)
-  int n_t = 0;                  ///< time slices as the spec sets them (grid or --set); 0 = unset
+  int split_depth =
+      8;        ///< certified: max bisection depth of undecided cells (docs/decomposition.md)
+  int n_t = 0;  ///< time slices as the spec sets them (grid or --set); 0 = unset
 
   /// Whether the spec gave one n_d per joint (reports then write n_d as a list).
   bool byJoint() const { return !n_d_joints.empty(); }
@@ -118,14 +119,14 @@ struct PerfSpec {
 };
 
 struct PathSpec {
-  std::string name;               ///< "ft"
-  std::vector<double> start;      ///< radians, one per task joint
-  double snap_max_cells = 2.0;    ///< snap distance in cell widths (docs/semantics.md 6)
+  std::string name;             ///< "ft"
+  std::vector<double> start;    ///< radians, one per task joint
+  double snap_max_cells = 2.0;  ///< snap distance in cell widths (docs/semantics.md 6)
   std::string where;
   /// `path .. to [..]`: the end (radians, one per task joint, within the lattice); V0 is then
   /// the inside cell holding it (docs/semantics.md 6). Empty: V0 = the cells of maximal perf.
   std::vector<double> end;
-  std::string end_where;          ///< "file:line:col" of the end, for the paths stage's errors
+  std::string end_where;  ///< "file:line:col" of the end, for the paths stage's errors
   /// The trajectory files (docs/trajectories.md): `max_speed = 45deg`, the joint speed bound in
   /// rad per second of trajectory time, and `sample_rate = 10`, Hz; 0 = not set (the defaults,
   /// runtime/paths/trajectory.h, or the command line's --trajectory-rate).
@@ -178,28 +179,28 @@ struct ParamValue {
   std::vector<double> at_deg;
 };
 
-/// Which longevity L_w, perf and the paths use (docs/semantics.md 5, `settings { longevity = .. }`):
-/// kPaper: L = util_hi of the recovery targets (the paper's figure, optimistic by up to the
+/// Which longevity L_w, perf and the paths use (docs/semantics.md 5, `settings { longevity = ..
+/// }`): kPaper: L = util_hi of the recovery targets (the paper's figure, optimistic by up to the
 /// target cell's utility spread); kGuaranteed: L_lo = util_lo of the target reached.
 enum class Longevity : uint8_t { kPaper, kGuaranteed };
 
 struct CompiledSpec {
-  std::string name;         ///< spec file stem, "puma560"
+  std::string name;  ///< spec file stem, "puma560"
   std::string source_path;
-  uint64_t hash = 0;        ///< FNV-1a 64 of the spec text, robot YAML, --set values, computed params
-  std::string robot_name;   ///< "" when the spec has no robot
+  uint64_t hash = 0;  ///< FNV-1a 64 of the spec text, robot YAML, --set values, computed params
+  std::string robot_name;  ///< "" when the spec has no robot
   std::vector<JointSpec> joints;
 
-  double horizon = 1.0;     ///< T (docs/semantics.md 2)
-  double goal_tol = 1e-6;   ///< L = 1 / util = T decided within this tolerance
+  double horizon = 1.0;    ///< T (docs/semantics.md 2)
+  double goal_tol = 1e-6;  ///< L = 1 / util = T decided within this tolerance
   /// settings { joint_limits }: false means the lattice spans one turn of every joint (the
   /// robot's limits in `joints` are then replaced by -pi..pi).
   bool joint_limits = true;
   Longevity longevity = Longevity::kPaper;  ///< settings { longevity = paper | guaranteed }
 
   /// One tape for everything, variables q (radians, n = joints.size()) and, in time-extended
-  /// mode, t last (n + 1 variables). Named outputs: "util" (time-free reduction, docs/semantics.md 2;
-  /// in time-extended mode a NaN constant: no closed form exists), "phi" (robustness at t = 0;
+  /// mode, t last (n + 1 variables). Named outputs: "util" (time-free reduction, docs/semantics.md
+  /// 2; in time-extended mode a NaN constant: no closed form exists), "phi" (robustness at t = 0;
   /// time-extended: of G(q, t)), one output per
   /// task and fault literal (referenced by Formula nodes), "position.x/y/z" (mm) when the spec
   /// has a robot.
@@ -207,7 +208,7 @@ struct CompiledSpec {
   uint32_t util_output = 0;
   uint32_t phi_output = 0;
   std::optional<uint32_t> position_output;  ///< index of position.x; y, z follow
-  Formula task;             ///< G at t = 0, joint limits NOT included (the lattice keeps them)
+  Formula task;  ///< G at t = 0, joint limits NOT included (the lattice keeps them)
 
   std::vector<FaultSpec> faults;
   GridSpec grid;

@@ -33,12 +33,8 @@ inline double powIntValue(double x, int32_t n) {
 
 /// min and max propagate NaN (an undefined operand makes the result undefined), which also
 /// makes them commutative, as the DAG's operand canonicalisation assumes. Ties give a.
-inline double minValue(double a, double b) {
-  return a <= b ? a : (b < a ? b : kNaN);
-}
-inline double maxValue(double a, double b) {
-  return a >= b ? a : (b > a ? b : kNaN);
-}
+inline double minValue(double a, double b) { return a <= b ? a : (b < a ? b : kNaN); }
+inline double maxValue(double a, double b) { return a >= b ? a : (b > a ? b : kNaN); }
 
 /// One op's rule: value(a, b, c, raw_b) is op(a, b, c) (`raw_b`: the undecoded b operand, powi's
 /// exponent), and partials(a, b, v, raw_b, p) sets p.a, p.b, p.c to d v / d a, b, c where the
@@ -230,9 +226,7 @@ struct OpRule<Op::kSelect> {
 };
 template <>
 struct OpRule<Op::kGate> {
-  static double value(double a, double b, double, uint32_t) {
-    return a <= 0 ? b : -kInf;
-  }
+  static double value(double a, double b, double, uint32_t) { return a <= 0 ? b : -kInf; }
   template <typename P>
   static void partials(double a, double, double, uint32_t, P& p) {
     p = {0, a <= 0 ? 1.0 : 0.0, 0};

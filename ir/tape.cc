@@ -114,7 +114,8 @@ std::string Tape::dump() const {
     if (ins.op == Op::kConst) {
       line += " " + shortestText(constants.at(ins.a));
     } else if (ins.op == Op::kVar) {
-      line += " " + (ins.a < var_names.size() ? var_names[ins.a] : "x[" + std::to_string(ins.a) + "]");
+      line +=
+          " " + (ins.a < var_names.size() ? var_names[ins.a] : "x[" + std::to_string(ins.a) + "]");
     } else {
       uint32_t ops[3];
       const int n = slotOperands(ins, ops);

@@ -4,15 +4,14 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/optim/box_optimizer.h"
-#include "runtime/eval/formula_eval.h"
-#include "runtime/optim/sample_pattern.h"
 #include "ir/units.h"
+#include "runtime/eval/formula_eval.h"
+#include "runtime/optim/box_optimizer.h"
+#include "runtime/optim/sample_pattern.h"
 
 namespace lc::runtime {
 
 namespace {
-
 
 // Sample sets (docs/semantics.md 3: centre, corners, best sampled point as starts). Certified mode
 // searches harder because its searches decide which cells are worth bisecting.
@@ -178,7 +177,7 @@ bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval>
       const BoxRunResult r = optimizer.run(f, Sense::kMaximise, box, s, 0.0);
       if (r.outcome == RunOutcome::kFailed) ++ev->failed_runs;
       const double v = fe.phi(r.best_x);  // re-evaluated: the only value we use
-      if (fe.overflowed()) continue;  // neither a counterexample nor a maximum found
+      if (fe.overflowed()) continue;      // neither a counterexample nor a maximum found
       if (r.outcome == RunOutcome::kConverged) converged = true;
       ev->found = std::max(ev->found, v);
       if (v > 0) return true;
@@ -300,7 +299,8 @@ bool ContainmentOptions::IsValid(std::string* error) const {
     return false;
   }
   if (max_evals < 1) {
-    *error = "ContainmentOptions.max_evals must be at least 1 (got " + std::to_string(max_evals) + ")";
+    *error =
+        "ContainmentOptions.max_evals must be at least 1 (got " + std::to_string(max_evals) + ")";
     return false;
   }
   return true;

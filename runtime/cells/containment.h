@@ -9,8 +9,8 @@
 #include <span>
 #include <string>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
+#include "runtime/cells/cell_table.h"
 #include "runtime/eval/interval.h"
 #include "runtime/exec/run_control.h"
 
@@ -27,7 +27,7 @@ struct ContainmentOptions {
   /// Local NLopt runs per conjunct (distinct starts: best sample, gradient corner, centre);
   /// 0 = the mode's default (fast 2, certified 3); at most 3.
   int nlopt_starts = 0;
-  int max_evals = 60;   ///< evaluations per local run, >= 1
+  int max_evals = 60;  ///< evaluations per local run, >= 1
 
   /// False with *error naming the field and its range when a value is out of range (never
   /// clamped: a stage returns the message as a kError StageResult).

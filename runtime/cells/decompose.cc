@@ -5,12 +5,12 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/cells/containment.h"
-#include "runtime/exec/bytes.h"
-#include "runtime/exec/parallel_chunks.h"
-#include "runtime/cells/util_bounds.h"
 #include "ir/text.h"
 #include "ir/units.h"
+#include "runtime/cells/containment.h"
+#include "runtime/cells/util_bounds.h"
+#include "runtime/exec/bytes.h"
+#include "runtime/exec/parallel_chunks.h"
 
 namespace lc::runtime {
 
@@ -54,7 +54,8 @@ struct ChunkStats {
     verdicts.outside = r->get<uint64_t>();
     verdicts.unknown = r->get<uint64_t>();
     verdicts.containment_gap = r->get<double>();
-    for (uint64_t* v : {&boxes, &failed_runs, &util_undecided, &util_lo_from_bound}) *v = r->get<uint64_t>();
+    for (uint64_t* v : {&boxes, &failed_runs, &util_undecided, &util_lo_from_bound})
+      *v = r->get<uint64_t>();
     util_lo_gap = r->get<double>();
     util_hi_gap = r->get<double>();
     unsound_cell = r->get<uint32_t>();
@@ -130,7 +131,8 @@ auto decoder(CellTable* table, std::vector<ChunkStats>* cs, bool with_util) {
 
 // Pass 1: a containment verdict for every cell.
 StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& options,
-                          const RunControl& control, CellTable* table, std::vector<ChunkStats>* cs) {
+                          const RunControl& control, CellTable* table,
+                          std::vector<ChunkStats>* cs) {
   const Lattice& lattice = table->lattice;
   const ContainmentOptions& copt = options.containment;
   const auto make_worker = [&](int) {
@@ -151,8 +153,8 @@ StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& opti
       return true;
     };
   };
-  return runSharedChunks(cellPass("decompose", *table, true), control, "decomposition",
-                         make_worker, codec(table, cs, false), decoder(table, cs, false));
+  return runSharedChunks(cellPass("decompose", *table, true), control, "decomposition", make_worker,
+                         codec(table, cs, false), decoder(table, cs, false));
 }
 
 /// The utility bounder's settings for this decomposition.
@@ -171,7 +173,8 @@ UtilBoundsOptions utilOptions(const DecomposeOptions& options) {
 
 // Pass 2: util_lo / util_hi of every inside cell.
 StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& options,
-                           const RunControl& control, CellTable* table, std::vector<ChunkStats>* cs) {
+                           const RunControl& control, CellTable* table,
+                           std::vector<ChunkStats>* cs) {
   const Lattice& lattice = table->lattice;
   const UtilBoundsOptions uopt = utilOptions(options);
   const auto make_worker = [&](int) {
@@ -223,8 +226,8 @@ StageResult boundUtilities(const CompiledSpec& spec, const DecomposeOptions& opt
     };
   };
   return runSharedChunks(cellPass("utility", *table, options.table_to_every_rank), control,
-                         "decomposition",
-                         make_worker, codec(table, cs, true), decoder(table, cs, true));
+                         "decomposition", make_worker, codec(table, cs, true),
+                         decoder(table, cs, true));
 }
 
 }  // namespace
@@ -296,7 +299,8 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   const std::string n_d = spec.grid.ndText();
   if (e.cells_overflow || e.cells > kMaxCells) {
     return {StageStatus::kOutOfMemoryBudget,
-            n_d + " gives " + (e.cells_overflow ? std::string("more than 2^64") : std::to_string(e.cells)) +
+            n_d + " gives " +
+                (e.cells_overflow ? std::string("more than 2^64") : std::to_string(e.cells)) +
                 " cells in the joint limits (" + axisCounts(lattice) + "), more than the " +
                 std::to_string(kMaxCells) + " a cell id can address; lower n_d"};
   }
@@ -305,7 +309,8 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
             "the decomposition at " + n_d + " needs about " + formatBytes(e.total_bytes()) + " (" +
                 std::to_string(e.cells) + " cells (" + axisCounts(lattice) + ") x " +
                 std::to_string(kCellTableBytesPerCell) + " bytes for the cell table + " +
-                formatBytes(e.scratch_bytes) + " of per-thread scratch), over the memory budget of " +
+                formatBytes(e.scratch_bytes) +
+                " of per-thread scratch), over the memory budget of " +
                 formatBytes(options.max_memory_bytes) + "; lower n_d or raise --max-memory"};
   }
   CellTable table;
@@ -326,12 +331,13 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   // fails, naming the lowest such cell (chunk order does not matter: lowest id).
   const ChunkStats* unsound = nullptr;
   for (const ChunkStats& s : cs) {
-    if (s.unsound_cell != kNoCell && (!unsound || s.unsound_cell < unsound->unsound_cell)) unsound = &s;
+    if (s.unsound_cell != kNoCell && (!unsound || s.unsound_cell < unsound->unsound_cell))
+      unsound = &s;
   }
   if (unsound) {
-    return {StageStatus::kError, "decomposition: utility certificate of cell " +
-                                     std::to_string(unsound->unsound_cell) + " is unsound: " +
-                                     unsound->unsound + " (an internal error; please report it)"};
+    return {StageStatus::kError,
+            "decomposition: utility certificate of cell " + std::to_string(unsound->unsound_cell) +
+                " is unsound: " + unsound->unsound + " (an internal error; please report it)"};
   }
 
   stats->in_limits = e.cells;

@@ -8,12 +8,12 @@
 #include <cstdint>
 #include <string>
 
-#include "runtime/cells/cell_table.h"
-#include "runtime/cells/containment.h"
 #include "ir/compiled_spec.h"
-#include "runtime/exec/run_control.h"
 #include "ir/text.h"
 #include "ir/units.h"
+#include "runtime/cells/cell_table.h"
+#include "runtime/cells/containment.h"
+#include "runtime/exec/run_control.h"
 
 namespace lc::runtime {
 
@@ -50,9 +50,15 @@ struct VerdictTally {
 
   void count(CellStatus s) {
     switch (s) {
-      case CellStatus::kInside: ++inside; break;
-      case CellStatus::kOutside: ++outside; break;
-      case CellStatus::kUnknown: ++unknown; break;
+      case CellStatus::kInside:
+        ++inside;
+        break;
+      case CellStatus::kOutside:
+        ++outside;
+        break;
+      case CellStatus::kUnknown:
+        ++unknown;
+        break;
     }
   }
   /// An unknown verdict's gap (ContainmentVerdict::phi_upper - phi_found).
@@ -64,17 +70,17 @@ struct VerdictTally {
     inside += t.inside;
     outside += t.outside;
     unknown += t.unknown;
-    containment_gap = mode == ContainmentMode::kFast ? kNaN
-                                                     : std::max(containment_gap, t.containment_gap);
+    containment_gap =
+        mode == ContainmentMode::kFast ? kNaN : std::max(containment_gap, t.containment_gap);
   }
 };
 
 /// What a decomposition would allocate, from the spec alone (the memory guard).
 struct DecomposeEstimate {
-  uint64_t cells = 0;            ///< cells in the limits (saturates at UINT64_MAX)
-  bool cells_overflow = false;   ///< the count does not fit in 64 bits
-  uint64_t table_bytes = 0;      ///< cell table
-  uint64_t scratch_bytes = 0;    ///< per-thread evaluators and optimisers, all threads
+  uint64_t cells = 0;           ///< cells in the limits (saturates at UINT64_MAX)
+  bool cells_overflow = false;  ///< the count does not fit in 64 bits
+  uint64_t table_bytes = 0;     ///< cell table
+  uint64_t scratch_bytes = 0;   ///< per-thread evaluators and optimisers, all threads
   uint64_t total_bytes() const { return table_bytes + scratch_bytes; }
 };
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/units.h"
+#include "runtime/cells/cell_table.h"
 
 namespace lc::runtime {
 
@@ -131,9 +131,12 @@ CellId Lattice::containing(std::span<const double> q) const {
 
 const char* statusName(CellStatus s) {
   switch (s) {
-    case CellStatus::kOutside: return "outside";
-    case CellStatus::kInside: return "inside";
-    case CellStatus::kUnknown: return "unknown";
+    case CellStatus::kOutside:
+      return "outside";
+    case CellStatus::kInside:
+      return "inside";
+    case CellStatus::kUnknown:
+      return "unknown";
   }
   return "?";
 }

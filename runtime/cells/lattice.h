@@ -24,12 +24,12 @@ using CellId = uint32_t;
 inline constexpr CellId kNoCell = 0xffffffffu;
 
 struct LatticeAxis {
-  int64_t k0 = 0;     ///< lattice index of the lowest cell in the limits
-  int32_t n_d = 0;    ///< cells per 360 deg along this joint
-  int32_t count = 0;  ///< cells along this joint (0 if the limits hold no whole cell)
-  double lo = 0;      ///< lower edge of the lowest cell, radians = origin + k0 * width
-  double width = 0;   ///< radians = 2 pi / n_d
-  bool wraps = false; ///< a continuous joint: cell count-1 and cell 0 are face neighbours
+  int64_t k0 = 0;      ///< lattice index of the lowest cell in the limits
+  int32_t n_d = 0;     ///< cells per 360 deg along this joint
+  int32_t count = 0;   ///< cells along this joint (0 if the limits hold no whole cell)
+  double lo = 0;       ///< lower edge of the lowest cell, radians = origin + k0 * width
+  double width = 0;    ///< radians = 2 pi / n_d
+  bool wraps = false;  ///< a continuous joint: cell count-1 and cell 0 are face neighbours
 };
 
 class Lattice {
@@ -51,7 +51,9 @@ class Lattice {
 
   CellId id(std::span<const int32_t> x) const;
   void coords(CellId c, std::span<int32_t> x) const;
-  int32_t coord(CellId c, int j) const { return static_cast<int32_t>((c / stride_[j]) % axes_[j].count); }
+  int32_t coord(CellId c, int j) const {
+    return static_cast<int32_t>((c / stride_[j]) % axes_[j].count);
+  }
   uint64_t stride(int j) const { return stride_[j]; }
   /// Face neighbour along joint j in direction dir (-1 or +1), or kNoCell at the border. On a
   /// wrapping axis there is no border (with 2 cells both directions give the other cell; a

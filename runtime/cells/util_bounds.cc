@@ -24,15 +24,17 @@ constexpr double kSearchLoWindow = kRefineTol;
 
 /// The util a sample reports: the evaluated value, or NaN where the evaluation overflowed
 /// (no value to report).
-double reportedValue(const EvalStatus& st, double v) {
-  return !st.ok && st.overflow ? kNaN : v;
-}
+double reportedValue(const EvalStatus& st, double v) { return !st.ok && st.overflow ? kNaN : v; }
 
 class UtilFunction : public BoxFunction {
  public:
   UtilFunction(ValueEvaluator* value, GradientEvaluator* gradient, std::size_t n_vars)
-      : value_(value), gradient_(gradient), n_(n_vars), cached_(PointCache::cacheable(n_vars)),
-        evaluated_(cached_ ? n_vars : 1, 256, n_vars + 1), entry_(n_vars + 1) {}
+      : value_(value),
+        gradient_(gradient),
+        n_(n_vars),
+        cached_(PointCache::cacheable(n_vars)),
+        evaluated_(cached_ ? n_vars : 1, 256, n_vars + 1),
+        entry_(n_vars + 1) {}
   double eval(std::span<const double> x, std::span<double> grad) override {
     double v = 0;
     if (grad.empty()) {
@@ -119,17 +121,17 @@ struct UtilBounder::Impl {
   /// parent >= 0: box is a half of the piece whose affine state was saved at that level, cut
   /// along variable `cut` (AffineEvaluator::evalChanged: the same enclosure, less work).
   /// whole_cell: box is the cell (its natural sweep's checks then stand for its pieces').
-  bool enclose(std::span<const Interval> box, bool whole_cell, bool mean_value, Interval* out, int* split,
-               int parent = -1, int cut = 0);
+  bool enclose(std::span<const Interval> box, bool whole_cell, bool mean_value, Interval* out,
+               int* split, int parent = -1, int cut = 0);
   /// One piece of the certificate's bisection, its enclosure e (split side dim) computed by
   /// the caller; its affine state saved at `slot` (-1: not saved, its halves are swept whole).
-  void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
-              UtilBounds* out, Interval e, int dim, int slot);
+  void refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi, UtilBounds* out,
+              Interval e, int dim, int slot);
 
   UtilBoundsOptions options;
-  double hi_enough = -kInf;  ///< a piece whose enclosure's hi is at most this is not bisected
-  bool root_clean = false;   ///< the cell's natural sweep had no domain error and no overflow
-  bool hi_follows_lo = false;  ///< hi_bound from the minimum's final pieces (certify)
+  double hi_enough = -kInf;     ///< a piece whose enclosure's hi is at most this is not bisected
+  bool root_clean = false;      ///< the cell's natural sweep had no domain error and no overflow
+  bool hi_follows_lo = false;   ///< hi_bound from the minimum's final pieces (certify)
   bool last_affine_ok = false;  ///< the last enclose()'s affine sweep passed its domain checks
   Tape tape;
   SinCosMemo sincos_memo;  ///< shared by value and gradient (declared before them: outlives them)
@@ -142,7 +144,7 @@ struct UtilBounder::Impl {
   SamplePattern pattern;
   PointCache corner_values;  ///< util at the corners of the cells this thread bounded lately
   std::vector<double> centre, grad, corner, x, sample_values;
-  double centre_value = 0;  ///< util at the centre (with grad: the gradient there)
+  double centre_value = 0;       ///< util at the centre (with grad: the gradient there)
   std::vector<int> batch_index;  ///< bound(): the samples evaluated in this cell
   std::vector<double> batch_points, batch_values;
   std::vector<EvalStatus> batch_status;
@@ -209,8 +211,7 @@ double UtilBounder::Impl::optimise(Sense sense, std::span<const Interval> box, U
 // free of domain errors, or if the natural one overflowed. *split: the side to bisect (widest,
 // ties by affine sensitivity).
 bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, bool mean_value,
-                                Interval* out,
-                                int* split, int parent, int cut) {
+                                Interval* out, int* split, int parent, int cut) {
   Interval natural = Interval::entire(), aff;
   // The affine evaluator intersects every slot with the natural step over its operands, so
   // its enclosure lies inside the natural one: the natural sweep adds only its domain and
@@ -221,9 +222,9 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, 
   // An enclosure that overflowed certifies nothing (IntervalEvaluator::overflowed).
   const bool overflow = !skip_natural && interval.overflowed(0);
   if (whole_cell) root_clean = natural_ok && !overflow;
-  const bool affine_ok =
-      parent >= 0 ? affine.evalChanged(box, parent, static_cast<uint32_t>(cut), std::span<Interval>(&aff, 1))
-                  : affine.eval(box, std::span<Interval>(&aff, 1));
+  const bool affine_ok = parent >= 0 ? affine.evalChanged(box, parent, static_cast<uint32_t>(cut),
+                                                          std::span<Interval>(&aff, 1))
+                                     : affine.eval(box, std::span<Interval>(&aff, 1));
   last_affine_ok = affine_ok;
   Interval e = natural;
   const double lo = std::max(e.lo, aff.lo), hi = std::min(e.hi, aff.hi);
@@ -234,7 +235,8 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, 
     const double wb = box[*split].width(), wj = box[j].width();
     const bool wider = wj > wb * (1 + 1e-9);
     const bool tie = !wider && wj >= wb * (1 - 1e-9);
-    if (wider || (tie && !g.empty() && std::fabs(g[j]) > std::fabs(g[*split]))) *split = static_cast<int>(j);
+    if (wider || (tie && !g.empty() && std::fabs(g[j]) > std::fabs(g[*split])))
+      *split = static_cast<int>(j);
   }
   if (mean_value && natural_ok) {
     for (std::size_t j = 0; j < box.size(); ++j) point_box[j] = Interval(box[j].mid());
@@ -253,11 +255,11 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, 
 
 // Branch and bound on the certificate: a piece whose lower (upper) bound is more than kRefineTol
 // below util_lo (above util_hi) is bisected, up to certify_depth (3: on the Puma 560 at
-// n_d = 10 the largest gaps fall from 0.28 / 0.24 to 0.14 / 0.18 for 1.9 times the cost); the bounds are the min
-// (max) over the final pieces. Gates of literals the cell satisfies only piecewise (their
-// enclosures undecided on the whole cell) resolve on the pieces.
-void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo,
-                               bool need_hi, UtilBounds* out, Interval e, int dim, int slot) {
+// n_d = 10 the largest gaps fall from 0.28 / 0.24 to 0.14 / 0.18 for 1.9 times the cost); the
+// bounds are the min (max) over the final pieces. Gates of literals the cell satisfies only
+// piecewise (their enclosures undecided on the whole cell) resolve on the pieces.
+void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
+                               UtilBounds* out, Interval e, int dim, int slot) {
   // The minimum alone (bound()): a piece whose lower bound is no lower than the least lower
   // bound of the final pieces so far cannot lower the result, so it is final as it is. (Its
   // halves' bounds, were it bisected, would be the same or higher but for the affine form's
@@ -311,7 +313,8 @@ bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool n
                                            bool need_hi, const UtilBounds& out) const {
   if (options.certify_depth == 0 || !std::isfinite(centre_value)) return true;
   double spread = 0;
-  for (std::size_t j = 0; j < box.size(); ++j) spread += std::fabs(grad[j]) * (0.5 * box[j].width());
+  for (std::size_t j = 0; j < box.size(); ++j)
+    spread += std::fabs(grad[j]) * (0.5 * box[j].width());
   if (!std::isfinite(spread)) return true;
   const double slack = 1e-9 * (1 + std::fabs(centre_value) + spread);
   const double lo_at_most = centre_value - spread + slack;
@@ -350,7 +353,8 @@ void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, Uti
 namespace {
 
 double certificateTolerance(double value) {
-  return kCertificateUlps * std::numeric_limits<double>::epsilon() * std::max(1.0, std::fabs(value));
+  return kCertificateUlps * std::numeric_limits<double>::epsilon() *
+         std::max(1.0, std::fabs(value));
 }
 
 }  // namespace
@@ -364,7 +368,8 @@ bool UtilBoundsOptions::IsValid(std::string* error) const {
   if (starts < 1) return bad("starts", "at least 1", starts);
   if (corners < 0) return bad("corners", "at least 0", corners);
   if (interior < 0) return bad("interior", "at least 0", interior);
-  if (certify_depth < 0 || certify_depth > 30) return bad("certify_depth", "from 0 to 30", certify_depth);
+  if (certify_depth < 0 || certify_depth > 30)
+    return bad("certify_depth", "from 0 to 30", certify_depth);
   if (max_evals < 1) return bad("max_evals", "at least 1", max_evals);
   return true;
 }
@@ -391,9 +396,7 @@ UtilBounder::UtilBounder(const Tape& spec_tape, uint32_t util_output, UtilBounds
 
 UtilBounder::~UtilBounder() = default;
 
-UtilBounds UtilBounder::bound(std::span<const Interval> box) {
-  return impl_->bound(box, true, {});
-}
+UtilBounds UtilBounder::bound(std::span<const Interval> box) { return impl_->bound(box, true, {}); }
 
 UtilBounds UtilBounder::boundMax(std::span<const Interval> box, std::span<const double> offsets) {
   return impl_->bound(box, false, offsets);
@@ -411,7 +414,8 @@ UtilBounds UtilBounder::Impl::bound(std::span<const Interval> box, bool need_lo,
   // The samples: corners from the cache of lattice vertices where they are there
   // (runtime/optim/point_cache.h), the rest evaluated together (ValueEvaluator::evalEach: the
   // values valueAt gives, a few points per sweep).
-  const bool cache_corners = PointCache::cacheable(box.size()) && box.size() == m.corner_values.dims();
+  const bool cache_corners =
+      PointCache::cacheable(box.size()) && box.size() == m.corner_values.dims();
   const std::size_t n = box.size();
   m.batch_index.clear();
   m.batch_points.clear();

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "ir/tape.h"
 #include "runtime/eval/affine_eval.h"
-#include "runtime/optim/box_optimizer.h"
 #include "runtime/eval/interval.h"
+#include "runtime/eval/tape_eval.h"
+#include "runtime/optim/box_optimizer.h"
 #include "runtime/optim/point_cache.h"
 #include "runtime/optim/sample_pattern.h"
-#include "ir/tape.h"
-#include "runtime/eval/tape_eval.h"
 
 namespace lc::runtime {
 
@@ -24,11 +24,11 @@ struct UtilBoundsOptions {
   /// Local runs per direction: from the best distinct points of the sample set (centre,
   /// corners, interior points) and the corner the centre gradient points to.
   int starts = 4;
-  int corners = 32;      ///< fixed corners sampled (all 2^n when fewer)
-  int interior = 64;     ///< fixed interior (Halton) points sampled
-  bool certify = true;   ///< compute the interval enclosure
-  int certify_depth = 3; ///< bisection depth of the certificate's branch and bound
-  int max_evals = 60;    ///< evaluations per local run
+  int corners = 32;       ///< fixed corners sampled (all 2^n when fewer)
+  int interior = 64;      ///< fixed interior (Halton) points sampled
+  bool certify = true;    ///< compute the interval enclosure
+  int certify_depth = 3;  ///< bisection depth of the certificate's branch and bound
+  int max_evals = 60;     ///< evaluations per local run
 
   /// False with *error naming the field: starts >= 1, corners >= 0, interior >= 0,
   /// certify_depth 0..30, max_evals >= 1.
@@ -36,8 +36,8 @@ struct UtilBoundsOptions {
 };
 
 struct UtilBounds {
-  double lo = 0;   ///< smallest util found at a point of the box (>= the true minimum)
-  double hi = 0;   ///< largest util found at a point of the box (<= the true maximum)
+  double lo = 0;  ///< smallest util found at a point of the box (>= the true minimum)
+  double hi = 0;  ///< largest util found at a point of the box (<= the true maximum)
   /// Certificate: the true minimum is >= lo_bound and the true maximum <= hi_bound
   /// (-inf / +inf when not computed or when the interval evaluation hit a domain error).
   double lo_bound = 0;

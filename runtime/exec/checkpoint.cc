@@ -130,7 +130,8 @@ std::string describe(const PassShape& s) {
 
 /// The pass a log header describes; false if it is not a log header.
 bool decodeLogHeader(std::string_view bytes, PassShape* shape, std::size_t* end) {
-  if (bytes.size() < sizeof kLogMagic || std::memcmp(bytes.data(), kLogMagic, sizeof kLogMagic) != 0) {
+  if (bytes.size() < sizeof kLogMagic ||
+      std::memcmp(bytes.data(), kLogMagic, sizeof kLogMagic) != 0) {
     return false;
   }
   ByteReader r(bytes, sizeof kLogMagic);
@@ -174,7 +175,8 @@ StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& i
     }
     CheckpointIdentity old;
     if (!decodeIdentity(bytes, &old)) {
-      return fail("--resume: '" + id_path + "' is not an lcrun checkpoint (bad magic, format "
+      return fail("--resume: '" + id_path +
+                  "' is not an lcrun checkpoint (bad magic, format "
                   "or checksum)");
     }
     const auto refuse = [&](const char* which, const std::string& was, const std::string& now) {
@@ -226,8 +228,8 @@ StageResult Checkpoint::beginPass(const PassShape& shape, EncodedChunks* finishe
         const uint64_t sum = r.get<uint64_t>();
         if (!r.ok() || sum != fnv1a64(bytes.substr(pos, 2 * sizeof(uint64_t) + len))) break;
         if (chunk >= shape.chunks()) {
-          return fail(what + ": chunk " + std::to_string(chunk) + " is out of range (the pass has " +
-                      std::to_string(shape.chunks()) + ")");
+          return fail(what + ": chunk " + std::to_string(chunk) +
+                      " is out of range (the pass has " + std::to_string(shape.chunks()) + ")");
         }
         chunks.emplace(chunk, ChunkBytes(body));  // a chunk logged twice: the first (identical)
         pos = r.pos();

@@ -105,9 +105,9 @@ class ChunkLedger {
  private:
   PassShape shape_;
   Checkpoint* checkpoint_ = nullptr;
-  std::vector<uint8_t> done_;  // written under mutex_; next() reads it without: a chunk's entry
-                              // changes only after the chunk was handed out
-  std::vector<ChunkBytes> kept_;    // by chunk; empty when not kept
+  std::vector<uint8_t> done_;     // written under mutex_; next() reads it without: a chunk's entry
+                                  // changes only after the chunk was handed out
+  std::vector<ChunkBytes> kept_;  // by chunk; empty when not kept
   std::atomic<uint64_t> next_{0};
   std::atomic<uint64_t> done_count_{0};
   mutable std::mutex mutex_;

@@ -58,8 +58,8 @@ bool forEachIndexParallel(uint64_t count, const RunControl& control, MakeState m
       stopped = true;
     }
   };
-  const uint64_t n_threads = std::clamp<uint64_t>(static_cast<uint64_t>(std::max(control.threads, 1)),
-                                                  1, std::max<uint64_t>(count, 1));
+  const uint64_t n_threads = std::clamp<uint64_t>(
+      static_cast<uint64_t>(std::max(control.threads, 1)), 1, std::max<uint64_t>(count, 1));
   std::vector<std::thread> pool;
   for (uint64_t t = 1; t < n_threads; ++t) pool.emplace_back(worker);
   worker();

@@ -28,9 +28,7 @@ struct RunState {
   bool have_best = false;
 };
 
-bool better(Sense sense, double a, double b) {
-  return sense == Sense::kMaximise ? a > b : a < b;
-}
+bool better(Sense sense, double a, double b) { return sense == Sense::kMaximise ? a > b : a < b; }
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
   RunState& s = *static_cast<RunState*>(data);

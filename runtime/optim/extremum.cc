@@ -4,11 +4,11 @@
 #include <cmath>
 #include <queue>
 
-#include "runtime/eval/affine_eval.h"
-#include "runtime/optim/sample_pattern.h"
-#include "runtime/eval/tape_eval.h"
 #include "ir/text.h"
 #include "ir/units.h"
+#include "runtime/eval/affine_eval.h"
+#include "runtime/eval/tape_eval.h"
+#include "runtime/optim/sample_pattern.h"
 
 namespace lc::runtime {
 namespace {
@@ -46,7 +46,7 @@ class SignedOutput : public BoxFunction {
 struct Leaf {
   double ub;
   std::vector<Interval> box;
-  std::size_t axis;  ///< where to split it
+  std::size_t axis;                                          ///< where to split it
   bool operator<(const Leaf& o) const { return ub < o.ub; }  // max-heap on ub
 };
 
@@ -136,8 +136,7 @@ class Search {
     Interval e = interval_.enclose(b, 0);
     Interval a;
     // Used only when no domain may be violated in b (then it encloses every point's value).
-    if (affine_.eval(b, std::span<Interval>(&a, 1)) && std::isfinite(a.lo) &&
-        std::isfinite(a.hi)) {
+    if (affine_.eval(b, std::span<Interval>(&a, 1)) && std::isfinite(a.lo) && std::isfinite(a.hi)) {
       e.lo = std::isnan(e.lo) ? a.lo : std::max(e.lo, a.lo);
       e.hi = std::isnan(e.hi) ? a.hi : std::min(e.hi, a.hi);
     }
@@ -241,9 +240,11 @@ bool ExtremumOptions::IsValid(std::string* error) const {
   if (interior < 0) return bad("interior", "at least 0", interior);
   if (local_runs < 0) return bad("local_runs", "at least 0", local_runs);
   if (local_evals < 1) return bad("local_evals", "at least 1", local_evals);
-  if (!(std::isfinite(rel_tol) && rel_tol >= 0)) return bad("rel_tol", "a finite number >= 0", rel_tol);
+  if (!(std::isfinite(rel_tol) && rel_tol >= 0))
+    return bad("rel_tol", "a finite number >= 0", rel_tol);
   if (max_boxes < 1) return bad("max_boxes", "at least 1", static_cast<double>(max_boxes));
-  if (!(std::isfinite(max_work) && max_work > 0)) return bad("max_work", "a finite number > 0", max_work);
+  if (!(std::isfinite(max_work) && max_work > 0))
+    return bad("max_work", "a finite number > 0", max_work);
   return true;
 }
 
@@ -263,7 +264,8 @@ ExtremumResult findExtremum(const Tape& tape, uint32_t output, Sense sense,
   }
   const Tape single = tape.extract({output});
   ExtremumOptions o = options;
-  const double by_work = o.max_work / std::max<double>(1.0, static_cast<double>(single.code.size()));
+  const double by_work =
+      o.max_work / std::max<double>(1.0, static_cast<double>(single.code.size()));
   o.max_boxes = std::min(o.max_boxes, static_cast<std::size_t>(std::max(1000.0, by_work)));
   Search search(single, sense == Sense::kMaximise ? 1.0 : -1.0, box, o);
   return search.run();
@@ -277,7 +279,8 @@ ExtremumResult solveExtremum(const ExtremumRequest& request, const ExtremumOptio
     return r;
   }
   std::vector<Interval> box;
-  for (std::size_t i = 0; i < request.lo.size(); ++i) box.emplace_back(request.lo[i], request.hi[i]);
+  for (std::size_t i = 0; i < request.lo.size(); ++i)
+    box.emplace_back(request.lo[i], request.hi[i]);
   return findExtremum(request.tape, 0, request.maximise ? Sense::kMaximise : Sense::kMinimise, box,
                       options);
 }

@@ -15,18 +15,18 @@
 #include <string>
 #include <vector>
 
-#include "runtime/optim/box_optimizer.h"
-#include "runtime/eval/interval.h"
 #include "ir/extremum_request.h"
 #include "ir/tape.h"
+#include "runtime/eval/interval.h"
+#include "runtime/optim/box_optimizer.h"
 
 namespace lc::runtime {
 
 struct ExtremumOptions {
-  int corners = 64;        ///< corners sampled (all 2^n when fewer)
-  int interior = 512;      ///< Halton points sampled
-  int local_runs = 12;     ///< local runs, from the best distinct samples
-  int local_evals = 400;   ///< evaluations per local run
+  int corners = 64;       ///< corners sampled (all 2^n when fewer)
+  int interior = 512;     ///< Halton points sampled
+  int local_runs = 12;    ///< local runs, from the best distinct samples
+  int local_evals = 400;  ///< evaluations per local run
   /// The branch and bound stops once the certified bound is within rel_tol * max(1, |value|)
   /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound).
   /// About 13 us per box on the Puma's distance (5 joints): max_over_q(norm(position(q) -
@@ -51,9 +51,9 @@ struct ExtremumOptions {
 /// The answer (ir/extremum_request.h: ok, error, value, at, bound, certified) and how the
 /// search went.
 struct ExtremumResult : ExtremumAnswer {
-  std::size_t boxes = 0;   ///< boxes the branch and bound examined
-  int evals = 0;           ///< point evaluations (samples and local runs)
-  bool stopped = false;    ///< options.should_stop ended the search (then !ok)
+  std::size_t boxes = 0;  ///< boxes the branch and bound examined
+  int evals = 0;          ///< point evaluations (samples and local runs)
+  bool stopped = false;   ///< options.should_stop ended the search (then !ok)
 };
 
 /// Extremum of tape output `output` over `box` (tape.n_vars intervals, bounded and nonempty).

@@ -126,15 +126,15 @@ bool JiTargetOptions::IsValid(std::string* error) const {
              roundTripText(got) + ")";
     return false;
   };
-  if (!(std::isfinite(horizon) && horizon > 0)) return bad("horizon", "be a finite number > 0", horizon);
+  if (!(std::isfinite(horizon) && horizon > 0))
+    return bad("horizon", "be a finite number > 0", horizon);
   if (!(goal_tol > 0 && goal_tol < 1)) return bad("goal_tol", "lie in (0, 1)", goal_tol);
   if (max_evals < 1) return bad("max_evals", "be at least 1", max_evals);
   return true;
 }
 
 JiTarget findJiTarget(const UtilFn& util, std::span<const double> lo, std::span<const double> hi,
-                      std::span<const double> start,
-                      const std::vector<std::vector<double>>& seeds,
+                      std::span<const double> start, const std::vector<std::vector<double>>& seeds,
                       const JiTargetOptions& options) {
   JiTarget r;
   if (!options.IsValid(&r.message)) return r;

@@ -17,9 +17,9 @@ namespace lc::runtime {
 using UtilFn = std::function<double(const double* q, double* grad)>;
 
 struct JiTargetOptions {
-  double horizon = 1.0;   ///< T: util = T is "goal reached"
+  double horizon = 1.0;  ///< T: util = T is "goal reached"
   double goal_tol = 1e-6;
-  int max_evals = 400;    ///< per local run
+  int max_evals = 400;  ///< per local run
 
   /// False with *error naming the field: horizon finite > 0, goal_tol in (0, 1),
   /// max_evals >= 1.
@@ -27,14 +27,14 @@ struct JiTargetOptions {
 };
 
 struct JiTarget {
-  bool ok = false;             ///< a verified target exists (false only if util is undefined
-                               ///< at every start tried)
-  std::vector<double> q;       ///< radians, within the limits
-  double util = 0;             ///< re-evaluated at q
-  double distance = 0;         ///< |q - start|, radians
-  bool goal_reached = false;   ///< util >= T - goal_tol is achievable
-  double max_util = 0;         ///< best verified util found (T when reachable)
-  double threshold = 0;        ///< the util constraint the target satisfies
+  bool ok = false;            ///< a verified target exists (false only if util is undefined
+                              ///< at every start tried)
+  std::vector<double> q;      ///< radians, within the limits
+  double util = 0;            ///< re-evaluated at q
+  double distance = 0;        ///< |q - start|, radians
+  bool goal_reached = false;  ///< util >= T - goal_tol is achievable
+  double max_util = 0;        ///< best verified util found (T when reachable)
+  double threshold = 0;       ///< the util constraint the target satisfies
   int local_runs = 0;
   std::string message;
 };
@@ -42,8 +42,7 @@ struct JiTarget {
 /// lo/hi: joint limits (radians). `seeds`: starting points for the local runs (each clamped to
 /// the limits); the clamped start is always tried first.
 JiTarget findJiTarget(const UtilFn& util, std::span<const double> lo, std::span<const double> hi,
-                      std::span<const double> start,
-                      const std::vector<std::vector<double>>& seeds,
+                      std::span<const double> start, const std::vector<std::vector<double>>& seeds,
                       const JiTargetOptions& options);
 
 }  // namespace lc::runtime

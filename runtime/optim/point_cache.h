@@ -59,7 +59,9 @@ class PointCache {
     for (std::size_t j = 0; j < width_; ++j) values_[i * width_ + j] = values[j];
     used_[i] = 1;
   }
-  void insert(std::span<const double> x, double value) { insert(x, std::span<const double>(&value, 1)); }
+  void insert(std::span<const double> x, double value) {
+    insert(x, std::span<const double>(&value, 1));
+  }
 
  private:
   std::size_t index(std::span<const double> x) const {

@@ -5,9 +5,9 @@
 #include <iterator>
 #include <string>
 
+#include "ir/units.h"
 #include "runtime/paths/paged.h"
 #include "runtime/paths/sorted_min.h"
-#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -58,9 +58,8 @@ StageResult labelStoreFull(uint64_t max_nodes) {
 /// one still in the heap are both passed over (the first settled neighbour is the parent), so
 /// nothing else per vertex is needed. A vertex's label lives only in its heap entry; the
 /// dense rank counts the distinct labels popped so far (equal labels pop consecutively).
-SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
-                         int max_degree, std::vector<uint32_t> sources,
-                         const RunControl* control, TreeParts keep) {
+SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours, int max_degree,
+                         std::vector<uint32_t> sources, const RunControl* control, TreeParts keep) {
   const uint32_t n = perf.size();
   SortedMinTree tree;
   tree.max_perf = perf.max_perf;
@@ -113,8 +112,8 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
       return finish({StageStatus::kOutOfMemoryBudget,
                      "the path search's labels take " + mib(store.bytes()) +
                          " and would grow past the " + mib(control->memory_left) +
-                         " the memory budget leaves them (" + std::to_string(tree.reached) + " of " +
-                         std::to_string(n) + " cells settled); raise --max-memory"});
+                         " the memory budget leaves them (" + std::to_string(tree.reached) +
+                         " of " + std::to_string(n) + " cells settled); raise --max-memory"});
     }
     if (control && (tree.reached & 0xffff) == 1) {  // the first pop, then every 65536
       if (control->stopRequested()) return finish(control->stopResult("the path search"));
@@ -185,19 +184,22 @@ void PerfIndex::reset(std::size_t n, std::size_t distinct) {
 void PerfIndex::set(uint32_t v, uint32_t value_index) {
   const std::size_t at = std::size_t{v} * static_cast<std::size_t>(width_);
   switch (width_) {
-    case 1: bytes_[at] = static_cast<uint8_t>(value_index); break;
+    case 1:
+      bytes_[at] = static_cast<uint8_t>(value_index);
+      break;
     case 2: {
       const auto x = static_cast<uint16_t>(value_index);
       std::memcpy(&bytes_[at], &x, 2);
       break;
     }
-    default: std::memcpy(&bytes_[at], &value_index, 4);
+    default:
+      std::memcpy(&bytes_[at], &value_index, 4);
   }
 }
 
 SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control,
-                                double v0_tolerance, TreeParts keep) {
+                                int max_degree, const RunControl* control, double v0_tolerance,
+                                TreeParts keep) {
   std::vector<uint32_t> sources;
   for (uint32_t v = 0; v < perf.size(); ++v) {
     if (perf.has(v) && perf.at(v) >= perf.max_perf - v0_tolerance) sources.push_back(v);
@@ -218,8 +220,8 @@ SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& ne
 }
 
 SortedMinTree sortedMinDijkstra(std::span<const double> perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control,
-                                double v0_tolerance, TreeParts keep) {
+                                int max_degree, const RunControl* control, double v0_tolerance,
+                                TreeParts keep) {
   return sortedMinDijkstra(indexPerf(perf), neighbours, max_degree, control, v0_tolerance, keep);
 }
 

@@ -50,8 +50,8 @@ NeighbourFn latticeNeighbours(const Lattice& lattice);
 /// Which optional per-vertex arrays a search fills (the parent is always kept), and how many
 /// label nodes it may make before it stops with kError.
 struct TreeParts {
-  bool order = true;  ///< SortedMinTree::order (4 bytes per reached vertex)
-  bool ranks = true;  ///< SortedMinTree::rank (4 bytes per vertex)
+  bool order = true;                       ///< SortedMinTree::order (4 bytes per reached vertex)
+  bool ranks = true;                       ///< SortedMinTree::rank (4 bytes per vertex)
   uint64_t max_label_nodes = 0xfffffffeu;  ///< LabelStore::kMaxNodes (tests lower it)
 };
 
@@ -83,7 +83,8 @@ class PerfIndex {
   int width() const { return width_; }  ///< bytes per vertex
   uint32_t valueIndex(uint32_t v) const {
     switch (width_) {
-      case 1: return bytes_[v] == 0xff ? kNoValue : bytes_[v];
+      case 1:
+        return bytes_[v] == 0xff ? kNoValue : bytes_[v];
       case 2: {
         uint16_t x;
         std::memcpy(&x, &bytes_[2 * std::size_t{v}], 2);
@@ -125,8 +126,8 @@ SortedMinTree sortedMinDijkstraFrom(std::span<const double> perf, const Neighbou
 
 /// The same two searches over an index already made (the caller may free perf meanwhile).
 SortedMinTree sortedMinDijkstra(const PerfIndex& perf, const NeighbourFn& neighbours,
-                                int max_degree, const RunControl* control,
-                                double v0_tolerance, TreeParts keep);
+                                int max_degree, const RunControl* control, double v0_tolerance,
+                                TreeParts keep);
 SortedMinTree sortedMinDijkstraFrom(const PerfIndex& perf, const NeighbourFn& neighbours,
                                     int max_degree, std::span<const uint32_t> sources,
                                     const RunControl* control, TreeParts keep);

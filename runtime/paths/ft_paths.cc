@@ -6,9 +6,9 @@
 #include <deque>
 #include <numeric>
 
-#include "runtime/paths/perf.h"
-#include "runtime/eval/tape_eval.h"
 #include "ir/units.h"
+#include "runtime/eval/tape_eval.h"
+#include "runtime/paths/perf.h"
 
 namespace lc::runtime {
 
@@ -102,7 +102,8 @@ std::vector<std::vector<double>> jiSeeds(const CellTable& cells, std::span<const
   auto dist2 = [&](CellId c) {
     lat.centre(c, centre);
     double s = 0;
-    for (std::size_t j = 0; j < centre.size(); ++j) s += (centre[j] - start[j]) * (centre[j] - start[j]);
+    for (std::size_t j = 0; j < centre.size(); ++j)
+      s += (centre[j] - start[j]) * (centre[j] - start[j]);
     return s;
   };
   // The kTop best of each kind in one pass (both orders are total, so the picks and their
@@ -187,7 +188,7 @@ uint64_t estimatePathsBytes(const Lattice& lattice) {
   // The search's arrays and heap, perf and its index, the path buffers: a bound. The label
   // store is checked as it grows (RunControl::memory_left, sortedMinDijkstra).
   const uint64_t per_cell = 8 + 4 + 4 + 8 + 16 + 1;  // ft_paths.h lists them
-  constexpr uint64_t kHeapPage = 1u << 18;  // the frontier's one partly filled page
+  constexpr uint64_t kHeapPage = 1u << 18;           // the frontier's one partly filled page
   return cells * per_cell + (64u << 10) + kHeapPage;
 }
 
@@ -240,8 +241,9 @@ std::string limitsNote(const CompiledSpec& spec, std::span<const double> q) {
     const JointSpec& js = spec.joints[j];
     if (q[j] >= js.lo && q[j] <= js.hi) continue;
     char buf[200];
-    std::snprintf(buf, sizeof buf, "; joint %zu (%s) at %.6g deg is outside its limits [%.6g, %.6g] deg",
-                  j + 1, js.name.c_str(), degrees(q[j]), degrees(js.lo), degrees(js.hi));
+    std::snprintf(buf, sizeof buf,
+                  "; joint %zu (%s) at %.6g deg is outside its limits [%.6g, %.6g] deg", j + 1,
+                  js.name.c_str(), degrees(q[j]), degrees(js.lo), degrees(js.hi));
     note += buf;
   }
   return note;
@@ -271,10 +273,9 @@ CellId locateEnd(const CompiledSpec& spec, const CellTable& cells, const PathSpe
     std::snprintf(b, sizeof b, "%s%.6g", j ? ", " : "", degreesMulFirst(ps.end[j]));
     q += b;
   }
-  r->status = {StageStatus::kError, (ps.end_where.empty() ? "" : ps.end_where + ": ") +
-                                        "the end of path '" + ps.name + "', (" + q +
-                                        ") deg, is in no inside cell: " + why +
-                                        limitsNote(spec, ps.end)};
+  r->status = {StageStatus::kError,
+               (ps.end_where.empty() ? "" : ps.end_where + ": ") + "the end of path '" + ps.name +
+                   "', (" + q + ") deg, is in no inside cell: " + why + limitsNote(spec, ps.end)};
   return kNoCell;
 }
 
@@ -282,8 +283,8 @@ CellId locateEnd(const CompiledSpec& spec, const CellTable& cells, const PathSpe
 /// holding inside cell of best perf) and set where both motions start.
 void snapStart(const CompiledSpec& spec, const CellTable& cells, PathsResult* r) {
   const PathSpec& ps = spec.paths.front();
-  r->start_snap = snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start",
-                               r->perf);
+  r->start_snap =
+      snapToInside(cells, ps.start, ps.snap_max_cells, "path '" + ps.name + "' start", r->perf);
   if (!r->start_snap.ok) {
     r->status = {StageStatus::kError, (ps.where.empty() ? "" : ps.where + ": ") +
                                           r->start_snap.message + limitsNote(spec, ps.start)};
@@ -510,8 +511,8 @@ PathsResult searchAndTrace(const CompiledSpec& spec, const CellTable& cells,
   }
   if (!r.status.ok()) return r;
   const Lattice& lat = cells.lattice;
-  const PathSpec* named = spec.paths.empty() || spec.paths.front().end.empty()
-                              ? nullptr : &spec.paths.front();
+  const PathSpec* named =
+      spec.paths.empty() || spec.paths.front().end.empty() ? nullptr : &spec.paths.front();
   if (named && named->end.size() != spec.joints.size()) {
     r.status = {StageStatus::kError, named->end_where + ": the end has " +
                                          std::to_string(named->end.size()) + " values for " +

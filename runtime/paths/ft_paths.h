@@ -10,14 +10,14 @@
 #include <string>
 #include <vector>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
-#include "runtime/paths/ft_dijkstra.h"
-#include "runtime/optim/ji_target.h"
-#include "runtime/recovery/recovery_result.h"
-#include "runtime/exec/run_control.h"
-#include "runtime/paths/snap.h"
 #include "ir/units.h"
+#include "runtime/cells/cell_table.h"
+#include "runtime/exec/run_control.h"
+#include "runtime/optim/ji_target.h"
+#include "runtime/paths/ft_dijkstra.h"
+#include "runtime/paths/snap.h"
+#include "runtime/recovery/recovery_result.h"
 
 namespace lc::runtime {
 
@@ -27,24 +27,24 @@ inline constexpr int kDefaultJiSteps = 20;
 
 struct PathStep {
   CellId cell = kNoCell;
-  std::vector<double> q;          ///< the configuration this step stands for (radians): the
-                                  ///< motion's start for step 1 (the given start, or the point
-                                  ///< of the snapped cell nearest to it), the segment sample
-                                  ///< for JI, else the cell centre
-  bool in_cell = true;            ///< q lies in `cell` (false: snapped to the nearest)
-  double snap_distance = 0;       ///< radians, q to the cell centre, when snapped
-  std::vector<double> centre;     ///< radians
+  std::vector<double> q;           ///< the configuration this step stands for (radians): the
+                                   ///< motion's start for step 1 (the given start, or the point
+                                   ///< of the snapped cell nearest to it), the segment sample
+                                   ///< for JI, else the cell centre
+  bool in_cell = true;             ///< q lies in `cell` (false: snapped to the nearest)
+  double snap_distance = 0;        ///< radians, q to the cell centre, when snapped
+  std::vector<double> centre;      ///< radians
   std::vector<double> centre_deg;  ///< degrees, Lattice::centreDeg (round values stay round)
   std::vector<double> q_deg;       ///< q in degrees (centre_deg where q is the cell centre)
-  /// JI: the task fails at q itself (docs/semantics.md 7 revised). util_lo, util_hi, Lw and perf are
-  /// then 0 (a motion through an obstacle is not fault tolerant), worst_fault -1, no endpoint;
+  /// JI: the task fails at q itself (docs/semantics.md 7 revised). util_lo, util_hi, Lw and perf
+  /// are then 0 (a motion through an obstacle is not fault tolerant), worst_fault -1, no endpoint;
   /// `cell` is still the inside cell the sample was snapped to.
   bool violates = false;
-  double sample_util = kNaN;       ///< util(q) at the configuration itself (NaN: not evaluated)
+  double sample_util = kNaN;  ///< util(q) at the configuration itself (NaN: not evaluated)
   double util_lo = 0, util_hi = 0, Lw = 0, perf = 0;  ///< Lw NaN: no applicable fault
-  int worst_fault = -1;           ///< index into spec.faults, -1 if none
-  CellId endpoint = kNoCell;      ///< recovery target reached under the worst-case fault
-  int endpoint_hops = 0;          ///< face steps of that recovery motion
+  int worst_fault = -1;                               ///< index into spec.faults, -1 if none
+  CellId endpoint = kNoCell;                ///< recovery target reached under the worst-case fault
+  int endpoint_hops = 0;                    ///< face steps of that recovery motion
   std::vector<double> endpoint_centre;      ///< radians
   std::vector<double> endpoint_centre_deg;  ///< degrees (Lattice::centreDeg)
   std::optional<std::array<double, 3>> position;           ///< mm, at the cell centre
@@ -52,13 +52,13 @@ struct PathStep {
 };
 
 struct PathSummary {
-  double ft_mean_Lw = kNaN, ji_mean_Lw = kNaN;  ///< over steps with a defined Lw
-  double max_Lw_gap = kNaN;                    ///< max over common steps of FT Lw - JI Lw
-  int max_Lw_gap_step = 0;                    ///< 1-based, 0 if none
-  int ft_first_Lw1_step = 0, ji_first_Lw1_step = 0;  ///< 1-based first step with Lw = T; 0 never
+  double ft_mean_Lw = kNaN, ji_mean_Lw = kNaN;         ///< over steps with a defined Lw
+  double max_Lw_gap = kNaN;                            ///< max over common steps of FT Lw - JI Lw
+  int max_Lw_gap_step = 0;                             ///< 1-based, 0 if none
+  int ft_first_Lw1_step = 0, ji_first_Lw1_step = 0;    ///< 1-based first step with Lw = T; 0 never
   int ft_Lw1_to_end_step = 0, ji_Lw1_to_end_step = 0;  ///< 1-based step from which Lw = T to
-                                                        ///< the end; 0 if the last step is not
-  int ji_violations = 0;                      ///< JI steps where the task fails (Lw counted 0)
+                                                       ///< the end; 0 if the last step is not
+  int ji_violations = 0;  ///< JI steps where the task fails (Lw counted 0)
   /// docs/semantics.md 6: the FT path must reach V0, so it may pass through worse cells after it
   /// first reached its best Lw. ft_best_Lw_step: 1-based first step whose Lw is within goal_tol
   /// of the path's maximum Lw (ft_best_Lw);
@@ -69,23 +69,23 @@ struct PathSummary {
 
 struct PathsResult {
   StageResult status;
-  std::vector<double> perf;       ///< per cell, NaN unless inside
+  std::vector<double> perf;  ///< per cell, NaN unless inside
   SortedMinTree tree;
   /// `path .. to [..]`: the inside cell holding the end, V0 alone (docs/semantics.md 6);
   /// kNoCell when the path names no end.
   CellId end_cell = kNoCell;
-  double end_perf = kNaN;          ///< perf of end_cell (the reports read it after perf is freed)
+  double end_perf = kNaN;  ///< perf of end_cell (the reports read it after perf is freed)
   SnapResult start_snap;
   std::vector<double> motion_start;  ///< radians: where both motions start (docs/semantics.md 7):
                                      ///< the start, or the snapped cell's point nearest to it
   bool has_ft = false;
-  std::string ft_message;         ///< why there is no FT path
+  std::string ft_message;             ///< why there is no FT path
   double best_perf_reachable = kNaN;  ///< max perf in the start's component (when no FT path)
   std::vector<PathStep> ft, ji;
   JiTarget ji_target;
   std::vector<std::string> warnings;
   std::optional<std::array<double, 3>> ji_target_position;  ///< mm
-  std::optional<double> ji_target_goal_distance_mm;  ///< to CompiledSpec::goal, if any
+  std::optional<double> ji_target_goal_distance_mm;         ///< to CompiledSpec::goal, if any
   PathSummary summary;
 };
 

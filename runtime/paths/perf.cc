@@ -25,8 +25,9 @@ StageResult computePerf(const PerfSpec& perf_spec, double horizon, double goal_t
     return {};
   }
   if (perf_spec.tape.n_vars != 3 || perf_spec.tape.outputs.size() != 1) {
-    return {StageStatus::kError, perf_spec.where + ": perf must be one expression of Lw, util, "
-                                                   "util_hi"};
+    return {StageStatus::kError, perf_spec.where +
+                                     ": perf must be one expression of Lw, util, "
+                                     "util_hi"};
   }
   ValueEvaluator eval(perf_spec.tape);
   std::array<double, 3> x{};
@@ -39,10 +40,10 @@ StageResult computePerf(const PerfSpec& perf_spec, double horizon, double goal_t
     x = {std::isnan(Lw[c]) ? kLwNoFault : Lw[c], cells.util_lo[c], cells.util_hi[c]};
     eval.eval(x, out);
     if (!std::isfinite(out[0])) {
-      return {StageStatus::kError,
-              perf_spec.where + ": perf is not a finite number at cell " + std::to_string(c) +
-                  " (Lw = " + std::to_string(x[0]) + ", util = " + std::to_string(x[1]) +
-                  ", util_hi = " + std::to_string(x[2]) + ")"};
+      return {StageStatus::kError, perf_spec.where + ": perf is not a finite number at cell " +
+                                       std::to_string(c) + " (Lw = " + std::to_string(x[0]) +
+                                       ", util = " + std::to_string(x[1]) +
+                                       ", util_hi = " + std::to_string(x[2]) + ")"};
     }
     (*perf)[c] = out[0];
   }

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
-#include "runtime/recovery/recovery_result.h"
-#include "runtime/exec/run_control.h"
 #include "ir/units.h"
+#include "runtime/cells/cell_table.h"
+#include "runtime/exec/run_control.h"
+#include "runtime/recovery/recovery_result.h"
 
 namespace lc::runtime {
 

@@ -70,7 +70,7 @@ CellId bestHoldingCell(const CellTable& cells, std::span<const double> q,
     const LatticeAxis& ax = lat.axis(static_cast<int>(j));
     double u = (q[j] - ax.lo) / ax.width;
     if (ax.wraps && std::isfinite(u)) u -= ax.count * std::floor(u / ax.count);  // one turn
-    if (!(u >= -kPlaneSlack && u <= ax.count + kPlaneSlack)) return kNoCell;  // also NaN
+    if (!(u >= -kPlaneSlack && u <= ax.count + kPlaneSlack)) return kNoCell;     // also NaN
     const double m = std::round(u);
     if (std::abs(u - m) <= kPlaneSlack) {  // on the plane between cells m - 1 and m
       for (double x : {m - 1, m}) {
@@ -157,8 +157,7 @@ SnapResult snapToInside(const CellTable& cells, std::span<const double> q, doubl
   r.box_distance_cells = boxDistanceCells(lat, r.cell, q, box);
   char buf[64];
   if (nearest_box > snap_max_cells) {
-    std::snprintf(buf, sizeof buf, "%.3g cell widths (snap_max = %g)", nearest_box,
-                  snap_max_cells);
+    std::snprintf(buf, sizeof buf, "%.3g cell widths (snap_max = %g)", nearest_box, snap_max_cells);
     r.message = what + " is farther than snap_max from every inside cell: " + buf +
                 " along some joint to the nearest box";
     r.cell = kNoCell;

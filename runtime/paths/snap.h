@@ -11,13 +11,13 @@
 namespace lc::runtime {
 
 struct SnapResult {
-  bool ok = false;              ///< false: no inside cell within snap_max (message says why)
-  CellId cell = kNoCell;        ///< the inside cell the configuration is evaluated in
-  bool contained = false;       ///< q lies in `cell` (no snapping happened)
-  double centre_distance = 0;   ///< Euclidean joint-space distance from q to cell's centre, rad
+  bool ok = false;                ///< false: no inside cell within snap_max (message says why)
+  CellId cell = kNoCell;          ///< the inside cell the configuration is evaluated in
+  bool contained = false;         ///< q lies in `cell` (no snapping happened)
+  double centre_distance = 0;     ///< Euclidean joint-space distance from q to cell's centre, rad
   double box_distance_cells = 0;  ///< to the cell's box: max over joints of the distance along
                                   ///< that joint, in cell widths (0 when contained)
-  std::string message;          ///< the warning (snapped) or the error (!ok); empty otherwise
+  std::string message;            ///< the warning (snapped) or the error (!ok); empty otherwise
 };
 
 /// q in radians (one per lattice axis). Among the inside cells whose closed box holds q (a q
@@ -37,7 +37,6 @@ double boxDistanceCells(const Lattice& lat, CellId c, std::span<const double> q,
                         std::vector<Interval>& box);
 
 /// The point of cell c's box nearest to q (radians): q clamped to the box on every joint.
-std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c,
-                                       std::span<const double> q);
+std::vector<double> nearestPointInCell(const Lattice& lattice, CellId c, std::span<const double> q);
 
 }  // namespace lc::runtime

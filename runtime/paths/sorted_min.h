@@ -43,7 +43,7 @@ int compareSortedMin(std::span<const double> a, std::span<const double> b);
 class LabelStore {
  public:
   using Label = uint32_t;
-  static constexpr Label kEmpty = 0;  ///< the empty multiset (every count zero)
+  static constexpr Label kEmpty = 0;                  ///< the empty multiset (every count zero)
   static constexpr uint64_t kMaxNodes = 0xfffffffeu;  ///< node ids are 32-bit
 
   /// `universe_size` distinct values, referred to by index 0..universe_size-1 in ascending

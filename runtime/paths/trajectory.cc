@@ -82,8 +82,9 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
                  number(options.sample_rate));
   }
   if (cells.empty() || static_cast<int>(start.size()) != n || static_cast<int>(end.size()) != n) {
-    return error("a trajectory needs at least one cell and a start and end with one value per "
-                 "joint");
+    return error(
+        "a trajectory needs at least one cell and a start and end with one value per "
+        "joint");
   }
   std::vector<Interval> box(static_cast<std::size_t>(n));
   if (boxDistanceCells(lattice, cells.front(), start, box) > kBoxSlack ||
@@ -166,8 +167,8 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
       const double s = static_cast<double>(t - ns[w]) / span;
       std::vector<double> q(a.size());
       for (std::size_t j = 0; j < q.size(); ++j) q[j] = a[j] + (b[j] - a[j]) * s;
-      out->points.push_back({t, static_cast<double>(t) / kNsPerS, std::move(q),
-                             out->segment_cell[w], -1});
+      out->points.push_back(
+          {t, static_cast<double>(t) / kNsPerS, std::move(q), out->segment_cell[w], -1});
     }
   }
   return {};

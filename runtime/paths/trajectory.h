@@ -49,7 +49,7 @@ struct TrajectoryPoint {
 struct Trajectory {
   std::vector<std::vector<double>> waypoints;  ///< radians, unwrapped as TrajectoryPoint::q
   std::vector<double> waypoint_t;              ///< seconds, one per waypoint, increasing
-  std::vector<CellId> segment_cell;  ///< segment i (waypoint i -> i+1) lies in this closed box
+  std::vector<CellId> segment_cell;     ///< segment i (waypoint i -> i+1) lies in this closed box
   std::vector<TrajectoryPoint> points;  ///< waypoints and samples by time
   double duration = 0;                  ///< seconds
   TrajectoryOptions options;

@@ -6,14 +6,13 @@
 #include <memory>
 #include <string>
 
-#include "runtime/exec/work_pool.h"
 #include "ir/check.h"
 #include "ir/units.h"
+#include "runtime/exec/work_pool.h"
 
 namespace lc::runtime {
 
 namespace {
-
 
 /// The slices of a fault: cells with fixed coordinates on the frozen joints (eq. 10), spanning
 /// the free joints. A static fault is the degenerate case with no frozen joint: one slice.
@@ -90,9 +89,9 @@ struct FaultContext {
   const uint8_t* active = nullptr;  ///< cells of the fault's graph (inside, or inside FCT|w)
   const SliceShape* shape = nullptr;
   FaultMotions* out = nullptr;  ///< its codes (the targets are gathered after the slices)
-  uint32_t* parent = nullptr;  ///< union-find forest, then each cell's component's best cell
-                               ///< (its maximum util_hi, the lowest id on ties) (scratch, N_c)
-  int32_t* dist = nullptr;     ///< BFS distance to the nearest target (scratch, N_c)
+  uint32_t* parent = nullptr;   ///< union-find forest, then each cell's component's best cell
+                                ///< (its maximum util_hi, the lowest id on ties) (scratch, N_c)
+  int32_t* dist = nullptr;      ///< BFS distance to the nearest target (scratch, N_c)
 };
 
 /// Per-thread buffers sized to one slice, reused for every slice the thread runs.
@@ -142,8 +141,10 @@ uint32_t findRoot(uint32_t* parent, uint32_t c) {
 void unite(uint32_t* parent, uint32_t a, uint32_t b) {
   a = findRoot(parent, a);
   b = findRoot(parent, b);
-  if (a < b) parent[b] = a;
-  else if (b < a) parent[a] = b;
+  if (a < b)
+    parent[b] = a;
+  else if (b < a)
+    parent[a] = b;
 }
 
 /// Paper 4.3 line 1: connected components of the slice by union-find over face edges. Returns
@@ -237,8 +238,8 @@ StageResult checkTable(const CellTable& table) {
   for (std::size_t c = 0; c < n; ++c) {
     if (table.status[c] == CellStatus::kInside &&
         !(std::isfinite(table.util_lo[c]) && std::isfinite(table.util_hi[c]))) {
-      return {StageStatus::kError, "recovery: inside cell " + std::to_string(c) +
-                                       " has no finite util_lo/util_hi"};
+      return {StageStatus::kError,
+              "recovery: inside cell " + std::to_string(c) + " has no finite util_lo/util_hi"};
     }
   }
   return {};
@@ -247,14 +248,14 @@ StageResult checkTable(const CellTable& table) {
 StageResult checkFrozen(const Lattice& lattice, std::span<const int> frozen) {
   for (std::size_t k = 0; k < frozen.size(); ++k) {
     if (frozen[k] < 0 || frozen[k] >= lattice.dims() || (k > 0 && frozen[k] <= frozen[k - 1])) {
-      return {StageStatus::kError, "recovery: frozen joints must be distinct task joints in "
-                                   "ascending order (0-based, < " +
-                                       std::to_string(lattice.dims()) + ")"};
+      return {StageStatus::kError,
+              "recovery: frozen joints must be distinct task joints in "
+              "ascending order (0-based, < " +
+                  std::to_string(lattice.dims()) + ")"};
     }
   }
   return {};
 }
-
 
 }  // namespace
 
@@ -325,8 +326,8 @@ RecoveryWorkspace::Impl& workspaceFor(const CellTable& table, RecoveryWorkspace*
 }  // namespace
 
 StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
-                          const RunControl& control, FaultMotions* out,
-                          ProgressCounter* progress, RecoveryWorkspace* workspace) {
+                          const RunControl& control, FaultMotions* out, ProgressCounter* progress,
+                          RecoveryWorkspace* workspace) {
   if (StageResult r = checkFrozen(table.lattice, frozen); !r.ok()) return r;
   std::unique_ptr<RecoveryWorkspace> local;
   RecoveryWorkspace::Impl& ws = workspaceFor(table, workspace, &local);
@@ -336,8 +337,8 @@ StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
 }
 
 StageResult recoverInRegion(const CellTable& table, const std::vector<uint8_t>& region,
-                            const RunControl& control, FaultMotions* out,
-                            ProgressCounter* progress, RecoveryWorkspace* workspace) {
+                            const RunControl& control, FaultMotions* out, ProgressCounter* progress,
+                            RecoveryWorkspace* workspace) {
   if (region.size() != table.status.size()) {
     return {StageStatus::kError, "recovery: the fault region does not match the lattice"};
   }
@@ -377,8 +378,8 @@ StageResult expanded(const CellTable& table, FaultRecovery* out, Compute compute
 }  // namespace
 
 StageResult recoverFrozen(const CellTable& table, std::span<const int> frozen,
-                          const RunControl& control, FaultRecovery* out,
-                          ProgressCounter* progress, RecoveryWorkspace* workspace) {
+                          const RunControl& control, FaultRecovery* out, ProgressCounter* progress,
+                          RecoveryWorkspace* workspace) {
   return expanded(table, out, [&](FaultMotions* kept) {
     return recoverFrozen(table, frozen, control, kept, progress, workspace);
   });
@@ -405,8 +406,8 @@ uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpe
     const bool frozen = f.kind == FaultSpec::Kind::kFrozen;
     const SliceShape shape =
         sliceShape(lattice, frozen ? std::span<const int>(f.frozen) : std::span<const int>());
-    const uint64_t workers = std::min<uint64_t>(static_cast<uint64_t>(std::max(threads, 1)),
-                                                shape.count);
+    const uint64_t workers =
+        std::min<uint64_t>(static_cast<uint64_t>(std::max(threads, 1)), shape.count);
     const uint64_t region = frozen ? 0 : lattice.cellCount64();  // FCT|w mask
     peak = std::max(peak, region + workers * shape.size * 2 * sizeof(CellId));
   }

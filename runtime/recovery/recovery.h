@@ -22,12 +22,12 @@
 #include <span>
 #include <vector>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
+#include "runtime/cells/cell_table.h"
 #include "runtime/cells/containment.h"
-#include "runtime/recovery/recovery_result.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/exec/work_pool.h"
+#include "runtime/recovery/recovery_result.h"
 
 namespace lc::runtime {
 
@@ -101,7 +101,8 @@ uint64_t sliceCount(const Lattice& lattice, std::span<const int> frozen);
 
 /// Peak scratch memory of computeRecovery beyond its result: the RecoveryWorkspace (13 bytes
 /// per cell; the slices write each fault's codes directly), a static fault's FCT|w mask (1 byte
-/// per cell), and per thread two slice-sized id buffers. For the benchmark and results.json; static faults' engines are not counted.
+/// per cell), and per thread two slice-sized id buffers. For the benchmark and results.json; static
+/// faults' engines are not counted.
 uint64_t recoveryScratchBytes(const Lattice& lattice, const std::vector<FaultSpec>& faults,
                               int threads);
 

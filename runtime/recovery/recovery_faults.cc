@@ -2,8 +2,8 @@
 // one more containment pass over the inside cells, with the same engine and mode as the task's
 // decomposition. The slice algorithms themselves are in recovery.cc.
 #include <cmath>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,8 +11,8 @@
 #include "runtime/cells/containment.h"
 #include "runtime/exec/bytes.h"
 #include "runtime/exec/parallel_chunks.h"
-#include "runtime/recovery/recovery.h"
 #include "runtime/exec/work_pool.h"
+#include "runtime/recovery/recovery.h"
 
 namespace lc::runtime {
 

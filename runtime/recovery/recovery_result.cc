@@ -111,8 +111,9 @@ void longevities(const Lattice& lat, const FaultMotions& f,
     while (index[c] == kUnset) {
       chain.push_back(c);
       c = FaultMotions::step(lat, c, f.code[c]);
-      LC_CHECK(c != kNoCell && chain.size() <= n,
-               "recovery: the motion from cell " + std::to_string(c0) + " does not end at a target");
+      LC_CHECK(
+          c != kNoCell && chain.size() <= n,
+          "recovery: the motion from cell " + std::to_string(c0) + " does not end at a target");
     }
     for (CellId v : chain) index[v] = index[c];
     const uint32_t k = index[c0];
@@ -135,8 +136,8 @@ FaultRecovery expandFault(const Lattice& lat, const FaultMotions& f) {
       out.next[c] = kRecViolated;
       ++out.violated;
     } else {
-      out.next[c] = code == kCodeTarget ? kRecTarget
-                                        : static_cast<int32_t>(FaultMotions::step(lat, c, code));
+      out.next[c] =
+          code == kCodeTarget ? kRecTarget : static_cast<int32_t>(FaultMotions::step(lat, c, code));
     }
     out.L[c] = L;
     out.L_lo[c] = L_lo;

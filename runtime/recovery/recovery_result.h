@@ -88,9 +88,9 @@ bool nextHopCode(const Lattice& lattice, CellId c, int32_t next, uint8_t* code);
 
 struct RecoveryResult {
   std::vector<FaultMotions> faults;  ///< in CompiledSpec::faults order
-  std::vector<double> Lw;             ///< per cell: min over applicable faults (eq. 8); NaN if
-                                      ///< not inside or no fault applicable
-  std::vector<int16_t> worst_fault;   ///< per cell: argmin fault index (lowest index on ties), -1
+  std::vector<double> Lw;            ///< per cell: min over applicable faults (eq. 8); NaN if
+                                     ///< not inside or no fault applicable
+  std::vector<int16_t> worst_fault;  ///< per cell: argmin fault index (lowest index on ties), -1
 };
 
 /// eq. 8: out->Lw[c] = min over faults with a value at c of L(c, w) (of L_lo(c, w) with

@@ -53,7 +53,8 @@ std::string encodeRecoveryStore(const CompiledSpec& spec, const Lattice& lattice
   for (const FaultMotions& fr : result.faults) {
     LC_CHECK(fr.code.size() == n, "recovery store: a fault's codes do not match the lattice");
     w.putBytes(fr.code.data(), n);
-    for (std::size_t k = 0; k < fr.targets.size(); ++k) {  // eq. 11: the longevity data lives at the targets
+    for (std::size_t k = 0; k < fr.targets.size();
+         ++k) {  // eq. 11: the longevity data lives at the targets
       w.put<double>(fr.target_L[k]);
       w.put<double>(fr.target_L_lo[k]);
     }
@@ -89,8 +90,8 @@ StageResult validateCodes(const Lattice& lat, const StoredFault& f, const std::s
     if (code == kCodeNotApplicable) continue;
     if (code == kCodeViolated) {
       if (f.kind != FaultSpec::Kind::kStatic) {
-        return fail(what + " is corrupted: anchored fault '" + f.name +
-                    "' marks cell " + std::to_string(c) + " violated");
+        return fail(what + " is corrupted: anchored fault '" + f.name + "' marks cell " +
+                    std::to_string(c) + " violated");
       }
       continue;
     }
@@ -100,8 +101,8 @@ StageResult validateCodes(const Lattice& lat, const StoredFault& f, const std::s
     const bool frozen_axis =
         std::find(f.frozen.begin(), f.frozen.end(), code >> 1) != f.frozen.end();
     // A next hop leads to a cell with a recovery motion (a target or another hop).
-    const bool dead_end = t != kNoCell && (f.code[t] == kCodeNotApplicable ||
-                                           f.code[t] == kCodeViolated);
+    const bool dead_end =
+        t != kNoCell && (f.code[t] == kCodeNotApplicable || f.code[t] == kCodeViolated);
     if (t == kNoCell || frozen_axis || dead_end) {
       return fail(what + " is corrupted: fault '" + f.name + "' has a bad next hop at cell " +
                   std::to_string(c));

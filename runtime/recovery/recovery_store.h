@@ -16,9 +16,9 @@
 
 #include "ir/compiled_spec.h"
 #include "runtime/cells/lattice.h"
+#include "runtime/exec/run_control.h"
 #include "runtime/recovery/recovery_result.h"
 #include "runtime/recovery/store_format.h"
-#include "runtime/exec/run_control.h"
 
 namespace lc::runtime {
 
@@ -40,7 +40,7 @@ struct StoredPath {
   std::vector<CellId> cells;  ///< start first, target last (only the start when violated)
   double L = 0;
   double L_lo = 0;
-  bool violated = false;      ///< the fault violates the task at once at the start: L = 0
+  bool violated = false;  ///< the fault violates the task at once at the start: L = 0
 };
 
 class RecoveryStore {
@@ -73,8 +73,8 @@ uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
 /// Parses and validates bytes; `name` (the path) is used in messages, e.g.
 /// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
 /// "'...' checksum mismatch: the file is corrupted". kError on any failure, also on a sound
-/// version 5 (or 3) file ("'...' holds a time-extended run (format version 5): it answers at a time,
-/// so give one (lcrun query ... --t T)"; runtime/time/time_store.h reads those).
+/// version 5 (or 3) file ("'...' holds a time-extended run (format version 5): it answers at a
+/// time, so give one (lcrun query ... --t T)"; runtime/time/time_store.h reads those).
 StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
                                 RecoveryStore* out);
 

@@ -64,8 +64,8 @@ StageResult decodeLattice(ByteReader* r, const std::string& what, FileHeader* ou
   const auto n_d_all = static_cast<int64_t>(r->get<uint32_t>());
   const auto dims = r->get<uint32_t>();
   out->origin = r->get<double>();
-  if (!r->ok() || (per_axis ? n_d_all != 0 : n_d_all <= 0 || n_d_all > 0x7fffffff) ||
-      dims == 0 || dims > 126) {
+  if (!r->ok() || (per_axis ? n_d_all != 0 : n_d_all <= 0 || n_d_all > 0x7fffffff) || dims == 0 ||
+      dims > 126) {
     return fail(what + " is corrupted: bad lattice header");
   }
   std::vector<LatticeAxis> axes(dims);

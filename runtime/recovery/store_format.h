@@ -26,11 +26,13 @@ inline constexpr uint32_t kTimeExtendedVersion = 5;  ///< runtime/time/time_stor
 /// axis (32-byte axis records). Read, never written by lcrun (beginFile writes them for tests).
 inline constexpr uint32_t kTimeFreeVersionOneNd = 2;
 inline constexpr uint32_t kTimeExtendedVersionOneNd = 3;
-inline bool isTimeFreeVersion(uint32_t v) { return v == kTimeFreeVersion || v == kTimeFreeVersionOneNd; }
+inline bool isTimeFreeVersion(uint32_t v) {
+  return v == kTimeFreeVersion || v == kTimeFreeVersionOneNd;
+}
 inline bool isTimeExtendedVersion(uint32_t v) {
   return v == kTimeExtendedVersion || v == kTimeExtendedVersionOneNd;
 }
-inline constexpr std::size_t kPreambleBytes = 24;    ///< magic, version, reserved, file size
+inline constexpr std::size_t kPreambleBytes = 24;  ///< magic, version, reserved, file size
 /// The per-axis flags word of the lattice header (written 0 and ignored before continuous
 /// joints): bit 0 marks a wrapping axis, a continuous joint whose first and last cells are face
 /// neighbours (docs/semantics.md 3). Other bits are refused.

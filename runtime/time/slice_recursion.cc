@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "runtime/exec/parallel_chunks.h"
 #include "ir/units.h"
+#include "runtime/exec/parallel_chunks.h"
 
 namespace lc::runtime {
 
@@ -53,8 +53,7 @@ bool sliceRecursion(const Lattice& lattice, int n_t, std::span<const uint8_t> re
               const int16_t l = out->last[above + s];
               const uint32_t ch = changes_above[s] + (code != kHopStay ? 1u : 0u);
               // Strictly better only: the first in code order wins among equals.
-              if (best_hop == kHopEnd || l > best_last ||
-                  (l == best_last && ch < best_changes)) {
+              if (best_hop == kHopEnd || l > best_last || (l == best_last && ch < best_changes)) {
                 best_last = l;
                 best_hop = code;
                 best_changes = ch;

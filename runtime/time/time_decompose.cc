@@ -33,7 +33,7 @@ Formula singleLiteral(const Formula::Node& lit) {
 /// Per-literal plan of a formula, shared read-only by the threads.
 struct Plan {
   const Formula& formula;
-  std::vector<int> slot;          ///< per formula node: index into literals, -1 if not one
+  std::vector<int> slot;           ///< per formula node: index into literals, -1 if not one
   std::vector<uint32_t> literals;  ///< literal node indices
   std::vector<Formula> single;     ///< per literal
   std::vector<int> progress_slot;  ///< per literal: index of its bounder, -1 unless progress
@@ -95,8 +95,8 @@ class CellClassifier {
       // as those answers need (UtilBounder::boundMax).
       const double slope = plan.formula.nodes[plan.literals[l]].slope;
       for (int k = 0; k < shape.n_t; ++k) offsets_[l].push_back(slope * shape.tHi(k));
-      bounders_.push_back(std::make_unique<UtilBounder>(
-          spec.tape, plan.formula.nodes[plan.literals[l]].output, u));
+      bounders_.push_back(
+          std::make_unique<UtilBounder>(spec.tape, plan.formula.nodes[plan.literals[l]].output, u));
     }
   }
 
@@ -141,7 +141,8 @@ class CellClassifier {
     const int l = plan_.slot[i];
     const Formula::Node& lit = plan_.formula.nodes[i];
     switch (lit.time) {
-      case TimeUse::kNone: return fixed_[l];
+      case TimeUse::kNone:
+        return fixed_[l];
       case TimeUse::kProgress: {
         // Increasing in t: it holds on the slice iff it holds at t_hi (docs/semantics.md 9).
         const double a_t = lit.slope * t_hi_;
@@ -203,9 +204,12 @@ class CellClassifier {
   CellStatus node(uint32_t i) {
     const Formula::Node& n = plan_.formula.nodes[i];
     switch (n.kind) {
-      case Kind::kTrue: return CellStatus::kInside;
-      case Kind::kFalse: return CellStatus::kOutside;
-      case Kind::kLiteral: return literal(i);
+      case Kind::kTrue:
+        return CellStatus::kInside;
+      case Kind::kFalse:
+        return CellStatus::kOutside;
+      case Kind::kLiteral:
+        return literal(i);
       case Kind::kAnd: {
         bool all_inside = true;
         for (uint32_t c : n.children) {
@@ -240,7 +244,7 @@ class CellClassifier {
   int n_t_;
   std::vector<std::vector<uint32_t>> range_stamp_;  ///< per varying literal, per tree node
   std::vector<std::vector<uint8_t>> range_proved_;
-  uint32_t generation_ = 0;                         ///< q-cells begun (0: none)
+  uint32_t generation_ = 0;  ///< q-cells begun (0: none)
   int k_ = 0;
   double t_lo_ = 0, t_hi_ = 0;
   ThreadTally* tally_ = nullptr;
@@ -252,7 +256,8 @@ ChunkBytes encodeChunk(const TimeTable& shape, const std::vector<CellStatus>& st
                        const ThreadTally& t, uint64_t begin, uint64_t end) {
   ByteWriter w;
   for (int k = 0; k < shape.n_t; ++k) {
-    w.putBytes(status.data() + shape.id(static_cast<CellId>(begin), k), (end - begin) * sizeof(CellStatus));
+    w.putBytes(status.data() + shape.id(static_cast<CellId>(begin), k),
+               (end - begin) * sizeof(CellStatus));
   }
   for (uint64_t v : {t.verdicts.inside, t.verdicts.outside, t.verdicts.unknown, t.literal,
                      t.varying, t.whole, t.range}) {
@@ -273,8 +278,8 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
     }
     std::memcpy(status->data() + shape.id(static_cast<CellId>(begin), k), v.data(), v.size());
   }
-  for (uint64_t* v : {&t->verdicts.inside, &t->verdicts.outside, &t->verdicts.unknown,
-                      &t->literal, &t->varying, &t->whole, &t->range}) {
+  for (uint64_t* v : {&t->verdicts.inside, &t->verdicts.outside, &t->verdicts.unknown, &t->literal,
+                      &t->varying, &t->whole, &t->range}) {
     *v = r.get<uint64_t>();
   }
   t->verdicts.containment_gap = r.get<double>();
@@ -285,8 +290,8 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
 /// get kOutside. Tallies are kept per chunk of q-cells (merged in chunk order by the caller).
 StageResult classifyAll(const CompiledSpec& spec, const Formula& formula, const TimeTable& shape,
                         const std::vector<CellStatus>* mask, const DecomposeOptions& options,
-                        const RunControl& control, const char* stage,
-                        std::vector<CellStatus>* out, std::vector<ThreadTally>* tallies) {
+                        const RunControl& control, const char* stage, std::vector<CellStatus>* out,
+                        std::vector<ThreadTally>* tallies) {
   const Plan plan(formula);
   // The other ranks stop after this pass (src/pipeline/job.h): its results go to the root only.
   const PassShape pass{stage, shape.qCells(), kChunkQCells, /*to_every_rank=*/false};
@@ -339,9 +344,9 @@ StageResult stoppedOr(const StageResult& r) {
 uint64_t spaceTimeCells(const CompiledSpec& spec, bool* overflow) {
   const DecomposeEstimate e = estimateDecomposition(spec, 1);
   uint64_t cells = 0;
-  *overflow = e.cells_overflow ||
-              __builtin_mul_overflow(e.cells, static_cast<uint64_t>(std::max(spec.time.n_t, 0)),
-                                     &cells);
+  *overflow =
+      e.cells_overflow ||
+      __builtin_mul_overflow(e.cells, static_cast<uint64_t>(std::max(spec.time.n_t, 0)), &cells);
   return *overflow ? UINT64_MAX : cells;
 }
 
@@ -378,9 +383,10 @@ StageResult checkTimeBudget(const CompiledSpec& spec, uint64_t max_memory_bytes,
     return {StageStatus::kOutOfMemoryBudget,
             "the time-extended run at " + grid + " needs about " + formatBytes(total) + " (" +
                 std::to_string(e.cells) + " q-cells x " + std::to_string(spec.time.n_t) +
-                " slices = " + std::to_string(cells) + " space-time cells), over the memory "
-                "budget of " + formatBytes(max_memory_bytes) +
-                "; lower n_d or n_t or raise --max-memory"};
+                " slices = " + std::to_string(cells) +
+                " space-time cells), over the memory "
+                "budget of " +
+                formatBytes(max_memory_bytes) + "; lower n_d or n_t or raise --max-memory"};
   }
   return {};
 }
@@ -404,8 +410,8 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
   table.n_t = spec.time.n_t;
   table.horizon = spec.horizon;
   std::vector<ThreadTally> tallies;
-  if (StageResult r = classifyAll(spec, spec.task, table, nullptr, options, control,
-                                  "decompose", &table.status, &tallies);
+  if (StageResult r = classifyAll(spec, spec.task, table, nullptr, options, control, "decompose",
+                                  &table.status, &tallies);
       !r.ok()) {
     return stoppedOr(r);
   }

@@ -2,13 +2,12 @@
 
 #include <algorithm>
 
-#include "runtime/eval/tape_eval.h"
 #include "ir/units.h"
+#include "runtime/eval/tape_eval.h"
 
 namespace lc::runtime {
 
 namespace {
-
 
 /// One slice of the dynamic programme: its cells (ascending) with their best continuation's
 /// sorted perf values (len each), cell changes and first move.
@@ -61,8 +60,8 @@ StageResult computeTimePerf(const CompiledSpec& spec, const TimeTable& table,
     if (!std::isfinite(out[0])) {
       return {StageStatus::kError,
               spec.perf.where + ": perf is not a finite number at space-time cell " +
-                  std::to_string(s) + " (Lw = " + std::to_string(lw) + ", util = " +
-                  std::to_string(u) + ", slice " + std::to_string(k) + ")"};
+                  std::to_string(s) + " (Lw = " + std::to_string(lw) +
+                  ", util = " + std::to_string(u) + ", slice " + std::to_string(k) + ")"};
     }
     perf->custom[s] = out[0];
   }
@@ -74,9 +73,7 @@ std::vector<StId> bestTimePath(const TimeTable& table, const SliceRecursion& U,
   const Lattice& lat = table.lattice;
   const int K = U.last[table.id(start, 0)];
   if (K < 0) return {};
-  auto usable = [&](CellId c, int k) {
-    return table.inside(c, k) && U.last[table.id(c, k)] >= K;
-  };
+  auto usable = [&](CellId c, int k) { return table.inside(c, k) && U.last[table.id(c, k)] >= K; };
   // Forward: the cells reachable from the start at each slice (that can still reach K). Each
   // cell is taken once per slice (stamped), and every layer keeps exactly its cells: all layers
   // live until the path is read, so neither duplicates nor growth slack may stay in them.
@@ -178,9 +175,8 @@ void describe(const CompiledSpec& spec, const TimeTable& table, const TimeRecove
     x.push_back(std::isnan(step->t) ? step->t_lo : step->t);
     std::vector<double> out(spec.tape.outputs.size());
     tape_eval.eval(x, out);
-    step->position = std::array<double, 3>{out[*spec.position_output],
-                                           out[*spec.position_output + 1],
-                                           out[*spec.position_output + 2]};
+    step->position = std::array<double, 3>{
+        out[*spec.position_output], out[*spec.position_output + 1], out[*spec.position_output + 2]};
   }
 }
 
@@ -208,8 +204,9 @@ void jiBaseline(const CompiledSpec& spec, const TimeTable& table, const TimeReco
     r->ji_target = r->ft.back().centre;
     r->ji_target_source = "ft_end";
   } else {
-    r->ji_message = "no JI baseline: there is no FT path whose end it would share and the spec "
-                    "gives no 'baseline joint_interpolated to [..]'";
+    r->ji_message =
+        "no JI baseline: there is no FT path whose end it would share and the spec "
+        "gives no 'baseline joint_interpolated to [..]'";
     return;
   }
   r->has_ji = true;

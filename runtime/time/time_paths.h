@@ -21,11 +21,11 @@
 #include <vector>
 
 #include "ir/compiled_spec.h"
+#include "ir/units.h"
 #include "runtime/exec/run_control.h"
 #include "runtime/paths/snap.h"
 #include "runtime/time/time_recovery.h"
 #include "runtime/time/time_table.h"
-#include "ir/units.h"
 
 namespace lc::runtime {
 
@@ -33,7 +33,7 @@ struct TimeStep {
   CellId cell = kNoCell;
   int k = 0;
   double t_lo = 0, t_hi = 0;
-  double t = kNaN;              ///< JI: the sample's time
+  double t = kNaN;             ///< JI: the sample's time
   std::vector<double> q;       ///< FT: the cell centre (step 0: the motion start); JI: sample
   std::vector<double> centre;  ///< radians (empty when cell is kNoCell)
   bool in_cell = true;         ///< JI: the sample lies in `cell` (false: the nearest inside)
@@ -47,7 +47,8 @@ struct TimeStep {
 /// recovery's L_w slice when asked (nothing stored: 8 bytes per space-time cell saved); a
 /// spec's own perf is computed once per inside cell and stored.
 struct TimePerf {
-  std::vector<double> custom;  ///< the spec's perf per space-time cell (NaN unless inside); empty: L_w
+  std::vector<double>
+      custom;  ///< the spec's perf per space-time cell (NaN unless inside); empty: L_w
   /// perf at s (NaN unless s is inside).
   double at(const TimeTable& table, const TimeRecoveryResult& rec, StId s) const {
     if (!custom.empty()) return custom[s];
@@ -62,12 +63,12 @@ struct TimePathsResult {
   std::vector<double> motion_start;  ///< radians: the start clamped to its cell's box
   bool has_ft = false;
   std::string ft_message;
-  int ft_last_slice = -1;            ///< K
+  int ft_last_slice = -1;  ///< K
   std::vector<TimeStep> ft, ji;
   bool has_ji = false;
   std::string ji_message;
-  std::vector<double> ji_target;     ///< radians
-  std::string ji_target_source;      ///< "spec" (baseline ... to [..]) or "ft_end"
+  std::vector<double> ji_target;  ///< radians
+  std::string ji_target_source;   ///< "spec" (baseline ... to [..]) or "ft_end"
   int ji_violations = 0, ji_snapped = 0;
   double ft_mean_Lw = kNaN, ji_mean_Lw = kNaN;  ///< violations count 0
   std::vector<std::string> warnings;

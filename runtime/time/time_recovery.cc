@@ -18,7 +18,8 @@ StageResult stoppedResult(const RunControl& control) {
   const bool cancelled = control.cancel && control.cancel->load();
   return {cancelled ? StageStatus::kCancelled : StageStatus::kTimeLimit,
           std::string("time-extended recovery") +
-              (cancelled ? " interrupted" : " stopped by the time limit") + "; nothing was written"};
+              (cancelled ? " interrupted" : " stopped by the time limit") +
+              "; nothing was written"};
 }
 
 }  // namespace
@@ -57,8 +58,8 @@ StageResult computeTimeRecovery(const CompiledSpec& spec, const TimeTable& table
       }
     } else {
       std::vector<uint8_t> region;
-      if (StageResult r = classifyFaultRegion(spec, fault.constraint, table, options, control,
-                                              &region);
+      if (StageResult r =
+              classifyFaultRegion(spec, fault.constraint, table, options, control, &region);
           !r.ok()) {
         return r;
       }
@@ -90,8 +91,7 @@ StageResult computeTimeRecovery(const CompiledSpec& spec, const TimeTable& table
   return {};
 }
 
-std::vector<StId> followHops(const TimeTable& table, const SliceRecursion& rec, CellId c,
-                             int k) {
+std::vector<StId> followHops(const TimeTable& table, const SliceRecursion& rec, CellId c, int k) {
   std::vector<StId> out;
   StId s = table.id(c, k);
   for (;;) {

@@ -20,9 +20,9 @@
 namespace lc::runtime {
 
 struct TimeFault {
-  SliceRecursion rec;           ///< last slice (L = (last+1)*tau; -1: L = 0) and next hops
-  uint64_t violated = 0;        ///< inside cells outside FCT|w (static faults)
-  uint64_t violated_slice0 = 0; ///< of which at slice 0
+  SliceRecursion rec;            ///< last slice (L = (last+1)*tau; -1: L = 0) and next hops
+  uint64_t violated = 0;         ///< inside cells outside FCT|w (static faults)
+  uint64_t violated_slice0 = 0;  ///< of which at slice 0
 };
 
 struct TimeRecoveryResult {
@@ -34,9 +34,7 @@ struct TimeRecoveryResult {
 };
 
 /// Value of a last-slice entry: (last + 1) * tau, capped at T (0 for -1).
-inline double sliceEnd(const TimeTable& t, int16_t last) {
-  return last < 0 ? 0.0 : t.tHi(last);
-}
+inline double sliceEnd(const TimeTable& t, int16_t last) { return last < 0 ? 0.0 : t.tHi(last); }
 
 /// Movable-joint mask of a fault (all joints for a static fault).
 uint64_t movableJoints(const FaultSpec& fault, int dims);

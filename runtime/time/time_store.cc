@@ -152,8 +152,8 @@ StageResult decodeTimeRecoveryStore(std::string_view bytes, const std::string& n
   ByteReader r({}, 0);
   if (StageResult e = store::openFile(bytes, name, &header, &r); !e.ok()) return e;
   if (!store::isTimeExtendedVersion(header.version)) {
-    return fail(what + " holds a time-free run (format version " +
-                std::to_string(header.version) + "): it has no time axis, query it without --t");
+    return fail(what + " holds a time-free run (format version " + std::to_string(header.version) +
+                "): it has no time axis, query it without --t");
   }
   *out = TimeRecoveryStore{};
   out->spec_hash = header.spec_hash;

@@ -36,10 +36,10 @@ inline constexpr uint8_t kTimeCodeNotInside = 0xFF;
 struct TimeStoredRecursion {
   std::string name;  ///< the fault's name ("" for U)
   FaultSpec::Kind kind = FaultSpec::Kind::kFrozen;
-  std::vector<int> frozen;     ///< 0-based task joints (kFrozen)
-  uint64_t violated = 0;       ///< cells with kTimeCodeViolated
-  std::vector<uint8_t> code;   ///< per space-time cell
-  std::vector<int16_t> last;   ///< per space-time cell: last slice reached, -1 (L = 0 / n/a)
+  std::vector<int> frozen;    ///< 0-based task joints (kFrozen)
+  uint64_t violated = 0;      ///< cells with kTimeCodeViolated
+  std::vector<uint8_t> code;  ///< per space-time cell
+  std::vector<int16_t> last;  ///< per space-time cell: last slice reached, -1 (L = 0 / n/a)
 };
 
 /// A recovery motion from one space-time cell (docs/semantics.md 9).
@@ -91,8 +91,8 @@ std::string encodeTimeRecoveryStore(const CompiledSpec& spec, const TimeTable& t
 uint64_t timeRecoveryStoreBytes(const CompiledSpec& spec, const TimeTable& table);
 
 /// Parses and validates; messages name the file as decodeRecoveryStore's do. A sound version 4
-/// (or 2) file is refused: "'F' holds a time-free run (format version 4): it has no time axis, query
-/// it without --t".
+/// (or 2) file is refused: "'F' holds a time-free run (format version 4): it has no time axis,
+/// query it without --t".
 StageResult decodeTimeRecoveryStore(std::string_view bytes, const std::string& name,
                                     TimeRecoveryStore* out);
 

@@ -32,9 +32,7 @@ struct Args {
 };
 
 /// Evaluates op on args; powi takes its exponent from n, every other op ignores n.
-double eval(Op op, const Args& x) {
-  return applyOp(op, x.a, x.b, x.c, static_cast<uint32_t>(x.n));
-}
+double eval(Op op, const Args& x) { return applyOp(op, x.a, x.b, x.c, static_cast<uint32_t>(x.n)); }
 
 /// Every combination of sampled values for the op's operands (the exponent too for powi).
 std::vector<Args> samples(Op op, const std::vector<double>& values) {
@@ -74,10 +72,18 @@ TEST(OpTable, OneRowPerOpWithWellFormedFacts) {
     EXPECT_GE(info.arity, 0);
     EXPECT_LE(info.arity, 3);
     EXPECT_EQ(info.absorbs >> info.arity, 0) << info.name << " absorbs at an operand it lacks";
-    if (info.immediate_b) { EXPECT_EQ(info.arity, 1) << info.name; }
-    if (info.commutative) { EXPECT_EQ(info.arity, 2) << info.name; }
-    if (info.conditional) { EXPECT_GE(info.arity, 2) << info.name; }
-    if (info.conditional) { EXPECT_EQ(info.smoothness, Smoothness::kJumps) << info.name; }
+    if (info.immediate_b) {
+      EXPECT_EQ(info.arity, 1) << info.name;
+    }
+    if (info.commutative) {
+      EXPECT_EQ(info.arity, 2) << info.name;
+    }
+    if (info.conditional) {
+      EXPECT_GE(info.arity, 2) << info.name;
+    }
+    if (info.conditional) {
+      EXPECT_EQ(info.smoothness, Smoothness::kJumps) << info.name;
+    }
   }
   EXPECT_STREQ(opName(Op::kAtan2), "atan2");
   EXPECT_EQ(operandCount(Op::kSelect), 3);
@@ -124,10 +130,14 @@ TEST(OpTable, CommutativeOpsGiveEqualResultsWithSwappedOperands) {
     for (const Args& x : samples(op, values)) {
       const Args swapped{x.b, x.a, x.c, x.n};
       const bool equal = sameValue(eval(op, x), eval(op, swapped));
-      if (info.commutative) { EXPECT_TRUE(equal) << show(op, x); }
+      if (info.commutative) {
+        EXPECT_TRUE(equal) << show(op, x);
+      }
       all_equal &= equal;
     }
-    if (!info.commutative) { EXPECT_FALSE(all_equal) << opName(op) << " commutes: say so"; }
+    if (!info.commutative) {
+      EXPECT_FALSE(all_equal) << opName(op) << " commutes: say so";
+    }
   }
 }
 
@@ -221,7 +231,9 @@ TEST(OpTable, SmoothnessMatchesDifferenceQuotients) {
         EXPECT_TRUE(kink) << opName(op) << " has no kink";
         EXPECT_FALSE(jump) << opName(op) << " jumps";
         break;
-      case Smoothness::kJumps: EXPECT_TRUE(jump) << opName(op) << " never jumps"; break;
+      case Smoothness::kJumps:
+        EXPECT_TRUE(jump) << opName(op) << " never jumps";
+        break;
     }
   }
 }

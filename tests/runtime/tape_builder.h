@@ -12,7 +12,8 @@ class TapeBuilder {
  public:
   explicit TapeBuilder(uint32_t n_vars) {
     tape_.n_vars = n_vars;
-    for (uint32_t i = 0; i < n_vars; ++i) tape_.var_names.push_back("q[" + std::to_string(i + 1) + "]");
+    for (uint32_t i = 0; i < n_vars; ++i)
+      tape_.var_names.push_back("q[" + std::to_string(i + 1) + "]");
   }
   uint32_t var(uint32_t i) { return push({Op::kVar, 0, i, 0, 0}); }
   uint32_t constant(double v) {
@@ -20,7 +21,9 @@ class TapeBuilder {
     return push({Op::kConst, 0, static_cast<uint32_t>(tape_.constants.size() - 1), 0, 0});
   }
   uint32_t op(Op op, uint32_t a, uint32_t b = 0, uint32_t c = 0) { return push({op, 0, a, b, c}); }
-  uint32_t powi(uint32_t a, int n) { return push({Op::kPowInt, 0, a, static_cast<uint32_t>(n), 0}); }
+  uint32_t powi(uint32_t a, int n) {
+    return push({Op::kPowInt, 0, a, static_cast<uint32_t>(n), 0});
+  }
   void output(uint32_t slot, std::string name) {
     tape_.outputs.push_back(slot);
     tape_.output_names.push_back(std::move(name));

@@ -9,9 +9,9 @@
 #include <limits>
 #include <vector>
 
-#include "runtime/optim/box_optimizer.h"
-#include "runtime/eval/formula_eval.h"
 #include "runtime/cells/lattice.h"
+#include "runtime/eval/formula_eval.h"
+#include "runtime/optim/box_optimizer.h"
 #include "tests/runtime/spec_fixtures.h"
 
 namespace lc::runtime {
@@ -170,8 +170,9 @@ TEST(Containment, InsideCellsHoldAtEverySample) {
       }
       EXPECT_GT(inside, 0);
       EXPECT_GT(outside, 0);
-      RecordProperty("n_d" + std::to_string(n_d) + (m == ContainmentMode::kFast ? "_fast" : "_cert"),
-                     std::to_string(inside) + " inside, " + std::to_string(outside) + " outside");
+      RecordProperty(
+          "n_d" + std::to_string(n_d) + (m == ContainmentMode::kFast ? "_fast" : "_cert"),
+          std::to_string(inside) + " inside, " + std::to_string(outside) + " outside");
     }
   }
 }

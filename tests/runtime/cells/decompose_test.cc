@@ -115,7 +115,8 @@ TEST(Decompose, UtilityBoundsBracketSamples) {
     double lo = INFINITY, hi = -INFINITY;
     for (int i = 0; i <= 20; ++i) {
       for (int k = 0; k <= 20; ++k) {
-        const double q[2] = {box[0].lo + box[0].width() * i / 20, box[1].lo + box[1].width() * k / 20};
+        const double q[2] = {box[0].lo + box[0].width() * i / 20,
+                             box[1].lo + box[1].width() * k / 20};
         double u = 0;
         value.eval(q, std::span<double>(&u, 1));
         lo = std::min(lo, u);
@@ -250,12 +251,12 @@ TEST(Decompose, StopRequestLeavesNothing) {
 CompiledSpec dipSpec() {
   testing::TapeBuilder b(2);
   const uint32_t q1 = b.var(0), q2 = b.var(1);
-  const uint32_t wave = b.op(Op::kMul, b.constant(0.2),
-                             b.op(Op::kMul, b.op(Op::kSin, q1), b.op(Op::kCos, q2)));
+  const uint32_t wave =
+      b.op(Op::kMul, b.constant(0.2), b.op(Op::kMul, b.op(Op::kSin, q1), b.op(Op::kCos, q2)));
   const uint32_t r2 = b.op(Op::kAdd, b.op(Op::kSqr, b.op(Op::kSub, q1, b.constant(0.3))),
                            b.op(Op::kSqr, b.op(Op::kSub, q2, b.constant(0.2))));
-  const uint32_t dip = b.op(Op::kMul, b.constant(0.3),
-                            b.op(Op::kExp, b.op(Op::kMul, b.constant(-20000), r2)));
+  const uint32_t dip =
+      b.op(Op::kMul, b.constant(0.3), b.op(Op::kExp, b.op(Op::kMul, b.constant(-20000), r2)));
   b.output(b.op(Op::kSub, b.op(Op::kAdd, b.constant(0.6), wave), dip), "util");
   b.output(b.op(Op::kSub, q1, b.constant(1.5)), "q1_low");
   b.output(b.op(Op::kSub, q2, b.constant(1.5)), "q2_low");

@@ -31,10 +31,12 @@ std::vector<NamedTape> kinkyTapes() {
   {  // an `or` task's utility: the max of its disjuncts' (two distance-like terms)
     TapeBuilder b(2);
     const uint32_t q1 = b.var(0), q2 = b.var(1);
-    const uint32_t d1 = b.op(Op::kSqrt, b.op(Op::kAdd, b.op(Op::kSqr, b.op(Op::kSub, q1, b.constant(0.3))),
-                                             b.op(Op::kSqr, q2)));
+    const uint32_t d1 = b.op(
+        Op::kSqrt,
+        b.op(Op::kAdd, b.op(Op::kSqr, b.op(Op::kSub, q1, b.constant(0.3))), b.op(Op::kSqr, q2)));
     const uint32_t d2 = b.op(Op::kAbs, b.op(Op::kSub, b.op(Op::kSin, q1), b.op(Op::kCos, q2)));
-    b.output(b.op(Op::kMax, b.op(Op::kSub, b.constant(1), d1), b.op(Op::kSub, b.constant(0.8), d2)), "util");
+    b.output(b.op(Op::kMax, b.op(Op::kSub, b.constant(1), d1), b.op(Op::kSub, b.constant(0.8), d2)),
+             "util");
     out.push_back({"or_max", b.take()});
   }
   {  // min of max with abs: kinks along several curves
@@ -105,11 +107,13 @@ TEST(UtilBounds, SampledValuesLieWithinTheCertificate) {
       std::vector<std::vector<double>> points;
       for (int i = 0; i <= 24; ++i) {
         for (int k = 0; k <= 24; ++k) {
-          points.push_back({box[0].lo + box[0].width() * i / 24, box[1].lo + box[1].width() * k / 24});
+          points.push_back(
+              {box[0].lo + box[0].width() * i / 24, box[1].lo + box[1].width() * k / 24});
         }
       }
       for (int i = 0; i < 200; ++i) {
-        points.push_back({box[0].lo + box[0].width() * unit(rng), box[1].lo + box[1].width() * unit(rng)});
+        points.push_back(
+            {box[0].lo + box[0].width() * unit(rng), box[1].lo + box[1].width() * unit(rng)});
       }
       for (const std::vector<double>& q : points) {
         double v = 0;
@@ -174,7 +178,8 @@ TEST(UtilBounds, NoStateCarriedBetweenBoxes) {
   const uint32_t q1 = b.var(0), q2 = b.var(1);
   // sqrt(q1 - 0.2 * q2^2 + 0.1): undefined where q1 < 0.2 q2^2 - 0.1.
   const uint32_t r = b.op(Op::kSub, q1, b.op(Op::kMul, b.constant(0.2), b.op(Op::kSqr, q2)));
-  b.output(b.op(Op::kAdd, b.op(Op::kSqrt, b.op(Op::kAdd, r, b.constant(0.1))), b.op(Op::kSin, q2)), "util");
+  b.output(b.op(Op::kAdd, b.op(Op::kSqrt, b.op(Op::kAdd, r, b.constant(0.1))), b.op(Op::kSin, q2)),
+           "util");
   NamedTape domain{"sqrt_domain", b.take()};
   std::vector<NamedTape> tapes = kinkyTapes();
   tapes.push_back(std::move(domain));

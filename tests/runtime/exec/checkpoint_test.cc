@@ -123,8 +123,7 @@ TEST_F(CheckpointTest, AChunkOutOfRangeIsRefused) {
 
 TEST_F(CheckpointTest, IdentityMismatchNamesWhatDiffers) {
   open(false, {"lcrun 1", "spec a", "params a"});
-  for (const auto& [id, what] :
-       std::vector<std::pair<CheckpointIdentity, std::string>>{
+  for (const auto& [id, what] : std::vector<std::pair<CheckpointIdentity, std::string>>{
            {{"lcrun 2", "spec a", "params a"}, "another lcrun version"},
            {{"lcrun 1", "spec b", "params a"}, "another spec"},
            {{"lcrun 1", "spec a", "params b"}, "another set of params"}}) {

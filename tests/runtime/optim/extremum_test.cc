@@ -82,11 +82,11 @@ TEST(Extremum, RandomFunctionsAgainstADenseGrid) {
       SCOPED_TRACE("trial " + std::to_string(trial) + (s > 0 ? " max" : " min"));
       ASSERT_EQ(r.at.size(), 2u);
       EXPECT_TRUE(box[0].contains(r.at[0]) && box[1].contains(r.at[1]));
-      EXPECT_EQ(valueAt(tape, r.at), r.value);           // attained where it says
-      EXPECT_GE(s * r.value, grid_best - 1e-9);          // at least as good as the grid
-      EXPECT_GE(s * r.bound, s * r.value);               // the bound is beyond the value
-      EXPECT_GE(s * r.bound, grid_best);                 // and beyond every grid value
-      EXPECT_TRUE(r.certified);                          // 2 variables: within 1e-4
+      EXPECT_EQ(valueAt(tape, r.at), r.value);   // attained where it says
+      EXPECT_GE(s * r.value, grid_best - 1e-9);  // at least as good as the grid
+      EXPECT_GE(s * r.bound, s * r.value);       // the bound is beyond the value
+      EXPECT_GE(s * r.bound, grid_best);         // and beyond every grid value
+      EXPECT_TRUE(r.certified);                  // 2 variables: within 1e-4
       EXPECT_LE(s * (r.bound - r.value), 1e-4 * std::max(1.0, std::abs(r.value)) + 1e-12);
     }
   }
@@ -171,7 +171,8 @@ TEST(Extremum, LargeExpressionsGetFewerBoxes) {
   const ExtremumResult r =
       findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{-3, 3}, {-3, 3}}, o);
   ASSERT_TRUE(r.ok);
-  const std::size_t budget = static_cast<std::size_t>(o.max_work / static_cast<double>(tape.code.size()));
+  const std::size_t budget =
+      static_cast<std::size_t>(o.max_work / static_cast<double>(tape.code.size()));
   EXPECT_LT(budget, o.max_boxes);
   EXPECT_LE(r.boxes, budget + 1);
   EXPECT_GE(r.boxes, budget - 1);
@@ -181,8 +182,8 @@ TEST(Extremum, LargeExpressionsGetFewerBoxes) {
 TEST(Extremum, BadBoxIsRefused) {
   const Tape tape = wavy(1, 1, 1, 0, 0);
   EXPECT_FALSE(findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, 1}}).ok);
-  EXPECT_FALSE(findExtremum(tape, 0, Sense::kMaximise,
-                            std::vector<Interval>{{0, INFINITY}, {0, 1}}).ok);
+  EXPECT_FALSE(
+      findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, INFINITY}, {0, 1}}).ok);
 }
 
 }  // namespace

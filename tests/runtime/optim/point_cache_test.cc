@@ -31,7 +31,9 @@ TEST(PointCache, EveryHitIsTheValueStoredForThatPoint) {
   PointCache cache(5, 32);
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> k(0, 3);
-  auto f = [](const std::vector<double>& x) { return x[0] + 10 * x[1] + 100 * x[2] + 1e3 * x[3] + 1e4 * x[4]; };
+  auto f = [](const std::vector<double>& x) {
+    return x[0] + 10 * x[1] + 100 * x[2] + 1e3 * x[3] + 1e4 * x[4];
+  };
   int hits = 0;
   for (int i = 0; i < 20000; ++i) {
     std::vector<double> x(5);

@@ -64,8 +64,8 @@ Problem makeProblem() {
     t.lattice.box(c, box);
     for (int i = 0; i <= 40; ++i) {
       for (int k = 0; k <= 40; ++k) {
-        const double u = discUtil(box[0].lo + box[0].width() * i / 40,
-                                  box[1].lo + box[1].width() * k / 40);
+        const double u =
+            discUtil(box[0].lo + box[0].width() * i / 40, box[1].lo + box[1].width() * k / 40);
         t.util_lo[c] = std::min(t.util_lo[c], u);
         t.util_hi[c] = std::max(t.util_hi[c], u);
       }
@@ -303,8 +303,9 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   EXPECT_EQ(recovery.worst_fault, p.recovery.worst_fault);
   // perf is made again from the search's index: the values computePerf gives.
   std::vector<double> perf;
-  ASSERT_TRUE(computePerf(p.spec.perf, p.spec.horizon, p.spec.goal_tol, p.cells, p.recovery.Lw,
-                          &perf).ok());
+  ASSERT_TRUE(
+      computePerf(p.spec.perf, p.spec.horizon, p.spec.goal_tol, p.cells, p.recovery.Lw, &perf)
+          .ok());
   ASSERT_EQ(kept.perf.size(), perf.size());
   for (std::size_t c = 0; c < perf.size(); ++c) {
     ASSERT_TRUE(kept.perf[c] == perf[c] || (std::isnan(kept.perf[c]) && std::isnan(perf[c])));
@@ -320,7 +321,8 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   ASSERT_FALSE(kept.ft.empty());
   ASSERT_EQ(released.ft.size(), kept.ft.size());
   ASSERT_EQ(released.ji.size(), kept.ji.size());
-  for (const auto& [got, want] : {std::pair(&released.ft, &kept.ft), std::pair(&released.ji, &kept.ji)}) {
+  for (const auto& [got, want] :
+       {std::pair(&released.ft, &kept.ft), std::pair(&released.ji, &kept.ji)}) {
     for (std::size_t i = 0; i < want->size(); ++i) {
       EXPECT_EQ((*got)[i].cell, (*want)[i].cell);
       EXPECT_EQ((*got)[i].Lw, (*want)[i].Lw);
@@ -338,8 +340,8 @@ TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {
   EXPECT_EQ(failed_recovery.Lw, p.recovery.Lw);
   EXPECT_EQ(failed_recovery.worst_fault, p.recovery.worst_fault);
   // With the order kept, it lists every reached vertex once, best first.
-  const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice),
-                                               4, nullptr, 1e-6, TreeParts{});
+  const SortedMinTree full = sortedMinDijkstra(kept.perf, latticeNeighbours(p.cells.lattice), 4,
+                                               nullptr, 1e-6, TreeParts{});
   EXPECT_EQ(full.order.size(), kept.tree.reached);
   EXPECT_EQ(full.parent, kept.tree.parent);
   const PerfIndex index = indexPerf(kept.perf);

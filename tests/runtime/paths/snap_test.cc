@@ -17,7 +17,8 @@ constexpr double kDeg = M_PI / 180.0;
 /// 2 joints, limits [-90, 90] deg, n_d = 8 (45 deg cells): a 4 x 4 lattice.
 CellTable table2d() {
   CellTable t;
-  std::vector<JointSpec> joints = {{"a", 0, -90 * kDeg, 90 * kDeg}, {"b", 1, -90 * kDeg, 90 * kDeg}};
+  std::vector<JointSpec> joints = {{"a", 0, -90 * kDeg, 90 * kDeg},
+                                   {"b", 1, -90 * kDeg, 90 * kDeg}};
   t.lattice = Lattice(joints, 8, -M_PI);
   const CellId n = t.lattice.cellCount();
   t.status.assign(n, CellStatus::kInside);

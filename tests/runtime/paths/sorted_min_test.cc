@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "runtime/paths/ft_dijkstra.h"
 #include "runtime/cells/lattice.h"
+#include "runtime/paths/ft_dijkstra.h"
 
 namespace lc::runtime {
 namespace {
@@ -286,9 +286,9 @@ TEST(SortedMinDijkstra, NamedEndMatchesExhaustiveEnumerationOnRandomGraphs) {
       continue;
     }
     const uint32_t e[] = {end};
-    expectNamedEndMatchesEnumeration(
-        g, end, sortedMinDijkstraFrom(g.perf, nb, static_cast<int>(n), e),
-        "trial " + std::to_string(trial));
+    expectNamedEndMatchesEnumeration(g, end,
+                                     sortedMinDijkstraFrom(g.perf, nb, static_cast<int>(n), e),
+                                     "trial " + std::to_string(trial));
   }
 }
 
@@ -315,9 +315,9 @@ TEST(SortedMinDijkstra, NamedEndMatchesEnumerationOnASmallPlanarGrid) {
     for (uint32_t end = 0; end < lat.cellCount(); ++end) {
       if (std::isnan(g.perf[end])) continue;
       const uint32_t e[] = {end};
-      expectNamedEndMatchesEnumeration(g, end, sortedMinDijkstraFrom(g.perf, nb, 4, e),
-                                       "trial " + std::to_string(trial) + " end " +
-                                           std::to_string(end));
+      expectNamedEndMatchesEnumeration(
+          g, end, sortedMinDijkstraFrom(g.perf, nb, 4, e),
+          "trial " + std::to_string(trial) + " end " + std::to_string(end));
     }
   }
 }
@@ -338,7 +338,8 @@ TEST(SortedMinDijkstra, PrefersASaferDetourOverAShortRiskyPath) {
 
 TEST(SortedMinDijkstra, NoVerticesGivesNaNMaximum) {
   const std::vector<double> perf(3, std::numeric_limits<double>::quiet_NaN());
-  const SortedMinTree tree = sortedMinDijkstra(perf, [](uint32_t, uint32_t*) { return 0; }, 1);
+  const SortedMinTree tree = sortedMinDijkstra(
+      perf, [](uint32_t, uint32_t*) { return 0; }, 1);
   EXPECT_TRUE(std::isnan(tree.max_perf));
   EXPECT_TRUE(tree.v0.empty());
   EXPECT_TRUE(pathToV0(tree, 0).empty());

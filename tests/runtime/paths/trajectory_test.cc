@@ -67,8 +67,7 @@ void expectSound(const Lattice& lat, const std::vector<CellId>& walk,
   EXPECT_DOUBLE_EQ(t.points.back().t, t.duration);
   for (std::size_t j = 0; j < end.size(); ++j) {
     if (std::find(held.begin(), held.end(), static_cast<int>(j)) != held.end()) continue;
-    EXPECT_NEAR(lat.nearestImage(static_cast<int>(j), t.points.back().q[j], end[j]), end[j],
-                1e-12);
+    EXPECT_NEAR(lat.nearestImage(static_cast<int>(j), t.points.back().q[j], end[j]), end[j], 1e-12);
   }
   const double period_ns = 1e9 / t.options.sample_rate;
   for (std::size_t i = 0; i < t.points.size(); ++i) {
@@ -83,7 +82,8 @@ void expectSound(const Lattice& lat, const std::vector<CellId>& walk,
     } else {
       EXPECT_EQ(t.waypoints[static_cast<std::size_t>(p.waypoint)], p.q);
     }
-    for (int j : held) EXPECT_EQ(p.q[static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
+    for (int j : held)
+      EXPECT_EQ(p.q[static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
     if (i == 0) continue;
     const TrajectoryPoint& a = t.points[i - 1];
     ASSERT_GT(p.t_ns, a.t_ns);
@@ -94,9 +94,10 @@ void expectSound(const Lattice& lat, const std::vector<CellId>& walk,
     }
   }
   // Every rate sample between 0 and the duration is there.
-  const int64_t samples =
-      std::count_if(t.points.begin(), t.points.end(), [](const TrajectoryPoint& p) { return p.waypoint < 0; });
-  const int64_t expected = static_cast<int64_t>(std::floor(t.duration * t.options.sample_rate + 1e-9));
+  const int64_t samples = std::count_if(t.points.begin(), t.points.end(),
+                                        [](const TrajectoryPoint& p) { return p.waypoint < 0; });
+  const int64_t expected =
+      static_cast<int64_t>(std::floor(t.duration * t.options.sample_rate + 1e-9));
   EXPECT_LE(samples, expected);
   EXPECT_GE(samples, expected - static_cast<int64_t>(t.waypoints.size()));
 }
@@ -155,7 +156,8 @@ TEST(Trajectory, AStartOnTheFaceCentreIsNotRepeated) {
   const std::vector<CellId> walk = {a, b};
   ASSERT_TRUE(buildTrajectory(lat, walk, face, cb, {}, {45 * kDeg, 10}, &t).ok());
   ASSERT_EQ(t.waypoints.size(), 2u);  // start (= the face point), end
-  for (std::size_t i = 1; i < t.points.size(); ++i) EXPECT_GT(t.points[i].t_ns, t.points[i - 1].t_ns);
+  for (std::size_t i = 1; i < t.points.size(); ++i)
+    EXPECT_GT(t.points[i].t_ns, t.points[i - 1].t_ns);
   EXPECT_EQ(t.segment_cell, std::vector<CellId>{b});
 }
 

@@ -95,8 +95,9 @@ TEST(RecoveryStore, RoundTripsEveryFault) {
 TEST(RecoveryStore, PathsFollowTheNextHops) {
   const Fixture f = makeFixture(4);
   RecoveryStore store;
-  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem",
-                                  &store).ok());
+  ASSERT_TRUE(
+      decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem", &store)
+          .ok());
   std::mt19937 rng(1);
   for (int k = 0; k < 200; ++k) {
     const CellId c = rng() % f.table.lattice.cellCount();
@@ -238,8 +239,9 @@ TEST(RecoveryStore, ReadsVersion2) {
 TEST(RecoveryStore, FaultNamesIgnoreSpaces) {
   const Fixture f = makeFixture(5);
   RecoveryStore store;
-  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem",
-                                  &store).ok());
+  ASSERT_TRUE(
+      decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "mem", &store)
+          .ok());
   EXPECT_EQ(store.faultIndex("frozen(1, 3)"), 1);
   EXPECT_EQ(store.faultIndex("frozen(2)"), 0);
   EXPECT_EQ(store.faultIndex("frozen(3)"), -1);
@@ -248,8 +250,8 @@ TEST(RecoveryStore, FaultNamesIgnoreSpaces) {
 TEST(RecoveryStore, IsCompact) {
   const Fixture f = makeFixture(6);
   const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
-  const double per_cell_fault = static_cast<double>(bytes.size()) /
-                                (f.table.lattice.cellCount() * f.spec.faults.size());
+  const double per_cell_fault =
+      static_cast<double>(bytes.size()) / (f.table.lattice.cellCount() * f.spec.faults.size());
   // One code byte per cell plus 16 bytes per target and the header; this table has many ties.
   EXPECT_LT(per_cell_fault, 5.0);
 }
@@ -277,7 +279,8 @@ TEST(RecoveryStore, RefusesCorruptedFiles) {
     std::string bad = bytes;
     bad[at] ^= 0x10;
     EXPECT_EQ(decodeRecoveryStore(bad, "f", &store).message,
-              "'f' checksum mismatch: the file is corrupted") << at;
+              "'f' checksum mismatch: the file is corrupted")
+        << at;
   }
   EXPECT_NE(decodeRecoveryStore(bytes + "xx", "f", &store).message.find("corrupted"),
             std::string::npos);
@@ -319,8 +322,9 @@ TEST(RecoveryStore, ValidatesContentBehindAGoodChecksum) {
 TEST(RecoveryStore, RefusesAnotherSpec) {
   const Fixture f = makeFixture(10);
   RecoveryStore store;
-  ASSERT_TRUE(decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "f",
-                                  &store).ok());
+  ASSERT_TRUE(
+      decodeRecoveryStore(encodeRecoveryStore(f.spec, f.table.lattice, f.result), "f", &store)
+          .ok());
   EXPECT_TRUE(checkStoreSpec(store, f.spec.hash, "f").ok());
   EXPECT_EQ(checkStoreSpec(store, 1, "out/r.lcrec").message,
             "'out/r.lcrec' was written for another spec (hash 0x1234abcd5678ef90, this spec has "

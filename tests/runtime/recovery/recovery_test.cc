@@ -149,13 +149,13 @@ TEST(Recovery, FrozenFaultsMatchBruteForceOnRandomGrids) {
   for (uint32_t seed = 1; seed <= 6; ++seed) {
     const CellTable t = randomTable({5, 4, 6, 3}, seed % 2 ? 0.7 : 0.55, seed);
     for (const std::vector<int>& frozen : frozen_sets) {
-      SCOPED_TRACE(::testing::Message() << "seed " << seed << " frozen[0] " << frozen[0]
-                                        << " size " << frozen.size());
+      SCOPED_TRACE(::testing::Message()
+                   << "seed " << seed << " frozen[0] " << frozen[0] << " size " << frozen.size());
       FaultRecovery rec;
       ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &rec).ok());
       expectMatchesBruteForce(t, insideOf(t), frozen, rec);
-      EXPECT_EQ(rec.applicable, static_cast<uint64_t>(std::count(
-                                    t.status.begin(), t.status.end(), CellStatus::kInside)));
+      EXPECT_EQ(rec.applicable, static_cast<uint64_t>(std::count(t.status.begin(), t.status.end(),
+                                                                 CellStatus::kInside)));
     }
   }
 }
@@ -169,8 +169,8 @@ TEST(Recovery, ContinuousJointsMatchBruteForceOnRandomGrids) {
     for (const std::vector<int>& continuous : continuous_sets) {
       const CellTable t = randomTable({4, 3, 5}, seed % 2 ? 0.75 : 0.6, seed, continuous);
       for (const std::vector<int>& frozen : frozen_sets) {
-        SCOPED_TRACE(::testing::Message() << "seed " << seed << " continuous[0] "
-                                          << continuous[0] << " frozen[0] " << frozen[0]);
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " continuous[0] " << continuous[0]
+                                          << " frozen[0] " << frozen[0]);
         FaultRecovery rec;
         ASSERT_TRUE(recoverFrozen(t, frozen, threads(2), &rec).ok());
         expectMatchesBruteForce(t, insideOf(t), frozen, rec);
@@ -213,8 +213,8 @@ TEST(Recovery, ContinuousBaseRecoversAcrossTheSeamByHand) {
   r.faults.resize(2);
   ASSERT_TRUE(recoverFrozen(t, std::vector<int>{1}, threads(2), &r.faults[0]).ok());
   ASSERT_TRUE(recoverFrozen(t, std::vector<int>{0}, threads(2), &r.faults[1]).ok());
-  EXPECT_EQ(r.faults[0].components, 4u);  // one chain per x2, through the seam
-  EXPECT_EQ(r.faults[1].components, 7u);  // one line per x1 off the wall
+  EXPECT_EQ(r.faults[0].components, 4u);                // one chain per x2, through the seam
+  EXPECT_EQ(r.faults[1].components, 7u);                // one line per x1 off the wall
   const int steps_to_7[8] = {1, 2, 3, -1, 3, 2, 1, 0};  // face steps along the ring to x1 = 7
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     t.lattice.coords(c, x);
@@ -254,7 +254,8 @@ TEST(Recovery, ResultsDoNotDependOnThreads) {
   EXPECT_EQ(one.components, many.components);
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     EXPECT_TRUE(one.L[c] == many.L[c] || (std::isnan(one.L[c]) && std::isnan(many.L[c])));
-    EXPECT_TRUE(one.L_lo[c] == many.L_lo[c] || (std::isnan(one.L_lo[c]) && std::isnan(many.L_lo[c])));
+    EXPECT_TRUE(one.L_lo[c] == many.L_lo[c] ||
+                (std::isnan(one.L_lo[c]) && std::isnan(many.L_lo[c])));
   }
 }
 
@@ -289,7 +290,9 @@ TEST(Recovery, KeepsOneCodeBytePerCellAndReadsItBack) {
       std::size_t seen = 0;
       longevities(t.lattice, f, [&](CellId c, double L, double L_lo) {
         ASSERT_EQ(c, seen++);
-        const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+        const auto same = [](double a, double b) {
+          return a == b || (std::isnan(a) && std::isnan(b));
+        };
         ASSERT_TRUE(same(L, full[w].L[c]) && same(L_lo, full[w].L_lo[c])) << w << " " << c;
         double l = 0, l_lo = 0;
         f.longevity(t.lattice, c, &l, &l_lo);
@@ -345,8 +348,11 @@ TEST(Recovery, Planar3RLongevitiesByHand) {
     const FaultRecovery back = expandFault(t.lattice, kept.faults.back());
     ASSERT_EQ(back.next, r.faults[j].next);
     for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
-      const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
-      ASSERT_TRUE(same(back.L[c], r.faults[j].L[c]) && same(back.L_lo[c], r.faults[j].L_lo[c])) << c;
+      const auto same = [](double a, double b) {
+        return a == b || (std::isnan(a) && std::isnan(b));
+      };
+      ASSERT_TRUE(same(back.L[c], r.faults[j].L[c]) && same(back.L_lo[c], r.faults[j].L_lo[c]))
+          << c;
     }
   }
   combineWorstCase(t.lattice, &kept);

@@ -1,6 +1,8 @@
 // The backward recursion over slices and the FT path's dynamic programme (docs/semantics.md 9)
 // against brute force: every time-monotone path of small random grids is enumerated.
 
+#include "runtime/time/slice_recursion.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 #include <vector>
 
-#include "runtime/time/slice_recursion.h"
 #include "runtime/time/time_paths.h"
 #include "runtime/time/time_recovery.h"
 
@@ -47,14 +48,14 @@ struct Walk {
   std::vector<StId> cells;
   int last = 0;
   int changes() const {
-    return static_cast<int>(std::count_if(codes.begin(), codes.end(),
-                                          [](int8_t c) { return c != kHopStay; }));
+    return static_cast<int>(
+        std::count_if(codes.begin(), codes.end(), [](int8_t c) { return c != kHopStay; }));
   }
 };
 
 /// Every maximal path from (c, k) (extended while a successor is in the region).
-void enumerate(const TimeTable& t, const std::vector<uint8_t>& region, uint64_t movable,
-               CellId c, int k, Walk* w, std::vector<Walk>* out) {
+void enumerate(const TimeTable& t, const std::vector<uint8_t>& region, uint64_t movable, CellId c,
+               int k, Walk* w, std::vector<Walk>* out) {
   w->cells.push_back(t.id(c, k));
   bool extended = false;
   if (k + 1 < t.n_t) {
@@ -189,7 +190,9 @@ TEST(SliceRecursion, FtPathIsTheBestSortedPerfPathByBruteForce) {
         }
       }
       ASSERT_NE(pick, nullptr);
-      EXPECT_EQ(bestTimePath(t, U, [&](StId s) { return perf[s]; }, start), pick->cells)
+      EXPECT_EQ(bestTimePath(
+                    t, U, [&](StId s) { return perf[s]; }, start),
+                pick->cells)
           << "trial " << trial;
       ++checked;
     }

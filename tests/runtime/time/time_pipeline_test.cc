@@ -87,10 +87,8 @@ TEST(TimeConsistency, PumaReachableMatchesTheTimeFreeRun) {
   expectConsistentWithTheTimeFreeRun("puma560_reachable.lc", 8, 4, 2000);
 }
 
-
 TEST(TimeSoundness, SampledPointsOfInsideCellsSatisfyTheTask) {
-  const lang::CompileResult r =
-      compileSpec("puma560_moving_obstacle.lc", {"n_d=6", "n_t=4"});
+  const lang::CompileResult r = compileSpec("puma560_moving_obstacle.lc", {"n_d=6", "n_t=4"});
   ASSERT_TRUE(r.ok());
   const CompiledSpec& spec = r.spec;
   RunControl control;
