@@ -64,14 +64,10 @@ int64_t segmentNs(std::span<const double> a, std::span<const double> b, double m
   return static_cast<int64_t>(std::ceil(maxStep(a, b) / max_speed * static_cast<double>(kNsPerS)));
 }
 
-}  // namespace
-
-StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cells,
-                            std::span<const double> start, std::span<const double> end,
-                            std::span<const int> held, const TrajectoryOptions& options,
-                            Trajectory* out) {
-  *out = Trajectory{};
-  out->options = options;
+/// The options, the path's length and the ends' dimensions and boxes.
+StageResult checkInputs(const Lattice& lattice, std::span<const CellId> cells,
+                        std::span<const double> start, std::span<const double> end,
+                        const TrajectoryOptions& options) {
   const int n = lattice.dims();
   if (!(options.max_speed > 0) || !std::isfinite(options.max_speed)) {
     return error("the joint speed bound must be a positive number of deg per second, got " +
@@ -91,15 +87,28 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
       boxDistanceCells(lattice, cells.back(), end, box) > kBoxSlack) {
     return error("the trajectory's start or end lies outside its first or last cell");
   }
-  // Waypoints with the cell of the segment that ends at each (none for the start).
-  std::vector<std::vector<double>> raw = {std::vector<double>(start.begin(), start.end())};
-  std::vector<CellId> raw_cell = {kNoCell};
+  return {};
+}
+
+/// Waypoints before deduplication: the start, the face point of each step, the end, with the
+/// cell of the segment that ends at each (none for the start).
+struct RawWaypoints {
+  std::vector<std::vector<double>> q;
+  std::vector<CellId> cell;
+};
+
+StageResult rawWaypoints(const Lattice& lattice, std::span<const CellId> cells,
+                         std::span<const double> start, std::span<const double> end,
+                         std::span<const int> held, RawWaypoints* raw) {
+  const int n = lattice.dims();
+  raw->q = {std::vector<double>(start.begin(), start.end())};
+  raw->cell = {kNoCell};
   auto add = [&](std::vector<double> p, CellId segment) {
     for (int j : held) p[static_cast<std::size_t>(j)] = start[static_cast<std::size_t>(j)];
-    const std::vector<double>& prev = raw.back();
+    const std::vector<double>& prev = raw->q.back();
     for (int j = 0; j < n; ++j) p[j] = lattice.nearestImage(j, p[j], prev[j]);
-    raw.push_back(std::move(p));
-    raw_cell.push_back(segment);
+    raw->q.push_back(std::move(p));
+    raw->cell.push_back(segment);
   };
   std::vector<double> face;
   for (std::size_t i = 0; i + 1 < cells.size(); ++i) {
@@ -115,43 +124,38 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
     add(face, cells[i]);
   }
   add(std::vector<double>(end.begin(), end.end()), cells.back());
+  return {};
+}
 
-  // Times in whole nanoseconds. A waypoint within kSamePoint of the one before is the same
-  // point (a start on a face centre, typed in degrees, differs from the lattice's plane by
-  // rounding): it is dropped, or, for the end, it replaces the one before (not the start).
+/// out's waypoints and segment cells from raw, and each waypoint's time in whole nanoseconds.
+/// A waypoint within kSamePoint of the one before is the same point (a start on a face centre,
+/// typed in degrees, differs from the lattice's plane by rounding): it is dropped, or, for the
+/// end, it replaces the one before (not the start).
+std::vector<int64_t> timeWaypoints(const RawWaypoints& raw, double max_speed, Trajectory* out) {
   std::vector<int64_t> ns = {0};
-  out->waypoints.push_back(raw.front());
-  for (std::size_t k = 1; k < raw.size(); ++k) {
-    CellId segment = raw_cell[k];
-    if (maxStep(out->waypoints.back(), raw[k]) <= kSamePoint) {
-      if (k + 1 != raw.size() || out->waypoints.size() == 1) continue;
+  out->waypoints.push_back(raw.q.front());
+  for (std::size_t k = 1; k < raw.q.size(); ++k) {
+    CellId segment = raw.cell[k];
+    if (maxStep(out->waypoints.back(), raw.q[k]) <= kSamePoint) {
+      if (k + 1 != raw.q.size() || out->waypoints.size() == 1) continue;
       // The end replaces the point before it, on whose segment's cell it lies (within kSamePoint).
       out->waypoints.pop_back();
       ns.pop_back();
       segment = out->segment_cell.back();
       out->segment_cell.pop_back();
     }
-    const int64_t d = segmentNs(out->waypoints.back(), raw[k], options.max_speed);
-    out->waypoints.push_back(raw[k]);
+    const int64_t d = segmentNs(out->waypoints.back(), raw.q[k], max_speed);
+    out->waypoints.push_back(raw.q[k]);
     out->segment_cell.push_back(segment);
     ns.push_back(ns.back() + std::max<int64_t>(d, 1));
   }
-  const int64_t total_ns = ns.back();
-  const double period_ns = static_cast<double>(kNsPerS) / options.sample_rate;
-  const double samples = std::floor(static_cast<double>(total_ns) / period_ns);
-  if (samples + static_cast<double>(ns.size()) > static_cast<double>(kMaxTrajectoryPoints)) {
-    return error("the trajectory would take " + number(static_cast<double>(total_ns) / kNsPerS) +
-                 " s at " + number(degrees(options.max_speed)) + " deg/s and hold about " +
-                 number(samples + static_cast<double>(ns.size())) + " points at " +
-                 number(options.sample_rate) + " Hz, more than " +
-                 std::to_string(kMaxTrajectoryPoints) +
-                 "; raise max_speed or lower the sample rate");
-  }
-  for (int64_t t : ns) out->waypoint_t.push_back(static_cast<double>(t) / kNsPerS);
-  out->duration = static_cast<double>(total_ns) / kNsPerS;
+  return ns;
+}
 
-  // Points: each waypoint, then the rate samples strictly inside the segment after it.
-  const CellId first_cell = out->segment_cell.empty() ? cells.front() : out->segment_cell[0];
+/// out's points: each waypoint (times ns), then the samples every period_ns strictly inside the
+/// segment after it.
+void samplePoints(CellId first_cell, const std::vector<int64_t>& ns, double period_ns,
+                  Trajectory* out) {
   int64_t k = 1;  // next sample index (sample 0 is the start itself)
   for (std::size_t w = 0; w < out->waypoints.size(); ++w) {
     out->points.push_back({ns[w], static_cast<double>(ns[w]) / kNsPerS, out->waypoints[w],
@@ -171,6 +175,37 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
           {t, static_cast<double>(t) / kNsPerS, std::move(q), out->segment_cell[w], -1});
     }
   }
+}
+
+}  // namespace
+
+StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cells,
+                            std::span<const double> start, std::span<const double> end,
+                            std::span<const int> held, const TrajectoryOptions& options,
+                            Trajectory* out) {
+  *out = Trajectory{};
+  out->options = options;
+  if (StageResult bad = checkInputs(lattice, cells, start, end, options); !bad.ok()) return bad;
+  RawWaypoints raw;
+  if (StageResult bad = rawWaypoints(lattice, cells, start, end, held, &raw); !bad.ok()) {
+    return bad;
+  }
+  const std::vector<int64_t> ns = timeWaypoints(raw, options.max_speed, out);
+  const int64_t total_ns = ns.back();
+  const double period_ns = static_cast<double>(kNsPerS) / options.sample_rate;
+  const double samples = std::floor(static_cast<double>(total_ns) / period_ns);
+  if (samples + static_cast<double>(ns.size()) > static_cast<double>(kMaxTrajectoryPoints)) {
+    return error("the trajectory would take " + number(static_cast<double>(total_ns) / kNsPerS) +
+                 " s at " + number(degrees(options.max_speed)) + " deg/s and hold about " +
+                 number(samples + static_cast<double>(ns.size())) + " points at " +
+                 number(options.sample_rate) + " Hz, more than " +
+                 std::to_string(kMaxTrajectoryPoints) +
+                 "; raise max_speed or lower the sample rate");
+  }
+  for (int64_t t : ns) out->waypoint_t.push_back(static_cast<double>(t) / kNsPerS);
+  out->duration = static_cast<double>(total_ns) / kNsPerS;
+  samplePoints(out->segment_cell.empty() ? cells.front() : out->segment_cell[0], ns, period_ns,
+               out);
   return {};
 }
 
