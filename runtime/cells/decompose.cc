@@ -283,19 +283,11 @@ DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads) {
   return e;
 }
 
-StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
-                      const RunControl& control, CellTable* out, DecomposeStats* stats) {
-  const auto t0 = Clock::now();
-  *out = CellTable();
-  *stats = DecomposeStats();
-  std::string invalid;
-  if (!options.IsValid(&invalid) || !utilOptions(options).IsValid(&invalid)) {
-    return {StageStatus::kError, "decomposition: " + invalid};
-  }
-  if (StageResult bad = checkGrid(spec); !bad.ok()) return bad;
-  stats->estimate = estimateDecomposition(spec, control.threads);
-  const DecomposeEstimate& e = stats->estimate;
-  const Lattice lattice(spec.joints, spec.grid);
+namespace {
+
+/// The lattice's cell count and the stage's memory against what cell ids and the budget allow.
+StageResult checkSize(const CompiledSpec& spec, const DecomposeOptions& options,
+                      const DecomposeEstimate& e, const Lattice& lattice) {
   const std::string n_d = spec.grid.ndText();
   if (e.cells_overflow || e.cells > kMaxCells) {
     return {StageStatus::kOutOfMemoryBudget,
@@ -313,34 +305,26 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
                 " of per-thread scratch), over the memory budget of " +
                 formatBytes(options.max_memory_bytes) + "; lower n_d or raise --max-memory"};
   }
-  CellTable table;
-  table.lattice = lattice;
-  table.status.assign(e.cells, CellStatus::kOutside);
-  table.util_lo.assign(e.cells, kNaN);
-  table.util_hi.assign(e.cells, kNaN);
-  std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table, false).chunks()));
+  return {};
+}
 
-  const auto t1 = Clock::now();
-  if (StageResult r = classifyCells(spec, options, control, &table, &cs); !r.ok()) return r;
-  stats->seconds_classification = secondsSince(t1);
-  const auto t2 = Clock::now();
-  if (StageResult r = boundUtilities(spec, options, control, &table, &cs); !r.ok()) return r;
-  stats->seconds_util = secondsSince(t2);
-
-  // An unsound certificate is a bug in an enclosure, never a property of the spec: the stage
-  // fails, naming the lowest such cell (chunk order does not matter: lowest id).
+/// An unsound certificate is a bug in an enclosure, never a property of the spec: the stage
+/// fails, naming the lowest such cell (chunk order does not matter: lowest id).
+StageResult checkCertificates(const std::vector<ChunkStats>& cs) {
   const ChunkStats* unsound = nullptr;
   for (const ChunkStats& s : cs) {
     if (s.unsound_cell != kNoCell && (!unsound || s.unsound_cell < unsound->unsound_cell))
       unsound = &s;
   }
-  if (unsound) {
-    return {StageStatus::kError,
-            "decomposition: utility certificate of cell " + std::to_string(unsound->unsound_cell) +
-                " is unsound: " + unsound->unsound + " (an internal error; please report it)"};
-  }
+  if (!unsound) return {};
+  return {StageStatus::kError,
+          "decomposition: utility certificate of cell " + std::to_string(unsound->unsound_cell) +
+              " is unsound: " + unsound->unsound + " (an internal error; please report it)"};
+}
 
-  stats->in_limits = e.cells;
+/// The chunks' verdicts, counts and gaps merged into stats.
+void tallyChunks(const std::vector<ChunkStats>& cs, const DecomposeOptions& options,
+                 DecomposeStats* stats) {
   stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
   stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
   VerdictTally verdicts;
@@ -359,6 +343,41 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   stats->outside = verdicts.outside;
   stats->unknown = verdicts.unknown + stats->util_undecided;
   stats->containment_gap = verdicts.containment_gap;
+}
+
+}  // namespace
+
+StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
+                      const RunControl& control, CellTable* out, DecomposeStats* stats) {
+  const auto t0 = Clock::now();
+  *out = CellTable();
+  *stats = DecomposeStats();
+  std::string invalid;
+  if (!options.IsValid(&invalid) || !utilOptions(options).IsValid(&invalid)) {
+    return {StageStatus::kError, "decomposition: " + invalid};
+  }
+  if (StageResult bad = checkGrid(spec); !bad.ok()) return bad;
+  stats->estimate = estimateDecomposition(spec, control.threads);
+  const DecomposeEstimate& e = stats->estimate;
+  const Lattice lattice(spec.joints, spec.grid);
+  if (StageResult big = checkSize(spec, options, e, lattice); !big.ok()) return big;
+  CellTable table;
+  table.lattice = lattice;
+  table.status.assign(e.cells, CellStatus::kOutside);
+  table.util_lo.assign(e.cells, kNaN);
+  table.util_hi.assign(e.cells, kNaN);
+  std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table, false).chunks()));
+
+  const auto t1 = Clock::now();
+  if (StageResult r = classifyCells(spec, options, control, &table, &cs); !r.ok()) return r;
+  stats->seconds_classification = secondsSince(t1);
+  const auto t2 = Clock::now();
+  if (StageResult r = boundUtilities(spec, options, control, &table, &cs); !r.ok()) return r;
+  stats->seconds_util = secondsSince(t2);
+
+  if (StageResult r = checkCertificates(cs); !r.ok()) return r;
+  stats->in_limits = e.cells;
+  tallyChunks(cs, options, stats);
   const double table_bytes = static_cast<double>(table.status.capacity() * sizeof(CellStatus) +
                                                  table.util_lo.capacity() * sizeof(double) +
                                                  table.util_hi.capacity() * sizeof(double));
