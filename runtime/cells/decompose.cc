@@ -161,10 +161,9 @@ StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& opti
 UtilBoundsOptions utilOptions(const DecomposeOptions& options) {
   UtilBoundsOptions uopt;
   uopt.certify = options.certify_util;
-  // Multi-start search for the util extremes (they can sit in several local optima of a cell).
-  // Certified: 4 starts and 64 interior samples found the sampled optimum in 3000 of 3000
-  // random Puma cells at n_d = 20 (4^5 grid + 200 random points each); fast: 2 starts, 16
-  // samples, missed 2 of 3000 by at most 1.8e-4 at a third of the cost.
+  // Multi-start search for the util extremes (they can sit in several local optima of a cell):
+  // certified mode takes enough starts and samples to find the sampled optimum in every cell
+  // tried, fast mode a third of the cost for rare, tiny misses (docs/benchmarks.md).
   const bool fast = options.containment.mode == ContainmentMode::kFast;
   uopt.starts = fast ? 2 : 4;
   uopt.interior = fast ? 16 : 64;

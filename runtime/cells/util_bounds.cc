@@ -17,9 +17,8 @@ constexpr double kRefineTol = 1e-3;
 /// Certified: the minimum's local runs follow the certificate only where its lower bound is
 /// within this of the sampled minimum (UtilBounder::Impl::bound): the certificate's own
 /// resolution. The runs matter only where they bring the value within goal_tol of the bound,
-/// which never happened on the Puma 560 (n_d = 10, 14, 20: every util_lo is the bound), and
-/// wherever they do not run the reported value differs from theirs by at most goal_tol. 1e-2
-/// ran them in 47% of the cells at n_d = 20 for nothing (12% of the decomposition's CPU).
+/// and wherever they do not run the reported value differs from theirs by at most goal_tol; a
+/// wider window runs them in many cells for nothing (docs/benchmarks.md).
 constexpr double kSearchLoWindow = kRefineTol;
 
 /// The util a sample reports: the evaluated value, or NaN where the evaluation overflowed
@@ -254,10 +253,10 @@ bool UtilBounder::Impl::enclose(std::span<const Interval> box, bool whole_cell, 
 }
 
 // Branch and bound on the certificate: a piece whose lower (upper) bound is more than kRefineTol
-// below util_lo (above util_hi) is bisected, up to certify_depth (3: on the Puma 560 at
-// n_d = 10 the largest gaps fall from 0.28 / 0.24 to 0.14 / 0.18 for 1.9 times the cost); the
-// bounds are the min (max) over the final pieces. Gates of literals the cell satisfies only
-// piecewise (their enclosures undecided on the whole cell) resolve on the pieces.
+// below util_lo (above util_hi) is bisected, up to certify_depth (its gaps against its cost:
+// docs/benchmarks.md); the bounds are the min (max) over the final pieces. Gates of literals the
+// cell satisfies only piecewise (their enclosures undecided on the whole cell) resolve on the
+// pieces.
 void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool need_lo, bool need_hi,
                                UtilBounds* out, Interval e, int dim, int slot) {
   // The minimum alone (bound()): a piece whose lower bound is no lower than the least lower
@@ -308,7 +307,7 @@ void UtilBounder::Impl::refine(std::span<const Interval> box, int depth, bool ne
 // least f(m) + sum ...), up to rounding (1e-9 relative covers the point evaluation's error,
 // kCertificateUlps). Where even that cannot end the bisection the form is not computed: the
 // same pieces and bounds, without the costliest part of the cell's enclosure (an interval
-// gradient sweep; about 10% of the decomposition at Puma n_d = 20, where it never decides).
+// gradient sweep, where it could not decide).
 bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool need_lo,
                                            bool need_hi, const UtilBounds& out) const {
   if (options.certify_depth == 0 || !std::isfinite(centre_value)) return true;
@@ -327,8 +326,7 @@ bool UtilBounder::Impl::meanValueMayDecide(std::span<const Interval> box, bool n
 // What each caller reads decides what is refined. bound() (the decomposition): util_lo is the
 // certified lower bound, while the upper certificate only checks util_hi and reports its gap
 // (util_hi is an attained value either way), so only the minimum is bisected and hi_bound is
-// the maximum over the same pieces (a third of the pieces the old shared bisection evaluated,
-// Puma n_d = 20, were refined for the maximum alone). boundMax() (the time-extended
+// the maximum over the same pieces. boundMax() (the time-extended
 // decomposition) answers with hi_bound, so there the maximum is bisected.
 void UtilBounder::Impl::certify(std::span<const Interval> box, bool need_lo, UtilBounds* out) {
   out->lo_bound = kInf;

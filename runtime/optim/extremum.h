@@ -28,15 +28,13 @@ struct ExtremumOptions {
   int local_runs = 12;    ///< local runs, from the best distinct samples
   int local_evals = 400;  ///< evaluations per local run
   /// The branch and bound stops once the certified bound is within rel_tol * max(1, |value|)
-  /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound).
-  /// About 13 us per box on the Puma's distance (5 joints): max_over_q(norm(position(q) -
-  /// goal)) with the paper's goal is certified within 1e-4 after 357,000 boxes (4.7 s).
+  /// of the attained value, or after max_boxes boxes (the bound is then looser, still sound;
+  /// the paper's Puma distance needs most of them, docs/benchmarks.md).
   double rel_tol = 1e-4;
   std::size_t max_boxes = 400000;
   /// Budget in boxes x tape instructions, so a large expression cannot keep `lcrun check`
   /// busy for minutes: the box budget is min(max_boxes, max_work / instructions), at least
-  /// 1000 (deterministic, unlike a time limit). The Puma's distance (63 instructions) keeps
-  /// all 400,000 boxes.
+  /// 1000 (deterministic, unlike a time limit). The paper's Puma distance keeps all max_boxes.
   double max_work = 3e7;
   /// Asked every 256 boxes of the branch and bound (and once after sampling): when it returns
   /// true the search stops and the result is !ok with `stopped` set (Ctrl-C, --time-limit

@@ -29,8 +29,7 @@ static_assert(TreeParts{}.max_label_nodes == LabelStore::kMaxNodes);
 /// the parents decide (exact, by sorted_min.h's rules): equal ranks mean equal parent labels A,
 /// and x + A beats y + A iff x > y (the only differing values are x and y; at the smaller one
 /// its holder has more copies); if A beats B and x >= y then x + A >= y + A > y + B (extension
-/// keeps the order). Otherwise the label trees decide (O(log K); on the Puma 560 about one
-/// comparison in ten).
+/// keeps the order). Otherwise, the rarer case, the label trees decide (O(log K)).
 int compareEntries(const LabelStore& store, const HeapEntry& a, const HeapEntry& b) {
   if (a.parent_rank == b.parent_rank) return a.value > b.value ? 1 : (a.value < b.value ? -1 : 0);
   if (a.parent_rank < b.parent_rank && a.value >= b.value) return 1;
@@ -100,9 +99,9 @@ SortedMinTree searchFrom(const PerfIndex& perf, const NeighbourFn& neighbours, i
     ++tree.reached;
     if (keep.order) tree.order.push_back(u);
     // The label store is the one structure no estimate can bound well beforehand (labels
-    // share nodes: on the Puma 560 2 B per cell at n_d = 20 and 9 at n_d = 36, far more where
-    // every perf is distinct, 24 x log2(cells) at worst): it is checked as it grows, against
-    // what the memory budget leaves, before its next doubling could pass it.
+    // share nodes, so it stays far below its worst case of 24 x log2(cells) bytes per cell
+    // unless every perf is distinct): it is checked as it grows, against what the memory
+    // budget leaves, before its next doubling could pass it.
     if (control && (tree.reached & 0x3ff) == 0 &&
         2 * static_cast<uint64_t>(store.bytes()) > control->memory_left) {
       const auto mib = [](uint64_t b) {

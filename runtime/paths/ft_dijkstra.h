@@ -68,8 +68,8 @@ struct SortedMinTree {
 
 /// perf as the search reads it: per vertex an index into the distinct perf values (ascending;
 /// index order is value order), kNoValue for a non-vertex (NaN perf). The index takes 1, 2 or
-/// 4 bytes per vertex, the fewest that hold every value index and a mark for "no value" (the
-/// Puma 560 has 36 distinct values at n_d = 20, 88 at n_d = 36: one byte).
+/// 4 bytes per vertex, the fewest that hold every value index and a mark for "no value" (a
+/// spec's perf values repeat a lot: usually one byte).
 class PerfIndex {
  public:
   static constexpr uint32_t kNoValue = 0xffffffffu;

@@ -111,8 +111,7 @@ void releasePathArrays(PathsResult* r);
 /// arrays), one frontier entry (16, paged: no growth slack but one page), the component
 /// search's mark (1); plus 64 KiB for the step lists and the frontier's last page. The label
 /// store is not in it: its worst case (ceil(log2(cells)) + 1 nodes per cell of up to 24 bytes
-/// each, about 600 B per cell at n_d = 36) is rarely approached (labels share nodes: on the
-/// Puma 560 2 B per cell at n_d = 20, 9 at n_d = 36), so the search checks it as it grows
+/// each) is rarely approached (labels share nodes), so the search checks it as it grows
 /// against what the budget leaves (RunControl::memory_left) and stops with
 /// kOutOfMemoryBudget past it.
 uint64_t estimatePathsBytes(const Lattice& lattice);

@@ -4,10 +4,9 @@
 //
 // Why not std::vector / std::priority_queue: a vector grows by doubling and copies itself as it
 // does, so E entries hold the next power of two at or above E, and 1.5 times that while it
-// reallocates: 1.5x to 3x the entries. At the Puma 560's n_d = 36 the frontier (1.6 million
-// entries) and the label store (4.5 million nodes) are the search's largest structures after
-// its per-vertex arrays. Pages are allocated as the array grows and never copied: it holds its
-// largest size rounded up to a page.
+// reallocates: 1.5x to 3x the entries, and the frontier and the label store are the search's
+// largest structures after its per-vertex arrays. Pages are allocated as the array grows and never
+// copied: it holds its largest size rounded up to a page.
 
 #include <cstddef>
 #include <memory>

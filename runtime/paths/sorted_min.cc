@@ -35,8 +35,8 @@ LabelStore::LabelStore(uint32_t universe_size, uint64_t max_nodes) : max_nodes_(
 }
 
 // The table is rebuilt from the nodes, not from the old table: the old one is freed before
-// the new one is allocated (no moment holds both: at Puma n_d = 36, 33 MB of the search's
-// peak). Where a node lands depends only on the keys and their order, so it stays
+// the new one is allocated (no moment holds both, which would be the search's peak). Where a
+// node lands depends only on the keys and their order, so it stays
 // deterministic, and a lookup finds a key wherever it landed.
 void LabelStore::grow() {
   const std::size_t slots = table_.size() * 2;

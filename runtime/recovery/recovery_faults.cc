@@ -157,8 +157,7 @@ StageResult computeRecovery(const CompiledSpec& spec, const CellTable& table,
   } else {
     // Shared with other processes: one fault per chunk, claimed by one thread of each process
     // (a fault uses every thread for its slices); the bar counts faults. Not checkpointed:
-    // writing the faults costs more than computing them again (Puma n_d = 20: 0.6 s against
-    // 0.18 s, docs/scaling.md).
+    // writing the faults costs more than computing them again (docs/scaling.md).
     StageResult failed;
     RunControl pass = control;
     pass.threads = 1;

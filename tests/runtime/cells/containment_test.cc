@@ -256,7 +256,7 @@ TEST(Containment, OverflowIsNeverACertificate) {
   }
 }
 
-// Option validation (issue 10): a bad value is an error naming the field, never clamped.
+// Option validation: a bad value is an error naming the field, never clamped.
 TEST(ContainmentOptions, IsValidNamesTheField) {
   std::string error;
   EXPECT_TRUE(ContainmentOptions{}.IsValid(&error));

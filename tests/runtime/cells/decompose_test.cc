@@ -324,7 +324,7 @@ TEST(Decompose, CertifiedUtilLoIsAProvenLowerBound) {
   }
 }
 
-// Option validation at the stage entry (issue 10): a StageResult error naming the field.
+// Option validation at the stage entry: a StageResult error naming the field.
 TEST(Decompose, InvalidOptionsAreAnErrorNamingTheField) {
   DecomposeOptions o;
   std::string error;

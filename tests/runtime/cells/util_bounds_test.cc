@@ -1,4 +1,4 @@
-// The utility certificate (docs/semantics.md 3, issue 16 item 5): on tapes with kinks (the max of
+// The utility certificate (docs/semantics.md 3): on tapes with kinks (the max of
 // an `or`, min/max, abs) and jumps (if-then-else), every value sampled in a box lies within
 // the certified [lo_bound, hi_bound], the optimiser's values lie inside it too, and a bound
 // that excludes an attained value is reported as unsound, never clamped to a gap of 0.

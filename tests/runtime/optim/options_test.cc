@@ -1,4 +1,4 @@
-// Option validation of the optimisation stage (issue 10): a bad value is an error naming the
+// Option validation of the optimisation stage: a bad value is an error naming the
 // field, reported by the entry point, never clamped.
 #include <gtest/gtest.h>
 

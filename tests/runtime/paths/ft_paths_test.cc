@@ -290,7 +290,7 @@ TEST(PathSummary, ADipAfterABestWithinGoalTolIsReported) {
   EXPECT_DOUBLE_EQ(s.ft_dip_Lw, 0.87);
 }
 
-// Memory (issue 13): the pipeline's paths stage frees the worst case during the search and
+// Memory: the pipeline's paths stage frees the worst case during the search and
 // rebuilds it from the codes after the steps have read perf (perf is freed first), keeps no
 // settle order and frees the tree once the FT path is read: none of it changes a figure.
 TEST(FtPaths, ReleasingTheWorstCaseDuringTheSearchChangesNothing) {

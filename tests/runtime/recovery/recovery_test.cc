@@ -259,7 +259,7 @@ TEST(Recovery, ResultsDoNotDependOnThreads) {
   }
 }
 
-// Memory (issue 13): a fault is kept as one code byte per cell and its targets' longevities,
+// Memory: a fault is kept as one code byte per cell and its targets' longevities,
 // never as per-cell next hops and longevities; every reader of the kept form (the one-pass
 // `longevities`, one cell's `longevity`, `target`, `expandFault`) gives back what the slices
 // computed, and combineWorstCase's sums are those of the per-cell arrays in cell id order.
@@ -513,7 +513,7 @@ TEST(Recovery, ReportsProgressPerSlice) {
   EXPECT_EQ(last_total, 5u);
 }
 
-// Option validation at the stage entry (issue 10): static faults' engine settings.
+// Option validation at the stage entry: static faults' engine settings.
 TEST(Recovery, InvalidOptionsAreAnErrorNamingTheField) {
   RecoveryOptions o;
   std::string error;
