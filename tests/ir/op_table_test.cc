@@ -14,12 +14,10 @@
 #include <vector>
 
 #include "ir/scalar_ops.h"
+#include "ir/units.h"
 
 namespace lc::runtime {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Finite operands: signs, both zeros, the edges of the domains, a tie or two.
 const std::vector<double> kFinite = {-2, -1, -0.5, -0.0, 0.0, 0.5, 1, 2, 3};

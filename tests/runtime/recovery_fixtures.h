@@ -10,11 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/cells/cell_table.h"
 
 namespace lc::runtime::testing {
-
-inline constexpr double kDeg = M_PI / 180.0;
 
 /// A lattice of n_d cells per turn with counts[j] cells on joint j, starting at -180 deg. The
 /// joints listed in `continuous` wrap (docs/semantics.md 3): they hold n_d cells whatever
@@ -26,10 +25,10 @@ inline Lattice boxLattice(const std::vector<int>& counts, int n_d,
   for (std::size_t j = 0; j < counts.size(); ++j) {
     const bool wraps =
         std::find(continuous.begin(), continuous.end(), static_cast<int>(j)) != continuous.end();
-    joints.push_back({"q[" + std::to_string(j + 1) + "]", static_cast<int>(j), -180.0 * kDeg,
-                      (-180.0 + counts[j] * w) * kDeg, wraps});
+    joints.push_back({"q[" + std::to_string(j + 1) + "]", static_cast<int>(j), -180.0 * kDegToRad,
+                      (-180.0 + counts[j] * w) * kDegToRad, wraps});
   }
-  return Lattice(joints, n_d, -M_PI);
+  return Lattice(joints, n_d, -kPi);
 }
 
 /// Every cell inside with util_lo = util_hi = 0.
@@ -45,8 +44,8 @@ inline CellTable allInside(const Lattice& lattice) {
 
 inline void setOutside(CellTable* t, CellId c) {
   t->status[c] = CellStatus::kOutside;
-  t->util_lo[c] = std::numeric_limits<double>::quiet_NaN();
-  t->util_hi[c] = std::numeric_limits<double>::quiet_NaN();
+  t->util_lo[c] = kNaN;
+  t->util_hi[c] = kNaN;
 }
 
 /// Random statuses (inside with probability p_inside, else outside or unknown) and utilities

@@ -7,17 +7,19 @@
 #include <vector>
 
 #include "ir/compiled_spec.h"
+#include "ir/units.h"
 #include "tests/runtime/tape_builder.h"
 
 namespace lc::runtime::testing {
 
-inline double deg(double d) { return d * M_PI / 180.0; }
+/// Radians of d degrees, as spec literals are converted (tests/runtime/eval uses it too).
+inline double deg(double d) { return radiansMulFirst(d); }
 
 inline JointSpec joint(const char* name, double lo_deg, double hi_deg) {
   JointSpec j;
   j.name = name;
-  j.lo = deg(lo_deg);
-  j.hi = deg(hi_deg);
+  j.lo = radiansMulFirst(lo_deg);
+  j.hi = radiansMulFirst(hi_deg);
   return j;
 }
 

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/cells/lattice.h"
 #include "runtime/eval/formula_eval.h"
 #include "runtime/optim/box_optimizer.h"
@@ -19,7 +20,6 @@ namespace {
 
 using testing::addLiteral;
 using testing::addNode;
-using testing::deg;
 using testing::TapeBuilder;
 
 ContainmentOptions mode(ContainmentMode m, int depth = 4) {
@@ -60,8 +60,8 @@ TEST(Containment, CertifiesAndRefutesHalfPlane) {
 CompiledSpec overlapSpec() {
   TapeBuilder b(1);
   const uint32_t q = b.var(0);
-  b.output(b.op(Op::kSub, q, b.constant(deg(10))), "a");
-  b.output(b.op(Op::kSub, b.constant(deg(5)), q), "b");
+  b.output(b.op(Op::kSub, q, b.constant(radiansMulFirst(10))), "a");
+  b.output(b.op(Op::kSub, b.constant(radiansMulFirst(5)), q), "b");
   CompiledSpec spec;
   spec.joints = {testing::joint("q1", -180, 180)};
   const uint32_t a = addLiteral(&spec.task, 0);
@@ -73,7 +73,7 @@ CompiledSpec overlapSpec() {
 
 TEST(Containment, DisjunctionIsRefinedBySplitting) {
   const CompiledSpec spec = overlapSpec();
-  const std::vector<Interval> cell = {{0, deg(30)}};
+  const std::vector<Interval> cell = {{0, radiansMulFirst(30)}};
   ContainmentEngine deep(spec, mode(ContainmentMode::kCertified, 4));
   const ContainmentVerdict v = deep.classify(spec.task, cell);
   EXPECT_EQ(v.status, CellStatus::kInside);
@@ -88,8 +88,10 @@ TEST(Containment, DisjunctionIsRefinedBySplitting) {
   ContainmentEngine fast(spec, mode(ContainmentMode::kFast));
   EXPECT_EQ(fast.classify(spec.task, cell).status, CellStatus::kInside);
   // [30, 60] deg lies in "q1 >= 5 deg" entirely: proved without splitting.
-  EXPECT_EQ(deep.classify(spec.task, std::vector<Interval>{{deg(30), deg(60)}}).status,
-            CellStatus::kInside);
+  EXPECT_EQ(
+      deep.classify(spec.task, std::vector<Interval>{{radiansMulFirst(30), radiansMulFirst(60)}})
+          .status,
+      CellStatus::kInside);
 }
 
 // h = -sqrt((q1 - 0.3)^2 - 1e-12) - 1: holds wherever defined, undefined for |q1 - 0.3| < 1e-6.
@@ -113,8 +115,8 @@ TEST(Containment, DomainErrorNeverProvesInside) {
 
 // Verdicts depend only on the box: the same answer from a used engine and a fresh one.
 TEST(Containment, VerdictIndependentOfHistory) {
-  const CompiledSpec spec = testing::planar2rSpec(2 * std::cos(deg(47.5)), true);
-  const Lattice lattice(spec.joints, 16, -M_PI);
+  const CompiledSpec spec = testing::planar2rSpec(2 * std::cos(radiansMulFirst(47.5)), true);
+  const Lattice lattice(spec.joints, 16, -kPi);
   for (ContainmentMode m : {ContainmentMode::kFast, ContainmentMode::kCertified}) {
     ContainmentEngine used(spec, mode(m));
     std::vector<Interval> box(2);
@@ -141,7 +143,7 @@ TEST(Containment, InsideCellsHoldAtEverySample) {
   const CompiledSpec spec = testing::planar2rSpec(1.2, true);
   FormulaEvaluator fe(spec.tape, spec.task);
   for (int n_d : {12, 20}) {
-    const Lattice lattice(spec.joints, n_d, -M_PI);
+    const Lattice lattice(spec.joints, n_d, -kPi);
     for (ContainmentMode m : {ContainmentMode::kFast, ContainmentMode::kCertified}) {
       ContainmentEngine engine(spec, mode(m));
       const double tol = m == ContainmentMode::kCertified ? 0.0 : 1e-9;
@@ -153,7 +155,7 @@ TEST(Containment, InsideCellsHoldAtEverySample) {
         inside += v.status == CellStatus::kInside;
         outside += v.status == CellStatus::kOutside;
         constexpr int kGrid = 21;
-        double worst = -std::numeric_limits<double>::infinity();
+        double worst = -kInf;
         for (int i = 0; i < kGrid; ++i) {
           for (int k = 0; k < kGrid; ++k) {
             const double q[2] = {box[0].lo + box[0].width() * i / (kGrid - 1),
@@ -181,7 +183,7 @@ class Quadratic : public BoxFunction {
  public:
   // -(x - 0.3)^2 - (y + 0.2)^2, maximum 0 at (0.3, -0.2); NaN for x > 0.9.
   double eval(std::span<const double> x, std::span<double> g) override {
-    if (x[0] > 0.9) return std::numeric_limits<double>::quiet_NaN();
+    if (x[0] > 0.9) return kNaN;
     if (!g.empty()) {
       g[0] = -2 * (x[0] - 0.3);
       g[1] = -2 * (x[1] + 0.2);
@@ -223,7 +225,7 @@ TEST(BoxOptimizer, ConvergesInsideTheBoxAndReportsUndefinedPoints) {
 CompiledSpec overflowSpec(int literal) {
   TapeBuilder b(2);
   const uint32_t q1 = b.var(0);
-  const uint32_t deg_q1 = b.op(Op::kMul, q1, b.constant(180 / M_PI));
+  const uint32_t deg_q1 = b.op(Op::kMul, q1, b.constant(180 / kPi));
   b.output(b.op(Op::kNeg, b.op(Op::kMul, b.constant(1e308), deg_q1)), "big");
   const uint32_t x = b.op(Op::kMul, b.constant(1e300), b.op(Op::kCos, q1));
   const uint32_t y = b.op(Op::kMul, b.constant(1e300), b.op(Op::kSin, q1));
@@ -237,9 +239,11 @@ CompiledSpec overflowSpec(int literal) {
 }
 
 TEST(Containment, OverflowIsNeverACertificate) {
-  const std::vector<Interval> holds = {{0, deg(60)}, {0, deg(60)}};
-  const std::vector<Interval> far = {{deg(60), deg(120)}, {0, deg(60)}};
-  const std::vector<Interval> violated = {{deg(-120), deg(-60)}, {0, deg(60)}};
+  const std::vector<Interval> holds = {{0, radiansMulFirst(60)}, {0, radiansMulFirst(60)}};
+  const std::vector<Interval> far = {{radiansMulFirst(60), radiansMulFirst(120)},
+                                     {0, radiansMulFirst(60)}};
+  const std::vector<Interval> violated = {{radiansMulFirst(-120), radiansMulFirst(-60)},
+                                          {0, radiansMulFirst(60)}};
   for (ContainmentMode m : {ContainmentMode::kFast, ContainmentMode::kCertified}) {
     SCOPED_TRACE(m == ContainmentMode::kFast ? "fast" : "certified");
     const CompiledSpec big = overflowSpec(0);

@@ -9,13 +9,12 @@
 #include <cstring>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/eval/tape_eval.h"
 #include "tests/runtime/spec_fixtures.h"
 
 namespace lc::runtime {
 namespace {
-
-using testing::deg;
 
 // Planar 2R, unit links: |p| = 2 |cos(q2 / 2)|, so "|p| >= 2 cos(47.5 deg)" is exactly
 // |q2| <= 95 deg, whatever q1. On the lattice -180 + k * 360 / n_d the inside cells are those
@@ -33,7 +32,7 @@ uint64_t analyticInside(int n_d) {
 }
 
 CompiledSpec reachSpec(int n_d, ContainmentMode m) {
-  CompiledSpec spec = testing::planar2rSpec(2 * std::cos(deg(kHalfAngle / 2)), false);
+  CompiledSpec spec = testing::planar2rSpec(2 * std::cos(radiansMulFirst(kHalfAngle / 2)), false);
   spec.grid.n_d = n_d;
   spec.grid.containment = m;
   return spec;
@@ -112,7 +111,7 @@ TEST(Decompose, UtilityBoundsBracketSamples) {
       continue;
     }
     table.lattice.box(c, box);
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = kInf, hi = -kInf;
     for (int i = 0; i <= 20; ++i) {
       for (int k = 0; k <= 20; ++k) {
         const double q[2] = {box[0].lo + box[0].width() * i / 20,
@@ -291,7 +290,7 @@ TEST(Decompose, CertifiedUtilLoIsAProvenLowerBound) {
     for (CellId c = 0; c < table.lattice.cellCount(); ++c) {
       if (!table.inside(c)) continue;
       table.lattice.box(c, box);
-      double lo = INFINITY;
+      double lo = kInf;
       auto sample = [&](double x, double y) {
         const double q[2] = {x, y};
         double u = 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/eval/tape_eval.h"
 #include "tests/runtime/tape_builder.h"
 
@@ -147,12 +148,12 @@ TEST(UtilBounds, BoundMaxIsTheMaximumSideOfBound) {
       EXPECT_EQ(m.hi, u.hi) << trial;
       EXPECT_EQ(m.hi_bound, u.hi_bound) << trial;
       EXPECT_TRUE(std::isnan(m.lo)) << trial;
-      EXPECT_EQ(m.lo_bound, -std::numeric_limits<double>::infinity()) << trial;
+      EXPECT_EQ(m.lo_bound, -kInf) << trial;
       // Offsets: no certificate when every question hi_bound + a <= 0 is answered no by hi.
       const std::vector<double> closed = {-u.hi + 0.125, -u.hi + 0.5};
       const UtilBounds none = max_only.boundMax(box, closed);
       EXPECT_EQ(none.hi, u.hi) << trial;
-      EXPECT_EQ(none.hi_bound, std::numeric_limits<double>::infinity()) << trial;
+      EXPECT_EQ(none.hi_bound, kInf) << trial;
       // The question at the maximum found: open, and no piece refined for the maximum is at
       // most hi (those stop at hi + 1e-3), so nothing is pruned: the same bound.
       const std::vector<double> at_hi = {-u.hi};
@@ -231,11 +232,11 @@ TEST(UtilBounds, CertificateCheckReportsUnsoundBounds) {
   EXPECT_FALSE(checkUtilCertificate(u, &gap_lo, &gap_hi, &why));
   EXPECT_NE(why.find("upper bound"), std::string::npos) << why;
   // No certificate: an infinite gap.
-  u.lo_bound = -std::numeric_limits<double>::infinity();
-  u.hi_bound = std::numeric_limits<double>::infinity();
+  u.lo_bound = -kInf;
+  u.hi_bound = kInf;
   ASSERT_TRUE(checkUtilCertificate(u, &gap_lo, &gap_hi, &why));
-  EXPECT_EQ(gap_lo, std::numeric_limits<double>::infinity());
-  EXPECT_EQ(gap_hi, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(gap_lo, kInf);
+  EXPECT_EQ(gap_hi, kInf);
 }
 
 TEST(UtilBoundsOptions, IsValidNamesTheField) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "ir/units.h"
 #include "runtime/eval/tape_eval.h"
 
 namespace lc::runtime {
@@ -65,7 +66,7 @@ TEST(Extremum, RandomFunctionsAgainstADenseGrid) {
     for (Sense sense : {Sense::kMaximise, Sense::kMinimise}) {
       const double s = sense == Sense::kMaximise ? 1 : -1;
       // Brute force: a 601 x 601 grid.
-      double grid_best = -INFINITY;
+      double grid_best = -kInf;
       constexpr int kSteps = 600;
       ValueEvaluator ev(tape);
       for (int i = 0; i <= kSteps; ++i) {
@@ -183,7 +184,7 @@ TEST(Extremum, BadBoxIsRefused) {
   const Tape tape = wavy(1, 1, 1, 0, 0);
   EXPECT_FALSE(findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, 1}}).ok);
   EXPECT_FALSE(
-      findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, INFINITY}, {0, 1}}).ok);
+      findExtremum(tape, 0, Sense::kMaximise, std::vector<Interval>{{0, kInf}, {0, 1}}).ok);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/optim/extremum.h"
 #include "runtime/optim/ji_target.h"
 #include "tests/runtime/tape_builder.h"
@@ -21,7 +22,7 @@ TEST(ExtremumOptions, IsValidNamesTheField) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "ExtremumOptions.local_evals must be at least 1 (got 0)");
   o = ExtremumOptions();
-  o.rel_tol = NAN;
+  o.rel_tol = kNaN;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "ExtremumOptions.rel_tol must be a finite number >= 0 (got nan)");
   o = ExtremumOptions();

@@ -6,13 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ir/units.h"
 #include "runtime/paths/perf.h"
 #include "runtime/paths/sorted_min.h"
 
 namespace lc::runtime {
 namespace {
-
-constexpr double kDeg = M_PI / 180.0;
 
 /// util(q) = min(1, 1.2 - 0.1 |q|^2): the goal (util = 1) is the disc |q| <= sqrt(2) rad.
 /// Outputs: util, position.x = q1, position.y = q2, position.z = 0.1 (a constant).
@@ -45,20 +44,20 @@ struct Problem {
 Problem makeProblem() {
   Problem p;
   p.spec.name = "disc";
-  p.spec.joints = {{"a", 0, -M_PI, M_PI}, {"b", 1, -M_PI, M_PI}};
+  p.spec.joints = {{"a", 0, -kPi, kPi}, {"b", 1, -kPi, kPi}};
   p.spec.tape = discTape();
   p.spec.util_output = 0;
   p.spec.position_output = 1;
   p.spec.faults.push_back({"frozen(1)", FaultSpec::Kind::kFrozen, {0}, {}, ""});
-  p.spec.paths.push_back({"ft", {170 * kDeg, 170 * kDeg}, 2.0, "disc.lc:9:1", {}, {}});
+  p.spec.paths.push_back({"ft", {170 * kDegToRad, 170 * kDegToRad}, 2.0, "disc.lc:9:1", {}, {}});
   p.spec.baseline.joint_interpolated = true;
   p.spec.report.distance_scale_mm = 10.0;
   CellTable& t = p.cells;
-  t.lattice = Lattice(p.spec.joints, 8, -M_PI);
+  t.lattice = Lattice(p.spec.joints, 8, -kPi);
   const CellId n = t.lattice.cellCount();
   t.status.assign(n, CellStatus::kInside);
-  t.util_lo.assign(n, HUGE_VAL);
-  t.util_hi.assign(n, -HUGE_VAL);
+  t.util_lo.assign(n, kInf);
+  t.util_hi.assign(n, -kInf);
   std::vector<Interval> box(2);
   for (CellId c = 0; c < n; ++c) {
     t.lattice.box(c, box);
@@ -102,7 +101,7 @@ TEST(FtPaths, FtPathRunsFromTheStartCellToV0ThroughFaces) {
   const PathsResult r = computePaths(p.spec, p.cells, p.recovery, RunControl{});
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   ASSERT_TRUE(r.has_ft) << r.ft_message;
-  const double start[2] = {170 * kDeg, 170 * kDeg};
+  const double start[2] = {170 * kDegToRad, 170 * kDegToRad};
   EXPECT_EQ(r.ft.front().cell, p.cells.lattice.containing(start));
   EXPECT_TRUE(r.ft.front().in_cell);
   const double top = r.tree.max_perf;
@@ -150,7 +149,7 @@ TEST(FtPaths, JiSamplesTheSegmentToTheNearestGoalConfiguration) {
   EXPECT_NEAR(r.ji_target.q[0], 1.0, 1e-4);
   EXPECT_NEAR(r.ji_target.q[1], 1.0, 1e-4);
   ASSERT_EQ(r.ji.size(), r.ft.size());
-  EXPECT_NEAR(r.ji.front().q[0], 170 * kDeg, 1e-15);
+  EXPECT_NEAR(r.ji.front().q[0], 170 * kDegToRad, 1e-15);
   EXPECT_NEAR(r.ji.back().q[0], r.ji_target.q[0], 1e-12);
   for (const PathStep& s : r.ji) EXPECT_EQ(s.cell, p.cells.lattice.containing(s.q));
   EXPECT_GE(r.summary.ft_mean_Lw, r.summary.ji_mean_Lw - 1e-12);
@@ -171,7 +170,7 @@ TEST(FtPaths, DisconnectedStartHasNoFtPathButReportsTheBestPerfReachable) {
   EXPECT_FALSE(r.has_ft);
   EXPECT_TRUE(r.ft.empty());
   EXPECT_NE(r.ft_message.find("no fault tolerant path"), std::string::npos);
-  double best = -HUGE_VAL;
+  double best = -kInf;
   for (int32_t a = 6; a < 8; ++a) {
     for (int32_t b = 6; b < 8; ++b) {
       const int32_t x[2] = {a, b};
@@ -197,13 +196,13 @@ TEST(Perf, EquationFifteenAndTheNoFaultDecision) {
   EXPECT_EQ(defaultPerf(1.0, 0.2, 1.0, 1e-6), 1.2);
   EXPECT_EQ(defaultPerf(1.0 - 1e-7, 0.2, 1.0, 1e-6), 1.2);  // L = 1 within goal_tol
   EXPECT_EQ(defaultPerf(1.0 - 1e-5, 0.2, 1.0, 1e-6), 1.0 - 1e-5);
-  EXPECT_EQ(defaultPerf(NAN, 0.3, 1.0, 1e-6), 1.3);  // no applicable fault: fault tolerant
+  EXPECT_EQ(defaultPerf(kNaN, 0.3, 1.0, 1e-6), 1.3);  // no applicable fault: fault tolerant
   CellTable t;
-  t.lattice = Lattice({{"a", 0, -M_PI, M_PI}}, 4, -M_PI);
+  t.lattice = Lattice({{"a", 0, -kPi, kPi}}, 4, -kPi);
   t.status = {CellStatus::kInside, CellStatus::kOutside, CellStatus::kInside, CellStatus::kUnknown};
-  t.util_lo = {0.1, NAN, 0.9, NAN};
-  t.util_hi = {0.2, NAN, 1.0, NAN};
-  const std::vector<double> Lw = {0.4, NAN, 1.0, NAN};
+  t.util_lo = {0.1, kNaN, 0.9, kNaN};
+  t.util_hi = {0.2, kNaN, 1.0, kNaN};
+  const std::vector<double> Lw = {0.4, kNaN, 1.0, kNaN};
   std::vector<double> perf;
   ASSERT_TRUE(computePerf(PerfSpec{}, 1.0, 1e-6, t, Lw, &perf).ok());
   EXPECT_EQ(perf[0], 0.4);
@@ -230,7 +229,7 @@ TEST(Perf, CustomExpressionOverLwUtilUtilHi) {
   ps.tape.outputs = {2};
   ps.tape.output_names = {"perf"};
   CellTable t;
-  t.lattice = Lattice({{"a", 0, -M_PI, M_PI}}, 2, -M_PI);
+  t.lattice = Lattice({{"a", 0, -kPi, kPi}}, 2, -kPi);
   t.status = {CellStatus::kInside, CellStatus::kInside};
   t.util_lo = {0.1, 0.2};
   t.util_hi = {0.3, 0.4};
@@ -242,7 +241,7 @@ TEST(Perf, CustomExpressionOverLwUtilUtilHi) {
   ASSERT_TRUE(computePerf(ps, 1.0, 1e-6, t, in_place, &in_place).ok());
   EXPECT_EQ(in_place, perf);
   // No applicable fault: Lw = +inf reaches the expression, which is then not finite: an error.
-  const StageResult bad = computePerf(ps, 1.0, 1e-6, t, std::vector<double>{NAN, 0.25}, &perf);
+  const StageResult bad = computePerf(ps, 1.0, 1e-6, t, std::vector<double>{kNaN, 0.25}, &perf);
   EXPECT_FALSE(bad.ok());
   EXPECT_NE(bad.message.find("x.lc:3:1"), std::string::npos);
 }

@@ -7,19 +7,18 @@
 #include <cmath>
 #include <limits>
 
+#include "ir/units.h"
 #include "runtime/optim/ji_target.h"
 
 namespace lc::runtime {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
 /// 2 joints, limits [-90, 90] deg, n_d = 8 (45 deg cells): a 4 x 4 lattice.
 CellTable table2d() {
   CellTable t;
-  std::vector<JointSpec> joints = {{"a", 0, -90 * kDeg, 90 * kDeg},
-                                   {"b", 1, -90 * kDeg, 90 * kDeg}};
-  t.lattice = Lattice(joints, 8, -M_PI);
+  std::vector<JointSpec> joints = {{"a", 0, -90 * kDegToRad, 90 * kDegToRad},
+                                   {"b", 1, -90 * kDegToRad, 90 * kDegToRad}};
+  t.lattice = Lattice(joints, 8, -kPi);
   const CellId n = t.lattice.cellCount();
   t.status.assign(n, CellStatus::kInside);
   t.util_lo.assign(n, 0.5);
@@ -29,7 +28,7 @@ CellTable table2d() {
 
 TEST(Snap, ContainedStartDoesNotSnap) {
   const CellTable t = table2d();
-  const double q[2] = {10 * kDeg, -50 * kDeg};
+  const double q[2] = {10 * kDegToRad, -50 * kDegToRad};
   const SnapResult s = snapToInside(t, q, 2.0, "start");
   ASSERT_TRUE(s.ok);
   EXPECT_TRUE(s.contained);
@@ -63,16 +62,16 @@ TEST(Snap, StartOnALatticePlaneTakesTheHoldingInsideCellOfBestPerf) {
 TEST(Snap, NearestPointInCellClampsToTheBox) {
   const CellTable t = table2d();
   const CellId c = t.lattice.id(std::vector<int32_t>{3, 0});  // [45, 90] x [-90, -45]
-  const double q[2] = {110 * kDeg, -60 * kDeg};
+  const double q[2] = {110 * kDegToRad, -60 * kDegToRad};
   const std::vector<double> p = nearestPointInCell(t.lattice, c, q);
-  EXPECT_NEAR(p[0], 90 * kDeg, 1e-12);
+  EXPECT_NEAR(p[0], 90 * kDegToRad, 1e-12);
   EXPECT_EQ(p[1], q[1]);
 }
 
 TEST(Snap, OutsideTheLatticeSnapsToNearestCentreWithAWarning) {
   const CellTable t = table2d();
   // 20 deg beyond joint a's upper edge (90): nearest centre is (67.5, 22.5).
-  const double q[2] = {110 * kDeg, 20 * kDeg};
+  const double q[2] = {110 * kDegToRad, 20 * kDegToRad};
   const SnapResult s = snapToInside(t, q, 2.0, "start");
   ASSERT_TRUE(s.ok);
   EXPECT_FALSE(s.contained);
@@ -80,7 +79,7 @@ TEST(Snap, OutsideTheLatticeSnapsToNearestCentreWithAWarning) {
   t.lattice.coords(s.cell, x);
   EXPECT_EQ(x[0], 3);
   EXPECT_EQ(x[1], 2);
-  EXPECT_NEAR(s.centre_distance, std::hypot(42.5, 2.5) * kDeg, 1e-12);
+  EXPECT_NEAR(s.centre_distance, std::hypot(42.5, 2.5) * kDegToRad, 1e-12);
   EXPECT_NEAR(s.box_distance_cells, 20.0 / 45.0, 1e-12);
   EXPECT_NE(s.message.find("snapped"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("deg"), std::string::npos) << s.message;
@@ -88,7 +87,7 @@ TEST(Snap, OutsideTheLatticeSnapsToNearestCentreWithAWarning) {
 
 TEST(Snap, OutsideCellsAreSkippedAndTooFarIsAnError) {
   CellTable t = table2d();
-  const double q[2] = {10 * kDeg, 10 * kDeg};
+  const double q[2] = {10 * kDegToRad, 10 * kDegToRad};
   const CellId home = t.lattice.containing(q);
   t.status[home] = CellStatus::kOutside;
   const SnapResult near = snapToInside(t, q, 2.0, "start");
@@ -96,7 +95,7 @@ TEST(Snap, OutsideCellsAreSkippedAndTooFarIsAnError) {
   EXPECT_NE(near.cell, home);
   EXPECT_FALSE(near.contained);
   // 100 deg beyond the lattice along joint b = 2.2 cell widths: farther than snap_max = 2.
-  const double far[2] = {0, 190 * kDeg};
+  const double far[2] = {0, 190 * kDegToRad};
   const SnapResult bad = snapToInside(t, far, 2.0, "start");
   EXPECT_FALSE(bad.ok);
   EXPECT_EQ(bad.cell, kNoCell);
@@ -172,7 +171,7 @@ TEST(JiTarget, UnreachableGoalGivesNearestOfMaximalUtilityAndTheGap) {
 }
 
 TEST(JiTarget, UndefinedEverywhereIsReported) {
-  UtilFn util = [](const double*, double*) { return std::numeric_limits<double>::quiet_NaN(); };
+  UtilFn util = [](const double*, double*) { return kNaN; };
   const double lo[1] = {-1}, hi[1] = {1}, start[1] = {0};
   const JiTarget t = findJiTarget(util, lo, hi, start, {}, {});
   EXPECT_FALSE(t.ok);
@@ -183,8 +182,9 @@ TEST(JiTarget, UndefinedEverywhereIsReported) {
 /// Distances go the shortest way round (docs/semantics.md 3).
 TEST(Snap, ContinuousJointSnapsAndHoldsAcrossTheSeam) {
   CellTable t;
-  std::vector<JointSpec> joints = {{"a", 0, -M_PI, M_PI, true}, {"b", 1, -90 * kDeg, 90 * kDeg}};
-  t.lattice = Lattice(joints, 8, -M_PI);
+  std::vector<JointSpec> joints = {{"a", 0, -kPi, kPi, true},
+                                   {"b", 1, -90 * kDegToRad, 90 * kDegToRad}};
+  t.lattice = Lattice(joints, 8, -kPi);
   ASSERT_EQ(t.lattice.cellCount(), 32u);
   const CellId n = t.lattice.cellCount();
   t.status.assign(n, CellStatus::kInside);
@@ -195,14 +195,14 @@ TEST(Snap, ContinuousJointSnapsAndHoldsAcrossTheSeam) {
   const CellId c7 = t.lattice.id(std::vector<int32_t>{7, 2});
   const CellId c0 = t.lattice.id(std::vector<int32_t>{0, 2});
   perf[c7] = 2.0;
-  const double on_seam[2] = {180 * kDeg, 10 * kDeg};
+  const double on_seam[2] = {180 * kDegToRad, 10 * kDegToRad};
   SnapResult s = snapToInside(t, on_seam, 2.0, "start", perf);
   ASSERT_TRUE(s.ok);
   EXPECT_TRUE(s.contained);
   EXPECT_EQ(s.cell, c7);
   perf[c7] = 1.0;
   perf[c0] = 2.0;
-  const double on_seam_below[2] = {-180 * kDeg, 10 * kDeg};
+  const double on_seam_below[2] = {-180 * kDegToRad, 10 * kDegToRad};
   EXPECT_EQ(snapToInside(t, on_seam_below, 2.0, "start", perf).cell, c0);
   // Column x_a = 0 outside: a start at -170 deg snaps to cell 7 (centre 157.5 deg, 32.5 deg
   // away round the seam), not to cell 1 (centre -112.5 deg, 57.5 deg away).
@@ -211,17 +211,17 @@ TEST(Snap, ContinuousJointSnapsAndHoldsAcrossTheSeam) {
     t.lattice.coords(c, x);
     if (x[0] == 0) t.status[c] = CellStatus::kOutside;
   }
-  const double q[2] = {-170 * kDeg, 10 * kDeg};
+  const double q[2] = {-170 * kDegToRad, 10 * kDegToRad};
   s = snapToInside(t, q, 2.0, "start");
   ASSERT_TRUE(s.ok) << s.message;
   EXPECT_FALSE(s.contained);
   EXPECT_EQ(s.cell, c7);
-  EXPECT_NEAR(s.centre_distance / kDeg, std::hypot(32.5, 12.5), 1e-9);
+  EXPECT_NEAR(s.centre_distance / kDegToRad, std::hypot(32.5, 12.5), 1e-9);
   EXPECT_NEAR(s.box_distance_cells, 10.0 / 45.0, 1e-9);
   // The nearest point of cell 7's box to -170 deg is its edge at 180 deg (= -180).
   const std::vector<double> p = nearestPointInCell(t.lattice, c7, q);
-  EXPECT_NEAR(p[0] / kDeg, 180.0, 1e-9);
-  EXPECT_NEAR(p[1] / kDeg, 10.0, 1e-9);
+  EXPECT_NEAR(p[0] / kDegToRad, 180.0, 1e-9);
+  EXPECT_NEAR(p[1] / kDegToRad, 10.0, 1e-9);
 }
 
 }  // namespace

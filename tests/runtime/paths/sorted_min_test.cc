@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/cells/lattice.h"
 #include "runtime/paths/ft_dijkstra.h"
 
@@ -147,7 +148,7 @@ Graph randomGraph(std::mt19937& rng, int n) {
   std::uniform_int_distribution<int> val(0, 5);
   std::bernoulli_distribution edge(0.35), hole(0.1);
   for (int v = 0; v < n; ++v) {
-    g.perf.push_back(hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.2 * val(rng));
+    g.perf.push_back(hole(rng) ? kNaN : 0.2 * val(rng));
   }
   g.adj.resize(static_cast<std::size_t>(n));
   for (int a = 0; a < n; ++a) {
@@ -295,15 +296,15 @@ TEST(SortedMinDijkstra, NamedEndMatchesExhaustiveEnumerationOnRandomGraphs) {
 // A small planar grid (2 joints, 4 x 4 cells, some cells not inside), every cell in turn the
 // named end: the lattice's face graph against enumeration.
 TEST(SortedMinDijkstra, NamedEndMatchesEnumerationOnASmallPlanarGrid) {
-  std::vector<JointSpec> joints(2, JointSpec{"q", 0, -M_PI, M_PI});
-  const Lattice lat(joints, 4, -M_PI);
+  std::vector<JointSpec> joints(2, JointSpec{"q", 0, -kPi, kPi});
+  const Lattice lat(joints, 4, -kPi);
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> val(0, 4);
   std::bernoulli_distribution hole(0.2);
   for (int trial = 0; trial < 5; ++trial) {
     Graph g;
     for (CellId c = 0; c < lat.cellCount(); ++c) {
-      g.perf.push_back(hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.25 * val(rng));
+      g.perf.push_back(hole(rng) ? kNaN : 0.25 * val(rng));
     }
     const NeighbourFn nb = latticeNeighbours(lat);
     g.adj.resize(lat.cellCount());
@@ -337,7 +338,7 @@ TEST(SortedMinDijkstra, PrefersASaferDetourOverAShortRiskyPath) {
 }
 
 TEST(SortedMinDijkstra, NoVerticesGivesNaNMaximum) {
-  const std::vector<double> perf(3, std::numeric_limits<double>::quiet_NaN());
+  const std::vector<double> perf(3, kNaN);
   const SortedMinTree tree = sortedMinDijkstra(
       perf, [](uint32_t, uint32_t*) { return 0; }, 1);
   EXPECT_TRUE(std::isnan(tree.max_perf));
@@ -355,13 +356,13 @@ namespace {
 // no neighbour's optimal path, extended by v, beats v's path, and v's parent is the smallest
 // id among the neighbours that tie.
 TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
-  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -M_PI, M_PI});
-  const Lattice lat(joints, 7, -M_PI);  // 7^3 = 343 cells
+  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -kPi, kPi});
+  const Lattice lat(joints, 7, -kPi);  // 7^3 = 343 cells
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> val(0, 3);
   std::bernoulli_distribution hole(0.15);
   std::vector<double> perf(lat.cellCount());
-  for (double& p : perf) p = hole(rng) ? std::numeric_limits<double>::quiet_NaN() : 0.25 * val(rng);
+  for (double& p : perf) p = hole(rng) ? kNaN : 0.25 * val(rng);
   const NeighbourFn nb = latticeNeighbours(lat);
   const SortedMinTree tree = sortedMinDijkstra(perf, nb, 6);
   auto listOf = [&](uint32_t v) {
@@ -398,8 +399,8 @@ TEST(SortedMinDijkstra, SatisfiesBellmanOnALatticeWithManyTies) {
 // (RunControl::memory_left): past it the search stops with kOutOfMemoryBudget and says so;
 // with room, the same tree as without a limit.
 TEST(SortedMinDijkstra, LabelStoreStopsAtTheMemoryLeftForIt) {
-  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -M_PI, M_PI});
-  const Lattice lat(joints, 24, -M_PI);  // 24^3 = 13,824 cells, every perf distinct
+  std::vector<JointSpec> joints(3, JointSpec{"q", 0, -kPi, kPi});
+  const Lattice lat(joints, 24, -kPi);  // 24^3 = 13,824 cells, every perf distinct
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> val(0, 1);
   std::vector<double> perf(lat.cellCount());
@@ -471,7 +472,7 @@ TEST(PerfIndex, NarrowestWidthThatHoldsEveryValue) {
     std::vector<double> perf;
     for (uint32_t i = 0; i < distinct; ++i) {
       perf.push_back(0.5 * ((i * 7919u) % distinct));  // every value once, shuffled
-      if (i % 3 == 0) perf.push_back(std::numeric_limits<double>::quiet_NaN());
+      if (i % 3 == 0) perf.push_back(kNaN);
     }
     const PerfIndex index = indexPerf(perf);
     ASSERT_EQ(index.width(), width) << distinct;
@@ -488,8 +489,8 @@ TEST(PerfIndex, NarrowestWidthThatHoldsEveryValue) {
 }
 
 TEST(SortedMinDijkstra, ContinuousJointPathCrossesTheSeam) {
-  const std::vector<JointSpec> joints = {{"base", 0, -M_PI, M_PI, true}};
-  const Lattice lat(joints, 8, -M_PI);
+  const std::vector<JointSpec> joints = {{"base", 0, -kPi, kPi, true}};
+  const Lattice lat(joints, 8, -kPi);
   ASSERT_EQ(lat.cellCount(), 8u);
   const NeighbourFn nb = latticeNeighbours(lat);
   std::vector<double> perf = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.9};
@@ -497,12 +498,12 @@ TEST(SortedMinDijkstra, ContinuousJointPathCrossesTheSeam) {
   EXPECT_EQ(pathToV0(sortedMinDijkstra(perf, nb, 2), 0), (std::vector<uint32_t>{0, 7}));
   EXPECT_EQ(pathToV0(sortedMinDijkstra(perf, nb, 2), 2), (std::vector<uint32_t>{2, 1, 0, 7}));
   // Feasible only across the seam: cell 6 is outside, so 0 .. 5 reach V0 only through it.
-  perf[6] = std::numeric_limits<double>::quiet_NaN();
+  perf[6] = kNaN;
   const SortedMinTree tree = sortedMinDijkstra(perf, nb, 2);
   EXPECT_EQ(pathToV0(tree, 5), (std::vector<uint32_t>{5, 4, 3, 2, 1, 0, 7}));
   // The same ring as an ordinary joint over -180..180 has no path from 5 at all.
-  const std::vector<JointSpec> limited = {{"base", 0, -M_PI, M_PI}};
-  const Lattice line(limited, 8, -M_PI);
+  const std::vector<JointSpec> limited = {{"base", 0, -kPi, kPi}};
+  const Lattice line(limited, 8, -kPi);
   EXPECT_TRUE(pathToV0(sortedMinDijkstra(perf, latticeNeighbours(line), 2), 5).empty());
 }
 

@@ -11,13 +11,13 @@
 #include <cmath>
 #include <random>
 
+#include "ir/units.h"
 #include "tests/runtime/recovery_fixtures.h"
 
 namespace lc::runtime {
 namespace {
 
 using testing::boxLattice;
-using testing::kDeg;
 
 /// A random walk of `steps` face steps from a random cell, never along a held joint.
 std::vector<CellId> randomWalk(const Lattice& lat, int steps, const std::vector<int>& held,
@@ -90,7 +90,7 @@ void expectSound(const Lattice& lat, const std::vector<CellId>& walk,
     const double dt = p.t - a.t;
     for (std::size_t j = 0; j < p.q.size(); ++j) {
       EXPECT_LE(std::abs(p.q[j] - a.q[j]), v * dt * (1 + 1e-12) + 1e-15) << "joint " << j + 1;
-      EXPECT_LT(std::abs(p.q[j] - a.q[j]), M_PI / 2);  // unwrapped: no jump at the seam
+      EXPECT_LT(std::abs(p.q[j] - a.q[j]), kPi / 2);  // unwrapped: no jump at the seam
     }
   }
   // Every rate sample between 0 and the duration is there.
@@ -114,9 +114,9 @@ TEST(Trajectory, RandomWalksStayInTheirCellsAndUnderTheSpeedBound) {
     const std::vector<CellId> walk = randomWalk(lat, 1 + trial % 15, held, &rng);
     std::vector<double> start = pointIn(lat, walk.front(), &rng);
     std::vector<double> end = pointIn(lat, walk.back(), &rng);
-    if (wraps && trial % 2 == 0) start[0] += 2 * M_PI;  // the same configuration a turn away
+    if (wraps && trial % 2 == 0) start[0] += 2 * kPi;  // the same configuration a turn away
     Trajectory t;
-    const TrajectoryOptions opt{(10 + trial % 90) * kDeg, 1.0 + trial % 50};
+    const TrajectoryOptions opt{(10 + trial % 90) * kDegToRad, 1.0 + trial % 50};
     ASSERT_TRUE(buildTrajectory(lat, walk, start, end, held, opt, &t).ok());
     expectSound(lat, walk, start, end, held, t);
   }
@@ -132,9 +132,9 @@ TEST(Trajectory, SegmentTimeIsTheLargestJointStepOverTheBound) {
   lat.centre(b, cb);
   Trajectory t;
   const std::vector<CellId> walk = {a, b};
-  ASSERT_TRUE(buildTrajectory(lat, walk, ca, cb, {}, {45 * kDeg, 4}, &t).ok());
+  ASSERT_TRUE(buildTrajectory(lat, walk, ca, cb, {}, {45 * kDegToRad, 4}, &t).ok());
   ASSERT_EQ(t.waypoints.size(), 3u);
-  EXPECT_NEAR(t.waypoints[1][0], -150 * kDeg, 1e-12);  // the shared plane
+  EXPECT_NEAR(t.waypoints[1][0], -150 * kDegToRad, 1e-12);  // the shared plane
   EXPECT_NEAR(t.waypoints[1][1], ca[1], 1e-15);
   EXPECT_NEAR(t.waypoint_t[1], 1.0 / 3, 1e-9);
   EXPECT_NEAR(t.duration, 2.0 / 3, 3e-9);  // each segment rounded up to whole nanoseconds
@@ -151,10 +151,10 @@ TEST(Trajectory, AStartOnTheFaceCentreIsNotRepeated) {
   const CellId a = lat.id(std::vector<int32_t>{0, 0}), b = lat.id(std::vector<int32_t>{1, 0});
   std::vector<double> cb(2);
   lat.centre(b, cb);
-  const std::vector<double> face = {-150 * kDeg, cb[1]};
+  const std::vector<double> face = {-150 * kDegToRad, cb[1]};
   Trajectory t;
   const std::vector<CellId> walk = {a, b};
-  ASSERT_TRUE(buildTrajectory(lat, walk, face, cb, {}, {45 * kDeg, 10}, &t).ok());
+  ASSERT_TRUE(buildTrajectory(lat, walk, face, cb, {}, {45 * kDegToRad, 10}, &t).ok());
   ASSERT_EQ(t.waypoints.size(), 2u);  // start (= the face point), end
   for (std::size_t i = 1; i < t.points.size(); ++i)
     EXPECT_GT(t.points[i].t_ns, t.points[i - 1].t_ns);
@@ -166,10 +166,10 @@ TEST(Trajectory, AnEndOnTheLastFaceCentreReplacesIt) {
   const CellId a = lat.id(std::vector<int32_t>{0, 0}), b = lat.id(std::vector<int32_t>{1, 0});
   std::vector<double> ca(2);
   lat.centre(a, ca);
-  const std::vector<double> face = {-150 * kDeg, ca[1]};
+  const std::vector<double> face = {-150 * kDegToRad, ca[1]};
   Trajectory t;
   const std::vector<CellId> walk = {a, b};
-  ASSERT_TRUE(buildTrajectory(lat, walk, ca, face, {}, {45 * kDeg, 10}, &t).ok());
+  ASSERT_TRUE(buildTrajectory(lat, walk, ca, face, {}, {45 * kDegToRad, 10}, &t).ok());
   ASSERT_EQ(t.waypoints.size(), 2u);  // start, end (= the face point)
   EXPECT_EQ(t.waypoints.back(), face);
   EXPECT_EQ(t.segment_cell, std::vector<CellId>{a});

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/recovery/recovery.h"
 #include "tests/runtime/recovery_fixtures.h"
 #include "tests/runtime/tape_builder.h"
@@ -23,11 +24,12 @@ struct WallSpec {
 WallSpec wallSpec(ContainmentMode mode) {
   WallSpec w;
   testing::TapeBuilder b(2);
-  const uint32_t wall = b.op(Op::kSub, b.constant(20 * testing::kDeg), b.op(Op::kAbs, b.var(0)));
+  const uint32_t wall =
+      b.op(Op::kSub, b.constant(20 * kDegToRad), b.op(Op::kAbs, b.var(0)));
   b.output(b.var(0), "util");
   b.output(wall, "wall");
   w.spec.name = "wall";
-  w.spec.joints = {{"q1", 0, -M_PI, M_PI}, {"q2", 1, -M_PI, M_PI}};
+  w.spec.joints = {{"q1", 0, -kPi, kPi}, {"q2", 1, -kPi, kPi}};
   w.spec.tape = b.take();
   w.spec.grid.n_d = 12;
   w.spec.grid.containment = mode;
@@ -39,7 +41,7 @@ WallSpec wallSpec(ContainmentMode mode) {
   lit.output = 1;
   band.constraint.nodes = {lit};
   w.spec.faults = {frozen, band};
-  w.table = testing::allInside(Lattice(w.spec.joints, 12, -M_PI));
+  w.table = testing::allInside(Lattice(w.spec.joints, 12, -kPi));
   std::vector<int32_t> x(2);
   for (CellId c = 0; c < w.table.lattice.cellCount(); ++c) {
     w.table.lattice.coords(c, x);

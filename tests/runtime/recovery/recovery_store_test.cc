@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 
+#include "ir/units.h"
 #include "runtime/recovery/recovery.h"
 #include "tests/runtime/recovery_fixtures.h"
 #include "tests/runtime/store_versions.h"
@@ -176,11 +177,11 @@ TEST(RecoveryStore, RoundTripsStepsAcrossTheSeam) {
 // grid { n_d = [12, 8, 6] } (docs/semantics.md 3): 30, 45 and 60 deg cells, the last joint a
 // full turn; each axis keeps its own n_d through the file (format version 4).
 TEST(RecoveryStore, KeepsOneNdPerJoint) {
-  const std::vector<JointSpec> joints = {{"a", 0, -M_PI, 0},            // 6 cells of 30 deg
-                                         {"b", 1, -M_PI, M_PI / 2},     // 6 cells of 45 deg
-                                         {"c", 2, -M_PI, M_PI, true}};  // 6 cells of 60 deg
+  const std::vector<JointSpec> joints = {{"a", 0, -kPi, 0},           // 6 cells of 30 deg
+                                         {"b", 1, -kPi, kPi / 2},     // 6 cells of 45 deg
+                                         {"c", 2, -kPi, kPi, true}};  // 6 cells of 60 deg
   Fixture f;
-  f.table = randomTable(Lattice(joints, std::vector<int>{12, 8, 6}, -M_PI), 0.8, 21);
+  f.table = randomTable(Lattice(joints, std::vector<int>{12, 8, 6}, -kPi), 0.8, 21);
   ASSERT_EQ(f.table.lattice.cellCount(), 216u);
   f.spec.hash = 42;
   f.spec.grid.n_d = 0;

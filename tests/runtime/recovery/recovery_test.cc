@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "ir/units.h"
 #include "tests/runtime/recovery_fixtures.h"
 
 namespace lc::runtime {
@@ -65,7 +66,7 @@ std::vector<int> distancesFrom(const CellTable& t, const std::vector<uint8_t>& a
 }
 
 struct BruteCell {
-  double L = std::numeric_limits<double>::quiet_NaN();
+  double L = kNaN;
   int dist = -1;  ///< face steps to the nearest target
 };
 
@@ -77,7 +78,7 @@ std::vector<BruteCell> bruteForce(const CellTable& t, const std::vector<uint8_t>
   for (CellId c = 0; c < t.lattice.cellCount(); ++c) {
     if (!active[c]) continue;
     const std::vector<int> d = distancesFrom(t, active, frozen, c);
-    double best = -std::numeric_limits<double>::infinity();
+    double best = -kInf;
     for (CellId k = 0; k < d.size(); ++k) {
       if (d[k] >= 0) best = std::max(best, t.util_hi[k]);
     }
@@ -435,7 +436,7 @@ TEST(Recovery, StaticFaultWallSplitsRegion) {
 
 TEST(Recovery, WorstCaseTakesLowestIndexOnTiesAndSkipsInapplicable) {
   RecoveryResult r;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double nan = kNaN;
   const Lattice lat = boxLattice({4}, 12);
   const std::vector<std::vector<double>> L = {
       {0.5, nan, 0.7, nan}, {0.5, 0.2, 0.6, nan}, {0.4, 0.2, nan, nan}};

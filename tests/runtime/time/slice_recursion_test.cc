@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/time/time_paths.h"
 #include "runtime/time/time_recovery.h"
 
@@ -161,7 +162,7 @@ TEST(SliceRecursion, FtPathIsTheBestSortedPerfPathByBruteForce) {
     SliceRecursion U;
     ASSERT_TRUE(sliceRecursion(t.lattice, t.n_t, region, ~0ull, control, &U));
     // Few distinct values, so that ties (and the tie rules) occur.
-    std::vector<double> perf(t.size(), NAN);
+    std::vector<double> perf(t.size(), kNaN);
     std::uniform_int_distribution<int> level(1, 3);
     for (StId s = 0; s < t.size(); ++s) {
       if (region[s]) perf[s] = 0.25 * level(rng);
