@@ -13,6 +13,8 @@
 #include <sstream>
 
 #include "lang/kinematics.h"
+#include "lang/robot_model_file.h"
+#include "lang/urdf_xml_scan.h"
 
 namespace lc::lang {
 namespace {
@@ -72,9 +74,15 @@ std::array<double, 9> rpyMatrix(double roll, double pitch, double yaw) {
   constantTrig(roll, &cr, &sr);
   constantTrig(pitch, &cp, &sp);
   constantTrig(yaw, &cy, &sy);
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 /// Parses "a b c" (three numbers, spaces between) as liburdfdom does; false if it is not.
@@ -120,6 +128,9 @@ class UrdfLoader {
     }
   }
 
+  /// Before TinyXML parses the text: no nesting deeper than kMaxUrdfNesting (TinyXML would
+  /// overflow the stack), no DOCTYPE.
+  bool checkXmlStructure();
   bool indexDocument(const TiXmlDocument& doc);
   bool checkSingleParents();
   void reportUrdfdomError(const std::vector<std::string>& messages);
@@ -141,15 +152,14 @@ class UrdfLoader {
   const UrdfChainOptions& options_;
   DiagnosticEngine& diags_;
   bool failed_ = false;
-  const TiXmlElement* robot_ = nullptr;             ///< the <robot> element
+  const TiXmlElement* robot_ = nullptr;            ///< the <robot> element
   std::map<std::string, XmlItem> joints_, links_;  ///< the first element of each name
   std::vector<std::string> joint_order_;           ///< joint names in document order
 };
 
 SourceRange UrdfLoader::rangeAt(int row, int col) const {
   if (row < 1 || col < 1) return {0, 0};
-  const uint32_t b = src_.offsetOf(LineCol{static_cast<uint32_t>(row),
-                                           static_cast<uint32_t>(col)});
+  const uint32_t b = src_.offsetOf(LineCol{static_cast<uint32_t>(row), static_cast<uint32_t>(col)});
   return {b, b};
 }
 
@@ -162,6 +172,26 @@ SourceRange UrdfLoader::rangeOf(const TiXmlElement* e) const {
   const std::size_t close = line.find('>');
   const std::size_t len = close != std::string_view::npos ? close + 1 : line.size();
   return {at.begin, at.begin + static_cast<uint32_t>(len)};
+}
+
+bool UrdfLoader::checkXmlStructure() {
+  const XmlScanResult scan = scanXmlStructure(src_.text());
+  const auto at = static_cast<uint32_t>(scan.offset);
+  switch (scan.problem) {
+    case XmlScanResult::Problem::kNone:
+      return true;
+    case XmlScanResult::Problem::kTooDeep:
+      error({at, at}, "elements nest deeper than " + std::to_string(kMaxUrdfNesting) +
+                          " levels here: lcrun refuses such a URDF (its XML parser would run "
+                          "out of stack)");
+      return false;
+    case XmlScanResult::Problem::kDoctype:
+      error({at, at},
+            "a DOCTYPE is not supported in a URDF (lcrun reads no DTD and no "
+            "entities): remove it, with any entities expanded");
+      return false;
+  }
+  return false;
 }
 
 bool UrdfLoader::indexDocument(const TiXmlDocument& doc) {
@@ -217,7 +247,8 @@ bool UrdfLoader::checkSingleParents() {
     const auto [it, fresh] = parent_joint.try_emplace(child, name);
     if (fresh) continue;
     error(rangeOf(e), "link '" + child + "' is the child of two joints, '" + it->second +
-                          "' and '" + name + "': a closed chain (lcrun reads tree-shaped "
+                          "' and '" + name +
+                          "': a closed chain (lcrun reads tree-shaped "
                           "URDFs only)");
     diags_.note(&src_, rangeOf(joints_.at(it->second).element),
                 "joint '" + it->second + "' is its first parent");
@@ -272,8 +303,8 @@ void UrdfLoader::reportUrdfdomError(const std::vector<std::string>& messages) {
     const std::size_t close = m.find(close_char, open + 1);
     if (close == std::string::npos) break;
     const std::string name = m.substr(open + 1, close - open - 1);
-    const bool about_link = m.find("link") != std::string::npos &&
-                            m.find("oint") == std::string::npos;
+    const bool about_link =
+        m.find("link") != std::string::npos && m.find("oint") == std::string::npos;
     const auto& first = about_link ? links_ : joints_;
     const auto& second = about_link ? joints_ : links_;
     if (auto it = first.find(name); it != first.end()) {
@@ -291,9 +322,10 @@ void UrdfLoader::reportUrdfdomError(const std::vector<std::string>& messages) {
 /// that names it, so a link reached twice is the child of two joints (a self-loop is one of
 /// them), and every walk down the tree after this one relies on there being none.
 /// checkSingleParents refuses both from the XML first; this stays as the check on what
-/// liburdfdom built, because liburdfdom reads the XML with TinyXML-2 and the locations come from
-/// TinyXML 1: on malformed XML the two can disagree (the robot_urdf fuzzer found a comment that
-/// hid a self-loop joint from one of them, and the walk to the leaves never ended).
+/// liburdfdom built: its parse reads the text in TinyXML's legacy encoding and ours in UTF-8,
+/// and on text that is not UTF-8 the two disagreed (the robot_urdf fuzzer found a comment that
+/// hid a self-loop joint from one of them, and the walk to the leaves never ended). Such text is
+/// refused first now (checkRobotFileKind); this check stays as the guard on the model itself.
 bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   std::set<std::string> reached;
   std::vector<urdf::LinkConstSharedPtr> todo = {model.getRoot()};
@@ -329,7 +361,8 @@ bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   errorAtJoint(loop[0], "joint" + std::string(loop.size() > 1 ? "s " : " ") + quotedList(loop) +
                             (loop.size() > 1 ? " form" : " forms") +
                             " a loop that does not hang below the root link '" +
-                            model.getRoot()->name + "': a closed chain (lcrun reads "
+                            model.getRoot()->name +
+                            "': a closed chain (lcrun reads "
                             "tree-shaped URDFs only)");
   return false;
 }
@@ -370,8 +403,8 @@ bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base
     return true;
   }
   if (leaves.size() == 1) {
-    specError(options_.at, "base link '" + *base + "' of " + src_.path() +
-                               " has no links below it");
+    specError(options_.at,
+              "base link '" + *base + "' of " + src_.path() + " has no links below it");
     return false;
   }
   specError(options_.at, "which tip? " + src_.path() + " has " + std::to_string(leaves.size()) +
@@ -457,8 +490,7 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
     const urdf::LinkConstSharedPtr link = model.getLink(at);
     if (!link->parent_joint) {
       specError(options_.tip.empty() ? options_.at : options_.tip_range,
-                "tip link '" + tip + "' is not below base link '" + base + "' in " +
-                    src_.path());
+                "tip link '" + tip + "' is not below base link '" + base + "' in " + src_.path());
       return;
     }
     chain.push_back(link->parent_joint);
@@ -482,8 +514,8 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS: {
         RobotJoint rj;
-        const bool ok = j->type == urdf::Joint::REVOLUTE ? loadRevolute(*j, &rj)
-                                                         : loadContinuous(*j, &rj);
+        const bool ok =
+            j->type == urdf::Joint::REVOLUTE ? loadRevolute(*j, &rj) : loadContinuous(*j, &rj);
         if (!ok) continue;
         rj.origin = origin;
         out->joints.push_back(std::move(rj));
@@ -491,18 +523,19 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
         continue;
       }
       case urdf::Joint::PRISMATIC:
-        errorAtJoint(j->name, what + " is prismatic: lcrun supports revolute, continuous and "
-                                     "fixed joints only (a sliding joint would need a length "
-                                     "cell width)");
+        errorAtJoint(j->name, what +
+                                  " is prismatic: lcrun supports revolute, continuous and "
+                                  "fixed joints only (a sliding joint would need a length "
+                                  "cell width)");
         continue;
       case urdf::Joint::FLOATING:
       case urdf::Joint::PLANAR:
       case urdf::Joint::UNKNOWN:
-        errorAtJoint(j->name, what + " is of type '" + attribute(joints_.count(j->name)
-                                                                  ? joints_.at(j->name).element
-                                                                  : nullptr,
-                                                              "type") +
-                                  "': lcrun supports revolute, continuous and fixed joints only");
+        errorAtJoint(
+            j->name,
+            what + " is of type '" +
+                attribute(joints_.count(j->name) ? joints_.at(j->name).element : nullptr, "type") +
+                "': lcrun supports revolute, continuous and fixed joints only");
         continue;
     }
   }
@@ -523,6 +556,10 @@ void UrdfLoader::load(RobotModel* out) {
   // ending in a lead byte (e.g. 0xC6) makes it read past the string's terminating NUL (found by
   // the robot_urdf fuzzer under AddressSanitizer). Both parses (ours and liburdfdom's) get the
   // text followed by NUL padding longer than any sequence; they stop at the first NUL.
+  if (!checkRobotFileKind(src_, RobotFormat::kUrdf, diags_) || !checkXmlStructure()) {
+    failed_ = true;
+    return;
+  }
   const std::string padded = src_.text() + std::string(8, '\0');
   TiXmlDocument doc;
   doc.SetTabSize(1);
@@ -530,10 +567,6 @@ void UrdfLoader::load(RobotModel* out) {
   if (doc.Error()) {
     error(rangeAt(std::max(doc.ErrorRow(), 1), std::max(doc.ErrorCol(), 1)),
           std::string("invalid XML: ") + doc.ErrorDesc());
-    return;
-  }
-  if (src_.text().find('\0') != std::string::npos) {  // TinyXML stops at the first NUL
-    error(rangeAt(1, 1), "invalid XML: the file contains a NUL byte");
     return;
   }
   if (!indexDocument(doc) || !checkNoPercent(robot_) || !checkSingleParents()) return;
@@ -578,7 +611,8 @@ void UrdfLoader::load(RobotModel* out) {
 bool isUrdfPath(const std::string& path) {
   if (path.size() < 5) return false;
   std::string ext = path.substr(path.size() - 5);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".urdf";
 }
 

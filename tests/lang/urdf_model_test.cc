@@ -4,13 +4,13 @@
 #include "lang/urdf_model.h"
 
 #include <gtest/gtest.h>
-#include <kdl/chain.hpp>
-#include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/frames.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <cstdio>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/frames.hpp>
 #include <numbers>
 #include <random>
 
@@ -61,9 +61,8 @@ KDL::Chain kdlChain(const std::string& file, const std::string& base, const std:
                             KDL::Vector(p.position.x, p.position.y, p.position.z) * 1000.0);
     if (j.type == urdf::Joint::REVOLUTE) {
       const KDL::Vector axis = origin.M * KDL::Vector(j.axis.x, j.axis.y, j.axis.z);
-      chain.addSegment(KDL::Segment(j.child_link_name,
-                                    KDL::Joint(j.name, origin.p, axis, KDL::Joint::RotAxis),
-                                    origin));
+      chain.addSegment(KDL::Segment(
+          j.child_link_name, KDL::Joint(j.name, origin.p, axis, KDL::Joint::RotAxis), origin));
       moving_segment->push_back(chain.getNrOfSegments());
     } else {
       chain.addSegment(KDL::Segment(j.child_link_name, KDL::Joint(KDL::Joint::None), origin));
@@ -76,15 +75,16 @@ KDL::Chain kdlChain(const std::string& file, const std::string& base, const std:
 KDL::Chain kdlDhChain(const RobotModel& m) {
   KDL::Chain chain;
   for (const RobotJoint& j : m.joints) {
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
-                                  KDL::Frame::DH(j.a, j.alpha, j.d, 0)));
+    chain.addSegment(
+        KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(j.a, j.alpha, j.d, 0)));
   }
   return chain;
 }
 
 std::vector<double> randomInLimits(const RobotModel& m, std::mt19937_64& rng) {
   std::vector<double> q;
-  for (const RobotJoint& j : m.joints) q.push_back(std::uniform_real_distribution(j.min, j.max)(rng));
+  for (const RobotJoint& j : m.joints)
+    q.push_back(std::uniform_real_distribution(j.min, j.max)(rng));
   return q;
 }
 
@@ -221,8 +221,8 @@ TEST(UrdfModel, PumaUrdfAndYamlGiveTheSamePositions) {
   }
   // The paper's start (Ralph & Pai, section 5) through the URDF too.
   const double deg = std::numbers::pi / 180;
-  const auto p = positionOf(urdf, std::vector<double>{-171 * deg, -171 * deg, 27 * deg,
-                                                      153 * deg, -27 * deg, 0});
+  const auto p = positionOf(
+      urdf, std::vector<double>{-171 * deg, -171 * deg, 27 * deg, 153 * deg, -27 * deg, 0});
   EXPECT_NEAR(p[0], 101.6, 0.05);
   EXPECT_NEAR(p[1], 155.7, 0.05);
   EXPECT_NEAR(p[2], 216.0, 0.05);
@@ -243,8 +243,8 @@ TEST(UrdfModel, LoweredPandaCostsAboutWhatDhCosts) {
   int trig = 0, arith = 0;
   for (const auto& ins : tape.code) {
     if (ins.op == runtime::Op::kSin || ins.op == runtime::Op::kCos) ++trig;
-    if (ins.op == runtime::Op::kMul || ins.op == runtime::Op::kAdd ||
-        ins.op == runtime::Op::kSub || ins.op == runtime::Op::kNeg) {
+    if (ins.op == runtime::Op::kMul || ins.op == runtime::Op::kAdd || ins.op == runtime::Op::kSub ||
+        ins.op == runtime::Op::kNeg) {
       ++arith;
     }
   }
@@ -306,74 +306,110 @@ std::vector<BadUrdf> badCases() {
       {"missing_link",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='zz'/>" + kLimit +
                  "</joint>\n"),
-       {}, "child link [zz] of joint [j] not found", 4},
+       {},
+       "child link [zz] of joint [j] not found",
+       4},
       {"unknown_type",
        robotWith("<joint name='j' type='hinge'><parent link='a'/><child link='b'/></joint>\n"),
-       {}, "no known type [hinge]", 4},
+       {},
+       "no known type [hinge]",
+       4},
       {"no_limits",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                  "</joint>\n"),
-       {}, "does not specify limits", 4},
+       {},
+       "does not specify limits",
+       4},
       {"reversed_limits",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                  "<limit lower='1' upper='-1' effort='1' velocity='1'/></joint>\n"),
-       {}, "lower (1) is greater than upper (-1)", 4},
+       {},
+       "lower (1) is greater than upper (-1)",
+       4},
       {"two_parents",
        "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n<link name='c'/>\n"
        "<joint name='j1' type='fixed'><parent link='a'/><child link='c'/></joint>\n"
        "<joint name='j2' type='fixed'><parent link='b'/><child link='c'/></joint>\n</robot>\n",
-       {}, "closed chain", 6},
+       {},
+       "closed chain",
+       6},
       {"loop",
        "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n<link name='c'/>\n"
        "<joint name='j1' type='fixed'><parent link='b'/><child link='c'/></joint>\n"
        "<joint name='j2' type='fixed'><parent link='c'/><child link='b'/></joint>\n</robot>\n",
-       {}, "a loop", 5},
+       {},
+       "a loop",
+       5},
       {"self_loop_seen_by_liburdfdom_only",  // robot_urdf fuzzer: the walk to the leaves hung
-       // TinyXML 1 (locations, checkSingleParents) steps over "\xdf<" as one UTF-8 sequence and
-       // reads j0 as x -> y; liburdfdom's TinyXML-2 sees the comment and reads j0 as b -> b.
+                                             // Our TinyXML parse (UTF-8) steps over "\xdf<" as one
+                                             // sequence and reads j0 as x -> y; liburdfdom's
+                                             // (legacy encoding) sees the comment and reads j0 as b
+                                             // -> b. Text that is not UTF-8 is now refused before
+                                             // either parse (checkTree still guards the model).
        "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n"
        "<joint name='j0' type='fixed'>\xdf<!-- <parent link='x'/><child link='y'/> -->"
        "<parent link='b'/><child link='b'/></joint>\n"
        "<joint name='j1' type='fixed'><parent link='a'/><child link='b'/></joint>\n</robot>\n",
-       {}, "link 'b' is the child of joints 'j0' and 'j1': a closed chain", 5},
+       {},
+       "is not a URDF: it is not a text file (a byte that is not UTF-8 text at line 4, "
+       "column 31)",
+       0},
       {"continuous_zero_axis",
        robotWith("<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
                  "<axis xyz='0 0 0'/></joint>\n"),
-       {}, "axis of joint 'j' must be a nonzero finite vector", 4},
+       {},
+       "axis of joint 'j' must be a nonzero finite vector",
+       4},
       {"percent_in_a_number",  // liburdfdom would printf its message with this as the format
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
                  "<origin xyz='0 0 0' rpy='0 %s%n 0'/></joint>\n"),
-       {}, "attribute 'rpy' of <origin> contains '%'", 4},
+       {},
+       "attribute 'rpy' of <origin> contains '%'",
+       4},
       {"prismatic",
        robotWith("<joint name='j' type='prismatic'><parent link='a'/><child link='b'/>" + kLimit +
                  "</joint>\n"),
-       {}, "is prismatic", 4},
+       {},
+       "is prismatic",
+       4},
       {"mimic",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
                  "<mimic joint='k'/></joint>\n"),
-       {}, "mimic joints are not supported", 4},
+       {},
+       "mimic joints are not supported",
+       4},
       {"zero_axis",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
                  "<axis xyz='0 0 0'/></joint>\n"),
-       {}, "nonzero finite vector", 4},
+       {},
+       "nonzero finite vector",
+       4},
       {"tip_not_below_base",
        "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n<link name='c'/>\n"
-       "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
+       "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" +
+           kLimit +
            "</joint>\n<joint name='j2' type='revolute'><parent link='a'/><child link='c'/>" +
            kLimit + "</joint>\n</robot>\n",
        chain("b", "c"), "tip link 'c' is not below base link 'b'", 0},
       {"several_leaves",
        "<robot name='r'>\n<link name='a'/>\n<link name='b'/>\n<link name='c'/>\n"
-       "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" + kLimit +
+       "<joint name='j1' type='revolute'><parent link='a'/><child link='b'/>" +
+           kLimit +
            "</joint>\n<joint name='j2' type='revolute'><parent link='a'/><child link='c'/>" +
            kLimit + "</joint>\n</robot>\n",
-       {}, "2 leaf links below 'a': 'b' and 'c'", 0},
-      {"unknown_tip", robotWith("<joint name='j' type='revolute'><parent link='a'/><child "
-                                "link='b'/>" + kLimit + "</joint>\n"),
+       {},
+       "2 leaf links below 'a': 'b' and 'c'",
+       0},
+      {"unknown_tip",
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child "
+                 "link='b'/>" +
+                 kLimit + "</joint>\n"),
        chain("", "bb"), "tip link 'bb' is not a link of x.urdf; did you mean 'b'?", 0},
       {"no_revolute",
        robotWith("<joint name='j' type='fixed'><parent link='a'/><child link='b'/></joint>\n"),
-       {}, "has no revolute or continuous joint", 0},
+       {},
+       "has no revolute or continuous joint",
+       0},
       {"empty", "", {}, "invalid XML", 1},
   };
 }
@@ -412,7 +448,8 @@ TEST(UrdfModel, ContinuousJointsSpanOneTurn) {
   EXPECT_DOUBLE_EQ(m.joints[0].max, std::numbers::pi);
   EXPECT_EQ(m.joints[0].axis, (std::array<double, 3>{0, 0, 1}));
   const SourceFile rev("x.urdf", robotWith("<joint name='j' type='revolute'><parent link='a'/>"
-                                           "<child link='b'/>" + kLimit + "</joint>\n"));
+                                           "<child link='b'/>" +
+                                           kLimit + "</joint>\n"));
   RobotModel r;
   ASSERT_TRUE(loadUrdfModelText(rev, {}, diags, &r));
   EXPECT_FALSE(r.joints[0].continuous);
