@@ -37,6 +37,9 @@ struct CompileOptions {
   ExtremumSolver extremum;
   /// Asked as the compile goes (lang/compile_guard.h): --time-limit, Ctrl-C, --max-memory.
   CompileGuard guard;
+  /// A folder the robot path must resolve into (symlinks followed; --robot-root, Python's
+  /// robot_root=): a path outside it is refused at the robot item. Empty: any path.
+  std::string robot_root;
 };
 
 /// Everything a compile produced: the spec (valid only if !diags.hasErrors()) and the source

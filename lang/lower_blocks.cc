@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "lang/kinematics.h"
+#include "lang/robot_model_file.h"
 #include "lang/spec_builder.h"
 #include "lang/time_reduction.h"
 
@@ -135,6 +136,12 @@ void SpecBuilder::lowerRobot() {
   if (path.is_relative() && !spec_dir_.empty()) path = std::filesystem::path(spec_dir_) / path;
   const std::string resolved = path.lexically_normal().string();
   env_.joints.robot_failed = true;  // until the model has loaded
+  if (!options_.robot_root.empty()) {
+    if (const std::string why = robotPathOutsideRoot(resolved, options_.robot_root); !why.empty()) {
+      error(r.path_range, "robot model '" + r.path + "' may not be read: " + why);
+      return;
+    }
+  }
   // Looked at, not opened: opening a FIFO would wait for a writer forever.
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(resolved, ec);

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <numbers>
@@ -9,6 +10,7 @@
 #include <set>
 
 #include "ir/compiled_spec.h"
+#include "lang/robot_model_file.h"
 
 namespace lc::lang {
 namespace {
@@ -17,8 +19,8 @@ constexpr double kPi = std::numbers::pi;
 
 const std::vector<std::string> kTopKeys = {"name", "units", "convention", "joints"};
 const std::vector<std::string> kUnitKeys = {"length", "angle"};
-const std::vector<std::string> kJointKeys = {"name", "d", "a", "alpha", "min", "max", "offset",
-                                             "continuous"};
+const std::vector<std::string> kJointKeys = {"name", "d",   "a",      "alpha",
+                                             "min",  "max", "offset", "continuous"};
 const std::vector<std::string> kConventions = {"standard_dh", "modified_dh"};
 const std::vector<std::string> kLengthUnits = {"mm", "m"};
 const std::vector<std::string> kAngleUnits = {"deg", "rad"};
@@ -70,8 +72,8 @@ std::optional<double> parseNumber(const std::string& s) {
   if (kNan.count(s)) return std::nan("");
   std::string_view v = s;
   if (!v.empty() && v[0] == '+') v.remove_prefix(1);
-  if (v.empty() || !(std::isdigit(static_cast<unsigned char>(v[0])) || v[0] == '.' ||
-                     v[0] == '-')) {
+  if (v.empty() ||
+      !(std::isdigit(static_cast<unsigned char>(v[0])) || v[0] == '.' || v[0] == '-')) {
     return std::nullopt;  // rejects from_chars' "inf", "nan", "infinity"
   }
   double out = 0;
@@ -80,6 +82,20 @@ std::optional<double> parseNumber(const std::string& s) {
   if (ec == std::errc::result_out_of_range) return v[0] == '-' ? -HUGE_VAL : HUGE_VAL;
   if (ec != std::errc()) return std::nullopt;
   return out;
+}
+
+/// True if a line of `text` starts with "KEY:" for a top-level key: then it is meant as a robot
+/// YAML, and its errors may quote it.
+bool namesATopKey(std::string_view text) {
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view line = text.substr(start, end - start);
+    for (const std::string& key : kTopKeys) {
+      if (line.substr(0, key.size() + 1) == key + ":") return true;
+    }
+    start = end + 1;
+  }
+  return false;
 }
 
 /// The accepted entries of one mapping, and the valid keys that unknown keys were close to.
@@ -110,18 +126,13 @@ class Loader {
 
  private:
   /// Key -> value of a mapping; reports unknown and duplicate keys.
-  Entries entries(const YAML::Node& map,
-                                                         const std::vector<std::string>& valid,
-                                                         const std::string& context);
-  const YAML::Node* find(const Entries& kv,
-                         const std::string& key) const;
-  const YAML::Node* require(const Entries& kv,
-                            const YAML::Node& map, const std::string& key,
+  Entries entries(const YAML::Node& map, const std::vector<std::string>& valid,
+                  const std::string& context);
+  const YAML::Node* find(const Entries& kv, const std::string& key) const;
+  const YAML::Node* require(const Entries& kv, const YAML::Node& map, const std::string& key,
                             const std::string& context);
-  bool number(const YAML::Node& v, const std::string& key, const std::string& context,
-              double* out);
-  bool boolean(const YAML::Node& v, const std::string& key, const std::string& context,
-               bool* out);
+  bool number(const YAML::Node& v, const std::string& key, const std::string& context, double* out);
+  bool boolean(const YAML::Node& v, const std::string& key, const std::string& context, bool* out);
   bool string(const YAML::Node& v, const std::string& key, const std::string& context,
               std::string* out);
   void loadUnits(const YAML::Node& units);
@@ -131,7 +142,7 @@ class Loader {
 
   const SourceFile& src_;
   DiagnosticEngine& diags_;
-  double length_scale_ = 1.0;  ///< to mm
+  double length_scale_ = 1.0;                      ///< to mm
   double angle_scale_ = std::numbers::pi / 180.0;  ///< to rad
   bool failed_ = false;
   /// (empty value, its key): an empty value has no text of its own, its key is shown instead.
@@ -140,8 +151,8 @@ class Loader {
 
 uint32_t Loader::offsetOf(const YAML::Mark& m) const {
   if (m.is_null() || m.line < 0 || m.column < 0) return 0;
-  return src_.offsetOf(LineCol{static_cast<uint32_t>(m.line) + 1,
-                               static_cast<uint32_t>(m.column) + 1});
+  return src_.offsetOf(
+      LineCol{static_cast<uint32_t>(m.line) + 1, static_cast<uint32_t>(m.column) + 1});
 }
 
 SourceRange Loader::rangeOf(const YAML::Node& n) const {
@@ -180,8 +191,8 @@ Entries Loader::entries(const YAML::Node& map, const std::vector<std::string>& v
       out.misspelt.insert(closestName(k, valid));
       continue;
     }
-    const auto first = std::find_if(kv.begin(), kv.end(),
-                                    [&](const auto& e) { return e.first.Scalar() == k; });
+    const auto first =
+        std::find_if(kv.begin(), kv.end(), [&](const auto& e) { return e.first.Scalar() == k; });
     if (first != kv.end()) {
       error(key, "duplicate key '" + k + "' in " + context);
       diags_.note(&src_, rangeOf(first->first), "'" + k + "' first given here");
@@ -193,16 +204,14 @@ Entries Loader::entries(const YAML::Node& map, const std::vector<std::string>& v
   return out;
 }
 
-const YAML::Node* Loader::find(const Entries& kv,
-                               const std::string& key) const {
+const YAML::Node* Loader::find(const Entries& kv, const std::string& key) const {
   for (const auto& [k, v] : kv.kv) {
     if (k.Scalar() == key) return &v;
   }
   return nullptr;
 }
 
-const YAML::Node* Loader::require(const Entries& kv,
-                                  const YAML::Node& map, const std::string& key,
+const YAML::Node* Loader::require(const Entries& kv, const YAML::Node& map, const std::string& key,
                                   const std::string& context) {
   const YAML::Node* v = find(kv, key);
   // A misspelt key was already reported with "did you mean": do not report it missing too.
@@ -255,6 +264,13 @@ void Loader::load(RobotModel* out) {
   try {
     root = YAML::Load(src_.text());
   } catch (const YAML::ParserException& e) {  // includes YAML::DeepRecursion
+    if (!namesATopKey(src_.text())) {         // any text file: say what it is not, quoting nothing
+      failed_ = true;
+      diags_.error(nullptr, {},
+                   robotFileName(src_) + " is not a robot YAML: it is not YAML (" + e.msg +
+                       ") and no line starts with one of the keys " + joinNames(kTopKeys, "or"));
+      return;
+    }
     const uint32_t at = offsetOf(e.mark);
     errorAt({at, at}, "invalid YAML: " + e.msg);
     return;
@@ -267,9 +283,22 @@ void Loader::load(RobotModel* out) {
     errorAt({0, 0}, "robot model is empty (expected keys " + joinNames(kTopKeys, "and") + ")");
     return;
   }
-  if (!root.IsMap()) {
-    error(root, "robot model must be a mapping with keys " + joinNames(kTopKeys, "and") + ", got " +
-                    describe(root));
+  // A file that is no robot YAML at all (a top level that is not a mapping, or a mapping with
+  // none of the keys) may be any file the spec named: say what it is not, quoting nothing.
+  const auto known = [](const auto& entry) {
+    return entry.first.IsScalar() &&
+           std::find(kTopKeys.begin(), kTopKeys.end(), entry.first.Scalar()) != kTopKeys.end();
+  };
+  if (!root.IsMap() || std::none_of(root.begin(), root.end(), known)) {
+    failed_ = true;
+    const std::string what = root.IsMap()        ? "a mapping without any of them"
+                             : root.IsSequence() ? "a list"
+                                                 : "a single value";
+    diags_.error(nullptr, {},
+                 robotFileName(src_) +
+                     " is not a robot YAML: a robot YAML is a "
+                     "mapping with keys " +
+                     joinNames(kTopKeys, "and") + ", this file is " + what);
     return;
   }
   const auto kv = entries(root, kTopKeys, ctx);
@@ -282,8 +311,10 @@ void Loader::load(RobotModel* out) {
 void Loader::loadUnits(const YAML::Node& units) {
   const std::string ctx = "units";
   if (!units.IsMap()) {
-    error(units, "key 'units' of robot model must be a mapping like { length: mm, angle: deg }"
-                 ", got " + describe(units));
+    error(units,
+          "key 'units' of robot model must be a mapping like { length: mm, angle: deg }"
+          ", got " +
+              describe(units));
     return;
   }
   const auto kv = entries(units, kUnitKeys, ctx);
@@ -324,8 +355,7 @@ void Loader::loadConvention(const YAML::Node& v, RobotModel* out) {
 
 void Loader::loadJoints(const YAML::Node& joints, RobotModel* out) {
   if (!joints.IsSequence()) {
-    error(joints, "key 'joints' of robot model must be a list of joints, got " +
-                      describe(joints));
+    error(joints, "key 'joints' of robot model must be a list of joints, got " + describe(joints));
     return;
   }
   if (joints.size() == 0) {
@@ -349,8 +379,10 @@ void Loader::loadJoints(const YAML::Node& joints, RobotModel* out) {
     out->joints.push_back(std::move(joint));
   }
   if (joints.size() > static_cast<std::size_t>(runtime::kMaxJoints)) {
-    error(joints, "robot model has " + std::to_string(joints.size()) + " joints; lcrun handles "
-                      "at most " + std::to_string(runtime::kMaxJoints));
+    error(joints, "robot model has " + std::to_string(joints.size()) +
+                      " joints; lcrun handles "
+                      "at most " +
+                      std::to_string(runtime::kMaxJoints));
   }
 }
 
@@ -385,8 +417,8 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
       if (const YAML::Node* limit = find(kv, key)) {
         error(*limit, std::string("key '") + key + "' of " + ctx + " is not allowed: the joint " +
                           "is continuous (it turns freely; its lattice spans one turn and wraps "
-                          "around, docs/semantics.md section 3); remove '" + key +
-                          "', or drop 'continuous: true' to give it limits");
+                          "around, docs/semantics.md section 3); remove '" +
+                          key + "', or drop 'continuous: true' to give it limits");
       }
     }
   } else {
@@ -397,8 +429,8 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
   const bool have_max = max_node != nullptr && number(*max_node, "max", ctx, &hi);
   if ((v = find(kv, "offset"))) number(*v, "offset", ctx, &offset);
   if (have_min && have_max && lo > hi) {
-    error(*min_node, "min (" + min_node->Scalar() + ") is greater than max (" +
-                         max_node->Scalar() + ") in " + ctx);
+    error(*min_node, "min (" + min_node->Scalar() + ") is greater than max (" + max_node->Scalar() +
+                         ") in " + ctx);
     diags_.note(&src_, rangeOf(*max_node), "max given here");
   }
   const bool ok = !failed_;
@@ -443,6 +475,7 @@ bool loadRobotModel(const std::string& path, SourceFile* source, DiagnosticEngin
 bool loadRobotModelText(const SourceFile& source, DiagnosticEngine& diags, RobotModel* out) {
   *out = RobotModel{};
   out->path = source.path();
+  if (!checkRobotFileKind(source, RobotFormat::kYaml, diags)) return false;
   Loader loader(source, diags);
   loader.load(out);
   return !loader.failed();

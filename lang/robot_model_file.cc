@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
+#include <system_error>
 
 namespace lc::lang {
 namespace {
@@ -60,6 +62,20 @@ bool endsWithNoCase(const std::string& s, std::string_view tail) {
 }  // namespace
 
 bool isXacroPath(const std::string& path) { return endsWithNoCase(path, ".xacro"); }
+
+std::string robotPathOutsideRoot(const std::string& path, const std::string& root) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::canonical(root, ec);
+  if (ec || !fs::is_directory(dir, ec)) {
+    return "the robot root '" + root + "' is not a folder (--robot-root)";
+  }
+  const fs::path file = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const std::string refused = "it is outside the robot root '" + root + "' (--robot-root)";
+  if (ec) return refused;
+  const auto [d, f] = std::mismatch(dir.begin(), dir.end(), file.begin(), file.end());
+  return d == dir.end() && f != file.end() ? "" : refused;
+}
 
 std::string robotFileName(const SourceFile& src) { return "robot model '" + src.path() + "'"; }
 

@@ -30,6 +30,12 @@ std::string binaryTextProblem(std::string_view text);
 /// True if the loader may go on.
 bool checkRobotFileKind(const SourceFile& src, RobotFormat expected, DiagnosticEngine& diags);
 
+/// Why the robot file at `path` may not be read under `root` (CompileOptions::robot_root), or
+/// "" if it may: it must resolve (symlinks followed, also when it does not exist) to a path
+/// inside the folder `root` resolves to. Checked before the file is looked at, so that a
+/// refused path tells nothing about what is there.
+std::string robotPathOutsideRoot(const std::string& path, const std::string& root);
+
 /// "robot model 'PATH'": how messages that quote nothing name the file.
 std::string robotFileName(const SourceFile& src);
 

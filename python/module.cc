@@ -95,8 +95,10 @@ PYBIND11_MODULE(lcrun, m) {
       });
 
   m.def("compile", &lc::python::compileSpecPy, "path"_a, py::kw_only(), "set"_a = py::none(),
-        "Compiles a .lc spec, with param overrides set={'n_d': 10} (as lcrun --set n_d=10); "
-        "raises lcrun.Error with the located diagnostics");
+        "robot_root"_a = py::none(),
+        "Compiles a .lc spec, with param overrides set={'n_d': 10} (as lcrun --set n_d=10) and "
+        "robot_root='DIR' confining the robot file (as lcrun --robot-root DIR); raises "
+        "lcrun.Error with the located diagnostics");
   m.def("run", &lc::python::runPy, "spec"_a, py::kw_only(), "threads"_a = 0,
         "time_limit"_a = 0.0, "max_memory"_a = "",
         "Runs decompose, recovery and paths in-process (the GIL released; Ctrl-C stops it) and "

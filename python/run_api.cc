@@ -58,6 +58,7 @@ Run runPy(const Spec& s, int threads, double time_limit, const std::string& max_
   cli::PipelineArgs args;
   args.spec = s.path;
   args.sets = s.sets;
+  args.robot_root = s.robot_root;
   args.threads = threads;
   args.quiet = true;
   cli::DecomposeCliOptions decomp;

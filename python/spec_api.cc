@@ -10,9 +10,14 @@
 
 namespace lc::python {
 
-Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set) {
+Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set,
+                   const std::optional<std::string>& robot_root) {
   Spec s;
   s.path = path;
+  if (robot_root && robot_root->empty()) {
+    throw py::value_error("compile: robot_root must name a folder (None: robot files anywhere)");
+  }
+  s.robot_root = robot_root.value_or("");
   if (set) {
     for (const auto& [k, v] : *set) {
       const std::string name = py::str(k).cast<std::string>();
@@ -22,7 +27,7 @@ Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set) 
   lang::CompileResult result;
   {
     py::gil_scoped_release release;
-    result = cli::compileSpec(path, s.sets);
+    result = cli::compileSpec(path, s.sets, nullptr, 0, s.robot_root);
   }
   if (!result.ok()) {
     std::string text = lang::renderAll(result.diags, false);

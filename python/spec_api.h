@@ -20,11 +20,13 @@ struct Spec {
   std::shared_ptr<const lang::CompileResult> compiled;
   std::string path;
   std::vector<std::string> sets;
+  std::string robot_root;  ///< robot_root= of compile: the robot path had to resolve inside it
   const runtime::CompiledSpec& spec() const { return compiled->spec; }
 };
 
 /// lcrun.compile(path, set={...}): the compile, or lcrun.Error with the located diagnostics.
-Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set);
+Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set,
+                   const std::optional<std::string>& robot_root);
 
 /// Spec.eval(q_deg): what `lcrun eval` prints, as a dict; q_deg in degrees, finite.
 py::object evalPy(const Spec& s, const std::vector<double>& q_deg);

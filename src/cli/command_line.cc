@@ -78,6 +78,14 @@ CLI::Validator positiveNumberValidator(double hi, const std::string& meaning,
       type);
 }
 
+/// --robot-root DIR, on every command that compiles a spec.
+void addRobotRootOption(CLI::App* sub, std::string* robot_root) {
+  sub->add_option("--robot-root", *robot_root,
+                  "refuse a robot file whose path resolves (symlinks followed) outside DIR "
+                  "(for specs from others; docs/language.md)")
+      ->type_name("DIR");
+}
+
 void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
   sub->add_option("--containment", opts->containment,
                   "cell containment: certified (inside only when proved by interval arithmetic; "
@@ -119,6 +127,7 @@ void addPipelineArgs(CLI::App* sub, PipelineCli* cli, const char* out_help,
   PipelineArgs* args = &cli->args;
   sub->add_option("spec", args->spec, "the .lc spec file")->required();
   sub->add_option("--set", args->sets, "override a param: --set n_d=14 (repeatable)");
+  addRobotRootOption(sub, &args->robot_root);
   sub->add_option("--threads", args->threads, "worker threads (default: all cores)")
       ->check(wholeNumberValidator(0, 1024, "a thread count (0 = all cores)"));
   sub->add_option("--time-limit", args->time_limit,
@@ -164,6 +173,7 @@ void addCheckCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--set", args->sets,
                   "Override a param: NAME=VALUE, e.g. n_d=14, goal=[1,2,3], x=30deg "
                   "(repeatable)");
+  addRobotRootOption(sub, &args->robot_root);
   sub->add_flag("--dump-tape", args->dump_tape,
                 "Also print the compiled tape (one instruction per line) and the perf tape");
   sub->callback([args, exit_code] { *exit_code = runCheck(*args); });
@@ -180,6 +190,7 @@ void addEvalCommand(CLI::App& app, int* exit_code) {
                   "(e.g. --at=-171,-171,27,153,-27)")
       ->required();
   sub->add_option("--set", args->sets, "Override a param: NAME=VALUE (repeatable)");
+  addRobotRootOption(sub, &args->robot_root);
   sub->callback([args, exit_code] { *exit_code = runEval(*args); });
 }
 
@@ -213,6 +224,7 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--fault", args->fault, "Fault name, e.g. 'frozen(2)'")->required();
   sub->add_option("--spec", args->spec, "Check that the file was written for this spec");
   sub->add_option("--set", args->sets, "With --spec: parameter override name=value");
+  addRobotRootOption(sub, &args->robot_root);
   sub->add_option("--trajectory", args->trajectory,
                   "Also write the recovery motion as a timed joint trajectory to FILE: JSON "
                   "shaped like a ROS JointTrajectory, or CSV when FILE ends in .csv "

@@ -16,6 +16,7 @@ namespace lc::cli {
 struct CheckArgs {
   std::string spec;
   std::vector<std::string> sets;
+  std::string robot_root;  ///< --robot-root DIR
   bool dump_tape = false;
 };
 int runCheck(const CheckArgs& args);  // cmd_check.cc
@@ -25,6 +26,7 @@ struct EvalArgs {
   std::string spec;
   std::string at;
   std::vector<std::string> sets;
+  std::string robot_root;  ///< --robot-root DIR
 };
 int runEval(const EvalArgs& args);  // cmd_eval.cc
 
@@ -41,6 +43,7 @@ struct QueryArgs {
   std::optional<std::string> t;  ///< --t: the query's time (time-extended files)
   std::string spec;
   std::vector<std::string> sets;
+  std::string robot_root;   ///< --robot-root DIR (with --spec)
   std::string trajectory;   ///< --trajectory FILE: the recovery motion as a timed trajectory
   double max_speed = 0;     ///< --max-speed DEG (per second); 0: the run's or the default
   double rate = 0;          ///< --trajectory-rate HZ; 0: the run's or the default

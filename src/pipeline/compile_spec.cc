@@ -29,10 +29,11 @@ lang::ExtremumAnswer answerExtremum(const lang::ExtremumRequest& request,
 
 }  // namespace
 
-lang::CompileResult compileSpec(const std::string& spec_path,
-                                const std::vector<std::string>& sets,
-                                const runtime::RunControl* control, uint64_t max_memory_bytes) {
+lang::CompileResult compileSpec(const std::string& spec_path, const std::vector<std::string>& sets,
+                                const runtime::RunControl* control, uint64_t max_memory_bytes,
+                                const std::string& robot_root) {
   lang::CompileOptions options;
+  options.robot_root = robot_root;
   // The budget counts what the compile adds to the program's own memory (as each stage
   // counts what it allocates): anonymous resident memory now less at the start (the code
   // paged in as the compile runs is not the compile's data).
@@ -63,9 +64,9 @@ lang::CompileResult compileSpec(const std::string& spec_path,
 
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets,
-                                     const runtime::RunControl* control,
-                                     uint64_t max_memory_bytes) {
-  lang::CompileResult result = compileSpec(spec_path, sets, control, max_memory_bytes);
+                                     const runtime::RunControl* control, uint64_t max_memory_bytes,
+                                     const std::string& robot_root) {
+  lang::CompileResult result = compileSpec(spec_path, sets, control, max_memory_bytes, robot_root);
   const bool stopped = control && control->stopRequested() && !result.ok();
   if (!result.diags.all().empty() && !stopped) {
     std::cerr << lang::renderAll(result.diags, ::isatty(2) != 0);

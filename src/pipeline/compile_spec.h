@@ -18,17 +18,18 @@ namespace lc::cli {
 /// stopped compile). The same control stops the parse and the lowering (lang/compile_guard.h),
 /// and so does `max_memory_bytes` (0: none) once what the compile adds to the process's
 /// resident memory (with a file about to be read: and its size) would pass it: then a located
-/// error says so. Check result.ok().
+/// error says so. A non-empty `robot_root` confines the robot path (--robot-root,
+/// lang::CompileOptions::robot_root). Check result.ok().
 lang::CompileResult compileAndReport(const std::string& spec_path,
                                      const std::vector<std::string>& sets,
                                      const runtime::RunControl* control = nullptr,
-                                     uint64_t max_memory_bytes = 0);
+                                     uint64_t max_memory_bytes = 0,
+                                     const std::string& robot_root = "");
 
 /// The same compile without printing anything (the Python module raises the rendered
 /// diagnostics, lang::renderAll, as its exception's message).
-lang::CompileResult compileSpec(const std::string& spec_path,
-                                const std::vector<std::string>& sets,
+lang::CompileResult compileSpec(const std::string& spec_path, const std::vector<std::string>& sets,
                                 const runtime::RunControl* control = nullptr,
-                                uint64_t max_memory_bytes = 0);
+                                uint64_t max_memory_bytes = 0, const std::string& robot_root = "");
 
 }  // namespace lc::cli

@@ -60,7 +60,8 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
   std::string error;
   applyStopHook("compile", &control);
   run->compiled = std::make_shared<const lang::CompileResult>(
-      compileAndReport(args.spec, args.sets, &control, args.decomp.max_memory_bytes));
+      compileAndReport(args.spec, args.sets, &control, args.decomp.max_memory_bytes,
+                       args.robot_root));
   if (!run->compiled->ok()) {
     if (control.stopRequested()) return failStage(control.stopResult("the compile"));
     return kExitSpecError;

@@ -25,6 +25,7 @@ struct DecomposeRequest {
 struct PipelineArgs {
   std::string spec;
   std::vector<std::string> sets;
+  std::string robot_root;  ///< --robot-root DIR: the robot path must resolve inside DIR
   int threads = 0;
   double time_limit = 0;
   bool quiet = false;

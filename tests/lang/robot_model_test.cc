@@ -40,9 +40,7 @@ const std::string kJoint2 = "  - { name: j2, d: 0, a: 800, alpha: 0, min: -180, 
 const std::string kHead = "name: arm\nunits: { length: mm, angle: deg }\nconvention: standard_dh\n";
 
 /// A valid two-joint arm whose first joint line is `joint1` (line 5 of the file).
-std::string armWith(const std::string& joint1) {
-  return kHead + "joints:\n" + joint1 + kJoint2;
-}
+std::string armWith(const std::string& joint1) { return kHead + "joints:\n" + joint1 + kJoint2; }
 
 /// The first diagnostic's header without the file path: "line:col: error: message".
 std::string firstError(const Loaded& l) {
@@ -59,8 +57,8 @@ TEST(RobotModel, LoadsThePumaAndConvertsToRadians) {
   DiagnosticEngine diags;
   SourceFile src("", "");
   RobotModel m;
-  ASSERT_TRUE(loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml", &src,
-                             diags, &m))
+  ASSERT_TRUE(
+      loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml", &src, diags, &m))
       << renderAll(diags);
   EXPECT_EQ(m.name, "puma560");
   EXPECT_EQ(m.convention, DhConvention::kStandard);
@@ -81,8 +79,8 @@ TEST(RobotModel, LoadsThePlanarTestArms) {
     DiagnosticEngine diags;
     SourceFile src("", "");
     RobotModel m;
-    ASSERT_TRUE(loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/" + file + ".yaml",
-                               &src, diags, &m))
+    ASSERT_TRUE(loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/" + file + ".yaml", &src,
+                               diags, &m))
         << renderAll(diags);
     EXPECT_EQ(m.name, file);
     ASSERT_EQ(m.joints.size(), n);
@@ -108,8 +106,8 @@ TEST(RobotModel, MetresRadiansModifiedAndOffset) {
 }
 
 TEST(RobotModel, AcceptsNumberForms) {
-  const auto l = loadText(armWith(
-      "  - { name: j1, d: +1e3, a: .5, alpha: -0, min: -180.0, max: 180, offset: 5. }\n"));
+  const auto l = loadText(
+      armWith("  - { name: j1, d: +1e3, a: .5, alpha: -0, min: -180.0, max: 180, offset: 5. }\n"));
   ASSERT_TRUE(l->ok) << l->rendered;
   EXPECT_DOUBLE_EQ(l->model.joints[0].d, 1000);
   EXPECT_DOUBLE_EQ(l->model.joints[0].a, 0.5);
@@ -126,8 +124,9 @@ TEST(RobotModel, ContinuousJointHasOneTurnAndNoLimits) {
   EXPECT_DOUBLE_EQ(l->model.joints[0].max, std::numbers::pi);
   EXPECT_FALSE(l->model.joints[1].continuous);
   EXPECT_DOUBLE_EQ(l->model.joints[1].max, 180 * kDeg);
-  const auto f = loadText(armWith("  - { name: j1, d: 0, a: 1, alpha: 0, continuous: false, "
-                                  "min: -10, max: 10 }\n"));
+  const auto f =
+      loadText(armWith("  - { name: j1, d: 0, a: 1, alpha: 0, continuous: false, "
+                       "min: -10, max: 10 }\n"));
   ASSERT_TRUE(f->ok) << f->rendered;
   EXPECT_FALSE(f->model.joints[0].continuous);
   EXPECT_DOUBLE_EQ(f->model.joints[0].min, -10 * kDeg);
@@ -168,6 +167,36 @@ struct BadCase {
   std::string expected;  ///< "line:col: error: message"
 };
 
+/// A file that is no robot YAML at all may be any file a spec names: one error without a
+/// location (so no line of it is rendered) that says what the file is not.
+TEST(RobotModel, AFileThatIsNoRobotYamlIsNotQuoted) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"- a\n- b\n", "this file is a list"},
+      {"secret: hunter2\n", "this file is a mapping without any of them"},
+      {"hunter2\n", "this file is a single value"},
+      {"a: [hunter2\n", "it is not YAML"},
+      {std::string("HOME=/\0hunter2", 15),
+       "it is not a text file (a NUL byte at line 1, column 7)"},
+      {"hunter2 \xff\n", "it is not a text file (a byte that is not UTF-8 text at line 1"},
+      {"<robot name='hunter2'/>\n", "is XML, not a robot YAML"},
+      {"<robot xmlns:xacro='x'/>\n", "is a xacro file: run xacro first"},
+  };
+  for (const auto& [text, says] : cases) {
+    SCOPED_TRACE(says);
+    const auto l = loadText(text);
+    EXPECT_FALSE(l->ok);
+    ASSERT_FALSE(l->diags.all().empty());
+    if (says.find("xacro") == std::string::npos) {
+      EXPECT_EQ(l->diags.all()[0].file, nullptr);
+    }
+    EXPECT_NE(l->rendered.find("robot model '" + l->path + "' "), std::string::npos) << l->rendered;
+    EXPECT_NE(l->rendered.find(says), std::string::npos) << l->rendered;
+    if (says.find("xacro") == std::string::npos) {
+      EXPECT_EQ(l->rendered.find("hunter2"), std::string::npos) << l->rendered;
+    }
+  }
+}
+
 class BadRobotYaml : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadRobotYaml, ReportsLocatedError) {
@@ -177,27 +206,27 @@ TEST_P(BadRobotYaml, ReportsLocatedError) {
 }
 
 const BadCase kBadCases[] = {
-    {"empty file", "", "1:1: error: robot model is empty (expected keys name, units, "
-                       "convention and joints)"},
-    {"only a comment", "# nothing\n", "1:1: error: robot model is empty (expected keys name, "
-                                      "units, convention and joints)"},
-    {"top level is a list", "- a\n- b\n",
-     "1:1: error: robot model must be a mapping with keys name, units, convention and joints, "
-     "got a list"},
+    {"empty file", "",
+     "1:1: error: robot model is empty (expected keys name, units, "
+     "convention and joints)"},
+    {"only a comment", "# nothing\n",
+     "1:1: error: robot model is empty (expected keys name, "
+     "units, convention and joints)"},
     {"unclosed flow map", kHead + "joints:\n  - { name: j1, d: 0\n",
      "6:1: error: invalid YAML: end of map flow not found"},
     {"bad indentation", "name: arm\n units: 3\n", "2:7: error: invalid YAML: illegal map value"},
-    {"tab indentation", "name: arm\njoints:\n\t- a\n", "3:2: error: invalid YAML: illegal block entry"},
+    {"tab indentation", "name: arm\njoints:\n\t- a\n",
+     "3:2: error: invalid YAML: illegal block entry"},
     {"undefined alias", "name: *x\n",
      "1:7: error: invalid YAML: the referenced anchor is not defined"},
-    {"missing name", "units: { length: mm, angle: deg }\nconvention: standard_dh\njoints:\n" +
-                         kJoint2,
+    {"missing name",
+     "units: { length: mm, angle: deg }\nconvention: standard_dh\njoints:\n" + kJoint2,
      "1:1: error: missing key 'name' in robot model"},
     {"missing joints", kHead, "1:1: error: missing key 'joints' in robot model"},
     {"missing units", "name: arm\nconvention: standard_dh\njoints:\n" + kJoint2,
      "1:1: error: missing key 'units' in robot model"},
-    {"missing angle unit", "name: arm\nunits: { length: mm }\nconvention: standard_dh\njoints:\n" +
-                               kJoint2,
+    {"missing angle unit",
+     "name: arm\nunits: { length: mm }\nconvention: standard_dh\njoints:\n" + kJoint2,
      "2:8: error: missing key 'angle' in units"},
     {"missing alpha", armWith("  - { name: j1, d: 0, a: 1000, min: -180, max: 180 }\n"),
      "5:5: error: missing key 'alpha' in joint 1 'j1'"},
@@ -227,7 +256,8 @@ const BadCase kBadCases[] = {
     {"list as number",
      armWith("  - { name: j1, d: [1, 2], a: 1000, alpha: 0, min: -180, max: 180 }\n"),
      "5:20: error: key 'd' of joint 1 'j1' must be a number, got a list"},
-    {"trailing junk", armWith("  - { name: j1, d: 12mm, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
+    {"trailing junk",
+     armWith("  - { name: j1, d: 12mm, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
      "5:20: error: key 'd' of joint 1 'j1' must be a number, got '12mm'"},
     {"infinite", armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, min: -.inf, max: 180 }\n"),
      "5:47: error: key 'min' of joint 1 'j1' must be finite, got '-.inf'"},
@@ -235,32 +265,42 @@ const BadCase kBadCases[] = {
      "5:20: error: key 'd' of joint 1 'j1' must be finite, got '.nan'"},
     {"overflow", armWith("  - { name: j1, d: 1e999, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
      "5:20: error: key 'd' of joint 1 'j1' must be finite, got '1e999'"},
-    {"inf spelt as C", armWith("  - { name: j1, d: inf, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
+    {"inf spelt as C",
+     armWith("  - { name: j1, d: inf, a: 1000, alpha: 0, min: -180, max: 180 }\n"),
      "5:20: error: key 'd' of joint 1 'j1' must be a number, got 'inf'"},
     {"unknown joint key",
      armWith("  - { name: j1, d: 0, a: 1000, alpah: 0, min: -180, max: 180 }\n"),
      "5:32: error: unknown key 'alpah' in joint 1 'j1'; did you mean 'alpha'?"},
     {"unknown top key", "nmae: arm\n" + kHead.substr(10) + "joints:\n" + kJoint2,
      "1:1: error: unknown key 'nmae' in robot model; did you mean 'name'?"},
-    {"unknown key far from any", armWith("  - { name: j1, d: 0, a: 1, alpha: 0, min: 0, max: 1, "
-                                         "velocity: 3 }\n"),
+    {"unknown key far from any",
+     armWith("  - { name: j1, d: 0, a: 1, alpha: 0, min: 0, max: 1, "
+             "velocity: 3 }\n"),
      "5:55: error: unknown key 'velocity' in joint 1 'j1' (expected name, d, a, alpha, min, "
      "max, offset or continuous)"},
     {"duplicate key",
      kHead + "joints:\n  - name: j1\n    d: 0\n    d: 1\n    a: 1\n    alpha: 0\n    min: 0\n"
              "    max: 1\n",
      "7:5: error: duplicate key 'd' in joint 1 'j1'"},
-    {"unknown convention", "name: arm\nunits: { length: mm, angle: deg }\nconvention: standrd_dh\n"
-                           "joints:\n" + kJoint2,
+    {"unknown convention",
+     "name: arm\nunits: { length: mm, angle: deg }\nconvention: standrd_dh\n"
+     "joints:\n" +
+         kJoint2,
      "3:13: error: unknown convention 'standrd_dh'; did you mean 'standard_dh'?"},
-    {"convention far off", "name: arm\nunits: { length: mm, angle: deg }\nconvention: craig\n"
-                           "joints:\n" + kJoint2,
+    {"convention far off",
+     "name: arm\nunits: { length: mm, angle: deg }\nconvention: craig\n"
+     "joints:\n" +
+         kJoint2,
      "3:13: error: unknown convention 'craig' (expected standard_dh or modified_dh)"},
-    {"unknown length unit", "name: arm\nunits: { length: inch, angle: deg }\n"
-                            "convention: standard_dh\njoints:\n" + kJoint2,
+    {"unknown length unit",
+     "name: arm\nunits: { length: inch, angle: deg }\n"
+     "convention: standard_dh\njoints:\n" +
+         kJoint2,
      "2:18: error: unknown length unit 'inch' (expected mm or m)"},
-    {"misspelt angle unit", "name: arm\nunits: { length: mm, angle: degs }\n"
-                            "convention: standard_dh\njoints:\n" + kJoint2,
+    {"misspelt angle unit",
+     "name: arm\nunits: { length: mm, angle: degs }\n"
+     "convention: standard_dh\njoints:\n" +
+         kJoint2,
      "2:29: error: unknown angle unit 'degs'; did you mean 'deg'?"},
     {"units not a map", "name: arm\nunits: mm\nconvention: standard_dh\njoints:\n" + kJoint2,
      "2:8: error: key 'units' of robot model must be a mapping like { length: mm, angle: deg }, "
@@ -286,26 +326,27 @@ const BadCase kBadCases[] = {
      "5:17: error: keys of joint 1 'j1' must be names, got a mapping"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Cases, BadRobotYaml, ::testing::ValuesIn(kBadCases),
-                         [](const auto& p) {
-                           std::string n = p.param.what;
-                           for (char& c : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Cases, BadRobotYaml, ::testing::ValuesIn(kBadCases), [](const auto& p) {
+  std::string n = p.param.what;
+  for (char& c : n) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return n;
+});
 
 TEST(RobotModel, RendersYamlLineWithCaretAndNote) {
-  const auto l = loadText(armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"),
-                          "minmax.yaml");
+  const auto l = loadText(
+      armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"), "minmax.yaml");
   EXPECT_EQ(l->rendered,
-            l->path + ":5:47: error: min (170) is greater than max (160) in joint 1 'j1'\n"
-            "    5 |   - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"
-            "      |                                               ^~~\n" +
-            l->path + ":5:57: note: max given here\n"
-            "    5 |   - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"
-            "      |                                                         ^~~\n"
-            "1 error generated\n");
+            l->path +
+                ":5:47: error: min (170) is greater than max (160) in joint 1 'j1'\n"
+                "    5 |   - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"
+                "      |                                               ^~~\n" +
+                l->path +
+                ":5:57: note: max given here\n"
+                "    5 |   - { name: j1, d: 0, a: 1000, alpha: 0, min: 170, max: 160 }\n"
+                "      |                                                         ^~~\n"
+                "1 error generated\n");
 }
 
 TEST(RobotModel, ReportsEveryProblemNotJustTheFirst) {
@@ -319,7 +360,8 @@ TEST(RobotModel, ReportsEveryProblemNotJustTheFirst) {
 }
 
 TEST(RobotModel, MisspeltKeyIsNotAlsoReportedMissing) {
-  const auto l = loadText(armWith("  - { name: j1, d: 0, a: 1000, alpah: 0, min: -180, max: 180 }\n"));
+  const auto l =
+      loadText(armWith("  - { name: j1, d: 0, a: 1000, alpah: 0, min: -180, max: 180 }\n"));
   EXPECT_FALSE(l->ok);
   EXPECT_EQ(l->diags.errorCount(), 1) << l->rendered;
 }

@@ -160,6 +160,25 @@ def test_a_bad_override_raises_the_located_diagnostic():
         lcrun.compile(FAULTS, set={"n_d": "[1,"})
 
 
+def test_robot_root_confines_the_robot_path_as_the_cli_does(tmp_path):
+    root = tmp_path / "root"
+    root.mkdir()
+    (root / "arm.yaml").symlink_to(os.path.join(ROOT, "specs", "robots", "puma560.yaml"))
+    spec = root / "s.lc"
+    spec.write_text('robot arm = "arm.yaml"\njoints 1..1\ntask { q[1] >= 0deg }\n')
+    cli = lcrun_cli("check", str(spec), "--robot-root", str(root), check=False)
+    assert cli.returncode == 1
+    with pytest.raises(lcrun.Error) as e:
+        lcrun.compile(str(spec), robot_root=str(root))
+    assert str(e.value) == cli.stderr.rstrip("\n")
+    assert f"{spec}:1:13: error: robot model 'arm.yaml' may not be read: it is outside" in str(
+        e.value)
+    assert lcrun.compile(str(spec)).path == str(spec)  # without robot_root: read
+    assert lcrun.compile(str(spec), robot_root=os.path.join(ROOT, "specs")).path == str(spec)
+    with pytest.raises(ValueError, match="robot_root must name a folder"):
+        lcrun.compile(str(spec), robot_root="")
+
+
 def test_a_missing_spec_raises():
     with pytest.raises(lcrun.Error, match="no_such_spec.lc"):
         lcrun.compile("no_such_spec.lc")

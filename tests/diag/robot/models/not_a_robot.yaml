@@ -1,0 +1,2 @@
+password: hunter2
+api_key: 0123456789abcdef
