@@ -1,25 +1,17 @@
 #include "lang/urdf_model.h"
 
 #include <console_bridge/console.h>
-#include <tinyxml.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <map>
-#include <numbers>
 #include <set>
-#include <sstream>
 
-#include "lang/kinematics.h"
 #include "lang/robot_model_file.h"
+#include "lang/urdf_loader.h"
 #include "lang/urdf_xml_scan.h"
 
 namespace lc::lang {
+namespace urdf_loader {
 namespace {
-
-constexpr double kMmPerMetre = 1000.0;
 
 /// liburdfdom reports through console_bridge; while one parse runs, its messages are kept here
 /// instead of being printed (they become located diagnostics).
@@ -35,127 +27,7 @@ class CapturedLog : public console_bridge::OutputHandler {
   std::vector<std::string> errors;
 };
 
-/// One <joint> or <link> element of the document: where it is, and for joints the names its
-/// <parent> and <child> give.
-struct XmlItem {
-  const TiXmlElement* element = nullptr;
-  std::string parent, child;
-};
-
-std::string attribute(const TiXmlElement* e, const char* name) {
-  const char* v = e ? e->Attribute(name) : nullptr;
-  return v ? v : "";
-}
-
-std::string childAttribute(const TiXmlElement* e, const char* child, const char* name) {
-  return attribute(e ? e->FirstChildElement(child) : nullptr, name);
-}
-
-/// "a, b and c" of quoted names.
-std::string quotedList(const std::vector<std::string>& names) {
-  std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) out += i + 1 == names.size() ? " and " : ", ";
-    out += "'" + names[i] + "'";
-  }
-  return out;
-}
-
-std::string formatValue(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-/// Rz(yaw) Ry(pitch) Rx(roll), the URDF's fixed-axis rpy, with exact quarter turns.
-std::array<double, 9> rpyMatrix(double roll, double pitch, double yaw) {
-  double cr, sr, cp, sp, cy, sy;
-  constantTrig(roll, &cr, &sr);
-  constantTrig(pitch, &cp, &sp);
-  constantTrig(yaw, &cy, &sy);
-  return {cy * cp,
-          cy * sp * sr - sy * cr,
-          cy * sp * cr + sy * sr,
-          sy * cp,
-          sy * sp * sr + cy * cr,
-          sy * sp * cr - cy * sr,
-          -sp,
-          cp * sr,
-          cp * cr};
-}
-
-/// Parses "a b c" (three numbers, spaces between) as liburdfdom does; false if it is not.
-bool parseTriple(const std::string& text, std::array<double, 3>* out) {
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  for (double& v : *out) {
-    std::string word;
-    if (!(in >> word)) return false;
-    const auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), v);
-    if (ec != std::errc() || end != word.data() + word.size()) return false;
-  }
-  std::string extra;
-  return !(in >> extra);
-}
-
-class UrdfLoader {
- public:
-  UrdfLoader(const SourceFile& src, const UrdfChainOptions& options, DiagnosticEngine& diags)
-      : src_(src), options_(options), diags_(diags) {}
-
-  void load(RobotModel* out);
-  bool failed() const { return failed_; }
-
- private:
-  SourceRange rangeOf(const TiXmlElement* e) const;
-  SourceRange rangeAt(int row, int col) const;
-  void error(SourceRange r, std::string message) {
-    failed_ = true;
-    diags_.error(&src_, r, std::move(message));
-  }
-  void errorAtJoint(const std::string& joint, std::string message) {
-    const auto it = joints_.find(joint);
-    error(rangeOf(it == joints_.end() ? nullptr : it->second.element), std::move(message));
-  }
-  /// An error about what the spec asked for: at the spec's text when there is one.
-  void specError(SourceRange r, std::string message) {
-    failed_ = true;
-    if (options_.spec) {
-      diags_.error(options_.spec, r, std::move(message));
-    } else {
-      diags_.error(&src_, {0, 0}, std::move(message));
-    }
-  }
-
-  /// Before TinyXML parses the text: no nesting deeper than kMaxUrdfNesting (TinyXML would
-  /// overflow the stack), no DOCTYPE.
-  bool checkXmlStructure();
-  bool indexDocument(const TiXmlDocument& doc);
-  bool checkSingleParents();
-  void reportUrdfdomError(const std::vector<std::string>& messages);
-  bool checkTree(const urdf::ModelInterface& model);
-  void loadChain(const urdf::ModelInterface& model, RobotModel* out);
-  bool chooseEnds(const urdf::ModelInterface& model, std::string* base, std::string* tip);
-  RigidTransform jointOrigin(const urdf::Joint& j);
-  /// No '%' in the attribute values of e, its siblings after it and their descendants (except
-  /// file names); false (reported at the element) otherwise.
-  bool checkNoPercent(const TiXmlElement* e);
-  /// A revolute joint: its limits, then loadAxis.
-  bool loadRevolute(const urdf::Joint& j, RobotJoint* out);
-  /// A continuous joint: one turn, no limits (lower/upper ignored, as the URDF spec says).
-  bool loadContinuous(const urdf::Joint& j, RobotJoint* out);
-  /// The joint's name and unit axis; false (reported) for a zero or non-finite axis.
-  bool loadAxis(const urdf::Joint& j, RobotJoint* out);
-
-  const SourceFile& src_;
-  const UrdfChainOptions& options_;
-  DiagnosticEngine& diags_;
-  bool failed_ = false;
-  const TiXmlElement* robot_ = nullptr;            ///< the <robot> element
-  std::map<std::string, XmlItem> joints_, links_;  ///< the first element of each name
-  std::vector<std::string> joint_order_;           ///< joint names in document order
-};
+}  // namespace
 
 SourceRange UrdfLoader::rangeAt(int row, int col) const {
   if (row < 1 || col < 1) return {0, 0};
@@ -367,190 +239,6 @@ bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   return false;
 }
 
-bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base,
-                            std::string* tip) {
-  std::vector<std::string> names;
-  for (const auto& [name, link] : model.links_) names.push_back(name);
-  const auto unknown = [&](const std::string& name, SourceRange r, const char* what) {
-    const std::string guess = closestName(name, names);
-    specError(r, std::string(what) + " link '" + name + "' is not a link of " + src_.path() +
-                     (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
-  };
-  *base = options_.base.empty() ? model.getRoot()->name : options_.base;
-  if (!model.getLink(*base)) {
-    unknown(*base, options_.base_range, "base");
-    return false;
-  }
-  if (!options_.tip.empty()) {
-    *tip = options_.tip;
-    if (!model.getLink(*tip)) {
-      unknown(*tip, options_.tip_range, "tip");
-      return false;
-    }
-    return true;
-  }
-  std::vector<std::string> leaves;
-  std::vector<urdf::LinkConstSharedPtr> todo = {model.getLink(*base)};
-  while (!todo.empty()) {
-    const urdf::LinkConstSharedPtr l = todo.back();
-    todo.pop_back();
-    if (l->child_links.empty()) leaves.push_back(l->name);
-    for (const auto& c : l->child_links) todo.push_back(c);
-  }
-  std::sort(leaves.begin(), leaves.end());
-  if (leaves.size() == 1 && leaves[0] != *base) {
-    *tip = leaves[0];
-    return true;
-  }
-  if (leaves.size() == 1) {
-    specError(options_.at,
-              "base link '" + *base + "' of " + src_.path() + " has no links below it");
-    return false;
-  }
-  specError(options_.at, "which tip? " + src_.path() + " has " + std::to_string(leaves.size()) +
-                             " leaf links below '" + *base + "': " + quotedList(leaves) +
-                             "; choose one with { tip = \"" + leaves[0] + "\" }");
-  return false;
-}
-
-RigidTransform UrdfLoader::jointOrigin(const urdf::Joint& j) {
-  const urdf::Pose& pose = j.parent_to_joint_origin_transform;
-  RigidTransform t;
-  t.t = {pose.position.x * kMmPerMetre, pose.position.y * kMmPerMetre,
-         pose.position.z * kMmPerMetre};
-  // The rotation from the rpy text itself (liburdfdom keeps a quaternion): quarter turns then
-  // give exact zeros and ones, which the tape never evaluates.
-  std::array<double, 3> rpy = {0, 0, 0};
-  const auto it = joints_.find(j.name);
-  const std::string text =
-      it == joints_.end() ? "" : childAttribute(it->second.element, "origin", "rpy");
-  if (!text.empty() && parseTriple(text, &rpy)) {
-    t.r = rpyMatrix(rpy[0], rpy[1], rpy[2]);
-  } else {
-    double x, y, z, w;
-    pose.rotation.getQuaternion(x, y, z, w);
-    t.r = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
-           2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-           2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
-  }
-  return t;
-}
-
-bool UrdfLoader::loadRevolute(const urdf::Joint& j, RobotJoint* out) {
-  const std::string what = "joint '" + j.name + "'";
-  if (!j.limits) {  // liburdfdom requires them for revolute joints; kept as a guard
-    errorAtJoint(j.name, what + " has no <limit>: a revolute joint needs lower and upper");
-    return false;
-  }
-  const double lo = j.limits->lower, hi = j.limits->upper;
-  if (!std::isfinite(lo) || !std::isfinite(hi)) {
-    errorAtJoint(j.name, "limits of " + what + " must be finite, got lower " + formatValue(lo) +
-                             " and upper " + formatValue(hi));
-    return false;
-  }
-  if (lo > hi) {
-    errorAtJoint(j.name, "limits of " + what + " are reversed: lower (" + formatValue(lo) +
-                             ") is greater than upper (" + formatValue(hi) + ")");
-    return false;
-  }
-  out->min = lo;
-  out->max = hi;
-  return loadAxis(j, out);
-}
-
-bool UrdfLoader::loadContinuous(const urdf::Joint& j, RobotJoint* out) {
-  // The URDF specification says a continuous joint's lower and upper are not used; they are
-  // ignored here too. The joint spans one turn with a wrapping lattice (docs/semantics.md 3).
-  out->continuous = true;
-  out->min = -std::numbers::pi;
-  out->max = std::numbers::pi;
-  return loadAxis(j, out);
-}
-
-bool UrdfLoader::loadAxis(const urdf::Joint& j, RobotJoint* out) {
-  const double ax = j.axis.x, ay = j.axis.y, az = j.axis.z;
-  const double norm = std::sqrt(ax * ax + ay * ay + az * az);
-  if (!(norm > 0) || !std::isfinite(norm)) {
-    errorAtJoint(j.name, "axis of joint '" + j.name + "' must be a nonzero finite vector, got (" +
-                             formatValue(ax) + ", " + formatValue(ay) + ", " + formatValue(az) +
-                             ")");
-    return false;
-  }
-  out->name = j.name;
-  out->axis = {ax / norm, ay / norm, az / norm};
-  return true;
-}
-
-void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
-  std::string base, tip;
-  if (!chooseEnds(model, &base, &tip)) return;
-  std::vector<urdf::JointConstSharedPtr> chain;  // tip to base
-  std::string at = tip;
-  while (at != base) {
-    const urdf::LinkConstSharedPtr link = model.getLink(at);
-    if (!link->parent_joint) {
-      specError(options_.tip.empty() ? options_.at : options_.tip_range,
-                "tip link '" + tip + "' is not below base link '" + base + "' in " + src_.path());
-      return;
-    }
-    chain.push_back(link->parent_joint);
-    at = link->parent_joint->parent_link_name;
-  }
-  std::reverse(chain.begin(), chain.end());
-  RigidTransform pending;  // fixed joints since the last moving joint
-  for (const urdf::JointConstSharedPtr& j : chain) {
-    const std::string what = "joint '" + j->name + "'";
-    if (j->mimic) {
-      errorAtJoint(j->name, what + " mimics joint '" + j->mimic->joint_name +
-                                "': mimic joints are not supported (each joint of the chain "
-                                "must move on its own)");
-      continue;
-    }
-    const RigidTransform origin = composeRigid(pending, jointOrigin(*j));
-    switch (j->type) {
-      case urdf::Joint::FIXED:
-        pending = origin;
-        continue;
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: {
-        RobotJoint rj;
-        const bool ok =
-            j->type == urdf::Joint::REVOLUTE ? loadRevolute(*j, &rj) : loadContinuous(*j, &rj);
-        if (!ok) continue;
-        rj.origin = origin;
-        out->joints.push_back(std::move(rj));
-        pending = RigidTransform{};
-        continue;
-      }
-      case urdf::Joint::PRISMATIC:
-        errorAtJoint(j->name, what +
-                                  " is prismatic: lcrun supports revolute, continuous and "
-                                  "fixed joints only (a sliding joint would need a length "
-                                  "cell width)");
-        continue;
-      case urdf::Joint::FLOATING:
-      case urdf::Joint::PLANAR:
-      case urdf::Joint::UNKNOWN:
-        errorAtJoint(
-            j->name,
-            what + " is of type '" +
-                attribute(joints_.count(j->name) ? joints_.at(j->name).element : nullptr, "type") +
-                "': lcrun supports revolute, continuous and fixed joints only");
-        continue;
-    }
-  }
-  if (failed_) return;
-  if (out->joints.empty()) {
-    specError(options_.at, "the chain from '" + base + "' to '" + tip + "' in " + src_.path() +
-                               " has no revolute or continuous joint");
-    return;
-  }
-  out->tip = pending;
-  out->base_link = base;
-  out->tip_link = tip;
-  out->name = model.getName();
-}
-
 void UrdfLoader::load(RobotModel* out) {
   // TinyXML 2.6 steps over a UTF-8 sequence by the length its lead byte announces, so a file
   // ending in a lead byte (e.g. 0xC6) makes it read past the string's terminating NUL (found by
@@ -606,7 +294,7 @@ void UrdfLoader::load(RobotModel* out) {
   loadChain(*model, out);
 }
 
-}  // namespace
+}  // namespace urdf_loader
 
 bool isUrdfPath(const std::string& path) {
   if (path.size() < 5) return false;
@@ -631,7 +319,7 @@ bool loadUrdfModelText(const SourceFile& source, const UrdfChainOptions& options
   *out = RobotModel{};
   out->path = source.path();
   out->convention = DhConvention::kUrdf;
-  UrdfLoader loader(source, options, diags);
+  urdf_loader::UrdfLoader loader(source, options, diags);
   loader.load(out);
   return !loader.failed();
 }
