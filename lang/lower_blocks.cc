@@ -162,6 +162,7 @@ void SpecBuilder::lowerRobot() {
   if (isUrdfPath(r.path)) {
     UrdfChainOptions chain;
     if (!urdfOptions(r, &chain)) return;
+    if (options_.guard) chain.guard = &options_.guard;
     has_robot_ = loadUrdfModel(resolved, chain, model_file, diags_, &robot_);
   } else {
     if (!r.options.empty()) {

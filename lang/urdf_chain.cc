@@ -69,6 +69,7 @@ bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base
   std::vector<std::string> leaves;
   std::vector<urdf::LinkConstSharedPtr> todo = {model.getLink(*base)};
   while (!todo.empty()) {
+    if (stopRequested()) return false;
     const urdf::LinkConstSharedPtr l = todo.back();
     todo.pop_back();
     if (l->child_links.empty()) leaves.push_back(l->name);
@@ -164,6 +165,7 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
   std::vector<urdf::JointConstSharedPtr> chain;  // tip to base
   std::string at = tip;
   while (at != base) {
+    if (stopRequested()) return;
     const urdf::LinkConstSharedPtr link = model.getLink(at);
     if (!link->parent_joint) {
       specError(options_.tip.empty() ? options_.at : options_.tip_range,
@@ -176,6 +178,7 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
   std::reverse(chain.begin(), chain.end());
   RigidTransform pending;  // fixed joints since the last moving joint
   for (const urdf::JointConstSharedPtr& j : chain) {
+    if (stopRequested()) return;
     const std::string what = "joint '" + j->name + "'";
     if (j->mimic) {
       errorAtJoint(j->name, what + " mimics joint '" + j->mimic->joint_name +

@@ -86,6 +86,11 @@ class UrdfLoader {
   bool checkXmlStructure();
   bool indexDocument(const TiXmlDocument& doc);
   bool checkSingleParents();
+  bool checkNoLoop(const std::map<std::string, std::string>& parent_joint,
+                   const std::map<std::string, std::string>& parent_link);
+  /// Asks the compile's guard (UrdfChainOptions::guard) every kGuardEvery calls; true (and
+  /// reported at the robot item, once) when the compile must stop.
+  bool stopRequested();
   void reportUrdfdomError(const std::vector<std::string>& messages);
   bool checkTree(const urdf::ModelInterface& model);
   void loadChain(const urdf::ModelInterface& model, RobotModel* out);
@@ -105,6 +110,8 @@ class UrdfLoader {
   const UrdfChainOptions& options_;
   DiagnosticEngine& diags_;
   bool failed_ = false;
+  bool stopped_ = false;
+  uint64_t guard_steps_ = 0;
   const TiXmlElement* robot_ = nullptr;            ///< the <robot> element
   std::map<std::string, XmlItem> joints_, links_;  ///< the first element of each name
   std::vector<std::string> joint_order_;           ///< joint names in document order

@@ -75,6 +75,7 @@ bool UrdfLoader::indexDocument(const TiXmlDocument& doc) {
     return false;
   }
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    if (stopRequested()) return false;
     const std::string name = attribute(e, "name");
     if (e->ValueStr() == "joint") {
       if (!joints_.count(name)) joint_order_.push_back(name);
@@ -111,13 +112,18 @@ bool UrdfLoader::checkNoPercent(const TiXmlElement* e) {
 /// report two roots instead.
 bool UrdfLoader::checkSingleParents() {
   std::map<std::string, std::string> parent_joint;  // child link -> first joint naming it
+  std::map<std::string, std::string> parent_link;   // child link -> its parent link
   for (const TiXmlElement* e = robot_->FirstChildElement("joint"); e;
        e = e->NextSiblingElement("joint")) {
+    if (stopRequested()) return false;
     const std::string child = childAttribute(e, "child", "link");
     const std::string name = attribute(e, "name");
     if (child.empty()) continue;  // liburdfdom reports it
     const auto [it, fresh] = parent_joint.try_emplace(child, name);
-    if (fresh) continue;
+    if (fresh) {
+      parent_link.emplace(child, childAttribute(e, "parent", "link"));
+      continue;
+    }
     error(rangeOf(e), "link '" + child + "' is the child of two joints, '" + it->second +
                           "' and '" + name +
                           "': a closed chain (lcrun reads tree-shaped "
@@ -126,37 +132,57 @@ bool UrdfLoader::checkSingleParents() {
                 "joint '" + it->second + "' is its first parent");
     return false;
   }
-  // With one parent per link, links in a loop are the ones whose chain of parents comes back
-  // to them. Refused here, before liburdfdom builds them: it links them to each other with
-  // shared pointers, a cycle that it leaks when it then finds no root (found by the robot_urdf
-  // fuzzer under LeakSanitizer).
-  std::map<std::string, std::string> parent_link;  // child link -> its parent link
-  for (const TiXmlElement* e = robot_->FirstChildElement("joint"); e;
-       e = e->NextSiblingElement("joint")) {
-    const std::string child = childAttribute(e, "child", "link");
-    if (!child.empty()) parent_link.emplace(child, childAttribute(e, "parent", "link"));
-  }
-  for (const auto& [start, first_parent] : parent_link) {
-    std::vector<std::string> loop = {parent_joint.at(start)};
-    std::string at = first_parent;
-    for (std::size_t steps = 0; steps <= parent_link.size() && at != start; ++steps) {
-      const auto up = parent_link.find(at);
-      if (up == parent_link.end()) break;
-      loop.push_back(parent_joint.at(at));
+  return checkNoLoop(parent_joint, parent_link);
+}
+
+/// With one parent per link, links in a loop are the ones whose chain of parents comes back
+/// to them. Refused here, before liburdfdom builds them: it links them to each other with
+/// shared pointers, a cycle that it leaks when it then finds no root (found by the robot_urdf
+/// fuzzer under LeakSanitizer). Each link is walked up from once (a long chain is linear).
+bool UrdfLoader::checkNoLoop(const std::map<std::string, std::string>& parent_joint,
+                             const std::map<std::string, std::string>& parent_link) {
+  enum class Seen { kOnPath, kDone };
+  std::map<std::string, Seen> seen;
+  for (const auto& entry : parent_link) {
+    std::vector<std::string> path;  // links walked up from entry.first, not yet done
+    std::string at = entry.first;
+    for (auto up = parent_link.find(at); up != parent_link.end() && !seen.count(at);
+         up = parent_link.find(at)) {
+      if (stopRequested()) return false;
+      seen[at] = Seen::kOnPath;
+      path.push_back(at);
       at = up->second;
     }
-    if (at != start) continue;
-    const auto order = [&](const std::string& j) {
-      return std::find(joint_order_.begin(), joint_order_.end(), j) - joint_order_.begin();
-    };
+    const auto found = seen.find(at);
+    if (found == seen.end() || found->second == Seen::kDone) {
+      for (const std::string& link : path) seen[link] = Seen::kDone;
+      continue;
+    }
+    // `at` is on the path: the links from it to the path's end form the loop.
+    std::map<std::string, std::size_t> order;  // joint name -> its place in the document
+    for (std::size_t i = 0; i < joint_order_.size(); ++i) order.try_emplace(joint_order_[i], i);
+    std::vector<std::string> loop;
+    for (auto it = std::find(path.begin(), path.end(), at); it != path.end(); ++it) {
+      loop.push_back(parent_joint.at(*it));
+    }
     std::sort(loop.begin(), loop.end(),
-              [&](const std::string& a, const std::string& b) { return order(a) < order(b); });
+              [&](const std::string& a, const std::string& b) { return order[a] < order[b]; });
     errorAtJoint(loop.front(), "joint" + std::string(loop.size() > 1 ? "s " : " ") +
                                    quotedList(loop) + (loop.size() > 1 ? " form" : " forms") +
                                    " a loop of links: a closed chain (lcrun reads tree-shaped "
                                    "URDFs only)");
     return false;
   }
+  return true;
+}
+
+bool UrdfLoader::stopRequested() {
+  if (stopped_) return true;
+  if (!options_.guard || !*options_.guard || ++guard_steps_ % kGuardEvery != 0) return false;
+  const std::optional<std::string> why = (*options_.guard)(0);
+  if (!why) return false;
+  stopped_ = true;
+  specError(options_.at, "the compile stopped here, loading " + src_.path() + ": " + *why);
   return true;
 }
 
@@ -202,6 +228,7 @@ bool UrdfLoader::checkTree(const urdf::ModelInterface& model) {
   std::set<std::string> reached;
   std::vector<urdf::LinkConstSharedPtr> todo = {model.getRoot()};
   while (!todo.empty()) {
+    if (stopRequested()) return false;
     const urdf::LinkConstSharedPtr l = todo.back();
     todo.pop_back();
     if (!l) continue;

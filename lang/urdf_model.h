@@ -16,6 +16,7 @@
 
 #include <string>
 
+#include "lang/compile_guard.h"
 #include "lang/diagnostics.h"
 #include "lang/robot_model.h"
 #include "lang/source_file.h"
@@ -29,6 +30,9 @@ struct UrdfChainOptions {
   std::string base, tip;
   const SourceFile* spec = nullptr;
   SourceRange base_range, tip_range, at;
+  /// The compile's stop check (lang/compile_guard.h; may be null): asked every kGuardEvery
+  /// steps of the loader's walks, so that --time-limit and SIGTERM stop a huge URDF's load.
+  const CompileGuard* guard = nullptr;
 };
 
 /// Loads a URDF file. A file that cannot be read gives one error without a location ("cannot

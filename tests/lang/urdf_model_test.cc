@@ -464,3 +464,42 @@ TEST(UrdfModel, UrdfPathsByExtension) {
 
 }  // namespace
 }  // namespace lc::lang
+
+namespace lc::lang {
+namespace {
+
+/// The loader asks the compile's guard as it walks the document (--time-limit, SIGTERM): a
+/// guard that says stop stops the load with an error at the robot item.
+TEST(UrdfModel, TheLoadStopsWhenTheGuardSaysSo) {
+  std::string text = "<robot name='r'>\n<link name='l0'/>\n";
+  for (int i = 1; i <= 3 * static_cast<int>(kGuardEvery); ++i) {
+    const std::string n = std::to_string(i);
+    text += "<link name='l" + n + "'/><joint name='j" + n + "' type='fixed'><parent link='l" +
+            std::to_string(i - 1) + "'/><child link='l" + n + "'/></joint>\n";
+  }
+  text += "</robot>\n";
+  const SourceFile src("x.urdf", text);
+  const SourceFile spec("s.lc", "robot r = \"x.urdf\"\n");
+  int asked = 0;
+  const CompileGuard guard = [&](uint64_t) -> std::optional<std::string> {
+    ++asked;
+    return std::string("the time limit of 1 s (--time-limit) is reached");
+  };
+  UrdfChainOptions options;
+  options.spec = &spec;
+  options.at = {10, 18};
+  options.guard = &guard;
+  DiagnosticEngine diags;
+  RobotModel m;
+  EXPECT_FALSE(loadUrdfModelText(src, options, diags, &m));
+  EXPECT_EQ(asked, 1);
+  ASSERT_EQ(diags.all().size(), 1u) << renderAll(diags);
+  EXPECT_EQ(diags.all()[0].file, &spec);
+  EXPECT_NE(diags.all()[0].message.find("the compile stopped here, loading x.urdf: the time "
+                                        "limit of 1 s (--time-limit) is reached"),
+            std::string::npos)
+      << diags.all()[0].message;
+}
+
+}  // namespace
+}  // namespace lc::lang

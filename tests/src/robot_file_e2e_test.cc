@@ -60,6 +60,27 @@ TEST(UrdfE2e, FiftyThousandNestedElementsAreRefusedNotACrash) {
       << r.err;
 }
 
+/// A chain of 100,000 links (one revolute joint, the rest fixed) loads in linear time: the
+/// loader's closed-chain check once walked up from every link (10,000 links 10.5 s). Run by
+/// tests/robot_scale.cmake under a ctest TIMEOUT (DISABLED_ here: not twice, not without it).
+TEST(UrdfE2e, DISABLED_HundredThousandLinkChainLoads) {
+  TempDir dir("urdf_chain");
+  std::string urdf = chainUrdf(1);
+  std::string links;
+  for (int i = 2; i <= 100000; ++i) {
+    const std::string n = std::to_string(i);
+    links += "  <link name=\"l" + n + "\"/><joint name=\"f" + n +
+             "\" type=\"fixed\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" +
+             n +
+             "\"/>"
+             "<origin xyz=\"0 0 0.001\"/></joint>\n";
+  }
+  urdf.insert(urdf.rfind("</robot>"), links);
+  const ProcessResult r = checkIn(dir, urdf);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("joints   1: j1"), std::string::npos) << r.out;
+}
+
 TEST(RobotFileE2e, AFileThatIsNoRobotModelIsNotQuoted) {
   TempDir dir("robot_not_robot");
   writeFile(dir.path() / "secret.yaml", "password: hunter2\ntoken: s3cr3t\n");
