@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <sstream>
 
 #include "ir/compiled_spec.h"
 #include "lang/robot_model_file.h"
@@ -378,11 +379,8 @@ void Loader::loadJoints(const YAML::Node& joints, RobotModel* out) {
     seen.emplace_back(joint.name, name);
     out->joints.push_back(std::move(joint));
   }
-  if (joints.size() > static_cast<std::size_t>(runtime::kMaxJoints)) {
-    error(joints, "robot model has " + std::to_string(joints.size()) +
-                      " joints; lcrun handles "
-                      "at most " +
-                      std::to_string(runtime::kMaxJoints));
+  if (const std::string why = jointCountProblem(joints.size()); !why.empty()) {
+    error(joints, "robot model has " + why);
   }
 }
 
@@ -432,6 +430,10 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
     error(*min_node, "min (" + min_node->Scalar() + ") is greater than max (" + max_node->Scalar() +
                          ") in " + ctx);
     diags_.note(&src_, rangeOf(*max_node), "max given here");
+  } else if (have_min && have_max) {
+    const std::string why = jointRangeProblem(out->name.empty() ? ctx : out->name,
+                                              lo * angle_scale_, hi * angle_scale_);
+    if (!why.empty()) error(*min_node, why);
   }
   const bool ok = !failed_;
   failed_ = failed_ || before;
@@ -446,6 +448,23 @@ bool Loader::loadJoint(const YAML::Node& j, std::size_t index, RobotJoint* out) 
 }
 
 }  // namespace
+
+std::string jointRangeProblem(const std::string& name, double lo, double hi) {
+  const double bound = kMaxJointTurns * 2 * kPi;
+  if (std::fabs(lo) <= bound && std::fabs(hi) <= bound) return "";
+  std::ostringstream s;
+  s.precision(6);
+  s << "the limits of joint '" << name << "' (" << lo << " .. " << hi
+    << " rad) are too wide: lcrun takes joint limits within +-" << kMaxJointTurns << " turns (+-"
+    << bound << " rad)";
+  return s.str();
+}
+
+std::string jointCountProblem(std::size_t joints) {
+  if (joints <= static_cast<std::size_t>(runtime::kMaxJoints)) return "";
+  return std::to_string(joints) + " joints; lcrun handles at most " +
+         std::to_string(runtime::kMaxJoints);
+}
 
 RigidTransform composeRigid(const RigidTransform& a, const RigidTransform& b) {
   RigidTransform out;

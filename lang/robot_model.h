@@ -60,6 +60,17 @@ struct RobotModel {
   std::string base_link, tip_link;  ///< kUrdf: the chain's ends (names in the URDF)
 };
 
+/// Joint limits (YAML and URDF alike) lie within +-kMaxJointTurns turns: the lattice counts
+/// cells per joint in 32 bits (up to 100,000 cells per turn), and wider limits are no joint's.
+inline constexpr double kMaxJointTurns = 100;
+
+/// Why limits lo..hi (radians) are too wide for joint `name`, or "" if they are not.
+std::string jointRangeProblem(const std::string& name, double lo, double hi);
+
+/// Why a robot of `joints` joints is too large for lcrun (more than runtime::kMaxJoints, the
+/// one limit of robot YAMLs, URDFs and the compiled spec), or "" if it is not.
+std::string jointCountProblem(std::size_t joints);
+
 /// Loads a robot YAML. Errors are reported located (file, line, column, key) into diags, with
 /// `file` being the loaded YAML (kept alive by the caller via `source`).
 bool loadRobotModel(const std::string& path, SourceFile* source, DiagnosticEngine& diags,

@@ -5,6 +5,7 @@
 #include <locale>
 #include <numbers>
 
+#include "ir/compiled_spec.h"
 #include "lang/kinematics.h"
 #include "lang/urdf_loader.h"
 
@@ -66,18 +67,10 @@ bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base
     }
     return true;
   }
-  std::vector<std::string> leaves;
-  std::vector<urdf::LinkConstSharedPtr> todo = {model.getLink(*base)};
-  while (!todo.empty()) {
-    if (stopRequested()) return false;
-    const urdf::LinkConstSharedPtr l = todo.back();
-    todo.pop_back();
-    if (l->child_links.empty()) leaves.push_back(l->name);
-    for (const auto& c : l->child_links) todo.push_back(c);
-  }
-  std::sort(leaves.begin(), leaves.end());
-  if (leaves.size() == 1 && leaves[0] != *base) {
-    *tip = leaves[0];
+  const std::vector<Leaf> leaves = leavesBelow(model.getLink(*base));
+  if (failed_) return false;
+  if (leaves.size() == 1 && leaves[0].name != *base) {
+    *tip = leaves[0].name;
     return true;
   }
   if (leaves.size() == 1) {
@@ -85,10 +78,45 @@ bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base
               "base link '" + *base + "' of " + src_.path() + " has no links below it");
     return false;
   }
+  // The deepest leaf first (most moving joints above it: the arm's end, not a sensor frame
+  // fixed to the base), then by name; a few are listed, not 100,000.
+  constexpr std::size_t kListed = 5;
+  std::vector<std::string> listed;
+  for (std::size_t i = 0; i < std::min(kListed, leaves.size()); ++i) {
+    listed.push_back(leaves[i].name);
+  }
+  if (leaves.size() > kListed) listed.push_back(std::to_string(leaves.size() - kListed) + " more");
+  std::string list = quotedList(listed);
+  if (leaves.size() > kListed) list.erase(list.rfind('\''), 1).erase(list.rfind('\''), 1);
   specError(options_.at, "which tip? " + src_.path() + " has " + std::to_string(leaves.size()) +
-                             " leaf links below '" + *base + "': " + quotedList(leaves) +
-                             "; choose one with { tip = \"" + leaves[0] + "\" }");
+                             " leaf links below '" + *base + "': " + list +
+                             "; choose one with { tip = \"" + leaves[0].name + "\" } (the " +
+                             "deepest, " + std::to_string(leaves[0].moving) + " moving joint" +
+                             (leaves[0].moving == 1 ? "" : "s") + " below the base)");
   return false;
+}
+
+std::vector<UrdfLoader::Leaf> UrdfLoader::leavesBelow(const urdf::LinkConstSharedPtr& base) {
+  std::vector<Leaf> leaves;
+  std::vector<std::pair<urdf::LinkConstSharedPtr, Leaf>> todo = {{base, Leaf{}}};
+  while (!todo.empty()) {
+    if (stopRequested()) return {};
+    const auto [l, at] = todo.back();
+    todo.pop_back();
+    if (l->child_links.empty()) leaves.push_back(Leaf{l->name, at.moving, at.depth});
+    for (const auto& c : l->child_links) {
+      const urdf::JointConstSharedPtr& j = c->parent_joint;
+      const bool moving =
+          j && (j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS);
+      todo.push_back({c, Leaf{"", at.moving + (moving ? 1 : 0), at.depth + 1}});
+    }
+  }
+  std::sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) {
+    if (a.moving != b.moving) return a.moving > b.moving;
+    if (a.depth != b.depth) return a.depth > b.depth;
+    return a.name < b.name;
+  });
+  return leaves;
 }
 
 RigidTransform UrdfLoader::jointOrigin(const urdf::Joint& j) {
@@ -129,6 +157,10 @@ bool UrdfLoader::loadRevolute(const urdf::Joint& j, RobotJoint* out) {
   if (lo > hi) {
     errorAtJoint(j.name, "limits of " + what + " are reversed: lower (" + formatValue(lo) +
                              ") is greater than upper (" + formatValue(hi) + ")");
+    return false;
+  }
+  if (const std::string why = jointRangeProblem(j.name, lo, hi); !why.empty()) {
+    errorAtJoint(j.name, why);
     return false;
   }
   out->min = lo;
@@ -176,6 +208,10 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
     at = link->parent_joint->parent_link_name;
   }
   std::reverse(chain.begin(), chain.end());
+  const auto moving_joints = static_cast<std::size_t>(
+      std::count_if(chain.begin(), chain.end(), [](const urdf::JointConstSharedPtr& j) {
+        return j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS;
+      }));
   RigidTransform pending;  // fixed joints since the last moving joint
   for (const urdf::JointConstSharedPtr& j : chain) {
     if (stopRequested()) return;
@@ -199,6 +235,13 @@ void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
         if (!ok) continue;
         rj.origin = origin;
         out->joints.push_back(std::move(rj));
+        if (out->joints.size() == static_cast<std::size_t>(runtime::kMaxJoints) + 1) {
+          errorAtJoint(j->name, "the chain from '" + base + "' to '" + tip + "' has " +
+                                    jointCountProblem(moving_joints) + " (" + what +
+                                    " is moving joint " + std::to_string(runtime::kMaxJoints + 1) +
+                                    ")");
+          return;
+        }
         pending = RigidTransform{};
         continue;
       }

@@ -94,11 +94,19 @@ class UrdfLoader {
   void reportUrdfdomError(const std::vector<std::string>& messages);
   bool checkTree(const urdf::ModelInterface& model);
   void loadChain(const urdf::ModelInterface& model, RobotModel* out);
+  /// A leaf link below the base: how many moving joints and links lie above it.
+  struct Leaf {
+    std::string name;
+    int moving = 0, depth = 0;
+  };
+  /// The leaves below `base`, the deepest first (then by name).
+  std::vector<Leaf> leavesBelow(const urdf::LinkConstSharedPtr& base);
   bool chooseEnds(const urdf::ModelInterface& model, std::string* base, std::string* tip);
   RigidTransform jointOrigin(const urdf::Joint& j);
-  /// No '%' in the attribute values of e, its siblings after it and their descendants (except
-  /// file names); false (reported at the element) otherwise.
-  bool checkNoPercent(const TiXmlElement* e);
+  /// No '%' (except in file names) and no xacro `${...}` in the attribute values of e, its
+  /// siblings after it and their descendants; false (reported at the element) otherwise.
+  bool checkAttributes(const TiXmlElement* e);
+  SourceRange rangeOfValueIn(const std::string& message) const;
   /// A revolute joint: its limits, then loadAxis.
   bool loadRevolute(const urdf::Joint& j, RobotJoint* out);
   /// A continuous joint: one turn, no limits (lower/upper ignored, as the URDF spec says).

@@ -93,17 +93,28 @@ bool UrdfLoader::indexDocument(const TiXmlDocument& doc) {
 /// value makes it read arguments that do not exist (a crash found by the robot_urdf fuzzer).
 /// Refused before liburdfdom sees the file; mesh and texture file names (URL-escaped paths) are
 /// not parsed by it and keep theirs.
-bool UrdfLoader::checkNoPercent(const TiXmlElement* e) {
+bool UrdfLoader::checkAttributes(const TiXmlElement* e) {
   for (; e; e = e->NextSiblingElement()) {
     for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
       const std::string value = a->ValueStr();
+      if (const std::size_t x = value.find("${"); x != std::string::npos) {
+        const SourceRange at = rangeAt(a->Row(), a->Column());
+        const std::size_t end = value.find('}', x);
+        error({at.begin, at.begin + static_cast<uint32_t>(a->NameTStr().size())},
+              "attribute '" + a->NameTStr() + "' of <" + e->ValueStr() +
+                  "> holds the xacro "
+                  "expression '" +
+                  value.substr(x, std::min<std::size_t>(end - x + 1, 40)) +
+                  "': run xacro first (xacro FILE > robot.urdf) and name the .urdf it writes");
+        return false;
+      }
       if (value.find('%') == std::string::npos || a->NameTStr() == "filename") continue;
       error(rangeOf(e), "attribute '" + a->NameTStr() + "' of <" + e->ValueStr() +
                             "> contains '%': lcrun refuses it (liburdfdom would use the text "
                             "as a printf format in its messages)");
       return false;
     }
-    if (!checkNoPercent(e->FirstChildElement())) return false;
+    if (!checkAttributes(e->FirstChildElement())) return false;
   }
   return true;
 }
@@ -211,7 +222,34 @@ void UrdfLoader::reportUrdfdomError(const std::vector<std::string>& messages) {
       at = it2->second.element;
     }
   }
-  error(rangeOf(at), "invalid URDF: " + m);
+  error(at ? rangeOf(at) : rangeOfValueIn(m), "invalid URDF: " + m);
+}
+
+/// liburdfdom's number errors name the value, not the element ("lower value (1e999) is not a
+/// valid float"): the first attribute written with a value the message names in () or [].
+SourceRange UrdfLoader::rangeOfValueIn(const std::string& message) const {
+  const std::string& text = src_.text();
+  std::size_t best = std::string::npos;
+  for (std::size_t open = message.find_first_of("(["); open != std::string::npos;
+       open = message.find_first_of("([", open + 1)) {
+    const std::size_t close = message.find(message[open] == '(' ? ')' : ']', open + 1);
+    if (close == std::string::npos) break;
+    const std::string value = message.substr(open + 1, close - open - 1);
+    for (const char quote : {'"', '\''}) {
+      std::string written = {'=', quote};
+      written.append(value).push_back(quote);
+      const std::size_t at = text.find(written);
+      if (at != std::string::npos) best = std::min(best, at);
+    }
+  }
+  if (best == std::string::npos) return {0, 0};
+  std::size_t name = best;  // back over white space and the attribute's name
+  while (name > 0 && (text[name - 1] == ' ' || text[name - 1] == '\t')) --name;
+  while (name > 0 && text[name - 1] != ' ' && text[name - 1] != '\t' && text[name - 1] != '\n' &&
+         text[name - 1] != '<') {
+    --name;
+  }
+  return {static_cast<uint32_t>(name), static_cast<uint32_t>(best)};
 }
 
 /// Every link must hang below the root: links that are not form a loop among themselves
@@ -284,7 +322,7 @@ void UrdfLoader::load(RobotModel* out) {
           std::string("invalid XML: ") + doc.ErrorDesc());
     return;
   }
-  if (!indexDocument(doc) || !checkNoPercent(robot_) || !checkSingleParents()) return;
+  if (!indexDocument(doc) || !checkAttributes(robot_) || !checkSingleParents()) return;
   urdf::ModelInterfaceSharedPtr model;
   // Links in a loop (which checkTree refuses) hold each other through child_links, a cycle of
   // shared pointers that would outlive the model: the links' edges are dropped on every way

@@ -212,6 +212,9 @@ const BadCase kBadCases[] = {
     {"only a comment", "# nothing\n",
      "1:1: error: robot model is empty (expected keys name, "
      "units, convention and joints)"},
+    {"limits too wide", armWith("  - { name: j1, d: 0, a: 1000, alpha: 0, min: -9e8, max: 9e8 }\n"),
+     "5:47: error: the limits of joint 'j1' (-1.5708e+07 .. 1.5708e+07 rad) are too wide: lcrun "
+     "takes joint limits within +-100 turns (+-628.319 rad)"},
     {"unclosed flow map", kHead + "joints:\n  - { name: j1, d: 0\n",
      "6:1: error: invalid YAML: end of map flow not found"},
     {"bad indentation", "name: arm\n units: 3\n", "2:7: error: invalid YAML: illegal map value"},

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <random>
 
+#include "ir/compiled_spec.h"
 #include "lang/kinematics.h"
 #include "lang/robot_model.h"
 
@@ -411,6 +412,29 @@ std::vector<BadUrdf> badCases() {
        "has no revolute or continuous joint",
        0},
       {"empty", "", {}, "invalid XML", 1},
+      {"limits_too_wide",
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                 "<limit lower='-1e308' upper='1e308' effort='1' velocity='1'/></joint>\n"),
+       {}, "the limits of joint 'j' (-1e+308 .. 1e+308 rad) are too wide", 4},
+      {"limits_nine_hundred_million",
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                 "<limit lower='-9e8' upper='9e8' effort='1' velocity='1'/></joint>\n"),
+       {}, "are too wide: lcrun takes joint limits within +-100 turns", 4},
+      {"number_not_a_float",  // liburdfdom names the value only: found in the text
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+                 "<limit lower='abc' upper='1' effort='1' velocity='1'/></joint>\n"),
+       {}, "lower value (abc) is not a valid float", 4},
+      {"xacro_expression_left",
+       robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>\n"
+                 "<limit lower='${-pi}' upper='1' effort='1' velocity='1'/></joint>\n"),
+       {}, "attribute 'lower' of <limit> holds the xacro expression '${-pi}': run xacro first", 5},
+      {"xacro_namespace",
+       "<?xml version='1.0'?>\n<robot name='r' xmlns:xacro='http://www.ros.org/wiki/xacro'>\n"
+       "<link name='a'/>\n</robot>\n",
+       {}, "is a xacro file: run xacro first", 2},
+      {"doctype",
+       "<?xml version='1.0'?>\n<!DOCTYPE robot [ <!ENTITY l '1'> ]>\n<robot name='r'/>\n", {},
+       "a DOCTYPE is not supported in a URDF", 2},
   };
 }
 
@@ -499,6 +523,66 @@ TEST(UrdfModel, TheLoadStopsWhenTheGuardSaysSo) {
                                         "limit of 1 s (--time-limit) is reached"),
             std::string::npos)
       << diags.all()[0].message;
+}
+
+}  // namespace
+}  // namespace lc::lang
+
+namespace lc::lang {
+namespace {
+
+/// A chain l0 - j1 - l1 - ... - j<n> - l<n> of revolute joints, one per line from line 3.
+std::string revoluteChain(int n) {
+  std::string s = "<robot name='r'>\n<link name='l0'/>\n";
+  for (int i = 1; i <= n; ++i) {
+    const std::string k = std::to_string(i);
+    s += "<link name='l" + k + "'/><joint name='j" + k + "' type='revolute'><parent link='l" +
+         std::to_string(i - 1) + "'/><child link='l" + k + "'/>" + kLimit + "</joint>\n";
+  }
+  return s + "</robot>\n";
+}
+
+/// One limit for robot YAMLs and URDFs (runtime::kMaxJoints): a URDF of 127 joints once ran
+/// and wrote a recovery.lcrec that lcrun then called corrupted.
+TEST(UrdfModel, MoreJointsThanTheLimitAreRefusedAtTheFirstOnePast) {
+  const SourceFile src("x.urdf", revoluteChain(127));
+  DiagnosticEngine diags;
+  RobotModel m;
+  EXPECT_FALSE(loadUrdfModelText(src, {}, diags, &m));
+  ASSERT_EQ(diags.all().size(), 1u) << renderAll(diags);
+  const Diagnostic& d = diags.all()[0];
+  EXPECT_EQ(d.message,
+            "the chain from 'l0' to 'l127' has 127 joints; lcrun handles at most 64 (joint 'j65' "
+            "is moving joint 65)");
+  ASSERT_EQ(d.file, &src);
+  EXPECT_EQ(src.lineCol(d.range.begin).line, 3u + 64u);  // j65's line
+  const SourceFile ok("x.urdf", revoluteChain(runtime::kMaxJoints));
+  DiagnosticEngine ok_diags;
+  EXPECT_TRUE(loadUrdfModelText(ok, {}, ok_diags, &m)) << renderAll(ok_diags);
+}
+
+/// "which tip?" names the deepest leaf (most moving joints above it), not the first by name
+/// (a frame fixed to the base), and lists a few of 100 leaves, not all.
+TEST(UrdfModel, WhichTipSuggestsTheDeepestLeafAndListsAFew) {
+  std::string text = "<robot name='r'>\n<link name='base'/>\n";
+  for (int i = 0; i < 100; ++i) {
+    const std::string k = std::to_string(i);
+    text += "<link name='aux" + k + "'/><joint name='f" + k + "' type='fixed'><parent " +
+            "link='base'/><child link='aux" + k + "'/></joint>\n";
+  }
+  text += "<link name='l1'/><joint name='j1' type='revolute'><parent link='base'/><child "
+          "link='l1'/>" + kLimit + "</joint>\n"
+          "<link name='tool0'/><joint name='t' type='fixed'><parent link='l1'/><child "
+          "link='tool0'/></joint>\n</robot>\n";
+  const SourceFile src("x.urdf", text);
+  DiagnosticEngine diags;
+  RobotModel m;
+  EXPECT_FALSE(loadUrdfModelText(src, {}, diags, &m));
+  ASSERT_FALSE(diags.all().empty());
+  EXPECT_EQ(diags.all()[0].message,
+            "which tip? x.urdf has 101 leaf links below 'base': 'tool0', 'aux0', 'aux1', "
+            "'aux10', 'aux11' and 96 more; choose one with { tip = \"tool0\" } (the deepest, 1 "
+            "moving joint below the base)");
 }
 
 }  // namespace

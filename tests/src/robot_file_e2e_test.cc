@@ -81,6 +81,32 @@ TEST(UrdfE2e, DISABLED_HundredThousandLinkChainLoads) {
   EXPECT_NE(r.out.find("joints   1: j1"), std::string::npos) << r.out;
 }
 
+/// One joint limit for robot YAMLs and URDFs, refused before anything runs: 127 URDF joints
+/// once ran and wrote a recovery.lcrec that lcrun then called corrupted.
+TEST(UrdfE2e, MoreThan64JointsAreRefusedBeforeRunning) {
+  TempDir dir("urdf_joints");
+  const ProcessResult r = checkIn(dir, chainUrdf(127));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("arm.urdf:133:3: error: the chain from 'l0' to 'l127' has 127 joints; "
+                       "lcrun handles at most 64 (joint 'j65' is moving joint 65)"),
+            std::string::npos)
+      << r.err;
+}
+
+/// Limits of +-1e308 once made the lattice convert a double to int32 out of range (UB).
+TEST(UrdfE2e, HugeLimitsNameTheJoint) {
+  TempDir dir("urdf_limits");
+  for (const char* limit : {"1e308", "9e8"}) {
+    const ProcessResult r = checkIn(dir, chainUrdf(1, std::string("-") + limit, limit));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("arm.urdf:5:3: error: the limits of joint 'j1' ("), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("rad) are too wide: lcrun takes joint limits within +-100 turns"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 TEST(RobotFileE2e, AFileThatIsNoRobotModelIsNotQuoted) {
   TempDir dir("robot_not_robot");
   writeFile(dir.path() / "secret.yaml", "password: hunter2\ntoken: s3cr3t\n");
