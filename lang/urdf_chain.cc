@@ -191,23 +191,28 @@ bool UrdfLoader::loadAxis(const urdf::Joint& j, RobotJoint* out) {
   return true;
 }
 
-void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
-  std::string base, tip;
-  if (!chooseEnds(model, &base, &tip)) return;
-  std::vector<urdf::JointConstSharedPtr> chain;  // tip to base
-  std::string at = tip;
-  while (at != base) {
-    if (stopRequested()) return;
+bool UrdfLoader::chainJoints(const urdf::ModelInterface& model, const std::string& base,
+                             const std::string& tip,
+                             std::vector<urdf::JointConstSharedPtr>* chain) {
+  for (std::string at = tip; at != base;) {
+    if (stopRequested()) return false;
     const urdf::LinkConstSharedPtr link = model.getLink(at);
     if (!link->parent_joint) {
       specError(options_.tip.empty() ? options_.at : options_.tip_range,
                 "tip link '" + tip + "' is not below base link '" + base + "' in " + src_.path());
-      return;
+      return false;
     }
-    chain.push_back(link->parent_joint);
+    chain->push_back(link->parent_joint);
     at = link->parent_joint->parent_link_name;
   }
-  std::reverse(chain.begin(), chain.end());
+  std::reverse(chain->begin(), chain->end());
+  return true;
+}
+
+void UrdfLoader::loadChain(const urdf::ModelInterface& model, RobotModel* out) {
+  std::string base, tip;
+  std::vector<urdf::JointConstSharedPtr> chain;
+  if (!chooseEnds(model, &base, &tip) || !chainJoints(model, base, tip, &chain)) return;
   const auto moving_joints = static_cast<std::size_t>(
       std::count_if(chain.begin(), chain.end(), [](const urdf::JointConstSharedPtr& j) {
         return j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS;

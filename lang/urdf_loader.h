@@ -93,6 +93,9 @@ class UrdfLoader {
   bool stopRequested();
   void reportUrdfdomError(const std::vector<std::string>& messages);
   bool checkTree(const urdf::ModelInterface& model);
+  /// The joints from base to tip, in that order; false (reported) if tip is not below base.
+  bool chainJoints(const urdf::ModelInterface& model, const std::string& base,
+                   const std::string& tip, std::vector<urdf::JointConstSharedPtr>* chain);
   void loadChain(const urdf::ModelInterface& model, RobotModel* out);
   /// A leaf link below the base: how many moving joints and links lie above it.
   struct Leaf {
