@@ -88,11 +88,13 @@ bool UrdfLoader::chooseEnds(const urdf::ModelInterface& model, std::string* base
   if (leaves.size() > kListed) listed.push_back(std::to_string(leaves.size() - kListed) + " more");
   std::string list = quotedList(listed);
   if (leaves.size() > kListed) list.erase(list.rfind('\''), 1).erase(list.rfind('\''), 1);
+  const bool deepest = leaves[0].moving != leaves[1].moving || leaves[0].depth != leaves[1].depth;
+  const std::string why = " (the deepest, " + std::to_string(leaves[0].moving) + " moving joint" +
+                          (leaves[0].moving == 1 ? "" : "s") + " below the base)";
   specError(options_.at, "which tip? " + src_.path() + " has " + std::to_string(leaves.size()) +
                              " leaf links below '" + *base + "': " + list +
-                             "; choose one with { tip = \"" + leaves[0].name + "\" } (the " +
-                             "deepest, " + std::to_string(leaves[0].moving) + " moving joint" +
-                             (leaves[0].moving == 1 ? "" : "s") + " below the base)");
+                             "; choose one with { tip = \"" + leaves[0].name + "\" }" +
+                             (deepest ? why : ""));
   return false;
 }
 

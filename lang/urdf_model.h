@@ -10,9 +10,11 @@
 // located message: continuous joints (their lattice would have to wrap, docs/semantics.md
 // section 3), prismatic, floating and planar joints, mimic joints, closed chains (a link with
 // two parent joints, or links in a loop off the tree), limits missing, non-finite or reversed, a
-// zero axis, a tip that is not below the base, a chain without a revolute joint. XML errors are
-// located at the line and column TinyXML gives; liburdfdom's own errors at the joint or link
-// they name.
+// zero axis, a tip that is not below the base, a chain without a revolute joint, more than
+// runtime::kMaxJoints moving joints, limits beyond kMaxJointTurns. XML errors are located at the
+// line and column TinyXML gives; liburdfdom's own errors at the joint or link they name (number
+// errors at the attribute). Before any parse (lang/robot_model_file.h, lang/urdf_xml_scan.h):
+// binary or xacro files, a DOCTYPE, nesting deeper than kMaxUrdfNesting.
 
 #include <string>
 

@@ -1,4 +1,4 @@
-# Robot files at scale (tests/src/robot_file_e2e_test.cc): a 100,000-link URDF chain must load
+# Robot files at scale (tests/src/e2e/robot_file_e2e_test.cc): a 100,000-link URDF chain must load
 # within the TIMEOUT (a hang, or a quadratic step, fails it). The gtest case is DISABLED_ so
 # that gtest_discover_tests does not run it a second time without the bound.
 if(TARGET src_e2e_tests)

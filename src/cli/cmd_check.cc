@@ -97,7 +97,8 @@ std::string summary(const runtime::CompiledSpec& spec) {
 }  // namespace
 
 int runCheck(const CheckArgs& args) {
-  const lang::CompileResult result = compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
+  const lang::CompileResult result =
+      compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
   if (!result.ok()) return kExitSpecError;
   std::cout << summary(result.spec);
   if (args.dump_tape) {

@@ -34,7 +34,8 @@ int runEval(const EvalArgs& args) {
     printError("--at: " + error);
     return kExitUsageError;
   }
-  const lang::CompileResult result = compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
+  const lang::CompileResult result =
+      compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
   if (!result.ok()) return kExitSpecError;
   const runtime::CompiledSpec& spec = result.spec;
   if (const std::string e = jointCountError(spec, q_deg.size()); !e.empty()) {

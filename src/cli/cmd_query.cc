@@ -66,7 +66,8 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
     return kExitSpecError;
   }
   if (!args.spec.empty()) {
-    lang::CompileResult compiled = compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
+    lang::CompileResult compiled =
+        compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
     if (!compiled.ok()) return kExitSpecError;
     if (runtime::StageResult r = runtime::store::checkSpecHash(
             facts.spec_hash, compiled.spec.hash, path, facts.rerun);

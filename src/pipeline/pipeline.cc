@@ -59,9 +59,8 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
   // The memory budget covers the compile as well (src/pipeline/compile_spec.h).
   std::string error;
   applyStopHook("compile", &control);
-  run->compiled = std::make_shared<const lang::CompileResult>(
-      compileAndReport(args.spec, args.sets, &control, args.decomp.max_memory_bytes,
-                       args.robot_root));
+  run->compiled = std::make_shared<const lang::CompileResult>(compileAndReport(
+      args.spec, args.sets, &control, args.decomp.max_memory_bytes, args.robot_root));
   if (!run->compiled->ok()) {
     if (control.stopRequested()) return failStage(control.stopResult("the compile"));
     return kExitSpecError;

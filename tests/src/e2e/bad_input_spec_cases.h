@@ -102,7 +102,7 @@ inline std::vector<BadInputCase> specCases() {
        .files = {{"arm.yaml", armWith("alpha: 0, min: -170", "alpah: 0, min: -170")}},
        .args = check, .expect = {"{dir}/arm.yaml:5:38: error: unknown key 'alpah' in joint 1 'shoulder'; did you mean 'alpha'?"}},
       {.name = "yaml_not_a_map", .spec = kBaseSpec, .files = {{"arm.yaml", "- 1\n- 2\n"}},
-       .args = check, .expect = {"{dir}/arm.yaml:1:1: error: robot model must be a mapping with keys name, units, convention and joints"}},
+       .args = check, .expect = {"error: robot model '{dir}/arm.yaml' is not a robot YAML: a robot YAML is a mapping with keys name, units, convention and joints, this file is a list"}},
       {.name = "yaml_is_a_directory", .spec = baseWith(1, "robot arm = \"sub\""),
        .files = {{"sub/x", ""}}, .args = check, .expect = {"{dir}/s.lc:1:13: error: robot model 'sub' is not a regular file ({dir}/sub is a folder)"}},
   };

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/src/lcrun_process.h"
+#include "tests/src/e2e/lcrun_process.h"
 
 namespace lc::testing {
 namespace {
