@@ -41,12 +41,22 @@ enum class Unit : uint8_t { kNone, kDeg, kRad };
 
 enum class UnaryOp : uint8_t { kNeg, kNot };
 
-/// Binary operators. Comparisons build constraints; kEq is only meaningful in faults (the
-/// resolver rejects it elsewhere). There is no '!=' (the parser reports it).
+/// Binary operators; their facts (token, spelling, precedence, kind) are the rows of
+/// lang/operators.h. Comparisons build constraints; kEq is only meaningful in faults (the
+/// lowering rejects it elsewhere). There is no '!=' (the parser reports it).
 enum class BinaryOp : uint8_t {
-  kAdd, kSub, kMul, kDiv, kPow,
-  kLess, kLessEq, kGreater, kGreaterEq, kEq,
-  kAnd, kOr,
+  kAdd,
+  kSub,
+  kMul,
+  kDiv,
+  kPow,
+  kLess,
+  kLessEq,
+  kGreater,
+  kGreaterEq,
+  kEq,
+  kAnd,
+  kOr,
 };
 
 /// The tallest expression tree the parser accepts (recursive walks stay shallow).
@@ -61,7 +71,7 @@ struct Expr {
   SourceRange op_range;  ///< kUnary/kBinary: the operator; kCall: the callee name; kIndex:
                          ///< the brackets "[i]"; otherwise == range
   // kNumber
-  double number = 0;        ///< the value as written (30deg -> 30, Unit::kDeg)
+  double number = 0;  ///< the value as written (30deg -> 30, Unit::kDeg)
   Unit unit = Unit::kNone;
   bool is_integer = false;  ///< written with digits only (no '.', no exponent, no unit)
   // kBool
@@ -186,9 +196,9 @@ struct BaselineItem {
   ExprPtr target;  ///< null unless `to [..]` is written
 };
 
-using ItemNode = std::variant<RobotItem, JointsItem, ParamItem, LetItem, DefItem, TaskItem,
-                              FaultItem, GridItem, SettingsItem, OutputItem, PerfItem, PathItem,
-                              BaselineItem>;
+using ItemNode =
+    std::variant<RobotItem, JointsItem, ParamItem, LetItem, DefItem, TaskItem, FaultItem, GridItem,
+                 SettingsItem, OutputItem, PerfItem, PathItem, BaselineItem>;
 
 struct Item {
   SourceRange range;    ///< the whole item, keyword to end (closing brace included)
@@ -206,7 +216,5 @@ struct SpecAst {
 /// With `ranges`, each node is followed by @begin-end (byte offsets).
 std::string dumpAst(const SpecAst& ast, bool ranges = false);
 std::string dumpExpr(const Expr& expr, bool ranges = false);
-/// "+", "<=", "and", ...
-const char* binaryOpSpelling(BinaryOp op);
 
 }  // namespace lc::lang

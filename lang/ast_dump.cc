@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "lang/ast.h"
+#include "lang/operators.h"
 
 namespace lc::lang {
 namespace {
@@ -42,9 +43,7 @@ class Dumper {
     return s;
   }
 
-  std::string ident(const Ident& id) {
-    return ranges_ ? id.text + rangeText(id.range) : id.text;
-  }
+  std::string ident(const Ident& id) { return ranges_ ? id.text + rangeText(id.range) : id.text; }
 
   std::string list(const std::vector<ExprPtr>& es) {
     std::string s;
@@ -75,19 +74,28 @@ class Dumper {
         if (e.unit == Unit::kRad) s += "rad";
         return s;
       }
-      case ExprKind::kBool: return e.boolean ? "true" : "false";
-      case ExprKind::kString: return quoted(e.text);
-      case ExprKind::kName: return e.text;
+      case ExprKind::kBool:
+        return e.boolean ? "true" : "false";
+      case ExprKind::kString:
+        return quoted(e.text);
+      case ExprKind::kName:
+        return e.text;
       case ExprKind::kUnary:
         return std::string("(") + (e.unary_op == UnaryOp::kNeg ? "-" : "not") + list(e.args) + ")";
       case ExprKind::kBinary:
         return std::string("(") + binaryOpSpelling(e.binary_op) + list(e.args) + ")";
-      case ExprKind::kCall: return "(call " + e.text + list(e.args) + ")";
-      case ExprKind::kIndex: return "(index" + list(e.args) + ")";
-      case ExprKind::kVector: return "(vector" + list(e.args) + ")";
-      case ExprKind::kIf: return "(if" + list(e.args) + ")";
-      case ExprKind::kRange: return "(range" + list(e.args) + ")";
-      case ExprKind::kError: return "<error>";
+      case ExprKind::kCall:
+        return "(call " + e.text + list(e.args) + ")";
+      case ExprKind::kIndex:
+        return "(index" + list(e.args) + ")";
+      case ExprKind::kVector:
+        return "(vector" + list(e.args) + ")";
+      case ExprKind::kIf:
+        return "(if" + list(e.args) + ")";
+      case ExprKind::kRange:
+        return "(range" + list(e.args) + ")";
+      case ExprKind::kError:
+        return "<error>";
     }
     return "<?>";
   }
@@ -131,24 +139,6 @@ class Dumper {
 };
 
 }  // namespace
-
-const char* binaryOpSpelling(BinaryOp op) {
-  switch (op) {
-    case BinaryOp::kAdd: return "+";
-    case BinaryOp::kSub: return "-";
-    case BinaryOp::kMul: return "*";
-    case BinaryOp::kDiv: return "/";
-    case BinaryOp::kPow: return "^";
-    case BinaryOp::kLess: return "<";
-    case BinaryOp::kLessEq: return "<=";
-    case BinaryOp::kGreater: return ">";
-    case BinaryOp::kGreaterEq: return ">=";
-    case BinaryOp::kEq: return "==";
-    case BinaryOp::kAnd: return "and";
-    case BinaryOp::kOr: return "or";
-  }
-  return "?";
-}
 
 std::string dumpExpr(const Expr& expr, bool ranges) { return Dumper(ranges).expr(expr); }
 

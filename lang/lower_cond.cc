@@ -7,24 +7,13 @@
 #include <numbers>
 
 #include "lang/lowerer.h"
+#include "lang/operators.h"
 
 namespace lc::lang {
 
 using runtime::Op;
 
 namespace {
-
-bool isComparison(const Expr& e) {
-  if (e.kind != ExprKind::kBinary) return false;
-  switch (e.binary_op) {
-    case BinaryOp::kLess:
-    case BinaryOp::kLessEq:
-    case BinaryOp::kGreater:
-    case BinaryOp::kGreaterEq:
-    case BinaryOp::kEq: return true;
-    default: return false;
-  }
-}
 
 /// The common angle in radians (pi/6, pi/4, ..., 2 pi) that |v| is within 1% of, or 0. A plain
 /// number compared with an angle is degrees, so `q[1] <= 1.57` bounds q[1] by 1.57deg: such a
@@ -48,9 +37,9 @@ void Lowerer::warnRadianLookAlike(const Elem& angle, const Elem& plain, const Ex
   const double r = radianLookAlike(v);
   if (r == 0 || !env_.radian_warnings.insert(at.range.begin).second) return;
   env_.diags->warning(env_.file, at.range,
-                      "the plain number " + formatNumber(v) + " is compared with an angle, so "
-                          "it means " + formatNumber(v) + "deg; if it is in radians, write " +
-                          formatNumber(v) + "rad (about " +
+                      "the plain number " + formatNumber(v) +
+                          " is compared with an angle, so it means " + formatNumber(v) +
+                          "deg; if it is in radians, write " + formatNumber(v) + "rad (about " +
                           formatNumber(std::round(r * 180 / std::numbers::pi)) + "deg)");
 }
 
@@ -104,8 +93,8 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
     return std::nullopt;
   }
   if (op == BinaryOp::kEq && !ctx.allow_eq) {
-    error(e.op_range, "'==' is only allowed in faults; a task or condition is made of "
-                      "inequalities (<=, >=)");
+    error(e.op_range,
+          "'==' is only allowed in faults; a task or condition is made of inequalities (<=, >=)");
     return std::nullopt;
   }
   if (op == BinaryOp::kEq && negate) {
@@ -130,18 +119,17 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
   warnRadianLookAlike(rhs.elem(), lhs.elem(), e.arg(0));
   const Site s = site(e);
   // x <= y with (x, y) = (lhs, rhs) for < and <=, (rhs, lhs) for > and >=; not swaps them.
-  const bool less = op == BinaryOp::kLess || op == BinaryOp::kLessEq || op == BinaryOp::kEq;
-  const bool swap = less == negate;
+  const bool swap = binaryOpInfo(op).lhs_below == negate;
   std::vector<uint32_t> lits;
   for (std::size_t i = 0; i < lhs.size(); ++i) {
     Elem x = lhs.elems[i], y = rhs.elems[i];
     if (!ops_.unify(x, y, "compare", s)) return std::nullopt;
     if (swap) std::swap(x, y);
-    lits.push_back(tree->add({Kind::kLiteral, dag_.binary(Op::kSub, x.node, y.node, s.origin),
-                              e.range, {}}));
+    lits.push_back(
+        tree->add({Kind::kLiteral, dag_.binary(Op::kSub, x.node, y.node, s.origin), e.range, {}}));
     if (op == BinaryOp::kEq) {
-      lits.push_back(tree->add({Kind::kLiteral, dag_.binary(Op::kSub, y.node, x.node, s.origin),
-                                e.range, {}}));
+      lits.push_back(tree->add(
+          {Kind::kLiteral, dag_.binary(Op::kSub, y.node, x.node, s.origin), e.range, {}}));
     }
   }
   if (lits.size() == 1) return lits[0];
@@ -151,9 +139,12 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
 NodeId Lowerer::robustness(const CondTree& tree, uint32_t node) {
   const CondTree::Node& n = tree.nodes[node];
   switch (n.kind) {
-    case CondTree::Kind::kLiteral: return n.h;
-    case CondTree::Kind::kTrue: return dag_.constant(-1);
-    case CondTree::Kind::kFalse: return dag_.constant(1);
+    case CondTree::Kind::kLiteral:
+      return n.h;
+    case CondTree::Kind::kTrue:
+      return dag_.constant(-1);
+    case CondTree::Kind::kFalse:
+      return dag_.constant(1);
     case CondTree::Kind::kAnd:
     case CondTree::Kind::kOr: {
       const Op op = n.kind == CondTree::Kind::kAnd ? Op::kMax : Op::kMin;

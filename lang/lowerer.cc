@@ -4,6 +4,8 @@
 #include <numbers>
 #include <set>
 
+#include "lang/operators.h"
+
 namespace lc::lang {
 
 using runtime::Op;
@@ -66,12 +68,11 @@ std::optional<long long> Lowerer::constantInteger(const Value& v, SourceRange ra
   double x = 0;
   if (!v.isScalar() || !dag_.isConstant(v.elem().node, &x) || x != std::floor(x) ||
       std::abs(x) > 1e9 || v.elem().dim == Dim::kAngle || v.elem().dim == Dim::kLength) {
-    std::string got = !v.isScalar() ? v.shapePhrase()
-                      : !dag_.isConstant(v.elem().node, &x)
-                          ? "an expression that depends on the joints"
-                          : (v.elem().dim == Dim::kAngle || v.elem().dim == Dim::kLength)
-                              ? dimPhrase(v.elem().dim)
-                              : formatNumber(x);
+    std::string got =
+        !v.isScalar()                         ? v.shapePhrase()
+        : !dag_.isConstant(v.elem().node, &x) ? "an expression that depends on the joints"
+        : (v.elem().dim == Dim::kAngle || v.elem().dim == Dim::kLength) ? dimPhrase(v.elem().dim)
+                                                                        : formatNumber(x);
     error(range, std::string(what) + " must be a constant integer, got " + got);
     return std::nullopt;
   }
@@ -108,19 +109,26 @@ Value Lowerer::lower(const Expr& e, const Bindings* b, const LowerContext& ctx) 
     }
   }
   switch (e.kind) {
-    case ExprKind::kNumber: return lowerNumber(e);
-    case ExprKind::kName: return lowerName(e, b, ctx);
+    case ExprKind::kNumber:
+      return lowerNumber(e);
+    case ExprKind::kName:
+      return lowerName(e, b, ctx);
     case ExprKind::kUnary:
       if (e.unary_op == UnaryOp::kNot) {
         error(e.op_range, "'not' applies to constraints, not to numbers");
         return Value::error();
       }
       return ops_.neg(lower(e.arg(0), b, ctx), site(e));
-    case ExprKind::kBinary: return lowerBinary(e, b, ctx);
-    case ExprKind::kCall: return lowerCall(e, b, ctx);
-    case ExprKind::kIndex: return lowerIndex(e, b, ctx);
-    case ExprKind::kVector: return lowerVector(e, b, ctx);
-    case ExprKind::kIf: return lowerIf(e, b, ctx);
+    case ExprKind::kBinary:
+      return lowerBinary(e, b, ctx);
+    case ExprKind::kCall:
+      return lowerCall(e, b, ctx);
+    case ExprKind::kIndex:
+      return lowerIndex(e, b, ctx);
+    case ExprKind::kVector:
+      return lowerVector(e, b, ctx);
+    case ExprKind::kIf:
+      return lowerIf(e, b, ctx);
     case ExprKind::kBool:
       error(e.range, "'" + std::string(e.boolean ? "true" : "false") +
                          "' is not a number (true and false are setting values)");
@@ -131,7 +139,8 @@ Value Lowerer::lower(const Expr& e, const Bindings* b, const LowerContext& ctx) 
     case ExprKind::kRange:
       error(e.range, "a range 'lo..hi' is only allowed in 'joints' and 'for' clauses");
       return Value::error();
-    case ExprKind::kError: return Value::error();
+    case ExprKind::kError:
+      return Value::error();
   }
   return Value::error();
 }
@@ -140,8 +149,10 @@ Value Lowerer::lowerNumber(const Expr& e) {
   switch (e.unit) {
     case Unit::kDeg:
       return Value::scalar({dag_.constant(e.number * std::numbers::pi / 180.0), Dim::kAngle});
-    case Unit::kRad: return Value::scalar({dag_.constant(e.number), Dim::kAngle});
-    case Unit::kNone: return Value::scalar({dag_.constant(e.number), Dim::kFree});
+    case Unit::kRad:
+      return Value::scalar({dag_.constant(e.number), Dim::kAngle});
+    case Unit::kNone:
+      return Value::scalar({dag_.constant(e.number), Dim::kFree});
   }
   return Value::error();
 }
@@ -150,8 +161,8 @@ Value Lowerer::jointVector() {
   std::vector<Elem> q;
   for (int j = 0; j < env_.joints.robot_joints; ++j) {
     const int task = env_.joints.task_of_robot[j];
-    q.push_back({task >= 0 ? dag_.variable(static_cast<uint32_t>(task)) : dag_.constant(0),
-                 Dim::kAngle});
+    q.push_back(
+        {task >= 0 ? dag_.variable(static_cast<uint32_t>(task)) : dag_.constant(0), Dim::kAngle});
   }
   return Value::vector(std::move(q));
 }
@@ -233,28 +244,36 @@ Value Lowerer::letValue(const Symbol& sym) {
 }
 
 Value Lowerer::lowerBinary(const Expr& e, const Bindings* b, const LowerContext& ctx) {
-  switch (e.binary_op) {
-    case BinaryOp::kAdd:
-    case BinaryOp::kSub:
-    case BinaryOp::kMul:
-    case BinaryOp::kDiv:
-    case BinaryOp::kPow: break;
-    default:
-      error(e.op_range, std::string("'") + binaryOpSpelling(e.binary_op) +
-                            "' makes a constraint, which cannot be used as a number "
-                            "(constraints belong in task, fault and if conditions)");
-      return Value::error();
+  if (binaryOpInfo(e.binary_op).kind != OperatorKind::kArithmetic) {
+    error(e.op_range, std::string("'") + binaryOpSpelling(e.binary_op) +
+                          "' makes a constraint, which cannot be used as a number "
+                          "(constraints belong in task, fault and if conditions)");
+    return Value::error();
   }
   const Value lhs = lower(e.arg(0), b, ctx);
   const Value rhs = lower(e.arg(1), b, ctx);
   const Site s = site(e);
   switch (e.binary_op) {
-    case BinaryOp::kAdd: return ops_.add(lhs, rhs, s);
-    case BinaryOp::kSub: return ops_.sub(lhs, rhs, s);
-    case BinaryOp::kMul: return ops_.mul(lhs, rhs, s);
-    case BinaryOp::kDiv: return ops_.div(lhs, rhs, s);
-    default: return ops_.pow(lhs, rhs, s);
+    case BinaryOp::kAdd:
+      return ops_.add(lhs, rhs, s);
+    case BinaryOp::kSub:
+      return ops_.sub(lhs, rhs, s);
+    case BinaryOp::kMul:
+      return ops_.mul(lhs, rhs, s);
+    case BinaryOp::kDiv:
+      return ops_.div(lhs, rhs, s);
+    case BinaryOp::kPow:
+      return ops_.pow(lhs, rhs, s);
+    case BinaryOp::kLess:
+    case BinaryOp::kLessEq:
+    case BinaryOp::kGreater:
+    case BinaryOp::kGreaterEq:
+    case BinaryOp::kEq:
+    case BinaryOp::kAnd:
+    case BinaryOp::kOr:
+      break;  // refused above
   }
+  return Value::error();
 }
 
 Value Lowerer::lowerIndex(const Expr& e, const Bindings* b, const LowerContext& ctx) {
@@ -278,12 +297,11 @@ Value Lowerer::lowerIndex(const Expr& e, const Bindings* b, const LowerContext& 
   };
   if (base.isVector()) {
     if (idx.size() != 1) {
-      error(e.op_range, base.shapePhrase() + " takes one index, not " +
-                            std::to_string(idx.size()));
+      error(e.op_range, base.shapePhrase() + " takes one index, not " + std::to_string(idx.size()));
       return Value::error();
     }
-    const bool is_q = e.arg(0).kind == ExprKind::kName && e.arg(0).text == "q" &&
-                      !(b && b->find("q"));
+    const bool is_q =
+        e.arg(0).kind == ExprKind::kName && e.arg(0).text == "q" && !(b && b->find("q"));
     if (is_q && (idx[0] < 1 || idx[0] > base.rows)) {
       error(e.arg(1).range, "q[" + std::to_string(idx[0]) + "] does not exist: the joints are " +
                                 "q[1]..q[" + std::to_string(base.rows) + "]");
@@ -323,8 +341,7 @@ Value Lowerer::lowerVector(const Expr& e, const Bindings* b, const LowerContext&
     std::vector<Elem> elems;
     for (std::size_t i = 0; i < items.size(); ++i) {
       if (!items[i].isScalar()) {
-        error(e.arg(i).range, "element " + std::to_string(i + 1) + " is " +
-                                  items[i].shapePhrase() +
+        error(e.arg(i).range, "element " + std::to_string(i + 1) + " is " + items[i].shapePhrase() +
                                   "; the elements of a vector are numbers (a matrix is a "
                                   "vector of rows)");
         return Value::error();
@@ -334,8 +351,8 @@ Value Lowerer::lowerVector(const Expr& e, const Bindings* b, const LowerContext&
     return Value::vector(std::move(elems));
   }
   if (!items[0].isVector()) {
-    error(e.arg(0).range, "a matrix row must be a vector of numbers, not " +
-                              items[0].shapePhrase());
+    error(e.arg(0).range,
+          "a matrix row must be a vector of numbers, not " + items[0].shapePhrase());
     return Value::error();
   }
   std::vector<Elem> elems;
@@ -360,8 +377,8 @@ Value Lowerer::lowerIf(const Expr& e, const Bindings* b, const LowerContext& ctx
   Value else_v = lower(e.arg(2), b, ctx);
   if (!root || !then_v.ok() || !else_v.ok()) return Value::error();
   if (!then_v.sameShape(else_v)) {
-    error(e.op_range, "the branches of 'if' differ in shape: " + then_v.shapePhrase() +
-                          " and " + else_v.shapePhrase());
+    error(e.op_range, "the branches of 'if' differ in shape: " + then_v.shapePhrase() + " and " +
+                          else_v.shapePhrase());
     return Value::error();
   }
   const NodeId h = robustness(tree, *root);

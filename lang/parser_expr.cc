@@ -1,61 +1,16 @@
-// Expressions: precedence climbing over ONE table (Lua's lparser.c subexpr), then suffixes
-// (calls, indexing) and primaries.
+// Expressions: precedence climbing over the one operator table, lang/operators.h (Lua's
+// lparser.c subexpr), then suffixes (calls, indexing) and primaries.
 
 #include <algorithm>
 #include <charconv>
 #include <system_error>
 
 #include "lang/lexer.h"
+#include "lang/operators.h"
 #include "lang/parser_impl.h"
 
 namespace lc::lang {
 namespace {
-
-/// The precedence table, loosest first. Left-associative operators have left == right; `^` is
-/// right-associative (right < left). Comparisons do not chain (checked in parseSubExpr).
-struct BinaryRule {
-  TokenKind token;
-  BinaryOp op;
-  int left;
-  int right;
-};
-constexpr BinaryRule kBinaryRules[] = {
-    {TokenKind::kOr, BinaryOp::kOr, 1, 1},
-    {TokenKind::kAnd, BinaryOp::kAnd, 2, 2},
-    // `not` (unary) sits here, at kNotPriority: `not a < b` is `not (a < b)`
-    {TokenKind::kLess, BinaryOp::kLess, 4, 4},
-    {TokenKind::kLessEq, BinaryOp::kLessEq, 4, 4},
-    {TokenKind::kGreater, BinaryOp::kGreater, 4, 4},
-    {TokenKind::kGreaterEq, BinaryOp::kGreaterEq, 4, 4},
-    {TokenKind::kEqEq, BinaryOp::kEq, 4, 4},
-    {TokenKind::kBangEq, BinaryOp::kEq, 4, 4},  // reported as an error, parsed to stay in sync
-    {TokenKind::kPlus, BinaryOp::kAdd, 5, 5},
-    {TokenKind::kMinus, BinaryOp::kSub, 5, 5},
-    {TokenKind::kStar, BinaryOp::kMul, 6, 6},
-    {TokenKind::kSlash, BinaryOp::kDiv, 6, 6},
-    // unary '-' sits here, at kNegPriority: `-x^2` is `-(x^2)`, `2^-1` is `2^(-1)`
-    {TokenKind::kCaret, BinaryOp::kPow, 9, 8},
-};
-constexpr int kNotPriority = 3;
-constexpr int kNegPriority = 7;
-
-const BinaryRule* binaryRule(TokenKind k) {
-  for (const auto& r : kBinaryRules) {
-    if (r.token == k) return &r;
-  }
-  return nullptr;
-}
-
-bool isComparison(const Expr& e) {
-  if (e.kind != ExprKind::kBinary) return false;
-  switch (e.binary_op) {
-    case BinaryOp::kLess: case BinaryOp::kLessEq: case BinaryOp::kGreater:
-    case BinaryOp::kGreaterEq: case BinaryOp::kEq:
-      return true;
-    default:
-      return false;
-  }
-}
 
 /// Counts parse-function nesting; the limit turns a pathological input into one error.
 class DepthGuard {
@@ -117,16 +72,17 @@ ExprPtr Parser::parseSubExpr(int limit) {
   } else {
     e = parseSuffixed();
   }
-  for (const BinaryRule* rule = binaryRule(cur().kind); rule && rule->left > limit;
-       rule = binaryRule(cur().kind)) {
+  for (const BinaryOpInfo* rule = binaryOpOfToken(cur().kind); rule && rule->left_priority > limit;
+       rule = binaryOpOfToken(cur().kind)) {
     const Token op = advance();
     if (op.kind == TokenKind::kBangEq) {
-      errorAt(op.range, "'!=' is not supported: a constraint 'a != b' has no interior; write "
-                        "'a < b or a > b'");
-    } else if (rule->left == 4 && isComparison(*e)) {
+      errorAt(op.range,
+              "'!=' is not supported: a constraint 'a != b' has no interior; write "
+              "'a < b or a > b'");
+    } else if (rule->kind == OperatorKind::kComparison && isComparison(*e)) {
       errorAt(op.range, "comparisons cannot be chained; write 'a < b and b < c'");
     }
-    ExprPtr rhs = parseSubExpr(rule->right);
+    ExprPtr rhs = parseSubExpr(rule->right_priority);
     ExprPtr bin = makeLeaf(ExprKind::kBinary, {e->range.begin, rhs->range.end});
     bin->op_range = op.range;
     bin->binary_op = rule->op;
@@ -208,7 +164,8 @@ bool Parser::parseArgs(TokenKind close, const Token& open, std::vector<ExprPtr>*
 ExprPtr Parser::parsePrimary() {
   const Token& t = cur();
   switch (t.kind) {
-    case TokenKind::kNumber: return parseNumber();
+    case TokenKind::kNumber:
+      return parseNumber();
     case TokenKind::kString: {
       ExprPtr e = makeLeaf(ExprKind::kString, t.range);
       e->text = decodeString(text(t));
@@ -228,20 +185,23 @@ ExprPtr Parser::parsePrimary() {
       advance();
       return e;
     }
-    case TokenKind::kLParen: return parseParens();
-    case TokenKind::kLBracket: return parseVector();
-    case TokenKind::kIf: return parseIf();
+    case TokenKind::kLParen:
+      return parseParens();
+    case TokenKind::kLBracket:
+      return parseVector();
+    case TokenKind::kIf:
+      return parseIf();
     case TokenKind::kError: {
       errorAtCurrent("");
       return makeError(advance().range);
     }
-    default: break;
+    default:
+      break;
   }
   const bool line_ended = pos_ > 0 && lineOf(t) != file_.lineCol(prev().range.end).line;
   if (atLineEnd() || check(TokenKind::kRBrace) || isItemKeyword(t.kind) || line_ended) {
     errorAtCurrent("expected expression");
-  } else if (t.kind == TokenKind::kFor || t.kind == TokenKind::kIn ||
-             t.kind == TokenKind::kFrom) {
+  } else if (t.kind == TokenKind::kFor || t.kind == TokenKind::kIn || t.kind == TokenKind::kFrom) {
     errorAtCurrent("expected expression, found keyword '" + std::string(text(t)) + "'");
   } else {
     errorAtCurrent("expected expression, found " + describe(t));
@@ -267,8 +227,8 @@ ExprPtr Parser::parseNumber() {
   if (check(TokenKind::kIdent) && (text(cur()) == "deg" || text(cur()) == "rad") &&
       cur().range.begin > t.range.end) {
     errorAt({t.range.begin, cur().range.end},
-            "a unit is written right after its number, without a space: '" +
-                std::string(text(t)) + std::string(text(cur())) + "'");
+            "a unit is written right after its number, without a space: '" + std::string(text(t)) +
+                std::string(text(cur())) + "'");
     advance();
   }
   return e;
