@@ -2,8 +2,8 @@
 // Assembles a runtime::CompiledSpec from a parsed spec: robot and joints, params (with --set),
 // lets, the task (time-free reduction: util, phi), faults (frozen families and static faults),
 // grid, settings, perf, paths, baseline and output, then one tape for all of it.
-// lang/compiler.cc drives it; the blocks are lowered in lang/lower_blocks.cc and
-// lang/lower_faults.cc.
+// lang/compiler.cc drives it; each block is lowered in its own file, lang/lower_<block>.cc, with
+// what they share in lang/setting_values.cc.
 
 #include <memory>
 #include <optional>
@@ -39,11 +39,10 @@ class SpecBuilder {
   uint32_t addOutput(NodeId n, std::string name);
   runtime::Formula buildFormula(const CondTree& tree, uint32_t root, const std::string& prefix);
   void computeHash();
-  // lang/lower_blocks.cc
-  void lowerRobot();
-  void lowerJoints();
-  void lowerSettings();
-  void lowerGrid();
+  void lowerRobot();     // lang/lower_robot.cc
+  void lowerJoints();    // lang/lower_joints.cc
+  void lowerSettings();  // lang/lower_settings.cc
+  void lowerGrid();      // lang/lower_grid.cc
   /// `n_d = [..]` (v, the setting's lowered value): false when v is a scalar or an error (the
   /// common path reports it); true once handled, its errors included.
   bool lowerNdList(const Setting& s, const Value& v);
@@ -55,14 +54,14 @@ class SpecBuilder {
   /// `--set n_d=..` on a spec without a param n_d: checks the value (errors at it) and keeps it
   /// for lowerGrid, which lets it replace the grid's n_d.
   void setNdOverride(const ParsedOverride& po, const SourceFile* f);
-  void lowerTask();
+  void lowerTask();  // lang/lower_task.cc
   void decideTimeMode();
   void finishTask();
-  void lowerPerf();
-  void lowerPaths();
-  void lowerBaseline();
-  void lowerOutput();
-  void lowerReport();
+  void lowerPerf();      // lang/lower_perf.cc
+  void lowerPaths();     // lang/lower_paths.cc
+  void lowerBaseline();  // lang/lower_paths.cc
+  void lowerOutput();    // lang/lower_settings.cc
+  void lowerReport();    // lang/lower_settings.cc
   // lang/lower_faults.cc
   void lowerFaults();
   void expandFault(const FaultItem& f, std::size_t clause, Bindings* bound,
@@ -97,13 +96,18 @@ class SpecBuilder {
   /// Warns (or, with `is_error`, reports an error; located at the element when `e` is a vector
   /// literal) for each angle outside its joint's limits, or outside the lattice when
   /// joint_limits = false. True if every angle is inside.
-  bool warnOutsideLattice(const Expr& e, const std::vector<double>& angles,
-                          const std::string& what, bool is_error = false);
+  bool warnOutsideLattice(const Expr& e, const std::vector<double>& angles, const std::string& what,
+                          bool is_error = false);
   /// Reports duplicate and unknown keys of a settings block; true if `s` is to be used.
   bool checkKey(const Setting& s, const std::vector<std::string>& keys, const char* block,
                 std::vector<const Setting*>* seen);
+  /// The items of type T in source order; with `at_most_one`, a second one is an error and
+  /// left out.
   template <typename T>
   std::vector<const T*> itemsOf(const char* keyword, bool at_most_one);
+  /// Whether `item` joins the items of its kind (false after reporting a second one);
+  /// `first` is the first item of the kind so far (set by the first call).
+  bool admitItem(const Item& item, const char* keyword, bool at_most_one, const Item** first);
   void error(SourceRange r, std::string message);
   void note(SourceRange r, std::string message);
   /// An error at a setting's value, with a note at the --set that gave it when the value is
@@ -151,5 +155,16 @@ class SpecBuilder {
   /// The first empty `for` range met while expanding the current fault item, and its values.
   std::optional<std::pair<SourceRange, std::string>> empty_range_;
 };
+
+template <typename T>
+std::vector<const T*> SpecBuilder::itemsOf(const char* keyword, bool at_most_one) {
+  std::vector<const T*> out;
+  const Item* first = nullptr;
+  for (const Item& item : ast_.items) {
+    const T* node = std::get_if<T>(&item.node);
+    if (node && admitItem(item, keyword, at_most_one, &first)) out.push_back(node);
+  }
+  return out;
+}
 
 }  // namespace lc::lang
