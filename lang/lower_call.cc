@@ -28,9 +28,7 @@ bool isExtremumCall(const Expr& e) {
 
 Value Lowerer::lowerCall(const Expr& e, const Bindings* b, const LowerContext& ctx) {
   if (isExtremumCall(e)) {  // a param's whole value is handled by computeParam
-    error(e.range, e.text + "(...) can only be the whole value of a param, as in `param d_max = " +
-                       e.text + "(norm(position(q) - goal))`");
-    return Value::error();
+    return extremumOutsideParam(e, *findBuiltin(e.text), {});
   }
   std::vector<Value> args;
   bool ok = true;
@@ -46,7 +44,7 @@ Value Lowerer::lowerCall(const Expr& e, const Bindings* b, const LowerContext& c
     if (n < builtin->min_args || (builtin->max_args >= 0 && n > builtin->max_args)) {
       return Value::error();  // reported by the resolver
     }
-    return lowerBuiltin(e, std::move(args));
+    return lowerBuiltin(e, *builtin, args);
   }
   if (env_.symbols->isCyclic(e.text) || sym->def->params.size() != args.size()) {
     return Value::error();  // reported by the resolver
@@ -72,23 +70,8 @@ Value Lowerer::lowerDef(const Expr& e, const DefItem& def, std::vector<Value> ar
   return v;
 }
 
-Value Lowerer::lowerBuiltin(const Expr& e, std::vector<Value> args) {
-  const Builtin& fn = *findBuiltin(e.text);
-  const Site s = site(e);
-  const std::string name = fn.name;
-  if (fn.id == BuiltinId::kPosition || fn.id == BuiltinId::kFrame) return lowerKinematics(e, args);
-  auto need = [&](std::size_t i, Value::Kind kind, const char* what) {
-    if (args[i].kind == kind) return true;
-    error(e.arg(i).range, name + " expects " + what + ", got " + args[i].shapePhrase());
-    return false;
-  };
-  auto notAngle = [&](std::size_t i, Elem x) {
-    if (x.dim != Dim::kAngle) return true;
-    error(e.arg(i).range, name + " expects a number, not an angle; divide the angle by 1deg "
-                                 "or 1rad to make it a number");
-    return false;
-  };
-  switch (fn.id) {
+Lowerer::BuiltinLowering Lowerer::builtinLowering(BuiltinId id) {
+  switch (id) {
     case BuiltinId::kSin:
     case BuiltinId::kCos:
     case BuiltinId::kTan:
@@ -98,169 +81,239 @@ Value Lowerer::lowerBuiltin(const Expr& e, std::vector<Value> args) {
     case BuiltinId::kSqrt:
     case BuiltinId::kExp:
     case BuiltinId::kLog:
-    case BuiltinId::kAbs: {
-      if (!need(0, Value::Kind::kScalar, "a scalar")) return Value::error();
-      Elem x = args[0].elem();
-      static const std::map<BuiltinId, Op> kOps = {
-          {BuiltinId::kSin, Op::kSin},   {BuiltinId::kCos, Op::kCos}, {BuiltinId::kTan, Op::kTan},
-          {BuiltinId::kAsin, Op::kAsin}, {BuiltinId::kAcos, Op::kAcos},
-          {BuiltinId::kAtan, Op::kAtan}, {BuiltinId::kSqrt, Op::kSqrt},
-          {BuiltinId::kExp, Op::kExp},   {BuiltinId::kLog, Op::kLog},  {BuiltinId::kAbs, Op::kAbs}};
-      Dim result = Dim::kScalar;
-      if (isAngleFunction(fn.id)) {
-        if (x.dim == Dim::kScalar || x.dim == Dim::kLength) {
-          error(e.arg(0).range, name + " expects an angle, got " + dimPhrase(x.dim) +
-                                    (x.dim == Dim::kScalar
-                                         ? "; multiply it by 1rad if it is in radians"
-                                         : ""));
-          return Value::error();
-        }
-        x = ops_.withDim(x, Dim::kAngle);  // a number without unit is degrees
-      } else if (fn.id == BuiltinId::kAbs) {
-        result = x.dim;
-      } else {
-        if (!notAngle(0, x)) return Value::error();
-        const bool gives_angle = fn.id == BuiltinId::kAsin || fn.id == BuiltinId::kAcos ||
-                                 fn.id == BuiltinId::kAtan;
-        result = gives_angle ? Dim::kAngle : x.dim == Dim::kFree ? Dim::kFree : Dim::kScalar;
-      }
-      return Value::scalar(ops_.unary(kOps.at(fn.id), x, result, s));
-    }
-    case BuiltinId::kAtan2: {
-      if (!need(0, Value::Kind::kScalar, "scalars") || !need(1, Value::Kind::kScalar, "scalars")) {
-        return Value::error();
-      }
-      Elem y = args[0].elem(), x = args[1].elem();
-      if (!notAngle(0, y) || !notAngle(1, x) || !ops_.unify(y, x, "pass to atan2", s)) {
-        return Value::error();
-      }
-      return Value::scalar(ops_.binary(Op::kAtan2, y, x, Dim::kAngle, s));
-    }
+    case BuiltinId::kAbs:
+      return &Lowerer::lowerElementary;
+    case BuiltinId::kAtan2:
+      return &Lowerer::lowerAtan2;
     case BuiltinId::kMin:
-    case BuiltinId::kMax: {
-      for (std::size_t i = 0; i < args.size(); ++i) {
-        if (!need(i, Value::Kind::kScalar, "scalars")) return Value::error();
-      }
-      const bool is_min = fn.id == BuiltinId::kMin;
-      Elem acc = args[0].elem();
-      for (std::size_t i = 1; i < args.size(); ++i) {
-        Elem x = args[i].elem();
-        if (!ops_.unify(acc, x, is_min ? "take the minimum of" : "take the maximum of", s)) {
-          return Value::error();
-        }
-        acc = ops_.binary(is_min ? Op::kMin : Op::kMax, acc, x, acc.dim, s);
-      }
-      return Value::scalar(acc);
-    }
-    case BuiltinId::kNorm: {
-      if (!need(0, Value::Kind::kVector, "a vector")) return Value::error();
-      std::vector<Elem> v = args[0].elems;
-      for (std::size_t i = 1; i < v.size(); ++i) {
-        if (!ops_.unify(v[0], v[i], "take the norm of", s)) return Value::error();
-      }
-      for (std::size_t i = 1; i < v.size(); ++i) v[i] = ops_.withDim(v[i], v[0].dim);
-      const Dim d = v[0].dim;
-      if (v.size() == 1) return Value::scalar(ops_.unary(Op::kAbs, v[0], d, s));
-      Elem sum = ops_.unary(Op::kSqr, v[0], d, s);
-      for (std::size_t i = 1; i < v.size(); ++i) {
-        sum = ops_.binary(Op::kAdd, sum, ops_.unary(Op::kSqr, v[i], d, s), d, s);
-      }
-      return Value::scalar(ops_.unary(Op::kSqrt, sum, d, s));
-    }
+    case BuiltinId::kMax:
+      return &Lowerer::lowerMinMax;
+    case BuiltinId::kNorm:
+      return &Lowerer::lowerNorm;
     case BuiltinId::kDot:
-    case BuiltinId::kCross: {
-      if (!need(0, Value::Kind::kVector, "vectors") || !need(1, Value::Kind::kVector, "vectors")) {
-        return Value::error();
-      }
-      const Value& a = args[0];
-      const Value& c = args[1];
-      const bool cross = fn.id == BuiltinId::kCross;
-      if (a.rows != c.rows || (cross && a.rows != 3)) {
-        error(e.op_range, name + " expects " + (cross ? "two vectors of 3" : "vectors of one length") +
-                              ", got " + a.shapePhrase() + " and " + c.shapePhrase());
-        return Value::error();
-      }
-      auto term = [&](uint32_t i, uint32_t j) { return ops_.mulElems(a.elems[i], c.elems[j], s); };
-      if (!cross) {
-        std::optional<Elem> sum = term(0, 0);
-        for (uint32_t i = 1; sum && i < a.rows; ++i) {
-          const auto t = term(i, i);
-          sum = t ? ops_.addElems(*sum, *t, false, "add", s) : t;
-        }
-        return sum ? Value::scalar(*sum) : Value::error();
-      }
-      std::vector<Elem> out;
-      for (uint32_t i = 0; i < 3; ++i) {
-        const uint32_t j = (i + 1) % 3, k = (i + 2) % 3;
-        const auto p = term(j, k), m = term(k, j);
-        const auto d = p && m ? ops_.addElems(*p, *m, true, "subtract", s) : std::nullopt;
-        if (!d) return Value::error();
-        out.push_back(*d);
-      }
-      return Value::vector(std::move(out));
-    }
+      return &Lowerer::lowerDot;
+    case BuiltinId::kCross:
+      return &Lowerer::lowerCross;
+    case BuiltinId::kPosition:
+    case BuiltinId::kFrame:
+      return &Lowerer::lowerKinematics;
     case BuiltinId::kXOf:
     case BuiltinId::kYOf:
-    case BuiltinId::kZOf: {
-      const uint32_t k = fn.id == BuiltinId::kXOf ? 0 : fn.id == BuiltinId::kYOf ? 1 : 2;
-      const Value& v = args[0];
-      if (v.isVector() && v.rows > k) return Value::scalar(v.elems[k]);
-      if (v.isMatrix() && v.rows == 4 && v.cols == 4) return Value::scalar(v.elems[k * 4 + 3]);
-      error(e.arg(0).range, name + " expects a vector of at least " + std::to_string(k + 1) +
-                                " or a 4x4 frame, got " + v.shapePhrase());
-      return Value::error();
-    }
+    case BuiltinId::kZOf:
+      return &Lowerer::lowerCoordinate;
     case BuiltinId::kRotation:
+      return &Lowerer::lowerRotation;
     case BuiltinId::kAxis:
+      return &Lowerer::lowerAxis;
     case BuiltinId::kAngleBetween:
-      return lowerOrientation(e, args);
+      return &Lowerer::lowerAngleBetween;
     case BuiltinId::kSegmentDistance:
     case BuiltinId::kSegmentsDistance:
-      return lowerGeometry(e, args);
-    default:
-      return Value::error();
+      return &Lowerer::lowerGeometry;
+    case BuiltinId::kMaxOverQ:
+    case BuiltinId::kMinOverQ:
+      return &Lowerer::extremumOutsideParam;
   }
+  return &Lowerer::extremumOutsideParam;
 }
 
-Value Lowerer::lowerOrientation(const Expr& e, const std::vector<Value>& args) {
-  const Builtin& fn = *findBuiltin(e.text);
-  const std::string name = fn.name;
+Value Lowerer::lowerBuiltin(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  return (this->*builtinLowering(fn.id))(e, fn, args);
+}
+
+Value Lowerer::extremumOutsideParam(const Expr& e, const Builtin&, const std::vector<Value>&) {
+  error(e.range, e.text + "(...) can only be the whole value of a param, as in `param d_max = " +
+                     e.text + "(norm(position(q) - goal))`");
+  return Value::error();
+}
+
+bool Lowerer::expectKind(const Expr& e, const Builtin& fn, const std::vector<Value>& args,
+                         std::size_t i, Value::Kind kind, const char* what) {
+  if (args[i].kind == kind) return true;
+  error(e.arg(i).range,
+        std::string(fn.name) + " expects " + what + ", got " + args[i].shapePhrase());
+  return false;
+}
+
+bool Lowerer::expectNotAngle(const Expr& e, const Builtin& fn, std::size_t i, Elem x) {
+  if (x.dim != Dim::kAngle) return true;
+  error(e.arg(i).range, std::string(fn.name) +
+                            " expects a number, not an angle; divide the angle by 1deg or 1rad "
+                            "to make it a number");
+  return false;
+}
+
+// sin, cos, tan (of an angle; a number without unit is degrees), asin, acos, atan (to an
+// angle), sqrt, exp, log and abs: one scalar in, one out.
+Value Lowerer::lowerElementary(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectKind(e, fn, args, 0, Value::Kind::kScalar, "a scalar")) return Value::error();
+  Elem x = args[0].elem();
+  static const std::map<BuiltinId, Op> kOps = {
+      {BuiltinId::kSin, Op::kSin},   {BuiltinId::kCos, Op::kCos},   {BuiltinId::kTan, Op::kTan},
+      {BuiltinId::kAsin, Op::kAsin}, {BuiltinId::kAcos, Op::kAcos}, {BuiltinId::kAtan, Op::kAtan},
+      {BuiltinId::kSqrt, Op::kSqrt}, {BuiltinId::kExp, Op::kExp},   {BuiltinId::kLog, Op::kLog},
+      {BuiltinId::kAbs, Op::kAbs}};
+  Dim result = Dim::kScalar;
+  if (isAngleFunction(fn.id)) {
+    if (x.dim == Dim::kScalar || x.dim == Dim::kLength) {
+      error(e.arg(0).range,
+            std::string(fn.name) + " expects an angle, got " + dimPhrase(x.dim) +
+                (x.dim == Dim::kScalar ? "; multiply it by 1rad if it is in radians" : ""));
+      return Value::error();
+    }
+    x = ops_.withDim(x, Dim::kAngle);  // a number without unit is degrees
+  } else if (fn.id == BuiltinId::kAbs) {
+    result = x.dim;
+  } else {
+    if (!expectNotAngle(e, fn, 0, x)) return Value::error();
+    const bool gives_angle =
+        fn.id == BuiltinId::kAsin || fn.id == BuiltinId::kAcos || fn.id == BuiltinId::kAtan;
+    result = gives_angle ? Dim::kAngle : x.dim == Dim::kFree ? Dim::kFree : Dim::kScalar;
+  }
+  return Value::scalar(ops_.unary(kOps.at(fn.id), x, result, site(e)));
+}
+
+Value Lowerer::lowerAtan2(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectKind(e, fn, args, 0, Value::Kind::kScalar, "scalars") ||
+      !expectKind(e, fn, args, 1, Value::Kind::kScalar, "scalars")) {
+    return Value::error();
+  }
   const Site s = site(e);
+  Elem y = args[0].elem(), x = args[1].elem();
+  if (!expectNotAngle(e, fn, 0, y) || !expectNotAngle(e, fn, 1, x) ||
+      !ops_.unify(y, x, "pass to atan2", s)) {
+    return Value::error();
+  }
+  return Value::scalar(ops_.binary(Op::kAtan2, y, x, Dim::kAngle, s));
+}
+
+Value Lowerer::lowerMinMax(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (!expectKind(e, fn, args, i, Value::Kind::kScalar, "scalars")) return Value::error();
+  }
+  const Site s = site(e);
+  const bool is_min = fn.id == BuiltinId::kMin;
+  Elem acc = args[0].elem();
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    Elem x = args[i].elem();
+    if (!ops_.unify(acc, x, is_min ? "take the minimum of" : "take the maximum of", s)) {
+      return Value::error();
+    }
+    acc = ops_.binary(is_min ? Op::kMin : Op::kMax, acc, x, acc.dim, s);
+  }
+  return Value::scalar(acc);
+}
+
+Value Lowerer::lowerNorm(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectKind(e, fn, args, 0, Value::Kind::kVector, "a vector")) return Value::error();
+  const Site s = site(e);
+  std::vector<Elem> v = args[0].elems;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (!ops_.unify(v[0], v[i], "take the norm of", s)) return Value::error();
+  }
+  for (std::size_t i = 1; i < v.size(); ++i) v[i] = ops_.withDim(v[i], v[0].dim);
+  const Dim d = v[0].dim;
+  if (v.size() == 1) return Value::scalar(ops_.unary(Op::kAbs, v[0], d, s));
+  Elem sum = ops_.unary(Op::kSqr, v[0], d, s);
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    sum = ops_.binary(Op::kAdd, sum, ops_.unary(Op::kSqr, v[i], d, s), d, s);
+  }
+  return Value::scalar(ops_.unary(Op::kSqrt, sum, d, s));
+}
+
+bool Lowerer::expectVectorPair(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectKind(e, fn, args, 0, Value::Kind::kVector, "vectors") ||
+      !expectKind(e, fn, args, 1, Value::Kind::kVector, "vectors")) {
+    return false;
+  }
+  const bool cross = fn.id == BuiltinId::kCross;
+  if (args[0].rows == args[1].rows && (!cross || args[0].rows == 3)) return true;
+  error(e.op_range, std::string(fn.name) + " expects " +
+                        (cross ? "two vectors of 3" : "vectors of one length") + ", got " +
+                        args[0].shapePhrase() + " and " + args[1].shapePhrase());
+  return false;
+}
+
+Value Lowerer::lowerDot(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectVectorPair(e, fn, args)) return Value::error();
+  const Site s = site(e);
+  const Value& a = args[0];
+  const Value& c = args[1];
+  std::optional<Elem> sum = ops_.mulElems(a.elems[0], c.elems[0], s);
+  for (uint32_t i = 1; sum && i < a.rows; ++i) {
+    const auto t = ops_.mulElems(a.elems[i], c.elems[i], s);
+    sum = t ? ops_.addElems(*sum, *t, false, "add", s) : t;
+  }
+  return sum ? Value::scalar(*sum) : Value::error();
+}
+
+Value Lowerer::lowerCross(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  if (!expectVectorPair(e, fn, args)) return Value::error();
+  const Site s = site(e);
+  const Value& a = args[0];
+  const Value& c = args[1];
+  auto term = [&](uint32_t i, uint32_t j) { return ops_.mulElems(a.elems[i], c.elems[j], s); };
+  std::vector<Elem> out;
+  for (uint32_t i = 0; i < 3; ++i) {
+    const uint32_t j = (i + 1) % 3, k = (i + 2) % 3;
+    const auto p = term(j, k), m = term(k, j);
+    const auto d = p && m ? ops_.addElems(*p, *m, true, "subtract", s) : std::nullopt;
+    if (!d) return Value::error();
+    out.push_back(*d);
+  }
+  return Value::vector(std::move(out));
+}
+
+// x_of, y_of, z_of: an element of a vector, or the translation of a 4x4 frame.
+Value Lowerer::lowerCoordinate(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  const uint32_t k = fn.id == BuiltinId::kXOf ? 0 : fn.id == BuiltinId::kYOf ? 1 : 2;
+  const Value& v = args[0];
+  if (v.isVector() && v.rows > k) return Value::scalar(v.elems[k]);
+  if (v.isMatrix() && v.rows == 4 && v.cols == 4) return Value::scalar(v.elems[k * 4 + 3]);
+  error(e.arg(0).range, std::string(fn.name) + " expects a vector of at least " +
+                            std::to_string(k + 1) + " or a 4x4 frame, got " + v.shapePhrase());
+  return Value::error();
+}
+
+Value Lowerer::lowerRotation(const Expr& e, const Builtin&, const std::vector<Value>& args) {
+  const Value& m = args[0];
+  if (!(m.isMatrix() && m.rows == 4 && m.cols == 4)) {
+    error(e.arg(0).range, "rotation expects a 4x4 frame, as frame(q, k), got " + m.shapePhrase());
+    return Value::error();
+  }
+  std::vector<Elem> out;
+  for (uint32_t r = 0; r < 3; ++r) {
+    for (uint32_t c = 0; c < 3; ++c) out.push_back(m.elems[r * 4 + c]);
+  }
+  return Value::matrix(3, 3, std::move(out));
+}
+
+Value Lowerer::lowerAxis(const Expr& e, const Builtin&, const std::vector<Value>& args) {
   const Value& m = args[0];
   const bool frame = m.isMatrix() && m.rows == 4 && m.cols == 4;
   const bool rot = m.isMatrix() && m.rows == 3 && m.cols == 3;
-  if (fn.id == BuiltinId::kRotation) {
-    if (!frame) {
-      error(e.arg(0).range, "rotation expects a 4x4 frame, as frame(q, k), got " +
-                                m.shapePhrase());
-      return Value::error();
-    }
-    std::vector<Elem> out;
-    for (uint32_t r = 0; r < 3; ++r) {
-      for (uint32_t c = 0; c < 3; ++c) out.push_back(m.elems[r * 4 + c]);
-    }
-    return Value::matrix(3, 3, std::move(out));
+  if (!frame && !rot) {
+    error(e.arg(0).range, "axis expects a 4x4 frame or a 3x3 rotation, got " + m.shapePhrase());
+    return Value::error();
   }
-  if (fn.id == BuiltinId::kAxis) {
-    if (!frame && !rot) {
-      error(e.arg(0).range, "axis expects a 4x4 frame or a 3x3 rotation, got " +
-                                m.shapePhrase());
-      return Value::error();
-    }
-    const auto i = constantInteger(args[1], e.arg(1).range, "the axis number");
-    if (!i) return Value::error();
-    if (*i < 1 || *i > 3) {
-      error(e.arg(1).range, "axis " + std::to_string(*i) + " does not exist: the axes are 1 "
-                                "(x), 2 (y) and 3 (z)");
-      return Value::error();
-    }
-    const uint32_t col = static_cast<uint32_t>(*i - 1);
-    std::vector<Elem> out;
-    for (uint32_t r = 0; r < 3; ++r) out.push_back(m.elems[r * m.cols + col]);
-    return Value::vector(std::move(out));
+  const auto i = constantInteger(args[1], e.arg(1).range, "the axis number");
+  if (!i) return Value::error();
+  if (*i < 1 || *i > 3) {
+    error(e.arg(1).range,
+          "axis " + std::to_string(*i) + " does not exist: the axes are 1 (x), 2 (y) and 3 (z)");
+    return Value::error();
   }
-  // angle_between(u, v) = atan2(|u x v|, u . v): defined everywhere, accurate near 0 and 180
-  // degrees (where acos of the normalised dot product loses half its digits).
+  const uint32_t col = static_cast<uint32_t>(*i - 1);
+  std::vector<Elem> out;
+  for (uint32_t r = 0; r < 3; ++r) out.push_back(m.elems[r * m.cols + col]);
+  return Value::vector(std::move(out));
+}
+
+// angle_between(u, v) = atan2(|u x v|, u . v): defined everywhere, accurate near 0 and 180
+// degrees (where acos of the normalised dot product loses half its digits).
+Value Lowerer::lowerAngleBetween(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  const std::string name = fn.name;
+  const Site s = site(e);
   for (std::size_t k = 0; k < 2; ++k) {
     if (!args[k].isVector() || args[k].rows != 3) {
       error(e.arg(k).range, name + " expects two vectors of 3, got " + args[k].shapePhrase());
@@ -280,9 +333,15 @@ Value Lowerer::lowerOrientation(const Expr& e, const std::vector<Value>& args) {
       x = ops_.withDim(x, Dim::kScalar);  // a direction's unit does not change its angle
     }
   }
-  auto mul = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kMul, a, b, Dim::kScalar, s); };
-  auto add = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kAdd, a, b, Dim::kScalar, s); };
-  auto sub = [&](const Elem& a, const Elem& b) { return ops_.binary(Op::kSub, a, b, Dim::kScalar, s); };
+  auto mul = [&](const Elem& a, const Elem& b) {
+    return ops_.binary(Op::kMul, a, b, Dim::kScalar, s);
+  };
+  auto add = [&](const Elem& a, const Elem& b) {
+    return ops_.binary(Op::kAdd, a, b, Dim::kScalar, s);
+  };
+  auto sub = [&](const Elem& a, const Elem& b) {
+    return ops_.binary(Op::kSub, a, b, Dim::kScalar, s);
+  };
   Elem dot = add(add(mul(u[0], v[0]), mul(u[1], v[1])), mul(u[2], v[2]));
   Elem cross2;
   for (int i = 0; i < 3; ++i) {
@@ -298,13 +357,14 @@ Value Lowerer::lowerOrientation(const Expr& e, const std::vector<Value>& args) {
   return Value::scalar(ops_.unary(Op::kAbs, angle, Dim::kAngle, s));
 }
 
-Value Lowerer::lowerKinematics(const Expr& e, const std::vector<Value>& args) {
+Value Lowerer::lowerKinematics(const Expr& e, const Builtin&, const std::vector<Value>& args) {
   const RobotModel* robot = env_.joints.robot;
   const std::string name = e.text;
   if (!robot) {
     if (env_.joints.robot_failed) return Value::error();  // the model's errors say why
-    error(e.op_range, name + "(...) needs a robot model; add `robot NAME = \"file.yaml\"` "
-                             "to the spec");
+    error(e.op_range, name +
+                          "(...) needs a robot model; add `robot NAME = \"file.yaml\"` "
+                          "to the spec");
     return Value::error();
   }
   const auto n = static_cast<uint32_t>(robot->joints.size());
@@ -331,8 +391,10 @@ Value Lowerer::lowerKinematics(const Expr& e, const std::vector<Value>& args) {
   const auto k = constantInteger(args[1], e.arg(1).range, "the frame number");
   if (!k) return Value::error();
   if (*k < 0 || *k > static_cast<long long>(n)) {
-    error(e.arg(1).range, "frame " + std::to_string(*k) + " does not exist: the robot's frames "
-                              "are 0 (base) to " + std::to_string(n));
+    error(e.arg(1).range, "frame " + std::to_string(*k) +
+                              " does not exist: the robot's frames "
+                              "are 0 (base) to " +
+                              std::to_string(n));
     return Value::error();
   }
   const FrameNodes f = lowerFrame(dag_, *robot, angles, static_cast<int>(*k));

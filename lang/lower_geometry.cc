@@ -73,7 +73,9 @@ class GeometryOps {
   Elem max(Elem a, Elem b) { return ops_.binary(Op::kMax, a, b, Dim::kScalar, s_); }
   Elem clamp01(Elem x) { return min(max(x, constant(0)), constant(1)); }
 
-  Vec3 sub(const Vec3& a, const Vec3& b) { return {sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2])}; }
+  Vec3 sub(const Vec3& a, const Vec3& b) {
+    return {sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2])};
+  }
   /// a + k * v
   Vec3 axpy(const Vec3& a, Elem k, const Vec3& v) {
     return {add(a[0], mul(k, v[0])), add(a[1], mul(k, v[1])), add(a[2], mul(k, v[2]))};
@@ -125,8 +127,8 @@ class GeometryOps {
 
 }  // namespace
 
-Value Lowerer::lowerGeometry(const Expr& e, const std::vector<Value>& args) {
-  const std::string name = findBuiltin(e.text)->name;
+Value Lowerer::lowerGeometry(const Expr& e, const Builtin& fn, const std::vector<Value>& args) {
+  const std::string name = fn.name;
   const Site s = site(e);
   std::vector<Vec3> points;
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -143,9 +145,10 @@ Value Lowerer::lowerGeometry(const Expr& e, const std::vector<Value>& args) {
     for (std::size_t i = 0; i < 3; ++i) {
       const Elem x = v.elems[i];
       if (x.dim != Dim::kLength && x.dim != Dim::kFree) {
-        error(e.arg(k).range, name + " expects points in mm (lengths, or numbers without "
-                                     "unit), but element " + std::to_string(i + 1) + " is " +
-                                     dimPhrase(x.dim));
+        error(e.arg(k).range, name +
+                                  " expects points in mm (lengths, or numbers without "
+                                  "unit), but element " +
+                                  std::to_string(i + 1) + " is " + dimPhrase(x.dim));
         return Value::error();
       }
       p[i] = ops_.withDim(x, Dim::kLength);

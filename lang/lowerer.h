@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lang/ast.h"
+#include "lang/builtins.h"
 #include "lang/compiler.h"
 #include "lang/param_override.h"
 #include "lang/resolver.h"
@@ -150,12 +151,38 @@ class Lowerer {
   Value lowerVector(const Expr& e, const Bindings* b, const LowerContext& ctx);
   Value lowerIf(const Expr& e, const Bindings* b, const LowerContext& ctx);
   Value lowerCall(const Expr& e, const Bindings* b, const LowerContext& ctx);  // lower_call.cc
-  Value lowerBuiltin(const Expr& e, std::vector<Value> args);                  // lower_call.cc
-  /// rotation(F), axis(F, i), angle_between(u, v).
-  Value lowerOrientation(const Expr& e, const std::vector<Value>& args);
-  /// segment_distance(a, b, p), segments_distance(a, b, c, d) (lower_geometry.cc).
-  Value lowerGeometry(const Expr& e, const std::vector<Value>& args);
-  Value lowerKinematics(const Expr& e, const std::vector<Value>& args);        // lower_call.cc
+  // Built-ins (lang/lower_call.cc; geometry in lang/lower_geometry.cc): one lowering per
+  // built-in, chosen by builtinLowering, given the call, its row and its lowered arguments
+  // (their number already checked by the resolver).
+  using BuiltinLowering = Value (Lowerer::*)(const Expr& e, const Builtin& fn,
+                                             const std::vector<Value>& args);
+  static BuiltinLowering builtinLowering(BuiltinId id);
+  Value lowerBuiltin(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// max_over_q / min_over_q anywhere but as a param's whole value: an error.
+  Value extremumOutsideParam(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// sin, cos, tan, asin, acos, atan, sqrt, exp, log, abs.
+  Value lowerElementary(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerAtan2(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerMinMax(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerNorm(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerDot(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerCross(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// x_of, y_of, z_of.
+  Value lowerCoordinate(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerRotation(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerAxis(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  Value lowerAngleBetween(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// segment_distance(a, b, p), segments_distance(a, b, c, d).
+  Value lowerGeometry(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// position(q), frame(q, k).
+  Value lowerKinematics(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
+  /// Whether argument i has the kind; else an error naming `what` ("a vector").
+  bool expectKind(const Expr& e, const Builtin& fn, const std::vector<Value>& args, std::size_t i,
+                  Value::Kind kind, const char* what);
+  /// Whether x (argument i) is not an angle; else an error.
+  bool expectNotAngle(const Expr& e, const Builtin& fn, std::size_t i, Elem x);
+  /// dot, cross: two vectors of one length (3 for cross); else an error.
+  bool expectVectorPair(const Expr& e, const Builtin& fn, const std::vector<Value>& args);
   Value lowerDef(const Expr& e, const DefItem& def, std::vector<Value> args);  // lower_call.cc
   /// True if sym is a let this Lowerer has not lowered, or a param not computed yet (and
   /// neither is part of a reported cycle).
