@@ -46,68 +46,71 @@ void SpecBuilder::lowerPaths() {
       wrapContinuous(&path.start);
       warnOutsideLattice(*p->start, path.start, "the start of path '" + p->name.text + "'");
     }
-    // `to [..]` (docs/semantics.md 6): V0 is the inside cell holding the end, so the end must lie
-    // in the lattice; whether its cell is inside is known after the decomposition.
-    bool end_ok = true;
-    if (p->end) {
-      const std::string what = "the end of path '" + p->name.text + "'";
-      auto end = constantAngles(*p->end, what, "a path end");
-      if (end) wrapContinuous(&*end);
-      end_ok = end && warnOutsideLattice(*p->end, *end, what, true);
-      if (end_ok && spec_.time.extended) {
-        error(p->end->range, what + " is named, but this spec is time-extended (" +
-                                 spec_.time.reason +
-                                 "), whose FT path goes to the latest slice "
-                                 "it can reach (docs/semantics.md 9); a named end is for "
-                                 "time-free specs");
-        end_ok = false;
-      }
-      if (end_ok) {
-        path.end = *end;
-        path.end_where = file_.where(p->end->range.begin);
-      }
-    }
+    const bool end_ok = !p->end || lowerPathEnd(*p, &path);
     std::vector<const Setting*> keys;
     for (const Setting& s : p->options) {
-      if (!checkKey(s, {"snap_max", "max_speed", "sample_rate"}, "path", &keys)) continue;
-      if (spec_.time.extended && s.key.text != "snap_max") {
-        diags_.warning(&file_, s.key.range,
-                       "'" + s.key.text + "' is not used: this spec is time-extended (" +
-                           spec_.time.reason +
-                           "), and trajectory files are written for "
-                           "time-free specs only (docs/trajectories.md)");
-      }
-      if (s.key.text == "max_speed") {
-        // docs/trajectories.md: an angle per second of trajectory time.
-        const auto v = constantAngleSetting(s, "a path setting",
-                                            "angle per second of trajectory time (e.g. 45deg)");
-        if (v && !(*v > 0)) {
-          settingError(
-              s, "'max_speed' must be > 0 (a joint speed, deg per second), got " + degreesText(*v));
-        } else if (v) {
-          path.max_speed = *v;
-        }
-        continue;
-      }
-      const auto x = constantSetting(s, "a path setting");
-      if (s.key.text == "sample_rate") {
-        if (x && (!(*x > 0) || !std::isfinite(*x) || *x > 1000)) {
-          settingError(s,
-                       "'sample_rate' must be in (0, 1000] (samples per second of trajectory "
-                       "time), got " +
-                           formatNumber(*x));
-        } else if (x) {
-          path.sample_rate = *x;
-        }
-        continue;
-      }
-      if (x && (!(*x > 0) || !std::isfinite(*x))) {
-        settingError(s, "'snap_max' must be > 0 (cell widths), got " + formatNumber(*x));
-      } else if (x) {
-        path.snap_max_cells = *x;
+      if (checkKey(s, {"snap_max", "max_speed", "sample_rate"}, "path", &keys)) {
+        lowerPathSetting(s, &path);
       }
     }
     if (ok && end_ok) spec_.paths.push_back(std::move(path));
+  }
+}
+
+// `to [..]` (docs/semantics.md 6): V0 is the inside cell holding the end, so the end must lie
+// in the lattice; whether its cell is inside is known after the decomposition.
+bool SpecBuilder::lowerPathEnd(const PathItem& p, runtime::PathSpec* path) {
+  const std::string what = "the end of path '" + p.name.text + "'";
+  auto end = constantAngles(*p.end, what, "a path end");
+  if (end) wrapContinuous(&*end);
+  if (!end || !warnOutsideLattice(*p.end, *end, what, true)) return false;
+  if (spec_.time.extended) {
+    error(p.end->range, what + " is named, but this spec is time-extended (" + spec_.time.reason +
+                            "), whose FT path goes to the latest slice it can reach "
+                            "(docs/semantics.md 9); a named end is for time-free specs");
+    return false;
+  }
+  path->end = *end;
+  path->end_where = file_.where(p.end->range.begin);
+  return true;
+}
+
+void SpecBuilder::lowerPathSetting(const Setting& s, runtime::PathSpec* path) {
+  if (spec_.time.extended && s.key.text != "snap_max") {
+    diags_.warning(&file_, s.key.range,
+                   "'" + s.key.text + "' is not used: this spec is time-extended (" +
+                       spec_.time.reason +
+                       "), and trajectory files are written for time-free specs only "
+                       "(docs/trajectories.md)");
+  }
+  if (s.key.text == "max_speed") {
+    // docs/trajectories.md: an angle per second of trajectory time.
+    const auto v = constantAngleSetting(s, "a path setting",
+                                        "angle per second of trajectory time (e.g. 45deg)");
+    if (v && !(*v > 0)) {
+      settingError(
+          s, "'max_speed' must be > 0 (a joint speed, deg per second), got " + degreesText(*v));
+    } else if (v) {
+      path->max_speed = *v;
+    }
+    return;
+  }
+  const auto x = constantSetting(s, "a path setting");
+  if (s.key.text == "sample_rate") {
+    if (x && (!(*x > 0) || !std::isfinite(*x) || *x > 1000)) {
+      settingError(s,
+                   "'sample_rate' must be in (0, 1000] (samples per second of trajectory time), "
+                   "got " +
+                       formatNumber(*x));
+    } else if (x) {
+      path->sample_rate = *x;
+    }
+    return;
+  }
+  if (x && (!(*x > 0) || !std::isfinite(*x))) {
+    settingError(s, "'snap_max' must be > 0 (cell widths), got " + formatNumber(*x));
+  } else if (x) {
+    path->snap_max_cells = *x;
   }
 }
 

@@ -28,7 +28,8 @@ bool LocalScope::has(const std::string& name) const {
 }
 
 const std::vector<std::string>& SymbolTable::perfNames() {
-  static const std::vector<std::string> kNames = {"Lw", "util", "util_lo", "util_hi", "t_lo", "t_hi"};
+  static const std::vector<std::string> kNames = {"Lw",      "util", "util_lo",
+                                                  "util_hi", "t_lo", "t_hi"};
   return kNames;
 }
 
@@ -87,11 +88,13 @@ void SymbolTable::checkItem(const Item& item) {
           LocalScope locals;
           for (const Ident& p : node.params) {
             if (p.text == "q" || p.text == "t") {
-              diags_->error(file_, p.range, "'" + p.text + "' is reserved and cannot name a "
-                                                           "parameter");
+              diags_->error(file_, p.range,
+                            "'" + p.text +
+                                "' is reserved and cannot name a "
+                                "parameter");
             } else if (locals.has(p.text)) {
-              diags_->error(file_, p.range, "duplicate parameter '" + p.text + "' in def '" +
-                                                node.name.text + "'");
+              diags_->error(file_, p.range,
+                            "duplicate parameter '" + p.text + "' in def '" + node.name.text + "'");
             }
             locals.names.push_back(p);
           }
@@ -103,8 +106,8 @@ void SymbolTable::checkItem(const Item& item) {
           for (const ForClause& f : node.fors) {
             checkExpr(*f.range, &locals);
             if (locals.has(f.var.text)) {
-              diags_->error(file_, f.var.range, "loop variable '" + f.var.text +
-                                                    "' is already bound in this fault");
+              diags_->error(file_, f.var.range,
+                            "loop variable '" + f.var.text + "' is already bound in this fault");
             }
             locals.names.push_back(f.var);
           }
@@ -196,8 +199,9 @@ void SymbolTable::checkCall(const Expr& e, const LocalScope* locals) {
     const bool ok = static_cast<int>(n) >= b->min_args &&
                     (b->max_args < 0 || static_cast<int>(n) <= b->max_args);
     if (!ok) {
-      diags_->error(file_, e.op_range, std::string(b->name) + " expects " + arityPhrase(*b) +
-                                           ", got " + std::to_string(n));
+      diags_->error(
+          file_, e.op_range,
+          std::string(b->name) + " expects " + arityPhrase(*b) + ", got " + std::to_string(n));
     }
     return;
   }
@@ -209,9 +213,9 @@ void SymbolTable::checkCall(const Expr& e, const LocalScope* locals) {
     if (s->kind != SymbolKind::kDef) {
       diags_->error(file_, e.op_range, "'" + name + "' is not a function");
     } else if (s->def->params.size() != n) {
-      diags_->error(file_, e.op_range, "'" + name + "' expects " +
-                                           plural(s->def->params.size(), "argument") + ", got " +
-                                           std::to_string(n));
+      diags_->error(file_, e.op_range,
+                    "'" + name + "' expects " + plural(s->def->params.size(), "argument") +
+                        ", got " + std::to_string(n));
     } else {
       return;
     }
@@ -268,93 +272,146 @@ std::string cyclePath(const std::vector<const std::string*>& stack, std::size_t 
   return path + ref;
 }
 
+/// A use of global `to` (by number) in another global's definition, at `at`.
+struct GlobalRef {
+  std::size_t to;
+  const Expr* at;
+};
+
+/// Depth-first search over "global X refers to global Y", with an explicit stack (a chain of
+/// 10,000 lets must not overflow the call stack). A reference to a global on the search path
+/// closes a cycle. Every global of a strongly connected component with a cycle (Tarjan's
+/// lowlinks) is cyclic. O(globals + references).
+class CycleSearch {
+ public:
+  struct Closing {
+    std::size_t target;  ///< the global the reference goes back to
+    const Expr* at;
+    std::string cycle;  ///< "a -> b -> a"
+  };
+
+  CycleSearch(const std::vector<const Symbol*>& syms,
+              const std::vector<std::vector<GlobalRef>>& refs)
+      : syms_(syms),
+        refs_(refs),
+        index_(syms.size(), kNone),
+        lowlink_(syms.size(), 0),
+        on_path_(syms.size(), kNone),
+        in_component_(syms.size(), 0),
+        self_loop_(syms.size(), 0) {}
+
+  /// Searches from every global in number order.
+  void run() {
+    for (std::size_t root = 0; root < syms_.size(); ++root) {
+      if (index_[root] != kNone) continue;
+      enter(root);
+      while (!frames_.empty()) {
+        const std::size_t v = frames_.back().first;
+        if (frames_.back().second < refs_[v].size()) {
+          follow(v, refs_[v][frames_.back().second++]);
+        } else {
+          leave(v);
+        }
+      }
+    }
+  }
+
+  std::vector<Closing> closings;    ///< every reference that closes a cycle, in search order
+  std::vector<std::size_t> cyclic;  ///< the globals of components with a cycle
+
+ private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  void enter(std::size_t v) {
+    index_[v] = lowlink_[v] = counter_++;
+    on_path_[v] = path_.size();
+    path_.push_back(&syms_[v]->name);
+    component_.push_back(v);
+    in_component_[v] = 1;
+    frames_.emplace_back(v, 0);
+  }
+
+  void follow(std::size_t v, const GlobalRef& r) {
+    const std::size_t w = r.to;
+    if (index_[w] == kNone) {
+      enter(w);
+      return;
+    }
+    if (in_component_[w]) lowlink_[v] = std::min(lowlink_[v], index_[w]);
+    if (w == v) self_loop_[v] = 1;
+    if (on_path_[w] != kNone) {
+      closings.push_back({w, r.at, cyclePath(path_, on_path_[w], syms_[w]->name)});
+    }
+  }
+
+  void leave(std::size_t v) {
+    frames_.pop_back();
+    on_path_[v] = kNone;
+    path_.pop_back();
+    if (!frames_.empty()) {
+      const std::size_t parent = frames_.back().first;
+      lowlink_[parent] = std::min(lowlink_[parent], lowlink_[v]);
+    }
+    if (lowlink_[v] != index_[v]) return;
+    std::vector<std::size_t> members;
+    do {
+      members.push_back(component_.back());
+      in_component_[component_.back()] = 0;
+      component_.pop_back();
+    } while (members.back() != v);
+    if (members.size() > 1 || self_loop_[v]) {
+      cyclic.insert(cyclic.end(), members.begin(), members.end());
+    }
+  }
+
+  const std::vector<const Symbol*>& syms_;
+  const std::vector<std::vector<GlobalRef>>& refs_;
+  std::vector<std::size_t> index_, lowlink_, on_path_;
+  std::vector<char> in_component_, self_loop_;
+  std::vector<const std::string*> path_;  // the search path, as names (for cycle messages)
+  std::vector<std::size_t> component_;    // Tarjan's stack
+  std::vector<std::pair<std::size_t, std::size_t>> frames_;  // (global, next reference)
+  std::size_t counter_ = 0;
+};
+
 }  // namespace
 
-// Depth-first search over "global X refers to global Y", with an explicit stack (a chain of
-// 10,000 lets must not overflow the call stack; issue 16). A reference to a global on the
-// stack closes a cycle, reported at that reference. Every global of a strongly connected
-// component with a cycle (Tarjan's lowlinks) is marked cyclic, so lowering skips them all.
-// Globals are numbered in name order; the search is O(globals + references).
+// Globals are numbered in name order, so the reports come in the same order for any spec
+// layout. A cycle is reported at the reference that closes it.
 void SymbolTable::checkCycles() {
-  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::vector<const Symbol*> syms;
   std::map<std::string, std::size_t> number;
   for (const auto& [name, sym] : globals_) {
     number.emplace(name, syms.size());
     syms.push_back(&sym);
   }
-  const std::size_t n = syms.size();
-  std::vector<std::vector<std::pair<std::size_t, const Expr*>>> refs(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<std::vector<GlobalRef>> refs(syms.size());
+  for (std::size_t i = 0; i < syms.size(); ++i) {
     for (const auto& [ref, expr] : refsOf(*syms[i])) {
       const std::size_t k = number.at(ref);
-      refs[i].emplace_back(k, expr);
+      refs[i].push_back({k, expr});
       if (syms[i]->kind != SymbolKind::kDef && expr->kind == ExprKind::kName &&
           syms[k]->kind != SymbolKind::kDef) {
         value_refs_[syms[i]->name].push_back(syms[k]);
       }
     }
   }
-  std::vector<std::size_t> index(n, kNone), lowlink(n, 0), on_path(n, kNone);
-  std::vector<char> in_component(n, 0), self_loop(n, 0);
-  std::vector<const std::string*> path;  // the DFS path, as names (for cycle messages)
-  std::vector<std::size_t> component;    // Tarjan's stack
-  std::vector<std::pair<std::size_t, std::size_t>> frames;  // (global, next reference)
-  std::size_t counter = 0;
-  auto enter = [&](std::size_t v) {
-    index[v] = lowlink[v] = counter++;
-    on_path[v] = path.size();
-    path.push_back(&syms[v]->name);
-    component.push_back(v);
-    in_component[v] = 1;
-    frames.emplace_back(v, 0);
-  };
-  for (std::size_t root = 0; root < n; ++root) {
-    if (index[root] != kNone) continue;
-    enter(root);
-    while (!frames.empty()) {
-      const std::size_t v = frames.back().first;
-      if (frames.back().second < refs[v].size()) {
-        const auto [w, expr] = refs[v][frames.back().second++];
-        if (index[w] == kNone) {
-          enter(w);
-          continue;
-        }
-        if (in_component[w]) lowlink[v] = std::min(lowlink[v], index[w]);
-        if (w == v) self_loop[v] = 1;
-        if (on_path[w] == kNone) continue;
-        const std::string& ref = syms[w]->name;
-        const std::string cycle = cyclePath(path, on_path[w], ref);
-        if (syms[w]->kind == SymbolKind::kDef) {
-          diags_->error(file_, expr->op_range,
-                        "recursive call of '" + ref + "' (" + cycle +
-                            "); defs are expanded where they are called and cannot recurse");
-        } else {
-          diags_->error(file_, expr->range,
-                        "'" + ref + "' is defined in terms of itself (" + cycle + ")");
-        }
-        diags_->note(file_, syms[w]->range, "'" + ref + "' defined here");
-        continue;
-      }
-      frames.pop_back();
-      on_path[v] = kNone;
-      path.pop_back();
-      if (!frames.empty()) {
-        const std::size_t parent = frames.back().first;
-        lowlink[parent] = std::min(lowlink[parent], lowlink[v]);
-      }
-      if (lowlink[v] != index[v]) continue;
-      std::vector<std::size_t> members;
-      do {
-        members.push_back(component.back());
-        in_component[component.back()] = 0;
-        component.pop_back();
-      } while (members.back() != v);
-      if (members.size() > 1 || self_loop[v]) {
-        for (std::size_t m : members) cyclic_[syms[m]->name] = true;
-      }
+  CycleSearch search(syms, refs);
+  search.run();
+  for (const CycleSearch::Closing& c : search.closings) {
+    const Symbol& target = *syms[c.target];
+    const std::string& ref = target.name;
+    if (target.kind == SymbolKind::kDef) {
+      diags_->error(file_, c.at->op_range,
+                    "recursive call of '" + ref + "' (" + c.cycle +
+                        "); defs are expanded where they are called and cannot recurse");
+    } else {
+      diags_->error(file_, c.at->range,
+                    "'" + ref + "' is defined in terms of itself (" + c.cycle + ")");
     }
+    diags_->note(file_, target.range, "'" + ref + "' defined here");
   }
+  for (std::size_t m : search.cyclic) cyclic_[syms[m]->name] = true;
 }
 
 const std::vector<const Symbol*>& SymbolTable::valueRefs(const std::string& name) const {

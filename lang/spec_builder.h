@@ -39,8 +39,15 @@ class SpecBuilder {
   uint32_t addOutput(NodeId n, std::string name);
   runtime::Formula buildFormula(const CondTree& tree, uint32_t root, const std::string& prefix);
   void computeHash();
-  void lowerRobot();     // lang/lower_robot.cc
-  void lowerJoints();    // lang/lower_joints.cc
+  void lowerRobot();   // lang/lower_robot.cc
+  void lowerJoints();  // lang/lower_joints.cc
+  /// A joint as written in `joints` (a number, or a robot joint's name), 1-based; nullopt after
+  /// an error.
+  std::optional<long long> jointNumber(const Expr& e);
+  /// Adds robot joint j (1-based) to `listed`, or reports why it cannot be a task joint.
+  void listJoint(long long j, SourceRange range, std::vector<int>* listed);
+  /// The task joints (1-based robot joints) into env_.joints and spec_.joints.
+  void layoutJoints(std::vector<int> listed);
   void lowerSettings();  // lang/lower_settings.cc
   void lowerGrid();      // lang/lower_grid.cc
   /// `n_d = [..]` (v, the setting's lowered value): false when v is a scalar or an error (the
@@ -57,8 +64,12 @@ class SpecBuilder {
   void lowerTask();  // lang/lower_task.cc
   void decideTimeMode();
   void finishTask();
-  void lowerPerf();      // lang/lower_perf.cc
-  void lowerPaths();     // lang/lower_paths.cc
+  void lowerPerf();   // lang/lower_perf.cc
+  void lowerPaths();  // lang/lower_paths.cc
+  /// `path .. to [..]`: the end into path; false after an error.
+  bool lowerPathEnd(const PathItem& p, runtime::PathSpec* path);
+  /// One of a path's settings (its key already checked) into path.
+  void lowerPathSetting(const Setting& s, runtime::PathSpec* path);
   void lowerBaseline();  // lang/lower_paths.cc
   void lowerOutput();    // lang/lower_settings.cc
   void lowerReport();    // lang/lower_settings.cc
