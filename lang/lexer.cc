@@ -44,22 +44,7 @@ void Lexer::skipBlanks() {
   }
 }
 
-bool Lexer::lastTokenContinues() const {
-  switch (last_) {
-    case TokenKind::kNewline:  // collapse blank lines; nothing before the first token
-    case TokenKind::kPlus: case TokenKind::kMinus: case TokenKind::kStar:
-    case TokenKind::kSlash: case TokenKind::kCaret:
-    case TokenKind::kLess: case TokenKind::kLessEq: case TokenKind::kGreater:
-    case TokenKind::kGreaterEq: case TokenKind::kEqEq: case TokenKind::kBangEq:
-    case TokenKind::kAnd: case TokenKind::kOr: case TokenKind::kNot:
-    case TokenKind::kComma: case TokenKind::kAssign: case TokenKind::kDotDot:
-    case TokenKind::kIf: case TokenKind::kThen: case TokenKind::kElse:
-    case TokenKind::kLParen: case TokenKind::kLBracket:
-      return true;
-    default:
-      return false;
-  }
-}
+bool Lexer::lastTokenContinues() const { return continuesLine(last_); }
 
 TokenKind Lexer::nextLineStart(uint32_t* first) const {
   // Look past blanks, comments and empty lines for the next line's first word.
@@ -111,13 +96,12 @@ Token Lexer::next() {
       return t;
     }
     Token t = scanToken();
-    switch (t.kind) {
-      case TokenKind::kLParen: case TokenKind::kLBracket: ++bracket_depth_; break;
-      case TokenKind::kRParen: case TokenKind::kRBracket:
-        if (bracket_depth_ > 0) --bracket_depth_;
-        break;
-      case TokenKind::kLBrace: case TokenKind::kRBrace: bracket_depth_ = 0; break;
-      default: break;
+    if (t.kind == TokenKind::kLParen || t.kind == TokenKind::kLBracket) {
+      ++bracket_depth_;
+    } else if (t.kind == TokenKind::kRParen || t.kind == TokenKind::kRBracket) {
+      if (bracket_depth_ > 0) --bracket_depth_;
+    } else if (t.kind == TokenKind::kLBrace || t.kind == TokenKind::kRBrace) {
+      bracket_depth_ = 0;
     }
     last_ = t.kind;
     return t;
@@ -139,22 +123,38 @@ Token Lexer::scanToken() {
     return make(no, start);
   };
   switch (c) {
-    case '(': return make(TokenKind::kLParen, start);
-    case ')': return make(TokenKind::kRParen, start);
-    case '[': return make(TokenKind::kLBracket, start);
-    case ']': return make(TokenKind::kRBracket, start);
-    case '{': return make(TokenKind::kLBrace, start);
-    case '}': return make(TokenKind::kRBrace, start);
-    case ',': return make(TokenKind::kComma, start);
-    case ';': return make(TokenKind::kSemicolon, start);
-    case '+': return make(TokenKind::kPlus, start);
-    case '-': return make(TokenKind::kMinus, start);
-    case '*': return make(TokenKind::kStar, start);
-    case '/': return make(TokenKind::kSlash, start);
-    case '^': return make(TokenKind::kCaret, start);
-    case '<': return two('=', TokenKind::kLessEq, TokenKind::kLess);
-    case '>': return two('=', TokenKind::kGreaterEq, TokenKind::kGreater);
-    case '=': return two('=', TokenKind::kEqEq, TokenKind::kAssign);
+    case '(':
+      return make(TokenKind::kLParen, start);
+    case ')':
+      return make(TokenKind::kRParen, start);
+    case '[':
+      return make(TokenKind::kLBracket, start);
+    case ']':
+      return make(TokenKind::kRBracket, start);
+    case '{':
+      return make(TokenKind::kLBrace, start);
+    case '}':
+      return make(TokenKind::kRBrace, start);
+    case ',':
+      return make(TokenKind::kComma, start);
+    case ';':
+      return make(TokenKind::kSemicolon, start);
+    case '+':
+      return make(TokenKind::kPlus, start);
+    case '-':
+      return make(TokenKind::kMinus, start);
+    case '*':
+      return make(TokenKind::kStar, start);
+    case '/':
+      return make(TokenKind::kSlash, start);
+    case '^':
+      return make(TokenKind::kCaret, start);
+    case '<':
+      return two('=', TokenKind::kLessEq, TokenKind::kLess);
+    case '>':
+      return two('=', TokenKind::kGreaterEq, TokenKind::kGreater);
+    case '=':
+      return two('=', TokenKind::kEqEq, TokenKind::kAssign);
     case '!':
       if (peek() == '=') {
         ++pos_;
@@ -171,7 +171,8 @@ Token Lexer::scanToken() {
         return error(LexError::kLeadingDot, start, pos_);
       }
       return error(LexError::kUnexpectedChar, start, pos_);
-    default: break;
+    default:
+      break;
   }
   const auto u = static_cast<unsigned char>(c);
   if (u >= 0x80) {
@@ -216,7 +217,7 @@ Token Lexer::number(uint32_t start) {
     const std::string_view s = text_.substr(suffix, pos_ - suffix);
     if (err == LexError::kNone && s != "deg" && s != "rad") {
       err = (s[0] == 'e' || s[0] == 'E') && s.size() == 1 ? LexError::kMissingExponent
-                                                           : LexError::kBadSuffix;
+                                                          : LexError::kBadSuffix;
     }
   }
   if (err == LexError::kNone && leading_zero) err = LexError::kLeadingZero;
@@ -260,7 +261,7 @@ Token Lexer::word(uint32_t start) {
 }
 
 std::vector<Token> lexAll(const SourceFile& file, const CompileGuard* guard,
-                         std::optional<std::string>* stopped) {
+                          std::optional<std::string>* stopped) {
   Lexer lexer(file);
   std::vector<Token> out;
   for (;;) {

@@ -57,14 +57,13 @@ void Parser::skipNewlines() {
 
 std::string Parser::describe(const Token& t) const {
   const std::string s(text(t));
-  switch (t.kind) {
-    case TokenKind::kIdent: return "name '" + s + "'";
-    case TokenKind::kNumber: return "number '" + s + "'";
-    case TokenKind::kString: return "string " + s;
-    case TokenKind::kNewline:
-    case TokenKind::kEof: return std::string(tokenKindName(t.kind));
-    default: return "'" + s + "'";
+  if (t.kind == TokenKind::kIdent) return "name '" + s + "'";
+  if (t.kind == TokenKind::kNumber) return "number '" + s + "'";
+  if (t.kind == TokenKind::kString) return "string " + s;
+  if (t.kind == TokenKind::kNewline || t.kind == TokenKind::kEof) {
+    return std::string(tokenKindName(t.kind));
   }
+  return "'" + s + "'";
 }
 
 void Parser::errorAt(SourceRange range, std::string message) {
@@ -88,8 +87,7 @@ void Parser::errorAtCurrent(std::string message) {
     --last;
   }
   const uint32_t prev_end = last > 0 ? toks_[last - 1].range.end : 0;
-  const bool other_line = last > 0 && (t.kind == TokenKind::kNewline ||
-                                       t.kind == TokenKind::kEof ||
+  const bool other_line = last > 0 && (t.kind == TokenKind::kNewline || t.kind == TokenKind::kEof ||
                                        lineOf(t) != file_.lineCol(prev_end).line);
   if (other_line) {
     const uint32_t at = prev_end;
@@ -102,22 +100,15 @@ void Parser::errorAtCurrent(std::string message) {
 void Parser::unexpected(std::string_view what) {
   const Token& t = cur();
   std::string msg = "unexpected " + describe(t);
-  switch (t.kind) {
-    case TokenKind::kDotDot:
-      msg += "; ranges 'a..b' are allowed only in 'joints' and in 'for' clauses";
-      break;
-    case TokenKind::kAssign:
-      msg += "; a constraint compares with '<=', '>=', '<', '>' or '=='";
-      break;
-    case TokenKind::kIdent:
-      if (text(t) == "deg" || text(t) == "rad") {
-        msg += "; write the unit right after the number, as in '30deg'";
-        break;
-      }
-      [[fallthrough]];
-    default:
-      msg += "; ";
-      msg += what;
+  if (t.kind == TokenKind::kDotDot) {
+    msg += "; ranges 'a..b' are allowed only in 'joints' and in 'for' clauses";
+  } else if (t.kind == TokenKind::kAssign) {
+    msg += "; a constraint compares with '<=', '>=', '<', '>' or '=='";
+  } else if (t.kind == TokenKind::kIdent && (text(t) == "deg" || text(t) == "rad")) {
+    msg += "; write the unit right after the number, as in '30deg'";
+  } else {
+    msg += "; ";
+    msg += what;
   }
   if (t.kind == TokenKind::kError) {
     errorAtCurrent("");  // the lexical error's own message
@@ -128,8 +119,8 @@ void Parser::unexpected(std::string_view what) {
 
 bool Parser::expect(TokenKind kind, std::string_view after) {
   if (match(kind)) return true;
-  std::string msg = "expected '" + std::string(tokenKindName(kind)) + "' after " +
-                    std::string(after);
+  std::string msg =
+      "expected '" + std::string(tokenKindName(kind)) + "' after " + std::string(after);
   if (!atLineEnd()) msg += ", found " + describe(cur());
   errorAtCurrent(std::move(msg));
   return false;
@@ -196,11 +187,13 @@ SpecAst Parser::parseSpec() {
       const bool assignment = check(TokenKind::kIdent) && peekAt(1).kind == TokenKind::kAssign;
       if (assignment) {
         const std::string name(text(cur()));
-        errorAtCurrent("unexpected name '" + name + "' at the start of an item; did you mean 'param " +
-                       name + " = ...' or 'let " + name + " = ...'?");
+        errorAtCurrent("unexpected name '" + name +
+                       "' at the start of an item; did you mean 'param " + name +
+                       " = ...' or 'let " + name + " = ...'?");
       } else {
-        unexpected("expected an item: robot, joints, param, let, def, task, fault, grid, "
-                   "settings, perf, path, baseline or output");
+        unexpected(
+            "expected an item: robot, joints, param, let, def, task, fault, grid, "
+            "settings, perf, path, baseline or output");
       }
       advance();  // always make progress
     }

@@ -163,40 +163,31 @@ bool Parser::parseArgs(TokenKind close, const Token& open, std::vector<ExprPtr>*
 // primary -> NUMBER | STRING | 'true' | 'false' | NAME | '(' expr ')' | vector | ifexp
 ExprPtr Parser::parsePrimary() {
   const Token& t = cur();
-  switch (t.kind) {
-    case TokenKind::kNumber:
-      return parseNumber();
-    case TokenKind::kString: {
-      ExprPtr e = makeLeaf(ExprKind::kString, t.range);
-      e->text = decodeString(text(t));
-      advance();
-      return e;
-    }
-    case TokenKind::kTrue:
-    case TokenKind::kFalse: {
-      ExprPtr e = makeLeaf(ExprKind::kBool, t.range);
-      e->boolean = t.kind == TokenKind::kTrue;
-      advance();
-      return e;
-    }
-    case TokenKind::kIdent: {
-      ExprPtr e = makeLeaf(ExprKind::kName, t.range);
-      e->text = std::string(text(t));
-      advance();
-      return e;
-    }
-    case TokenKind::kLParen:
-      return parseParens();
-    case TokenKind::kLBracket:
-      return parseVector();
-    case TokenKind::kIf:
-      return parseIf();
-    case TokenKind::kError: {
-      errorAtCurrent("");
-      return makeError(advance().range);
-    }
-    default:
-      break;
+  if (t.kind == TokenKind::kNumber) return parseNumber();
+  if (t.kind == TokenKind::kString) {
+    ExprPtr e = makeLeaf(ExprKind::kString, t.range);
+    e->text = decodeString(text(t));
+    advance();
+    return e;
+  }
+  if (t.kind == TokenKind::kTrue || t.kind == TokenKind::kFalse) {
+    ExprPtr e = makeLeaf(ExprKind::kBool, t.range);
+    e->boolean = t.kind == TokenKind::kTrue;
+    advance();
+    return e;
+  }
+  if (t.kind == TokenKind::kIdent) {
+    ExprPtr e = makeLeaf(ExprKind::kName, t.range);
+    e->text = std::string(text(t));
+    advance();
+    return e;
+  }
+  if (t.kind == TokenKind::kLParen) return parseParens();
+  if (t.kind == TokenKind::kLBracket) return parseVector();
+  if (t.kind == TokenKind::kIf) return parseIf();
+  if (t.kind == TokenKind::kError) {
+    errorAtCurrent("");
+    return makeError(advance().range);
   }
   const bool line_ended = pos_ > 0 && lineOf(t) != file_.lineCol(prev().range.end).line;
   if (atLineEnd() || check(TokenKind::kRBrace) || isItemKeyword(t.kind) || line_ended) {

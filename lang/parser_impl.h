@@ -79,17 +79,18 @@ class Parser {
   // --- items (parser_items.cc)
   void parseItem(SpecAst* ast);
   Ident parseName(std::string_view after);
+  // Item parsers, one per item keyword (parseItem dispatches through a table of them).
   ItemNode parseRobot(const Token& keyword);
-  ItemNode parseJoints();
-  ItemNode parseParam();
-  ItemNode parseLet();
-  ItemNode parseDef();
+  ItemNode parseJoints(const Token& keyword);
+  ItemNode parseParam(const Token& keyword);
+  ItemNode parseLet(const Token& keyword);
+  ItemNode parseDef(const Token& keyword);
   ItemNode parseTask(const Token& keyword);
   ItemNode parseFault(const Token& keyword);
   ItemNode parseSettingsItem(const Token& keyword);
   ItemNode parsePerf(const Token& keyword);
-  ItemNode parsePath();
-  ItemNode parseBaseline();
+  ItemNode parsePath(const Token& keyword);
+  ItemNode parseBaseline(const Token& keyword);
   bool parseConstraintBlock(const Token& keyword, std::vector<ExprPtr>* out);
   bool parseSettingBlock(const Token& keyword, std::vector<Setting>* out);
   bool parseBlock(const Token& keyword, bool settings, const std::function<void()>& entry);
@@ -108,9 +109,9 @@ class Parser {
   std::vector<Token> toks_;
   std::size_t pos_ = 0;
   bool stopped_ = false;  ///< the guard stopped the parse: no more errors are reported
-  bool panic_ = false;  ///< an error was reported; stay quiet until the next sync point
-  int depth_ = 0;       ///< current expression nesting
-  int errors_ = 0;      ///< errors this parser reported
+  bool panic_ = false;    ///< an error was reported; stay quiet until the next sync point
+  int depth_ = 0;         ///< current expression nesting
+  int errors_ = 0;        ///< errors this parser reported
 };
 
 }  // namespace lc::lang

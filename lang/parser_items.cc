@@ -1,7 +1,10 @@
 // Items and blocks: robot, joints, param, let, def, task, fault, grid, settings, output, perf,
 // path, baseline.
 
+#include <algorithm>
 #include <functional>
+#include <iterator>
+#include <utility>
 
 #include "lang/lexer.h"
 #include "lang/parser_impl.h"
@@ -13,23 +16,26 @@ namespace lc::lang {
 void Parser::parseItem(SpecAst* ast) {
   const int errors_before = errors_;
   const Token kw = advance();
-  ItemNode node;
-  switch (kw.kind) {
-    case TokenKind::kRobot: node = parseRobot(kw); break;
-    case TokenKind::kJoints: node = parseJoints(); break;
-    case TokenKind::kParam: node = parseParam(); break;
-    case TokenKind::kLet: node = parseLet(); break;
-    case TokenKind::kDef: node = parseDef(); break;
-    case TokenKind::kTask: node = parseTask(kw); break;
-    case TokenKind::kFault: node = parseFault(kw); break;
-    case TokenKind::kGrid:
-    case TokenKind::kSettings:
-    case TokenKind::kOutput: node = parseSettingsItem(kw); break;
-    case TokenKind::kPerf: node = parsePerf(kw); break;
-    case TokenKind::kPath: node = parsePath(); break;
-    case TokenKind::kBaseline: node = parseBaseline(); break;
-    default: return;  // not an item keyword (the caller checked)
-  }
+  using ItemParser = ItemNode (Parser::*)(const Token& keyword);
+  static constexpr std::pair<TokenKind, ItemParser> kItemParsers[] = {
+      {TokenKind::kRobot, &Parser::parseRobot},
+      {TokenKind::kJoints, &Parser::parseJoints},
+      {TokenKind::kParam, &Parser::parseParam},
+      {TokenKind::kLet, &Parser::parseLet},
+      {TokenKind::kDef, &Parser::parseDef},
+      {TokenKind::kTask, &Parser::parseTask},
+      {TokenKind::kFault, &Parser::parseFault},
+      {TokenKind::kGrid, &Parser::parseSettingsItem},
+      {TokenKind::kSettings, &Parser::parseSettingsItem},
+      {TokenKind::kOutput, &Parser::parseSettingsItem},
+      {TokenKind::kPerf, &Parser::parsePerf},
+      {TokenKind::kPath, &Parser::parsePath},
+      {TokenKind::kBaseline, &Parser::parseBaseline},
+  };
+  const auto rule = std::find_if(std::begin(kItemParsers), std::end(kItemParsers),
+                                 [&](const auto& r) { return r.first == kw.kind; });
+  if (rule == std::end(kItemParsers)) return;  // not an item keyword (the caller checked)
+  ItemNode node = (this->*rule->second)(kw);
   // An item with a syntax error is left out (see parser.h); its errors are reported.
   if (errors_ != errors_before) return;
   ast->items.push_back(Item{{kw.range.begin, prev().range.end}, kw.range, std::move(node)});
@@ -73,7 +79,7 @@ ItemNode Parser::parseRobot(const Token& keyword) {
 }
 
 // joints -> 'joints' jointref { ',' jointref }
-ItemNode Parser::parseJoints() {
+ItemNode Parser::parseJoints(const Token&) {
   JointsItem j;
   do {
     j.entries.push_back(parseJointRef());
@@ -83,14 +89,14 @@ ItemNode Parser::parseJoints() {
 }
 
 // param -> 'param' NAME '=' expr
-ItemNode Parser::parseParam() {
+ItemNode Parser::parseParam(const Token&) {
   ParamItem p;
   parseBinding("param", &p.name, &p.value);
   return p;
 }
 
 // let -> 'let' NAME '=' expr
-ItemNode Parser::parseLet() {
+ItemNode Parser::parseLet(const Token&) {
   LetItem l;
   parseBinding("let", &l.name, &l.value);
   return l;
@@ -105,7 +111,7 @@ void Parser::parseBinding(std::string_view keyword, Ident* name, ExprPtr* value)
 }
 
 // def -> 'def' NAME '(' [ NAME { ',' NAME } ] ')' '=' expr
-ItemNode Parser::parseDef() {
+ItemNode Parser::parseDef(const Token&) {
   DefItem d;
   d.name = parseName("'def'");
   if (panic_) return d;
@@ -154,7 +160,7 @@ ItemNode Parser::parseFault(const Token& keyword) {
     } while (match(TokenKind::kComma));
   }
   const bool brace_next = check(TokenKind::kLBrace) ||
-      (check(TokenKind::kNewline) && peekAt(1).kind == TokenKind::kLBrace);
+                          (check(TokenKind::kNewline) && peekAt(1).kind == TokenKind::kLBrace);
   if (brace_next) {
     f.has_block = true;
     parseConstraintBlock(keyword, &f.constraints);
@@ -209,13 +215,13 @@ ItemNode Parser::parsePerf(const Token& keyword) {
 }
 
 // path -> 'path' NAME 'from' expr [ 'to' expr ] { setting }   ('to' is a contextual word)
-ItemNode Parser::parsePath() {
+ItemNode Parser::parsePath(const Token&) {
   PathItem p;
   p.name = parseName("'path'");
   if (panic_) return p;
   if (!match(TokenKind::kFrom)) {
-    errorAtCurrent("expected 'from' after 'path " + p.name.text + "' (as in 'path " +
-                   p.name.text + " from [0, 0, 0]')");
+    errorAtCurrent("expected 'from' after 'path " + p.name.text + "' (as in 'path " + p.name.text +
+                   " from [0, 0, 0]')");
     return p;
   }
   p.start = parseExpr();
@@ -228,7 +234,7 @@ ItemNode Parser::parsePath() {
 }
 
 // baseline -> 'baseline' NAME [ 'to' expr ]      ('to' is a contextual word, not reserved)
-ItemNode Parser::parseBaseline() {
+ItemNode Parser::parseBaseline(const Token&) {
   BaselineItem b;
   b.method = parseName("'baseline' (as in 'baseline joint_interpolated')");
   if (!panic_ && check(TokenKind::kIdent) && text(cur()) == "to") {

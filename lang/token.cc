@@ -1,32 +1,97 @@
 #include "lang/token.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdio>
+#include <iterator>
 #include <string>
 #include <utility>
 
 namespace lc::lang {
 namespace {
 
-constexpr std::array<std::pair<std::string_view, TokenKind>, 24> kKeywords{{
-    {"and", TokenKind::kAnd},         {"or", TokenKind::kOr},
-    {"not", TokenKind::kNot},         {"if", TokenKind::kIf},
-    {"then", TokenKind::kThen},       {"else", TokenKind::kElse},
-    {"true", TokenKind::kTrue},       {"false", TokenKind::kFalse},
-    {"for", TokenKind::kFor},         {"in", TokenKind::kIn},
-    {"from", TokenKind::kFrom},       {"robot", TokenKind::kRobot},
-    {"joints", TokenKind::kJoints},   {"param", TokenKind::kParam},
-    {"let", TokenKind::kLet},         {"def", TokenKind::kDef},
-    {"task", TokenKind::kTask},       {"fault", TokenKind::kFault},
-    {"grid", TokenKind::kGrid},       {"perf", TokenKind::kPerf},
-    {"path", TokenKind::kPath},       {"baseline", TokenKind::kBaseline},
-    {"output", TokenKind::kOutput},   {"settings", TokenKind::kSettings},
-}};
+/// One row per TokenKind, in enum order (checked below).
+struct TokenInfo {
+  TokenKind kind;
+  std::string_view name;   ///< in messages; a keyword's spelling
+  bool keyword;            ///< `name` is the keyword's spelling
+  bool continues = false;  ///< a line ending after it continues on the next line
+};
+
+constexpr TokenInfo kTokens[] = {
+    {TokenKind::kEof, "end of file", false},
+    {TokenKind::kError, "invalid token", false},
+    // Blank lines collapse, and there is nothing to end before the first token.
+    {TokenKind::kNewline, "end of line", false, true},
+    {TokenKind::kNumber, "number", false},
+    {TokenKind::kString, "string", false},
+    {TokenKind::kIdent, "name", false},
+    {TokenKind::kLParen, "(", false, true},
+    {TokenKind::kRParen, ")", false},
+    {TokenKind::kLBracket, "[", false, true},
+    {TokenKind::kRBracket, "]", false},
+    {TokenKind::kLBrace, "{", false},
+    {TokenKind::kRBrace, "}", false},
+    {TokenKind::kComma, ",", false, true},
+    {TokenKind::kSemicolon, ";", false},
+    {TokenKind::kDotDot, "..", false, true},
+    {TokenKind::kAssign, "=", false, true},
+    {TokenKind::kPlus, "+", false, true},
+    {TokenKind::kMinus, "-", false, true},
+    {TokenKind::kStar, "*", false, true},
+    {TokenKind::kSlash, "/", false, true},
+    {TokenKind::kCaret, "^", false, true},
+    {TokenKind::kLess, "<", false, true},
+    {TokenKind::kLessEq, "<=", false, true},
+    {TokenKind::kGreater, ">", false, true},
+    {TokenKind::kGreaterEq, ">=", false, true},
+    {TokenKind::kEqEq, "==", false, true},
+    {TokenKind::kBangEq, "!=", false, true},
+    {TokenKind::kAnd, "and", true, true},
+    {TokenKind::kOr, "or", true, true},
+    {TokenKind::kNot, "not", true, true},
+    {TokenKind::kIf, "if", true, true},
+    {TokenKind::kThen, "then", true, true},
+    {TokenKind::kElse, "else", true, true},
+    {TokenKind::kTrue, "true", true},
+    {TokenKind::kFalse, "false", true},
+    {TokenKind::kFor, "for", true},
+    {TokenKind::kIn, "in", true},
+    {TokenKind::kFrom, "from", true},
+    {TokenKind::kRobot, "robot", true},
+    {TokenKind::kJoints, "joints", true},
+    {TokenKind::kParam, "param", true},
+    {TokenKind::kLet, "let", true},
+    {TokenKind::kDef, "def", true},
+    {TokenKind::kTask, "task", true},
+    {TokenKind::kFault, "fault", true},
+    {TokenKind::kGrid, "grid", true},
+    {TokenKind::kPerf, "perf", true},
+    {TokenKind::kPath, "path", true},
+    {TokenKind::kBaseline, "baseline", true},
+    {TokenKind::kOutput, "output", true},
+    {TokenKind::kSettings, "settings", true},
+};
+
+constexpr bool tokensInEnumOrder() {
+  for (std::size_t i = 0; i < std::size(kTokens); ++i) {
+    if (static_cast<std::size_t>(kTokens[i].kind) != i) return false;
+  }
+  return std::size(kTokens) == static_cast<std::size_t>(TokenKind::kSettings) + 1;
+}
+static_assert(tokensInEnumOrder(), "kTokens needs one row per TokenKind, in enum order");
+
+const TokenInfo& tokenInfo(TokenKind kind) { return kTokens[static_cast<std::size_t>(kind)]; }
 
 // Common look-alikes pasted from documents, and what to write instead.
 constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kLookAlikes{{
-    {"\u2264", "'<='"}, {"\u2265", "'>='"}, {"\u2260", "'a < b or a > b'"},
-    {"\u2212", "'-'"},  {"\u00d7", "'*'"},  {"\u00b7", "'*'"},  {"\u00b0", "'deg'"},
+    {"\u2264", "'<='"},
+    {"\u2265", "'>='"},
+    {"\u2260", "'a < b or a > b'"},
+    {"\u2212", "'-'"},
+    {"\u00d7", "'*'"},
+    {"\u00b7", "'*'"},
+    {"\u00b0", "'deg'"},
     {"\u2026", "'..'"},
 }};
 
@@ -54,71 +119,44 @@ bool isItemKeyword(TokenKind kind) {
 }
 
 TokenKind keywordKind(std::string_view text) {
-  for (const auto& [spelling, kind] : kKeywords) {
-    if (spelling == text) return kind;
+  for (const TokenInfo& t : kTokens) {
+    if (t.keyword && t.name == text) return t.kind;
   }
   return TokenKind::kIdent;
 }
 
-std::string_view tokenKindName(TokenKind kind) {
-  for (const auto& [spelling, k] : kKeywords) {
-    if (k == kind) return spelling;
-  }
-  switch (kind) {
-    case TokenKind::kEof: return "end of file";
-    case TokenKind::kError: return "invalid token";
-    case TokenKind::kNewline: return "end of line";
-    case TokenKind::kNumber: return "number";
-    case TokenKind::kString: return "string";
-    case TokenKind::kIdent: return "name";
-    case TokenKind::kLParen: return "(";
-    case TokenKind::kRParen: return ")";
-    case TokenKind::kLBracket: return "[";
-    case TokenKind::kRBracket: return "]";
-    case TokenKind::kLBrace: return "{";
-    case TokenKind::kRBrace: return "}";
-    case TokenKind::kComma: return ",";
-    case TokenKind::kSemicolon: return ";";
-    case TokenKind::kDotDot: return "..";
-    case TokenKind::kAssign: return "=";
-    case TokenKind::kPlus: return "+";
-    case TokenKind::kMinus: return "-";
-    case TokenKind::kStar: return "*";
-    case TokenKind::kSlash: return "/";
-    case TokenKind::kCaret: return "^";
-    case TokenKind::kLess: return "<";
-    case TokenKind::kLessEq: return "<=";
-    case TokenKind::kGreater: return ">";
-    case TokenKind::kGreaterEq: return ">=";
-    case TokenKind::kEqEq: return "==";
-    case TokenKind::kBangEq: return "!=";
-    default: return "?";
-  }
-}
+std::string_view tokenKindName(TokenKind kind) { return tokenInfo(kind).name; }
+
+bool continuesLine(TokenKind kind) { return tokenInfo(kind).continues; }
 
 std::string lexErrorMessage(LexError error, std::string_view text) {
   const std::string t(text);
   switch (error) {
-    case LexError::kNone: break;
+    case LexError::kNone:
+      break;
     case LexError::kUnexpectedChar:
       if (t == "!") return "unexpected character '!'; negation is 'not'";
       return "unexpected character '" + t + "'";
-    case LexError::kUnterminatedString: return "unterminated string";
+    case LexError::kUnterminatedString:
+      return "unterminated string";
     case LexError::kBadEscape:
       return "invalid escape sequence '" + t + "' in string (escapes are \\\" \\\\ \\n \\t)";
     case LexError::kControlInString:
       return "control character (byte " + byteHex(t) + ") in string; a string holds text only";
     case LexError::kBadFraction:
       return "expected a digit after the decimal point in '" + t + "'";
-    case LexError::kTooManyDots: return "too many decimal points in number '" + t + "'";
-    case LexError::kMissingExponent: return "missing exponent digits in number '" + t + "'";
+    case LexError::kTooManyDots:
+      return "too many decimal points in number '" + t + "'";
+    case LexError::kMissingExponent:
+      return "missing exponent digits in number '" + t + "'";
     case LexError::kLeadingZero:
       return "leading zeros are not allowed in number '" + t + "'";
     case LexError::kBadSuffix:
       return "invalid suffix on number '" + t + "'; the only units are 'deg' and 'rad'";
     case LexError::kLeadingDot:
       return "a number must start with a digit: write '0" + t + "'";
-    case LexError::kBadUtf8OrControl: return nonAsciiMessage(t);
+    case LexError::kBadUtf8OrControl:
+      return nonAsciiMessage(t);
   }
   return "invalid token '" + t + "'";
 }
