@@ -1,7 +1,7 @@
 #pragma once
 // A compile's stop check, so that --time-limit, Ctrl-C and --max-memory cover the compile too
-// (issue 16: a spec can take seconds and hundreds of MiB to compile before any limit of the
-// stages applies). The front end never looks at clocks or memory itself: the program passes
+// (a generated spec can take long and much memory to compile before any limit of the stages
+// applies). The front end never looks at clocks or memory itself: the program passes
 // a guard, and the parser and lowerer ask it every so often (kGuardEvery tokens or lowering
 // steps, and before a file is read), stopping with a located error when it answers.
 

@@ -147,8 +147,7 @@ std::string snippet(const SourceFile& file, SourceRange range, bool color) {
 /// it is at most `bound`, else bound + 1. Only the band |i - j| <= bound of the matrix is
 /// computed (a cell outside it is more than bound: the distance is at least the length
 /// difference), three rows at a time, and the scan stops once a whole row exceeds bound:
-/// O(|x| * bound) time and O(|y|) memory (issue 16: the full matrix of a 20,000-character name
-/// took 15 s and 3.2 GB).
+/// O(|x| * bound) time and O(|y|) memory, where the full matrix of two long names would not fit.
 std::size_t boundedEditDistance(std::string_view x, std::string_view y, std::size_t bound) {
   const std::size_t n = x.size(), m = y.size();
   const std::size_t over = bound + 1;
@@ -254,8 +253,8 @@ std::string closestName(const std::string& name, const std::vector<std::string>&
   std::size_t best_distance = limit + 1;
   for (const std::string& c : candidates) {
     // The distance is at least the length difference: skip hopeless (and huge) candidates.
-    const std::size_t len_diff = c.size() > name.size() ? c.size() - name.size()
-                                                        : name.size() - c.size();
+    const std::size_t len_diff =
+        c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
     if (len_diff > limit) continue;
     const std::size_t dist = boundedEditDistance(name, c, limit);
     if (dist == 0 || dist > limit || dist >= name.size()) continue;

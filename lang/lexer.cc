@@ -81,7 +81,7 @@ Token Lexer::next() {
       // Every newline of the run of blank and comment lines up to `first` would decide the
       // same way (same next line, same brackets, and after one newline token the rest are
       // swallowed), so the run is consumed here at once: lexing stays linear in the file size
-      // (rescanning the run at each of its newlines made it quadratic; issue 16).
+      // (rescanning the run at each of its newlines would be quadratic).
       pos_ = first;
       // No item can start inside brackets: an item keyword at the start of a line means an
       // unclosed '(' or '[' before it, and the newline still ends that item.
@@ -239,7 +239,7 @@ Token Lexer::string(uint32_t start) {
       pos_ += (e == '\n' || e == '\0') ? 1 : 2;
       continue;
     }
-    // A control byte (a NUL in a robot path would cut the path short; issue 16).
+    // A control byte (a NUL in a robot path would cut the path short).
     const auto u = static_cast<unsigned char>(text_[pos_]);
     if ((u < 0x20 && u != '\t') || u == 0x7f) {
       if (bad.kind != TokenKind::kError) bad = error(LexError::kControlInString, pos_, pos_ + 1);

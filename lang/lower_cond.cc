@@ -105,7 +105,7 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
   Value rhs = lower(e.arg(1), b, ctx);
   if (!lhs.ok() || !rhs.ok()) return std::nullopt;
   // Comparisons take scalars (docs/language.md): `position(q) <= goal` is not "every
-  // coordinate", it is a mistake (issue 16 found it accepted, with a false warning).
+  // coordinate", it is a mistake.
   if (!lhs.isScalar() || !rhs.isScalar()) {
     const bool vectors = !lhs.isMatrix() && !rhs.isMatrix();
     error(e.op_range, "cannot compare " + lhs.shapePhrase() + " and " + rhs.shapePhrase() +

@@ -34,7 +34,7 @@ void SpecBuilder::lowerGrid() {
         if (!angle) continue;
         const double x = *angle;
         // Every origin has an equivalent within one turn (the lattice repeats every cell);
-        // far ones only lose precision (1e17deg gave 0 cells; issue 16).
+        // far ones only lose precision, down to no cells at all.
         if (!(std::abs(x) <= 2 * std::numbers::pi * (1 + 1e-12))) {
           settingError(s, "'origin' must be within one turn (-360deg to 360deg), got " +
                               formatNumber(x * 180 / std::numbers::pi) + "deg");

@@ -202,7 +202,7 @@ bool Lowerer::isPending(const Symbol& sym) const {
 
 // Depth-first over "the value of X names Y" with an explicit stack, then lowering in post-order
 // (dependencies first): each one's own names are then done, so a chain of 10,000 lets or
-// params costs no call depth (issue 16: the recursive lowering overflowed the stack).
+// params costs no call depth (a recursive lowering would overflow the stack).
 void Lowerer::lowerDependencies(const Symbol& root) {
   struct Frame {
     const Symbol* sym;

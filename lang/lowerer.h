@@ -64,11 +64,10 @@ struct SpecEnv {
   /// requests this round adds (lang/compiler.cc answers them and compiles again).
   const std::map<std::string, ExtremumAnswer>* computed = nullptr;
   std::vector<ExtremumRequest> requests;
-  /// The compile's work budget (issue 16: `def f_k(x) = f_(k-1)(f_(k-1)(x))` expands 2^k
-  /// calls): lower() steps taken by every Lowerer of this round, and whether the budget ran out
-  /// (reported once; every later lower() then yields an error value at once). The guard (may
-  /// be null; lang/compile_guard.h) is asked every kGuardEvery steps and stops the compile the
-  /// same way.
+  /// The compile's work budget (`def f_k(x) = f_(k-1)(f_(k-1)(x))` expands 2^k calls): lower()
+  /// steps taken by every Lowerer of this round, and whether the budget ran out (reported once;
+  /// every later lower() then yields an error value at once). The guard (may be null;
+  /// lang/compile_guard.h) is asked every kGuardEvery steps and stops the compile the same way.
   uint64_t lower_steps = 0;
   bool over_budget = false;
   const CompileGuard* guard = nullptr;
@@ -77,8 +76,8 @@ struct SpecEnv {
   std::set<uint32_t> radian_warnings;
 };
 
-/// Most lower() steps one compile round may take, and most nodes one Dag may hold. The
-/// largest spec of specs/ takes under 100 steps and 110 nodes.
+/// Most lower() steps one compile round may take, and most nodes one Dag may hold: far above
+/// what a written spec needs, low enough to stop an exponential def expansion quickly.
 inline constexpr uint64_t kMaxLowerSteps = 1000000;
 inline constexpr std::size_t kMaxDagNodes = 1000000;
 

@@ -54,7 +54,8 @@ struct Simplifier {
 // Unreachable from SpecBuilder (such a literal makes the spec time-extended first); kept so
 // that reduceTime's contract holds for any caller.
 constexpr const char* kTimeExtended =
-    "this use of 't' needs the time-extended decomposition (docs/semantics.md section 9); the time-free "
+    "this use of 't' needs the time-extended decomposition (docs/semantics.md section 9); the "
+    "time-free "
     "reduction accepts t only as a progress constraint 'a*t <= f(q)' with a constant a > 0";
 
 }  // namespace
@@ -93,7 +94,7 @@ std::optional<LinearInTime> combineLinear(
   const Op op = dag.op(n);
   if (op == Op::kVar) return LinearInTime{1, dag.constant(0)};
   // Copy the operands: the calls below add nodes, which may reallocate the Dag's storage that
-  // dag.operands() points into (found by ASan).
+  // dag.operands() points into.
   const auto operand_span = dag.operands(n);
   const std::vector<NodeId> args(operand_span.begin(), operand_span.end());
   const auto sub = [&](NodeId a) { return done.at(a); };
@@ -126,7 +127,7 @@ std::optional<LinearInTime> combineLinear(
 }  // namespace
 
 // Post-order over the cone of n with an explicit stack and one result per node: a chain of
-// 100,000 lets adding to t has that depth (the recursion overflowed the stack; issue 16), and
+// 100,000 lets adding to t has that depth (a recursion would overflow the stack), and
 // a node used twice (let a2 = a1 + a1) is decomposed once. Operands are visited in the order
 // the recursive definition visits them, so the nodes are created in the same order.
 std::optional<LinearInTime> linearInTime(Dag& dag, NodeId n, uint32_t t_var) {
@@ -169,12 +170,15 @@ struct Reducer {
   std::pair<NodeId, NodeId> run(uint32_t i) {
     CondTree::Node& n = tree.nodes[i];
     switch (n.kind) {
-      case Kind::kTrue: return {big_t, dag.constant(-1)};
+      case Kind::kTrue:
+        return {big_t, dag.constant(-1)};
       case Kind::kFalse:
         return {dag.constant(-std::numeric_limits<double>::infinity()), dag.constant(1)};
-      case Kind::kLiteral: return literal(n);
+      case Kind::kLiteral:
+        return literal(n);
       case Kind::kAnd:
-      case Kind::kOr: break;
+      case Kind::kOr:
+        break;
     }
     const bool is_and = n.kind == Kind::kAnd;
     const std::vector<uint32_t> children = n.children;  // `n` may move as the tree grows
@@ -195,8 +199,9 @@ struct Reducer {
       return {big_t, big_t};
     }
     if (lin->slope < 0) {
-      ops.error(n.range, "this constraint bounds 't' from below; the time-free reduction "
-                         "accepts only progress constraints 'a*t <= f(q)' with a > 0");
+      ops.error(n.range,
+                "this constraint bounds 't' from below; the time-free reduction "
+                "accepts only progress constraints 'a*t <= f(q)' with a > 0");
       ok = false;
       return {big_t, big_t};
     }
