@@ -34,9 +34,10 @@ CompileResult compileLoaded(CompileResult first, const CompileOptions& options) 
     std::map<std::string, ExtremumAnswer> computed = result.computed;
     for (const ExtremumRequest& r : result.pending) {
       if (!options.extremum) {
-        result.diags.error(file, r.range, r.text.substr(0, r.text.find('(')) +
-                                              " needs the optimiser, which this tool does not "
-                                              "provide; set the param with --set");
+        result.diags.error(file, r.range,
+                           r.text.substr(0, r.text.find('(')) +
+                               " needs the optimiser, which this tool does not "
+                               "provide; set the param with --set");
         continue;
       }
       ExtremumAnswer a = options.extremum(r);
@@ -68,8 +69,9 @@ CompileResult compileSpecFile(const std::string& path, const CompileOptions& opt
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (!ec) {
       if (const std::optional<std::string> why = options.guard(size)) {
-        result.diags.error(nullptr, {}, "cannot read spec '" + path + "' (" +
-                                            std::to_string(size) + " bytes): " + *why);
+        result.diags.error(
+            nullptr, {},
+            "cannot read spec '" + path + "' (" + std::to_string(size) + " bytes): " + *why);
         return result;
       }
     }

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "ir/compiled_spec.h"
+#include "ir/extremum_request.h"
 #include "lang/compile_guard.h"
 #include "lang/diagnostics.h"
 #include "lang/source_file.h"
-#include "ir/compiled_spec.h"
-#include "ir/extremum_request.h"
 
 namespace lc::lang {
 

@@ -47,27 +47,37 @@ bool Dag::NodeEq::operator()(const Node& x, const Node& y) const {
 double Dag::magnitudeBound(const Node& n) const {
   auto b = [&](uint32_t id) { return bound_[id]; };
   switch (n.op) {
-    case Op::kConst: return finiteOrInf(std::fabs(constants_[n.a]));
-    case Op::kVar: return kVarBound;
+    case Op::kConst:
+      return finiteOrInf(std::fabs(constants_[n.a]));
+    case Op::kVar:
+      return kVarBound;
     case Op::kAdd:
-    case Op::kSub: return finiteOrInf(b(n.a) + b(n.b));
-    case Op::kMul: return finiteOrInf(b(n.a) * b(n.b));
+    case Op::kSub:
+      return finiteOrInf(b(n.a) + b(n.b));
+    case Op::kMul:
+      return finiteOrInf(b(n.a) * b(n.b));
     case Op::kNeg:
-    case Op::kAbs: return b(n.a);
-    case Op::kSqr: return finiteOrInf(b(n.a) * b(n.a));
+    case Op::kAbs:
+      return b(n.a);
+    case Op::kSqr:
+      return finiteOrInf(b(n.a) * b(n.a));
     case Op::kPowInt: {
       const auto e = static_cast<int32_t>(n.b);
       return e >= 0 ? finiteOrInf(std::pow(b(n.a), e)) : kInf;
     }
     case Op::kSin:
     case Op::kCos:
-    case Op::kAtan: return b(n.a) < kInf ? runtime::opInfo(n.op).range_bound : kInf;
+    case Op::kAtan:
+      return b(n.a) < kInf ? runtime::opInfo(n.op).range_bound : kInf;
     case Op::kAtan2:
       return b(n.a) < kInf && b(n.b) < kInf ? runtime::opInfo(n.op).range_bound : kInf;
-    case Op::kExp: return b(n.a) < 700 ? finiteOrInf(std::exp(b(n.a)) * 1.01) : kInf;
+    case Op::kExp:
+      return b(n.a) < 700 ? finiteOrInf(std::exp(b(n.a)) * 1.01) : kInf;
     case Op::kMin:
-    case Op::kMax: return std::max(b(n.a), b(n.b));
-    case Op::kSelect: return std::max(b(n.b), b(n.c));
+    case Op::kMax:
+      return std::max(b(n.a), b(n.b));
+    case Op::kSelect:
+      return std::max(b(n.b), b(n.c));
     case Op::kDiv:  // division, powers, roots, logs, tan, gates: may be non-finite
     case Op::kPow:
     case Op::kSqrt:
@@ -75,7 +85,8 @@ double Dag::magnitudeBound(const Node& n) const {
     case Op::kTan:
     case Op::kAsin:
     case Op::kAcos:
-    case Op::kGate: return kInf;
+    case Op::kGate:
+      return kInf;
   }
   return kInf;
 }
@@ -142,8 +153,8 @@ NodeId Dag::unary(Op op, NodeId a, uint32_t origin) {
     if (std::isfinite(v)) return constant(v);  // non-finite: keep, the compiler reports it
   }
   const Node& na = nodes_[a];
-  if (op == Op::kNeg && na.op == Op::kNeg) return na.a;                      // --x = x
-  if (op == Op::kAbs && (na.op == Op::kAbs || na.op == Op::kNeg)) {          // |(|x|)|, |-x|
+  if (op == Op::kNeg && na.op == Op::kNeg) return na.a;              // --x = x
+  if (op == Op::kAbs && (na.op == Op::kAbs || na.op == Op::kNeg)) {  // |(|x|)|, |-x|
     return na.op == Op::kAbs ? a : unary(Op::kAbs, na.a, origin);
   }
   return intern(Node{op, a, 0, 0, origin});
@@ -210,7 +221,8 @@ NodeId Dag::binary(Op op, NodeId a, NodeId b, uint32_t origin) {
     case Op::kAcos:
     case Op::kAtan:
     case Op::kAbs:
-    case Op::kSelect: break;
+    case Op::kSelect:
+      break;
   }
   const NodeId pushed = pushNegation(op, a, b, origin);
   if (pushed != kNoNode) return pushed;
@@ -255,7 +267,8 @@ NodeId Dag::pushNegation(Op op, NodeId a, NodeId b, uint32_t origin) {
     case Op::kMin:
     case Op::kMax:
     case Op::kSelect:
-    case Op::kGate: return kNoNode;
+    case Op::kGate:
+      return kNoNode;
   }
   return kNoNode;
 }

@@ -76,8 +76,8 @@ class Dag {
   NodeId pushNegation(runtime::Op op, NodeId a, NodeId b, uint32_t origin);
 
   std::vector<Node> nodes_;
-  std::vector<double> bound_;      ///< per node: magnitudeBound
-  std::vector<uint64_t> var_mask_; ///< per node: bit min(var, 63) for each variable reached
+  std::vector<double> bound_;       ///< per node: magnitudeBound
+  std::vector<uint64_t> var_mask_;  ///< per node: bit min(var, 63) for each variable reached
   std::unordered_map<uint64_t, NodeId> const_index_;  ///< constant bit pattern -> node
   std::vector<double> constants_;
   std::vector<runtime::Origin> origins_;

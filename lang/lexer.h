@@ -59,7 +59,7 @@ class Lexer {
 /// With a guard (lang/compile_guard.h; may be null), asked every kGuardEvery tokens: when it
 /// answers, the tokens end there (with kEof) and *stopped holds why.
 std::vector<Token> lexAll(const SourceFile& file, const CompileGuard* guard = nullptr,
-                         std::optional<std::string>* stopped = nullptr);
+                          std::optional<std::string>* stopped = nullptr);
 
 /// The decoded contents of a string token (quotes removed, escapes applied). The token must be
 /// a well-formed kString.

@@ -26,13 +26,15 @@ void SpecBuilder::lowerFaults() {
     if (!f) continue;
     const bool frozen = f->name.text == "frozen";
     if (frozen && f->has_block) {
-      error(f->name.range, "frozen(...) is an anchored fault and takes no block; a static fault "
-                           "is written NAME { constraints }");
+      error(f->name.range,
+            "frozen(...) is an anchored fault and takes no block; a static fault "
+            "is written NAME { constraints }");
       continue;
     }
     if (frozen && !f->has_args) {
-      error(f->name.range, "frozen needs the joints it freezes, e.g. frozen(2) or frozen(j) for "
-                           "j in 1..5");
+      error(f->name.range,
+            "frozen needs the joints it freezes, e.g. frozen(2) or frozen(j) for "
+            "j in 1..5");
       continue;
     }
     if (!frozen && !f->has_block) {
@@ -49,8 +51,9 @@ void SpecBuilder::lowerFaults() {
     if (empty_range_ && spec_.faults.size() == faults_before &&
         diags_.errorCount() == errors_before) {
       diags_.warning(&file_, empty_range_->first,
-                     "the range " + empty_range_->second + " is empty, so this line declares "
-                                                           "no fault");
+                     "the range " + empty_range_->second +
+                         " is empty, so this line declares "
+                         "no fault");
     }
   }
 }
@@ -87,8 +90,9 @@ void SpecBuilder::expandFault(const FaultItem& f, std::size_t clause, Bindings* 
   }
   for (long long k = *lo; k <= *hi; ++k) {
     if (static_cast<long long>(spec_.faults.size()) >= kMaxFaults) return;
-    Bindings inner{bound, {{fc.var.text, Value::scalar(lowerer_->ops().constant(
-                                             static_cast<double>(k), Dim::kFree))}}};
+    Bindings inner{bound,
+                   {{fc.var.text,
+                     Value::scalar(lowerer_->ops().constant(static_cast<double>(k), Dim::kFree))}}};
     const int errors = diags_.errorCount();
     expandFault(f, clause + 1, &inner, where);
     if (diags_.errorCount() > errors) return;  // one binding's errors are enough
@@ -107,25 +111,28 @@ void SpecBuilder::addFrozenFault(const FaultItem& f, const Bindings* bound,
       joints.push_back(*j);
       continue;
     }
-    const auto j = lowerer_->constantInteger(lowerer_->lower(*a, bound, ctx), a->range,
-                                             "a frozen joint");
+    const auto j =
+        lowerer_->constantInteger(lowerer_->lower(*a, bound, ctx), a->range, "a frozen joint");
     if (!j) return;
     joints.push_back(*j);
   }
   std::vector<long long> sorted = joints;
   std::sort(sorted.begin(), sorted.end());
   const std::string name = "frozen(" + joinInts(joints) + ")";
-  runtime::FaultSpec fault{"frozen(" + joinInts(sorted) + ")", runtime::FaultSpec::Kind::kFrozen,
-                           {}, {}, where};
+  runtime::FaultSpec fault{
+      "frozen(" + joinInts(sorted) + ")", runtime::FaultSpec::Kind::kFrozen, {}, {}, where};
   const JointLayout& layout = env_.joints;
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const long long j = joints[i];
     const SourceRange at = f.args[i]->range;
     if (j < 1 || j > layout.robot_joints || layout.task_of_robot[j - 1] < 0) {
       std::string tasks;
-      for (int r : layout.robot_of_task) tasks += (tasks.empty() ? "" : ", ") + std::to_string(r + 1);
-      error(at, name + ": joint " + std::to_string(j) + " is not a task joint (the task joints "
-                                                        "are " + tasks + ")");
+      for (int r : layout.robot_of_task)
+        tasks += (tasks.empty() ? "" : ", ") + std::to_string(r + 1);
+      error(at, name + ": joint " + std::to_string(j) +
+                    " is not a task joint (the task joints "
+                    "are " +
+                    tasks + ")");
       return;
     }
     if (std::count(joints.begin(), joints.end(), j) > 1) {
@@ -156,8 +163,8 @@ std::optional<long long> SpecBuilder::jointByName(const Expr& name, const Bindin
     if (sym.kind != SymbolKind::kDef) candidates.push_back(n);
   }
   const std::string guess = closestName(name.text, candidates);
-  error(name.range, (has_robot_ ? "unknown joint or name '" : "unknown name '") + name.text +
-                        "'" + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+  error(name.range, (has_robot_ ? "unknown joint or name '" : "unknown name '") + name.text + "'" +
+                        (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
   if (const Symbol* s = guess.empty() ? nullptr : symbols_.find(guess)) {
     note(s->range, "'" + guess + "' defined here");
   }
@@ -201,12 +208,16 @@ void SpecBuilder::addStaticFault(const FaultItem& f, const Bindings* bound,
   for (const CondTree::Node& n : simple.nodes) {
     if (fault_time_reason_.empty() && n.kind == CondTree::Kind::kLiteral &&
         dag_.dependsOn(n.h, env_.joints.timeVar())) {
-      fault_time_reason_ = "fault " + name + "'s '" + std::string(file_.slice(n.range)) + "' uses t";
+      fault_time_reason_ =
+          "fault " + name + "'s '" + std::string(file_.slice(n.range)) + "' uses t";
       fault_time_where_ = file_.where(n.range.begin);
     }
   }
-  runtime::FaultSpec fault{name, runtime::FaultSpec::Kind::kStatic, {},
-                           buildFormula(simple, simple_root, "fault." + name), where};
+  runtime::FaultSpec fault{name,
+                           runtime::FaultSpec::Kind::kStatic,
+                           {},
+                           buildFormula(simple, simple_root, "fault." + name),
+                           where};
   addFault(std::move(fault), f.name.range);
 }
 

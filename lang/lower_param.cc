@@ -42,8 +42,8 @@ std::optional<ConstValue> Lowerer::computeParam(const Symbol& sym) {
 }
 
 // The front end does not solve: it compiles e to a tape over the task joints and records a
-// request; lang/compiler.cc has the request answered (runtime/optim/extremum.h in lcrun) and compiles
-// again with the answer. A --set of the param skips the computation.
+// request; lang/compiler.cc has the request answered (runtime/optim/extremum.h in lcrun) and
+// compiles again with the answer. A --set of the param skips the computation.
 std::optional<ConstValue> Lowerer::computeExtremumParam(const Symbol& sym, bool overridden) {
   const Expr& call = *sym.param->value;
   if (call.args.size() != 1) return std::nullopt;  // arity: reported by the resolver
@@ -78,9 +78,9 @@ std::optional<ConstValue> Lowerer::computeExtremumParam(const Symbol& sym, bool 
   const std::vector<std::string> var_names = env_.joints.varNames();
   const NodeId out = v.elems[0].node;
   const std::string out_name = sym.name;
-  request.tape = dag_.emit(std::span<const NodeId>(&out, 1),
-                           std::span<const std::string>(&out_name, 1),
-                           static_cast<uint32_t>(var_names.size()), var_names);
+  request.tape =
+      dag_.emit(std::span<const NodeId>(&out, 1), std::span<const std::string>(&out_name, 1),
+                static_cast<uint32_t>(var_names.size()), var_names);
   request.where = env_.file->where(call.range.begin);
   request.text = std::string(env_.file->slice(call.range));
   request.range = call.range;
@@ -93,19 +93,20 @@ std::optional<ConstValue> Lowerer::overrideValue(const Symbol& sym, const ConstV
   const SourceFile* file = env_.override_files.at(sym.name);
   DiagnosticEngine& diags = *env_.diags;
   ConstValue c{po.kind, po.rows, po.cols, {}, {}};
-  if (declared && (declared->kind != po.kind || declared->rows != po.rows ||
-                   declared->cols != po.cols)) {
+  if (declared &&
+      (declared->kind != po.kind || declared->rows != po.rows || declared->cols != po.cols)) {
     const Value shape_of_declared{declared->kind, declared->rows, declared->cols, {}};
     const Value shape_of_given{po.kind, po.rows, po.cols, {}};
     diags.error(file, po.value_range,
-                "'" + sym.name + "' is " + shape_of_declared.shapePhrase() +
-                    ", but --set gives " + shape_of_given.shapePhrase());
+                "'" + sym.name + "' is " + shape_of_declared.shapePhrase() + ", but --set gives " +
+                    shape_of_given.shapePhrase());
     diags.note(env_.file, sym.range, "'" + sym.name + "' defined here");
     if (sym.name == "n_d" && declared->kind == Value::Kind::kScalar &&
         po.kind == Value::Kind::kVector) {
       // The usual `param n_d = 20  grid { n_d = n_d }`: say how to get one n_d per joint.
-      diags.note(env_.file, sym.range, "for one n_d per task joint declare it as a vector "
-                                       "(param n_d = [..], one per task joint)");
+      diags.note(env_.file, sym.range,
+                 "for one n_d per task joint declare it as a vector "
+                 "(param n_d = [..], one per task joint)");
     }
     return std::nullopt;
   }
@@ -115,8 +116,10 @@ std::optional<ConstValue> Lowerer::overrideValue(const Symbol& sym, const ConstV
     Dim d = declared_dim;
     if (po.units[i] != Unit::kNone) {
       if (declared_dim == Dim::kLength) {
-        diags.error(file, po.value_range, "'" + sym.name + "' is a length; it cannot be set "
-                                                           "to an angle");
+        diags.error(file, po.value_range,
+                    "'" + sym.name +
+                        "' is a length; it cannot be set "
+                        "to an angle");
         diags.note(env_.file, sym.range, "'" + sym.name + "' defined here");
         return std::nullopt;
       }

@@ -18,8 +18,8 @@ class OverrideParser {
   bool run() {
     skipSpace();
     const uint32_t name_begin = pos_;
-    while (pos_ < text_.size() && (std::isalnum(static_cast<unsigned char>(text_[pos_])) ||
-                                   text_[pos_] == '_')) {
+    while (pos_ < text_.size() &&
+           (std::isalnum(static_cast<unsigned char>(text_[pos_])) || text_[pos_] == '_')) {
       ++pos_;
     }
     out_->name = text_.substr(name_begin, pos_ - name_begin);
@@ -37,8 +37,8 @@ class OverrideParser {
     if (!value(0, &root)) return false;
     out_->value_range = {value_begin, pos_};
     skipSpace();
-    if (pos_ < text_.size()) return fail({pos_, static_cast<uint32_t>(text_.size())},
-                                         "unexpected text after the value");
+    if (pos_ < text_.size())
+      return fail({pos_, static_cast<uint32_t>(text_.size())}, "unexpected text after the value");
     return shape(root);
   }
 
@@ -69,11 +69,17 @@ class OverrideParser {
         item->items.emplace_back();
         if (!value(level + 1, &item->items.back())) return false;
         skipSpace();
-        if (pos_ < text_.size() && text_[pos_] == ',') { ++pos_; continue; }
-        if (pos_ < text_.size() && text_[pos_] == ']') { ++pos_; break; }
-        return fail({pos_, pos_ + (pos_ < text_.size() ? 1u : 0u)},
-                    "expected ',' or ']' (to close '[' at column " + std::to_string(open + 1) +
-                        ")");
+        if (pos_ < text_.size() && text_[pos_] == ',') {
+          ++pos_;
+          continue;
+        }
+        if (pos_ < text_.size() && text_[pos_] == ']') {
+          ++pos_;
+          break;
+        }
+        return fail(
+            {pos_, pos_ + (pos_ < text_.size() ? 1u : 0u)},
+            "expected ',' or ']' (to close '[' at column " + std::to_string(open + 1) + ")");
       }
     } else if (!number()) {
       return false;
@@ -89,9 +95,9 @@ class OverrideParser {
     const double v = std::strtod(start, &end);
     const uint32_t stop = begin + static_cast<uint32_t>(end - start);
     // strtod also takes "inf", "nan" and hex: accept only the language's digits.
-    const bool digits = end != start && (std::isdigit(static_cast<unsigned char>(*start)) ||
-                                         ((*start == '-' || *start == '+' || *start == '.') &&
-                                          end - start > 1));
+    const bool digits =
+        end != start && (std::isdigit(static_cast<unsigned char>(*start)) ||
+                         ((*start == '-' || *start == '+' || *start == '.') && end - start > 1));
     bool plain = digits;
     for (uint32_t i = begin; plain && i < stop; ++i) {
       const char c = text_[i];
@@ -105,7 +111,8 @@ class OverrideParser {
     }
     pos_ = stop;
     uint32_t suffix_end = pos_;
-    while (suffix_end < text_.size() && std::isalpha(static_cast<unsigned char>(text_[suffix_end]))) {
+    while (suffix_end < text_.size() &&
+           std::isalpha(static_cast<unsigned char>(text_[suffix_end]))) {
       ++suffix_end;
     }
     const std::string suffix = text_.substr(pos_, suffix_end - pos_);
@@ -113,8 +120,10 @@ class OverrideParser {
       return fail({begin, suffix_end}, "malformed number: the exponent has no digits");
     }
     Unit unit = Unit::kNone;
-    if (suffix == "deg") unit = Unit::kDeg;
-    else if (suffix == "rad") unit = Unit::kRad;
+    if (suffix == "deg")
+      unit = Unit::kDeg;
+    else if (suffix == "rad")
+      unit = Unit::kRad;
     else if (!suffix.empty()) {
       return fail({pos_, suffix_end}, "unknown unit '" + suffix + "' (only deg and rad)");
     }
@@ -136,9 +145,9 @@ class OverrideParser {
         return fail(out_->value_range, "mixes numbers and vectors (a matrix is a vector of rows)");
       }
       if (rows && it.items.size() != root.items[0].items.size()) {
-        return fail(it.range, "matrix rows differ in length (" +
-                                  std::to_string(it.items.size()) + " here, " +
-                                  std::to_string(root.items[0].items.size()) + " in row 1)");
+        return fail(it.range, "matrix rows differ in length (" + std::to_string(it.items.size()) +
+                                  " here, " + std::to_string(root.items[0].items.size()) +
+                                  " in row 1)");
       }
     }
     if (!rows) {

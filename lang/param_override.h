@@ -18,9 +18,9 @@ struct ParsedOverride {
   SourceRange name_range;
   SourceRange value_range;
   Value::Kind kind = Value::Kind::kScalar;
-  uint32_t rows = 1, cols = 1;       ///< as in Value
-  std::vector<double> numbers;       ///< as written (30deg -> 30), row-major
-  std::vector<Unit> units;           ///< one per number
+  uint32_t rows = 1, cols = 1;  ///< as in Value
+  std::vector<double> numbers;  ///< as written (30deg -> 30), row-major
+  std::vector<Unit> units;      ///< one per number
 };
 
 /// Parses file.text() as NAME=VALUE. False (with located errors in diags) if malformed.

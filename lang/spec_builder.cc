@@ -101,7 +101,8 @@ void SpecBuilder::checkOverrideNames() {
       if (po.kind != Value::Kind::kScalar || po.units[0] != Unit::kNone ||
           po.numbers[0] != std::floor(po.numbers[0]) || po.numbers[0] < 1 ||
           po.numbers[0] > 10000) {
-        diags_.error(f, po.value_range, "n_t must be an integer from 1 to 10000 (time slices of [0, T])");
+        diags_.error(f, po.value_range,
+                     "n_t must be an integer from 1 to 10000 (time slices of [0, T])");
         continue;
       }
       set_n_t_ = static_cast<int>(po.numbers[0]);
@@ -114,9 +115,9 @@ void SpecBuilder::checkOverrideNames() {
       continue;
     }
     if (sym) {
-      diags_.error(f, po.name_range, "'" + name + "' is a " +
-                                         (sym->kind == SymbolKind::kLet ? "let" : "def") +
-                                         ", not a param; only params can be set with --set");
+      diags_.error(f, po.name_range,
+                   "'" + name + "' is a " + (sym->kind == SymbolKind::kLet ? "let" : "def") +
+                       ", not a param; only params can be set with --set");
       diags_.note(&file_, sym->range, "'" + name + "' defined here");
       continue;
     }
@@ -129,14 +130,16 @@ void SpecBuilder::checkOverrideNames() {
                  "unknown param '" + name + "'" +
                      (guess.empty() ? std::string(" (the spec declares no such param)")
                                     : "; did you mean '" + guess + "'?"));
-    if (!guess.empty()) diags_.note(&file_, symbols_.find(guess)->range, "'" + guess + "' defined here");
+    if (!guess.empty())
+      diags_.note(&file_, symbols_.find(guess)->range, "'" + guess + "' defined here");
   }
 }
 
 void SpecBuilder::setNdOverride(const ParsedOverride& po, const SourceFile* f) {
   if (po.kind == Value::Kind::kMatrix) {
-    diags_.error(f, po.value_range, "n_d must be an integer or a vector of integers (one per "
-                                    "task joint, e.g. [20,20,12]), got a matrix");
+    diags_.error(f, po.value_range,
+                 "n_d must be an integer or a vector of integers (one per "
+                 "task joint, e.g. [20,20,12]), got a matrix");
     return;
   }
   const bool list = po.kind == Value::Kind::kVector;
@@ -220,14 +223,18 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
         if (dag_.dependsOn(n.h, t_var)) {
           const auto lin = linearInTime(dag_, n.h, t_var);
           const bool progress = lin && lin->slope > 0;
-          out.time = progress ? runtime::Formula::TimeUse::kProgress
-                              : runtime::Formula::TimeUse::kVarying;
+          out.time =
+              progress ? runtime::Formula::TimeUse::kProgress : runtime::Formula::TimeUse::kVarying;
           out.slope = progress ? lin->slope : 0;
         }
         break;
       }
-      case CondTree::Kind::kTrue: out.kind = runtime::Formula::Kind::kTrue; break;
-      case CondTree::Kind::kFalse: out.kind = runtime::Formula::Kind::kFalse; break;
+      case CondTree::Kind::kTrue:
+        out.kind = runtime::Formula::Kind::kTrue;
+        break;
+      case CondTree::Kind::kFalse:
+        out.kind = runtime::Formula::Kind::kFalse;
+        break;
       case CondTree::Kind::kAnd:
       case CondTree::Kind::kOr:
         out.kind = n.kind == CondTree::Kind::kAnd ? runtime::Formula::Kind::kAnd
@@ -245,12 +252,12 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
 void SpecBuilder::emitTape() {
   std::vector<std::string> var_names = env_.joints.varNames();
   if (spec_.time.extended) var_names.push_back("t");  // docs/semantics.md 9: t is one more input
-  spec_.tape = dag_.emit(outputs_, output_names_, static_cast<uint32_t>(var_names.size()),
-                         var_names);
+  spec_.tape =
+      dag_.emit(outputs_, output_names_, static_cast<uint32_t>(var_names.size()), var_names);
   if (!frame_outputs_.empty()) {  // over q only: the frames do not depend on t
     const std::vector<std::string> q_names = env_.joints.varNames();
-    result_.frames_tape = dag_.emit(frame_outputs_, frame_names_,
-                                    static_cast<uint32_t>(q_names.size()), q_names);
+    result_.frames_tape =
+        dag_.emit(frame_outputs_, frame_names_, static_cast<uint32_t>(q_names.size()), q_names);
   }
 }
 

@@ -39,5 +39,4 @@ struct TimeReduction {
 bool reduceTime(Dag& dag, CondTree* tree, uint32_t root, uint32_t t_var, double horizon,
                 ValueOps& ops, TimeReduction* out);
 
-
 }  // namespace lc::lang

@@ -35,8 +35,8 @@ struct Elem {
 struct Value {
   enum class Kind : uint8_t { kError, kScalar, kVector, kMatrix };
   Kind kind = Kind::kError;
-  uint32_t rows = 0;  ///< vector: its length; matrix: rows; scalar: 1
-  uint32_t cols = 0;  ///< matrix: columns; otherwise 1
+  uint32_t rows = 0;        ///< vector: its length; matrix: rows; scalar: 1
+  uint32_t cols = 0;        ///< matrix: columns; otherwise 1
   std::vector<Elem> elems;  ///< row-major
 
   static Value error() { return {}; }

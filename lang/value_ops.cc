@@ -18,34 +18,58 @@ constexpr const char* kToNumberHint = "; divide the angle by 1deg or 1rad to mak
 
 /// Dimension of a * b, or nullptr-free message on a mismatch.
 bool mulDim(Dim a, Dim b, Dim* out, std::string* message) {
-  if (a == Dim::kFree) { *out = b; return true; }
-  if (b == Dim::kFree) { *out = a; return true; }
+  if (a == Dim::kFree) {
+    *out = b;
+    return true;
+  }
+  if (b == Dim::kFree) {
+    *out = a;
+    return true;
+  }
   if (a == Dim::kAngle || b == Dim::kAngle) {
     const Dim other = a == Dim::kAngle ? b : a;
-    if (other == Dim::kScalar) { *out = Dim::kAngle; return true; }
+    if (other == Dim::kScalar) {
+      *out = Dim::kAngle;
+      return true;
+    }
     *message = std::string("cannot multiply an angle and ") + dimPhrase(other) + kToNumberHint;
     if (other == Dim::kAngle) *message = std::string("cannot multiply two angles") + kToNumberHint;
     return false;
   }
-  if (a == Dim::kLength && b == Dim::kLength) { *out = Dim::kScalar; return true; }
+  if (a == Dim::kLength && b == Dim::kLength) {
+    *out = Dim::kScalar;
+    return true;
+  }
   *out = (a == Dim::kLength || b == Dim::kLength) ? Dim::kLength : Dim::kScalar;
   return true;
 }
 
 /// Dimension of a / b.
 bool divDim(Dim a, Dim b, Dim* out, std::string* message) {
-  if (b == Dim::kFree) { *out = a; return true; }
+  if (b == Dim::kFree) {
+    *out = a;
+    return true;
+  }
   if (b == Dim::kAngle) {
-    if (a == Dim::kAngle) { *out = Dim::kScalar; return true; }
+    if (a == Dim::kAngle) {
+      *out = Dim::kScalar;
+      return true;
+    }
     *message = std::string("cannot divide ") + dimPhrase(a) + " by an angle" + kToNumberHint;
     return false;
   }
   if (a == Dim::kAngle) {
-    if (b == Dim::kScalar) { *out = Dim::kAngle; return true; }
+    if (b == Dim::kScalar) {
+      *out = Dim::kAngle;
+      return true;
+    }
     *message = std::string("cannot divide an angle by ") + dimPhrase(b) + kToNumberHint;
     return false;
   }
-  if (a == Dim::kLength && b == Dim::kScalar) { *out = Dim::kLength; return true; }
+  if (a == Dim::kLength && b == Dim::kScalar) {
+    *out = Dim::kLength;
+    return true;
+  }
   *out = Dim::kScalar;  // length/length, x/length, plain/plain
   return true;
 }
@@ -71,8 +95,14 @@ Elem ValueOps::withDim(Elem e, Dim d) {
 
 bool ValueOps::unify(Elem& a, Elem& b, const char* verb, Site s) {
   if (a.dim == b.dim) return true;
-  if (a.dim == Dim::kFree) { a = withDim(a, b.dim); return true; }
-  if (b.dim == Dim::kFree) { b = withDim(b, a.dim); return true; }
+  if (a.dim == Dim::kFree) {
+    a = withDim(a, b.dim);
+    return true;
+  }
+  if (b.dim == Dim::kFree) {
+    b = withDim(b, a.dim);
+    return true;
+  }
   const bool angle = a.dim == Dim::kAngle || b.dim == Dim::kAngle;
   const Dim other = a.dim == Dim::kAngle ? b.dim : a.dim;
   if (!angle) {
@@ -98,7 +128,8 @@ bool ValueOps::checkConstantDomain(Op op, NodeId a, NodeId b, Site s) {
   const std::string name = runtime::opName(op);
   switch (runtime::opInfo(op).domain) {
     case runtime::Domain::kAll:
-    case runtime::Domain::kNoPole: break;  // tan of a double is finite
+    case runtime::Domain::kNoPole:
+      break;  // tan of a double is finite
     case runtime::Domain::kNonZeroB:
       if (cb && y == 0) message = "division by zero";
       break;
@@ -151,8 +182,7 @@ Elem ValueOps::binary(Op op, Elem a, Elem b, Dim result, Site s) {
   return {n, result};
 }
 
-std::optional<Elem> ValueOps::addElems(Elem a, Elem b, bool subtract, const char* verb,
-                                       Site s) {
+std::optional<Elem> ValueOps::addElems(Elem a, Elem b, bool subtract, const char* verb, Site s) {
   if (!unify(a, b, verb, s)) return std::nullopt;
   return binary(subtract ? Op::kSub : Op::kAdd, a, b, a.dim, s);
 }
