@@ -148,35 +148,82 @@ std::string snippet(const SourceFile& file, SourceRange range, bool color) {
 /// computed (a cell outside it is more than bound: the distance is at least the length
 /// difference), three rows at a time, and the scan stops once a whole row exceeds bound:
 /// O(|x| * bound) time and O(|y|) memory, where the full matrix of two long names would not fit.
-std::size_t boundedEditDistance(std::string_view x, std::string_view y, std::size_t bound) {
+/// The rows are kept between calls; `cells` counts the matrix cells computed.
+class EditDistance {
+ public:
+  std::size_t bounded(std::string_view x, std::string_view y, std::size_t bound);
+  uint64_t cells = 0;
+
+ private:
+  std::vector<std::size_t> before_, prev_, cur_;
+};
+
+std::size_t EditDistance::bounded(std::string_view x, std::string_view y, std::size_t bound) {
   const std::size_t n = x.size(), m = y.size();
   const std::size_t over = bound + 1;
+  ++cells;
   if ((n > m ? n - m : m - n) > bound) return over;
-  // rows[k % 3] is row i - 2 + k; entries outside the band stay `over`, which is <= their true
-  // value, so no path through them can come out at or below bound.
-  std::vector<std::size_t> before(m + 1, over), prev(m + 1, over), cur(m + 1, over);
-  for (std::size_t j = 0; j <= std::min(m, bound); ++j) prev[j] = j;
+  // Entries outside the band stay `over`, which is <= their true value, so no path through
+  // them can come out at or below bound.
+  before_.assign(m + 1, over);
+  prev_.assign(m + 1, over);
+  cur_.assign(m + 1, over);
+  for (std::size_t j = 0; j <= std::min(m, bound); ++j) prev_[j] = j;
   for (std::size_t i = 1; i <= n; ++i) {
-    std::fill(cur.begin(), cur.end(), over);
-    if (i <= bound) cur[0] = i;
+    std::fill(cur_.begin(), cur_.end(), over);
+    if (i <= bound) cur_[0] = i;
     const std::size_t lo = i > bound ? i - bound : 1;
     const std::size_t hi = std::min(m, i + bound);
-    std::size_t row_min = cur[0];
+    std::size_t row_min = cur_[0];
     for (std::size_t j = lo; j <= hi; ++j) {
       const std::size_t cost = x[i - 1] == y[j - 1] ? 0 : 1;
-      std::size_t d = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost});
+      std::size_t d = std::min({prev_[j] + 1, cur_[j - 1] + 1, prev_[j - 1] + cost});
       if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1]) {
-        d = std::min(d, before[j - 2] + 1);
+        d = std::min(d, before_[j - 2] + 1);
       }
-      cur[j] = std::min(d, over);
-      row_min = std::min(row_min, cur[j]);
+      cur_[j] = std::min(d, over);
+      row_min = std::min(row_min, cur_[j]);
     }
+    cells += m + 1;
     if (row_min > bound) return over;
-    std::swap(before, prev);
-    std::swap(prev, cur);
+    std::swap(before_, prev_);
+    std::swap(prev_, cur_);
   }
-  return std::min(prev[m], over);
+  return std::min(prev_[m], over);
 }
+
+/// One "did you mean" search: candidates are offered one at a time, the best kept (smallest
+/// distance, then smallest name), and the bound shrinks to the best distance so far.
+class SuggestionSearch {
+ public:
+  explicit SuggestionSearch(const std::string& name)
+      : name_(name), limit_(std::max<std::size_t>(1, name.size() / 3)) {}
+
+  /// False when the name gets no suggestion at all (too long).
+  bool searching() const { return name_.size() <= kMaxSuggestedNameLength; }
+  /// The largest distance a candidate may have and still win (or tie).
+  std::size_t bound() const { return best_.name.empty() ? limit_ : best_.distance; }
+  uint64_t cells() const { return distance_.cells; }
+
+  void offer(const std::string& c) {
+    const std::size_t len_diff =
+        c.size() > name_.size() ? c.size() - name_.size() : name_.size() - c.size();
+    if (len_diff > bound()) return;
+    const std::size_t dist = distance_.bounded(name_, c, bound());
+    if (dist == 0 || dist > bound() || dist >= name_.size()) return;
+    if (best_.name.empty() || dist < best_.distance || (dist == best_.distance && c < best_.name)) {
+      best_ = {c, dist};
+    }
+  }
+
+  const Suggestion& best() const { return best_; }
+
+ private:
+  const std::string& name_;
+  std::size_t limit_;
+  Suggestion best_;
+  EditDistance distance_;
+};
 
 }  // namespace
 
@@ -246,24 +293,50 @@ std::string renderAll(const DiagnosticEngine& engine, bool color) {
   return out;
 }
 
+std::string quotedName(std::string_view name) {
+  if (name.size() <= kMaxSuggestedNameLength) return "'" + std::string(name) + "'";
+  constexpr std::size_t kShown = 32;
+  std::size_t cut = kShown;
+  while (cut > 0 && isUtf8Continuation(name[cut])) --cut;
+  return "'" + std::string(name.substr(0, cut)) + "...' (a name of " + std::to_string(name.size()) +
+         " characters)";
+}
+
+Suggestion closestSuggestion(const std::string& name, const std::vector<std::string>& candidates) {
+  SuggestionSearch search(name);
+  if (!search.searching()) return {};
+  for (const std::string& c : candidates) search.offer(c);
+  return search.best();
+}
+
 std::string closestName(const std::string& name, const std::vector<std::string>& candidates) {
-  if (name.size() > kMaxSuggestedNameLength) return "";
-  const std::size_t limit = std::max<std::size_t>(1, name.size() / 3);
-  std::string best;
-  std::size_t best_distance = limit + 1;
-  for (const std::string& c : candidates) {
-    // The distance is at least the length difference: skip hopeless (and huge) candidates.
-    const std::size_t len_diff =
-        c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
-    if (len_diff > limit) continue;
-    const std::size_t dist = boundedEditDistance(name, c, limit);
-    if (dist == 0 || dist > limit || dist >= name.size()) continue;
-    if (dist < best_distance || (dist == best_distance && c < best)) {
-      best = c;
-      best_distance = dist;
+  return closestSuggestion(name, candidates).name;
+}
+
+NameIndex::NameIndex(std::vector<std::string> names) {
+  for (std::string& n : names) {
+    if (n.size() > kMaxSuggestedNameLength + kMaxSuggestedNameLength / 3) continue;
+    if (by_length_.size() <= n.size()) by_length_.resize(n.size() + 1);
+    by_length_[n.size()].push_back(std::move(n));
+  }
+  for (auto& bucket : by_length_) std::sort(bucket.begin(), bucket.end());
+}
+
+Suggestion NameIndex::closest(const std::string& name, uint64_t budget) const {
+  SuggestionSearch search(name);
+  if (!search.searching()) return {};
+  const std::size_t n = name.size();
+  for (std::size_t diff = 0; diff <= search.bound(); ++diff) {
+    for (const std::size_t len : {n - diff, n + diff}) {
+      if (len > n + diff || len >= by_length_.size() || (diff == 0 && len != n)) continue;
+      for (const std::string& c : by_length_[len]) {
+        if (search.cells() >= budget || diff > search.bound()) return search.best();
+        search.offer(c);
+      }
+      if (diff == 0) break;
     }
   }
-  return best;
+  return search.best();
 }
 
 }  // namespace lc::lang

@@ -25,7 +25,9 @@
 //   green caret line, as clang does.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lang/source_file.h"
@@ -56,6 +58,9 @@ class DiagnosticEngine {
   void note(const SourceFile* file, SourceRange range, std::string message);
 
   bool hasErrors() const { return error_count_ > 0; }
+  /// True once the next error would not be shown (the limit is reached): work that only
+  /// improves a message, such as a "did you mean" search, can be skipped.
+  bool full() const { return stopped_ || (error_limit_ > 0 && error_count_ >= error_limit_); }
   int errorCount() const { return error_count_; }
   const std::vector<Diagnostic>& all() const { return diags_; }
   /// Stop recording after this many errors (one more "too many errors" is added). 0 or a
@@ -81,8 +86,24 @@ std::string renderDiagnostic(const Diagnostic& d, bool color = false);
 std::string renderAll(const DiagnosticEngine& engine, bool color = false);
 
 /// Names longer than this get no "did you mean" (nobody mistypes a 100-character name, and
-/// the search must stay cheap for any input).
+/// the search must stay cheap for any input), and are clipped where a message quotes them.
 inline constexpr std::size_t kMaxSuggestedNameLength = 64;
+
+/// `'name'` for a message; a name longer than kMaxSuggestedNameLength is clipped to its start
+/// and says how long it is ("'abc...' (a name of 10485760 characters)"), so that one error
+/// does not print megabytes.
+std::string quotedName(std::string_view name);
+
+/// A "did you mean" answer: the candidate and its edit distance (empty name: none).
+struct Suggestion {
+  std::string name;
+  std::size_t distance = 0;
+};
+
+/// How many cells of the edit-distance matrices one "did you mean" search may compute: the
+/// search then answers with the best candidate seen so far, so a query costs a bounded time
+/// however many names a spec defines.
+inline constexpr uint64_t kSuggestionBudget = uint64_t{1} << 22;
 
 /// The closest candidate to `name` by edit distance (for "did you mean"), or "" if none is
 /// close enough. Distance is Damerau-Levenshtein (optimal string alignment: insert, delete,
@@ -92,5 +113,21 @@ inline constexpr std::size_t kMaxSuggestedNameLength = 64;
 /// answer does not depend on the order of `candidates`. Cost: O(len^2) per candidate at most
 /// (only distances up to len/3 are computed), so O(kMaxSuggestedNameLength^2) per candidate.
 std::string closestName(const std::string& name, const std::vector<std::string>& candidates);
+/// The same, with the distance, for merging answers from several candidate sets.
+Suggestion closestSuggestion(const std::string& name, const std::vector<std::string>& candidates);
+
+/// Candidates for "did you mean" indexed by length: a query looks only at names whose length is
+/// within its distance bound (the distance is at least the length difference), nearest lengths
+/// first and in name order, tightening the bound as better answers turn up, and stops after
+/// `budget` matrix cells. Within the budget the answer is closestSuggestion's.
+class NameIndex {
+ public:
+  NameIndex() = default;
+  explicit NameIndex(std::vector<std::string> names);
+  Suggestion closest(const std::string& name, uint64_t budget = kSuggestionBudget) const;
+
+ private:
+  std::vector<std::vector<std::string>> by_length_;  ///< [length]: the names, sorted
+};
 
 }  // namespace lc::lang

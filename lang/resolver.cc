@@ -74,6 +74,13 @@ void SymbolTable::build(const SpecAst& ast, DiagnosticEngine& diags) {
       declare(d->name, {SymbolKind::kDef, d->name.text, d->name.range, nullptr, nullptr, d});
     }
   }
+  std::vector<std::string> values = {"q", "t"}, functions;
+  for (const Builtin& b : builtins()) functions.push_back(b.name);
+  for (const auto& [name, sym] : globals_) {
+    (sym.kind == SymbolKind::kDef ? functions : values).push_back(name);
+  }
+  value_names_ = NameIndex(std::move(values));
+  function_names_ = NameIndex(std::move(functions));
   for (const Item& item : ast.items) checkItem(item);
   checkCycles();
 }
@@ -152,20 +159,22 @@ void SymbolTable::checkExpr(const Expr& e, const LocalScope* locals) {
   for (const ExprPtr& a : e.args) checkExpr(*a, locals);
 }
 
-std::vector<std::string> SymbolTable::candidates(const LocalScope* locals, bool functions) const {
-  std::vector<std::string> out;
-  if (functions) {
-    for (const Builtin& b : builtins()) out.push_back(b.name);
-  } else {
-    out = {"q", "t"};
+std::string SymbolTable::suggestion(const std::string& name, const LocalScope* locals,
+                                    bool functions) const {
+  if (diags_->full()) return "";
+  Suggestion best = (functions ? function_names_ : value_names_).closest(name);
+  if (!functions) {
+    std::vector<std::string> local_names;
     for (const LocalScope* s = locals; s; s = s->parent) {
-      for (const Ident& id : s->names) out.push_back(id.text);
+      for (const Ident& id : s->names) local_names.push_back(id.text);
+    }
+    const Suggestion local = closestSuggestion(name, local_names);
+    if (!local.name.empty() && (best.name.empty() || local.distance < best.distance ||
+                                (local.distance == best.distance && local.name < best.name))) {
+      best = local;
     }
   }
-  for (const auto& [name, sym] : globals_) {
-    if ((sym.kind == SymbolKind::kDef) == functions) out.push_back(name);
-  }
-  return out;
+  return best.name;
 }
 
 void SymbolTable::checkName(const Expr& e, const LocalScope* locals) {
@@ -183,12 +192,13 @@ void SymbolTable::checkName(const Expr& e, const LocalScope* locals) {
                   "'" + name + "' is a built-in function; call it as " + name + "(...)");
     return;
   }
-  const std::string guess = closestName(name, candidates(locals, false));
+  const std::string guess = suggestion(name, locals, false);
   if (guess.empty()) {
-    diags_->error(file_, e.range, "unknown name '" + name + "'");
+    diags_->error(file_, e.range, "unknown name " + quotedName(name));
     return;
   }
-  diags_->error(file_, e.range, "unknown name '" + name + "'; did you mean '" + guess + "'?");
+  diags_->error(file_, e.range,
+                "unknown name " + quotedName(name) + "; did you mean '" + guess + "'?");
   if (const Symbol* s = find(guess)) diags_->note(file_, s->range, "'" + guess + "' defined here");
 }
 
@@ -222,9 +232,9 @@ void SymbolTable::checkCall(const Expr& e, const LocalScope* locals) {
     diags_->note(file_, s->range, "'" + name + "' defined here");
     return;
   }
-  const std::string guess = closestName(name, candidates(locals, true));
+  const std::string guess = suggestion(name, locals, true);
   diags_->error(file_, e.op_range,
-                "unknown function '" + name + "'" +
+                "unknown function " + quotedName(name) +
                     (guess.empty() ? std::string() : "; did you mean '" + guess + "'?"));
   if (const Symbol* s = guess.empty() ? nullptr : find(guess)) {
     diags_->note(file_, s->range, "'" + guess + "' defined here");

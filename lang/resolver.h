@@ -65,7 +65,10 @@ class SymbolTable {
   void checkCycles();
   /// The globals sym's value or body refers to, each with its first use.
   std::vector<std::pair<std::string, const Expr*>> refsOf(const Symbol& sym) const;
-  std::vector<std::string> candidates(const LocalScope* locals, bool functions) const;
+  /// "did you mean" for an unknown name (functions: an unknown function) among the locals,
+  /// q, t and the globals (functions: the built-ins and defs); "" when the error limit is
+  /// reached (the message would not be shown).
+  std::string suggestion(const std::string& name, const LocalScope* locals, bool functions) const;
   /// The globals an expression refers to (names not shadowed by locals, and def calls), each
   /// with its first use.
   void collectRefs(const Expr& e, const LocalScope* locals,
@@ -74,6 +77,8 @@ class SymbolTable {
   const SourceFile* file_ = nullptr;
   DiagnosticEngine* diags_ = nullptr;
   std::map<std::string, Symbol> globals_;
+  NameIndex value_names_;     ///< q, t, params and lets
+  NameIndex function_names_;  ///< built-ins and defs
   std::map<std::string, bool> cyclic_;
   std::map<std::string, std::vector<const Symbol*>> value_refs_;
 };

@@ -72,8 +72,14 @@ foreach(dir ir lang runtime/exec runtime/eval runtime/optim runtime/cells runtim
       add_dependencies(in_process_tests ${name}_tests)
       set(labels unit)
     endif()
+    # The front end's tests compile generated specs whose slow versions would take minutes
+    # (tests/lang/suggestion_test.cc): a bound turns such a regression into a failure.
+    set(timeout)
+    if(dir STREQUAL "lang")
+      set(timeout TIMEOUT 60)
+    endif()
     gtest_discover_tests(${name}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+                         DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" ${timeout})
   endif()
 endforeach()
 
