@@ -1,7 +1,8 @@
 // Constraints: comparisons become literals h <= 0, and/or keep their tree, and `not` is pushed
-// to the literals (De Morgan; not (a <= b) is a >= b). Sets are closed: `<` means `<=` and `>`
-// means `>=` (a cell either lies in the closed set or it does not; the boundary has no volume),
-// so not (a <= b) is the closed a >= b.
+// to the literals (De Morgan; not (a <= b) is a >= b). Constraint sets are closed: `<` means
+// `<=` and `>` means `>=` (a cell either lies in the closed set or it does not; the boundary
+// has no volume), so not (a <= b) is the closed a >= b. An `if` condition chooses a value
+// at every point, so there the boundary matters: `<` and `>` are strict (conditionTest).
 
 #include <cmath>
 #include <numbers>
@@ -125,11 +126,20 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
     Elem x = lhs.elems[i], y = rhs.elems[i];
     if (!ops_.unify(x, y, "compare", s)) return std::nullopt;
     if (swap) std::swap(x, y);
-    lits.push_back(
-        tree->add({Kind::kLiteral, dag_.binary(Op::kSub, x.node, y.node, s.origin), e.range, {}}));
+    const bool strict = binaryOpInfo(op).strict != negate;
+    lits.push_back(tree->add({Kind::kLiteral,
+                              dag_.binary(Op::kSub, x.node, y.node, s.origin),
+                              e.range,
+                              {},
+                              strict,
+                              x.dim}));
     if (op == BinaryOp::kEq) {
-      lits.push_back(tree->add(
-          {Kind::kLiteral, dag_.binary(Op::kSub, y.node, x.node, s.origin), e.range, {}}));
+      lits.push_back(tree->add({Kind::kLiteral,
+                                dag_.binary(Op::kSub, y.node, x.node, s.origin),
+                                e.range,
+                                {},
+                                false,
+                                x.dim}));
     }
   }
   if (lits.size() == 1) return lits[0];
@@ -156,6 +166,25 @@ NodeId Lowerer::robustness(const CondTree& tree, uint32_t node) {
     }
   }
   return dag_.constant(1);
+}
+
+NodeId Lowerer::conditionTest(const CondTree& tree, uint32_t node) {
+  const CondTree::Node& n = tree.nodes[node];
+  if (n.kind == CondTree::Kind::kLiteral && n.strict) {
+    // h < 0 as a value that is <= 0 exactly there: -1 where h < 0, +1 where h >= 0 or h is
+    // NaN (select takes its last operand when the test fails, NaN included).
+    const NodeId yes = dag_.constant(-1), no = dag_.constant(1);
+    return dag_.select(n.h, dag_.select(dag_.unary(Op::kNeg, n.h), no, yes), no);
+  }
+  if (n.kind != CondTree::Kind::kAnd && n.kind != CondTree::Kind::kOr) {
+    return robustness(tree, node);
+  }
+  const Op op = n.kind == CondTree::Kind::kAnd ? Op::kMax : Op::kMin;
+  NodeId acc = conditionTest(tree, n.children[0]);
+  for (std::size_t i = 1; i < n.children.size(); ++i) {
+    acc = dag_.binary(op, acc, conditionTest(tree, n.children[i]));
+  }
+  return acc;
 }
 
 }  // namespace lc::lang

@@ -381,7 +381,7 @@ Value Lowerer::lowerIf(const Expr& e, const Bindings* b, const LowerContext& ctx
                           else_v.shapePhrase());
     return Value::error();
   }
-  const NodeId h = robustness(tree, *root);
+  const NodeId h = conditionTest(tree, *root);
   const Site s = site(e);
   for (std::size_t i = 0; i < then_v.size(); ++i) {
     Elem& x = then_v.elems[i];

@@ -104,6 +104,10 @@ struct CondTree {
     NodeId h = 0;                    ///< kLiteral
     SourceRange range;               ///< the constraint as written
     std::vector<uint32_t> children;  ///< kAnd / kOr
+    /// kLiteral from `<` or `>` (or the negation of `<=`, `>=`): it holds where h < 0. Only an
+    /// `if` condition reads it; constraints are closed sets (h <= 0).
+    bool strict = false;
+    Dim dim = Dim::kScalar;  ///< kLiteral: the unit of h (both sides', unified)
   };
   std::vector<Node> nodes;
   uint32_t add(Node n) {
@@ -123,6 +127,9 @@ class Lowerer {
                                     bool negate, CondTree* tree);
   /// Robustness of a tree node (h <= 0 iff it holds): literal h, and = max, or = min.
   NodeId robustness(const CondTree& tree, uint32_t node);
+  /// An `if` condition's test: <= 0 exactly where the condition holds, strict literals
+  /// strictly (h < 0), non-strict ones with h <= 0, and = max, or = min.
+  NodeId conditionTest(const CondTree& tree, uint32_t node);
 
   /// The value of a param (computed on first use, --set applied), as a Value in this Dag.
   Value paramValue(const Symbol& sym);

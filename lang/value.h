@@ -12,7 +12,8 @@
 //   branches, sin/cos/tan arguments, angle settings) it is DEGREES.
 // - kScalar: any other number (dimensionless or of a unit lcrun does not track: prox, t,
 //   sin(x), areas).
-// Free values are always constant DAG nodes, so "free meets angle" converts by folding.
+// Free values are constant DAG nodes (so "free meets angle" converts by folding), except the
+// choice of `if` between two of them, which converts by a product.
 
 #include <cstdint>
 #include <string>

@@ -90,6 +90,8 @@ Elem ValueOps::withDim(Elem e, Dim d) {
   if (e.dim != Dim::kFree || d == Dim::kFree) return e;
   double v = 0;
   if (d == Dim::kAngle && dag_.isConstant(e.node, &v)) return {dag_.constant(v * kDegToRad), d};
+  // A number without unit that is not a constant: `if c then 30 else 45` chose between two.
+  if (d == Dim::kAngle) return {dag_.binary(Op::kMul, e.node, dag_.constant(kDegToRad)), d};
   return {e.node, d};
 }
 
