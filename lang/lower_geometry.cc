@@ -144,14 +144,16 @@ Value Lowerer::lowerGeometry(const Expr& e, const Builtin& fn, const std::vector
     Vec3 p;
     for (std::size_t i = 0; i < 3; ++i) {
       const Elem x = v.elems[i];
-      if (x.dim != Dim::kLength && x.dim != Dim::kFree) {
-        error(e.arg(k).range, name +
-                                  " expects points in mm (lengths, or numbers without "
-                                  "unit), but element " +
-                                  std::to_string(i + 1) + " is " + dimPhrase(x.dim));
+      // The rule of `+` and norm (ValueOps::unify): a plain number next to lengths is mm,
+      // so a point may move with t; only an angle is refused.
+      if (x.dim == Dim::kAngle) {
+        error(e.arg(k).range, name + " expects points in mm, but element " + std::to_string(i + 1) +
+                                  " is an angle; a point is 3 lengths, such as the origin "
+                                  "[x_of(F), y_of(F), z_of(F)] of a frame F, or numbers in mm, "
+                                  "such as [-1800 + 3600 * t, 800, 0] for one moving in time");
         return Value::error();
       }
-      p[i] = ops_.withDim(x, Dim::kLength);
+      p[i] = {x.node, Dim::kLength};
     }
     points.push_back(p);
   }

@@ -42,14 +42,14 @@ const std::string kSpec =
     "let T = position(q)\n"
     "task {\n"
     "  segment_distance(E, W, p0) <= 0\n"
-    "  segment_distance(E, E3, T) <= 0\n"                         // degenerate segment
+    "  segment_distance(E, E3, T) <= 0\n"  // degenerate segment
     "  segments_distance(E, W, c0, c1) <= 0\n"
     "  segments_distance(E, W, T, p0) <= 0\n"
-    "  segments_distance(E, W, E + off, W + off) <= 0\n"          // parallel, side by side
+    "  segments_distance(E, W, E + off, W + off) <= 0\n"  // parallel, side by side
     "  segments_distance(E, W, E + 0.7 * (W - E) + off, W + 0.7 * (W - E) + off) <= 0\n"
-    "  segments_distance(E, E3, p0, p0) <= 0\n"                   // two points
-    "  segments_distance(T, p0, E, E3) <= 0\n"                    // second segment a point
-    "  segments_distance(E, W, W, T) <= 0\n"                      // links that touch: 0
+    "  segments_distance(E, E3, p0, p0) <= 0\n"  // two points
+    "  segments_distance(T, p0, E, E3) <= 0\n"   // second segment a point
+    "  segments_distance(E, W, W, T) <= 0\n"     // links that touch: 0
     "}\n";
 constexpr int kOutputs = 9;
 
@@ -57,8 +57,8 @@ RobotModel puma() {
   DiagnosticEngine diags;
   SourceFile src("", "");
   RobotModel m;
-  EXPECT_TRUE(loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml", &src,
-                             diags, &m));
+  EXPECT_TRUE(
+      loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml", &src, diags, &m));
   return m;
 }
 
@@ -74,7 +74,10 @@ double ternaryMin(F f) {
   double lo = 0, hi = 1;
   for (int i = 0; i < 60; ++i) {  // (2/3)^60 < 3e-11
     const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-    if (f(m1) <= f(m2)) hi = m2; else lo = m1;
+    if (f(m1) <= f(m2))
+      hi = m2;
+    else
+      lo = m1;
   }
   return f((lo + hi) / 2);
 }
@@ -156,8 +159,8 @@ TEST(Geometry, ValuesMatchABruteForceMinimum) {
     const P3 p0{coord(rng), coord(rng), coord(rng) + 700}, c0{coord(rng), coord(rng), 0};
     const P3 c1{c0[0] + coord(rng) / 9, c0[1], 2000};  // a nearly vertical pillar
     const P3 off = round == 3 ? P3{0, 0, 0} : P3{coord(rng) / 10, coord(rng) / 10, coord(rng) / 10};
-    const CompileResult r = compile(kSpec, {"p0=" + vec(p0), "c0=" + vec(c0), "c1=" + vec(c1),
-                                            "off=" + vec(off)});
+    const CompileResult r =
+        compile(kSpec, {"p0=" + vec(p0), "c0=" + vec(c0), "c1=" + vec(c1), "off=" + vec(off)});
     ASSERT_TRUE(r.ok()) << joined(r);
     runtime::ValueEvaluator ev(r.spec.tape);
     std::vector<double> out(r.spec.tape.outputs.size());
@@ -167,7 +170,8 @@ TEST(Geometry, ValuesMatchABruteForceMinimum) {
       const auto want = expected(pointsAt(m, q), p0, c0, c1, off);
       for (int k = 0; k < kOutputs; ++k) {
         const double got = out[output(r, k)];
-        EXPECT_NEAR(got, want[static_cast<std::size_t>(k)].min, 1e-6) << "round " << round << " output " << k;
+        EXPECT_NEAR(got, want[static_cast<std::size_t>(k)].min, 1e-6)
+            << "round " << round << " output " << k;
         // Never above a sampled pair's distance (up to rounding: the tape's kinematics round
         // differently from frameOf's).
         EXPECT_LE(got, want[static_cast<std::size_t>(k)].grid_min + 1e-9 * std::max(1.0, got))
@@ -192,8 +196,9 @@ TEST(Geometry, ConstantSegmentsFoldToTheirDistance) {
   };
   for (const auto& [expr, want] : cases) {
     // d is a constant; read it back through two q-dependent constraints, h1 - h2 = -d.
-    const CompileResult r = compile(h + "param d = " + expr +
-                                    "\ntask {\n  x_of(position(q)) <= d\n  x_of(position(q)) <= 0\n}\n");
+    const CompileResult r =
+        compile(h + "param d = " + expr +
+                "\ntask {\n  x_of(position(q)) <= d\n  x_of(position(q)) <= 0\n}\n");
     ASSERT_TRUE(r.ok()) << expr << "\n" << joined(r);
     const std::vector<double> q0(5, 0.0);
     EXPECT_NEAR(testing::evalOutput(r, "task[2]", q0) - testing::evalOutput(r, "task[1]", q0), want,
@@ -221,7 +226,8 @@ TEST(Geometry, EnclosuresContainDenseSamples) {
     ASSERT_TRUE(iv.eval(x, iout));
     ASSERT_TRUE(af.eval(x, aout));
     std::array<runtime::Interval, kOutputs> tight;
-    for (int k = 0; k < kOutputs; ++k) tight[static_cast<std::size_t>(k)] = iv.enclose(x, output(r, k));
+    for (int k = 0; k < kOutputs; ++k)
+      tight[static_cast<std::size_t>(k)] = iv.enclose(x, output(r, k));
     for (int s = 0; s < 300; ++s) {
       std::vector<double> q;
       for (const auto& xi : x) q.push_back(std::uniform_real_distribution(xi.lo, xi.hi)(rng));
@@ -230,7 +236,8 @@ TEST(Geometry, EnclosuresContainDenseSamples) {
         const uint32_t idx = output(r, k);
         EXPECT_TRUE(iout[idx].contains(out[idx])) << "box " << box << " output " << k;
         EXPECT_TRUE(aout[idx].contains(out[idx])) << "box " << box << " output " << k;
-        EXPECT_TRUE(tight[static_cast<std::size_t>(k)].contains(out[idx])) << "box " << box << " output " << k;
+        EXPECT_TRUE(tight[static_cast<std::size_t>(k)].contains(out[idx]))
+            << "box " << box << " output " << k;
       }
     }
     if (box < 20) small_widths.push_back(tight[2].hi - tight[2].lo);
@@ -281,22 +288,49 @@ TEST(Geometry, GradientsMatchFiniteDifferences) {
   EXPECT_GT(compared, 2000);
 }
 
+// A plain number among a point's coordinates is mm, as in norm(p - c) and p - c: one rule for
+// every place lengths meet numbers, so a point may move with the joints or with time.
+TEST(Geometry, PlainNumbersInPointsAreMillimetresAsInNorm) {
+  const std::string h = "robot puma = \"robots/puma560.yaml\"\njoints 1..5\n";
+  const CompileResult r = compile(h +
+                                  "task {\n"
+                                  "  segment_distance(position(q), position(q), "
+                                  "[1000 * cos(q[2]), 800, 0]) <= 0\n"
+                                  "  norm(position(q) - [1000 * cos(q[2]), 800, 0]) <= 0\n"
+                                  "}\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  const runtime::Formula& task = r.spec.task;
+  ASSERT_EQ(task.nodes.size(), 3u);
+  const uint32_t seg = task.nodes[task.nodes[task.root].children[0]].output;
+  const uint32_t nrm = task.nodes[task.nodes[task.root].children[1]].output;
+  runtime::ValueEvaluator ev(r.spec.tape);
+  std::vector<double> out(r.spec.tape.outputs.size());
+  for (const std::vector<double>& q :
+       {std::vector<double>{0, -90, 0, 0, 0}, std::vector<double>{20, -45, 30, 10, -5}}) {
+    ev.eval(testing::radians(q), out);
+    const double a = out[seg], b = out[nrm];
+    EXPECT_GT(a, 100);
+    EXPECT_NEAR(a, b, 1e-9 * b);
+  }
+  const CompileResult moving = compile(
+      h + "task { segment_distance(position(q), [0, 0, 0], [-1800 + 3600 * t, 800, 0]) >= 100 }\n");
+  EXPECT_TRUE(moving.ok()) << joined(moving);
+}
+
 TEST(Geometry, ShapeAndUnitErrors) {
   const std::string h = "robot puma = \"robots/puma560.yaml\"\njoints 1..5\n";
-  EXPECT_EQ(firstError(compile(h + "task { segment_distance([0, 0], position(q), [0, 0, 0]) >= 1 }\n")),
-            "segment_distance expects points, vectors of 3 lengths (mm), got a vector of 2");
+  EXPECT_EQ(
+      firstError(compile(h + "task { segment_distance([0, 0], position(q), [0, 0, 0]) >= 1 }\n")),
+      "segment_distance expects points, vectors of 3 lengths (mm), got a vector of 2");
   EXPECT_EQ(firstError(compile(h + "task { segments_distance(frame(q, 2), position(q), [0, 0, 0], "
                                    "[0, 0, 1]) >= 1 }\n")),
             "segments_distance expects points, vectors of 3 lengths (mm), got a 4x4 matrix; a "
             "frame's origin is [x_of(F), y_of(F), z_of(F)]");
   EXPECT_EQ(firstError(compile(h + "task { segment_distance([q[1], q[2], q[3]], position(q), "
                                    "[0, 0, 0]) >= 1 }\n")),
-            "segment_distance expects points in mm (lengths, or numbers without unit), but "
-            "element 1 is an angle");
-  EXPECT_EQ(firstError(compile(h + "task { segment_distance(position(q), [0, 0, 0], [sin(q[1]), "
-                                   "0, 0]) >= 1 }\n")),
-            "segment_distance expects points in mm (lengths, or numbers without unit), but "
-            "element 1 is a plain number");
+            "segment_distance expects points in mm, but element 1 is an angle; a point is 3 "
+            "lengths, such as the origin [x_of(F), y_of(F), z_of(F)] of a frame F, or numbers in "
+            "mm, such as [-1800 + 3600 * t, 800, 0] for one moving in time");
   EXPECT_NE(firstError(compile(h + "task { segment_distance(position(q), [0, 0, 0], [1, 0, 0]) "
                                    ">= 10deg }\n")),
             "");  // a length compared with an angle
