@@ -40,6 +40,9 @@ struct Formula {
   /// kNone: h does not depend on t; kProgress: h(q, t) = slope*t + h(q, 0) with a constant
   /// slope > 0 (holds on a slice iff it holds at the slice's end); kVarying: any other use.
   enum class TimeUse : uint8_t { kNone, kProgress, kVarying };
+  /// What a literal's h (its margin) measures: kAngle, radians (reports print degrees);
+  /// kLength, mm; kNumber, anything else (a plain number, or a length next to one).
+  enum class Unit : uint8_t { kNumber, kAngle, kLength };
   struct Node {
     Kind kind = Kind::kTrue;
     TimeUse time = TimeUse::kNone;   ///< kLiteral only
@@ -48,6 +51,7 @@ struct Formula {
     std::vector<uint32_t> children;  ///< kAnd / kOr: node indices
     std::string where;               ///< "file:line:col" of the constraint, for messages
     std::string text;                ///< the constraint as written ("prox >= t"), for reports
+    Unit unit = Unit::kNumber;       ///< kLiteral: the unit of h
   };
   std::vector<Node> nodes;
   uint32_t root = 0;

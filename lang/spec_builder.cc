@@ -219,6 +219,9 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
       case CondTree::Kind::kLiteral: {
         out.kind = runtime::Formula::Kind::kLiteral;
         out.output = addOutput(n.h, prefix + "[" + std::to_string(++literal_count) + "]");
+        out.unit = n.dim == Dim::kAngle    ? runtime::Formula::Unit::kAngle
+                   : n.dim == Dim::kLength ? runtime::Formula::Unit::kLength
+                                           : runtime::Formula::Unit::kNumber;
         const uint32_t t_var = env_.joints.timeVar();
         if (dag_.dependsOn(n.h, t_var)) {
           const auto lin = linearInTime(dag_, n.h, t_var);

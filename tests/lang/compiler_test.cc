@@ -8,6 +8,7 @@
 
 #include <array>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -154,20 +155,20 @@ TEST(Compiler, JointSubsetFixesOthersAtZero) {
 }
 
 TEST(Compiler, UsingAFixedJointIsAnError) {
-  const CompileResult r = compile(
-      "robot puma = \"robots/puma560.yaml\"\njoints 1..5\ntask { q[6] <= 10 }\n");
+  const CompileResult r =
+      compile("robot puma = \"robots/puma560.yaml\"\njoints 1..5\ntask { q[6] <= 10 }\n");
   EXPECT_EQ(firstError(r),
             "joint 6 is not a task joint (it is fixed at 0); list it in 'joints' to use it");
 }
 
 TEST(Compiler, JointsByName) {
-  const CompileResult r = compile(
-      "robot puma = \"robots/puma560.yaml\"\njoints waist, elbow\ntask { q[1] <= 10 }\n");
+  const CompileResult r =
+      compile("robot puma = \"robots/puma560.yaml\"\njoints waist, elbow\ntask { q[1] <= 10 }\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   ASSERT_EQ(r.spec.joints.size(), 2u);
   EXPECT_EQ(r.spec.joints[1].robot_index, 2);
-  const CompileResult bad = compile(
-      "robot puma = \"robots/puma560.yaml\"\njoints wiast\ntask { q[1] <= 10 }\n");
+  const CompileResult bad =
+      compile("robot puma = \"robots/puma560.yaml\"\njoints wiast\ntask { q[1] <= 10 }\n");
   EXPECT_EQ(firstError(bad), "the robot has no joint 'wiast'; did you mean 'waist'?");
 }
 
@@ -187,8 +188,7 @@ TEST(Compiler, FormulaTreeKeepsNesting) {
   // phi = max(q1 - 10, min(-q2, q3 + 5), q4 - 90) in radians.
   const std::vector<double> q = {5, -3, 2, 20, 0};
   const double d = kPi / 180;
-  EXPECT_NEAR(evalOutput(r, "phi", q), std::max({-5 * d, std::min(3 * d, 7 * d), -70 * d}),
-              1e-12);
+  EXPECT_NEAR(evalOutput(r, "phi", q), std::max({-5 * d, std::min(3 * d, 7 * d), -70 * d}), 1e-12);
 }
 
 TEST(Compiler, NotIsPushedToLiterals) {
@@ -254,7 +254,8 @@ TEST(Compiler, StaticFaultAndFamilies) {
 }
 
 TEST(Compiler, CustomPerfTape) {
-  const CompileResult r = compile(kPumaHeader + "task { q[1] <= 100 }\nperf { Lw + 2 * util_hi }\n");
+  const CompileResult r =
+      compile(kPumaHeader + "task { q[1] <= 100 }\nperf { Lw + 2 * util_hi }\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_FALSE(r.spec.perf.is_default);
   const runtime::Tape& t = r.spec.perf.tape;
@@ -308,8 +309,8 @@ TEST(Compiler, NdPerJoint) {
   EXPECT_EQ(r.spec.grid.ndText(), "n_d = [20, 20, 20, 12, 12]");
   EXPECT_EQ(r.spec.grid.cellsPerTurn(5), (std::vector<int>{20, 20, 20, 12, 12}));
   // A vector param, set from the command line.
-  const std::string with_param = kPumaHeader + "param n_d = [20, 20, 20, 12, 12]\n" + task +
-                                 "grid { n_d = n_d }\n";
+  const std::string with_param =
+      kPumaHeader + "param n_d = [20, 20, 20, 12, 12]\n" + task + "grid { n_d = n_d }\n";
   r = compile(with_param, {"n_d=[10, 10, 8, 6, 6]"});
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_EQ(r.spec.grid.n_d_joints, (std::vector<int>{10, 10, 8, 6, 6}));
@@ -349,6 +350,37 @@ TEST(Compiler, OriginsNameTheSource) {
   const runtime::Origin& o = t.origins[t.origin[st.bad_instr]];
   EXPECT_EQ(o.what, "sqrt(q[1] / 1deg)");
   EXPECT_NE(o.where.find("test_spec.lc:3:8"), std::string::npos) << o.where;
+}
+
+// Each literal says what its margin h measures, so reports can print an angle's in degrees.
+TEST(Compiler, LiteralsCarryTheUnitOfTheirMargin) {
+  const CompileResult r = compile(kPumaHeader +
+                                  "param goal = [55, -430, 1472]\n"
+                                  "task {\n"
+                                  "  q[1] <= 30deg\n"
+                                  "  q[2] >= -90\n"
+                                  "  norm(position(q) - goal) <= 500\n"
+                                  "  (1826 - norm(position(q) - goal)) / 1826 >= t\n"
+                                  "}\n"
+                                  "fault near { q[3] <= 10deg }\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  using Unit = runtime::Formula::Unit;
+  std::map<std::string, Unit> units;
+  for (const runtime::Formula::Node& n : r.spec.task.nodes) {
+    if (n.kind == runtime::Formula::Kind::kLiteral) units[n.text] = n.unit;
+  }
+  EXPECT_EQ(units["q[1] <= 30deg"], Unit::kAngle);
+  EXPECT_EQ(units["q[2] >= -90"], Unit::kAngle);
+  EXPECT_EQ(units["norm(position(q) - goal) <= 500"], Unit::kLength);
+  ASSERT_EQ(r.spec.faults.size(), 1u);
+  const runtime::Formula& fault = r.spec.faults[0].constraint;
+  std::size_t literals = 0;
+  for (const runtime::Formula::Node& n : fault.nodes) {
+    if (n.kind != runtime::Formula::Kind::kLiteral) continue;
+    EXPECT_EQ(n.unit, Unit::kAngle) << n.text;
+    ++literals;
+  }
+  EXPECT_EQ(literals, 1u);
 }
 
 }  // namespace
