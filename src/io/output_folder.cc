@@ -8,15 +8,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
+#include <climits>
 #include <cstdio>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
-#include "runtime/recovery/recovery_store.h"
 #include "src/io/atomic_file.h"
 
 namespace lc::cli {
@@ -25,18 +25,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kFormat = "lcrun output set";
 constexpr int kManifestVersion = 1;
-constexpr uint64_t kMaxManifestBytes = 16u << 20;
 
 std::string inQuotes(const std::string& s) { return "'" + s + "'"; }
 std::string errnoText() { return std::strerror(errno); }
-
-std::string hex64(uint64_t v) {
-  char b[24];
-  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
 
 /// 16 random hex digits (getrandom; the clock and pid if that fails).
 std::string randomId() {
@@ -86,29 +78,6 @@ void syncPath(const std::string& path) {
   ::close(fd);
 }
 
-/// A manifest lcrun wrote, or nothing (absent, not a regular file, not lcrun's JSON).
-struct Manifest {
-  bool valid = false;
-  nlohmann::json json;
-  bool owns(const std::string& name) const {
-    return valid && (name == kManifestName || json["files"].contains(name));
-  }
-};
-
-Manifest readManifest(const std::string& dir) {
-  Manifest m;
-  std::string text, error;
-  if (!readRegularFile(dir + "/" + kManifestName, kMaxManifestBytes, &text, &error)) return m;
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("format", "") != kFormat ||
-      !j.contains("files") || !j["files"].is_object()) {
-    return m;
-  }
-  m.valid = true;
-  m.json = std::move(j);
-  return m;
-}
-
 /// Removes a set that an exchange moved out of `dir` (or a killed run left): the files its own
 /// manifest lists, the copies of the user's files that are also in `dir`; moves anything else
 /// (a file the user put into `dir` while lcrun ran) back into `dir` when the name is free.
@@ -118,10 +87,11 @@ std::string removeOldSet(const std::string& old_set, const std::string& dir) {
   std::vector<std::string> kept;
   for (const std::string& name : entries(old_set)) {
     const std::string path = old_set + "/" + name;
-    struct stat st {}, in_dir {};
+    struct stat st {
+    }, in_dir{};
     if (!lstatPath(path, &st)) continue;
     const bool is_file = S_ISREG(st.st_mode) || S_ISLNK(st.st_mode);
-    if (is_file && m.owns(name)) {
+    if (is_file && m.ownsAsWritten(old_set, name)) {
       ::unlink(path.c_str());
       continue;
     }
@@ -147,6 +117,19 @@ std::string removeOldSet(const std::string& old_set, const std::string& dir) {
          inQuotes(dir) + " (" + list + "); look at them, then remove the folder";
 }
 
+/// The stem of the lock, staging and old-set names next to a folder named `base`: the name
+/// itself, or, when ".<name>.lcrun-old-<16 hex>" would pass NAME_MAX, its first 200 bytes and
+/// a digest of the whole name.
+std::string stemFor(const std::string& base) {
+  constexpr std::size_t kLongestAddition = 1 + sizeof(".lcrun-old-") - 1 + 16;
+  if (base.size() + kLongestAddition <= NAME_MAX) return base;
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a 64
+  for (const char c : base) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return base.substr(0, 200) + "~" + b;
+}
+
 /// The staging and old-set folders of `base` in `parent` that earlier runs left (killed).
 std::vector<std::string> leftovers(const std::string& parent, const std::string& base) {
   const std::string prefix = "." + base + ".lcrun-";
@@ -165,17 +148,20 @@ std::vector<std::string> leftovers(const std::string& parent, const std::string&
 /// Takes the lock file; false with *error when another process holds it.
 bool takeLock(const std::string& path, const std::string& dir, int* fd_out, std::string* error) {
   for (int attempt = 0; attempt < 16; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0600);
+    const int fd =
+        ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0600);
     if (fd < 0) {
-      *error = errno == ELOOP ? inQuotes(path) + " is a symbolic link; lcrun does not follow links " +
-                                    "next to its output folder: remove it"
-                              : "cannot create the lock file " + inQuotes(path) + " of --out " +
-                                    inQuotes(dir) + ": " + errnoText() +
-                                    " (lcrun writes next to its output folder: the folder that "
-                                    "holds it must be writable)";
+      *error = errno == ELOOP
+                   ? inQuotes(path) + " is a symbolic link; lcrun does not follow links " +
+                         "next to its output folder: remove it"
+                   : "cannot create the lock file " + inQuotes(path) + " of --out " +
+                         inQuotes(dir) + ": " + errnoText() +
+                         " (lcrun writes next to its output folder: the folder that "
+                         "holds it must be writable)";
       return false;
     }
-    struct stat st {}, now {};
+    struct stat st {
+    }, now{};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
       ::close(fd);
       *error = inQuotes(path) + " is not a regular file: remove it";
@@ -283,22 +269,33 @@ std::string OutputFolder::stagedPath(const std::string& name) const {
 
 namespace {
 
-/// The user's entries in `dir` (those no manifest of lcrun's lists); *error when one is in the
-/// way: a name this run writes, a sub-folder or a special file.
+/// Why the file at `name` is not lcrun's, for a message.
+std::string notOursBecause(const Manifest& m, const std::string& dir, const std::string& name) {
+  if (m.editedSince(dir, name)) {
+    const nlohmann::json& want = m.json["files"][name];
+    return "it changed since lcrun wrote it: the folder's manifest lists " +
+           std::to_string(want["bytes"].get<uint64_t>()) + " bytes, FNV-1a " +
+           want["fnv1a64"].get<std::string>();
+  }
+  return m.valid ? "the folder's manifest does not list it"
+                 : "the folder has no manifest.json of lcrun's";
+}
+
+/// The user's entries in `dir`: those no manifest of lcrun's lists, and those it lists that were
+/// edited since (kept, never deleted); *error when one is in the way: a name this run writes, a
+/// sub-folder or a special file.
 bool userEntries(const std::string& dir, const Manifest& m, const std::vector<std::string>& ours,
                  std::vector<std::string>* out, std::string* error) {
   out->clear();
   for (const std::string& name : entries(dir)) {
-    if (m.owns(name)) continue;
+    if (m.ownsAsWritten(dir, name)) continue;
     const std::string path = dir + "/" + name;
     struct stat st {};
     if (!lstatPath(path, &st)) continue;
     const bool collides =
         name == kManifestName || std::find(ours.begin(), ours.end(), name) != ours.end();
     if (collides) {
-      *error = inQuotes(path) + " was not written by lcrun (" +
-               (m.valid ? "the folder's manifest does not list it"
-                        : "the folder has no manifest.json of lcrun's") +
+      *error = inQuotes(path) + " was not written by lcrun (" + notOursBecause(m, dir, name) +
                ") and this run writes a file of that name; lcrun replaces only its own files: "
                "move it away or choose another --out";
       return false;
@@ -317,18 +314,25 @@ bool userEntries(const std::string& dir, const Manifest& m, const std::vector<st
 }  // namespace
 
 bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& may_write,
-                        std::string* error) {
+                        std::string* error, const std::string& from_spec) {
+  const std::string named = from_spec.empty() ? "--out " + inQuotes(dir)
+                                              : from_spec + ": output directory " + inQuotes(dir);
   fs::path p = fs::path(dir).lexically_normal();
   if (!p.empty() && p.filename().empty()) p = p.parent_path();  // "out/x/" -> "out/x"
   const std::string base = p.filename().string();
   if (dir.empty() || base.empty() || base == "." || base == "..") {
-    *error = "--out " + inQuotes(dir) +
+    *error = named +
              " names no folder of its own; lcrun replaces its output folder as one unit: give "
-             "one, e.g. out/" + (base.empty() ? std::string("run") : base);
+             "one, e.g. out/run";
+    return false;
+  }
+  if (base.size() > NAME_MAX) {
+    *error = named + ": the folder's name has " + std::to_string(base.size()) +
+             " bytes, more than the " + std::to_string(NAME_MAX) + " a file name may have";
     return false;
   }
   dir_ = dir;
-  base_ = base;
+  base_ = stemFor(base);
   parent_ = p.has_parent_path() ? p.parent_path().string() : ".";
   may_write_ = may_write;
   for (fs::path a = parent_; !a.empty() && a != a.root_path(); a = a.parent_path()) {
@@ -338,13 +342,14 @@ bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& 
   }
   if (!makeDirectories(parent_, error)) return false;
   std::error_code ec;
-  const fs::path target = fs::canonical(parent_, ec) / base_;
+  const fs::path target = fs::canonical(parent_, ec) / base;
   const fs::path cwd = fs::current_path(ec);
   if (!ec) {
     const auto mismatch = std::mismatch(target.begin(), target.end(), cwd.begin(), cwd.end());
     if (mismatch.first == target.end()) {
-      *error = "--out " + inQuotes(dir) + " is the working folder or holds it; lcrun replaces its " +
-               "output folder as one unit: give a folder of its own (the default is out/<spec name>)";
+      *error =
+          named + " is the working folder or holds it; lcrun replaces its " +
+          "output folder as one unit: give a folder of its own (the default is out/<spec name>)";
       return false;
     }
   }
@@ -352,15 +357,14 @@ bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& 
   const bool exists = lstatPath(dir_, &st);
   if (exists && S_ISLNK(st.st_mode)) {
     std::error_code lec;
-    *error = "--out " + inQuotes(dir_) + " is a symbolic link (to " +
-             inQuotes(fs::read_symlink(dir_, lec).string()) +
+    *error = named + " is a symbolic link (to " + inQuotes(fs::read_symlink(dir_, lec).string()) +
              "); lcrun replaces its output folder as one unit and does not follow links: give "
              "the folder itself";
     return false;
   }
   if (exists && !S_ISDIR(st.st_mode)) {
-    *error = "--out " + inQuotes(dir_) + " exists and is " +
-             (S_ISREG(st.st_mode) ? "a file" : kindOf(st.st_mode)) + ", not a folder";
+    *error = named + " exists and is " + (S_ISREG(st.st_mode) ? "a file" : kindOf(st.st_mode)) +
+             ", not a folder";
     return false;
   }
   lock_path_ = parent_ + "/." + base_ + ".lcrun.lock";
@@ -379,10 +383,20 @@ bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& 
   }
   std::vector<std::string> users;
   if (exists && !userEntries(dir_, current, may_write_, &users, error)) return false;
+  std::string edited;
+  for (const std::string& name : users) {
+    if (current.editedSince(dir_, name)) edited += (edited.empty() ? "" : ", ") + inQuotes(name);
+  }
+  if (!edited.empty()) {
+    warnings_.push_back("kept " + edited + " in " + inQuotes(dir_) +
+                        ": changed since lcrun wrote them, so they are the user's now (the new "
+                        "manifest does not list them)");
+  }
   std::string tmpl = parent_ + "/." + base_ + ".lcrun-new-XXXXXX";
   if (::mkdtemp(tmpl.data()) == nullptr) {
-    *error = "cannot create a staging folder next to " + inQuotes(dir_) + " (in " + inQuotes(parent_) +
-             "): " + errnoText() + "; lcrun writes the new set there, then swaps it into place";
+    *error = "cannot create a staging folder next to " + inQuotes(dir_) + " (in " +
+             inQuotes(parent_) + "): " + errnoText() +
+             "; lcrun writes the new set there, then swaps it into place";
     return false;
   }
   staging_ = tmpl;
@@ -429,21 +443,23 @@ bool OutputFolder::commit(const nlohmann::json& facts, std::string* error,
       ok = ::link(from.c_str(), to.c_str()) == 0;
     }
     if (!ok) {
-      *error = "cannot carry the user's file " + inQuotes(from) + " over into the new set: " +
-               errnoText() + "; nothing was replaced";
+      *error = "cannot carry the user's file " + inQuotes(from) +
+               " over into the new set: " + errnoText() + "; nothing was replaced";
       return false;
     }
   }
-  nlohmann::json manifest = {{"format", kFormat},
+  nlohmann::json manifest = {{"format", kManifestFormat},
                              {"version", kManifestVersion},
                              {"run_id", run_id_},
                              {"staging", fs::path(staging_).filename().string()}};
   for (const auto& [key, value] : facts.items()) manifest[key] = value;
   nlohmann::json files = nlohmann::json::object();
-  for (const auto& [name, d] : files_) files[name] = {{"bytes", d.bytes}, {"fnv1a64", hex64(d.fnv1a64)}};
+  for (const auto& [name, d] : files_)
+    files[name] = {{"bytes", d.bytes}, {"fnv1a64", hex64(d.fnv1a64)}};
   manifest["files"] = std::move(files);
   FileDigest md;
-  if (!writeFileAtomic(stagedPath(kManifestName), manifest.dump(2) + "\n", error, &md)) return false;
+  if (!writeFileAtomic(stagedPath(kManifestName), manifest.dump(2) + "\n", error, &md))
+    return false;
   syncPath(staging_);
   pauseForTests();
   const mode_t mode = exists ? (st.st_mode & 07777) : (0777 & ~currentUmask());
@@ -494,63 +510,6 @@ std::string folderNameFor(const std::string& spec_name) {
     name += (u < 0x20 || u == 0x7f || ch == '/' || ch == '\\' || leading) ? '_' : ch;
   }
   return name.empty() ? std::string("spec") : name;
-}
-
-bool checkOutputSet(const std::string& dir_arg, const std::vector<std::string>& names,
-                    const std::vector<std::pair<std::string, FileDigest>>& known,
-                    std::string* error) {
-  std::string dir = dir_arg;
-  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
-  const std::string manifest_path = dir + "/" + kManifestName;
-  struct stat st {};
-  if (!lstatPath(manifest_path, &st)) return true;
-  const Manifest m = readManifest(dir);
-  if (!m.valid) {
-    *error = inQuotes(manifest_path) + " is not a manifest lcrun wrote; rerun lcrun into the folder";
-    return false;
-  }
-  const std::string run = m.json.value("run_id", "?");
-  for (const std::string& name : names) {
-    const std::string path = dir + "/" + name;
-    const bool listed = m.json["files"].contains(name);
-    const bool present = lstatPath(path, &st);
-    if (!listed && !present) continue;
-    const std::string mixed = "; the folder mixes files of different runs: rerun lcrun into it";
-    if (!listed) {
-      *error = inQuotes(path) + " is not part of the set " + inQuotes(manifest_path) + " lists (run " +
-               run + ")" + mixed;
-      return false;
-    }
-    if (!present) {
-      *error = inQuotes(path) + " is missing from the set " + inQuotes(manifest_path) + " lists (run " +
-               run + ")" + mixed;
-      return false;
-    }
-    const nlohmann::json& want = m.json["files"][name];
-    FileDigest got;
-    const auto k = std::find_if(known.begin(), known.end(),
-                                [&](const auto& e) { return e.first == name; });
-    if (k != known.end()) {
-      got = k->second;
-    } else {
-      std::string text;
-      if (!readRegularFile(path, want.value("bytes", uint64_t{0}), &text, error)) {
-        *error = inQuotes(path) + " is not the file " + inQuotes(manifest_path) + " lists (run " + run +
-                 ", " + std::to_string(want.value("bytes", uint64_t{0})) + " bytes)" + mixed;
-        return false;
-      }
-      got = {text.size(), runtime::fnv1a64(text)};
-    }
-    if (got.bytes != want.value("bytes", uint64_t{0}) ||
-        hex64(got.fnv1a64) != want.value("fnv1a64", "")) {
-      *error = inQuotes(path) + " is not the file " + inQuotes(manifest_path) + " lists (run " + run +
-               ": " + std::to_string(want.value("bytes", uint64_t{0})) + " bytes, FNV-1a " +
-               want.value("fnv1a64", "?") + "; found " + std::to_string(got.bytes) + " bytes, " +
-               hex64(got.fnv1a64) + ")" + mixed;
-      return false;
-    }
-  }
-  return true;
 }
 
 }  // namespace lc::cli

@@ -10,17 +10,16 @@
 // are created with O_CREAT|O_EXCL|O_NOFOLLOW inside the private staging folder.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "src/io/atomic_file.h"
+#include "src/io/output_manifest.h"
 
 namespace lc::cli {
 
-inline constexpr const char* kManifestName = "manifest.json";
 // The names of the files a run writes (docs/outputs.md), for the writers and the readers.
 inline constexpr const char* kResultsFile = "results.json";
 inline constexpr const char* kRecoveryFile = "recovery.lcrec";
@@ -42,9 +41,10 @@ class OutputFolder {
   /// a folder holding a file lcrun did not write (no manifest lists it) under a name in
   /// `may_write` or holding a sub-folder or special file lcrun did not write. Removes what
   /// earlier killed runs left next to it, then makes the staging folder. Creates dir's parents.
-  /// False with *error ("--out 'x' is a symbolic link ...").
-  bool open(const std::string& dir, const std::vector<std::string>& may_write,
-            std::string* error);
+  /// False with *error ("--out 'x' is a symbolic link ..."; with `from_spec`, the location of
+  /// the spec's output block: "s.lc:9:3: output directory 'x' is ...").
+  bool open(const std::string& dir, const std::vector<std::string>& may_write, std::string* error,
+            const std::string& from_spec = "");
 
   const std::string& dir() const { return dir_; }
   /// A fresh random id, stamped into results.json ("run": {"id"}) and manifest.json.
@@ -60,13 +60,13 @@ class OutputFolder {
   /// Carries the user's files over, writes manifest.json (`facts` added to it), swaps the
   /// staging folder into place and removes the previous set. False with *error when nothing was
   /// replaced. *warnings: what was kept that the user should know about.
-  bool commit(const nlohmann::json& facts, std::string* error,
-              std::vector<std::string>* warnings);
+  bool commit(const nlohmann::json& facts, std::string* error, std::vector<std::string>* warnings);
 
  private:
   void release();
 
-  std::string dir_, parent_, base_, staging_, lock_path_, run_id_;
+  std::string dir_, parent_, staging_, lock_path_, run_id_;
+  std::string base_;  ///< the stem of the names lcrun keeps next to dir_ (stemFor)
   std::vector<std::pair<std::string, FileDigest>> files_;
   std::vector<std::string> may_write_, warnings_;
   std::vector<std::string> created_parents_;  ///< made by open(), deepest last
@@ -78,15 +78,6 @@ class OutputFolder {
 /// name starts with replaced by '_' ("..": "__", ".hidden": "_hidden"), so out/<name> is
 /// always a folder of its own inside out/.
 std::string folderNameFor(const std::string& spec_name);
-
-/// The set `dir` holds, checked against its manifest (query): false with *error when
-/// manifest.json exists and a file in `names` is missing from it, or present with another size
-/// or digest than it lists ("the folder mixes two runs"). `known` gives digests the caller has
-/// already computed (recovery.lcrec while loading it), so no file is read twice. A folder
-/// without manifest.json passes (a file copied by hand, an older lcrun).
-bool checkOutputSet(const std::string& dir, const std::vector<std::string>& names,
-                    const std::vector<std::pair<std::string, FileDigest>>& known,
-                    std::string* error);
 
 /// Reads a regular file whole, once, after refusing anything else (a FIFO, a device, a folder)
 /// without blocking and anything larger than max_bytes. False with *error ("'x' is not a

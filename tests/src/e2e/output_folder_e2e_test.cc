@@ -35,8 +35,9 @@ struct SpecDir {
 
 std::vector<std::string> runArgs(const std::string& spec, const fs::path& out, int n_d,
                                  std::vector<std::string> more = {}) {
-  std::vector<std::string> a = {spec, "--quiet", "--threads", "1", "--set",
-                                "n_d=" + std::to_string(n_d), "--out", out.string()};
+  std::vector<std::string> a = {spec,    "--quiet",   "--threads",
+                                "1",     "--set",     "n_d=" + std::to_string(n_d),
+                                "--out", out.string()};
   a.insert(a.end(), more.begin(), more.end());
   return a;
 }
@@ -81,8 +82,8 @@ TEST(OutputFolder, LinksPlantedAtEveryNameAreNeverWrittenThrough) {
   // The names the writers once used: <file>.tmp.<pid>, planted as soon as the pid is known
   // (the run pauses in its write phase, so the links are there before it writes).
   ScopedEnv pause("LCRUN_TEST_WRITE_PAUSE_MS", "50");
-  const pid_t pid = startLcrun(runArgs(s.spec(), out, 10, {"--export-cells"}), s.path("o.txt"),
-                               s.path("e.txt"));
+  const pid_t pid =
+      startLcrun(runArgs(s.spec(), out, 10, {"--export-cells"}), s.path("o.txt"), s.path("e.txt"));
   for (const std::string& n : names) {
     fs::create_symlink(victim, out / (n + ".tmp." + std::to_string(pid)));
   }
@@ -133,8 +134,11 @@ TEST(OutputFolder, KilledWhileWritingLeavesTheOldOrTheNewCompleteSet) {
   ASSERT_NE(old_set, new_set);
   ScopedEnv pause("LCRUN_TEST_WRITE_PAUSE_MS", "30");
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(runLcrun(runArgs(s.spec(), s.path("timed"), 10, {"--export-cells"}), s.path("")).exit_code, 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(
+      runLcrun(runArgs(s.spec(), s.path("timed"), 10, {"--export-cells"}), s.path("")).exit_code,
+      0);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937 rng(std::random_device{}());
   // From the compile to just past the end: most kills land in the (paused) write phase.
   std::uniform_real_distribution<double> when(0.3 * seconds, 1.05 * seconds);
@@ -191,8 +195,8 @@ TEST(OutputFolder, QueryRefusesAFolderThatMixesTwoRuns) {
   const fs::path a = s.path("a"), b = s.path("b");
   ASSERT_EQ(runLcrun(runArgs(s.spec(), a, 8), s.path("")).exit_code, 0);
   ASSERT_EQ(runLcrun(runArgs(s.spec(), b, 10), s.path("")).exit_code, 0);
-  const std::vector<std::string> query = {"query", a.string(), "--at", "10,20", "--fault",
-                                          "frozen(1)"};
+  const std::vector<std::string> query = {"query", a.string(), "--at",
+                                          "10,20", "--fault",  "frozen(1)"};
   ASSERT_EQ(runLcrun(query, s.path("")).exit_code, 0);
   for (const char* name : {"recovery.lcrec", "results.json"}) {
     SCOPED_TRACE(name);
@@ -251,7 +255,8 @@ TEST(OutputFolder, OddSpecNamesGetAFolderOfTheirOwn) {
 }
 
 TEST(OutputFolder, SpecOutputBlockIsUsedAndTheCommandLineWins) {
-  SpecDir s(std::string(kBaseSpec) + "output { directory = \"custom/place\" export_cells = true }\n");
+  SpecDir s(std::string(kBaseSpec) +
+            "output { directory = \"custom/place\" export_cells = true }\n");
   ProcessResult r = runLcrunIn(s.dir.path(), {"s.lc", "--quiet", "--set", "n_d=8"}, s.path(""));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(s.path("custom/place/results.json")));
@@ -290,7 +295,9 @@ TEST(OutputFolder, FifosAreRefusedNotWaitedOn) {
   ASSERT_EQ(::mkfifo(s.path("spec.lc").c_str(), 0644), 0);
   ProcessResult r = runWithin({"check", s.spec()}, s.path(""), 20);
   EXPECT_EQ(r.exit_code, 1) << "blocked on the robot FIFO";
-  EXPECT_NE(r.err.find("s.lc:1:13: error: robot model 'arm.fifo' is not a regular file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("s.lc:1:13: error: robot model 'arm.fifo' is not a regular file"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << r.err;
   r = runWithin({"check", s.path("spec.lc").string()}, s.path(""), 20);
   EXPECT_EQ(r.exit_code, 1) << "blocked on the spec FIFO";
@@ -310,6 +317,66 @@ TEST(OutputFolder, FifosAreRefusedNotWaitedOn) {
                        "' is not a regular file (it is a FIFO)"),
             std::string::npos)
       << r.err;
+}
+
+TEST(OutputFolder, KeepsListedFilesTheUserEdited) {
+  SpecDir s;
+  const fs::path out = s.path("out");
+  ASSERT_EQ(runLcrun(runArgs(s.spec(), out, 8, {"--export-cells"}), s.path("")).exit_code, 0);
+  // Edited since lcrun wrote it, and the next run writes no cells.csv: kept, with a warning.
+  writeFile(out / "cells.csv", "my edited cells\n");
+  ProcessResult r = runLcrun(runArgs(s.spec(), out, 8), s.path(""));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(out / "cells.csv"), "my edited cells\n");
+  EXPECT_NE(r.err.find("kept 'cells.csv' in '" + out.string() + "': changed since lcrun wrote"),
+            std::string::npos)
+      << r.err;
+  // Edited under a name the next run writes: refused, the edit kept.
+  writeFile(out / "results.json", "{\"my\": \"notes\"}\n");
+  r = runLcrun(runArgs(s.spec(), out, 8), s.path(""));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("'" + (out / "results.json").string() +
+                       "' was not written by lcrun (it changed since lcrun wrote it"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(readFile(out / "results.json"), "{\"my\": \"notes\"}\n");
+  EXPECT_EQ(readFile(out / "cells.csv"), "my edited cells\n");
+}
+
+TEST(OutputFolder, NamesUpToNameMaxWork) {
+  SpecDir s;
+  for (const std::size_t length : {std::size_t{242}, std::size_t{255}}) {
+    const fs::path out = s.path(std::string(length, 'o'));
+    for (int run = 0; run < 2; ++run) {  // a new folder, then the swap with the old set
+      const ProcessResult r = runLcrun(runArgs(s.spec(), out, 8), s.path(""));
+      ASSERT_EQ(r.exit_code, 0) << length << ": " << r.err;
+      EXPECT_TRUE(fs::exists(out / "results.json"));
+    }
+    EXPECT_EQ(std::distance(fs::directory_iterator(s.path("")), fs::directory_iterator()),
+              static_cast<long>(3 + (length == 255 ? 1 : 0)) + 0)
+        << "only the spec, the arm, the output folders and the captured streams are left";
+  }
+}
+
+TEST(OutputFolder, AManifestLcrunDidNotWriteIsALocatedError) {
+  SpecDir s;
+  const fs::path out = s.path("out");
+  ASSERT_EQ(runLcrun({"recover", s.spec(), "--quiet", "--set", "n_d=8", "--out", out.string()},
+                     s.path(""))
+                .exit_code,
+            0);
+  nlohmann::json m = nlohmann::json::parse(readFile(out / "manifest.json"));
+  m["files"]["results.json"] = "forged";
+  writeFile(out / "manifest.json", m.dump(2));
+  const ProcessResult r =
+      runLcrun({"query", out.string(), "--at", "10,20", "--fault", "frozen(1)"}, s.path(""));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("'" + (out / "manifest.json").string() +
+                       "' is not a manifest lcrun wrote (its entry \"results.json\" of "
+                       "\"files\" is a string"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
 }
 
 }  // namespace
