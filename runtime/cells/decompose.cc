@@ -84,6 +84,18 @@ ChunkBytes encodeChunk(const CellTable& table, const ChunkStats& s, uint64_t beg
   return std::move(w.bytes());
 }
 
+/// Whether a chunk's verdict tally is its cells' statuses: a record whose checksum holds may
+/// still be forged, and its counts must not reach the results. Pass 1 tallies the statuses; the
+/// utility pass turned util_undecided of the inside cells unknown.
+bool tallyMatches(const CellStatus* status, std::size_t n, const ChunkStats& s, bool with_util) {
+  VerdictTally seen;
+  for (std::size_t i = 0; i < n; ++i) seen.count(status[i]);
+  const uint64_t moved = with_util ? s.util_undecided : 0;
+  return moved <= s.verdicts.inside && moved <= seen.unknown &&
+         seen.inside == s.verdicts.inside - moved && seen.outside == s.verdicts.outside &&
+         seen.unknown - moved == s.verdicts.unknown;
+}
+
 bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool with_util,
                  CellTable* table, ChunkStats* s) {
   ByteReader r(bytes, 0);
@@ -99,7 +111,8 @@ bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool wit
     table->util_lo[begin + i] = inside ? r.get<double>() : kNaN;
     table->util_hi[begin + i] = inside ? r.get<double>() : kNaN;
   }
-  return s->get(&r) && r.pos() == bytes.size();
+  return s->get(&r) && r.pos() == bytes.size() &&
+         tallyMatches(table->status.data() + begin, n, *s, with_util);
 }
 
 /// The chunks of a pass over every cell of `table`. to_every_rank: the next pass reads its

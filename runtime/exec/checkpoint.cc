@@ -1,6 +1,7 @@
 #include "runtime/exec/checkpoint.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -145,6 +146,25 @@ bool decodeLogHeader(std::string_view bytes, PassShape* shape, std::size_t* end)
   return r.ok() && sum == fnv1a64(bytes.substr(0, body));
 }
 
+/// Takes DIR/checkpoint.lock (flock, held while the checkpoint is open; the kernel lets go when
+/// the process dies): a second run appending to the same logs would interleave their records.
+StageResult lockFolder(const std::string& dir, int* fd_out) {
+  const std::string path = dir + "/checkpoint.lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0600);
+  if (fd < 0) return fail(sysError("cannot create the checkpoint's lock file", path));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const bool busy = errno == EWOULDBLOCK;
+    StageResult r = fail(busy ? "checkpoint '" + dir + "' is in use: another lcrun is writing it " +
+                                    "(it holds '" + path + "'); wait for it to finish, or give " +
+                                    "another --checkpoint"
+                              : sysError("cannot lock", path));
+    ::close(fd);
+    return r;
+  }
+  *fd_out = fd;
+  return {};
+}
+
 }  // namespace
 
 StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& id, bool resume,
@@ -153,6 +173,7 @@ StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& i
   const std::string id_path = dir + "/checkpoint.id";
   std::string bytes, error;
   bool missing = false;
+  int lock_fd = -1;
   const bool have = readAll(id_path, &bytes, &missing, &error);
   if (!have && !missing) return fail(what + ": " + error);
   if (!resume) {
@@ -167,7 +188,11 @@ StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& i
     if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
       return fail(what + " is not a folder");
     }
-    if (!writeFileAtomically(id_path, encodeIdentity(id), &error)) return fail(what + ": " + error);
+    if (StageResult r = lockFolder(dir, &lock_fd); !r.ok()) return r;
+    if (!writeFileAtomically(id_path, encodeIdentity(id), &error)) {
+      ::close(lock_fd);
+      return fail(what + ": " + error);
+    }
   } else {
     if (!have) {
       return fail("--resume: " + what + " holds no checkpoint (no checkpoint.id): run without " +
@@ -186,12 +211,16 @@ StageResult Checkpoint::open(const std::string& dir, const CheckpointIdentity& i
     if (old.version != id.version) return refuse("lcrun version", old.version, id.version);
     if (old.spec != id.spec) return refuse("spec", old.spec, id.spec);
     if (old.params != id.params) return refuse("set of params", old.params, id.params);
+    if (StageResult r = lockFolder(dir, &lock_fd); !r.ok()) return r;
   }
-  out->reset(new Checkpoint(dir));
+  out->reset(new Checkpoint(dir, lock_fd));
   return {};
 }
 
-Checkpoint::~Checkpoint() { endPass(); }
+Checkpoint::~Checkpoint() {
+  endPass();
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
 
 StageResult Checkpoint::beginPass(const PassShape& shape, EncodedChunks* finished) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -268,6 +297,7 @@ bool Checkpoint::append(uint64_t chunk, const ChunkBytes& bytes, std::string* er
     *error = "cannot append to the checkpoint log in '" + dir_ + "': " + std::strerror(errno);
     return false;
   }
+  ++appended_chunks_;
   const int64_t now = nowMs();
   if (now - last_sync_ms_ >= 1000) {
     ::fdatasync(fd_);

@@ -7,6 +7,7 @@
 //                         atomically (write, then rename)
 //   DIR/pass-<k>.log      pass k (0, 1, ... in the order the pipeline runs them): its shape,
 //                         then one record per finished chunk, appended as the chunk finishes
+//   DIR/checkpoint.lock   flock'ed by the run that has the checkpoint open: a second is refused
 //
 // A record is (chunk index, length, bytes, FNV-1a 64 of the three): a record cut short by a
 // kill fails its checksum and is dropped (with everything after it) when the log is read back,
@@ -35,7 +36,8 @@ class Checkpoint {
  public:
   /// resume = false: starts a checkpoint in `dir` (created if missing; refused if it already
   /// holds one: continue it with --resume or remove it). resume = true: reopens the one in
-  /// `dir`, refused if there is none or it belongs to another version, spec or params.
+  /// `dir`, refused if there is none or it belongs to another version, spec or params. Either
+  /// refused while another process holds the checkpoint open (DIR/checkpoint.lock).
   static StageResult open(const std::string& dir, const CheckpointIdentity& id, bool resume,
                           std::unique_ptr<Checkpoint>* out);
   ~Checkpoint();
@@ -54,14 +56,20 @@ class Checkpoint {
   /// Over the passes begun so far: their chunks, and those read back from the logs (a resume).
   uint64_t chunks() const { return chunks_; }
   uint64_t resumedChunks() const { return resumed_chunks_; }
+  /// The chunks the logs hold now: those read back and those appended since.
+  uint64_t keptChunks() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return resumed_chunks_ + appended_chunks_;
+  }
 
  private:
-  explicit Checkpoint(std::string dir) : dir_(std::move(dir)) {}
+  Checkpoint(std::string dir, int lock_fd) : dir_(std::move(dir)), lock_fd_(lock_fd) {}
   std::string dir_;
-  int pass_ = -1;  ///< the pass whose log is open (-1: none yet)
+  int lock_fd_ = -1;  ///< DIR/checkpoint.lock, flock'ed while the checkpoint is open
+  int pass_ = -1;     ///< the pass whose log is open (-1: none yet)
   int fd_ = -1;
   int64_t last_sync_ms_ = 0;
-  uint64_t chunks_ = 0, resumed_chunks_ = 0;
+  uint64_t chunks_ = 0, resumed_chunks_ = 0, appended_chunks_ = 0;
   std::mutex mutex_;
 };
 

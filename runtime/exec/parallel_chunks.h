@@ -98,8 +98,10 @@ StageResult runSharedChunks(PassShape shape, const RunControl& control, const ch
   if (!r.ok()) return r;
   for (const auto& [c, bytes] : to_decode) {
     if (!decode_chunk(c, bytes)) {
-      return {StageStatus::kError, shape.name + ": chunk " + std::to_string(c) +
-                                       " received (or read from the checkpoint) is malformed"};
+      return {StageStatus::kError,
+              shape.name + ": chunk " + std::to_string(c) +
+                  " read from the checkpoint (or received from another process) is damaged: its "
+                  "bytes do not decode, or its tally does not match its cells' verdicts"};
     }
   }
   progress.finish();

@@ -1,6 +1,8 @@
 #include "runtime/recovery/recovery_store.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "ir/check.h"
@@ -130,6 +132,12 @@ StageResult validateCodes(const Lattice& lat, const StoredFault& f, const std::s
   return {};
 }
 
+std::string formatStoredNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 StageResult decodeFaultBodies(ByteReader* r, const std::string& what,
                               const std::vector<uint64_t>& n_targets, RecoveryStore* out) {
   const std::size_t n = out->lattice.cellCount();
@@ -151,6 +159,16 @@ StageResult decodeFaultBodies(ByteReader* r, const std::string& what,
       f.target_L_lo[k] = r->get<double>();
     }
     if (!r->ok()) return fail(what + " is corrupted: fault data too short");
+    for (std::size_t k = 0; k < f.targets.size(); ++k) {
+      // A utility is in [0, T] and L_lo <= L (docs/semantics.md 2, 5); NaN fails every test.
+      if (!(f.target_L_lo[k] >= 0 && f.target_L_lo[k] <= f.target_L[k] &&
+            std::isfinite(f.target_L[k]))) {
+        return fail(what + " is damaged: fault '" + f.name + "' target cell " +
+                    std::to_string(f.targets[k]) + " has L " + formatStoredNumber(f.target_L[k]) +
+                    ", L_lo " + formatStoredNumber(f.target_L_lo[k]) +
+                    " (a longevity is finite, with 0 <= L_lo <= L)");
+      }
+    }
     if (StageResult v = validateCodes(out->lattice, f, what); !v.ok()) return v;
     f.violated = static_cast<uint64_t>(std::count(f.code.begin(), f.code.end(), kCodeViolated));
   }

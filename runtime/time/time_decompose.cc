@@ -283,7 +283,17 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
     *v = r.get<uint64_t>();
   }
   t->verdicts.containment_gap = r.get<double>();
-  return r.ok() && r.pos() == bytes.size();
+  if (!r.ok() || r.pos() != bytes.size()) return false;
+  // A record whose checksum holds may still be forged: its tally must be its verdicts (the
+  // cells outside the mask are kOutside, not counted).
+  VerdictTally seen;
+  for (int k = 0; k < shape.n_t; ++k) {
+    for (uint64_t c = begin; c < end; ++c) {
+      seen.count((*status)[shape.id(static_cast<CellId>(c), k)]);
+    }
+  }
+  return seen.inside == t->verdicts.inside && seen.unknown == t->verdicts.unknown &&
+         t->verdicts.outside <= seen.outside;
 }
 
 /// Classifies `formula` on the space-time cells where mask (if given) is inside; the others
@@ -335,8 +345,7 @@ StageResult stoppedOr(const StageResult& r) {
   if (r.status != StageStatus::kCancelled && r.status != StageStatus::kTimeLimit) return r;
   return {r.status, std::string("time-extended decomposition") +
                         (r.status == StageStatus::kCancelled ? " interrupted"
-                                                             : " stopped by the time limit") +
-                        "; nothing was written"};
+                                                             : " stopped by the time limit")};
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "ir/units.h"
@@ -318,6 +319,34 @@ TEST(RecoveryStore, ValidatesContentBehindAGoodChecksum) {
   fixChecksum(&bad);
   EXPECT_NE(decodeRecoveryStore(bad, "f", &store).message.find("has a cycle at cell"),
             std::string::npos);
+}
+
+TEST(RecoveryStore, RefusesLongevitiesOutOfRangeBehindAGoodChecksum) {
+  const Fixture f = makeFixture(9);
+  const std::string bytes = encodeRecoveryStore(f.spec, f.table.lattice, f.result);
+  const std::size_t n = f.table.lattice.cellCount();
+  std::size_t body = bytes.size() - 8;  // as above: the fault bodies are the file's tail
+  for (const FaultRecovery& fr : f.full) {
+    body -= n + 16 * std::count(fr.next.begin(), fr.next.end(), kRecTarget);
+  }
+  ASSERT_GT(std::count(f.full[0].next.begin(), f.full[0].next.end(), kRecTarget), 0);
+  const std::size_t at = body + n;  // L, L_lo of frozen(2)'s first target
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& [L, L_lo] : std::vector<std::pair<double, double>>{
+           {-5.0, 7.0}, {nan, 0.0}, {1.0, nan}, {0.5, 0.75}, {0.5, -0.25}}) {
+    SCOPED_TRACE(std::to_string(L) + " " + std::to_string(L_lo));
+    std::string bad = bytes;
+    std::memcpy(bad.data() + at, &L, 8);
+    std::memcpy(bad.data() + at + 8, &L_lo, 8);
+    fixChecksum(&bad);
+    RecoveryStore store;
+    const StageResult r = decodeRecoveryStore(bad, "f", &store);
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(r.message.find("'f' is damaged: fault 'frozen(2)' target cell "), std::string::npos)
+        << r.message;
+    EXPECT_NE(r.message.find("(a longevity is finite, with 0 <= L_lo <= L)"), std::string::npos)
+        << r.message;
+  }
 }
 
 TEST(RecoveryStore, RefusesAnotherSpec) {

@@ -9,11 +9,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "runtime/exec/bytes.h"
 #include "runtime/exec/checkpoint.h"
 #include "tests/src/e2e/lcrun_process.h"
 #include "tests/src/e2e/output_compare.h"
@@ -23,7 +25,8 @@ namespace {
 
 const std::string kPuma = std::string(LC_SOURCE_DIR) + "/specs/puma560.lc";
 const std::string kReachable = std::string(LC_SOURCE_DIR) + "/specs/puma560_reachable.lc";
-const std::string kMovingObstacle = std::string(LC_SOURCE_DIR) + "/specs/puma560_moving_obstacle.lc";
+const std::string kMovingObstacle =
+    std::string(LC_SOURCE_DIR) + "/specs/puma560_moving_obstacle.lc";
 
 std::vector<std::string> plus(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
@@ -43,7 +46,8 @@ void killAndResume(const std::string& tag, const std::vector<std::string>& args,
   const fs::path ref = dir.path() / "ref";
   const auto t0 = std::chrono::steady_clock::now();
   const ProcessResult full = runLcrun(plus(args, {"--out", ref.string()}), dir.path());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(full.exit_code, 0) << full.err;
   std::mt19937 rng(std::random_device{}());
   std::uniform_real_distribution<double> when(0.3 * seconds, 0.9 * seconds);
@@ -56,8 +60,8 @@ void killAndResume(const std::string& tag, const std::vector<std::string>& args,
     const int kills = round % 2 == 0 ? 1 : 2;
     for (int k = 0; k < kills; ++k) {
       const double delay = when(rng);
-      SCOPED_TRACE("SIGKILL " + std::to_string(k) + " after " + std::to_string(delay) +
-                   " s of a " + std::to_string(seconds) + " s run");
+      SCOPED_TRACE("SIGKILL " + std::to_string(k) + " after " + std::to_string(delay) + " s of a " +
+                   std::to_string(seconds) + " s run");
       const pid_t pid = startLcrun(k == 0 ? with_ck : plus(with_ck, {"--resume"}),
                                    dir.path() / "o.txt", dir.path() / "e.txt");
       std::this_thread::sleep_for(std::chrono::duration<double>(delay));
@@ -76,10 +80,10 @@ void killAndResume(const std::string& tag, const std::vector<std::string>& args,
   EXPECT_GT(resumed, 0u);
 }
 
-const std::vector<std::string> kDecompose = {"decompose", kPuma, "--set", "n_d=11", "--quiet",
-                                             "--threads", "2"};
-const std::vector<std::string> kRun = {kReachable, "--set", "n_d=11", "--quiet", "--threads",
-                                       "2", "--export-cells"};
+const std::vector<std::string> kDecompose = {"decompose", kPuma,       "--set", "n_d=11",
+                                             "--quiet",   "--threads", "2"};
+const std::vector<std::string> kRun = {kReachable,  "--set", "n_d=11",        "--quiet",
+                                       "--threads", "2",     "--export-cells"};
 
 TEST(Checkpoint, DecomposeKilledAndResumed) { killAndResume("ck_decompose", kDecompose, 2); }
 TEST(Checkpoint, RunKilledAndResumed) { killAndResume("ck_run", kRun, 2); }
@@ -99,7 +103,8 @@ TEST(Checkpoint, TimeLimitThenResumeGivesTheSameOutputs) {
     if (a.rfind("n_d=", 0) == 0 && !testingAnotherLcrun()) a = "n_d=14";
   }
   ASSERT_EQ(runLcrun(plus(run, {"--out", ref.string()}), dir.path()).exit_code, 0);
-  const std::vector<std::string> args = plus(run, {"--out", out.string(), "--checkpoint", ck.string()});
+  const std::vector<std::string> args =
+      plus(run, {"--out", out.string(), "--checkpoint", ck.string()});
   // Stopped inside the decomposition (the run takes ~1.2 s, several times that under the
   // sanitizers), late enough that some chunks are in the checkpoint.
   const std::string limit = testingAnotherLcrun() ? "1.5" : "0.4";
@@ -165,8 +170,8 @@ TEST(Checkpoint, OtherVersionIsRefused) {
   TempDir dir("ck_other_version");
   const fs::path ck = dir.path() / "ck";
   std::unique_ptr<runtime::Checkpoint> c;
-  ASSERT_TRUE(runtime::Checkpoint::open(ck.string(), {"lcrun 0.0.1 (commit 000000000000)", "x", "y"},
-                                        false, &c)
+  ASSERT_TRUE(runtime::Checkpoint::open(ck.string(),
+                                        {"lcrun 0.0.1 (commit 000000000000)", "x", "y"}, false, &c)
                   .ok());
   c.reset();
   const ProcessResult r = resume(dir, ck, kPuma, "n_d=6");
@@ -184,6 +189,62 @@ TEST(Checkpoint, AnExistingCheckpointIsNotOverwritten) {
                                    dir.path());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("already holds a checkpoint: add --resume"), std::string::npos) << r.err;
+}
+
+TEST(Checkpoint, AForgedTallyBehindAGoodChecksumIsRefused) {
+  TempDir dir("ck_forged_tally");
+  const fs::path ck = makeCheckpoint(dir);
+  std::string log = readFile(ck / "pass-0.log");
+  runtime::ByteReader h(log, 8);  // after the magic: format, pass name, items, chunk, checksum
+  h.get<uint32_t>();
+  h.getString(1 << 20);
+  const uint64_t items = h.get<uint64_t>(), chunk = h.get<uint64_t>();
+  h.get<uint64_t>();
+  ASSERT_TRUE(h.ok());
+  const std::size_t record = h.pos();
+  runtime::ByteReader r(log, record);
+  const uint64_t c = r.get<uint64_t>(), len = r.get<uint64_t>();
+  ASSERT_TRUE(r.ok());
+  const std::size_t body = r.pos();
+  // The record's cells' verdicts (one byte each), then the tally: inside, outside, unknown.
+  const uint64_t cells = std::min(chunk, items - c * chunk);
+  const uint64_t forged = uint64_t{1} << 63;
+  std::memcpy(log.data() + body + cells, &forged, 8);
+  const uint64_t sum = runtime::fnv1a64(std::string_view(log).substr(record, 16 + len));
+  std::memcpy(log.data() + body + len, &sum, 8);
+  writeFile(ck / "pass-0.log", log);
+  const ProcessResult res = resume(dir, ck, kPuma, "n_d=6");
+  EXPECT_EQ(res.exit_code, 1) << res.err;
+  EXPECT_NE(res.err.find("chunk " + std::to_string(c) +
+                         " read from the checkpoint (or received from another process) is "
+                         "damaged"),
+            std::string::npos)
+      << res.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "second"));
+}
+
+TEST(Checkpoint, ASecondWriterIsRefused) {
+  TempDir dir("ck_second_writer");
+  const fs::path ck = dir.path() / "ck";
+  // The first run holds the checkpoint open through its write phase, paused 1.5 s a file.
+  ::setenv("LCRUN_TEST_WRITE_PAUSE_MS", "1500", 1);
+  const pid_t first = startLcrun({"decompose", kPuma, "--set", "n_d=6", "--quiet", "--out",
+                                  (dir.path() / "first").string(), "--checkpoint", ck.string()},
+                                 dir.path() / "o.txt", dir.path() / "e.txt");
+  ::unsetenv("LCRUN_TEST_WRITE_PAUSE_MS");
+  for (int i = 0; i < 200 && !fs::exists(ck / "checkpoint.id"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const ProcessResult second = resume(dir, ck, kPuma, "n_d=6");
+  EXPECT_EQ(waitExitCode(first), 0) << readFile(dir.path() / "e.txt");
+  EXPECT_NE(second.exit_code, 0);
+  EXPECT_NE(
+      second.err.find("checkpoint '" + ck.string() + "' is in use: another lcrun is writing it"),
+      std::string::npos)
+      << second.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "second"));
+  // Once the first is done, the lock is free.
+  EXPECT_EQ(resume(dir, ck, kPuma, "n_d=6").exit_code, 0);
 }
 
 TEST(Checkpoint, ResumeNeedsACheckpoint) {
