@@ -1,5 +1,6 @@
 #include "python/run_api.h"
 
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -52,6 +53,9 @@ runtime::StageResult computeReleasingGil(const cli::PipelineArgs& args, cli::Pip
 
 Run runPy(const Spec& s, int threads, double time_limit, const std::string& max_memory) {
   if (threads < 0) throw py::value_error("run: threads must be >= 0 (0 = all cores)");
+  if (!std::isfinite(time_limit) || time_limit < 0) {
+    throw py::value_error("run: time_limit must be a finite number of seconds >= 0 (0 = no limit)");
+  }
   auto run = std::make_shared<cli::PipelineRun>();
   run->last = cli::Stage::kPaths;
   run->compiled = s.compiled;

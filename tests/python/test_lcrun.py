@@ -233,6 +233,9 @@ def test_the_time_limit_stops_the_run(faults_spec):
 def test_bad_run_options_raise(faults_spec):
     with pytest.raises(ValueError, match="threads"):
         lcrun.run(faults_spec, threads=-1)
+    for limit in (-1, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="time_limit"):
+            lcrun.run(faults_spec, time_limit=limit)
     with pytest.raises(lcrun.Error, match="max-memory"):
         lcrun.run(faults_spec, max_memory="lots")
     with pytest.raises(lcrun.Error, match="memory budget"):
@@ -324,6 +327,14 @@ def test_load_bad_folders_raise(tmp_path, faults_out):
         f.write(data)
     with pytest.raises(lcrun.Error, match="load: "):
         lcrun.load(out)
+    # A manifest whose entry is not lcrun's: lcrun.Error naming the file, not a RuntimeError.
+    with open(os.path.join(other, "manifest.json")) as f:
+        manifest = json.load(f)
+    manifest["files"]["results.json"] = "forged"
+    with open(os.path.join(other, "manifest.json"), "w") as f:
+        json.dump(manifest, f)
+    with pytest.raises(lcrun.Error, match="is not a manifest lcrun wrote"):
+        lcrun.load(other)
 
 
 # ---- a time-extended spec ------------------------------------------------------------------
