@@ -64,7 +64,7 @@ class Search {
   ExtremumResult run() {
     ExtremumResult r;
     sampleAndPolish();
-    if (!std::isfinite(best_)) {
+    if (!stop_asked_ && !std::isfinite(best_)) {
       r.error = "the expression is not finite at any of the " + std::to_string(fn_.evals) +
                 " points sampled in the joint limits";
       r.evals = fn_.evals;
@@ -113,7 +113,10 @@ class Search {
     const SamplePattern pattern(n, options_.corners, options_.interior);
     std::vector<std::pair<double, int>> ranked;
     std::vector<double> x(box_.size());
+    // Asked every 64 samples and before each local run: on a long expression the sampling
+    // alone can take seconds.
     for (int s = 0; s < pattern.size(); ++s) {
+      if ((s & 63) == 0 && stopAsked()) return;
       pattern.point(s, box_, x);
       const double v = fn_.at(x);
       consider(x, v);
@@ -125,6 +128,7 @@ class Search {
     });
     const int runs = std::min<int>(options_.local_runs, static_cast<int>(ranked.size()));
     for (int k = 0; k < runs; ++k) {
+      if (stopAsked()) return;
       pattern.point(ranked[static_cast<std::size_t>(k)].second, box_, x);
       polish(x);
     }

@@ -18,8 +18,7 @@ StageResult stoppedResult(const RunControl& control) {
   const bool cancelled = control.cancel && control.cancel->load();
   return {cancelled ? StageStatus::kCancelled : StageStatus::kTimeLimit,
           std::string("time-extended recovery") +
-              (cancelled ? " interrupted" : " stopped by the time limit") +
-              "; nothing was written"};
+              (cancelled ? " interrupted" : " stopped by the time limit")};
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "src/pipeline/pipeline.h"
 
+#include <fmt/core.h>
+
 #include <chrono>
 #include <filesystem>
 
@@ -44,8 +46,8 @@ int openCheckpoint(const PipelineArgs& args, PipelineRun* run) {
 int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, PipelineRun* run) {
   Job& job = currentJob();
   run->last = last;
-  run->control = makeRunControl(args.threads, args.time_limit, args.quiet || !job.isRoot(),
-                                args.progress);
+  run->control =
+      makeRunControl(args.threads, args.time_limit, args.quiet || !job.isRoot(), args.progress);
   if (job.isRoot()) {
     if (const std::string w = job.threadsWarning(run->control.threads); !w.empty()) printWarning(w);
   } else {
@@ -96,13 +98,15 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
   // The output folder is taken (locked, checked, staged) before anything is computed, so a
   // second writer or a folder in the way is refused at once; nothing appears in it unless the
   // run gets to the end (docs/outputs.md).
-  run->out_dir = !args.out.empty()              ? args.out
+  run->out_dir = !args.out.empty()                ? args.out
                  : !spec.output.directory.empty() ? spec.output.directory
                                                   : "out/" + folderNameFor(spec.name);
   run->export_cells = args.export_cells || spec.output.export_cells;
   if (!job.isRoot()) return kExitOk;  // the root checkpoints and writes (src/pipeline/job.h)
   if (const int rc = openCheckpoint(args, run); rc != kExitOk) return rc;
-  if (!run->folder.open(run->out_dir, plannedFiles(*run), &error)) {
+  const bool from_spec = args.out.empty() && !spec.output.directory.empty();
+  if (!run->folder.open(run->out_dir, plannedFiles(*run), &error,
+                        from_spec ? spec.output.where : "")) {
     return failStage({runtime::StageStatus::kError, error});
   }
   return kExitOk;
@@ -110,11 +114,21 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
 
 }  // namespace
 
-int failStage(const runtime::StageResult& r) {
+int failStage(const runtime::StageResult& r, runtime::Checkpoint* checkpoint) {
   removeTemporaries();
-  const bool stopped = r.status == runtime::StageStatus::kCancelled ||
-                       r.status == runtime::StageStatus::kTimeLimit;
-  printError(stopped ? r.message + "; nothing was written" : r.message);
+  const bool stopped =
+      r.status == runtime::StageStatus::kCancelled || r.status == runtime::StageStatus::kTimeLimit;
+  if (!stopped) {
+    printError(r.message);
+  } else if (checkpoint == nullptr || checkpoint->chunks() == 0) {
+    printError(r.message + "; nothing was written");
+  } else {
+    const uint64_t kept = checkpoint->keptChunks(), all = checkpoint->chunks();
+    printError(r.message + "; no output was written, but the checkpoint '" + checkpoint->dir() +
+               "' keeps " + std::to_string(kept) + " of " + std::to_string(all) + " chunks (" +
+               fmt::format("{:.0f}", 100.0 * kept / all) +
+               "% of the passes begun): the same command with --resume goes on from there");
+  }
   return exitCodeFor(r.status);
 }
 
@@ -150,7 +164,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
   const runtime::StageResult stages = computeStages(args, run);
   if (!job.isRoot()) return stages.ok() ? kExitOk : exitCodeFor(stages.status);  // silent
   for (const std::string& w : run->warnings) printWarning(w);
-  if (!stages.ok()) return failStage(stages);
+  if (!stages.ok()) return failStage(stages, run->checkpoint.get());
   run->timings.set("total", since(t0));  // results.json gets the figure up to writing
   if (!run->spec().time.extended) {
     uint64_t store_bytes = 0;

@@ -10,12 +10,11 @@
 // src/pipeline/exit_codes.h).
 
 #include <memory>
-#include <string>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "lang/compiler.h"
 #include "runtime/cells/cell_table.h"
@@ -73,15 +72,15 @@ struct PipelineRun {
   TimeRun time;  ///< a time-extended spec's stages (docs/semantics.md 9); the four above unused
   std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }
-  OutputFolder folder;  ///< the output set being written (docs/outputs.md)
+  OutputFolder folder;        ///< the output set being written (docs/outputs.md)
   StageTimings timings;
   /// What the stages warned about, in order (lcrun prints them; the Python module keeps them).
   std::vector<std::string> warnings;
   /// What the computed stages keep in memory (the write phase's memory guard counts it).
   uint64_t held_bytes = 0;
-  /// --checkpoint (the root only) and the exchange the shared passes go through (src/pipeline/job.h):
-  /// the job's while the other ranks take part, then the root's own (null without a
-  /// checkpoint). control.exchange points at it.
+  /// --checkpoint (the root only) and the exchange the shared passes go through
+  /// (src/pipeline/job.h): the job's while the other ranks take part, then the root's own (null
+  /// without a checkpoint). control.exchange points at it.
   std::unique_ptr<runtime::Checkpoint> checkpoint;
   std::unique_ptr<runtime::ChunkExchange> exchange;
   const runtime::CompiledSpec& spec() const { return compiled->spec; }
@@ -101,7 +100,8 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run);
 runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run);
 
 /// The one failure path: temporaries removed, the message ("; nothing was written" after a
-/// stop), the exit code of the cause.
-int failStage(const runtime::StageResult& r);
+/// stop; with a checkpoint, what it keeps and that --resume goes on), the exit code of the
+/// cause.
+int failStage(const runtime::StageResult& r, runtime::Checkpoint* checkpoint = nullptr);
 
 }  // namespace lc::cli

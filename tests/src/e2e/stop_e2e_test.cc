@@ -1,8 +1,8 @@
 // Stopping, stage by stage (issue 10): one cause, one exit code, whatever the stage. The time
-// limit is made to expire as each stage starts (the LCRUN_TEST_STOP_AT hook of src/pipeline/pipeline.cc,
-// which sets the run's deadline in the past, so the real stop path runs); every run must exit
-// kExitTimeLimit (124), say which stage it stopped in, and leave no output file and no
-// temporary. A real --time-limit during a max_over_q compile must stop the same way.
+// limit is made to expire as each stage starts (the LCRUN_TEST_STOP_AT hook of
+// src/pipeline/pipeline.cc, which sets the run's deadline in the past, so the real stop path runs);
+// every run must exit kExitTimeLimit (124), say which stage it stopped in, and leave no output file
+// and no temporary. A real --time-limit during a max_over_q compile must stop the same way.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -25,8 +25,8 @@ void expectNothingWritten(const fs::path& out) {
 }
 
 struct StopCase {
-  const char* stage;     // LCRUN_TEST_STOP_AT
-  const char* message;   // what stderr must say
+  const char* stage;    // LCRUN_TEST_STOP_AT
+  const char* message;  // what stderr must say
 };
 
 class StopAtStage : public ::testing::TestWithParam<StopCase> {};
@@ -36,9 +36,8 @@ TEST_P(StopAtStage, ExitsWithTheTimeLimitCodeAndWritesNothing) {
   TempDir dir(std::string("stop_") + c.stage);
   const fs::path out = dir.path() / "out";
   ::setenv("LCRUN_TEST_STOP_AT", c.stage, 1);
-  const ProcessResult r =
-      runLcrun({kSpec, "--set", "n_d=12", "--quiet", "--export-cells", "--out", out.string()},
-               dir.path());
+  const ProcessResult r = runLcrun(
+      {kSpec, "--set", "n_d=12", "--quiet", "--export-cells", "--out", out.string()}, dir.path());
   ::unsetenv("LCRUN_TEST_STOP_AT");
   EXPECT_EQ(r.exit_code, 124) << r.err;
   EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
@@ -59,12 +58,53 @@ TEST(StopAtStage, DecomposeAndRecoverCommandsUseTheSameCode) {
     TempDir dir(std::string("stop_cmd_") + command);
     const fs::path out = dir.path() / "out";
     ::setenv("LCRUN_TEST_STOP_AT", "decompose", 1);
-    const ProcessResult r = runLcrun(
-        {command, kSpec, "--set", "n_d=12", "--quiet", "--out", out.string()}, dir.path());
+    const ProcessResult r =
+        runLcrun({command, kSpec, "--set", "n_d=12", "--quiet", "--out", out.string()}, dir.path());
     ::unsetenv("LCRUN_TEST_STOP_AT");
     EXPECT_EQ(r.exit_code, 124) << command << ": " << r.err;
     expectNothingWritten(out);
   }
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(StopAtStage, ATimeExtendedRunSaysNothingWasWrittenOnce) {
+  TempDir dir("stop_time_once");
+  const fs::path out = dir.path() / "out";
+  for (const char* stage : {"decompose", "recovery"}) {
+    SCOPED_TRACE(stage);
+    ::setenv("LCRUN_TEST_STOP_AT", stage, 1);
+    const ProcessResult r =
+        runLcrun({std::string(LC_SOURCE_DIR) + "/specs/puma560_moving_obstacle.lc", "--set",
+                  "n_d=6", "--quiet", "--out", out.string()},
+                 dir.path());
+    ::unsetenv("LCRUN_TEST_STOP_AT");
+    EXPECT_EQ(r.exit_code, 124) << r.err;
+    EXPECT_EQ(occurrences(r.err, "nothing was written"), 1u) << r.err;
+    expectNothingWritten(out);
+  }
+}
+
+TEST(StopAtStage, AStoppedRunSaysWhatItsCheckpointKeeps) {
+  TempDir dir("stop_checkpoint");
+  const fs::path out = dir.path() / "out", ck = dir.path() / "ck";
+  ::setenv("LCRUN_TEST_STOP_AT", "recovery", 1);
+  const ProcessResult r = runLcrun(
+      {kSpec, "--set", "n_d=12", "--quiet", "--out", out.string(), "--checkpoint", ck.string()},
+      dir.path());
+  ::unsetenv("LCRUN_TEST_STOP_AT");
+  EXPECT_EQ(r.exit_code, 124) << r.err;
+  EXPECT_EQ(r.err.find("nothing was written"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no output was written, but the checkpoint '" + ck.string() + "' keeps "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the same command with --resume goes on from there"), std::string::npos)
+      << r.err;
+  expectNothingWritten(out);
 }
 
 TEST(TimeLimit, StopsAMaxOverQCompile) {
@@ -72,16 +112,16 @@ TEST(TimeLimit, StopsAMaxOverQCompile) {
   // it, in the compile, with the time-limit code, well before the search would have finished.
   TempDir dir("stop_extremum");
   const fs::path spec = dir.path() / "dmax.lc";
-  writeFile(spec,
-            "robot puma = \"" + std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml\"\n"
-            "joints 1..5\n"
-            "param goal = [55, -430, 1472]\n"
-            "param d_max = max_over_q(norm(position(q) - goal))\n"
-            "task { (d_max - norm(position(q) - goal)) / d_max >= t }\n");
+  writeFile(spec, "robot puma = \"" + std::string(LC_SOURCE_DIR) +
+                      "/specs/robots/puma560.yaml\"\n"
+                      "joints 1..5\n"
+                      "param goal = [55, -430, 1472]\n"
+                      "param d_max = max_over_q(norm(position(q) - goal))\n"
+                      "task { (d_max - norm(position(q) - goal)) / d_max >= t }\n");
   const auto t0 = std::chrono::steady_clock::now();
-  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.3", "--quiet", "--out",
-                                    (dir.path() / "out").string()},
-                                   dir.path());
+  const ProcessResult r = runLcrun(
+      {spec.string(), "--time-limit", "0.3", "--quiet", "--out", (dir.path() / "out").string()},
+      dir.path());
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.exit_code, 124) << r.err;
@@ -111,9 +151,9 @@ TEST(TimeLimit, StopsTheLoweringOfASpec) {
   TempDir dir("stop_lowering");
   const fs::path spec = dir.path() / "doubling.lc";
   writeFile(spec, doublingDefsSpec());
-  const ProcessResult r = runLcrun({spec.string(), "--time-limit", "0.05", "--quiet", "--out",
-                                    (dir.path() / "out").string()},
-                                   dir.path());
+  const ProcessResult r = runLcrun(
+      {spec.string(), "--time-limit", "0.05", "--quiet", "--out", (dir.path() / "out").string()},
+      dir.path());
   EXPECT_EQ(r.exit_code, 124) << r.err;
   EXPECT_NE(r.err.find("time limit reached during the compile"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("steps"), std::string::npos) << "the limit, not the budget: " << r.err;
@@ -132,12 +172,11 @@ TEST(MaxMemory, CoversTheCompile) {
     text += "let a" + std::to_string(i) + " = q[1] * 2 + " + std::to_string(i) + "deg\n";
   }
   writeFile(spec, text + "task { q[1] <= 1rad }\n");
-  const ProcessResult r = runLcrun({spec.string(), "--max-memory", "8M", "--quiet", "--out",
-                                    (dir.path() / "out").string()},
-                                   dir.path());
+  const ProcessResult r = runLcrun(
+      {spec.string(), "--max-memory", "8M", "--quiet", "--out", (dir.path() / "out").string()},
+      dir.path());
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("the memory budget of 8.0 MiB (--max-memory)"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("the memory budget of 8.0 MiB (--max-memory)"), std::string::npos) << r.err;
   const bool located = r.err.find("lets.lc:") != std::string::npos &&
                        r.err.find("error: the compile stopped here") != std::string::npos;
   const bool before_reading = r.err.find("cannot read spec") != std::string::npos;
