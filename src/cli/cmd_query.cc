@@ -7,23 +7,22 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "runtime/paths/trajectory.h"
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
 #include "src/cli/cli_values.h"
+#include "src/cli/commands.h"
+#include "src/io/atomic_file.h"
+#include "src/io/output_folder.h"
 #include "src/pipeline/compile_spec.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/terminal.h"
-#include "src/cli/commands.h"
-#include "src/io/output_folder.h"
 #include "src/report/query_answer.h"
-#include "src/io/atomic_file.h"
-#include "runtime/paths/trajectory.h"
 #include "src/report/trajectory_report.h"
 
 namespace lc::cli {
@@ -32,6 +31,11 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+/// The answer on stdout: one line, or indented with --pretty.
+int printAnswer(const QueryArgs& args, const nlohmann::json& answer) {
+  std::cout << (args.pretty ? answer.dump(2) : answer.dump()) << "\n";
+  return kExitOk;
+}
 
 /// OUTDIR/recovery.lcrec, or the path itself when it names anything but a folder (the loader
 /// then refuses what is not a regular file).
@@ -69,8 +73,8 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
     lang::CompileResult compiled =
         compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
     if (!compiled.ok()) return kExitSpecError;
-    if (runtime::StageResult r = runtime::store::checkSpecHash(
-            facts.spec_hash, compiled.spec.hash, path, facts.rerun);
+    if (runtime::StageResult r =
+            runtime::store::checkSpecHash(facts.spec_hash, compiled.spec.hash, path, facts.rerun);
         !r.ok()) {
       printError(r.message);
       return kExitSpecError;
@@ -85,8 +89,8 @@ int locate(const QueryArgs& args, const std::string& path, const StoreFacts& fac
                " task joints (one angle per joint, in degrees: --at A,B,...)");
     return kExitUsageError;
   }
-  *w = findStoredFault(facts.fault_names, args.fault, &error);
-  if (*w < 0) {
+  *w = args.fault.empty() ? -1 : findStoredFault(facts.fault_names, args.fault, &error);
+  if (*w < 0 && !args.fault.empty()) {
     printError(error);
     return kExitSpecError;
   }
@@ -111,11 +115,13 @@ QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::strin
                                          const runtime::Lattice& lattice,
                                          const lang::CompileResult* compiled) {
   QueryTrajectoryContext c;
-  for (int j = 0; j < lattice.dims(); ++j) c.joint_names.push_back("q[" + std::to_string(j + 1) + "]");
+  for (int j = 0; j < lattice.dims(); ++j)
+    c.joint_names.push_back("q[" + std::to_string(j + 1) + "]");
   if (compiled != nullptr) {
     c.joint_names.clear();
     for (const runtime::JointSpec& j : compiled->spec.joints) c.joint_names.push_back(j.name);
-    if (!compiled->spec.paths.empty()) c.settings = ftTrajectorySettings(compiled->spec.paths[0], 0);
+    if (!compiled->spec.paths.empty())
+      c.settings = ftTrajectorySettings(compiled->spec.paths[0], 0);
     if (c.settings.max_speed_from == "spec") c.settings.max_speed_from = "--spec";
     if (c.settings.sample_rate_from == "spec") c.settings.sample_rate_from = "--spec";
   } else if (path != args.out_dir) {  // a folder: its results.json (checked with the set)
@@ -132,7 +138,8 @@ QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::strin
           }
         }
       }
-      const nlohmann::json* t = r.is_object() && r.contains("trajectory") ? &r["trajectory"] : nullptr;
+      const nlohmann::json* t =
+          r.is_object() && r.contains("trajectory") ? &r["trajectory"] : nullptr;
       if (t != nullptr && t->is_object()) {
         const auto positive = [&](const char* key, double* v) {
           if (!t->contains(key) || !(*t)[key].is_number()) return false;
@@ -168,8 +175,9 @@ int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
                          const std::vector<double>& at_deg, const runtime::StoredPath& p,
                          const lang::CompileResult* compiled, nlohmann::json* answer) {
   if (p.violated) {
-    (*answer)["trajectory"] = noTrajectoryJson("the fault violates the task at once here: there "
-                                               "is no recovery motion");
+    (*answer)["trajectory"] = noTrajectoryJson(
+        "the fault violates the task at once here: there "
+        "is no recovery motion");
     printWarning("no trajectory written to " + args.trajectory + ": fault '" +
                  store.faults[w].name + "' violates the task at once here");
     return kExitOk;
@@ -188,13 +196,14 @@ int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
   nlohmann::json frozen = nlohmann::json::array();
   for (int j : store.faults[w].frozen) frozen.push_back(j + 1);
   const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
-  const std::string content =
-      csv ? trajectoryCsv(traj)
-          : trajectoryJson(c.joint_names, traj, c.settings,
-                           {{"motion", "recovery"}, {"fault", store.faults[w].name},
-                            {"frozen_joints", frozen}, {"at_deg", at_deg}})
-                    .dump(1) +
-                "\n";
+  const std::string content = csv ? trajectoryCsv(traj)
+                                  : trajectoryJson(c.joint_names, traj, c.settings,
+                                                   {{"motion", "recovery"},
+                                                    {"fault", store.faults[w].name},
+                                                    {"frozen_joints", frozen},
+                                                    {"at_deg", at_deg}})
+                                            .dump(1) +
+                                        "\n";
   std::string error;
   if (!writeFileAtomic(args.trajectory, content, &error)) {
     printError(error);
@@ -229,6 +238,7 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
   if (const int rc = locate(args, path, facts, at_deg, &w, &cell, &compiled); rc != kExitOk) {
     return rc;
   }
+  if (w < 0) return printAnswer(args, timeFreeStatusAnswer(store, cell, at_deg));
   nlohmann::json answer;
   runtime::StoredPath p;
   std::string error;
@@ -243,8 +253,7 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
       return rc;
     }
   }
-  std::cout << answer.dump(2) << "\n";
-  return kExitOk;
+  return printAnswer(args, answer);
 }
 
 /// --t's value: one finite number >= 0 (the horizon is checked against the file). False with
@@ -252,6 +261,10 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
 bool parseQueryTime(const std::string& text, double* t) {
   std::vector<double> v;
   std::string error;
+  if (text.empty()) {
+    printError("--t is empty: give one time in [0, T], T the run's horizon (e.g. --t=0.5)");
+    return false;
+  }
   if (!parseNumberList(text, &v, &error)) {
     printError("--t: " + error + " (a time in [0, T], T the run's horizon)");
     return false;
@@ -274,10 +287,11 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
   double t = 0;
   if (!parseQueryTime(*args.t, &t)) return kExitUsageError;
   if (!args.trajectory.empty()) {
-    printError("--trajectory: trajectories are written for time-free runs only: a "
-               "time-extended recovery motion steps through time slices, each with its own "
-               "time interval, which a joint-speed timing would not honour "
-               "(docs/trajectories.md)");
+    printError(
+        "--trajectory: trajectories are written for time-free runs only: a "
+        "time-extended recovery motion steps through time slices, each with its own "
+        "time interval, which a joint-speed timing would not honour "
+        "(docs/trajectories.md)");
     return kExitUsageError;
   }
   runtime::TimeRecoveryStore store;
@@ -285,20 +299,22 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
     printError(r.message);
     return kExitSpecError;
   }
-  StoreFacts facts{&store.lattice, {}, store.spec_hash, store.file_bytes, store.file_fnv1a64,
-                   "lcrun run"};
+  StoreFacts facts{&store.lattice,     {},         store.spec_hash, store.file_bytes,
+                   store.file_fnv1a64, "lcrun run"};
   for (const runtime::TimeStoredRecursion& f : store.faults) facts.fault_names.push_back(f.name);
   int w = -1;
   runtime::CellId cell = runtime::kNoCell;
   if (const int rc = locate(args, path, facts, at_deg, &w, &cell); rc != kExitOk) return rc;
   nlohmann::json answer;
   std::string error;
-  if (!timeQueryAnswer(store, w, cell, t, "--t: " + *args.t, at_deg, &answer, &error)) {
+  const bool ok =
+      w < 0 ? timeStatusAnswer(store, cell, t, "--t: " + *args.t, at_deg, &answer, &error)
+            : timeQueryAnswer(store, w, cell, t, "--t: " + *args.t, at_deg, &answer, &error);
+  if (!ok) {
     printError(error);
     return kExitSpecError;
   }
-  std::cout << answer.dump(2) << "\n";
-  return kExitOk;
+  return printAnswer(args, answer);
 }
 
 }  // namespace
@@ -308,6 +324,10 @@ int runQuery(const QueryArgs& args) {
   std::string error;
   if (!parseNumberList(args.at, &at_deg, &error)) {
     printError("--at: " + error);
+    return kExitUsageError;
+  }
+  if (args.fault.empty() && !args.trajectory.empty()) {
+    printError("--trajectory needs --fault: a recovery motion is under one fault");
     return kExitUsageError;
   }
   const std::string path = storePath(args.out_dir);

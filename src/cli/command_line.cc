@@ -4,25 +4,27 @@
 
 #include "src/cli/command_line.h"
 
-#include "src/pipeline/run_checkpoint.h"
-
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <iostream>
 #include <memory>
 #include <new>
 #include <string>
 #include <vector>
 
-#include "src/io/atomic_file.h"
+#include "lang/diagnostics.h"
 #include "src/cli/commands.h"
 #include "src/cli/decompose_options.h"
+#include "src/io/atomic_file.h"
 #include "src/pipeline/exit_codes.h"
+#include "src/pipeline/run_checkpoint.h"
 #include "src/pipeline/terminal.h"
 
 namespace lc::cli {
@@ -70,8 +72,8 @@ CLI::Validator positiveNumberValidator(double hi, const std::string& meaning,
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
         if (text.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0) || v > hi) {
-          return "'" + text + "' is not " + meaning + ": give a number > 0 and <= " +
-                 fmt::format("{}", hi);
+          return "'" + text + "' is not " + meaning +
+                 ": give a number > 0 and <= " + fmt::format("{}", hi);
         }
         return "";
       },
@@ -84,6 +86,16 @@ void addRobotRootOption(CLI::App* sub, std::string* robot_root) {
                   "refuse a robot file whose path resolves (symlinks followed) outside DIR "
                   "(for specs from others; docs/language.md)")
       ->type_name("DIR");
+}
+
+/// --out DIR: not empty (an empty name would silently mean the default folder).
+CLI::Validator folderValidator() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (!text.empty()) return "";
+        return "'' names no folder: give one, e.g. out/run";
+      },
+      "DIR");
 }
 
 void addDecomposeOptions(CLI::App* sub, DecomposeCliOptions* opts) {
@@ -136,7 +148,7 @@ void addPipelineArgs(CLI::App* sub, PipelineCli* cli, const char* out_help,
   sub->add_flag("--quiet", args->quiet, "no progress bar or summary");
   sub->add_flag("--progress", args->progress,
                 "show the progress bar even when stderr is not a terminal (under mpirun)");
-  sub->add_option("--out", args->out, out_help)->required(out_required);
+  sub->add_option("--out", args->out, out_help)->required(out_required)->check(folderValidator());
   sub->add_option("--checkpoint", args->checkpoint,
                   "keep finished work in DIR as the run goes, to --resume it after a kill "
                   "(docs/scaling.md)");
@@ -150,8 +162,9 @@ void addRunCommand(CLI::App& app, int* exit_code) {
   auto cli = std::make_shared<PipelineCli>();
   PipelineArgs* args = &cli->args;
   auto* sub = app.add_subcommand(
-      "run", "the whole pipeline: decompose, recover, fault tolerant path vs joint-interpolated "
-             "baseline; writes out/<spec name>/ (or --out)");
+      "run",
+      "the whole pipeline: decompose, recover, fault tolerant path vs joint-interpolated "
+      "baseline; writes out/<spec name>/ (or --out)");
   addPipelineArgs(sub, cli.get(), "output folder (default: out/<spec name>)", false);
   sub->add_flag("--export-cells", args->export_cells, "also write cells.csv (one row per cell)");
   sub->add_option("--trajectory-rate", args->trajectory_rate,
@@ -181,8 +194,9 @@ void addCheckCommand(CLI::App& app, int* exit_code) {
 
 void addEvalCommand(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand(
-      "eval", "Evaluate a spec at one configuration and print one JSON object: q_deg, "
-              "position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals");
+      "eval",
+      "Evaluate a spec at one configuration and print one JSON object: q_deg, "
+      "position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals");
   auto args = std::make_shared<EvalArgs>();
   sub->add_option("spec", args->spec, "The .lc task spec")->required();
   sub->add_option("--at", args->at,
@@ -213,7 +227,9 @@ void addRecoverCommand(CLI::App& app, int* exit_code) {
 void addQueryCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<QueryArgs>();
   auto* sub = app.add_subcommand(
-      "query", "Print the stored recovery motion from a configuration under a fault (JSON)");
+      "query",
+      "Print the stored recovery motion from a configuration under a fault, or the "
+      "cell's status (JSON)");
   sub->add_option("outdir", args->out_dir, "Output folder of lcrun recover (or the .lcrec file)")
       ->required();
   sub->add_option("--at", args->at, "Configuration A,B,... in degrees, one per task joint")
@@ -221,7 +237,10 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--t", args->t,
                   "Time in [0, T] (a time-extended run's file only): the space-time cell holding "
                   "(--at, --t)");
-  sub->add_option("--fault", args->fault, "Fault name, e.g. 'frozen(2)'")->required();
+  sub->add_option("--fault", args->fault,
+                  "Fault name, e.g. 'frozen(2)'; without it, the cell's status: its verdict, "
+                  "L_w and the worst fault");
+  sub->add_flag("--pretty", args->pretty, "Indented JSON (default: one line)");
   sub->add_option("--spec", args->spec, "Check that the file was written for this spec");
   sub->add_option("--set", args->sets, "With --spec: parameter override name=value");
   addRobotRootOption(sub, &args->robot_root);
@@ -239,12 +258,29 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
   sub->callback([args, exit_code] { *exit_code = runQuery(*args); });
 }
 
+/// `lcrun chek x.lc`: a first word that is no file but is close to a command name is a typo of
+/// the command, not a spec for `lcrun run`. kExitUsageError after saying so, else kExitOk.
+int refuseMistypedCommand(const CLI::App& app, const std::string& word) {
+  std::error_code ec;
+  if (std::filesystem::exists(word, ec)) return kExitOk;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  const std::string near = lang::closestName(word, names);
+  if (near.empty()) return kExitOk;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  printError("unknown command '" + word + "'; did you mean '" + near + "'? (commands: " + list +
+             "; `lcrun help` describes them)");
+  return kExitUsageError;
+}
+
 }  // namespace
 
 int runCommandLine(int argc, char** argv) {
-  CLI::App app{"lcrun: interpreter for least-constraint (LC) task specs "
-               "(Ralph & Pai, Computing Fault Tolerant Motions for a Robot Manipulator)",
-               "lcrun"};
+  CLI::App app{
+      "lcrun: interpreter for least-constraint (LC) task specs "
+      "(Ralph & Pai, Computing Fault Tolerant Motions for a Robot Manipulator)",
+      "lcrun"};
   app.require_subcommand(1, 1);
   app.set_version_flag("--version", "lcrun " + lcrunVersion());
   app.footer(std::string("\n`lcrun SPEC [options]` is short for `lcrun run SPEC [options]`.\n") +
@@ -263,7 +299,16 @@ int runCommandLine(int argc, char** argv) {
   const auto is_command = [&](const std::string& name) {
     return !app.get_subcommands([&](const CLI::App* s) { return s->check_name(name); }).empty();
   };
+  if (!args.empty() && (args[0] == "help" || args[0] == "-h")) {
+    if (args.size() > 1 && is_command(args[1])) {
+      std::cout << app.get_subcommand(args[1])->help();
+    } else {
+      std::cout << app.help();
+    }
+    return kExitOk;
+  }
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !is_command(args[0])) {
+    if (const int rc = refuseMistypedCommand(app, args[0]); rc != kExitOk) return rc;
     args.insert(args.begin(), "run");
   }
   std::reverse(args.begin(), args.end());  // CLI11 takes the reversed vector form

@@ -13,6 +13,11 @@ bool decomposeRequest(const DecomposeCliOptions& cli, DecomposeRequest* out, std
     *error = "--max-memory: " + *error;
     return false;
   }
+  if (!cli.max_memory.empty() && r.max_memory_bytes == 0) {
+    *error = "--max-memory: '" + cli.max_memory +
+             "' is no memory budget: give a size of at least 1 byte (e.g. 512M, 8G)";
+    return false;
+  }
   *out = r;
   return true;
 }

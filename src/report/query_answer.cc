@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "lang/diagnostics.h"
+#include "lang/value_ops.h"
 
 namespace lc::cli {
 
@@ -52,26 +53,79 @@ std::string unknownFaultMessage(const std::vector<std::string>& names, const std
 /// "the point (...) deg lies in no cell: joint 2 at 50 deg is outside the cells' range [...]".
 std::string noCellMessage(const runtime::Lattice& lat, const std::vector<double>& q_deg) {
   std::ostringstream msg;
-  msg << "the point (" ;
+  msg << "the point (";
   for (std::size_t j = 0; j < q_deg.size(); ++j) msg << (j ? ", " : "") << q_deg[j];
   msg << ") deg lies in no cell of the lattice";
   for (int j = 0; j < lat.dims(); ++j) {
     const runtime::LatticeAxis& ax = lat.axis(j);
     const double lo = ax.lo * kRadToDeg, hi = (ax.lo + ax.count * ax.width) * kRadToDeg;
     if (!(q_deg[j] >= lo - 1e-9 && q_deg[j] <= hi + 1e-9)) {
-      msg << ": joint " << j + 1 << " at " << q_deg[j] << " deg is outside the cells' range ["
-          << lo << ", " << hi << "] deg";
+      msg << ": joint " << j + 1 << " at " << q_deg[j] << " deg is outside the cells' range [" << lo
+          << ", " << hi << "] deg";
       break;
     }
   }
   return msg.str();
 }
 
+/// The distance in degrees between the centres of cells a and b (a wrapping axis the short
+/// way round).
+double centreDistanceDeg(const runtime::Lattice& lattice, runtime::CellId a, runtime::CellId b) {
+  std::vector<double> ca(static_cast<std::size_t>(lattice.dims())), cb(ca.size());
+  lattice.centreDeg(a, ca);
+  lattice.centreDeg(b, cb);
+  double sum = 0;
+  for (std::size_t j = 0; j < ca.size(); ++j) {
+    double d = std::abs(ca[j] - cb[j]);
+    if (lattice.axis(static_cast<int>(j)).wraps) d = std::min(d, 360.0 - d);
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
+/// "; the nearest inside cell is 17 (centre (10, 20) deg, 7.5 deg away)", or "" when no cell
+/// is inside. Lowest id on ties, so the answer is the same on every run.
+template <class IsInside>
+std::string nearestInsideText(const runtime::Lattice& lattice, runtime::CellId from,
+                              IsInside is_inside) {
+  runtime::CellId best = runtime::kNoCell;
+  double best_d = 0;
+  for (runtime::CellId c = 0; c < lattice.cellCount(); ++c) {
+    if (!is_inside(c)) continue;
+    const double d = centreDistanceDeg(lattice, from, c);
+    if (best == runtime::kNoCell || d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  if (best == runtime::kNoCell) return "; no cell is inside";
+  std::vector<double> centre(static_cast<std::size_t>(lattice.dims()));
+  lattice.centreDeg(best, centre);
+  std::string at;
+  for (double v : centre) at += (at.empty() ? "" : ",") + lang::formatNumber(v);
+  return "; the nearest inside cell is " + std::to_string(best) + " (--at " + at + ", " +
+         lang::formatNumber(best_d) + " deg away)";
+}
+
+/// Whether the time-free file records cell c as inside the task: some fault has a code there
+/// (0xFF: not inside). Without faults the file records no cell.
+bool storedInside(const runtime::RecoveryStore& store, runtime::CellId c) {
+  for (const runtime::StoredFault& f : store.faults) {
+    if (f.code[c] != runtime::kCodeNotApplicable) return true;
+  }
+  return false;
+}
+
 /// Why fault w has no recovery at cell c: the cell is not inside the task (a static fault that
-/// the task survives but the fault does not is "violated", answered by pathJson).
+/// the task survives but the fault does not is "violated", answered by pathJson). The time-free
+/// file does not keep whether such a cell is outside or undecided (results.json counts them,
+/// cells.csv has each verdict).
 std::string notApplicableMessage(const runtime::RecoveryStore& store, int w, runtime::CellId c) {
   return "fault '" + store.faults[w].name + "' is not applicable at cell " + std::to_string(c) +
-         ": the cell is not inside the task's feasible set";
+         ": the cell is not inside the task's feasible set (it is outside or undecided: "
+         "recovery.lcrec does not record which, cells.csv does)" +
+         nearestInsideText(store.lattice, c,
+                           [&](runtime::CellId x) { return storedInside(store, x); });
 }
 
 /// What the two longevities mean (docs/semantics.md 5), printed beside them.
@@ -102,15 +156,10 @@ nlohmann::json pathJson(const runtime::RecoveryStore& store, int w, runtime::Cel
   const runtime::StoredFault& f = store.faults[w];
   nlohmann::json frozen = nlohmann::json::array();
   for (int j : f.frozen) frozen.push_back(j + 1);
-  nlohmann::json j = {{"fault", f.name},
-                      {"at_deg", at_deg},
-                      {"cell", start},
-                      {"frozen_joints", frozen},
-                      {"violated", path.violated},
-                      {"L", path.L},
-                      {"L_lo", path.L_lo},
-                      {"L_meaning", kLMeaning},
-                      {"L_lo_meaning", kLloMeaning}};
+  nlohmann::json j = {
+      {"fault", f.name},         {"at_deg", at_deg},          {"cell", start},
+      {"frozen_joints", frozen}, {"violated", path.violated}, {"L", path.L},
+      {"L_lo", path.L_lo},       {"L_meaning", kLMeaning},    {"L_lo_meaning", kLloMeaning}};
   if (path.violated) {
     j["message"] = "fault '" + f.name + "' violates the task at once in cell " +
                    std::to_string(start) +
@@ -181,6 +230,29 @@ nlohmann::json timePathJson(const runtime::TimeRecoveryStore& store, int w, runt
   return j;
 }
 
+/// The slice holding t, else -1 with *error ("--t: 1.5 is after the horizon of this run ...").
+int sliceOf(const runtime::TimeRecoveryStore& store, double t, const std::string& t_text,
+            std::string* error) {
+  const int k = store.sliceAt(t);
+  if (k < 0) {
+    std::ostringstream msg;
+    msg << t_text << " is after the horizon of this run: its " << store.n_t << " slices cover [0, "
+        << store.horizon << "]";
+    *error = msg.str();
+  }
+  return k;
+}
+
+/// nearestInsideText among the q-cells inside in slice k.
+std::string nearestInsideInSlice(const runtime::TimeRecoveryStore& store, runtime::CellId cell,
+                                 int k) {
+  return nearestInsideText(store.lattice, cell,
+                           [&](runtime::CellId x) {
+                             return store.status[store.id(x, k)] == runtime::CellStatus::kInside;
+                           }) +
+         " in that slice";
+}
+
 }  // namespace
 
 int findStoredFault(const std::vector<std::string>& fault_names, const std::string& name,
@@ -214,29 +286,93 @@ bool timeFreeQueryAnswer(const runtime::RecoveryStore& store, int w, runtime::Ce
   return true;
 }
 
-bool timeQueryAnswer(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell,
-                     double t, const std::string& t_text, const std::vector<double>& at_deg,
+bool timeQueryAnswer(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell, double t,
+                     const std::string& t_text, const std::vector<double>& at_deg,
                      nlohmann::json* answer, std::string* error) {
-  const int k = store.sliceAt(t);
-  if (k < 0) {
-    std::ostringstream msg;
-    msg << t_text << " is after the horizon of this run: its " << store.n_t
-        << " slices cover [0, " << store.horizon << "]";
-    *error = msg.str();
-    return false;
-  }
+  const int k = sliceOf(store, t, t_text, error);
+  if (k < 0) return false;
   const runtime::TimeStoredPath p = store.path(store.faults[w], cell, k);
   if (p.cells.empty()) {
     const runtime::CellStatus st = store.status[store.id(cell, k)];
     std::ostringstream msg;
-    msg << "fault '" << store.faults[w].name << "' is not applicable at cell " << cell
-        << ", slice " << k << " (t in [" << store.tLo(k) << ", " << store.tHi(k)
+    msg << "fault '" << store.faults[w].name << "' is not applicable at cell " << cell << ", slice "
+        << k << " (t in [" << store.tLo(k) << ", " << store.tHi(k)
         << "]): the space-time cell is not inside the task's feasible set (it is "
-        << runtime::statusName(st) << ")";
+        << runtime::statusName(st) << ")" << nearestInsideInSlice(store, cell, k);
     *error = msg.str();
     return false;
   }
   *answer = timePathJson(store, w, cell, k, t, at_deg, p);
+  return true;
+}
+
+nlohmann::json timeFreeStatusAnswer(const runtime::RecoveryStore& store, runtime::CellId cell,
+                                    const std::vector<double>& at_deg) {
+  nlohmann::json j = {{"at_deg", at_deg}, {"cell", cell}};
+  if (store.faults.empty() || !storedInside(store, cell)) {
+    j["status"] = store.faults.empty() ? "not recorded" : "not inside";
+    j["message"] = store.faults.empty()
+                       ? std::string(
+                             "the file holds no fault, so it records no cell's verdict (cells.csv "
+                             "does)")
+                       : "the cell is not inside the task's feasible set (outside or undecided: "
+                         "recovery.lcrec does not record which, cells.csv does)" +
+                             nearestInsideText(store.lattice, cell, [&](runtime::CellId x) {
+                               return storedInside(store, x);
+                             });
+    return j;
+  }
+  // eq. 8: L_w is the least longevity over the faults, the first fault on ties.
+  int worst = -1, worst_lo = -1;
+  runtime::StoredPath wp, wp_lo;
+  for (std::size_t w = 0; w < store.faults.size(); ++w) {
+    const runtime::StoredPath p = store.path(static_cast<int>(w), cell);
+    if (worst < 0 || p.L < wp.L) {
+      worst = static_cast<int>(w);
+      wp = p;
+    }
+    if (worst_lo < 0 || p.L_lo < wp_lo.L_lo) {
+      worst_lo = static_cast<int>(w);
+      wp_lo = p;
+    }
+  }
+  j["status"] = "inside";
+  j["Lw"] = wp.L;
+  j["worst_fault"] = store.faults[worst].name;
+  j["Lw_lo"] = wp_lo.L_lo;
+  j["worst_fault_lo"] = store.faults[worst_lo].name;
+  j["Lw_meaning"] = "the least L over the faults (eq. 8); Lw_lo the least guaranteed L_lo";
+  j["perf"] = nullptr;  // a time-free file keeps no perf: results.json's "perf" has it
+  return j;
+}
+
+bool timeStatusAnswer(const runtime::TimeRecoveryStore& store, runtime::CellId cell, double t,
+                      const std::string& t_text, const std::vector<double>& at_deg,
+                      nlohmann::json* answer, std::string* error) {
+  const int k = sliceOf(store, t, t_text, error);
+  if (k < 0) return false;
+  const runtime::CellStatus st = store.status[store.id(cell, k)];
+  nlohmann::json j = {{"at_deg", at_deg},
+                      {"t", t},
+                      {"cell", cell},
+                      {"k", k},
+                      {"t_lo", store.tLo(k)},
+                      {"t_hi", store.tHi(k)},
+                      {"status", runtime::statusName(st)}};
+  if (st != runtime::CellStatus::kInside) {
+    j["message"] = "the space-time cell is not inside the task's feasible set" +
+                   nearestInsideInSlice(store, cell, k);
+    *answer = std::move(j);
+    return true;
+  }
+  j["U"] = store.endTime(store.U.last[store.id(cell, k)]);
+  if (!store.faults.empty()) {
+    const auto [lw_last, worst] = store.worst(cell, k);
+    j["Lw"] = store.endTime(lw_last);
+    j["worst_fault"] = store.faults[worst].name;
+  }
+  j["perf"] = nullptr;  // the recovery file keeps no perf: results.json's "perf" has it
+  *answer = std::move(j);
   return true;
 }
 

@@ -3,10 +3,9 @@
 // (src/cli/cmd_query.cc) and the Python module (Run.query): which fault a name means, which cell a
 // configuration lies in, and the recovery motion as JSON (docs/semantics.md 5, 9).
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
@@ -35,8 +34,20 @@ bool timeFreeQueryAnswer(const runtime::RecoveryStore& store, int w, runtime::Ce
 /// The time-extended answer at time t (>= 0) for fault w from `cell`: the space-time cell, its
 /// status, U, L_w and the motion as (cell, slice) hops. False with *error when t is after the
 /// horizon ("<t_text> is after the horizon of this run: ...") or the fault is not applicable.
-bool timeQueryAnswer(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell,
-                     double t, const std::string& t_text, const std::vector<double>& at_deg,
+bool timeQueryAnswer(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell, double t,
+                     const std::string& t_text, const std::vector<double>& at_deg,
                      nlohmann::json* answer, std::string* error);
+
+/// A query without --fault: the time-free cell's verdict as the file records it ("inside", or
+/// "not inside" with the nearest inside cell), and inside: L_w and the worst fault (eq. 8),
+/// Lw_lo and its fault (the guaranteed figure); perf null (results.json has it).
+nlohmann::json timeFreeStatusAnswer(const runtime::RecoveryStore& store, runtime::CellId cell,
+                                    const std::vector<double>& at_deg);
+
+/// A query without --fault at time t: the space-time cell, its verdict, and inside: U, L_w and
+/// the worst fault. False with *error when t is after the horizon.
+bool timeStatusAnswer(const runtime::TimeRecoveryStore& store, runtime::CellId cell, double t,
+                      const std::string& t_text, const std::vector<double>& at_deg,
+                      nlohmann::json* answer, std::string* error);
 
 }  // namespace lc::cli

@@ -43,6 +43,17 @@ TEST(CheckCli, SummaryForTheReferenceSpec) {
   EXPECT_NE(r.out.find("faults   5"), std::string::npos) << r.out;
 }
 
+TEST(CheckCli, HelpListsTheCommands) {
+  const CliRun r = lcrun("help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* command : {"run", "check", "eval", "decompose", "recover", "query"}) {
+    EXPECT_NE(r.out.find(std::string("  ") + command), std::string::npos) << command << r.out;
+  }
+  const CliRun q = lcrun("help query");
+  EXPECT_EQ(q.status, 0);
+  EXPECT_NE(q.out.find("--pretty"), std::string::npos) << q.out;
+}
+
 // Issue 16: `1 >= 2` made "task 0 constraints", and "joint limits from the robot model are
 // kept" was printed with joint_limits = false.
 TEST(CheckCli, SummarySaysWhatTheTaskAndTheLatticeAre) {

@@ -240,7 +240,35 @@ TEST_F(RecoveryE2E, QueryAcceptsTheFaultNameSpacedAsWritten) {
   ASSERT_EQ(a.rc, 0) << a.err;
   ASSERT_EQ(b.rc, 0) << b.err;
   EXPECT_EQ(a.out, b.out);
-  EXPECT_NE(b.out.find("\"fault\": \"frozen(2)\""), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("\"fault\":\"frozen(2)\""), std::string::npos) << b.out;
+  // One line by default; --pretty indents the same answer.
+  EXPECT_EQ(std::count(a.out.begin(), a.out.end(), '\n'), 1) << a.out;
+  const CmdResult pretty = lcrun("query " + dir_->string() + at + " --fault 'frozen(2)' --pretty");
+  ASSERT_EQ(pretty.rc, 0) << pretty.err;
+  EXPECT_GT(std::count(pretty.out.begin(), pretty.out.end(), '\n'), 10) << pretty.out;
+  EXPECT_EQ(json::parse(pretty.out), json::parse(a.out));
+}
+
+TEST_F(RecoveryE2E, QueryWithoutAFaultGivesTheCellsStatus) {
+  std::vector<double> centre(5);
+  for (runtime::CellId c = 0; c < table_->lattice.cellCount(); c += 97) {
+    if (!table_->inside(c)) continue;
+    table_->lattice.centre(c, centre);
+    std::string at;
+    for (double v : centre) at += (at.empty() ? "" : ",") + std::to_string(v * kRadToDeg);
+    const CmdResult r = lcrun("query " + dir_->string() + " --at " + at);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    const json q = json::parse(r.out);
+    EXPECT_EQ(q["cell"], c);
+    EXPECT_EQ(q["status"], "inside");
+    int worst = 0;  // eq. 8, the first fault on ties
+    for (int w = 1; w < 5; ++w) {
+      if ((*full_)[w].L[c] < (*full_)[worst].L[c]) worst = w;
+    }
+    EXPECT_EQ(q["Lw"].get<double>(), (*full_)[worst].L[c]);
+    EXPECT_EQ(q["worst_fault"], "frozen(" + std::to_string(worst + 1) + ")");
+    EXPECT_TRUE(q.contains("perf"));
+  }
 }
 
 TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
@@ -276,8 +304,16 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
   r = lcrun("query " + small.string() + " --at " + at + " --fault 'frozen(3)'");
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("fault 'frozen(3)' is not applicable at cell " + std::to_string(out_cell) +
-                       ": the cell is not inside the task's feasible set"),
+                       ": the cell is not inside the task's feasible set (it is outside or "
+                       "undecided: recovery.lcrec does not record which, cells.csv does); the "
+                       "nearest inside cell is "),
             std::string::npos) << r.err;
+  r = lcrun("query " + small.string() + " --at " + at);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const json status = json::parse(r.out);
+  EXPECT_EQ(status["status"], "not inside");
+  EXPECT_NE(status["message"].get<std::string>().find("the nearest inside cell is "),
+            std::string::npos) << r.out;
 }
 
 TEST_F(RecoveryE2E, QueryRefusesDamagedAndForeignFiles) {

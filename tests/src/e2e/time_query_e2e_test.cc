@@ -187,6 +187,19 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   EXPECT_NE(r.err.find("is not applicable at cell"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(", slice 5 (t in [0.5, 0.6]): the space-time cell is not inside"),
             std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(it is outside); the nearest inside cell is "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(" deg away) in that slice"), std::string::npos) << r.err;
+  // Without --fault: the space-time cell's status as the file records it.
+  r = query(*f, {"--at", "0,105", "--t", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["status"], "outside");
+  r = query(*f, {"--at", "60,15", "--t", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json inside = json::parse(r.out);
+  EXPECT_EQ(inside["status"], "inside");
+  EXPECT_TRUE(inside.contains("Lw") && inside.contains("worst_fault") && inside.contains("U"))
+      << r.out;
   // A time-free file refuses --t.
   TempDir free_dir("time_query_free");
   const std::string free_out = free_dir.str() + "/out";
