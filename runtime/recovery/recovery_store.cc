@@ -160,13 +160,14 @@ StageResult decodeFaultBodies(ByteReader* r, const std::string& what,
     }
     if (!r->ok()) return fail(what + " is corrupted: fault data too short");
     for (std::size_t k = 0; k < f.targets.size(); ++k) {
-      // A utility is in [0, T] and L_lo <= L (docs/semantics.md 2, 5); NaN fails every test.
-      if (!(f.target_L_lo[k] >= 0 && f.target_L_lo[k] <= f.target_L[k] &&
-            std::isfinite(f.target_L[k]))) {
+      // L_lo is util_lo of the target, L util_hi of its component's best (docs/semantics.md 5):
+      // L_lo <= L; NaN fails every comparison.
+      if (!(std::isfinite(f.target_L_lo[k]) && std::isfinite(f.target_L[k]) &&
+            f.target_L_lo[k] <= f.target_L[k])) {
         return fail(what + " is damaged: fault '" + f.name + "' target cell " +
                     std::to_string(f.targets[k]) + " has L " + formatStoredNumber(f.target_L[k]) +
                     ", L_lo " + formatStoredNumber(f.target_L_lo[k]) +
-                    " (a longevity is finite, with 0 <= L_lo <= L)");
+                    " (a longevity is finite, with L_lo <= L)");
       }
     }
     if (StageResult v = validateCodes(out->lattice, f, what); !v.ok()) return v;

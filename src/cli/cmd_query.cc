@@ -261,10 +261,6 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
 bool parseQueryTime(const std::string& text, double* t) {
   std::vector<double> v;
   std::string error;
-  if (text.empty()) {
-    printError("--t is empty: give one time in [0, T], T the run's horizon (e.g. --t=0.5)");
-    return false;
-  }
   if (!parseNumberList(text, &v, &error)) {
     printError("--t: " + error + " (a time in [0, T], T the run's horizon)");
     return false;

@@ -264,7 +264,9 @@ int refuseMistypedCommand(const CLI::App& app, const std::string& word) {
   std::error_code ec;
   if (std::filesystem::exists(word, ec)) return kExitOk;
   std::vector<std::string> names;
-  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
   const std::string near = lang::closestName(word, names);
   if (near.empty()) return kExitOk;
   std::string list;
@@ -299,7 +301,15 @@ int runCommandLine(int argc, char** argv) {
   const auto is_command = [&](const std::string& name) {
     return !app.get_subcommands([&](const CLI::App* s) { return s->check_name(name); }).empty();
   };
-  if (!args.empty() && (args[0] == "help" || args[0] == "-h")) {
+  // `--t=` with nothing after it: CLI11 would report the option missing (or another one).
+  for (const std::string& a : args) {
+    if (a.size() > 3 && a.rfind("--", 0) == 0 && a.find('=') == a.size() - 1) {
+      const std::string name = a.substr(0, a.size() - 1);
+      printError(name + " is empty: give it a value (" + name + "=VALUE or " + name + " VALUE)");
+      return kExitUsageError;
+    }
+  }
+  if (!args.empty() && args[0] == "help") {
     if (args.size() > 1 && is_command(args[1])) {
       std::cout << app.get_subcommand(args[1])->help();
     } else {

@@ -332,8 +332,9 @@ TEST(RecoveryStore, RefusesLongevitiesOutOfRangeBehindAGoodChecksum) {
   ASSERT_GT(std::count(f.full[0].next.begin(), f.full[0].next.end(), kRecTarget), 0);
   const std::size_t at = body + n;  // L, L_lo of frozen(2)'s first target
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
   for (const auto& [L, L_lo] : std::vector<std::pair<double, double>>{
-           {-5.0, 7.0}, {nan, 0.0}, {1.0, nan}, {0.5, 0.75}, {0.5, -0.25}}) {
+           {-5.0, 7.0}, {nan, 0.0}, {1.0, nan}, {0.5, 0.75}, {inf, 0.0}}) {
     SCOPED_TRACE(std::to_string(L) + " " + std::to_string(L_lo));
     std::string bad = bytes;
     std::memcpy(bad.data() + at, &L, 8);
@@ -344,7 +345,7 @@ TEST(RecoveryStore, RefusesLongevitiesOutOfRangeBehindAGoodChecksum) {
     EXPECT_FALSE(r.ok());
     EXPECT_NE(r.message.find("'f' is damaged: fault 'frozen(2)' target cell "), std::string::npos)
         << r.message;
-    EXPECT_NE(r.message.find("(a longevity is finite, with 0 <= L_lo <= L)"), std::string::npos)
+    EXPECT_NE(r.message.find("(a longevity is finite, with L_lo <= L)"), std::string::npos)
         << r.message;
   }
 }

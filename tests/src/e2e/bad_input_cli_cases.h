@@ -118,7 +118,7 @@ inline std::vector<BadInputCase> optionCases() {
        .setup = {{"recover", "{dir}/s.lc", "--quiet", "--set", "n_d=8", "--out", "{dir}/out"}},
        .args = {"query", "{dir}/out", "--at", "10,20", "--t=", "--fault", "frozen(1)"},
        .exit_code = 2,
-       .expect = {"lcrun: error: --t is empty: give one time in [0, T], T the run's horizon (e.g. --t=0.5)"}},
+       .expect = {"lcrun: error: --t is empty: give it a value (--t=VALUE or --t VALUE)"}},
       {.name = "cli_recover_threads_negative", .spec = kBaseSpec,
        .args = {"recover", "{dir}/s.lc", "--threads", "-3", "--out", "{dir}/out"},
        .exit_code = 2, .expect = {"--threads: '-3' is not a thread count (0 = all cores): give a whole number from 0 to 1024"}},

@@ -1,6 +1,7 @@
 // `lcrun check` and `lcrun eval` end to end (the lcrun of lcrunPath()).
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <array>
 #include <cmath>
@@ -11,7 +12,6 @@
 #include <string>
 
 #include "tests/src/e2e/lcrun_process.h"
-#include <sys/wait.h>
 
 namespace {
 
@@ -61,19 +61,26 @@ TEST(CheckCli, SummarySaysWhatTheTaskAndTheLatticeAre) {
   std::filesystem::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& body) {
     std::ofstream(dir + "/" + name)
-        << "robot puma = \"" LC_SOURCE_DIR "/specs/robots/puma560.yaml\"\njoints 1..5\n" << body;
+        << "robot puma = \"" LC_SOURCE_DIR "/specs/robots/puma560.yaml\"\njoints 1..5\n"
+        << body;
     return "check '" + dir + "/" + name + "'";
   };
   CliRun r = lcrun(write("false.lc", "task { 1 >= 2 }\n"));
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("task     always false (its constraints are constant; no configuration "
-                       "satisfies it)"), std::string::npos) << r.out;
+                       "satisfies it)"),
+            std::string::npos)
+      << r.out;
   r = lcrun(write("two.lc", "task {\n  q[1] <= 10deg\n  q[2] >= 0deg or q[3] >= 0deg\n}\n"));
   EXPECT_NE(r.out.find("task     3 comparisons (joint limits from the robot model are kept by "
-                       "the lattice)"), std::string::npos) << r.out;
+                       "the lattice)"),
+            std::string::npos)
+      << r.out;
   r = lcrun(write("nolimits.lc", "task { q[1] <= 10deg }\nsettings { joint_limits = false }\n"));
   EXPECT_NE(r.out.find("task     1 comparison (joint_limits = false: the lattice spans one turn "
-                       "of every joint)"), std::string::npos) << r.out;
+                       "of every joint)"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(CheckCli, DumpTapeAndErrors) {
@@ -129,7 +136,8 @@ TEST(CheckCli, ComputedParamIsShownAndExported) {
   const CliRun r = lcrun("check specs/planar2r_dmax.lc");
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("computed d_max = max_over_q(...) = 2300 (certified: true maximum <= 2300."),
-            std::string::npos) << r.out;
+            std::string::npos)
+      << r.out;
   const CliRun set = lcrun("check specs/planar2r_dmax.lc --set d_max=1826");
   EXPECT_EQ(set.status, 0);
   EXPECT_EQ(set.out.find("computed"), std::string::npos) << set.out;

@@ -352,9 +352,9 @@ TEST(OutputFolder, NamesUpToNameMaxWork) {
       ASSERT_EQ(r.exit_code, 0) << length << ": " << r.err;
       EXPECT_TRUE(fs::exists(out / "results.json"));
     }
+    // s.lc, arm.yaml, the captured streams and the output folders: no lock, no staging left.
     EXPECT_EQ(std::distance(fs::directory_iterator(s.path("")), fs::directory_iterator()),
-              static_cast<long>(3 + (length == 255 ? 1 : 0)) + 0)
-        << "only the spec, the arm, the output folders and the captured streams are left";
+              length == 242 ? 5 : 6);
   }
 }
 

@@ -12,12 +12,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "lang/compiler.h"
 #include "runtime/cells/decompose.h"
@@ -89,9 +88,9 @@ class RecoveryE2E : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new fs::path(scratch("puma8"));
     fs::remove_all(*dir_);
-    const CmdResult r = lcrun("recover " + std::string(LC_SOURCE_DIR) + "/" + kSpec +
-                        " --set n_d=8 --containment fast --threads 2 --quiet --out " +
-                        dir_->string());
+    const CmdResult r =
+        lcrun("recover " + std::string(LC_SOURCE_DIR) + "/" + kSpec +
+              " --set n_d=8 --containment fast --threads 2 --quiet --out " + dir_->string());
     ASSERT_EQ(r.rc, 0) << r.err;
     lang::CompileOptions options;
     options.overrides.push_back({"n_d=8"});
@@ -106,11 +105,13 @@ class RecoveryE2E : public ::testing::Test {
     control.threads = 2;
     table_ = new runtime::CellTable;
     runtime::DecomposeStats stats;
-    ASSERT_TRUE(runtime::decompose(compiled_->spec, decompose_options, control, table_, &stats).ok());
+    ASSERT_TRUE(
+        runtime::decompose(compiled_->spec, decompose_options, control, table_, &stats).ok());
     rec_ = new runtime::RecoveryResult;
     runtime::RecoveryOptions rec_options;
     rec_options.containment = decompose_options.containment;
-    ASSERT_TRUE(runtime::computeRecovery(compiled_->spec, *table_, rec_options, control, rec_).ok());
+    ASSERT_TRUE(
+        runtime::computeRecovery(compiled_->spec, *table_, rec_options, control, rec_).ok());
     full_ = new std::vector<runtime::FaultRecovery>;
     for (const runtime::FaultMotions& f : rec_->faults) {
       full_->push_back(runtime::expandFault(table_->lattice, f));
@@ -217,7 +218,7 @@ TEST_F(RecoveryE2E, QueryMatchesInMemoryPathsForRandomCells) {
     std::string at;
     for (double v : centre) at += (at.empty() ? "" : ",") + std::to_string(v * kRadToDeg);
     const CmdResult r = lcrun("query " + dir_->string() + " --at " + at + " --fault 'frozen(" +
-                        std::to_string(w + 1) + ")'");
+                              std::to_string(w + 1) + ")'");
     ASSERT_EQ(r.rc, 0) << r.err;
     const json q = json::parse(r.out);
     EXPECT_EQ(q["cell"], c);
@@ -229,7 +230,8 @@ TEST_F(RecoveryE2E, QueryMatchesInMemoryPathsForRandomCells) {
     EXPECT_EQ(q["L_lo"].get<double>(), (*full_)[w].L_lo[c]);
     ASSERT_EQ(q["q_deg"].size(), path.size());
     table_->lattice.centre(path.back(), centre);
-    for (int j = 0; j < 5; ++j) EXPECT_NEAR(q["q_deg"].back()[j].get<double>(), centre[j] * kRadToDeg, 1e-9);
+    for (int j = 0; j < 5; ++j)
+      EXPECT_NEAR(q["q_deg"].back()[j].get<double>(), centre[j] * kRadToDeg, 1e-9);
   }
 }
 
@@ -307,13 +309,15 @@ TEST_F(RecoveryE2E, QueryRefusesBadRequests) {
                        ": the cell is not inside the task's feasible set (it is outside or "
                        "undecided: recovery.lcrec does not record which, cells.csv does); the "
                        "nearest inside cell is "),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   r = lcrun("query " + small.string() + " --at " + at);
   ASSERT_EQ(r.rc, 0) << r.err;
   const json status = json::parse(r.out);
   EXPECT_EQ(status["status"], "not inside");
   EXPECT_NE(status["message"].get<std::string>().find("the nearest inside cell is "),
-            std::string::npos) << r.out;
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(RecoveryE2E, QueryRefusesDamagedAndForeignFiles) {
@@ -321,13 +325,16 @@ TEST_F(RecoveryE2E, QueryRefusesDamagedAndForeignFiles) {
   const fs::path dir = scratch("damaged");
   fs::create_directories(dir);
   const std::string file = (dir / "recovery.lcrec").string();
-  auto query = [&] { return lcrun("query " + dir.string() + " --at 0,-90,90,0,0 --fault 'frozen(2)'"); };
+  auto query = [&] {
+    return lcrun("query " + dir.string() + " --at 0,-90,90,0,0 --fault 'frozen(2)'");
+  };
   std::ofstream(file, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   CmdResult r = query();
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.err.find("'" + file + "' is truncated: expected " + std::to_string(bytes.size()) +
                        " bytes, found " + std::to_string(bytes.size() / 2)),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   std::string bad = bytes;
   bad[bad.size() / 2] ^= 1;
   std::ofstream(file, std::ios::binary | std::ios::trunc) << bad;
@@ -381,15 +388,16 @@ double handL(int joint, int x) {
 
 TEST(RecoveryE2EPlanar3R, FrozenJointLongevitiesByHand) {
   const fs::path out = scratch("planar3r");
-  const CmdResult r = lcrun(std::string("recover ") + LC_SOURCE_DIR +
-                            "/specs/planar3r_reach.lc --containment fast --threads 2 --quiet --out " +
-                            out.string());
+  const CmdResult r = lcrun(
+      std::string("recover ") + LC_SOURCE_DIR +
+      "/specs/planar3r_reach.lc --containment fast --threads 2 --quiet --out " + out.string());
   ASSERT_EQ(r.rc, 0) << r.err;
   std::istringstream in(readFile(out / "cells.csv"));
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(line, "id,x1,x2,x3,status,util_lo,util_hi,Lw,worst_fault,L_frozen(1),L_frozen(2),"
-                  "L_frozen(3),L_lo_frozen(1),L_lo_frozen(2),L_lo_frozen(3)");
+  ASSERT_EQ(line,
+            "id,x1,x2,x3,status,util_lo,util_hi,Lw,worst_fault,L_frozen(1),L_frozen(2),"
+            "L_frozen(3),L_lo_frozen(1),L_lo_frozen(2),L_lo_frozen(3)");
   int rows = 0, not_one = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = splitCsvLine(line);

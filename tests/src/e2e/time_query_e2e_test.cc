@@ -38,8 +38,8 @@ std::unique_ptr<TimeRunFixture> runBoth(const std::string& spec) {
   auto f = std::make_unique<TimeRunFixture>();
   f->dir = std::make_unique<TempDir>("time_query");
   const std::string path = std::string(LC_SOURCE_DIR) + "/specs/" + spec;
-  const ProcessResult r = runLcrun(
-      {"run", path, "--out", f->out(), "--threads", "2", "--quiet"}, f->dir->path());
+  const ProcessResult r =
+      runLcrun({"run", path, "--out", f->out(), "--threads", "2", "--quiet"}, f->dir->path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   f->compiled = lang::compileSpecFile(path, {});
   EXPECT_TRUE(f->compiled.ok());
@@ -72,8 +72,8 @@ void expectQueryMatches(const TimeRunFixture& f, runtime::CellId c, int k, int w
   std::vector<double> centre(static_cast<std::size_t>(f.table.lattice.dims()));
   f.table.lattice.centre(c, centre);
   const double t = 0.5 * (f.table.tLo(k) + f.table.tHi(k));
-  const ProcessResult r = query(f, {"--at", degList(centre), "--t", std::to_string(t), "--fault",
-                                    spec.faults[w].name});
+  const ProcessResult r =
+      query(f, {"--at", degList(centre), "--t", std::to_string(t), "--fault", spec.faults[w].name});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json q = json::parse(r.out);
   const runtime::StId s = f.table.id(c, k);
@@ -180,15 +180,16 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("holds a time-extended run (format version 5): it answers at a time, so "
                        "give one (lcrun query ... --t T)"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   // A space-time cell that is not inside: q2 = 105 deg breaks |q2| <= 95.
   r = query(*f, {"--at", "0,105", "--t", "0.5", "--fault", "frozen(1)"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is not applicable at cell"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(", slice 5 (t in [0.5, 0.6]): the space-time cell is not inside"),
-            std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("(it is outside); the nearest inside cell is "), std::string::npos)
+            std::string::npos)
       << r.err;
+  EXPECT_NE(r.err.find("(it is outside); the nearest inside cell is "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(" deg away) in that slice"), std::string::npos) << r.err;
   // Without --fault: the space-time cell's status as the file records it.
   r = query(*f, {"--at", "0,105", "--t", "0.5"});
@@ -204,14 +205,16 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   TempDir free_dir("time_query_free");
   const std::string free_out = free_dir.str() + "/out";
   r = runLcrun({"recover", std::string(LC_SOURCE_DIR) + "/specs/planar3r_faults.lc", "--out",
-                free_out, "--threads", "2", "--quiet"}, free_dir.path());
+                free_out, "--threads", "2", "--quiet"},
+               free_dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = runLcrun({"query", free_out, "--at", "0,0,0", "--t", "0.5", "--fault", "frozen(1)"},
                free_dir.path());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("holds a time-free run (format version 4): it has no time axis, query it "
                        "without --t"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
 }
 
 TEST(TimeQuery, RefusesDamagedTruncatedAndForeignTimeFiles) {
@@ -229,7 +232,8 @@ TEST(TimeQuery, RefusesDamagedTruncatedAndForeignTimeFiles) {
   ProcessResult r = ask(dir / "short.lcrec");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is truncated: expected " + std::to_string(bytes.size()) + " bytes"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   std::string flipped = bytes;
   flipped[bytes.size() - 100] ^= 0x01;
   writeFile(dir / "flipped.lcrec", flipped);
@@ -238,8 +242,7 @@ TEST(TimeQuery, RefusesDamagedTruncatedAndForeignTimeFiles) {
   EXPECT_NE(r.err.find("checksum mismatch: the file is corrupted"), std::string::npos) << r.err;
   // --spec of another spec: the hash differs.
   r = query(*f, {"--at", "60,15", "--t", "0.5", "--fault", "frozen(1)", "--spec",
-                 std::string(LC_SOURCE_DIR) + "/specs/planar2r_time_window.lc", "--set",
-                 "n_t=5"});
+                 std::string(LC_SOURCE_DIR) + "/specs/planar2r_time_window.lc", "--set", "n_t=5"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("was written for another spec"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rerun lcrun run"), std::string::npos) << r.err;
