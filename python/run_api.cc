@@ -1,8 +1,8 @@
 #include "python/run_api.h"
 
-#include <cmath>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <future>
 
