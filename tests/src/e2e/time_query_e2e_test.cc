@@ -195,7 +195,7 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   r = query(*f, {"--at", "0,105", "--t", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["status"], "outside");
-  r = query(*f, {"--at", "60,15", "--t", "0.5"});
+  r = query(*f, {"--at", "60,15", "--t", "1"});  // inside: frozen(2) answered there above
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json inside = json::parse(r.out);
   EXPECT_EQ(inside["status"], "inside");
