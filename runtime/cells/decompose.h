@@ -121,9 +121,6 @@ struct DecomposeStats {
   DecomposeEstimate estimate;
 };
 
-/// ir/text.h's: src/ still names it runtime::formatBytes.
-using lc::formatBytes;
-
 /// Runs the decomposition of spec.task on the lattice of spec.grid into *out. On any status
 /// but kOk *out is left empty (nothing half-done) and the message says why.
 StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,

@@ -4,6 +4,7 @@
 
 #include "src/cli/command_line.h"
 
+#include "ir/check.h"
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
@@ -279,6 +280,11 @@ int refuseMistypedCommand(const CLI::App& app, const std::string& word) {
 }  // namespace
 
 int runCommandLine(int argc, char** argv) {
+  // A broken invariant (LC_CHECK) ends lcrun as an unexpected exception does: exit 3.
+  setCheckFailureHandler([] {
+    removeTemporaries();
+    std::_Exit(kExitInternal);
+  });
   CLI::App app{
       "lcrun: interpreter for least-constraint (LC) task specs "
       "(Ralph & Pai, Computing Fault Tolerant Motions for a Robot Manipulator)",

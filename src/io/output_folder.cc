@@ -311,15 +311,13 @@ bool userEntries(const std::string& dir, const Manifest& m, const std::vector<st
   return true;
 }
 
-}  // namespace
-
-bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& may_write,
-                        std::string* error, const std::string& from_spec) {
-  const std::string named = from_spec.empty() ? "--out " + inQuotes(dir)
-                                              : from_spec + ": output directory " + inQuotes(dir);
-  fs::path p = fs::path(dir).lexically_normal();
-  if (!p.empty() && p.filename().empty()) p = p.parent_path();  // "out/x/" -> "out/x"
-  const std::string base = p.filename().string();
+/// The folder `dir` names must be one of its own ("out/x/" is "out/x"), whose name fits a file
+/// name: *p is the normalised path. `named` says where the name came from in messages.
+bool folderOfItsOwn(const std::string& dir, const std::string& named, fs::path* p,
+                    std::string* error) {
+  *p = fs::path(dir).lexically_normal();
+  if (!p->empty() && p->filename().empty()) *p = p->parent_path();
+  const std::string base = p->filename().string();
   if (dir.empty() || base.empty() || base == "." || base == "..") {
     *error = named +
              " names no folder of its own; lcrun replaces its output folder as one unit: give "
@@ -331,6 +329,57 @@ bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& 
              " bytes, more than the " + std::to_string(NAME_MAX) + " a file name may have";
     return false;
   }
+  return true;
+}
+
+/// The warning about the files of `users` the manifest lists but the user changed since ("" if
+/// none): they are the user's now and stay.
+std::string editedWarning(const std::string& dir, const Manifest& current,
+                          const std::vector<std::string>& users) {
+  std::string edited;
+  for (const std::string& name : users) {
+    if (current.editedSince(dir, name)) edited += (edited.empty() ? "" : ", ") + inQuotes(name);
+  }
+  if (edited.empty()) return "";
+  return "kept " + edited + " in " + inQuotes(dir) +
+         ": changed since lcrun wrote them, so they are the user's now (the new manifest does "
+         "not list them)";
+}
+
+/// The user's files of `dir`, as they are now, carried over into the staging folder: hard
+/// links (symbolic links as links), so their bytes are never copied and never lost.
+bool carryOver(const std::string& dir, const std::vector<std::string>& users,
+               const std::string& staging, std::string* error) {
+  for (const std::string& name : users) {
+    const std::string from = dir + "/" + name, to = staging + "/" + name;
+    struct stat us {};
+    if (!lstatPath(from, &us)) continue;
+    std::error_code ec;
+    bool ok = false;
+    if (S_ISLNK(us.st_mode)) {
+      const fs::path link = fs::read_symlink(from, ec);
+      ok = !ec && ::symlink(link.c_str(), to.c_str()) == 0;
+    } else {
+      ok = ::link(from.c_str(), to.c_str()) == 0;
+    }
+    if (!ok) {
+      *error = "cannot carry the user's file " + inQuotes(from) +
+               " over into the new set: " + errnoText() + "; nothing was replaced";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& may_write,
+                        std::string* error, const std::string& from_spec) {
+  const std::string named = from_spec.empty() ? "--out " + inQuotes(dir)
+                                              : from_spec + ": output directory " + inQuotes(dir);
+  fs::path p;
+  if (!folderOfItsOwn(dir, named, &p, error)) return false;
+  const std::string base = p.filename().string();
   dir_ = dir;
   base_ = stemFor(base);
   parent_ = p.has_parent_path() ? p.parent_path().string() : ".";
@@ -383,14 +432,8 @@ bool OutputFolder::open(const std::string& dir, const std::vector<std::string>& 
   }
   std::vector<std::string> users;
   if (exists && !userEntries(dir_, current, may_write_, &users, error)) return false;
-  std::string edited;
-  for (const std::string& name : users) {
-    if (current.editedSince(dir_, name)) edited += (edited.empty() ? "" : ", ") + inQuotes(name);
-  }
-  if (!edited.empty()) {
-    warnings_.push_back("kept " + edited + " in " + inQuotes(dir_) +
-                        ": changed since lcrun wrote them, so they are the user's now (the new "
-                        "manifest does not list them)");
+  if (const std::string w = editedWarning(dir_, current, users); !w.empty()) {
+    warnings_.push_back(w);
   }
   std::string tmpl = parent_ + "/." + base_ + ".lcrun-new-XXXXXX";
   if (::mkdtemp(tmpl.data()) == nullptr) {
@@ -430,24 +473,7 @@ bool OutputFolder::commit(const nlohmann::json& facts, std::string* error,
   for (const auto& [name, d] : files_) ours.push_back(name);
   std::vector<std::string> users;
   if (exists && !userEntries(dir_, readManifest(dir_), ours, &users, error)) return false;
-  for (const std::string& name : users) {
-    const std::string from = dir_ + "/" + name, to = stagedPath(name);
-    struct stat us {};
-    if (!lstatPath(from, &us)) continue;
-    std::error_code ec;
-    bool ok = false;
-    if (S_ISLNK(us.st_mode)) {
-      const fs::path link = fs::read_symlink(from, ec);
-      ok = !ec && ::symlink(link.c_str(), to.c_str()) == 0;
-    } else {
-      ok = ::link(from.c_str(), to.c_str()) == 0;
-    }
-    if (!ok) {
-      *error = "cannot carry the user's file " + inQuotes(from) +
-               " over into the new set: " + errnoText() + "; nothing was replaced";
-      return false;
-    }
-  }
+  if (!carryOver(dir_, users, staging_, error)) return false;
   nlohmann::json manifest = {{"format", kManifestFormat},
                              {"version", kManifestVersion},
                              {"run_id", run_id_},

@@ -1,3 +1,4 @@
+#include "ir/text.h"
 #include "src/pipeline/compile_spec.h"
 
 #include <unistd.h>
@@ -49,10 +50,10 @@ lang::CompileResult compileSpec(const std::string& spec_path, const std::vector<
     const uint64_t now = anonymousResidentBytes();
     const uint64_t held = now > baseline ? now - baseline : 0;
     if (held <= budget && more <= budget - held) return std::nullopt;
-    std::string why = "the memory budget of " + runtime::formatBytes(max_memory_bytes) +
+    std::string why = "the memory budget of " + formatBytes(max_memory_bytes) +
                       " (--max-memory) " + (more > 0 ? "would be passed" : "is passed") +
-                      ": the compile holds " + runtime::formatBytes(held);
-    if (more > 0) why += " and needs " + runtime::formatBytes(more) + " more";
+                      ": the compile holds " + formatBytes(held);
+    if (more > 0) why += " and needs " + formatBytes(more) + " more";
     return why;
   };
   for (const std::string& s : sets) options.overrides.push_back({s});

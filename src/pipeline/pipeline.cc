@@ -1,3 +1,4 @@
+#include "ir/text.h"
 #include "src/pipeline/pipeline.h"
 
 #include <fmt/core.h>
@@ -171,7 +172,7 @@ int runPipeline(const PipelineArgs& args, Stage last, PipelineRun* run) {
     const uint64_t write_bytes = writeBytes(*run, &store_bytes);
     if (const runtime::StageResult r =
             checkMemory(*run, "writing the outputs", run->held_bytes, write_bytes,
-                        "the recovery file's " + runtime::formatBytes(store_bytes) +
+                        "the recovery file's " + formatBytes(store_bytes) +
                             " built in memory, its codes, the writers' buffers");
         !r.ok()) {
       return failStage(r);

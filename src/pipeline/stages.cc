@@ -1,3 +1,4 @@
+#include "ir/text.h"
 #include "src/pipeline/stages.h"
 
 #include <algorithm>
@@ -53,7 +54,7 @@ runtime::StageResult recoveryGuard(PipelineRun* run) {
                      std::to_string(faults.size()) + " faults: " +
                          cellsTimes(cells, e.result_bytes / std::max<uint64_t>(cells, 1),
                                     "for the motions and longevities") +
-                         " + " + runtime::formatBytes(e.scratch_bytes) + " of scratch");
+                         " + " + formatBytes(e.scratch_bytes) + " of scratch");
 }
 
 runtime::StageResult recoveryStage(const PipelineArgs&, PipelineRun* run) {
@@ -76,7 +77,7 @@ runtime::StageResult pathsGuard(PipelineRun* run) {
   const uint64_t paths_bytes = runtime::estimatePathsBytes(run->table.lattice);
   runtime::StageResult r =
       checkMemory(*run, "the paths stage", held, paths_bytes,
-                  "at most " + runtime::formatBytes(paths_bytes) +
+                  "at most " + formatBytes(paths_bytes) +
                       " for perf and the path search; its labels are checked as they grow");
   if (r.ok()) run->control.memory_left = run->options.max_memory_bytes - held - paths_bytes;
   return r;
@@ -176,9 +177,9 @@ runtime::StageResult checkMemory(const PipelineRun& run, const std::string& stag
   if (held <= budget && need <= budget - held) return {};
   return {runtime::StageStatus::kOutOfMemoryBudget,
           stage + " at " + run.spec().grid.ndText() + " needs about " +
-              runtime::formatBytes(need) + " (" + breakdown + ") on top of the " +
-              runtime::formatBytes(held) + " the earlier stages keep, over the memory budget of " +
-              runtime::formatBytes(budget) + "; lower n_d or raise --max-memory"};
+              formatBytes(need) + " (" + breakdown + ") on top of the " +
+              formatBytes(held) + " the earlier stages keep, over the memory budget of " +
+              formatBytes(budget) + "; lower n_d or raise --max-memory"};
 }
 
 bool leaveSharedPasses(PipelineRun* run) {

@@ -1,8 +1,8 @@
 #include "src/report/spec_eval.h"
 
 #include <cmath>
-#include <numbers>
 
+#include "ir/units.h"
 #include "lang/value_ops.h"
 #include "runtime/eval/tape_eval.h"
 
@@ -10,8 +10,6 @@ namespace lc::cli {
 namespace {
 
 using nlohmann::ordered_json;
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 /// JSON has no infinities: -inf utility (a constraint without t fails) is written as null.
 ordered_json number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); }
@@ -31,11 +29,15 @@ void addLiterals(const runtime::Formula& f, const runtime::Tape& tape,
                  const std::vector<double>& out, ordered_json* list) {
   for (const runtime::Formula::Node& n : f.nodes) {
     if (n.kind != runtime::Formula::Kind::kLiteral) continue;
+    // The margin in the literal's own unit, as the spec writes it: an angle in degrees.
     const double h = out[n.output];
+    const bool angle = n.unit == runtime::Formula::Unit::kAngle;
+    const char* unit = angle ? "deg" : n.unit == runtime::Formula::Unit::kLength ? "mm" : "";
     list->push_back(ordered_json{{"name", tape.output_names[n.output]},
                                  {"where", n.where},
                                  {"text", n.text},
-                                 {"h", number(h)},
+                                 {"h", number(angle ? degrees(h) : h)},
+                                 {"unit", unit},
                                  {"holds", h <= 0}});
   }
 }

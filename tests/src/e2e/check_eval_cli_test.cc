@@ -109,6 +109,26 @@ TEST(EvalCli, PaperStartPosition) {
   EXPECT_EQ(j["literals"][0]["text"], "prox >= t");
 }
 
+/// A literal's margin h is printed in the literal's own unit: `q[1] <= 30deg`
+/// at q1 = 10 deg is 20 degrees inside, not -0.349 (radians); a length in mm.
+TEST(EvalCli, LiteralMarginsAreInTheLiteralsUnit) {
+  const std::string dir = std::string(LC_BINARY_DIR) + "/e2e/eval_units";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/units.lc")
+      << "robot puma = \"" LC_SOURCE_DIR "/specs/robots/puma560.yaml\"\njoints 1..5\n"
+      << "task {\n  q[1] <= 30deg\n  norm(position(q)) <= 5000\n  cos(q[2]) <= 2\n}\n";
+  const CliRun r = lcrun("eval '" + dir + "/units.lc' --at=10,0,0,0,0");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["literals"].size(), 3u) << r.out;
+  EXPECT_NEAR(j["literals"][0]["h"].get<double>(), -20.0, 1e-9) << r.out;
+  EXPECT_EQ(j["literals"][0]["unit"], "deg");
+  EXPECT_EQ(j["literals"][1]["unit"], "mm");
+  EXPECT_LT(j["literals"][1]["h"].get<double>(), -1000.0);
+  EXPECT_EQ(j["literals"][2]["unit"], "");
+  EXPECT_NEAR(j["literals"][2]["h"].get<double>(), -1.0, 1e-12);
+}
+
 TEST(EvalCli, GradientIsPerDegree) {
   const CliRun a = lcrun("eval specs/puma560.lc --at=10,-20,30,40,50");
   const CliRun b = lcrun("eval specs/puma560.lc --at=10,-20,30.001,40,50");
