@@ -47,6 +47,7 @@ void SpecBuilder::lowerSettings() {
         continue;
       }
       (s.key.text == "horizon" ? spec_.horizon : spec_.goal_tol) = *v;
+      if (s.key.text == "horizon") horizon_setting_ = &s;
     }
   }
   spec_.joint_limits = joint_limits_;

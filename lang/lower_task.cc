@@ -1,11 +1,14 @@
 // The `task` items: the constraints, the spec's time mode (docs/semantics.md 9) and the task's
 // tape outputs (util, phi, the literals, the robot's position and frame origins).
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "lang/kinematics.h"
 #include "lang/spec_builder.h"
 #include "lang/time_reduction.h"
+#include "lang/value_ops.h"
 
 namespace lc::lang {
 
@@ -84,6 +87,20 @@ void SpecBuilder::decideTimeMode() {
   // (the time axis as finely cut as the finest joint).
   time.n_t =
       time.extended ? (spec_.grid.n_t > 0 ? spec_.grid.n_t : spec_.grid.maxCellsPerTurn()) : 0;
+  // Slice k is [k*T/n_t, (k+1)*T/n_t] (runtime/time/time_table.h): every slice must have a
+  // width in doubles, or times, pictures and paths have nothing to step over.
+  const int slices = std::max(time.n_t, 1);
+  for (int k = 0; horizon_setting_ != nullptr && k < slices; ++k) {
+    const double lo = k * spec_.horizon / slices, hi = (k + 1) * spec_.horizon / slices;
+    if (!(hi > lo) || !std::isfinite(hi)) {
+      settingError(*horizon_setting_,
+                   "'horizon' = " + formatNumber(spec_.horizon) + " cut into " +
+                       std::to_string(slices) + " time slices leaves slice " + std::to_string(k) +
+                       " without a width in doubles (from " + formatNumber(lo) + " to " +
+                       formatNumber(hi) + ")");
+      break;
+    }
+  }
 }
 
 // The task's outputs: the time-free reduction (util, phi at t = 0) or, time-extended, phi of

@@ -73,8 +73,9 @@ ArmPicture armPicture(const runtime::CompiledSpec& spec, const runtime::Lattice&
   for (int j : fault.frozen) {
     pic.recovery_end[static_cast<std::size_t>(j)] = pic.start[static_cast<std::size_t>(j)];
   }
-  pic.recovery_label = "worst fault at the start, " + fault.name + ": end of its recovery motion (" +
-                       std::to_string(steps) + (steps == 1 ? " cell step)" : " cell steps)");
+  pic.recovery_label = "worst fault at the start, " + fault.name +
+                       ": end of its recovery motion (" + std::to_string(steps) +
+                       (steps == 1 ? " cell step)" : " cell steps)");
   return pic;
 }
 
@@ -85,7 +86,8 @@ bool frameOrigins(const runtime::Tape& tape, std::span<const double> q,
   runtime::ValueEvaluator eval(tape);
   if (!eval.eval(q, out).ok) return false;
   origins->clear();
-  for (std::size_t k = 0; k + 2 < out.size(); k += 3) origins->push_back({out[k], out[k + 1], out[k + 2]});
+  for (std::size_t k = 0; k + 2 < out.size(); k += 3)
+    origins->push_back({out[k], out[k + 1], out[k + 2]});
   return true;
 }
 
@@ -114,19 +116,17 @@ void drawView(std::ostringstream& o, const std::vector<Pose>& poses, int v, doub
   const double scale = side / span;  // px per mm, both axes
   auto px = [&](double u) { return x0 + side / 2 + (u - mid[0]) * scale; };
   auto py = [&](double w) { return y0 + side / 2 - (w - mid[1]) * scale; };
-  o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" class=\"frame\"/>\n", x0, y0,
-            side, side);
+  o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" class=\"frame\"/>\n", x0,
+            y0, side, side);
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" class=\"view\">", x0, y0 - 8) << escapeXml(title)
     << "</text>\n";
-  const double step = roundTickStep(span);
   const double u_lo = mid[0] - span / 2, w_lo = mid[1] - span / 2;
-  for (double k = std::ceil(u_lo / step); k * step <= u_lo + span; ++k) {
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", px(k * step),
-              y0 + side + 16, k * step + 0.0);
+  for (double u : axisTicks(u_lo, u_lo + span, 9)) {
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n", px(u),
+              y0 + side + 16, u);
   }
-  for (double k = std::ceil(w_lo / step); k * step <= w_lo + span; ++k) {
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n", x0 - 6,
-              py(k * step) + 4, k * step + 0.0);
+  for (double w : axisTicks(w_lo, w_lo + span, 9)) {
+    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n", x0 - 6, py(w) + 4, w);
   }
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">x (mm)</text>\n", x0 + side / 2,
             y0 + side + 36);
@@ -140,7 +140,8 @@ void drawView(std::ostringstream& o, const std::vector<Pose>& poses, int v, doub
     }
     o << "\"/>\n";
     const auto& tool = pose.p.back();
-    o << svgf("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" ", px(tool[0]), py(tool[static_cast<std::size_t>(v)]))
+    o << svgf("<circle cx=\"%.2f\" cy=\"%.2f\" r=\"3\" ", px(tool[0]),
+              py(tool[static_cast<std::size_t>(v)]))
       << "class=\"" << pose.cls << "-tool\"/>\n";
   }
 }
@@ -164,8 +165,10 @@ std::string armSvg(const runtime::CompiledSpec& spec, const runtime::Tape& frame
   add(picture.start, "start", "the start");
   // The key, one line per pose kind, then what is missing: each on a line of its own (one long
   // legend line ran past the picture's right edge).
-  std::vector<std::string> key = {"black: the start (" +
-                                  std::string(picture.start_snapped ? "snapped into its inside cell" : "as the path gives it") + ")"};
+  std::vector<std::string> key = {
+      "black: the start (" +
+      std::string(picture.start_snapped ? "snapped into its inside cell" : "as the path gives it") +
+      ")"};
   if (!picture.along.empty()) {
     key.push_back("faint blue: along the FT path (" + std::to_string(picture.along.size()) +
                   " configurations, the end last)");
@@ -176,16 +179,17 @@ std::string armSvg(const runtime::CompiledSpec& spec, const runtime::Tape& frame
   const double top = kTop + 16.0 * lines;
   const double height = top + kPanel + kBottom + 20;
   std::ostringstream o;
-  o << svgStart(width, height,
-                ".frame { fill: none; stroke: #bbb; }\n"
-                ".view { font-weight: bold; }\n"
-                ".missing { font-size: 11px; fill: #666; }\n"
-                ".start { fill: none; stroke: #222; stroke-width: 3; }\n"
-                ".start-tool { fill: #222; }\n"
-                ".along { fill: none; stroke: #1f5fbf; stroke-width: 1.5; stroke-opacity: 0.35; }\n"
-                ".along-tool { fill: #1f5fbf; fill-opacity: 0.35; }\n"
-                ".recovery { fill: none; stroke: #c0392b; stroke-width: 2.5; stroke-dasharray: 6 3; }\n"
-                ".recovery-tool { fill: #c0392b; }\n");
+  o << svgStart(
+      width, height,
+      ".frame { fill: none; stroke: #bbb; }\n"
+      ".view { font-weight: bold; }\n"
+      ".missing { font-size: 11px; fill: #666; }\n"
+      ".start { fill: none; stroke: #222; stroke-width: 3; }\n"
+      ".start-tool { fill: #222; }\n"
+      ".along { fill: none; stroke: #1f5fbf; stroke-width: 1.5; stroke-opacity: 0.35; }\n"
+      ".along-tool { fill: #1f5fbf; fill-opacity: 0.35; }\n"
+      ".recovery { fill: none; stroke: #c0392b; stroke-width: 2.5; stroke-dasharray: 6 3; }\n"
+      ".recovery-tool { fill: #c0392b; }\n");
   const std::size_t links = poses.empty() ? 0 : poses.front().p.size() - 1;
   o << "<text x=\"12\" y=\"20\" class=\"title\">"
     << escapeXml(spec.name + ": the arm" +

@@ -24,41 +24,46 @@ struct Frame {
   double y(double v) const { return kTop + (1 - v / y_max) * (kHeight - kTop - kBottom); }
 };
 
-
 void axes(std::ostringstream& o, const Frame& fr) {
   const double x0 = kLeft, x1 = kWidth - kRight, y0 = kHeight - kBottom, y1 = kTop;
-  const double y_step = fr.y_max > 1.5 ? 0.25 : 0.1;
-  for (double v = 0; v <= fr.y_max + 1e-9; v += y_step) {
+  // Two decimals up to 10 (util and L_w in [0, T], T = 1 by default), else as %g.
+  const char* y_format = fr.y_max <= 10
+                             ? "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n"
+                             : "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n";
+  for (double v : axisTicks(0, fr.y_max, 11)) {
     o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"grid\"/>\n", x0,
-             fr.y(v), x1, fr.y(v));
-    o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"end\">%.2f</text>\n", x0 - 6,
-             fr.y(v) + 4, v);
+              fr.y(v), x1, fr.y(v));
+    o << svgf(y_format, x0 - 6, fr.y(v) + 4, v);
   }
   auto tick = [&](double v, const char* format) {
-    o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n",
-             fr.x(v), y0, fr.x(v), y0 + 5);
+    o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", fr.x(v),
+              y0, fr.x(v), y0 + 5);
     o << svgf(format, fr.x(v), y0 + 20, v);
   };
   if (fr.axis.integer_steps) {
     const int steps = static_cast<int>(std::lround(fr.axis.hi));
-    const int every = steps > 30 ? 5 : (steps > 15 ? 2 : 1);
+    // Every step, every second, or round steps: the first and the last always.
+    const std::vector<double> round = axisTicks(0, steps, 11);
+    const int every =
+        steps > 30 ? static_cast<int>(std::max(5.0, round.size() > 1 ? round[1] - round[0] : 5.0))
+                   : (steps > 15 ? 2 : 1);
     for (int s = 1; s <= steps; ++s) {
       if (s != 1 && s % every != 0 && s != steps) continue;
       tick(s, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%.0f</text>\n");
     }
   } else {
-    const double step = roundTickStep(fr.axis.hi - fr.axis.lo);
-    for (double k = std::ceil(fr.axis.lo / step - 1e-9); k * step <= fr.axis.hi + 1e-9 * step; ++k) {
-      tick(k * step + 0.0, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n");
+    for (double v : axisTicks(fr.axis.lo, fr.axis.hi, 9)) {
+      tick(v, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">%g</text>\n");
     }
   }
-  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
-           x1, y0);
-  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0,
-           x0, y1);
+  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0, x1,
+            y0);
+  o << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" class=\"axis\"/>\n", x0, y0, x0,
+            y1);
   o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\">", (x0 + x1) / 2, kHeight - 18)
     << escapeXml(fr.axis.label) << "</text>\n";
-  o << svgf("<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
+  o << svgf(
+           "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"middle\" transform=\"rotate(-90 %.1f "
            "%.1f)\">",
            18, (y0 + y1) / 2, 18, (y0 + y1) / 2)
     << escapeXml(fr.axis.util_name) << ", worst-case longevity L_w</text>\n";
@@ -85,7 +90,8 @@ void series(std::ostringstream& o, const Frame& fr, const std::vector<double>& x
 
 bool hasPoints(const Fig4Series& s) {
   for (std::size_t i = 0; i < s.x.size(); ++i) {
-    if ((i < s.Lw.size() && !std::isnan(s.Lw[i])) || (i < s.util.size() && !std::isnan(s.util[i]))) {
+    if ((i < s.Lw.size() && !std::isnan(s.Lw[i])) ||
+        (i < s.util.size() && !std::isnan(s.util[i]))) {
       return true;
     }
   }
@@ -117,8 +123,9 @@ void legend(std::ostringstream& o, const std::string& util_name, const Fig4Serie
       y += 9;
       continue;
     }
-    const std::string rows[2][2] = {{std::string(p.cls) + " lw", std::string(p.name) + " worst-case L_w"},
-                                    {std::string(p.cls) + " util", std::string(p.name) + " " + util_name}};
+    const std::string rows[2][2] = {
+        {std::string(p.cls) + " lw", std::string(p.name) + " worst-case L_w"},
+        {std::string(p.cls) + " util", std::string(p.name) + " " + util_name}};
     for (const auto& row : rows) {
       o << "<g class=\"" << row[0] << "\">"
         << svgf("<polyline points=\"%.1f,%.1f %.1f,%.1f\"/>", x, y, x + 30, y) << "</g>\n";
@@ -143,24 +150,26 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
       }
     }
   }
-  fr.y_max = std::ceil(top * 10 - 1e-9) / 10;
+  fr.y_max = top < 1e300 ? std::ceil(top * 10 - 1e-9) / 10 : top;  // tenths where they exist
   std::ostringstream o;
   o << svgStart(kWidth, kHeight,
                 ".axis { stroke: #222; stroke-width: 1; }\n"
                 ".grid { stroke: #ddd; stroke-width: 1; }\n"
                 "polyline { fill: none; stroke-width: 2; }\n"
                 ".ft polyline { stroke: #1f5fbf; } .ft circle, .ft rect { fill: #1f5fbf; }\n"
-                ".ji polyline { stroke: #c0392b; } .ji circle, .ji rect { fill: #c0392b; }\n"
+                ".ji polyline { stroke: #c0392b; stroke-width: 5; stroke-opacity: 0.45; }\n"
+                ".ji circle, .ji rect { fill: #c0392b; }\n"
                 ".util polyline { stroke-dasharray: 6 4; }\n"
                 ".missing { font-size: 11px; fill: #666; }\n")
     << svgf("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
     << "</text>\n"
     << svgf("<text x=\"%.1f\" y=\"38\">", kLeft - 50) << escapeXml(subtitle) << "</text>\n";
   axes(o, fr);
-  series(o, fr, ft.x, ft.Lw, "ft lw", "circle");
+  // JI first, wide and translucent, FT on top: where the curves coincide both stay visible.
   series(o, fr, ji.x, ji.Lw, "ji lw", "rect");
-  series(o, fr, ft.x, ft.util, "ft util", "circle");
   series(o, fr, ji.x, ji.util, "ji util", "rect");
+  series(o, fr, ft.x, ft.Lw, "ft lw", "circle");
+  series(o, fr, ft.x, ft.util, "ft util", "circle");
   legend(o, axis.util_name, ft, ji, missing);
   o << "</svg>\n";
   return o.str();
@@ -179,8 +188,8 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
     return s;
   };
   const double steps = static_cast<double>(std::max<std::size_t>({ft.size(), ji.size(), 2}));
-  return fig4Svg(bySteps(ft), bySteps(ji), Fig4Axis{"path step", "utility", 1, steps, true},
-                 title, subtitle, missing);
+  return fig4Svg(bySteps(ft), bySteps(ji), Fig4Axis{"path step", "utility", 1, steps, true}, title,
+                 subtitle, missing);
 }
 
 }  // namespace lc::cli

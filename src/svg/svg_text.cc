@@ -11,11 +11,20 @@ std::string escapeXml(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -27,20 +36,43 @@ std::string svgf(const char* format, double a, double b, double c, double d) {
   return buf;
 }
 
-double roundTickStep(double span) {
-  const double raw = span / 8;
+namespace {
+
+/// The smallest round step with span / step <= intervals (0 when there is none in doubles).
+double roundStep(double span, double intervals, bool degrees) {
+  if (degrees && span >= 1) {
+    for (double step : {1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0, 180.0, 360.0}) {
+      if (span / step <= intervals + 1e-9) return step;
+    }
+  }
+  const double raw = span / intervals;
+  if (!(raw > 0) || !std::isfinite(raw)) return 0;
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0}) {
-    if (m * p >= raw) return m * p;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= raw * (1 - 1e-12)) return m * p;
   }
   return 10 * p;
 }
 
-double roundDegreeStep(double span_deg) {
-  for (double step : {1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0}) {
-    if (span_deg / step <= 6 + 1e-9) return step;
+}  // namespace
+
+std::vector<double> axisTicks(double lo, double hi, int max_ticks, bool degrees) {
+  std::vector<double> ticks;
+  for (double end : {lo, hi}) {
+    if (std::isfinite(end) && (ticks.empty() || end != ticks.back())) ticks.push_back(end);
   }
-  return 180;
+  const double step =
+      ticks.size() == 2 ? roundStep(hi - lo, std::max(max_ticks - 1, 1), degrees) : 0;
+  if (!(step > 0) || !std::isfinite(step)) return ticks;
+  const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
+  if (!(last - first < max_ticks)) return ticks;  // a step too fine for doubles this large
+  ticks.clear();
+  // Counted in ints: past 2^53 a double k + 1 is k again.
+  for (int i = 0; i <= static_cast<int>(last - first); ++i) {
+    const double v = (first + i) * step + 0.0;  // + 0.0: 0, not -0
+    if (ticks.empty() || v > ticks.back()) ticks.push_back(v);
+  }
+  return ticks;
 }
 
 std::string lwColour(double lw, double horizon) {
@@ -50,7 +82,8 @@ std::string lwColour(double lw, double horizon) {
   const double* b = v < 0.5 ? r1 : r2;
   const double t = v < 0.5 ? v / 0.5 : (v - 0.5) / 0.5;
   char buf[8];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(a[0] + t * (b[0] - a[0]))),
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x",
+                static_cast<int>(std::lround(a[0] + t * (b[0] - a[0]))),
                 static_cast<int>(std::lround(a[1] + t * (b[1] - a[1]))),
                 static_cast<int>(std::lround(a[2] + t * (b[2] - a[2]))));
   return buf;
@@ -58,13 +91,15 @@ std::string lwColour(double lw, double horizon) {
 
 std::string svgStart(double width, double height, const std::string& style) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" +
-         svgf("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
-              "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n",
-              width, height, width, height) +
+         svgf(
+             "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" "
+             "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n",
+             width, height, width, height) +
          "<style>\n"
          "text { font-family: sans-serif; font-size: 12px; fill: #222; }\n"
          ".title { font-size: 15px; font-weight: bold; }\n" +
-         style + "</style>\n<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+         style +
+         "</style>\n<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
 }
 
 std::string lwLegend(double x, double top, double horizon, const std::string& no_fault) {
@@ -76,8 +111,8 @@ std::string lwLegend(double x, double top, double horizon, const std::string& no
   o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = %.4g</text>\n", x + 24, top + 12, horizon)
     << svgf("<text x=\"%.1f\" y=\"%.1f\">%.4g</text>\n", x + 24, top + 5 * 16 + 12, horizon / 2)
     << svgf("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", x + 24, top + 10 * 16 + 12);
-  const std::string swatches[3][2] = {{"#8fb8de", no_fault}, {"#9e9e9e", "unknown"},
-                                      {"#dddddd", "outside"}};
+  const std::string swatches[3][2] = {
+      {"#8fb8de", no_fault}, {"#9e9e9e", "unknown"}, {"#dddddd", "outside"}};
   for (int k = 0; k < 3; ++k) {
     const double y = top + 11 * 16 + 20 + k * 22;
     o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", x, y) << "fill=\""

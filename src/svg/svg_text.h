@@ -20,12 +20,13 @@ std::string svgStart(double width, double height, const std::string& style);
 /// The words of `text` in lines of at most `width` characters (a longer word stands alone).
 std::vector<std::string> wrapWords(const std::string& text, std::size_t width);
 
-/// A round tick spacing (1, 2 or 5 times a power of ten) giving about 5-10 ticks over span.
-double roundTickStep(double span);
-
-/// A round tick spacing for an angle axis spanning `span_deg` degrees: the smallest of 1, 2,
-/// 5, 10, 15, 30, 45, 90, 180 giving at most 7 ticks (a full turn: every 90 deg).
-double roundDegreeStep(double span_deg);
+/// The ticks of an axis from lo to hi: the multiples of one round step that lie in [lo, hi],
+/// the smallest step giving at most `max_ticks` of them. Decimal steps are 1, 2 or 5 times a
+/// power of ten; an angle axis (`degrees`, spanning at least a degree) steps by 1, 2, 5, 10,
+/// 15, 30, 45, 90, 180 or 360 deg before it falls back to decimal steps. Every axis of every
+/// picture takes its ticks here, so no axis range (a horizon of 1e9, a span of 5e-324) gives
+/// more than `max_ticks` ticks; an empty or non-finite range gives its finite ends.
+std::vector<double> axisTicks(double lo, double hi, int max_ticks, bool degrees = false);
 
 /// Red (0) -> yellow (T/2) -> green (T), as "#rrggbb": the colour scale spans [0, horizon T]
 /// (L_w ranges over [0, T], docs/semantics.md 2).
