@@ -113,7 +113,9 @@ bool writeFig4(WriteContext* w) {
                         {run.paths.has_ft ? "" : run.paths.ft_message, jiMissing(run.spec())}));
 }
 
-bool writeTimeSvg(WriteContext* w) { return w->put("time.svg", timeSvg(w->run.spec(), w->run.time)); }
+bool writeTimeSvg(WriteContext* w) {
+  return w->put("time.svg", timeSvg(w->run.spec(), w->run.time, &w->run.control));
+}
 
 bool writeTrajectoryCsv(WriteContext* w) {
   return w->put("ft_trajectory.csv", trajectoryCsv(w->run.trajectory));
@@ -137,8 +139,9 @@ bool writeSlice(WriteContext* w) {
                 run.paths.ft.empty()
                     ? sliceSvgWithoutPath(run.spec(), run.table, run.recovery.Lw,
                                           run.paths.start_snap.cell, run.paths.ft_message, axes,
-                                          chosen)
-                    : sliceSvg(run.spec(), run.table, run.recovery.Lw, run.paths.ft, axes, chosen));
+                                          chosen, &run.control)
+                    : sliceSvg(run.spec(), run.table, run.recovery.Lw, run.paths.ft, axes, chosen,
+                               &run.control));
 }
 
 bool writeArm(WriteContext* w) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "ir/compiled_spec.h"
+#include "runtime/exec/run_control.h"
 #include "runtime/time/time_run.h"
 
 namespace lc::cli {
@@ -23,6 +24,8 @@ std::string timeFig4Svg(const runtime::CompiledSpec& spec, const TimeRun& r);
 /// ties); without an FT path, the task joint with the most cells (first on ties).
 int timeSvgJoint(const runtime::TimeTable& table, const runtime::TimePathsResult& paths);
 
-std::string timeSvg(const runtime::CompiledSpec& spec, const TimeRun& r);
+/// The figure; "" when `control` (may be null) asks to stop while the cells are drawn.
+std::string timeSvg(const runtime::CompiledSpec& spec, const TimeRun& r,
+                    const runtime::RunControl* control = nullptr);
 
 }  // namespace lc::cli
