@@ -21,7 +21,7 @@ json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json degrees(const std::vector<double>& q) {
   json a = json::array();
-  for (double v : q) a.push_back(v * kRadToDeg);
+  for (double v : q) a.push_back(printDegrees(v));
   return a;
 }
 
@@ -89,6 +89,26 @@ double utilAt(const std::vector<PathStep>& p, int step) {
 
 }  // namespace
 
+double printDegrees(double rad) {
+  const double deg = rad * kRadToDeg;
+  if (!std::isfinite(deg)) return deg;
+  double scale = 1;
+  for (int places = 0; places <= 9; ++places, scale *= 10) {
+    const double r = std::round(deg * scale) / scale;
+    if (r * (M_PI / 180.0) == rad) return r + 0.0;  // + 0.0: 0, not -0
+  }
+  return deg;
+}
+
+/// A step's sample in degrees: the cell centre's round value where the sample is the centre.
+json sampleDegrees(const PathStep& s) {
+  json a = json::array();
+  for (std::size_t j = 0; j < s.q.size(); ++j) {
+    a.push_back(num(s.q[j] == s.centre[j] ? s.centre_deg[j] : printDegrees(s.q[j])));
+  }
+  return a;
+}
+
 json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
               const PathStep& s, int index) {
   json j;
@@ -98,7 +118,7 @@ json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice
   lattice.coords(s.cell, x);
   j["x"] = x;
   j["q_deg"] = plain(s.centre_deg);
-  j["sample_q_deg"] = plain(s.q_deg);
+  j["sample_q_deg"] = s.q.size() == s.centre.size() ? sampleDegrees(s) : plain(s.q_deg);
   j["in_cell"] = s.in_cell;
   j["violates"] = s.violates;
   j["sample_util"] = num(s.sample_util);
@@ -238,7 +258,10 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
     const PathStep& s = p[i];
     o += std::to_string(i + 1) + ',' + std::to_string(s.cell);
     for (double q : s.centre_deg) number(q);
-    for (double q : s.q_deg) number(q);
+    for (std::size_t j = 0; j < s.q_deg.size(); ++j) {
+      const bool centre = j < s.q.size() && j < s.centre.size() && s.q[j] == s.centre[j];
+      number(centre ? s.centre_deg[j] : j < s.q.size() ? printDegrees(s.q[j]) : s.q_deg[j]);
+    }
     o += s.violates ? ",true" : ",false";
     for (double v : {s.util_lo, s.util_hi, s.Lw, s.perf}) number(v);
     o += ',';

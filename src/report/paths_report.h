@@ -12,6 +12,12 @@
 
 namespace lc::cli {
 
+/// Radians as degrees for a file: the shortest decimal (up to 9 places) whose radians, as the
+/// language converts them (deg * pi / 180), are `rad` itself, else rad * 180 / pi. A typed
+/// 15 deg prints 15, not 14.999999999999998, and every printed value reads back to the same
+/// radians.
+double printDegrees(double rad);
+
 /// One step as JSON: "step" (1-based), "cell", "x", "q_deg" (cell centre), "sample_q_deg",
 /// "in_cell", "util" (= util_lo), "util_hi", "Lw", "perf", "worst_fault",
 /// "recovery_endpoint" {"cell", "q_deg", "hops", "position"} and "position" (mm, when known).

@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "src/report/cells_csv.h"
+#include "src/report/paths_report.h"
 #include "src/report/report_decomposition.h"
 
 namespace lc::cli {
@@ -52,10 +53,20 @@ json timeJson(const runtime::CompiledSpec& spec, const TimeRun& r) {
           {"perf", spec.perf.is_default ? "Lw" : "custom"}};
 }
 
+/// A step's joint values in degrees: where a value is the cell centre's, the lattice's round
+/// centre (Lattice::centreDeg), else printDegrees.
+std::vector<double> stepDegrees(const TimeRun& r, const TimeStep& s, const std::vector<double>& v) {
+  std::vector<double> centre_deg(v.size()), out(v.size());
+  if (s.cell != runtime::kNoCell) r.table.lattice.centreDeg(s.cell, centre_deg);
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const bool centre = s.cell != runtime::kNoCell && j < s.centre.size() && v[j] == s.centre[j];
+    out[j] = centre ? centre_deg[j] : printDegrees(v[j]);
+  }
+  return out;
+}
+
 json stepJson(const runtime::CompiledSpec& spec, const TimeRun& r, const TimeStep& s, bool ji) {
-  json q = json::array(), centre = json::array();
-  for (double v : s.q) q.push_back(v * kRadToDeg);
-  for (double v : s.centre) centre.push_back(v * kRadToDeg);
+  const json q = stepDegrees(r, s, s.q), centre = stepDegrees(r, s, s.centre);
   json j = {{"k", s.k},       {"t_lo", s.t_lo},    {"t_hi", s.t_hi},
             {"cell", s.cell == runtime::kNoCell ? json(nullptr) : json(s.cell)},
             {"q_deg", q},     {"centre_deg", centre},
@@ -107,8 +118,8 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
     for (const TimeStep& s : p.ft) ft.push_back(stepJson(spec, r, s, false));
     for (const TimeStep& s : p.ji) ji.push_back(stepJson(spec, r, s, true));
     json start = json::array(), target = json::array();
-    for (double v : p.motion_start) start.push_back(v * kRadToDeg);
-    for (double v : p.ji_target) target.push_back(v * kRadToDeg);
+    for (double v : p.motion_start) start.push_back(printDegrees(v));
+    for (double v : p.ji_target) target.push_back(printDegrees(v));
     paths = {{"ft", {{"has_path", p.has_ft},
                      {"message", p.ft_message},
                      {"last_slice", p.ft_last_slice},
@@ -150,7 +161,7 @@ std::string timePathCsv(const runtime::CompiledSpec& spec, const TimeRun& r, boo
     number(s.t_lo);
     number(s.t_hi);
     o += ',' + (s.cell == runtime::kNoCell ? std::string() : std::to_string(s.cell));
-    for (double q : s.q) number(q * kRadToDeg);
+    for (double q : stepDegrees(r, s, s.q)) number(q);
     for (double v : {s.U, s.Lw, s.perf}) number(v);
     o += ',';
     appendCsvField(faultName(spec, s.worst_fault), &o);
