@@ -83,6 +83,8 @@ struct PathsResult {
   double best_perf_reachable = kNaN;  ///< max perf in the start's component (when no FT path)
   std::vector<PathStep> ft, ji;
   JiTarget ji_target;
+  /// The target is the spec's `baseline joint_interpolated to [..]` (else the optimiser's).
+  bool ji_target_from_spec = false;
   std::vector<std::string> warnings;
   std::optional<std::array<double, 3>> ji_target_position;  ///< mm
   std::optional<double> ji_target_goal_distance_mm;         ///< to CompiledSpec::goal, if any

@@ -77,11 +77,24 @@ void findTarget(const CompiledSpec& spec, const CellTable& cells, std::span<cons
     lo.push_back(j.lo);
     hi.push_back(j.hi);
   }
-  JiTargetOptions options;
-  options.horizon = spec.horizon;
-  options.goal_tol = spec.goal_tol;
-  r->ji_target = findJiTarget(util, lo, hi, start,
-                              jiSeeds(cells, start, spec.horizon - spec.goal_tol), options);
+  if (!spec.baseline.target.empty()) {  // docs/semantics.md 7: the spec's target, as in 9
+    JiTarget& t = r->ji_target;
+    t.q = spec.baseline.target;
+    t.util = util(t.q.data(), nullptr);
+    t.ok = true;
+    t.distance = 0;
+    for (std::size_t j = 0; j < n; ++j) t.distance += (t.q[j] - start[j]) * (t.q[j] - start[j]);
+    t.distance = std::sqrt(t.distance);
+    t.goal_reached = t.util >= spec.horizon - spec.goal_tol;
+    t.max_util = t.threshold = t.util;
+    r->ji_target_from_spec = true;
+  } else {
+    JiTargetOptions options;
+    options.horizon = spec.horizon;
+    options.goal_tol = spec.goal_tol;
+    r->ji_target = findJiTarget(util, lo, hi, start,
+                                jiSeeds(cells, start, spec.horizon - spec.goal_tol), options);
+  }
   if (!r->ji_target.ok) return;
   r->ji_target_position = probe.at(r->ji_target.q);
   if (spec.report.goal_mm && r->ji_target_position) {  // settings { goal = .. }
@@ -109,7 +122,14 @@ void buildJi(const CompiledSpec& spec, const CellTable& cells, PositionProbe& pr
     r->warnings.push_back("joint-interpolated baseline: " + r->ji_target.message);
     return;
   }
-  if (!r->ji_target.goal_reached) {
+  if (!r->ji_target.goal_reached && r->ji_target_from_spec) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "joint-interpolated baseline: the spec's target does not reach the goal "
+                  "(utility %.6g of T = %g)",
+                  r->ji_target.util, spec.horizon);
+    r->warnings.push_back(buf);
+  } else if (!r->ji_target.goal_reached) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
                   "the goal is out of reach within the joint limits: best utility %.6g (gap "

@@ -158,7 +158,9 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["ji_first_Lw1_step"] = stepOrNull(s.ji_first_Lw1_step);
   j["ft_Lw1_to_end_step"] = stepOrNull(s.ft_Lw1_to_end_step);
   j["ji_Lw1_to_end_step"] = stepOrNull(s.ji_Lw1_to_end_step);
-  j["goal_reachable"] = r.ji_target.ok ? json(r.ji_target.goal_reached) : json(nullptr);
+  // A target the spec gives says whether it reaches the goal, not whether the goal is reachable.
+  j["goal_reachable"] = r.ji_target.ok && !r.ji_target_from_spec ? json(r.ji_target.goal_reached)
+                                                                  : json(nullptr);
   j["ji_violations"] = s.ji_violations;
   j["ft_best_Lw"] = num(s.ft_best_Lw);
   j["ft_best_Lw_step"] = stepOrNull(s.ft_best_Lw_step);
@@ -228,7 +230,8 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
                       {"goal_distance_mm", r.ji_target_goal_distance_mm
                                                ? num(*r.ji_target_goal_distance_mm)
                                                : json(nullptr)},
-                      {"local_runs", t.local_runs}};
+                      {"local_runs", t.local_runs},
+                      {"source", r.ji_target_from_spec ? "spec" : "optimiser"}};
   } else {
     p["ji_target"] = nullptr;
   }
@@ -348,7 +351,7 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
             ? "  Lw here is the guaranteed longevity L_lo (util_lo of the recovery target)\n"
             : "  Lw here is the paper's longevity L (util_hi of the recovery target, optimistic); "
               "the guaranteed L_lo is in cells.csv's L_lo_ columns\n");
-  if (r.ji_target.ok && !r.ji_target.goal_reached) {
+  if (r.ji_target.ok && !r.ji_target.goal_reached && !r.ji_target_from_spec) {
     std::snprintf(line, sizeof line,
                   "  note: the goal is out of reach (best utility %.4f), so Lw = 1 cannot occur\n",
                   r.ji_target.max_util);

@@ -64,5 +64,28 @@ TEST(PathPrintE2E, RoundCentresAndTypedAnglesPrintRound) {
   }
 }
 
+/// A time-free spec's `baseline joint_interpolated to [..]` is the JI target, as in a
+/// time-extended one (docs/semantics.md 7, 9); without it the optimiser's target.
+TEST(PathPrintE2E, TimeFreeJiTargetFromTheSpecIsHonoured) {
+  TempDir dir("path_ji_target");
+  const fs::path file = dir.path() / "target.lc";
+  writeFile(file, spec(false));
+  const fs::path out = dir.path() / "out";
+  ASSERT_EQ(runLcrun({file.string(), "--out", out.string()}, dir.path()).exit_code, 0);
+  const nlohmann::json results = nlohmann::json::parse(readFile(out / "results.json"));
+  const nlohmann::json& target = results["paths"]["ji_target"];
+  EXPECT_EQ(target["q_deg"], nlohmann::json({-75, 15})) << target.dump();
+  EXPECT_EQ(target["source"], "spec");
+  EXPECT_EQ(results["ji_path"].back()["sample_q_deg"], nlohmann::json({-75, 15}));
+
+  std::string text = spec(false);
+  text.erase(text.find("baseline joint_interpolated") + 27);
+  writeFile(file, text + "\n");
+  const fs::path out2 = dir.path() / "out2";
+  ASSERT_EQ(runLcrun({file.string(), "--out", out2.string()}, dir.path()).exit_code, 0);
+  const nlohmann::json r2 = nlohmann::json::parse(readFile(out2 / "results.json"));
+  EXPECT_EQ(r2["paths"]["ji_target"]["source"], "optimiser");
+}
+
 }  // namespace
 }  // namespace lc::testing
