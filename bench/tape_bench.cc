@@ -25,12 +25,8 @@ using lc::runtime::Op;
 struct DhRow {
   double d, a, alpha_deg;
 };
-constexpr std::array<DhRow, 6> kPuma = {{{660.4, 0, 90},
-                                         {149.5, 432, 0},
-                                         {0, 0, -90},
-                                         {432, 0, 90},
-                                         {0, 0, -90},
-                                         {56.5, 0, 0}}};
+constexpr std::array<DhRow, 6> kPuma = {
+    {{660.4, 0, 90}, {149.5, 432, 0}, {0, 0, -90}, {432, 0, 90}, {0, 0, -90}, {56.5, 0, 0}}};
 constexpr std::array<double, 5> kLoDeg = {-160, -225, -45, -110, -100};
 constexpr std::array<double, 5> kHiDeg = {160, 45, 225, 170, 100};
 // The spec's goal and d_max (specs/puma560.lc), for the hand-written reference; the bench
@@ -42,10 +38,26 @@ constexpr int kJoints = 5;  // joint 6 does not move the position (fixed at 0)
 /// cos and sin of a DH twist, exact for multiples of 90 degrees (so the zeros fold away).
 void twist(double alpha_deg, double* ca, double* sa) {
   const double r = std::fmod(alpha_deg, 360.0);
-  if (r == 0) { *ca = 1; *sa = 0; return; }
-  if (r == 90 || r == -270) { *ca = 0; *sa = 1; return; }
-  if (r == -90 || r == 270) { *ca = 0; *sa = -1; return; }
-  if (r == 180 || r == -180) { *ca = -1; *sa = 0; return; }
+  if (r == 0) {
+    *ca = 1;
+    *sa = 0;
+    return;
+  }
+  if (r == 90 || r == -270) {
+    *ca = 0;
+    *sa = 1;
+    return;
+  }
+  if (r == -90 || r == 270) {
+    *ca = 0;
+    *sa = -1;
+    return;
+  }
+  if (r == 180 || r == -180) {
+    *ca = -1;
+    *sa = 0;
+    return;
+  }
   *ca = std::cos(alpha_deg * M_PI / 180);
   *sa = std::sin(alpha_deg * M_PI / 180);
 }
@@ -168,8 +180,8 @@ int main(int argc, char** argv) {
   }
   int n_trig = 0;
   for (const auto& ins : tape.code) n_trig += ins.op == Op::kSin || ins.op == Op::kCos;
-  std::printf("util tape: %zu instructions (%d sin/cos), %zu constants\n", tape.code.size(),
-              n_trig, tape.constants.size());
+  std::printf("util tape: %zu instructions (%d sin/cos), %zu constants\n", tape.code.size(), n_trig,
+              tape.constants.size());
 
   const double deg = M_PI / 180;
   const double start[kJoints] = {-171 * deg, -171 * deg, 27 * deg, 153 * deg, -27 * deg};
@@ -292,22 +304,21 @@ int main(int argc, char** argv) {
   sink = acc;
   (void)sink;
   std::printf("%-34s %10s %10s %8s\n", "", "tape ns", "hand ns", "ratio");
-  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.0 issue 2, <= 1.25 issue 13)\n", "value (eval, with status)", tape_v,
-              hand_v, tape_v / hand_v);
+  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.0 issue 2, <= 1.25 issue 13)\n",
+              "value (eval, with status)", tape_v, hand_v, tape_v / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalBatch)", tape_b, hand_v, tape_b / hand_v);
   std::printf("%-34s %10.1f %10.1f %8.2f\n", "value (evalEach, with status)", tape_e, hand_v,
               tape_e / hand_v);
-  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.5 issue 2, <= 1.4 issue 13)\n", "value + gradient", tape_g, hand_g,
-              tape_g / hand_g);
+  std::printf("%-34s %10.1f %10.1f %8.2f  (targets: <= 2.5 issue 2, <= 1.4 issue 13)\n",
+              "value + gradient", tape_g, hand_g, tape_g / hand_g);
   std::printf("\ninterval enclosures of util over boxes (mean widths over %zu boxes)\n", kBoxes);
   std::printf("%-12s %10s %10s %10s %10s %10s %10s %10s\n", "box", "natural", "meanValue",
               "enclose", "natural", "meanValue", "enclose", "sampled");
-  std::printf("%-12s %10s %10s %10s %10s %10s %10s %10s\n", "", "ns", "ns", "ns", "width",
-              "width", "width", "range");
+  std::printf("%-12s %10s %10s %10s %10s %10s %10s %10s\n", "", "ns", "ns", "ns", "width", "width",
+              "width", "range");
   for (const IntervalFigures& f : figures) {
     std::printf("+-%-4.1f deg   %10.1f %10.1f %10.1f %10.4f %10.4f %10.4f %10.4f\n", f.half_deg,
-                f.nat_ns, f.mv_ns, f.enc_ns, f.nat_width, f.mv_width, f.enc_width,
-                f.sampled_width);
+                f.nat_ns, f.mv_ns, f.enc_ns, f.nat_width, f.mv_width, f.enc_width, f.sampled_width);
   }
   return 0;
 }

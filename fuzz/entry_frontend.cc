@@ -1,10 +1,9 @@
-#include "fuzz/fuzz_entries.h"
-
 #include <algorithm>
 #include <string>
 #include <vector>
 
 #include "fuzz/fuzz_bytes.h"
+#include "fuzz/fuzz_entries.h"
 #include "lang/compiler.h"
 #include "runtime/eval/tape_eval.h"
 

@@ -1,8 +1,7 @@
-#include "fuzz/fuzz_entries.h"
-
 #include <string>
 
 #include "fuzz/fuzz_bytes.h"
+#include "fuzz/fuzz_entries.h"
 #include "lang/parser.h"
 
 namespace lc::fuzz {

@@ -1,11 +1,10 @@
-#include "fuzz/fuzz_entries.h"
-
 #include <cmath>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "fuzz/fuzz_bytes.h"
+#include "fuzz/fuzz_entries.h"
 #include "lang/kinematics.h"
 #include "lang/robot_model.h"
 

@@ -225,8 +225,8 @@ void checkArguments(const RobotModel& robot, std::span<const V> q, int k) {
                                 std::to_string(robot.joints.size()) + " joints");
   }
   if (k < 0 || k > static_cast<int>(robot.joints.size())) {
-    throw std::invalid_argument("forward kinematics: frame " + std::to_string(k) +
-                                " outside 0.." + std::to_string(robot.joints.size()));
+    throw std::invalid_argument("forward kinematics: frame " + std::to_string(k) + " outside 0.." +
+                                std::to_string(robot.joints.size()));
   }
 }
 

@@ -93,11 +93,10 @@ void SpecBuilder::decideTimeMode() {
   for (int k = 0; horizon_setting_ != nullptr && k < slices; ++k) {
     const double lo = k * spec_.horizon / slices, hi = (k + 1) * spec_.horizon / slices;
     if (!(hi > lo) || !std::isfinite(hi)) {
-      settingError(*horizon_setting_,
-                   "'horizon' = " + formatNumber(spec_.horizon) + " cut into " +
-                       std::to_string(slices) + " time slices leaves slice " + std::to_string(k) +
-                       " without a width in doubles (from " + formatNumber(lo) + " to " +
-                       formatNumber(hi) + ")");
+      settingError(*horizon_setting_, "'horizon' = " + formatNumber(spec_.horizon) + " cut into " +
+                                          std::to_string(slices) + " time slices leaves slice " +
+                                          std::to_string(k) + " without a width in doubles (from " +
+                                          formatNumber(lo) + " to " + formatNumber(hi) + ")");
       break;
     }
   }

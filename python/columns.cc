@@ -5,8 +5,8 @@ namespace lc::python {
 ColumnKind columnKind(const std::string& name) {
   if (name == "status" || name == "worst_fault") return ColumnKind::kText;
   if (name == "violates" || name == "in_cell") return ColumnKind::kBool;
-  if (name == "id" || name == "step" || name == "cell" || name == "k" ||
-      name == "endpoint_cell" || name == "endpoint_hops" || name == "endpoint_k") {
+  if (name == "id" || name == "step" || name == "cell" || name == "k" || name == "endpoint_cell" ||
+      name == "endpoint_hops" || name == "endpoint_k") {
     return ColumnKind::kInt;
   }
   if (name.size() > 1 && name[0] == 'x' &&

@@ -71,12 +71,15 @@ class ColumnTable {
     for (const Column& c : columns_) {
       names.append(c.name);
       switch (c.kind) {
-        case ColumnKind::kInt: arrays.append(py::array_t<int64_t>(c.ints.size(), c.ints.data())); break;
+        case ColumnKind::kInt:
+          arrays.append(py::array_t<int64_t>(c.ints.size(), c.ints.data()));
+          break;
         case ColumnKind::kFloat:
           arrays.append(py::array_t<double>(c.floats.size(), c.floats.data()));
           break;
         case ColumnKind::kBool:
-          arrays.append(py::array_t<uint8_t>(c.ints8.size(), c.ints8.data()).attr("astype")("bool"));
+          arrays.append(
+              py::array_t<uint8_t>(c.ints8.size(), c.ints8.data()).attr("astype")("bool"));
           break;
         case ColumnKind::kText: {
           // Few distinct values (statuses, fault names): one array of them, indexed by code.
@@ -137,9 +140,12 @@ class ColumnTable {
           const auto r = std::from_chars(b, e, v);
           if (r.ec != std::errc() || r.ptr != e) {
             // from_chars refuses "inf"/"-inf" spelled as to_chars writes them: accept those.
-            if (field == "inf") v = INFINITY;
-            else if (field == "-inf") v = -INFINITY;
-            else bad(*c, field);
+            if (field == "inf")
+              v = INFINITY;
+            else if (field == "-inf")
+              v = -INFINITY;
+            else
+              bad(*c, field);
           }
         }
         c->floats.push_back(v);

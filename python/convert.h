@@ -5,10 +5,9 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 namespace lc::python {
 
@@ -24,12 +23,18 @@ class Error : public std::runtime_error {
 template <typename Json>
 py::object toPython(const Json& j) {
   switch (j.type()) {
-    case nlohmann::json::value_t::null: return py::none();
-    case nlohmann::json::value_t::boolean: return py::bool_(j.template get<bool>());
-    case nlohmann::json::value_t::number_integer: return py::int_(j.template get<int64_t>());
-    case nlohmann::json::value_t::number_unsigned: return py::int_(j.template get<uint64_t>());
-    case nlohmann::json::value_t::number_float: return py::float_(j.template get<double>());
-    case nlohmann::json::value_t::string: return py::str(j.template get<std::string>());
+    case nlohmann::json::value_t::null:
+      return py::none();
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.template get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.template get<int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.template get<uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.template get<double>());
+    case nlohmann::json::value_t::string:
+      return py::str(j.template get<std::string>());
     case nlohmann::json::value_t::array: {
       py::list list;
       for (const Json& v : j) list.append(toPython(v));
@@ -41,7 +46,8 @@ py::object toPython(const Json& j) {
       return dict;
     }
     case nlohmann::json::value_t::binary:
-    case nlohmann::json::value_t::discarded: return py::none();
+    case nlohmann::json::value_t::discarded:
+      return py::none();
   }
   return py::none();
 }

@@ -23,8 +23,9 @@ using namespace pybind11::literals;
 PYBIND11_MODULE(lcrun, m) {
   using lc::python::Run;
   using lc::python::Spec;
-  m.doc() = "lcrun: least-constraint task specs (Ralph & Pai): compile, evaluate, run the "
-            "decomposition, recovery and paths in-process, read a finished run (docs/python.md)";
+  m.doc() =
+      "lcrun: least-constraint task specs (Ralph & Pai): compile, evaluate, run the "
+      "decomposition, recovery and paths in-process, read a finished run (docs/python.md)";
   py::register_exception<lc::python::Error>(m, "Error");
 
   py::class_<Spec>(m, "Spec", "A compiled spec (lcrun.compile)")
@@ -34,11 +35,14 @@ PYBIND11_MODULE(lcrun, m) {
            "(per degree), literals")
       .def_property_readonly("name", [](const Spec& s) { return s.spec().name; })
       .def_property_readonly("path", [](const Spec& s) { return s.path; })
-      .def_property_readonly("sets", [](const Spec& s) { return s.sets; },
-                             "the --set texts this spec was compiled with")
-      .def_property_readonly("joints", [](const Spec& s) { return lc::python::jointNames(s.spec()); },
-                             "task joint names")
-      .def_property_readonly("faults", [](const Spec& s) { return lc::python::faultNames(s.spec()); })
+      .def_property_readonly(
+          "sets", [](const Spec& s) { return s.sets; },
+          "the --set texts this spec was compiled with")
+      .def_property_readonly(
+          "joints", [](const Spec& s) { return lc::python::jointNames(s.spec()); },
+          "task joint names")
+      .def_property_readonly("faults",
+                             [](const Spec& s) { return lc::python::faultNames(s.spec()); })
       .def_property_readonly(
           "n_d",
           [](const Spec& s) -> py::object {
@@ -47,13 +51,14 @@ PYBIND11_MODULE(lcrun, m) {
           },
           "cells per 360 deg: a number, or a list (one per task joint) for grid { n_d = [..] }")
       .def_property_readonly("time_extended", [](const Spec& s) { return s.spec().time.extended; })
-      .def_property_readonly("warnings",
-                             [](const Spec& s) {
-                               std::string t = lc::lang::renderAll(s.compiled->diags, false);
-                               while (!t.empty() && t.back() == '\n') t.pop_back();
-                               return t;
-                             },
-                             "the compile's warnings, rendered as lcrun prints them")
+      .def_property_readonly(
+          "warnings",
+          [](const Spec& s) {
+            std::string t = lc::lang::renderAll(s.compiled->diags, false);
+            while (!t.empty() && t.back() == '\n') t.pop_back();
+            return t;
+          },
+          "the compile's warnings, rendered as lcrun prints them")
       .def("__repr__", [](const Spec& s) {
         return "<lcrun.Spec '" + s.spec().name + "' from '" + s.path + "', " +
                std::to_string(s.spec().joints.size()) + " task joints, " +
@@ -65,25 +70,27 @@ PYBIND11_MODULE(lcrun, m) {
                              "numpy record array, one row per cell: the columns of cells.csv "
                              "(id, x1.., status, util_lo, util_hi, Lw, worst_fault, L_<fault>.., "
                              "L_lo_<fault>..)")
-      .def_property_readonly("ft_path", [](const Run& r) { return lc::python::pathPy(r, false); },
-                             "numpy record array: the rows of ft_path.csv (None: no path block)")
-      .def_property_readonly("ji_path", [](const Run& r) { return lc::python::pathPy(r, true); },
-                             "numpy record array: the rows of ji_path.csv (no rows without "
-                             "`baseline joint_interpolated`; None: no path block)")
-      .def_property_readonly("results",
-                             [](const Run& r) { return lc::python::toPython(r.results); },
-                             "results.json as a dict (process facts under 'run')")
+      .def_property_readonly(
+          "ft_path", [](const Run& r) { return lc::python::pathPy(r, false); },
+          "numpy record array: the rows of ft_path.csv (None: no path block)")
+      .def_property_readonly(
+          "ji_path", [](const Run& r) { return lc::python::pathPy(r, true); },
+          "numpy record array: the rows of ji_path.csv (no rows without "
+          "`baseline joint_interpolated`; None: no path block)")
+      .def_property_readonly(
+          "results", [](const Run& r) { return lc::python::toPython(r.results); },
+          "results.json as a dict (process facts under 'run')")
       .def_property_readonly("warnings", [](const Run& r) { return r.warnings; })
-      .def_property_readonly("spec", [](const Run& r) -> py::object {
-        return r.spec ? py::cast(*r.spec) : py::none();
-      })
-      .def_property_readonly("folder", [](const Run& r) -> py::object {
-        if (r.folder.empty()) return py::none();
-        return py::str(r.folder);
-      })
+      .def_property_readonly(
+          "spec",
+          [](const Run& r) -> py::object { return r.spec ? py::cast(*r.spec) : py::none(); })
+      .def_property_readonly("folder",
+                             [](const Run& r) -> py::object {
+                               if (r.folder.empty()) return py::none();
+                               return py::str(r.folder);
+                             })
       .def_property_readonly("time_extended", [](const Run& r) { return r.time_extended; })
-      .def("query", &lc::python::queryPy, "q_deg"_a, py::kw_only(), "fault"_a,
-           "t"_a = py::none(),
+      .def("query", &lc::python::queryPy, "q_deg"_a, py::kw_only(), "fault"_a, "t"_a = py::none(),
            "The stored recovery motion from q_deg (degrees) under a fault, as `lcrun query` "
            "prints it; t: the time, for a time-extended run only")
       .def("__repr__", [](const Run& r) {
@@ -91,7 +98,8 @@ PYBIND11_MODULE(lcrun, m) {
                                          r.results["spec"].contains("name")
                                      ? r.results["spec"]["name"].dump()
                                      : "?";
-        return "<lcrun.Run " + name + (r.folder.empty() ? " (in-process)" : " from '" + r.folder + "'") + ">";
+        return "<lcrun.Run " + name +
+               (r.folder.empty() ? " (in-process)" : " from '" + r.folder + "'") + ">";
       });
 
   m.def("compile", &lc::python::compileSpecPy, "path"_a, py::kw_only(), "set"_a = py::none(),
@@ -99,8 +107,8 @@ PYBIND11_MODULE(lcrun, m) {
         "Compiles a .lc spec, with param overrides set={'n_d': 10} (as lcrun --set n_d=10) and "
         "robot_root='DIR' confining the robot file (as lcrun --robot-root DIR); raises "
         "lcrun.Error with the located diagnostics");
-  m.def("run", &lc::python::runPy, "spec"_a, py::kw_only(), "threads"_a = 0,
-        "time_limit"_a = 0.0, "max_memory"_a = "",
+  m.def("run", &lc::python::runPy, "spec"_a, py::kw_only(), "threads"_a = 0, "time_limit"_a = 0.0,
+        "max_memory"_a = "",
         "Runs decompose, recovery and paths in-process (the GIL released; Ctrl-C stops it) and "
         "returns a Run; writes no files. Same numbers as `lcrun run` for any thread count");
   m.def("load", &lc::python::loadPy, "folder"_a,

@@ -113,8 +113,8 @@ py::object cellsPy(Run& r) {
         }
       } else {
         std::vector<int32_t> x(static_cast<std::size_t>(run.table.lattice.dims()));
-        table = std::make_unique<ColumnTable>(
-            cli::cellsCsvHeader(spec, run.table, &run.recovery), "cells");
+        table = std::make_unique<ColumnTable>(cli::cellsCsvHeader(spec, run.table, &run.recovery),
+                                              "cells");
         for (uint64_t c = 0; c < run.table.status.size(); ++c) {
           line.clear();
           cli::appendCellsCsvRow(static_cast<runtime::CellId>(c), spec, run.table, &run.recovery,
@@ -129,7 +129,8 @@ py::object cellsPy(Run& r) {
   const std::string path = (std::filesystem::path(r.folder) / "cells.csv").string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
-    throw Error("'" + r.folder + "' has no cells.csv: `lcrun run` writes it with --export-cells "
+    throw Error("'" + r.folder +
+                "' has no cells.csv: `lcrun run` writes it with --export-cells "
                 "(or output { export_cells = true } in the spec); decompose and recover always do");
   }
   std::string text, error;
@@ -165,7 +166,8 @@ void ensureStore(Run& r) {
     auto store = std::make_shared<runtime::TimeRecoveryStore>();
     const std::string bytes =
         runtime::encodeTimeRecoveryStore(run.spec(), run.time.table, run.time.rec);
-    if (const runtime::StageResult d = runtime::decodeTimeRecoveryStore(bytes, "the run", store.get());
+    if (const runtime::StageResult d =
+            runtime::decodeTimeRecoveryStore(bytes, "the run", store.get());
         !d.ok()) {
       throw Error(d.message);
     }
@@ -198,7 +200,9 @@ py::object queryPy(Run& r, const std::vector<double>& q_deg, const std::string& 
                 "; the run has " + std::to_string(lattice.dims()) +
                 " task joints (one angle per joint, in degrees)");
   }
-  if (t && !(*t >= 0)) throw Error("query: t = " + std::to_string(*t) + " is before the run's start (times are in [0, T])");
+  if (t && !(*t >= 0))
+    throw Error("query: t = " + std::to_string(*t) +
+                " is before the run's start (times are in [0, T])");
   std::vector<std::string> names;
   if (r.time_extended) {
     for (const runtime::TimeStoredRecursion& f : r.time_store->faults) names.push_back(f.name);
@@ -213,13 +217,14 @@ py::object queryPy(Run& r, const std::vector<double>& q_deg, const std::string& 
   nlohmann::json answer;
   if (r.time_extended) {
     if (!cli::timeQueryAnswer(*r.time_store, w, cell, *t,
-                              "t = " + py::repr(py::float_(*t)).cast<std::string>(), q_deg,
-                              &answer, &error)) {
+                              "t = " + py::repr(py::float_(*t)).cast<std::string>(), q_deg, &answer,
+                              &error)) {
       throw Error(error);
     }
   } else {
     runtime::StoredPath p;
-    if (!cli::timeFreeQueryAnswer(*r.store, w, cell, q_deg, &answer, &p, &error)) throw Error(error);
+    if (!cli::timeFreeQueryAnswer(*r.store, w, cell, q_deg, &answer, &p, &error))
+      throw Error(error);
   }
   return toPython(answer);
 }

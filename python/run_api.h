@@ -6,11 +6,10 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "python/spec_api.h"
 #include "runtime/recovery/recovery_store.h"
@@ -27,7 +26,7 @@ struct Run {
   std::optional<Spec> spec;               ///< in-process
   std::string folder;                     ///< loaded: the output folder
   bool time_extended = false;
-  nlohmann::json results;                 ///< results.json (built, or read)
+  nlohmann::json results;  ///< results.json (built, or read)
   std::vector<std::string> warnings;
   // The stored recovery motions the queries read (built from the run, or the folder's file).
   std::shared_ptr<runtime::RecoveryStore> store;

@@ -1,7 +1,6 @@
 #include "python/spec_api.h"
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "python/convert.h"
@@ -41,8 +40,8 @@ Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set,
 py::object evalPy(const Spec& s, const std::vector<double>& q_deg) {
   for (std::size_t i = 0; i < q_deg.size(); ++i) {
     if (!std::isfinite(q_deg[i])) {
-      throw Error("eval: q_deg[" + std::to_string(i) + "] = " +
-                  py::repr(py::float_(q_deg[i])).cast<std::string>() +
+      throw Error("eval: q_deg[" + std::to_string(i) +
+                  "] = " + py::repr(py::float_(q_deg[i])).cast<std::string>() +
                   " is not a finite number (one angle per task joint, in degrees)");
     }
   }

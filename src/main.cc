@@ -14,7 +14,8 @@
 #include "src/mpi/mpi_job.h"
 #endif
 
-// The command line and its subcommands: src/cli/command_line.cc; each subcommand: src/cmd_<name>.cc.
+// The command line and its subcommands: src/cli/command_line.cc; each subcommand:
+// src/cmd_<name>.cc.
 int main(int argc, char** argv) {
 #ifdef LC_HAVE_MPI
   if (lc::cli::launchedByMpiLauncher()) {

@@ -67,9 +67,12 @@ void FormulaEvaluator::collect(uint32_t node, std::vector<uint32_t>* outputs) {
 double FormulaEvaluator::combine(uint32_t node) const {
   const Formula::Node& n = formula_.nodes[node];
   switch (n.kind) {
-    case Formula::Kind::kLiteral: return literalPhi(lit_values_[node_lit_[node]]);
-    case Formula::Kind::kTrue: return -kInf;
-    case Formula::Kind::kFalse: return kInf;
+    case Formula::Kind::kLiteral:
+      return literalPhi(lit_values_[node_lit_[node]]);
+    case Formula::Kind::kTrue:
+      return -kInf;
+    case Formula::Kind::kFalse:
+      return kInf;
     case Formula::Kind::kAnd: {
       double v = -kInf;
       for (uint32_t c : n.children) v = std::max(v, combine(c));
@@ -137,9 +140,12 @@ double FormulaEvaluator::nodePhiGrad(uint32_t node, std::span<const double> x,
 Interval FormulaEvaluator::combineBound(uint32_t node) const {
   const Formula::Node& n = formula_.nodes[node];
   switch (n.kind) {
-    case Formula::Kind::kLiteral: return lit_bounds_[node_lit_[node]];
-    case Formula::Kind::kTrue: return Interval(-kInf, -kInf);
-    case Formula::Kind::kFalse: return Interval(kInf, kInf);
+    case Formula::Kind::kLiteral:
+      return lit_bounds_[node_lit_[node]];
+    case Formula::Kind::kTrue:
+      return Interval(-kInf, -kInf);
+    case Formula::Kind::kFalse:
+      return Interval(kInf, kInf);
     case Formula::Kind::kAnd: {
       Interval v(-kInf, -kInf);
       for (uint32_t c : n.children) {

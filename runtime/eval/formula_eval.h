@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "ir/compiled_spec.h"
+#include "ir/tape.h"
 #include "runtime/eval/affine_eval.h"
 #include "runtime/eval/interval.h"
-#include "ir/tape.h"
 #include "runtime/eval/tape_eval.h"
 
 namespace lc::runtime {
@@ -76,10 +76,10 @@ class FormulaEvaluator {
 
   const Formula& formula_;
   uint32_t n_vars_ = 0;
-  std::vector<int> node_lit_;            ///< per node: literal index, or -1
-  std::vector<uint32_t> lit_outputs_;    ///< per literal: output index in the spec tape
+  std::vector<int> node_lit_;          ///< per node: literal index, or -1
+  std::vector<uint32_t> lit_outputs_;  ///< per literal: output index in the spec tape
   std::vector<uint32_t> conjuncts_;
-  std::unique_ptr<Tape> tape_;           ///< the literals only, output i = literal i
+  std::unique_ptr<Tape> tape_;  ///< the literals only, output i = literal i
   std::unique_ptr<ValueEvaluator> value_;
   std::unique_ptr<GradientEvaluator> gradient_;
   std::unique_ptr<IntervalEvaluator> interval_;

@@ -89,15 +89,15 @@ inline Interval operator*(Interval a, Interval b) {
 Interval operator/(Interval a, Interval b);
 Interval sqr(Interval a);
 Interval powInt(Interval a, int n);
-Interval pow(Interval a, Interval b);   ///< for a.lo > 0
-Interval sqrt(Interval a);              ///< of a clipped to [0, inf)
+Interval pow(Interval a, Interval b);  ///< for a.lo > 0
+Interval sqrt(Interval a);             ///< of a clipped to [0, inf)
 Interval exp(Interval a);
-Interval log(Interval a);               ///< of a clipped to (0, inf)
+Interval log(Interval a);  ///< of a clipped to (0, inf)
 Interval sin(Interval a);
 Interval cos(Interval a);
-Interval tan(Interval a);               ///< entire() if a crosses a pole
-Interval asin(Interval a);              ///< of a clipped to [-1, 1]
-Interval acos(Interval a);              ///< of a clipped to [-1, 1]
+Interval tan(Interval a);   ///< entire() if a crosses a pole
+Interval asin(Interval a);  ///< of a clipped to [-1, 1]
+Interval acos(Interval a);  ///< of a clipped to [-1, 1]
 Interval atan(Interval a);
 Interval atan2(Interval y, Interval x);
 Interval abs(Interval a);

@@ -2,7 +2,8 @@
 // What a long-running stage needs from its caller: thread count, cancellation (Ctrl-C,
 // SIGTERM, --time-limit) and progress reporting. The runtime never prints; the program renders
 // progress. Every stage that stops on request says so through RunControl::stopResult, so the
-// status (and the program's exit code, src/pipeline/exit_codes.h) depends on the cause, not the stage.
+// status (and the program's exit code, src/pipeline/exit_codes.h) depends on the cause, not the
+// stage.
 
 #include <atomic>
 #include <chrono>

@@ -12,7 +12,8 @@ bool parseNumberList(const std::string& text, std::vector<double>* out, std::str
   std::size_t pos = 0;
   while (true) {
     const std::size_t comma = text.find(',', pos);
-    std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    std::string item =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     const auto first = item.find_first_not_of(" \t");
     const auto last = item.find_last_not_of(" \t");
     item = first == std::string::npos ? "" : item.substr(first, last - first + 1);
@@ -47,8 +48,8 @@ bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error)
   }
   std::string suffix(end);
   for (char& ch : suffix) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  if (suffix.size() > 1 && suffix.back() == 'b') suffix.pop_back();       // "mb", "gib"
-  if (suffix.size() > 1 && suffix.back() == 'i') suffix.pop_back();       // "gi"
+  if (suffix.size() > 1 && suffix.back() == 'b') suffix.pop_back();  // "mb", "gib"
+  if (suffix.size() > 1 && suffix.back() == 'i') suffix.pop_back();  // "gi"
   double scale = 1;
   if (suffix == "" || suffix == "b") {
     scale = 1;
@@ -72,6 +73,5 @@ bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error)
   *bytes = static_cast<uint64_t>(b);
   return true;
 }
-
 
 }  // namespace lc::cli

@@ -8,17 +8,18 @@
 #include <sstream>
 
 #include "src/cli/cli_values.h"
+#include "src/cli/commands.h"
 #include "src/pipeline/compile_spec.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/terminal.h"
-#include "src/cli/commands.h"
 
 namespace lc::cli {
 namespace {
 
 int countLiterals(const runtime::Formula& f) {
   int n = 0;
-  for (const runtime::Formula::Node& node : f.nodes) n += node.kind == runtime::Formula::Kind::kLiteral;
+  for (const runtime::Formula::Node& node : f.nodes)
+    n += node.kind == runtime::Formula::Kind::kLiteral;
   return n;
 }
 
@@ -42,7 +43,7 @@ std::string summary(const runtime::CompiledSpec& spec) {
   for (const runtime::JointSpec& j : spec.joints) out << " " << j.name;
   out << "\n";
   out << "  task     " << taskPhrase(spec.task) << " ("
-      << (!spec.joint_limits     ? "joint_limits = false: the lattice spans one turn of every joint"
+      << (!spec.joint_limits ? "joint_limits = false: the lattice spans one turn of every joint"
           : spec.robot_name.empty() ? "no robot: the lattice spans one turn of every joint"
                                     : "joint limits from the robot model are kept by the lattice")
       << "), horizon T = " << spec.horizon << "\n";
@@ -60,13 +61,15 @@ std::string summary(const runtime::CompiledSpec& spec) {
       << " containment, split depth " << spec.grid.split_depth << "\n";
   const runtime::TimeSpec& time = spec.time;
   if (time.extended) {
-    out << "  time     time-extended (docs/semantics.md section 9), n_t = " << time.n_t << " slices of tau = "
-        << spec.horizon / time.n_t << ": " << time.reason
-        << (time.reason_where.empty() || time.reason_where == "--set" ? ""
-                                                                      : " (" + time.reason_where + ")")
+    out << "  time     time-extended (docs/semantics.md section 9), n_t = " << time.n_t
+        << " slices of tau = " << spec.horizon / time.n_t << ": " << time.reason
+        << (time.reason_where.empty() || time.reason_where == "--set"
+                ? ""
+                : " (" + time.reason_where + ")")
         << "\n";
   } else {
-    out << "  time     time-free (t only in progress constraints: the reduction of docs/semantics.md section 2)\n";
+    out << "  time     time-free (t only in progress constraints: the reduction of "
+           "docs/semantics.md section 2)\n";
   }
   const char* default_perf = time.extended ? "L_w (the time-extended default)" : "eq. 15 (default)";
   out << "  perf     " << (spec.perf.is_default ? default_perf : "custom, " + spec.perf.where)
@@ -79,7 +82,8 @@ std::string summary(const runtime::CompiledSpec& spec) {
       char rel[64];
       std::snprintf(rel, sizeof rel, "%.2g%%", 100 * gap);
       out << "  computed " << p.name << " = " << p.computed << "(...) = " << p.value[0] << " ("
-          << (p.computed == "max_over_q" ? "certified: true maximum <= " : "certified: true minimum >= ")
+          << (p.computed == "max_over_q" ? "certified: true maximum <= "
+                                         : "certified: true minimum >= ")
           << p.bound << ", within " << rel << "; attained at q =";
       for (double x : p.at_deg) out << " " << x;
       out << " deg)\n";

@@ -17,11 +17,12 @@ int runDecompose(const PipelineArgs& args) {
   if (const int rc = runPipeline(args, Stage::kDecompose, &run); rc != kExitOk) return rc;
   if (!args.quiet) {
     const runtime::DecomposeStats& stats = run.stats;
-    fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown "
-               "({} containment) in {:.2f} s\nwrote {}/cells.csv, {}/results.json\n",
-               run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.unknown,
-               containmentModeName(run.options.containment.mode), run.timings.get("decompose"), run.out_dir,
-               run.out_dir);
+    fmt::print(
+        "{}: {} cells in the limits: {} inside, {} outside, {} unknown "
+        "({} containment) in {:.2f} s\nwrote {}/cells.csv, {}/results.json\n",
+        run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.unknown,
+        containmentModeName(run.options.containment.mode), run.timings.get("decompose"),
+        run.out_dir, run.out_dir);
   }
   return kExitOk;
 }

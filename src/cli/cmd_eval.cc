@@ -5,11 +5,11 @@
 #include <nlohmann/json.hpp>
 
 #include "src/cli/cli_values.h"
+#include "src/cli/commands.h"
 #include "src/pipeline/compile_spec.h"
 #include "src/pipeline/exit_codes.h"
-#include "src/report/spec_eval.h"
 #include "src/pipeline/terminal.h"
-#include "src/cli/commands.h"
+#include "src/report/spec_eval.h"
 
 namespace lc::cli {
 namespace {

@@ -5,16 +5,16 @@
 // The whole pipeline: compile -> decompose (paper 4.1) -> recovery and longevity (4.2-4.3) ->
 // perf, the fault tolerant path and the joint-interpolated baseline (4.4-5) -> out/<spec>/:
 // results.json, ft_path.csv, ji_path.csv, ft_trajectory.csv/.json, recovery.lcrec, fig4.svg,
-// slice.svg, arm.svg (a spec with a robot) and, with --export-cells, cells.csv. Each file is written atomically; nothing is written unless every
-// stage finished.
+// slice.svg, arm.svg (a spec with a robot) and, with --export-cells, cells.csv. Each file is
+// written atomically; nothing is written unless every stage finished.
 #include <fmt/core.h>
 
 #include "src/cli/cli_values.h"
 #include "src/cli/commands.h"
 #include "src/pipeline/exit_codes.h"
-#include "src/report/paths_report.h"
 #include "src/pipeline/output_files.h"
 #include "src/pipeline/pipeline.h"
+#include "src/report/paths_report.h"
 #include "src/report/report_decomposition.h"
 #include "src/report/report_recovery.h"
 #include "src/report/report_time.h"
@@ -25,7 +25,8 @@ namespace {
 
 void printTimings(const PipelineRun& run) {
   fmt::print("timings (s):");
-  for (const auto& [stage, seconds] : run.timings.entries()) fmt::print(" {} {:.2f}", stage, seconds);
+  for (const auto& [stage, seconds] : run.timings.entries())
+    fmt::print(" {} {:.2f}", stage, seconds);
   fmt::print("\n");
 }
 
@@ -39,13 +40,14 @@ void printSummary(const PipelineRun& run) {
   const runtime::CompiledSpec& spec = run.spec();
   const runtime::DecomposeStats& s = run.stats;
   fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
-             s.in_limits, s.inside, s.outside, s.unknown, containmentModeName(run.options.containment.mode));
+             s.in_limits, s.inside, s.outside, s.unknown,
+             containmentModeName(run.options.containment.mode));
   const runtime::PathsResult& p = run.paths;
   if (p.end_cell != runtime::kNoCell) {  // `path .. to [..]`: V0 is the end's cell
-    fmt::print("faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
-               "connected to it: {}\n",
-               spec.faults.size(), p.end_cell, p.end_perf, p.tree.max_perf,
-               p.tree.reached);
+    fmt::print(
+        "faults: {}; V0: the path's end, cell {} of perf {:.6g} (max perf {:.6g}); cells "
+        "connected to it: {}\n",
+        spec.faults.size(), p.end_cell, p.end_perf, p.tree.max_perf, p.tree.reached);
   } else {
     fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
                spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.reached);

@@ -4,7 +4,6 @@
 
 #include "src/cli/command_line.h"
 
-#include "ir/check.h"
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/check.h"
 #include "lang/diagnostics.h"
 #include "src/cli/commands.h"
 #include "src/cli/decompose_options.h"

@@ -43,11 +43,11 @@ struct QueryArgs {
   std::optional<std::string> t;  ///< --t: the query's time (time-extended files)
   std::string spec;
   std::vector<std::string> sets;
-  std::string robot_root;   ///< --robot-root DIR (with --spec)
-  std::string trajectory;   ///< --trajectory FILE: the recovery motion as a timed trajectory
-  double max_speed = 0;     ///< --max-speed DEG (per second); 0: the run's or the default
-  double rate = 0;          ///< --trajectory-rate HZ; 0: the run's or the default
-  bool pretty = false;      ///< --pretty: indented JSON (default: one line)
+  std::string robot_root;  ///< --robot-root DIR (with --spec)
+  std::string trajectory;  ///< --trajectory FILE: the recovery motion as a timed trajectory
+  double max_speed = 0;    ///< --max-speed DEG (per second); 0: the run's or the default
+  double rate = 0;         ///< --trajectory-rate HZ; 0: the run's or the default
+  bool pretty = false;     ///< --pretty: indented JSON (default: one line)
 };
 int runQuery(const QueryArgs& args);  // cmd_query.cc
 

@@ -1,8 +1,8 @@
 #include "src/mpi/mpi_job.h"
 
 #include <fcntl.h>
-#include <sched.h>
 #include <mpi.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -65,7 +65,8 @@ void check(int rc, const char* what) {
   char text[MPI_MAX_ERROR_STRING];
   int len = 0;
   MPI_Error_string(rc, text, &len);
-  abortJob(std::string("MPI ") + what + " failed: " + std::string(text, static_cast<std::size_t>(len)));
+  abortJob(std::string("MPI ") + what +
+           " failed: " + std::string(text, static_cast<std::size_t>(len)));
 }
 
 /// Broadcasts `bytes` from rank 0 (resized on the others).
@@ -83,7 +84,9 @@ void broadcast(std::string* bytes) {
 class MpiExchange final : public runtime::ChunkExchange {
  public:
   MpiExchange(int rank, int ranks, runtime::Checkpoint* checkpoint, MpiTraffic* traffic)
-      : rank_(rank), ranks_(ranks), checkpoint_(rank == 0 ? checkpoint : nullptr),
+      : rank_(rank),
+        ranks_(ranks),
+        checkpoint_(rank == 0 ? checkpoint : nullptr),
         traffic_(traffic) {}
 
   bool encodes(const PassShape&) const override { return true; }
@@ -154,8 +157,8 @@ class MpiExchange final : public runtime::ChunkExchange {
     sends_.emplace_back(std::make_unique<std::string>(std::move(w.bytes())), MPI_REQUEST_NULL);
     const std::string& b = *sends_.back().first;
     if (b.size() > static_cast<std::size_t>(INT32_MAX)) abortJob("a chunk of over 2 GiB");
-    check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_BYTE, 0, kTagResult,
-                    MPI_COMM_WORLD, &sends_.back().second),
+    check(MPI_Isend(b.data(), static_cast<int>(b.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD,
+                    &sends_.back().second),
           "send");
   }
 
@@ -209,7 +212,8 @@ class MpiExchange final : public runtime::ChunkExchange {
       std::string bytes = rd.getString(all.size());
       if (rd.ok() && c < mine_.size() && !mine_[c]) to_decode->emplace_back(c, std::move(bytes));
     }
-    if (!rd.ok()) return {StageStatus::kError, "the chunks of " + shape_.name + " from rank 0 are malformed"};
+    if (!rd.ok())
+      return {StageStatus::kError, "the chunks of " + shape_.name + " from rank 0 are malformed"};
     return {};
   }
 
@@ -275,8 +279,8 @@ class MpiExchange final : public runtime::ChunkExchange {
           for (uint64_t n = grantSize(), c = 0; grant.size() < n; grant.push_back(c)) {
             if (stopping_ || worker_stop_ >= 0 || !ledger_.next(*control_, &c)) break;
           }
-          check(MPI_Send(grant.data(), static_cast<int>(grant.size()), MPI_UINT64_T,
-                         st.MPI_SOURCE, kTagGrant, MPI_COMM_WORLD),
+          check(MPI_Send(grant.data(), static_cast<int>(grant.size()), MPI_UINT64_T, st.MPI_SOURCE,
+                         kTagGrant, MPI_COMM_WORLD),
                 "send");
           traffic_->add(grant.size() * sizeof(uint64_t));  // the claim itself is empty
           break;
@@ -284,12 +288,14 @@ class MpiExchange final : public runtime::ChunkExchange {
         case kTagResult: {
           ByteReader rd(buf, 0);
           const uint64_t c = rd.get<uint64_t>();
-          if (!rd.ok() || c >= shape_.chunks()) abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
+          if (!rd.ok() || c >= shape_.chunks())
+            abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
           ChunkBytes bytes = buf.substr(sizeof(uint64_t));
           traffic_->add(buf.size());
           // Decoded as it comes (its cells are no one else's), so rank 0 holds the bytes only
           // when it must broadcast them.
-          if (!decode_(c, bytes)) abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
+          if (!decode_(c, bytes))
+            abortJob("a malformed chunk from rank " + std::to_string(st.MPI_SOURCE));
           decoded_[c] = 1;
           ledger_.finish(c, std::move(bytes), /*keep=*/shape_.to_every_rank);
           if (progress_) progress_->add(shape_.end(c) - shape_.begin(c));
@@ -315,9 +321,9 @@ class MpiExchange final : public runtime::ChunkExchange {
   PassShape shape_;
   const runtime::RunControl* control_ = nullptr;
   runtime::ProgressCounter* progress_ = nullptr;
-  std::vector<uint8_t> mine_;  ///< chunks this rank computed in this pass
-  std::mutex mutex_;           ///< other ranks: one thread in MPI at a time
-  bool no_more_ = false;       ///< other ranks: rank 0 has no chunk left for this one
+  std::vector<uint8_t> mine_;    ///< chunks this rank computed in this pass
+  std::mutex mutex_;             ///< other ranks: one thread in MPI at a time
+  bool no_more_ = false;         ///< other ranks: rank 0 has no chunk left for this one
   std::vector<uint64_t> queue_;  ///< other ranks: granted chunks not begun (last = next)
   /// Other ranks: result sends in flight, with their buffers.
   std::vector<std::pair<std::unique_ptr<std::string>, MPI_Request>> sends_;
@@ -430,7 +436,8 @@ int MpiJob::agreeToStart(int code) {
       ::lseek(captured_, 0, SEEK_SET);
       std::string text;
       char buf[4096];
-      for (ssize_t n; (n = ::read(captured_, buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+      for (ssize_t n; (n = ::read(captured_, buf, sizeof buf)) > 0;)
+        text.append(buf, static_cast<std::size_t>(n));
       const std::string head = "lcrun: rank " + std::to_string(rank_) + " of " +
                                std::to_string(ranks_) + " could not start:\n";
       [[maybe_unused]] ssize_t w = ::write(saved_stderr_, head.data(), head.size());
@@ -447,8 +454,10 @@ int MpiJob::agreeToStart(int code) {
     captured_ = -1;
   }
   if (rank_ == 0 && code == kExitOk && agreed != kExitOk) {
-    std::fprintf(stderr, "lcrun: rank %d of %d could not start (its message follows); nothing was "
-                 "computed\n", failed_rank, ranks_);
+    std::fprintf(stderr,
+                 "lcrun: rank %d of %d could not start (its message follows); nothing was "
+                 "computed\n",
+                 failed_rank, ranks_);
   }
   return agreed;
 }

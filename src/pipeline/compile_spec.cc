@@ -1,4 +1,3 @@
-#include "ir/text.h"
 #include "src/pipeline/compile_spec.h"
 
 #include <unistd.h>
@@ -7,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "ir/text.h"
 #include "runtime/cells/decompose.h"
 #include "runtime/optim/extremum.h"
 #include "src/pipeline/process_memory.h"
@@ -41,8 +41,7 @@ lang::CompileResult compileSpec(const std::string& spec_path, const std::vector<
   // Resident memory moves in pages, and any compile takes some: below 1 MiB the budget is
   // one for the stages' data (tests use 1 KiB), and the compile may still take 1 MiB.
   const uint64_t baseline = max_memory_bytes > 0 ? anonymousResidentBytes() : 0;
-  const uint64_t budget =
-      max_memory_bytes > 0 ? std::max<uint64_t>(max_memory_bytes, 1u << 20) : 0;
+  const uint64_t budget = max_memory_bytes > 0 ? std::max<uint64_t>(max_memory_bytes, 1u << 20) : 0;
   options.guard = [control, max_memory_bytes, budget,
                    baseline](uint64_t more) -> std::optional<std::string> {
     if (control && control->stopRequested()) return control->stopResult("the compile").message;
@@ -50,9 +49,9 @@ lang::CompileResult compileSpec(const std::string& spec_path, const std::vector<
     const uint64_t now = anonymousResidentBytes();
     const uint64_t held = now > baseline ? now - baseline : 0;
     if (held <= budget && more <= budget - held) return std::nullopt;
-    std::string why = "the memory budget of " + formatBytes(max_memory_bytes) +
-                      " (--max-memory) " + (more > 0 ? "would be passed" : "is passed") +
-                      ": the compile holds " + formatBytes(held);
+    std::string why = "the memory budget of " + formatBytes(max_memory_bytes) + " (--max-memory) " +
+                      (more > 0 ? "would be passed" : "is passed") + ": the compile holds " +
+                      formatBytes(held);
     if (more > 0) why += " and needs " + formatBytes(more) + " more";
     return why;
   };

@@ -7,20 +7,26 @@
 namespace lc::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitSpecError = 1;    ///< bad spec, YAML, data file, or a stage that failed on it
-inline constexpr int kExitUsageError = 2;   ///< bad command line
-inline constexpr int kExitInternal = 3;     ///< a broken invariant or an unexpected exception (a bug)
-inline constexpr int kExitTimeLimit = 124;  ///< --time-limit reached (as GNU timeout)
+inline constexpr int kExitSpecError =
+    1;  ///< bad spec, YAML, data file, or a stage that failed on it
+inline constexpr int kExitUsageError = 2;  ///< bad command line
+inline constexpr int kExitInternal = 3;  ///< a broken invariant or an unexpected exception (a bug)
+inline constexpr int kExitTimeLimit = 124;    ///< --time-limit reached (as GNU timeout)
 inline constexpr int kExitInterrupted = 130;  ///< Ctrl-C or SIGTERM (128 + SIGINT)
 
 /// The exit status for a stage that ended with `status`.
 constexpr int exitCodeFor(runtime::StageStatus status) {
   switch (status) {
-    case runtime::StageStatus::kOk: return kExitOk;
-    case runtime::StageStatus::kCancelled: return kExitInterrupted;
-    case runtime::StageStatus::kTimeLimit: return kExitTimeLimit;
-    case runtime::StageStatus::kOutOfMemoryBudget: return kExitSpecError;
-    case runtime::StageStatus::kError: return kExitSpecError;
+    case runtime::StageStatus::kOk:
+      return kExitOk;
+    case runtime::StageStatus::kCancelled:
+      return kExitInterrupted;
+    case runtime::StageStatus::kTimeLimit:
+      return kExitTimeLimit;
+    case runtime::StageStatus::kOutOfMemoryBudget:
+      return kExitSpecError;
+    case runtime::StageStatus::kError:
+      return kExitSpecError;
   }
   return kExitInternal;
 }

@@ -69,9 +69,7 @@ bool hasSlice(const PipelineRun& run) { return hasSlicePlot(run); }
 bool hasArmPlot(const PipelineRun& run) { return plansArmPlot(run); }
 
 /// decompose and recover always write cells.csv; run only with --export-cells.
-bool hasCellsCsv(const PipelineRun& run) {
-  return run.last != Stage::kPaths || run.export_cells;
-}
+bool hasCellsCsv(const PipelineRun& run) { return run.last != Stage::kPaths || run.export_cells; }
 
 bool always(const PipelineRun&) { return true; }
 
@@ -135,21 +133,20 @@ bool writeTrajectoryJson(WriteContext* w) {
 bool writeSlice(WriteContext* w) {
   const PipelineRun& run = w->run;
   const auto [axes, chosen] = sliceJoints(run);
-  return w->put("slice.svg",
-                run.paths.ft.empty()
-                    ? sliceSvgWithoutPath(run.spec(), run.table, run.recovery.Lw,
-                                          run.paths.start_snap.cell, run.paths.ft_message, axes,
-                                          chosen, &run.control)
-                    : sliceSvg(run.spec(), run.table, run.recovery.Lw, run.paths.ft, axes, chosen,
-                               &run.control));
+  return w->put(
+      "slice.svg",
+      run.paths.ft.empty()
+          ? sliceSvgWithoutPath(run.spec(), run.table, run.recovery.Lw, run.paths.start_snap.cell,
+                                run.paths.ft_message, axes, chosen, &run.control)
+          : sliceSvg(run.spec(), run.table, run.recovery.Lw, run.paths.ft, axes, chosen,
+                     &run.control));
 }
 
 bool writeArm(WriteContext* w) {
   const PipelineRun& run = w->run;
-  return w->put("arm.svg",
-                armSvg(run.spec(), run.compiled->frames_tape,
-                       armPicture(run.spec(), run.table.lattice, run.recovery, run.paths,
-                                  run.has_trajectory ? &run.trajectory : nullptr)));
+  return w->put("arm.svg", armSvg(run.spec(), run.compiled->frames_tape,
+                                  armPicture(run.spec(), run.table.lattice, run.recovery, run.paths,
+                                             run.has_trajectory ? &run.trajectory : nullptr)));
 }
 
 /// cells.csv is streamed to its staged path (one row per cell), then recorded in the set.
@@ -189,10 +186,14 @@ constexpr OutputFile kOutputFiles[] = {
 
 const char* commandName(Stage last) {
   switch (last) {
-    case Stage::kCompile: return "check";
-    case Stage::kDecompose: return "decompose";
-    case Stage::kRecovery: return "recover";
-    case Stage::kPaths: return "run";
+    case Stage::kCompile:
+      return "check";
+    case Stage::kDecompose:
+      return "decompose";
+    case Stage::kRecovery:
+      return "recover";
+    case Stage::kPaths:
+      return "run";
   }
   return "run";
 }
@@ -224,8 +225,8 @@ std::vector<std::string> outputFiles(const PipelineRun& run) {
 
 uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
   const runtime::Lattice& lattice = run.table.lattice;
-  *store_bytes = hasRecovery(run) ? runtime::recoveryStoreBytes(run.spec(), lattice, run.recovery)
-                                  : 0;
+  *store_bytes =
+      hasRecovery(run) ? runtime::recoveryStoreBytes(run.spec(), lattice, run.recovery) : 0;
   uint64_t slice = 0;  // at most 256 bytes per cell of its slice
   if (lattice.dims() >= 2) {
     std::vector<uint64_t> counts;

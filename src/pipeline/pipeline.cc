@@ -1,4 +1,3 @@
-#include "ir/text.h"
 #include "src/pipeline/pipeline.h"
 
 #include <fmt/core.h>
@@ -6,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "ir/text.h"
 #include "src/pipeline/compile_spec.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/job.h"

@@ -18,7 +18,7 @@ namespace lc::cli {
 struct DecomposeRequest {
   std::optional<runtime::ContainmentMode> containment;  ///< unset: the spec's
   std::optional<int> split_depth;                       ///< unset: the spec's
-  uint64_t max_memory_bytes = defaultMaxMemory();  ///< the run's budget (the compile too)
+  uint64_t max_memory_bytes = defaultMaxMemory();       ///< the run's budget (the compile too)
 };
 
 /// The options every decomposing command shares.
@@ -32,7 +32,7 @@ struct PipelineArgs {
   bool progress = false;  ///< --progress: the bar even when stderr is not a terminal
   std::string out;
   DecomposeRequest decomp;
-  bool export_cells = false;  ///< lcrun run: also cells.csv (decompose / recover always write it)
+  bool export_cells = false;   ///< lcrun run: also cells.csv (decompose / recover always write it)
   double trajectory_rate = 0;  ///< lcrun run --trajectory-rate HZ; 0 = the spec's or the default
   /// lcrun run --slice-joints J1,J2, one word per joint (a robot joint number or a joint name);
   /// empty: slice.svg picks them by L_w.

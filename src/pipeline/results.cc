@@ -52,8 +52,10 @@ nlohmann::json armJson(const PipelineRun& run) {
           {"start_deg", degrees(pic.start)},
           {"start_tool_point_mm", tool},
           {"ft_configurations", pic.along.size()},
-          {"recovery", pic.recovery_end.empty() ? nlohmann::json(nullptr) : nlohmann::json(pic.recovery_label)},
-          {"recovery_end_deg", pic.recovery_end.empty() ? nlohmann::json(nullptr) : degrees(pic.recovery_end)},
+          {"recovery",
+           pic.recovery_end.empty() ? nlohmann::json(nullptr) : nlohmann::json(pic.recovery_label)},
+          {"recovery_end_deg",
+           pic.recovery_end.empty() ? nlohmann::json(nullptr) : degrees(pic.recovery_end)},
           {"notes", pic.notes}};
 }
 

@@ -4,10 +4,9 @@
 // results share (slice.svg's joints, whether arm.svg and slice.svg are drawn).
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 #include "src/pipeline/pipeline.h"
 

@@ -3,10 +3,9 @@
 #include <fmt/core.h>
 
 #include "lang/compiler.h"
+#include "lc_version.h"  // generated at build time (cmake/write_version.cmake)
 #include "runtime/cells/decompose.h"
 #include "runtime/exec/bytes.h"
-
-#include "lc_version.h"  // generated at build time (cmake/write_version.cmake)
 
 namespace lc::cli {
 

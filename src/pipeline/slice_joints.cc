@@ -27,8 +27,8 @@ bool findTaskJoint(const runtime::CompiledSpec& spec, const std::string& word, i
     }
   }
   *error = "--slice-joints: '" + word + "' is not a task joint of " + spec.source_path +
-           (number ? " (robot joint numbers are 1-based)" : "") + "; its task joints: " +
-           taskJointList(spec);
+           (number ? " (robot joint numbers are 1-based)" : "") +
+           "; its task joints: " + taskJointList(spec);
   return false;
 }
 
@@ -39,8 +39,8 @@ bool resolveSliceJoints(const runtime::CompiledSpec& spec, const std::vector<std
   std::string text;
   for (const std::string& w : words) text += (text.empty() ? "" : ",") + w;
   if (spec.joints.size() < 2) {
-    *error = "--slice-joints: " + spec.source_path + " has one task joint (" +
-             taskJointList(spec) + "); a slice needs two";
+    *error = "--slice-joints: " + spec.source_path + " has one task joint (" + taskJointList(spec) +
+             "); a slice needs two";
     return false;
   }
   if (words.size() != 2 || words[0].empty() || words[1].empty()) {
@@ -56,12 +56,12 @@ bool resolveSliceJoints(const runtime::CompiledSpec& spec, const std::vector<std
   if (a == b) {
     *error = "--slice-joints: '" + text + "' names joint " +
              std::to_string(spec.joints[static_cast<std::size_t>(a)].robot_index + 1) + " (" +
-             spec.joints[static_cast<std::size_t>(a)].name + ") twice; a slice needs two different joints";
+             spec.joints[static_cast<std::size_t>(a)].name +
+             ") twice; a slice needs two different joints";
     return false;
   }
   *axes = {std::min(a, b), std::max(a, b)};
   return true;
 }
-
 
 }  // namespace lc::cli

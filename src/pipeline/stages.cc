@@ -1,4 +1,3 @@
-#include "ir/text.h"
 #include "src/pipeline/stages.h"
 
 #include <algorithm>
@@ -7,6 +6,7 @@
 #include <span>
 #include <string_view>
 
+#include "ir/text.h"
 #include "runtime/recovery/recovery.h"
 #include "src/pipeline/job.h"
 #include "src/report/report_recovery.h"
@@ -60,8 +60,8 @@ runtime::StageResult recoveryGuard(PipelineRun* run) {
 runtime::StageResult recoveryStage(const PipelineArgs&, PipelineRun* run) {
   runtime::RecoveryOptions rec_options;
   rec_options.containment = run->options.containment;  // docs/semantics.md 4: the task's engine
-  const runtime::StageResult r = runtime::computeRecovery(run->spec(), run->table, rec_options,
-                                                          run->control, &run->recovery);
+  const runtime::StageResult r =
+      runtime::computeRecovery(run->spec(), run->table, rec_options, run->control, &run->recovery);
   if (r.ok()) {
     for (const std::string& w : recoveryWarnings(run->spec(), run->recovery)) {
       run->warnings.push_back(w);
@@ -117,7 +117,8 @@ void buildFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
 }
 
 runtime::StageResult pathsStage(const PipelineArgs& args, PipelineRun* run) {
-  run->paths = runtime::computePathsReleasing(run->spec(), run->table, &run->recovery, run->control);
+  run->paths =
+      runtime::computePathsReleasing(run->spec(), run->table, &run->recovery, run->control);
   run->control.memory_left = UINT64_MAX;
   if (!run->paths.status.ok()) return run->paths.status;
   for (const std::string& w : run->paths.warnings) run->warnings.push_back(w);
@@ -176,10 +177,10 @@ runtime::StageResult checkMemory(const PipelineRun& run, const std::string& stag
   const uint64_t budget = run.options.max_memory_bytes;
   if (held <= budget && need <= budget - held) return {};
   return {runtime::StageStatus::kOutOfMemoryBudget,
-          stage + " at " + run.spec().grid.ndText() + " needs about " +
-              formatBytes(need) + " (" + breakdown + ") on top of the " +
-              formatBytes(held) + " the earlier stages keep, over the memory budget of " +
-              formatBytes(budget) + "; lower n_d or raise --max-memory"};
+          stage + " at " + run.spec().grid.ndText() + " needs about " + formatBytes(need) + " (" +
+              breakdown + ") on top of the " + formatBytes(held) +
+              " the earlier stages keep, over the memory budget of " + formatBytes(budget) +
+              "; lower n_d or raise --max-memory"};
 }
 
 bool leaveSharedPasses(PipelineRun* run) {

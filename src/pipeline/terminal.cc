@@ -1,19 +1,19 @@
 #include "src/pipeline/terminal.h"
 
-#include "src/pipeline/job.h"
-
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fmt/core.h>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <mutex>
 #include <thread>
+
+#include "src/pipeline/job.h"
 
 namespace lc::cli {
 

@@ -32,7 +32,7 @@ void appendCsvField(const std::string& field, std::string* out) {
 }
 
 std::string cellsCsvHeader(const runtime::CompiledSpec& spec, const runtime::CellTable& table,
-                   const runtime::RecoveryResult* rec) {
+                           const runtime::RecoveryResult* rec) {
   std::string h = "id";
   for (int j = 0; j < table.lattice.dims(); ++j) h += ",x" + std::to_string(j + 1);
   h += ",status,util_lo,util_hi";
@@ -50,7 +50,8 @@ std::string cellsCsvHeader(const runtime::CompiledSpec& spec, const runtime::Cel
 }
 
 void appendCellsCsvRow(CellId c, const runtime::CompiledSpec& spec, const runtime::CellTable& table,
-               const runtime::RecoveryResult* rec, std::vector<int32_t>* x, std::string* line) {
+                       const runtime::RecoveryResult* rec, std::vector<int32_t>* x,
+                       std::string* line) {
   char buf[24];
   line->append(buf, std::to_chars(buf, buf + sizeof buf, c).ptr);
   table.lattice.coords(c, *x);

@@ -5,17 +5,18 @@
 // status inside/outside/unknown, util empty unless inside; with recovery results, Lw and the
 // worst-case fault's name (empty where no fault applies), one L column per fault (empty
 // where that fault is not applicable, 0 where a static fault violates the task at once), then
-// one L_lo column per fault (the guaranteed longevity, docs/semantics.md 5). Numbers in shortest round-trip form (std::to_chars).
-// Fields that contain a comma or a quote (fault names such as frozen(2,3)) are quoted as in
-// RFC 4180. Written atomically and streamed, never built as one string.
+// one L_lo column per fault (the guaranteed longevity, docs/semantics.md 5). Numbers in shortest
+// round-trip form (std::to_chars). Fields that contain a comma or a quote (fault names such as
+// frozen(2,3)) are quoted as in RFC 4180. Written atomically and streamed, never built as one
+// string.
 
 #include <string>
 #include <vector>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
-#include "runtime/recovery/recovery_result.h"
+#include "runtime/cells/cell_table.h"
 #include "runtime/exec/run_control.h"
+#include "runtime/recovery/recovery_result.h"
 #include "src/io/atomic_file.h"
 
 namespace lc::cli {

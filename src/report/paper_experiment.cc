@@ -58,9 +58,9 @@ void compareRobot(const runtime::CompiledSpec& spec, runtime::ValueEvaluator& ev
   for (int j = 0; j < kJoints; ++j) {
     const double lo = spec.joints[j].lo / kDeg, hi = spec.joints[j].hi / kDeg;
     if (std::abs(lo - kLimitsDeg[j][0]) > 1e-9 || std::abs(hi - kLimitsDeg[j][1]) > 1e-9) {
-      diff->push_back("joint " + std::to_string(j + 1) + "'s limits are [" + fmtNumber(lo) +
-                      ", " + fmtNumber(hi) + "] deg, the paper's [" +
-                      fmtNumber(kLimitsDeg[j][0]) + ", " + fmtNumber(kLimitsDeg[j][1]) + "]");
+      diff->push_back("joint " + std::to_string(j + 1) + "'s limits are [" + fmtNumber(lo) + ", " +
+                      fmtNumber(hi) + "] deg, the paper's [" + fmtNumber(kLimitsDeg[j][0]) + ", " +
+                      fmtNumber(kLimitsDeg[j][1]) + "]");
     }
   }
   std::vector<double> q(kJoints);
@@ -68,10 +68,10 @@ void compareRobot(const runtime::CompiledSpec& spec, runtime::ValueEvaluator& ev
   std::array<double, 3> p{};
   double util = 0;
   if (!evalAt(ev, spec, q, &p, &util) ||
-      std::hypot(p[0] - kStartPosition[0], p[1] - kStartPosition[1],
-                 p[2] - kStartPosition[2]) > 0.1) {
-    diff->push_back("the robot puts the paper's start configuration at " +
-                    fmtPoint(p.data(), 3) + " mm, not the paper's (101.6, 155.7, 216) mm "
+      std::hypot(p[0] - kStartPosition[0], p[1] - kStartPosition[1], p[2] - kStartPosition[2]) >
+          0.1) {
+    diff->push_back("the robot puts the paper's start configuration at " + fmtPoint(p.data(), 3) +
+                    " mm, not the paper's (101.6, 155.7, 216) mm "
                     "(not the paper's Puma 560 kinematics)");
   }
 }
@@ -106,9 +106,10 @@ void compareTask(const runtime::CompiledSpec& spec, runtime::ValueEvaluator& ev,
     worst = std::max(worst, std::abs(util - std::clamp(prox, 0.0, 1.0)));
   }
   if (!(worst <= 1e-9)) {
-    diff->push_back("the task's utility is not the paper's proximity (1826 - |p(q) - "
-                    "(55, -430, 1472)|) / 1826 (eq. 13-14): it differs by up to " +
-                    fmtNumber(worst) + " at sample configurations");
+    diff->push_back(
+        "the task's utility is not the paper's proximity (1826 - |p(q) - "
+        "(55, -430, 1472)|) / 1826 (eq. 13-14): it differs by up to " +
+        fmtNumber(worst) + " at sample configurations");
   }
 }
 
@@ -145,7 +146,8 @@ PaperComparison comparePaperExperiment(const runtime::CompiledSpec& spec) {
   // its values are all 20.
   if (spec.grid.byJoint() || spec.grid.n_d != kNd || std::abs(spec.grid.origin + M_PI) > 1e-12) {
     diff.push_back("the lattice is " + spec.grid.ndText() + ", origin " +
-                   fmtNumber(spec.grid.origin / kDeg) + " deg; the paper's n_d = 20 (470,400 "
+                   fmtNumber(spec.grid.origin / kDeg) +
+                   " deg; the paper's n_d = 20 (470,400 "
                    "cells), origin -180");
   }
   bool faults = spec.faults.size() == kJoints;
@@ -164,8 +166,9 @@ PaperComparison comparePaperExperiment(const runtime::CompiledSpec& spec) {
   }
   if (!start) diff.push_back("the path does not start at (-171, -171, 27, 153, -27) deg");
   if (!spec.paths.empty() && !spec.paths[0].end.empty()) {
-    diff.push_back("the path names its end ('to [..]'); the paper's goes to the cells of "
-                   "maximal perf");
+    diff.push_back(
+        "the path names its end ('to [..]'); the paper's goes to the cells of "
+        "maximal perf");
   }
   if (!spec.baseline.joint_interpolated) diff.push_back("there is no JI baseline");
   return c;

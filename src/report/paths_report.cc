@@ -1,12 +1,12 @@
 #include "src/report/paths_report.h"
 
-#include "src/report/cells_csv.h"
-#include "src/report/paper_experiment.h"
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <string_view>
+
+#include "src/report/cells_csv.h"
+#include "src/report/paper_experiment.h"
 
 namespace lc::cli {
 
@@ -41,7 +41,8 @@ json stepOrNull(int step) { return step > 0 ? json(step) : json(nullptr); }
 
 std::string faultName(const runtime::CompiledSpec& spec, int w) {
   return w >= 0 && static_cast<std::size_t>(w) < spec.faults.size()
-             ? spec.faults[static_cast<std::size_t>(w)].name : "";
+             ? spec.faults[static_cast<std::size_t>(w)].name
+             : "";
 }
 
 /// The paper's section 5 figures (Ralph & Pai, Fig. 4 and its text), one per row of the
@@ -84,7 +85,8 @@ double meanUtil(const std::vector<PathStep>& p, int from, int to) {
 
 double utilAt(const std::vector<PathStep>& p, int step) {
   return step >= 1 && step <= static_cast<int>(p.size())
-             ? p[static_cast<std::size_t>(step - 1)].util_lo : NAN;
+             ? p[static_cast<std::size_t>(step - 1)].util_lo
+             : NAN;
 }
 
 }  // namespace
@@ -109,8 +111,8 @@ json sampleDegrees(const PathStep& s) {
   return a;
 }
 
-json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
-              const PathStep& s, int index) {
+json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice, const PathStep& s,
+              int index) {
   json j;
   j["step"] = index + 1;
   j["cell"] = s.cell;
@@ -150,8 +152,7 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["mean_Lw_difference"] = num(s.ft_mean_Lw - s.ji_mean_Lw);
   // settings { distance_scale }: mm per unit of utility (d_max for the paper's proximity, whose
   // Lw difference times d_max is millimetres, paper 5); null without it.
-  j["mean_Lw_difference_mm"] =
-      num((s.ft_mean_Lw - s.ji_mean_Lw) * spec.report.distance_scale_mm);
+  j["mean_Lw_difference_mm"] = num((s.ft_mean_Lw - s.ji_mean_Lw) * spec.report.distance_scale_mm);
   j["max_Lw_gap"] = num(s.max_Lw_gap);
   j["max_Lw_gap_step"] = stepOrNull(s.max_Lw_gap_step);
   j["ft_first_Lw1_step"] = stepOrNull(s.ft_first_Lw1_step);
@@ -159,14 +160,13 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["ft_Lw1_to_end_step"] = stepOrNull(s.ft_Lw1_to_end_step);
   j["ji_Lw1_to_end_step"] = stepOrNull(s.ji_Lw1_to_end_step);
   // A target the spec gives says whether it reaches the goal, not whether the goal is reachable.
-  j["goal_reachable"] = r.ji_target.ok && !r.ji_target_from_spec ? json(r.ji_target.goal_reached)
-                                                                  : json(nullptr);
+  j["goal_reachable"] =
+      r.ji_target.ok && !r.ji_target_from_spec ? json(r.ji_target.goal_reached) : json(nullptr);
   j["ji_violations"] = s.ji_violations;
   j["ft_best_Lw"] = num(s.ft_best_Lw);
   j["ft_best_Lw_step"] = stepOrNull(s.ft_best_Lw_step);
-  j["ft_dip_after_best"] = s.ft_dip_step > 0
-                               ? json{{"step", s.ft_dip_step}, {"Lw", num(s.ft_dip_Lw)}}
-                               : json(nullptr);
+  j["ft_dip_after_best"] =
+      s.ft_dip_step > 0 ? json{{"step", s.ft_dip_step}, {"Lw", num(s.ft_dip_Lw)}} : json(nullptr);
   return j;
 }
 
@@ -182,8 +182,10 @@ json paperComparisonJson(const runtime::CompiledSpec& spec) {
 void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
                   const runtime::PathsResult& r, json* out) {
   json ft = json::array(), ji = json::array();
-  for (std::size_t i = 0; i < r.ft.size(); ++i) ft.push_back(stepJson(spec, lattice, r.ft[i], int(i)));
-  for (std::size_t i = 0; i < r.ji.size(); ++i) ji.push_back(stepJson(spec, lattice, r.ji[i], int(i)));
+  for (std::size_t i = 0; i < r.ft.size(); ++i)
+    ft.push_back(stepJson(spec, lattice, r.ft[i], int(i)));
+  for (std::size_t i = 0; i < r.ji.size(); ++i)
+    ji.push_back(stepJson(spec, lattice, r.ji[i], int(i)));
   (*out)["ft_path"] = ft;
   (*out)["ji_path"] = ji;
   (*out)["summary"] = summaryJson(spec, r);
@@ -192,10 +194,10 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   p["horizon"] = spec.horizon;
   p["goal_tol"] = spec.goal_tol;  // also V0's tie tolerance (docs/semantics.md 6)
   // docs/semantics.md 6: V0 is the cells of maximal perf, or the cell of the path's named end.
-  p["v0"] = {{"cells", r.tree.v0.size()},
-             {"max_perf", num(r.tree.max_perf)},
-             {"rule", r.end_cell == runtime::kNoCell ? "max perf within goal_tol"
-                                                     : "the path's end"}};
+  p["v0"] = {
+      {"cells", r.tree.v0.size()},
+      {"max_perf", num(r.tree.max_perf)},
+      {"rule", r.end_cell == runtime::kNoCell ? "max perf within goal_tol" : "the path's end"}};
   if (!spec.paths.empty() && !spec.paths.front().end.empty()) {
     p["end"] = {{"q_deg", degrees(spec.paths.front().end)},
                 {"cell", r.end_cell == runtime::kNoCell ? json(nullptr) : json(r.end_cell)},
@@ -208,30 +210,29 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   p["ft_message"] = r.ft_message.empty() ? json(nullptr) : json(r.ft_message);
   p["best_perf_reachable"] = num(r.best_perf_reachable);
   if (!spec.paths.empty()) {
-    p["start"] = {{"q_deg", degrees(spec.paths.front().start)},
-                  {"cell", r.start_snap.cell == runtime::kNoCell ? json(nullptr)
-                                                                 : json(r.start_snap.cell)},
-                  {"snapped", !r.start_snap.contained},
-                  {"motion_start_deg", r.motion_start.empty() ? json(nullptr)
-                                                              : degrees(r.motion_start)},
-                  {"centre_distance_deg", r.start_snap.centre_distance * kRadToDeg},
-                  {"box_distance_cells", r.start_snap.box_distance_cells}};
+    p["start"] = {
+        {"q_deg", degrees(spec.paths.front().start)},
+        {"cell", r.start_snap.cell == runtime::kNoCell ? json(nullptr) : json(r.start_snap.cell)},
+        {"snapped", !r.start_snap.contained},
+        {"motion_start_deg", r.motion_start.empty() ? json(nullptr) : degrees(r.motion_start)},
+        {"centre_distance_deg", r.start_snap.centre_distance * kRadToDeg},
+        {"box_distance_cells", r.start_snap.box_distance_cells}};
   }
   if (r.ji_target.ok) {
     const auto& t = r.ji_target;
-    p["ji_target"] = {{"q_deg", degrees(t.q)},
-                      {"util", num(t.util)},
-                      {"goal_reached", t.goal_reached},
-                      {"max_util", num(t.max_util)},
-                      {"util_gap", num(spec.horizon - t.max_util)},
-                      {"util_threshold", num(t.threshold)},
-                      {"distance_deg", t.distance * kRadToDeg},
-                      {"position", position(r.ji_target_position)},
-                      {"goal_distance_mm", r.ji_target_goal_distance_mm
-                                               ? num(*r.ji_target_goal_distance_mm)
-                                               : json(nullptr)},
-                      {"local_runs", t.local_runs},
-                      {"source", r.ji_target_from_spec ? "spec" : "optimiser"}};
+    p["ji_target"] = {
+        {"q_deg", degrees(t.q)},
+        {"util", num(t.util)},
+        {"goal_reached", t.goal_reached},
+        {"max_util", num(t.max_util)},
+        {"util_gap", num(spec.horizon - t.max_util)},
+        {"util_threshold", num(t.threshold)},
+        {"distance_deg", t.distance * kRadToDeg},
+        {"position", position(r.ji_target_position)},
+        {"goal_distance_mm",
+         r.ji_target_goal_distance_mm ? num(*r.ji_target_goal_distance_mm) : json(nullptr)},
+        {"local_runs", t.local_runs},
+        {"source", r.ji_target_from_spec ? "spec" : "optimiser"}};
   } else {
     p["ji_target"] = nullptr;
   }
@@ -294,7 +295,8 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
     return std::string(b);
   };
   auto st = [](int step) { return step > 0 ? std::to_string(step) : std::string("never"); };
-  // The paper's column only for its experiment, declared and checked (src/report/paper_experiment.h).
+  // The paper's column only for its experiment, declared and checked
+  // (src/report/paper_experiment.h).
   const PaperComparison paper = comparePaperExperiment(spec);
   auto row = [&](const char* what, const std::string& ours) {
     if (paper.shown()) {

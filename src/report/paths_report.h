@@ -3,9 +3,8 @@
 // stage's details for results.json, ft_path.csv / ji_path.csv, and the terminal comparison
 // with the paper's section 5 figures. Numbers are written in shortest round-trip form.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "ir/compiled_spec.h"
 #include "runtime/paths/ft_paths.h"

@@ -1,7 +1,8 @@
 #include "src/report/report_decomposition.h"
 
-#include <cmath>
 #include <fmt/core.h>
+
+#include <cmath>
 
 namespace lc::cli {
 
@@ -18,15 +19,13 @@ nlohmann::json resultsHeaderJson(const runtime::CompiledSpec& spec) {
   const std::string hash = fmt::format("{:016x}", spec.hash);
   nlohmann::json params = nlohmann::json::array();
   for (const runtime::ParamValue& p : spec.params) {
-    nlohmann::json j = {{"name", p.name},
-                        {"value", p.value.size() == 1 ? nlohmann::json(p.value[0])
-                                                      : nlohmann::json(p.value)},
-                        {"overridden", p.overridden}};
+    nlohmann::json j = {
+        {"name", p.name},
+        {"value", p.value.size() == 1 ? nlohmann::json(p.value[0]) : nlohmann::json(p.value)},
+        {"overridden", p.overridden}};
     if (!p.computed.empty()) {
-      j["computed"] = {{"by", p.computed},
-                       {"bound", p.bound},
-                       {"certified", p.certified},
-                       {"at_deg", p.at_deg}};
+      j["computed"] = {
+          {"by", p.computed}, {"bound", p.bound}, {"certified", p.certified}, {"at_deg", p.at_deg}};
     }
     params.push_back(std::move(j));
   }
@@ -69,20 +68,20 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
                 {"unknown", stats.unknown}};
   r["lattice"] = latticeJson(spec, table.lattice);
   const bool certified = options.containment.mode == runtime::ContainmentMode::kCertified;
-  r["containment"] = {{"mode", containmentModeName(options.containment.mode)},
-                      {"split_depth", certified ? nlohmann::json(options.containment.split_depth) : nullptr},
-                      {"certified_gap", number(stats.containment_gap)},
-                      {"unknown", stats.unknown},
-                      {"boxes", stats.boxes},
-                      {"failed_nlopt_runs", stats.failed_nlopt_runs}};
+  r["containment"] = {
+      {"mode", containmentModeName(options.containment.mode)},
+      {"split_depth", certified ? nlohmann::json(options.containment.split_depth) : nullptr},
+      {"certified_gap", number(stats.containment_gap)},
+      {"unknown", stats.unknown},
+      {"boxes", stats.boxes},
+      {"failed_nlopt_runs", stats.failed_nlopt_runs}};
   r["util_bounds"] = {{"certified_gap_lo", number(stats.util_lo_gap)},
                       {"certified_gap_hi", number(stats.util_hi_gap)},
                       {"undecided_cells", stats.util_undecided},
                       {"util_lo", options.certify_util ? "proven lower bound of the cell minimum"
                                                        : "optimiser's value (not proved)"},
-                      {"util_lo_from_bound", options.certify_util
-                                                 ? nlohmann::json(stats.util_lo_from_bound)
-                                                 : nullptr}};
+                      {"util_lo_from_bound",
+                       options.certify_util ? nlohmann::json(stats.util_lo_from_bound) : nullptr}};
   r["memory"] = {{"cell_table_bytes_per_cell", stats.table_bytes_per_cell}};
 }
 

@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
+#include "runtime/cells/cell_table.h"
 #include "runtime/cells/decompose.h"
 #include "runtime/cells/lattice.h"
 

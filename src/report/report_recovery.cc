@@ -59,7 +59,7 @@ nlohmann::json histogramJson(const runtime::CompiledSpec& spec, const runtime::C
     const double u = std::floor((lw - lo) / width);
     counts[static_cast<std::size_t>(std::clamp(u, 0.0, kLwHistogramBins - 1.0))] += 1;
   }
-  return {{"lo", lo}, {"hi", hi}, {"bins", kLwHistogramBins}, {"counts", counts},
+  return {{"lo", lo},       {"hi", hi},           {"bins", kLwHistogramBins},   {"counts", counts},
           {"cells", cells}, {"at_goal", at_goal}, {"no_fault_applicable", none}};
 }
 
@@ -72,8 +72,7 @@ nlohmann::json recoveryReportJson(const runtime::CompiledSpec& spec,
   for (std::size_t w = 0; w < spec.faults.size(); ++w) {
     faults.push_back(faultJson(spec.faults[w], result.faults[w]));
   }
-  return {{"longevity",
-           spec.longevity == runtime::Longevity::kGuaranteed ? "guaranteed" : "paper"},
+  return {{"longevity", spec.longevity == runtime::Longevity::kGuaranteed ? "guaranteed" : "paper"},
           {"faults", faults},
           {"Lw_histogram", histogramJson(spec, table, result)}};
 }

@@ -4,13 +4,12 @@
 // from cells.csv: see the field comments.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "runtime/cells/cell_table.h"
 #include "ir/compiled_spec.h"
+#include "runtime/cells/cell_table.h"
 #include "runtime/recovery/recovery_result.h"
 
 namespace lc::cli {
@@ -22,8 +21,8 @@ inline constexpr int kLwHistogramBins = 20;
 /// "guaranteed" (from L_lo, the util_lo of the target reached; docs/semantics.md 5).
 /// faults[i]: "name", "kind" ("frozen" | "static"), "joints" (1-based task joints, as in
 /// frozen(j); empty for static), "applicable" (cells with a recovery motion), "violated"
-/// (inside cells where a static fault violates the task at once: L = L_lo = 0, docs/semantics.md 4),
-/// "components", "mean_L" and "mean_L_lo" (over the applicable and violated cells, null if
+/// (inside cells where a static fault violates the task at once: L = L_lo = 0, docs/semantics.md
+/// 4), "components", "mean_L" and "mean_L_lo" (over the applicable and violated cells, null if
 /// none), "warning" (null, or why the fault leaves no inside cell: recoveryWarnings).
 /// Lw_histogram: "lo" = 0, "hi" = horizon T, "bins", "counts" (bin i holds
 /// lo + i*w <= Lw < lo + (i+1)*w, w = (hi - lo)/bins; Lw = hi goes to the last bin), "cells"

@@ -1,12 +1,12 @@
 #include "src/report/report_time.h"
 
+#include <fmt/core.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-
-#include <fmt/core.h>
 
 #include "src/report/cells_csv.h"
 #include "src/report/paths_report.h"
@@ -67,14 +67,20 @@ std::vector<double> stepDegrees(const TimeRun& r, const TimeStep& s, const std::
 
 json stepJson(const runtime::CompiledSpec& spec, const TimeRun& r, const TimeStep& s, bool ji) {
   const json q = stepDegrees(r, s, s.q), centre = stepDegrees(r, s, s.centre);
-  json j = {{"k", s.k},       {"t_lo", s.t_lo},    {"t_hi", s.t_hi},
-            {"cell", s.cell == runtime::kNoCell ? json(nullptr) : json(s.cell)},
-            {"q_deg", q},     {"centre_deg", centre},
-            {"U", num(s.U)},  {"Lw", num(s.Lw)},   {"perf", num(s.perf)},
-            {"worst_fault", s.worst_fault >= 0 ? json(faultName(spec, s.worst_fault)) : json(nullptr)}};
+  json j = {
+      {"k", s.k},
+      {"t_lo", s.t_lo},
+      {"t_hi", s.t_hi},
+      {"cell", s.cell == runtime::kNoCell ? json(nullptr) : json(s.cell)},
+      {"q_deg", q},
+      {"centre_deg", centre},
+      {"U", num(s.U)},
+      {"Lw", num(s.Lw)},
+      {"perf", num(s.perf)},
+      {"worst_fault", s.worst_fault >= 0 ? json(faultName(spec, s.worst_fault)) : json(nullptr)}};
   const auto [end_cell, end_k] = endpoint(r, s);
-  j["endpoint"] = end_cell == runtime::kNoCell ? json(nullptr)
-                                               : json({{"cell", end_cell}, {"k", end_k}});
+  j["endpoint"] =
+      end_cell == runtime::kNoCell ? json(nullptr) : json({{"cell", end_cell}, {"k", end_k}});
   if (ji) {
     j["t"] = num(s.t);
     j["violates"] = s.violates;
@@ -91,8 +97,10 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
   json results = resultsHeaderJson(spec);
   results["time"] = timeJson(spec, r);
   results["lattice"] = latticeJson(spec, r.table.lattice);
-  results["cells"] = {{"q_cells", r.stats.q_cells},      {"space_time_cells", r.stats.cells},
-                      {"inside", r.stats.inside},        {"outside", r.stats.outside},
+  results["cells"] = {{"q_cells", r.stats.q_cells},
+                      {"space_time_cells", r.stats.cells},
+                      {"inside", r.stats.inside},
+                      {"outside", r.stats.outside},
                       {"unknown", r.stats.unknown}};
   results["containment"] = {{"mode", containmentModeName(options.containment.mode)},
                             {"split_depth", options.containment.split_depth},
@@ -104,11 +112,11 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
   json faults = json::array();
   for (std::size_t f = 0; f < spec.faults.size(); ++f) {
     const runtime::TimeFault& tf = r.rec.faults[f];
-    faults.push_back({{"name", spec.faults[f].name},
-                      {"kind", spec.faults[f].kind == runtime::FaultSpec::Kind::kFrozen ? "frozen"
-                                                                                        : "static"},
-                      {"violated_at_once", tf.violated},
-                      {"violated_at_once_slice0", tf.violated_slice0}});
+    faults.push_back(
+        {{"name", spec.faults[f].name},
+         {"kind", spec.faults[f].kind == runtime::FaultSpec::Kind::kFrozen ? "frozen" : "static"},
+         {"violated_at_once", tf.violated},
+         {"violated_at_once_slice0", tf.violated_slice0}});
   }
   results["faults"] = faults;
   json paths = json::object();
@@ -120,22 +128,24 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
     json start = json::array(), target = json::array();
     for (double v : p.motion_start) start.push_back(printDegrees(v));
     for (double v : p.ji_target) target.push_back(printDegrees(v));
-    paths = {{"ft", {{"has_path", p.has_ft},
-                     {"message", p.ft_message},
-                     {"last_slice", p.ft_last_slice},
-                     {"start_cell", p.start_snap.cell},
-                     {"start_snapped", !p.start_snap.contained},
-                     {"motion_start_deg", start},
-                     {"mean_Lw", num(p.ft_mean_Lw)},
-                     {"steps", ft}}},
-             {"ji", {{"has_path", p.has_ji},
-                     {"message", p.ji_message},
-                     {"target_deg", target},
-                     {"target_source", p.ji_target_source},
-                     {"violations", p.ji_violations},
-                     {"snapped_steps", p.ji_snapped},
-                     {"mean_Lw", num(p.ji_mean_Lw)},
-                     {"steps", ji}}}};
+    paths = {{"ft",
+              {{"has_path", p.has_ft},
+               {"message", p.ft_message},
+               {"last_slice", p.ft_last_slice},
+               {"start_cell", p.start_snap.cell},
+               {"start_snapped", !p.start_snap.contained},
+               {"motion_start_deg", start},
+               {"mean_Lw", num(p.ft_mean_Lw)},
+               {"steps", ft}}},
+             {"ji",
+              {{"has_path", p.has_ji},
+               {"message", p.ji_message},
+               {"target_deg", target},
+               {"target_source", p.ji_target_source},
+               {"violations", p.ji_violations},
+               {"snapped_steps", p.ji_snapped},
+               {"mean_Lw", num(p.ji_mean_Lw)},
+               {"steps", ji}}}};
   }
   results["paths"] = paths;
   return results;
@@ -166,12 +176,13 @@ std::string timePathCsv(const runtime::CompiledSpec& spec, const TimeRun& r, boo
     o += ',';
     appendCsvField(faultName(spec, s.worst_fault), &o);
     const auto [end_cell, end_k] = endpoint(r, s);
-    o += ',' + (end_cell == runtime::kNoCell ? "," : std::to_string(end_cell) + ',' +
-                                                          std::to_string(end_k));
+    o += ',' + (end_cell == runtime::kNoCell
+                    ? ","
+                    : std::to_string(end_cell) + ',' + std::to_string(end_k));
     if (ji) {
       number(s.t);
-      o += std::string(",") + (s.in_cell ? "true" : "false") + ',' +
-           (s.violates ? "true" : "false");
+      o +=
+          std::string(",") + (s.in_cell ? "true" : "false") + ',' + (s.violates ? "true" : "false");
     }
     if (pos) {
       for (int k = 0; k < 3; ++k) number(s.position ? (*s.position)[k] : NAN);
@@ -219,9 +230,8 @@ void appendTimeCellsCsvRow(StId s, const runtime::CompiledSpec& spec, const Time
   line->push_back('\n');
 }
 
-bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
-                       const TimeRun& r, const runtime::RunControl& control, std::string* error,
-                       FileDigest* digest) {
+bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec, const TimeRun& r,
+                       const runtime::RunControl& control, std::string* error, FileDigest* digest) {
   AtomicFileWriter out(path);
   out.write(timeCellsCsvHeader(spec, r));
   std::vector<int32_t> x(static_cast<std::size_t>(r.table.lattice.dims()));
@@ -240,11 +250,11 @@ bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spe
 
 void printTimeSummary(const runtime::CompiledSpec& spec, const runtime::DecomposeOptions& options,
                       const TimeRun& r) {
-  fmt::print("{}: time-extended, {} q-cells x {} slices (tau = {:g}) = {} space-time cells: "
-             "{} inside, {} outside, {} unknown ({})\n",
-             spec.name, r.stats.q_cells, r.table.n_t, r.table.tau(), r.stats.cells,
-             r.stats.inside, r.stats.outside, r.stats.unknown,
-             containmentModeName(options.containment.mode));
+  fmt::print(
+      "{}: time-extended, {} q-cells x {} slices (tau = {:g}) = {} space-time cells: "
+      "{} inside, {} outside, {} unknown ({})\n",
+      spec.name, r.stats.q_cells, r.table.n_t, r.table.tau(), r.stats.cells, r.stats.inside,
+      r.stats.outside, r.stats.unknown, containmentModeName(options.containment.mode));
   const runtime::TimePathsResult& p = r.paths;
   if (spec.paths.empty()) return;
   if (p.has_ft) {
@@ -254,8 +264,8 @@ void printTimeSummary(const runtime::CompiledSpec& spec, const runtime::Decompos
     fmt::print("FT path: none ({})", p.ft_message);
   }
   if (p.has_ji) {
-    fmt::print("; JI: {} steps, mean L_w {:.4g}, {} violating the task", p.ji.size(),
-               p.ji_mean_Lw, p.ji_violations);
+    fmt::print("; JI: {} steps, mean L_w {:.4g}, {} violating the task", p.ji.size(), p.ji_mean_Lw,
+               p.ji_violations);
   }
   fmt::print("\n");
   if (!p.ji_message.empty()) fmt::print("{}\n", p.ji_message);

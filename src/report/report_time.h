@@ -4,9 +4,8 @@
 // ft_path.csv / ji_path.csv, cells.csv (one row per space-time cell) and the terminal
 // summary. src/pipeline/pipeline.cc runs the stages and writes these into the output folder.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "ir/compiled_spec.h"
 #include "runtime/cells/decompose.h"
@@ -29,9 +28,8 @@ std::string timePathCsv(const runtime::CompiledSpec& spec, const TimeRun& r, boo
 /// cells.csv: id,k,t_lo,t_hi,x..,status,U,Lw,worst_fault,L_<fault>..,perf, one row per
 /// space-time cell in the limits (id = k * q_cells + c, unique), streamed to `path`. Stops
 /// without replacing `path` when control.stopRequested(). False with *error.
-bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec,
-                       const TimeRun& r, const runtime::RunControl& control, std::string* error,
-                       FileDigest* digest);
+bool writeTimeCellsCsv(const std::string& path, const runtime::CompiledSpec& spec, const TimeRun& r,
+                       const runtime::RunControl& control, std::string* error, FileDigest* digest);
 
 /// That cells.csv's header line ('\n' included).
 std::string timeCellsCsvHeader(const runtime::CompiledSpec& spec, const TimeRun& r);

@@ -21,8 +21,7 @@ std::string nonFiniteMessage(const runtime::Tape& tape, uint32_t instr, const st
     const runtime::Origin& o = tape.origins[tape.origin[instr]];
     where = o.where + ": '" + o.what + "'";
   }
-  return "evaluation at q = (" + q + ") deg gives a value that is not a finite number at " +
-         where;
+  return "evaluation at q = (" + q + ") deg gives a value that is not a finite number at " + where;
 }
 
 void addLiterals(const runtime::Formula& f, const runtime::Tape& tape,
@@ -101,7 +100,8 @@ bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_
   ordered_json literals = ordered_json::array();
   addLiterals(spec.task, tape, out, &literals);
   for (const runtime::FaultSpec& f : spec.faults) {
-    if (f.kind == runtime::FaultSpec::Kind::kStatic) addLiterals(f.constraint, tape, out, &literals);
+    if (f.kind == runtime::FaultSpec::Kind::kStatic)
+      addLiterals(f.constraint, tape, out, &literals);
   }
   j["literals"] = literals;
   return true;

@@ -2,10 +2,9 @@
 // A compiled spec's values at one configuration (degrees, one value per task joint): what
 // `lcrun eval` prints and the Python module's Spec.eval returns, built in one place.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "ir/compiled_spec.h"
 

@@ -64,9 +64,9 @@ nlohmann::json trajectoryJson(const std::vector<std::string>& joint_names,
   for (std::size_t i = 0; i < traj.points.size(); ++i) {
     const runtime::TrajectoryPoint& p = traj.points[i];
     if (p.waypoint >= 0) waypoints.push_back(i);
-    points.push_back({{"positions", p.q},
-                      {"time_from_start",
-                       {{"sec", p.t_ns / kNsPerS}, {"nanosec", p.t_ns % kNsPerS}}}});
+    points.push_back(
+        {{"positions", p.q},
+         {"time_from_start", {{"sec", p.t_ns / kNsPerS}, {"nanosec", p.t_ns % kNsPerS}}}});
   }
   nlohmann::json j = {{"joint_names", joint_names},
                       {"points", std::move(points)},

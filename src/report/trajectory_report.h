@@ -4,10 +4,9 @@
 // trajectory_msgs/JointTrajectory field by field: joint_names, points[].positions (radians),
 // points[].time_from_start {sec, nanosec} (builtin_interfaces/Duration).
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "ir/compiled_spec.h"
 #include "runtime/paths/trajectory.h"

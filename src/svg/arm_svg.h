@@ -22,12 +22,13 @@ namespace lc::cli {
 
 /// What arm.svg draws (configurations in radians, one value per task joint).
 struct ArmPicture {
-  std::vector<double> start;               ///< where both motions start (paths.motion_start)
-  bool start_snapped = false;              ///< the path's start was snapped into an inside cell
-  std::vector<std::vector<double>> along;  ///< FT path configurations after the start (the end last)
-  std::vector<double> recovery_end;        ///< empty: no recovery motion drawn (`notes` say why)
-  std::string recovery_label;              ///< "frozen(2): end of its recovery motion, 3 steps"
-  std::vector<std::string> notes;          ///< what is missing and why, said under the title
+  std::vector<double> start;   ///< where both motions start (paths.motion_start)
+  bool start_snapped = false;  ///< the path's start was snapped into an inside cell
+  std::vector<std::vector<double>>
+      along;                         ///< FT path configurations after the start (the end last)
+  std::vector<double> recovery_end;  ///< empty: no recovery motion drawn (`notes` say why)
+  std::string recovery_label;        ///< "frozen(2): end of its recovery motion, 3 steps"
+  std::vector<std::string> notes;    ///< what is missing and why, said under the title
 };
 
 /// The picture of a time-free run: the start (`paths.motion_start`), the FT path (at most 8

@@ -36,7 +36,8 @@ CompileResult compileGuarded(const std::string& text, const CompileGuard& guard)
 
 std::string manyLets(int n) {
   std::string text = kPumaHeader;
-  for (int i = 0; i < n; ++i) text += "let a" + std::to_string(i) + " = q[1] + " + std::to_string(i) + "deg\n";
+  for (int i = 0; i < n; ++i)
+    text += "let a" + std::to_string(i) + " = q[1] + " + std::to_string(i) + "deg\n";
   return text + "task { q[1] <= 1rad }\n";
 }
 

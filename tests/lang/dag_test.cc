@@ -218,10 +218,10 @@ struct RandomExpr {
 
   Built build(int depth) {
     if (depth == 0 || std::uniform_int_distribution<int>(0, 4)(rng) == 0) return leaf();
-    static constexpr Op kUnary[] = {Op::kNeg, Op::kSqr, Op::kSqrt, Op::kExp, Op::kLog, Op::kSin,
+    static constexpr Op kUnary[] = {Op::kNeg, Op::kSqr, Op::kSqrt, Op::kExp,  Op::kLog,  Op::kSin,
                                     Op::kCos, Op::kTan, Op::kAsin, Op::kAcos, Op::kAtan, Op::kAbs};
-    static constexpr Op kBinary[] = {Op::kAdd, Op::kSub, Op::kMul, Op::kDiv, Op::kAtan2,
-                                     Op::kMin, Op::kMax, Op::kGate};
+    static constexpr Op kBinary[] = {Op::kAdd,   Op::kSub, Op::kMul, Op::kDiv,
+                                     Op::kAtan2, Op::kMin, Op::kMax, Op::kGate};
     const int kind = std::uniform_int_distribution<int>(0, 9)(rng);
     if (kind < 3) {
       const Op op = kUnary[std::uniform_int_distribution<int>(0, 11)(rng)];

@@ -85,8 +85,11 @@ TEST(Diagnostics, VeryLongLineShowsAWindowAroundTheCaret) {
   const std::string window = std::string(f.text()).substr(at - 100, 320);
   EXPECT_EQ(renderDiagnostic(diags.all()[0]),
             "a.lc:1:1012: error: unknown name 'yy'\n"
-            "    1 | ..." + window + "...\n"
-            "      | " + std::string(103, ' ') + "^~\n");
+            "    1 | ..." +
+                window +
+                "...\n"
+                "      | " +
+                std::string(103, ' ') + "^~\n");
   // Near the start of the line nothing is cut before the caret.
   DiagnosticEngine start;
   start.error(&f, {4, 5}, "x");
@@ -220,7 +223,7 @@ TEST(Diagnostics, ColourWrapsPartsInAnsiCodes) {
 TEST(ClosestName, FindsOneTypoAndSwaps) {
   const std::vector<std::string> names = {"prox", "goal", "d_max", "position"};
   EXPECT_EQ(closestName("prx", names), "prox");
-  EXPECT_EQ(closestName("porx", names), "prox");      // adjacent swap counts 1
+  EXPECT_EQ(closestName("porx", names), "prox");  // adjacent swap counts 1
   EXPECT_EQ(closestName("postion", names), "position");
   EXPECT_EQ(closestName("dmax", names), "d_max");
   EXPECT_EQ(closestName("posiiton", names), "position");
@@ -232,7 +235,7 @@ TEST(ClosestName, RejectsFarAndExactAndTinyNames) {
   EXPECT_EQ(closestName("prox", names), "");  // exact: nothing to suggest
   EXPECT_EQ(closestName("x", names), "");     // one letter: every name would be "close"
   EXPECT_EQ(closestName("gaol", {"goal"}), "goal");
-  EXPECT_EQ(closestName("gxxl", {"goal"}), "");  // distance 2 > max(1, 4/3)
+  EXPECT_EQ(closestName("gxxl", {"goal"}), "");                // distance 2 > max(1, 4/3)
   EXPECT_EQ(closestName("positn", {"position"}), "position");  // 2 <= 6/3
 }
 
@@ -249,8 +252,8 @@ std::size_t fullDistance(const std::string& x, const std::string& y) {
   for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= n; ++i) {
     for (std::size_t j = 1; j <= m; ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
-                          d[i - 1][j - 1] + (x[i - 1] == y[j - 1] ? 0 : 1)});
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (x[i - 1] == y[j - 1] ? 0 : 1)});
       if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1]) {
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
       }

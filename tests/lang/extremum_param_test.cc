@@ -59,10 +59,11 @@ const runtime::ParamValue* param(const CompileResult& r, const std::string& name
 
 TEST(ExtremumParam, RequestCarriesTheExpressionTapeAndTheJointLimitBox) {
   FakeSolver solver;
-  const CompileResult r = compileWith(
-      kPlanar + "param d_max = max_over_q(norm(position(q) - goal))\n"
-                "task { (d_max - norm(position(q) - goal)) / d_max >= t }\n",
-      &solver);
+  const CompileResult r =
+      compileWith(kPlanar +
+                      "param d_max = max_over_q(norm(position(q) - goal))\n"
+                      "task { (d_max - norm(position(q) - goal)) / d_max >= t }\n",
+                  &solver);
   ASSERT_TRUE(r.ok()) << joined(r);
   ASSERT_EQ(solver.requests.size(), 1u);
   const ExtremumRequest& req = solver.requests[0];
@@ -93,8 +94,7 @@ TEST(ExtremumParam, RequestCarriesTheExpressionTapeAndTheJointLimitBox) {
   EXPECT_EQ(p->at_deg, (std::vector<double>{0, 0}));
   EXPECT_TRUE(r.pending.empty());
   // util at q = 0: tip (1800, 0), |tip - goal| = sqrt(1500^2 + 400^2).
-  EXPECT_NEAR(testing::evalOutput(r, "util", {0, 0}), (1100 - std::hypot(1500, 400)) / 1100,
-              1e-12);
+  EXPECT_NEAR(testing::evalOutput(r, "util", {0, 0}), (1100 - std::hypot(1500, 400)) / 1100, 1e-12);
 }
 
 TEST(ExtremumParam, MinOverQAndAnglesKeepTheirUnit) {
@@ -114,10 +114,10 @@ TEST(ExtremumParam, MinOverQAndAnglesKeepTheirUnit) {
 
 TEST(ExtremumParam, SetOverridesWithoutSolving) {
   FakeSolver solver;
-  const CompileResult r = compileWith(
-      kPlanar + "param d_max = max_over_q(norm(position(q) - goal))\n"
-                "task { norm(position(q) - goal) <= d_max }\n",
-      &solver, {"d_max=1826"});
+  const CompileResult r = compileWith(kPlanar +
+                                          "param d_max = max_over_q(norm(position(q) - goal))\n"
+                                          "task { norm(position(q) - goal) <= d_max }\n",
+                                      &solver, {"d_max=1826"});
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_TRUE(solver.requests.empty());
   const runtime::ParamValue* p = param(r, "d_max");
@@ -129,11 +129,11 @@ TEST(ExtremumParam, SetOverridesWithoutSolving) {
 
 TEST(ExtremumParam, ComputedParamsMayUseEachOther) {
   FakeSolver solver;
-  const CompileResult r = compileWith(
-      kPlanar + "param a = max_over_q(norm(position(q)))\n"
-                "param b = max_over_q(a - norm(position(q) - goal))\n"
-                "task { norm(position(q) - goal) <= b }\n",
-      &solver);
+  const CompileResult r = compileWith(kPlanar +
+                                          "param a = max_over_q(norm(position(q)))\n"
+                                          "param b = max_over_q(a - norm(position(q) - goal))\n"
+                                          "task { norm(position(q) - goal) <= b }\n",
+                                      &solver);
   ASSERT_TRUE(r.ok()) << joined(r);
   ASSERT_EQ(solver.requests.size(), 2u);
   EXPECT_EQ(solver.requests[0].param, "a");

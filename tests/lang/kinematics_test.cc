@@ -17,8 +17,8 @@ RobotModel loadSpecRobot(const std::string& name) {
   DiagnosticEngine diags;
   SourceFile src("", "");
   RobotModel m;
-  const bool ok =
-      loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/" + name + ".yaml", &src, diags, &m);
+  const bool ok = loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/" + name + ".yaml",
+                                 &src, diags, &m);
   EXPECT_TRUE(ok) << renderAll(diags);
   return m;
 }
@@ -90,10 +90,9 @@ TEST(Kinematics, PaperMirroredStartPosition) {
 TEST(Kinematics, FrankaPandaMatchesRoboticsToolbox) {
   RobotModel panda;
   panda.convention = DhConvention::kModified;
-  panda.joints = {joint("j1", 333, 0, 0),     joint("j2", 0, 0, -90),
-                  joint("j3", 316, 0, 90),    joint("j4", 0, 82.5, 90),
-                  joint("j5", 384, -82.5, -90), joint("j6", 0, 0, 90),
-                  joint("j7", 107, 88, 90),   joint("tool", 103, 0, 0, -45)};
+  panda.joints = {joint("j1", 333, 0, 0),   joint("j2", 0, 0, -90),       joint("j3", 316, 0, 90),
+                  joint("j4", 0, 82.5, 90), joint("j5", 384, -82.5, -90), joint("j6", 0, 0, 90),
+                  joint("j7", 107, 88, 90), joint("tool", 103, 0, 0, -45)};
   const std::vector<double> q = {1, 2, 3, 4, 5, 6, 7, 0};
   const double expected[3][4] = {{-0.8583, 0.1178, 0.4994, 137.2},
                                  {0.1980, 0.9739, 0.1106, 324.6},
@@ -263,8 +262,8 @@ TEST(Kinematics, LoweredPositionIsSmall) {
   int trig = 0, arith = 0;
   for (const auto& ins : tape.code) {
     if (ins.op == runtime::Op::kSin || ins.op == runtime::Op::kCos) ++trig;
-    if (ins.op == runtime::Op::kMul || ins.op == runtime::Op::kAdd ||
-        ins.op == runtime::Op::kSub || ins.op == runtime::Op::kNeg) {
+    if (ins.op == runtime::Op::kMul || ins.op == runtime::Op::kAdd || ins.op == runtime::Op::kSub ||
+        ins.op == runtime::Op::kNeg) {
       ++arith;
     }
   }

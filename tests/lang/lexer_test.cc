@@ -66,10 +66,10 @@ TEST(Lexer, MalformedNumbersAreErrorTokens) {
     const char* text;
     LexError error;
   } cases[] = {
-      {"1.2.3", LexError::kTooManyDots},   {"5.", LexError::kBadFraction},
-      {"1e", LexError::kMissingExponent},  {"1e+", LexError::kMissingExponent},
-      {"08", LexError::kLeadingZero},      {"30mm", LexError::kBadSuffix},
-      {".5", LexError::kLeadingDot},       {"2degx", LexError::kBadSuffix},
+      {"1.2.3", LexError::kTooManyDots},  {"5.", LexError::kBadFraction},
+      {"1e", LexError::kMissingExponent}, {"1e+", LexError::kMissingExponent},
+      {"08", LexError::kLeadingZero},     {"30mm", LexError::kBadSuffix},
+      {".5", LexError::kLeadingDot},      {"2degx", LexError::kBadSuffix},
   };
   for (const auto& c : cases) {
     const Token t = single(c.text);

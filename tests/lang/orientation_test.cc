@@ -37,8 +37,8 @@ RobotModel panda() {
   DiagnosticEngine diags;
   SourceFile src("", "");
   RobotModel m;
-  EXPECT_TRUE(loadUrdfModel(std::string(LC_SOURCE_DIR) + "/specs/robots/panda.urdf", {}, &src,
-                            diags, &m));
+  EXPECT_TRUE(
+      loadUrdfModel(std::string(LC_SOURCE_DIR) + "/specs/robots/panda.urdf", {}, &src, diags, &m));
   return m;
 }
 
@@ -60,7 +60,8 @@ std::array<double, 3> expected(const RobotModel& m, const std::vector<double>& q
 
 std::vector<double> randomQ(const RobotModel& m, std::mt19937_64& rng) {
   std::vector<double> q;
-  for (const RobotJoint& j : m.joints) q.push_back(std::uniform_real_distribution(j.min, j.max)(rng));
+  for (const RobotJoint& j : m.joints)
+    q.push_back(std::uniform_real_distribution(j.min, j.max)(rng));
   return q;
 }
 
@@ -103,7 +104,8 @@ TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
     iv.eval(x, iout);
     std::vector<runtime::Interval> tight(3);
     for (uint32_t k = 0; k < 3; ++k) {
-      const auto idx = static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+      const auto idx =
+          static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
       tight[k] = iv.enclose(x, idx);
     }
     for (int s = 0; s < 400; ++s) {
@@ -111,7 +113,8 @@ TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
       for (const auto& xi : x) q.push_back(std::uniform_real_distribution(xi.lo, xi.hi)(rng));
       ev.eval(q, out);
       for (int k = 0; k < 3; ++k) {
-        const auto idx = static_cast<std::size_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+        const auto idx = static_cast<std::size_t>(
+            r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
         EXPECT_TRUE(iout[idx].contains(out[idx])) << "box " << box << " output " << k;
         EXPECT_TRUE(tight[k].contains(out[idx])) << "box " << box << " output " << k;
       }
@@ -137,7 +140,8 @@ TEST(Orientation, GradientsMatchFiniteDifferences) {
   for (int trial = 0; trial < 100; ++trial) {
     const std::vector<double> q = randomQ(m, rng);
     for (uint32_t k = 0; k < 3; ++k) {
-      const auto idx = static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+      const auto idx =
+          static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
       double value = 0;
       std::vector<double> grad(7);
       ASSERT_TRUE(g.eval(q, idx, &value, grad).ok);

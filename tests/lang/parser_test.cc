@@ -62,13 +62,15 @@ TEST(Parser, ParsesThePumaSpecsAsWritten) {
     ASSERT_FALSE(text.empty()) << name;
     const std::string d = ok(text);
     EXPECT_NE(d.find("(robot puma \"robots/puma560.yaml\")\n(joints (range 1 5))\n"),
-              std::string::npos) << d;
+              std::string::npos)
+        << d;
     EXPECT_NE(d.find("(let prox (/ (- d_max (call norm (- p goal))) d_max))\n"
                      "(task (>= prox t))\n(grid (n_d n_d))\n"
                      "(fault frozen (args j) (for j (range 1 5)))\n"
                      "(path ft (vector (- 171) (- 171) 27 153 (- 27)))\n"
                      "(baseline joint_interpolated)\n"),
-              std::string::npos) << d;
+              std::string::npos)
+        << d;
   }
 }
 
@@ -80,8 +82,9 @@ TEST(Parser, RobotJointsParamLetDef) {
 }
 
 TEST(Parser, TaskLinesAreSeparateConstraints) {
-  EXPECT_EQ(ok("task {\n  prox >= t\n\n  z_of(position(q)) >= 100 or q[1] <= 0deg\n}\n"),
-            "(task (>= prox t) (or (>= (call z_of (call position q)) 100) (<= (index q 1) 0deg)))\n");
+  EXPECT_EQ(
+      ok("task {\n  prox >= t\n\n  z_of(position(q)) >= 100 or q[1] <= 0deg\n}\n"),
+      "(task (>= prox t) (or (>= (call z_of (call position q)) 100) (<= (index q 1) 0deg)))\n");
   EXPECT_EQ(ok("task { a < 1 }"), "(task (< a 1))\n");
   EXPECT_EQ(ok("task { a < 1; b > 2 }"), "(task (< a 1) (> b 2))\n");
   EXPECT_EQ(ok("task\n{\n a < 1\n}"), "(task (< a 1))\n");
@@ -113,8 +116,7 @@ TEST(Parser, SettingBlocks) {
 }
 
 TEST(Parser, PerfPathBaseline) {
-  EXPECT_EQ(ok("perf = if Lw < 1 then Lw else 1 + util"),
-            "(perf (if (< Lw 1) Lw (+ 1 util)))\n");
+  EXPECT_EQ(ok("perf = if Lw < 1 then Lw else 1 + util"), "(perf (if (< Lw 1) Lw (+ 1 util)))\n");
   EXPECT_EQ(ok("perf {\n  Lw\n}"), "(perf Lw)\n");
   EXPECT_EQ(ok("path ft from [1, 2rad]"), "(path ft (vector 1 2rad))\n");
   EXPECT_EQ(ok("path ft from [1, 2] snap_max = 3"), "(path ft (vector 1 2) (snap_max 3))\n");
@@ -222,7 +224,8 @@ TEST(Parser, ReportsLexicalErrorsWhereTheyStand) {
 
 TEST(Parser, MissingPiecesPointJustAfterThePreviousToken) {
   EXPECT_EQ(firstError("param x =\n"), "1:10: expected expression");
-  EXPECT_EQ(firstError("param goal = [1, 2\nlet y = 1"), "1:19: expected ']' to close '[' at line 1");
+  EXPECT_EQ(firstError("param goal = [1, 2\nlet y = 1"),
+            "1:19: expected ']' to close '[' at line 1");
   EXPECT_EQ(firstError("task {\n  a >= 1\n"), "2:9: expected '}' to close 'task' block at line 1");
   EXPECT_EQ(firstError("param y 3"), "1:9: expected '=' after 'param y', found number '3'");
 }
@@ -243,7 +246,8 @@ TEST(Parser, MessagesForCommonSlips) {
   EXPECT_EQ(firstError("goal = 3"),
             "1:1: unexpected name 'goal' at the start of an item; did you mean 'param goal = ...' "
             "or 'let goal = ...'?");
-  EXPECT_EQ(firstError("param task = 1"), "1:7: expected a name after 'param'; 'task' is a reserved word");
+  EXPECT_EQ(firstError("param task = 1"),
+            "1:7: expected a name after 'param'; 'task' is a reserved word");
   EXPECT_EQ(firstError("fault frozen(j) for j 1..5"),
             "1:23: expected 'in' after 'for j' (as in 'for j in 1..5')");
   EXPECT_EQ(firstError("fault frozen(j) for j in 5"),
@@ -260,7 +264,8 @@ TEST(Parser, MessagesForCommonSlips) {
   EXPECT_EQ(firstError("perf 3"), "1:6: expected '=' or '{' after 'perf'");
   EXPECT_EQ(firstError("path ft [1, 2]"),
             "1:9: expected 'from' after 'path ft' (as in 'path ft from [0, 0, 0]')");
-  EXPECT_EQ(firstError("grid { 20 }"), "1:8: expected a setting name, as in 'n_d = 20', found number '20'");
+  EXPECT_EQ(firstError("grid { 20 }"),
+            "1:8: expected a setting name, as in 'n_d = 20', found number '20'");
   EXPECT_EQ(firstError("task a >= 1"), "1:6: expected '{' after 'task', found name 'a'");
   EXPECT_EQ(firstError("param x = 1 )"), "1:13: unexpected ')'; expected end of line");
   EXPECT_EQ(firstError("}"),
@@ -270,17 +275,17 @@ TEST(Parser, MessagesForCommonSlips) {
 
 TEST(Parser, RecoversToReportSeveralErrors) {
   const Parsed p = parse(
-      "param a = \n"              // 1: expected expression
-      "param b = 2\n"             // fine
+      "param a = \n"   // 1: expected expression
+      "param b = 2\n"  // fine
       "task {\n"
-      "  x >= )\n"                // 4: expected expression
-      "  y <= 1\n"                // fine
-      "  z <= 1.2.3\n"            // 6: bad number
+      "  x >= )\n"      // 4: expected expression
+      "  y <= 1\n"      // fine
+      "  z <= 1.2.3\n"  // 6: bad number
       "}\n"
-      "let c = (1 + \n"           // 8: unclosed '(' (the next item still parses)
+      "let c = (1 + \n"  // 8: unclosed '(' (the next item still parses)
       "let d = 4\n"
       "fault f {\n"
-      "  q[1] >= 0\n");           // 12: unclosed block
+      "  q[1] >= 0\n");  // 12: unclosed block
   ASSERT_EQ(p.errors.size(), 5u) << p.dump;
   EXPECT_EQ(p.errors[0], "1:10: expected expression");
   EXPECT_EQ(p.errors[1], "4:8: expected expression, found ')'");
@@ -319,9 +324,10 @@ TEST(Parser, OverlongChainsAreAnErrorNotADeepTree) {
 TEST(Parser, NeverCrashesOnGarbage) {
   // A cheap deterministic fuzz: random mixes of the language's own tokens and bytes.
   const std::vector<std::string> pieces = {
-      "task", "{", "}", "(", ")", "[", "]", "fault", "for", "in", "..", "1", "2.5", "deg", "=",
-      "==", "<=", "and", "or", "not", "if", "then", "else", "x", ",", "\n", "\"s", "\"", "#",
-      "param", "let", "def", "grid", "path", "from", "perf", "-", "^", "@", ";", "1e", "\xff"};
+      "task", "{",    "}",    "(",  ")",   "[",  "]",   "fault", "for", "in",  "..",
+      "1",    "2.5",  "deg",  "=",  "==",  "<=", "and", "or",    "not", "if",  "then",
+      "else", "x",    ",",    "\n", "\"s", "\"", "#",   "param", "let", "def", "grid",
+      "path", "from", "perf", "-",  "^",   "@",  ";",   "1e",    "\xff"};
   std::mt19937 rng(12345);
   for (int round = 0; round < 3000; ++round) {
     std::string text;

@@ -26,9 +26,8 @@ CompileResult puma(const std::string& body, std::vector<std::string> sets = {}) 
 
 TEST(Resolve, UnknownNameSuggestsAndPointsAtDefinition) {
   const CompileResult r = puma("let prox = 1 - q[1] / 1deg\ntask {\n  prx >= t\n}\n");
-  EXPECT_EQ(messages(r), (std::vector<std::string>{
-                             "5:3: unknown name 'prx'; did you mean 'prox'?",
-                             "  note 3:5: 'prox' defined here"}));
+  EXPECT_EQ(messages(r), (std::vector<std::string>{"5:3: unknown name 'prx'; did you mean 'prox'?",
+                                                   "  note 3:5: 'prox' defined here"}));
 }
 
 TEST(Resolve, UnknownNameWithoutSuggestion) {
@@ -73,9 +72,9 @@ TEST(Resolve, RecursionReportsTheCycle) {
                 "called and cannot recurse",
                 "  note 3:5: 'f' defined here"}));
   const CompileResult s = puma("let a = b + 1\nlet b = a\ntask { q[1] <= a }\n");
-  EXPECT_EQ(messages(s), (std::vector<std::string>{
-                             "4:9: 'a' is defined in terms of itself (a -> b -> a)",
-                             "  note 3:5: 'a' defined here"}));
+  EXPECT_EQ(messages(s),
+            (std::vector<std::string>{"4:9: 'a' is defined in terms of itself (a -> b -> a)",
+                                      "  note 3:5: 'a' defined here"}));
 }
 
 TEST(Resolve, DefParametersAreLocal) {
@@ -172,8 +171,7 @@ TEST(Constants, DomainErrorsAreLocated) {
   EXPECT_EQ(messages(puma("param a = sqrt(-1)\ntask { q[1] <= a }\n"))[0],
             "3:11: sqrt of a negative number (-1)");
   EXPECT_EQ(firstError(puma("param a = 1 / 0\ntask { q[1] <= a }\n")), "division by zero");
-  EXPECT_EQ(firstError(puma("param a = log(0)\ntask { q[1] <= a }\n")),
-            "log of a number <= 0 (0)");
+  EXPECT_EQ(firstError(puma("param a = log(0)\ntask { q[1] <= a }\n")), "log of a number <= 0 (0)");
   EXPECT_EQ(firstError(puma("param a = asin(2)\ntask { q[1] <= a }\n")),
             "asin of a number outside [-1, 1] (2)");
   EXPECT_EQ(firstError(puma("param a = exp(1000)\ntask { q[1] <= a }\n")),
@@ -271,7 +269,8 @@ TEST(Blocks, PathValidation) {
   EXPECT_EQ(firstError(puma("task { q[1] <= 1 }\npath ft from [1, 2, 3]\n")),
             "the start of path 'ft' must be a constant vector of 5 angles, one per task joint "
             "(1, 2, 3, 4, 5), got a vector of 3");
-  const CompileResult r = puma("task { q[1] <= 1 }\npath ft from [1rad, 2, 3, 4, 5] snap_max = 3\n");
+  const CompileResult r =
+      puma("task { q[1] <= 1 }\npath ft from [1rad, 2, 3, 4, 5] snap_max = 3\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_DOUBLE_EQ(r.spec.paths[0].start[0], 1.0);
   EXPECT_NEAR(r.spec.paths[0].start[1], 2 * kDeg, 1e-15);
@@ -331,7 +330,8 @@ TEST(Chains, LongCycleIsOneShortError) {
   const CompileResult r = puma(body + "task { q[1] <= c0 }\n");
   ASSERT_EQ(r.diags.errorCount(), 1) << joined(r).substr(0, 2000);
   EXPECT_EQ(firstError(r), "'c0' is defined in terms of itself (c0 -> c1 -> c2 -> c3 -> ... (" +
-                               std::to_string(kN - 8) + " more) -> c9996 -> c9997 -> c9998 -> "
+                               std::to_string(kN - 8) +
+                               " more) -> c9996 -> c9997 -> c9998 -> "
                                "c9999 -> c0)");
 }
 
@@ -366,8 +366,9 @@ TEST(Chains, OperationBudgetStopsAGrowingSpec) {
 }
 
 TEST(Faults, FrozenTakesJointNames) {
-  const CompileResult r = puma("task { q[1] <= 1 }\nfault frozen(elbow)\n"
-                               "fault frozen(waist, wrist2)\nfault frozen(j) for j in 2..2\n");
+  const CompileResult r = puma(
+      "task { q[1] <= 1 }\nfault frozen(elbow)\n"
+      "fault frozen(waist, wrist2)\nfault frozen(j) for j in 2..2\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   ASSERT_EQ(r.spec.faults.size(), 3u);
   EXPECT_EQ(r.spec.faults[0].name, "frozen(3)");

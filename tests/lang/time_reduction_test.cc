@@ -87,13 +87,15 @@ TEST(TimeMode, NonlinearTimeMakesTheSpecTimeExtended) {
 
 // Decision (docs/semantics.md 9): with one n_d per joint, n_t defaults to the largest.
 TEST(TimeMode, NtDefaultsToTheLargestPerJointNd) {
-  CompileResult r = compile(kPumaHeader + "task { q[1] / 1deg >= t * t }\n"
-                                          "grid { n_d = [8, 14, 10, 6, 6] }\n");
+  CompileResult r = compile(kPumaHeader +
+                            "task { q[1] / 1deg >= t * t }\n"
+                            "grid { n_d = [8, 14, 10, 6, 6] }\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_TRUE(r.spec.time.extended);
   EXPECT_EQ(r.spec.time.n_t, 14);
-  r = compile(kPumaHeader + "task { q[1] / 1deg >= t * t }\n"
-                            "grid { n_d = [8, 14, 10, 6, 6]  n_t = 5 }\n");
+  r = compile(kPumaHeader +
+              "task { q[1] / 1deg >= t * t }\n"
+              "grid { n_d = [8, 14, 10, 6, 6]  n_t = 5 }\n");
   ASSERT_TRUE(r.ok()) << joined(r);
   EXPECT_EQ(r.spec.time.n_t, 5);
 }
@@ -150,13 +152,12 @@ TEST(TimeReduction, LinearDecomposition) {
   Dag dag;
   const NodeId t = dag.variable(2), x = dag.variable(0);
   // 3 * (t - x) / 2 + x  =  1.5 t - 0.5 x
-  const NodeId h = dag.binary(
-      runtime::Op::kAdd,
-      dag.binary(runtime::Op::kDiv,
-                 dag.binary(runtime::Op::kMul, dag.constant(3),
-                            dag.binary(runtime::Op::kSub, t, x)),
-                 dag.constant(2)),
-      x);
+  const NodeId h = dag.binary(runtime::Op::kAdd,
+                              dag.binary(runtime::Op::kDiv,
+                                         dag.binary(runtime::Op::kMul, dag.constant(3),
+                                                    dag.binary(runtime::Op::kSub, t, x)),
+                                         dag.constant(2)),
+                              x);
   const auto lin = linearInTime(dag, h, 2);
   ASSERT_TRUE(lin.has_value());
   EXPECT_DOUBLE_EQ(lin->slope, 1.5);

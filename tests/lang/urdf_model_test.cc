@@ -415,26 +415,38 @@ std::vector<BadUrdf> badCases() {
       {"limits_too_wide",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                  "<limit lower='-1e308' upper='1e308' effort='1' velocity='1'/></joint>\n"),
-       {}, "the limits of joint 'j' (-1e+308 .. 1e+308 rad) are too wide", 4},
+       {},
+       "the limits of joint 'j' (-1e+308 .. 1e+308 rad) are too wide",
+       4},
       {"limits_nine_hundred_million",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                  "<limit lower='-9e8' upper='9e8' effort='1' velocity='1'/></joint>\n"),
-       {}, "are too wide: lcrun takes joint limits within +-100 turns", 4},
+       {},
+       "are too wide: lcrun takes joint limits within +-100 turns",
+       4},
       {"number_not_a_float",  // liburdfdom names the value only: found in the text
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
                  "<limit lower='abc' upper='1' effort='1' velocity='1'/></joint>\n"),
-       {}, "lower value (abc) is not a valid float", 4},
+       {},
+       "lower value (abc) is not a valid float",
+       4},
       {"xacro_expression_left",
        robotWith("<joint name='j' type='revolute'><parent link='a'/><child link='b'/>\n"
                  "<limit lower='${-pi}' upper='1' effort='1' velocity='1'/></joint>\n"),
-       {}, "attribute 'lower' of <limit> holds the xacro expression '${-pi}': run xacro first", 5},
+       {},
+       "attribute 'lower' of <limit> holds the xacro expression '${-pi}': run xacro first",
+       5},
       {"xacro_namespace",
        "<?xml version='1.0'?>\n<robot name='r' xmlns:xacro='http://www.ros.org/wiki/xacro'>\n"
        "<link name='a'/>\n</robot>\n",
-       {}, "is a xacro file: run xacro first", 2},
+       {},
+       "is a xacro file: run xacro first",
+       2},
       {"doctype",
-       "<?xml version='1.0'?>\n<!DOCTYPE robot [ <!ENTITY l '1'> ]>\n<robot name='r'/>\n", {},
-       "a DOCTYPE is not supported in a URDF", 2},
+       "<?xml version='1.0'?>\n<!DOCTYPE robot [ <!ENTITY l '1'> ]>\n<robot name='r'/>\n",
+       {},
+       "a DOCTYPE is not supported in a URDF",
+       2},
   };
 }
 
@@ -570,10 +582,13 @@ TEST(UrdfModel, WhichTipSuggestsTheDeepestLeafAndListsAFew) {
     text += "<link name='aux" + k + "'/><joint name='f" + k + "' type='fixed'><parent " +
             "link='base'/><child link='aux" + k + "'/></joint>\n";
   }
-  text += "<link name='l1'/><joint name='j1' type='revolute'><parent link='base'/><child "
-          "link='l1'/>" + kLimit + "</joint>\n"
-          "<link name='tool0'/><joint name='t' type='fixed'><parent link='l1'/><child "
-          "link='tool0'/></joint>\n</robot>\n";
+  text +=
+      "<link name='l1'/><joint name='j1' type='revolute'><parent link='base'/><child "
+      "link='l1'/>" +
+      kLimit +
+      "</joint>\n"
+      "<link name='tool0'/><joint name='t' type='fixed'><parent link='l1'/><child "
+      "link='tool0'/></joint>\n</robot>\n";
   const SourceFile src("x.urdf", text);
   DiagnosticEngine diags;
   RobotModel m;

@@ -20,19 +20,41 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Boxes of every flavour the evaluators meet.
 std::vector<Interval> randomBoxes(std::mt19937_64& rng, int n) {
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<Interval> boxes = {{0, 0}, {-1, 1}, {0, M_PI}, {-M_PI, M_PI}, {M_PI_2, M_PI_2},
-                                 {1e-300, 1e-290}, {-5, -4}, {1, 1e6}, {-1e8, 1e8}};
+  std::vector<Interval> boxes = {{0, 0},        {-1, 1},          {0, M_PI},
+                                 {-M_PI, M_PI}, {M_PI_2, M_PI_2}, {1e-300, 1e-290},
+                                 {-5, -4},      {1, 1e6},         {-1e8, 1e8}};
   for (int i = 0; i < n; ++i) {
     const int kind = i % 7;
     double c = 0, w = 0;
     switch (kind) {
-      case 0: c = 20 * u(rng) - 10; w = std::pow(10.0, -8 + 5 * u(rng)); break;   // narrow
-      case 1: c = 20 * u(rng) - 10; w = 20 * u(rng); break;                         // wide
-      case 2: c = -50 * u(rng) - 0.1; w = 5 * u(rng); break;                        // negative
-      case 3: c = u(rng) - 0.5; w = 0.5 + 3 * u(rng); break;                        // straddles 0
-      case 4: c = M_PI_2 + M_PI * std::floor(10 * u(rng) - 5); w = 0.3 * u(rng); break;  // pole
-      case 5: c = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, 3 + 9 * u(rng)); w = 1e3 * u(rng); break;
-      default: c = 4 * u(rng) - 2; w = 2 * u(rng); break;                           // ~[-1, 1]
+      case 0:
+        c = 20 * u(rng) - 10;
+        w = std::pow(10.0, -8 + 5 * u(rng));
+        break;  // narrow
+      case 1:
+        c = 20 * u(rng) - 10;
+        w = 20 * u(rng);
+        break;  // wide
+      case 2:
+        c = -50 * u(rng) - 0.1;
+        w = 5 * u(rng);
+        break;  // negative
+      case 3:
+        c = u(rng) - 0.5;
+        w = 0.5 + 3 * u(rng);
+        break;  // straddles 0
+      case 4:
+        c = M_PI_2 + M_PI * std::floor(10 * u(rng) - 5);
+        w = 0.3 * u(rng);
+        break;  // pole
+      case 5:
+        c = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, 3 + 9 * u(rng));
+        w = 1e3 * u(rng);
+        break;
+      default:
+        c = 4 * u(rng) - 2;
+        w = 2 * u(rng);
+        break;  // ~[-1, 1]
     }
     boxes.push_back({c - w / 2, c + w / 2});
   }
@@ -67,9 +89,9 @@ void checkUnary(const UnaryCase& op) {
       const double v = op.double_fn(x);
       if (std::isnan(v)) continue;
       ++checked;
-      ASSERT_TRUE(r.contains(v)) << op.name << "(" << x << ") = " << v << " not in ["
-                                 << r.lo << ", " << r.hi << "] for box [" << box.lo << ", "
-                                 << box.hi << "]";
+      ASSERT_TRUE(r.contains(v)) << op.name << "(" << x << ") = " << v << " not in [" << r.lo
+                                 << ", " << r.hi << "] for box [" << box.lo << ", " << box.hi
+                                 << "]";
     }
   }
   EXPECT_GT(checked, 1000) << op.name;
@@ -134,9 +156,8 @@ void checkBinary(const BinaryCase& op) {
           if (std::isnan(v)) continue;
           ++checked;
           ASSERT_TRUE(r.contains(v)) << op.name << "(" << x << ", " << y << ") = " << v
-                                     << " not in [" << r.lo << ", " << r.hi << "] for ["
-                                     << bx.lo << ", " << bx.hi << "] x [" << by.lo << ", "
-                                     << by.hi << "]";
+                                     << " not in [" << r.lo << ", " << r.hi << "] for [" << bx.lo
+                                     << ", " << bx.hi << "] x [" << by.lo << ", " << by.hi << "]";
         }
       }
     }

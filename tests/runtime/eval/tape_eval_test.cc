@@ -34,34 +34,80 @@ Tape randomTape(std::mt19937_64& rng, int n_ops, bool smooth) {
   pool.push_back(t.constant(0.75));
   pool.push_back(t.constant(-1.25));
   const uint32_t one = t.constant(1), two = t.constant(2), half = t.constant(0.5);
-  auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
+  auto pick = [&] {
+    return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)];
+  };
   const int n_kinds = smooth ? 17 : 22;
   for (int i = 0; i < n_ops; ++i) {
     const uint32_t a = pick(), b = pick();
     uint32_t r = 0;
     switch (std::uniform_int_distribution<int>(0, n_kinds - 1)(rng)) {
-      case 0: r = t.op(Op::kAdd, a, b); break;
-      case 1: r = t.op(Op::kSub, a, b); break;
-      case 2: r = t.op(Op::kMul, a, t.op(Op::kSin, b)); break;
-      case 3: r = t.op(Op::kDiv, a, t.op(Op::kAdd, one, t.op(Op::kSqr, b))); break;
-      case 4: r = t.op(Op::kSin, a); break;
-      case 5: r = t.op(Op::kCos, a); break;
-      case 6: r = t.op(Op::kExp, t.op(Op::kSin, a)); break;
-      case 7: r = t.op(Op::kSqrt, t.op(Op::kAdd, one, t.op(Op::kSqr, a))); break;
-      case 8: r = t.op(Op::kLog, t.op(Op::kAdd, two, t.op(Op::kSin, a))); break;
-      case 9: r = t.op(Op::kAsin, t.op(Op::kMul, half, t.op(Op::kSin, a))); break;
-      case 10: r = t.op(Op::kAcos, t.op(Op::kMul, half, t.op(Op::kCos, a))); break;
-      case 11: r = t.op(Op::kAtan, a); break;
-      case 12: r = t.op(Op::kTan, t.op(Op::kMul, half, t.op(Op::kAtan, a))); break;
-      case 13: r = t.op(Op::kAtan2, a, t.op(Op::kAdd, two, t.op(Op::kSin, b))); break;
-      case 14: r = t.powi(t.op(Op::kAtan, a), 3); break;
-      case 15: r = t.powi(t.op(Op::kAdd, two, t.op(Op::kSin, a)), -2); break;
-      case 16: r = t.op(Op::kPow, t.op(Op::kAdd, two, t.op(Op::kSin, a)), t.op(Op::kCos, b)); break;
-      case 17: r = t.op(Op::kAbs, a); break;
-      case 18: r = t.op(Op::kMin, a, b); break;
-      case 19: r = t.op(Op::kMax, a, b); break;
-      case 20: r = t.op(Op::kSelect, t.op(Op::kSub, a, b), a, t.op(Op::kSin, b)); break;
-      default: r = t.op(Op::kGate, t.op(Op::kSub, a, b), t.op(Op::kCos, a)); break;
+      case 0:
+        r = t.op(Op::kAdd, a, b);
+        break;
+      case 1:
+        r = t.op(Op::kSub, a, b);
+        break;
+      case 2:
+        r = t.op(Op::kMul, a, t.op(Op::kSin, b));
+        break;
+      case 3:
+        r = t.op(Op::kDiv, a, t.op(Op::kAdd, one, t.op(Op::kSqr, b)));
+        break;
+      case 4:
+        r = t.op(Op::kSin, a);
+        break;
+      case 5:
+        r = t.op(Op::kCos, a);
+        break;
+      case 6:
+        r = t.op(Op::kExp, t.op(Op::kSin, a));
+        break;
+      case 7:
+        r = t.op(Op::kSqrt, t.op(Op::kAdd, one, t.op(Op::kSqr, a)));
+        break;
+      case 8:
+        r = t.op(Op::kLog, t.op(Op::kAdd, two, t.op(Op::kSin, a)));
+        break;
+      case 9:
+        r = t.op(Op::kAsin, t.op(Op::kMul, half, t.op(Op::kSin, a)));
+        break;
+      case 10:
+        r = t.op(Op::kAcos, t.op(Op::kMul, half, t.op(Op::kCos, a)));
+        break;
+      case 11:
+        r = t.op(Op::kAtan, a);
+        break;
+      case 12:
+        r = t.op(Op::kTan, t.op(Op::kMul, half, t.op(Op::kAtan, a)));
+        break;
+      case 13:
+        r = t.op(Op::kAtan2, a, t.op(Op::kAdd, two, t.op(Op::kSin, b)));
+        break;
+      case 14:
+        r = t.powi(t.op(Op::kAtan, a), 3);
+        break;
+      case 15:
+        r = t.powi(t.op(Op::kAdd, two, t.op(Op::kSin, a)), -2);
+        break;
+      case 16:
+        r = t.op(Op::kPow, t.op(Op::kAdd, two, t.op(Op::kSin, a)), t.op(Op::kCos, b));
+        break;
+      case 17:
+        r = t.op(Op::kAbs, a);
+        break;
+      case 18:
+        r = t.op(Op::kMin, a, b);
+        break;
+      case 19:
+        r = t.op(Op::kMax, a, b);
+        break;
+      case 20:
+        r = t.op(Op::kSelect, t.op(Op::kSub, a, b), a, t.op(Op::kSin, b));
+        break;
+      default:
+        r = t.op(Op::kGate, t.op(Op::kSub, a, b), t.op(Op::kCos, a));
+        break;
     }
     if (std::uniform_int_distribution<int>(0, 3)(rng) == 0) r = t.op(Op::kAtan, r);  // tame growth
     pool.push_back(r);
@@ -88,25 +134,40 @@ Tape sumsOfProducts(std::mt19937_64& rng, int sums, bool squares, bool reads_bet
   TapeBuilder t(kVars);
   std::vector<uint32_t> pool, products;
   for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
-  auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
+  auto pick = [&] {
+    return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)];
+  };
   for (int i = 0; i < sums; ++i) {
-    const uint32_t m1 = squares && i % 3 == 0 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
+    const uint32_t m1 =
+        squares && i % 3 == 0 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
     if (reads_between && i % 3 == 1) pool.push_back(t.op(Op::kAdd, pick(), pick()));
-    const uint32_t m2 = squares && i % 4 == 1 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
+    const uint32_t m2 =
+        squares && i % 4 == 1 ? t.op(Op::kSqr, pick()) : t.op(Op::kMul, pick(), pick());
     products.push_back(m1);
     products.push_back(m2);
     const uint32_t c = pick();
     switch (i % 5) {
-      case 0: pool.push_back(t.op(Op::kAdd, m1, c)); break;
-      case 1: pool.push_back(t.op(Op::kSub, m1, c)); break;
-      case 2: pool.push_back(t.op(Op::kSub, c, m2)); break;
-      case 3: pool.push_back(t.op(Op::kAdd, m1, m2)); break;
-      default: pool.push_back(t.op(Op::kSub, m1, m2)); break;
+      case 0:
+        pool.push_back(t.op(Op::kAdd, m1, c));
+        break;
+      case 1:
+        pool.push_back(t.op(Op::kSub, m1, c));
+        break;
+      case 2:
+        pool.push_back(t.op(Op::kSub, c, m2));
+        break;
+      case 3:
+        pool.push_back(t.op(Op::kAdd, m1, m2));
+        break;
+      default:
+        pool.push_back(t.op(Op::kSub, m1, m2));
+        break;
     }
   }
   t.output(pool.back(), "f");
   if (keep_products) {
-    for (std::size_t k = 0; k < products.size(); ++k) t.output(products[k], "p" + std::to_string(k));
+    for (std::size_t k = 0; k < products.size(); ++k)
+      t.output(products[k], "p" + std::to_string(k));
   }
   return t.take();
 }
@@ -136,7 +197,8 @@ TEST(GradientEvaluator, MatchesCentralFiniteDifferencesOnRandomTapes) {
         value.eval(xm, fm);
         const double fd = (fp[0] - fm[0]) / (2 * h);
         ASSERT_NEAR(g[i], fd, 1e-5 * (1 + std::fabs(fd) + std::fabs(f)))
-            << "trial " << trial << " var " << i << "\n" << tape.dump();
+            << "trial " << trial << " var " << i << "\n"
+            << tape.dump();
         ++compared;
       }
     }
@@ -229,14 +291,16 @@ TEST(IntervalEvaluator, NaturalMeanValueAndGradientEnclosuresContainSamples) {
         // NaN (e.g. sin of a failed gate's -inf) is no value: enclosures hold where defined.
         if (std::isnan(out[0]) || std::isnan(out[1])) continue;
         ASSERT_TRUE(natural[0].contains(out[0]) && natural[1].contains(out[1]))
-            << "f = " << out[0] << " in [" << natural[0].lo << ", " << natural[0].hi << "], g = "
-            << out[1] << " in [" << natural[1].lo << ", " << natural[1].hi << "] at ("
+            << "f = " << out[0] << " in [" << natural[0].lo << ", " << natural[0].hi
+            << "], g = " << out[1] << " in [" << natural[1].lo << ", " << natural[1].hi << "] at ("
             << x[0] << ", " << x[1] << ", " << x[2] << ") trial " << trial << "\n"
             << tape.dump();
         ASSERT_TRUE(mv.contains(out[0])) << "f = " << out[0] << " not in [" << mv.lo << ", "
-                                         << mv.hi << "] trial " << trial << "\n" << tape.dump();
+                                         << mv.hi << "] trial " << trial << "\n"
+                                         << tape.dump();
         ASSERT_TRUE(enc.contains(out[0])) << "f = " << out[0] << " not in [" << enc.lo << ", "
-                                          << enc.hi << "] trial " << trial << "\n" << tape.dump();
+                                          << enc.hi << "] trial " << trial << "\n"
+                                          << tape.dump();
         for (uint32_t i = 0; i < kVars; ++i) {
           if (std::isfinite(g[i])) {
             ASSERT_TRUE(genc[i].contains(g[i])) << "trial " << trial << " var " << i;
@@ -298,7 +362,7 @@ TEST(IntervalEvaluator, DomainViolationsInABranchRuledOutOnTheBoxDoNotCount) {
   const Tape tape = t.take();
   IntervalEvaluator ie(tape);
   Interval out[2];
-  EXPECT_TRUE(ie.eval(std::vector<Interval>{{1, 4}}, out));    // select: else; gate: fails
+  EXPECT_TRUE(ie.eval(std::vector<Interval>{{1, 4}}, out));  // select: else; gate: fails
   EXPECT_TRUE(out[0].contains(1) && out[0].contains(2) && out[0].hi < 2.01);
   EXPECT_TRUE(ie.eval(std::vector<Interval>{{-4, -1}}, out));  // select: then; gate: holds
   EXPECT_FALSE(ie.eval(std::vector<Interval>{{-1, 4}}, out));  // undecided: both count
@@ -316,7 +380,7 @@ TEST(ValueEvaluator, StatusPointsAtTheInstructionThatFirstFailed) {
   TapeBuilder t(1);
   const uint32_t x = t.var(0);
   const uint32_t zero = t.constant(0);
-  const uint32_t s = t.op(Op::kSqrt, x);                        // sqrt(-1) at x = -1
+  const uint32_t s = t.op(Op::kSqrt, x);                                // sqrt(-1) at x = -1
   const uint32_t l = t.op(Op::kLog, t.op(Op::kAdd, x, t.constant(1)));  // log(0) at x = -1
   const uint32_t d = t.op(Op::kDiv, t.op(Op::kAdd, x, t.constant(1)), t.op(Op::kMul, x, zero));
   const uint32_t after = t.op(Op::kAdd, s, l);  // NaN + -inf: not the first failure
@@ -438,9 +502,9 @@ TEST(ValueEvaluator, FindsFailuresThatMinAndMaxAbsorb) {
 /// that holds a point outside the op's scalar domain (ir/op_table.h inDomain), and none on a
 /// box inside it.
 TEST(IntervalEvaluator, DomainChecksAgreeWithTheScalarDomain) {
-  const std::vector<Interval> boxes = {{-2, -1}, {-1, 1}, {-0.5, 0.5}, {0, 1},  {0.5, 2},
-                                       {1, 3},   {-3, 0}, {2, 2},      {0, 0},  {-1, -1},
-                                       {1, 1},   {1.5, 1.6}, {-0.25, 0}, {3, 4}};
+  const std::vector<Interval> boxes = {{-2, -1}, {-1, 1},    {-0.5, 0.5}, {0, 1}, {0.5, 2},
+                                       {1, 3},   {-3, 0},    {2, 2},      {0, 0}, {-1, -1},
+                                       {1, 1},   {1.5, 1.6}, {-0.25, 0},  {3, 4}};
   for (Op op : kAllOps) {
     const OpInfo& info = opInfo(op);
     if (info.domain == Domain::kAll || info.arity == 0) continue;
@@ -525,7 +589,9 @@ Tape negatedProducts(std::mt19937_64& rng, int n) {
   TapeBuilder t(kVars);
   std::vector<uint32_t> pool;
   for (uint32_t i = 0; i < kVars; ++i) pool.push_back(t.op(Op::kSin, t.var(i)));
-  auto pick = [&] { return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)]; };
+  auto pick = [&] {
+    return pool[std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng)];
+  };
   uint32_t sum = pick();
   for (int i = 0; i < n; ++i) {
     const uint32_t m = t.op(Op::kMul, pick(), pick());
@@ -571,7 +637,8 @@ TEST(ThreadedProgram, EveryStepFollowsWhatItReadsAndTheRegisterHoldsWhatItReads)
       const ThreadedStep& st = threaded[k];
       const uint32_t operands[4] = {st.a, st.b, st.c, st.d};
       const int n = stepOperandCount(st.op);
-      for (int i = 0; i < n; ++i) EXPECT_TRUE(written[operands[i]]) << "step " << k << " operand " << i;
+      for (int i = 0; i < n; ++i)
+        EXPECT_TRUE(written[operands[i]]) << "step " << k << " operand " << i;
       const bool register_code = st.handler < kHOther;
       const int variant = register_code ? st.handler % 5 : 0;  // 0: slots; 1..4: a..d
       if (variant > 0) {
@@ -629,15 +696,19 @@ TEST(ValueEvaluator, ATapeThatWritesASlotTwiceKeepsItsOrder) {
   Tape tape;
   tape.n_vars = 1;
   tape.n_slots = 4;
-  tape.code = {{Op::kVar, 0, 0, 0, 0}, {Op::kSin, 1, 0, 0, 0}, {Op::kCos, 2, 0, 0, 0},
-               {Op::kMul, 3, 0, 2, 0}, {Op::kAdd, 2, 1, 1, 0}};
+  tape.code = {{Op::kVar, 0, 0, 0, 0},
+               {Op::kSin, 1, 0, 0, 0},
+               {Op::kCos, 2, 0, 0, 0},
+               {Op::kMul, 3, 0, 2, 0},
+               {Op::kAdd, 2, 1, 1, 0}};
   tape.outputs = {3, 2};
   tape.output_names = {"f", "g"};
   const EvalProgram program(tape, EvalProgram::Fusion::kValue);
   EXPECT_FALSE(program.single_assignment);
   const std::vector<ThreadedStep> threaded = threadProgram(program, tape.n_slots);
   ASSERT_EQ(threaded.size(), program.code.size() + 1);
-  for (std::size_t k = 0; k < program.code.size(); ++k) EXPECT_EQ(threaded[k].out, program.code[k].out);
+  for (std::size_t k = 0; k < program.code.size(); ++k)
+    EXPECT_EQ(threaded[k].out, program.code[k].out);
   ValueEvaluator ve(tape);
   for (double x : {0.3, -1.7, 2.5}) {
     double out[2];
@@ -840,8 +911,9 @@ namespace {
 TEST(SinCosMemo, EveryAnswerIsLibmsBits) {
   SinCosMemo memo(2);
   std::mt19937_64 rng(11);
-  std::vector<double> pool = {0.0, -0.0, 1e300, -1e-310, std::nan(""),
-                              std::numeric_limits<double>::infinity(), M_PI, -M_PI / 2};
+  std::vector<double> pool = {0.0,     -0.0,         1e300,
+                              -1e-310, std::nan(""), std::numeric_limits<double>::infinity(),
+                              M_PI,    -M_PI / 2};
   std::uniform_real_distribution<double> u(-7, 7);
   for (int i = 0; i < 5000; ++i) pool.push_back(u(rng));  // more arguments than entries
   std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
@@ -899,7 +971,8 @@ TEST(SinCosMemo, EvaluatorsGiveTheSameBitsWithIt) {
     EXPECT_EQ(std::bit_cast<uint64_t>(got), std::bit_cast<uint64_t>(want[p]));
     EXPECT_EQ(std::bit_cast<uint64_t>(each[p]), std::bit_cast<uint64_t>(want[p]));
     EXPECT_EQ(std::bit_cast<uint64_t>(vg), std::bit_cast<uint64_t>(wg));
-    for (int j = 0; j < 2; ++j) EXPECT_EQ(std::bit_cast<uint64_t>(g[j]), std::bit_cast<uint64_t>(wgr[j]));
+    for (int j = 0; j < 2; ++j)
+      EXPECT_EQ(std::bit_cast<uint64_t>(g[j]), std::bit_cast<uint64_t>(wgr[j]));
   }
   // A memo with too few tables is not used (the evaluator keeps calling libm).
   SinCosMemo small(1);

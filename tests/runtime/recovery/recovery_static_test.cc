@@ -24,8 +24,7 @@ struct WallSpec {
 WallSpec wallSpec(ContainmentMode mode) {
   WallSpec w;
   testing::TapeBuilder b(2);
-  const uint32_t wall =
-      b.op(Op::kSub, b.constant(20 * kDegToRad), b.op(Op::kAbs, b.var(0)));
+  const uint32_t wall = b.op(Op::kSub, b.constant(20 * kDegToRad), b.op(Op::kAbs, b.var(0)));
   b.output(b.var(0), "util");
   b.output(wall, "wall");
   w.spec.name = "wall";

@@ -20,8 +20,12 @@ std::string armSpec(const std::string& extra_task, const std::string& prox) {
   return std::string("robot arm = \"") + LC_SOURCE_DIR + "/specs/robots/planar3r.yaml\"\n" +
          "joints 1..3\n"
          "param goal = [1200, 600, 0]\n"
-         "let prox = " + prox + "\n"
-         "task {\n  prox >= t\n" + extra_task + "}\n"
+         "let prox = " +
+         prox +
+         "\n"
+         "task {\n  prox >= t\n" +
+         extra_task +
+         "}\n"
          "grid { n_d = 8 }\n"
          "fault frozen(j) for j in 1..3\n"
          "path ft from [-150, 120, 60]\n";
@@ -33,7 +37,8 @@ std::vector<double> toolPoint(const std::string& svg) {
   const std::size_t at = svg.find(key);
   if (at == std::string::npos) return {};
   std::vector<double> v(3);
-  if (std::sscanf(svg.c_str() + at + key.size(), "%lf, %lf, %lf", &v[0], &v[1], &v[2]) != 3) return {};
+  if (std::sscanf(svg.c_str() + at + key.size(), "%lf, %lf, %lf", &v[0], &v[1], &v[2]) != 3)
+    return {};
   return v;
 }
 
@@ -67,7 +72,9 @@ TEST(ArmSvgE2E, DrawsStartPathAndRecoveryEnd) {
   EXPECT_NE(svg.find("red dashed: worst fault at the start, frozen("), std::string::npos) << svg;
   // Per view: one polyline per pose (start, recovery end, the FT configurations).
   std::size_t polylines = 0;
-  for (std::size_t p = svg.find("<polyline"); p != std::string::npos; p = svg.find("<polyline", p + 1)) ++polylines;
+  for (std::size_t p = svg.find("<polyline"); p != std::string::npos;
+       p = svg.find("<polyline", p + 1))
+    ++polylines;
   EXPECT_EQ(polylines, 2 * (along + 2));
 
   // The recovery end holds the frozen joint at its start value (docs/semantics.md 5).
@@ -87,7 +94,8 @@ TEST(ArmSvgE2E, DrawsStartPathAndRecoveryEnd) {
   ASSERT_EQ(tool.size(), 3u) << svg;
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(tool[static_cast<std::size_t>(k)], at["position"][k].get<double>(), 1e-3) << k;
-    EXPECT_NEAR(results["arm"]["start_tool_point_mm"][k].get<double>(), at["position"][k].get<double>(), 1e-9);
+    EXPECT_NEAR(results["arm"]["start_tool_point_mm"][k].get<double>(),
+                at["position"][k].get<double>(), 1e-9);
   }
 }
 
@@ -112,8 +120,9 @@ TEST(ArmSvgE2E, WithoutAnFtPathDrawsTheStartAndSaysWhy) {
 TEST(ArmSvgE2E, NoArmWithoutARobot) {
   TempDir dir("arm_svg_norobot");
   const fs::path spec = dir.path() / "plain.lc";
-  writeFile(spec, "joints 1..2\nlet prox = (q[1] / 1deg + 180) / 360\ntask { prox >= t }\n"
-                  "grid { n_d = 8 }\nfault frozen(1)\npath ft from [0, 0]\n");
+  writeFile(spec,
+            "joints 1..2\nlet prox = (q[1] / 1deg + 180) / 360\ntask { prox >= t }\n"
+            "grid { n_d = 8 }\nfault frozen(1)\npath ft from [0, 0]\n");
   const fs::path out = dir.path() / "out";
   ASSERT_EQ(runLcrun({spec.string(), "--out", out.string()}, dir.path()).exit_code, 0);
   EXPECT_FALSE(fs::exists(out / "arm.svg"));

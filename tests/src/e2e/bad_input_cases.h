@@ -18,8 +18,7 @@ struct BadInputCase {
   std::string spec = {};  ///< contents of {dir}/s.lc ("" = none)
   std::vector<std::pair<std::string, std::string>> files = {};
   std::vector<std::vector<std::string>> setup = {};
-  std::vector<std::pair<std::string, std::function<void(const std::filesystem::path&)>>> edits =
-      {};
+  std::vector<std::pair<std::string, std::function<void(const std::filesystem::path&)>>> edits = {};
   std::vector<std::string> args = {};
   int exit_code = 1;
   std::vector<std::string> expect = {};
@@ -35,19 +34,19 @@ inline const char* const kArmYaml =
 
 /// A valid spec over arm.yaml; line numbers are part of the cases' expectations.
 inline const char* const kBaseSpec =
-    "robot arm = \"arm.yaml\"\n"                      // 1
-    "joints 1..2\n"                                   // 2
-    "param goal = [1200, 600, 0]\n"                   // 3
-    "param n_d = 12\n"                                // 4
-    "let p = position(q)\n"                           // 5
-    "let prox = (2000 - norm(p - goal)) / 2000\n"     // 6
-    "task {\n"                                        // 7
-    "  prox >= t\n"                                   // 8
-    "}\n"                                             // 9
-    "grid { n_d = n_d }\n"                            // 10
-    "fault frozen(j) for j in 1..2\n"                 // 11
-    "path ft from [10, 20]\n"                         // 12
-    "baseline joint_interpolated\n";                  // 13
+    "robot arm = \"arm.yaml\"\n"                   // 1
+    "joints 1..2\n"                                // 2
+    "param goal = [1200, 600, 0]\n"                // 3
+    "param n_d = 12\n"                             // 4
+    "let p = position(q)\n"                        // 5
+    "let prox = (2000 - norm(p - goal)) / 2000\n"  // 6
+    "task {\n"                                     // 7
+    "  prox >= t\n"                                // 8
+    "}\n"                                          // 9
+    "grid { n_d = n_d }\n"                         // 10
+    "fault frozen(j) for j in 1..2\n"              // 11
+    "path ft from [10, 20]\n"                      // 12
+    "baseline joint_interpolated\n";               // 13
 
 /// kBaseSpec with 1-based line `line` replaced by `text` (which may hold several lines).
 inline std::string baseWith(int line, const std::string& text) {

@@ -43,7 +43,8 @@ void runSetup(const BadInputCase& c, const TempDir& dir, const TempDir& scratch)
 
 std::vector<BadInputCase> badInputCases() {
   std::vector<BadInputCase> all = specCases();
-  for (const auto& more : {cliCases(), storeCases()}) all.insert(all.end(), more.begin(), more.end());
+  for (const auto& more : {cliCases(), storeCases()})
+    all.insert(all.end(), more.begin(), more.end());
   return all;
 }
 
@@ -79,7 +80,8 @@ TEST_P(BadInput, LocatedMessageAndExitCode) {
   for (const std::string& e : c.expect) {
     const std::string want = substitute(e, dir.str());
     EXPECT_NE((r.err + r.out).find(want), std::string::npos)
-        << "expected in the output: " << want << "\nstderr was:\n" << r.err;
+        << "expected in the output: " << want << "\nstderr was:\n"
+        << r.err;
   }
   // Never a crash report, never an internal error.
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;

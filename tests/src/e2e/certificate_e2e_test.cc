@@ -81,8 +81,9 @@ TEST(Certificate, OverflowIsNoProofOfInside) {
             "name: huge\nunits: { length: m, angle: deg }\nconvention: standard_dh\njoints:\n"
             "  - { name: shoulder, d: 0, a: 1e300, alpha: 0, min: -180, max: 180 }\n"
             "  - { name: elbow,    d: 0, a: 1e300, alpha: 0, min: -180, max: 180 }\n");
-  const std::string text = "robot arm = \"huge.yaml\"\njoints 1..2\n"
-                           "task {\n  norm(position(q)) >= 1000\n}\ngrid { n_d = 6 }\n";
+  const std::string text =
+      "robot arm = \"huge.yaml\"\njoints 1..2\n"
+      "task {\n  norm(position(q)) >= 1000\n}\ngrid { n_d = 6 }\n";
   for (const char* mode : {"certified", "fast"}) {
     const std::vector<CellRow> cells = decomposeText(dir, "huge", text, mode);
     ASSERT_EQ(cells.size(), 36u);

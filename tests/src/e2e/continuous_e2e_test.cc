@@ -8,10 +8,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tests/src/e2e/lcrun_process.h"
 
@@ -33,8 +32,8 @@ int ringSteps(int a, int b, int count) {
 TEST(ContinuousE2e, ShippedSpecWrapsAndItsFtPathCrossesTheSeam) {
   TempDir tmp("continuous_spec");
   const std::string out = (tmp.path() / "out").string();
-  const auto r = runLcrun({"specs/planar3r_continuous.lc", "--quiet", "--threads", "2", "--out",
-                           out}, tmp.path());
+  const auto r = runLcrun(
+      {"specs/planar3r_continuous.lc", "--quiet", "--threads", "2", "--out", out}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(out + "/results.json"));
   const json& lattice = res["lattice"];
@@ -62,7 +61,8 @@ TEST(ContinuousE2e, ShippedSpecWrapsAndItsFtPathCrossesTheSeam) {
 
   // A query at 190 deg is the query at -170 deg: the same cell and motion.
   const auto q1 = runLcrun({"query", out, "--at", "190,10,10", "--fault", "frozen(2)"}, tmp.path());
-  const auto q2 = runLcrun({"query", out, "--at", "-170,10,10", "--fault", "frozen(2)"}, tmp.path());
+  const auto q2 =
+      runLcrun({"query", out, "--at", "-170,10,10", "--fault", "frozen(2)"}, tmp.path());
   ASSERT_EQ(q1.exit_code, 0) << q1.err;
   ASSERT_EQ(q2.exit_code, 0) << q2.err;
   const json a = json::parse(q1.out), b = json::parse(q2.out);
@@ -136,8 +136,8 @@ TEST(ContinuousE2e, UrdfContinuousJointRunsAndItsStartWraps) {
             "fault frozen(j) for j in 1..2\n"
             "path ft from [190, 20]\n");
   const std::string out = (tmp.path() / "out").string();
-  const auto r = runLcrun({(tmp.path() / "reach.lc").string(), "--quiet", "--out", out},
-                          tmp.path());
+  const auto r =
+      runLcrun({(tmp.path() / "reach.lc").string(), "--quiet", "--out", out}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("outside"), std::string::npos) << r.err;  // no limits to be outside of
   const json res = json::parse(readFile(out + "/results.json"));
@@ -166,8 +166,8 @@ TEST(ContinuousE2e, TimeExtendedPathCrossesTheSeamToMeetTheDeadline) {
             "fault frozen(j) for j in 2..3\n"
             "path ft from [165, 0, 0]\n");
   const std::string out = (tmp.path() / "out").string();
-  const auto r = runLcrun({(tmp.path() / "deadline.lc").string(), "--quiet", "--out", out},
-                          tmp.path());
+  const auto r =
+      runLcrun({(tmp.path() / "deadline.lc").string(), "--quiet", "--out", out}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(out + "/results.json"));
   ASSERT_EQ(res["time"]["mode"], "time-extended");

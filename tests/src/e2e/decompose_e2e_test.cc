@@ -41,8 +41,9 @@ int lcrun(const std::string& args, std::string* err = nullptr, const std::string
   // file let one case read another's stderr (an ASan run failed MemoryGuardRefusesWithFigures
   // with an empty message).
   static int calls = 0;
-  const std::string log = fs::path(LC_BINARY_DIR) / "e2e_decompose" /
-                          ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
+  const std::string log =
+      fs::path(LC_BINARY_DIR) / "e2e_decompose" /
+      ("stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt");
   fs::create_directories(fs::path(log).parent_path());
   const std::string cmd = prefix + lc::testing::lcrunPath() + " " + args + " >/dev/null 2>" + log;
   const int rc = std::system(cmd.c_str());
@@ -71,7 +72,8 @@ std::map<std::string, int> statusCounts(const std::string& csv, std::string* hea
   std::size_t status_col = 0;
   for (std::size_t pos = 0, col = 0; pos != std::string::npos; ++col) {
     const std::size_t next = header->find(',', pos);
-    if (header->substr(pos, next == std::string::npos ? next : next - pos) == "status") status_col = col;
+    if (header->substr(pos, next == std::string::npos ? next : next - pos) == "status")
+      status_col = col;
     pos = next == std::string::npos ? next : next + 1;
   }
   while (std::getline(in, line)) {
@@ -129,8 +131,8 @@ TEST(DecomposeE2e, ByteIdenticalForOneAndTwoThreads) {
   for (const char* mode : {"fast", "certified"}) {
     const std::string a = tempDir(std::string("threads1") + mode);
     const std::string b = tempDir(std::string("threads2") + mode);
-    const std::string common = "decompose " + spec("puma560_obstacle.lc") +
-                               " --set n_d=8 --quiet --containment " + mode;
+    const std::string common =
+        "decompose " + spec("puma560_obstacle.lc") + " --set n_d=8 --quiet --containment " + mode;
     std::string err;
     ASSERT_EQ(lcrun(common + " --threads 1 --out " + a, &err), 0) << err;
     ASSERT_EQ(lcrun(common + " --threads 2 --out " + b, &err), 0) << err;
@@ -147,9 +149,10 @@ TEST(DecomposeE2e, ByteIdenticalForOneAndTwoThreads) {
 TEST(DecomposeE2e, MemoryGuardRefusesWithFigures) {
   const std::string out = tempDir("guard");
   std::string err;
-  EXPECT_EQ(lcrun("decompose " + spec("puma560.lc") + " --set n_d=50 --max-memory 512M --out " + out,
-                  &err),
-            1);
+  EXPECT_EQ(
+      lcrun("decompose " + spec("puma560.lc") + " --set n_d=50 --max-memory 512M --out " + out,
+            &err),
+      1);
   EXPECT_NE(err.find("cells"), std::string::npos) << err;
   EXPECT_NE(err.find("512 MiB"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out));
@@ -160,9 +163,10 @@ TEST(DecomposeE2e, MemoryGuardRefusesWithFigures) {
 TEST(DecomposeE2e, InterruptedRunWritesNothing) {
   const std::string out = tempDir("interrupted");
   std::string err;
-  EXPECT_EQ(lcrun("decompose " + spec("puma560_obstacle.lc") + " --time-limit 0.2 --quiet --out " + out,
-                  &err),
-            124);
+  EXPECT_EQ(
+      lcrun("decompose " + spec("puma560_obstacle.lc") + " --time-limit 0.2 --quiet --out " + out,
+            &err),
+      124);
   EXPECT_NE(err.find("time limit"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(out + "/cells.csv"));
   // Ctrl-C (SIGINT) half a second in: exit 130, no output, no temporaries.

@@ -1,7 +1,7 @@
 // The certified decomposition against the engine it replaced (issue 13): verdicts and utility
 // brackets of `lcrun decompose` on three specs, compared with cells.csv written by lcrun at
-// commit 88d6c30 (the last commit before the speed-up; tests/src/e2e/golden/engine_88d6c30/, columns
-// id,status,util_lo,util_hi). What may differ, and by how much (docs/semantics.md 3):
+// commit 88d6c30 (the last commit before the speed-up; tests/src/e2e/golden/engine_88d6c30/,
+// columns id,status,util_lo,util_hi). What may differ, and by how much (docs/semantics.md 3):
 // - a verdict never changes from inside or outside; unknown may become decided;
 // - util_hi is a value attained in the cell: the same to 1e-9;
 // - util_lo is a proven lower bound (or a value the certificate puts within goal_tol of the

@@ -28,7 +28,9 @@ std::vector<std::string> withOut(std::vector<std::string> args, const fs::path& 
   return args;
 }
 
-bool isTemporary(const fs::path& p) { return p.filename().string().find(".tmp.") != std::string::npos; }
+bool isTemporary(const fs::path& p) {
+  return p.filename().string().find(".tmp.") != std::string::npos;
+}
 
 /// Checks what an interrupted run left in `out` against the complete run in `ref`.
 void checkLeftovers(const fs::path& out, const fs::path& ref, bool allow_temporaries) {
@@ -43,7 +45,8 @@ void checkLeftovers(const fs::path& out, const fs::path& ref, bool allow_tempora
     if (name == "results.json") {
       const nlohmann::json got = resultsWithoutMeasurements(e.path());
       const nlohmann::json want = resultsWithoutMeasurements(ref / name);
-      EXPECT_TRUE(got == want) << "results.json differs: " << nlohmann::json::diff(want, got).dump();
+      EXPECT_TRUE(got == want) << "results.json differs: "
+                               << nlohmann::json::diff(want, got).dump();
     } else if (name == "manifest.json") {
       EXPECT_TRUE(manifestWithoutRun(e.path()) == manifestWithoutRun(ref / name));
     } else {
@@ -54,13 +57,13 @@ void checkLeftovers(const fs::path& out, const fs::path& ref, bool allow_tempora
 
 /// Runs `args` to completion (the reference, timed), then `rounds` times kills a fresh run
 /// with `sig` at a random moment within the reference's run time and checks the folder.
-void killMidway(const std::string& tag, const std::vector<std::string>& args, int sig,
-                int rounds) {
+void killMidway(const std::string& tag, const std::vector<std::string>& args, int sig, int rounds) {
   TempDir dir(tag);
   const fs::path ref = dir.path() / "ref";
   const auto t0 = std::chrono::steady_clock::now();
   const ProcessResult full = runLcrun(withOut(args, ref), dir.path());
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(full.exit_code, 0) << full.err;
   std::mt19937 rng(std::random_device{}());
   std::uniform_real_distribution<double> when(0.05 * seconds, 0.95 * seconds);
@@ -75,8 +78,8 @@ void killMidway(const std::string& tag, const std::vector<std::string>& args, in
     const fs::path out = dir.path() / ("run" + std::to_string(round));
     const double delay =
         round < rounds ? when(rng) : 0.05 * seconds * std::ldexp(1.0, -(round - rounds));
-    SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) +
-                 " s of a " + std::to_string(seconds) + " s run");
+    SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) + " s of a " +
+                 std::to_string(seconds) + " s run");
     const pid_t pid = startLcrun(withOut(args, out), dir.path() / "o.txt", dir.path() / "e.txt");
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     ::kill(pid, sig);
@@ -95,10 +98,10 @@ void killMidway(const std::string& tag, const std::vector<std::string>& args, in
   EXPECT_GT(interrupted, 0);
 }
 
-const std::vector<std::string> kDecompose = {"decompose", kPuma, "--set", "n_d=12", "--quiet",
-                                             "--threads", "2"};
-const std::vector<std::string> kRun = {kReachable, "--set", "n_d=10", "--quiet", "--threads",
-                                       "2", "--export-cells"};
+const std::vector<std::string> kDecompose = {"decompose", kPuma,       "--set", "n_d=12",
+                                             "--quiet",   "--threads", "2"};
+const std::vector<std::string> kRun = {kReachable,  "--set", "n_d=10",        "--quiet",
+                                       "--threads", "2",     "--export-cells"};
 
 TEST(Interrupt, DecomposeSigint) { killMidway("int_decompose", kDecompose, SIGINT, 3); }
 TEST(Interrupt, DecomposeSigkill) { killMidway("kill_decompose", kDecompose, SIGKILL, 2); }

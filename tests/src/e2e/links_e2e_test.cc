@@ -36,8 +36,11 @@ std::map<std::vector<int>, std::string> decompose(const TempDir& dir, const std:
                                                   const std::vector<std::string>& sets,
                                                   nlohmann::json* results) {
   const fs::path out = dir.path() / name;
-  std::vector<std::string> args = {"decompose", std::string(LC_SOURCE_DIR) + "/specs/puma560_links.lc",
-                                   "--set", "n_d=8", "--quiet", "--out", out.string()};
+  std::vector<std::string> args = {
+      "decompose", std::string(LC_SOURCE_DIR) + "/specs/puma560_links.lc",
+      "--set",     "n_d=8",
+      "--quiet",   "--out",
+      out.string()};
   for (const std::string& s : sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -99,8 +102,8 @@ TEST(LinksE2e, ThePillarTakesCellsAndInsideCellsClearIt) {
   lang::DiagnosticEngine diags;
   lang::SourceFile src("", "");
   lang::RobotModel m;
-  ASSERT_TRUE(lang::loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml",
-                                   &src, diags, &m));
+  ASSERT_TRUE(lang::loadRobotModel(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml", &src,
+                                   diags, &m));
   const nlohmann::json& lattice = with_pillar["lattice"];
   ASSERT_EQ(lattice.size(), 5u);
   std::mt19937_64 rng(7);
@@ -111,8 +114,10 @@ TEST(LinksE2e, ThePillarTakesCellsAndInsideCellsClearIt) {
       std::vector<double> q;
       for (std::size_t j = 0; j < 5; ++j) {
         const double w = lattice[j]["width_deg"].get<double>();
-        const double lo = std::max(lattice[j]["lo_deg"].get<double>() + x[j] * w, m.joints[j].min * 180 / kPi);
-        const double hi = std::min(lattice[j]["lo_deg"].get<double>() + (x[j] + 1) * w, m.joints[j].max * 180 / kPi);
+        const double lo =
+            std::max(lattice[j]["lo_deg"].get<double>() + x[j] * w, m.joints[j].min * 180 / kPi);
+        const double hi = std::min(lattice[j]["lo_deg"].get<double>() + (x[j] + 1) * w,
+                                   m.joints[j].max * 180 / kPi);
         q.push_back(std::uniform_real_distribution(lo, hi)(rng) * kPi / 180);
       }
       EXPECT_GE(forearmToPillar(m, q), kClearance - 1e-6);

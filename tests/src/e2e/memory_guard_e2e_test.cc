@@ -1,8 +1,8 @@
 // --max-memory counts every stage, not only the decomposition: each stage's estimate
-// (src/pipeline/pipeline.cc, runtime::estimateRecovery, runtime::estimatePathsBytes) is checked before it
-// allocates, on top of what the earlier stages keep, and a refusal gives the figures. The base
-// planar arm at n_d = 100 has 8,836 cells: its decomposition needs about 220 KiB, recovery
-// a little more, the paths stage (a bound of its fixed arrays: its label store is checked as it
+// (src/pipeline/pipeline.cc, runtime::estimateRecovery, runtime::estimatePathsBytes) is checked
+// before it allocates, on top of what the earlier stages keep, and a refusal gives the figures. The
+// base planar arm at n_d = 100 has 8,836 cells: its decomposition needs about 220 KiB, recovery a
+// little more, the paths stage (a bound of its fixed arrays: its label store is checked as it
 // grows, tests/runtime/paths/sorted_min_test.cc) about 750 KiB more.
 #include <gtest/gtest.h>
 
@@ -15,10 +15,10 @@ namespace lc::testing {
 namespace {
 
 ProcessResult runWithBudget(const TempDir& dir, const std::string& budget) {
-  return runLcrun({(dir.path() / "s.lc").string(), "--quiet", "--threads", "1", "--containment",
-                   "fast", "--set", "n_d=100", "--max-memory", budget, "--out",
-                   (dir.path() / "out").string()},
-                  dir.path());
+  return runLcrun(
+      {(dir.path() / "s.lc").string(), "--quiet", "--threads", "1", "--containment", "fast",
+       "--set", "n_d=100", "--max-memory", budget, "--out", (dir.path() / "out").string()},
+      dir.path());
 }
 
 TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
@@ -39,8 +39,7 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
   // Enough for recovery, not for the paths stage's bound.
   r = runWithBudget(dir, "800K");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("lcrun: error: the paths stage at n_d = 100 needs about"),
-            std::string::npos)
+  EXPECT_NE(r.err.find("lcrun: error: the paths stage at n_d = 100 needs about"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "out"));
   r = runWithBudget(dir, "64M");
@@ -51,7 +50,8 @@ TEST(MemoryGuard, EveryStageIsCountedBeforeItAllocates) {
 /// results.json's run facts: (estimated_bytes, process_peak_rss_bytes).
 std::pair<double, double> estimateAndPeak(const fs::path& out) {
   const nlohmann::json j = nlohmann::json::parse(readFile(out / "results.json"));
-  return {j["run"]["estimated_bytes"].get<double>(), j["run"]["process_peak_rss_bytes"].get<double>()};
+  return {j["run"]["estimated_bytes"].get<double>(),
+          j["run"]["process_peak_rss_bytes"].get<double>()};
 }
 
 /// A time-extended run's estimate (what the budget is checked against) covers what the run
@@ -62,8 +62,8 @@ TEST(MemoryGuard, TimeExtendedEstimateCoversThePeak) {
   TempDir dir("memory_time");
   const std::string spec = std::string(LC_SOURCE_DIR) + "/specs/planar2r_time_window.lc";
   auto run = [&](const char* n_d, const char* n_t, const char* out) {
-    const ProcessResult r = runLcrun({spec, "--quiet", "--threads", "2", "--set", n_d, "--set",
-                                      n_t, "--out", (dir.path() / out).string()},
+    const ProcessResult r = runLcrun({spec, "--quiet", "--threads", "2", "--set", n_d, "--set", n_t,
+                                      "--out", (dir.path() / out).string()},
                                      dir.path());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return estimateAndPeak(dir.path() / out);

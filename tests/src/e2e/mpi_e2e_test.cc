@@ -78,7 +78,8 @@ int waitWithin(pid_t pid, double seconds) {
 ProcessResult runArgv(const std::vector<std::string>& argv, const fs::path& scratch,
                       double seconds = 240) {
   ProcessResult r;
-  r.exit_code = waitWithin(startArgv(argv, scratch / "mpi_out.txt", scratch / "mpi_err.txt"), seconds);
+  r.exit_code =
+      waitWithin(startArgv(argv, scratch / "mpi_out.txt", scratch / "mpi_err.txt"), seconds);
   r.out = readFile(scratch / "mpi_out.txt");
   r.err = readFile(scratch / "mpi_err.txt");
   return r;
@@ -142,11 +143,13 @@ TEST_P(MpiSameOutputs, AnyRanksAndThreadsGiveTheSingleProcessBytes) {
   TempDir dir(std::string("mpi_") + c.name);
   std::vector<std::string> args = c.args;
   for (const char* a : {"--quiet", "--threads", "2", "--out"}) args.push_back(a);
-  const ProcessResult single = runLcrun([&] {
-    auto a = args;
-    a.push_back((dir.path() / "single").string());
-    return a;
-  }(), dir.path());
+  const ProcessResult single = runLcrun(
+      [&] {
+        auto a = args;
+        a.push_back((dir.path() / "single").string());
+        return a;
+      }(),
+      dir.path());
   ASSERT_EQ(single.exit_code, 0) << single.err;
   for (int ranks : {2, 3}) {
     for (const char* threads : {"1", "2"}) {
@@ -165,7 +168,9 @@ TEST_P(MpiSameOutputs, AnyRanksAndThreadsGiveTheSingleProcessBytes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Specs, MpiSameOutputs, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& p) {
+                           return std::string(p.param.name);
+                         });
 
 const std::vector<std::string> kLongRun = {kSpecs + "puma560.lc", "--set", "n_d=12", "--quiet",
                                            "--export-cells"};
@@ -208,7 +213,8 @@ TEST(Mpi, AKilledRankEndsTheJobWithoutOutputs) {
   const fs::path out = dir.path() / "out";
   // n_d = 18: about 15 s on 2 ranks, so the kill lands in the decomposition even on a busy
   // machine (rank 1 ends after recovery: a kill after that would change nothing).
-  const pid_t job = startArgv(mpiArgv(2, withOut(withNd(kLong, 18), out)), dir.path() / "o.txt", dir.path() / "e.txt");
+  const pid_t job = startArgv(mpiArgv(2, withOut(withNd(kLong, 18), out)), dir.path() / "o.txt",
+                              dir.path() / "e.txt");
   const pid_t worker = waitForRank(job, 1);
   ASSERT_GT(worker, 0) << "rank 1 never started";
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
@@ -230,8 +236,10 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
   // the job's start could land before the checkpoint existed (a resume then rightly refuses).
   // The moment is drawn from when checkpoint.id appears, so every kill hits a started checkpoint.
   const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code,
+            0);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::mt19937 rng(std::random_device{}());
   std::uniform_real_distribution<double> when(0.1 * seconds, 0.6 * seconds);
   uint64_t resumed = 0;
@@ -244,7 +252,8 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
     SCOPED_TRACE("rank 0 killed after " + std::to_string(delay) + " s (a plain run takes " +
                  std::to_string(seconds) + " s); resumed with " +
                  std::to_string(resume_ranks[round]) + " ranks");
-    const std::vector<std::string> args = withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
+    const std::vector<std::string> args =
+        withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
     const pid_t job = startArgv(mpiArgv(2, args), dir.path() / "o.txt", dir.path() / "e.txt");
     const pid_t root = waitForRank(job, 0);
     ASSERT_GT(root, 0);
@@ -262,9 +271,9 @@ TEST(Mpi, AJobKilledAtRandomMomentsResumesWithAnyRanks) {
                                 : runArgv(mpiArgv(resume_ranks[round], again), dir.path());
     ASSERT_EQ(r.exit_code, 0) << r.err;
     expectSameOutputs(ref, out);
-    resumed += nlohmann::json::parse(readFile(out / "results.json"))["run"]["checkpoint"]
-                   ["resumed_chunks"]
-                       .get<uint64_t>();
+    resumed +=
+        nlohmann::json::parse(readFile(out / "results.json"))["run"]["checkpoint"]["resumed_chunks"]
+            .get<uint64_t>();
   }
   EXPECT_GT(resumed, 0u);
 }
@@ -275,8 +284,10 @@ TEST(Mpi, ATimeLimitStopsTheJobWithItsCodeAndAResumeFinishesIt) {
   const fs::path ref = dir.path() / "ref", out = dir.path() / "out", ck = dir.path() / "ck";
   // n_d = 14 (about 3 s on one thread per rank): with issue 13's speed-up n_d = 12 took about
   // 0.7 s on 2 ranks, too close to the limit below.
-  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code, 0);
-  const std::vector<std::string> args = withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
+  ASSERT_EQ(runLcrun(withOut(withNd(kLongRun, 14), ref, {"--threads", "2"}), dir.path()).exit_code,
+            0);
+  const std::vector<std::string> args =
+      withOut(withNd(kLong, 14), out, {"--checkpoint", ck.string()});
   std::vector<std::string> limited = args;
   limited.insert(limited.end(), {"--time-limit", "0.6"});
   const ProcessResult stopped = runArgv(mpiArgv(2, limited), dir.path());
@@ -295,13 +306,14 @@ TEST(Mpi, ABadSpecIsReportedOnce) {
   TempDir dir("mpi_bad_spec");
   const fs::path spec = dir.path() / "bad.lc";
   writeFile(spec, "task { q[1] <= }\n");
-  const ProcessResult r = runArgv(mpiArgv(3, {spec.string(), "--out", (dir.path() / "o").string()}),
-                                  dir.path());
+  const ProcessResult r =
+      runArgv(mpiArgv(3, {spec.string(), "--out", (dir.path() / "o").string()}), dir.path());
   EXPECT_NE(r.exit_code, 0);
   const std::string diag = "error: expected expression";
   const std::size_t first = r.err.find(diag);
   ASSERT_NE(first, std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find(diag, first + 1), std::string::npos) << "reported more than once:\n" << r.err;
+  EXPECT_EQ(r.err.find(diag, first + 1), std::string::npos) << "reported more than once:\n"
+                                                            << r.err;
 }
 
 TEST(Mpi, AWrongCheckpointIsRefusedWithItsReason) {
@@ -310,7 +322,9 @@ TEST(Mpi, AWrongCheckpointIsRefusedWithItsReason) {
   const fs::path ck = dir.path() / "ck";
   const std::vector<std::string> base = {"decompose", kSpecs + "puma560.lc", "--quiet",
                                          "--checkpoint", ck.string()};
-  ASSERT_EQ(runArgv(mpiArgv(2, withOut(base, dir.path() / "a", {"--set", "n_d=6"})), dir.path()).exit_code, 0);
+  ASSERT_EQ(runArgv(mpiArgv(2, withOut(base, dir.path() / "a", {"--set", "n_d=6"})), dir.path())
+                .exit_code,
+            0);
   const ProcessResult r = runArgv(
       mpiArgv(2, withOut(base, dir.path() / "b", {"--set", "n_d=7", "--resume"})), dir.path());
   EXPECT_EQ(r.exit_code, 2);
@@ -319,7 +333,9 @@ TEST(Mpi, AWrongCheckpointIsRefusedWithItsReason) {
 
 #else
 
-TEST(Mpi, NotBuilt) { GTEST_SKIP() << "lcrun was built without MPI (LC_MPI=OFF or no libopenmpi-dev)"; }
+TEST(Mpi, NotBuilt) {
+  GTEST_SKIP() << "lcrun was built without MPI (LC_MPI=OFF or no libopenmpi-dev)";
+}
 
 #endif
 

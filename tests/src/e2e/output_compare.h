@@ -55,8 +55,8 @@ inline void expectSameOutputs(const fs::path& a, const fs::path& b) {
       const nlohmann::json jb = manifestWithoutRun(b / n);
       EXPECT_TRUE(ja == jb) << n << " differs: " << nlohmann::json::diff(ja, jb).dump();
     } else {
-      EXPECT_TRUE(readFile(a / n) == readFile(b / n)) << n << " differs between " << a << " and "
-                                                      << b;
+      EXPECT_TRUE(readFile(a / n) == readFile(b / n))
+          << n << " differs between " << a << " and " << b;
     }
   }
 }

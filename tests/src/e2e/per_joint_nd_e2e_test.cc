@@ -7,10 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tests/src/e2e/lcrun_process.h"
 
@@ -33,8 +32,8 @@ bool isCentre(double x, double width) {
 TEST(PerJointNdE2e, ShippedSpecCountsCellsPerJoint) {
   TempDir tmp("per_joint_spec");
   const std::string out = (tmp.path() / "out").string();
-  const auto r = runLcrun({kSpec, "--quiet", "--threads", "2", "--export-cells", "--out", out},
-                          tmp.path());
+  const auto r =
+      runLcrun({kSpec, "--quiet", "--threads", "2", "--export-cells", "--out", out}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(out + "/results.json"));
   EXPECT_EQ(res["n_d"], json::array({8, 12, 6}));
@@ -90,8 +89,9 @@ TEST(PerJointNdE2e, ShippedSpecCountsCellsPerJoint) {
 TEST(PerJointNdE2e, SetGivesTheListAndRefusesAWrongOne) {
   TempDir tmp("per_joint_set");
   const std::string out = (tmp.path() / "out").string();
-  auto r = runLcrun({"decompose", kSpec, "--quiet", "--threads", "2", "--set", "n_d=[4,6,6]",
-                     "--out", out}, tmp.path());
+  auto r = runLcrun(
+      {"decompose", kSpec, "--quiet", "--threads", "2", "--set", "n_d=[4,6,6]", "--out", out},
+      tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(out + "/results.json"));
   EXPECT_EQ(res["n_d"], json::array({4, 6, 6}));
@@ -99,20 +99,21 @@ TEST(PerJointNdE2e, SetGivesTheListAndRefusesAWrongOne) {
   EXPECT_EQ(res["cells"]["in_limits"], 64);
   r = runLcrun({"check", kSpec, "--set", "n_d=[4,6]"}, tmp.path());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("'n_d' is a vector of 3, but --set gives a vector of 2"),
-            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'n_d' is a vector of 3, but --set gives a vector of 2"), std::string::npos)
+      << r.err;
   r = runLcrun({"check", kSpec, "--set", "n_d=[4,6,0]"}, tmp.path());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("n_d[3] must be an integer from 1 to 100000 (cells per 360 deg of joint "
                        "'wrist'), got 0"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
 }
 
 TEST(PerJointNdE2e, TimeExtendedRunHasOneSpeedBoundPerJoint) {
   TempDir tmp("per_joint_time");
   const std::string out = (tmp.path() / "out").string();
-  const auto r = runLcrun({kSpec, "--quiet", "--threads", "2", "--set", "n_t=4", "--out", out},
-                          tmp.path());
+  const auto r =
+      runLcrun({kSpec, "--quiet", "--threads", "2", "--set", "n_t=4", "--out", out}, tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(out + "/results.json"));
   EXPECT_EQ(res["n_d"], json::array({8, 12, 6}));
@@ -126,8 +127,8 @@ TEST(PerJointNdE2e, TimeExtendedRunHasOneSpeedBoundPerJoint) {
   }
   EXPECT_EQ(res["cells"]["q_cells"], 320);
   // The stored time-extended motions answer on the same lattice.
-  const auto q = runLcrun({"query", out, "--at", "165,10,10", "--t", "0", "--fault", "frozen(2)"},
-                          tmp.path());
+  const auto q =
+      runLcrun({"query", out, "--at", "165,10,10", "--t", "0", "--fault", "frozen(2)"}, tmp.path());
   ASSERT_EQ(q.exit_code, 0) << q.err;
   const json motion = json::parse(q.out);
   for (const json& p : motion["q_deg"]) {

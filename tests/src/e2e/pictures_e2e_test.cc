@@ -50,7 +50,8 @@ TEST(PicturesE2E, MissingPathsGetNoLegendEntryButAReason) {
   }
   EXPECT_NE(said.find("no FT path: " + why), std::string::npos) << said;
   EXPECT_NE(said.find("no JI baseline: the spec has no `baseline joint_interpolated`"),
-            std::string::npos) << said;
+            std::string::npos)
+      << said;
 
   // slice.svg through the start cell, the start drawn, no path, the reason under the title.
   const std::string slice = readFile(out / "slice.svg");
@@ -62,7 +63,8 @@ TEST(PicturesE2E, MissingPathsGetNoLegendEntryButAReason) {
   EXPECT_FALSE(results["trajectory"]["written"].get<bool>());
   EXPECT_EQ(results["trajectory"]["reason"], why);
   EXPECT_FALSE(fs::exists(out / "ft_trajectory.json"));
-  EXPECT_NE(r.out.find("no FT trajectory files: no fault tolerant path"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no FT trajectory files: no fault tolerant path"), std::string::npos)
+      << r.out;
 }
 
 /// Three joints without a robot (names q[1], q[2], q[3]); utility rises along joint 2.
@@ -86,10 +88,13 @@ TEST(PicturesE2E, SliceJointsChooseTheSlicesAxes) {
   EXPECT_NE(slice.find(">q[1] (deg)</text>"), std::string::npos) << slice;
   EXPECT_NE(slice.find(">q[3] (deg)</text>"), std::string::npos) << slice;
   EXPECT_EQ(slice.find(">q[2] (deg)</text>"), std::string::npos) << slice;
-  EXPECT_NE(slice.find("joints chosen by --slice-joints; other joints at the start cell's: q[2] = "),
-            std::string::npos) << slice;
+  EXPECT_NE(
+      slice.find("joints chosen by --slice-joints; other joints at the start cell's: q[2] = "),
+      std::string::npos)
+      << slice;
   // Ticks at round angles: a full turn every 90 deg.
-  for (const char* tick : {">-180</text>", ">-90</text>", ">0</text>", ">90</text>", ">180</text>"}) {
+  for (const char* tick :
+       {">-180</text>", ">-90</text>", ">0</text>", ">90</text>", ">180</text>"}) {
     EXPECT_NE(slice.find(tick), std::string::npos) << tick;
   }
   const json results = json::parse(readFile(out / "results.json"));
@@ -112,7 +117,8 @@ TEST(PicturesE2E, BadSliceJointsAreUsageErrors) {
   const fs::path one = dir.path() / "one.lc";
   writeFile(one, "joints 1\ntask { q[1] >= 0deg }\ngrid { n_d = 8 }\npath ft from [10]\n");
   const std::pair<std::vector<std::string>, std::string> cases[] = {
-      {{spec.string(), "--slice-joints", "2,2"}, "--slice-joints: '2,2' names joint 2 (q[2]) twice"},
+      {{spec.string(), "--slice-joints", "2,2"},
+       "--slice-joints: '2,2' names joint 2 (q[2]) twice"},
       {{spec.string(), "--slice-joints", "2"}, "--slice-joints: '2' is not two joints J1,J2"},
       {{spec.string(), "--slice-joints", "4,1"},
        "--slice-joints: '4' is not a task joint of " + spec.string()},

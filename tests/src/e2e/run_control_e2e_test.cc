@@ -22,7 +22,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::string slowSpec() {
-  return "robot arm = \"" + std::string(LC_SOURCE_DIR) + "/specs/robots/planar3r.yaml\"\n"
+  return "robot arm = \"" + std::string(LC_SOURCE_DIR) +
+         "/specs/robots/planar3r.yaml\"\n"
          "joints 1..3\n"
          "task {\n"
          "  q[1] <= q[2] + q[3] or q[1] >= q[2] + q[3]\n"
@@ -58,10 +59,10 @@ TEST(RunControl, TimeLimitStopsWithinASlowCell) {
   TempDir dir("time_limit_slow");
   writeFile(dir.path() / "slow.lc", slowSpec());
   const auto t0 = Clock::now();
-  const pid_t pid = startLcrun({"decompose", (dir.path() / "slow.lc").string(), "--out",
-                                (dir.path() / "out").string(), "--quiet", "--threads", "2",
-                                "--time-limit", "2"},
-                               dir.path() / "o.txt", dir.path() / "e.txt");
+  const pid_t pid =
+      startLcrun({"decompose", (dir.path() / "slow.lc").string(), "--out",
+                  (dir.path() / "out").string(), "--quiet", "--threads", "2", "--time-limit", "2"},
+                 dir.path() / "o.txt", dir.path() / "e.txt");
   const int code = waitAtMost(pid, 30);
   const double seconds = secondsSince(t0);
   const std::string err = readFile(dir.path() / "e.txt");

@@ -63,9 +63,9 @@ fs::path runPipeline(const std::string& spec, const std::string& tag,
                      const std::string& sets = "--set n_d=10") {
   const fs::path out = fs::path(LC_BINARY_DIR) / "e2e" / tag;
   fs::remove_all(out);
-  const std::string cmd = lc::testing::lcrunPath() + " " + LC_SOURCE_DIR + "/" + spec + " " +
-                          sets + " --threads 2 --export-cells --out " + out.string() +
-                          " > " + out.string() + ".stdout 2> " + out.string() + ".stderr";
+  const std::string cmd = lc::testing::lcrunPath() + " " + LC_SOURCE_DIR + "/" + spec + " " + sets +
+                          " --threads 2 --export-cells --out " + out.string() + " > " +
+                          out.string() + ".stdout 2> " + out.string() + ".stderr";
   fs::create_directories(out.parent_path());
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd << "\n" << readFile(out.string() + ".stderr");
@@ -137,7 +137,8 @@ void checkRun(const fs::path& out, std::size_t n = 5, bool ft_ge_ji = true) {
   const json& ft = r["ft_path"];
   for (std::size_t i = 0; i + 1 < ft.size(); ++i) {
     int d = 0;
-    for (std::size_t j = 0; j < n; ++j) d += std::abs(ft[i]["x"][j].get<int>() - ft[i + 1]["x"][j].get<int>());
+    for (std::size_t j = 0; j < n; ++j)
+      d += std::abs(ft[i]["x"][j].get<int>() - ft[i + 1]["x"][j].get<int>());
     EXPECT_EQ(d, 1) << "steps " << i + 1 << ", " << i + 2;
   }
   // V0: perf within 1e-12 of the maximum (docs/semantics.md 6).
@@ -150,8 +151,8 @@ void checkRun(const fs::path& out, std::size_t n = 5, bool ft_ge_ji = true) {
     const Csv p = readCsv(out / f);
     const json& steps = r[std::string(f) == "ft_path.csv" ? "ft_path" : "ji_path"];
     ASSERT_EQ(p.rows.size(), steps.size()) << f;
-    for (const char* col : {"step", "cell", "util", "util_hi", "Lw", "perf", "worst_fault",
-                            "endpoint_cell"}) {
+    for (const char* col :
+         {"step", "cell", "util", "util_hi", "Lw", "perf", "worst_fault", "endpoint_cell"}) {
       EXPECT_GE(p.col(col), 0) << f << " lacks column " << col;
     }
     std::size_t q_cols = 0;  // q<k>_deg, one per task joint (k the robot joint number)
@@ -194,7 +195,8 @@ TEST(RunEndToEnd, LiteralPumaSpec) {
   const std::string text = stdoutOf(out);
   EXPECT_EQ(text.find("beside the paper"), std::string::npos) << text;
   EXPECT_NE(text.find("no paper column: the spec declares 'reproduces = paper_section5'"),
-            std::string::npos) << text;
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("the lattice is n_d = 10"), std::string::npos) << text;
   const json r = json::parse(readFile(out / "results.json"));
   EXPECT_EQ(r["paths"]["paper_comparison"]["shown"], false);
@@ -212,7 +214,8 @@ TEST(RunEndToEnd, MovedGoalAndObstacleGetNoPaperColumn) {
   EXPECT_EQ(text.find("beside the paper"), std::string::npos) << text;
   EXPECT_EQ(text.find("0.907"), std::string::npos) << text;  // the paper's mean Lw FT
   EXPECT_NE(text.find("the goal is (55, -430, 1372) mm, the paper's (55, -430, 1472)"),
-            std::string::npos) << text;
+            std::string::npos)
+      << text;
   const fs::path obstacle =
       runPipeline("specs/puma560_obstacle.lc", "puma560_obstacle_table", "--set n_d=8");
   text = stdoutOf(obstacle);
@@ -224,9 +227,7 @@ TEST(RunEndToEnd, MovedGoalAndObstacleGetNoPaperColumn) {
   EXPECT_TRUE(r["paths"]["paper_comparison"].is_null());
 }
 
-TEST(RunEndToEnd, PumaFromUrdf) {
-  checkRun(runPipeline("specs/puma560_urdf.lc", "puma560_urdf"));
-}
+TEST(RunEndToEnd, PumaFromUrdf) { checkRun(runPipeline("specs/puma560_urdf.lc", "puma560_urdf")); }
 
 // The Panda (URDF, 4 moving joints) and the UR5 (DH, 4 moving joints) with their orientation
 // cones widened to 60 degrees so that cells of 20 and 22.5 degrees can lie inside them (with
@@ -238,8 +239,7 @@ TEST(RunEndToEnd, PandaReachSpec) {
 // At this coarse n_d the UR5's JI path keeps Lw 0.964 while 5 of its 16 samples lie in no
 // inside cell; the FT path (inside cells only) dips to 0.793 on its way: mean Lw FT < JI here.
 TEST(RunEndToEnd, Ur5PickSpec) {
-  checkRun(runPipeline("specs/ur5_pick.lc", "ur5_pick", "--set n_d=16 --set cone=60deg"), 4,
-           false);
+  checkRun(runPipeline("specs/ur5_pick.lc", "ur5_pick", "--set n_d=16 --set cone=60deg"), 4, false);
 }
 
 TEST(RunEndToEnd, ReachablePumaSpec) {
@@ -254,8 +254,10 @@ TEST(RunEndToEnd, ReachablePumaSpec) {
 TEST(RunEndToEnd, VersionNamesTheCommitOfTheTree) {
   lc::testing::TempDir dir("version");
   std::string commit;
-  if (FILE* git = ::popen(("git -C '" + std::string(LC_SOURCE_DIR) +
-                           "' rev-parse --short=12 HEAD 2>/dev/null").c_str(), "r")) {
+  if (FILE* git = ::popen(
+          ("git -C '" + std::string(LC_SOURCE_DIR) + "' rev-parse --short=12 HEAD 2>/dev/null")
+              .c_str(),
+          "r")) {
     char line[64] = {};
     if (std::fgets(line, sizeof line, git)) commit = line;
     ::pclose(git);

@@ -52,8 +52,8 @@ SpecRun runSpec(const TempDir& dir, const std::string& text) {
   writeFile(spec, text);
   SpecRun r;
   r.out = (dir.path() / "out").string();
-  r.process = runLcrun({spec.string(), "--threads", "2", "--export-cells", "--out", r.out},
-                       dir.path());
+  r.process =
+      runLcrun({spec.string(), "--threads", "2", "--export-cells", "--out", r.out}, dir.path());
   if (r.process.exit_code == 0) r.results = json::parse(readFile(fs::path(r.out) / "results.json"));
   return r;
 }
@@ -88,7 +88,8 @@ TEST(SemanticsE2E, StaticFaultHasLongevityZeroWhereItHits) {
       EXPECT_EQ(s["worst_fault"], "band") << s.dump();
     }
   }
-  EXPECT_NE(r.process.out.find("band: violates the task at once in 40 of 128 inside cells"), std::string::npos)
+  EXPECT_NE(r.process.out.find("band: violates the task at once in 40 of 128 inside cells"),
+            std::string::npos)
       << r.process.out;
 }
 
@@ -144,8 +145,7 @@ TEST(SemanticsE2E, JiSamplesThatViolateTheTaskAreFlaggedAndCountZero) {
   const std::string csv = readFile(fs::path(r.out) / "ji_path.csv");
   EXPECT_NE(csv.find(",sample_q1_deg,sample_q2_deg,violates,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",true,"), std::string::npos);
-  EXPECT_NE(r.process.err.find("JI samples violate the task"), std::string::npos)
-      << r.process.err;
+  EXPECT_NE(r.process.err.find("JI samples violate the task"), std::string::npos) << r.process.err;
 }
 
 TEST(SemanticsE2E, SliceColoursScaleWithTheHorizon) {

@@ -19,8 +19,8 @@ using nlohmann::json;
 const std::string kSpecs = std::string(LC_SOURCE_DIR) + "/specs/";
 
 json runSpec(const std::string& spec, std::vector<std::string> sets, const TempDir& dir) {
-  std::vector<std::string> args = {"run", kSpecs + spec, "--out", dir.str() + "/out",
-                                   "--threads", "2", "--quiet", "--export-cells"};
+  std::vector<std::string> args = {"run",       kSpecs + spec, "--out",   dir.str() + "/out",
+                                   "--threads", "2",           "--quiet", "--export-cells"};
   for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
   const ProcessResult r = runLcrun(args, dir.path());
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -76,7 +76,9 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
   EXPECT_GE(violations, 1);  // the straight motion crosses the closed zone
   // cells.csv: one row per space-time cell, ids unique, k,t_lo,t_hi after id, a U column.
   const std::string cells = readFile(dir.path() / "out/cells.csv");
-  EXPECT_EQ(cells.rfind("id,k,t_lo,t_hi,x1,x2,status,U,Lw,worst_fault,L_frozen(1),L_frozen(2),perf\n", 0), 0u)
+  EXPECT_EQ(
+      cells.rfind("id,k,t_lo,t_hi,x1,x2,status,U,Lw,worst_fault,L_frozen(1),L_frozen(2),perf\n", 0),
+      0u)
       << cells.substr(0, 120);
   EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 1440);
   EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 5
@@ -92,19 +94,18 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
 /// end (L_w 1).
 TEST(TimeE2e, StartOnALatticePlaneTakesTheHoldingCellOfBestPerf) {
   TempDir dir("time_plane");
-  writeFile(dir.path() / "plane.lc",
-            "robot arm = \"" + kSpecs + "robots/planar2r.yaml\"\n"
-            "joints 1..2\n"
-            "task {\n"
-            "  q[1] >= 0deg or t <= 0.1 or t >= 2\n"
-            "}\n"
-            "grid { n_d = 12  n_t = 10 }\n"
-            "fault frozen(j) for j in 1..2\n"
-            "path ft from [0, 0]\n");
-  const ProcessResult r =
-      runLcrun({"run", (dir.path() / "plane.lc").string(), "--out", dir.str() + "/out",
-                "--threads", "2", "--quiet"},
-               dir.path());
+  writeFile(dir.path() / "plane.lc", "robot arm = \"" + kSpecs +
+                                         "robots/planar2r.yaml\"\n"
+                                         "joints 1..2\n"
+                                         "task {\n"
+                                         "  q[1] >= 0deg or t <= 0.1 or t >= 2\n"
+                                         "}\n"
+                                         "grid { n_d = 12  n_t = 10 }\n"
+                                         "fault frozen(j) for j in 1..2\n"
+                                         "path ft from [0, 0]\n");
+  const ProcessResult r = runLcrun({"run", (dir.path() / "plane.lc").string(), "--out",
+                                    dir.str() + "/out", "--threads", "2", "--quiet"},
+                                   dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(readFile(dir.path() / "out/results.json"));
   const json& first = j["paths"]["ft"]["steps"][0];
@@ -121,9 +122,8 @@ TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   std::vector<std::string> listed;
   for (const auto& [name, entry] : manifest["files"].items()) listed.push_back(name);
   std::sort(listed.begin(), listed.end());
-  EXPECT_EQ(listed, (std::vector<std::string>{"cells.csv", "fig4.svg", "ft_path.csv",
-                                              "ji_path.csv", "recovery.lcrec", "results.json",
-                                              "time.svg"}))
+  EXPECT_EQ(listed, (std::vector<std::string>{"cells.csv", "fig4.svg", "ft_path.csv", "ji_path.csv",
+                                              "recovery.lcrec", "results.json", "time.svg"}))
       << manifest.dump();
   EXPECT_FALSE(r.contains("timings_s"));
   EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();
@@ -140,7 +140,8 @@ TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   const std::string cells = svg.substr(begin, end - begin);
   // 10 slices x 12 shoulder cells (30 deg over +-180).
   std::size_t rects = 0, grey = 0;
-  for (std::size_t p = cells.find("<rect"); p != std::string::npos; p = cells.find("<rect", p + 1)) {
+  for (std::size_t p = cells.find("<rect"); p != std::string::npos;
+       p = cells.find("<rect", p + 1)) {
     ++rects;
     const std::string outside = "fill=\"#dddddd\"";
     if (cells.compare(cells.find("fill=", p), outside.size(), outside) == 0) ++grey;
@@ -176,8 +177,10 @@ TEST(TimeE2e, MovingObstacleAtASmallGrid) {
   TempDir dir("time_ball");
   const json r = runSpec("puma560_moving_obstacle.lc", {"n_d=6", "n_t=4"}, dir);
   EXPECT_EQ(r["time"]["n_t"], 4);
-  EXPECT_EQ(r["time"]["reason"], "the task's 'norm(p - ball) >= 200' uses t other than as a progress constraint");
-  EXPECT_EQ(r["cells"]["space_time_cells"].get<uint64_t>(), 4 * r["cells"]["q_cells"].get<uint64_t>());
+  EXPECT_EQ(r["time"]["reason"],
+            "the task's 'norm(p - ball) >= 200' uses t other than as a progress constraint");
+  EXPECT_EQ(r["cells"]["space_time_cells"].get<uint64_t>(),
+            4 * r["cells"]["q_cells"].get<uint64_t>());
   EXPECT_GT(r["containment"]["varying_literal_decisions"].get<uint64_t>(), 0u);
 }
 

@@ -145,7 +145,8 @@ RosTrajectory checkFiles(Checker* checker, const fs::path& csv, const fs::path& 
     checker->expectInside(static_cast<runtime::CellId>(std::stoul(rows[i].at("cell"))), q);
     if (i == 0) continue;
     const RosPoint& a = ros.points[i - 1];
-    const int64_t dt_ns = (p.sec - a.sec) * 1000000000 + (static_cast<int64_t>(p.nanosec) - a.nanosec);
+    const int64_t dt_ns =
+        (p.sec - a.sec) * 1000000000 + (static_cast<int64_t>(p.nanosec) - a.nanosec);
     EXPECT_GT(dt_ns, 0) << "times must increase";
     for (std::size_t k = 0; k < n; ++k) {
       EXPECT_LE(std::abs(p.positions[k] - a.positions[k]) / kDeg,
@@ -196,8 +197,9 @@ TEST(TrajectoryE2E, FtTrajectoryPointsLieInInsideCellsWhereTheTaskHolds) {
 TEST(TrajectoryE2E, RecoveryTrajectoryKeepsTheFrozenJointAtItsValue) {
   TempDir dir("trajectory_query");
   const fs::path out = dir.path() / "out";
-  ASSERT_EQ(runLcrun({kSpec, "--threads", "2", "--out", out.string(), "--export-cells"},
-                     dir.path()).exit_code, 0);
+  ASSERT_EQ(runLcrun({kSpec, "--threads", "2", "--out", out.string(), "--export-cells"}, dir.path())
+                .exit_code,
+            0);
   Checker checker(out);
   // (170, -170, 170) is the FT start; -163 on joint 2 is off every cell centre.
   for (const char* fault : {"frozen(2)", "frozen(1,3)", "wall"}) {
@@ -257,10 +259,15 @@ TEST(TrajectoryE2E, SpecSettingsAndTheCommandLineChooseSpeedAndRate) {
   double fastest = 0;
   for (std::size_t i = 1; i < j["points"].size(); ++i) {
     const json &a = j["points"][i - 1], &b = j["points"][i];
-    const double dt = b["time_from_start"]["sec"].get<double>() - a["time_from_start"]["sec"].get<double>() +
-                      (b["time_from_start"]["nanosec"].get<double>() - a["time_from_start"]["nanosec"].get<double>()) * 1e-9;
+    const double dt = b["time_from_start"]["sec"].get<double>() -
+                      a["time_from_start"]["sec"].get<double>() +
+                      (b["time_from_start"]["nanosec"].get<double>() -
+                       a["time_from_start"]["nanosec"].get<double>()) *
+                          1e-9;
     for (std::size_t k = 0; k < 3; ++k) {
-      fastest = std::max(fastest, std::abs(b["positions"][k].get<double>() - a["positions"][k].get<double>()) / kDeg / dt);
+      fastest = std::max(
+          fastest,
+          std::abs(b["positions"][k].get<double>() - a["positions"][k].get<double>()) / kDeg / dt);
     }
   }
   EXPECT_GT(fastest, 89.99);
@@ -282,18 +289,17 @@ TEST(TrajectoryE2E, SpecSettingsAndTheCommandLineChooseSpeedAndRate) {
 TEST(TrajectoryE2E, TimeExtendedRunsSayTheyWriteNoTrajectory) {
   TempDir dir("trajectory_time");
   const fs::path out = dir.path() / "out";
-  const ProcessResult r = runLcrun(
-      {LC_SOURCE_DIR "/specs/planar2r_time_window.lc", "--out", out.string()}, dir.path());
+  const ProcessResult r =
+      runLcrun({LC_SOURCE_DIR "/specs/planar2r_time_window.lc", "--out", out.string()}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json t = json::parse(readFile(out / "results.json"))["trajectory"];
   EXPECT_FALSE(t["written"].get<bool>());
   EXPECT_NE(t["reason"].get<std::string>().find("time-free specs only"), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "ft_trajectory.json"));
   EXPECT_FALSE(fs::exists(out / "ft_trajectory.csv"));
-  const ProcessResult q =
-      runLcrun({"query", out.string(), "--at=0,0", "--t", "0", "--fault", "frozen(1)",
-                "--trajectory", (dir.path() / "x.json").string()},
-               dir.path());
+  const ProcessResult q = runLcrun({"query", out.string(), "--at=0,0", "--t", "0", "--fault",
+                                    "frozen(1)", "--trajectory", (dir.path() / "x.json").string()},
+                                   dir.path());
   EXPECT_EQ(q.exit_code, 2);
   EXPECT_NE(q.err.find("trajectories are written for time-free runs only"), std::string::npos)
       << q.err;

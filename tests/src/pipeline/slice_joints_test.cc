@@ -20,7 +20,8 @@ using runtime::JointSpec;
 TEST(SliceJoints, ByNumberOrName) {
   runtime::CompiledSpec spec;
   spec.source_path = "arm.lc";
-  for (const auto& [name, robot] : {std::pair<const char*, int>{"waist", 0}, {"shoulder", 1}, {"wrist", 3}}) {
+  for (const auto& [name, robot] :
+       {std::pair<const char*, int>{"waist", 0}, {"shoulder", 1}, {"wrist", 3}}) {
     spec.joints.push_back(JointSpec{name, robot, -M_PI, M_PI});
   }
   std::pair<int, int> axes;
@@ -30,8 +31,9 @@ TEST(SliceJoints, ByNumberOrName) {
   ASSERT_TRUE(resolveSliceJoints(spec, sliceJointWords("shoulder, 4"), &axes, &error)) << error;
   EXPECT_EQ(axes, (std::pair<int, int>{1, 2}));
   const std::pair<const char*, const char*> bad[] = {
-      {"3,1", "'3' is not a task joint of arm.lc (robot joint numbers are 1-based); its task "
-              "joints: 1 (waist), 2 (shoulder), 4 (wrist)"},
+      {"3,1",
+       "'3' is not a task joint of arm.lc (robot joint numbers are 1-based); its task "
+       "joints: 1 (waist), 2 (shoulder), 4 (wrist)"},
       {"elbow,1", "'elbow' is not a task joint of arm.lc; its task joints"},
       {"2,shoulder", "names joint 2 (shoulder) twice"},
       {"2", "'2' is not two joints J1,J2"},
@@ -46,7 +48,8 @@ TEST(SliceJoints, ByNumberOrName) {
   }
   spec.joints.resize(1);
   EXPECT_FALSE(resolveSliceJoints(spec, sliceJointWords("1,2"), &axes, &error));
-  EXPECT_NE(error.find("arm.lc has one task joint (1 (waist)); a slice needs two"), std::string::npos)
+  EXPECT_NE(error.find("arm.lc has one task joint (1 (waist)); a slice needs two"),
+            std::string::npos)
       << error;
 }
 

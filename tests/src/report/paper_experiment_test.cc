@@ -73,8 +73,8 @@ TEST(PaperExperiment, ThePapersSpecIsTheExperiment) {
 }
 
 TEST(PaperExperiment, SpecsThatDoNotDeclareItAreNotCompared) {
-  for (const char* name : {"puma560_obstacle", "puma560_reachable", "puma560_faults",
-                           "planar3r_reach"}) {
+  for (const char* name :
+       {"puma560_obstacle", "puma560_reachable", "puma560_faults", "planar3r_reach"}) {
     const PaperComparison c = comparePaperExperiment(compileSpec(name));
     EXPECT_FALSE(c.declared) << name;
     EXPECT_FALSE(c.shown()) << name;
@@ -84,8 +84,8 @@ TEST(PaperExperiment, SpecsThatDoNotDeclareItAreNotCompared) {
 TEST(PaperExperiment, ADistanceScaleFromAComputedParamIsKnown) {
   // settings { distance_scale = d_max } with d_max = max_over_q(..): known after the extremum
   // round (the first round skips it silently).
-  const lang::CompileResult r = compileAndReport(
-      std::string(LC_SOURCE_DIR) + "/specs/planar2r_dmax.lc", {});
+  const lang::CompileResult r =
+      compileAndReport(std::string(LC_SOURCE_DIR) + "/specs/planar2r_dmax.lc", {});
   ASSERT_TRUE(r.ok());
   EXPECT_NEAR(r.spec.report.distance_scale_mm, 2300, 1e-6);
   ASSERT_TRUE(r.spec.report.goal_mm.has_value());
@@ -105,9 +105,9 @@ TEST(PaperExperiment, AMovedGoalIsNotTheExperiment) {
 TEST(PaperExperiment, TheGoalOfTheTaskIsCheckedNotOnlyTheReportsGoal) {
   // The report's goal still says the paper's point, the task reaches for another: caught by
   // evaluating the task's utility, not by reading names.
-  const PaperComparison c = comparePaperExperiment(compileSpec(
-      "puma560", {}, "let prox = (d_max - norm(p - goal)) / d_max",
-      "let prox = (d_max - norm(p - goal - [0, 0, 1])) / d_max"));
+  const PaperComparison c = comparePaperExperiment(
+      compileSpec("puma560", {}, "let prox = (d_max - norm(p - goal)) / d_max",
+                  "let prox = (d_max - norm(p - goal - [0, 0, 1])) / d_max"));
   EXPECT_FALSE(c.shown());
   EXPECT_TRUE(mentions(c, "not the paper's proximity")) << joined(c);
   EXPECT_FALSE(mentions(c, "the goal is")) << joined(c);
@@ -125,22 +125,21 @@ TEST(PaperExperiment, EveryOtherPartOfTheExperimentIsChecked) {
                        "the lattice is n_d = 10"));
   EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec("puma560", {"d_max=1800"})),
                        "the distance scale is 1800 mm"));
-  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec(
-                           "puma560", {}, "for j in 1..5", "for j in 1..4")),
-                       "frozen(1) .. frozen(5)"));
-  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec("puma560", {},
-                                                          "[-171, -171, 27, 153, -27]",
-                                                          "[-170, -171, 27, 153, -27]")),
-                       "does not start at"));
-  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec(
-                           "puma560", {}, "grid { n_d = n_d }",
-                           "grid { n_d = n_d }\nperf = Lw")),
+  EXPECT_TRUE(
+      mentions(comparePaperExperiment(compileSpec("puma560", {}, "for j in 1..5", "for j in 1..4")),
+               "frozen(1) .. frozen(5)"));
+  EXPECT_TRUE(
+      mentions(comparePaperExperiment(compileSpec("puma560", {}, "[-171, -171, 27, 153, -27]",
+                                                  "[-170, -171, 27, 153, -27]")),
+               "does not start at"));
+  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec("puma560", {}, "grid { n_d = n_d }",
+                                                          "grid { n_d = n_d }\nperf = Lw")),
                        "perf is the spec's own"));
-  EXPECT_TRUE(mentions(comparePaperExperiment(compileSpec("puma560", {},
-                                                          "[-171, -171, 27, 153, -27]",
-                                                          "[-171, -171, 27, 153, -27] to "
-                                                          "[-135, -9, 27, 153, -27]")),
-                       "the path names its end"));
+  EXPECT_TRUE(
+      mentions(comparePaperExperiment(compileSpec("puma560", {}, "[-171, -171, 27, 153, -27]",
+                                                  "[-171, -171, 27, 153, -27] to "
+                                                  "[-135, -9, 27, 153, -27]")),
+               "the path names its end"));
   // Another robot: the DH table's a2 changed (the start position moves).
   const std::string yaml = readFile(std::string(LC_SOURCE_DIR) + "/specs/robots/puma560.yaml");
   const fs::path dir = fs::path(LC_BINARY_DIR) / "paper_experiment_test";
@@ -191,8 +190,8 @@ void expectGolden(const std::string& actual, const std::string& name) {
     text.erase(at, root.size());
   }
   std::ofstream(written) << text;
-  EXPECT_EQ(text, readFile(golden)) << "actual table written to " << written
-                                      << " (copy it over " << golden << " if intended)";
+  EXPECT_EQ(text, readFile(golden))
+      << "actual table written to " << written << " (copy it over " << golden << " if intended)";
 }
 
 TEST(PaperExperiment, ThePapersSpecGetsThePaperColumn) {

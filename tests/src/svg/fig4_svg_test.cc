@@ -20,7 +20,8 @@ std::vector<runtime::PathStep> steps(int n) {
 
 TEST(Fig4Svg, LegendNamesOnlyThePathsDrawn) {
   const std::string both = fig4Svg(steps(5), steps(5), "t", "s");
-  for (const char* entry : {">FT  worst-case L_w<", ">FT  utility<", ">JI  worst-case L_w<", ">JI  utility<"}) {
+  for (const char* entry :
+       {">FT  worst-case L_w<", ">FT  utility<", ">JI  worst-case L_w<", ">JI  utility<"}) {
     EXPECT_NE(both.find(entry), std::string::npos) << entry;
   }
   EXPECT_EQ(both.find("class=\"missing\""), std::string::npos);
