@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Set up and run every test, in this order:
+#  0. the house rules (scripts/check_house.sh: formatting, file and function sizes, comments);
 #  1. build/asan (clang, ASan + UBSan) builds the libFuzzer targets, and scripts/fuzz.sh runs
 #     each for LC_FUZZ_SECONDS (default 60; 0 skips), one after the other, in the background
 #     while the next steps build and test;
@@ -22,6 +23,9 @@ cd "$(dirname "$0")/.."
 fuzz_seconds=${LC_FUZZ_SECONDS:-60}
 case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a whole number" >&2; exit 2 ;; esac
 release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$|MemoryGuard\.TimeExtendedEstimateCoversThePeak$)'
+
+scripts/setup.sh tools
+scripts/check_house.sh
 
 fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
