@@ -11,7 +11,6 @@ namespace lc::runtime {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Two units in the last place relative: bounds one rounding (or one libm call) of a result.
 constexpr double kU = 2.0 * std::numeric_limits<double>::epsilon();
 // Absolute slack per operation, for underflow.

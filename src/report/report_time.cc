@@ -20,8 +20,6 @@ using nlohmann::json;
 using runtime::StId;
 using runtime::TimeStep;
 
-constexpr double kRadToDeg = 180.0 / M_PI;
-
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string faultName(const runtime::CompiledSpec& spec, int w) {
