@@ -524,14 +524,23 @@ def check_trajectory(cells, results, outdir):
                 x -= 360.0 * round((x - (lo + hi) / 2) / 360.0)
             check(lo - 1e-9 <= x <= hi + 1e-9,
                   f"{what}: joint {k + 1} at {x} deg is outside its cell {cell} [{lo}, {hi}]")
-    check(ns[0] == 0 and all(b > a for a, b in zip(ns, ns[1:])), "trajectory times do not increase")
+    check(ns[0] == 0 and all(b - a >= 1000 for a, b in zip(ns, ns[1:])),
+          "trajectory times do not increase by at least a microsecond")
+    # The speed bound holds for the numbers as written, with no tolerance: radians over
+    # nanoseconds, degrees over the CSV's seconds.
+    q_deg = [[float(r[f"q{k + 1}_deg"]) for k in range(n)] for r in rows]
+    t_s = [float(r["time_s"]) for r in rows]
     for i in range(1, len(ns)):
         dt = (ns[i] - ns[i - 1]) / 1e9
         for k in range(n):
-            dq = abs(math.degrees(q_rad[i][k] - q_rad[i - 1][k]))
-            check(dq <= speed * dt * (1 + 1e-12) + 1e-9,
-                  f"ft_trajectory point {i}: joint {k + 1} moves {dq} deg in {dt} s, over "
+            dq = abs(q_rad[i][k] - q_rad[i - 1][k])
+            check(dq / dt <= math.radians(speed),
+                  f"ft_trajectory point {i}: joint {k + 1} moves {dq} rad in {dt} s, over "
                   f"{speed} deg/s")
+            dd = abs(q_deg[i][k] - q_deg[i - 1][k])
+            check(dd <= speed * (t_s[i] - t_s[i - 1]),
+                  f"ft_trajectory.csv row {i}: joint {k + 1} moves {dd} deg in "
+                  f"{t_s[i] - t_s[i - 1]} s, over {speed} deg/s")
     way = [i for i, r in enumerate(rows) if r["waypoint"] != ""]
     check([int(rows[i]["waypoint"]) for i in way] == list(range(len(way))) == list(range(t["waypoints"])),
           "trajectory waypoint numbering")
@@ -541,7 +550,7 @@ def check_trajectory(cells, results, outdir):
     period = 1e9 / rate
     for a, b in zip(way, way[1:]):
         step = max(abs(q_rad[b][k] - q_rad[a][k]) for k in range(n))
-        want = math.ceil(step / v * 1e9)
+        want = max(1000, math.ceil(step / (v * (1 - 1e-6)) * 1e9))  # docs/trajectories.md
         check(abs((ns[b] - ns[a]) - want) <= 1,
               f"trajectory waypoints {a} -> {b}: {ns[b] - ns[a]} ns, max step / speed gives {want}")
         for i in range(a + 1, b):
@@ -553,8 +562,12 @@ def check_trajectory(cells, results, outdir):
                 check(abs(q_rad[i][k] - want_q) <= 1e-12,
                       f"ft_trajectory point {i}: joint {k + 1} is not on the segment")
     times = set(ns)
+    way_ns = [ns[i] for i in way]
+    def near_waypoint(x):  # a sample within a microsecond of a waypoint is left out
+        return any(abs(x - w) < 1000 for w in way_ns)
     missing = sum(1 for k in range(1, int(ns[-1] / period) + 1)
-                  if math.floor(k * period + 0.5) < ns[-1] and math.floor(k * period + 0.5) not in times)
+                  if math.floor(k * period + 0.5) < ns[-1] and math.floor(k * period + 0.5) not in times
+                  and not near_waypoint(math.floor(k * period + 0.5)))
     check(missing == 0, f"ft_trajectory: {missing} rate samples missing")
     start = results["paths"]["start"]["motion_start_deg"]
     end = results["paths"]["end"]["q_deg"] if results["paths"].get("end") else results["ft_path"][-1]["q_deg"]

@@ -16,6 +16,15 @@ constexpr int64_t kNsPerS = 1000000000;
 constexpr double kBoxSlack = 1e-9;
 /// Waypoints closer than this (radians, along every joint) are one point.
 constexpr double kSamePoint = 1e-12;
+/// No two points of a trajectory are closer in time: a segment takes at least this long, and a
+/// rate sample this close to a waypoint is left out (the waypoint stands for it). Over so short
+/// a time the rounding of the written positions would be a visible speed.
+constexpr int64_t kMinGapNs = 1000;
+/// Segments are timed for this fraction below max_speed, so that the speed between any two
+/// points *as written* (positions rounded to doubles, degrees converted, times in whole
+/// nanoseconds or in seconds) stays within the bound: over kMinGapNs the rounding of a position
+/// near a turn is a few 1e-9 of a joint speed of 1 deg/s.
+constexpr double kSpeedMargin = 1e-6;
 
 std::string number(double v) {
   char buf[40];
@@ -58,10 +67,12 @@ double maxStep(std::span<const double> a, std::span<const double> b) {
   return worst;
 }
 
-/// Nanoseconds a segment takes at `max_speed`: max_j |dq_j| / max_speed, rounded up so that the
-/// speed bound holds for the times as written (whole nanoseconds).
+/// Nanoseconds a segment takes: max_j |dq_j| / (max_speed (1 - kSpeedMargin)), rounded up to a
+/// whole nanosecond, and at least kMinGapNs.
 int64_t segmentNs(std::span<const double> a, std::span<const double> b, double max_speed) {
-  return static_cast<int64_t>(std::ceil(maxStep(a, b) / max_speed * static_cast<double>(kNsPerS)));
+  const double speed = max_speed * (1 - kSpeedMargin);
+  return std::max(kMinGapNs, static_cast<int64_t>(
+                                 std::ceil(maxStep(a, b) / speed * static_cast<double>(kNsPerS))));
 }
 
 /// The options, the path's length and the ends' dimensions and boxes.
@@ -147,13 +158,13 @@ std::vector<int64_t> timeWaypoints(const RawWaypoints& raw, double max_speed, Tr
     const int64_t d = segmentNs(out->waypoints.back(), raw.q[k], max_speed);
     out->waypoints.push_back(raw.q[k]);
     out->segment_cell.push_back(segment);
-    ns.push_back(ns.back() + std::max<int64_t>(d, 1));
+    ns.push_back(ns.back() + d);
   }
   return ns;
 }
 
-/// out's points: each waypoint (times ns), then the samples every period_ns strictly inside the
-/// segment after it.
+/// out's points: each waypoint (times ns), then the samples every period_ns inside the segment
+/// after it, at least kMinGapNs from both its waypoints.
 void samplePoints(CellId first_cell, const std::vector<int64_t>& ns, double period_ns,
                   Trajectory* out) {
   int64_t k = 1;  // next sample index (sample 0 is the start itself)
@@ -166,8 +177,8 @@ void samplePoints(CellId first_cell, const std::vector<int64_t>& ns, double peri
     const double span = static_cast<double>(ns[w + 1] - ns[w]);
     for (;; ++k) {
       const int64_t t = std::llround(static_cast<double>(k) * period_ns);
-      if (t <= ns[w]) continue;
-      if (t >= ns[w + 1]) break;
+      if (t < ns[w] + kMinGapNs) continue;
+      if (t > ns[w + 1] - kMinGapNs) break;
       const double s = static_cast<double>(t - ns[w]) / span;
       std::vector<double> q(a.size());
       for (std::size_t j = 0; j < q.size(); ++j) q[j] = a[j] + (b[j] - a[j]) * s;

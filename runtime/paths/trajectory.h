@@ -13,9 +13,11 @@
 // freezes) keep the start's value at every waypoint; the cell path must then never step along
 // them (a recovery motion moves in the fault's slice, eq. 10).
 //
-// Timing: each segment takes max_j |dq_j| / max_speed seconds, so no joint moves faster than
-// max_speed (rad per second of trajectory time). Points: every waypoint, and a sample at every
-// multiple of 1 / sample_rate between them (the position on the segment at that time).
+// Timing: each segment takes max_j |dq_j| / max_speed seconds (a part per million more, rounded
+// up to a whole nanosecond, at least a microsecond), so no joint moves faster than max_speed
+// (rad per second of trajectory time) between any two points as written. Points: every
+// waypoint, and a sample at every multiple of 1 / sample_rate between them (the position on
+// the segment at that time) but within a microsecond of a waypoint.
 
 #include <cstdint>
 #include <span>

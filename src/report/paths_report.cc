@@ -91,13 +91,16 @@ double utilAt(const std::vector<PathStep>& p, int step) {
 
 }  // namespace
 
-double printDegrees(double rad) {
+double printDegrees(double rad) { return printDegreesNear(rad, 0); }
+
+double printDegreesNear(double rad, int ulps) {
   const double deg = rad * kRadToDeg;
   if (!std::isfinite(deg)) return deg;
+  const double slack = ulps * (std::nextafter(std::abs(rad), kInf) - std::abs(rad));
   double scale = 1;
   for (int places = 0; places <= 9; ++places, scale *= 10) {
     const double r = std::round(deg * scale) / scale;
-    if (r * (M_PI / 180.0) == rad) return r + 0.0;  // + 0.0: 0, not -0
+    if (std::abs(r * (M_PI / 180.0) - rad) <= slack) return r + 0.0;  // + 0.0: 0, not -0
   }
   return deg;
 }

@@ -16,6 +16,10 @@ namespace lc::cli {
 /// 15 deg prints 15, not 14.999999999999998, and every printed value reads back to the same
 /// radians.
 double printDegrees(double rad);
+/// printDegrees, but a decimal whose radians are within `ulps` units in the last place of `rad`
+/// also counts: a lattice plane computed from the lattice's origin and width (150 deg as
+/// 2.617993877991494, not radians(150)) prints 150.
+double printDegreesNear(double rad, int ulps);
 
 /// One step as JSON: "step" (1-based), "cell", "x", "q_deg" (cell centre), "sample_q_deg",
 /// "in_cell", "util" (= util_lo), "util_hi", "Lw", "perf", "worst_fault",

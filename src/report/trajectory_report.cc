@@ -3,12 +3,16 @@
 #include <cmath>
 
 #include "src/report/cells_csv.h"
+#include "src/report/paths_report.h"
 
 namespace lc::cli {
 
 namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 constexpr int64_t kNsPerS = 1000000000;
+/// A waypoint on a face or at a centre is the lattice's plane, a few units in the last place
+/// from the round angle's radians.
+constexpr int kRoundUlps = 4;
 }  // namespace
 
 runtime::TrajectoryOptions TrajectorySettings::options() const {
@@ -47,9 +51,9 @@ std::string trajectoryCsv(const runtime::Trajectory& traj) {
       out += ",";
       appendNumber(v, &out);
     }
-    for (double v : p.q) {
+    for (double v : p.q) {  // round where the radians are a round angle's (a face, a centre)
       out += ",";
-      appendNumber(v * kRadToDeg, &out);
+      appendNumber(printDegreesNear(v, kRoundUlps), &out);
     }
     out += "\n";
   }

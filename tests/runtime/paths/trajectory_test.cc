@@ -86,11 +86,17 @@ void expectSound(const Lattice& lat, const std::vector<CellId>& walk,
       EXPECT_EQ(p.q[static_cast<std::size_t>(j)], start[static_cast<std::size_t>(j)]);
     if (i == 0) continue;
     const TrajectoryPoint& a = t.points[i - 1];
-    ASSERT_GT(p.t_ns, a.t_ns);
-    const double dt = p.t - a.t;
+    ASSERT_GE(p.t_ns - a.t_ns, 1000);  // no two points closer than a microsecond
+    // The bound holds exactly for the numbers as written: radians over seconds from whole
+    // nanoseconds or from the written seconds, and degrees over degrees per second.
+    const double dt = p.t - a.t, dt_ns = static_cast<double>(p.t_ns - a.t_ns) / 1e9;
+    const double v_deg = v * kRadToDeg;
     for (std::size_t j = 0; j < p.q.size(); ++j) {
-      EXPECT_LE(std::abs(p.q[j] - a.q[j]), v * dt * (1 + 1e-12) + 1e-15) << "joint " << j + 1;
-      EXPECT_LT(std::abs(p.q[j] - a.q[j]), kPi / 2);  // unwrapped: no jump at the seam
+      const double dq = std::abs(p.q[j] - a.q[j]);
+      EXPECT_LE(dq, v * dt) << "joint " << j + 1;
+      EXPECT_LE(dq / dt_ns, v) << "joint " << j + 1;
+      EXPECT_LE(std::abs(p.q[j] * kRadToDeg - a.q[j] * kRadToDeg) / dt, v_deg) << "joint " << j + 1;
+      EXPECT_LT(dq, kPi / 2);  // unwrapped: no jump at the seam
     }
   }
   // Every rate sample between 0 and the duration is there.
@@ -136,14 +142,42 @@ TEST(Trajectory, SegmentTimeIsTheLargestJointStepOverTheBound) {
   ASSERT_EQ(t.waypoints.size(), 3u);
   EXPECT_NEAR(t.waypoints[1][0], -150 * kDegToRad, 1e-12);  // the shared plane
   EXPECT_NEAR(t.waypoints[1][1], ca[1], 1e-15);
-  EXPECT_NEAR(t.waypoint_t[1], 1.0 / 3, 1e-9);
-  EXPECT_NEAR(t.duration, 2.0 / 3, 3e-9);  // each segment rounded up to whole nanoseconds
+  // A part per million slower than the bound, rounded up to whole nanoseconds.
+  EXPECT_NEAR(t.waypoint_t[1], 1.0 / 3 * (1 + 1e-6), 1e-9);
+  EXPECT_NEAR(t.duration, 2.0 / 3 * (1 + 1e-6), 3e-9);
   // Samples at 0.25 and 0.5 s, waypoints at 0, 1/3 and 2/3 s.
   ASSERT_EQ(t.points.size(), 5u);
   EXPECT_EQ(t.points[1].t_ns, 250000000);
   EXPECT_EQ(t.points[3].t_ns, 500000000);
   EXPECT_EQ(t.points[1].cell, a);
   EXPECT_EQ(t.points[3].cell, b);
+}
+
+TEST(Trajectory, NoTwoPointsAreCloserThanAMicrosecond) {
+  // A start a few nanoradians before the face (a start typed near it) and a rate sample that
+  // falls just after the first waypoint's time: the segment lasts a microsecond, the sample
+  // within a microsecond of a waypoint is left out.
+  const Lattice lat = boxLattice({2, 1}, 12);
+  const CellId a = lat.id(std::vector<int32_t>{0, 0}), b = lat.id(std::vector<int32_t>{1, 0});
+  std::vector<double> cb(2);
+  lat.centre(b, cb);
+  const std::vector<double> near_face = {-150 * kDegToRad - 2e-9, cb[1]};
+  Trajectory t;
+  const std::vector<CellId> walk = {a, b};
+  ASSERT_TRUE(buildTrajectory(lat, walk, near_face, cb, {}, {45 * kDegToRad, 10}, &t).ok());
+  ASSERT_EQ(t.waypoints.size(), 3u);
+  EXPECT_EQ(t.points[1].t_ns, 1000);  // the face, a microsecond after the start
+  for (std::size_t i = 1; i < t.points.size(); ++i) {
+    EXPECT_GE(t.points[i].t_ns - t.points[i - 1].t_ns, 1000) << "point " << i;
+  }
+  // At 150 deg/s each 15 deg segment takes 0.1 s and 100 ns: the samples at 0.1 s and 0.2 s
+  // fall 100 and 200 ns before a waypoint and are left out.
+  std::vector<double> ca(2);
+  lat.centre(a, ca);
+  ASSERT_TRUE(buildTrajectory(lat, walk, ca, cb, {}, {150 * kDegToRad, 10}, &t).ok());
+  ASSERT_EQ(t.points.size(), 3u);
+  EXPECT_NEAR(t.points[1].t_ns, 100000100, 2);
+  EXPECT_NEAR(t.points[2].t_ns, 200000200, 4);
 }
 
 TEST(Trajectory, AStartOnTheFaceCentreIsNotRepeated) {
