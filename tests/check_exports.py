@@ -418,6 +418,14 @@ def check_paths(cells, by_x, counts, results, outdir):
             violates = s["violates"] == "true"
             check(s["violates"] in ("true", "false") and violates == js["violates"],
                   f"{what}: violates {s['violates']}, JSON {js['violates']}")
+            check(s["in_cell"] == ("true" if js["in_cell"] else "false"),
+                  f"{what}: in_cell {s['in_cell']}, JSON {js['in_cell']}")
+            su, jsu = num(s["sample_util"]), js["sample_util"]
+            check(su == jsu or (math.isnan(su) and jsu is None),
+                  f"{what}: sample_util {s['sample_util']}, JSON {jsu}")
+            sd = num(s["snap_distance_deg"])
+            check(sd == js["snap_distance_deg"] if not js["in_cell"] else math.isnan(sd),
+                  f"{what}: snap_distance_deg {s['snap_distance_deg']}")
             check(not violates or key == "ji_path", f"{what}: an FT step violates the task")
             if violates:  # docs/semantics.md 7 (revised): counted as L_w = 0, util = 0
                 for csv_key in ("util", "util_hi", "Lw", "perf"):
@@ -578,6 +586,16 @@ def check_trajectory(cells, results, outdir):
           "trajectory does not end at the path's end")
     check(abs(t["duration_s"] - ns[-1] / 1e9) <= 1e-12 and j["duration_s"] == t["duration_s"],
           "trajectory duration")
+    # The end's own figures (docs/paths.md): where the trajectory stops, beside the last L_w.
+    e = results["summary"].get("ft_end")
+    check(e is not None and t.get("end") == e and j.get("end") == e,
+          "ft_end missing or different in summary, results.json trajectory, ft_trajectory.json")
+    check(all(abs(math.degrees(q_rad[-1][k]) - e["q_deg"][k]) <= 1e-9 or lattice[k]["wraps"]
+              for k in range(n)), f"ft_end.q_deg {e['q_deg']} is not the trajectory's end")
+    check(e["Lw"] == results["ft_path"][-1]["Lw"], "ft_end.Lw is not the last step's")
+    horizon, tol = results["paths"]["horizon"], results["paths"]["goal_tol"]
+    check(e["goal_reached"] == (e["util"] >= horizon - tol) and
+          abs(e["util_gap"] - (horizon - e["util"])) <= 1e-12, f"ft_end goal figures {e}")
 
 
 def run_lcrun(argv):

@@ -386,6 +386,10 @@ PathsResult pathsStage(const CompiledSpec& spec, const CellTable& cells,
   for (PathStep& s : r.ft) describeStep(cells, recovery, probe, &s);
   for (PathStep& s : r.ji) describeStep(cells, recovery, probe, &s);
   r.summary = summarisePaths(r.ft, r.ji, spec.horizon, spec.goal_tol);
+  if (r.has_ft) {
+    r.ft_end = describeFtEnd(spec, cells.lattice, r.ft.back().cell, spec.paths.front().end,
+                             r.ft.back().Lw, probe);
+  }
   return r;
 }
 

@@ -16,6 +16,7 @@
 #include "runtime/exec/run_control.h"
 #include "runtime/optim/ji_target.h"
 #include "runtime/paths/ft_dijkstra.h"
+#include "runtime/paths/ft_end.h"
 #include "runtime/paths/snap.h"
 #include "runtime/recovery/recovery_result.h"
 
@@ -88,6 +89,7 @@ struct PathsResult {
   std::vector<std::string> warnings;
   std::optional<std::array<double, 3>> ji_target_position;  ///< mm
   std::optional<double> ji_target_goal_distance_mm;         ///< to CompiledSpec::goal, if any
+  FtEnd ft_end;  ///< where the FT motion ends, its own utility there (when there is an FT path)
   PathSummary summary;
 };
 

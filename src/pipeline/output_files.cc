@@ -125,7 +125,9 @@ bool writeTrajectoryJson(WriteContext* w) {
   for (const runtime::JointSpec& j : run.spec().joints) names.push_back(j.name);
   return w->put("ft_trajectory.json",
                 trajectoryJson(names, run.trajectory, run.trajectory_settings,
-                               {{"motion", "ft_path"}, {"spec", run.spec().name}})
+                               {{"motion", "ft_path"},
+                                {"spec", run.spec().name},
+                                {"end", ftEndJson(run.spec(), run.paths.ft_end)}})
                         .dump(1) +
                     "\n");
 }

@@ -140,6 +140,7 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
     results["trajectory"] = run.has_trajectory
                                 ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
                                 : noTrajectoryJson(run.trajectory_reason);
+    if (run.has_trajectory) results["trajectory"]["end"] = ftEndJson(spec, run.paths.ft_end);
     if (hasSlicePlot(run)) results["slice"] = sliceJson(run);
     results["arm"] = armJson(run);
   }

@@ -101,13 +101,8 @@ void buildFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
   }
   std::vector<runtime::CellId> cells;
   for (const runtime::PathStep& s : p.ft) cells.push_back(s.cell);
-  std::vector<double> end(ps.end);
-  if (end.empty()) {
-    end.resize(static_cast<std::size_t>(run->table.lattice.dims()));
-    run->table.lattice.centre(cells.back(), end);
-  }
   const runtime::StageResult r =
-      runtime::buildTrajectory(run->table.lattice, cells, p.motion_start, end, {},
+      runtime::buildTrajectory(run->table.lattice, cells, p.motion_start, p.ft_end.q, {},
                                run->trajectory_settings.options(), &run->trajectory);
   run->has_trajectory = r.ok();
   if (!r.ok()) {

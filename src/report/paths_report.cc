@@ -1,5 +1,7 @@
 #include "src/report/paths_report.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -89,6 +91,23 @@ double utilAt(const std::vector<PathStep>& p, int step) {
              : NAN;
 }
 
+/// The terminal's line on the FT motion's end: its own utility beside the last step's Lw, and
+/// what that Lw means where the two differ.
+std::string ftEndNote(const runtime::CompiledSpec& spec, const runtime::FtEnd& e) {
+  if (!e.known) return "";
+  std::string out = fmt::format("  FT end ({}): util {:.3f} of T = {:g}, goal {}",
+                                e.from_spec ? "the path's end" : "the last cell's centre", e.util,
+                                spec.horizon, e.goal_reached ? "reached" : "not reached");
+  if (e.goal_distance_mm) out += fmt::format(" ({:.1f} mm from it)", *e.goal_distance_mm);
+  out += fmt::format("; last step Lw {:.3f}\n", e.Lw);
+  if (e.Lw > e.util + spec.goal_tol) {
+    out +=
+        "  (Lw at the end is what a recovery from the last cell still reaches after the worst "
+        "single fault, not the arm's utility where it stops)\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 double printDegrees(double rad) { return printDegreesNear(rad, 0); }
@@ -145,6 +164,22 @@ json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice
   return j;
 }
 
+json ftEndJson(const runtime::CompiledSpec& spec, const runtime::FtEnd& e) {
+  if (!e.known) return nullptr;
+  json q = json::array();
+  for (std::size_t j = 0; j < e.q.size(); ++j) {
+    q.push_back(num(e.from_spec ? printDegrees(e.q[j]) : e.centre_deg[j]));
+  }
+  return {{"from", e.from_spec ? "path end" : "last cell centre"},
+          {"q_deg", q},
+          {"util", num(e.util)},
+          {"goal_reached", e.goal_reached},
+          {"util_gap", num(spec.horizon - e.util)},
+          {"Lw", num(e.Lw)},
+          {"position", position(e.position)},
+          {"goal_distance_mm", e.goal_distance_mm ? num(*e.goal_distance_mm) : json(nullptr)}};
+}
+
 json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& r) {
   const runtime::PathSummary& s = r.summary;
   json j;
@@ -170,6 +205,7 @@ json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& 
   j["ft_best_Lw_step"] = stepOrNull(s.ft_best_Lw_step);
   j["ft_dip_after_best"] =
       s.ft_dip_step > 0 ? json{{"step", s.ft_dip_step}, {"Lw", num(s.ft_dip_Lw)}} : json(nullptr);
+  j["ft_end"] = ftEndJson(spec, r.ft_end);
   return j;
 }
 
@@ -250,7 +286,8 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
   std::string o = "step,cell";
   for (std::size_t j = 1; j <= n; ++j) o += ",q" + std::to_string(j) + "_deg";
   for (std::size_t j = 1; j <= n; ++j) o += ",sample_q" + std::to_string(j) + "_deg";
-  o += ",violates,util,util_hi,Lw,perf,worst_fault,endpoint_cell,endpoint_hops";
+  o += ",in_cell,violates,sample_util,snap_distance_deg,util,util_hi,Lw,perf,worst_fault";
+  o += ",endpoint_cell,endpoint_hops";
   for (std::size_t j = 1; j <= n; ++j) o += ",endpoint_q" + std::to_string(j) + "_deg";
   if (pos) o += ",x_mm,y_mm,z_mm,endpoint_x_mm,endpoint_y_mm,endpoint_z_mm";
   o += '\n';
@@ -269,7 +306,10 @@ std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<PathSte
       const bool centre = j < s.q.size() && j < s.centre.size() && s.q[j] == s.centre[j];
       number(centre ? s.centre_deg[j] : j < s.q.size() ? printDegrees(s.q[j]) : s.q_deg[j]);
     }
+    o += s.in_cell ? ",true" : ",false";
     o += s.violates ? ",true" : ",false";
+    number(s.sample_util);
+    number(s.in_cell ? NAN : s.snap_distance * kRadToDeg);
     for (double v : {s.util_lo, s.util_hi, s.Lw, s.perf}) number(v);
     o += ',';
     appendCsvField(faultName(spec, s.worst_fault), &o);  // "frozen(2,3)" gets quoted
@@ -352,6 +392,7 @@ std::string comparisonTable(const runtime::CompiledSpec& spec, const runtime::Pa
                   s.ft_best_Lw, s.ft_best_Lw_step, s.ft_dip_Lw, s.ft_dip_step, r.ft.back().Lw);
     o << line;
   }
+  o << ftEndNote(spec, r.ft_end);
   o << (spec.longevity == runtime::Longevity::kGuaranteed
             ? "  Lw here is the guaranteed longevity L_lo (util_lo of the recovery target)\n"
             : "  Lw here is the paper's longevity L (util_hi of the recovery target, optimistic); "

@@ -28,6 +28,10 @@ double printDegreesNear(double rad, int ulps);
 nlohmann::json stepJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
                         const runtime::PathStep& step, int index);
 
+/// The FT motion's end (docs/paths.md): {"from", "q_deg", "util", "goal_reached", "util_gap",
+/// "Lw", "position", "goal_distance_mm"}; null when there is no FT path.
+nlohmann::json ftEndJson(const runtime::CompiledSpec& spec, const runtime::FtEnd& end);
+
 /// The "summary" object (ft_mean_Lw, ji_mean_Lw, max_Lw_gap, max_Lw_gap_step,
 /// ft_first_Lw1_step, ji_first_Lw1_step: 1-based, null if never; and more), without timings.
 nlohmann::json summaryJson(const runtime::CompiledSpec& spec, const runtime::PathsResult& r);
@@ -40,7 +44,8 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
 /// {"declared", "where", "shown", "differences"} (src/report/paper_experiment.h).
 nlohmann::json paperComparisonJson(const runtime::CompiledSpec& spec);
 
-/// CSV of a path: header step,cell,q1_deg..qn_deg,util,util_hi,Lw,perf,worst_fault,
+/// CSV of a path: header step,cell,q1_deg..qn_deg,sample_q1_deg..sample_qn_deg,in_cell,
+/// violates,sample_util,snap_distance_deg,util,util_hi,Lw,perf,worst_fault,
 /// endpoint_cell,endpoint_hops,endpoint_q1_deg..endpoint_qn_deg (+ x_mm,y_mm,z_mm and
 /// endpoint_x_mm.. when the spec has positions). Empty fields where a value is undefined.
 std::string pathCsv(const runtime::CompiledSpec& spec, const std::vector<runtime::PathStep>& p);

@@ -88,6 +88,27 @@ void series(std::ostringstream& o, const Frame& fr, const std::vector<double>& x
     << marks.str() << "</g>\n";
 }
 
+/// The rings of a series' own utilities (Fig4Series::own_util), each joined to its step's
+/// utility by a thin line.
+void ownUtil(std::ostringstream& o, const Frame& fr, const Fig4Series& s, const char* cls) {
+  std::ostringstream marks;
+  for (std::size_t i = 0; i < s.x.size() && i < s.own_util.size(); ++i) {
+    if (std::isnan(s.own_util[i])) continue;
+    const double x = fr.x(s.x[i]), y = fr.y(s.own_util[i]);
+    if (i < s.util.size() && !std::isnan(s.util[i])) {
+      marks << svgf("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n", x, fr.y(s.util[i]),
+                    x, y);
+    }
+    marks << svgf("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\"/>\n", x, y);
+  }
+  if (marks.tellp() == 0) return;
+  o << "<g class=\"" << cls << "\">\n" << marks.str() << "</g>\n";
+}
+
+bool hasOwnUtil(const Fig4Series& s) {
+  return std::any_of(s.own_util.begin(), s.own_util.end(), [](double v) { return !std::isnan(v); });
+}
+
 bool hasPoints(const Fig4Series& s) {
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     if ((i < s.Lw.size() && !std::isnan(s.Lw[i])) ||
@@ -132,6 +153,16 @@ void legend(std::ostringstream& o, const std::string& util_name, const Fig4Serie
       o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << escapeXml(row[1]) << "</text>\n";
       y += 24;
     }
+    if (!hasOwnUtil(*p.series)) continue;
+    o << "<g class=\"" << p.cls << " own\">"
+      << svgf("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\"/>", x + 15, y) << "</g>\n";
+    const std::string text = std::string(p.name) + "sample's own " + util_name +
+                             " where the step was evaluated in the nearest inside cell";
+    for (const std::string& line : wrapWords(text, 22)) {
+      o << svgf("<text x=\"%.1f\" y=\"%.1f\">", x + 38, y + 4) << escapeXml(line) << "</text>\n";
+      y += 15;
+    }
+    y += 9;
   }
 }
 
@@ -144,7 +175,7 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
   fr.axis = axis;
   double top = 1;
   for (const Fig4Series* p : {&ft, &ji}) {
-    for (const std::vector<double>* v : {&p->Lw, &p->util}) {
+    for (const std::vector<double>* v : {&p->Lw, &p->util, &p->own_util}) {
       for (double y : *v) {
         if (std::isfinite(y)) top = std::max(top, y);
       }
@@ -160,6 +191,9 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
                 ".ji polyline { stroke: #c0392b; stroke-width: 5; stroke-opacity: 0.45; }\n"
                 ".ji circle, .ji rect { fill: #c0392b; }\n"
                 ".util polyline { stroke-dasharray: 6 4; }\n"
+                ".own circle { fill: none; stroke-width: 2; } .own line { stroke-width: 1; }\n"
+                ".ji.own circle, .ji.own line { stroke: #c0392b; }\n"
+                ".ft.own circle, .ft.own line { stroke: #1f5fbf; }\n"
                 ".missing { font-size: 11px; fill: #666; }\n")
     << svgf("<text x=\"%.1f\" y=\"20\" class=\"title\">", kLeft - 50) << escapeXml(title)
     << "</text>\n"
@@ -170,6 +204,8 @@ std::string fig4Svg(const Fig4Series& ft, const Fig4Series& ji, const Fig4Axis& 
   series(o, fr, ji.x, ji.util, "ji util", "rect");
   series(o, fr, ft.x, ft.Lw, "ft lw", "circle");
   series(o, fr, ft.x, ft.util, "ft util", "circle");
+  ownUtil(o, fr, ji, "ji own");
+  ownUtil(o, fr, ft, "ft own");
   legend(o, axis.util_name, ft, ji, missing);
   o << "</svg>\n";
   return o.str();
@@ -184,6 +220,7 @@ std::string fig4Svg(const std::vector<runtime::PathStep>& ft,
       s.x.push_back(static_cast<double>(i + 1));
       s.util.push_back(p[i].util_lo);
       s.Lw.push_back(p[i].Lw);
+      s.own_util.push_back(p[i].in_cell || p[i].violates ? kNaN : p[i].sample_util);
     }
     return s;
   };

@@ -14,6 +14,10 @@ namespace lc::cli {
 /// time-extended run) and its L_w (NaN: not drawn).
 struct Fig4Series {
   std::vector<double> x, util, Lw;
+  /// Per point, the utility of the configuration itself where the step was evaluated in another
+  /// cell than the one holding it (a JI sample snapped to the nearest inside cell), else NaN:
+  /// drawn as rings apart from the curves, so a far cell's util is not read as the arm's.
+  std::vector<double> own_util;
 };
 
 /// The x axis: its label, range, and whether ticks are the integer steps 1..hi (else round

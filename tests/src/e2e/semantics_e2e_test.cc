@@ -4,8 +4,10 @@
 // slice.svg colour scale with T = 2, `settings { longevity = guaranteed }`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -143,8 +145,37 @@ TEST(SemanticsE2E, JiSamplesThatViolateTheTaskAreFlaggedAndCountZero) {
   EXPECT_DOUBLE_EQ(r.results["summary"]["ji_mean_Lw"].get<double>(),
                    sum / static_cast<double>(r.results["ji_path"].size()));
   const std::string csv = readFile(fs::path(r.out) / "ji_path.csv");
-  EXPECT_NE(csv.find(",sample_q1_deg,sample_q2_deg,violates,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",sample_q1_deg,sample_q2_deg,in_cell,violates,sample_util,"),
+            std::string::npos)
+      << csv;
   EXPECT_NE(csv.find(",true,"), std::string::npos);
+  // The CSV carries each sample's own util and whether it was evaluated in its own cell, as
+  // results.json does (a snapped step: in_cell false). No field before them is quoted.
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::istringstream in(line);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    return f;
+  };
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  int snapped = 0;
+  for (const json& s : r.results["ji_path"]) {
+    ASSERT_TRUE(std::getline(lines, line));
+    const std::vector<std::string> f = split(line);
+    EXPECT_EQ(f.at(column("in_cell")), s["in_cell"].get<bool>() ? "true" : "false") << line;
+    snapped += s["in_cell"].get<bool>() ? 0 : 1;
+    const std::string su = f.at(column("sample_util"));
+    if (s["sample_util"].is_number()) {
+      EXPECT_EQ(std::stod(su), s["sample_util"].get<double>()) << line;
+    }
+  }
+  EXPECT_GT(snapped, 0);
   EXPECT_NE(r.process.err.find("JI samples violate the task"), std::string::npos) << r.process.err;
 }
 

@@ -194,6 +194,46 @@ TEST(TrajectoryE2E, FtTrajectoryPointsLieInInsideCellsWhereTheTaskHolds) {
   EXPECT_GE(ros.points.size(), static_cast<std::size_t>(t["duration_s"].get<double>() * 10));
 }
 
+// The FT motion ends at the last cell's centre, whose last step reports that cell's L_w (1 on
+// planar3r_faults) while the arm itself stops short of the goal: the end's own utility and
+// goal distance are reported beside it, and agree with `lcrun eval` at that configuration.
+TEST(TrajectoryE2E, TheEndReportsItsOwnUtilityBesideLw) {
+  TempDir dir("trajectory_end");
+  const fs::path out = dir.path() / "out";
+  const ProcessResult r = runLcrun({kSpec, "--threads", "2", "--out", out.string()}, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json results = json::parse(readFile(out / "results.json"));
+  const json& end = results["summary"]["ft_end"];
+  ASSERT_TRUE(end.is_object()) << results["summary"].dump();
+  EXPECT_EQ(end["from"], "last cell centre");
+  EXPECT_EQ(end["q_deg"], results["ft_path"].back()["q_deg"]);
+  EXPECT_EQ(end["Lw"], results["ft_path"].back()["Lw"]);
+  EXPECT_EQ(results["trajectory"]["end"], end);
+  EXPECT_EQ(json::parse(readFile(out / "ft_trajectory.json"))["end"], end);
+
+  std::string at = "--at=";
+  for (const json& v : end["q_deg"]) at += (at.size() > 5 ? "," : "") + v.dump();
+  const ProcessResult e = runLcrun({"eval", kSpec, at}, dir.path());
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const json ev = json::parse(e.out);
+  const double util = end["util"].get<double>();
+  EXPECT_NEAR(util, ev["util"].get<double>(), 1e-12);
+  EXPECT_LT(util, 1 - 1e-3);  // the arm stops short of the goal though L_w there is 1
+  EXPECT_GT(end["Lw"].get<double>(), util + 1e-3);
+  EXPECT_FALSE(end["goal_reached"].get<bool>());
+  EXPECT_NEAR(end["util_gap"].get<double>(), 1 - util, 1e-15);
+  const std::vector<double> x = ev["position"].get<std::vector<double>>();
+  const double goal_mm = std::hypot(x[0] - 1200, x[1] - 600, x[2]);  // the spec's goal
+  EXPECT_NEAR(end["goal_distance_mm"].get<double>(), goal_mm, 1e-6);
+  char line[120];
+  std::snprintf(line, sizeof line, "util %.3f of T = 1, goal not reached (%.1f mm from it)", util,
+                goal_mm);
+  EXPECT_NE(r.out.find(line), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Lw at the end is what a recovery from the last cell still reaches"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(TrajectoryE2E, RecoveryTrajectoryKeepsTheFrozenJointAtItsValue) {
   TempDir dir("trajectory_query");
   const fs::path out = dir.path() / "out";
