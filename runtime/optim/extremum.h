@@ -36,7 +36,8 @@ struct ExtremumOptions {
   /// busy for minutes: the box budget is min(max_boxes, max_work / instructions), at least
   /// 1000 (deterministic, unlike a time limit). The paper's Puma distance keeps all max_boxes.
   double max_work = 3e7;
-  /// Asked every 256 boxes of the branch and bound (and once after sampling): when it returns
+  /// Asked every 64 samples, before each local run and every 256 boxes of the branch and
+  /// bound: when it returns
   /// true the search stops and the result is !ok with `stopped` set (Ctrl-C, --time-limit
   /// during a compile). Empty: never stops early.
   std::function<bool()> should_stop;

@@ -16,14 +16,14 @@
 namespace lc::runtime {
 
 struct FtEnd {
-  bool known = false;          ///< there is an FT path (else nothing below is set)
-  bool from_spec = false;      ///< `path .. to [..]`: the path's end; else the last cell's centre
-  std::vector<double> q;       ///< radians: where the FT motion (and its trajectory) ends
+  bool known = false;      ///< there is an FT path (else nothing below is set)
+  bool from_spec = false;  ///< `path .. to [..]`: the path's end; else the last cell's centre
+  std::vector<double> q;   ///< radians: where the FT motion (and its trajectory) ends
   std::vector<double> centre_deg;  ///< the last cell's centre (Lattice::centreDeg: round values
                                    ///< stay round), when q is that centre
-  double util = kNaN;          ///< util(q), the spec's utility at the end itself
-  bool goal_reached = false;   ///< util >= T - goal_tol
-  double Lw = kNaN;            ///< the last step's L_w (its cell's), for the reports beside util
+  double util = kNaN;              ///< util(q), the spec's utility at the end itself
+  bool goal_reached = false;       ///< util >= T - goal_tol
+  double Lw = kNaN;  ///< the last step's L_w (its cell's), for the reports beside util
   std::optional<std::array<double, 3>> position;  ///< mm, when the spec has a robot
   std::optional<double> goal_distance_mm;         ///< to settings { goal = .. }, if both known
 };

@@ -133,6 +133,24 @@ TEST(Extremum, UndefinedEverywhereIsRefused) {
   EXPECT_NE(r.error.find("not finite at any of"), std::string::npos) << r.error;
 }
 
+TEST(Extremum, AStopIsAskedDuringTheSampling) {
+  // On a long expression the sampling alone takes seconds: the stop is asked there too, every
+  // 64 samples and before each local run, not only in the branch and bound after it.
+  const Tape tape = wavy(1.0, 3.0, 2.0, 0.1, 0.05);
+  const std::vector<Interval> box = {{-3, 3}, {-3, 3}};
+  for (int answer_at : {1, 2, 5}) {
+    SCOPED_TRACE("stop at ask " + std::to_string(answer_at));
+    ExtremumOptions o;
+    int asks = 0;
+    o.should_stop = [&] { return ++asks >= answer_at; };
+    const ExtremumResult r = findExtremum(tape, 0, Sense::kMaximise, box, o);
+    EXPECT_TRUE(r.stopped);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(asks, answer_at);
+    EXPECT_LE(r.evals, 64 * (answer_at - 1)) << "evaluations after the stop was asked for";
+  }
+}
+
 TEST(Extremum, BudgetExhaustedStillGivesASoundBound) {
   const Tape tape = wavy(1.0, 9.0, 7.0, 0.05, 0.01);  // many near-equal peaks: slow to certify
   const std::vector<Interval> box = {{-3, 3}, {-3, 3}};
