@@ -22,10 +22,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${LC_FUZZ_SECONDS:-60}
 case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a whole number" >&2; exit 2 ;; esac
+# Each phase's end time, so a slow run says where its minutes went (docs/benchmarks.md).
+start_s=$SECONDS
+phase() { echo "test.sh: $1 done at $((SECONDS - start_s)) s"; }
 release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$|MemoryGuard\.TimeExtendedEstimateCoversThePeak$)'
 
 scripts/setup.sh tools
 scripts/check_house.sh
+phase "set-up and house rules"
 
 fuzz_pid=
 if [ "$fuzz_seconds" -gt 0 ]; then
@@ -35,22 +39,29 @@ if [ "$fuzz_seconds" -gt 0 ]; then
   fuzz_pid=$!
   set +m
   trap 'if [ -n "$fuzz_pid" ]; then kill -- -"$fuzz_pid" 2>/dev/null || true; fi' EXIT
+  phase "fuzzer build"
 fi
 
 scripts/setup.sh release
+phase "release build"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)" --timeout 600
+phase "release ctest"
 
 scripts/setup.sh asan in_process_tests lcrun
+phase "sanitizer build"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
        LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 ctest --test-dir build/asan --output-on-failure -j "$(nproc)" -L unit -E "$release_only" --timeout 900
+phase "sanitized unit tests"
 LC_TEST_LCRUN=$PWD/build/asan/src/lcrun \
   ctest --test-dir build/release --output-on-failure -j "$(nproc)" -L e2e -E "$release_only" --timeout 900
+phase "sanitized e2e tests"
 
 if [ -n "$fuzz_pid" ]; then
   status=0
   wait "$fuzz_pid" || status=$?
   fuzz_pid=
+  phase "waiting for the fuzzers"
   cat build/asan/fuzz/test_sh.log
   [ "$status" -eq 0 ] || { echo "test.sh: fuzzing failed" >&2; exit 1; }
 fi
