@@ -29,10 +29,10 @@ PYBIND11_MODULE(lcrun, m) {
   py::register_exception<lc::python::Error>(m, "Error");
 
   py::class_<Spec>(m, "Spec", "A compiled spec (lcrun.compile)")
-      .def("eval", &lc::python::evalPy, "q_deg"_a,
-           "The spec's values at one configuration (degrees, one per task joint), as `lcrun "
-           "eval` prints them: q_deg, position (mm), util, phi, in_limits, in_fct, grad_util "
-           "(per degree), literals")
+      .def("eval", &lc::python::evalPy, "q_deg"_a, "t"_a = py::none(),
+           "The spec's values at one configuration (degrees, one per task joint) and, for a "
+           "time-extended spec, a time t (default 0), as `lcrun eval` prints them: q_deg, t, "
+           "position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals")
       .def_property_readonly("name", [](const Spec& s) { return s.spec().name; })
       .def_property_readonly("path", [](const Spec& s) { return s.path; })
       .def_property_readonly(

@@ -37,7 +37,7 @@ Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set,
   return s;
 }
 
-py::object evalPy(const Spec& s, const std::vector<double>& q_deg) {
+py::object evalPy(const Spec& s, const std::vector<double>& q_deg, std::optional<double> t) {
   for (std::size_t i = 0; i < q_deg.size(); ++i) {
     if (!std::isfinite(q_deg[i])) {
       throw Error("eval: q_deg[" + std::to_string(i) +
@@ -48,9 +48,14 @@ py::object evalPy(const Spec& s, const std::vector<double>& q_deg) {
   if (const std::string e = cli::jointCountError(s.spec(), q_deg.size()); !e.empty()) {
     throw Error("eval: q_deg gives " + e);
   }
+  if (t && !std::isfinite(*t)) {
+    throw Error("eval: t = " + py::repr(py::float_(*t)).cast<std::string>() +
+                " is not a finite number (a time in [0, T])");
+  }
+  if (const std::string e = cli::timeError(s.spec(), t); !e.empty()) throw Error("eval: " + e);
   nlohmann::ordered_json out;
   std::string error;
-  if (!cli::evalSpecAt(s.spec(), q_deg, &out, &error)) throw Error(error);
+  if (!cli::evalSpecAt(s.spec(), q_deg, t, &out, &error)) throw Error(error);
   return toPython(out);
 }
 

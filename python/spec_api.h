@@ -28,8 +28,9 @@ struct Spec {
 Spec compileSpecPy(const std::string& path, const std::optional<py::dict>& set,
                    const std::optional<std::string>& robot_root);
 
-/// Spec.eval(q_deg): what `lcrun eval` prints, as a dict; q_deg in degrees, finite.
-py::object evalPy(const Spec& s, const std::vector<double>& q_deg);
+/// Spec.eval(q_deg, t): what `lcrun eval` prints, as a dict; q_deg in degrees, finite; t only
+/// for a time-extended spec (default 0).
+py::object evalPy(const Spec& s, const std::vector<double>& q_deg, std::optional<double> t);
 
 std::vector<std::string> jointNames(const runtime::CompiledSpec& spec);
 std::vector<std::string> faultNames(const runtime::CompiledSpec& spec);

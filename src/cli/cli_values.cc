@@ -74,4 +74,23 @@ bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error)
   return true;
 }
 
+bool parseTimeOption(const std::string& text, double* t, std::string* error) {
+  std::vector<double> v;
+  if (!parseNumberList(text, &v, error)) {
+    *error = "--t: " + *error + " (a time in [0, T], T the spec's horizon)";
+    return false;
+  }
+  if (v.size() != 1) {
+    *error = "--t: '" + text + "' gives " + std::to_string(v.size()) +
+             " values; give one time in [0, T]";
+    return false;
+  }
+  if (v[0] < 0) {
+    *error = "--t: " + text + " is before t = 0 (times are in [0, T])";
+    return false;
+  }
+  *t = v[0];
+  return true;
+}
+
 }  // namespace lc::cli

@@ -16,4 +16,8 @@ bool parseNumberList(const std::string& text, std::vector<double>* out, std::str
 /// *error on anything else.
 bool parseByteSize(const std::string& text, uint64_t* bytes, std::string* error);
 
+/// Parses --t: one number >= 0 (a time in [0, T]; the caller checks T, which it knows). False
+/// with *error, prefixed "--t: ", on anything else.
+bool parseTimeOption(const std::string& text, double* t, std::string* error);
+
 }  // namespace lc::cli

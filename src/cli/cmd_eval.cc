@@ -1,5 +1,6 @@
-// lcrun eval SPEC --at A,B,... [--set k=v]...: evaluate a compiled spec at one configuration
-// (degrees, one value per task joint) and print one JSON object.
+// lcrun eval SPEC --at A,B,... [--t T] [--set k=v]...: evaluate a compiled spec at one
+// configuration (degrees, one value per task joint; a time-extended spec also at a time) and
+// print one JSON object.
 
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -14,10 +15,11 @@
 namespace lc::cli {
 namespace {
 
-int evaluate(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg) {
+int evaluate(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg,
+             std::optional<double> t) {
   nlohmann::ordered_json j;
   std::string error;
-  if (!evalSpecAt(spec, q_deg, &j, &error)) {
+  if (!evalSpecAt(spec, q_deg, t, &j, &error)) {
     printError(error);
     return kExitSpecError;
   }
@@ -34,6 +36,14 @@ int runEval(const EvalArgs& args) {
     printError("--at: " + error);
     return kExitUsageError;
   }
+  std::optional<double> t;
+  if (args.t) {
+    t = 0.0;
+    if (!parseTimeOption(*args.t, &*t, &error)) {
+      printError(error);
+      return kExitUsageError;
+    }
+  }
   const lang::CompileResult result =
       compileAndReport(args.spec, args.sets, nullptr, 0, args.robot_root);
   if (!result.ok()) return kExitSpecError;
@@ -42,7 +52,11 @@ int runEval(const EvalArgs& args) {
     printError("--at gives " + e);
     return kExitUsageError;
   }
-  return evaluate(spec, q_deg);
+  if (const std::string e = timeError(spec, t); !e.empty()) {
+    printError("--t: " + e);
+    return kExitUsageError;
+  }
+  return evaluate(spec, q_deg, t);
 }
 
 }  // namespace lc::cli

@@ -256,32 +256,13 @@ int queryTimeFree(const QueryArgs& args, const std::string& path,
   return printAnswer(args, answer);
 }
 
-/// --t's value: one finite number >= 0 (the horizon is checked against the file). False with
-/// the message printed.
-bool parseQueryTime(const std::string& text, double* t) {
-  std::vector<double> v;
-  std::string error;
-  if (!parseNumberList(text, &v, &error)) {
-    printError("--t: " + error + " (a time in [0, T], T the run's horizon)");
-    return false;
-  }
-  if (v.size() != 1) {
-    printError("--t: '" + text + "' gives " + std::to_string(v.size()) +
-               " values; give one time in [0, T]");
-    return false;
-  }
-  if (v[0] < 0) {
-    printError("--t: " + text + " is before the run's start (times are in [0, T])");
-    return false;
-  }
-  *t = v[0];
-  return true;
-}
-
 int queryTimeExtended(const QueryArgs& args, const std::string& path,
                       const std::vector<double>& at_deg) {
   double t = 0;
-  if (!parseQueryTime(*args.t, &t)) return kExitUsageError;
+  if (std::string error; !parseTimeOption(*args.t, &t, &error)) {
+    printError(error);
+    return kExitUsageError;
+  }
   if (!args.trajectory.empty()) {
     printError(
         "--trajectory: trajectories are written for time-free runs only: a "

@@ -196,14 +196,17 @@ void addCheckCommand(CLI::App& app, int* exit_code) {
 void addEvalCommand(CLI::App& app, int* exit_code) {
   auto* sub = app.add_subcommand(
       "eval",
-      "Evaluate a spec at one configuration and print one JSON object: q_deg, "
-      "position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals");
+      "Evaluate a spec at one configuration (and time) and print one JSON object: q_deg, "
+      "t, position (mm), util, phi, in_limits, in_fct, grad_util (per degree), literals");
   auto args = std::make_shared<EvalArgs>();
   sub->add_option("spec", args->spec, "The .lc task spec")->required();
   sub->add_option("--at", args->at,
                   "The configuration: one angle in degrees per task joint, comma-separated "
                   "(e.g. --at=-171,-171,27,153,-27)")
       ->required();
+  sub->add_option("--t", args->t,
+                  "The time in [0, T] (time-extended specs only; default 0, said in the "
+                  "answer)");
   sub->add_option("--set", args->sets, "Override a param: NAME=VALUE (repeatable)");
   addRobotRootOption(sub, &args->robot_root);
   sub->callback([args, exit_code] { *exit_code = runEval(*args); });

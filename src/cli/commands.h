@@ -25,6 +25,7 @@ int runCheck(const CheckArgs& args);  // cmd_check.cc
 struct EvalArgs {
   std::string spec;
   std::string at;
+  std::optional<std::string> t;  ///< --t: the time (time-extended specs)
   std::vector<std::string> sets;
   std::string robot_root;  ///< --robot-root DIR
 };

@@ -15,13 +15,13 @@ using nlohmann::ordered_json;
 ordered_json number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(); }
 
 /// The message naming the source of the instruction that went non-finite.
-std::string nonFiniteMessage(const runtime::Tape& tape, uint32_t instr, const std::string& q) {
+std::string nonFiniteMessage(const runtime::Tape& tape, uint32_t instr, const std::string& point) {
   std::string where = "an expression without source location";
   if (instr < tape.origin.size() && tape.origin[instr] != runtime::kNoOrigin) {
     const runtime::Origin& o = tape.origins[tape.origin[instr]];
     where = o.where + ": '" + o.what + "'";
   }
-  return "evaluation at q = (" + q + ") deg gives a value that is not a finite number at " + where;
+  return "evaluation at " + point + " gives a value that is not a finite number at " + where;
 }
 
 void addLiterals(const runtime::Formula& f, const runtime::Tape& tape,
@@ -51,8 +51,21 @@ std::string jointCountError(const runtime::CompiledSpec& spec, std::size_t value
          std::to_string(spec.joints.size()) + " task joints (" + names + ")";
 }
 
+std::string timeError(const runtime::CompiledSpec& spec, std::optional<double> t) {
+  if (!spec.time.extended) {
+    if (!t) return "";
+    return "the spec is time-free: t appears only in progress literals, which are reduced to "
+           "its utility (docs/semantics.md 2); a time applies to time-extended specs only";
+  }
+  if (t && !(*t >= 0 && *t <= spec.horizon)) {
+    return "t = " + lang::formatNumber(*t) +
+           " is outside [0, T = " + lang::formatNumber(spec.horizon) + "]";
+  }
+  return "";
+}
+
 bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_deg,
-                ordered_json* result, std::string* error) {
+                std::optional<double> t, ordered_json* result, std::string* error) {
   const runtime::Tape& tape = spec.tape;
   std::vector<double> q;
   std::string q_text;
@@ -60,25 +73,31 @@ bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_
     q.push_back(d * kDegToRad);
     q_text += (q_text.empty() ? "" : ", ") + lang::formatNumber(d);
   }
+  q_text = "q = (" + q_text + ") deg";
+  std::vector<double> vars = q;  // time-extended: t is the tape's last variable
+  if (spec.time.extended) {
+    vars.push_back(t.value_or(0.0));
+    q_text += ", t = " + lang::formatNumber(vars.back());
+  }
   std::vector<double> out(tape.outputs.size());
   runtime::ValueEvaluator values(tape);
-  const runtime::EvalStatus status = values.eval(q, out);
+  const runtime::EvalStatus status = values.eval(vars, out);
   if (!status.ok) {
     *error = nonFiniteMessage(tape, status.bad_instr, q_text);
     return false;
   }
   const double util = out[spec.util_output];
-  std::vector<double> grad(q.size());
+  std::vector<double> grad(vars.size());
   ordered_json grad_json;
   if (std::isfinite(util)) {
     runtime::GradientEvaluator gradient(tape);
     double value = 0;
-    const runtime::EvalStatus gs = gradient.eval(q, spec.util_output, &value, grad);
+    const runtime::EvalStatus gs = gradient.eval(vars, spec.util_output, &value, grad);
     if (!gs.ok) {
       *error = nonFiniteMessage(tape, gs.bad_instr, q_text) + " (in the gradient of util)";
       return false;
     }
-    for (double g : grad) grad_json.push_back(g * kDegToRad);  // per degree
+    for (std::size_t k = 0; k < q.size(); ++k) grad_json.push_back(grad[k] * kDegToRad);  // /deg
   }
   bool in_limits = true;
   for (std::size_t j = 0; j < q.size(); ++j) {
@@ -88,6 +107,10 @@ bool evalSpecAt(const runtime::CompiledSpec& spec, const std::vector<double>& q_
   j = ordered_json::object();
   j["spec"] = spec.name;
   j["q_deg"] = q_deg;
+  if (spec.time.extended) {
+    j["t"] = vars.back();
+    j["t_from"] = t ? "given" : "default (t = 0)";
+  }
   if (spec.position_output) {
     const uint32_t p = *spec.position_output;
     j["position"] = {out[p], out[p + 1], out[p + 2]};

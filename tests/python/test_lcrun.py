@@ -117,6 +117,19 @@ def test_eval_equals_lcrun_eval(faults_spec):
     assert faults_spec.eval(np.array(q, dtype=float)) == cli
 
 
+def test_eval_takes_a_time_for_time_extended_specs(faults_spec):
+    window = f"{ROOT}/specs/planar2r_time_window.lc"
+    spec = lcrun.compile(window)
+    cli = json.loads(lcrun_cli("eval", window, "--at", "60,0", "--t", "0.4").stdout)
+    assert spec.eval([60, 0], t=0.4) == cli
+    assert spec.eval([60, 0])["t_from"] == "default (t = 0)"
+    for bad in (math.nan, -0.1, 2.0):
+        with pytest.raises(lcrun.Error, match="eval: t = "):
+            spec.eval([60, 0], t=bad)
+    with pytest.raises(lcrun.Error, match="the spec is time-free"):
+        faults_spec.eval([170, -170, 170], t=0.5)
+
+
 def test_eval_refuses_angles_that_are_not_finite(faults_spec):
     # As `lcrun eval --at` refuses them (docs/python.md): no NaN positions, no util None.
     for bad in (math.nan, math.inf, -math.inf):

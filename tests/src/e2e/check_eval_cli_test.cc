@@ -139,6 +139,30 @@ TEST(EvalCli, GradientIsPerDegree) {
   EXPECT_NEAR(ja["grad_util"][2].get<double>(), fd, 1e-6);
 }
 
+// A time-extended spec is evaluated at --t (at t = 0 when none is given, and the answer says
+// so); its literals of t read that time. A time-free spec has no time to give.
+TEST(EvalCli, TimeExtendedSpecsAreEvaluatedAtTheGivenTime) {
+  const std::string spec = "eval specs/planar2r_time_window.lc --at=60,0";
+  const CliRun at0 = lcrun(spec);
+  const CliRun at4 = lcrun(spec + " --t 0.4");
+  ASSERT_EQ(at0.status, 0);
+  ASSERT_EQ(at4.status, 0);
+  const nlohmann::json j0 = nlohmann::json::parse(at0.out), j4 = nlohmann::json::parse(at4.out);
+  EXPECT_EQ(j0["t"], 0.0);
+  EXPECT_EQ(j0["t_from"], "default (t = 0)");
+  EXPECT_EQ(j4["t"], 0.4);
+  EXPECT_EQ(j4["t_from"], "given");
+  // The zone y >= 600 mm is closed for 0.3 < t < 0.6 and the arm at q1 = 60 deg is in it.
+  EXPECT_TRUE(j0["in_fct"].get<bool>()) << at0.out;
+  EXPECT_FALSE(j4["in_fct"].get<bool>()) << at4.out;
+  EXPECT_NEAR(j4["phi"].get<double>(), 0.1, 1e-12) << at4.out;  // min(t - 0.3, 0.6 - t, ..)
+  EXPECT_NEAR(j4["literals"][1]["h"].get<double>(), 0.1, 1e-12) << at4.out;  // t <= 0.3
+  EXPECT_EQ(lcrun(spec + " --t 1.5").status, 2);                             // outside [0, T]
+  EXPECT_EQ(lcrun(spec + " --t=-0.1").status, 2);
+  EXPECT_EQ(lcrun("eval specs/planar3r_faults.lc --at=0,0,0 --t 0.5").status, 2);
+  EXPECT_EQ(lcrun("eval specs/planar3r_faults.lc --at=0,0,0").out.find("\"t\""), std::string::npos);
+}
+
 TEST(EvalCli, UsageErrors) {
   EXPECT_EQ(lcrun("eval specs/puma560.lc --at=1,2,3").status, 2);
   EXPECT_EQ(lcrun("eval specs/puma560.lc --at=1,x,3,4,5").status, 2);

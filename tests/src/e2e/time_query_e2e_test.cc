@@ -161,7 +161,7 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   const std::vector<Case> cases = {
       {"nan", 2, "--t: 'nan' is not a finite number"},
       {"inf", 2, "--t: 'inf' is not a finite number"},
-      {"-0.1", 2, "--t: -0.1 is before the run's start (times are in [0, T])"},
+      {"-0.1", 2, "--t: -0.1 is before t = 0 (times are in [0, T])"},
       {"soon", 2, "--t: 'soon' is not a number"},
       {"0.2,0.3", 2, "--t: '0.2,0.3' gives 2 values; give one time in [0, T]"},
       {"1.5", 1, "--t: 1.5 is after the horizon of this run: its 10 slices cover [0, 1]"},
