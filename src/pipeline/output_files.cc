@@ -64,10 +64,6 @@ bool mayHaveSlicePlot(const PipelineRun& run) {
   return mayHaveTrajectory(run) && run.spec().joints.size() >= 2;
 }
 
-bool hasSlice(const PipelineRun& run) { return hasSlicePlot(run); }
-
-bool hasArmPlot(const PipelineRun& run) { return plansArmPlot(run); }
-
 /// decompose and recover always write cells.csv; run only with --export-cells.
 bool hasCellsCsv(const PipelineRun& run) { return run.last != Stage::kPaths || run.export_cells; }
 
@@ -180,8 +176,8 @@ constexpr OutputFile kOutputFiles[] = {
     {"time.svg", hasTimeSvg, hasTimeSvg, writeTimeSvg},
     {"ft_trajectory.csv", mayHaveTrajectory, hasTrajectory, writeTrajectoryCsv},
     {"ft_trajectory.json", mayHaveTrajectory, hasTrajectory, writeTrajectoryJson},
-    {"slice.svg", mayHaveSlicePlot, hasSlice, writeSlice},
-    {"arm.svg", hasArmPlot, hasArmPlot, writeArm},
+    {"slice.svg", mayHaveSlicePlot, hasSlicePlot, writeSlice},
+    {"arm.svg", plansArmPlot, plansArmPlot, writeArm},
     {kCellsFile, hasCellsCsv, hasCellsCsv, writeCells},
     {kResultsFile, always, always, writeResults},
 };
