@@ -111,6 +111,9 @@ struct TimeSpec {
   int n_t = 0;               ///< time-extended: slices of [0, T] (grid.n_t, default n_d)
   std::string reason;        ///< time-extended: what decided it ("the task's 't <= 0.5' ...")
   std::string reason_where;  ///< "file:line:col" of that literal or setting ("--set" for one)
+  /// settings { horizon_s = S }: the horizon T lasts S seconds in the FT trajectory of a
+  /// time-extended run (docs/trajectories.md); 0 = unset (derived from the joint speed bound).
+  double horizon_s = 0;
 };
 
 /// perf(c) (docs/semantics.md 6). Default: eq. 15. Custom: a tape over vars [Lw, util_lo, util_hi]

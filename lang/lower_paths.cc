@@ -76,11 +76,12 @@ bool SpecBuilder::lowerPathEnd(const PathItem& p, runtime::PathSpec* path) {
 }
 
 void SpecBuilder::lowerPathSetting(const Setting& s, runtime::PathSpec* path) {
-  if (spec_.time.extended && s.key.text != "snap_max") {
+  // docs/trajectories.md: a time-extended trajectory is timed by its slices; max_speed only
+  // maps the horizon to seconds when settings { horizon_s } does not.
+  if (spec_.time.extended && s.key.text == "max_speed" && horizon_s_setting_ != nullptr) {
     diags_.warning(&file_, s.key.range,
-                   "'" + s.key.text + "' is not used: this spec is time-extended (" +
-                       spec_.time.reason +
-                       "), and trajectory files are written for time-free specs only "
+                   "'max_speed' is not used: this spec is time-extended (" + spec_.time.reason +
+                       "), and settings { horizon_s } times its trajectory by the slices "
                        "(docs/trajectories.md)");
   }
   if (s.key.text == "max_speed") {

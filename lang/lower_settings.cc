@@ -14,8 +14,8 @@ void SpecBuilder::lowerSettings() {
   for (const SettingsItem* item : itemsOf<SettingsItem>("settings", true)) {
     for (const Setting& s : item->settings) {
       if (!checkKey(s,
-                    {"horizon", "goal_tol", "joint_limits", "longevity", "goal", "distance_scale",
-                     "reproduces"},
+                    {"horizon", "horizon_s", "goal_tol", "joint_limits", "longevity", "goal",
+                     "distance_scale", "reproduces"},
                     "settings", &seen)) {
         continue;
       }
@@ -44,6 +44,11 @@ void SpecBuilder::lowerSettings() {
         settingError(s, "'" + s.key.text + "' must be " +
                             (s.key.text == "goal_tol" ? "in (0, 1)" : "> 0") + ", got " +
                             formatNumber(*v));
+        continue;
+      }
+      if (s.key.text == "horizon_s") {
+        spec_.time.horizon_s = *v;
+        horizon_s_setting_ = &s;
         continue;
       }
       (s.key.text == "horizon" ? spec_.horizon : spec_.goal_tol) = *v;

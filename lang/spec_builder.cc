@@ -55,6 +55,11 @@ void SpecBuilder::run() {
   lowerFaults();
   lowerGrid();
   decideTimeMode();
+  if (horizon_s_setting_ != nullptr && !spec_.time.extended) {
+    diags_.warning(&file_, horizon_s_setting_->key.range,
+                   "'horizon_s' is not used: this spec is time-free, and its trajectory is timed "
+                   "by the path's max_speed (docs/trajectories.md)");
+  }
   finishTask();
   lowerPerf();
   lowerPaths();

@@ -143,7 +143,8 @@ class SpecBuilder {
   bool has_robot_ = false;
   std::string robot_text_;
   bool joint_limits_ = true;
-  const Setting* horizon_setting_ = nullptr;  // where the spec sets the horizon, if it does
+  const Setting* horizon_setting_ = nullptr;    // where the spec sets the horizon, if it does
+  const Setting* horizon_s_setting_ = nullptr;  // settings { horizon_s }, if the spec sets it
   bool task_ok_ = false;
   // The task's simplified tree, kept from lowerTask to finishTask (the mode decides how it is
   // reduced: docs/semantics.md 2 or 9).

@@ -50,7 +50,7 @@ lc_runtime_stage(time LINK lc_paths
                  ALLOW ${lc_below_optim} runtime/cells/cell_table.h runtime/cells/lattice.h
                        runtime/cells/containment.h runtime/cells/util_bounds.h
                        runtime/cells/decompose.h runtime/paths/snap.h
-                       runtime/recovery/store_format.h)
+                       runtime/paths/trajectory.h runtime/recovery/store_format.h)
 
 # lc_runtime: every stage, for the program and the tests that run the whole pipeline.
 add_library(lc_runtime INTERFACE)

@@ -1030,6 +1030,7 @@ def check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fa
         mean = sum(s["Lw"] for s in steps) / len(steps)
         check(abs(mean - ft["mean_Lw"]) <= 1e-12, "FT mean_Lw")
     check_time_csv(outdir, "ft_path.csv", steps, False)
+    check_time_trajectory(outdir, results, st, inside, counts, x_of, steps if ft["has_path"] else [])
     ji = paths["ji"]
     if not ji["has_path"]:
         return
@@ -1081,6 +1082,61 @@ def check_time_paths(outdir, results, st, by_key, inside, u_last, fault_last, fa
     check_time_csv(outdir, "ji_path.csv", jsteps, True)
 
 
+def check_time_trajectory(outdir, results, st, inside, counts, x_of, steps):
+    """ft_trajectory.csv / .json of a time-extended run (docs/trajectories.md): every point's task
+    time lies in the slice of the space-time cell it names, that cell is inside and its closed
+    box holds the point, the cells are the FT path's in order, and no joint is faster than the
+    model's speed bound (one cell width per slice) in seconds."""
+    t = results.get("trajectory")
+    files = [f"{outdir}/ft_trajectory.csv", f"{outdir}/ft_trajectory.json"]
+    if not steps:
+        check(t is None or not t["written"], "a trajectory without an FT path")
+        return
+    check(t is not None and t["written"], f"time-extended FT path but no trajectory: {t}")
+    n_t, horizon = st["n_t"], st["horizon"]
+    with open(files[0], newline="") as f:
+        rows = list(csv.DictReader(f))
+    j = json.load(open(files[1]))
+    check(len(rows) == len(j["points"]) == len(j["task_t"]) == len(j["slices"]) == t["points"],
+          "time trajectory point counts")
+    per_t = t["horizon_s"] / horizon
+    bound = t["speed_bound_deg_per_s"]
+    for k, a in enumerate(st["axes"]):
+        want = math.degrees(a["width"]) / (horizon / n_t * per_t)
+        check(math.isclose(bound[k], want, rel_tol=1e-12), f"speed bound joint {k + 1}: {bound[k]}")
+    path = {s["k"]: x_of(s["cell"]) for s in steps}
+    dims = len(counts)
+    prev = None
+    for i, (r, p) in enumerate(zip(rows, j["points"])):
+        what = f"ft_trajectory point {i}"
+        ns = p["time_from_start"]["sec"] * 10 ** 9 + p["time_from_start"]["nanosec"]
+        k, tt = int(r["k"]), float(r["t"])
+        check(k == j["slices"][i] and tt == j["task_t"][i] and float(r["time_s"]) == ns / 1e9,
+              f"{what}: CSV and JSON differ")
+        check(k * horizon / n_t <= tt <= (k + 1) * horizon / n_t, f"{what}: t {tt} not in slice {k}")
+        check(abs(tt * per_t - ns / 1e9) <= 1e-6, f"{what}: t {tt} is not its time {ns / 1e9} s")
+        x = x_of(int(r["cell"]))
+        check(path.get(k) == x, f"{what}: cell {r['cell']} at slice {k} is not the FT path's")
+        check((x, k) in inside, f"{what}: space-time cell ({x}, {k}) is not inside")
+        q = [float(r[f"q{d + 1}_rad"]) for d in range(dims)]
+        check(q == p["positions"], f"{what}: positions")
+        for d, a in enumerate(st["axes"]):
+            lo = a["lo"] + x[d] * a["width"]
+            v = q[d]
+            if WRAPS[d]:
+                v -= 2 * math.pi * round((v - lo - a["width"] / 2) / (2 * math.pi))
+            check(lo - 1e-9 <= v <= lo + a["width"] + 1e-9, f"{what}: joint {d + 1} outside its cell")
+        if prev is not None:
+            dt = (ns - prev[0]) / 1e9
+            check(ns - prev[0] >= 1000, f"{what}: less than a microsecond after the last point")
+            for d in range(dims):
+                speed = math.degrees(abs(q[d] - prev[1][d])) / dt
+                check(speed <= bound[d] * (1 + 1e-6), f"{what}: joint {d + 1} at {speed} deg/s, "
+                                                       f"bound {bound[d]}")
+        prev = (ns, q)
+    check(int(rows[-1]["k"]) == steps[-1]["k"], "the trajectory does not end in the last slice")
+
+
 def check_time_csv(outdir, name, steps, ji):
     """The path CSV repeats results.json's steps (docs/time.md)."""
     with open(f"{outdir}/{name}", newline="") as f:
@@ -1107,12 +1163,7 @@ def check_time_csv(outdir, name, steps, ji):
 def main(outdir):
     results = json.load(open(f"{outdir}/results.json"))
     if "time" in results:
-        if "ft_path.csv" in os.listdir(outdir):  # docs/trajectories.md: time-free specs only
-            check(results.get("trajectory", {}).get("written") is False and
-                  results["trajectory"].get("reason"), "time-extended run: trajectory entry")
-            check(not os.path.exists(f"{outdir}/ft_trajectory.json"),
-                  "time-extended run wrote a trajectory")
-        main_time(outdir, results)
+        main_time(outdir, results)  # its trajectory: check_time_trajectory
         return
     header, dims, cells = read_cells(outdir)
     counts = [a["count"] for a in results["lattice"]]

@@ -112,7 +112,22 @@ def time_mutations(d):
          "inside per slice"),
         ("a JI CSV row",
          lambda: edit_csv(f"{d}/ji_path.csv", lambda r: True, "Lw", "0.42"), "ji_path.csv step 1: Lw"),
+        ("a trajectory point's time moved to the next slice",
+         lambda: edit_task_time(d, 1, 0.2), "ft_trajectory point 1: t"),
+        ("a faster speed bound in the trajectory",
+         lambda: edit_json(f"{d}/results.json",
+                           lambda j: j["trajectory"]["speed_bound_deg_per_s"].__setitem__(0, 99.0)),
+         "speed bound joint 1"),
     ]
+
+
+def edit_task_time(d, index, delta):
+    """Shifts the task time of one point of a slice-timed ft_trajectory (CSV and JSON alike)."""
+    j = json.load(open(f"{d}/ft_trajectory.json"))
+    j["task_t"][index] += delta
+    json.dump(j, open(f"{d}/ft_trajectory.json", "w"), indent=1)
+    return edit_csv(f"{d}/ft_trajectory.csv", lambda r: r is not None and r["waypoint"] == "",
+                    "t", repr(j["task_t"][index]))
 
 
 def edit_trajectory_point(d, index, joint, delta):

@@ -16,10 +16,7 @@ constexpr int64_t kNsPerS = 1000000000;
 constexpr double kBoxSlack = 1e-9;
 /// Waypoints closer than this (radians, along every joint) are one point.
 constexpr double kSamePoint = 1e-12;
-/// No two points of a trajectory are closer in time: a segment takes at least this long, and a
-/// rate sample this close to a waypoint is left out (the waypoint stands for it). Over so short
-/// a time the rounding of the written positions would be a visible speed.
-constexpr int64_t kMinGapNs = 1000;
+constexpr int64_t kMinGapNs = kTrajectoryMinGapNs;
 /// Segments are timed for this fraction below max_speed, so that the speed between any two
 /// points *as written* (positions rounded to doubles, degrees converted, times in whole
 /// nanoseconds or in seconds) stays within the bound: over kMinGapNs the rounding of a position
@@ -33,32 +30,6 @@ std::string number(double v) {
 }
 
 StageResult error(const std::string& message) { return {StageStatus::kError, message}; }
-
-/// The face point between face neighbours a and b: the shared plane along the joint where their
-/// indices differ, the common centre along every other. False if they are not neighbours.
-bool facePoint(const Lattice& lat, CellId a, CellId b, std::vector<double>* p, int* joint) {
-  const int n = lat.dims();
-  std::vector<Interval> box(static_cast<std::size_t>(n));
-  lat.box(a, box);
-  *joint = -1;
-  for (int j = 0; j < n; ++j) {
-    if (lat.coord(a, j) == lat.coord(b, j)) continue;
-    if (*joint >= 0) return false;  // differs along two joints
-    *joint = j;
-  }
-  if (*joint < 0) return false;
-  const int j = *joint;
-  p->resize(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) p->at(k) = 0.5 * (box[k].lo + box[k].hi);
-  if (lat.neighbour(a, j, +1) == b) {
-    p->at(j) = box[j].hi;
-  } else if (lat.neighbour(a, j, -1) == b) {
-    p->at(j) = box[j].lo;
-  } else {
-    return false;
-  }
-  return true;
-}
 
 /// max_j |b_j - a_j|, radians.
 double maxStep(std::span<const double> a, std::span<const double> b) {
@@ -163,14 +134,43 @@ std::vector<int64_t> timeWaypoints(const RawWaypoints& raw, double max_speed, Tr
   return ns;
 }
 
-/// out's points: each waypoint (times ns), then the samples every period_ns inside the segment
-/// after it, at least kMinGapNs from both its waypoints.
-void samplePoints(CellId first_cell, const std::vector<int64_t>& ns, double period_ns,
-                  Trajectory* out) {
+}  // namespace
+
+bool facePoint(const Lattice& lat, CellId a, CellId b, std::vector<double>* p, int* joint) {
+  const int n = lat.dims();
+  std::vector<Interval> box(static_cast<std::size_t>(n));
+  lat.box(a, box);
+  *joint = -1;
+  for (int j = 0; j < n; ++j) {
+    if (lat.coord(a, j) == lat.coord(b, j)) continue;
+    if (*joint >= 0) return false;  // differs along two joints
+    *joint = j;
+  }
+  if (*joint < 0) return false;
+  const int j = *joint;
+  p->resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) p->at(k) = 0.5 * (box[k].lo + box[k].hi);
+  if (lat.neighbour(a, j, +1) == b) {
+    p->at(j) = box[j].hi;
+  } else if (lat.neighbour(a, j, -1) == b) {
+    p->at(j) = box[j].lo;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void samplePoints(CellId first_cell, int first_slice, const std::vector<int64_t>& ns,
+                  double period_ns, Trajectory* out) {
+  const bool sliced = !out->segment_slice.empty();
   int64_t k = 1;  // next sample index (sample 0 is the start itself)
   for (std::size_t w = 0; w < out->waypoints.size(); ++w) {
     out->points.push_back({ns[w], static_cast<double>(ns[w]) / kNsPerS, out->waypoints[w],
-                           w == 0 ? first_cell : out->segment_cell[w - 1], static_cast<int>(w)});
+                           w == 0 ? first_cell : out->segment_cell[w - 1], static_cast<int>(w),
+                           !sliced  ? -1
+                           : w == 0 ? first_slice
+                                    : out->segment_slice[w - 1],
+                           sliced ? out->waypoint_task_t[w] : kNaN});
     if (w + 1 == out->waypoints.size()) break;
     const std::vector<double>& a = out->waypoints[w];
     const std::vector<double>& b = out->waypoints[w + 1];
@@ -182,13 +182,16 @@ void samplePoints(CellId first_cell, const std::vector<int64_t>& ns, double peri
       const double s = static_cast<double>(t - ns[w]) / span;
       std::vector<double> q(a.size());
       for (std::size_t j = 0; j < q.size(); ++j) q[j] = a[j] + (b[j] - a[j]) * s;
-      out->points.push_back(
-          {t, static_cast<double>(t) / kNsPerS, std::move(q), out->segment_cell[w], -1});
+      // Slice-timed: the task's time in proportion along the segment's slice.
+      const double task_t = sliced ? out->waypoint_task_t[w] +
+                                         (out->waypoint_task_t[w + 1] - out->waypoint_task_t[w]) * s
+                                   : kNaN;
+      out->points.push_back({t, static_cast<double>(t) / kNsPerS, std::move(q),
+                             out->segment_cell[w], -1, sliced ? out->segment_slice[w] : -1,
+                             task_t});
     }
   }
 }
-
-}  // namespace
 
 StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cells,
                             std::span<const double> start, std::span<const double> end,
@@ -215,7 +218,7 @@ StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cell
   }
   for (int64_t t : ns) out->waypoint_t.push_back(static_cast<double>(t) / kNsPerS);
   out->duration = static_cast<double>(total_ns) / kNsPerS;
-  samplePoints(out->segment_cell.empty() ? cells.front() : out->segment_cell[0], ns, period_ns,
+  samplePoints(out->segment_cell.empty() ? cells.front() : out->segment_cell[0], -1, ns, period_ns,
                out);
   return {};
 }

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/units.h"
 #include "runtime/cells/lattice.h"
 #include "runtime/exec/run_control.h"
 
@@ -34,6 +35,10 @@ inline constexpr double kDefaultMaxSpeedDegPerS = 45.0;
 inline constexpr double kDefaultSampleRateHz = 10.0;
 /// The most points a trajectory may hold (a duration x rate beyond this is refused).
 inline constexpr uint64_t kMaxTrajectoryPoints = 200000;
+/// No two points of a trajectory are closer in time: a segment takes at least this long, and a
+/// rate sample this close to a waypoint is left out (the waypoint stands for it). Over so short
+/// a time the rounding of the written positions would be a visible speed.
+inline constexpr int64_t kTrajectoryMinGapNs = 1000;
 
 struct TrajectoryOptions {
   double max_speed = 0;    ///< rad per second, > 0 and finite
@@ -46,12 +51,21 @@ struct TrajectoryPoint {
   std::vector<double> q;  ///< radians; along a continuous joint unwrapped (no jump at the seam)
   CellId cell = kNoCell;  ///< a cell of the path whose closed box holds q (modulo the turn)
   int waypoint = -1;      ///< the waypoint's index, -1 for a rate sample
+  /// Slice-timed (a time-extended FT path): the slice of `cell` and the task's time, which lies
+  /// in that slice; -1 and NaN otherwise.
+  int slice = -1;
+  double task_t = kNaN;
 };
 
 struct Trajectory {
   std::vector<std::vector<double>> waypoints;  ///< radians, unwrapped as TrajectoryPoint::q
   std::vector<double> waypoint_t;              ///< seconds, one per waypoint, increasing
-  std::vector<CellId> segment_cell;     ///< segment i (waypoint i -> i+1) lies in this closed box
+  std::vector<CellId> segment_cell;  ///< segment i (waypoint i -> i+1) lies in this closed box
+  /// Slice-timed: segment i runs through slice segment_slice[i] (during [task_t of waypoint i,
+  /// task_t of waypoint i + 1]); waypoint_task_t the task's time of each waypoint. Empty for a
+  /// trajectory timed by the speed bound.
+  std::vector<int> segment_slice;
+  std::vector<double> waypoint_task_t;
   std::vector<TrajectoryPoint> points;  ///< waypoints and samples by time
   double duration = 0;                  ///< seconds
   TrajectoryOptions options;
@@ -63,6 +77,19 @@ struct Trajectory {
 /// waypoint equal to the one before it is dropped (times must increase). Errors: options out of
 /// range, cells that are not face neighbours or step along a held joint, more than
 /// kMaxTrajectoryPoints points.
+/// The centre of the face face neighbours a and b share: the shared plane along the joint
+/// where their indices differ (*joint), the common centre along every other. False if they are
+/// not face neighbours.
+bool facePoint(const Lattice& lattice, CellId a, CellId b, std::vector<double>* p, int* joint);
+
+/// out->points from out->waypoints, out->segment_cell (and segment_slice, waypoint_task_t when
+/// slice-timed) and each waypoint's time ns (increasing, at least a microsecond apart): every
+/// waypoint, then the rate samples every period_ns inside the segment after it, at least a
+/// microsecond from both its waypoints. A waypoint is named by the segment that ends there
+/// (the first by first_cell and first_slice).
+void samplePoints(CellId first_cell, int first_slice, const std::vector<int64_t>& ns,
+                  double period_ns, Trajectory* out);
+
 StageResult buildTrajectory(const Lattice& lattice, std::span<const CellId> cells,
                             std::span<const double> start, std::span<const double> end,
                             std::span<const int> held, const TrajectoryOptions& options,

@@ -56,12 +56,12 @@ bool hasPathFiles(const PipelineRun& run) {
 
 bool hasTimeSvg(const PipelineRun& run) { return timeExtended(run) && hasPathFiles(run); }
 
-bool mayHaveTrajectory(const PipelineRun& run) { return !timeExtended(run) && hasPathFiles(run); }
+bool mayHaveTrajectory(const PipelineRun& run) { return hasPathFiles(run); }
 
 bool hasTrajectory(const PipelineRun& run) { return run.has_trajectory; }
 
 bool mayHaveSlicePlot(const PipelineRun& run) {
-  return mayHaveTrajectory(run) && run.spec().joints.size() >= 2;
+  return !timeExtended(run) && hasPathFiles(run) && run.spec().joints.size() >= 2;
 }
 
 /// decompose and recover always write cells.csv; run only with --export-cells.

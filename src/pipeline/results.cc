@@ -59,12 +59,6 @@ nlohmann::json armJson(const PipelineRun& run) {
           {"notes", pic.notes}};
 }
 
-/// Why a time-extended run writes no trajectory files (results.json "trajectory").
-constexpr const char* kTimeTrajectoryReason =
-    "trajectory files are written for time-free specs only: a time-extended FT path steps "
-    "through time slices, each with its own time interval, which a joint-speed timing would not "
-    "honour (docs/trajectories.md)";
-
 /// results.json's "run" facts of the job (docs/outputs.md): the ranks, and with --checkpoint
 /// its folder, its chunks and how many of them a --resume read back instead of computing.
 void addJobFacts(const PipelineRun& run, nlohmann::json* process) {
@@ -107,7 +101,11 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   const runtime::CompiledSpec& spec = run.spec();
   if (spec.time.extended) {
     nlohmann::json results = timeResultsJson(spec, run.options, run.time);
-    if (!spec.paths.empty()) results["trajectory"] = noTrajectoryJson(kTimeTrajectoryReason);
+    if (!spec.paths.empty()) {
+      results["trajectory"] = run.has_trajectory
+                                  ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
+                                  : noTrajectoryJson(run.trajectory_reason);
+    }
     const uint64_t st_cells = run.time.table.size();
     results["recovery_stage"] = {
         {"store_bytes", store_bytes},

@@ -7,7 +7,9 @@
 #include <string_view>
 
 #include "ir/text.h"
+#include "ir/units.h"
 #include "runtime/recovery/recovery.h"
+#include "runtime/time/time_trajectory.h"
 #include "src/pipeline/job.h"
 #include "src/report/report_recovery.h"
 #include "src/report/trajectory_report.h"
@@ -137,12 +139,46 @@ runtime::StageResult timeRecoveryStage(const PipelineArgs&, PipelineRun* run) {
                                       &run->time.rec);
 }
 
+/// The time-extended FT path as a slice-timed trajectory (docs/trajectories.md): the horizon
+/// lasts settings { horizon_s } seconds, else as long as makes the model's speed bound the
+/// path's max_speed (or the default).
+void buildTimeFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
+  const runtime::CompiledSpec& spec = run->spec();
+  const runtime::TimePathsResult& p = run->time.paths;
+  if (spec.paths.empty() || !p.has_ft) {
+    run->trajectory_reason = spec.paths.empty() ? "the spec has no path block" : p.ft_message;
+    return;
+  }
+  TrajectorySettings& s = run->trajectory_settings;
+  s = ftTrajectorySettings(spec.paths.front(), args.trajectory_rate);
+  const runtime::TimeTable& table = run->time.table;
+  double per_t = runtime::secondsPerTForSpeed(table, s.max_speed_deg * kDegToRad);
+  s.horizon_s_from = s.max_speed_from == "spec" ? "max_speed" : "default max_speed";
+  if (spec.time.horizon_s > 0) {
+    per_t = spec.time.horizon_s / spec.horizon;
+    s.horizon_s_from = "spec";
+  }
+  s.horizon_s = per_t * spec.horizon;
+  s.speed_bound_deg.clear();
+  for (double v : runtime::sliceSpeedBound(table, per_t)) s.speed_bound_deg.push_back(degrees(v));
+  s.max_speed_deg = *std::max_element(s.speed_bound_deg.begin(), s.speed_bound_deg.end());
+  s.max_speed_from = "slices";
+  const runtime::StageResult r = runtime::buildSliceTrajectory(
+      table, p.ft, p.motion_start, {per_t, s.sample_rate_hz}, &run->trajectory);
+  run->has_trajectory = r.ok();
+  if (!r.ok()) {
+    run->trajectory_reason = r.message;
+    run->warnings.push_back("no ft_trajectory files: " + r.message);
+  }
+}
+
 /// perf and the paths by dynamic programming over the slices.
-runtime::StageResult timePathsStage(const PipelineArgs&, PipelineRun* run) {
+runtime::StageResult timePathsStage(const PipelineArgs& args, PipelineRun* run) {
   TimeRun& time = run->time;
   time.paths = runtime::computeTimePaths(run->spec(), time.table, time.rec, run->control);
   if (!time.paths.status.ok()) return time.paths.status;
   for (const std::string& w : time.paths.warnings) run->warnings.push_back(w);
+  buildTimeFtTrajectory(args, run);
   return {};
 }
 

@@ -13,6 +13,13 @@ constexpr int64_t kNsPerS = 1000000000;
 /// A waypoint on a face or at a centre is the lattice's plane, a few units in the last place
 /// from the round angle's radians.
 constexpr int kRoundUlps = 4;
+/// A slice-timed trajectory's timing: the horizon's seconds and the model's speed bound.
+void addSliceTiming(const TrajectorySettings& settings, nlohmann::json* j) {
+  (*j)["horizon_s"] = settings.horizon_s;
+  (*j)["horizon_s_from"] = settings.horizon_s_from;
+  (*j)["speed_bound_deg_per_s"] = settings.speed_bound_deg;
+}
+
 }  // namespace
 
 runtime::TrajectoryOptions TrajectorySettings::options() const {
@@ -37,7 +44,8 @@ TrajectorySettings ftTrajectorySettings(const runtime::PathSpec& path, double cl
 
 std::string trajectoryCsv(const runtime::Trajectory& traj) {
   const std::size_t n = traj.waypoints.empty() ? 0 : traj.waypoints[0].size();
-  std::string out = "time_s,waypoint,cell";
+  const bool sliced = !traj.segment_slice.empty();
+  std::string out = sliced ? "time_s,t,k,waypoint,cell" : "time_s,waypoint,cell";
   for (const char* unit : {"rad", "deg"}) {
     for (std::size_t j = 0; j < n; ++j) out += ",q" + std::to_string(j + 1) + "_" + unit;
   }
@@ -45,6 +53,10 @@ std::string trajectoryCsv(const runtime::Trajectory& traj) {
   for (const runtime::TrajectoryPoint& p : traj.points) {
     appendNumber(p.t, &out);
     out += ",";
+    if (sliced) {
+      appendNumber(p.task_t, &out);
+      out += "," + std::to_string(p.slice) + ",";
+    }
     if (p.waypoint >= 0) out += std::to_string(p.waypoint);
     out += "," + std::to_string(p.cell);
     for (double v : p.q) {
@@ -80,21 +92,34 @@ nlohmann::json trajectoryJson(const std::vector<std::string>& joint_names,
                       {"sample_rate_from", settings.sample_rate_from},
                       {"duration_s", traj.duration},
                       {"waypoint_indices", std::move(waypoints)}};
+  if (!traj.segment_slice.empty()) {
+    std::vector<double> task_t;
+    std::vector<int> slices;
+    for (const runtime::TrajectoryPoint& p : traj.points) {
+      task_t.push_back(p.task_t);
+      slices.push_back(p.slice);
+    }
+    j["task_t"] = task_t;
+    j["slices"] = slices;
+    addSliceTiming(settings, &j);
+  }
   for (const auto& [key, value] : extra.items()) j[key] = value;
   return j;
 }
 
 nlohmann::json trajectoryResultsJson(const runtime::Trajectory& traj,
                                      const TrajectorySettings& settings) {
-  return {{"written", true},
-          {"files", {"ft_trajectory.csv", "ft_trajectory.json"}},
-          {"max_speed_deg_per_s", settings.max_speed_deg},
-          {"max_speed_from", settings.max_speed_from},
-          {"sample_rate_hz", settings.sample_rate_hz},
-          {"sample_rate_from", settings.sample_rate_from},
-          {"duration_s", traj.duration},
-          {"waypoints", traj.waypoints.size()},
-          {"points", traj.points.size()}};
+  nlohmann::json j = {{"written", true},
+                      {"files", {"ft_trajectory.csv", "ft_trajectory.json"}},
+                      {"max_speed_deg_per_s", settings.max_speed_deg},
+                      {"max_speed_from", settings.max_speed_from},
+                      {"sample_rate_hz", settings.sample_rate_hz},
+                      {"sample_rate_from", settings.sample_rate_from},
+                      {"duration_s", traj.duration},
+                      {"waypoints", traj.waypoints.size()},
+                      {"points", traj.points.size()}};
+  if (!traj.segment_slice.empty()) addSliceTiming(settings, &j);
+  return j;
 }
 
 nlohmann::json noTrajectoryJson(const std::string& reason) {

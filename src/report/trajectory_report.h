@@ -20,6 +20,12 @@ struct TrajectorySettings {
   std::string max_speed_from = "default";
   double sample_rate_hz = runtime::kDefaultSampleRateHz;
   std::string sample_rate_from = "default";
+  /// Slice-timed (a time-extended run): how long the horizon lasts ("settings { horizon_s }",
+  /// or derived from max_speed: "max_speed"), and the model's speed bound per joint, deg per
+  /// second (max_speed_deg is its largest). 0 and empty otherwise.
+  double horizon_s = 0;
+  std::string horizon_s_from;
+  std::vector<double> speed_bound_deg;
   runtime::TrajectoryOptions options() const;
 };
 
@@ -27,8 +33,9 @@ struct TrajectorySettings {
 /// given) over the spec's rate, the defaults where neither is set.
 TrajectorySettings ftTrajectorySettings(const runtime::PathSpec& path, double cli_rate_hz);
 
-/// Header time_s,waypoint,cell,q1_rad..qn_rad,q1_deg..qn_deg; one row per point; `waypoint`
-/// the waypoint's 0-based index, empty for a rate sample; numbers in shortest round-trip form.
+/// Header time_s,waypoint,cell,q1_rad..qn_rad,q1_deg..qn_deg (slice-timed: time_s,t,k,...: the
+/// task's time and the cell's slice); one row per point; `waypoint` the waypoint's 0-based
+/// index, empty for a rate sample; numbers in shortest round-trip form.
 std::string trajectoryCsv(const runtime::Trajectory& traj);
 
 /// {"joint_names", "points": [{"positions", "time_from_start": {"sec", "nanosec"}}],

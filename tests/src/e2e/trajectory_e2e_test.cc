@@ -326,17 +326,49 @@ TEST(TrajectoryE2E, SpecSettingsAndTheCommandLineChooseSpeedAndRate) {
   EXPECT_NE(r.err.find("is not a sample rate in Hz"), std::string::npos) << r.err;
 }
 
-TEST(TrajectoryE2E, TimeExtendedRunsSayTheyWriteNoTrajectory) {
+// A time-extended FT path is slice-timed (docs/trajectories.md): the robot is in the cell of
+// step k during slice k, so the window of planar2r_time_window (the zone y >= 600 mm closed for
+// 0.3 < t < 0.6) is honoured: no point with its task time in the closed window has the tip in
+// the zone, evaluated on the spec itself. settings { horizon_s } sets the seconds.
+TEST(TrajectoryE2E, TimeExtendedPathsAreTimedBySlices) {
   TempDir dir("trajectory_time");
   const fs::path out = dir.path() / "out";
-  const ProcessResult r =
-      runLcrun({LC_SOURCE_DIR "/specs/planar2r_time_window.lc", "--out", out.string()}, dir.path());
+  const fs::path spec = dir.path() / "window.lc";
+  std::string text = readFile(LC_SOURCE_DIR "/specs/planar2r_time_window.lc");
+  for (std::size_t at = text.find("robots/"); at != std::string::npos;
+       at = text.find("robots/", at + 40)) {
+    text.replace(at, 7, LC_SOURCE_DIR "/specs/robots/");
+  }
+  writeFile(spec, text + "settings { horizon_s = 20 }\n");
+  const ProcessResult r = runLcrun({spec.string(), "--out", out.string()}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json t = json::parse(readFile(out / "results.json"))["trajectory"];
-  EXPECT_FALSE(t["written"].get<bool>());
-  EXPECT_NE(t["reason"].get<std::string>().find("time-free specs only"), std::string::npos);
-  EXPECT_FALSE(fs::exists(out / "ft_trajectory.json"));
-  EXPECT_FALSE(fs::exists(out / "ft_trajectory.csv"));
+  ASSERT_TRUE(t["written"].get<bool>()) << t.dump();
+  EXPECT_EQ(t["horizon_s"], 20.0);
+  EXPECT_EQ(t["horizon_s_from"], "spec");
+  EXPECT_NEAR(t["duration_s"].get<double>(), 20.0, 1e-9);  // the path reaches the last slice
+  const json j = json::parse(readFile(out / "ft_trajectory.json"));
+  const lang::CompileResult compiled = cli::compileSpec(spec.string(), {});
+  ASSERT_TRUE(compiled.ok());
+  runtime::ValueEvaluator eval(compiled.spec.tape);
+  std::vector<double> values(compiled.spec.tape.outputs.size());
+  const uint32_t y = *compiled.spec.position_output + 1;
+  int in_window = 0;
+  for (std::size_t i = 0; i < j["points"].size(); ++i) {
+    const double task_t = j["task_t"][i].get<double>();
+    std::vector<double> vars = j["points"][i]["positions"].get<std::vector<double>>();
+    const int64_t ns = j["points"][i]["time_from_start"]["sec"].get<int64_t>() * 1000000000 +
+                       j["points"][i]["time_from_start"]["nanosec"].get<int64_t>();
+    EXPECT_NEAR(task_t * 20.0, static_cast<double>(ns) / 1e9, 1e-6) << "point " << i;
+    vars.push_back(task_t);
+    ASSERT_TRUE(eval.eval(vars, values).ok);
+    EXPECT_LE(values[compiled.spec.phi_output], 1e-9) << "point " << i << " at t = " << task_t;
+    if (task_t > 0.3 && task_t < 0.6) {
+      ++in_window;
+      EXPECT_LE(values[y], 600 + 1e-6) << "point " << i << " in the zone at t = " << task_t;
+    }
+  }
+  EXPECT_GT(in_window, 10);
   const ProcessResult q = runLcrun({"query", out.string(), "--at=0,0", "--t", "0", "--fault",
                                     "frozen(1)", "--trajectory", (dir.path() / "x.json").string()},
                                    dir.path());
