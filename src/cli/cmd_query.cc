@@ -15,6 +15,7 @@
 #include "runtime/paths/trajectory.h"
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
+#include "runtime/time/time_trajectory.h"
 #include "src/cli/cli_values.h"
 #include "src/cli/commands.h"
 #include "src/io/atomic_file.h"
@@ -124,6 +125,10 @@ QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::strin
       c.settings = ftTrajectorySettings(compiled->spec.paths[0], 0);
     if (c.settings.max_speed_from == "spec") c.settings.max_speed_from = "--spec";
     if (c.settings.sample_rate_from == "spec") c.settings.sample_rate_from = "--spec";
+    if (compiled->spec.time.horizon_s > 0) {
+      c.settings.horizon_s = compiled->spec.time.horizon_s;
+      c.settings.horizon_s_from = "--spec";
+    }
   } else if (path != args.out_dir) {  // a folder: its results.json (checked with the set)
     std::string text, error;
     const std::string results = (std::filesystem::path(args.out_dir) / "results.json").string();
@@ -152,6 +157,8 @@ QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::strin
         if (positive("sample_rate_hz", &c.settings.sample_rate_hz)) {
           c.settings.sample_rate_from = "results.json";
         }
+        if (positive("horizon_s", &c.settings.horizon_s))
+          c.settings.horizon_s_from = "results.json";
       }
     }
   }
@@ -222,6 +229,79 @@ int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
   return kExitOk;
 }
 
+/// --trajectory FILE of a time-extended query: the recovery motion from (--at, --t) slice-timed
+/// (docs/trajectories.md), its frozen joints held; the horizon's seconds from --spec or the
+/// folder's results.json, else from the speed bound (--max-speed, the run's, the default).
+int writeTimeQueryTrajectory(const QueryArgs& args, const std::string& path,
+                             const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell,
+                             double t, const std::vector<double>& at_deg,
+                             const lang::CompileResult* compiled, nlohmann::json* answer) {
+  const runtime::TimeStoredRecursion& f = store.faults[w];
+  const runtime::TimeStoredPath p = store.path(f, cell, store.sliceAt(t));
+  if (p.violated || p.cells.empty()) {
+    (*answer)["trajectory"] = noTrajectoryJson("there is no recovery motion from here");
+    printWarning("no trajectory written to " + args.trajectory + ": fault '" + f.name +
+                 "' has no recovery motion here");
+    return kExitOk;
+  }
+  QueryTrajectoryContext c = trajectoryContext(args, path, store.lattice, compiled);
+  const double tau = store.horizon / store.n_t;
+  double per_t =
+      runtime::secondsPerTForSpeed(store.lattice, tau, c.settings.max_speed_deg / kRadToDeg);
+  if (c.settings.horizon_s > 0 && args.max_speed <= 0) {
+    per_t = c.settings.horizon_s / store.horizon;
+  } else {
+    c.settings.horizon_s_from = c.settings.max_speed_from;
+  }
+  c.settings.horizon_s = per_t * store.horizon;
+  c.settings.speed_bound_deg.clear();
+  for (double v : runtime::sliceSpeedBound(store.lattice, tau, per_t)) {
+    c.settings.speed_bound_deg.push_back(v * kRadToDeg);
+  }
+  std::vector<runtime::TimeStep> steps;
+  for (std::size_t i = 0; i < p.cells.size(); ++i) {
+    runtime::TimeStep s;
+    s.cell = p.cells[i];
+    s.k = p.slices[i];
+    s.t_lo = store.tLo(s.k);
+    s.t_hi = store.tHi(s.k);
+    s.centre.resize(static_cast<std::size_t>(store.lattice.dims()));
+    store.lattice.centre(s.cell, s.centre);
+    steps.push_back(std::move(s));
+  }
+  std::vector<double> start(at_deg.size());
+  for (std::size_t j = 0; j < start.size(); ++j) start[j] = at_deg[j] / kRadToDeg;
+  runtime::Trajectory traj;
+  if (const runtime::StageResult r = runtime::buildSliceTrajectory(
+          store.lattice, tau, steps, start, t, f.frozen, {per_t, c.settings.sample_rate_hz}, &traj);
+      !r.ok()) {
+    printError("--trajectory: " + r.message);
+    return kExitSpecError;
+  }
+  nlohmann::json frozen = nlohmann::json::array();
+  for (int j : f.frozen) frozen.push_back(j + 1);
+  const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
+  const std::string content = csv ? trajectoryCsv(traj)
+                                  : trajectoryJson(c.joint_names, traj, c.settings,
+                                                   {{"motion", "recovery"},
+                                                    {"fault", f.name},
+                                                    {"frozen_joints", frozen},
+                                                    {"at_deg", at_deg},
+                                                    {"at_t", t}})
+                                            .dump(1) +
+                                        "\n";
+  std::string error;
+  if (!writeFileAtomic(args.trajectory, content, &error)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  (*answer)["trajectory"] = trajectoryResultsJson(traj, c.settings);
+  (*answer)["trajectory"].erase("files");
+  (*answer)["trajectory"]["file"] = args.trajectory;
+  (*answer)["trajectory"]["format"] = csv ? "csv" : "json";
+  return kExitOk;
+}
+
 int queryTimeFree(const QueryArgs& args, const std::string& path,
                   const std::vector<double>& at_deg) {
   runtime::RecoveryStore store;
@@ -263,12 +343,8 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
     printError(error);
     return kExitUsageError;
   }
-  if (!args.trajectory.empty()) {
-    printError(
-        "--trajectory: trajectories are written for time-free runs only: a "
-        "time-extended recovery motion steps through time slices, each with its own "
-        "time interval, which a joint-speed timing would not honour "
-        "(docs/trajectories.md)");
+  if (!args.trajectory.empty() && args.fault.empty()) {
+    printError("--trajectory needs --fault: it writes that fault's recovery motion");
     return kExitUsageError;
   }
   runtime::TimeRecoveryStore store;
@@ -281,7 +357,10 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
   for (const runtime::TimeStoredRecursion& f : store.faults) facts.fault_names.push_back(f.name);
   int w = -1;
   runtime::CellId cell = runtime::kNoCell;
-  if (const int rc = locate(args, path, facts, at_deg, &w, &cell); rc != kExitOk) return rc;
+  std::optional<lang::CompileResult> compiled;
+  if (const int rc = locate(args, path, facts, at_deg, &w, &cell, &compiled); rc != kExitOk) {
+    return rc;
+  }
   nlohmann::json answer;
   std::string error;
   const bool ok =
@@ -290,6 +369,13 @@ int queryTimeExtended(const QueryArgs& args, const std::string& path,
   if (!ok) {
     printError(error);
     return kExitSpecError;
+  }
+  if (!args.trajectory.empty()) {
+    if (const int rc = writeTimeQueryTrajectory(args, path, store, w, cell, t, at_deg,
+                                                compiled ? &*compiled : nullptr, &answer);
+        rc != kExitOk) {
+      return rc;
+    }
   }
   return printAnswer(args, answer);
 }

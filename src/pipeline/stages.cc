@@ -152,7 +152,8 @@ void buildTimeFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
   TrajectorySettings& s = run->trajectory_settings;
   s = ftTrajectorySettings(spec.paths.front(), args.trajectory_rate);
   const runtime::TimeTable& table = run->time.table;
-  double per_t = runtime::secondsPerTForSpeed(table, s.max_speed_deg * kDegToRad);
+  double per_t =
+      runtime::secondsPerTForSpeed(table.lattice, table.tau(), s.max_speed_deg * kDegToRad);
   s.horizon_s_from = s.max_speed_from == "spec" ? "max_speed" : "default max_speed";
   if (spec.time.horizon_s > 0) {
     per_t = spec.time.horizon_s / spec.horizon;
@@ -160,11 +161,14 @@ void buildTimeFtTrajectory(const PipelineArgs& args, PipelineRun* run) {
   }
   s.horizon_s = per_t * spec.horizon;
   s.speed_bound_deg.clear();
-  for (double v : runtime::sliceSpeedBound(table, per_t)) s.speed_bound_deg.push_back(degrees(v));
+  for (double v : runtime::sliceSpeedBound(table.lattice, table.tau(), per_t)) {
+    s.speed_bound_deg.push_back(degrees(v));
+  }
   s.max_speed_deg = *std::max_element(s.speed_bound_deg.begin(), s.speed_bound_deg.end());
   s.max_speed_from = "slices";
-  const runtime::StageResult r = runtime::buildSliceTrajectory(
-      table, p.ft, p.motion_start, {per_t, s.sample_rate_hz}, &run->trajectory);
+  const runtime::StageResult r =
+      runtime::buildSliceTrajectory(table.lattice, table.tau(), p.ft, p.motion_start, 0.0, {},
+                                    {per_t, s.sample_rate_hz}, &run->trajectory);
   run->has_trajectory = r.ok();
   if (!r.ok()) {
     run->trajectory_reason = r.message;

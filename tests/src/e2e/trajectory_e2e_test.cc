@@ -326,6 +326,13 @@ TEST(TrajectoryE2E, SpecSettingsAndTheCommandLineChooseSpeedAndRate) {
   EXPECT_NE(r.err.find("is not a sample rate in Hz"), std::string::npos) << r.err;
 }
 
+int queryWithoutFaultExit(const fs::path& out, const fs::path& cwd) {
+  return runLcrun({"query", out.string(), "--at=60,0", "--t", "0.05", "--trajectory",
+                   (cwd / "none.json").string()},
+                  cwd)
+      .exit_code;
+}
+
 // A time-extended FT path is slice-timed (docs/trajectories.md): the robot is in the cell of
 // step k during slice k, so the window of planar2r_time_window (the zone y >= 600 mm closed for
 // 0.3 < t < 0.6) is honoured: no point with its task time in the closed window has the tip in
@@ -369,13 +376,32 @@ TEST(TrajectoryE2E, TimeExtendedPathsAreTimedBySlices) {
     }
   }
   EXPECT_GT(in_window, 10);
-  const ProcessResult q = runLcrun({"query", out.string(), "--at=0,0", "--t", "0", "--fault",
-                                    "frozen(1)", "--trajectory", (dir.path() / "x.json").string()},
+
+  // A recovery motion from (--at, --t) under frozen(2): slice-timed from the fault's time, the
+  // frozen joint held at its --at value, every (q, t) written satisfying the task.
+  const fs::path rec = dir.path() / "rec.json";
+  const ProcessResult q = runLcrun({"query", out.string(), "--at=60,0", "--t", "0.05", "--fault",
+                                    "frozen(2)", "--trajectory", rec.string()},
                                    dir.path());
-  EXPECT_EQ(q.exit_code, 2);
-  EXPECT_NE(q.err.find("trajectories are written for time-free runs only"), std::string::npos)
-      << q.err;
-  EXPECT_FALSE(fs::exists(dir.path() / "x.json"));
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  const json answer = json::parse(q.out);
+  EXPECT_TRUE(answer["trajectory"]["written"].get<bool>()) << q.out;
+  EXPECT_EQ(answer["trajectory"]["horizon_s"], 20.0);
+  const json rj = json::parse(readFile(rec));
+  ASSERT_GT(rj["points"].size(), 2u);
+  EXPECT_EQ(rj["task_t"][0], 0.05);
+  for (std::size_t i = 0; i < rj["points"].size(); ++i) {
+    std::vector<double> vars = rj["points"][i]["positions"].get<std::vector<double>>();
+    EXPECT_EQ(vars[1], 0.0) << "the frozen joint moved at point " << i;
+    const double task_t = rj["task_t"][i].get<double>();
+    const int k = rj["slices"][i].get<int>();
+    EXPECT_GE(task_t, k * 0.1 - 1e-12);
+    EXPECT_LE(task_t, (k + 1) * 0.1 + 1e-12);
+    vars.push_back(task_t);
+    ASSERT_TRUE(eval.eval(vars, values).ok);
+    EXPECT_LE(values[compiled.spec.phi_output], 1e-9) << "recovery point " << i;
+  }
+  EXPECT_EQ(queryWithoutFaultExit(out, dir.path()), 2);  // --trajectory needs --fault
 }
 
 }  // namespace
