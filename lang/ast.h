@@ -96,9 +96,11 @@ struct Ident {
   SourceRange range;
 };
 
-/// `name = value` inside grid / settings / output blocks and after `path ... from ...`.
+/// `name = value` inside grid / settings / output blocks and after `path ... from ...`; a
+/// per-joint setting names its joint between them: `range q1 = [-90deg, 90deg]`.
 struct Setting {
   Ident key;
+  Ident joint;    ///< `range q1 = [..]`: the joint a per-joint setting is for (else empty)
   ExprPtr value;  ///< an expression, a name (fast, certified), a string or true/false
   SourceRange range;
 };

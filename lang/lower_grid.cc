@@ -1,6 +1,7 @@
 // The `grid` block: n_d (one number or one per task joint), n_t, origin, containment and
 // split_depth.
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,12 +11,20 @@ namespace lc::lang {
 
 void SpecBuilder::lowerGrid() {
   std::vector<const Setting*> seen;
+  model_limits_.clear();
+  for (const runtime::JointSpec& j : spec_.joints) model_limits_.emplace_back(j.lo, j.hi);
+  ranged_.assign(spec_.joints.size(), nullptr);
   for (const GridItem* item : itemsOf<GridItem>("grid", true)) {
     for (const Setting& s : item->settings) {
-      if (!checkKey(s, {"n_d", "n_t", "origin", "containment", "split_depth"}, "grid", &seen)) {
+      if (!checkKey(s, {"n_d", "n_t", "origin", "containment", "split_depth", "range"}, "grid",
+                    &seen)) {
         continue;
       }
       const std::string& key = s.key.text;
+      if (key == "range") {
+        lowerRange(s);
+        continue;
+      }
       if (key == "containment") {
         const std::vector<std::string> modes = {"fast", "certified"};
         const std::string word = s.value->kind == ExprKind::kName ? s.value->text : "";
@@ -69,6 +78,68 @@ void SpecBuilder::lowerGrid() {
     spec_.grid.n_d = set_n_d_->size() == 1 && !set_n_d_list_ ? (*set_n_d_)[0] : 0;
     spec_.grid.n_d_joints = set_n_d_list_ ? *set_n_d_ : std::vector<int>{};
   }
+}
+
+// `range q1 = [lo, hi]` (docs/language.md "Lattice ranges"): the lattice of that task joint
+// spans [lo, hi] instead of its limits, and the run keeps the joint there; a range of a full
+// turn or more wraps like a continuous joint's (docs/semantics.md 3).
+void SpecBuilder::lowerRange(const Setting& s) {
+  const auto task_name = [](std::size_t k) {  // q1, q2, ..: the task joints in order
+    std::string name = std::to_string(k + 1);
+    name.insert(name.begin(), 'q');
+    return name;
+  };
+  int j = -1;
+  for (std::size_t k = 0; k < spec_.joints.size(); ++k) {
+    if (s.joint.text == spec_.joints[k].name || s.joint.text == task_name(k)) {
+      j = static_cast<int>(k);
+    }
+  }
+  if (j < 0) {
+    std::vector<std::string> names;
+    for (std::size_t k = 0; k < spec_.joints.size(); ++k) {
+      names.push_back(task_name(k));
+      names.push_back(spec_.joints[k].name);
+    }
+    const std::string guess = closestName(s.joint.text, names);
+    error(s.joint.range, "'" + s.joint.text + "' is not a task joint (q1..q" +
+                             std::to_string(spec_.joints.size()) + ", or a joint's name)" +
+                             (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+    return;
+  }
+  if (const Setting* first = ranged_[static_cast<std::size_t>(j)]) {
+    error(s.key.range,
+          "joint '" + spec_.joints[static_cast<std::size_t>(j)].name + "' gets a second range");
+    note(first->key.range, "first set here");
+    return;
+  }
+  ranged_[static_cast<std::size_t>(j)] = &s;
+  const auto ends =
+      constantAngleList(*s.value, 2, "'range " + s.joint.text + "'", "[lo, hi]", "a grid setting");
+  if (!ends) return;
+  const double lo = (*ends)[0], hi = (*ends)[1];
+  if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi)) {
+    settingError(s, "'range " + s.joint.text +
+                        "' must go from a smaller angle to a larger one, got [" + degreesText(lo) +
+                        ", " + degreesText(hi) + "]");
+    return;
+  }
+  runtime::JointSpec& joint = spec_.joints[static_cast<std::size_t>(j)];
+  if (hi - lo >= 2 * std::numbers::pi * (1 - 1e-12)) {  // a full turn: the lattice wraps
+    joint.continuous = true;
+    joint.lo = -std::numbers::pi;
+    joint.hi = std::numbers::pi;
+    return;
+  }
+  if (!joint.continuous && (lo < joint.lo || hi > joint.hi)) {
+    diags_.warning(&file_, s.value->range,
+                   "'range " + s.joint.text + "' goes beyond the joint's limits [" +
+                       degreesText(joint.lo) + ", " + degreesText(joint.hi) +
+                       "]: the lattice keeps to the limits there");
+  }
+  joint.lo = joint.continuous ? lo : std::max(joint.lo, lo);
+  joint.hi = joint.continuous ? hi : std::min(joint.hi, hi);
+  joint.continuous = false;
 }
 
 std::string SpecBuilder::ndValueError(double v, int joint) const {

@@ -8,13 +8,12 @@
 #include "lang/spec_builder.h"
 
 namespace lc::lang {
-namespace {
 
-/// An angle in radians as degrees for messages, rounded to 1e-9 deg (so -170deg read from a
-/// YAML in degrees prints as -170, not -170.00000000000003).
 std::string degreesText(double rad) {
   return formatNumber(std::round(rad * 180 / std::numbers::pi * 1e9) / 1e9 + 0.0) + "deg";
 }
+
+namespace {
 
 std::string joinedNumbers(const std::vector<int>& robot_of_task) {
   std::string out;
@@ -119,14 +118,22 @@ std::optional<std::vector<double>> SpecBuilder::constantAngles(const Expr& e,
                                                                const std::string& what,
                                                                const char* construct) {
   const int n = env_.joints.taskCount();
+  return constantAngleList(e, static_cast<std::size_t>(n), what,
+                           "one per task joint (" + joinedNumbers(env_.joints.robot_of_task) + ")",
+                           construct);
+}
+
+std::optional<std::vector<double>> SpecBuilder::constantAngleList(const Expr& e, std::size_t count,
+                                                                  const std::string& what,
+                                                                  const std::string& of,
+                                                                  const char* construct) {
   LowerContext ctx{false, false, false, construct};
   const Value v = lowerer_->lower(e, nullptr, ctx);
   if (!v.ok()) return std::nullopt;
-  if (!v.isVector() || static_cast<int>(v.rows) != n || !isConstantValue(dag_, v)) {
+  if (!v.isVector() || v.rows != count || !isConstantValue(dag_, v)) {
     error(e.range,
-          what + " must be a constant vector of " + std::to_string(n) +
-              " angles, one per task joint (" + joinedNumbers(env_.joints.robot_of_task) +
-              "), got " +
+          what + " must be a constant vector of " + std::to_string(count) + " angles, " + of +
+              ", got " +
               (isConstantValue(dag_, v) ? v.shapePhrase() : "an expression of the joints"));
     return std::nullopt;
   }

@@ -300,7 +300,7 @@ void Parser::endOfEntry(bool settings, std::string_view what) {
   unexpected(what);
 }
 
-// setting -> NAME '=' expr
+// setting -> NAME [NAME] '=' expr   (the second name: the joint of a per-joint setting)
 Setting Parser::parseSetting() {
   Setting s;
   if (!check(TokenKind::kIdent)) {
@@ -310,7 +310,11 @@ Setting Parser::parseSetting() {
     return s;
   }
   s.key = parseName("");
-  if (!expect(TokenKind::kAssign, "'" + s.key.text + "'")) return s;
+  if (check(TokenKind::kIdent)) s.joint = parseName("");
+  if (!expect(TokenKind::kAssign,
+              "'" + s.key.text + (s.joint.text.empty() ? "" : " " + s.joint.text) + "'")) {
+    return s;
+  }
   s.value = parseExpr();
   s.range = {s.key.range.begin, s.value->range.end};
   return s;

@@ -30,9 +30,20 @@ bool SpecBuilder::checkKey(const Setting& s, const std::vector<std::string>& key
                                           : "; did you mean '" + guess + "'?"));
     return false;
   }
+  // Only `range` names a joint (docs/language.md "Lattice ranges").
+  if (s.key.text == "range" && s.joint.text.empty()) {
+    error(s.key.range, "'range' needs the joint it is for, as in 'range q1 = [-90deg, 90deg]'");
+    return false;
+  }
+  if (s.key.text != "range" && !s.joint.text.empty()) {
+    error(s.joint.range, "'" + s.key.text + "' is not set per joint: write '" + s.key.text +
+                             " = ..' (only 'range' names a joint)");
+    return false;
+  }
+  const std::string name = s.key.text + (s.joint.text.empty() ? "" : " " + s.joint.text);
   for (const Setting* other : *seen) {
-    if (other->key.text == s.key.text) {
-      error(s.key.range, "'" + s.key.text + "' is set twice");
+    if (other->key.text == s.key.text && other->joint.text == s.joint.text) {
+      error(s.key.range, "'" + name + "' is set twice");
       note(other->key.range, "first set here");
       return false;
     }

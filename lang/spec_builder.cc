@@ -66,11 +66,12 @@ void SpecBuilder::run() {
   lowerBaseline();
   lowerOutput();
   lowerReport();
-  // Extremum params still to compute: the box is the task joints' lattice limits.
+  // Extremum params still to compute: the box is the task joints' limits (before any range).
   for (ExtremumRequest& r : env_.requests) {
-    for (const runtime::JointSpec& j : spec_.joints) {
-      r.lo.push_back(j.lo);
-      r.hi.push_back(j.hi);
+    for (std::size_t k = 0; k < spec_.joints.size(); ++k) {
+      const bool known = k < model_limits_.size();
+      r.lo.push_back(known ? model_limits_[k].first : spec_.joints[k].lo);
+      r.hi.push_back(known ? model_limits_[k].second : spec_.joints[k].hi);
     }
     result_.pending.push_back(std::move(r));
   }

@@ -19,6 +19,10 @@
 
 namespace lc::lang {
 
+/// An angle in radians as degrees for messages, rounded to 1e-9 deg (so -170deg read from a
+/// YAML in degrees prints as -170, not -170.00000000000003).
+std::string degreesText(double rad);
+
 /// The largest n_d (cells per 360 deg of a joint) a spec or --set may give.
 inline constexpr int kMaxNd = 100000;
 
@@ -53,6 +57,7 @@ class SpecBuilder {
   /// `n_d = [..]` (v, the setting's lowered value): false when v is a scalar or an error (the
   /// common path reports it); true once handled, its errors included.
   bool lowerNdList(const Setting& s, const Value& v);
+  void lowerRange(const Setting& s);  // lang/lower_grid.cc: `range q1 = [lo, hi]`
   /// The message for an n_d value that is not an integer in 1..kMaxNd ("" when it is one);
   /// `joint` >= 0 names an element of a per-joint list.
   std::string ndValueError(double v, int joint) const;
@@ -101,6 +106,11 @@ class SpecBuilder {
   /// `construct` names the place for the lowerer's messages ("a path start").
   std::optional<std::vector<double>> constantAngles(const Expr& e, const std::string& what,
                                                     const char* construct);
+  /// The same for a vector of `count` angles; `of` says what they are ("the range's two ends").
+  std::optional<std::vector<double>> constantAngleList(const Expr& e, std::size_t count,
+                                                       const std::string& what,
+                                                       const std::string& of,
+                                                       const char* construct);
   /// A continuous joint has no limits (docs/semantics.md 3): its angle in `angles` (one per
   /// task joint, radians) is taken as the same angle in -180..180 deg, e.g. 190 deg -> -170.
   void wrapContinuous(std::vector<double>* angles) const;
@@ -145,6 +155,10 @@ class SpecBuilder {
   bool joint_limits_ = true;
   const Setting* horizon_setting_ = nullptr;    // where the spec sets the horizon, if it does
   const Setting* horizon_s_setting_ = nullptr;  // settings { horizon_s }, if the spec sets it
+  // The task joints' limits before any `range` (lowerGrid): max_over_q / min_over_q search
+  // the robot's workspace, so a range focuses the lattice without changing what a param means.
+  std::vector<std::pair<double, double>> model_limits_;
+  std::vector<const Setting*> ranged_;  // per task joint, its `range` setting (lowerRange)
   bool task_ok_ = false;
   // The task's simplified tree, kept from lowerTask to finishTask (the mode decides how it is
   // reduced: docs/semantics.md 2 or 9).
