@@ -142,9 +142,7 @@ bool writeSlice(WriteContext* w) {
 
 bool writeArm(WriteContext* w) {
   const PipelineRun& run = w->run;
-  return w->put("arm.svg", armSvg(run.spec(), run.compiled->frames_tape,
-                                  armPicture(run.spec(), run.table.lattice, run.recovery, run.paths,
-                                             run.has_trajectory ? &run.trajectory : nullptr)));
+  return w->put("arm.svg", armSvg(run.spec(), run.compiled->frames_tape, runArmPicture(run)));
 }
 
 /// cells.csv is streamed to its staged path (one row per cell), then recorded in the set.

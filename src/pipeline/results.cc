@@ -38,8 +38,7 @@ nlohmann::json armJson(const PipelineRun& run) {
   if (run.spec().paths.empty()) {
     return {{"written", false}, {"reason", "the spec has no path block: no start to draw"}};
   }
-  const ArmPicture pic = armPicture(run.spec(), run.table.lattice, run.recovery, run.paths,
-                                    run.has_trajectory ? &run.trajectory : nullptr);
+  const ArmPicture pic = runArmPicture(run);
   std::vector<std::array<double, 3>> origins;
   nlohmann::json tool = nullptr;
   if (frameOrigins(run.compiled->frames_tape, pic.start, &origins)) tool = origins.back();
@@ -82,8 +81,15 @@ bool hasSlicePlot(const PipelineRun& run) {
 }
 
 bool plansArmPlot(const PipelineRun& run) {
-  return !run.spec().time.extended && run.reached(Stage::kPaths) && !run.spec().paths.empty() &&
+  return run.reached(Stage::kPaths) && !run.spec().paths.empty() &&
          !run.compiled->frames_tape.outputs.empty();
+}
+
+ArmPicture runArmPicture(const PipelineRun& run) {
+  const runtime::Trajectory* traj = run.has_trajectory ? &run.trajectory : nullptr;
+  return run.spec().time.extended
+             ? armPictureTime(run.time.paths, traj)
+             : armPicture(run.spec(), run.table.lattice, run.recovery, run.paths, traj);
 }
 
 std::pair<std::pair<int, int>, std::string> sliceJoints(const PipelineRun& run) {
@@ -105,6 +111,11 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
       results["trajectory"] = run.has_trajectory
                                   ? trajectoryResultsJson(run.trajectory, run.trajectory_settings)
                                   : noTrajectoryJson(run.trajectory_reason);
+    }
+    if (run.reached(Stage::kPaths)) {
+      results["arm"] = armJson(run);
+      if (results["arm"]["written"].get<bool>())
+        results["arm"]["ft_times"] = runArmPicture(run).along_times;
     }
     const uint64_t st_cells = run.time.table.size();
     results["recovery_stage"] = {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "src/pipeline/pipeline.h"
+#include "src/svg/arm_svg.h"
 
 namespace lc::cli {
 
@@ -20,6 +21,8 @@ bool hasSlicePlot(const PipelineRun& run);
 /// arm.svg needs the robot's frames (a spec with a robot) and a start (a path block); a
 /// time-extended run draws none (docs/paths.md).
 bool plansArmPlot(const PipelineRun& run);
+/// What arm.svg draws for the run (time-free or time-extended).
+ArmPicture runArmPicture(const PipelineRun& run);
 
 /// The two task joints slice.svg spans and how they were chosen (for its subtitle and
 /// results.json "slice"): --slice-joints, else sliceAxes through the start cell.

@@ -79,6 +79,33 @@ ArmPicture armPicture(const runtime::CompiledSpec& spec, const runtime::Lattice&
   return pic;
 }
 
+ArmPicture armPictureTime(const runtime::TimePathsResult& paths,
+                          const runtime::Trajectory* trajectory) {
+  ArmPicture pic;
+  pic.start = paths.motion_start;
+  pic.start_snapped = paths.start_snap.ok && !paths.start_snap.contained;
+  if (paths.has_ft && trajectory != nullptr && trajectory->waypoints.size() > 1) {
+    // The waypoints at slice boundaries, evenly spread, each with its time.
+    std::vector<std::vector<double>> qs;
+    for (std::size_t i = 1; i < trajectory->waypoints.size(); ++i) {
+      std::vector<double> q = trajectory->waypoints[i];
+      q.push_back(trajectory->waypoint_task_t[i]);  // carried through spread, split below
+      qs.push_back(std::move(q));
+    }
+    for (std::vector<double>& q : spread(qs)) {
+      pic.along_times.push_back(q.back());
+      q.pop_back();
+      pic.along.push_back(std::move(q));
+    }
+  } else if (!paths.has_ft) {
+    pic.notes.push_back("no FT path drawn: " + paths.ft_message);
+  }
+  pic.notes.push_back("time-extended: the FT path at the times shown; obstacles and windows");
+  pic.notes.push_back("are constraints of the task, not shapes: not drawn");
+  pic.notes.push_back("recovery motions: lcrun query OUT --at .. --t .. --fault .. --trajectory");
+  return pic;
+}
+
 bool frameOrigins(const runtime::Tape& tape, std::span<const double> q,
                   std::vector<std::array<double, 3>>* origins) {
   if (tape.outputs.empty() || q.size() != tape.n_vars) return false;
@@ -170,8 +197,11 @@ std::string armSvg(const runtime::CompiledSpec& spec, const runtime::Tape& frame
       std::string(picture.start_snapped ? "snapped into its inside cell" : "as the path gives it") +
       ")"};
   if (!picture.along.empty()) {
+    std::string times;
+    for (double t : picture.along_times)
+      times += (times.empty() ? " at t = " : ", ") + svgf("%g", t);
     key.push_back("faint blue: along the FT path (" + std::to_string(picture.along.size()) +
-                  " configurations, the end last)");
+                  " configurations" + times + ", the end last)");
   }
   if (!picture.recovery_end.empty()) key.push_back("red dashed: " + picture.recovery_label);
   const double lines = static_cast<double>(key.size() + notes.size());

@@ -17,6 +17,7 @@
 #include "runtime/paths/ft_paths.h"
 #include "runtime/paths/trajectory.h"
 #include "runtime/recovery/recovery_result.h"
+#include "runtime/time/time_paths.h"
 
 namespace lc::cli {
 
@@ -29,6 +30,7 @@ struct ArmPicture {
   std::vector<double> recovery_end;  ///< empty: no recovery motion drawn (`notes` say why)
   std::string recovery_label;        ///< "frozen(2): end of its recovery motion, 3 steps"
   std::vector<std::string> notes;    ///< what is missing and why, said under the title
+  std::vector<double> along_times;   ///< time-extended: the task's time of each `along`
 };
 
 /// The picture of a time-free run: the start (`paths.motion_start`), the FT path (at most 8
@@ -37,6 +39,13 @@ struct ArmPicture {
 ArmPicture armPicture(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
                       const runtime::RecoveryResult& recovery, const runtime::PathsResult& paths,
                       const runtime::Trajectory* trajectory);
+
+/// The picture of a time-extended run: the start, the FT path at most 8 configurations along
+/// its slice-timed trajectory (else its steps), each labelled with its time in `along_times`;
+/// no recovery motion (notes say so, and that obstacles and windows, being constraints, are not
+/// drawn).
+ArmPicture armPictureTime(const runtime::TimePathsResult& paths,
+                          const runtime::Trajectory* trajectory);
 
 /// The origins of frames 0..n at q (mm, base frame) from `frames` (CompileResult::frames_tape);
 /// false if it has no outputs (no robot), q has not one value per variable, or a value is not

@@ -117,6 +117,36 @@ TEST(ArmSvgE2E, WithoutAnFtPathDrawsTheStartAndSaysWhy) {
   EXPECT_EQ(toolPoint(svg).size(), 3u);
 }
 
+// A time-extended robot spec: the arm at configurations of its slice-timed trajectory, each
+// time one of the trajectory's waypoints' (docs/trajectories.md), and what is not drawn said.
+TEST(ArmSvgE2E, TimeExtendedRunsDrawTheArmAtTimes) {
+  TempDir dir("arm_svg_time");
+  const fs::path out = dir.path() / "out";
+  const ProcessResult r = runLcrun({LC_SOURCE_DIR "/specs/puma560_moving_obstacle.lc", "--set",
+                                    "n_d=8", "--set", "n_t=8", "--quiet", "--out", out.string()},
+                                   dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "arm.svg"));
+  EXPECT_TRUE(wellFormedXml(out / "arm.svg"));
+  const json arm = json::parse(readFile(out / "results.json"))["arm"];
+  ASSERT_TRUE(arm["written"].get<bool>()) << arm.dump();
+  const std::vector<double> times = arm["ft_times"].get<std::vector<double>>();
+  ASSERT_EQ(times.size(), arm["ft_configurations"].get<std::size_t>());
+  ASSERT_FALSE(times.empty());
+  const json traj = json::parse(readFile(out / "ft_trajectory.json"));
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (i > 0) EXPECT_GT(times[i], times[i - 1]);
+    bool waypoint = false;
+    for (std::size_t w : traj["waypoint_indices"].get<std::vector<std::size_t>>()) {
+      waypoint = waypoint || traj["task_t"][w].get<double>() == times[i];
+    }
+    EXPECT_TRUE(waypoint) << "t = " << times[i] << " is no waypoint's time";
+  }
+  const std::string svg = readFile(out / "arm.svg");
+  EXPECT_NE(svg.find("configurations at t = "), std::string::npos) << svg;
+  EXPECT_NE(svg.find("are constraints of the task, not shapes: not drawn"), std::string::npos);
+}
+
 TEST(ArmSvgE2E, NoArmWithoutARobot) {
   TempDir dir("arm_svg_norobot");
   const fs::path spec = dir.path() / "plain.lc";

@@ -54,7 +54,8 @@ std::map<std::vector<long>, std::string> cellsByBox(const std::string& out) {
       const std::string& h = header[c];
       if (h.size() == 2 && h[0] == 'x') {
         const json& a = res["lattice"][h[1] - '1'];
-        const double lo = a["lo_deg"].get<double>() + std::stod(f[c]) * a["width_deg"].get<double>();
+        const double lo =
+            a["lo_deg"].get<double>() + std::stod(f[c]) * a["width_deg"].get<double>();
         box.push_back(std::lround(lo * 1e6));
       }
       if (h == "status" || h == "util_lo" || h == "util_hi") values += h + "=" + f[c] + " ";
@@ -66,16 +67,17 @@ std::map<std::vector<long>, std::string> cellsByBox(const std::string& out) {
 
 TEST(LatticeRangeE2e, ARangedRunHasTheFullRunsCellsInTheRange) {
   TempDir dir("lattice_range");
-  const std::string full = (dir.path() / "full").string(), ranged = (dir.path() / "ranged").string();
-  ASSERT_EQ(runLcrun({"decompose", rangedSpec(dir, "full", ""), "--quiet", "--out", full},
-                     dir.path())
-                .exit_code,
-            0);
-  const ProcessResult r =
-      runLcrun({"decompose",
-                rangedSpec(dir, "ranged", ", range q1 = [-90deg, 90deg], range wrist = [0deg, 180deg]"),
-                "--quiet", "--out", ranged},
-               dir.path());
+  const std::string full = (dir.path() / "full").string(),
+                    ranged = (dir.path() / "ranged").string();
+  ASSERT_EQ(
+      runLcrun({"decompose", rangedSpec(dir, "full", ""), "--quiet", "--out", full}, dir.path())
+          .exit_code,
+      0);
+  const ProcessResult r = runLcrun(
+      {"decompose",
+       rangedSpec(dir, "ranged", ", range q1 = [-90deg, 90deg], range wrist = [0deg, 180deg]"),
+       "--quiet", "--out", ranged},
+      dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json res = json::parse(readFile(ranged + "/results.json"));
   const json full_res = json::parse(readFile(full + "/results.json"));

@@ -123,9 +123,9 @@ TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   for (const auto& [name, entry] : manifest["files"].items()) listed.push_back(name);
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(listed,
-            (std::vector<std::string>{"cells.csv", "fig4.svg", "ft_path.csv", "ft_trajectory.csv",
-                                      "ft_trajectory.json", "ji_path.csv", "recovery.lcrec",
-                                      "results.json", "time.svg"}))
+            (std::vector<std::string>{"arm.svg", "cells.csv", "fig4.svg", "ft_path.csv",
+                                      "ft_trajectory.csv", "ft_trajectory.json", "ji_path.csv",
+                                      "recovery.lcrec", "results.json", "time.svg"}))
       << manifest.dump();
   EXPECT_FALSE(r.contains("timings_s"));
   EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();
