@@ -11,8 +11,9 @@
 #     sanitized lcrun (LC_TEST_LCRUN): the test drivers need no sanitizer of their own, the
 #     program they run does. Both except the cases listed in $release_only: end-to-end runs
 #     that exist for signals, timing, determinism or memory (the sanitizers inflate what a run
-#     holds) and repeat whole runs (they passed in
-#     step 2).
+#     holds) and repeat whole runs (they passed in step 2), and the two randomised kill-and-
+#     resume tests that repeat a run dozens of times (the sanitized lcrun is still killed and
+#     resumed by the shorter Checkpoint.* and Mpi.* cases).
 # The fuzzers start first because their time is wall-clock time: beside the builds they cost
 # the run no time of their own (on 2 cores a lone fuzzer would leave one idle), and they execute
 # fewer inputs than alone (the counts are printed at the end); scripts/fuzz.sh SECONDS is the
@@ -25,7 +26,7 @@ case "$fuzz_seconds" in ''|*[!0-9]*) echo "test.sh: LC_FUZZ_SECONDS must be a wh
 # Each phase's end time, so a slow run says where its minutes went (docs/benchmarks.md).
 start_s=$SECONDS
 phase() { echo "test.sh: $1 done at $((SECONDS - start_s)) s"; }
-release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$|MemoryGuard\.TimeExtendedEstimateCoversThePeak$)'
+release_only='^(Interrupt\.|Determinism\.|DecomposeE2e\.ByteIdenticalForOneAndTwoThreads$|MemoryGuard\.TimeExtendedEstimateCoversThePeak$|Mpi\.AJobKilledAtRandomMomentsResumesWithAnyRanks$|Checkpoint\.TimeExtendedRunKilledAndResumed$)'
 
 scripts/setup.sh tools
 scripts/check_house.sh
