@@ -153,6 +153,7 @@ struct BaselineSpec {
 struct OutputSpec {
   std::string directory;      ///< "" = the default, out/<spec name>/
   bool export_cells = false;  ///< also write cells.csv
+  bool report = true;         ///< lcrun run writes report.html
   std::string where;
 };
 

@@ -122,10 +122,12 @@ void SpecBuilder::lowerOutput() {
   std::vector<const Setting*> seen;
   for (const OutputItem* item : itemsOf<OutputItem>("output", true)) {
     for (const Setting& s : item->settings) {
-      if (!checkKey(s, {"directory", "export_cells"}, "output", &seen)) continue;
+      if (!checkKey(s, {"directory", "export_cells", "report"}, "output", &seen)) continue;
       spec_.output.where = file_.where(s.key.range.begin);
       if (s.key.text == "export_cells") {
         if (const auto b = boolSetting(s)) spec_.output.export_cells = *b;
+      } else if (s.key.text == "report") {
+        if (const auto b = boolSetting(s)) spec_.output.report = *b;
       } else if (s.value->kind == ExprKind::kString && !s.value->text.empty()) {
         spec_.output.directory = s.value->text;
       } else {

@@ -25,6 +25,28 @@ endfunction()
 lcrun_library(io LINK lc_runtime fmt::fmt ALLOW ir/ runtime/)
 lcrun_library(report LINK lcrun_io lc_lang nlohmann_json::nlohmann_json
               ALLOW ir/ runtime/ src/io/ lang/diagnostics.h lang/value_ops.h)
+# report.html's parts, built into the program (cmake/embed_files.cmake): three.js from Debian's
+# libjs-three (scripts/setup.sh installs it) and the viewer's own files in report/html/.
+find_file(LC_THREE_JS three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH)
+if(NOT LC_THREE_JS)
+  message(FATAL_ERROR "three.min.js not found in /usr/share/javascript/three: install Debian's "
+                      "libjs-three (scripts/setup.sh does), or set LC_THREE_JS to its path")
+endif()
+set(html ${CMAKE_CURRENT_SOURCE_DIR}/report/html)
+set(LC_REPORT_ASSETS kThreeJs=${LC_THREE_JS} kThreeLicence=${html}/three_LICENSE.txt
+    kPage=${html}/page.html kPlotsJs=${html}/plots.js kViewerJs=${html}/viewer.js kViewerCss=${html}/viewer.css)
+set(LC_REPORT_ASSETS_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cc)
+set(asset_files ${LC_REPORT_ASSETS})
+list(TRANSFORM asset_files REPLACE "^[A-Za-z0-9]+=" "")
+add_custom_command(OUTPUT ${LC_REPORT_ASSETS_CC}
+                   COMMAND ${CMAKE_COMMAND} -DOUT=${LC_REPORT_ASSETS_CC} "-DASSETS=${LC_REPORT_ASSETS}"
+                           -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+                   DEPENDS ${asset_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+                   COMMENT "report.html assets" VERBATIM)
+target_sources(lcrun_report PRIVATE ${LC_REPORT_ASSETS_CC})
+# -O0: a table of bytes; the optimiser only slows its compile.
+set_source_files_properties(${LC_REPORT_ASSETS_CC} PROPERTIES COMPILE_OPTIONS "-O0;-g0"
+                            SKIP_PRECOMPILE_HEADERS ON)
 lcrun_library(svg LINK lcrun_io ALLOW ir/ runtime/ src/io/)
 lcrun_library(pipeline LINK lcrun_report lcrun_svg lc_lang
               ALLOW ir/ lang/ runtime/ src/io/ src/report/ src/svg/ lc_version.h)

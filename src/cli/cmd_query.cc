@@ -190,12 +190,9 @@ int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
     return kExitOk;
   }
   const QueryTrajectoryContext c = trajectoryContext(args, path, store.lattice, compiled);
-  std::vector<double> start(at_deg.size()), end(at_deg.size());
-  for (std::size_t j = 0; j < start.size(); ++j) start[j] = at_deg[j] / kRadToDeg;
-  store.lattice.centre(p.cells.back(), end);
   runtime::Trajectory traj;
-  if (const runtime::StageResult r = runtime::buildTrajectory(
-          store.lattice, p.cells, start, end, store.faults[w].frozen, c.settings.options(), &traj);
+  if (const runtime::StageResult r =
+          recoveryTrajectory(store, w, p, at_deg, c.settings.options(), &traj);
       !r.ok()) {
     printError("--trajectory: " + r.message);
     return kExitSpecError;

@@ -168,6 +168,8 @@ void addRunCommand(CLI::App& app, int* exit_code) {
       "baseline; writes out/<spec name>/ (or --out)");
   addPipelineArgs(sub, cli.get(), "output folder (default: out/<spec name>)", false);
   sub->add_flag("--export-cells", args->export_cells, "also write cells.csv (one row per cell)");
+  sub->add_flag("--no-report", args->no_report,
+                "no report.html (the interactive page of the run; docs/outputs.md)");
   sub->add_option("--trajectory-rate", args->trajectory_rate,
                   "samples per second of ft_trajectory.csv/.json (default: the path's "
                   "sample_rate, else 10; docs/trajectories.md)")

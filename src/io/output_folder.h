@@ -26,6 +26,7 @@ inline constexpr const char* kRecoveryFile = "recovery.lcrec";
 inline constexpr const char* kCellsFile = "cells.csv";
 inline constexpr const char* kFtPathFile = "ft_path.csv";
 inline constexpr const char* kJiPathFile = "ji_path.csv";
+inline constexpr const char* kReportFile = "report.html";
 
 class OutputFolder {
  public:

@@ -10,7 +10,9 @@
 #include "src/pipeline/stages.h"
 #include "src/pipeline/terminal.h"
 #include "src/report/cells_csv.h"
+#include "src/report/html_report.h"
 #include "src/report/paths_report.h"
+#include "src/report/report_data.h"
 #include "src/report/report_time.h"
 #include "src/report/trajectory_report.h"
 #include "src/svg/arm_svg.h"
@@ -30,6 +32,7 @@ struct WriteContext {
   Clock::time_point started;
   std::string error;
   uint64_t store_bytes = 0;
+  std::string store_data;  ///< recovery.lcrec's bytes, kept for report.html
 
   /// Writes one file of the set (nothing once a stop is requested).
   bool put(const char* name, const std::string& content) {
@@ -69,6 +72,9 @@ bool hasCellsCsv(const PipelineRun& run) { return run.last != Stage::kPaths || r
 
 bool always(const PipelineRun&) { return true; }
 
+/// report.html: every `lcrun run` (not decompose or recover, whose folders hold no paths).
+bool hasReport(const PipelineRun& run) { return run.reached(Stage::kPaths) && run.write_report; }
+
 /// The recovery motions, with the time axis for a time-extended run (format version 5,
 /// docs/recovery_format.md).
 bool writeRecovery(WriteContext* w) {
@@ -77,7 +83,9 @@ bool writeRecovery(WriteContext* w) {
       timeExtended(run) ? runtime::encodeTimeRecoveryStore(run.spec(), run.time.table, run.time.rec)
                         : runtime::encodeRecoveryStore(run.spec(), run.table.lattice, run.recovery);
   w->store_bytes = data.size();
-  return w->put(kRecoveryFile, data);
+  if (!w->put(kRecoveryFile, data)) return false;
+  if (hasReport(run) && !timeExtended(run)) w->store_data = data;
+  return true;
 }
 
 bool writeFtPath(WriteContext* w) {
@@ -115,17 +123,18 @@ bool writeTrajectoryCsv(WriteContext* w) {
   return w->put("ft_trajectory.csv", trajectoryCsv(w->run.trajectory));
 }
 
-bool writeTrajectoryJson(WriteContext* w) {
-  const PipelineRun& run = w->run;
+/// ft_trajectory.json's content.
+nlohmann::json ftTrajectoryJson(const PipelineRun& run) {
   std::vector<std::string> names;
   for (const runtime::JointSpec& j : run.spec().joints) names.push_back(j.name);
-  return w->put("ft_trajectory.json",
-                trajectoryJson(names, run.trajectory, run.trajectory_settings,
-                               {{"motion", "ft_path"},
-                                {"spec", run.spec().name},
-                                {"end", ftEndJson(run.spec(), run.paths.ft_end)}})
-                        .dump(1) +
-                    "\n");
+  return trajectoryJson(names, run.trajectory, run.trajectory_settings,
+                        {{"motion", "ft_path"},
+                         {"spec", run.spec().name},
+                         {"end", ftEndJson(run.spec(), run.paths.ft_end)}});
+}
+
+bool writeTrajectoryJson(WriteContext* w) {
+  return w->put("ft_trajectory.json", ftTrajectoryJson(w->run).dump(1) + "\n");
 }
 
 bool writeSlice(WriteContext* w) {
@@ -159,6 +168,51 @@ bool writeCells(WriteContext* w) {
   return ok;
 }
 
+/// report.html from what the other files hold: results.json's content (without its "run"
+/// object, which report.html leaves out), ft_trajectory.json's, recovery.lcrec's bytes decoded
+/// as `lcrun query` decodes them; the frame origins and the cell table's verdicts and util.
+bool writeReport(WriteContext* w) {
+  const PipelineRun& run = w->run;
+  const nlohmann::json results = buildResults(run, w->store_bytes);
+  const nlohmann::json trajectory =
+      run.has_trajectory ? ftTrajectoryJson(run) : nlohmann::json(nullptr);
+  runtime::RecoveryStore store;
+  ReportSources s;
+  s.results = &results;
+  s.ft_trajectory = run.has_trajectory ? &trajectory : nullptr;
+  if (!w->store_data.empty()) {
+    if (const runtime::StageResult r = runtime::decodeRecoveryStore(w->store_data, kRecoveryFile,
+                                                                    &store);
+        !r.ok()) {
+      w->error = r.message;
+      return false;
+    }
+    s.store = &store;
+  }
+  s.cells_missing = "the run computed no cell table";
+  if (!timeExtended(run)) {
+    s.cells = [&run](runtime::CellId c) {
+      return CellFacts{runtime::statusName(run.table.status[c]), run.table.util_lo[c],
+                       run.table.util_hi[c]};
+    };
+  }
+  const runtime::Tape& frames = run.compiled->frames_tape;
+  if (!frames.outputs.empty()) {
+    s.frames = [&frames](std::span<const double> q, std::vector<std::array<double, 3>>* o) {
+      return frameOrigins(frames, q, o);
+    };
+  }
+  s.no_robot = "the spec has no robot model (its task is over abstract joints)";
+  if (const auto& goal = run.spec().report.goal_mm) {
+    s.goal_mm = *goal;
+    s.has_goal = true;
+  }
+  const std::string page = reportHtml(reportData(s));
+  w->store_data.clear();
+  w->store_data.shrink_to_fit();
+  return w->put(kReportFile, page);
+}
+
 /// results.json last: it holds the write phase's timing and the recovery file's size.
 bool writeResults(WriteContext* w) {
   w->run.timings.set("write", std::chrono::duration<double>(Clock::now() - w->started).count());
@@ -177,6 +231,7 @@ constexpr OutputFile kOutputFiles[] = {
     {"slice.svg", mayHaveSlicePlot, hasSlicePlot, writeSlice},
     {"arm.svg", plansArmPlot, plansArmPlot, writeArm},
     {kCellsFile, hasCellsCsv, hasCellsCsv, writeCells},
+    {kReportFile, hasReport, hasReport, writeReport},
     {kResultsFile, always, always, writeResults},
 };
 
@@ -240,7 +295,7 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
 
 int writeOutputs(const PipelineArgs& args, PipelineRun* run) {
   applyStopHook("write", &run->control);
-  WriteContext w{*run, Clock::now(), {}, 0};
+  WriteContext w{*run, Clock::now(), {}, 0, {}};
   bool written = !run->control.stopRequested();
   for (const OutputFile& f : kOutputFiles) {
     if (!written) break;

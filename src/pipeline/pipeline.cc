@@ -103,6 +103,7 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
                  : !spec.output.directory.empty() ? spec.output.directory
                                                   : "out/" + folderNameFor(spec.name);
   run->export_cells = args.export_cells || spec.output.export_cells;
+  run->write_report = !args.no_report && spec.output.report;
   if (!job.isRoot()) return kExitOk;  // the root checkpoints and writes (src/pipeline/job.h)
   if (const int rc = openCheckpoint(args, run); rc != kExitOk) return rc;
   const bool from_spec = args.out.empty() && !spec.output.directory.empty();

@@ -72,6 +72,7 @@ struct PipelineRun {
   TimeRun time;  ///< a time-extended spec's stages (docs/semantics.md 9); the four above unused
   std::string out_dir;  ///< args.out, else the spec's output { directory }, else out/<spec name>
   bool export_cells = false;  ///< lcrun run: --export-cells or the spec's output { export_cells }
+  bool write_report = true;   ///< report.html: not with --no-report or output { report = false }
   OutputFolder folder;        ///< the output set being written (docs/outputs.md)
   StageTimings timings;
   /// What the stages warned about, in order (lcrun prints them; the Python module keeps them).

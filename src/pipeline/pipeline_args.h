@@ -33,6 +33,7 @@ struct PipelineArgs {
   std::string out;
   DecomposeRequest decomp;
   bool export_cells = false;   ///< lcrun run: also cells.csv (decompose / recover always write it)
+  bool no_report = false;      ///< lcrun run --no-report: no report.html
   double trajectory_rate = 0;  ///< lcrun run --trajectory-rate HZ; 0 = the spec's or the default
   /// lcrun run --slice-joints J1,J2, one word per joint (a robot joint number or a joint name);
   /// empty: slice.svg picks them by L_w.

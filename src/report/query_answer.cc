@@ -286,6 +286,18 @@ bool timeFreeQueryAnswer(const runtime::RecoveryStore& store, int w, runtime::Ce
   return true;
 }
 
+runtime::StageResult recoveryTrajectory(const runtime::RecoveryStore& store, int w,
+                                        const runtime::StoredPath& p,
+                                        const std::vector<double>& at_deg,
+                                        const runtime::TrajectoryOptions& options,
+                                        runtime::Trajectory* traj) {
+  std::vector<double> start(at_deg.size()), end(at_deg.size());
+  for (std::size_t j = 0; j < start.size(); ++j) start[j] = at_deg[j] / kRadToDeg;
+  store.lattice.centre(p.cells.back(), end);
+  return runtime::buildTrajectory(store.lattice, p.cells, start, end, store.faults[w].frozen,
+                                  options, traj);
+}
+
 bool timeQueryAnswer(const runtime::TimeRecoveryStore& store, int w, runtime::CellId cell, double t,
                      const std::string& t_text, const std::vector<double>& at_deg,
                      nlohmann::json* answer, std::string* error) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/paths/trajectory.h"
 #include "runtime/recovery/recovery_store.h"
 #include "runtime/time/time_store.h"
 
@@ -30,6 +31,15 @@ runtime::CellId cellAtDeg(const runtime::Lattice& lattice, const std::vector<dou
 bool timeFreeQueryAnswer(const runtime::RecoveryStore& store, int w, runtime::CellId cell,
                          const std::vector<double>& at_deg, nlohmann::json* answer,
                          runtime::StoredPath* path, std::string* error);
+
+/// The stored motion `p` of fault w as a timed joint trajectory (docs/trajectories.md): from
+/// at_deg through its cells to the target's centre, the frozen joints held at their at_deg
+/// values (docs/semantics.md 5). What `lcrun query --trajectory` writes and report.html plays.
+runtime::StageResult recoveryTrajectory(const runtime::RecoveryStore& store, int w,
+                                        const runtime::StoredPath& p,
+                                        const std::vector<double>& at_deg,
+                                        const runtime::TrajectoryOptions& options,
+                                        runtime::Trajectory* traj);
 
 /// The time-extended answer at time t (>= 0) for fault w from `cell`: the space-time cell, its
 /// status, U, L_w and the motion as (cell, slice) hops. False with *error when t is after the
