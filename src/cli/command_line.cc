@@ -264,6 +264,20 @@ void addQueryCommand(CLI::App& app, int* exit_code) {
   sub->callback([args, exit_code] { *exit_code = runQuery(*args); });
 }
 
+void addReportCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<ReportArgs>();
+  auto* sub = app.add_subcommand(
+      "report", "Write report.html, the run's interactive page, for a finished run's folder");
+  sub->add_option("outdir", args->out_dir, "Output folder of lcrun run")->required();
+  sub->add_option("--spec", args->spec,
+                  "The run's spec (default: the path results.json names, with the run's --set "
+                  "values): compiled for the robot's kinematics");
+  sub->add_option("--set", args->sets, "With --spec: parameter override name=value");
+  addRobotRootOption(sub, &args->robot_root);
+  sub->add_option("--output", args->output, "Write the page here (default: OUTDIR/report.html)");
+  sub->callback([args, exit_code] { *exit_code = runReport(*args); });
+}
+
 /// `lcrun chek x.lc`: a first word that is no file but is close to a command name is a typo of
 /// the command, not a spec for `lcrun run`. kExitUsageError after saying so, else kExitOk.
 int refuseMistypedCommand(const CLI::App& app, const std::string& word) {
@@ -305,6 +319,7 @@ int runCommandLine(int argc, char** argv) {
   addDecomposeCommand(app, &exit_code);
   addRecoverCommand(app, &exit_code);
   addQueryCommand(app, &exit_code);
+  addReportCommand(app, &exit_code);
 
   // `lcrun SPEC ...` means `lcrun run SPEC ...`.
   std::vector<std::string> args(argv + 1, argv + argc);

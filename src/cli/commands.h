@@ -52,4 +52,14 @@ struct QueryArgs {
 };
 int runQuery(const QueryArgs& args);  // cmd_query.cc
 
+/// lcrun report OUTDIR [--spec SPEC [--set k=v]...] [--output FILE]
+struct ReportArgs {
+  std::string out_dir;
+  std::string spec;  ///< "": results.json's spec path, with the run's overrides
+  std::vector<std::string> sets;
+  std::string robot_root;  ///< --robot-root DIR
+  std::string output;      ///< "": OUTDIR/report.html
+};
+int runReport(const ReportArgs& args);  // cmd_report.cc
+
 }  // namespace lc::cli

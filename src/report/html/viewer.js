@@ -46,7 +46,7 @@
   function collect(m) { if (m && m.frames) for (const f of m.frames) if (f) for (const p of f) allPoints.push(p); }
   function makeView(div, motion) {
     const w = div.clientWidth || 460, h = div.clientHeight || 380;
-    const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     renderer.setSize(w, h);
     renderer.setClearColor(0xfafafa);
     div.appendChild(renderer.domElement);
@@ -59,7 +59,13 @@
     camera.up.set(0, 0, 1);
     const v = { div, renderer, scene, camera, motion, links: [], joints: [], trace: null, traced: null };
     const size = sceneSize();
-    scene.add(new THREE.AxesHelper(size.r * 0.25));
+    // The base frame: x, y, z in red, green, blue (one line material: software WebGL compiles
+    // each kind of material once per view, and that is most of the page's start-up).
+    [[0xd62728, 0], [0x2ca02c, 1], [0x1f5fbf, 2]].forEach(([c, k]) => {
+      const end = [0, 0, 0];
+      end[k] = size.r * 0.25;
+      scene.add(line([[0, 0, 0], end], c));
+    });
     if (D.robot.goal_mm) {
       const g = new THREE.Mesh(new THREE.OctahedronGeometry(size.r * 0.03), new THREE.MeshLambertMaterial({ color: 0x2e8b57 }));
       g.position.set(D.robot.goal_mm[0], D.robot.goal_mm[1], D.robot.goal_mm[2]);
@@ -113,6 +119,10 @@
       if (k > 0) setLink(v.links[k - 1], frames[k - 1], p);
     });
   }
+  function line(points, color) {
+    const pts = points.map((p) => (p.isVector3 ? p : new THREE.Vector3(p[0], p[1], p[2])));
+    return new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color }));
+  }
   function setTrace(v, m) {
     if (v.trace) v.scene.remove(v.trace);
     if (v.traced) v.scene.remove(v.traced);
@@ -120,8 +130,7 @@
     if (!m || !m.frames) return;
     const pts = m.frames.filter((f) => f).map((f) => { const p = f[f.length - 1]; return new THREE.Vector3(p[0], p[1], p[2]); });
     v.tracePts = pts;
-    v.trace = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineDashedMaterial({ color: 0x999999, dashSize: 10, gapSize: 6 }));
-    v.trace.computeLineDistances();
+    v.trace = line(pts, 0xbbbbbb);
     v.scene.add(v.trace);
   }
   function setTraced(v, i) {
@@ -273,7 +282,7 @@
     $('legend-3d').innerHTML = '';
     for (const [sw, text] of [['#333', 'dark sphere: a joint (frame origin)'], ['#888', 'grey capsule: a link between frame origins'],
       ['#d62728', 'red sphere: a frozen joint (during a recovery motion)'], ['#1f5fbf', 'blue sphere: the tool point; solid blue line: its path so far'],
-      ['#999', 'dashed grey line: the whole tool path'], ['#2e8b57', 'green octahedron: the goal'], ['#e00', 'axes at the origin: the base frame (red x, green y, blue z)']]) {
+      ['#bbb', 'light grey line: the whole tool path'], ['#2e8b57', 'green octahedron: the goal'], ['#e00', 'axes at the origin: the base frame (red x, green y, blue z)']]) {
       const s = el('span'); s.appendChild(el('span', { class: 'sw', style: 'background:' + sw })); s.appendChild(document.createTextNode(text));
       $('legend-3d').appendChild(s);
     }
