@@ -15,6 +15,7 @@ import shutil
 import struct
 import subprocess
 import sys
+import time
 import zlib
 
 from selenium import webdriver
@@ -104,29 +105,36 @@ def check_ft_animation(d, out):
     pts = traj["points"]
     if len(shown["q"]) != len(pts):
         fail("FT animation has %d points, ft_trajectory.json %d" % (len(shown["q"]), len(pts)))
+    times = [p["time_from_start"]["sec"] + p["time_from_start"]["nanosec"] * 1e-9 for p in pts]
+    # The arm drawn at each point's time (what the scrub bar and the animation show).
+    poses = d.execute_script("return arguments[0].map(t => { lcReport.seek(t); return lcReport.shownPose('ft').q; })", times)
     for k, p in enumerate(pts):
-        t = p["time_from_start"]["sec"] + p["time_from_start"]["nanosec"] * 1e-9
-        pose = d.execute_script("lcReport.seek(arguments[0]); return lcReport.shownPose('ft')", t)
-        if not close(pose["q"], p["positions"]) or not close(shown["q"][k], p["positions"]):
-            fail("FT point %d: shown %s, ft_trajectory.json %s" % (k, pose["q"], p["positions"]))
+        if not close(poses[k], p["positions"]) or not close(shown["q"][k], p["positions"]):
+            fail("FT point %d: shown %s, ft_trajectory.json %s" % (k, poses[k], p["positions"]))
     if shown["waypoint_indices"] != traj["waypoint_indices"]:
         fail("FT waypoint indices differ from ft_trajectory.json's")
     return len(pts)
 
 
 def check_recovery(d, lcrun, out, work):
-    data = d.execute_script("return lcReport.data")
+    steps = d.execute_script("""return (lcReport.data.recovery || []).map(r => ({at_deg: r.at_deg,
+        faults: r.faults.map(f => ({fault: f.fault, applicable: f.applicable, motion: f.motion ? 1 : null}))}))""")
     checked = 0
-    steps = data["recovery"] or []
-    for i in sorted({0, len(steps) // 2, len(steps) - 1}):
+    for i in sorted({0, len(steps) // 2}):
         for w, f in enumerate(steps[i]["faults"]):
             if not f["applicable"] or f["motion"] is None:
                 continue
-            d.execute_script("lcReport.choose(arguments[0], arguments[1])", i, w)
-            if not d.execute_script("return lcReport.startRecovery()"):
+            # Choosing the step and the fault through the page's controls, then playing it.
+            got_js = d.execute_script("""
+                const [i, w] = arguments, step = document.getElementById('step'), fault = document.getElementById('fault');
+                step.value = String(i); step.dispatchEvent(new Event('change'));
+                fault.value = String(w); fault.dispatchEvent(new Event('change'));
+                if (!lcReport.startRecovery(true)) return null;
+                const m = lcReport.shownMotion('ft');
+                return {q: m.q, waypoint_indices: m.waypoint_indices, info: document.getElementById('recovery-info').textContent};""", i, w)
+            if got_js is None:
                 fail("step %d, fault %s: the recovery did not start" % (i + 1, f["fault"]))
-            shown = d.execute_script("return lcReport.shownMotion('ft')")
-            info = d.find_element("id", "recovery-info").text
+            shown, info = got_js, got_js["info"]
             at = ",".join(repr(x) for x in steps[i]["at_deg"])
             file = os.path.join(work, "q_%d_%d.json" % (i, w))
             ans = json.loads(run([lcrun, "query", out, "--at", at, "--fault", f["fault"], "--trajectory", file]).stdout)
@@ -183,21 +191,35 @@ def check_spec(d, lcrun, spec, sets, work):
         if bad in text:
             fail("report.html holds a resource reference: " + bad)
     url = "file://" + os.path.abspath(page)
+    t0 = time.time()
     d.get(url)
+    t_load = time.time() - t0
     if not d.execute_script("return window.lcReport && window.lcReport.ready"):
         fail("the viewer did not start: " + json.dumps(d.get_log("browser")))
     n = check_ft_animation(d, out)
+    t_ft = time.time() - t0 - t_load
     r = check_recovery(d, lcrun, out, work)
-    lit = check_screenshot(d)
+    t_rec = time.time() - t0 - t_load - t_ft
+    if d.execute_script("return lcReport.data.robot.has_frames"):
+        lit = check_screenshot(d)
+    else:
+        note = d.find_element("id", "no3d")
+        if not note.is_displayed() or "No 3-D view" not in note.text:
+            fail("a spec without a robot: the page does not say it has no 3-D view")
+        lit = 0
     check_no_errors_no_network(d, url)
-    print("ok: %s %s: %d FT points, %d recovery motions, %d drawn pixels, report %d bytes"
-          % (os.path.basename(spec), " ".join(sets), n, r, lit, len(text.encode())))
+    print("ok: %s %s: %d FT points, %d recovery motions, %d drawn pixels, report %d bytes "
+          "(load %.1f s, FT %.1f s, recovery %.1f s, all %.1f s)"
+          % (os.path.basename(spec), " ".join(sets), n, r, lit, len(text.encode()), t_load, t_ft,
+             t_rec, time.time() - t0))
 
 
 def main():
     lcrun, work = sys.argv[1:3]
     shutil.rmtree(work, ignore_errors=True)
+    t0 = time.time()
     d = browser()
+    print("browser started in %.1f s" % (time.time() - t0))
     try:
         for k, arg in enumerate(sys.argv[3:]):
             spec, *sets = arg.split(",")

@@ -44,12 +44,18 @@
   const has3d = typeof THREE !== 'undefined' && D.robot.has_frames && !D.time_extended;
   const allPoints = [];
   function collect(m) { if (m && m.frames) for (const f of m.frames) if (f) for (const p of f) allPoints.push(p); }
+  // One WebGL context draws both views, each then copied to its own canvas: a software WebGL
+  // (a machine without a GPU) compiles the shaders once, not once per view.
+  let shared = null;
   function makeView(div, motion) {
     const w = div.clientWidth || 460, h = div.clientHeight || 380;
-    const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
-    renderer.setSize(w, h);
-    renderer.setClearColor(0xfafafa);
-    div.appendChild(renderer.domElement);
+    if (!shared) {
+      shared = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+      shared.setSize(w, h);
+      shared.setClearColor(0xfafafa);
+    }
+    const renderer = shared, canvas = el('canvas', { width: w, height: h });
+    div.appendChild(canvas);
     const scene = new THREE.Scene();
     scene.add(new THREE.AmbientLight(0xffffff, 0.6));
     const sun = new THREE.DirectionalLight(0xffffff, 0.6);
@@ -57,7 +63,7 @@
     scene.add(sun);
     const camera = new THREE.PerspectiveCamera(40, w / h, 1, 1e6);
     camera.up.set(0, 0, 1);
-    const v = { div, renderer, scene, camera, motion, links: [], joints: [], trace: null, traced: null };
+    const v = { div, renderer, canvas, ctx: canvas.getContext('2d'), scene, camera, motion, links: [], joints: [], trace: null, traced: null };
     const size = sceneSize();
     // The base frame: x, y, z in red, green, blue (one line material: software WebGL compiles
     // each kind of material once per view, and that is most of the page's start-up).
@@ -154,6 +160,7 @@
       if (pose) { drawArm(v, pose.frames, k === 0 ? frozenJoints() : []); setTraced(v, pose.i); }
       placeCamera(v);
       v.renderer.render(v.scene, v.camera);
+      v.ctx.drawImage(v.renderer.domElement, 0, 0);
     });
     $('clock').textContent = num(S.t, 2) + ' s of ' + num(total(), 2) + ' s';
     $('scrub').value = total() > 0 ? Math.round((1000 * S.t) / total()) : 0;
@@ -197,12 +204,13 @@
     $('step').value = String(step); $('fault').value = String(fault);
     showRecoveryInfo();
   }
-  function startRecovery() {
+  function startRecovery(still) {
     const r = recovery();
     if (!r || !r.motion) { showRecoveryInfo(); return false; }
     S.mode = 'recovery';
     for (const v of views.slice(0, 1)) setTrace(v, r.motion);
-    S.t = 0; render(); play(true);
+    S.t = 0; render();
+    if (!still) play(true);
     return true;
   }
   function backToPaths() {
@@ -219,7 +227,7 @@
     faultNames.forEach((n, w) => $('fault').appendChild(el('option', { value: String(w) }, n)));
     $('step').onchange = (e) => choose(Number(e.target.value), S.fault);
     $('fault').onchange = (e) => choose(S.step, Number(e.target.value));
-    $('recover').onclick = startRecovery;
+    $('recover').onclick = () => startRecovery(false);
     $('back').onclick = backToPaths;
     const keys = [['space', 'play / pause'], ['left / right', 'one trajectory point back / on'], ['home / end', 'start / end'],
       ['+ / -', 'faster / slower'], ['[ / ]', 'previous / next FT step'], ['f', 'next fault'], ['r', 'play the recovery motion'],
@@ -244,7 +252,7 @@
         S.speed = speeds[i]; $('speed').value = String(S.speed);
       } else if ((k === '[' || k === ']') && steps) choose((S.step + (k === ']' ? 1 : steps - 1)) % steps, S.fault);
       else if (k === 'f' && faultNames.length) choose(S.step, (S.fault + 1) % faultNames.length);
-      else if (k === 'r') startRecovery();
+      else if (k === 'r') startRecovery(false);
       else if (k === 'Escape') backToPaths();
       else if (k === 'z') { cam.zoom *= 0.9; render(); }
       else if (k === 'x') { cam.zoom /= 0.9; render(); }
@@ -253,8 +261,8 @@
     });
     let drag = null;
     for (const v of views) {
-      v.renderer.domElement.addEventListener('pointerdown', (e) => { drag = [e.clientX, e.clientY]; });
-      v.renderer.domElement.addEventListener('wheel', (e) => { cam.zoom *= e.deltaY > 0 ? 1.1 : 0.9; render(); e.preventDefault(); });
+      v.canvas.addEventListener('pointerdown', (e) => { drag = [e.clientX, e.clientY]; });
+      v.canvas.addEventListener('wheel', (e) => { cam.zoom *= e.deltaY > 0 ? 1.1 : 0.9; render(); e.preventDefault(); });
     }
     window.addEventListener('pointerup', () => { drag = null; });
     window.addEventListener('pointermove', (e) => {
@@ -299,7 +307,7 @@
     project: (which, p) => {
       const v = views[which === 'ji' ? 1 : 0];
       if (!v) return null;
-      const x = new THREE.Vector3(p[0], p[1], p[2]).project(v.camera), r = v.renderer.domElement.getBoundingClientRect();
+      const x = new THREE.Vector3(p[0], p[1], p[2]).project(v.camera), r = v.canvas.getBoundingClientRect();
       return [r.left + ((x.x + 1) / 2) * r.width, r.top + ((1 - x.y) / 2) * r.height];
     },
   };
