@@ -19,14 +19,17 @@ kind=${1:-release}
 [ $# -gt 0 ] && shift
 targets=("$@")
 
+# libjs-three: three.js, built into lcrun for report.html (src/report/html/, docs/outputs.md).
 run_packages=(g++ cmake ninja-build pkg-config ccache libnlopt-dev libnlopt-cxx-dev
               libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-              liburdfdom-dev libopenmpi-dev openmpi-bin)
+              liburdfdom-dev libopenmpi-dev openmpi-bin libjs-three)
 # python3-dev, pybind11-dev: the Python module (python/, docs/python.md); numpy and pytest: it
 # and its tests (tests/python/).
 # clang-format, universal-ctags: scripts/check_house.sh (formatting, function sizes).
+# chromium, chromium-driver, python3-selenium: report.html in a browser (tests/browser.cmake).
 test_packages=(clang libclang-rt-14-dev libgtest-dev libgmock-dev liborocos-kdl-dev python3
-               python3-dev pybind11-dev python3-numpy python3-pytest clang-format universal-ctags)
+               python3-dev pybind11-dev python3-numpy python3-pytest clang-format universal-ctags
+               chromium chromium-driver python3-selenium)
 case "$kind" in
   run) packages=("${run_packages[@]}") ;;
   release|asan|fuzz|tools) packages=("${run_packages[@]}" "${test_packages[@]}") ;;
