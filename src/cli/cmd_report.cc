@@ -2,12 +2,14 @@
 // run from its folder's files (results.json, ft_trajectory.json, recovery.lcrec, cells.csv when
 // written), the spec compiled again for the robot's kinematics (docs/outputs.md).
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <filesystem>
-#include <fmt/core.h>
 #include <fstream>
 
 #include "runtime/recovery/recovery_store.h"
+#include "runtime/time/time_store.h"
 #include "src/cli/commands.h"
 #include "src/io/output_folder.h"
 #include "src/io/output_manifest.h"
@@ -52,7 +54,8 @@ std::vector<std::string> runSets(const json& results) {
     std::string text;
     if (v.is_number()) text = fmt::format("{}", v.get<double>());
     if (v.is_array()) {
-      for (const json& x : v) text += (text.empty() ? "[" : ", ") + fmt::format("{}", x.get<double>());
+      for (const json& x : v)
+        text += (text.empty() ? "[" : ", ") + fmt::format("{}", x.get<double>());
       text += "]";
     }
     if (!text.empty()) sets.push_back(p["name"].get<std::string>() + "=" + text);
@@ -97,8 +100,9 @@ int compileRunSpec(const ReportArgs& args, const json& results, lang::CompileRes
   const std::vector<std::string> sets = args.spec.empty() ? runSets(results) : args.sets;
   *compiled = compileAndReport(spec, sets, nullptr, 0, args.robot_root);
   if (!compiled->ok()) {
-    printError("lcrun report compiles the run's spec for the robot's kinematics: give it with "
-               "--spec SPEC (and the run's --set values)");
+    printError(
+        "lcrun report compiles the run's spec for the robot's kinematics: give it with "
+        "--spec SPEC (and the run's --set values)");
     return kExitSpecError;
   }
   const std::string hash = fmt::format("{:016x}", compiled->spec.hash);
@@ -156,10 +160,14 @@ int runReport(const ReportArgs& args) {
                              results["time"].value("mode", "") == "time-extended";
   const std::string store_path = (fs::path(args.out_dir) / kRecoveryFile).string();
   runtime::RecoveryStore store;
+  runtime::TimeRecoveryStore time_store;
   std::error_code ec;
-  const bool has_store = !time_extended && fs::exists(store_path, ec);
+  const bool has_store = fs::exists(store_path, ec);
   if (has_store) {
-    if (const runtime::StageResult r = runtime::loadRecoveryStore(store_path, &store); !r.ok()) {
+    const runtime::StageResult r = time_extended
+                                       ? runtime::loadTimeRecoveryStore(store_path, &time_store)
+                                       : runtime::loadRecoveryStore(store_path, &store);
+    if (!r.ok()) {
       printError(r.message);
       return kExitSpecError;
     }
@@ -172,11 +180,13 @@ int runReport(const ReportArgs& args) {
   lang::CompileResult compiled;
   if (const int rc = compileRunSpec(args, results, &compiled); rc != kExitOk) return rc;
   std::vector<CellFacts> cells;
-  if (has_store && !readCellFacts(args.out_dir, store.lattice.dims(), &cells)) cells.clear();
+  if (has_store && !time_extended && !readCellFacts(args.out_dir, store.lattice.dims(), &cells))
+    cells.clear();
   ReportSources s;
   s.results = &results;
   s.ft_trajectory = trajectory.is_null() ? nullptr : &trajectory;
-  s.store = has_store ? &store : nullptr;
+  s.store = has_store && !time_extended ? &store : nullptr;
+  s.time_store = has_store && time_extended ? &time_store : nullptr;
   addSpecSources(compiled, cells, &s);
   const std::string out =
       args.output.empty() ? (fs::path(args.out_dir) / kReportFile).string() : args.output;

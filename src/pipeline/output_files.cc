@@ -84,7 +84,7 @@ bool writeRecovery(WriteContext* w) {
                         : runtime::encodeRecoveryStore(run.spec(), run.table.lattice, run.recovery);
   w->store_bytes = data.size();
   if (!w->put(kRecoveryFile, data)) return false;
-  if (hasReport(run) && !timeExtended(run)) w->store_data = data;
+  if (hasReport(run)) w->store_data = data;
   return true;
 }
 
@@ -177,17 +177,24 @@ bool writeReport(WriteContext* w) {
   const nlohmann::json trajectory =
       run.has_trajectory ? ftTrajectoryJson(run) : nlohmann::json(nullptr);
   runtime::RecoveryStore store;
+  runtime::TimeRecoveryStore time_store;
   ReportSources s;
   s.results = &results;
   s.ft_trajectory = run.has_trajectory ? &trajectory : nullptr;
   if (!w->store_data.empty()) {
-    if (const runtime::StageResult r = runtime::decodeRecoveryStore(w->store_data, kRecoveryFile,
-                                                                    &store);
-        !r.ok()) {
+    const runtime::StageResult r =
+        timeExtended(run)
+            ? runtime::decodeTimeRecoveryStore(w->store_data, kRecoveryFile, &time_store)
+            : runtime::decodeRecoveryStore(w->store_data, kRecoveryFile, &store);
+    if (!r.ok()) {
       w->error = r.message;
       return false;
     }
-    s.store = &store;
+    if (timeExtended(run)) {
+      s.time_store = &time_store;
+    } else {
+      s.store = &store;
+    }
   }
   s.cells_missing = "the run computed no cell table";
   if (!timeExtended(run)) {
@@ -288,9 +295,12 @@ uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes) {
   // The trajectory files: at most ~40 bytes per number in the JSON tree and the CSV text.
   const uint64_t trajectory =
       run.trajectory.points.size() * (2 * static_cast<uint64_t>(lattice.dims()) + 4) * 40;
+  // report.html: the recovery file's bytes kept, decoded once more, and the page (the FT
+  // path's recovery motions with their frame origins: a few MiB).
+  const uint64_t report = hasReport(run) ? 2 * *store_bytes + (8u << 20) : 0;
   // The codes (one byte per cell), the cells.csv buffer and the small reports (1 MiB each).
   return *store_bytes + (*store_bytes > 0 ? lattice.cellCount64() : 0) + (2u << 20) + slice +
-         trajectory;
+         trajectory + report;
 }
 
 int writeOutputs(const PipelineArgs& args, PipelineRun* run) {

@@ -19,7 +19,7 @@ std::vector<std::string> outputFiles(const PipelineRun& run);
 
 /// What writing the outputs holds on top of what the stages keep: the recovery file built in
 /// memory (exactly its size, *store_bytes), its next-hop codes (one byte per cell), the
-/// cells.csv buffer, slice.svg, the trajectory files and the small reports.
+/// cells.csv buffer, slice.svg, the trajectory files, report.html and the small reports.
 uint64_t writeBytes(const PipelineRun& run, uint64_t* store_bytes);
 
 /// Every file into the run's staging folder, then commit() swaps the whole set into place.

@@ -50,7 +50,8 @@ json framesOf(const ReportSources& s, const std::vector<std::vector<double>>& qs
       continue;
     }
     json pose = json::array();
-    for (const auto& p : origins) pose.push_back({hundredth(p[0]), hundredth(p[1]), hundredth(p[2])});
+    for (const auto& p : origins)
+      pose.push_back({hundredth(p[0]), hundredth(p[1]), hundredth(p[2])});
     all.push_back(std::move(pose));
   }
   return all;
@@ -156,7 +157,8 @@ json stepRecovery(const ReportSources& s, int w, runtime::CellId cell,
   r["motion"] = nullptr;
   if (!p.violated) {
     runtime::Trajectory traj;
-    if (recoveryTrajectory(store, w, p, at_deg, options, &traj).ok()) r["motion"] = pointsJson(s, traj);
+    if (recoveryTrajectory(store, w, p, at_deg, options, &traj).ok())
+      r["motion"] = pointsJson(s, traj);
   }
   return r;
 }
@@ -223,7 +225,8 @@ json heatSection(const ReportSources& s, const json& ft_steps) {
   const int a = axisNamed(axes_json, names[0]), b = axisNamed(axes_json, names[1]);
   const json& start = member(ft_steps[0], "cell");
   if (a < 0 || b < 0 || a == b || lattice.dims() != static_cast<int>(axes_json.size()) ||
-      !start.is_number_unsigned() || start.get<uint64_t>() >= lattice.cellCount64()) {
+      !start.is_number_unsigned() || start.get<uint64_t>() >= lattice.cellCount64() ||
+      static_cast<uint64_t>(lattice.axis(a).count) * lattice.axis(b).count > 250000) {
     return nullptr;
   }
   std::vector<int32_t> x(static_cast<std::size_t>(lattice.dims()));
@@ -244,15 +247,125 @@ json heatSection(const ReportSources& s, const json& ft_steps) {
   }
   json path = json::array();
   for (const json& row : ft_steps) {
-    lattice.coords(member(row, "cell").get<runtime::CellId>(), x);
+    const json& cell = member(row, "cell");
+    if (!cell.is_number_unsigned() || cell.get<uint64_t>() >= lattice.cellCount64()) return nullptr;
+    lattice.coords(cell.get<runtime::CellId>(), x);
     bool on = true;
     for (int j = 0; j < lattice.dims(); ++j) on = on && (j == a || j == b || x[j] == through[j]);
     path.push_back({x[a], x[b], on});
   }
   json axes = json::array();
   for (int j : {a, b}) axes.push_back(axes_json[static_cast<std::size_t>(j)]);
-  return {{"axes", axes}, {"through_cell", start}, {"cells", rows}, {"path", path},
+  return {{"axes", axes},
+          {"through_cell", start},
+          {"cells", rows},
+          {"path", path},
           {"util_from", s.cells ? "the run's cell table" : s.cells_missing}};
+}
+
+/// The two joints a time-extended run's slices span: those along which the FT path moves over
+/// the most cells (the lower joint first on a tie).
+std::pair<int, int> timeAxes(const runtime::Lattice& lattice, const json& steps) {
+  std::vector<std::vector<int32_t>> seen(static_cast<std::size_t>(lattice.dims()));
+  std::vector<int32_t> x(static_cast<std::size_t>(lattice.dims()));
+  for (const json& row : steps) {
+    lattice.coords(member(row, "cell").get<runtime::CellId>(), x);
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (std::find(seen[j].begin(), seen[j].end(), x[j]) == seen[j].end()) seen[j].push_back(x[j]);
+    }
+  }
+  std::vector<int> order(seen.size());
+  for (std::size_t j = 0; j < order.size(); ++j) order[j] = static_cast<int>(j);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return seen[a].size() > seen[b].size(); });
+  return {std::min(order[0], order[1]), std::max(order[0], order[1])};
+}
+
+/// One slice's cells through `through`: [i, j, verdict, null, U, L_w, worst fault].
+json timeSliceCells(const runtime::TimeRecoveryStore& st, int k, runtime::CellId through,
+                    std::pair<int, int> axes) {
+  const runtime::Lattice& lattice = st.lattice;
+  std::vector<int32_t> x(static_cast<std::size_t>(lattice.dims()));
+  lattice.coords(through, x);
+  json rows = json::array();
+  for (int32_t i = 0; i < lattice.axis(axes.first).count; ++i) {
+    for (int32_t j = 0; j < lattice.axis(axes.second).count; ++j) {
+      x[axes.first] = i;
+      x[axes.second] = j;
+      const runtime::CellId c = lattice.id(x);
+      const runtime::CellStatus status = st.status[st.id(c, k)];
+      json row = {i, j, runtime::statusName(status), nullptr, nullptr, nullptr, -1};
+      if (status == runtime::CellStatus::kInside) {
+        row[4] = st.endTime(st.U.last[st.id(c, k)]);
+        if (!st.faults.empty()) {
+          const auto [last, worst] = st.worst(c, k);
+          row[5] = st.endTime(last);
+          row[6] = worst;
+        }
+      }
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+/// The steps' configurations (q_deg) with their frame origins, and each step's slice.
+json timeSteps(const ReportSources& s, const json& steps, std::size_t dims) {
+  std::vector<std::vector<double>> q;
+  std::vector<double> k;
+  for (const json& row : steps) {
+    std::vector<double> deg = numbers(member(row, "q_deg"));
+    if (deg.size() != dims) return nullptr;
+    for (double& v : deg) v /= kRadToDeg;
+    q.push_back(std::move(deg));
+    k.push_back(numberOr(row, "k", 0));
+  }
+  json m = motionJson(s, q, k);
+  m["rows"] = steps;
+  return m;
+}
+
+/// A time-extended run's slices (docs/semantics.md 9): per slice k the heat map through the FT
+/// path's cell at k (its last cell after it ends), the FT path's cells on the two joints.
+json timeSection(const ReportSources& s, std::size_t dims) {
+  if (s.time_store == nullptr || dims < 2) return nullptr;
+  const runtime::TimeRecoveryStore& st = *s.time_store;
+  const json& paths = member(*s.results, "paths");
+  const json& ft = member(member(paths, "ft"), "steps");
+  if (!ft.is_array() || ft.empty() || st.lattice.dims() != static_cast<int>(dims)) return nullptr;
+  for (const json& row : ft) {
+    const json& c = member(row, "cell");
+    if (!c.is_number_unsigned() || c.get<uint64_t>() >= st.qCells()) return nullptr;
+  }
+  const auto axes = timeAxes(st.lattice, ft);
+  const uint64_t per_slice = static_cast<uint64_t>(st.lattice.axis(axes.first).count) *
+                             static_cast<uint64_t>(st.lattice.axis(axes.second).count);
+  if (per_slice * static_cast<uint64_t>(st.n_t) > 400000) return nullptr;
+  json slices = json::array();
+  std::size_t at = 0;
+  for (int k = 0; k < st.n_t; ++k) {
+    while (at + 1 < ft.size() && numberOr(ft[at + 1], "k", 0) <= k) ++at;
+    const auto through = ft[at]["cell"].get<runtime::CellId>();
+    slices.push_back({{"k", k},
+                      {"t_lo", st.tLo(k)},
+                      {"t_hi", st.tHi(k)},
+                      {"step", at},
+                      {"cells", timeSliceCells(st, k, through, axes)}});
+  }
+  json path = json::array();
+  std::vector<int32_t> x(dims);
+  for (const json& row : ft) {
+    st.lattice.coords(row["cell"].get<runtime::CellId>(), x);
+    path.push_back({x[axes.first], x[axes.second], true});
+  }
+  const json& lattice = member(*s.results, "lattice");
+  return {{"n_t", st.n_t},
+          {"horizon", st.horizon},
+          {"axes", {lattice[axes.first], lattice[axes.second]}},
+          {"slices", slices},
+          {"path", path},
+          {"ft", timeSteps(s, ft, dims)},
+          {"ji", timeSteps(s, member(member(paths, "ji"), "steps"), dims)}};
 }
 
 /// results.json without its process facts ("run") and the rows the page holds elsewhere.
@@ -267,9 +380,10 @@ json limitsOf(const ReportSources& s, bool time_extended, const json& ft, const 
   json limits = json::array();
   if (time_extended) {
     limits.push_back(
-        "this is a time-extended run: the page shows its facts, faults and per-slice counts; "
-        "the arm's motion over time, the recovery motions over (cell, slice) hops and the heat "
-        "map per slice are not shown (time-extended trajectories are not written yet)");
+        "a time-extended run: the time slider moves the arm (at the cell centre of the FT and "
+        "JI steps of each slice: no timed trajectory is written for time-extended runs yet) "
+        "and the heat map (the slice through the FT path's cell there); the recovery motions "
+        "over (cell, slice) hops and the obstacle or window themselves are not drawn");
   }
   if (!s.frames) limits.push_back("no 3-D view: " + s.no_robot);
   if (!time_extended && ft.is_null())
@@ -306,10 +420,12 @@ json reportData(const ReportSources& s) {
           {"joints", joints},
           {"robot", robot},
           {"ft", {{"steps", ft_steps}, {"motion", ft}}},
-          {"ji", {{"steps", ji_steps}, {"motion", time_extended ? json(nullptr)
-                                                               : jiMotion(s, ji_steps, dims)}}},
+          {"ji",
+           {{"steps", ji_steps},
+            {"motion", time_extended ? json(nullptr) : jiMotion(s, ji_steps, dims)}}},
           {"recovery", rec},
           {"heat", time_extended ? json(nullptr) : heatSection(s, ft_steps)},
+          {"time", time_extended ? timeSection(s, dims) : json(nullptr)},
           {"faults", member(r, "faults")},
           {"facts", factsOf(r)},
           {"limits", limitsOf(s, time_extended, ft, rec)}};

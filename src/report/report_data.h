@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "runtime/recovery/recovery_store.h"
+#include "runtime/time/time_store.h"
 
 namespace lc::cli {
 
@@ -34,19 +35,21 @@ struct ReportSources {
   const nlohmann::json* results = nullptr;        ///< results.json
   const nlohmann::json* ft_trajectory = nullptr;  ///< ft_trajectory.json; null: none written
   const runtime::RecoveryStore* store = nullptr;  ///< the time-free recovery motions
-  FrameOriginsFn frames;                          ///< empty: the spec has no robot model
-  std::string no_robot;                           ///< why there are no frames
-  std::array<double, 3> goal_mm{};                ///< settings { goal }, when has_goal
+  const runtime::TimeRecoveryStore* time_store = nullptr;  ///< a time-extended run's
+  FrameOriginsFn frames;                                   ///< empty: the spec has no robot model
+  std::string no_robot;                                    ///< why there are no frames
+  std::array<double, 3> goal_mm{};                         ///< settings { goal }, when has_goal
   bool has_goal = false;
-  CellFactsFn cells;           ///< empty: verdicts from the store only, no util
-  std::string cells_missing;   ///< why `cells` is empty
+  CellFactsFn cells;          ///< empty: verdicts from the store only, no util
+  std::string cells_missing;  ///< why `cells` is empty
 };
 
 /// The page's data: "spec", "facts" (results.json without its "run" object), "joints", "robot",
 /// "ft" and "ji" (steps and the timed motion with frame origins), "recovery" (per FT step and
 /// fault: L, L_lo, the waypoints of the recovery motion, their frame origins), "heat" (the
 /// slice through the FT path's start cell: per cell verdict, util, L_w, worst fault; the path
-/// on it), "faults", "limits" (what the page does not show, and why).
+/// on it), "time" (a time-extended run: per slice the heat map through the FT path's cell there,
+/// and the FT and JI steps' frame origins), "faults", "limits" (what the page does not show).
 nlohmann::json reportData(const ReportSources& sources);
 
 }  // namespace lc::cli

@@ -155,8 +155,20 @@ def check_recovery(d, lcrun, out, work):
     return checked
 
 
+def check_time_slider(d):
+    """A time-extended run: each slice shows the FT step the data gives for it, and the heat map
+    follows the slider."""
+    t = d.execute_script("const T = lcReport.data.time; return {n_t: T.n_t, steps: T.slices.map(s => s.step), q: T.ft.q}")
+    for k in range(t["n_t"]):
+        got = d.execute_script("""lcReport.seek(arguments[0]);
+            return {q: lcReport.shownPose('ft').q, row: document.getElementById('clock').textContent}""", k)
+        if not close(got["q"], t["q"][t["steps"][k]]) or ("slice %d of" % k) not in got["row"]:
+            fail("slice %d: shown %s (%s), the data's step %d is %s" % (k, got["q"], got["row"], t["steps"][k], t["q"][t["steps"][k]]))
+    return t["n_t"]
+
+
 def check_screenshot(d):
-    d.execute_script("lcReport.backToPaths(); lcReport.seek(0)")
+    d.execute_script("if (!lcReport.data.time_extended) lcReport.backToPaths(); lcReport.seek(0)")
     canvas = d.find_element("css selector", "#view-ft canvas")
     frames = d.execute_script("return lcReport.shownPose('ft').frames")
     rect = d.execute_script("return arguments[0].getBoundingClientRect().toJSON()", canvas)
@@ -196,15 +208,20 @@ def check_spec(d, lcrun, spec, sets, work):
     t_load = time.time() - t0
     if not d.execute_script("return window.lcReport && window.lcReport.ready"):
         fail("the viewer did not start: " + json.dumps(d.get_log("browser")))
-    n = check_ft_animation(d, out)
+    r = None
+    if d.execute_script("return lcReport.data.time_extended"):
+        n, r = check_time_slider(d), 0
+    else:
+        n = check_ft_animation(d, out)
     t_ft = time.time() - t0 - t_load
-    r = check_recovery(d, lcrun, out, work)
+    if r is None:
+        r = check_recovery(d, lcrun, out, work)
     t_rec = time.time() - t0 - t_load - t_ft
     if d.execute_script("return lcReport.data.robot.has_frames"):
         lit = check_screenshot(d)
     else:
         note = d.find_element("id", "no3d")
-        if not note.is_displayed() or "No 3-D view" not in note.text:
+        if not note.is_displayed() or "No 3-D view" not in note.text or d.find_element("id", "views").is_displayed():
             fail("a spec without a robot: the page does not say it has no 3-D view")
         lit = 0
     check_no_errors_no_network(d, url)

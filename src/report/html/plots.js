@@ -21,7 +21,15 @@ window.lcPlots = function (D, u) {
 
   // ---- heat map
   function heat() {
-    const H = D.heat, canvas = $('heat'), ctx = canvas.getContext('2d');
+    const T = D.time, canvas = $('heat'), ctx = canvas.getContext('2d');
+    const H = T ? { axes: T.axes, cells: T.slices[0].cells, path: T.path, util_from: 'U: the no-fault longevity of each space-time cell' } : D.heat;
+    if (T) {
+      // A time-extended run: U in place of util, per slice (the time slider above picks it).
+      $('heat-h').textContent = 'Cells: one time slice through the FT path\'s cell at that slice';
+      const m = $('heat-metric');
+      m.querySelector('option[value=util_hi]').textContent = 'U (longevity without a fault)';
+      m.querySelector('option[value=util_lo]').remove();
+    }
     if (!H) {
       $('heat-section').appendChild(el('p', {}, D.time_extended ? 'no heat map: a time-extended run (see the notes above)' : 'no heat map: the run has no FT path start cell or no stored recovery motions'));
       canvas.hidden = true;
@@ -29,8 +37,15 @@ window.lcPlots = function (D, u) {
     }
     const [ax, bx] = H.axes, na = ax.count, nb = bx.count, W = canvas.width - 60, Hh = canvas.height - 50;
     const cw = W / na, ch = Hh / nb, x0 = 50, y0 = 10;
-    const byIndex = new Map();
-    for (const r of H.cells) byIndex.set(r[0] * nb + r[1], r);
+    let byIndex = new Map(), slice = 0;
+    const index = () => { byIndex = new Map(); for (const r of H.cells) byIndex.set(r[0] * nb + r[1], r); };
+    index();
+    if (T) {
+      window.lcHeatSlice = (k) => {
+        if (k === slice) return;
+        slice = k; H.cells = T.slices[k].cells; index(); draw();
+      };
+    }
     const metric = () => $('heat-metric').value;
     const value = (r) => ({ lw: r[5], util_hi: r[4], util_lo: r[3] })[metric()];
     function colour(r) {
@@ -60,7 +75,8 @@ window.lcPlots = function (D, u) {
       ctx.stroke();
       H.path.forEach((p, k) => {
         const x = x0 + (p[0] + 0.5) * cw, y = y0 + (nb - 0.5 - p[1]) * ch;
-        ctx.beginPath(); ctx.arc(x, y, p[2] ? 3 : 5, 0, 2 * Math.PI);
+        const here = T && T.slices[slice].step === k;
+        ctx.beginPath(); ctx.arc(x, y, here ? 6 : p[2] ? 3 : 5, 0, 2 * Math.PI);
         ctx.fillStyle = p[2] ? '#000' : '#fff'; ctx.fill(); ctx.stroke();
         if (k === 0) { ctx.fillStyle = '#000'; ctx.fillText('start', x + 5, y - 5); }
       });
@@ -80,7 +96,7 @@ window.lcPlots = function (D, u) {
       if (m === 'verdict') { item('#4a9', 'inside'); item('#ccc', 'outside (marked x)'); item('#888', 'unknown (marked ?)'); }
       else if (m === 'worst') { faultNames.forEach((n, w) => item(palette[w % palette.length], n)); item('#ddd', 'no fault applies'); }
       else { for (const v of [1, 0.75, 0.5, 0.25, 0]) item(ramp(v), num(v, 2)); item('#ddd', 'not inside / n/a'); }
-      L.appendChild(el('span', {}, 'black line: the FT path (rings: steps off this slice)'));
+      L.appendChild(el('span', {}, T ? 'black line: the FT path\'s cells on these joints (big dot: its step at this slice)' : 'black line: the FT path (rings: steps off this slice)'));
       L.appendChild(el('span', {}, 'util from: ' + H.util_from));
     }
     canvas.addEventListener('mousemove', (e) => {
@@ -88,8 +104,8 @@ window.lcPlots = function (D, u) {
       const i = Math.floor((e.clientX - b.left - x0) / cw), k = nb - 1 - Math.floor((e.clientY - b.top - y0) / ch);
       const r = byIndex.get(i * nb + k);
       if (i < 0 || i >= na || k < 0 || k >= nb || !r) return;
-      $('heat-row').textContent = ax.joint + ' ' + num(ax.lo_deg + (i + 0.5) * ax.width_deg, 1) + ' deg, ' + bx.joint + ' ' + num(bx.lo_deg + (k + 0.5) * bx.width_deg, 1) +
-        ' deg (cell centre): ' + r[2] + ', util_lo ' + num(r[3]) + ', util_hi ' + num(r[4]) + ', L_w ' + num(r[5]) + ', worst fault ' + (r[6] >= 0 ? faultNames[r[6]] : 'none');
+      $('heat-row').textContent = (T ? 'slice ' + slice + ': ' : '') + ax.joint + ' ' + num(ax.lo_deg + (i + 0.5) * ax.width_deg, 1) + ' deg, ' + bx.joint + ' ' + num(bx.lo_deg + (k + 0.5) * bx.width_deg, 1) +
+        ' deg (cell centre): ' + r[2] + (T ? ', U ' + num(r[4]) : ', util_lo ' + num(r[3]) + ', util_hi ' + num(r[4])) + ', L_w ' + num(r[5]) + ', worst fault ' + (r[6] >= 0 ? faultNames[r[6]] : 'none');
     });
     $('heat-metric').onchange = draw;
     draw();
@@ -97,11 +113,13 @@ window.lcPlots = function (D, u) {
 
   // ---- fig4
   function fig4() {
-    const ft = D.ft.steps || [], ji = D.ji.steps || [], box = $('fig4');
+    const T = D.time, rowsOf = (m) => (m ? m.rows : []);
+    const ft = T ? rowsOf(T.ft) : D.ft.steps || [], ji = T ? rowsOf(T.ji) : D.ji.steps || [], box = $('fig4');
+    const uk = T ? 'U' : 'util';  // a time-extended run has U, the longevity without a fault
     if (!ft.length && !ji.length) { box.textContent = 'no FT or JI path in this run'; return; }
     const W = 640, Hh = 300, x0 = 50, y0 = 15, w = W - x0 - 20, h = Hh - y0 - 40;
     const n = Math.max(ft.length, ji.length, 2);
-    const vals = [].concat(ft, ji).flatMap((r) => [r.util, r.Lw]).filter((v) => v !== null && isFinite(v));
+    const vals = [].concat(ft, ji).flatMap((r) => [r[uk], r.Lw]).filter((v) => v !== null && isFinite(v));
     const lo = Math.min(0, ...vals), hi = Math.max(1, ...vals);
     const X = (i) => x0 + (i / (n - 1)) * w, Y = (v) => y0 + h - ((v - lo) / (hi - lo)) * h;
     const s = svg('svg', { width: W, height: Hh, role: 'img', 'aria-label': 'fig4: util and L_w per step' });
@@ -112,7 +130,7 @@ window.lcPlots = function (D, u) {
     }
     for (let i = 0; i < n; i += Math.max(1, Math.ceil(n / 10))) s.appendChild(svg('text', { x: X(i), y: y0 + h + 14, 'text-anchor': 'middle' }, String(i + 1)));
     s.appendChild(svg('text', { x: x0 + w / 2, y: Hh - 6, 'text-anchor': 'middle' }, 'step'));
-    const series = [[ft, 'Lw', '#1f5fbf', '', 'FT L_w'], [ft, 'util', '#1f5fbf', '6 3', 'FT util'], [ji, 'Lw', '#c0392b', '', 'JI L_w'], [ji, 'util', '#c0392b', '6 3', 'JI util']];
+    const series = [[ft, 'Lw', '#1f5fbf', '', 'FT L_w'], [ft, uk, '#1f5fbf', '6 3', 'FT ' + uk], [ji, 'Lw', '#c0392b', '', 'JI L_w'], [ji, uk, '#c0392b', '6 3', 'JI ' + uk]];
     const key = el('div', { class: 'legend' });
     for (const [rows, k, c, dash, label] of series) {
       const pts = rows.map((r, i) => [i, r[k]]).filter((p) => p[1] !== null && isFinite(p[1]));
@@ -129,8 +147,8 @@ window.lcPlots = function (D, u) {
       if (i < 0 || i >= n) return;
       cursor.setAttribute('x1', X(i)); cursor.setAttribute('x2', X(i)); cursor.setAttribute('visibility', 'visible');
       const f = ft[i] || {}, j = ji[i] || {};
-      $('fig4-row').textContent = 'step ' + (i + 1) + ': FT util ' + num(f.util) + ', L_w ' + num(f.Lw) + ' (worst ' + (f.worst_fault || '-') + ', cell ' + (f.cell ?? '-') +
-        '); JI util ' + num(j.util) + ', L_w ' + num(j.Lw) + ' (worst ' + (j.worst_fault || '-') + ', cell ' + (j.cell ?? '-') + ')';
+      $('fig4-row').textContent = 'step ' + (i + 1) + ': FT ' + uk + ' ' + num(f[uk]) + ', L_w ' + num(f.Lw) + ' (worst ' + (f.worst_fault || '-') + ', cell ' + (f.cell ?? '-') +
+        '); JI ' + uk + ' ' + num(j[uk]) + ', L_w ' + num(j.Lw) + ' (worst ' + (j.worst_fault || '-') + ', cell ' + (j.cell ?? '-') + ')';
     });
     box.appendChild(s);
     box.appendChild(key);

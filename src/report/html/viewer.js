@@ -21,6 +21,12 @@
   function poseAt(m, t) {
     if (!m || !m.t.length) return null;
     const n = m.t.length;
+    // A time-extended run's steps (t: their slice): each shown until the next, not blended.
+    if (m.discrete) {
+      let i = 0;
+      while (i + 1 < n && m.t[i + 1] <= t) ++i;
+      return { i: i, q: m.q[i], frames: m.frames ? m.frames[i] : null };
+    }
     if (t <= m.t[0]) return { i: 0, q: m.q[0], frames: m.frames ? m.frames[0] : null };
     if (t >= m.t[n - 1]) return { i: n - 1, q: m.q[n - 1], frames: m.frames ? m.frames[n - 1] : null };
     let lo = 0, hi = n - 1;
@@ -36,12 +42,15 @@
     const r = D.recovery && D.recovery[S.step];
     return r ? r.faults[S.fault] : null;
   }
-  function ftMotion() { return S.mode === 'recovery' && recovery() ? recovery().motion : D.ft.motion; }
-  function total() { return Math.max(duration(ftMotion()), S.mode === 'recovery' ? 0 : duration(D.ji.motion)); }
+  const T = D.time;  // a time-extended run: S.t is the slice index
+  if (T) for (const m of [T.ft, T.ji]) if (m) m.discrete = true;
+  const jiMotion = () => (T ? T.ji : D.ji.motion);
+  function ftMotion() { return T ? T.ft : S.mode === 'recovery' && recovery() ? recovery().motion : D.ft.motion; }
+  function total() { return T ? T.n_t - 1 : Math.max(duration(ftMotion()), S.mode === 'recovery' ? 0 : duration(D.ji.motion)); }
 
   // ---- the 3-D views
   const views = [];
-  const has3d = typeof THREE !== 'undefined' && D.robot.has_frames && !D.time_extended;
+  const has3d = typeof THREE !== 'undefined' && D.robot.has_frames && (!D.time_extended || !!D.time);
   const allPoints = [];
   function collect(m) { if (m && m.frames) for (const f of m.frames) if (f) for (const p of f) allPoints.push(p); }
   // One WebGL context draws both views, each then copied to its own canvas: a software WebGL
@@ -154,15 +163,21 @@
     return f && f.joints ? f.joints : [];
   }
   function render() {
-    const motions = [ftMotion(), S.mode === 'recovery' ? null : D.ji.motion];
+    const motions = [ftMotion(), S.mode === 'recovery' ? null : jiMotion()];
     views.forEach((v, k) => {
-      const pose = poseAt(motions[k] || (k === 1 ? D.ji.motion : null), motions[k] ? S.t : 0);
+      const pose = poseAt(motions[k] || (k === 1 ? jiMotion() : null), motions[k] ? S.t : 0);
       if (pose) { drawArm(v, pose.frames, k === 0 ? frozenJoints() : []); setTraced(v, pose.i); }
       placeCamera(v);
       v.renderer.render(v.scene, v.camera);
       v.ctx.drawImage(v.renderer.domElement, 0, 0);
     });
-    $('clock').textContent = num(S.t, 2) + ' s of ' + num(total(), 2) + ' s';
+    if (T) {
+      const sl = T.slices[Math.min(T.n_t - 1, Math.floor(S.t))];
+      $('clock').textContent = 'slice ' + sl.k + ' of ' + T.n_t + ': t in [' + num(sl.t_lo, 3) + ', ' + num(sl.t_hi, 3) + ']';
+      if (window.lcHeatSlice) window.lcHeatSlice(sl.k);
+    } else {
+      $('clock').textContent = num(S.t, 2) + ' s of ' + num(total(), 2) + ' s';
+    }
     $('scrub').value = total() > 0 ? Math.round((1000 * S.t) / total()) : 0;
     $('play').textContent = S.playing ? 'pause' : 'play';
     const p = poseAt(ftMotion(), S.t);
@@ -171,7 +186,7 @@
   }
   function tick(now) {
     if (S.playing) {
-      if (S.last !== null) S.t += ((now - S.last) / 1000) * S.speed;
+      if (S.last !== null) S.t += ((now - S.last) / 1000) * S.speed * (T ? 2 : 1);
       if (S.t >= total()) { S.t = total(); S.playing = false; }
     }
     S.last = S.playing ? now : null;
@@ -188,6 +203,7 @@
   }
   function showRecoveryInfo() {
     const r = recovery(), info = $('recovery-info');
+    if (T) return;  // setup3d said why a time-extended run has none here
     if (!D.recovery) { info.textContent = 'no recovery motions stored for this run'; return; }
     if (!r) { info.textContent = ''; return; }
     const row = D.ft.steps[S.step] || {};
@@ -215,7 +231,7 @@
   }
   function backToPaths() {
     S.mode = 'paths';
-    if (views[0]) setTrace(views[0], D.ft.motion);
+    if (views[0]) setTrace(views[0], ftMotion());
     S.t = 0; play(false); render();
   }
 
@@ -273,6 +289,10 @@
   }
 
   function setup3d() {
+    if (T) {
+      $('fault-controls').hidden = true;
+      $('recovery-info').textContent = 'a time-extended run: its recovery motions are (cell, slice) hops and are not drawn here; lcrun query OUT --at Q --t T --fault F answers them';
+    }
     if (!has3d) {
       $('views').hidden = true;
       $('no3d').hidden = false;
@@ -281,12 +301,13 @@
       return;
     }
     collect(D.ft.motion); collect(D.ji.motion);
+    if (T) { collect(T.ft); collect(T.ji); }
     for (const r of D.recovery || []) for (const f of r.faults) collect(f.motion);
-    makeView($('view-ft'), D.ft.motion);
-    makeView($('view-ji'), D.ji.motion);
-    setTrace(views[0], D.ft.motion);
-    setTrace(views[1], D.ji.motion);
-    if (!D.ji.motion) $('ji-caption').textContent = 'JI baseline: not computed (the spec has no baseline joint_interpolated)';
+    makeView($('view-ft'), ftMotion());
+    makeView($('view-ji'), jiMotion());
+    setTrace(views[0], ftMotion());
+    setTrace(views[1], jiMotion());
+    if (!jiMotion()) $('ji-caption').textContent = 'JI baseline: not computed (the spec has no baseline joint_interpolated)';
     $('legend-3d').innerHTML = '';
     for (const [sw, text] of [['#333', 'dark sphere: a joint (frame origin)'], ['#888', 'grey capsule: a link between frame origins'],
       ['#d62728', 'red sphere: a frozen joint (during a recovery motion)'], ['#1f5fbf', 'blue sphere: the tool point; solid blue line: its path so far'],
@@ -300,8 +321,8 @@
     data: D,
     state: S,
     ready: false,
-    shownMotion: (which) => (which === 'ji' ? D.ji.motion : ftMotion()),
-    shownPose: (which) => poseAt(which === 'ji' ? D.ji.motion : ftMotion(), which === 'ji' && S.mode === 'recovery' ? 0 : S.t),
+    shownMotion: (which) => (which === 'ji' ? jiMotion() : ftMotion()),
+    shownPose: (which) => poseAt(which === 'ji' ? jiMotion() : ftMotion(), which === 'ji' && S.mode === 'recovery' ? 0 : S.t),
     seek, play, choose, startRecovery, backToPaths,
     // The pixel (CSS px, from the canvas's top left) where a base-frame point (mm) is drawn.
     project: (which, p) => {

@@ -2,7 +2,8 @@
 // (no http/https resource), stays within its size bound, holds the data of the run's other
 // files, and `lcrun report OUT` writes the same page for the finished run. --no-report and
 // `output { report = false }` leave it out and change nothing else. A spec without a robot and
-// a time-extended run get a page that says what it does not show. (tests/browser/ checks the
+// a time-extended run get a page that says what it does not show; a time-extended run's has a
+// slider over its slices. (tests/browser/ checks the
 // page in a real browser.)
 #include <gtest/gtest.h>
 
@@ -40,9 +41,9 @@ std::string specPath(const char* name) { return std::string(LC_SOURCE_DIR) + "/s
 TEST(ReportHtmlE2E, InTheSetSelfContainedSmallAndFromTheRunsFiles) {
   TempDir dir("report_html");
   const fs::path out = dir.path() / "out";
-  const ProcessResult r = runLcrun(
-      {specPath("puma560.lc"), "--set", "n_d=8", "--out", out.string(), "--threads", "2"},
-      dir.path());
+  const ProcessResult r =
+      runLcrun({specPath("puma560.lc"), "--set", "n_d=8", "--out", out.string(), "--threads", "2"},
+               dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("report.html"), std::string::npos) << r.out;
   const json manifest = json::parse(readFile(out / "manifest.json"));
@@ -83,7 +84,8 @@ TEST(ReportHtmlE2E, ReportCommandWritesTheRunsPage) {
                 .exit_code,
             0);
   const fs::path again = dir.path() / "again.html";
-  const ProcessResult r = runLcrun({"report", out.string(), "--output", again.string()}, dir.path());
+  const ProcessResult r =
+      runLcrun({"report", out.string(), "--output", again.string()}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(readFile(out / "report.html") == readFile(again)) << "lcrun report differs";
 
@@ -119,11 +121,10 @@ TEST(ReportHtmlE2E, NoReportLeavesItOutAndChangesNothingElse) {
   writeFile(spec, text + "\noutput { report = false }\n");
   const fs::path with = dir.path() / "with", without = dir.path() / "without",
                  off = dir.path() / "off";
-  ASSERT_EQ(runLcrun({specPath("planar3r_faults.lc"), "--out", with.string()}, dir.path()).exit_code,
-            0);
-  const ProcessResult r =
-      runLcrun({specPath("planar3r_faults.lc"), "--out", without.string(), "--no-report"},
-               dir.path());
+  ASSERT_EQ(
+      runLcrun({specPath("planar3r_faults.lc"), "--out", with.string()}, dir.path()).exit_code, 0);
+  const ProcessResult r = runLcrun(
+      {specPath("planar3r_faults.lc"), "--out", without.string(), "--no-report"}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.find("report.html"), std::string::npos) << r.out;
   ASSERT_EQ(runLcrun({spec.string(), "--out", off.string()}, dir.path()).exit_code, 0);
@@ -175,6 +176,12 @@ TEST(ReportHtmlE2E, WithoutRobotOrTimeThePageSaysWhatItDoesNotShow) {
   ASSERT_FALSE(data["limits"].empty());
   EXPECT_NE(data["limits"][0].get<std::string>().find("time-extended run"), std::string::npos);
   EXPECT_TRUE(data["recovery"].is_null());
+  // The time slider's slices: one per slice of the run, each naming the FT step shown there.
+  const json results = json::parse(readFile(timed / "results.json"));
+  ASSERT_TRUE(data["time"].is_object());
+  ASSERT_EQ(data["time"]["slices"].size(), results["time"]["n_t"].get<std::size_t>());
+  EXPECT_EQ(data["time"]["ft"]["rows"], results["paths"]["ft"]["steps"]);
+  for (const json& slice : data["time"]["slices"]) EXPECT_EQ(slice["cells"].size(), 144u);
 }
 
 }  // namespace
