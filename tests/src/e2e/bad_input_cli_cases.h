@@ -190,7 +190,7 @@ inline std::vector<BadInputCase> optionCases() {
        .args = {"chek", "{dir}/s.lc"},
        .exit_code = 2,
        .expect = {"lcrun: error: unknown command 'chek'; did you mean 'check'? (commands: run, "
-                  "check, eval, decompose, recover, query; `lcrun help` describes them)"}},
+                  "check, eval, decompose, recover, query, report; `lcrun help` describes them)"}},
       {.name = "cli_out_empty",
        .spec = kBaseSpec,
        .args = {"{dir}/s.lc", "--quiet", "--out", ""},

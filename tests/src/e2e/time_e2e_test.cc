@@ -125,7 +125,7 @@ TEST(TimeE2e, WindowSpecWritesOneSetWithTheTimePictures) {
   EXPECT_EQ(listed,
             (std::vector<std::string>{"arm.svg", "cells.csv", "fig4.svg", "ft_path.csv",
                                       "ft_trajectory.csv", "ft_trajectory.json", "ji_path.csv",
-                                      "recovery.lcrec", "results.json", "time.svg"}))
+                                      "recovery.lcrec", "report.html", "results.json", "time.svg"}))
       << manifest.dump();
   EXPECT_FALSE(r.contains("timings_s"));
   EXPECT_TRUE(r["run"].contains("timings_s")) << r["run"].dump();
