@@ -92,6 +92,10 @@ json ftMotion(const ReportSources& s, std::size_t dims) {
   }
   json m = motionJson(s, q, t);
   m["waypoint_indices"] = member(*s.ft_trajectory, "waypoint_indices");
+  // A time-extended run's trajectory: each point's slice and task time (docs/trajectories.md).
+  for (const char* key : {"slices", "task_t"}) {
+    if (member(*s.ft_trajectory, key).is_array()) m[key] = member(*s.ft_trajectory, key);
+  }
   return m;
 }
 
@@ -380,14 +384,14 @@ json limitsOf(const ReportSources& s, bool time_extended, const json& ft, const 
   json limits = json::array();
   if (time_extended) {
     limits.push_back(
-        "a time-extended run: the time slider moves the arm (at the cell centre of the FT and "
-        "JI steps of each slice: no timed trajectory is written for time-extended runs yet) "
-        "and the heat map (the slice through the FT path's cell there); the recovery motions "
-        "over (cell, slice) hops and the obstacle or window themselves are not drawn");
+        "a time-extended run: the FT arm plays ft_trajectory.json (slice-timed), the JI arm "
+        "stands at the cell centre of the JI step of the FT point's slice (no JI trajectory is "
+        "written), the heat map shows that slice; the recovery motions over (cell, slice) hops "
+        "(lcrun query OUT --at Q --t T --fault F --trajectory) and the obstacle or window "
+        "themselves are not drawn");
   }
   if (!s.frames) limits.push_back("no 3-D view: " + s.no_robot);
-  if (!time_extended && ft.is_null())
-    limits.push_back("no FT motion: the run wrote no ft_trajectory.json");
+  if (ft.is_null()) limits.push_back("no FT motion: the run wrote no ft_trajectory.json");
   if (!time_extended && rec.is_null())
     limits.push_back("no recovery motions: the run stored none (recovery.lcrec)");
   if (!s.cells && !time_extended) limits.push_back("heat map without util: " + s.cells_missing);
@@ -409,7 +413,7 @@ json reportData(const ReportSources& s) {
       if (row.is_object()) row.erase("x");
     }
   }
-  const json ft = time_extended ? json(nullptr) : ftMotion(s, dims);
+  const json ft = ftMotion(s, dims);
   const json rec = time_extended ? json(nullptr) : recoverySection(s, ft_steps, dims);
   json robot = {{"has_frames", static_cast<bool>(s.frames)}, {"why_not", s.no_robot}};
   if (s.has_goal) robot["goal_mm"] = s.goal_mm;

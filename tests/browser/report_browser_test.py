@@ -155,16 +155,20 @@ def check_recovery(d, lcrun, out, work):
     return checked
 
 
-def check_time_slider(d):
-    """A time-extended run: each slice shows the FT step the data gives for it, and the heat map
-    follows the slider."""
-    t = d.execute_script("const T = lcReport.data.time; return {n_t: T.n_t, steps: T.slices.map(s => s.step), q: T.ft.q}")
-    for k in range(t["n_t"]):
-        got = d.execute_script("""lcReport.seek(arguments[0]);
-            return {q: lcReport.shownPose('ft').q, row: document.getElementById('clock').textContent}""", k)
-        if not close(got["q"], t["q"][t["steps"][k]]) or ("slice %d of" % k) not in got["row"]:
-            fail("slice %d: shown %s (%s), the data's step %d is %s" % (k, got["q"], got["row"], t["steps"][k], t["q"][t["steps"][k]]))
-    return t["n_t"]
+def check_time_slices(d, out):
+    """A time-extended run: at each point of ft_trajectory.json the page names the point's slice
+    and the JI arm stands at the JI step the data gives for that slice."""
+    traj = json.load(open(os.path.join(out, "ft_trajectory.json")))
+    t = d.execute_script("const T = lcReport.data.time; return {ji: T.ji.q, k: T.ji.t}")
+    times = [p["time_from_start"]["sec"] + p["time_from_start"]["nanosec"] * 1e-9 for p in traj["points"]]
+    got = d.execute_script("""return arguments[0].map(t => { lcReport.seek(t);
+        return {k: lcReport.slice(), ji: lcReport.shownPose('ji').q, row: document.getElementById('clock').textContent}; })""", times)
+    for i, (g, k) in enumerate(zip(got, traj["slices"])):
+        step = max(j for j, kj in enumerate(t["k"]) if kj <= k or j == 0)
+        if g["k"] != k or ("slice %d of" % k) not in g["row"] or not close(g["ji"], t["ji"][step]):
+            fail("point %d (slice %d): the page shows slice %s (%s), JI %s, want JI step %d %s"
+                 % (i, k, g["k"], g["row"], g["ji"], step, t["ji"][step]))
+    return len(got)
 
 
 def check_screenshot(d):
@@ -209,10 +213,10 @@ def check_spec(d, lcrun, spec, sets, work):
     if not d.execute_script("return window.lcReport && window.lcReport.ready"):
         fail("the viewer did not start: " + json.dumps(d.get_log("browser")))
     r = None
+    n = check_ft_animation(d, out)
     if d.execute_script("return lcReport.data.time_extended"):
-        n, r = check_time_slider(d), 0
-    else:
-        n = check_ft_animation(d, out)
+        check_time_slices(d, out)
+        r = 0
     t_ft = time.time() - t0 - t_load
     if r is None:
         r = check_recovery(d, lcrun, out, work)

@@ -42,11 +42,24 @@
     const r = D.recovery && D.recovery[S.step];
     return r ? r.faults[S.fault] : null;
   }
-  const T = D.time;  // a time-extended run: S.t is the slice index
+  // A time-extended run: the FT arm plays its slice-timed trajectory (S.t in seconds) when the
+  // run wrote one, else S.t is the slice index; the JI arm (no trajectory) stands at the JI step
+  // of the current slice.
+  const T = D.time, timed = !!(T && D.ft.motion && D.ft.motion.slices);
   if (T) for (const m of [T.ft, T.ji]) if (m) m.discrete = true;
+  function ftMotion() { return T ? (timed ? D.ft.motion : T.ft) : S.mode === 'recovery' && recovery() ? recovery().motion : D.ft.motion; }
+  function sliceNow() {
+    if (!T) return 0;
+    if (!timed) return Math.min(T.n_t - 1, Math.floor(S.t));
+    const m = D.ft.motion, p = poseAt(m, S.t);
+    return m.slices[Math.min(m.slices.length - 1, Math.floor(p.i))];
+  }
   const jiMotion = () => (T ? T.ji : D.ji.motion);
-  function ftMotion() { return T ? T.ft : S.mode === 'recovery' && recovery() ? recovery().motion : D.ft.motion; }
-  function total() { return T ? T.n_t - 1 : Math.max(duration(ftMotion()), S.mode === 'recovery' ? 0 : duration(D.ji.motion)); }
+  const jiTime = () => (T ? sliceNow() : S.t);
+  function total() {
+    if (T) return timed ? duration(D.ft.motion) : T.n_t - 1;
+    return Math.max(duration(ftMotion()), S.mode === 'recovery' ? 0 : duration(D.ji.motion));
+  }
 
   // ---- the 3-D views
   const views = [];
@@ -165,15 +178,16 @@
   function render() {
     const motions = [ftMotion(), S.mode === 'recovery' ? null : jiMotion()];
     views.forEach((v, k) => {
-      const pose = poseAt(motions[k] || (k === 1 ? jiMotion() : null), motions[k] ? S.t : 0);
+      const pose = poseAt(motions[k] || (k === 1 ? jiMotion() : null), !motions[k] ? 0 : k === 1 ? jiTime() : S.t);
       if (pose) { drawArm(v, pose.frames, k === 0 ? frozenJoints() : []); setTraced(v, pose.i); }
       placeCamera(v);
       v.renderer.render(v.scene, v.camera);
       v.ctx.drawImage(v.renderer.domElement, 0, 0);
     });
     if (T) {
-      const sl = T.slices[Math.min(T.n_t - 1, Math.floor(S.t))];
-      $('clock').textContent = 'slice ' + sl.k + ' of ' + T.n_t + ': t in [' + num(sl.t_lo, 3) + ', ' + num(sl.t_hi, 3) + ']';
+      const sl = T.slices[sliceNow()];
+      $('clock').textContent = (timed ? num(S.t, 2) + ' s of ' + num(total(), 2) + ' s, ' : '') +
+        'slice ' + sl.k + ' of ' + T.n_t + ': task t in [' + num(sl.t_lo, 3) + ', ' + num(sl.t_hi, 3) + ']';
       if (window.lcHeatSlice) window.lcHeatSlice(sl.k);
     } else {
       $('clock').textContent = num(S.t, 2) + ' s of ' + num(total(), 2) + ' s';
@@ -186,7 +200,7 @@
   }
   function tick(now) {
     if (S.playing) {
-      if (S.last !== null) S.t += ((now - S.last) / 1000) * S.speed * (T ? 2 : 1);
+      if (S.last !== null) S.t += ((now - S.last) / 1000) * S.speed * (T && !timed ? 2 : 1);
       if (S.t >= total()) { S.t = total(); S.playing = false; }
     }
     S.last = S.playing ? now : null;
@@ -322,7 +336,8 @@
     state: S,
     ready: false,
     shownMotion: (which) => (which === 'ji' ? jiMotion() : ftMotion()),
-    shownPose: (which) => poseAt(which === 'ji' ? jiMotion() : ftMotion(), which === 'ji' && S.mode === 'recovery' ? 0 : S.t),
+    shownPose: (which) => poseAt(which === 'ji' ? jiMotion() : ftMotion(), which === 'ji' ? (S.mode === 'recovery' ? 0 : jiTime()) : S.t),
+    slice: sliceNow,
     seek, play, choose, startRecovery, backToPaths,
     // The pixel (CSS px, from the canvas's top left) where a base-frame point (mm) is drawn.
     project: (which, p) => {
