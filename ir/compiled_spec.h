@@ -52,6 +52,9 @@ struct Formula {
     std::string where;               ///< "file:line:col" of the constraint, for messages
     std::string text;                ///< the constraint as written ("prox >= t"), for reports
     Unit unit = Unit::kNumber;       ///< kLiteral: the unit of h
+    /// kLiteral: an equivalent form of the constraint written as its sibling under an or
+    /// (angle_between(u, v) <= c over u . v, docs/semantics.md 3); reports list the sibling.
+    bool alternative = false;
   };
   std::vector<Node> nodes;
   uint32_t root = 0;

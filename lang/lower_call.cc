@@ -354,7 +354,20 @@ Value Lowerer::lowerAngleBetween(const Expr& e, const Builtin& fn, const std::ve
   // |atan2|: the same value (sine >= 0), but an interval enclosure across atan2's cut (u and v
   // possibly opposite on a box) is [0, pi] rather than [-pi, pi].
   const Elem angle = ops_.binary(Op::kAtan2, sine, dot, Dim::kAngle, s);
-  return Value::scalar(ops_.unary(Op::kAbs, angle, Dim::kAngle, s));
+  const Elem result = ops_.unary(Op::kAbs, angle, Dim::kAngle, s);
+  bool unit_column = false;
+  auto norm2 = [&](const std::vector<Elem>& w) {
+    if (env_.unit_columns.count({&dag_, {w[0].node, w[1].node, w[2].node}})) {
+      unit_column = true;
+      return dag_.constant(1);
+    }
+    Elem acc = ops_.unary(Op::kSqr, w[0], Dim::kScalar, s);
+    for (std::size_t i = 1; i < 3; ++i) acc = add(acc, ops_.unary(Op::kSqr, w[i], Dim::kScalar, s));
+    return acc.node;
+  };
+  const NodeId norm2_u = norm2(u), norm2_v = norm2(v);
+  env_.angles[{&dag_, result.node}] = AngleParts{dot.node, norm2_u, norm2_v, unit_column};
+  return Value::scalar(result);
 }
 
 Value Lowerer::lowerKinematics(const Expr& e, const Builtin&, const std::vector<Value>& args) {
@@ -398,6 +411,7 @@ Value Lowerer::lowerKinematics(const Expr& e, const Builtin&, const std::vector<
     return Value::error();
   }
   const FrameNodes f = lowerFrame(dag_, *robot, angles, static_cast<int>(*k));
+  for (int c = 0; c < 3; ++c) env_.unit_columns.insert({&dag_, {f[c], f[4 + c], f[8 + c]}});
   std::vector<Elem> elems;
   for (int i = 0; i < 16; ++i) {
     const bool translation = i % 4 == 3 && i < 12;

@@ -30,6 +30,33 @@ double radianLookAlike(double v) {
 
 }  // namespace
 
+// angle(u, v) <= c with c in [0, pi] holds exactly where u . v >= cos(c) |u| |v| (cos falls
+// on [0, pi]; both hold for a zero vector), and c <= angle where u . v <= cos(c) |u| |v|. The
+// product form has enclosures that stay tight where atan2's and sqrt's collapse (sqrt's
+// derivative is unbounded at a zero cross product), while atan2's is the tighter one where
+// u's length is constant but its enclosure is not (a rotation's column). cos(c) is rounded
+// outwards (up for <=, down for >=): the literal can only be stricter than written.
+std::optional<NodeId> Lowerer::angleLiteral(const Elem& x, const Elem& y, uint32_t origin) {
+  double c = 0;
+  const bool angle_below = dag_.isConstant(y.node, &c);  // angle - c <= 0
+  if (!angle_below && !dag_.isConstant(x.node, &c)) return std::nullopt;
+  const auto it = env_.angles.find({&dag_, angle_below ? x.node : y.node});
+  if (it == env_.angles.end() || !(c >= 0 && c <= std::numbers::pi)) return std::nullopt;
+  const AngleParts& a = it->second;
+  // Stricter means a larger cos(c) |u| |v| for <=, a smaller one for >=.
+  const double up = angle_below ? 2.0 : -2.0;
+  double cos_c = std::nextafter(std::cos(c), up);
+  if (a.unit_column) {  // |u| |v| within kUnitSlack of 1: take its stricter end
+    const bool larger = angle_below == (cos_c > 0);
+    cos_c = std::nextafter(cos_c * (larger ? 1 + kUnitSlack : 1 - kUnitSlack), up);
+  }
+  const NodeId norms = dag_.binary(Op::kMul, dag_.unary(Op::kSqrt, a.norm2_u, origin),
+                                   dag_.unary(Op::kSqrt, a.norm2_v, origin), origin);
+  const NodeId bound = dag_.binary(Op::kMul, dag_.constant(cos_c), norms, origin);
+  return angle_below ? dag_.binary(Op::kSub, bound, a.dot, origin)
+                     : dag_.binary(Op::kSub, a.dot, bound, origin);
+}
+
 void Lowerer::warnRadianLookAlike(const Elem& angle, const Elem& plain, const Expr& at) {
   double v = 0;
   if (angle.dim != Dim::kAngle || plain.dim != Dim::kFree || !dag_.isConstant(plain.node, &v)) {
@@ -127,12 +154,20 @@ std::optional<uint32_t> Lowerer::lowerCompare(const Expr& e, const Bindings* b,
     if (!ops_.unify(x, y, "compare", s)) return std::nullopt;
     if (swap) std::swap(x, y);
     const bool strict = binaryOpInfo(op).strict != negate;
-    lits.push_back(tree->add({Kind::kLiteral,
-                              dag_.binary(Op::kSub, x.node, y.node, s.origin),
-                              e.range,
-                              {},
-                              strict,
-                              x.dim}));
+    const NodeId h = dag_.binary(Op::kSub, x.node, y.node, s.origin);
+    const uint32_t lit = tree->add({Kind::kLiteral, h, e.range, {}, strict, x.dim});
+    const std::optional<NodeId> product =
+        op == BinaryOp::kEq ? std::nullopt : angleLiteral(x, y, s.origin);
+    if (!product) {
+      lits.push_back(lit);
+    } else {
+      // Equivalent literals: the or holds where each does, and containment proves it where
+      // either form's enclosure does.
+      CondTree::Node alt{Kind::kLiteral, *product, e.range, {}, strict, Dim::kScalar};
+      alt.alternative = true;
+      const uint32_t a = tree->add(std::move(alt));
+      lits.push_back(tree->add({Kind::kOr, 0, e.range, {lit, a}}));
+    }
     if (op == BinaryOp::kEq) {
       lits.push_back(tree->add({Kind::kLiteral,
                                 dag_.binary(Op::kSub, y.node, x.node, s.origin),

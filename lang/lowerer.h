@@ -6,6 +6,7 @@
 // Names were already checked by the resolver (lang/resolver.h): an unresolvable name here
 // yields Value::error() silently.
 
+#include <array>
 #include <map>
 #include <optional>
 #include <set>
@@ -51,6 +52,19 @@ struct JointLayout {
 
 /// State shared by every Lowerer of one compile: the spec, its names, its joints and the
 /// params (computed once, with the --set overrides applied).
+/// angle_between(u, v) in parts: u . v and |u|^2, |v|^2 (dimensionless DAG nodes).
+struct AngleParts {
+  NodeId dot = 0, norm2_u = 0, norm2_v = 0;
+  /// A frame's rotation column took part: its length is 1 up to the rounding of the model's
+  /// constants (kUnitSlack), not exactly.
+  bool unit_column = false;
+};
+
+/// The relative error bound used for a rotation column's length: its constants (cos and sin
+/// of a DH twist, a URDF rpy) are rounded to doubles, so |column| = 1 within a few ulps per
+/// joint; this bound is far above that.
+inline constexpr double kUnitSlack = 1e-12;
+
 struct SpecEnv {
   const SourceFile* file = nullptr;
   DiagnosticEngine* diags = nullptr;
@@ -74,6 +88,11 @@ struct SpecEnv {
   /// Where a radian look-alike was warned about (a def body or fault family lowered many
   /// times warns once).
   std::set<uint32_t> radian_warnings;
+  /// The parts of every angle_between(u, v) lowered (by its Dag and result node), for the
+  /// comparison with a constant angle that lowerCompare rewrites (lower_cond.cc).
+  std::map<std::pair<const Dag*, NodeId>, AngleParts> angles;
+  /// The rotation columns of every frame(q, k) lowered: unit vectors (up to kUnitSlack).
+  std::set<std::pair<const Dag*, std::array<NodeId, 3>>> unit_columns;
 };
 
 /// Most lower() steps one compile round may take, and most nodes one Dag may hold: far above
@@ -107,7 +126,10 @@ struct CondTree {
     /// kLiteral from `<` or `>` (or the negation of `<=`, `>=`): it holds where h < 0. Only an
     /// `if` condition reads it; constraints are closed sets (h <= 0).
     bool strict = false;
-    Dim dim = Dim::kScalar;  ///< kLiteral: the unit of h (both sides', unified)
+    Dim dim = Dim::kScalar;  ///< kLiteral: the unit of the margin (both sides', unified)
+    /// kLiteral: an equivalent form of its sibling under an or (angle_between over the dot
+    /// product), which reports leave out: the constraint as written is the sibling.
+    bool alternative = false;
   };
   std::vector<Node> nodes;
   uint32_t add(Node n) {
@@ -202,6 +224,9 @@ class Lowerer {
   std::optional<ConstValue> overrideValue(const Symbol& sym, const ConstValue* declared);
   std::optional<uint32_t> lowerCompare(const Expr& e, const Bindings* b, const LowerContext& ctx,
                                        bool negate, CondTree* tree);
+  /// For `angle_between(u, v) <= c` (or `>=`) with a constant c in [0, pi], the h of the
+  /// equivalent literal over u . v (lower_cond.cc); nullopt when x - y is not of that form.
+  std::optional<NodeId> angleLiteral(const Elem& x, const Elem& y, uint32_t origin);
   /// Warns at `at` when a plain number compared with an angle looks like radians (1.57).
   void warnRadianLookAlike(const Elem& angle, const Elem& plain, const Expr& at);
   void error(SourceRange r, std::string message);

@@ -224,7 +224,10 @@ runtime::Formula SpecBuilder::buildFormula(const CondTree& tree, uint32_t root,
     switch (n.kind) {
       case CondTree::Kind::kLiteral: {
         out.kind = runtime::Formula::Kind::kLiteral;
-        out.output = addOutput(n.h, prefix + "[" + std::to_string(++literal_count) + "]");
+        // An alternative form follows its constraint and takes its number, marked.
+        const std::string number = std::to_string(n.alternative ? literal_count : ++literal_count);
+        out.output = addOutput(n.h, prefix + "[" + number + "]" + (n.alternative ? ".alt" : ""));
+        out.alternative = n.alternative;
         out.unit = n.dim == Dim::kAngle    ? runtime::Formula::Unit::kAngle
                    : n.dim == Dim::kLength ? runtime::Formula::Unit::kLength
                                            : runtime::Formula::Unit::kNumber;

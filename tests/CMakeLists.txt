@@ -10,7 +10,8 @@ set(lc_test_libs_lang lc_lang lc_eval ${orocos_kdl_LIBRARIES} PkgConfig::URDFDOM
 set(lc_test_libs_runtime_exec lc_exec)
 set(lc_test_libs_runtime_eval lc_eval)
 set(lc_test_libs_runtime_optim lc_optim)
-set(lc_test_libs_runtime_cells lc_cells)
+# The cells tests compile the robot specs too (angle literals, utility bounds by sampling).
+set(lc_test_libs_runtime_cells lc_cells lc_lang)
 set(lc_test_libs_runtime_recovery lc_recovery)
 set(lc_test_libs_runtime_paths lc_paths)
 # The time stage's tests compile small specs (consistency with the time-free run).

@@ -19,7 +19,7 @@ namespace {
 int countLiterals(const runtime::Formula& f) {
   int n = 0;
   for (const runtime::Formula::Node& node : f.nodes)
-    n += node.kind == runtime::Formula::Kind::kLiteral;
+    n += node.kind == runtime::Formula::Kind::kLiteral && !node.alternative;
   return n;
 }
 

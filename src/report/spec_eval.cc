@@ -27,7 +27,7 @@ std::string nonFiniteMessage(const runtime::Tape& tape, uint32_t instr, const st
 void addLiterals(const runtime::Formula& f, const runtime::Tape& tape,
                  const std::vector<double>& out, ordered_json* list) {
   for (const runtime::Formula::Node& n : f.nodes) {
-    if (n.kind != runtime::Formula::Kind::kLiteral) continue;
+    if (n.kind != runtime::Formula::Kind::kLiteral || n.alternative) continue;
     // The margin in the literal's own unit, as the spec writes it: an angle in degrees.
     const double h = out[n.output];
     const bool angle = n.unit == runtime::Formula::Unit::kAngle;

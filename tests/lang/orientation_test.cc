@@ -33,6 +33,10 @@ const std::string kSpec =
     "  angle_between(position(q), [1, 0, 0]) <= 0deg\n"
     "}\n";
 
+int marginIndex(const runtime::Tape& tape, int k) {
+  return tape.outputIndex("task[" + std::to_string(k + 1) + "]");
+}
+
 RobotModel panda() {
   DiagnosticEngine diags;
   SourceFile src("", "");
@@ -77,14 +81,14 @@ TEST(Orientation, ValuesMatchTheForwardKinematics) {
     ASSERT_TRUE(ev.eval(q, out).ok);
     const auto e = expected(m, q);
     for (int k = 0; k < 3; ++k) {
-      const int idx = r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]");
+      const int idx = marginIndex(r.spec.tape, k);
       ASSERT_GE(idx, 0);
       EXPECT_NEAR(out[static_cast<std::size_t>(idx)], e[k], 1e-12) << k;
     }
   }
   // At q = 0 the Panda's hand points straight down.
   ASSERT_TRUE(ev.eval(std::vector<double>(7, 0.0), out).ok);
-  EXPECT_NEAR(out[static_cast<std::size_t>(r.spec.tape.outputIndex("task[1]"))], 0, 1e-12);
+  EXPECT_NEAR(out[static_cast<std::size_t>(marginIndex(r.spec.tape, 0))], 0, 1e-12);
 }
 
 TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
@@ -104,8 +108,7 @@ TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
     iv.eval(x, iout);
     std::vector<runtime::Interval> tight(3);
     for (uint32_t k = 0; k < 3; ++k) {
-      const auto idx =
-          static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+      const auto idx = static_cast<uint32_t>(marginIndex(r.spec.tape, static_cast<int>(k)));
       tight[k] = iv.enclose(x, idx);
     }
     for (int s = 0; s < 400; ++s) {
@@ -113,8 +116,7 @@ TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
       for (const auto& xi : x) q.push_back(std::uniform_real_distribution(xi.lo, xi.hi)(rng));
       ev.eval(q, out);
       for (int k = 0; k < 3; ++k) {
-        const auto idx = static_cast<std::size_t>(
-            r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+        const auto idx = static_cast<std::size_t>(marginIndex(r.spec.tape, k));
         EXPECT_TRUE(iout[idx].contains(out[idx])) << "box " << box << " output " << k;
         EXPECT_TRUE(tight[k].contains(out[idx])) << "box " << box << " output " << k;
       }
@@ -129,6 +131,40 @@ TEST(Orientation, IntervalEnclosuresContainDenseSamples) {
   }
 }
 
+// angle_between(u, v) <= c and >= c get an equivalent form over u . v (task[k].alt, under an
+// or with the constraint as written): it holds at the same points.
+TEST(Orientation, AngleConstraintsGetAnEquivalentForm) {
+  const CompileResult r = compile(
+      "robot panda = \"robots/panda.urdf\"\n"
+      "joints 1..7\n"
+      "let F = frame(q, 7)\n"
+      "task {\n"
+      "  angle_between(axis(F, 3), [0, 0, -1]) <= 30deg\n"
+      "  not (angle_between(position(q), [1, 0, 0]) < 60deg)\n"
+      "}\n");
+  ASSERT_TRUE(r.ok()) << joined(r);
+  const runtime::Tape& tape = r.spec.tape;
+  runtime::ValueEvaluator ev(tape);
+  std::vector<double> out(tape.outputs.size());
+  const RobotModel m = panda();
+  std::mt19937_64 rng(28);
+  int holds = 0, fails = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const std::vector<double> q = randomQ(m, rng);
+    ASSERT_TRUE(ev.eval(q, out).ok);
+    for (int k = 0; k < 2; ++k) {
+      const int alt = tape.outputIndex("task[" + std::to_string(k + 1) + "].alt");
+      ASSERT_GE(alt, 0);
+      const double written = out[static_cast<std::size_t>(marginIndex(tape, k))];
+      if (std::fabs(written) < 1e-9) continue;
+      EXPECT_EQ(out[static_cast<std::size_t>(alt)] <= 0, written <= 0) << trial << " " << k;
+      (written <= 0 ? holds : fails) += 1;
+    }
+  }
+  EXPECT_GT(holds, 100);
+  EXPECT_GT(fails, 100);
+}
+
 TEST(Orientation, GradientsMatchFiniteDifferences) {
   const CompileResult r = compile(kSpec);
   ASSERT_TRUE(r.ok()) << joined(r);
@@ -140,8 +176,7 @@ TEST(Orientation, GradientsMatchFiniteDifferences) {
   for (int trial = 0; trial < 100; ++trial) {
     const std::vector<double> q = randomQ(m, rng);
     for (uint32_t k = 0; k < 3; ++k) {
-      const auto idx =
-          static_cast<uint32_t>(r.spec.tape.outputIndex("task[" + std::to_string(k + 1) + "]"));
+      const auto idx = static_cast<uint32_t>(marginIndex(r.spec.tape, static_cast<int>(k)));
       double value = 0;
       std::vector<double> grad(7);
       ASSERT_TRUE(g.eval(q, idx, &value, grad).ok);
