@@ -14,7 +14,7 @@
 #             recursion over slices (U, faults, L_w, next hops), perf, the FT path by dynamic
 #             programming, the JI baseline; beside cells -> recovery -> paths, reusing the
 #             cells stage's engines, the paths stage's snapping and the recovery file's
-#             framing (recovery/store_format.h: its version 5 carries the time axis)
+#             framing (recovery/store_format.h: its version 6 carries the time axis)
 function(lc_runtime_stage name)
   cmake_parse_arguments(S "" "" "LINK;ALLOW" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cc)

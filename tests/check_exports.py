@@ -36,7 +36,7 @@ ji_path.csv, and checks against docs/semantics.md:
   - cell centres in degrees are (origin * n_d + (2k + 1) * 180) / n_d exactly (round values
     stay round).
 A time-extended run (results.json has "time"; docs/semantics.md 9, docs/time.md) is checked from
-its cells.csv (one row per space-time cell), recovery.lcrec (format version 5), results.json
+its cells.csv (one row per space-time cell), recovery.lcrec (format version 6), results.json
 and the path files:
   - ids k * N + c, slice intervals k*T/n_t, statuses (also the file's), counts, inside cells
     per slice, tau, the speed bound;
@@ -690,10 +690,10 @@ END, VIOLATED, NOT_INSIDE = 0xFE, 0xFD, 0xFF
 
 
 def read_time_store(path, dims_expected):
-    """recovery.lcrec format version 5 (docs/recovery_format.md): the version 4 header (the
+    """recovery.lcrec format version 6 (docs/recovery_format.md): the version 4 header (the
     lattice), the time axis, the fault identities, then per space-time cell a status byte, a U
     code and one code per fault."""
-    data, head, off = read_store_header(path, 5)
+    data, head, off = read_store_header(path, 6)
     check(head["dims"] == dims_expected, "recovery.lcrec: dims")
     n_q = head["n_cells"]
     n_t, _, horizon, n_st, n_faults = struct.unpack_from("<IIdQI", data, off)
@@ -877,10 +877,10 @@ def main_time(outdir, results):
         check(c["id"] == c["k"] * n_q + cid, f"space-time cell {c['id']}: id is not k * N + c")
         check(c["t_lo"] == t_lo(c["k"]) and c["t_hi"] == t_hi(c["k"]),
               f"space-time cell {c['id']}: slice interval")
-        check(st["status"][c["id"]] == {"outside": 0, "inside": 1, "unknown": 2}[c["status"]],
+        check(st["status"][c["id"]] == {"outside": 0, "inside": 1, "unknown": 2, "mixed": 3}[c["status"]],
               f"space-time cell {c['id']}: status in recovery.lcrec")
         by_key[(c["x"], c["k"])] = c
-    for status in ("inside", "outside", "unknown"):
+    for status in ("inside", "outside", "mixed", "unknown"):
         n = sum(1 for c in cells if c["status"] == status)
         check(n == results["cells"][status], f"{status} count {n}, results.json {results['cells'][status]}")
     per_slice = [sum(1 for c in cells if c["k"] == k and c["status"] == "inside") for k in range(n_t)]
@@ -1178,7 +1178,7 @@ def main(outdir):
     check(len(cells) == math.prod(counts), "cells.csv rows")
     check([c["id"] for c in cells] == list(range(len(cells))), "cell ids")
     by_x = {c["x"]: c for c in cells}
-    for status in ("inside", "outside", "unknown"):
+    for status in ("inside", "outside", "mixed", "unknown"):
         n = sum(1 for c in cells if c["status"] == status)
         check(n == results["cells"][status], f"{status} count {n}, results.json {results['cells'][status]}")
     # Mixed-radix ids, joint 1 most significant.

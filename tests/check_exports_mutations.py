@@ -59,7 +59,7 @@ def edit_json(path, change):
 
 def edit_time_code(path, which, old, new):
     """Changes the first space-time cell whose code in body `which` (0 status, 1 U, 2.. the
-    faults) is `old` to `new` (format version 5: the bodies are the last 8 + k * N bytes)."""
+    faults) is `old` to `new` (format version 6: the bodies are the last 8 + k * N bytes)."""
     data = bytearray(open(path, "rb").read())
     res = json.load(open(os.path.join(os.path.dirname(path), "results.json")))
     n = res["cells"]["space_time_cells"]

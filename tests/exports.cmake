@@ -16,7 +16,7 @@ set(LC_EXPORT_CASES
     "puma560_reachable_n8|specs/puma560_reachable.lc|--set|n_d=8"
     "puma560_faults_n8|specs/puma560_faults.lc|--set|n_d=8"
     "puma560_obstacle_n8_fast|specs/puma560_obstacle.lc|--set|n_d=8|--containment|fast"
-    # Time-extended runs (docs/time.md): recovery.lcrec format version 5, cells over q x t.
+    # Time-extended runs (docs/time.md): recovery.lcrec format version 6, cells over q x t.
     "planar2r_time_window|specs/planar2r_time_window.lc"
     "planar3r_deadline_n8|specs/planar3r_deadline.lc|--set|n_d=8"
     "puma560_moving_obstacle_n6_t4|specs/puma560_moving_obstacle.lc|--set|n_d=6|--set|n_t=4")

@@ -9,10 +9,14 @@
 
 namespace lc::runtime {
 
-enum class CellStatus : uint8_t { kOutside = 0, kInside = 1, kUnknown = 2 };
-const char* statusName(CellStatus s);  ///< "outside", "inside", "unknown"
+/// A cell's verdict, named for what it proves (docs/semantics.md 3): kInside, every point
+/// satisfies the task (proved, or fast mode's evidence); kOutside, no point does (an interval
+/// lower bound of phi > 0 over the cell); kMixed, a point where the task holds and one where
+/// it fails were both found; kUnknown, none of these.
+enum class CellStatus : uint8_t { kOutside = 0, kInside = 1, kUnknown = 2, kMixed = 3 };
+const char* statusName(CellStatus s);  ///< "outside", "inside", "unknown", "mixed"
 /// Whether a byte read from a file or a message is a CellStatus.
-inline bool isCellStatus(uint8_t v) { return v <= static_cast<uint8_t>(CellStatus::kUnknown); }
+inline bool isCellStatus(uint8_t v) { return v <= static_cast<uint8_t>(CellStatus::kMixed); }
 
 struct CellTable {
   Lattice lattice;

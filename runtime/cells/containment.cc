@@ -55,8 +55,9 @@ struct Prepared {
 
 /// What one classification has learned so far.
 struct Evidence {
-  double found = -kInf;  ///< largest phi found at a real point of the box
-  double upper = -kInf;  ///< largest proved upper bound over the decided/left-over boxes
+  double found = -kInf;         ///< largest phi found at a real point of the box
+  double upper = -kInf;         ///< largest proved upper bound over the decided/left-over boxes
+  bool outside_proved = false;  ///< the whole box's interval lower bound of phi is > 0
   int boxes = 0;
   int failed_runs = 0;
 };
@@ -81,6 +82,10 @@ struct ContainmentEngine::Impl {
   }
 
   Prepared& prepare(const Formula& f);
+  void note(double phi, std::span<const double> at, Evidence* ev);
+  bool seekSatisfying(Prepared& p, std::span<const Interval> box, Evidence* ev);
+  CellStatus settle(Prepared& p, std::span<const Interval> box, bool violated, Evidence* ev);
+  ContainmentVerdict classifyCertified(Prepared& p, std::span<const Interval> box);
   bool sample(Prepared& p, std::span<const Interval> box, bool full, Evidence* ev);
   bool localSearch(Prepared& p, std::span<const Interval> box,
                    const std::vector<uint32_t>& conjuncts, Evidence* ev, bool* evidence_inside);
@@ -102,6 +107,10 @@ struct ContainmentEngine::Impl {
   std::vector<std::vector<double>> best_sample;
   std::vector<double> best_sample_value;
   std::vector<std::vector<Interval>> children;  ///< [2*depth], [2*depth+1]: the two halves
+  bool settle_verdicts = true;  ///< tell outside, mixed and unknown apart (classifyInside: no)
+  // The witnesses of the classification under way: the first point with phi <= 0 and the
+  // point of the largest phi found (empty until one is found).
+  std::vector<double> sat_x, max_x;
 };
 
 Prepared& ContainmentEngine::Impl::prepare(const Formula& f) {
@@ -110,6 +119,35 @@ Prepared& ContainmentEngine::Impl::prepare(const Formula& f) {
   }
   cache.push_back(std::make_unique<Prepared>(spec.tape, f));
   return *cache.back();
+}
+
+// Keeps the witnesses of a phi value evaluated at a real point of the box.
+void ContainmentEngine::Impl::note(double phi, std::span<const double> at, Evidence* ev) {
+  if (phi > ev->found || max_x.empty()) max_x.assign(at.begin(), at.end());
+  ev->found = std::max(ev->found, phi);
+  if (phi <= 0 && sat_x.empty()) sat_x.assign(at.begin(), at.end());
+}
+
+// Looks for a point where the task holds among the box's samples (a box found not to be
+// inside is mixed only when one is found; docs/semantics.md 3).
+bool ContainmentEngine::Impl::seekSatisfying(Prepared& p, std::span<const Interval> box,
+                                             Evidence* ev) {
+  for (int s = 0; s < pattern.size() && sat_x.empty(); ++s) {
+    pattern.point(s, box, x);
+    const double v = p.fe.phi(x);
+    if (!p.fe.overflowed()) note(v, x, ev);
+  }
+  return !sat_x.empty();
+}
+
+// The verdict of a box that is not inside: outside when its interval lower bound proved it,
+// mixed when a violating and a satisfying point were both found, else unknown.
+CellStatus ContainmentEngine::Impl::settle(Prepared& p, std::span<const Interval> box,
+                                           bool violated, Evidence* ev) {
+  if (ev->outside_proved) return CellStatus::kOutside;
+  if (!violated || !settle_verdicts) return CellStatus::kUnknown;
+  if (ev->found > 0 && seekSatisfying(p, box, ev)) return CellStatus::kMixed;
+  return CellStatus::kUnknown;
 }
 
 // Evaluates phi at the centre and (full) the fixed corners and interior points. True as soon
@@ -125,7 +163,7 @@ bool ContainmentEngine::Impl::sample(Prepared& p, std::span<const Interval> box,
     pattern.point(s, box, x);  // point 0 is the centre
     const double v = fe.phi(x);
     if (fe.overflowed()) continue;  // a double overflow is no evidence either way
-    ev->found = std::max(ev->found, v);
+    note(v, x, ev);
     if (v > 0) return true;
     for (std::size_t k = 0; k < conj.size(); ++k) {
       const double vk = fe.nodeValue(conj[k]);
@@ -156,7 +194,7 @@ bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval>
       continue;
     }
     if (!(vc <= 0)) {  // NaN (undefined) or a violation at the centre
-      ev->found = std::max(ev->found, std::isnan(vc) ? kInf : vc);
+      note(std::isnan(vc) ? kInf : vc, centre, ev);
       return true;
     }
     std::vector<double> corner(n);
@@ -179,7 +217,7 @@ bool ContainmentEngine::Impl::localSearch(Prepared& p, std::span<const Interval>
       const double v = fe.phi(r.best_x);  // re-evaluated: the only value we use
       if (fe.overflowed()) continue;      // neither a counterexample nor a maximum found
       if (r.outcome == RunOutcome::kConverged) converged = true;
-      ev->found = std::max(ev->found, v);
+      note(v, r.best_x, ev);
       if (v > 0) return true;
     }
     if (!converged) *evidence_inside = false;
@@ -199,7 +237,16 @@ ContainmentVerdict ContainmentEngine::Impl::classifyFast(Prepared& p,
     if (p.fe.kind(c) != Formula::Kind::kTrue) conj.push_back(c);
   }
   if (sample(p, box, true, &ev) || localSearch(p, box, conj, &ev, &evidence_inside)) {
-    v.status = CellStatus::kOutside;
+    v.violation_found = true;
+    // Outside needs a proof: fast mode's one interval bound, sought only without a
+    // satisfying point (which refutes it).
+    if (!settle_verdicts) {
+      v.status = CellStatus::kUnknown;
+    } else if (seekSatisfying(p, box, &ev)) {
+      v.status = CellStatus::kMixed;
+    } else {
+      v.status = p.fe.bound(box, true).lo > 0 ? CellStatus::kOutside : CellStatus::kUnknown;
+    }
   } else {
     // Local maxima <= 0 from converged runs: evidence, not proof (docs/semantics.md 3).
     v.status = evidence_inside ? CellStatus::kInside : CellStatus::kUnknown;
@@ -227,8 +274,8 @@ int ContainmentEngine::Impl::splitDimension(std::span<const Interval> box,
 }
 
 // Certified containment of a box: inside only when proved by intervals on the box or on
-// every piece of its bisection; outside when a point with phi > 0 is found or intervals prove
-// phi > 0 everywhere; otherwise unknown (docs/semantics.md 3).
+// every piece of its bisection; kOutside here means "not inside": a point with phi > 0 was
+// found or a piece was proved to fail (settle() names the cell's verdict); otherwise unknown.
 CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval> box, int depth,
                                           Evidence* ev) {
   FormulaEvaluator& fe = p.fe;
@@ -240,7 +287,9 @@ CellStatus ContainmentEngine::Impl::prove(Prepared& p, std::span<const Interval>
   const PhiBound b = fe.bound(box, true);
   if (b.lo > 0) {
     for (int j = 0; j < n; ++j) centre[j] = box[j].mid();
-    ev->found = std::max(ev->found, fe.phi(centre));
+    const double v = fe.phi(centre);
+    if (!fe.overflowed()) note(v, centre, ev);
+    ev->outside_proved = depth == 0;
     return CellStatus::kOutside;
   }
   if (b.domain_ok && b.hi <= 0) {
@@ -311,27 +360,75 @@ ContainmentEngine::ContainmentEngine(const CompiledSpec& spec, ContainmentOption
 
 ContainmentEngine::~ContainmentEngine() = default;
 
-ContainmentVerdict ContainmentEngine::classify(const Formula& formula,
-                                               std::span<const Interval> box,
-                                               const RunControl* control) {
-  Prepared& p = impl_->prepare(formula);
-  if (impl_->options.mode == ContainmentMode::kFast) return impl_->classifyFast(p, box);
-  impl_->control = control;
-  impl_->stopped = false;
+ContainmentVerdict ContainmentEngine::Impl::classifyCertified(Prepared& p,
+                                                              std::span<const Interval> box) {
+  stopped = false;
   Evidence ev;
   ContainmentVerdict v;
-  v.status = impl_->prove(p, box, 0, &ev);
-  impl_->control = nullptr;
-  if (impl_->stopped) {
-    v.status = CellStatus::kUnknown;
+  const CellStatus s = prove(p, box, 0, &ev);
+  if (stopped) {
     v.stopped = true;
     return v;
   }
-  v.phi_upper = v.status == CellStatus::kOutside ? kInf : ev.upper;
+  v.violation_found = s == CellStatus::kOutside;
+  v.status = s == CellStatus::kInside ? s : settle(p, box, v.violation_found, &ev);
+  v.phi_upper = v.violation_found ? kInf : ev.upper;
   v.phi_found = ev.found;
   v.boxes = ev.boxes;
   v.failed_runs = ev.failed_runs;
   return v;
 }
+
+ContainmentVerdict ContainmentEngine::classify(const Formula& formula,
+                                               std::span<const Interval> box,
+                                               const RunControl* control) {
+  Prepared& p = impl_->prepare(formula);
+  impl_->sat_x.clear();
+  impl_->max_x.clear();
+  if (impl_->options.mode == ContainmentMode::kFast) return impl_->classifyFast(p, box);
+  impl_->control = control;
+  const ContainmentVerdict v = impl_->classifyCertified(p, box);
+  impl_->control = nullptr;
+  return v;
+}
+
+ContainmentVerdict ContainmentEngine::classifyInside(const Formula& formula,
+                                                     std::span<const Interval> box,
+                                                     const RunControl* control) {
+  impl_->settle_verdicts = false;
+  ContainmentVerdict v = classify(formula, box, control);
+  impl_->settle_verdicts = true;
+  if (v.status == CellStatus::kMixed) v.status = CellStatus::kUnknown;
+  return v;
+}
+
+CellStatus ContainmentEngine::settleNotInside(const Formula& formula,
+                                              std::span<const Interval> box) {
+  Impl& m = *impl_;
+  Prepared& p = m.prepare(formula);
+  m.sat_x.clear();
+  m.max_x.clear();
+  Evidence ev;
+  if (p.fe.bound(box, true).lo > 0) {
+    for (int j = 0; j < m.n; ++j) m.centre[j] = box[j].mid();
+    const double v = p.fe.phi(m.centre);
+    if (!p.fe.overflowed()) m.note(v, m.centre, &ev);
+    return CellStatus::kOutside;
+  }
+  bool violated = m.sample(p, box, true, &ev);
+  if (!m.seekSatisfying(p, box, &ev)) return CellStatus::kUnknown;
+  if (!violated) {  // the samples all hold: search for the violation the caller knows of
+    std::vector<uint32_t> conj;
+    for (uint32_t c : p.fe.conjuncts()) {
+      if (p.fe.kind(c) != Formula::Kind::kTrue) conj.push_back(c);
+    }
+    bool evidence_inside = false;
+    violated = m.localSearch(p, box, conj, &ev, &evidence_inside);
+  }
+  return violated && ev.found > 0 ? CellStatus::kMixed : CellStatus::kUnknown;
+}
+
+std::span<const double> ContainmentEngine::satisfyingPoint() const { return impl_->sat_x; }
+std::span<const double> ContainmentEngine::largestPhiPoint() const { return impl_->max_x; }
 
 }  // namespace lc::runtime

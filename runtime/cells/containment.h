@@ -34,9 +34,12 @@ struct ContainmentOptions {
   bool IsValid(std::string* error) const;
 };
 
-/// A verdict with the evidence behind it.
+/// A verdict with the evidence behind it (the four verdicts of docs/semantics.md 3).
 struct ContainmentVerdict {
   CellStatus status = CellStatus::kUnknown;
+  /// A point of the box with phi > 0 was found (always for kMixed; for kUnknown it tells a
+  /// cell known not to be inside from one still undecided).
+  bool violation_found = false;
   /// Upper bound on max phi over the box proved by intervals (+inf if none), and the largest
   /// phi found by sampling/optimisation. Gap = bound - found (certified mode reports the
   /// largest gap among unknown cells).
@@ -61,11 +64,29 @@ class ContainmentEngine {
   /// split_depth can take seconds) and returns a verdict marked `stopped` when asked to.
   ContainmentVerdict classify(const Formula& formula, std::span<const Interval> box,
                               const RunControl* control = nullptr);
+  /// classify() for a caller that reads only whether the box is inside, or a literal's part
+  /// of a verdict (a static fault's FCT|w, runtime/time/): a box found not to be inside is
+  /// kOutside where certified mode's first bound proved it, else kUnknown with
+  /// violation_found; no search for a satisfying point, no further bound.
+  ContainmentVerdict classifyInside(const Formula& formula, std::span<const Interval> box,
+                                    const RunControl* control = nullptr);
 
   /// True when one interval enclosure of phi over the whole box (no sampling, no splitting)
   /// proves every point inside: a cheap sufficient test, used to prove a literal over a range
   /// of time slices at once before classifying slice by slice (runtime/time/).
   bool insideByOneBound(const Formula& formula, std::span<const Interval> box);
+
+  /// The verdict of a box already known not to be inside (a literal of an and was found to
+  /// fail on it, runtime/time/): kOutside when one interval bound of phi over the box is > 0,
+  /// kMixed when the box's sample points hold one that satisfies `formula` and one that fails
+  /// it, else kUnknown. The witnesses are those of the samples.
+  CellStatus settleNotInside(const Formula& formula, std::span<const Interval> box);
+
+  /// Real points behind the last classify() or settleNotInside(), re-evaluated with the value
+  /// evaluator (radians, empty when none was found): one where phi <= 0, and the one of the
+  /// largest phi found (phi > 0 there when the verdict found a violation).
+  std::span<const double> satisfyingPoint() const;
+  std::span<const double> largestPhiPoint() const;
 
  private:
   struct Impl;

@@ -41,6 +41,7 @@ struct ChunkStats {
   void put(ByteWriter* w) const {
     w->put<uint64_t>(verdicts.inside);
     w->put<uint64_t>(verdicts.outside);
+    w->put<uint64_t>(verdicts.mixed);
     w->put<uint64_t>(verdicts.unknown);
     w->put<double>(verdicts.containment_gap);
     for (uint64_t v : {boxes, failed_runs, util_undecided, util_lo_from_bound}) w->put<uint64_t>(v);
@@ -52,6 +53,7 @@ struct ChunkStats {
   bool get(ByteReader* r) {
     verdicts.inside = r->get<uint64_t>();
     verdicts.outside = r->get<uint64_t>();
+    verdicts.mixed = r->get<uint64_t>();
     verdicts.unknown = r->get<uint64_t>();
     verdicts.containment_gap = r->get<double>();
     for (uint64_t* v : {&boxes, &failed_runs, &util_undecided, &util_lo_from_bound})
@@ -93,7 +95,7 @@ bool tallyMatches(const CellStatus* status, std::size_t n, const ChunkStats& s, 
   const uint64_t moved = with_util ? s.util_undecided : 0;
   return moved <= s.verdicts.inside && moved <= seen.unknown &&
          seen.inside == s.verdicts.inside - moved && seen.outside == s.verdicts.outside &&
-         seen.unknown - moved == s.verdicts.unknown;
+         seen.mixed == s.verdicts.mixed && seen.unknown - moved == s.verdicts.unknown;
 }
 
 bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool with_util,
@@ -161,7 +163,9 @@ StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& opti
         s.boxes += static_cast<uint64_t>(v.boxes);
         s.failed_runs += static_cast<uint64_t>(v.failed_runs);
         s.verdicts.count(v.status);
-        if (v.status == CellStatus::kUnknown) s.verdicts.noteGap(v.phi_upper, v.phi_found);
+        if (v.status == CellStatus::kUnknown && !v.violation_found) {
+          s.verdicts.noteGap(v.phi_upper, v.phi_found);
+        }
       }
       return true;
     };
@@ -353,6 +357,7 @@ void tallyChunks(const std::vector<ChunkStats>& cs, const DecomposeOptions& opti
   }
   stats->inside = verdicts.inside - stats->util_undecided;  // pass 1 counted them inside
   stats->outside = verdicts.outside;
+  stats->mixed = verdicts.mixed;
   stats->unknown = verdicts.unknown + stats->util_undecided;
   stats->containment_gap = verdicts.containment_gap;
 }

@@ -45,7 +45,7 @@ struct DecomposeOptions {
 /// which chunk). The time-free and the time-extended decompositions (runtime/time/) both keep
 /// one per thread.
 struct VerdictTally {
-  uint64_t inside = 0, outside = 0, unknown = 0;
+  uint64_t inside = 0, outside = 0, mixed = 0, unknown = 0;
   double containment_gap = 0;  ///< largest (phi upper bound - largest phi found) noted
 
   void count(CellStatus s) {
@@ -59,9 +59,13 @@ struct VerdictTally {
       case CellStatus::kUnknown:
         ++unknown;
         break;
+      case CellStatus::kMixed:
+        ++mixed;
+        break;
     }
   }
-  /// An unknown verdict's gap (ContainmentVerdict::phi_upper - phi_found).
+  /// The gap of an unknown verdict without a violation found (ContainmentVerdict::phi_upper -
+  /// phi_found): how far the engines are from proving the cell inside.
   void noteGap(double phi_upper, double phi_found) {
     containment_gap = std::max(containment_gap, phi_upper - phi_found);
   }
@@ -69,6 +73,7 @@ struct VerdictTally {
   void merge(const VerdictTally& t, ContainmentMode mode) {
     inside += t.inside;
     outside += t.outside;
+    mixed += t.mixed;
     unknown += t.unknown;
     containment_gap =
         mode == ContainmentMode::kFast ? kNaN : std::max(containment_gap, t.containment_gap);
@@ -96,7 +101,7 @@ StageResult checkGrid(const CompiledSpec& spec);
 DecomposeEstimate estimateDecomposition(const CompiledSpec& spec, int threads);
 
 struct DecomposeStats {
-  uint64_t in_limits = 0, inside = 0, outside = 0, unknown = 0;
+  uint64_t in_limits = 0, inside = 0, outside = 0, mixed = 0, unknown = 0;
   /// Cells containment called inside whose utility bounder found no finite util (fast mode's
   /// evidence missed an infeasible point, or the evaluation overflowed everywhere): they are
   /// counted unknown (included in `unknown`), never inside without utilities.
@@ -105,8 +110,8 @@ struct DecomposeStats {
   /// minimum not proved within goal_tol of the true minimum); the others export the
   /// optimiser's value, proved within goal_tol.
   uint64_t util_lo_from_bound = 0;
-  /// Certified mode: largest (phi upper bound - largest phi found) over unknown cells, 0 when
-  /// none is unknown; NaN in fast mode (nothing is proved).
+  /// Certified mode: largest (phi upper bound - largest phi found) over the unknown cells
+  /// without a violation found, 0 when there is none; NaN in fast mode (nothing is proved).
   double containment_gap = 0;
   /// Largest (optimiser's minimum - certified lower bound) and (certified upper bound -
   /// util_hi) over the inside cells; NaN when not computed, +inf when some cell had no upper

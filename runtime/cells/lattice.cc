@@ -137,6 +137,8 @@ const char* statusName(CellStatus s) {
       return "inside";
     case CellStatus::kUnknown:
       return "unknown";
+    case CellStatus::kMixed:
+      return "mixed";
   }
   return "?";
 }

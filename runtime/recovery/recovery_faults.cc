@@ -97,7 +97,7 @@ StageResult staticFaultRegion(const CompiledSpec& spec, const CellTable& table,
           lat.box(id, w.box);
           // A fault is applicable only where the cell is inside FCT|w (eq. 8's w_i(q) <= 0):
           // "unknown" counts as not inside, as for the task.
-          const ContainmentVerdict v = w.engine->classify(fault.constraint, w.box, &control);
+          const ContainmentVerdict v = w.engine->classifyInside(fault.constraint, w.box, &control);
           if (v.stopped) return false;
           (*region)[c] = v.status == CellStatus::kInside;
         }

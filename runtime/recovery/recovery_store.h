@@ -73,7 +73,7 @@ uint64_t recoveryStoreBytes(const CompiledSpec& spec, const Lattice& lattice,
 /// Parses and validates bytes; `name` (the path) is used in messages, e.g.
 /// "'out/x/recovery.lcrec' is truncated: expected 2352021 bytes, found 1000",
 /// "'...' checksum mismatch: the file is corrupted". kError on any failure, also on a sound
-/// version 5 (or 3) file ("'...' holds a time-extended run (format version 5): it answers at a
+/// version 6 (or 5, 3) file ("'...' holds a time-extended run (format version 6): it answers at a
 /// time, so give one (lcrun query ... --t T)"; runtime/time/time_store.h reads those).
 StageResult decodeRecoveryStore(std::string_view bytes, const std::string& name,
                                 RecoveryStore* out);

@@ -20,8 +20,11 @@ constexpr char kMagic[8] = {'L', 'C', 'R', 'E', 'C', '\r', '\n', '\x1a'};
 
 bool knownVersion(uint32_t v) { return isTimeFreeVersion(v) || isTimeExtendedVersion(v); }
 
-/// Whether the lattice header of version v has one n_d per axis (versions 4 and 5).
-bool ndPerAxis(uint32_t v) { return v == kTimeFreeVersion || v == kTimeExtendedVersion; }
+/// Whether the lattice header of version v has one n_d per axis (versions 4, 5 and 6).
+bool ndPerAxis(uint32_t v) {
+  return v == kTimeFreeVersion || v == kTimeExtendedVersion ||
+         v == kTimeExtendedVersionThreeVerdicts;
+}
 
 /// Magic, version and the size the preamble states against the file's size `file_bytes`:
 /// `head` holds the file's first bytes (at least kPreambleBytes when the file has them).
@@ -42,7 +45,8 @@ StageResult checkPreamble(std::string_view head, uint64_t file_bytes, const std:
     return fail(what + " has format version " + std::to_string(*version) +
                 "; this lcrun reads versions " + std::to_string(kTimeFreeVersion) + " and " +
                 std::to_string(kTimeFreeVersionOneNd) + " (time-free) and " +
-                std::to_string(kTimeExtendedVersion) + " and " +
+                std::to_string(kTimeExtendedVersion) + ", " +
+                std::to_string(kTimeExtendedVersionThreeVerdicts) + " and " +
                 std::to_string(kTimeExtendedVersionOneNd) +
                 " (time-extended) (rerun lcrun recover or lcrun run)");
   }

@@ -3,9 +3,10 @@
 // preamble (magic, version, reserved, file size), the spec hash, the lattice header, the fault
 // identities (kind, name, frozen joints) and the trailing FNV-1a 64 checksum; bounds-checked
 // little-endian reads and writes; reading a file without blocking. Version 4 (time-free,
-// recovery_store.h) and version 5 (time-extended, runtime/time/time_store.h) add their own
-// bodies between the header and the checksum. Versions 2 and 3 are the same with one n_d for
-// every axis in the lattice header (before `grid { n_d = [..] }`); they are still read.
+// recovery_store.h) and version 6 (time-extended, runtime/time/time_store.h; version 5 the
+// same before the four verdicts) add their own bodies between the header and the checksum. Versions
+// 2 and 3 are the same with one n_d for every axis in the lattice header (before `grid { n_d = [..]
+// }`); they are still read.
 
 #include <cstdint>
 #include <cstring>
@@ -21,7 +22,10 @@
 namespace lc::runtime::store {
 
 inline constexpr uint32_t kTimeFreeVersion = 4;      ///< recovery_store.h
-inline constexpr uint32_t kTimeExtendedVersion = 5;  ///< runtime/time/time_store.h
+inline constexpr uint32_t kTimeExtendedVersion = 6;  ///< runtime/time/time_store.h
+/// Version 6 before the four verdicts (docs/semantics.md 3): no status 3 (mixed), and its
+/// status 0 meant "a violating point was found". Read, never written.
+inline constexpr uint32_t kTimeExtendedVersionThreeVerdicts = 5;
 /// The versions before per-joint n_d: the same bodies, one n_d in the lattice header for every
 /// axis (32-byte axis records). Read, never written by lcrun (beginFile writes them for tests).
 inline constexpr uint32_t kTimeFreeVersionOneNd = 2;
@@ -30,7 +34,8 @@ inline bool isTimeFreeVersion(uint32_t v) {
   return v == kTimeFreeVersion || v == kTimeFreeVersionOneNd;
 }
 inline bool isTimeExtendedVersion(uint32_t v) {
-  return v == kTimeExtendedVersion || v == kTimeExtendedVersionOneNd;
+  return v == kTimeExtendedVersion || v == kTimeExtendedVersionThreeVerdicts ||
+         v == kTimeExtendedVersionOneNd;
 }
 inline constexpr std::size_t kPreambleBytes = 24;  ///< magic, version, reserved, file size
 /// The per-axis flags word of the lattice header (written 0 and ignored before continuous
@@ -75,7 +80,7 @@ struct FileHeader {
 /// the end of the lattice; `r` is left just after it, bounded by the body (checksum excluded).
 /// Messages name the file: "'F' is truncated: expected N bytes, found M", "'F' checksum
 /// mismatch: the file is corrupted", "'F' has format version 7; this lcrun reads versions 4
-/// and 2 (time-free) and 5 and 3 (time-extended) (rerun lcrun recover or lcrun run)".
+/// and 2 (time-free) and 6, 5 and 3 (time-extended) (rerun lcrun recover or lcrun run)".
 StageResult openFile(std::string_view bytes, const std::string& name, FileHeader* header,
                      ByteReader* r);
 

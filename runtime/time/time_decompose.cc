@@ -50,6 +50,25 @@ struct Plan {
   }
 };
 
+/// A literal's or a subformula's verdict over (c, k) while the formula is combined:
+/// kViolated, a point of the box fails it (so it is not inside) but nothing proved it fails
+/// on the whole box.
+enum class Part : uint8_t { kInside, kOutside, kViolated, kUnknown };
+
+Part partOf(const ContainmentVerdict& v) {
+  switch (v.status) {
+    case CellStatus::kInside:
+      return Part::kInside;
+    case CellStatus::kOutside:
+      return Part::kOutside;
+    case CellStatus::kMixed:
+      return Part::kViolated;
+    case CellStatus::kUnknown:
+      return v.violation_found ? Part::kViolated : Part::kUnknown;
+  }
+  return Part::kUnknown;
+}
+
 struct alignas(64) ThreadTally {
   VerdictTally verdicts;  ///< per space-time cell; the gap of whole-formula unknowns
   uint64_t literal = 0, varying = 0, whole = 0;
@@ -62,10 +81,11 @@ class CellClassifier {
   /// `control` is passed to the containment engine so a slow cell's bisection stops when
   /// asked to (its verdict is then meaningless; the caller abandons the stage).
   CellClassifier(const CompiledSpec& spec, const Plan& plan, const TimeTable& shape,
-                 const DecomposeOptions& options, const RunControl* control)
+                 const DecomposeOptions& options, const RunControl* control, bool settle)
       : spec_(spec),
         plan_(plan),
         fast_(options.containment.mode == ContainmentMode::kFast),
+        settle_(settle),
         engine_(spec, options.containment),
         control_(control),
         n_(static_cast<int>(spec.joints.size())),
@@ -109,7 +129,7 @@ class CellClassifier {
       const Formula::Node& lit = plan_.formula.nodes[plan_.literals[l]];
       if (lit.time == TimeUse::kNone) {
         box_[n_] = Interval{0, spec_.horizon};
-        fixed_[l] = engine_.classify(plan_.single[l], box_, control_).status;
+        fixed_[l] = partOf(engine_.classifyInside(plan_.single[l], box_, control_));
         ++tally->literal;
       } else if (lit.time == TimeUse::kProgress) {
         box_[n_] = Interval{0, 0};  // h(q, 0): the literal is a*t + h(q, 0)
@@ -121,23 +141,36 @@ class CellClassifier {
     }
   }
 
-  /// Verdict of (c, k), t in [t_lo, t_hi].
+  /// Verdict of (c, k), t in [t_lo, t_hi]. Without `settle` (a static fault's FCT|w, read
+  /// only for inside) a box known not to be inside is kUnknown.
   CellStatus classify(int k, double t_lo, double t_hi, ThreadTally* tally) {
     k_ = k;
     t_lo_ = t_lo;
     t_hi_ = t_hi;
     tally_ = tally;
-    const CellStatus s = node(plan_.formula.root);
-    if (s != CellStatus::kUnknown) return s;
+    const Part s = node(plan_.formula.root);
     box_[n_] = Interval{t_lo, t_hi};
-    const ContainmentVerdict v = engine_.classify(plan_.formula, box_, control_);
+    switch (s) {
+      case Part::kInside:
+        return CellStatus::kInside;
+      case Part::kOutside:
+        return CellStatus::kOutside;
+      case Part::kViolated:
+        return settle_ ? engine_.settleNotInside(plan_.formula, box_) : CellStatus::kUnknown;
+      case Part::kUnknown:
+        break;
+    }
+    const ContainmentVerdict v = settle_ ? engine_.classify(plan_.formula, box_, control_)
+                                         : engine_.classifyInside(plan_.formula, box_, control_);
     ++tally->whole;
-    if (v.status == CellStatus::kUnknown) tally->verdicts.noteGap(v.phi_upper, v.phi_found);
+    if (v.status == CellStatus::kUnknown && !v.violation_found) {
+      tally->verdicts.noteGap(v.phi_upper, v.phi_found);
+    }
     return v.status;
   }
 
  private:
-  CellStatus literal(uint32_t i) {
+  Part literal(uint32_t i) {
     const int l = plan_.slot[i];
     const Formula::Node& lit = plan_.formula.nodes[i];
     switch (lit.time) {
@@ -146,25 +179,25 @@ class CellClassifier {
       case TimeUse::kProgress: {
         // Increasing in t: it holds on the slice iff it holds at t_hi (docs/semantics.md 9).
         const double a_t = lit.slope * t_hi_;
-        if (max_h0_[l] + a_t > 0) return CellStatus::kOutside;  // a point of the box fails
-        if (max_h0_bound_[l] + a_t <= 0) return CellStatus::kInside;
-        return CellStatus::kUnknown;
+        if (max_h0_[l] + a_t > 0) return Part::kViolated;  // a point of the box fails
+        if (max_h0_bound_[l] + a_t <= 0) return Part::kInside;
+        return Part::kUnknown;
       }
       case TimeUse::kVarying:
         if (varying_slice_[l] != k_) {
           varying_slice_[l] = k_;
           if (insideOverARange(l)) {
-            varying_[l] = CellStatus::kInside;
+            varying_[l] = Part::kInside;
           } else {
             box_[n_] = Interval{t_lo_, t_hi_};
-            varying_[l] = engine_.classify(plan_.single[l], box_, control_).status;
+            varying_[l] = partOf(engine_.classifyInside(plan_.single[l], box_, control_));
             ++tally_->literal;
             ++tally_->varying;
           }
         }
         return varying_[l];
     }
-    return CellStatus::kUnknown;
+    return Part::kUnknown;
   }
 
   /// Whether one interval bound proves varying literal l over a range of slices holding k_:
@@ -199,47 +232,50 @@ class CellClassifier {
     return false;
   }
 
-  // Three-valued combination (sound both ways: a point failing a conjunct fails the and; a
-  // disjunct holding on the whole box makes the or hold there).
-  CellStatus node(uint32_t i) {
+  // The combination (sound both ways: a point failing a conjunct fails the and, a conjunct
+  // failing on the whole box makes the and fail there; a disjunct holding on the whole box
+  // makes the or hold there). The first conjunct that fails ends the and, as it settles
+  // "not inside"; the whole formula's bound then tells outside (settleNotInside).
+  Part node(uint32_t i) {
     const Formula::Node& n = plan_.formula.nodes[i];
     switch (n.kind) {
       case Kind::kTrue:
-        return CellStatus::kInside;
+        return Part::kInside;
       case Kind::kFalse:
-        return CellStatus::kOutside;
+        return Part::kOutside;
       case Kind::kLiteral:
         return literal(i);
       case Kind::kAnd: {
         bool all_inside = true;
         for (uint32_t c : n.children) {
-          const CellStatus s = node(c);
-          if (s == CellStatus::kOutside) return s;
-          all_inside = all_inside && s == CellStatus::kInside;
+          const Part s = node(c);
+          if (s == Part::kOutside || s == Part::kViolated) return s;
+          all_inside = all_inside && s == Part::kInside;
         }
-        return all_inside ? CellStatus::kInside : CellStatus::kUnknown;
+        return all_inside ? Part::kInside : Part::kUnknown;
       }
       case Kind::kOr:
         for (uint32_t c : n.children) {
-          if (node(c) == CellStatus::kInside) return CellStatus::kInside;
+          if (node(c) == Part::kInside) return Part::kInside;
         }
-        return CellStatus::kUnknown;
+        return Part::kUnknown;
     }
-    return CellStatus::kUnknown;
+    return Part::kUnknown;
   }
 
   const CompiledSpec& spec_;
   const Plan& plan_;
   bool fast_;
+  bool settle_;
   ContainmentEngine engine_;
   const RunControl* control_;
   int n_;
   std::vector<Interval> box_;  ///< the q-cell's box and, last, the time interval
   std::vector<std::unique_ptr<UtilBounder>> bounders_;
-  std::vector<CellStatus> fixed_;
+  std::vector<Part> fixed_;
   std::vector<double> max_h0_, max_h0_bound_;
   std::vector<std::vector<double>> offsets_;  ///< per progress literal: a*t_hi of each slice
-  std::vector<CellStatus> varying_;
+  std::vector<Part> varying_;
   std::vector<int> varying_slice_;
   int n_t_;
   std::vector<std::vector<uint32_t>> range_stamp_;  ///< per varying literal, per tree node
@@ -259,8 +295,8 @@ ChunkBytes encodeChunk(const TimeTable& shape, const std::vector<CellStatus>& st
     w.putBytes(status.data() + shape.id(static_cast<CellId>(begin), k),
                (end - begin) * sizeof(CellStatus));
   }
-  for (uint64_t v : {t.verdicts.inside, t.verdicts.outside, t.verdicts.unknown, t.literal,
-                     t.varying, t.whole, t.range}) {
+  for (uint64_t v : {t.verdicts.inside, t.verdicts.outside, t.verdicts.mixed, t.verdicts.unknown,
+                     t.literal, t.varying, t.whole, t.range}) {
     w.put<uint64_t>(v);
   }
   w.put<double>(t.verdicts.containment_gap);
@@ -278,8 +314,8 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
     }
     std::memcpy(status->data() + shape.id(static_cast<CellId>(begin), k), v.data(), v.size());
   }
-  for (uint64_t* v : {&t->verdicts.inside, &t->verdicts.outside, &t->verdicts.unknown, &t->literal,
-                      &t->varying, &t->whole, &t->range}) {
+  for (uint64_t* v : {&t->verdicts.inside, &t->verdicts.outside, &t->verdicts.mixed,
+                      &t->verdicts.unknown, &t->literal, &t->varying, &t->whole, &t->range}) {
     *v = r.get<uint64_t>();
   }
   t->verdicts.containment_gap = r.get<double>();
@@ -293,7 +329,7 @@ bool decodeChunk(const ChunkBytes& bytes, const TimeTable& shape, uint64_t begin
     }
   }
   return seen.inside == t->verdicts.inside && seen.unknown == t->verdicts.unknown &&
-         t->verdicts.outside <= seen.outside;
+         seen.mixed == t->verdicts.mixed && t->verdicts.outside <= seen.outside;
 }
 
 /// Classifies `formula` on the space-time cells where mask (if given) is inside; the others
@@ -308,8 +344,9 @@ StageResult classifyAll(const CompiledSpec& spec, const Formula& formula, const 
   out->assign(shape.size(), CellStatus::kOutside);
   tallies->assign(static_cast<std::size_t>(pass.chunks()), ThreadTally{});
   const auto make_worker = [&](int) {
-    return [&, cc = std::make_shared<CellClassifier>(spec, plan, shape, options, &control)](
-               uint64_t begin, uint64_t end) {
+    return [&, cc = std::make_shared<CellClassifier>(spec, plan, shape, options, &control,
+                                                     /*settle=*/mask == nullptr)](uint64_t begin,
+                                                                                  uint64_t end) {
       ThreadTally& tally = (*tallies)[begin / kChunkQCells];
       for (uint64_t c = begin; c < end; ++c) {
         if (control.stopRequested()) return false;
@@ -436,10 +473,11 @@ StageResult decomposeTime(const CompiledSpec& spec, const DecomposeOptions& opti
   }
   stats->inside = verdicts.inside;
   stats->outside = verdicts.outside;
+  stats->mixed = verdicts.mixed;
   stats->unknown = verdicts.unknown;
   stats->containment_gap = verdicts.containment_gap;
   // Cells never classified (no mask here, so none) count as outside in the table.
-  stats->outside += table.size() - stats->inside - stats->outside - stats->unknown;
+  stats->outside += table.size() - stats->inside - stats->outside - stats->mixed - stats->unknown;
   stats->inside_per_slice.assign(table.n_t, 0);
   for (int k = 0; k < table.n_t; ++k) {
     for (CellId c = 0; c < table.qCells(); ++c) stats->inside_per_slice[k] += table.inside(c, k);

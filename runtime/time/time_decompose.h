@@ -8,11 +8,14 @@
 //    one bound of max_c h(q, 0) (a point value and a certified upper bound) decides it for
 //    every slice;
 //  - only a literal varying otherwise with t is decided per (c, k), over the (q, t) box.
-// The verdicts combine through the formula (and: outside if a child is, inside if all are;
-// or: inside if a child is). When that leaves (c, k) undecided (an or whose children are all
-// outside or unknown, an unknown literal) the whole formula is classified over the (q, t)
-// box by the engine of docs/semantics.md 3. Each q-cell's result depends on it alone: identical for
-// any thread count.
+// The verdicts combine through the formula (and: outside if a child is proved to fail on the
+// whole box, "not inside" if a point fails a child, inside if all are; or: inside if a child
+// is). A cell found not inside is then settled over its (q, t) box (outside by the formula's
+// interval bound, mixed by its samples, else unknown: docs/semantics.md 3's four verdicts).
+// When the combination leaves (c, k) undecided (an or whose children are all outside or
+// unknown, an unknown literal) the whole formula is classified over the (q, t) box by the
+// engine of docs/semantics.md 3. Each q-cell's result depends on it alone: identical for any
+// thread count.
 
 #include <cstdint>
 
@@ -24,10 +27,10 @@
 namespace lc::runtime {
 
 struct TimeDecomposeStats {
-  uint64_t q_cells = 0, cells = 0, inside = 0, outside = 0, unknown = 0;
+  uint64_t q_cells = 0, cells = 0, inside = 0, outside = 0, mixed = 0, unknown = 0;
   std::vector<uint64_t> inside_per_slice;
-  /// Certified mode: largest (phi upper bound - largest phi found) over unknown cells; NaN
-  /// in fast mode.
+  /// Certified mode: largest (phi upper bound - largest phi found) over the unknown cells
+  /// without a violation found; NaN in fast mode.
   double containment_gap = 0;
   uint64_t literal_decisions = 0;  ///< per-literal verdicts computed (all kinds)
   uint64_t varying_decisions = 0;  ///< of which per space-time cell (TimeUse::kVarying)

@@ -1,6 +1,6 @@
 #pragma once
 // The stored recovery motions of a time-extended run (docs/semantics.md 9): recovery file
-// format version 5 (docs/recovery_format.md; version 3 before per-joint n_d, still read), the
+// format version 6 (docs/recovery_format.md; version 3 before per-joint n_d, still read), the
 // framing of version 4 (the preamble, spec hash, lattice header, fault identities and checksum
 // of runtime/recovery/store_format.h) with
 // a time axis: n_t and the horizon T (slice k = [k*T/n_t, (k+1)*T/n_t]), then per space-time
@@ -25,8 +25,8 @@
 
 namespace lc::runtime {
 
-/// Codes of a version 5 (and 3) file besides the move codes of slice_recursion.h (0 stay, 1 + 2*j +
-/// (dir > 0) a step along joint j): the motion ends here (its last slice), a static fault
+/// Codes of a version 6 (and 5, 3) file besides the move codes of slice_recursion.h (0 stay, 1 +
+/// 2*j + (dir > 0) a step along joint j): the motion ends here (its last slice), a static fault
 /// violates the task at once here (L = 0), not in the region (not inside the task).
 inline constexpr uint8_t kTimeCodeEnd = 0xFE;
 inline constexpr uint8_t kTimeCodeViolated = 0xFD;

@@ -18,9 +18,9 @@ int runDecompose(const PipelineArgs& args) {
   if (!args.quiet) {
     const runtime::DecomposeStats& stats = run.stats;
     fmt::print(
-        "{}: {} cells in the limits: {} inside, {} outside, {} unknown "
+        "{}: {} cells in the limits: {} inside, {} outside, {} mixed, {} unknown "
         "({} containment) in {:.2f} s\nwrote {}/cells.csv, {}/results.json\n",
-        run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.unknown,
+        run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.mixed, stats.unknown,
         containmentModeName(run.options.containment.mode), run.timings.get("decompose"),
         run.out_dir, run.out_dir);
   }

@@ -3,7 +3,7 @@
 // motion from a configuration (at a time, for a time-extended run) under a fault
 // (docs/semantics.md 5, 9), read from OUTDIR/recovery.lcrec without recomputing anything.
 // Prints JSON on stdout. A time-free file (version 4, or 2) answers without --t, a time-extended
-// one (version 5, or 3) only with it; each refuses the other use (docs/recovery_format.md).
+// one (version 6, or 5, 3) only with it; each refuses the other use (docs/recovery_format.md).
 #include <cmath>
 #include <filesystem>
 #include <iostream>

@@ -39,8 +39,8 @@ void printWritten(const PipelineRun& run) {
 void printSummary(const PipelineRun& run) {
   const runtime::CompiledSpec& spec = run.spec();
   const runtime::DecomposeStats& s = run.stats;
-  fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} unknown ({})\n", spec.name,
-             s.in_limits, s.inside, s.outside, s.unknown,
+  fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} mixed, {} unknown ({})\n",
+             spec.name, s.in_limits, s.inside, s.outside, s.mixed, s.unknown,
              containmentModeName(run.options.containment.mode));
   const runtime::PathsResult& p = run.paths;
   if (p.end_cell != runtime::kNoCell) {  // `path .. to [..]`: V0 is the end's cell

@@ -75,7 +75,7 @@ bool always(const PipelineRun&) { return true; }
 /// report.html: every `lcrun run` (not decompose or recover, whose folders hold no paths).
 bool hasReport(const PipelineRun& run) { return run.reached(Stage::kPaths) && run.write_report; }
 
-/// The recovery motions, with the time axis for a time-extended run (format version 5,
+/// The recovery motions, with the time axis for a time-extended run (format version 6,
 /// docs/recovery_format.md).
 bool writeRecovery(WriteContext* w) {
   const PipelineRun& run = w->run;

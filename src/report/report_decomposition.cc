@@ -65,6 +65,7 @@ void addDecompositionReport(const runtime::CompiledSpec& spec, const runtime::Ce
   r["cells"] = {{"in_limits", stats.in_limits},
                 {"inside", stats.inside},
                 {"outside", stats.outside},
+                {"mixed", stats.mixed},
                 {"unknown", stats.unknown}};
   r["lattice"] = latticeJson(spec, table.lattice);
   const bool certified = options.containment.mode == runtime::ContainmentMode::kCertified;

@@ -95,11 +95,9 @@ json timeResultsJson(const runtime::CompiledSpec& spec, const runtime::Decompose
   json results = resultsHeaderJson(spec);
   results["time"] = timeJson(spec, r);
   results["lattice"] = latticeJson(spec, r.table.lattice);
-  results["cells"] = {{"q_cells", r.stats.q_cells},
-                      {"space_time_cells", r.stats.cells},
-                      {"inside", r.stats.inside},
-                      {"outside", r.stats.outside},
-                      {"unknown", r.stats.unknown}};
+  results["cells"] = {{"q_cells", r.stats.q_cells}, {"space_time_cells", r.stats.cells},
+                      {"inside", r.stats.inside},   {"outside", r.stats.outside},
+                      {"mixed", r.stats.mixed},     {"unknown", r.stats.unknown}};
   results["containment"] = {{"mode", containmentModeName(options.containment.mode)},
                             {"split_depth", options.containment.split_depth},
                             {"certified_gap", num(r.stats.containment_gap)},
@@ -250,9 +248,10 @@ void printTimeSummary(const runtime::CompiledSpec& spec, const runtime::Decompos
                       const TimeRun& r) {
   fmt::print(
       "{}: time-extended, {} q-cells x {} slices (tau = {:g}) = {} space-time cells: "
-      "{} inside, {} outside, {} unknown ({})\n",
+      "{} inside, {} outside, {} mixed, {} unknown ({})\n",
       spec.name, r.stats.q_cells, r.table.n_t, r.table.tau(), r.stats.cells, r.stats.inside,
-      r.stats.outside, r.stats.unknown, containmentModeName(options.containment.mode));
+      r.stats.outside, r.stats.mixed, r.stats.unknown,
+      containmentModeName(options.containment.mode));
   const runtime::TimePathsResult& p = r.paths;
   if (spec.paths.empty()) return;
   if (p.has_ft) {

@@ -118,8 +118,7 @@ bool sliceCells(std::ostringstream& o, const SliceFrame& f, const runtime::CellT
       x[static_cast<std::size_t>(f.a)] = ia;
       x[static_cast<std::size_t>(f.b)] = ib;
       const runtime::CellId c = f.lat.id(x);
-      std::string fill = "#dddddd";  // outside
-      if (table.status[c] == runtime::CellStatus::kUnknown) fill = "#9e9e9e";
+      std::string fill = verdictFill(table.status[c]);
       if (table.status[c] == runtime::CellStatus::kInside) {
         fill = std::isnan(Lw[c]) ? "#8fb8de" : lwColour(Lw[c], horizon);
       }
@@ -235,7 +234,7 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
   const auto lines = sliceSubtitle(chosen, fixedJoints(spec, f, ft.front().cell), why, width);
   // Lines past the first push the grid down; the legend (ramp, swatches, marks) needs 340 px.
   f.top = kTop + 14.0 * static_cast<double>(lines.size() - 1);
-  const double height = f.top + std::max(f.h() + kBottom, 350.0);
+  const double height = f.top + std::max(f.h() + kBottom, kLegendHeight + 90);
   std::ostringstream o;
   o << svgStart(width, height,
                 ".cells rect { stroke: white; stroke-width: 0.5; }\n"
@@ -256,7 +255,7 @@ std::string drawSlice(const runtime::CompiledSpec& spec, const runtime::CellTabl
     o << svgf(kStartMark, f.cx(ft.front().cell), f.cy(ft.front().cell));
   } else {
     slicePath(o, f, ft);
-    pathMarks(o, f, ft, legend_x, f.top + 11 * 16 + 20 + 3 * 22 + 12);
+    pathMarks(o, f, ft, legend_x, f.top + kLegendHeight + 12);
   }
   o << lwLegend(legend_x, f.top, spec.horizon, "inside, no fault applies") << "</svg>\n";
   return o.str();

@@ -102,6 +102,20 @@ std::string svgStart(double width, double height, const std::string& style) {
          "</style>\n<rect x=\"0\" y=\"0\" width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
 }
 
+const char* verdictFill(runtime::CellStatus s) {
+  switch (s) {
+    case runtime::CellStatus::kOutside:
+      return "#dddddd";
+    case runtime::CellStatus::kMixed:
+      return "#e8c9a0";  // between outside's grey and the ramp's warm end: partly feasible
+    case runtime::CellStatus::kUnknown:
+      return "#9e9e9e";
+    case runtime::CellStatus::kInside:
+      return "#8fb8de";
+  }
+  return "#9e9e9e";
+}
+
 std::string lwLegend(double x, double top, double horizon, const std::string& no_fault) {
   std::ostringstream o;
   for (int k = 0; k <= 10; ++k) {
@@ -111,9 +125,11 @@ std::string lwLegend(double x, double top, double horizon, const std::string& no
   o << svgf("<text x=\"%.1f\" y=\"%.1f\">L_w = %.4g</text>\n", x + 24, top + 12, horizon)
     << svgf("<text x=\"%.1f\" y=\"%.1f\">%.4g</text>\n", x + 24, top + 5 * 16 + 12, horizon / 2)
     << svgf("<text x=\"%.1f\" y=\"%.1f\">0</text>\n", x + 24, top + 10 * 16 + 12);
-  const std::string swatches[3][2] = {
-      {"#8fb8de", no_fault}, {"#9e9e9e", "unknown"}, {"#dddddd", "outside"}};
-  for (int k = 0; k < 3; ++k) {
+  const std::string swatches[4][2] = {{"#8fb8de", no_fault},
+                                      {verdictFill(runtime::CellStatus::kMixed), "mixed"},
+                                      {verdictFill(runtime::CellStatus::kUnknown), "unknown"},
+                                      {verdictFill(runtime::CellStatus::kOutside), "outside"}};
+  for (int k = 0; k < 4; ++k) {
     const double y = top + 11 * 16 + 20 + k * 22;
     o << svgf("<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"16\" ", x, y) << "fill=\""
       << swatches[k][0] << "\"/>\n"

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/cells/cell_table.h"
+
 namespace lc::cli {
 
 /// s with & < > " escaped for XML text and attributes.
@@ -32,8 +34,13 @@ std::vector<double> axisTicks(double lo, double hi, int max_ticks, bool degrees 
 /// (L_w ranges over [0, T], docs/semantics.md 2).
 std::string lwColour(double lw, double horizon);
 
+/// The fill of a cell that is not inside, by its verdict (docs/semantics.md 3).
+const char* verdictFill(runtime::CellStatus s);
+
 /// The L_w legend of the cell pictures at (x, top): the colour ramp over [0, horizon] and the
-/// swatches for an inside cell without a fault (`no_fault`), unknown and outside cells.
+/// swatches for an inside cell without a fault (`no_fault`) and for the mixed, unknown and
+/// outside cells; kLegendHeight px tall.
 std::string lwLegend(double x, double top, double horizon, const std::string& no_fault);
+inline constexpr double kLegendHeight = 11 * 16 + 20 + 4 * 22;
 
 }  // namespace lc::cli

@@ -111,8 +111,7 @@ bool timeCells(std::ostringstream& o, const TimeFrame& f, const TimeRun& r,
     for (int i = 0; i < f.nj; ++i) {
       x[static_cast<std::size_t>(f.j)] = i;
       const runtime::StId s = t.id(f.lat.id(x), k);
-      std::string fill = "#dddddd";  // outside
-      if (t.status[s] == runtime::CellStatus::kUnknown) fill = "#9e9e9e";
+      std::string fill = verdictFill(t.status[s]);
       if (t.status[s] == runtime::CellStatus::kInside) {
         fill = r.rec.faults.empty() ? "#8fb8de"
                                     : lwColour(runtime::sliceEnd(t, r.rec.lw_last[s]), t.horizon);

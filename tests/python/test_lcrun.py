@@ -204,7 +204,7 @@ def test_cells_equal_the_programs_cells_csv(faults_run, faults_out):
     rows = read_csv(os.path.join(faults_out, "cells.csv"))
     assert len(cells) == 1000
     assert_rows_equal(cells, rows)
-    assert set(np.unique(cells.status)) <= {"inside", "outside", "unknown"}
+    assert set(np.unique(cells.status)) <= {"inside", "outside", "mixed", "unknown"}
     assert cells.dtype["Lw"] == np.float64 and cells.dtype["x1"] == np.int64
     assert "L_frozen(1,2)" in cells.dtype.names and "L_lo_wall" in cells.dtype.names
 

@@ -48,10 +48,18 @@ TEST(Containment, CertifiesAndRefutesHalfPlane) {
     const std::vector<Interval> straddle = {{0.2, 0.4}, {0.2, 0.4}};
     const std::vector<Interval> out = {{0.6, 0.8}, {0.6, 0.8}};
     EXPECT_EQ(engine.classify(spec.task, in).status, CellStatus::kInside);
+    // The line crosses this cell: a point on each side was found (the verdict's witnesses).
     const ContainmentVerdict s = engine.classify(spec.task, straddle);
-    EXPECT_EQ(s.status, CellStatus::kOutside);
+    EXPECT_EQ(s.status, CellStatus::kMixed);
+    EXPECT_TRUE(s.violation_found);
     EXPECT_GT(s.phi_found, 0);  // the counterexample behind the verdict
+    ASSERT_EQ(engine.satisfyingPoint().size(), 2u);
+    ASSERT_EQ(engine.largestPhiPoint().size(), 2u);
+    EXPECT_LE(engine.satisfyingPoint()[0] + engine.satisfyingPoint()[1] - 0.5, 0);
+    EXPECT_GT(engine.largestPhiPoint()[0] + engine.largestPhiPoint()[1] - 0.5, 0);
+    // Here h >= 0.7 on the whole cell, which the interval bound proves.
     EXPECT_EQ(engine.classify(spec.task, out).status, CellStatus::kOutside);
+    EXPECT_TRUE(engine.satisfyingPoint().empty());
   }
 }
 

@@ -57,7 +57,7 @@ TEST(Decompose, PlanarReachCountMatchesHandCount) {
       EXPECT_EQ(stats.in_limits, static_cast<uint64_t>(n_d) * n_d);
       EXPECT_EQ(stats.inside, analyticInside(n_d)) << "n_d " << n_d;
       EXPECT_EQ(stats.unknown, 0u) << "n_d " << n_d;
-      EXPECT_EQ(stats.inside + stats.outside + stats.unknown, stats.in_limits);
+      EXPECT_EQ(stats.inside + stats.outside + stats.mixed + stats.unknown, stats.in_limits);
       EXPECT_EQ(stats.table_bytes_per_cell, 17.0);
     }
   }

@@ -118,5 +118,47 @@ TEST(TimeSoundness, SampledPointsOfInsideCellsSatisfyTheTask) {
   EXPECT_GT(samples, 100u);
 }
 
+// The four verdicts over space-time cells (docs/semantics.md 3, 9): no sampled (q, t) of an
+// outside cell satisfies the task; a mixed cell is never inside or outside by the samples
+// (some sample of most mixed cells fails, every one of the cells found both ways is mixed or
+// unknown).
+TEST(TimeSoundness, OutsideCellsHaveNoSatisfyingSampleAndMixedCellsBoth) {
+  const lang::CompileResult r = compileSpec("puma560_moving_obstacle.lc", {"n_d=6", "n_t=4"});
+  ASSERT_TRUE(r.ok());
+  const CompiledSpec& spec = r.spec;
+  RunControl control;
+  TimeTable table;
+  TimeDecomposeStats stats;
+  ASSERT_TRUE(decomposeTime(spec, DecomposeOptions{}, control, &table, &stats).ok());
+  ASSERT_GT(stats.outside, 0u);
+  ASSERT_GT(stats.mixed, 0u);
+  EXPECT_EQ(stats.inside + stats.outside + stats.mixed + stats.unknown, table.size());
+  ValueEvaluator eval(spec.tape);
+  std::vector<double> x(spec.joints.size() + 1), out(spec.tape.outputs.size());
+  std::vector<Interval> box(spec.joints.size());
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0, 1);
+  uint64_t mixed_both = 0;
+  for (StId s = 0; s < table.size(); ++s) {
+    const CellStatus st = table.status[s];
+    table.lattice.box(table.cellOf(s), box);
+    const int k = table.sliceOf(s);
+    bool holds = false, fails = false;
+    for (int i = 0; i < 40; ++i) {
+      for (std::size_t j = 0; j < box.size(); ++j) x[j] = box[j].lo + u(rng) * box[j].width();
+      x.back() = table.tLo(k) + u(rng) * (table.tHi(k) - table.tLo(k));
+      eval.eval(x, out);
+      holds = holds || out[spec.phi_output] <= 0;
+      fails = fails || out[spec.phi_output] > 0;
+    }
+    if (st == CellStatus::kOutside) EXPECT_FALSE(holds) << "space-time cell " << s;
+    if (holds && fails) {
+      EXPECT_TRUE(st == CellStatus::kMixed || st == CellStatus::kUnknown) << "cell " << s;
+    }
+    mixed_both += st == CellStatus::kMixed && holds && fails;
+  }
+  EXPECT_GT(mixed_both, stats.mixed / 2);
+}
+
 }  // namespace
 }  // namespace lc::runtime

@@ -1,4 +1,4 @@
-// The stored recovery motions of a time-extended run (format version 5): round trip against
+// The stored recovery motions of a time-extended run (format version 6): round trip against
 // the in-memory recursions on random grids, paths by next hops, slices of a time, and refusal
 // of damaged, truncated, foreign and time-free files.
 #include "runtime/time/time_store.h"
@@ -190,7 +190,7 @@ TEST(TimeStore, RefusesDamagedTruncatedAndForeignFiles) {
   v9[8] = 9;
   fixChecksum(&v9);
   EXPECT_NE(message(v9).find("has format version 9; this lcrun reads versions 4 and 2 "
-                             "(time-free) and 5 and 3 (time-extended)"),
+                             "(time-free) and 6, 5 and 3 (time-extended)"),
             std::string::npos);
   // Behind a valid checksum: a move along a frozen joint, off the region, a bad status.
   const std::size_t body = good.size() - 8 - f.table.size() * 5;  // status, U, 3 faults
@@ -225,7 +225,7 @@ TEST(TimeStore, EachVersionRefusesTheOther) {
   const std::string time_bytes = encodeTimeRecoveryStore(f.spec, f.table, f.rec);
   RecoveryStore v2;
   EXPECT_EQ(decodeRecoveryStore(time_bytes, "r.lcrec", &v2).message,
-            "'r.lcrec' holds a time-extended run (format version 5): it answers at a time, so "
+            "'r.lcrec' holds a time-extended run (format version 6): it answers at a time, so "
             "give one (lcrun query ... --t T)");
   // A time-free file: an empty recovery of the same lattice (no faults).
   CompiledSpec spec = f.spec;

@@ -277,7 +277,7 @@ inline std::vector<BadInputCase> runtimeCases() {
        .spec = baseWith(8, "  prox >= 5 + t"),
        .args = {"decompose", "{dir}/s.lc", "--out", "{dir}/out"},
        .exit_code = 0,
-       .expect = {"100 cells in the limits: 0 inside, 100 outside, 0 unknown"}},
+       .expect = {"100 cells in the limits: 0 inside, 100 outside, 0 mixed, 0 unknown"}},
       {.name = "time_limit_decompose",
        .args = {"decompose", "{src}/specs/puma560.lc", "--set", "n_d=14", "--quiet", "--time-limit",
                 "0.2", "--out", "{dir}/out"},

@@ -108,7 +108,7 @@ TEST(Certificate, FastModeUndecidedUtilityIsUnknownNotAnAbort) {
     EXPECT_GE(undecided, 1u) << n_d;  // the cells that aborted the run before
     const nlohmann::json& cells = results["cells"];
     EXPECT_EQ(cells["inside"].get<uint64_t>() + cells["outside"].get<uint64_t>() +
-                  cells["unknown"].get<uint64_t>(),
+                  cells["mixed"].get<uint64_t>() + cells["unknown"].get<uint64_t>(),
               cells["in_limits"].get<uint64_t>());
     EXPECT_GE(cells["unknown"].get<uint64_t>(), undecided);
     uint64_t inside = 0;

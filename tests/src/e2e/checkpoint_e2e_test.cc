@@ -206,7 +206,7 @@ TEST(Checkpoint, AForgedTallyBehindAGoodChecksumIsRefused) {
   const uint64_t c = r.get<uint64_t>(), len = r.get<uint64_t>();
   ASSERT_TRUE(r.ok());
   const std::size_t body = r.pos();
-  // The record's cells' verdicts (one byte each), then the tally: inside, outside, unknown.
+  // The record's cells' verdicts (one byte each), then the tally: inside, outside, mixed, unknown.
   const uint64_t cells = std::min(chunk, items - c * chunk);
   const uint64_t forged = uint64_t{1} << 63;
   std::memcpy(log.data() + body + cells, &forged, 8);

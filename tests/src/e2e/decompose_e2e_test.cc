@@ -124,7 +124,12 @@ TEST(DecomposeE2e, HalfPlaneDisjunctionHandCount) {
   std::string header;
   auto counts = statusCounts(readFile(out + "/cells.csv"), &header);
   EXPECT_EQ(counts["inside"], 80);
-  EXPECT_EQ(counts["outside"], 64);
+  // Of the 64 others, the 15 that either line crosses (q1 cell [-60, -30] deg below q2 = 30 deg,
+  // q2 cell [30, 60] deg right of q1 = -60 deg, and their common cell) are mixed; no point of
+  // the 7 x 7 beyond both lines holds the task: outside.
+  EXPECT_EQ(counts["mixed"], 15);
+  EXPECT_EQ(counts["outside"], 49);
+  EXPECT_EQ(counts["unknown"], 0);
 }
 
 TEST(DecomposeE2e, ByteIdenticalForOneAndTwoThreads) {
@@ -142,7 +147,7 @@ TEST(DecomposeE2e, ByteIdenticalForOneAndTwoThreads) {
     std::string header;
     auto counts = statusCounts(csv_a, &header);
     EXPECT_GT(counts["inside"], 0);
-    EXPECT_GT(counts["outside"], 0);  // the obstacle removes a visible share
+    EXPECT_GT(counts["outside"] + counts["mixed"], 0);  // the obstacle removes a visible share
   }
 }
 
@@ -225,7 +230,7 @@ TEST(DecomposeE2e, PumaObstacleInsideCellsHoldAtSamples) {
   const lc::runtime::CompiledSpec& s = d.compiled.spec;
   const lc::runtime::CellTable& table = d.table;
   ASSERT_GT(d.stats.inside, 0u);
-  ASSERT_GT(d.stats.outside, 0u);
+  ASSERT_GT(d.stats.outside + d.stats.mixed, 0u);
   lc::runtime::ValueEvaluator value(s.tape);
   std::vector<double> out(s.tape.outputs.size()), q(s.joints.size());
   std::vector<lc::runtime::Interval> box(s.joints.size());

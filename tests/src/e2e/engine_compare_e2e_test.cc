@@ -2,7 +2,9 @@
 // brackets of `lcrun decompose` on three specs, compared with cells.csv written by lcrun at
 // commit 88d6c30 (the last commit before the speed-up; tests/src/e2e/golden/engine_88d6c30/,
 // columns id,status,util_lo,util_hi). What may differ, and by how much (docs/semantics.md 3):
-// - a verdict never changes from inside or outside; unknown may become decided;
+// - a verdict never changes from inside, and one that was outside (then: "a violating point was
+//   found") stays not inside: outside, mixed or unknown (the four verdicts, docs/semantics.md
+//   3); unknown may become decided;
 // - util_hi is a value attained in the cell: the same to 1e-9;
 // - util_lo is a proven lower bound (or a value the certificate puts within goal_tol of the
 //   minimum): it may be tighter (larger) than before, never looser by more than goal_tol, and
@@ -66,7 +68,10 @@ void compareWithGolden(const std::string& spec, int n_d, int joints, double goal
   for (const auto& [id, b] : before) {
     const Row& n = now.at(id);
     SCOPED_TRACE("cell " + std::to_string(id));
-    if (b.status != "unknown") {
+    if (b.status == "outside") {
+      ASSERT_TRUE(n.status == "outside" || n.status == "mixed" || n.status == "unknown")
+          << n.status;
+    } else if (b.status != "unknown") {
       ASSERT_EQ(n.status, b.status);
     } else if (n.status != "unknown") {
       ++decided_now;

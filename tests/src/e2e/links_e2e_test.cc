@@ -93,7 +93,7 @@ TEST(LinksE2e, ThePillarTakesCellsAndInsideCellsClearIt) {
       ++inside;
       EXPECT_EQ(free_status, "inside");  // the pillar only removes configurations
     }
-    if (status == "outside" && free_status == "inside") ++taken;
+    if (status != "inside" && free_status == "inside") ++taken;
   }
   EXPECT_GE(taken, 1) << "no cell is outside because of the pillar";
   EXPECT_GE(inside, 1);

@@ -81,7 +81,7 @@ TEST(TimeE2e, WindowSpecLeavesTheZoneBeforeItCloses) {
       0u)
       << cells.substr(0, 120);
   EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 1440);
-  EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 5
+  EXPECT_TRUE(fs::exists(dir.path() / "out/recovery.lcrec"));  // format version 6
 }
 
 // The folder is one set like a time-free run's (docs/outputs.md): manifest.json lists every

@@ -1,4 +1,4 @@
-// End to end: `lcrun run` on the time-extended specs writes recovery.lcrec (format version 5)
+// End to end: `lcrun run` on the time-extended specs writes recovery.lcrec (format version 6)
 // and `lcrun query OUT --at Q --t T --fault F` answers from it; checked against the same
 // pipeline run in memory (compile, decomposeTime, computeTimeRecovery) for random space-time
 // cells; bad times, a file of the other mode, damaged and foreign files are refused clearly.
@@ -178,23 +178,24 @@ TEST(TimeQuery, RefusesBadTimesAndTheOtherMode) {
   // A time-extended file answers only at a time.
   r = query(*f, {"--at", "60,15", "--fault", "frozen(1)"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("holds a time-extended run (format version 5): it answers at a time, so "
+  EXPECT_NE(r.err.find("holds a time-extended run (format version 6): it answers at a time, so "
                        "give one (lcrun query ... --t T)"),
             std::string::npos)
       << r.err;
-  // A space-time cell that is not inside: q2 = 105 deg breaks |q2| <= 95.
+  // A space-time cell that is not inside: q2 = 105 deg breaks |q2| <= 95 (its cell, q2 in
+  // [90, 120] deg, holds points on both sides: mixed).
   r = query(*f, {"--at", "0,105", "--t", "0.5", "--fault", "frozen(1)"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("is not applicable at cell"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(", slice 5 (t in [0.5, 0.6]): the space-time cell is not inside"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("(it is outside); the nearest inside cell is "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(it is mixed); the nearest inside cell is "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(" deg away) in that slice"), std::string::npos) << r.err;
   // Without --fault: the space-time cell's status as the file records it.
   r = query(*f, {"--at", "0,105", "--t", "0.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(json::parse(r.out)["status"], "outside");
+  EXPECT_EQ(json::parse(r.out)["status"], "mixed");
   r = query(*f, {"--at", "60,15", "--t", "1"});  // inside: frozen(2) answered there above
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json inside = json::parse(r.out);

@@ -79,13 +79,15 @@ TEST(SliceSvg, OneRectanglePerSliceCellAndThePath) {
   f.Lw[f.table.lattice.id(std::vector<int32_t>{4, 1, 5})] = NAN;  // no fault applies there
   const std::string svg =
       sliceSvg(f.spec, f.table, f.Lw, f.ft, sliceAxes(f.table, f.Lw, f.ft), "joints by L_w");
-  // 36 slice cells + 11 ramp + 3 swatches + background + end marker + its legend entry.
-  EXPECT_EQ(countOf(svg, "<rect"), 36u + 11u + 3u + 1u + 1u + 1u);
+  // 36 slice cells + 11 ramp + 4 swatches + background + end marker + its legend entry.
+  EXPECT_EQ(countOf(svg, "<rect"), 36u + 11u + 4u + 1u + 1u + 1u);
   EXPECT_NE(svg.find(">FT start</text>"), std::string::npos);
   EXPECT_NE(svg.find(">FT end</text>"), std::string::npos);
   EXPECT_EQ(svg.find("off this slice"), std::string::npos);  // every step lies on it
   EXPECT_EQ(countOf(svg, "fill=\"#27ae60\""), 6u + 1u);      // L_w = 1 column + ramp top
   EXPECT_EQ(countOf(svg, "fill=\"#dddddd\""), 1u + 1u);      // the outside cell + its swatch
+  EXPECT_EQ(countOf(svg, "fill=\"#e8c9a0\""), 1u);           // mixed: its swatch only
+  EXPECT_NE(svg.find(">mixed</text>"), std::string::npos);
   EXPECT_EQ(countOf(svg, "fill=\"#8fb8de\""), 1u + 1u);
   EXPECT_EQ(countOf(svg, "<polyline"), 1u);
   EXPECT_NE(svg.find("other joints at the start cell's: j2 = -90 deg"), std::string::npos) << svg;
