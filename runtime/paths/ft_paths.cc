@@ -15,29 +15,6 @@ namespace lc::runtime {
 
 namespace {
 
-/// Max perf over the face-connected component of `start` (inside cells).
-double bestPerfInComponent(const Lattice& lat, const std::vector<double>& perf, CellId start) {
-  std::vector<uint8_t> seen(perf.size(), 0);
-  std::deque<CellId> queue{start};
-  seen[start] = 1;
-  double best = perf[start];
-  std::vector<uint32_t> nb(static_cast<std::size_t>(2 * lat.dims()));
-  const NeighbourFn next = latticeNeighbours(lat);
-  while (!queue.empty()) {
-    const CellId c = queue.front();
-    queue.pop_front();
-    best = std::max(best, perf[c]);
-    const int deg = next(c, nb.data());
-    for (int i = 0; i < deg; ++i) {
-      const CellId w = nb[static_cast<std::size_t>(i)];
-      if (seen[w] || std::isnan(perf[w])) continue;
-      seen[w] = 1;
-      queue.push_back(w);
-    }
-  }
-  return best;
-}
-
 /// Everything of a step but its perf (tracePaths sets it): centre, utilities, Lw, worst fault,
 /// its recovery's endpoint, positions.
 void describeStep(const CellTable& cells, const RecoveryResult& recovery, PositionProbe& probe,
@@ -203,7 +180,7 @@ void buildFt(const CompiledSpec& spec, const CellTable& cells, const std::vector
   const PathSpec& ps = spec.paths.front();
   const CellId start = r->start_snap.cell;
   if (path.empty()) {
-    r->best_perf_reachable = bestPerfInComponent(cells.lattice, r->perf, start);
+    r->best_perf_reachable = componentOf(cells.lattice, r->perf, start, nullptr).max_perf;
     char buf[220];
     if (ps.end.empty()) {
       std::snprintf(buf, sizeof buf,
@@ -297,6 +274,16 @@ void tracePaths(const CompiledSpec& spec, const CellTable& cells,
   }
 }
 
+/// docs/semantics.md 6 (revised): without a named end, V0 is the best the start's component
+/// holds; a better perf elsewhere is kept for the reports.
+std::vector<uint32_t> startV0(const CompiledSpec& spec, const Lattice& lat, PathsResult* r) {
+  StartComponentV0 sc = startComponentV0(lat, r->perf, r->start_snap.cell, spec.goal_tol);
+  r->start_component = sc.start;
+  r->elsewhere_perf = sc.elsewhere_perf;
+  r->elsewhere_cells = sc.elsewhere_cells;
+  return std::move(sc.v0);
+}
+
 /// Everything of the stage up to the steps' perf (tracePaths). With `release` perf is computed
 /// in Lw's place (Lw and worst_fault are gone when it returns, whatever its status); the
 /// caller makes them again.
@@ -338,9 +325,11 @@ PathsResult searchAndTrace(const CompiledSpec& spec, const CellTable& cells,
     r.end_cell = end_cell = locateEnd(spec, cells, *named, &r);
     if (r.end_cell == kNoCell) return r;
   }
+  std::vector<uint32_t> v0;
   if (ft_block) {  // the start's snap reads perf: before the search frees it
     snapStart(spec, cells, &r);
     if (!r.status.ok()) return r;
+    if (!named) v0 = startV0(spec, lat, &r);
   }
   // The search reads perf as an index into its distinct values: perf itself (8 bytes per
   // cell) is dropped meanwhile and made again from the index after it (the same values).
@@ -351,6 +340,9 @@ PathsResult searchAndTrace(const CompiledSpec& spec, const CellTable& cells,
   if (named) {
     r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(),
                                    std::span<const uint32_t>(&end_cell, 1), &control, kPathOnly);
+  } else if (ft_block) {
+    r.tree = sortedMinDijkstraFrom(index, latticeNeighbours(lat), 2 * lat.dims(), v0, &control,
+                                   kPathOnly);
   } else {
     // docs/semantics.md 6 (revised): V0 ties within goal_tol.
     r.tree = sortedMinDijkstra(index, latticeNeighbours(lat), 2 * lat.dims(), &control,

@@ -18,6 +18,7 @@
 #include "runtime/paths/ft_dijkstra.h"
 #include "runtime/paths/ft_end.h"
 #include "runtime/paths/snap.h"
+#include "runtime/paths/start_component.h"
 #include "runtime/recovery/recovery_result.h"
 
 namespace lc::runtime {
@@ -82,6 +83,12 @@ struct PathsResult {
   bool has_ft = false;
   std::string ft_message;             ///< why there is no FT path
   double best_perf_reachable = kNaN;  ///< max perf in the start's component (when no FT path)
+  /// A path without a named end: the start's component (its inside cells and max perf, the
+  /// perf of V0), and the best perf of the other components when it beats V0's by more than
+  /// goal_tol (NaN otherwise) with the size of the component holding it (docs/semantics.md 6).
+  ComponentFacts start_component;
+  double elsewhere_perf = kNaN;
+  uint64_t elsewhere_cells = 0;
   std::vector<PathStep> ft, ji;
   JiTarget ji_target;
   /// The target is the spec's `baseline joint_interpolated to [..]` (else the optimiser's).

@@ -9,6 +9,8 @@
 // written atomically; nothing is written unless every stage finished.
 #include <fmt/core.h>
 
+#include <cmath>
+
 #include "src/cli/cli_values.h"
 #include "src/cli/commands.h"
 #include "src/pipeline/exit_codes.h"
@@ -49,8 +51,16 @@ void printSummary(const PipelineRun& run) {
         "connected to it: {}\n",
         spec.faults.size(), p.end_cell, p.end_perf, p.tree.max_perf, p.tree.reached);
   } else {
+    const bool in_component = !spec.paths.empty();
     fmt::print("faults: {}; V0: {} cells of perf {:.6g}; cells connected to V0: {}\n",
-               spec.faults.size(), p.tree.v0.size(), p.tree.max_perf, p.tree.reached);
+               spec.faults.size(), p.tree.v0.size(),
+               in_component ? p.start_component.max_perf : p.tree.max_perf, p.tree.reached);
+    if (in_component && !std::isnan(p.elsewhere_perf)) {
+      fmt::print(
+          "V0 is the best the start can reach: its component has {} inside cells; a better perf, "
+          "{:.6g}, lies in another component ({} cells) that no motion from the start reaches\n",
+          p.start_component.cells, p.elsewhere_perf, p.elsewhere_cells);
+    }
   }
   fmt::print("{}", violatedFaultLines(spec, run.recovery));
   printTimings(run);

@@ -217,6 +217,27 @@ json paperComparisonJson(const runtime::CompiledSpec& spec) {
           {"shown", c.shown()},
           {"differences", c.differences}};
 }
+namespace {
+
+/// docs/semantics.md 6 (revised): V0 is the cells of maximal perf in the start's component (or
+/// of the whole graph without a path block), or the cell of the path's named end; a better
+/// perf in a component the start cannot reach is named beside it.
+json v0Json(const runtime::CompiledSpec& spec, const runtime::PathsResult& r) {
+  const bool in_component = r.end_cell == runtime::kNoCell && !spec.paths.empty();
+  json v0 = {{"cells", r.tree.v0.size()},
+             {"max_perf", num(r.tree.max_perf)},
+             {"rule", r.end_cell != runtime::kNoCell ? "the path's end"
+                      : in_component ? "max perf within goal_tol in the start's component"
+                                     : "max perf within goal_tol"}};
+  v0["perf"] = in_component ? num(r.start_component.max_perf) : num(r.tree.max_perf);
+  v0["start_component_cells"] = in_component ? json(r.start_component.cells) : json(nullptr);
+  v0["elsewhere"] = std::isnan(r.elsewhere_perf) ? json(nullptr)
+                                                 : json{{"perf", num(r.elsewhere_perf)},
+                                                        {"component_cells", r.elsewhere_cells}};
+  return v0;
+}
+
+}  // namespace
 
 void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lattice,
                   const runtime::PathsResult& r, json* out) {
@@ -232,11 +253,7 @@ void addPathsJson(const runtime::CompiledSpec& spec, const runtime::Lattice& lat
   p["perf"] = spec.perf.is_default ? "eq. 15" : "custom (" + spec.perf.where + ")";
   p["horizon"] = spec.horizon;
   p["goal_tol"] = spec.goal_tol;  // also V0's tie tolerance (docs/semantics.md 6)
-  // docs/semantics.md 6: V0 is the cells of maximal perf, or the cell of the path's named end.
-  p["v0"] = {
-      {"cells", r.tree.v0.size()},
-      {"max_perf", num(r.tree.max_perf)},
-      {"rule", r.end_cell == runtime::kNoCell ? "max perf within goal_tol" : "the path's end"}};
+  p["v0"] = v0Json(spec, r);
   if (!spec.paths.empty() && !spec.paths.front().end.empty()) {
     p["end"] = {{"q_deg", degrees(spec.paths.front().end)},
                 {"cell", r.end_cell == runtime::kNoCell ? json(nullptr) : json(r.end_cell)},

@@ -155,7 +155,9 @@ TEST(FtPaths, JiSamplesTheSegmentToTheNearestGoalConfiguration) {
   EXPECT_GE(r.summary.ft_mean_Lw, r.summary.ji_mean_Lw - 1e-12);
 }
 
-TEST(FtPaths, DisconnectedStartHasNoFtPathButReportsTheBestPerfReachable) {
+// docs/semantics.md 6 (round 3): a start walled off in the top-right 2 x 2 corner still has an
+// FT path, to the best cell of its component; the better cells outside are reported.
+TEST(FtPaths, DisconnectedStartGoesToTheBestCellItCanReach) {
   Problem p = makeProblem();
   // Wall off the top-right 2 x 2 corner (cells x >= 6 on both joints).
   for (int32_t a = 0; a < 8; ++a) {
@@ -167,18 +169,30 @@ TEST(FtPaths, DisconnectedStartHasNoFtPathButReportsTheBestPerfReachable) {
   }
   const PathsResult r = computePaths(p.spec, p.cells, p.recovery, RunControl{});
   ASSERT_TRUE(r.status.ok()) << r.status.message;
-  EXPECT_FALSE(r.has_ft);
-  EXPECT_TRUE(r.ft.empty());
-  EXPECT_NE(r.ft_message.find("no fault tolerant path"), std::string::npos);
-  double best = -kInf;
-  for (int32_t a = 6; a < 8; ++a) {
-    for (int32_t b = 6; b < 8; ++b) {
+  ASSERT_TRUE(r.has_ft) << r.ft_message;
+  double best = -kInf, elsewhere = -kInf;
+  for (int32_t a = 0; a < 8; ++a) {
+    for (int32_t b = 0; b < 8; ++b) {
       const int32_t x[2] = {a, b};
-      best = std::max(best, r.perf[p.cells.lattice.id(x)]);
+      const CellId c = p.cells.lattice.id(x);
+      if (!p.cells.inside(c)) continue;
+      double& side = a >= 6 && b >= 6 ? best : elsewhere;
+      side = std::max(side, r.perf[c]);
     }
   }
-  EXPECT_EQ(r.best_perf_reachable, best);
-  EXPECT_EQ(static_cast<int>(r.ji.size()), kDefaultJiSteps);  // JI still reported
+  EXPECT_EQ(r.start_component.cells, 4u);
+  EXPECT_EQ(r.start_component.max_perf, best);
+  EXPECT_EQ(r.perf[r.ft.back().cell], best);  // the path ends in the corner's V0
+  for (const PathStep& s : r.ft) {
+    EXPECT_GE(p.cells.lattice.coord(s.cell, 0), 6);
+    EXPECT_GE(p.cells.lattice.coord(s.cell, 1), 6);
+  }
+  if (elsewhere > best + p.spec.goal_tol) {
+    EXPECT_EQ(r.elsewhere_perf, elsewhere);
+    EXPECT_EQ(r.elsewhere_cells, 64u - 5u - 4u);  // all but the wall and the corner
+  } else {
+    EXPECT_TRUE(std::isnan(r.elsewhere_perf));
+  }
 }
 
 TEST(FtPaths, StartBeyondSnapMaxIsAnError) {

@@ -16,7 +16,8 @@ namespace {
 using nlohmann::json;
 
 /// The planar three-link arm (links 1000, 800, 600 mm) reaching (1200, 600, 0) mm.
-std::string armSpec(const std::string& extra_task, const std::string& prox) {
+std::string armSpec(const std::string& extra_task, const std::string& prox,
+                    const std::string& to = "") {
   return std::string("robot arm = \"") + LC_SOURCE_DIR + "/specs/robots/planar3r.yaml\"\n" +
          "joints 1..3\n"
          "param goal = [1200, 600, 0]\n"
@@ -28,7 +29,8 @@ std::string armSpec(const std::string& extra_task, const std::string& prox) {
          "}\n"
          "grid { n_d = 8 }\n"
          "fault frozen(j) for j in 1..3\n"
-         "path ft from [-150, 120, 60]\n";
+         "path ft from [-150, 120, 60]" +
+         to + "\n";
 }
 
 /// The number after `key` in `text` (the SVG's "start tool point: (x, y, z) mm" line).
@@ -100,11 +102,12 @@ TEST(ArmSvgE2E, DrawsStartPathAndRecoveryEnd) {
 }
 
 TEST(ArmSvgE2E, WithoutAnFtPathDrawsTheStartAndSaysWhy) {
-  // Two regions of joint 1 no face joins; utility rises with q1, so V0 lies in the right one
-  // and the start (q1 = -150 deg) in the left one has no FT path.
+  // Two regions of joint 1 no face joins; the path's end lies in the right one, so the start
+  // (q1 = -150 deg) in the left one has no FT path.
   TempDir dir("arm_svg_nopath");
   const fs::path spec = dir.path() / "split.lc";
-  writeFile(spec, armSpec("  q[1] <= -30deg or q[1] >= 30deg\n", "(q[1] / 1deg + 180) / 360"));
+  writeFile(spec, armSpec("  q[1] <= -30deg or q[1] >= 30deg\n", "(q[1] / 1deg + 180) / 360",
+                          " to [150, 120, 60]"));
   const fs::path out = dir.path() / "out";
   const ProcessResult r = runLcrun({spec.string(), "--out", out.string()}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;

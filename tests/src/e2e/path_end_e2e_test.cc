@@ -48,7 +48,8 @@ TEST(PathEndE2E, TheFtPathEndsInTheCellOfTheNamedEnd) {
   TempDir dir("path_end");
   const EndRun by_perf = runWithEnd(dir, "");
   ASSERT_EQ(by_perf.process.exit_code, 0) << by_perf.process.err;
-  EXPECT_EQ(by_perf.results["paths"]["v0"]["rule"], "max perf within goal_tol");
+  EXPECT_EQ(by_perf.results["paths"]["v0"]["rule"],
+            "max perf within goal_tol in the start's component");
   EXPECT_TRUE(by_perf.results["paths"]["end"].is_null());
   const double by_perf_q1 = by_perf.results["ft_path"].back()["q_deg"][0];
   EXPECT_GT(by_perf_q1, 150);  // the best utility lies at q1 near 180 deg

@@ -13,8 +13,8 @@ namespace {
 using nlohmann::json;
 
 /// Two regions of joint 1 that no face joins (q1 <= -30 deg, q1 >= 30 deg; the joints do not
-/// wrap); utility rises with q1, so V0 lies in the right one and the start in the left one has
-/// no FT path. No baseline.
+/// wrap); the path's end lies in the right one, so the start in the left one has no FT path
+/// (without an end V0 would be the best cell the start reaches). No baseline.
 constexpr const char* kSpec = R"(joints 1..2
 let prox = (q[1] / 1deg + 180) / 360
 task {
@@ -23,7 +23,7 @@ task {
 }
 grid { n_d = 12 }
 fault frozen(j) for j in 1..2
-path ft from [-105, 15]
+path ft from [-105, 15] to [150, 15]
 )";
 
 TEST(PicturesE2E, MissingPathsGetNoLegendEntryButAReason) {
@@ -57,7 +57,7 @@ TEST(PicturesE2E, MissingPathsGetNoLegendEntryButAReason) {
   const std::string slice = readFile(out / "slice.svg");
   EXPECT_EQ(slice.find("class=\"path\""), std::string::npos);
   EXPECT_NE(slice.find("the start cell: blue circle"), std::string::npos);
-  EXPECT_NE(slice.find(">no fault tolerant path: the start cell"), std::string::npos) << slice;
+  EXPECT_NE(slice.find(">no fault tolerant path: the path's end"), std::string::npos) << slice;
 
   // And no trajectory: results.json gives the same reason.
   EXPECT_FALSE(results["trajectory"]["written"].get<bool>());
