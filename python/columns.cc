@@ -3,7 +3,9 @@
 namespace lc::python {
 
 ColumnKind columnKind(const std::string& name) {
-  if (name == "status" || name == "worst_fault") return ColumnKind::kText;
+  if (name == "status" || name == "worst_fault" || name == "deciding_literal") {
+    return ColumnKind::kText;
+  }
   if (name == "violates" || name == "in_cell") return ColumnKind::kBool;
   if (name == "id" || name == "step" || name == "cell" || name == "k" || name == "endpoint_cell" ||
       name == "endpoint_hops" || name == "endpoint_k") {

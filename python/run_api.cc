@@ -70,6 +70,7 @@ Run runPy(const Spec& s, int threads, double time_limit, const std::string& max_
   std::string error;
   if (!cli::decomposeRequest(decomp, &args.decomp, &error)) throw Error(error);
   run->options = cli::decomposeOptions(s.spec(), args.decomp);
+  run->options.keep_deciding = !s.spec().time.extended;  // r.cells has cells.csv's columns
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   run->control.threads = threads > 0 ? threads : cli::hardwareThreads();
   run->control.cancel = cancel.get();

@@ -89,13 +89,16 @@ def read_cells(outdir):
     header, body = rows[0], rows[1:]
     col = {name: i for i, name in enumerate(header)}
     dims = sum(1 for h in header if h.startswith("x") and h[1:].isdigit())
-    # After worst_fault: one L_<fault> column per fault, then one L_lo_<fault> column per fault.
-    first = col["worst_fault"] + 1 if "worst_fault" in col else len(header)
-    n_faults = (len(header) - first) // 2
+    # After worst_fault: one L_<fault> column per fault, then one L_lo_<fault> column per fault,
+    # then deciding_literal (the last column).
+    check(header[-1] == "deciding_literal", "cells.csv: deciding_literal is the last column")
+    last = len(header) - 1
+    first = col["worst_fault"] + 1 if "worst_fault" in col else last
+    n_faults = (last - first) // 2
     l_cols = {header[first + k][2:]: first + k for k in range(n_faults)}
     lo_cols = {header[first + n_faults + k][5:]: first + n_faults + k for k in range(n_faults)}
     check(all(header[first + k].startswith("L_") and header[first + n_faults + k].startswith("L_lo_")
-              for k in range(n_faults)) and first + 2 * n_faults == len(header),
+              for k in range(n_faults)) and first + 2 * n_faults == last,
           "cells.csv: L_ and L_lo_ columns")
     cells = []
     for r in body:

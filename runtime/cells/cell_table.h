@@ -18,11 +18,17 @@ const char* statusName(CellStatus s);  ///< "outside", "inside", "unknown", "mix
 /// Whether a byte read from a file or a message is a CellStatus.
 inline bool isCellStatus(uint8_t v) { return v <= static_cast<uint8_t>(CellStatus::kMixed); }
 
+inline constexpr uint16_t kNoDeciding = 0xffff;
+
 struct CellTable {
   Lattice lattice;
   std::vector<CellStatus> status;  ///< per cell
   std::vector<double> util_lo;     ///< per cell; NaN unless inside (min of util over the cell)
   std::vector<double> util_hi;     ///< per cell; NaN unless inside (max of util over the cell)
+  /// Per cell when kept (DecomposeOptions::keep_deciding, else empty): the task formula's node
+  /// of the literal that decided a cell that is not inside (the largest margin at the point of
+  /// the largest phi found), kNoDeciding for inside cells and where none was found.
+  std::vector<uint16_t> deciding;
 
   bool inside(CellId c) const { return status[c] == CellStatus::kInside; }
 };

@@ -85,6 +85,7 @@ struct ContainmentEngine::Impl {
   void note(double phi, std::span<const double> at, Evidence* ev);
   bool seekSatisfying(Prepared& p, std::span<const Interval> box, Evidence* ev);
   CellStatus settle(Prepared& p, std::span<const Interval> box, bool violated, Evidence* ev);
+  uint32_t decidingNode(Prepared& p);
   ContainmentVerdict classifyCertified(Prepared& p, std::span<const Interval> box);
   bool sample(Prepared& p, std::span<const Interval> box, bool full, Evidence* ev);
   bool localSearch(Prepared& p, std::span<const Interval> box,
@@ -148,6 +149,26 @@ CellStatus ContainmentEngine::Impl::settle(Prepared& p, std::span<const Interval
   if (!violated || !settle_verdicts) return CellStatus::kUnknown;
   if (ev->found > 0 && seekSatisfying(p, box, ev)) return CellStatus::kMixed;
   return CellStatus::kUnknown;
+}
+
+// The literal that decides phi at the point of the largest phi found: and takes its largest
+// child, or its smallest, down to a literal.
+uint32_t ContainmentEngine::Impl::decidingNode(Prepared& p) {
+  if (max_x.empty()) return kNoNode;
+  p.fe.phi(max_x);
+  uint32_t node = p.formula.root;
+  while (p.formula.nodes[node].kind == Formula::Kind::kAnd ||
+         p.formula.nodes[node].kind == Formula::Kind::kOr) {
+    const Formula::Node& n = p.formula.nodes[node];
+    const bool is_and = n.kind == Formula::Kind::kAnd;
+    uint32_t best = n.children.front();
+    for (uint32_t c : n.children) {
+      const double v = p.fe.nodeValue(c), b = p.fe.nodeValue(best);
+      if (is_and ? v > b : v < b) best = c;
+    }
+    node = best;
+  }
+  return p.formula.nodes[node].kind == Formula::Kind::kLiteral ? node : kNoNode;
 }
 
 // Evaluates phi at the centre and (full) the fixed corners and interior points. True as soon
@@ -385,10 +406,19 @@ ContainmentVerdict ContainmentEngine::classify(const Formula& formula,
   Prepared& p = impl_->prepare(formula);
   impl_->sat_x.clear();
   impl_->max_x.clear();
-  if (impl_->options.mode == ContainmentMode::kFast) return impl_->classifyFast(p, box);
+  if (impl_->options.mode == ContainmentMode::kFast) {
+    ContainmentVerdict v = impl_->classifyFast(p, box);
+    if (v.status != CellStatus::kInside && impl_->settle_verdicts) {
+      v.deciding = impl_->decidingNode(p);
+    }
+    return v;
+  }
   impl_->control = control;
-  const ContainmentVerdict v = impl_->classifyCertified(p, box);
+  ContainmentVerdict v = impl_->classifyCertified(p, box);
   impl_->control = nullptr;
+  if (v.status != CellStatus::kInside && !v.stopped && impl_->settle_verdicts) {
+    v.deciding = impl_->decidingNode(p);
+  }
   return v;
 }
 

@@ -34,12 +34,18 @@ struct ContainmentOptions {
   bool IsValid(std::string* error) const;
 };
 
+inline constexpr uint32_t kNoNode = 0xffffffffu;
+
 /// A verdict with the evidence behind it (the four verdicts of docs/semantics.md 3).
 struct ContainmentVerdict {
   CellStatus status = CellStatus::kUnknown;
   /// A point of the box with phi > 0 was found (always for kMixed; for kUnknown it tells a
   /// cell known not to be inside from one still undecided).
   bool violation_found = false;
+  /// Not inside (classify() only): the formula node of the literal with the largest margin at
+  /// the point of the largest phi found (descending and -> max, or -> min), kNoNode if no
+  /// point was evaluated.
+  uint32_t deciding = kNoNode;
   /// Upper bound on max phi over the box proved by intervals (+inf if none), and the largest
   /// phi found by sampling/optimisation. Gap = bound - found (certified mode reports the
   /// largest gap among unknown cells).

@@ -30,6 +30,7 @@ double secondsSince(Clock::time_point t0) {
 /// process did which chunk). A chunk's entry travels with its cells (encodeChunk).
 struct ChunkStats {
   VerdictTally verdicts;
+  std::vector<uint64_t> deciding;  ///< per task node (DecomposeStats::deciding_cells)
   uint64_t boxes = 0, failed_runs = 0;
   uint64_t util_undecided = 0, util_lo_from_bound = 0;
   double util_lo_gap = 0, util_hi_gap = 0;
@@ -44,6 +45,8 @@ struct ChunkStats {
     w->put<uint64_t>(verdicts.mixed);
     w->put<uint64_t>(verdicts.unknown);
     w->put<double>(verdicts.containment_gap);
+    w->put<uint32_t>(static_cast<uint32_t>(deciding.size()));
+    for (uint64_t v : deciding) w->put<uint64_t>(v);
     for (uint64_t v : {boxes, failed_runs, util_undecided, util_lo_from_bound}) w->put<uint64_t>(v);
     w->put<double>(util_lo_gap);
     w->put<double>(util_hi_gap);
@@ -56,6 +59,8 @@ struct ChunkStats {
     verdicts.mixed = r->get<uint64_t>();
     verdicts.unknown = r->get<uint64_t>();
     verdicts.containment_gap = r->get<double>();
+    if (r->get<uint32_t>() != deciding.size()) return false;
+    for (uint64_t& v : deciding) v = r->get<uint64_t>();
     for (uint64_t* v : {&boxes, &failed_runs, &util_undecided, &util_lo_from_bound})
       *v = r->get<uint64_t>();
     util_lo_gap = r->get<double>();
@@ -75,6 +80,9 @@ ChunkBytes encodeChunk(const CellTable& table, const ChunkStats& s, uint64_t beg
   ByteWriter w;
   const std::size_t n = static_cast<std::size_t>(end - begin);
   w.putBytes(table.status.data() + begin, n * sizeof(CellStatus));
+  if (!table.deciding.empty() && !with_util) {
+    for (uint64_t c = begin; c < end; ++c) w.put<uint16_t>(table.deciding[c]);
+  }
   if (with_util) {
     for (uint64_t c = begin; c < end; ++c) {
       if (table.status[c] != CellStatus::kInside) continue;
@@ -108,7 +116,11 @@ bool decodeChunk(const ChunkBytes& bytes, uint64_t begin, uint64_t end, bool wit
     const auto v = static_cast<uint8_t>(status[i]);
     if (!isCellStatus(v)) return false;
     table->status[begin + i] = static_cast<CellStatus>(v);
-    if (!with_util) continue;
+  }
+  if (!table->deciding.empty() && !with_util) {
+    for (std::size_t i = 0; i < n; ++i) table->deciding[begin + i] = r.get<uint16_t>();
+  }
+  for (std::size_t i = 0; i < n && with_util; ++i) {
     const bool inside = table->status[begin + i] == CellStatus::kInside;
     table->util_lo[begin + i] = inside ? r.get<double>() : kNaN;
     table->util_hi[begin + i] = inside ? r.get<double>() : kNaN;
@@ -160,6 +172,10 @@ StageResult classifyCells(const CompiledSpec& spec, const DecomposeOptions& opti
         const ContainmentVerdict v = engine->classify(spec.task, box, &control);
         if (v.stopped) return false;
         table->status[c] = v.status;
+        if (v.deciding < s.deciding.size()) {
+          ++s.deciding[v.deciding];
+          if (!table->deciding.empty()) table->deciding[c] = static_cast<uint16_t>(v.deciding);
+        }
         s.boxes += static_cast<uint64_t>(v.boxes);
         s.failed_runs += static_cast<uint64_t>(v.failed_runs);
         s.verdicts.count(v.status);
@@ -312,11 +328,14 @@ StageResult checkSize(const CompiledSpec& spec, const DecomposeOptions& options,
                 " cells in the joint limits (" + axisCounts(lattice) + "), more than the " +
                 std::to_string(kMaxCells) + " a cell id can address; lower n_d"};
   }
-  if (e.total_bytes() > options.max_memory_bytes) {
+  // cells.csv's deciding literals: 2 more bytes per cell when kept.
+  const uint64_t per_cell = kCellTableBytesPerCell + (options.keep_deciding ? 2 : 0);
+  const uint64_t total = e.cells * per_cell + e.scratch_bytes;
+  if (total > options.max_memory_bytes) {
     return {StageStatus::kOutOfMemoryBudget,
-            "the decomposition at " + n_d + " needs about " + formatBytes(e.total_bytes()) + " (" +
+            "the decomposition at " + n_d + " needs about " + formatBytes(total) + " (" +
                 std::to_string(e.cells) + " cells (" + axisCounts(lattice) + ") x " +
-                std::to_string(kCellTableBytesPerCell) + " bytes for the cell table + " +
+                std::to_string(per_cell) + " bytes for the cell table + " +
                 formatBytes(e.scratch_bytes) +
                 " of per-thread scratch), over the memory budget of " +
                 formatBytes(options.max_memory_bytes) + "; lower n_d or raise --max-memory"};
@@ -341,6 +360,10 @@ StageResult checkCertificates(const std::vector<ChunkStats>& cs) {
 /// The chunks' verdicts, counts and gaps merged into stats.
 void tallyChunks(const std::vector<ChunkStats>& cs, const DecomposeOptions& options,
                  DecomposeStats* stats) {
+  stats->deciding_cells.assign(cs.empty() ? 0 : cs.front().deciding.size(), 0);
+  for (const ChunkStats& s : cs) {
+    for (std::size_t n = 0; n < s.deciding.size(); ++n) stats->deciding_cells[n] += s.deciding[n];
+  }
   stats->util_lo_gap = options.certify_util ? 0.0 : kNaN;
   stats->util_hi_gap = options.certify_util ? 0.0 : kNaN;
   VerdictTally verdicts;
@@ -383,7 +406,12 @@ StageResult decompose(const CompiledSpec& spec, const DecomposeOptions& options,
   table.status.assign(e.cells, CellStatus::kOutside);
   table.util_lo.assign(e.cells, kNaN);
   table.util_hi.assign(e.cells, kNaN);
+  // A node index is stored in 16 bits: a task of 65,535 nodes or more keeps the counts only.
+  if (options.keep_deciding && spec.task.nodes.size() < kNoDeciding) {
+    table.deciding.assign(e.cells, kNoDeciding);
+  }
   std::vector<ChunkStats> cs(static_cast<std::size_t>(cellPass("", table, false).chunks()));
+  for (ChunkStats& s : cs) s.deciding.assign(spec.task.nodes.size(), 0);
 
   const auto t1 = Clock::now();
   if (StageResult r = classifyCells(spec, options, control, &table, &cs); !r.ok()) return r;

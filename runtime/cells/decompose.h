@@ -35,6 +35,9 @@ struct DecomposeOptions {
   /// false: only the root does (the others stop after the decomposition). No effect on the
   /// table the root gets.
   bool table_to_every_rank = false;
+  /// Keep each cell's deciding literal in CellTable::deciding (cells.csv's column; 2 bytes per
+  /// cell). The per-literal counts (DecomposeStats::deciding_cells) are kept always.
+  bool keep_deciding = false;
 
   /// False with *error naming the field ("DecomposeOptions.containment.split_depth ...").
   bool IsValid(std::string* error) const;
@@ -119,6 +122,10 @@ struct DecomposeStats {
   /// gap within the rounding tolerance of the point evaluation (1024 ulps of max(1, |util|))
   /// counts as 0; beyond it the stage fails with kError (an unsound enclosure).
   double util_lo_gap = 0, util_hi_gap = 0;
+  /// Per node of spec.task: the cells not inside whose deciding literal it is (the largest
+  /// margin at the point of the largest phi found; ContainmentVerdict::deciding), 0 for nodes
+  /// that are no literal.
+  std::vector<uint64_t> deciding_cells;
   uint64_t boxes = 0;              ///< boxes examined by containment (cells + bisection pieces)
   uint64_t failed_nlopt_runs = 0;  ///< NLopt runs that failed (never used as evidence)
   double seconds_classification = 0, seconds_util = 0, seconds_total = 0;

@@ -8,6 +8,7 @@
 #include "src/cli/commands.h"
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/pipeline.h"
+#include "src/report/nothing_inside.h"
 #include "src/report/report_decomposition.h"
 
 namespace lc::cli {
@@ -23,6 +24,8 @@ int runDecompose(const PipelineArgs& args) {
         run.spec().name, stats.in_limits, stats.inside, stats.outside, stats.mixed, stats.unknown,
         containmentModeName(run.options.containment.mode), run.timings.get("decompose"),
         run.out_dir, run.out_dir);
+    // docs/decomposition.md: when nothing is inside, which literals decided the cells.
+    if (stats.inside == 0) fmt::print("{}", nothingInsideText(run.spec(), run.options, stats));
   }
   return kExitOk;
 }

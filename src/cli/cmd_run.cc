@@ -16,6 +16,8 @@
 #include "src/pipeline/exit_codes.h"
 #include "src/pipeline/output_files.h"
 #include "src/pipeline/pipeline.h"
+#include "src/pipeline/terminal.h"
+#include "src/report/nothing_inside.h"
 #include "src/report/paths_report.h"
 #include "src/report/report_decomposition.h"
 #include "src/report/report_recovery.h"
@@ -79,9 +81,26 @@ void printSummary(const PipelineRun& run) {
 
 }  // namespace
 
+/// docs/decomposition.md: no inside cell near the start: the counts, the deciding literals and
+/// what to change (stderr, with the exit status it explains).
+int reportNothingInside(const PipelineRun& run, bool quiet) {
+  printError(run.nothing_inside +
+             "; no fault tolerant path: the decomposition's results are written (exit status 4)");
+  if (quiet) return kExitNothingInside;
+  const runtime::DecomposeStats& s = run.stats;
+  fmt::print("{}: {} cells in the limits: {} inside, {} outside, {} mixed, {} unknown ({})\n",
+             run.spec().name, s.in_limits, s.inside, s.outside, s.mixed, s.unknown,
+             containmentModeName(run.options.containment.mode));
+  fmt::print("{}", nothingInsideText(run.spec(), run.options, s));
+  printTimings(run);
+  printWritten(run);
+  return kExitNothingInside;
+}
+
 int runAll(const PipelineArgs& args) {
   PipelineRun run;
   if (const int rc = runPipeline(args, Stage::kPaths, &run); rc != kExitOk) return rc;
+  if (!run.nothing_inside.empty()) return reportNothingInside(run, args.quiet);
   if (args.quiet) return kExitOk;
   if (run.spec().time.extended) {
     printTimeSummary(run.spec(), run.options, run.time);

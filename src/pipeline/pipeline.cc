@@ -104,6 +104,8 @@ int prepareRun(const PipelineArgs& args, Stage last, Clock::time_point t0, Pipel
                                                   : "out/" + folderNameFor(spec.name);
   run->export_cells = args.export_cells || spec.output.export_cells;
   run->write_report = !args.no_report && spec.output.report;
+  // cells.csv's deciding_literal column (decompose and recover always write cells.csv).
+  run->options.keep_deciding = !spec.time.extended && (last != Stage::kPaths || run->export_cells);
   if (!job.isRoot()) return kExitOk;  // the root checkpoints and writes (src/pipeline/job.h)
   if (const int rc = openCheckpoint(args, run); rc != kExitOk) return rc;
   const bool from_spec = args.out.empty() && !spec.output.directory.empty();

@@ -84,8 +84,16 @@ struct PipelineRun {
   /// without a checkpoint). control.exchange points at it.
   std::unique_ptr<runtime::Checkpoint> checkpoint;
   std::unique_ptr<runtime::ChunkExchange> exchange;
+  /// A time-free `lcrun run` whose start has no inside cell (none at all, or none within the
+  /// path's snap_max): why. The stages stop after the decomposition, whose results are written
+  /// with the deciding literals, and lcrun exits with kExitNothingInside. Empty otherwise.
+  std::string nothing_inside;
   const runtime::CompiledSpec& spec() const { return compiled->spec; }
-  bool reached(Stage s) const { return static_cast<int>(last) >= static_cast<int>(s); }
+  /// Whether stage s was (or, before the stages, will be) computed.
+  bool reached(Stage s) const {
+    const Stage done = nothing_inside.empty() ? last : Stage::kDecompose;
+    return static_cast<int>(done) >= static_cast<int>(s);
+  }
 };
 
 /// Runs the stages up to `last` and writes their outputs into the output folder. Returns

@@ -7,6 +7,7 @@
 #include "runtime/time/time_store.h"
 #include "src/pipeline/job.h"
 #include "src/pipeline/process_memory.h"
+#include "src/report/nothing_inside.h"
 #include "src/report/paths_report.h"
 #include "src/report/report_decomposition.h"
 #include "src/report/report_recovery.h"
@@ -134,6 +135,9 @@ nlohmann::json buildResults(const PipelineRun& run, uint64_t store_bytes) {
   }
   nlohmann::json results = resultsHeaderJson(spec);
   addDecompositionReport(spec, run.table, run.options, run.stats, &results);
+  if (!run.nothing_inside.empty()) {
+    results["nothing_inside"] = nothingInsideJson(spec, run.options, run.stats, run.nothing_inside);
+  }
   nlohmann::json process = {{"id", run.folder.runId()},
                             {"threads", run.control.threads},
                             {"process_peak_rss_bytes", peakRssBytes()},

@@ -8,6 +8,7 @@
 
 #include "ir/text.h"
 #include "ir/units.h"
+#include "runtime/paths/snap.h"
 #include "runtime/recovery/recovery.h"
 #include "runtime/time/time_trajectory.h"
 #include "src/pipeline/job.h"
@@ -186,6 +187,22 @@ runtime::StageResult timePathsStage(const PipelineArgs& args, PipelineRun* run) 
   return {};
 }
 
+/// A time-free run whose start has no inside cell near it (docs/decomposition.md): why, in
+/// run->nothing_inside; the stages stop there.
+void noteNothingInside(PipelineRun* run) {
+  const runtime::CompiledSpec& spec = run->spec();
+  if (spec.time.extended || run->last != Stage::kPaths) return;
+  if (run->stats.inside == 0) {
+    run->nothing_inside = "no cell is inside the task";
+    return;
+  }
+  if (spec.paths.empty() || spec.paths.front().start.size() != spec.joints.size()) return;
+  const runtime::PathSpec& ps = spec.paths.front();
+  const runtime::SnapResult s = runtime::snapToInside(run->table, ps.start, ps.snap_max_cells,
+                                                      "path '" + ps.name + "' start");
+  if (!s.ok) run->nothing_inside = (ps.where.empty() ? "" : ps.where + ": ") + s.message;
+}
+
 // The other ranks take part in the decomposition and, time-free, in the recovery's faults.
 constexpr StageRow kStages[] = {
     {"decompose", Stage::kDecompose, true, nullptr, decomposeStage},
@@ -242,6 +259,11 @@ runtime::StageResult computeStages(const PipelineArgs& args, PipelineRun* run) {
     const auto t = Clock::now();
     if (runtime::StageResult r = row.compute(args, run); !r.ok()) return r;
     run->timings.set(row.name, std::chrono::duration<double>(Clock::now() - t).count());
+    if (row.stage == Stage::kDecompose) noteNothingInside(run);
+    if (!run->nothing_inside.empty()) {
+      leaveSharedPasses(run);  // the other ranks stop here too (they hold the same table)
+      break;
+    }
     if (&row == last_shared && !leaveSharedPasses(run)) return {};
   }
   run->held_bytes = heldBytes(*run);

@@ -45,6 +45,7 @@ std::string cellsCsvHeader(const runtime::CompiledSpec& spec, const runtime::Cel
       }
     }
   }
+  h += ",deciding_literal";
   h.push_back('\n');
   return h;
 }
@@ -90,6 +91,12 @@ void appendCellsCsvRow(CellId c, const runtime::CompiledSpec& spec, const runtim
       line->push_back(',');
       appendNumber(L_lo[f], line);
     }
+  }
+  line->push_back(',');
+  // The literal that decided a cell that is not inside (docs/decomposition.md), as written.
+  const uint16_t d = c < table.deciding.size() ? table.deciding[c] : runtime::kNoDeciding;
+  if (d != runtime::kNoDeciding && d < spec.task.nodes.size()) {
+    appendCsvField(spec.task.nodes[d].text, line);
   }
   line->push_back('\n');
 }

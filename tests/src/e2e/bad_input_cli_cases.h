@@ -242,7 +242,7 @@ inline std::vector<BadInputCase> runtimeCases() {
        .spec = kBaseSpec,
        .args = decomposeWith({"--max-memory", "1K"}),
        .expect = {"lcrun: error: the decomposition at n_d = 12 needs about 142 KiB (100 cells (10 "
-                  "x 10) x 17 bytes for the cell table"}},
+                  "x 10) x 19 bytes for the cell table"}},
       {.name = "guard_run_absurd_grid",
        .spec = kBaseSpec,
        .args = {"{dir}/s.lc", "--quiet", "--set", "n_d=20000", "--max-memory", "1G", "--out",
@@ -251,8 +251,9 @@ inline std::vector<BadInputCase> runtimeCases() {
       {.name = "empty_task_run",
        .spec = baseWith(8, "  prox >= 5 + t"),
        .args = {"{dir}/s.lc", "--quiet", "--out", "{dir}/out"},
-       .expect = {"lcrun: error: {dir}/s.lc:12:6: path 'ft' start: there are no inside cells to "
-                  "start from"}},
+       .exit_code = 4,
+       .expect = {"lcrun: error: no cell is inside the task; no fault tolerant path: the "
+                  "decomposition's results are written (exit status 4)"}},
       {.name = "nan_while_evaluating",
        .spec = baseWith(8, "  sqrt(q[1] / 1deg - 100) >= t"),
        .args = {"eval", "{dir}/s.lc", "--at", "0,0"},
@@ -265,6 +266,7 @@ inline std::vector<BadInputCase> runtimeCases() {
       {.name = "start_far_from_inside_cells",
        .spec = baseWith(8, "  sqrt(q[1] / 1deg - 100) >= t"),
        .args = {"{dir}/s.lc", "--quiet", "--out", "{dir}/out"},
+       .exit_code = 4,
        .expect = {"lcrun: error: {dir}/s.lc:12:6: path 'ft' start is farther than snap_max from "
                   "every inside cell: 3.67 cell widths (snap_max = 2)"}},
       {.name = "start_snaps_with_warning",

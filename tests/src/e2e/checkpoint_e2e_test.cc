@@ -206,10 +206,11 @@ TEST(Checkpoint, AForgedTallyBehindAGoodChecksumIsRefused) {
   const uint64_t c = r.get<uint64_t>(), len = r.get<uint64_t>();
   ASSERT_TRUE(r.ok());
   const std::size_t body = r.pos();
-  // The record's cells' verdicts (one byte each), then the tally: inside, outside, mixed, unknown.
+  // The record's cells' verdicts (one byte each) and deciding literals (two bytes each: a
+  // decompose writes cells.csv), then the tally: inside, outside, mixed, unknown.
   const uint64_t cells = std::min(chunk, items - c * chunk);
   const uint64_t forged = uint64_t{1} << 63;
-  std::memcpy(log.data() + body + cells, &forged, 8);
+  std::memcpy(log.data() + body + 3 * cells, &forged, 8);
   const uint64_t sum = runtime::fnv1a64(std::string_view(log).substr(record, 16 + len));
   std::memcpy(log.data() + body + len, &sum, 8);
   writeFile(ck / "pass-0.log", log);

@@ -102,7 +102,7 @@ TEST(DecomposeE2e, PlanarReachHandCount) {
           << err;
       std::string header;
       auto counts = statusCounts(readFile(out + "/cells.csv"), &header);
-      EXPECT_EQ(header, "id,x1,x2,status,util_lo,util_hi");
+      EXPECT_EQ(header, "id,x1,x2,status,util_lo,util_hi,deciding_literal");
       EXPECT_EQ(counts["inside"], inside) << n_d << " " << mode;
       EXPECT_EQ(counts["unknown"], 0) << n_d << " " << mode;
       const auto j = nlohmann::json::parse(readFile(out + "/results.json"));

@@ -397,7 +397,7 @@ TEST(RecoveryE2EPlanar3R, FrozenJointLongevitiesByHand) {
   std::getline(in, line);
   ASSERT_EQ(line,
             "id,x1,x2,x3,status,util_lo,util_hi,Lw,worst_fault,L_frozen(1),L_frozen(2),"
-            "L_frozen(3),L_lo_frozen(1),L_lo_frozen(2),L_lo_frozen(3)");
+            "L_frozen(3),L_lo_frozen(1),L_lo_frozen(2),L_lo_frozen(3),deciding_literal");
   int rows = 0, not_one = 0;
   while (std::getline(in, line)) {
     const std::vector<std::string> f = splitCsvLine(line);

@@ -38,7 +38,7 @@ std::map<std::pair<int, int>, Cell> insideCells(const fs::path& csv) {
   std::istringstream in(readFile(csv));
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "id,x1,x2,status,util_lo,util_hi,Lw,worst_fault");
+  EXPECT_EQ(line, "id,x1,x2,status,util_lo,util_hi,Lw,worst_fault,deciding_literal");
   while (std::getline(in, line)) {
     const std::vector<std::string> f = splitCsvLine(line);
     if (f[3] != "inside") continue;
@@ -59,8 +59,8 @@ std::map<std::pair<int, int>, int> components(const std::map<std::pair<int, int>
     while (!queue.empty()) {
       const auto [a, b] = queue.front();
       queue.pop_front();
-      for (const auto& n : {std::pair{a - 1, b}, std::pair{a + 1, b}, std::pair{a, b - 1},
-                            std::pair{a, b + 1}}) {
+      for (const auto& n :
+           {std::pair{a - 1, b}, std::pair{a + 1, b}, std::pair{a, b - 1}, std::pair{a, b + 1}}) {
         if (cells.count(n) && !comp.count(n)) {
           comp[n] = next;
           queue.push_back(n);
@@ -77,9 +77,8 @@ TEST(StartComponent, FtPathGoesToTheBestCellOfTheStartsComponent) {
   writeFile(dir.path() / "two.lc", kTwoComponents);
   fs::copy_file(fs::path(LC_SOURCE_DIR) / "specs/robots/planar2r.yaml", dir.path() / "arm.yaml");
   const fs::path out = dir.path() / "out";
-  const ProcessResult r =
-      runLcrun({(dir.path() / "two.lc").string(), "--export-cells", "--out", out.string()},
-               dir.path());
+  const ProcessResult r = runLcrun(
+      {(dir.path() / "two.lc").string(), "--export-cells", "--out", out.string()}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto cells = insideCells(out / "cells.csv");
   const auto comp = components(cells);
