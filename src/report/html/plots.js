@@ -50,7 +50,7 @@ window.lcPlots = function (D, u) {
     const value = (r) => ({ lw: r[5], util_hi: r[4], util_lo: r[3] })[metric()];
     function colour(r) {
       const m = metric();
-      if (m === 'verdict') return r[2] === 'inside' ? '#4a9' : r[2] === 'outside' ? '#ccc' : '#888';
+      if (m === 'verdict') return r[2] === 'inside' ? '#4a9' : r[2] === 'outside' ? '#ccc' : r[2] === 'mixed' ? '#d9c27a' : '#888';
       if (m === 'worst') return r[6] < 0 ? '#ddd' : palette[r[6] % palette.length];
       const v = value(r);
       return v === null ? '#ddd' : ramp(v);
@@ -64,7 +64,7 @@ window.lcPlots = function (D, u) {
         // readable without colour: a letter for the cells that are not inside
         if (r[2] !== 'inside' && cw > 9 && ch > 9) {
           ctx.fillStyle = '#333';
-          ctx.fillText(r[2] === 'outside' ? 'x' : '?', x0 + (r[0] + 0.35) * cw, y0 + (nb - 0.4 - r[1]) * ch);
+          ctx.fillText(r[2] === 'outside' ? 'x' : r[2] === 'mixed' ? 'm' : '?', x0 + (r[0] + 0.35) * cw, y0 + (nb - 0.4 - r[1]) * ch);
         }
       }
       ctx.strokeStyle = '#000'; ctx.lineWidth = 2; ctx.beginPath();
@@ -93,7 +93,7 @@ window.lcPlots = function (D, u) {
       const L = $('heat-legend'), m = metric();
       L.innerHTML = '';
       const item = (c, t) => { const s = el('span'); s.appendChild(el('span', { class: 'sw', style: 'background:' + c })); s.appendChild(document.createTextNode(t)); L.appendChild(s); };
-      if (m === 'verdict') { item('#4a9', 'inside'); item('#ccc', 'outside (marked x)'); item('#888', 'unknown (marked ?)'); }
+      if (m === 'verdict') { item('#4a9', 'inside'); item('#ccc', 'outside, proved (marked x)'); item('#d9c27a', 'mixed (marked m)'); item('#888', 'unknown (marked ?)'); }
       else if (m === 'worst') { faultNames.forEach((n, w) => item(palette[w % palette.length], n)); item('#ddd', 'no fault applies'); }
       else { for (const v of [1, 0.75, 0.5, 0.25, 0]) item(ramp(v), num(v, 2)); item('#ddd', 'not inside / n/a'); }
       L.appendChild(el('span', {}, T ? 'black line: the FT path\'s cells on these joints (big dot: its step at this slice)' : 'black line: the FT path (rings: steps off this slice)'));
@@ -168,7 +168,7 @@ window.lcPlots = function (D, u) {
   function facts() {
     const F = D.facts || {}, c = F.cells || {}, sm = F.summary || {}, pc = (F.paths || {}).paper_comparison;
     const rows = [['spec', (F.spec || {}).name + ' (' + (F.spec || {}).path + ')'], ['n_d', F.n_d],
-      ['joints', (D.joints || []).join(', ')], ['cells in the limits', c.in_limits], ['inside / outside / unknown', [c.inside, c.outside, c.unknown].join(' / ')],
+      ['joints', (D.joints || []).join(', ')], ['cells in the limits', c.in_limits], ['inside / outside / mixed / unknown', [c.inside, c.outside, c.mixed || 0, c.unknown].join(' / ')],
       ['containment', (F.containment || {}).mode], ['faults', (D.faults || []).length],
       ['FT steps, mean L_w', (sm.ft_steps ?? 'n/a') + ', ' + num(sm.ft_mean_Lw)], ['JI mean L_w', num(sm.ji_mean_Lw)],
       ['paper comparison', pc ? (pc.shown ? 'shown in the terminal summary (results.json)' : 'not shown: ' + (pc.differences || []).join('; ')) : 'n/a'],

@@ -97,7 +97,7 @@ TEST(AngleLiteral, InsideVerdictsHoldAtEverySampledPoint) {
     std::vector<double> out(spec.tape.outputs.size()), x(spec.joints.size());
     std::vector<Interval> box(spec.joints.size());
     std::mt19937 rng(28);
-    int inside = 0, outside = 0;
+    int inside = 0, not_inside = 0;
     for (int trial = 0; trial < 300; ++trial) {
       const std::vector<double> centre = c.near_down(&rng);
       for (std::size_t j = 0; j < box.size(); ++j) {
@@ -107,8 +107,10 @@ TEST(AngleLiteral, InsideVerdictsHoldAtEverySampledPoint) {
         box[j] = Interval(radians(std::min(lo, hi)), radians(std::max(lo, hi)));
       }
       const ContainmentVerdict v = engine.classify(spec.task, box);
-      if (v.status == CellStatus::kOutside) ++outside;
-      if (v.status != CellStatus::kInside) continue;
+      if (v.status != CellStatus::kInside) {  // outside, mixed or unknown
+        ++not_inside;
+        continue;
+      }
       ++inside;
       for (int s = 0; s < 2000; ++s) {
         for (std::size_t j = 0; j < x.size(); ++j) x[j] = uniform(&rng, box[j].lo, box[j].hi);
@@ -118,7 +120,7 @@ TEST(AngleLiteral, InsideVerdictsHoldAtEverySampledPoint) {
     }
     // Both verdicts occur, so the test can fail either way.
     EXPECT_GT(inside, 20) << c.spec;
-    EXPECT_GT(outside, 20) << c.spec;
+    EXPECT_GT(not_inside, 20) << c.spec;
   }
 }
 
