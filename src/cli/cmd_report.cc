@@ -190,7 +190,14 @@ int runReport(const ReportArgs& args) {
   addSpecSources(compiled, cells, &s);
   const std::string out =
       args.output.empty() ? (fs::path(args.out_dir) / kReportFile).string() : args.output;
-  if (!writeFileAtomic(out, reportHtml(reportData(s)), &error)) {
+  FileDigest digest;
+  if (!writeFileAtomic(out, reportHtml(reportData(s)), &error, &digest)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  // Written into the run's folder, the page joins its set: the manifest lists it, so the next
+  // run into the folder replaces it as lcrun's own (docs/outputs.md).
+  if (args.output.empty() && !addToManifest(args.out_dir, kReportFile, digest, &error)) {
     printError(error);
     return kExitSpecError;
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "runtime/recovery/recovery_store.h"
 #include "src/io/output_folder.h"
@@ -150,6 +151,15 @@ bool checkOutputSet(const std::string& dir_arg, const std::vector<std::string>& 
     }
   }
   return true;
+}
+
+bool addToManifest(const std::string& dir, const std::string& name, const FileDigest& digest,
+                   std::string* error) {
+  Manifest m = readManifest(dir);
+  if (!m.valid) return true;
+  m.json["files"][name] = {{"bytes", digest.bytes}, {"fnv1a64", hex64(digest.fnv1a64)}};
+  return writeFileAtomic((std::filesystem::path(dir) / kManifestName).string(),
+                         m.json.dump(2) + "\n", error);
 }
 
 }  // namespace lc::cli

@@ -49,4 +49,9 @@ bool checkOutputSet(const std::string& dir, const std::vector<std::string>& name
                     const std::vector<std::pair<std::string, FileDigest>>& known,
                     std::string* error);
 
+/// Adds (or replaces) `name` with `digest` in `dir`'s manifest, written atomically; a folder
+/// without a valid manifest is left as it is (true). False with *error when it cannot write.
+bool addToManifest(const std::string& dir, const std::string& name, const FileDigest& digest,
+                   std::string* error);
+
 }  // namespace lc::cli

@@ -99,6 +99,27 @@ TEST(ReportHtmlE2E, ReportCommandWritesTheRunsPage) {
   EXPECT_NE(b["heat"]["util_from"].get<std::string>().find("no cells.csv"), std::string::npos);
 }
 
+// `lcrun report OUT` into the run's folder: the page joins the set (the manifest lists it with
+// its size), so the next run into the folder replaces it instead of refusing an unknown file.
+TEST(ReportHtmlE2E, ReportIntoTheFolderJoinsItsSet) {
+  TempDir dir("report_set");
+  const fs::path out = dir.path() / "out";
+  const std::vector<std::string> run = {specPath("planar3r_faults.lc"), "--quiet", "--out",
+                                        out.string()};
+  std::vector<std::string> without = run;
+  without.push_back("--no-report");
+  ASSERT_EQ(runLcrun(without, dir.path()).exit_code, 0);
+  ASSERT_EQ(runLcrun({"report", out.string()}, dir.path()).exit_code, 0);
+  const json manifest = json::parse(readFile(out / "manifest.json"));
+  ASSERT_TRUE(manifest["files"].contains("report.html")) << manifest.dump();
+  EXPECT_EQ(manifest["files"]["report.html"]["bytes"].get<uint64_t>(),
+            fs::file_size(out / "report.html"));
+  const ProcessResult again = runLcrun(run, dir.path());
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  const ProcessResult q = runLcrun({"query", out.string(), "--at=170,-170,170"}, dir.path());
+  EXPECT_EQ(q.exit_code, 0) << q.err;
+}
+
 TEST(ReportHtmlE2E, ReportCommandRefusesWhatIsNoRunOrAnotherSpec) {
   TempDir dir("report_bad");
   ProcessResult r = runLcrun({"report", dir.path().string()}, dir.path());
