@@ -173,6 +173,32 @@ QueryTrajectoryContext trajectoryContext(const QueryArgs& args, const std::strin
   return c;
 }
 
+/// Writes a query's recovery trajectory to --trajectory atomically (JSON, or CSV when the name
+/// ends in .csv; `extra` says which motion) and adds "trajectory" to the answer: the settings,
+/// the file and its format. kExitOk, or the exit code after printing why.
+int writeRecoveryFile(const QueryArgs& args, const QueryTrajectoryContext& c,
+                      const runtime::Trajectory& traj, const std::vector<int>& frozen,
+                      nlohmann::json extra, nlohmann::json* answer) {
+  nlohmann::json frozen_joints = nlohmann::json::array();
+  for (int j : frozen) frozen_joints.push_back(j + 1);
+  extra["motion"] = "recovery";
+  extra["frozen_joints"] = frozen_joints;
+  const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
+  const std::string content =
+      csv ? trajectoryCsv(traj)
+          : trajectoryJson(c.joint_names, traj, c.settings, extra).dump(1) + "\n";
+  std::string error;
+  if (!writeFileAtomic(args.trajectory, content, &error)) {
+    printError(error);
+    return kExitSpecError;
+  }
+  nlohmann::json& t = (*answer)["trajectory"] = trajectoryResultsJson(traj, c.settings);
+  t.erase("files");
+  t["file"] = args.trajectory;
+  t["format"] = csv ? "csv" : "json";
+  return kExitOk;
+}
+
 /// --trajectory FILE: the recovery motion from --at through the stored cells to the target's
 /// centre, the frozen joints held at their --at values (docs/semantics.md 5), written
 /// atomically as JSON, or CSV when FILE ends in .csv. Adds "trajectory" to the answer; kExitOk,
@@ -197,33 +223,8 @@ int writeQueryTrajectory(const QueryArgs& args, const std::string& path,
     printError("--trajectory: " + r.message);
     return kExitSpecError;
   }
-  nlohmann::json frozen = nlohmann::json::array();
-  for (int j : store.faults[w].frozen) frozen.push_back(j + 1);
-  const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
-  const std::string content = csv ? trajectoryCsv(traj)
-                                  : trajectoryJson(c.joint_names, traj, c.settings,
-                                                   {{"motion", "recovery"},
-                                                    {"fault", store.faults[w].name},
-                                                    {"frozen_joints", frozen},
-                                                    {"at_deg", at_deg}})
-                                            .dump(1) +
-                                        "\n";
-  std::string error;
-  if (!writeFileAtomic(args.trajectory, content, &error)) {
-    printError(error);
-    return kExitSpecError;
-  }
-  (*answer)["trajectory"] = {{"written", true},
-                             {"file", args.trajectory},
-                             {"format", csv ? "csv" : "json"},
-                             {"max_speed_deg_per_s", c.settings.max_speed_deg},
-                             {"max_speed_from", c.settings.max_speed_from},
-                             {"sample_rate_hz", c.settings.sample_rate_hz},
-                             {"sample_rate_from", c.settings.sample_rate_from},
-                             {"duration_s", traj.duration},
-                             {"waypoints", traj.waypoints.size()},
-                             {"points", traj.points.size()}};
-  return kExitOk;
+  return writeRecoveryFile(args, c, traj, store.faults[w].frozen,
+                           {{"fault", store.faults[w].name}, {"at_deg", at_deg}}, answer);
 }
 
 /// --trajectory FILE of a time-extended query: the recovery motion from (--at, --t) slice-timed
@@ -275,28 +276,8 @@ int writeTimeQueryTrajectory(const QueryArgs& args, const std::string& path,
     printError("--trajectory: " + r.message);
     return kExitSpecError;
   }
-  nlohmann::json frozen = nlohmann::json::array();
-  for (int j : f.frozen) frozen.push_back(j + 1);
-  const bool csv = std::filesystem::path(args.trajectory).extension() == ".csv";
-  const std::string content = csv ? trajectoryCsv(traj)
-                                  : trajectoryJson(c.joint_names, traj, c.settings,
-                                                   {{"motion", "recovery"},
-                                                    {"fault", f.name},
-                                                    {"frozen_joints", frozen},
-                                                    {"at_deg", at_deg},
-                                                    {"at_t", t}})
-                                            .dump(1) +
-                                        "\n";
-  std::string error;
-  if (!writeFileAtomic(args.trajectory, content, &error)) {
-    printError(error);
-    return kExitSpecError;
-  }
-  (*answer)["trajectory"] = trajectoryResultsJson(traj, c.settings);
-  (*answer)["trajectory"].erase("files");
-  (*answer)["trajectory"]["file"] = args.trajectory;
-  (*answer)["trajectory"]["format"] = csv ? "csv" : "json";
-  return kExitOk;
+  return writeRecoveryFile(args, c, traj, f.frozen,
+                           {{"fault", f.name}, {"at_deg", at_deg}, {"at_t", t}}, answer);
 }
 
 int queryTimeFree(const QueryArgs& args, const std::string& path,
